@@ -1,0 +1,211 @@
+"""The simulated teacher: a robot arm, loaded from a URDF, that answers inverse-kinematics queries."""
+
+from __future__ import annotations
+
+import math
+import xml.etree.ElementTree as ET
+from pathlib import Path
+from typing import Sequence
+
+import pytorch_kinematics as pk
+import torch
+from torch import Tensor
+
+__all__ = ["KinematicTeacher", "TeacherError", "load_serial_chain"]
+
+
+class TeacherError(ValueError):
+    """A URDF, link, joint or teacher setting that cannot be used; the message names it."""
+
+
+def load_serial_chain(path: str | Path, end_link: str, root_link: str = "") -> pk.SerialChain:
+    """Load a serial chain from a URDF file, naming the file, link or problem on any failure."""
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"URDF file not found: '{path}'")
+    text = path.read_text()
+    try:
+        root = ET.fromstring(text)
+    except ET.ParseError as err:
+        raise TeacherError(f"malformed URDF '{path}': {err}") from None
+    if root.tag != "robot":
+        raise TeacherError(f"malformed URDF '{path}': the root element is <{root.tag}>, expected <robot>")
+    links = [el.get("name") for el in root.findall("link")]
+    if not links:
+        raise TeacherError(f"malformed URDF '{path}': it defines no <link>")
+    for name, what in ((end_link, "end link"), (root_link, "root link")):
+        if name and name not in links:
+            raise TeacherError(f"{what} '{name}' is not a link of URDF '{path}'; its links are: {', '.join(links)}")
+    try:
+        chain = pk.build_serial_chain_from_urdf(text, end_link, root_link)
+    except Exception as err:  # the parser's own errors say little about which file failed
+        raise TeacherError(f"could not build a kinematic chain from URDF '{path}' to '{end_link}': {err}") from err
+    return chain
+
+
+def _hand_down_rotation(azimuth: Tensor) -> Tensor:
+    """Rotations whose z axis points straight down and whose x axis follows the target's azimuth."""
+    c, s = torch.cos(azimuth), torch.sin(azimuth)
+    rot = torch.zeros(azimuth.shape[0], 3, 3, dtype=azimuth.dtype, device=azimuth.device)
+    # Rz(azimuth) @ Ry(pi): the hand points down and its roll stays fixed relative to the arm.
+    rot[:, 0, 0] = -c
+    rot[:, 0, 1] = -s
+    rot[:, 1, 0] = -s
+    rot[:, 1, 1] = c
+    rot[:, 2, 2] = -1.0
+    return rot
+
+
+class KinematicTeacher:
+    """Leads the arm to a desired position and measures its joint angles (METHOD.md section 4).
+
+    The answer comes from pytorch-kinematics' damped pseudo-inverse IK, started from one fixed home
+    configuration, with the hand pointing straight down (METHOD.md 5.7: θ2 + θ3 + θ4 = −90° on the
+    RV-M1), which leaves one solution within the joint limits. Every answer is checked by forward
+    kinematics: a target missed by more than ``tolerance`` metres, or one that needs a joint beyond its
+    limit, is unreachable and gets no label.
+    """
+
+    def __init__(
+        self,
+        chain: pk.SerialChain,
+        joints: Sequence[str] | None = None,
+        home: Sequence[float] | None = None,
+        tolerance: float = 1e-3,
+        rotation_tolerance: float = 1e-2,
+        hand_down: bool = True,
+        max_iterations: int = 60,
+        step_size: float = 1.0,
+        patience: int = 3,
+        dtype: torch.dtype = torch.float64,
+    ) -> None:
+        self.chain = chain.to(dtype=dtype)
+        self.dtype = dtype
+        self.joint_names = list(self.chain.get_joint_parameter_names(exclude_fixed=True))
+        if joints is None:
+            joints = self.joint_names
+        unknown = [j for j in joints if j not in self.joint_names]
+        if unknown:
+            raise TeacherError(f"joints {unknown} are not in the chain; its joints are {self.joint_names}")
+        if len(set(joints)) != len(joints):
+            raise TeacherError(f"joints {list(joints)} name a joint twice")
+        self.joints = list(joints)
+        self.index = torch.tensor([self.joint_names.index(j) for j in self.joints])
+        low, high = self.chain.get_joint_limits()
+        self.low = torch.as_tensor(low, dtype=dtype)
+        self.high = torch.as_tensor(high, dtype=dtype)
+        if home is None:
+            home = ((self.low + self.high) / 2).tolist()
+        home_t = torch.as_tensor(list(home), dtype=dtype)
+        if home_t.shape != (len(self.joint_names),):
+            raise TeacherError(
+                f"home has {home_t.numel()} values; the chain has {len(self.joint_names)} joints {self.joint_names}"
+            )
+        if not torch.isfinite(home_t).all():
+            raise TeacherError(f"home {home_t.tolist()} must be finite")
+        outside = (home_t < self.low) | (home_t > self.high)
+        if outside.any():
+            names = [self.joint_names[i] for i in outside.nonzero().flatten().tolist()]
+            raise TeacherError(f"home puts joints {names} beyond their limits")
+        for name, value in (("tolerance", tolerance), ("rotation_tolerance", rotation_tolerance),
+                            ("step_size", step_size)):
+            if not (value > 0 and math.isfinite(value)):
+                raise TeacherError(f"{name} must be a positive number, got {value}")
+        if max_iterations < 1:
+            raise TeacherError(f"max_iterations must be >= 1, got {max_iterations}")
+        if patience < 1:
+            raise TeacherError(f"patience must be >= 1, got {patience}")
+        self.home = home_t
+        self.tolerance = float(tolerance)
+        self.rotation_tolerance = float(rotation_tolerance)
+        self.hand_down = bool(hand_down)
+        self.max_iterations = int(max_iterations)
+        self.step_size = float(step_size)
+        # Unreachable targets never converge; stopping them once they stall keeps a batch fast.
+        self.patience = int(patience)
+        # Solve well below the acceptance tolerance so labels are accurate; the FK check decides.
+        self._ik = pk.PseudoInverseIK(
+            self.chain,
+            retry_configs=self.home.unsqueeze(0),
+            max_iterations=self.max_iterations,
+            pos_tolerance=self.tolerance * 1e-3,
+            rot_tolerance=self.rotation_tolerance * 1e-3,
+            lr=self.step_size,
+            early_stopping_any_converged=True,
+            early_stopping_no_improvement="any",
+            early_stopping_no_improvement_patience=self.patience,
+            orientation_weight=1.0 if self.hand_down else 0.0,
+        )
+
+    @classmethod
+    def from_urdf(cls, path: str | Path, end_link: str, root_link: str = "", **kwargs) -> "KinematicTeacher":
+        """Build a teacher from a URDF file; keyword arguments are those of the constructor."""
+        return cls(load_serial_chain(path, end_link, root_link), **kwargs)
+
+    @property
+    def num_angles(self) -> int:
+        return len(self.joints)
+
+    @property
+    def angle_low(self) -> Tensor:
+        """Lower limits of the labelled joints, radians."""
+        return self.low[self.index]
+
+    @property
+    def angle_high(self) -> Tensor:
+        """Upper limits of the labelled joints, radians."""
+        return self.high[self.index]
+
+    def _check_positions(self, positions: Tensor) -> Tensor:
+        positions = torch.as_tensor(positions)
+        if positions.ndim != 2 or positions.shape[1] != 3:
+            raise ValueError(f"positions must have shape (N, 3), got {tuple(positions.shape)}")
+        if not torch.isfinite(positions).all():
+            bad = (~torch.isfinite(positions).all(dim=1)).nonzero().flatten()[:5].tolist()
+            raise ValueError(f"positions hold non-finite values (rows {bad} ...)")
+        return positions
+
+    def _full_config(self, angles: Tensor) -> Tensor:
+        q = self.home.expand(angles.shape[0], -1).clone()
+        q[:, self.index] = angles.to(self.dtype)
+        return q
+
+    def forward(self, angles: Tensor) -> Tensor:
+        """Flange positions (N, 3), metres, for angles (N, len(joints)) of the labelled joints, radians."""
+        angles = torch.as_tensor(angles)
+        if angles.ndim != 2 or angles.shape[1] != self.num_angles:
+            raise ValueError(f"angles must have shape (N, {self.num_angles}) for joints {self.joints}, "
+                             f"got {tuple(angles.shape)}")
+        out_dtype = angles.dtype if angles.is_floating_point() else torch.get_default_dtype()
+        m = self.chain.forward_kinematics(self._full_config(angles)).get_matrix()
+        return m[:, :3, 3].to(out_dtype)
+
+    def label(self, positions: Tensor) -> tuple[Tensor, Tensor]:
+        """Joint angles (N, len(joints)), radians, and a reachable flag (N,) for positions (N, 3), metres.
+
+        Rows that are not reachable hold NaN angles: they have no label.
+        """
+        positions = self._check_positions(positions)
+        out_dtype = positions.dtype if positions.is_floating_point() else torch.get_default_dtype()
+        n = positions.shape[0]
+        if n == 0:
+            return torch.empty(0, self.num_angles, dtype=out_dtype), torch.empty(0, dtype=torch.bool)
+        target = positions.to(self.dtype)
+        goal = torch.eye(4, dtype=self.dtype).repeat(n, 1, 1)
+        goal[:, :3, 3] = target
+        if self.hand_down:
+            goal[:, :3, :3] = _hand_down_rotation(torch.atan2(target[:, 1], target[:, 0]))
+        solution = self._ik.solve(pk.Transform3d(matrix=goal, dtype=self.dtype))
+        q = solution.solutions[:, 0]
+        # The solver's own convergence flags are not trusted: the forward kinematics decides.
+        m = self.chain.forward_kinematics(q).get_matrix()
+        reachable = (m[:, :3, 3] - target).norm(dim=1) <= self.tolerance
+        if self.hand_down:
+            down = -m[:, :3, 2]  # the tool axis must point along -z
+            reachable &= torch.acos(down[:, 2].clamp(-1.0, 1.0)) <= self.rotation_tolerance
+        eps = 1e-9
+        reachable &= ((q >= self.low - eps) & (q <= self.high + eps)).all(dim=1)
+        reachable &= torch.isfinite(q).all(dim=1)
+        angles = q[:, self.index].clone()
+        angles[~reachable] = float("nan")
+        return angles.to(out_dtype), reachable
