@@ -1,0 +1,223 @@
+"""The learner's network: a sigmoid multilayer perceptron that can grow its hidden layers."""
+
+from __future__ import annotations
+
+from typing import Any, Sequence
+
+import torch
+from torch import Tensor, nn
+
+
+def _uniform(shape: tuple[int, ...], scale: float, generator: torch.Generator | None,
+             like: Tensor) -> Tensor:
+    # Drawn on the generator's own device so that one seed gives one network on any device.
+    device = generator.device if generator is not None else torch.device("cpu")
+    draw = torch.rand(shape, generator=generator, device=device, dtype=torch.float64)
+    return ((2.0 * draw - 1.0) * scale).to(device=like.device, dtype=like.dtype)
+
+
+class GrowingMLP(nn.Module):
+    """Sigmoid MLP (eq. 3-5) whose hidden layers are widened in place during development.
+
+    Every layer, the output layer included, is followed by the logistic sigmoid of eq. 4, so outputs
+    lie in (0, 1) like the paper's binary-coded targets. ``grow`` is the development step: it adds
+    hidden units to a layer without replacing the ``nn.Linear`` modules, and with
+    ``function_preserving`` the new units start with zero outgoing weights, so the network computes
+    exactly the same function right after growing and training carries on where it was.
+
+    Args:
+        in_features: number of input units (>= 1).
+        out_features: number of output units (>= 1).
+        hidden: sizes of the hidden layers, at least one layer, every size >= 1.
+        max_hidden: cap on the size of every hidden layer; ``None`` means no cap.
+        init_scale: initial weights and biases are uniform in ``[-init_scale, init_scale]``.
+        new_unit_scale: incoming weights and biases of grown units (and their outgoing weights when
+            not function preserving) are uniform in ``[-new_unit_scale, new_unit_scale]``.
+        function_preserving: grown units get zero outgoing weights, leaving the outputs unchanged.
+        generator: source of every random weight, at construction and when growing; ``None`` uses
+            torch's global generator.
+        dtype: floating dtype of the parameters.
+    """
+
+    def __init__(
+        self,
+        in_features: int,
+        out_features: int,
+        hidden: Sequence[int] = (1,),
+        max_hidden: int | None = None,
+        init_scale: float = 0.5,
+        new_unit_scale: float = 0.1,
+        function_preserving: bool = True,
+        generator: torch.Generator | None = None,
+        dtype: torch.dtype = torch.float32,
+    ) -> None:
+        super().__init__()
+        hidden = [int(h) for h in hidden]
+        if in_features < 1:
+            raise ValueError(f"in_features must be >= 1, got {in_features}")
+        if out_features < 1:
+            raise ValueError(f"out_features must be >= 1, got {out_features}")
+        if len(hidden) < 1:
+            raise ValueError("hidden must name at least one hidden layer, got an empty sequence")
+        if any(h < 1 for h in hidden):
+            raise ValueError(f"hidden sizes must all be >= 1, got hidden={hidden}")
+        if max_hidden is not None and max_hidden < max(hidden):
+            raise ValueError(f"max_hidden={max_hidden} is smaller than a hidden size in {hidden}")
+        if not init_scale >= 0:
+            raise ValueError(f"init_scale must be >= 0, got {init_scale}")
+        if not new_unit_scale >= 0:
+            raise ValueError(f"new_unit_scale must be >= 0, got {new_unit_scale}")
+        if not dtype.is_floating_point:
+            raise ValueError(f"dtype must be a floating dtype, got {dtype}")
+
+        self.in_features = int(in_features)
+        self.out_features = int(out_features)
+        self.max_hidden = None if max_hidden is None else int(max_hidden)
+        self.init_scale = float(init_scale)
+        self.new_unit_scale = float(new_unit_scale)
+        self.function_preserving = bool(function_preserving)
+        self.dtype = dtype
+        self.generator = generator
+
+        sizes = [self.in_features, *hidden, self.out_features]
+        self.layers = nn.ModuleList(
+            nn.Linear(fan_in, fan_out, dtype=dtype) for fan_in, fan_out in zip(sizes[:-1], sizes[1:])
+        )
+        with torch.no_grad():
+            for linear in self.layers:
+                linear.weight.copy_(_uniform(tuple(linear.weight.shape), init_scale, generator, linear.weight))
+                linear.bias.copy_(_uniform(tuple(linear.bias.shape), init_scale, generator, linear.bias))
+
+    def forward(self, x: Tensor) -> Tensor:
+        """Map inputs ``(N, in_features)`` to outputs ``(N, out_features)`` in (0, 1)."""
+        for linear in self.layers:
+            x = torch.sigmoid(linear(x))
+        return x
+
+    @property
+    def hidden_sizes(self) -> list[int]:
+        """Current number of units in each hidden layer."""
+        return [linear.out_features for linear in self.layers[:-1]]
+
+    @property
+    def num_weights(self) -> int:
+        """All weights and biases; the per-presentation factor of T (weight modifications)."""
+        return sum(p.numel() for p in self.parameters())
+
+    def _check_layer(self, layer: int) -> None:
+        if not 0 <= layer < len(self.layers) - 1:
+            raise ValueError(f"layer must index a hidden layer in [0, {len(self.layers) - 1}), got {layer}")
+
+    def can_grow(self, layer: int = 0) -> bool:
+        """Whether hidden layer ``layer`` is still below ``max_hidden``."""
+        self._check_layer(layer)
+        return self.max_hidden is None or self.hidden_sizes[layer] < self.max_hidden
+
+    def grow(self, n: int, layer: int = 0, optimizer: torch.optim.Optimizer | None = None) -> int:
+        """Add up to ``n`` units to hidden layer ``layer`` and return how many were added.
+
+        The two ``nn.Linear`` modules around the layer stay the same objects; their ``weight`` and
+        ``bias`` become new, larger Parameters whose old block is the old values, exactly. Growth
+        stops at ``max_hidden`` (0 is returned at the cap).
+
+        If ``optimizer`` is given, its ``param_groups`` are pointed at the new Parameters and every
+        per-parameter state tensor shaped like the old Parameter (SGD ``momentum_buffer``, Adam
+        ``exp_avg``/``exp_avg_sq``/``max_exp_avg_sq``, ...) is padded with zeros for the new entries,
+        so growing never resets what the optimizer has accumulated. Scalar state (Adam ``step``) is
+        kept; state of any other shape is left as it is. An optimizer that is not passed here keeps
+        pointing at the old, now detached Parameters, and hooks registered on them are not carried
+        over.
+        """
+        if n < 1:
+            raise ValueError(f"n must be >= 1, got n={n}")
+        self._check_layer(layer)
+        old_size = self.hidden_sizes[layer]
+        room = n if self.max_hidden is None else min(n, self.max_hidden - old_size)
+        if room <= 0:
+            return 0
+        new_size = old_size + room
+        into, out_of = self.layers[layer], self.layers[layer + 1]
+        g, scale = self.generator, self.new_unit_scale
+
+        with torch.no_grad():
+            w_in, b_in, w_out = into.weight, into.bias, out_of.weight
+            new_w_in = torch.cat([w_in, _uniform((room, w_in.shape[1]), scale, g, w_in)], dim=0)
+            new_b_in = torch.cat([b_in, _uniform((room,), scale, g, b_in)], dim=0)
+            if self.function_preserving:
+                # Zero outgoing weights: the new units are invisible to the outputs until trained,
+                # yet their outgoing weights still receive gradient (a_new * delta != 0).
+                extra_out = torch.zeros((w_out.shape[0], room), dtype=w_out.dtype, device=w_out.device)
+            else:
+                extra_out = _uniform((w_out.shape[0], room), scale, g, w_out)
+            new_w_out = torch.cat([w_out, extra_out], dim=1)
+
+        replacements = [
+            (into, "weight", new_w_in, (slice(0, old_size), slice(None))),
+            (into, "bias", new_b_in, (slice(0, old_size),)),
+            (out_of, "weight", new_w_out, (slice(None), slice(0, old_size))),
+        ]
+        for module, name, value, old_block in replacements:
+            old = getattr(module, name)
+            new = nn.Parameter(value, requires_grad=old.requires_grad)
+            setattr(module, name, new)
+            if optimizer is not None:
+                _retarget(optimizer, old, new, old_block)
+        into.out_features = new_size
+        out_of.in_features = new_size
+        return room
+
+    def state(self) -> dict[str, Any]:
+        """Checkpoint: constructor arguments, current hidden sizes and a copy of the weights.
+
+        ``load_state_dict`` alone cannot restore a grown network (the shapes differ from a fresh
+        one), hence this. The generator is not stored: its owner checkpoints it.
+        """
+        return {
+            "in_features": self.in_features,
+            "out_features": self.out_features,
+            "hidden": self.hidden_sizes,
+            "max_hidden": self.max_hidden,
+            "init_scale": self.init_scale,
+            "new_unit_scale": self.new_unit_scale,
+            "function_preserving": self.function_preserving,
+            "dtype": self.dtype,
+            "state_dict": {k: v.detach().clone() for k, v in self.state_dict().items()},
+        }
+
+    @classmethod
+    def from_state(cls, state: dict[str, Any], generator: torch.Generator | None = None) -> "GrowingMLP":
+        """Rebuild a network saved by ``state``; ``generator`` is used for later growth."""
+        net = cls(
+            state["in_features"],
+            state["out_features"],
+            hidden=state["hidden"],
+            max_hidden=state["max_hidden"],
+            init_scale=state["init_scale"],
+            new_unit_scale=state["new_unit_scale"],
+            function_preserving=state["function_preserving"],
+            # A private generator for the throwaway initial weights, so that restoring does not
+            # advance the caller's random stream.
+            generator=torch.Generator().manual_seed(0),
+            dtype=state["dtype"],
+        )
+        net.load_state_dict(state["state_dict"])
+        net.generator = generator
+        return net
+
+
+def _retarget(optimizer: torch.optim.Optimizer, old: nn.Parameter, new: nn.Parameter,
+              old_block: tuple[slice, ...]) -> None:
+    """Make ``optimizer`` optimize ``new`` in place of ``old``, padding its state with zeros."""
+    for group in optimizer.param_groups:
+        group["params"] = [new if p is old else p for p in group["params"]]
+    if old not in optimizer.state:
+        return
+    moved = {}
+    for key, value in optimizer.state.pop(old).items():
+        if isinstance(value, Tensor) and value.shape == old.shape:
+            padded = torch.zeros(new.shape, dtype=value.dtype, device=value.device)
+            padded[old_block] = value
+            moved[key] = padded
+        else:
+            moved[key] = value
+    optimizer.state[new] = moved

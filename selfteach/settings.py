@@ -1,0 +1,161 @@
+"""Typed settings of every part of a run: plain dataclasses, the schemas of the Hydra configs.
+
+The library takes these objects (never a DictConfig); ``selfteach.config`` registers them with
+Hydra's ConfigStore so that a misspelled key or a wrong type fails when the config is composed.
+Greek names follow the paper: λ is ``selection.lam``, ν is ``development.nu``, μ is ``creation.mu``,
+ε is ``adaptation.learning_rate`` and η is ``adaptation.momentum``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import List, Optional
+
+__all__ = [
+    "CodeSettings",
+    "TeacherSettings",
+    "TaskSettings",
+    "NetworkSettings",
+    "AdaptationSettings",
+    "DevelopmentSettings",
+    "SelectionSettings",
+    "CreationSettings",
+    "StoppingSettings",
+    "LoggingSettings",
+    "ExperimentSettings",
+]
+
+RVM1_HOME = [0.0, 0.6, -1.2, -math.pi / 2 + 0.6, 0.0]
+
+
+@dataclass
+class CodeSettings:
+    """How one kind of value (a coordinate, an angle) maps onto units."""
+
+    kind: str = "thermometer"  # binary | gray | thermometer | real
+    units: int = 10  # units per dimension
+    levels: Optional[int] = None  # grid levels per dimension; None: what the code's units allow
+
+
+@dataclass
+class TeacherSettings:
+    """The simulated teacher: a URDF whose inverse kinematics labels positions with joint angles."""
+
+    urdf: str = "urdf/rvm1.urdf"  # relative paths are tried against the working dir, then the project
+    end_link: str = "tool0"
+    root_link: str = ""
+    joints: List[str] = field(default_factory=lambda: ["waist", "shoulder", "elbow", "wrist_pitch"])
+    home: List[float] = field(default_factory=lambda: list(RVM1_HOME))
+    tolerance: float = 1e-3  # metres: a target missed by more is unreachable
+    rotation_tolerance: float = 1e-2  # radians: how far the hand may tilt from straight down
+    hand_down: bool = True
+    max_iterations: int = 60
+    step_size: float = 1.0
+    patience: int = 3
+
+
+@dataclass
+class TaskSettings:
+    """The task: a workspace box, its codes and its teacher."""
+
+    name: str = "rvm1"
+    teacher: TeacherSettings = field(default_factory=TeacherSettings)
+    workspace_low: List[float] = field(default_factory=lambda: [0.12, -0.24, 0.0])
+    workspace_high: List[float] = field(default_factory=lambda: [0.36, 0.24, 0.36])
+    input_code: CodeSettings = field(default_factory=lambda: CodeSettings("thermometer", 10))
+    output_code: CodeSettings = field(default_factory=lambda: CodeSettings("thermometer", 6))
+    offgrid_targets: int = 500  # random reachable off-grid targets for the off-grid errors
+    offgrid_seed: int = 20231
+
+
+@dataclass
+class NetworkSettings:
+    """The growing sigmoid MLP."""
+
+    hidden: List[int] = field(default_factory=lambda: [1])  # h0, one entry per hidden layer
+    max_hidden: int = 200
+    init_scale: float = 0.5
+    new_unit_scale: float = 0.1
+    function_preserving: bool = True  # new units start with zero outgoing weights
+
+
+@dataclass
+class AdaptationSettings:
+    """Backpropagation with momentum on the sum-of-squares error (eq. 6, 8)."""
+
+    learning_rate: float = 2.0  # ε
+    momentum: float = 0.9  # η
+    batch_size: int = 0  # 1: per pattern as in the paper; 0: full batch; else mini-batches
+    precision: float = 0.1  # done when every output unit of every training example is this close
+    max_epochs: int = 2000  # per selection step
+
+
+@dataclass
+class DevelopmentSettings:
+    """Growth of the hidden layer when training stalls (eq. 9)."""
+
+    enabled: bool = True
+    nu: int = 5  # ν: units added per development stage
+    interval: int = 50  # Δt: epochs between development tests
+    tolerance: float = 1e-4  # grow when ΔE_avg falls below this
+    layer: int = 0  # which hidden layer grows
+
+
+@dataclass
+class SelectionSettings:
+    """Moves the λ most critical candidates into the training set (eq. 10)."""
+
+    lam: int = 5  # λ
+    strategy: str = "criticality"  # criticality (eq. 10) | random | igs (greedy sampling, Wu et al. 2019)
+
+
+@dataclass
+class CreationSettings:
+    """Breeds new candidate inputs from the training set (eq. 11-13, 15)."""
+
+    source: str = "genetic"  # genetic: bred from D; pool: the candidates are the whole reachable grid
+    mu: float = 0.05  # μ: mutation rate per gene
+    offspring: int = 20  # children bred per creation round
+    schedule: str = "when_needed"  # when_needed (the paper: |C| < λ) | every_step
+    reproductivity: str = "general"  # general (eq. 15) | class_balanced (eq. 11/23)
+    max_rounds: int = 20  # rounds per creation phase before giving up on refilling C
+
+
+@dataclass
+class StoppingSettings:
+    """When a run ends: whichever rule is met first."""
+
+    target_g: float = 0.95  # generalization G on the reachable grid
+    max_queries: int = 2000  # examples sent to the teacher
+    max_steps: int = 200  # selection steps
+    max_seconds: float = 270.0  # wall clock
+
+
+@dataclass
+class LoggingSettings:
+    """What a run writes."""
+
+    tensorboard: bool = True
+    console: bool = True
+    save_model: bool = True
+
+
+@dataclass
+class ExperimentSettings:
+    """One run: every part's settings plus seed, device and threads."""
+
+    name: str = "selfteach"
+    method: str = "incremental"  # incremental (the self-teaching loop) | passive (all grid examples at once)
+    seed: int = 0
+    device: str = "cpu"
+    threads: int = 1  # torch intra-op threads; tiny nets run faster on one
+    seed_examples: int = 1
+    task: TaskSettings = field(default_factory=TaskSettings)
+    network: NetworkSettings = field(default_factory=NetworkSettings)
+    adaptation: AdaptationSettings = field(default_factory=AdaptationSettings)
+    development: DevelopmentSettings = field(default_factory=DevelopmentSettings)
+    selection: SelectionSettings = field(default_factory=SelectionSettings)
+    creation: CreationSettings = field(default_factory=CreationSettings)
+    stopping: StoppingSettings = field(default_factory=StoppingSettings)
+    logging: LoggingSettings = field(default_factory=LoggingSettings)
