@@ -1,0 +1,10 @@
+# Adaptation: backprop with momentum on the sum-of-squares error (eq. 6, 8), full batch.
+# ε = learning_rate, η = momentum.
+defaults:
+  - base_adaptation
+
+learning_rate: 2.0  # ε
+momentum: 0.9  # η
+batch_size: 0  # 0: full batch; 1: per pattern; else mini-batches
+precision: 0.1  # done when every output unit of every training example is this close
+max_epochs: 2000  # per selection step

@@ -1,0 +1,40 @@
+# Primary config of a self-teaching run (Zhang 1993; docs/METHOD.md). Each group picks one option
+# file; `experiment=<name>` (configs/experiment/) then overrides the values a named run changes.
+# Typed by the `base_config` schema (selfteach.settings.ExperimentSettings, registered by
+# selfteach.config.register_configs): misspelled keys and wrong types fail at composition.
+defaults:
+  - base_config
+  - task: rvm1
+  - network: mlp
+  - adaptation: sgd
+  - development: default
+  - selection: criticality
+  - creation: genetic
+  - stopping: default
+  - logging: default
+  - _self_
+  # after _self_, so that an experiment's values win over the ones below
+  - experiment: null
+
+name: selfteach
+method: incremental  # incremental (the self-teaching loop) | passive (all grid examples at once)
+seed: 0
+device: cpu
+threads: 1  # torch intra-op threads; tiny nets run faster on one
+seed_examples: 1  # examples in D before the first selection step (the RV-M1 run: one)
+
+hydra:
+  run:
+    dir: outputs/${name}/${now:%Y-%m-%d_%H-%M-%S}
+  sweep:
+    dir: multirun/${name}/${now:%Y-%m-%d_%H-%M-%S}
+    subdir: ${hydra.job.num}_${hydra.job.override_dirname}
+  job:
+    # train.py reads the run dir from HydraConfig; relative paths stay relative to where it started.
+    chdir: false
+    config:
+      override_dirname:
+        # seed stays in: runs that differ only by seed must not share a folder name.
+        exclude_keys:
+          - hydra/launcher
+          - hydra/sweeper

@@ -1,0 +1,10 @@
+# Development: grow ν hidden units when training stalls, tested every Δt epochs (eq. 9).
+# Grows when ΔE_avg falls below the tolerance (METHOD.md §5.1).
+defaults:
+  - base_development
+
+enabled: true
+nu: 5  # ν: units added per development stage
+interval: 50  # Δt: epochs between development tests
+tolerance: 1.0e-4  # grow when ΔE_avg falls below this
+layer: 0  # which hidden layer grows

@@ -1,0 +1,247 @@
+"""The Hydra configs compose into typed settings, and bad keys or values fail before anything runs."""
+
+from __future__ import annotations
+
+import ast
+import dataclasses
+import shutil
+import typing
+from pathlib import Path
+
+import pytest
+from hydra import compose, initialize_config_dir
+from hydra.errors import HydraException
+
+from selfteach import config as config_module
+from selfteach.config import CONFIG_DIR, compose_settings, register_configs, to_settings
+from selfteach.settings import (
+    AdaptationSettings,
+    CreationSettings,
+    DevelopmentSettings,
+    ExperimentSettings,
+    SelectionSettings,
+)
+
+EXPERIMENTS = sorted(p.stem for p in (CONFIG_DIR / "experiment").glob("*.yaml"))
+PACKAGE_DIR = Path(config_module.__file__).resolve().parent
+
+
+def _type_errors(obj: object, path: str = "") -> list[str]:
+    """List the fields of a settings dataclass (recursively) whose value does not match its annotation."""
+    errors = []
+    hints = typing.get_type_hints(type(obj))
+    for f in dataclasses.fields(obj):
+        value, key = getattr(obj, f.name), f"{path}{f.name}"
+        errors += _value_errors(value, hints[f.name], key)
+    return errors
+
+
+def _value_errors(value: object, hint: object, key: str) -> list[str]:
+    origin, args = typing.get_origin(hint), typing.get_args(hint)
+    if origin is typing.Union:  # Optional[X]
+        if value is None and type(None) in args:
+            return []
+        (inner,) = [a for a in args if a is not type(None)]
+        return _value_errors(value, inner, key)
+    if origin in (list, typing.List):
+        if not isinstance(value, list):
+            return [f"{key}: {type(value).__name__} is not a list"]
+        return [e for i, v in enumerate(value) for e in _value_errors(v, args[0], f"{key}[{i}]")]
+    if dataclasses.is_dataclass(hint):
+        if type(value) is not hint:
+            return [f"{key}: {type(value).__name__} is not {hint.__name__}"]
+        return _type_errors(value, f"{key}.")
+    if type(value) is not hint:  # exact: a bool is not an int here, an int is not a float
+        return [f"{key}: {value!r} is {type(value).__name__}, not {hint.__name__}"]
+    return []
+
+
+def _messages(exc: BaseException) -> str:
+    """All messages along an exception's chain (hydra wraps the omegaconf error that names the key)."""
+    parts = []
+    while exc is not None:
+        parts.append(str(exc))
+        exc = exc.__cause__ or exc.__context__
+    return "\n".join(parts)
+
+
+def test_checker_catches_a_wrong_type():
+    bad = ExperimentSettings(selection=SelectionSettings(lam="5"))  # type: ignore[arg-type]
+    assert _type_errors(bad) == ["selection.lam: '5' is str, not int"]
+
+
+def test_defaults_compose_to_the_settings_defaults():
+    # The group files spell out the dataclass defaults; this keeps the two in step.
+    assert compose_settings() == ExperimentSettings()
+
+
+@pytest.mark.parametrize("experiment", EXPERIMENTS)
+def test_every_experiment_composes_to_typed_settings(experiment):
+    settings = compose_settings([f"experiment={experiment}"])
+    assert type(settings) is ExperimentSettings
+    assert _type_errors(settings) == []
+    assert settings.name == experiment
+
+
+def test_experiments_are_found():
+    assert {"rvm1", "rvm1_real", "smoke"} <= set(EXPERIMENTS)
+
+
+def test_rvm1_is_the_papers_run():
+    s = compose_settings(["experiment=rvm1"])
+    assert s.development.nu == 5
+    assert s.network.hidden == [1]
+    assert s.seed_examples == 1
+    assert (s.task.input_code.kind, s.task.input_code.units) == ("thermometer", 10)
+    assert len(s.task.workspace_low) == len(s.task.workspace_high) == 3  # 3 x 10 = 30 input units
+    assert (s.task.output_code.kind, s.task.output_code.units) == ("thermometer", 6)
+    assert len(s.task.teacher.joints) == 4  # 4 x 6 = 24 output units
+
+
+def test_rvm1_real_extends_rvm1_with_real_outputs():
+    rvm1 = compose_settings(["experiment=rvm1"])
+    real = compose_settings(["experiment=rvm1_real"])
+    assert real.task.output_code.kind == "real"
+    assert (real.task.output_code.units, real.task.output_code.levels) == (1, 7)
+    assert real.name == "rvm1_real"
+    # Everything else is rvm1's search.
+    real.task.output_code, real.name = rvm1.task.output_code, rvm1.name
+    assert real == rvm1
+
+
+def test_smoke_is_a_tiny_budget():
+    s = compose_settings(["experiment=smoke"])
+    assert (s.task.input_code.kind, s.task.input_code.units) == ("thermometer", 4)  # 5^3 = 125 points
+    assert s.stopping.max_steps == 3
+    assert s.stopping.max_seconds == 60.0
+    assert s.adaptation.max_epochs == 200
+    assert s.task.offgrid_targets == 50
+    assert s.logging.console is False
+
+
+def test_command_line_overrides_take_effect():
+    s = compose_settings([
+        "selection.lam=10", "development.nu=3", "creation.mu=0.1",
+        "adaptation.learning_rate=0.5", "adaptation.momentum=0.8",
+        "development.interval=25", "development.tolerance=1e-3",
+        "adaptation.precision=0.05", "task.teacher.tolerance=2e-3",
+        "seed=7", "device=cpu",
+    ])
+    assert s.selection.lam == 10
+    assert s.development.nu == 3
+    assert s.creation.mu == 0.1
+    assert s.adaptation.learning_rate == 0.5
+    assert s.adaptation.momentum == 0.8
+    assert s.development.interval == 25
+    assert s.development.tolerance == 1e-3
+    assert s.adaptation.precision == 0.05
+    assert s.task.teacher.tolerance == 2e-3
+    assert (s.seed, s.device) == (7, "cpu")
+    assert _type_errors(s) == []
+
+
+def test_overrides_beat_the_experiment():
+    s = compose_settings(["experiment=rvm1", "development.nu=3", "name=mine"])
+    assert (s.development.nu, s.name) == (3, "mine")
+
+
+@pytest.mark.parametrize("group, option, expected", [
+    ("adaptation", "per_pattern", AdaptationSettings(learning_rate=0.3, batch_size=1)),
+    ("development", "off", DevelopmentSettings(enabled=False)),
+    ("selection", "random", SelectionSettings(strategy="random")),
+    ("creation", "every_step", CreationSettings(schedule="every_step")),
+])
+def test_group_options_change_only_what_they_say(group, option, expected):
+    s = compose_settings([f"{group}={option}"])
+    assert getattr(s, group) == expected
+    setattr(s, group, getattr(ExperimentSettings(), group))
+    assert s == ExperimentSettings()
+
+
+@pytest.mark.parametrize("override", [
+    "selection.lamda=3",
+    "+selection.lamda=3",
+    "++selection.lamda=3",
+    "+lamda=3",
+    "task.teacher.tolerence=1e-3",
+])
+def test_a_misspelled_key_fails(override):
+    with pytest.raises(Exception, match="lamda|tolerence"):
+        compose_settings([override])
+
+
+@pytest.mark.parametrize("override, key", [
+    ("selection.lam=abc", "selection.lam"),
+    ("adaptation.learning_rate=fast", "adaptation.learning_rate"),
+    ("development.enabled=maybe", "development.enabled"),
+    ("network.hidden=[a]", "network.hidden"),
+])
+def test_a_wrong_type_fails_naming_the_key(override, key):
+    with pytest.raises(Exception) as info:
+        compose_settings([override])
+    assert key in _messages(info.value)
+
+
+@pytest.mark.parametrize("override", ["network=nope", "experiment=nope"])
+def test_an_unknown_group_option_fails(override):
+    with pytest.raises(HydraException, match="nope"):
+        compose_settings([override])
+
+
+@pytest.fixture
+def config_copy(tmp_path):
+    """A copy of configs/ that a test may add bad option files to."""
+    return Path(shutil.copytree(CONFIG_DIR, tmp_path / "configs"))
+
+
+@pytest.mark.parametrize("text, key", [
+    ("defaults:\n  - base_selection\n\nlamda: 3\n", "lamda"),
+    ("defaults:\n  - base_selection\n\nlam: many\n", "lam"),
+])
+def test_a_bad_group_file_fails_at_composition(config_copy, text, key):
+    # The schema in the group's defaults catches mistakes in the YAML itself, not only in overrides.
+    (config_copy / "selection" / "bad.yaml").write_text(text)
+    register_configs()
+    with initialize_config_dir(config_dir=str(config_copy), version_base="1.3"):
+        with pytest.raises(Exception) as info:
+            compose(config_name="config", overrides=["selection=bad"])
+    assert key in _messages(info.value)
+
+
+def test_register_configs_is_idempotent_and_to_settings_drops_the_hydra_node():
+    register_configs()
+    register_configs()
+    with initialize_config_dir(config_dir=str(CONFIG_DIR), version_base="1.3"):
+        cfg = compose(config_name="config", overrides=["experiment=smoke"], return_hydra_config=True)
+    assert cfg.hydra.job.chdir is False
+    assert cfg.hydra.run.dir.startswith("outputs/smoke/")
+    assert "seed" not in cfg.hydra.job.config.override_dirname.exclude_keys
+    settings = to_settings(cfg)
+    assert type(settings) is ExperimentSettings
+    assert settings.name == "smoke"
+
+
+def test_to_settings_validates_an_untyped_config():
+    assert to_settings({"selection": {"lam": 7}}).selection.lam == 7
+    with pytest.raises(Exception, match="lamda"):
+        to_settings({"selection": {"lamda": 7}})
+
+
+def test_compose_settings_says_when_configs_are_missing(monkeypatch, tmp_path):
+    monkeypatch.setattr(config_module, "CONFIG_DIR", tmp_path / "nowhere")
+    with pytest.raises(FileNotFoundError, match="nowhere"):
+        compose_settings()
+
+
+LIBRARY_MODULES = sorted(p for p in PACKAGE_DIR.glob("*.py") if p.name != "config.py")
+
+
+@pytest.mark.parametrize("path", LIBRARY_MODULES, ids=lambda p: p.name)
+def test_library_modules_do_not_import_hydra(path):
+    imported = set()
+    for node in ast.walk(ast.parse(path.read_text(), filename=str(path))):
+        if isinstance(node, ast.Import):
+            imported |= {alias.name.split(".")[0] for alias in node.names}
+        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+            imported.add(node.module.split(".")[0])
+    assert not imported & {"hydra", "omegaconf"}
