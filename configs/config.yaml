@@ -1,5 +1,5 @@
 # Primary config of a self-teaching run (Zhang 1993; docs/METHOD.md). Each group picks one option
-# file; `experiment=<name>` (configs/experiment/) then overrides the values a named run changes.
+# file; `+experiment=<name>` (configs/experiment/) then overrides the values a named run changes.
 # Typed by the `base_config` schema (selfteach.settings.ExperimentSettings, registered by
 # selfteach.config.register_configs): misspelled keys and wrong types fail at composition.
 defaults:
@@ -13,8 +13,7 @@ defaults:
   - stopping: default
   - logging: default
   - _self_
-  # after _self_, so that an experiment's values win over the ones below
-  - experiment: null
+# No `experiment` default: `+experiment=<name>` appends one after _self_, so its values win.
 
 name: selfteach
 method: incremental  # incremental (the self-teaching loop) | passive (all grid examples at once)

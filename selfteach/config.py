@@ -86,7 +86,7 @@ def compose_settings(
 ) -> ExperimentSettings:
     """Compose ``configs/<config_name>.yaml`` with command-line style overrides (tests, notebooks).
 
-    Example: ``compose_settings(["experiment=rvm1", "selection.lam=10"])``.
+    Example: ``compose_settings(["+experiment=rvm1", "selection.lam=10"])``.
     """
     if not CONFIG_DIR.is_dir():
         raise FileNotFoundError(

@@ -84,7 +84,8 @@ class NetworkSettings:
 class AdaptationSettings:
     """Backpropagation with momentum on the sum-of-squares error (eq. 6, 8)."""
 
-    learning_rate: float = 2.0  # ε
+    optimizer: str = "sgd"  # sgd: eq. 8 | adam: beyond the paper, with β1 = η
+    learning_rate: float = 0.1  # ε
     momentum: float = 0.9  # η
     batch_size: int = 0  # 1: per pattern as in the paper; 0: full batch; else mini-batches
     precision: float = 0.1  # done when every output unit of every training example is this close

@@ -77,7 +77,7 @@ def test_defaults_compose_to_the_settings_defaults():
 
 @pytest.mark.parametrize("experiment", EXPERIMENTS)
 def test_every_experiment_composes_to_typed_settings(experiment):
-    settings = compose_settings([f"experiment={experiment}"])
+    settings = compose_settings([f"+experiment={experiment}"])
     assert type(settings) is ExperimentSettings
     assert _type_errors(settings) == []
     assert settings.name == experiment
@@ -88,7 +88,7 @@ def test_experiments_are_found():
 
 
 def test_rvm1_is_the_papers_run():
-    s = compose_settings(["experiment=rvm1"])
+    s = compose_settings(["+experiment=rvm1"])
     assert s.development.nu == 5
     assert s.network.hidden == [1]
     assert s.seed_examples == 1
@@ -99,8 +99,8 @@ def test_rvm1_is_the_papers_run():
 
 
 def test_rvm1_real_extends_rvm1_with_real_outputs():
-    rvm1 = compose_settings(["experiment=rvm1"])
-    real = compose_settings(["experiment=rvm1_real"])
+    rvm1 = compose_settings(["+experiment=rvm1"])
+    real = compose_settings(["+experiment=rvm1_real"])
     assert real.task.output_code.kind == "real"
     assert (real.task.output_code.units, real.task.output_code.levels) == (1, 7)
     assert real.name == "rvm1_real"
@@ -110,7 +110,7 @@ def test_rvm1_real_extends_rvm1_with_real_outputs():
 
 
 def test_smoke_is_a_tiny_budget():
-    s = compose_settings(["experiment=smoke"])
+    s = compose_settings(["+experiment=smoke"])
     assert (s.task.input_code.kind, s.task.input_code.units) == ("thermometer", 4)  # 5^3 = 125 points
     assert s.stopping.max_steps == 3
     assert s.stopping.max_seconds == 60.0
@@ -141,7 +141,7 @@ def test_command_line_overrides_take_effect():
 
 
 def test_overrides_beat_the_experiment():
-    s = compose_settings(["experiment=rvm1", "development.nu=3", "name=mine"])
+    s = compose_settings(["+experiment=rvm1", "development.nu=3", "name=mine"])
     assert (s.development.nu, s.name) == (3, "mine")
 
 
@@ -182,7 +182,7 @@ def test_a_wrong_type_fails_naming_the_key(override, key):
     assert key in _messages(info.value)
 
 
-@pytest.mark.parametrize("override", ["network=nope", "experiment=nope"])
+@pytest.mark.parametrize("override", ["network=nope", "+experiment=nope"])
 def test_an_unknown_group_option_fails(override):
     with pytest.raises(HydraException, match="nope"):
         compose_settings([override])
@@ -212,7 +212,7 @@ def test_register_configs_is_idempotent_and_to_settings_drops_the_hydra_node():
     register_configs()
     register_configs()
     with initialize_config_dir(config_dir=str(CONFIG_DIR), version_base="1.3"):
-        cfg = compose(config_name="config", overrides=["experiment=smoke"], return_hydra_config=True)
+        cfg = compose(config_name="config", overrides=["+experiment=smoke"], return_hydra_config=True)
     assert cfg.hydra.job.chdir is False
     assert cfg.hydra.run.dir.startswith("outputs/smoke/")
     assert "seed" not in cfg.hydra.job.config.override_dirname.exclude_keys

@@ -3,7 +3,8 @@
 defaults:
   - base_adaptation
 
-learning_rate: 2.0  # ε
+optimizer: sgd  # sgd: eq. 8 | adam: beyond the paper, with β1 = η
+learning_rate: 0.1  # ε
 momentum: 0.9  # η
 batch_size: 0  # 0: full batch; 1: per pattern; else mini-batches
 precision: 0.1  # done when every output unit of every training example is this close

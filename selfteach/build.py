@@ -1,0 +1,53 @@
+"""From typed settings to the objects of a run: the one place where settings become objects."""
+
+from __future__ import annotations
+
+import torch
+
+from .adaptation import Adaptation
+from .creation import Creation
+from .development import Development
+from .learner import SelfTeacher
+from .network import GrowingMLP
+from .selection import Selection
+from .settings import ExperimentSettings
+from .task import IKTask
+
+__all__ = ["seed_everything", "build_task", "build_learner"]
+
+
+def seed_everything(seed: int, threads: int | None = 1) -> torch.Generator:
+    """Seed torch's global RNG and set intra-op threads; returns the run's own generator."""
+    torch.manual_seed(seed)
+    if threads:
+        torch.set_num_threads(int(threads))
+    return torch.Generator().manual_seed(seed)
+
+
+def build_task(settings: ExperimentSettings) -> IKTask:
+    return IKTask.from_settings(settings.task)
+
+
+def build_learner(settings: ExperimentSettings, task: IKTask | None = None,
+                  generator: torch.Generator | None = None) -> SelfTeacher:
+    """The learner of ``settings``, on ``task`` (built if not given), drawing from ``generator``."""
+    if settings.device != "cpu" and not settings.device.startswith("cpu"):
+        raise ValueError(f"device '{settings.device}': this version runs on the CPU only (device=cpu)")
+    if generator is None:
+        generator = seed_everything(settings.seed, settings.threads)
+    task = task or build_task(settings)
+    n = settings.network
+    network = GrowingMLP(task.num_inputs, task.num_outputs, hidden=list(n.hidden), max_hidden=n.max_hidden,
+                         init_scale=n.init_scale, new_unit_scale=n.new_unit_scale,
+                         function_preserving=n.function_preserving, generator=generator)
+    a = settings.adaptation
+    adaptation = Adaptation(a.learning_rate, a.momentum, a.batch_size, a.precision, a.max_epochs, generator,
+                            a.optimizer)
+    d = settings.development
+    development = Development(d.nu, d.interval, d.tolerance, d.enabled, d.layer)
+    selection = Selection(settings.selection.lam, settings.selection.strategy)
+    c = settings.creation
+    creation = Creation(task, c.mu, c.offspring, c.reproductivity, c.max_rounds)
+    return SelfTeacher(task, network, adaptation, development, selection, creation, settings.stopping, generator,
+                       seed_examples=settings.seed_examples, schedule=c.schedule, source=c.source,
+                       method=settings.method)

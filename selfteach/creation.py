@@ -1,0 +1,103 @@
+"""Creation: breeding new candidate inputs from the training set and having the teacher label them."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import torch
+from torch import Tensor
+
+from .genetics import (breeder_mutation, class_balanced_reproductivity, flip_bits, reproductivity, rows_in,
+                       sample_parents, two_point_crossover, unique_rows)
+from .task import Examples, IKTask
+
+__all__ = ["Creation", "CreationCounts", "SCHEDULES", "REPRODUCTIVITIES"]
+
+SCHEDULES = ("when_needed", "every_step")
+REPRODUCTIVITIES = ("general", "class_balanced")
+
+
+@dataclass
+class CreationCounts:
+    """What creation rounds made and threw away."""
+
+    bred: int = 0  # offspring produced by crossover and mutation
+    invalid: int = 0  # bit strings that decode to no valid input
+    duplicates: int = 0  # already in D, in C, already rejected, or twice in one brood
+    queries: int = 0  # offspring sent to the teacher
+    unreachable: int = 0  # queried, but the teacher could not reach or solve them
+    labelled: int = 0  # queried and labelled: they joined C
+
+    def add(self, other: "CreationCounts") -> None:
+        for k in self.__dataclass_fields__:
+            setattr(self, k, getattr(self, k) + getattr(other, k))
+
+
+class Creation:
+    """Breeds offspring from D (eq. 11-13, 15): parents by reproductivity, two-point crossover, mutation.
+
+    Offspring are turned into canonical codes (decoded and encoded again, so a thermometer string
+    with scattered ones becomes the grid point it decodes to), then those already known (in D, in C,
+    or rejected before) and invalid codes are dropped, and the rest go to the teacher in one batch.
+    Unreachable targets are remembered so that they are never asked again.
+    """
+
+    def __init__(self, task: IKTask, mu: float = 0.05, offspring: int = 20, reproductivity: str = "general",
+                 max_rounds: int = 20, categories=None) -> None:
+        if not 0.0 <= mu <= 1.0:
+            raise ValueError(f"creation.mu (μ) must be in [0, 1], got {mu}")
+        if offspring < 2:
+            raise ValueError(f"creation.offspring must be >= 2 (crossover breeds pairs), got {offspring}")
+        if reproductivity not in REPRODUCTIVITIES:
+            raise ValueError(f"creation.reproductivity must be one of {REPRODUCTIVITIES}, got '{reproductivity}'")
+        if reproductivity == "class_balanced" and categories is None:
+            raise ValueError("creation.reproductivity 'class_balanced' (eq. 11) needs a task with categories; "
+                             "the IK task defines none: use 'general' (eq. 15)")
+        if max_rounds < 1:
+            raise ValueError(f"creation.max_rounds must be >= 1, got {max_rounds}")
+        self.task = task
+        self.mu = float(mu)
+        self.offspring = int(offspring)
+        self.reproductivity = reproductivity
+        self.max_rounds = int(max_rounds)
+        self.categories = categories  # callable: Examples -> (N,) long category per example
+
+    def parent_probabilities(self, train: Examples, scores: Tensor) -> Tensor:
+        if self.reproductivity == "class_balanced":
+            return class_balanced_reproductivity(scores, self.categories(train))
+        return reproductivity(scores)
+
+    def breed(self, train: Examples, scores: Tensor, generator: torch.Generator) -> Tensor:
+        """Offspring genomes (offspring, units) from D, parents drawn with probability r_p."""
+        probs = self.parent_probabilities(train, scores)
+        a, b = sample_parents(probs, (self.offspring + 1) // 2, generator)
+        child_a, child_b = two_point_crossover(train.inputs[a], train.inputs[b], generator)
+        children = torch.cat([child_a, child_b])[: self.offspring]
+        code = self.task.input_code
+        if code.continuous:
+            low = torch.zeros(code.units, dtype=children.dtype)
+            high = torch.ones(code.units, dtype=children.dtype)
+            return breeder_mutation(children, self.mu, low, high, generator)
+        return flip_bits(children, self.mu, generator)
+
+    def round(self, train: Examples, scores: Tensor, known: Tensor, generator: torch.Generator
+              ) -> tuple[Examples, Tensor, CreationCounts]:
+        """One creation round: (new labelled candidates, newly rejected inputs, counts)."""
+        counts = CreationCounts()
+        genomes = self.breed(train, scores, generator)
+        counts.bred = genomes.shape[0]
+        positions, valid = self.task.genomes_to_positions(genomes)
+        counts.invalid = int((~valid).sum())
+        positions = positions[valid]
+        inputs = self.task.encode_positions(positions)
+        fresh = unique_rows(inputs) & ~rows_in(inputs, known)
+        counts.duplicates = int((~fresh).sum())
+        positions, inputs = positions[fresh], inputs[fresh]
+        counts.queries = positions.shape[0]
+        if counts.queries == 0:
+            return Examples(*(t[:0] for t in (train.positions, train.angles, train.inputs, train.targets))), \
+                inputs, counts
+        examples, reachable = self.task.label(positions)
+        counts.unreachable = int((~reachable).sum())
+        counts.labelled = len(examples)
+        return examples, inputs[~reachable], counts

@@ -1,0 +1,59 @@
+"""Development: the test that decides when the hidden layer grows (eq. 9)."""
+
+from __future__ import annotations
+
+__all__ = ["Development"]
+
+
+class Development:
+    """Watches the training error every Δt epochs and says when the network should grow by ν units.
+
+    eq. 9: ΔE(t) = E(t−Δt) − E(t); ΔE_sum(t) = ΔE(t) + ½ ΔE_sum(t−Δt); ΔE_avg = ΔE_sum / (N·O).
+    The paper says the net grows when ΔE_avg "exceeds" the tolerance; growth is meant for a stalled
+    net, so (METHOD.md 5.1) it grows when ΔE_avg falls *below* the tolerance while the desired
+    precision is not reached. After a growth the history starts afresh, giving the new units Δt
+    epochs to show what they do before the next test.
+    """
+
+    def __init__(self, nu: int = 5, interval: int = 50, tolerance: float = 1e-4, enabled: bool = True,
+                 layer: int = 0) -> None:
+        if nu < 1:
+            raise ValueError(f"development.nu (ν) must be >= 1, got {nu}")
+        if interval < 1:
+            raise ValueError(f"development.interval (Δt) must be >= 1 epoch, got {interval}")
+        if not tolerance > 0:
+            raise ValueError(f"development.tolerance must be > 0, got {tolerance}")
+        self.nu = int(nu)
+        self.interval = int(interval)
+        self.tolerance = float(tolerance)
+        self.enabled = bool(enabled)
+        self.layer = int(layer)
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget the error history (a new adaptation phase, or a growth, starts one)."""
+        self.previous_error: float | None = None
+        self.delta_sum = 0.0
+        self.delta_avg: float | None = None
+
+    def due(self, epoch: int) -> bool:
+        return self.enabled and epoch > 0 and epoch % self.interval == 0
+
+    def observe(self, error: float, num_examples: int, num_outputs: int) -> bool:
+        """Take the training error E at a test epoch; True if the network should grow now."""
+        if self.previous_error is None:
+            self.previous_error = error
+            return False
+        delta = self.previous_error - error
+        self.delta_sum = delta + 0.5 * self.delta_sum
+        self.delta_avg = self.delta_sum / (num_examples * num_outputs)
+        self.previous_error = error
+        return self.delta_avg < self.tolerance
+
+    def state_dict(self) -> dict:
+        return {"previous_error": self.previous_error, "delta_sum": self.delta_sum, "delta_avg": self.delta_avg}
+
+    def load_state_dict(self, state: dict) -> None:
+        self.previous_error = state["previous_error"]
+        self.delta_sum = state["delta_sum"]
+        self.delta_avg = state["delta_avg"]

@@ -1,0 +1,305 @@
+"""The self-teaching loop: adaptation, development, selection and creation around D and w (METHOD.md §2)."""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import asdict
+from typing import Callable
+
+import torch
+from torch import Tensor
+
+from .adaptation import Adaptation
+from .creation import SCHEDULES, Creation, CreationCounts
+from .development import Development
+from .genetics import rows_in
+from .metrics import evaluate
+from .network import GrowingMLP
+from .selection import Selection, criticality
+from .settings import StoppingSettings
+from .task import Examples, IKTask
+
+__all__ = ["SelfTeacher", "METHODS", "SOURCES", "STOP_REASONS"]
+
+METHODS = ("incremental", "passive")
+SOURCES = ("genetic", "pool")
+STOP_REASONS = ("target_g", "max_queries", "max_steps", "max_seconds", "exhausted", "interrupted")
+
+
+def _empty_like(ex: Examples) -> Examples:
+    return ex.take(torch.zeros(0, dtype=torch.long))
+
+
+def _cat(a: Examples, b: Examples) -> Examples:
+    return Examples(*(torch.cat([getattr(a, f), getattr(b, f)]) for f in ("positions", "angles", "inputs", "targets")))
+
+
+class SelfTeacher:
+    """A network that creates its own training examples by genetic search and grows when it needs to.
+
+    One selection step s: adapt w on D (growing by ν units when training stalls), measure, stop if a
+    rule says so, breed candidates into C when fewer than λ remain (or every step), and move the λ
+    most critical candidates into D. ``method='passive'`` trains instead on every reachable grid
+    example at once (conventional backprop); ``source='pool'`` takes candidates from the whole
+    reachable grid instead of breeding them (selection from a fixed pool).
+    """
+
+    def __init__(self, task: IKTask, network: GrowingMLP, adaptation: Adaptation, development: Development,
+                 selection: Selection, creation: Creation, stopping: StoppingSettings, generator: torch.Generator,
+                 seed_examples: int = 1, schedule: str = "when_needed", source: str = "genetic",
+                 method: str = "incremental") -> None:
+        if seed_examples < 1:
+            raise ValueError(f"seed_examples must be >= 1, got {seed_examples}")
+        if seed_examples > task.space.num_reachable:
+            raise ValueError(f"seed_examples={seed_examples} exceeds the {task.space.num_reachable} reachable "
+                             f"grid examples")
+        if schedule not in SCHEDULES:
+            raise ValueError(f"creation.schedule must be one of {SCHEDULES}, got '{schedule}'")
+        if source not in SOURCES:
+            raise ValueError(f"creation.source must be one of {SOURCES}, got '{source}'")
+        if method not in METHODS:
+            raise ValueError(f"method must be one of {METHODS}, got '{method}'")
+        self.task = task
+        self.network = network
+        self.adaptation = adaptation
+        self.development = development
+        self.selection = selection
+        self.creation = creation
+        self.stopping = stopping
+        self.generator = generator
+        self.schedule = schedule
+        self.source = source
+        self.method = method
+        self.optimizer = adaptation.make_optimizer(network)
+        self.counts = CreationCounts()
+        self.step = 0
+        self.epochs = 0
+        self.weight_updates = 0
+        self.elapsed = 0.0  # seconds spent in earlier sessions of this run (resume)
+        self.history: list[dict] = []
+        self.stop_reason: str | None = None
+        self._start = time.perf_counter()
+        self._init_sets(seed_examples)
+
+    # ----------------------------------------------------------------------------------- state
+    def _init_sets(self, seed_examples: int) -> None:
+        space = self.task.space.examples
+        if self.method == "passive":
+            self.train = space
+            self.train_generation = torch.zeros(len(space), dtype=torch.long)
+            self.counts.queries = self.counts.labelled = self.task.space.num_points
+            self.counts.unreachable = self.task.space.num_points - self.task.space.num_reachable
+            self.candidates = _empty_like(space)
+            self.candidate_generation = torch.zeros(0, dtype=torch.long)
+            self.rejected = space.inputs[:0]
+            return
+        order = torch.randperm(len(space), generator=self.generator)
+        self.train = space.take(order[:seed_examples])
+        self.train_generation = torch.zeros(seed_examples, dtype=torch.long)
+        self.counts.queries = self.counts.labelled = seed_examples
+        if self.source == "pool":
+            rest = order[seed_examples:].sort().values
+            self.candidates = space.take(rest)
+            if self.selection.needs_labels:  # eq. 10 needs every candidate's label before selection
+                self.counts.queries = self.counts.labelled = self.task.space.num_points
+                self.counts.unreachable = self.task.space.num_points - self.task.space.num_reachable
+        else:
+            self.candidates = _empty_like(space)
+        self.candidate_generation = torch.zeros(len(self.candidates), dtype=torch.long)
+        self.rejected = space.inputs[:0]
+
+    @property
+    def wall_time(self) -> float:
+        return self.elapsed + time.perf_counter() - self._start
+
+    # ------------------------------------------------------------------------------ the loop
+    def _create(self) -> None:
+        """Creation phase: breed until C holds at least λ candidates, or nothing new can be made."""
+        lam = self.selection.lam
+        rounds = 0
+        every = self.schedule == "every_step"
+        while (len(self.candidates) < lam or (every and rounds == 0)) and rounds < self.creation.max_rounds:
+            if self.counts.queries >= self.stopping.max_queries:
+                break
+            scores = criticality(self.network, self.train.inputs, self.train.targets)
+            known = torch.cat([self.train.inputs, self.candidates.inputs, self.rejected])
+            new, rejected, counts = self.creation.round(self.train, scores, known, self.generator)
+            self.counts.add(counts)
+            self.candidates = _cat(self.candidates, new)
+            self.candidate_generation = torch.cat(
+                [self.candidate_generation, torch.full((len(new),), self.step, dtype=torch.long)])
+            self.rejected = torch.cat([self.rejected, rejected])
+            rounds += 1
+
+    def _select(self) -> int:
+        if len(self.candidates) == 0:
+            return 0
+        chosen = self.selection.choose(self.network, self.candidates.inputs, self.candidates.targets,
+                                       self.train.inputs, self.train.targets, self.generator)
+        if self.source == "pool" and not self.selection.needs_labels:
+            self.counts.queries += len(chosen)  # pool-based queries: only what is picked is labelled
+            self.counts.labelled += len(chosen)
+        keep = torch.ones(len(self.candidates), dtype=torch.bool)
+        keep[chosen] = False
+        self.train = _cat(self.train, self.candidates.take(chosen))
+        self.train_generation = torch.cat(
+            [self.train_generation, torch.full((len(chosen),), self.step, dtype=torch.long)])
+        self.candidates = self.candidates.take(keep.nonzero().flatten())
+        self.candidate_generation = self.candidate_generation[keep]
+        return len(chosen)
+
+    def _stop_reason(self, record: dict) -> str | None:
+        s = self.stopping
+        if record["grid/G"] >= s.target_g:
+            return "target_g"
+        if self.counts.queries >= s.max_queries:
+            return "max_queries"
+        if self.step >= s.max_steps:
+            return "max_steps"
+        if self.wall_time >= s.max_seconds:
+            return "max_seconds"
+        return None
+
+    def run_step(self) -> dict:
+        """One selection step; returns its metrics (the caller logs them)."""
+        if self.stop_reason is not None:
+            raise RuntimeError(f"the run has stopped ({self.stop_reason}); no further steps")
+        self.step += 1
+        dev = self.development if self.method == "incremental" else None
+        result = self.adaptation.train(self.network, self.optimizer, self.train.inputs, self.train.targets, dev)
+        self.epochs += result.epochs
+        self.weight_updates += result.weight_updates
+        record = self._record(result)
+        reason = self._stop_reason(record)
+        if reason is None and self.method == "incremental":
+            if self.source == "genetic":
+                self._create()
+            if self._select() == 0:
+                reason = "exhausted"
+        record["train/added"] = len(self.train) - record["train/size"]
+        self.stop_reason = reason
+        record["stop_reason"] = reason
+        self.history.append(record)
+        return record
+
+    def run(self, callback: Callable[[dict], None] | None = None) -> dict:
+        """Run selection steps until a stopping rule holds; ``callback`` receives each step's metrics."""
+        self._start = time.perf_counter() - 0.0
+        try:
+            while self.stop_reason is None:
+                record = self.run_step()
+                if callback is not None:
+                    callback(record)
+        except KeyboardInterrupt:
+            self.stop_reason = "interrupted"
+        self.elapsed = self.wall_time
+        self._start = time.perf_counter()
+        return self.summary()
+
+    def _record(self, result) -> dict:
+        record = {
+            "step": self.step,
+            "train/size": len(self.train),
+            "train/error": result.error,
+            "train/max_unit_error": result.max_unit_error,
+            "train/reached_precision": float(result.reached),
+            "train/epochs": result.epochs,
+            "net/hidden": sum(self.network.hidden_sizes),
+            "net/weights": self.network.num_weights,
+            "net/weight_updates": self.weight_updates,
+            "net/grown": len(result.grown),
+            "search/candidates": len(self.candidates),
+            "search/queries": self.counts.queries,
+            "search/labelled": self.counts.labelled,
+            "search/unreachable": self.counts.unreachable,
+            "search/invalid": self.counts.invalid,
+            "search/duplicates": self.counts.duplicates,
+            "search/bred": self.counts.bred,
+        }
+        for prefix, examples in (("grid/", self.task.space.examples), ("offgrid/", self.task.offgrid)):
+            for k, v in evaluate(self.network, examples, self.task).items():
+                record[prefix + k] = v
+        record["time/wall"] = self.wall_time
+        return record
+
+    def summary(self) -> dict:
+        last = self.history[-1] if self.history else {}
+        return {
+            "stop_reason": self.stop_reason,
+            "method": self.method,
+            "steps": self.step,
+            "hidden": sum(self.network.hidden_sizes),
+            "hidden_sizes": self.network.hidden_sizes,
+            "train_size": len(self.train),
+            "candidates": len(self.candidates),
+            "queries": self.counts.queries,
+            "labelled": self.counts.labelled,
+            "unreachable": self.counts.unreachable,
+            "invalid": self.counts.invalid,
+            "duplicates": self.counts.duplicates,
+            "weight_updates": self.weight_updates,
+            "epochs": self.epochs,
+            "grid_points": self.task.space.num_points,
+            "grid_reachable": self.task.space.num_reachable,
+            "grid_G": last.get("grid/G", math.nan),
+            "grid_angle_error_deg": last.get("grid/angle_error_deg", math.nan),
+            "grid_position_error_mm": last.get("grid/position_error_mm", math.nan),
+            "offgrid_G": last.get("offgrid/G", math.nan),
+            "offgrid_angle_error_deg": last.get("offgrid/angle_error_deg", math.nan),
+            "offgrid_position_error_mm": last.get("offgrid/position_error_mm", math.nan),
+            "wall_time": self.wall_time,
+        }
+
+    # ------------------------------------------------------------------------- checkpoints
+    def state_dict(self) -> dict:
+        """Everything needed to continue this run exactly: weights, optimizer, D, C, counters, RNG."""
+        return {
+            "network": self.network.state(),
+            "optimizer": self.optimizer.state_dict(),
+            "train": asdict_examples(self.train),
+            "train_generation": self.train_generation,
+            "candidates": asdict_examples(self.candidates),
+            "candidate_generation": self.candidate_generation,
+            "rejected": self.rejected,
+            "counts": asdict(self.counts),
+            "step": self.step,
+            "epochs": self.epochs,
+            "weight_updates": self.weight_updates,
+            "elapsed": self.wall_time,
+            "history": self.history,
+            "stop_reason": self.stop_reason,
+            "generator": self.generator.get_state(),
+        }
+
+    def load_state_dict(self, state: dict) -> None:
+        self.network.__init__  # noqa: B018 - the network object is replaced below, so callers re-read it
+        self.network = GrowingMLP.from_state(state["network"])
+        self.optimizer = self.adaptation.make_optimizer(self.network)
+        self.optimizer.load_state_dict(state["optimizer"])
+        self.train = Examples(**state["train"])
+        self.train_generation = state["train_generation"]
+        self.candidates = Examples(**state["candidates"])
+        self.candidate_generation = state["candidate_generation"]
+        self.rejected = state["rejected"]
+        self.counts = CreationCounts(**state["counts"])
+        self.step = state["step"]
+        self.epochs = state["epochs"]
+        self.weight_updates = state["weight_updates"]
+        self.elapsed = state["elapsed"]
+        self._start = time.perf_counter()
+        self.history = list(state["history"])
+        self.stop_reason = state["stop_reason"]
+        self.generator.set_state(state["generator"])
+
+
+def asdict_examples(ex: Examples) -> dict[str, Tensor]:
+    return {"positions": ex.positions, "angles": ex.angles, "inputs": ex.inputs, "targets": ex.targets}
+
+
+def known_inputs(learner: SelfTeacher) -> Tensor:
+    """Every input the learner has seen: in D, in C, or rejected by the teacher."""
+    return torch.cat([learner.train.inputs, learner.candidates.inputs, learner.rejected])
+
+
+_ = rows_in  # re-exported for users checking membership against known_inputs

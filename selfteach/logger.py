@@ -1,0 +1,77 @@
+"""Where a run's metrics go: JSON lines, TensorBoard event files and a console progress line."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+__all__ = ["RunLogger", "progress_line"]
+
+
+def _clean(value: Any) -> Any:
+    if isinstance(value, float) and not math.isfinite(value):
+        return None  # JSON has no NaN
+    return value
+
+
+def progress_line(record: dict) -> str:
+    """One line per selection step, for the console."""
+    return (f"s={record['step']:4d}  |D|={record['train/size']:4d}  |C|={record['search/candidates']:4d}  "
+            f"labelled={record['search/labelled']:5d}  h={record['net/hidden']:4d}  T={record['net/weight_updates']:.2e}  "
+            f"E={record['train/error']:8.3f}  G={record['grid/G']:.3f}  "
+            f"pos={record['grid/position_error_mm']:6.1f}mm  off-grid={record['offgrid/position_error_mm']:6.1f}mm  "
+            f"t={record['time/wall']:6.1f}s")
+
+
+class RunLogger:
+    """Writes each step's metrics as a JSON line and as TensorBoard scalars (tags ``train/…``, ``grid/…``).
+
+    The learner never sees this object: the script passes its ``log`` method as the step callback.
+    """
+
+    def __init__(self, run_dir: str | Path, tensorboard: bool = True, console: bool = True,
+                 append: bool = False) -> None:
+        self.run_dir = Path(run_dir)
+        self.run_dir.mkdir(parents=True, exist_ok=True)
+        self.console = console
+        self._jsonl = open(self.run_dir / "metrics.jsonl", "a" if append else "w")
+        self._writer = None
+        if tensorboard:
+            from torch.utils.tensorboard import SummaryWriter
+
+            self._writer = SummaryWriter(log_dir=str(self.run_dir / "tb"))
+
+    def log(self, record: dict) -> None:
+        self._jsonl.write(json.dumps({k: _clean(v) for k, v in record.items()}) + "\n")
+        self._jsonl.flush()
+        if self._writer is not None:
+            step = record["step"]
+            for key, value in record.items():
+                if key != "step" and isinstance(value, (int, float)) and not isinstance(value, bool):
+                    self._writer.add_scalar(key, value, step)
+            self._writer.flush()
+        if self.console:
+            print(progress_line(record), flush=True)
+
+    def log_image(self, tag: str, image, step: int) -> None:
+        """An (H, W, 3) uint8 array or tensor, for figures."""
+        if self._writer is not None:
+            self._writer.add_image(tag, image, step, dataformats="HWC")
+            self._writer.flush()
+
+    def log_hparams(self, hparams: dict, metrics: dict) -> None:
+        """Hyperparameters with final metrics, for TensorBoard's HParams dashboard."""
+        if self._writer is None:
+            return
+        hp = {k: (v if isinstance(v, (int, float, str, bool)) else str(v)) for k, v in hparams.items()}
+        mt = {f"final/{k}": float(v) for k, v in metrics.items()
+              if isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(float(v))}
+        self._writer.add_hparams(hp, mt, run_name=".")
+        self._writer.flush()
+
+    def close(self) -> None:
+        self._jsonl.close()
+        if self._writer is not None:
+            self._writer.close()

@@ -1,0 +1,141 @@
+"""Saving a trained network with everything it needs to be used, and loading it back."""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+import pickle
+import zipfile
+from pathlib import Path
+
+import torch
+from torch import Tensor
+
+from .codes import VectorCode, vector_code
+from .network import GrowingMLP
+from .settings import CodeSettings, TaskSettings, TeacherSettings
+from .task import IKTask
+
+__all__ = ["TrainedModel", "save_model", "load_model", "ModelFileError", "MODEL_FILE", "FORMAT"]
+
+MODEL_FILE = "model.pt"
+FORMAT = "selfteach-model/1"
+
+
+class ModelFileError(ValueError):
+    """A model file that is missing, truncated or not a selfteach model; the message names it."""
+
+
+def _task_settings_from_dict(d: dict) -> TaskSettings:
+    d = dict(d)
+    d["teacher"] = TeacherSettings(**d["teacher"])
+    d["input_code"] = CodeSettings(**d["input_code"])
+    d["output_code"] = CodeSettings(**d["output_code"])
+    return TaskSettings(**d)
+
+
+class TrainedModel:
+    """A trained network that knows its task: workspace box, joint limits, codes and URDF."""
+
+    def __init__(self, network: GrowingMLP, task: TaskSettings, angle_low: list[float], angle_high: list[float],
+                 summary: dict | None = None) -> None:
+        self.network = network.eval()
+        self.task = task
+        self.joints = list(task.teacher.joints)
+        self.angle_low = torch.tensor(angle_low)
+        self.angle_high = torch.tensor(angle_high)
+        self.summary = summary or {}
+        self.input_code: VectorCode = vector_code(task.input_code.kind, task.input_code.units,
+                                                  list(task.workspace_low), list(task.workspace_high),
+                                                  levels=task.input_code.levels, names=["x", "y", "z"])
+        self.output_code: VectorCode = vector_code(task.output_code.kind, task.output_code.units, angle_low,
+                                                   angle_high, levels=task.output_code.levels, names=self.joints)
+
+    @property
+    def workspace_low(self) -> Tensor:
+        return torch.tensor(self.task.workspace_low)
+
+    @property
+    def workspace_high(self) -> Tensor:
+        return torch.tensor(self.task.workspace_high)
+
+    def inside(self, positions: Tensor) -> Tensor:
+        """Per row: whether the position lies within the workspace box the network was trained on."""
+        p = torch.as_tensor(positions, dtype=torch.float32)
+        return ((p >= self.workspace_low - 1e-9) & (p <= self.workspace_high + 1e-9)).all(dim=1)
+
+    def _check(self, positions) -> Tensor:
+        p = torch.as_tensor(positions)
+        if p.ndim != 2 or p.shape[1] != 3:
+            raise ValueError(f"positions must have shape (N, 3) in metres, got {tuple(p.shape)}")
+        if not p.is_floating_point():
+            p = p.to(torch.float32)
+        if not torch.isfinite(p).all():
+            rows = (~torch.isfinite(p).all(dim=1)).nonzero().flatten()[:5].tolist()
+            raise ValueError(f"positions hold NaN or infinite values (rows {rows} ...)")
+        return p
+
+    @torch.no_grad()
+    def predict(self, positions: Tensor, outside: str = "raise") -> Tensor:
+        """Joint angles (N, len(joints)), radians, for flange positions (N, 3), metres.
+
+        A position outside the workspace box raises ValueError naming the rows (``outside='raise'``),
+        or, with ``outside='nan'``, gets NaN angles in its row; ``outside='clamp'`` answers for the
+        nearest point of the box. Wrong shapes and NaN inputs always raise.
+        """
+        if outside not in ("raise", "nan", "clamp"):
+            raise ValueError(f"outside must be 'raise', 'nan' or 'clamp', got '{outside}'")
+        p = self._check(positions)
+        inside = self.inside(p)
+        if outside == "raise" and not inside.all():
+            rows = (~inside).nonzero().flatten()[:5].tolist()
+            raise ValueError(f"positions outside the workspace box {self.task.workspace_low}..{self.task.workspace_high} "
+                             f"(rows {rows} ...); pass outside='nan' or 'clamp' to answer anyway")
+        units = self.input_code.encode(p.to(torch.float32))
+        angles = self.output_code.decode(self.network(units)).to(p.dtype)
+        if outside == "nan":
+            angles[~inside] = float("nan")
+        return angles
+
+    def build_task(self) -> IKTask:
+        """The task the model was trained on, with its teacher (labels the grid: about a second)."""
+        return IKTask.from_settings(self.task)
+
+
+def save_model(path: str | Path, network: GrowingMLP, task: IKTask, task_settings: TaskSettings,
+               summary: dict | None = None) -> Path:
+    """Write the network and its task atomically (temporary file, then rename)."""
+    path = Path(path)
+    payload = {
+        "format": FORMAT,
+        "network": network.state(),
+        "task": dataclasses.asdict(task_settings),
+        "angle_low": task.teacher.angle_low.tolist(),
+        "angle_high": task.teacher.angle_high.tolist(),
+        "summary": summary or {},
+    }
+    tmp = path.with_name(path.name + ".tmp")
+    torch.save(payload, tmp)
+    os.replace(tmp, path)
+    return path
+
+
+def load_model(path: str | Path) -> TrainedModel:
+    """Load a model from a run directory (its ``model.pt``) or from a model file."""
+    path = Path(path)
+    if path.is_dir():
+        path = path / MODEL_FILE
+    if not path.is_file():
+        raise ModelFileError(f"no model file at '{path}'")
+    try:
+        payload = torch.load(path, map_location="cpu", weights_only=True)
+    except (EOFError, RuntimeError, pickle.UnpicklingError, zipfile.BadZipFile, OSError) as err:
+        raise ModelFileError(f"'{path}' is not a readable model file (truncated or foreign?): {err}") from None
+    if not isinstance(payload, dict) or payload.get("format") != FORMAT:
+        raise ModelFileError(f"'{path}' is not a selfteach model file (format {FORMAT} expected)")
+    try:
+        network = GrowingMLP.from_state(payload["network"])
+        task = _task_settings_from_dict(payload["task"])
+    except (KeyError, TypeError, ValueError, RuntimeError) as err:
+        raise ModelFileError(f"'{path}' holds a damaged selfteach model: {err}") from None
+    return TrainedModel(network, task, payload["angle_low"], payload["angle_high"], payload.get("summary"))
