@@ -21,6 +21,7 @@ seed: 0
 device: cpu
 threads: 1  # torch intra-op threads; tiny nets run faster on one
 seed_examples: 1  # examples in D before the first selection step (the RV-M1 run: one)
+resume: null  # a run directory to continue from its last checkpoint
 
 hydra:
   run:

@@ -140,6 +140,8 @@ class LoggingSettings:
     tensorboard: bool = True
     console: bool = True
     save_model: bool = True
+    checkpoint: bool = True  # a checkpoint after every selection step, for resume
+    figures: bool = True  # the paper's figures 8-10 as PNG in the run dir and in TensorBoard
 
 
 @dataclass
@@ -152,6 +154,7 @@ class ExperimentSettings:
     device: str = "cpu"
     threads: int = 1  # torch intra-op threads; tiny nets run faster on one
     seed_examples: int = 1
+    resume: Optional[str] = None  # a run directory to continue from its last checkpoint
     task: TaskSettings = field(default_factory=TaskSettings)
     network: NetworkSettings = field(default_factory=NetworkSettings)
     adaptation: AdaptationSettings = field(default_factory=AdaptationSettings)
