@@ -108,7 +108,8 @@ class Adaptation:
                 break
             if epoch == budget:
                 break
-            if development is not None and development.due(epoch) and network.can_grow(development.layer):
+            if (development is not None and development.due(epoch) and network.can_grow(development.layer)
+                    and (development.max_stages_per_step is None or len(result.grown) < development.max_stages_per_step)):
                 if development.observe(error, n, targets.shape[1]):
                     if network.grow(development.nu, development.layer, optimizer):
                         result.grown.append((epoch, network.hidden_sizes))

@@ -44,7 +44,7 @@ def build_learner(settings: ExperimentSettings, task: IKTask | None = None,
     adaptation = Adaptation(a.learning_rate, a.momentum, a.batch_size, a.precision, a.max_epochs, generator,
                             a.optimizer)
     d = settings.development
-    development = Development(d.nu, d.interval, d.tolerance, d.enabled, d.layer)
+    development = Development(d.nu, d.interval, d.tolerance, d.enabled, d.layer, d.max_stages_per_step)
     selection = Selection(settings.selection.lam, settings.selection.strategy)
     c = settings.creation
     creation = Creation(task, c.mu, c.offspring, c.reproductivity, c.max_rounds)

@@ -16,7 +16,7 @@ class Development:
     """
 
     def __init__(self, nu: int = 5, interval: int = 50, tolerance: float = 1e-4, enabled: bool = True,
-                 layer: int = 0) -> None:
+                 layer: int = 0, max_stages_per_step: int | None = None) -> None:
         if nu < 1:
             raise ValueError(f"development.nu (ν) must be >= 1, got {nu}")
         if interval < 1:
@@ -28,6 +28,11 @@ class Development:
         self.tolerance = float(tolerance)
         self.enabled = bool(enabled)
         self.layer = int(layer)
+        if max_stages_per_step is not None and max_stages_per_step < 1:
+            raise ValueError(f"development.max_stages_per_step must be >= 1 or null, got {max_stages_per_step}")
+        # New units start with zero outgoing weights and a slow learner needs many epochs to use them,
+        # so a stalled phase can grow again and again before they help: a cap spreads growth over steps.
+        self.max_stages_per_step = max_stages_per_step
         self.reset()
 
     def reset(self) -> None:

@@ -98,9 +98,10 @@ class DevelopmentSettings:
 
     enabled: bool = True
     nu: int = 5  # ν: units added per development stage
-    interval: int = 50  # Δt: epochs between development tests
-    tolerance: float = 1e-4  # grow when ΔE_avg falls below this
+    interval: int = 100  # Δt: epochs between development tests
+    tolerance: float = 1e-6  # grow when ΔE_avg falls below this
     layer: int = 0  # which hidden layer grows
+    max_stages_per_step: Optional[int] = None  # cap on growths in one adaptation phase; None: no cap
 
 
 @dataclass
@@ -127,10 +128,10 @@ class CreationSettings:
 class StoppingSettings:
     """When a run ends: whichever rule is met first."""
 
-    target_g: float = 0.95  # generalization G on the reachable grid
-    max_queries: int = 2000  # examples sent to the teacher
-    max_steps: int = 200  # selection steps
-    max_seconds: float = 270.0  # wall clock
+    target_g: float = 0.9  # generalization G on the reachable grid
+    max_queries: int = 800  # examples sent to the teacher
+    max_steps: int = 300  # selection steps
+    max_seconds: float = 285.0  # wall clock
 
 
 @dataclass

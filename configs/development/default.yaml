@@ -5,6 +5,7 @@ defaults:
 
 enabled: true
 nu: 5  # ν: units added per development stage
-interval: 50  # Δt: epochs between development tests
-tolerance: 1.0e-4  # grow when ΔE_avg falls below this
+interval: 100  # Δt: epochs between development tests
+tolerance: 1.0e-6  # grow when ΔE_avg falls below this
 layer: 0  # which hidden layer grows
+max_stages_per_step: null  # cap on growths in one adaptation phase; null: no cap

@@ -4,6 +4,7 @@ defaults:
 
 enabled: false
 nu: 5  # ν
-interval: 50  # Δt
-tolerance: 1.0e-4
+interval: 100  # Δt
+tolerance: 1.0e-6
 layer: 0
+max_stages_per_step: null

@@ -6,8 +6,6 @@ name: rvm1
 seed_examples: 1
 network:
   hidden: [1]  # h0 = 1
-development:
-  nu: 5  # ν
 task:
   input_code:  # 30 input units: 10 per coordinate
     kind: thermometer
@@ -15,3 +13,26 @@ task:
   output_code:  # 24 output units: 6 per angle
     kind: thermometer
     units: 6
+development:
+  nu: 5  # ν
+  interval: 100  # Δt
+  tolerance: 1.0e-6
+  # At most one development stage per selection step: new units start with zero outgoing weights,
+  # so a slow momentum-SGD learner would otherwise grow again and again within one stalled phase
+  # (measured: 6 -> 186 units in five steps); one per step gives the paper's gradual staircase.
+  max_stages_per_step: 1
+adaptation:
+  optimizer: sgd  # eq. 8
+  learning_rate: 0.1  # ε
+  momentum: 0.9  # η
+  batch_size: 0  # full batch: the same rule averaged over D, far faster here than per pattern
+  precision: 0.1
+  max_epochs: 2000
+selection:
+  lam: 5  # λ
+creation:
+  mu: 0.05  # μ
+stopping:
+  target_g: 0.9
+  max_queries: 800
+  max_seconds: 285.0

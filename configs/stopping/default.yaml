@@ -2,7 +2,7 @@
 defaults:
   - base_stopping
 
-target_g: 0.95  # generalization G on the reachable grid
-max_queries: 2000  # examples sent to the teacher
-max_steps: 200  # selection steps s
-max_seconds: 270.0  # wall clock
+target_g: 0.9  # generalization G on the reachable grid
+max_queries: 800  # examples sent to the teacher
+max_steps: 300  # selection steps s
+max_seconds: 285.0  # wall clock
