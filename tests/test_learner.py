@@ -1,0 +1,129 @@
+"""The self-teaching loop on a small budget: it learns, grows, and writes what a user reads."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import torch
+
+from selfteach import load_model
+from selfteach.build import build_learner
+from selfteach.settings import ExperimentSettings
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def small_settings(**stopping) -> ExperimentSettings:
+    """A 5 x 5 x 5 grid (82 reachable points), short adaptation phases, an easy growth trigger."""
+    s = ExperimentSettings()
+    s.task.input_code.units = 4
+    s.task.offgrid_targets = 50
+    s.adaptation.max_epochs = 500
+    s.development.interval = 50
+    s.development.tolerance = 1e-4
+    s.development.max_stages_per_step = 1
+    s.stopping.max_steps = 8
+    for k, v in stopping.items():
+        setattr(s.stopping, k, v)
+    return s
+
+
+@pytest.fixture(scope="module")
+def learned():
+    learner = build_learner(small_settings())
+    records = []
+    learner.run(records.append)
+    return learner, records
+
+
+def test_learning_improves_g_and_position_error(learned):
+    learner, records = learned
+    first, last = records[0], records[-1]
+    assert last["grid/G"] >= first["grid/G"] + 0.2
+    assert last["grid/position_error_mm"] <= 0.5 * first["grid/position_error_mm"]
+    assert last["offgrid/position_error_mm"] <= 0.5 * first["offgrid/position_error_mm"]
+
+
+def test_the_network_grows_and_d_grows_by_lambda(learned):
+    learner, records = learned
+    assert records[0]["net/hidden"] == 1 or records[0]["net/grown"] > 0
+    assert records[-1]["net/hidden"] > 1
+    sizes = [r["train/size"] for r in records]
+    assert sizes[0] == 1
+    assert all(b - a == learner.selection.lam for a, b in zip(sizes, sizes[1:]))
+    assert learner.stop_reason == "max_steps" and len(records) == 8
+
+
+def test_counters_and_generations_are_consistent(learned):
+    learner, records = learned
+    last = records[-1]
+    assert last["search/queries"] == last["search/labelled"] + last["search/unreachable"]
+    # every labelled example is either in D or still a candidate
+    assert last["search/labelled"] == len(learner.train) + len(learner.candidates)
+    assert learner.train_generation.tolist() == sorted(learner.train_generation.tolist())
+    assert learner.train_generation[0] == 0 and learner.train_generation[-1] == learner.step - 1
+    # D holds distinct grid points, each labelled consistently with the teacher
+    assert torch.unique(learner.train.inputs, dim=0).shape[0] == len(learner.train)
+    reached = learner.task.teacher.forward(learner.train.angles.double())
+    assert (reached - learner.train.positions.double()).norm(dim=1).max() <= 1e-3 + 1e-6
+    T = sum(r["train/epochs"] for r in records)
+    assert last["net/weight_updates"] > 0 and learner.epochs == T
+
+
+def test_stopping_rules_are_recorded():
+    learner = build_learner(small_settings(max_queries=12))
+    summary = learner.run()
+    assert summary["stop_reason"] == "max_queries" and summary["queries"] >= 12
+    learner = build_learner(small_settings(target_g=0.0))
+    assert learner.run()["stop_reason"] == "target_g" and learner.step == 1
+
+
+@pytest.mark.parametrize("method,source,strategy", [("passive", "genetic", "criticality"),
+                                                    ("incremental", "pool", "criticality"),
+                                                    ("incremental", "pool", "random"),
+                                                    ("incremental", "pool", "igs")])
+def test_baseline_modes_run(method, source, strategy):
+    s = small_settings(max_steps=3)
+    s.method, s.creation.source, s.selection.strategy = method, source, strategy
+    learner = build_learner(s)
+    summary = learner.run()
+    reachable = learner.task.space.num_reachable
+    if method == "passive":
+        assert summary["train_size"] == reachable and summary["labelled"] == learner.task.space.num_points
+    else:
+        assert summary["train_size"] == 1 + 2 * s.selection.lam
+        expected = learner.task.space.num_points if strategy == "criticality" else summary["train_size"]
+        assert summary["labelled"] == expected
+        assert summary["train_size"] + summary["candidates"] == reachable
+
+
+def test_train_script_writes_logs_metrics_and_a_model(tmp_path):
+    run_dir = tmp_path / "run"
+    out = subprocess.run(
+        [sys.executable, str(ROOT / "scripts" / "train.py"), "+experiment=smoke", f"hydra.run.dir={run_dir}",
+         "logging.console=true", "selection.lam=4"],
+        capture_output=True, text=True, timeout=300, cwd=tmp_path,
+    )
+    assert out.returncode == 0, out.stderr[-3000:]
+    assert "s=   3" in out.stdout and "stopped: max_steps" in out.stdout
+    lines = (run_dir / "metrics.jsonl").read_text().splitlines()
+    assert [json.loads(line)["step"] for line in lines] == [1, 2, 3]
+    summary = json.loads((run_dir / "summary.json").read_text())
+    for key in ("stop_reason", "hidden", "train_size", "labelled", "weight_updates", "grid_G",
+                "grid_position_error_mm", "offgrid_position_error_mm", "wall_time"):
+        assert key in summary
+    assert summary["train_size"] == 1 + 2 * 4
+    assert "lam: 4" in (run_dir / "config.yaml").read_text()
+    events = list((run_dir / "tb").glob("events.out.tfevents.*"))
+    assert events and sum(e.stat().st_size for e in events) > 1000
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    acc = EventAccumulator(str(run_dir / "tb"))
+    acc.Reload()
+    assert [e.step for e in acc.Scalars("grid/G")] == [1, 2, 3]
+    model = load_model(run_dir)
+    angles = model.predict(torch.tensor([[0.25, 0.05, 0.15], [0.30, -0.10, 0.05]]))
+    assert angles.shape == (2, 4) and torch.isfinite(angles).all()
+    assert model.network.hidden_sizes == [summary["hidden"]]
