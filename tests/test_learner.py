@@ -91,10 +91,11 @@ def test_baseline_modes_run(method, source, strategy):
     summary = learner.run()
     reachable = learner.task.space.num_reachable
     if method == "passive":
-        assert summary["train_size"] == reachable and summary["labelled"] == learner.task.space.num_points
+        assert summary["train_size"] == reachable and summary["labelled"] == reachable
+        assert summary["queries"] == learner.task.space.num_points
     else:
         assert summary["train_size"] == 1 + 2 * s.selection.lam
-        expected = learner.task.space.num_points if strategy == "criticality" else summary["train_size"]
+        expected = reachable if strategy == "criticality" else summary["train_size"]
         assert summary["labelled"] == expected
         assert summary["train_size"] + summary["candidates"] == reachable
 
