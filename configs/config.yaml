@@ -35,6 +35,10 @@ hydra:
     config:
       override_dirname:
         # seed stays in: runs that differ only by seed must not share a folder name.
+        # experiment and search are out: the sweep dir is already named after the experiment, and
+        # a run dir then reads `0_seed=0,selection.lam=5` (README "Sweeps and clusters").
         exclude_keys:
           - hydra/launcher
           - hydra/sweeper
+          - experiment
+          - search

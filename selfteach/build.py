@@ -47,7 +47,7 @@ def build_learner(settings: ExperimentSettings, task: IKTask | None = None,
     development = Development(d.nu, d.interval, d.tolerance, d.enabled, d.layer, d.max_stages_per_step)
     selection = Selection(settings.selection.lam, settings.selection.strategy)
     c = settings.creation
-    creation = Creation(task, c.mu, c.offspring, c.reproductivity, c.max_rounds)
+    creation = Creation(task, c.mu, c.offspring, c.reproductivity, c.max_rounds, brood=c.brood)
     return SelfTeacher(task, network, adaptation, development, selection, creation, settings.stopping, generator,
                        seed_examples=settings.seed_examples, schedule=c.schedule, source=c.source,
                        method=settings.method)

@@ -36,6 +36,8 @@ __all__ = [
 
 # int64 holds the integer of at most 62 bits with room for 2**units itself.
 _MAX_INTEGER_UNITS = 62
+# A real code's levels are integers that float64 holds exactly (and int64 tensors hold at all).
+_MAX_REAL_LEVELS = 2**53
 
 
 def _float_dtype(t: Tensor) -> torch.dtype:
@@ -219,7 +221,7 @@ class RealCode(ScalarCode):
 
     def __init__(self, levels: int) -> None:
         self.units = 1
-        self.levels = _check_int("levels", levels, 2)
+        self.levels = _check_int("levels", levels, 2, _MAX_REAL_LEVELS)
         self.continuous = True
 
     def encode(self, level: Tensor) -> Tensor:

@@ -11,7 +11,7 @@ from .genetics import (breeder_mutation, class_balanced_reproductivity, flip_bit
                        sample_parents, two_point_crossover, unique_rows)
 from .task import Examples, IKTask
 
-__all__ = ["Creation", "CreationCounts", "SCHEDULES", "REPRODUCTIVITIES"]
+__all__ = ["Creation", "CreationCounts", "SCHEDULES", "REPRODUCTIVITIES", "most_novel"]
 
 SCHEDULES = ("when_needed", "every_step")
 REPRODUCTIVITIES = ("general", "class_balanced")
@@ -33,6 +33,30 @@ class CreationCounts:
             setattr(self, k, getattr(self, k) + getattr(other, k))
 
 
+def most_novel(candidates: Tensor, known: Tensor, k: int, low: Tensor, high: Tensor) -> Tensor:
+    """Indices of ``k`` candidate positions far from the known ones and from each other (farthest-point).
+
+    Distances are Euclidean in the workspace box scaled to the unit cube, so no coordinate dominates.
+    Greedy: each pick maximises the distance to its nearest known or already picked position; ties go
+    to the earlier candidate. Beyond the paper: genetic creation alone spreads from the seed example
+    one mutation step at a time, which leaves most of the work space untaught for many steps.
+    """
+    k = min(int(k), candidates.shape[0])
+    scale = (high - low).to(torch.float64).clamp_min(1e-12)
+    cand = (candidates.to(torch.float64) - low.to(torch.float64)) / scale
+    nearest = torch.full((cand.shape[0],), float("inf"), dtype=torch.float64)
+    if known.shape[0]:
+        ref = (known.to(torch.float64) - low.to(torch.float64)) / scale
+        nearest = torch.cdist(cand, ref).min(dim=1).values
+    chosen: list[int] = []
+    for _ in range(k):
+        i = int(torch.argmax(nearest))
+        chosen.append(i)
+        nearest = torch.minimum(nearest, (cand - cand[i]).norm(dim=1))
+        nearest[chosen] = -1.0
+    return torch.tensor(chosen, dtype=torch.long)
+
+
 class Creation:
     """Breeds offspring from D (eq. 11-13, 15): parents by reproductivity, two-point crossover, mutation.
 
@@ -43,7 +67,7 @@ class Creation:
     """
 
     def __init__(self, task: IKTask, mu: float = 0.05, offspring: int = 20, reproductivity: str = "general",
-                 max_rounds: int = 20, categories=None) -> None:
+                 max_rounds: int = 20, categories=None, brood: int = 0) -> None:
         if not 0.0 <= mu <= 1.0:
             raise ValueError(f"creation.mu (μ) must be in [0, 1], got {mu}")
         if offspring < 2:
@@ -61,18 +85,22 @@ class Creation:
         self.reproductivity = reproductivity
         self.max_rounds = int(max_rounds)
         self.categories = categories  # callable: Examples -> (N,) long category per example
+        if brood < 0:
+            raise ValueError(f"creation.brood must be >= 0 (0: query every child), got {brood}")
+        self.brood = int(brood)  # > offspring: novelty pre-selection before the teacher (most_novel)
 
     def parent_probabilities(self, train: Examples, scores: Tensor) -> Tensor:
         if self.reproductivity == "class_balanced":
             return class_balanced_reproductivity(scores, self.categories(train))
         return reproductivity(scores)
 
-    def breed(self, train: Examples, scores: Tensor, generator: torch.Generator) -> Tensor:
-        """Offspring genomes (offspring, units) from D, parents drawn with probability r_p."""
+    def breed(self, train: Examples, scores: Tensor, generator: torch.Generator, count: int | None = None) -> Tensor:
+        """Offspring genomes (count, units), default ``offspring`` of them, from D, parents drawn with probability r_p."""
+        count = self.offspring if count is None else int(count)
         probs = self.parent_probabilities(train, scores)
-        a, b = sample_parents(probs, (self.offspring + 1) // 2, generator)
+        a, b = sample_parents(probs, (count + 1) // 2, generator)
         child_a, child_b = two_point_crossover(train.inputs[a], train.inputs[b], generator)
-        children = torch.cat([child_a, child_b])[: self.offspring]
+        children = torch.cat([child_a, child_b])[:count]
         code = self.task.input_code
         if code.continuous:
             low = torch.zeros(code.units, dtype=children.dtype)
@@ -84,7 +112,7 @@ class Creation:
               ) -> tuple[Examples, Tensor, CreationCounts]:
         """One creation round: (new labelled candidates, newly rejected inputs, counts)."""
         counts = CreationCounts()
-        genomes = self.breed(train, scores, generator)
+        genomes = self.breed(train, scores, generator, max(self.offspring, self.brood))
         counts.bred = genomes.shape[0]
         positions, valid = self.task.genomes_to_positions(genomes)
         counts.invalid = int((~valid).sum())
@@ -93,6 +121,11 @@ class Creation:
         fresh = unique_rows(inputs) & ~rows_in(inputs, known)
         counts.duplicates = int((~fresh).sum())
         positions, inputs = positions[fresh], inputs[fresh]
+        if self.brood > self.offspring and positions.shape[0] > self.offspring:
+            code = self.task.input_code
+            known_positions = self.task.genomes_to_positions(known)[0] if known.shape[0] else positions[:0]
+            keep = most_novel(positions, known_positions, self.offspring, code.low, code.high)
+            positions, inputs = positions[keep], inputs[keep]
         counts.queries = positions.shape[0]
         if counts.queries == 0:
             return Examples(*(t[:0] for t in (train.positions, train.angles, train.inputs, train.targets))), \

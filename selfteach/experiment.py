@@ -6,10 +6,14 @@ import json
 import math
 from pathlib import Path
 
+import torch
+
 from .build import build_learner, build_task, seed_everything
+from .checkpoint import CHECKPOINT_FILE, Checkpointer, load_checkpoint, resume_settings
 from .logger import RunLogger
 from .model_io import MODEL_FILE, save_model
 from .settings import ExperimentSettings
+from .validation import validate_settings
 
 __all__ = ["run_experiment", "hparams_of", "OBJECTIVE"]
 
@@ -42,16 +46,40 @@ def hparams_of(s: ExperimentSettings) -> dict:
 
 
 def run_experiment(settings: ExperimentSettings, run_dir: str | Path) -> dict:
-    """Build, run to a stopping rule, and write metrics, TensorBoard logs, summary.json and the model."""
+    """Build, run to a stopping rule, and write metrics, TensorBoard logs, summary.json and the model.
+
+    Settings are validated first (``ConfigError`` lists every problem). A checkpoint is kept after
+    every completed step (``logging.checkpoint``). With ``settings.resume`` (a run directory) the run
+    continues from its checkpoint with the saved settings (only ``stopping.*`` and ``logging.*`` may
+    change, see ``resume_settings``); ``scripts/train.py`` passes that directory as ``run_dir``, so the
+    run goes on in place: metrics.jsonl is continued and TensorBoard picks up at the step. A Ctrl-C or a
+    non-finite loss stops the run at the last completed step (stop_reason ``interrupted`` or
+    ``non_finite`` with ``message``); that step's state is what the checkpoint, model and summary hold.
+    """
+    validate_settings(settings)
+    resumed = load_checkpoint(settings.resume) if settings.resume else None
+    if resumed is not None:
+        settings = resume_settings(resumed.settings, settings)
+        validate_settings(settings)  # the saved run's files (the URDF) must still be there
     run_dir = Path(run_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
     generator = seed_everything(settings.seed, settings.threads)
     task = build_task(settings)
     learner = build_learner(settings, task, generator)
     log = settings.logging
-    logger = RunLogger(run_dir, tensorboard=log.tensorboard, console=log.console)
+    checkpoints = Checkpointer(run_dir / CHECKPOINT_FILE, settings, enabled=log.checkpoint)
+    purge = checkpoints.start(learner, resumed, run_dir / "metrics.jsonl")
+    logger = RunLogger(run_dir, tensorboard=log.tensorboard, console=log.console, append=resumed is not None,
+                       purge_step=purge)
     try:
-        summary = learner.run(logger.log)
+        if resumed is not None and log.console:
+            print(f"resuming {resumed.path} at step {learner.step}: {learner.stop_reason or 'going on'}")
+        if resumed is not None and learner.history:
+            logger.log(learner.history[-1])  # again: raising a budget completes this step's record
+        summary = learner.run(checkpoints.after_step(learner, logger.log))
+        if checkpoints.roll_back(learner):  # stopped mid-step: back to the last completed one
+            summary = learner.summary()
+        summary["checkpoint_step"] = checkpoints.step if log.checkpoint else None
         summary["objective"] = summary.get(OBJECTIVE, math.nan)
         if log.save_model:
             save_model(run_dir / MODEL_FILE, learner.network, task, settings.task, summary)
@@ -59,8 +87,16 @@ def run_experiment(settings: ExperimentSettings, run_dir: str | Path) -> dict:
                        "train_positions": learner.train.positions.tolist(),
                        "train_angles": learner.train.angles.tolist()}
         (run_dir / "training_set.json").write_text(json.dumps(generations))
+        if log.figures and learner.history:  # the paper's figures 8-10: PNG in run_dir and TensorBoard images
+            from .figures import run_figures, save_figures
+
+            save_figures(run_figures(learner.history, learner.train.positions, learner.train_generation,
+                                     learner.train.angles, task, settings.name), run_dir, logger.log_image,
+                         learner.step)
         logger.log_hparams(hparams_of(settings), summary)
     finally:
         logger.close()
+    # What the job really ran with: parallel launchers must not oversubscribe the cores (tests/test_sweeps.py).
+    summary["torch_threads"] = torch.get_num_threads()
     (run_dir / "summary.json").write_text(json.dumps(summary, indent=2, default=str))
     return summary

@@ -10,21 +10,22 @@ from typing import Callable
 import torch
 from torch import Tensor
 
-from .adaptation import Adaptation
+from .adaptation import Adaptation, NonFiniteLossError
 from .creation import SCHEDULES, Creation, CreationCounts
 from .development import Development
-from .genetics import rows_in
 from .metrics import evaluate
 from .network import GrowingMLP
 from .selection import Selection, criticality
 from .settings import StoppingSettings
 from .task import Examples, IKTask
 
-__all__ = ["SelfTeacher", "METHODS", "SOURCES", "STOP_REASONS"]
+__all__ = ["SelfTeacher", "METHODS", "SOURCES", "STOP_REASONS", "BUDGETS"]
 
 METHODS = ("incremental", "passive")
 SOURCES = ("genetic", "pool")
-STOP_REASONS = ("target_g", "max_queries", "max_steps", "max_seconds", "exhausted", "interrupted")
+STOP_REASONS = ("target_g", "max_queries", "max_steps", "max_seconds", "exhausted", "interrupted", "non_finite")
+# The stopping rules of StoppingSettings: a run they stopped may be resumed with a larger budget.
+BUDGETS = ("target_g", "max_queries", "max_steps", "max_seconds")
 
 
 def _empty_like(ex: Examples) -> Examples:
@@ -79,6 +80,7 @@ class SelfTeacher:
         self.elapsed = 0.0  # seconds spent in earlier sessions of this run (resume)
         self.history: list[dict] = []
         self.stop_reason: str | None = None
+        self.message: str | None = None  # why a fault (non_finite) stopped the run
         self._start = time.perf_counter()
         self._init_sets(seed_examples)
 
@@ -88,7 +90,9 @@ class SelfTeacher:
         if self.method == "passive":
             self.train = space
             self.train_generation = torch.zeros(len(space), dtype=torch.long)
-            self.counts.queries = self.counts.labelled = self.task.space.num_points
+            # Every grid point is asked; only the reachable ones come back labelled (as in creation).
+            self.counts.queries = self.task.space.num_points
+            self.counts.labelled = self.task.space.num_reachable
             self.counts.unreachable = self.task.space.num_points - self.task.space.num_reachable
             self.candidates = _empty_like(space)
             self.candidate_generation = torch.zeros(0, dtype=torch.long)
@@ -102,7 +106,8 @@ class SelfTeacher:
             rest = order[seed_examples:].sort().values
             self.candidates = space.take(rest)
             if self.selection.needs_labels:  # eq. 10 needs every candidate's label before selection
-                self.counts.queries = self.counts.labelled = self.task.space.num_points
+                self.counts.queries = self.task.space.num_points
+                self.counts.labelled = self.task.space.num_reachable
                 self.counts.unreachable = self.task.space.num_points - self.task.space.num_reachable
         else:
             self.candidates = _empty_like(space)
@@ -171,17 +176,41 @@ class SelfTeacher:
         self.epochs += result.epochs
         self.weight_updates += result.weight_updates
         record = self._record(result)
-        reason = self._stop_reason(record)
+        self._finish_step(record, self._stop_reason(record))
+        self.history.append(record)
+        return record
+
+    def _finish_step(self, record: dict, reason: str | None) -> None:
+        """The second half of a step: creation and selection unless a stopping rule holds."""
         if reason is None and self.method == "incremental":
             if self.source == "genetic":
                 self._create()
             if self._select() == 0:
-                reason = "exhausted"
+                # Creation also stops at the query budget: an empty C then means the budget, not the GA.
+                reason = "max_queries" if self.counts.queries >= self.stopping.max_queries else "exhausted"
         record["train/added"] = len(self.train) - record["train/size"]
         self.stop_reason = reason
         record["stop_reason"] = reason
-        self.history.append(record)
-        return record
+
+    def resume(self) -> bool:
+        """Reopen a run restored from a checkpoint under the current stopping rules; True if it goes on.
+
+        The step that hit a budget (``BUDGETS``) skipped creation and selection. If the rules no longer
+        stop the run (a larger budget), that half of the step runs now and its record is updated, so a
+        run of k steps continued for k more equals a run of 2k steps. A run that ended otherwise
+        (``exhausted``) stays stopped.
+        """
+        if self.stop_reason is None:
+            return True
+        if self.stop_reason not in BUDGETS or not self.history:
+            return False
+        record = self.history[-1]
+        reason = self._stop_reason(record)
+        if reason is not None:
+            self.stop_reason = record["stop_reason"] = reason
+            return False
+        self._finish_step(record, None)
+        return self.stop_reason is None
 
     def run(self, callback: Callable[[dict], None] | None = None) -> dict:
         """Run selection steps until a stopping rule holds; ``callback`` receives each step's metrics."""
@@ -192,7 +221,10 @@ class SelfTeacher:
                 if callback is not None:
                     callback(record)
         except KeyboardInterrupt:
-            self.stop_reason = "interrupted"
+            self.stop_reason = "interrupted"  # mid-step: the caller may roll back to its last checkpoint
+        except NonFiniteLossError as err:
+            self.stop_reason = "non_finite"  # the weights are broken: the caller rolls back, never saves them
+            self.message = str(err)
         self.elapsed = self.wall_time
         self._start = time.perf_counter()
         return self.summary()
@@ -249,6 +281,7 @@ class SelfTeacher:
             "offgrid_angle_error_deg": last.get("offgrid/angle_error_deg", math.nan),
             "offgrid_position_error_mm": last.get("offgrid/position_error_mm", math.nan),
             "wall_time": self.wall_time,
+            "message": self.message,
         }
 
     # ------------------------------------------------------------------------- checkpoints
@@ -267,14 +300,19 @@ class SelfTeacher:
             "epochs": self.epochs,
             "weight_updates": self.weight_updates,
             "elapsed": self.wall_time,
-            "history": self.history,
+            "history": [dict(r) for r in self.history],  # copies: resume() edits the last record
             "stop_reason": self.stop_reason,
+            "message": self.message,
             "generator": self.generator.get_state(),
         }
 
     def load_state_dict(self, state: dict) -> None:
-        self.network.__init__  # noqa: B018 - the network object is replaced below, so callers re-read it
-        self.network = GrowingMLP.from_state(state["network"])
+        """Continue from ``state_dict()``. ``self.network`` and ``self.optimizer`` become new objects:
+        re-read them after this call, never keep the old ones."""
+        # The rebuilt network grows from the learner's generator, as the original did.
+        self.network = GrowingMLP.from_state(state["network"], generator=self.generator)
+        # A fresh optimizer lists the Parameters in the network's order, which is the order the saved
+        # one had (growth swaps Parameters in place), so the saved state maps onto the right tensors.
         self.optimizer = self.adaptation.make_optimizer(self.network)
         self.optimizer.load_state_dict(state["optimizer"])
         self.train = Examples(**state["train"])
@@ -288,18 +326,11 @@ class SelfTeacher:
         self.weight_updates = state["weight_updates"]
         self.elapsed = state["elapsed"]
         self._start = time.perf_counter()
-        self.history = list(state["history"])
+        self.history = [dict(r) for r in state["history"]]
         self.stop_reason = state["stop_reason"]
+        self.message = state.get("message")
         self.generator.set_state(state["generator"])
 
 
 def asdict_examples(ex: Examples) -> dict[str, Tensor]:
     return {"positions": ex.positions, "angles": ex.angles, "inputs": ex.inputs, "targets": ex.targets}
-
-
-def known_inputs(learner: SelfTeacher) -> Tensor:
-    """Every input the learner has seen: in D, in C, or rejected by the teacher."""
-    return torch.cat([learner.train.inputs, learner.candidates.inputs, learner.rejected])
-
-
-_ = rows_in  # re-exported for users checking membership against known_inputs

@@ -32,7 +32,7 @@ class RunLogger:
     """
 
     def __init__(self, run_dir: str | Path, tensorboard: bool = True, console: bool = True,
-                 append: bool = False) -> None:
+                 append: bool = False, purge_step: int | None = None) -> None:
         self.run_dir = Path(run_dir)
         self.run_dir.mkdir(parents=True, exist_ok=True)
         self.console = console
@@ -41,7 +41,8 @@ class RunLogger:
         if tensorboard:
             from torch.utils.tensorboard import SummaryWriter
 
-            self._writer = SummaryWriter(log_dir=str(self.run_dir / "tb"))
+            # purge_step (resume): TensorBoard hides what an interrupted run logged at and after it.
+            self._writer = SummaryWriter(log_dir=str(self.run_dir / "tb"), purge_step=purge_step)
 
     def log(self, record: dict) -> None:
         self._jsonl.write(json.dumps({k: _clean(v) for k, v in record.items()}) + "\n")

@@ -11,6 +11,7 @@ from pathlib import Path
 import torch
 from torch import Tensor
 
+from .checkpoint import _reason as _load_error  # the one informative line of torch.load's message
 from .codes import VectorCode, vector_code
 from .network import GrowingMLP
 from .settings import CodeSettings, TaskSettings, TeacherSettings
@@ -60,19 +61,29 @@ class TrainedModel:
         return torch.tensor(self.task.workspace_high)
 
     def inside(self, positions: Tensor) -> Tensor:
-        """Per row: whether the position lies within the workspace box the network was trained on."""
-        p = torch.as_tensor(positions, dtype=torch.float32)
+        """Per row: whether the position lies within the workspace box the network was trained on.
+
+        A row holding NaN or an infinity is not inside.
+        """
+        p = self._check(positions, finite=False).to(torch.float32)
         return ((p >= self.workspace_low - 1e-9) & (p <= self.workspace_high + 1e-9)).all(dim=1)
 
-    def _check(self, positions) -> Tensor:
-        p = torch.as_tensor(positions)
+    def _check(self, positions, finite: bool = True) -> Tensor:
+        try:
+            p = torch.as_tensor(positions)
+        except (TypeError, ValueError, RuntimeError) as err:  # str, None, ragged lists, object arrays
+            raise ValueError(f"positions must be an (N, 3) array of numbers in metres, got "
+                             f"{type(positions).__name__}: {err}") from None
         if p.ndim != 2 or p.shape[1] != 3:
             raise ValueError(f"positions must have shape (N, 3) in metres, got {tuple(p.shape)}")
+        if p.dtype == torch.bool or p.is_complex():
+            raise ValueError(f"positions must be real numbers in metres, got dtype {p.dtype}")
         if not p.is_floating_point():
             p = p.to(torch.float32)
-        if not torch.isfinite(p).all():
+        if finite and not torch.isfinite(p).all():
             rows = (~torch.isfinite(p).all(dim=1)).nonzero().flatten()[:5].tolist()
-            raise ValueError(f"positions hold NaN or infinite values (rows {rows} ...)")
+            raise ValueError(f"positions hold NaN or infinite values (rows {rows} ...); pass outside='nan' "
+                             f"to get NaN angles in those rows instead")
         return p
 
     @torch.no_grad()
@@ -80,13 +91,16 @@ class TrainedModel:
         """Joint angles (N, len(joints)), radians, for flange positions (N, 3), metres.
 
         A position outside the workspace box raises ValueError naming the rows (``outside='raise'``),
-        or, with ``outside='nan'``, gets NaN angles in its row; ``outside='clamp'`` answers for the
-        nearest point of the box. Wrong shapes and NaN inputs always raise.
+        or, with ``outside='nan'``, gets NaN angles in its row (so do rows holding NaN or infinities:
+        ``inside(positions)`` is the per-row flag); ``outside='clamp'`` answers for the nearest point
+        of the box. Wrong shapes, non-numbers and (except with 'nan') non-finite values raise ValueError.
         """
         if outside not in ("raise", "nan", "clamp"):
             raise ValueError(f"outside must be 'raise', 'nan' or 'clamp', got '{outside}'")
-        p = self._check(positions)
+        p = self._check(positions, finite=outside != "nan")
         inside = self.inside(p)
+        if outside == "nan":
+            p = torch.where(inside[:, None], p, self.workspace_low.to(p.dtype))  # answered, then set to NaN
         if outside == "raise" and not inside.all():
             rows = (~inside).nonzero().flatten()[:5].tolist()
             raise ValueError(f"positions outside the workspace box {self.task.workspace_low}..{self.task.workspace_high} "
@@ -129,13 +143,20 @@ def load_model(path: str | Path) -> TrainedModel:
         raise ModelFileError(f"no model file at '{path}'")
     try:
         payload = torch.load(path, map_location="cpu", weights_only=True)
-    except (EOFError, RuntimeError, pickle.UnpicklingError, zipfile.BadZipFile, OSError) as err:
-        raise ModelFileError(f"'{path}' is not a readable model file (truncated or foreign?): {err}") from None
+    except (EOFError, RuntimeError, pickle.UnpicklingError, zipfile.BadZipFile, OSError, KeyError, IndexError,
+            ValueError, TypeError, AttributeError, ImportError) as err:  # a text file can fail with KeyError
+        raise ModelFileError(f"'{path}' is not a readable model file (truncated or foreign?): "
+                             f"{_load_error(err)}") from None
     if not isinstance(payload, dict) or payload.get("format") != FORMAT:
         raise ModelFileError(f"'{path}' is not a selfteach model file (format {FORMAT} expected)")
     try:
         network = GrowingMLP.from_state(payload["network"])
         task = _task_settings_from_dict(payload["task"])
-    except (KeyError, TypeError, ValueError, RuntimeError) as err:
-        raise ModelFileError(f"'{path}' holds a damaged selfteach model: {err}") from None
-    return TrainedModel(network, task, payload["angle_low"], payload["angle_high"], payload.get("summary"))
+        model = TrainedModel(network, task, payload["angle_low"], payload["angle_high"], payload.get("summary"))
+    except (KeyError, TypeError, ValueError, RuntimeError, IndexError, AttributeError) as err:
+        raise ModelFileError(f"'{path}' holds a damaged selfteach model: {type(err).__name__}: {err}") from None
+    if (network.in_features, network.out_features) != (model.input_code.units, model.output_code.units):
+        raise ModelFileError(f"'{path}' holds a damaged selfteach model: a {network.in_features}-input, "
+                             f"{network.out_features}-output network for codes of {model.input_code.units} "
+                             f"and {model.output_code.units} units")
+    return model

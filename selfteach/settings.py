@@ -122,6 +122,9 @@ class CreationSettings:
     schedule: str = "when_needed"  # when_needed (the paper: |C| < λ) | every_step
     reproductivity: str = "general"  # general (eq. 15) | class_balanced (eq. 11/23)
     max_rounds: int = 20  # rounds per creation phase before giving up on refilling C
+    # Beyond the paper (docs/REPRODUCTION.md): breed this many children per round and send only the
+    # `offspring` of them farthest from every known input to the teacher; 0: send every child.
+    brood: int = 0
 
 
 @dataclass

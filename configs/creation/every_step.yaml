@@ -8,3 +8,4 @@ offspring: 20
 schedule: every_step
 reproductivity: general
 max_rounds: 20
+brood: 0

@@ -1,0 +1,371 @@
+"""Self-teaching against its baselines over several seeds: launch the sweep, read it, write the report.
+
+The paper claims that a network taught by examples it creates itself converges faster and
+generalizes better than conventional learning. :func:`sweep_command` builds one Hydra multirun of
+``scripts/train.py`` over the methods (experiment configs) and seeds; :func:`load_comparison` reads
+the run directories back (``summary.json``, ``metrics.jsonl``, ``config.yaml``), and
+:func:`write_report` writes ``report.md`` (the table, the budgets each method needed to reach given
+G and position-error levels), ``comparison.json`` and ``comparison.png`` into the sweep directory.
+``scripts/compare.py`` is the command line.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import math
+import statistics
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Mapping, Sequence
+
+import numpy as np
+import yaml
+
+from .sweeps import find_runs
+
+__all__ = [
+    "METHODS", "DEFAULT_SEEDS", "DEFAULT_BUDGET", "QUICK_BUDGET", "G_LEVELS", "ERROR_LEVELS_MM",
+    "MethodRun", "Comparison", "sweep_command", "load_comparison", "first_reached", "method_table",
+    "threshold_table", "write_report",
+]
+
+ROOT = Path(__file__).resolve().parents[1]
+TRAIN_SCRIPT = ROOT / "scripts" / "train.py"
+
+# configs/experiment/<name>.yaml: self-teaching (the paper's rvm1 run), its baselines, our improvement.
+METHODS: tuple[str, ...] = ("rvm1", "rvm1_plus", "rvm1_random", "rvm1_igs", "rvm1_select_only", "rvm1_passive")
+DESCRIPTIONS = {
+    "rvm1": "self-teaching (the paper): genetic creation, criticality selection",
+    "rvm1_plus": "self-teaching, improved (docs/REPRODUCTION.md §5)",
+    "rvm1_random": "random examples from the reachable grid",
+    "rvm1_igs": "iGS greedy sampling from the reachable grid (Wu et al. 2019)",
+    "rvm1_select_only": "criticality selection from the labelled grid, no creation",
+    "rvm1_passive": "conventional backprop on the whole grid, fixed h",
+}
+DEFAULT_SEEDS = 5
+# The default comparison must finish within 30 minutes on two shared cores: 30 runs, two at a time,
+# each about 15 s of set-up (labelling the grid) plus this much learning time.
+DEFAULT_BUDGET: tuple[str, ...] = ("stopping.max_seconds=60",)
+# Smoke-sized: a 5 x 5 x 5 grid, a few steps; for trying the pipeline, not for conclusions.
+QUICK_BUDGET: tuple[str, ...] = ("task.input_code.units=4", "task.offgrid_targets=50", "adaptation.max_epochs=200",
+                                 "stopping.max_steps=12", "stopping.max_seconds=20")
+QUICK_SEEDS = 2
+# Every comparison run: no per-step console lines (train.py still prints one line per run) and no
+# per-step checkpoints (a comparison is rerun, not resumed).
+SWEEP_OVERRIDES: tuple[str, ...] = ("logging.console=false", "logging.checkpoint=false")
+G_LEVELS: tuple[float, ...] = (0.5, 0.6, 0.7, 0.8, 0.9)
+ERROR_LEVELS_MM: tuple[float, ...] = (100.0, 50.0, 25.0, 15.0)
+COVERAGE_LEVEL = 0.9  # of the reachable grid within one grid step of D (add_coverage)
+
+
+def joblib_available() -> bool:
+    return importlib.util.find_spec("hydra_plugins.hydra_joblib_launcher") is not None
+
+
+def sweep_command(sweep_dir: str | Path, methods: Sequence[str] = METHODS, seeds: Sequence[int] = range(DEFAULT_SEEDS),
+                  overrides: Sequence[str] = DEFAULT_BUDGET, jobs: int = 2, python: str = sys.executable) -> list[str]:
+    """The ``scripts/train.py -m`` command line of a comparison: every method x every seed.
+
+    With ``jobs`` > 1 and hydra-joblib-launcher installed, ``jobs`` runs go at once (one process and
+    one torch thread each, ``configs/hydra/launcher/local_parallel.yaml``); otherwise Hydra's basic
+    launcher runs them one after another.
+    """
+    if not methods:
+        raise ValueError("a comparison needs at least one method")
+    if not seeds:
+        raise ValueError("a comparison needs at least one seed")
+    cmd = [python, str(TRAIN_SCRIPT), "-m", f"+experiment={','.join(methods)}",
+           f"seed={','.join(str(int(s)) for s in seeds)}", f"hydra.sweep.dir={Path(sweep_dir)}",
+           "hydra.sweep.subdir=${name}_seed${seed}",  # rvm1_random_seed3: what the report groups by
+           *SWEEP_OVERRIDES, *overrides]
+    if jobs > 1 and joblib_available():
+        launcher = "local_parallel" if (ROOT / "configs" / "hydra" / "launcher" / "local_parallel.yaml").is_file() \
+            else "joblib"
+        cmd += [f"hydra/launcher={launcher}", f"hydra.launcher.n_jobs={int(jobs)}"]
+    return cmd
+
+
+# ------------------------------------------------------------------------------------- reading
+@dataclass
+class MethodRun:
+    """One finished run of a comparison: its method (the experiment's name), seed, summary and history."""
+
+    method: str
+    seed: int
+    path: Path
+    summary: dict
+    history: list[dict]
+    task: dict = field(default_factory=dict)  # the run's task settings, as in its config.yaml
+
+    def training_set(self) -> dict | None:
+        path = self.path / "training_set.json"
+        return json.loads(path.read_text()) if path.is_file() else None
+
+
+@dataclass
+class Comparison:
+    """The runs of a comparison grouped by method, in :data:`METHODS` order, then any others."""
+
+    root: Path
+    runs: dict[str, list[MethodRun]]
+    incomplete: list[Path] = field(default_factory=list)
+
+    @property
+    def num_runs(self) -> int:
+        return sum(len(r) for r in self.runs.values())
+
+    def histories(self) -> dict[str, list[list[dict]]]:
+        return {m: [r.history for r in runs] for m, runs in self.runs.items()}
+
+
+def _read_history(path: Path) -> list[dict]:
+    if not path.is_file():
+        return []
+    return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
+
+
+def load_comparison(root: str | Path) -> Comparison:
+    """Every finished run under ``root``, grouped by its config's ``name`` and sorted by seed."""
+    runs, incomplete = find_runs(root)
+    grouped: dict[str, list[MethodRun]] = {}
+    for run in runs:
+        method = str(run.config.get("name", run.path.name))
+        nested = yaml.safe_load((run.path / "config.yaml").read_text()) or {}
+        grouped.setdefault(method, []).append(MethodRun(method, int(run.config.get("seed", 0)), run.path,
+                                                        run.summary, _read_history(run.path / "metrics.jsonl"),
+                                                        nested.get("task", {})))
+    order = [m for m in METHODS if m in grouped] + sorted(m for m in grouped if m not in METHODS)
+    return Comparison(Path(root), {m: sorted(grouped[m], key=lambda r: r.seed) for m in order}, incomplete)
+
+
+# ------------------------------------------------------------------------------------ coverage
+def first_covered(grid_levels: np.ndarray, train_levels: np.ndarray, train_generation: np.ndarray) -> np.ndarray:
+    """Per grid point, the earliest generation of a training example within one grid step of it.
+
+    One grid step: every integer level differs by at most 1 (Chebyshev distance <= 1). +inf where no
+    training example ever came that close.
+    """
+    grid_levels = np.asarray(grid_levels, dtype=float).reshape(-1, 3)
+    train_levels = np.asarray(train_levels, dtype=float).reshape(-1, 3)
+    gen = np.asarray(train_generation, dtype=float).reshape(-1)
+    if train_levels.shape[0] == 0:
+        return np.full(grid_levels.shape[0], np.inf)
+    near = np.abs(grid_levels[:, None, :] - train_levels[None, :, :]).max(axis=2) <= 1.0 + 1e-9
+    return np.where(near, gen[None, :], np.inf).min(axis=1)
+
+
+def add_coverage(comparison: Comparison) -> None:
+    """Add ``train/coverage`` to every history record: the fraction of the reachable grid within one
+    grid step of the training set D that step trained on (D at step s holds the examples of generation < s).
+
+    How fast creation spreads over the work space. The reachable grid is labelled once per distinct
+    task of the comparison (the teacher's IK on the grid, seconds).
+    """
+    import torch
+
+    from .model_io import _task_settings_from_dict
+    from .task import IKTask
+
+    tasks: dict[str, tuple[np.ndarray, object]] = {}
+    for runs in comparison.runs.values():
+        for run in runs:
+            ts = run.training_set()
+            if not ts or not run.task or not run.history:
+                continue
+            key = json.dumps({k: v for k, v in run.task.items() if k not in ("offgrid_targets", "offgrid_seed")},
+                             sort_keys=True)
+            if key not in tasks:
+                settings = _task_settings_from_dict({**run.task, "offgrid_targets": 0})
+                task = IKTask.from_settings(settings)
+                code = task.input_code
+                tasks[key] = (code.value_to_level(task.space.examples.positions.double()).round().numpy(), code)
+            grid_levels, code = tasks[key]
+            positions = torch.tensor(ts["train_positions"], dtype=torch.float64).reshape(-1, 3)
+            train_levels = code.value_to_level(positions).round().numpy()
+            first = first_covered(grid_levels, train_levels, np.asarray(ts["train_generation"]))
+            for record in run.history:
+                record["train/coverage"] = float((first < record["step"]).mean()) if first.size else math.nan
+
+
+# ------------------------------------------------------------------------------------ measures
+def first_reached(history: Sequence[Mapping], key: str, level: float, below: bool = False,
+                  budget: str = "search/labelled") -> float | None:
+    """The ``budget`` (examples labelled, T, ...) at the first step where ``key`` reached ``level``.
+
+    ``key`` reaches it when it is >= level (G), or <= level with ``below`` (an error); None if no
+    step of the history did.
+    """
+    for record in history:
+        value = record.get(key)
+        if value is None or (isinstance(value, float) and math.isnan(value)):
+            continue
+        if (value <= level) if below else (value >= level):
+            return float(record[budget])
+    return None
+
+
+def _mean_std(values: Sequence[float]) -> tuple[float, float]:
+    values = [float(v) for v in values if v is not None and math.isfinite(float(v))]
+    if not values:
+        return math.nan, math.nan
+    return statistics.fmean(values), statistics.stdev(values) if len(values) > 1 else 0.0
+
+
+def _fmt(value: float, kind: str = "g") -> str:
+    if value is None or not math.isfinite(value):
+        return "–"
+    if kind == "e":
+        return f"{value:.2e}"
+    if kind == "int":
+        return f"{value:.0f}"
+    if kind == "3":
+        return f"{value:.3f}"
+    return f"{value:.1f}"
+
+
+def _cell(values: Sequence[float], kind: str = "g") -> str:
+    mean, std = _mean_std(values)
+    if not math.isfinite(mean):
+        return "–"
+    if len([v for v in values if v is not None]) == 1:
+        return _fmt(mean, kind)
+    return f"{_fmt(mean, kind)} ± {_fmt(std, kind)}"
+
+
+# Table columns: (header, summary key or callable, format).
+TABLE_COLUMNS = (
+    ("labelled", "labelled", "int"),
+    ("trained on", "train_size", "int"),
+    ("labelled, never trained on", lambda s: s["labelled"] - s["train_size"], "int"),
+    ("teacher queries", "queries", "int"),
+    ("T", "weight_updates", "e"),
+    ("final h", "hidden", "int"),
+    ("G (grid)", "grid_G", "3"),
+    ("position error, grid (mm)", "grid_position_error_mm", "g"),
+    ("position error, off grid (mm)", "offgrid_position_error_mm", "g"),
+    ("grid covered", "coverage", "3"),
+    ("steps", "steps", "int"),
+    ("wall time (s)", "wall_time", "g"),
+)
+
+
+def _column_values(runs: Sequence[MethodRun], key) -> list[float]:
+    out = []
+    for r in runs:
+        try:
+            if key == "coverage":  # from the history (add_coverage), not the summary
+                out.append(float(r.history[-1]["train/coverage"]))
+                continue
+            out.append(float(key(r.summary) if callable(key) else r.summary[key]))
+        except (KeyError, TypeError, ValueError):
+            out.append(math.nan)
+    return out
+
+
+def method_table(comparison: Comparison) -> str:
+    """Markdown: per method, the final values (mean ± std over seeds) and why the runs stopped."""
+    head = ["method", "runs", *(c[0] for c in TABLE_COLUMNS), "stopped by"]
+    lines = ["| " + " | ".join(head) + " |", "|" + "|".join(["---"] + ["---:"] * (len(head) - 2) + ["---"]) + "|"]
+    for method, runs in comparison.runs.items():
+        reasons: dict[str, int] = {}
+        for r in runs:
+            reasons[str(r.summary.get("stop_reason"))] = reasons.get(str(r.summary.get("stop_reason")), 0) + 1
+        cells = [f"`{method}`", str(len(runs))] + [_cell(_column_values(runs, key), kind) for _, key, kind in TABLE_COLUMNS]
+        cells.append(", ".join(f"{k} {v}" for k, v in sorted(reasons.items())))
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def _reached_cell(values: Sequence[float | None], kind: str) -> str:
+    got = [v for v in values if v is not None]
+    if not got:
+        return "not reached"
+    cell = _cell(got, kind)
+    return cell if len(got) == len(values) else f"{cell} ({len(got)}/{len(values)})"
+
+
+def threshold_rows(comparison: Comparison, budget: str = "search/labelled", g_levels: Sequence[float] = G_LEVELS,
+                   error_levels: Sequence[float] = ERROR_LEVELS_MM, coverage: float | None = COVERAGE_LEVEL
+                   ) -> dict[str, dict[str, list[float | None]]]:
+    """Per method and level ("G ≥ 0.6", "error ≤ 25 mm", "covered ≥ 0.9" where the histories have
+    ``train/coverage``), the budget each seed needed to first reach it (None: not reached)."""
+    rows: dict[str, dict[str, list[float | None]]] = {}
+    for method, runs in comparison.runs.items():
+        row = {}
+        for g in g_levels:
+            row[f"G ≥ {g:g}"] = [first_reached(r.history, "grid/G", g, budget=budget) for r in runs]
+        for e in error_levels:
+            row[f"error ≤ {e:g} mm"] = [first_reached(r.history, "grid/position_error_mm", e, below=True, budget=budget)
+                                        for r in runs]
+        if coverage is not None and any("train/coverage" in (r.history or [{}])[-1] for r in runs):
+            row[f"covered ≥ {coverage:g}"] = [first_reached(r.history, "train/coverage", coverage, budget=budget)
+                                              for r in runs]
+        rows[method] = row
+    return rows
+
+
+def threshold_table(comparison: Comparison, budget: str = "search/labelled", g_levels: Sequence[float] = G_LEVELS,
+                    error_levels: Sequence[float] = ERROR_LEVELS_MM) -> str:
+    """Markdown: per method, the ``budget`` needed to first reach each G and grid position-error level.
+
+    A cell is mean ± std over the seeds that reached the level, "(k/n)" when only k of n did, and
+    "not reached" when none did within its run's budget.
+    """
+    rows = threshold_rows(comparison, budget, g_levels, error_levels)
+    levels = list(dict.fromkeys(level for row in rows.values() for level in row))
+    kind = "e" if budget == "net/weight_updates" else "int"
+    lines = ["| method | " + " | ".join(levels) + " |", "|---|" + "---:|" * len(levels)]
+    for method, row in rows.items():
+        cells = (_reached_cell(row[level], kind) if level in row else "–" for level in levels)
+        lines.append(f"| `{method}` | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+# -------------------------------------------------------------------------------------- report
+def write_report(root: str | Path, title: str = "", command: str | None = None, sweep_seconds: float | None = None,
+                 figure: bool = True, coverage: bool = True) -> Path:
+    """Write ``report.md``, ``comparison.json`` and (``figure``) ``comparison.png`` into the sweep dir ``root``.
+
+    With ``coverage``, each history gains ``train/coverage`` (:func:`add_coverage`; labels the grid
+    once, seconds): the tables and the figure then show how fast each method's D spreads.
+    """
+    root = Path(root)
+    comparison = load_comparison(root)
+    if not comparison.runs:
+        raise FileNotFoundError(f"no finished run (summary.json + config.yaml) under {root}")
+    if coverage:
+        add_coverage(comparison)
+    parts = [f"# {title or 'Self-teaching against its baselines'}", ""]
+    if command:
+        parts += ["Made by:", "", "```bash", command, "```", ""]
+    seeds = sorted({r.seed for runs in comparison.runs.values() for r in runs})
+    timing = f"; the whole sweep took {sweep_seconds / 60:.1f} min" if sweep_seconds else ""
+    parts += [f"{comparison.num_runs} runs in `{root}`: seeds {seeds}{timing}.", ""]
+    parts += ["| method | what it is |", "|---|---|"]
+    parts += [f"| `{m}` | {DESCRIPTIONS.get(m, '')} |" for m in comparison.runs]
+    parts += ["", "## Final values (mean ± std over seeds)", "", method_table(comparison), "",
+              "## Examples labelled to first reach a level (mean ± std over the seeds that reached it)", "",
+              threshold_table(comparison, "search/labelled"), "",
+              "## Weight modifications T to first reach a level", "",
+              threshold_table(comparison, "net/weight_updates"), ""]
+    if comparison.incomplete:
+        parts += [f"Left out, no summary.json: {', '.join(str(p) for p in comparison.incomplete)}", ""]
+    if figure:
+        from .figures import comparison_figure
+
+        fig = comparison_figure(comparison.histories(), title,
+                                {"grid/G": G_LEVELS[1:4:2], "grid/position_error_mm": ERROR_LEVELS_MM[1:3]})
+        fig.savefig(root / "comparison.png")
+        parts += ["![comparison](comparison.png)", ""]
+    (root / "comparison.json").write_text(json.dumps({
+        "runs": {m: [{"seed": r.seed, "path": str(r.path), "summary": r.summary} for r in runs]
+                 for m, runs in comparison.runs.items()},
+        "labelled_to_reach": threshold_rows(comparison, "search/labelled"),
+        "T_to_reach": threshold_rows(comparison, "net/weight_updates"),
+        "sweep_seconds": sweep_seconds,
+    }, indent=1, default=str))
+    path = root / "report.md"
+    path.write_text("\n".join(parts))
+    return path

@@ -1,0 +1,378 @@
+"""The paper's figures 8-10 and a method comparison, drawn from a run's own records (matplotlib, Agg).
+
+Every function returns a ``matplotlib.figure.Figure`` built on an Agg canvas (no pyplot, no global
+backend switch), from plain arrays or metric histories, so a figure can be made from a finished run
+directory as well as from a live learner:
+
+- :func:`growth_figure` (Figure 8): h, T and G against the selection step s and against |D|.
+- :func:`workspace_figure` (Figure 9): the training points in the work space, shaded by the
+  selection step that added them, over the reachable and unreachable grid, with the robot's base.
+- :func:`joint_space_figure` (Figure 10): the six pairwise projections of the four joint angles.
+- :func:`comparison_figure`: G and position error against examples labelled and against T, per
+  method, mean and spread over seeds.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from pathlib import Path
+from typing import Callable, Mapping, Sequence
+
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.colors import Normalize
+from matplotlib.figure import Figure
+from matplotlib.patches import Circle, Rectangle
+from matplotlib.ticker import FuncFormatter
+
+__all__ = [
+    "growth_figure",
+    "workspace_figure",
+    "joint_space_figure",
+    "comparison_figure",
+    "curve_on_grid",
+    "run_figures",
+    "save_figures",
+    "figure_to_rgb",
+    "COMPARISON_AXES",
+]
+
+GENERATION_CMAP = "viridis"
+# (x key, x label, log x) of the comparison figure's columns and (y key, y label, log y) of its rows.
+COMPARISON_AXES = {
+    "x": [("search/labelled", "examples labelled by the teacher", False),
+          ("net/weight_updates", "weight modifications T", True)],
+    "y": [("grid/G", "generalization G (grid)", False),
+          ("grid/position_error_mm", "mean position error on the grid (mm)", True),
+          # drawn where the histories have it (selfteach.compare.add_coverage)
+          ("train/coverage", "reachable grid within one step of D", False)],
+}
+
+
+def _figure(width: float, height: float) -> Figure:
+    fig = Figure(figsize=(width, height), dpi=100, layout="constrained")
+    FigureCanvasAgg(fig)
+    return fig
+
+
+def figure_to_rgb(fig: Figure) -> np.ndarray:
+    """The figure as an (H, W, 3) uint8 array, for TensorBoard."""
+    canvas = fig.canvas if isinstance(fig.canvas, FigureCanvasAgg) else FigureCanvasAgg(fig)
+    canvas.draw()
+    return np.asarray(canvas.buffer_rgba())[..., :3].copy()
+
+
+def _column(history: Sequence[Mapping], key: str) -> np.ndarray:
+    return np.array([np.nan if r.get(key) is None else float(r[key]) for r in history], dtype=float)
+
+
+# --------------------------------------------------------------------------------------- Figure 8
+def growth_figure(history: Sequence[Mapping], title: str = "") -> Figure:
+    """Figure 8: hidden units h, weight modifications T and generalization G against s and |D|.
+
+    ``history`` is a run's metrics, one record per selection step (metrics.jsonl). |D| is the
+    training-set size the step trained on; vertical ticks mark the development stages (steps in
+    which h grew).
+    """
+    if not history:
+        raise ValueError("growth_figure needs at least one step of history")
+    s = _column(history, "step")
+    size = _column(history, "train/size")
+    h = _column(history, "net/hidden")
+    T = _column(history, "net/weight_updates")
+    G = _column(history, "grid/G")
+    G_off = _column(history, "offgrid/G")
+    grew = np.flatnonzero(np.diff(h, prepend=h[0]) > 0)
+    fig = _figure(13, 7)
+    axes = fig.subplots(2, 3, sharex="row")
+    for row, (x, xlabel) in enumerate(((s, "selection step s"), (size, "training-set size |D|"))):
+        a_h, a_t, a_g = axes[row]
+        a_h.step(x, h, where="post", color="tab:blue", lw=2)
+        a_h.plot(x[grew], h[grew], "o", color="tab:blue", ms=4, label=f"{len(grew)} development stages")
+        a_h.set_ylabel("hidden units h")
+        a_h.legend(loc="upper left", fontsize=9)
+        a_t.plot(x, T, color="tab:red", lw=2)
+        if np.nanmax(T) > 0:
+            a_t.set_yscale("log")
+        a_t.set_ylabel("weight modifications T")
+        a_g.plot(x, G, color="tab:green", lw=2, label="grid")
+        a_g.plot(x, G_off, color="tab:green", lw=1, ls="--", label="off-grid targets")
+        a_g.set_ylim(0, 1)
+        a_g.set_ylabel("generalization G")
+        a_g.legend(loc="lower right", fontsize=9)
+        for a in (a_h, a_t, a_g):
+            a.set_xlabel(xlabel)
+            a.grid(alpha=0.3)
+    last = history[-1]
+    fig.suptitle(f"{title + ': ' if title else ''}growth, cost and generalization "
+                 f"(final h={int(h[-1])}, |D|={int(size[-1] + last.get('train/added', 0))}, "
+                 f"T={T[-1]:.3g}, G={G[-1]:.3f})")
+    return fig
+
+
+# --------------------------------------------------------------------------------------- Figure 9
+def _generation_scatter(ax, x: np.ndarray, y: np.ndarray, generation: np.ndarray, norm: Normalize):
+    # Earliest on top: where a projection hides several points, the colour says when the region was
+    # first reached.
+    order = np.argsort(-generation, kind="stable")
+    return ax.scatter(x[order], y[order], c=generation[order], cmap=GENERATION_CMAP, norm=norm, s=28,
+                      edgecolors="black", linewidths=0.3, zorder=3)
+
+
+def workspace_figure(train_positions, train_generation, grid_positions, grid_reachable,
+                     arm_points=None, title: str = "") -> Figure:
+    """Figure 9: the training points in the work space, shaded by the selection step that added them.
+
+    Two views: the xy-plane from above and the vertical radius-height plane (r = √(x² + y²)).
+    Grid points the teacher can reach are grey dots, unreachable ones red crosses (in the top view a
+    column of the grid is red when no height in it is reachable). The robot's base sits at the origin;
+    ``arm_points`` (K, 3), the arm's joint positions in some pose, draw the arm in the side view.
+    """
+    pos = np.asarray(train_positions, dtype=float).reshape(-1, 3)
+    gen = np.asarray(train_generation, dtype=float).reshape(-1)
+    grid = np.asarray(grid_positions, dtype=float).reshape(-1, 3)
+    ok = np.asarray(grid_reachable, dtype=bool).reshape(-1)
+    if pos.shape[0] != gen.shape[0]:
+        raise ValueError(f"{pos.shape[0]} training positions but {gen.shape[0]} generations")
+    if grid.shape[0] != ok.shape[0]:
+        raise ValueError(f"{grid.shape[0]} grid points but {ok.shape[0]} reachable flags")
+    norm = Normalize(vmin=0, vmax=max(float(gen.max()) if gen.size else 1.0, 1.0))
+    fig = _figure(13, 5.8)
+    top, side = fig.subplots(1, 2, width_ratios=[1, 1.15])
+
+    # Top view: a grid column (x, y) is reachable if some height in it is.
+    xy = np.round(grid[:, :2], 9)
+    columns, inverse = np.unique(xy, axis=0, return_inverse=True)
+    col_ok = np.zeros(len(columns), dtype=bool)
+    np.logical_or.at(col_ok, inverse.reshape(-1), ok)
+    top.scatter(columns[col_ok, 0], columns[col_ok, 1], s=10, c="0.75", marker="o", zorder=1,
+                label="grid, reachable at some height")
+    top.scatter(columns[~col_ok, 0], columns[~col_ok, 1], s=18, c="tab:red", marker="x", alpha=0.5,
+                zorder=1, label="grid, unreachable")
+    top.add_patch(Circle((0, 0), 0.045, color="0.3", zorder=2))
+    top.annotate("base", (0, 0), xytext=(0.0, -0.075), ha="center", fontsize=9)
+    sc = _generation_scatter(top, pos[:, 0], pos[:, 1], gen, norm)
+    top.set_xlabel("x (m)")
+    top.set_ylabel("y (m)")
+    top.set_title("work space from above (xy-plane)")
+    top.set_aspect("equal")
+    top.set_xlim(min(-0.08, grid[:, 0].min() - 0.03), grid[:, 0].max() + 0.03)
+
+    # Side view: radius against height.
+    r_grid = np.hypot(grid[:, 0], grid[:, 1])
+    side.scatter(r_grid[ok], grid[ok, 2], s=8, c="0.75", zorder=1, label="grid, reachable")
+    side.scatter(r_grid[~ok], grid[~ok, 2], s=14, c="tab:red", marker="x", alpha=0.5, zorder=1,
+                 label="grid, unreachable")
+    if arm_points is not None:
+        arm = np.asarray(arm_points, dtype=float).reshape(-1, 3)
+        r_arm = np.hypot(arm[:, 0], arm[:, 1])
+        # The base column reaches up to the last joint on the vertical axis (the shoulder).
+        on_axis = np.flatnonzero(r_arm < 1e-6)
+        base_top = max(float(arm[on_axis[-1], 2]) if on_axis.size else 0.0, 0.02)
+        side.add_patch(Rectangle((-0.025, 0.0), 0.05, base_top, color="0.55", zorder=2))
+        side.plot(r_arm, arm[:, 2], "-o", color="0.3", lw=3, ms=5, zorder=2, label="arm (home pose)")
+    else:
+        side.add_patch(Rectangle((-0.025, 0.0), 0.05, 0.02, color="0.55", zorder=2))
+    side.annotate("base", (0, 0), xytext=(0.0, -0.04), ha="center", va="top", fontsize=9)
+    _generation_scatter(side, np.hypot(pos[:, 0], pos[:, 1]), pos[:, 2], gen, norm)
+    side.set_xlabel("radius r = √(x² + y²) (m)")
+    side.set_ylabel("height z (m)")
+    side.set_title("vertical plane (radius-height)")
+    side.set_aspect("equal")
+    side.set_xlim(-0.08, max(r_grid.max(), 0.1) + 0.03)
+    z_top = float(grid[:, 2].max())
+    if arm_points is not None:
+        z_top = max(z_top, float(np.asarray(arm_points, dtype=float).reshape(-1, 3)[:, 2].max()))
+    side.set_ylim(min(float(grid[:, 2].min()), 0.0) - 0.08, z_top + 0.1)  # room for the legend on top
+    side.legend(loc="upper right", fontsize=8, framealpha=0.9, ncol=3)
+    cbar = fig.colorbar(sc, ax=[top, side], shrink=0.85, pad=0.01)
+    cbar.set_label("selection step s that added the example")
+    fig.suptitle(f"{title + ': ' if title else ''}{pos.shape[0]} training examples in the work space")
+    return fig
+
+
+# -------------------------------------------------------------------------------------- Figure 10
+def joint_space_figure(train_angles, train_generation, joint_names: Sequence[str], angle_low=None,
+                       angle_high=None, background_angles=None, title: str = "") -> Figure:
+    """Figure 10: the pairwise projections of the joint angles of the training set, by generation.
+
+    Angles are radians and drawn in degrees; with four joints there are six panels. Where given,
+    ``background_angles`` (the labels of every reachable grid point) are drawn in grey, to show
+    which angle combinations exist at all; ``angle_low``/``angle_high`` set the axes to the limits.
+    """
+    ang = np.degrees(np.asarray(train_angles, dtype=float))
+    gen = np.asarray(train_generation, dtype=float).reshape(-1)
+    if ang.ndim != 2 or ang.shape[1] != len(joint_names):
+        raise ValueError(f"angles of shape {ang.shape} for {len(joint_names)} joints {list(joint_names)}")
+    if ang.shape[0] != gen.shape[0]:
+        raise ValueError(f"{ang.shape[0]} training angles but {gen.shape[0]} generations")
+    pairs = list(itertools.combinations(range(len(joint_names)), 2))
+    if not pairs:
+        raise ValueError("joint_space_figure needs at least two joints")
+    cols = min(3, len(pairs))
+    rows = math.ceil(len(pairs) / cols)
+    norm = Normalize(vmin=0, vmax=max(float(gen.max()) if gen.size else 1.0, 1.0))
+    fig = _figure(4.3 * cols + 1.2, 3.9 * rows)
+    axes = np.atleast_1d(fig.subplots(rows, cols)).reshape(-1)
+    back = None if background_angles is None else np.degrees(np.asarray(background_angles, dtype=float))
+    low = None if angle_low is None else np.degrees(np.asarray(angle_low, dtype=float))
+    high = None if angle_high is None else np.degrees(np.asarray(angle_high, dtype=float))
+    sc = None
+    for ax, (i, j) in zip(axes, pairs):
+        if back is not None:
+            ax.scatter(back[:, i], back[:, j], s=6, c="0.8", zorder=1)
+        sc = _generation_scatter(ax, ang[:, i], ang[:, j], gen, norm)
+        ax.set_xlabel(f"θ{i + 1} {joint_names[i]} (°)")
+        ax.set_ylabel(f"θ{j + 1} {joint_names[j]} (°)")
+        if low is not None and high is not None:
+            pad_i, pad_j = 0.03 * (high[i] - low[i]), 0.03 * (high[j] - low[j])
+            ax.set_xlim(low[i] - pad_i, high[i] + pad_i)
+            ax.set_ylim(low[j] - pad_j, high[j] + pad_j)
+        ax.grid(alpha=0.3)
+    for ax in axes[len(pairs):]:
+        ax.set_visible(False)
+    cbar = fig.colorbar(sc, ax=list(axes[:len(pairs)]), shrink=0.85, pad=0.01)
+    cbar.set_label("selection step s that added the example")
+    what = "grey: the labels of every reachable grid point" if back is not None else ""
+    fig.suptitle(f"{title + ': ' if title else ''}joint angles of the {ang.shape[0]} training examples"
+                 f"{' (' + what + ')' if what else ''}")
+    return fig
+
+
+# ------------------------------------------------------------------------------------- comparison
+def curve_on_grid(x: np.ndarray, y: np.ndarray, grid: np.ndarray) -> np.ndarray:
+    """The value a run had at each budget in ``grid``: y of its last record with x <= budget (NaN before
+    its first record and past its last one, so a finished run does not stretch to budgets it never spent)."""
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    keep = np.isfinite(x) & np.isfinite(y)
+    x, y = x[keep], y[keep]
+    out = np.full(len(grid), np.nan)
+    if x.size == 0:
+        return out
+    order = np.argsort(x, kind="stable")
+    x, y = x[order], y[order]
+    idx = np.searchsorted(x, grid, side="right") - 1
+    inside = (idx >= 0) & (grid <= x[-1])
+    out[inside] = y[idx[inside]]
+    return out
+
+
+def _budget_grid(xs: list[np.ndarray], log: bool, points: int = 200) -> np.ndarray:
+    lo = min(float(np.nanmin(x[x > 0] if log else x)) for x in xs)
+    hi = max(float(np.nanmax(x)) for x in xs)
+    if log:
+        return np.geomspace(max(lo, 1.0), max(hi, lo * 1.0001, 1.0001), points)
+    return np.linspace(lo, max(hi, lo + 1.0), points)
+
+
+def comparison_figure(runs: Mapping[str, Sequence[Sequence[Mapping]]], title: str = "",
+                      thresholds: Mapping[str, Sequence[float]] | None = None) -> Figure:
+    """G and mean position error against examples labelled and against T, for every method.
+
+    ``runs`` maps a method's name to its runs' histories (one per seed). Each curve is the mean over
+    seeds of what a run had reached at that budget, with a band from the lowest to the highest seed.
+    A method whose label count never changes (passive learning and selection from a labelled pool:
+    the whole grid is labelled up front) is a vertical line at that count, from its first to its last
+    value, with the last one marked ± its std over seeds. ``thresholds`` (y key -> values) draws
+    dotted reference lines (the levels the report's tables ask about).
+    """
+    if not runs:
+        raise ValueError("comparison_figure needs at least one method")
+    rows_y = [y for y in COMPARISON_AXES["y"]
+              if any(h and y[0] in h[-1] for histories in runs.values() for h in histories)]
+    fig = _figure(13, 4.5 * len(rows_y))
+    axes = np.atleast_2d(fig.subplots(len(rows_y), 2))
+    colors = {m: f"C{i}" for i, m in enumerate(runs)}
+    for col, (xkey, xlabel, xlog) in enumerate(COMPARISON_AXES["x"]):
+        for row, (ykey, ylabel, ylog) in enumerate(rows_y):
+            ax = axes[row, col]
+            for method, histories in runs.items():
+                histories = [h for h in histories if h]
+                if not histories:
+                    continue
+                xs = [_column(h, xkey) for h in histories]
+                ys = [_column(h, ykey) for h in histories]
+                color = colors[method]
+                label = f"{method} (n={len(histories)})"
+                if all(np.nanmax(x) == np.nanmin(x) for x in xs):
+                    x0 = float(np.mean([x[0] for x in xs]))
+                    first = np.array([y[0] for y in ys])
+                    last = np.array([y[-1] for y in ys])
+                    ax.plot([x0, x0], [np.nanmean(first), np.nanmean(last)], color=color, lw=2, alpha=0.6)
+                    ax.errorbar([x0], [np.nanmean(last)], yerr=[np.nanstd(last)], fmt="s", color=color,
+                                ms=7, capsize=4, label=label + ": all labelled up front")
+                    continue
+                grid = _budget_grid(xs, xlog)
+                values = np.stack([curve_on_grid(x, y, grid) for x, y in zip(xs, ys)])
+                count = np.isfinite(values).sum(axis=0)
+                shown = count >= max(1, math.ceil(len(histories) / 2))  # at least half the seeds
+                with np.errstate(all="ignore"):
+                    mean = np.where(shown, np.nanmean(np.where(np.isfinite(values), values, np.nan), axis=0), np.nan)
+                    lo = np.where(shown, np.nanmin(values, axis=0), np.nan)
+                    hi = np.where(shown, np.nanmax(values, axis=0), np.nan)
+                ax.plot(grid, mean, color=color, lw=2, label=label)
+                ax.fill_between(grid, lo, hi, color=color, alpha=0.15, lw=0)
+            for level in (thresholds or {}).get(ykey, ()):
+                ax.axhline(level, color="0.4", ls=":", lw=1)
+            if xlog:
+                ax.set_xscale("log")
+            if ylog:
+                ax.set_yscale("log")
+            else:
+                ax.set_ylim(0, 1)
+            ax.set_xlabel(xlabel)
+            ax.set_ylabel(ylabel)
+            ax.grid(alpha=0.3, which="major")
+            if ylog:  # plain millimetres, with lines at the minor ticks too
+                ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+                ax.yaxis.set_minor_formatter(FuncFormatter(lambda v, _: f"{v:g}" if f"{v:g}"[0] in "1235" else ""))
+                ax.grid(alpha=0.15, which="minor", axis="y")
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower center", ncol=min(3, max(1, len(labels))), fontsize=10)
+    fig.suptitle(f"{title + ': ' if title else ''}G and position error against examples labelled and "
+                 f"against T (line: mean over seeds; band: lowest to highest seed)")
+    return fig
+
+
+# ------------------------------------------------------------------------------------ one run's set
+def run_figures(history: Sequence[Mapping], train_positions, train_generation, train_angles, task,
+                title: str = "") -> dict[str, Figure]:
+    """Figures 8, 9 and 10 of one run, named ``fig8_growth``, ``fig9_workspace``, ``fig10_joint_space``.
+
+    ``task`` is the run's :class:`~selfteach.task.IKTask` (its grid, reachability, joints and arm).
+    """
+    import torch  # the task's tensors; kept local so plotting from files needs no task at all
+
+    space = task.space
+    grid = task.input_code.level_to_value(space.levels.to(torch.float64))
+    arm = None
+    try:
+        frames = task.teacher.chain.forward_kinematics(task.teacher.home.unsqueeze(0), end_only=False)
+        arm = torch.stack([t.get_matrix()[0, :3, 3] for t in frames.values()]).numpy()
+    except Exception:  # a chain that cannot list its links: the figure draws the base alone
+        arm = None
+    return {
+        "fig8_growth": growth_figure(history, title),
+        "fig9_workspace": workspace_figure(train_positions, train_generation, grid.numpy(),
+                                           space.reachable.numpy(), arm, title),
+        "fig10_joint_space": joint_space_figure(train_angles, train_generation, task.teacher.joints,
+                                                task.teacher.angle_low.numpy(), task.teacher.angle_high.numpy(),
+                                                space.examples.angles.numpy(), title),
+    }
+
+
+def save_figures(figures: Mapping[str, Figure], directory: str | Path,
+                 log_image: Callable[[str, np.ndarray, int], None] | None = None, step: int = 0) -> list[Path]:
+    """Write each figure as ``<directory>/<name>.png`` and, with ``log_image``, log it as ``figures/<name>``."""
+    directory = Path(directory)
+    directory.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for name, fig in figures.items():
+        path = directory / f"{name}.png"
+        fig.savefig(path)
+        if log_image is not None:
+            log_image(f"figures/{name}", figure_to_rgb(fig), step)
+        paths.append(path)
+    return paths

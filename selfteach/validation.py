@@ -1,0 +1,305 @@
+"""Checks of a run's settings before anything runs: every problem at once, each naming its key.
+
+``validate_settings`` looks at every field that the parts of a run would reject later (often after
+minutes of labelling), and a few they would silently misuse, and raises one ``ConfigError`` listing
+them all with their allowed ranges. It also opens the URDF: the file must exist and parse, the end
+link must be in it, the joints must be the chain's and the home must fit them.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import numbers
+from pathlib import Path
+from typing import Any, Iterable, Sequence
+
+from .adaptation import OPTIMIZERS
+from .checkpoint import CHECKPOINT_FILE
+from .codes import CODE_KINDS, make_code
+from .creation import REPRODUCTIVITIES, SCHEDULES
+from .learner import METHODS, SOURCES
+from .selection import STRATEGIES
+from .settings import ExperimentSettings, LoggingSettings
+from .task import resolve_path
+
+__all__ = ["ConfigError", "validate_settings", "settings_problems", "MAX_GRID_POINTS", "MAX_UNITS"]
+
+# The teacher labels every grid point before the first step (about 1 ms each): a million is minutes.
+MAX_GRID_POINTS = 1_000_000
+# Units per coded dimension; integer codes are further capped by the int64 they are read into (62).
+MAX_UNITS = 1024
+# torch.manual_seed accepts seeds in this range.
+_SEED_RANGE = (-(2**63), 2**64 - 1)
+
+
+class ConfigError(ValueError):
+    """Settings that cannot run; ``problems`` lists every one, each naming its key and allowed range."""
+
+    def __init__(self, problems: Sequence[str], header: str = "invalid settings") -> None:
+        self.problems = list(problems)
+        self.header = header
+        n = len(self.problems)
+        super().__init__(f"{header} ({n} problem{'s' if n != 1 else ''}):\n"
+                         + "\n".join(f"  - {p}" for p in self.problems))
+
+
+# ------------------------------------------------------------------------------- field checks
+def _is_int(v: Any) -> bool:
+    return isinstance(v, numbers.Integral) and not isinstance(v, bool)
+
+
+def _is_real(v: Any) -> bool:
+    return isinstance(v, numbers.Real) and not isinstance(v, bool)
+
+
+class _Checker:
+    def __init__(self) -> None:
+        self.problems: list[str] = []
+
+    def add(self, key: str, text: str) -> None:
+        self.problems.append(f"{key}: {text}")
+
+    def integer(self, key: str, value: Any, low: int | None = None, high: int | None = None) -> bool:
+        allowed = ("an integer" + (f" >= {low}" if low is not None and high is None else "")
+                   + (f" in [{low}, {high}]" if low is not None and high is not None else "")
+                   + (f" <= {high}" if low is None and high is not None else ""))
+        if not _is_int(value) or (low is not None and value < low) or (high is not None and value > high):
+            self.add(key, f"must be {allowed}, got {value!r}")
+            return False
+        return True
+
+    def real(self, key: str, value: Any, low: float | None = None, high: float | None = None,
+             low_open: bool = False, high_open: bool = False) -> bool:
+        """A finite real in the interval; ``low_open``/``high_open`` exclude the end points."""
+        lo = "" if low is None else ("(" if low_open else "[") + f"{low:g}"
+        hi = "" if high is None else f"{high:g}" + (")" if high_open else "]")
+        if low is not None and high is not None:
+            allowed = f"a finite number in {lo}, {hi}"
+        elif low is not None:
+            allowed = f"a finite number {'>' if low_open else '>='} {low:g}"
+        elif high is not None:
+            allowed = f"a finite number {'<' if high_open else '<='} {high:g}"
+        else:
+            allowed = "a finite number"
+        ok = _is_real(value) and math.isfinite(value)
+        if ok and low is not None:
+            ok = value > low if low_open else value >= low
+        if ok and high is not None:
+            ok = value < high if high_open else value <= high
+        if not ok:
+            self.add(key, f"must be {allowed}, got {value!r}")
+        return ok
+
+    def choice(self, key: str, value: Any, options: Iterable[str]) -> bool:
+        options = tuple(options)
+        if not isinstance(value, str) or value not in options:
+            self.add(key, f"must be one of {', '.join(options)}; got {value!r}")
+            return False
+        return True
+
+    def boolean(self, key: str, value: Any) -> None:
+        if not isinstance(value, bool):
+            self.add(key, f"must be true or false, got {value!r}")
+
+    def vector(self, key: str, value: Any, length: int | None = None) -> list[float] | None:
+        """A list of finite reals (of ``length`` items when given)."""
+        if isinstance(value, (str, bytes)) or not isinstance(value, Sequence):
+            self.add(key, f"must be a list of {length or ''} numbers, got {value!r}".replace("of  ", "of "))
+            return None
+        bad = [v for v in value if not (_is_real(v) and math.isfinite(v))]
+        if bad:
+            self.add(key, f"must hold finite numbers only, got {list(value)!r}")
+            return None
+        if length is not None and len(value) != length:
+            self.add(key, f"must have {length} values, got {len(value)}: {list(value)!r}")
+            return None
+        return [float(v) for v in value]
+
+
+# ----------------------------------------------------------------------------------- sections
+def _check_code(c: _Checker, key: str, code: Any) -> int | None:
+    """Check one CodeSettings; return its grid levels per dimension (None when unusable)."""
+    kind, units, levels = getattr(code, "kind", None), getattr(code, "units", None), getattr(code, "levels", None)
+    if not c.choice(f"{key}.kind", kind, CODE_KINDS):
+        return None
+    if not c.integer(f"{key}.units", units, 1, MAX_UNITS):
+        return None
+    if levels is not None and not c.integer(f"{key}.levels", levels, 2):
+        return None
+    try:
+        scalar = make_code(kind, units, levels)
+    except ValueError as err:  # the code's own limits: 62 bits, levels <= 2**units, real needs levels, ...
+        field = str(err).split(" ")[0]
+        c.add(f"{key}.{field}" if field in ("units", "levels") else key,
+              f"{kind} code with units={units}, levels={levels}: {err}")
+        return None
+    return scalar.levels
+
+
+def _check_teacher(c: _Checker, t: Any) -> None:
+    """Check the teacher's settings and open its URDF: link, joints and home must fit the chain."""
+    for name in ("tolerance", "rotation_tolerance", "step_size"):
+        c.real(f"task.teacher.{name}", getattr(t, name, None), 0, low_open=True)
+    c.integer("task.teacher.max_iterations", getattr(t, "max_iterations", None), 1)
+    c.integer("task.teacher.patience", getattr(t, "patience", None), 1)
+    c.boolean("task.teacher.hand_down", getattr(t, "hand_down", None))
+    joints = getattr(t, "joints", None)
+    joints_ok = (isinstance(joints, Sequence) and not isinstance(joints, str) and len(joints) > 0
+                 and all(isinstance(j, str) for j in joints))
+    if not joints_ok:
+        c.add("task.teacher.joints", f"must be a non-empty list of joint names, got {joints!r}")
+    elif len(set(joints)) != len(joints):
+        c.add("task.teacher.joints", f"names a joint twice: {list(joints)!r}")
+        joints_ok = False
+    home = c.vector("task.teacher.home", getattr(t, "home", None))
+
+    urdf, end_link, root_link = getattr(t, "urdf", None), getattr(t, "end_link", None), getattr(t, "root_link", "")
+    if not isinstance(end_link, str) or not end_link:
+        c.add("task.teacher.end_link", f"must name a link of the URDF, got {end_link!r}")
+        return
+    if not isinstance(root_link, str):
+        c.add("task.teacher.root_link", f"must be a link name or '' (the URDF's root), got {root_link!r}")
+        return
+    if not isinstance(urdf, (str, Path)) or not str(urdf):
+        c.add("task.teacher.urdf", f"must be a path to a URDF file, got {urdf!r}")
+        return
+    path = resolve_path(urdf)
+    if not path.is_file():
+        c.add("task.teacher.urdf", f"file not found: '{urdf}' (tried the working directory and the project root)")
+        return
+    from .teacher import TeacherError, load_serial_chain  # pytorch_kinematics: only when there is a file
+
+    try:
+        chain = load_serial_chain(path, end_link, root_link)
+    except (TeacherError, OSError, UnicodeDecodeError) as err:
+        text = str(err)
+        key = ("task.teacher.end_link" if text.startswith("end link") else
+               "task.teacher.root_link" if text.startswith("root link") else "task.teacher.urdf")
+        c.add(key, text)
+        return
+    names = list(chain.get_joint_parameter_names(exclude_fixed=True))
+    if joints_ok:
+        unknown = [j for j in joints if j not in names]
+        if unknown:
+            c.add("task.teacher.joints", f"{unknown} are not joints of the chain '{path.name}' to '{end_link}'; "
+                                         f"its joints are {names}")
+    if home is not None:
+        if len(home) != len(names):
+            c.add("task.teacher.home", f"must have one angle per joint of the chain ({len(names)}: {names}), "
+                                       f"got {len(home)}")
+        else:
+            low, high = (list(map(float, v)) for v in chain.get_joint_limits())
+            beyond = [f"{n}={h:g} not in [{lo:g}, {hi:g}]" for n, h, lo, hi in zip(names, home, low, high)
+                      if not lo <= h <= hi]
+            if beyond:
+                c.add("task.teacher.home", f"puts joints beyond their limits (radians): {', '.join(beyond)}")
+
+
+def settings_problems(s: ExperimentSettings) -> list[str]:
+    """Every problem of ``s`` as a list of ``key: what is wrong`` lines (empty when it can run)."""
+    c = _Checker()
+    c.choice("method", s.method, METHODS)
+    c.integer("seed", s.seed, *_SEED_RANGE)
+    if not (isinstance(s.device, str) and s.device.startswith("cpu")):
+        c.add("device", f"this version runs on the CPU only: must be 'cpu', got {s.device!r}")
+    c.integer("threads", s.threads, 0)
+    c.integer("seed_examples", s.seed_examples, 1)
+    if s.resume is not None:
+        if not isinstance(s.resume, (str, Path)) or not str(s.resume):
+            c.add("resume", f"must be a run directory or null, got {s.resume!r}")
+        elif not Path(s.resume).exists():
+            c.add("resume", f"no run directory '{s.resume}'")
+        elif Path(s.resume).is_dir() and not (Path(s.resume) / CHECKPOINT_FILE).is_file():
+            c.add("resume", f"'{s.resume}' holds no {CHECKPOINT_FILE} (was it run with logging.checkpoint=false?)")
+
+    # task
+    t = s.task
+    low = c.vector("task.workspace_low", t.workspace_low, 3)
+    high = c.vector("task.workspace_high", t.workspace_high, 3)
+    if low is not None and high is not None:
+        bad = [f"{axis}: {lo:g} >= {hi:g}" for axis, lo, hi in zip("xyz", low, high) if not lo < hi]
+        if bad:
+            c.add("task.workspace_low/high", f"low must be < high on every axis, got {', '.join(bad)}")
+    levels = _check_code(c, "task.input_code", t.input_code)
+    if levels is not None and levels**3 > MAX_GRID_POINTS:
+        c.add("task.input_code", f"{levels}^3 = {levels**3:,} grid points; at most {MAX_GRID_POINTS:,} "
+                                 f"(the teacher labels every one before the first step)")
+    _check_code(c, "task.output_code", t.output_code)
+    c.integer("task.offgrid_targets", t.offgrid_targets, 0)
+    c.integer("task.offgrid_seed", t.offgrid_seed, *_SEED_RANGE)
+    _check_teacher(c, t.teacher)
+
+    # network
+    n = s.network
+    hidden = n.hidden
+    hidden_ok = (isinstance(hidden, Sequence) and not isinstance(hidden, str) and len(hidden) > 0
+                 and all(_is_int(h) and h >= 1 for h in hidden))
+    if not hidden_ok:
+        c.add("network.hidden", f"must be a non-empty list of hidden layer sizes >= 1, got {hidden!r}")
+    if n.max_hidden is not None and c.integer("network.max_hidden", n.max_hidden, 1) and hidden_ok \
+            and n.max_hidden < max(hidden):
+        c.add("network.max_hidden", f"must be >= every hidden size {list(hidden)}, got {n.max_hidden}")
+    c.real("network.init_scale", n.init_scale, 0)
+    c.real("network.new_unit_scale", n.new_unit_scale, 0)
+    c.boolean("network.function_preserving", n.function_preserving)
+
+    # adaptation (eq. 8)
+    a = s.adaptation
+    c.choice("adaptation.optimizer", a.optimizer, OPTIMIZERS)
+    c.real("adaptation.learning_rate", a.learning_rate, 0, low_open=True)
+    c.real("adaptation.momentum", a.momentum, 0, 1, high_open=True)
+    c.integer("adaptation.batch_size", a.batch_size, 0)
+    c.real("adaptation.precision", a.precision, 0, 1, low_open=True, high_open=True)
+    c.integer("adaptation.max_epochs", a.max_epochs, 1)
+
+    # development (eq. 9)
+    d = s.development
+    c.boolean("development.enabled", d.enabled)
+    c.integer("development.nu", d.nu, 1)
+    c.integer("development.interval", d.interval, 1)
+    c.real("development.tolerance", d.tolerance, 0, low_open=True)
+    stages = getattr(d, "max_stages_per_step", None)
+    if stages is not None:
+        c.integer("development.max_stages_per_step", stages, 1)
+    if c.integer("development.layer", d.layer, 0) and hidden_ok and d.layer >= len(hidden):
+        c.add("development.layer", f"must index a hidden layer in [0, {len(hidden) - 1}], got {d.layer}")
+
+    # selection (eq. 10) and creation (eq. 11-13, 15)
+    c.integer("selection.lam", s.selection.lam, 1)
+    c.choice("selection.strategy", s.selection.strategy, STRATEGIES)
+    cr = s.creation
+    c.choice("creation.source", cr.source, SOURCES)
+    c.real("creation.mu", cr.mu, 0, 1)
+    c.integer("creation.offspring", cr.offspring, 2)
+    c.choice("creation.schedule", cr.schedule, SCHEDULES)
+    if c.choice("creation.reproductivity", cr.reproductivity, REPRODUCTIVITIES) and cr.reproductivity == "class_balanced":
+        c.add("creation.reproductivity", "'class_balanced' (eq. 11) needs a task with categories; the IK task "
+                                         "defines none: use 'general' (eq. 15)")
+    c.integer("creation.max_rounds", cr.max_rounds, 1)
+    c.integer("creation.brood", getattr(cr, "brood", 0), 0)
+
+    # stopping and logging
+    st = s.stopping
+    if not (_is_real(st.target_g) and not math.isnan(st.target_g)):
+        c.add("stopping.target_g", f"must be a number (G in [0, 1]; above 1 never stops), got {st.target_g!r}")
+    c.integer("stopping.max_queries", st.max_queries, 1)
+    c.integer("stopping.max_steps", st.max_steps, 1)
+    if not (_is_real(st.max_seconds) and st.max_seconds > 0):  # .inf: no wall-clock limit
+        c.add("stopping.max_seconds", f"must be a number > 0 (.inf: no limit), got {st.max_seconds!r}")
+    for f in dataclasses.fields(LoggingSettings):  # switches, all of them
+        if isinstance(f.default, bool):
+            c.boolean(f"logging.{f.name}", getattr(s.logging, f.name, None))
+    return c.problems
+
+
+def validate_settings(settings: ExperimentSettings) -> None:
+    """Raise ``ConfigError`` listing every problem of ``settings``; return None when the run can start."""
+    if not isinstance(settings, ExperimentSettings):
+        raise ConfigError([f"settings: expected ExperimentSettings, got {type(settings).__name__}"])
+    try:
+        problems = settings_problems(settings)
+    except AttributeError as err:  # a section replaced by something that is not its dataclass
+        raise ConfigError([f"settings: a section is not its settings dataclass ({err})"]) from None
+    if problems:
+        raise ConfigError(problems)

@@ -1,0 +1,167 @@
+"""The comparison: baseline configs compose and run, the sweep command is right, the report reads real runs."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import subprocess
+import sys
+
+import pytest
+import yaml
+
+from selfteach import compare
+from selfteach.config import CONFIG_DIR, compose_settings
+from selfteach.experiment import run_experiment
+
+BASELINES = ["rvm1_random", "rvm1_select_only", "rvm1_igs", "rvm1_passive", "rvm1_plus"]
+TINY = ["task.input_code.units=4", "task.offgrid_targets=20", "adaptation.max_epochs=100", "stopping.max_steps=2",
+        "logging.console=false", "logging.checkpoint=false", "logging.figures=false", "logging.tensorboard=false"]
+
+
+def test_every_method_has_a_config():
+    shipped = {p.stem for p in (CONFIG_DIR / "experiment").glob("*.yaml")}
+    assert set(compare.METHODS) <= shipped
+    assert set(BASELINES) <= set(compare.METHODS)
+
+
+def _differences(a, b, prefix=""):
+    """Dotted keys where two settings dataclasses differ."""
+    out = []
+    for f in dataclasses.fields(a):
+        x, y = getattr(a, f.name), getattr(b, f.name)
+        if dataclasses.is_dataclass(x):
+            out += _differences(x, y, f"{prefix}{f.name}.")
+        elif x != y:
+            out.append(f"{prefix}{f.name}")
+    return sorted(out)
+
+
+@pytest.mark.parametrize("name, changed", [
+    ("rvm1_random", ["creation.source", "name", "selection.strategy"]),
+    ("rvm1_igs", ["creation.source", "name", "selection.strategy"]),
+    ("rvm1_select_only", ["creation.source", "name", "stopping.max_queries"]),
+    ("rvm1_passive", ["adaptation.max_epochs", "development.enabled", "method", "name", "network.hidden",
+                      "stopping.max_queries", "stopping.max_steps"]),
+])
+def test_a_baseline_changes_only_what_it_tests(name, changed):
+    rvm1 = compose_settings(["+experiment=rvm1"])
+    s = compose_settings([f"+experiment={name}"])
+    assert _differences(rvm1, s) == changed
+    if name != "rvm1_passive":
+        assert (s.creation.source, s.selection.strategy) == \
+            ("pool", {"rvm1_random": "random", "rvm1_igs": "igs", "rvm1_select_only": "criticality"}[name])
+    else:
+        assert (s.method, s.development.enabled, s.network.hidden) == ("passive", False, [200])
+
+
+def test_plus_extends_rvm1():
+    s = compose_settings(["+experiment=rvm1_plus"])
+    assert s.name == "rvm1_plus" and s.creation.source == "genetic" and s.method == "incremental"
+    assert _differences(compose_settings(["+experiment=rvm1"]), s) != ["name"]  # it changes something
+
+
+@pytest.mark.parametrize("name", BASELINES)
+def test_every_baseline_runs_two_selection_steps(tmp_path, name):
+    s = compose_settings([f"+experiment={name}", *TINY])
+    summary = run_experiment(s, tmp_path)
+    assert summary["steps"] == 2 and summary["stop_reason"] == "max_steps"
+    history = [json.loads(line) for line in (tmp_path / "metrics.jsonl").read_text().splitlines()]
+    assert [r["step"] for r in history] == [1, 2]
+    reachable = summary["grid_reachable"]
+    if name == "rvm1_passive":  # the whole reachable grid, from the start, on a fixed net
+        assert summary["train_size"] == summary["labelled"] == reachable
+        assert summary["hidden"] == 200
+        assert history[1]["net/weight_updates"] > history[0]["net/weight_updates"] > 0
+    else:
+        assert summary["train_size"] == 1 + s.selection.lam  # the last step stops before it selects
+    if name == "rvm1_select_only":  # criticality needs every candidate's label
+        assert summary["labelled"] == reachable and summary["queries"] == summary["grid_points"]
+    if name in ("rvm1_random", "rvm1_igs"):  # only the picked ones are labelled
+        assert summary["labelled"] == summary["queries"] == summary["train_size"]
+
+
+def test_first_reached_takes_the_first_step_at_the_level():
+    history = [{"grid/G": 0.1, "e": 90.0, "search/labelled": 5}, {"grid/G": 0.6, "e": 40.0, "search/labelled": 9},
+               {"grid/G": None, "e": 20.0, "search/labelled": 12}, {"grid/G": 0.8, "e": 30.0, "search/labelled": 20}]
+    assert compare.first_reached(history, "grid/G", 0.6) == 9
+    assert compare.first_reached(history, "grid/G", 0.7) == 20
+    assert compare.first_reached(history, "grid/G", 0.9) is None
+    assert compare.first_reached(history, "e", 25.0, below=True) == 12
+    assert compare.first_reached(history, "e", 50.0, below=True, budget="grid/G") == 0.6
+
+
+def test_sweep_command_runs_every_method_and_seed(tmp_path):
+    cmd = compare.sweep_command(tmp_path, ["rvm1", "rvm1_random"], [0, 1, 2], ["stopping.max_seconds=9"], jobs=1)
+    assert cmd[1:4] == [str(compare.TRAIN_SCRIPT), "-m", "+experiment=rvm1,rvm1_random"]
+    assert "seed=0,1,2" in cmd and f"hydra.sweep.dir={tmp_path}" in cmd
+    assert cmd[-1] == "stopping.max_seconds=9"  # the caller's overrides come last and win
+    assert not any(c.startswith("hydra/launcher=") for c in cmd)
+    if compare.joblib_available():
+        parallel = compare.sweep_command(tmp_path, ["rvm1"], [0], jobs=2)
+        assert "hydra.launcher.n_jobs=2" in parallel
+    with pytest.raises(ValueError, match="seed"):
+        compare.sweep_command(tmp_path, ["rvm1"], [])
+
+
+def _tiny_run(sweep, name, seed):
+    s = compose_settings([f"+experiment={name}", f"seed={seed}", *TINY])
+    run_dir = sweep / f"{name}_seed{seed}"
+    summary = run_experiment(s, run_dir)
+    (run_dir / "config.yaml").write_text(yaml.safe_dump(dataclasses.asdict(s)))  # as train.py writes it
+    return summary
+
+
+@pytest.fixture(scope="module")
+def tiny_sweep(tmp_path_factory):
+    """Two tiny runs of two methods, laid out as a sweep directory."""
+    sweep = tmp_path_factory.mktemp("sweep")
+    summaries = {"rvm1": _tiny_run(sweep, "rvm1", 0), "rvm1_random": _tiny_run(sweep, "rvm1_random", 0)}
+    return sweep, summaries
+
+
+def test_the_report_builds_its_table_from_two_tiny_runs(tiny_sweep):
+    sweep, summaries = tiny_sweep
+    comparison = compare.load_comparison(sweep)
+    compare.add_coverage(comparison)
+    assert list(comparison.runs) == ["rvm1", "rvm1_random"]  # METHODS order
+    assert [len(r) for r in comparison.runs.values()] == [1, 1]
+    table = compare.method_table(comparison).splitlines()
+    assert len(table) == 4
+    for line, name in zip(table[2:], ["rvm1", "rvm1_random"]):
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        s = summaries[name]
+        assert cells[0] == f"`{name}`" and cells[1] == "1"
+        assert cells[2:5] == [str(s["labelled"]), str(s["train_size"]), str(s["labelled"] - s["train_size"])]
+        assert cells[8] == f"{s['grid_G']:.3f}"
+        assert cells[-1] == "max_steps 1"
+        assert 0 < float(cells[11]) <= 1  # grid covered: within one grid step of D
+    path = compare.write_report(sweep, figure=True)
+    text = path.read_text()
+    assert "| `rvm1_random` |" in text and "## Examples labelled to first reach a level" in text
+    assert (sweep / "comparison.png").read_bytes()[:4] == b"\x89PNG"
+    saved = json.loads((sweep / "comparison.json").read_text())
+    assert set(saved["labelled_to_reach"]) == {"rvm1", "rvm1_random"}
+
+
+def test_threshold_table_says_not_reached(tiny_sweep):
+    sweep, _ = tiny_sweep
+    table = compare.threshold_table(compare.load_comparison(sweep), g_levels=[0.0, 0.999], error_levels=[1e6])
+    rows = table.splitlines()[2:]
+    # G >= 0 holds at the first step (1 example labelled); G >= 0.999 is out of reach in two steps.
+    assert [r.split("|")[2].strip() for r in rows] == ["1", "1"]
+    assert all(r.split("|")[3].strip() == "not reached" for r in rows)
+
+
+def test_compare_script_rebuilds_a_report_from_a_sweep_dir(tiny_sweep):
+    sweep, _ = tiny_sweep
+    (sweep / "report.md").unlink(missing_ok=True)
+    proc = subprocess.run([sys.executable, str(compare.ROOT / "scripts" / "compare.py"), "--from", str(sweep)],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert (sweep / "report.md").is_file() and "rvm1_random" in (sweep / "report.md").read_text()
+
+
+def test_report_of_an_empty_dir_fails(tmp_path):
+    with pytest.raises(FileNotFoundError, match="no finished run"):
+        compare.write_report(tmp_path)

@@ -1,0 +1,82 @@
+"""Novelty pre-selection in creation (creation.brood, rvm1_plus) and the coverage measure of the comparison."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+
+from selfteach.build import build_task
+from selfteach.compare import first_covered
+from selfteach.config import compose_settings
+from selfteach.creation import Creation, most_novel
+from selfteach.genetics import rows_in
+
+LOW, HIGH = torch.zeros(3), torch.ones(3)
+
+
+def test_most_novel_picks_the_farthest_then_spreads():
+    cand = torch.tensor([[0.1, 0, 0], [0.5, 0, 0], [1.0, 0, 0], [0.8, 0, 0], [0.55, 0, 0]])
+    known = torch.zeros(1, 3)
+    # Farthest from the origin first (1.0), then the one farthest from both (0.5), then 0.8 (0.2 from
+    # its nearest, against 0.1 for 0.1 and 0.05 for 0.55).
+    assert most_novel(cand, known, 3, LOW, HIGH).tolist() == [2, 1, 3]
+
+
+def test_most_novel_scales_each_coordinate_by_the_box():
+    # In metres the y step is larger, but relative to the box the x step is: x wins.
+    cand = torch.tensor([[0.5, 0.0, 0.0], [0.0, 1.0, 0.0]])
+    assert most_novel(cand, torch.zeros(1, 3), 1, torch.zeros(3), torch.tensor([1.0, 10.0, 1.0])).tolist() == [0]
+
+
+def test_most_novel_without_known_points_and_with_few_candidates():
+    cand = torch.rand(4, 3, generator=torch.Generator().manual_seed(0))
+    picked = most_novel(cand, cand[:0], 10, LOW, HIGH)
+    assert sorted(picked.tolist()) == [0, 1, 2, 3]
+
+
+@pytest.fixture(scope="module")
+def task():
+    return build_task(compose_settings(["+experiment=smoke", "task.offgrid_targets=0"]))
+
+
+def _one_round(task, brood, seed=0):
+    train = task.space.examples.take(torch.tensor([len(task.space.examples) // 2]))
+    creation = Creation(task, mu=0.3, offspring=4, brood=brood)
+    scores = torch.ones(1)
+    return creation.round(train, scores, train.inputs, torch.Generator().manual_seed(seed)), train
+
+
+def test_a_brood_is_bred_but_only_offspring_go_to_the_teacher(task):
+    (new, rejected, counts), train = _one_round(task, brood=100)
+    assert counts.bred == 100
+    assert counts.queries <= 4 and counts.queries == len(new) + len(rejected)
+    assert not rows_in(new.inputs, train.inputs).any()
+
+
+def test_the_brood_sends_farther_children_than_plain_creation(task):
+    def mean_distance(brood):
+        out = []
+        for seed in range(5):
+            (new, rejected, _), train = _one_round(task, brood, seed)
+            positions, _ = task.genomes_to_positions(torch.cat([new.inputs, rejected]))
+            scale = task.input_code.high - task.input_code.low
+            out.append(float(((positions - train.positions) / scale).norm(dim=1).mean()))
+        return np.mean(out)
+
+    assert mean_distance(100) > 1.2 * mean_distance(0)
+
+
+def test_brood_zero_is_the_papers_creation(task):
+    (_, _, counts), _ = _one_round(task, brood=0)
+    assert counts.bred == 4
+    with pytest.raises(ValueError, match="brood"):
+        Creation(task, brood=-1)
+
+
+def test_first_covered_by_hand():
+    grid = np.array([[0, 0, 0], [1, 1, 1], [3, 0, 0], [5, 5, 5]])
+    train = np.array([[0, 0, 0], [2, 0, 0]])
+    # (0,0,0) and (1,1,1) are within one step of the seed (generation 0); (3,0,0) of the second
+    # example (generation 4); (5,5,5) never.
+    np.testing.assert_array_equal(first_covered(grid, train, np.array([0, 4])), [0, 0, 4, np.inf])

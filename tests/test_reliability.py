@@ -1,0 +1,585 @@
+"""Reliability: checkpoints and resume, validation of every input, faults that lose nothing.
+
+Runs are tiny (a 5 x 5 x 5 grid, 100 epochs a step); the tests that start train.py in a subprocess
+are marked slow (each pays python, torch and hydra start-up).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import torch
+
+from selfteach import load_model
+from selfteach.adaptation import Adaptation
+from selfteach.build import build_learner, build_task, seed_everything
+from selfteach.checkpoint import (CHECKPOINT_FILE, CheckpointError, load_checkpoint, restore_checkpoint,
+                                  resume_settings, save_checkpoint, write_atomically)
+from selfteach.experiment import run_experiment
+from selfteach.model_io import ModelFileError
+from selfteach.settings import CodeSettings, ExperimentSettings
+from selfteach.validation import ConfigError, validate_settings
+
+torch.set_num_threads(1)
+ROOT = Path(__file__).resolve().parents[1]
+WALL = ("time/wall", "wall_time")  # wall-clock fields: never equal between two runs
+
+
+def tiny(steps: int = 6, **changes) -> ExperimentSettings:
+    """A run of a few seconds: thermometer 4 units per coordinate (125 grid points), 100 epochs a step."""
+    s = ExperimentSettings()
+    s.task.input_code = CodeSettings("thermometer", 4)
+    s.task.offgrid_targets = 20
+    s.adaptation.max_epochs = 100
+    s.stopping.max_steps = steps
+    s.stopping.max_seconds = 600.0
+    s.logging.console = False
+    s.logging.tensorboard = False
+    s.logging.figures = False
+    for key, value in changes.items():
+        obj = s
+        *parents, last = key.split("__")
+        for p in parents:
+            obj = getattr(obj, p)
+        setattr(obj, last, value)
+    return s
+
+
+def metrics(run_dir: Path) -> list[dict]:
+    lines = (run_dir / "metrics.jsonl").read_text().splitlines()
+    return [{k: v for k, v in json.loads(line).items() if k not in WALL} for line in lines]
+
+
+def weights(run_dir: Path) -> dict:
+    return torch.load(run_dir / "model.pt", weights_only=True)["network"]["state_dict"]
+
+
+def same_weights(a: dict, b: dict) -> bool:
+    return a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a)
+
+
+def without_wall(summary: dict) -> dict:
+    return {k: v for k, v in summary.items() if k not in WALL}
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory) -> Path:
+    """An uninterrupted tiny run of 6 steps."""
+    run = tmp_path_factory.mktemp("reference") / "run"
+    run_experiment(tiny(6), run)
+    return run
+
+
+# ------------------------------------------------------------------------------ checkpoints
+@pytest.mark.parametrize("optimizer, lr", [("sgd", 0.1), ("adam", 0.01)])
+def test_a_restored_learner_continues_exactly(optimizer, lr, tmp_path):
+    # Growth every 10 epochs, so the network and the optimizer state change shape before the save.
+    s = tiny(adaptation__optimizer=optimizer, adaptation__learning_rate=lr, development__interval=10,
+             development__tolerance=1.0, network__max_hidden=30)
+    learner = build_learner(s, build_task(s), seed_everything(s.seed, 1))
+    for _ in range(3):
+        learner.run_step()
+    assert learner.network.hidden_sizes[0] > 1  # it grew
+    path = save_checkpoint(tmp_path / CHECKPOINT_FILE, learner, s)
+
+    other = build_learner(s, build_task(s), seed_everything(s.seed + 1, 1))  # a different start
+    restore_checkpoint(other, load_checkpoint(tmp_path))
+    assert other.network.generator is other.generator  # later growth draws from the run's generator
+    for p, q in zip(learner.network.parameters(), other.network.parameters()):
+        assert torch.equal(p, q)
+    # Optimizer state sits on the rebuilt network's Parameters, shaped like them, equal to the original.
+    for group in other.optimizer.param_groups:
+        assert all(any(p is q for q in other.network.parameters()) for p in group["params"])
+    for p, q in zip(learner.network.parameters(), other.network.parameters()):
+        for key, value in learner.optimizer.state[p].items():
+            assert torch.equal(value, other.optimizer.state[q][key]), key
+            if value.ndim:
+                assert other.optimizer.state[q][key].shape == q.shape
+    for name in ("positions", "inputs", "targets"):
+        assert torch.equal(getattr(learner.train, name), getattr(other.train, name))
+        assert torch.equal(getattr(learner.candidates, name), getattr(other.candidates, name))
+    assert torch.equal(learner.train_generation, other.train_generation)
+    assert torch.equal(learner.candidate_generation, other.candidate_generation)
+    assert (learner.counts, learner.step, learner.epochs, learner.weight_updates) == \
+        (other.counts, other.step, other.epochs, other.weight_updates)
+    assert learner.history == other.history
+    assert torch.equal(learner.generator.get_state(), other.generator.get_state())
+
+    for _ in range(2):  # the next steps, growth included, are the same
+        a, b = learner.run_step(), other.run_step()
+        assert without_wall(a) == without_wall(b)
+    assert other.network.hidden_sizes == learner.network.hidden_sizes
+    assert os.path.getsize(path) > 0
+
+
+def test_run_of_k_steps_resumed_for_k_more_equals_a_run_of_2k(reference, tmp_path):
+    run = tmp_path / "run"
+    s = tiny(3)
+    s.logging.tensorboard = True  # exercises the purge of what a resumed run logs again
+    first = run_experiment(s, run)
+    assert (first["steps"], first["stop_reason"]) == (3, "max_steps")
+    assert load_checkpoint(run).step == 3
+    again = ExperimentSettings(resume=str(run))
+    again.stopping.max_steps = 6
+    summary = run_experiment(again, run)
+    assert (summary["steps"], summary["stop_reason"]) == (6, "max_steps")
+    assert metrics(run) == metrics(reference)
+    assert same_weights(weights(run), weights(reference))
+    assert (run / "training_set.json").read_text() == (reference / "training_set.json").read_text()
+    ref_summary = json.loads((reference / "summary.json").read_text())
+    assert without_wall(json.loads((run / "summary.json").read_text())) == without_wall(ref_summary)
+    assert load_checkpoint(run).step == 6
+
+
+def test_the_same_seed_gives_the_same_run(reference, tmp_path):
+    run_experiment(tiny(6), tmp_path / "same")
+    assert metrics(tmp_path / "same") == metrics(reference)
+    assert same_weights(weights(tmp_path / "same"), weights(reference))
+    run_experiment(tiny(6, seed=1), tmp_path / "other")  # the comparison can fail
+    assert metrics(tmp_path / "other") != metrics(reference)
+
+
+def test_resuming_a_finished_run_does_nothing(reference, tmp_path):
+    run = tmp_path / "run"
+    run_experiment(tiny(2), run)
+    before = metrics(run)
+    summary = run_experiment(ExperimentSettings(resume=str(run)), run)  # its own budget: spent
+    assert (summary["steps"], summary["stop_reason"]) == (2, "max_steps")
+    assert metrics(run) == before
+
+
+def test_resume_keeps_the_saved_settings_and_refuses_changes(tmp_path):
+    run = tmp_path / "run"
+    run_experiment(tiny(1), run)
+    saved = load_checkpoint(run).settings
+    asked = ExperimentSettings(resume=str(run), seed=5)
+    asked.selection.lam = 7
+    asked.stopping.max_steps = 9
+    with pytest.raises(ConfigError) as info:
+        resume_settings(saved, asked)
+    text = str(info.value)
+    assert "seed: 5 given, the run was made with 0" in text and "selection.lam: 7" in text
+    assert "max_steps" not in text  # budgets may change
+    asked = ExperimentSettings(resume=str(run))
+    asked.stopping.max_steps = 9
+    merged = resume_settings(saved, asked)
+    assert merged.stopping.max_steps == 9 and merged.task.input_code.units == 4  # the rest is the saved run's
+    assert saved.stopping.max_steps == 1  # not mutated
+    with pytest.raises(ConfigError, match="seed"):
+        run_experiment(ExperimentSettings(resume=str(run), seed=5), run)
+
+
+def test_checkpoints_off_writes_none_and_cannot_be_resumed(tmp_path):
+    run = tmp_path / "run"
+    run_experiment(tiny(2, logging__checkpoint=False), run)
+    assert not (run / CHECKPOINT_FILE).exists()
+    with pytest.raises(ConfigError, match="holds no checkpoint.pt"):
+        run_experiment(ExperimentSettings(resume=str(run)), run)
+
+
+def _write_model_like(path: Path) -> None:
+    torch.save({"format": "selfteach-model/1", "network": {}}, path)
+
+
+@pytest.mark.parametrize("make, message", [
+    (lambda p: None, "no run directory or checkpoint"),
+    (lambda p: p.mkdir(), "no checkpoint 'checkpoint.pt' in"),
+    (lambda p: p.write_text("not a checkpoint at all"), "not a readable checkpoint"),
+    (lambda p: p.write_bytes(b""), "not a readable checkpoint"),
+    (_write_model_like, "not a selfteach checkpoint"),
+    (lambda p: torch.save([1, 2, 3], p), "not a selfteach checkpoint"),
+    (lambda p: torch.save({"format": "selfteach-checkpoint/1"}, p), "damaged selfteach checkpoint"),
+])
+def test_a_missing_or_foreign_checkpoint_is_named(tmp_path, make, message):
+    path = tmp_path / "thing"
+    make(path)
+    with pytest.raises(CheckpointError, match=message) as info:
+        load_checkpoint(path)
+    assert str(path) in str(info.value)
+
+
+def test_a_truncated_checkpoint_is_named(tmp_path):
+    run = tmp_path / "run"
+    run_experiment(tiny(1), run)
+    data = (run / CHECKPOINT_FILE).read_bytes()
+    for cut in (len(data) // 2, len(data) - 30, 100):
+        (run / CHECKPOINT_FILE).write_bytes(data[:cut])
+        with pytest.raises(CheckpointError, match="truncated or foreign") as info:
+            load_checkpoint(run)
+        assert str(run / CHECKPOINT_FILE) in str(info.value)
+    with pytest.raises(CheckpointError, match="truncated or foreign"):
+        run_experiment(ExperimentSettings(resume=str(run)), run)
+
+
+@pytest.mark.parametrize("fault", [OSError("disk full"), KeyboardInterrupt()])
+def test_a_failed_write_leaves_the_old_checkpoint_and_no_temporary_file(tmp_path, monkeypatch, fault):
+    path = tmp_path / CHECKPOINT_FILE
+    write_atomically(path, b"old")
+
+    def broken(fd):
+        raise fault
+
+    monkeypatch.setattr(os, "fsync", broken)
+    with pytest.raises(type(fault)):
+        write_atomically(path, b"new")
+    assert path.read_bytes() == b"old"
+    assert sorted(p.name for p in tmp_path.iterdir()) == [CHECKPOINT_FILE]
+
+
+# ----------------------------------------------------------------------------------- faults
+def _poison_on_call(monkeypatch, call: int, fault: str) -> None:
+    """Make adaptation phase number ``call`` fail: NaN in a weight (a real non-finite loss), or Ctrl-C."""
+    original = Adaptation.train
+    calls = {"n": 0}
+
+    def train(self, network, *args, **kwargs):
+        calls["n"] += 1
+        if calls["n"] == call:
+            if fault == "interrupt":
+                raise KeyboardInterrupt
+            with torch.no_grad():
+                network.layers[0].weight[0, 0] = float("nan")
+        return original(self, network, *args, **kwargs)
+
+    monkeypatch.setattr(Adaptation, "train", train)
+
+
+def test_a_non_finite_loss_stops_the_run_and_keeps_the_last_good_checkpoint(reference, tmp_path, monkeypatch):
+    run = tmp_path / "run"
+    _poison_on_call(monkeypatch, 3, "nan")
+    summary = run_experiment(tiny(6), run)
+    assert summary["stop_reason"] == "non_finite"
+    assert "the training error became nan" in summary["message"] and "lower ε" in summary["message"]
+    written = json.loads((run / "summary.json").read_text())
+    assert written["stop_reason"] == "non_finite" and written["message"] == summary["message"]
+    assert summary["steps"] == summary["checkpoint_step"] == 2  # the last completed step
+    checkpoint = load_checkpoint(run)
+    assert checkpoint.step == 2 and checkpoint.learner["stop_reason"] is None
+    state = checkpoint.learner["network"]["state_dict"]
+    assert all(torch.isfinite(v).all() for v in state.values())
+    assert same_weights(weights(run), state)  # the model saved is the good one
+    assert metrics(run) == metrics(reference)[:2]
+    monkeypatch.undo()  # resuming repeats the failed step, now healthy, and catches up with the reference
+    again = ExperimentSettings(resume=str(run))
+    assert run_experiment(again, run)["steps"] == 6
+    assert metrics(run) == metrics(reference)
+
+
+def test_ctrl_c_stops_cleanly_at_the_last_completed_step(reference, tmp_path, monkeypatch):
+    run = tmp_path / "run"
+    _poison_on_call(monkeypatch, 4, "interrupt")
+    summary = run_experiment(tiny(6), run)
+    assert summary["stop_reason"] == "interrupted"
+    assert summary["steps"] == summary["checkpoint_step"] == load_checkpoint(run).step == 3
+    assert json.loads((run / "summary.json").read_text())["stop_reason"] == "interrupted"
+    monkeypatch.undo()
+    run_experiment(ExperimentSettings(resume=str(run)), run)
+    assert metrics(run) == metrics(reference)
+    assert same_weights(weights(run), weights(reference))
+
+
+def test_unreachable_targets_are_counted_never_labelled():
+    s = tiny(4)
+    task = build_task(s)
+    learner = build_learner(s, task, seed_everything(s.seed, 1))
+    learner.run()
+    c = learner.counts
+    assert c.unreachable > 0  # the box holds points the arm cannot reach (43 of 125 on the grid)
+    assert c.queries == c.labelled + c.unreachable
+    assert len(learner.rejected) == c.unreachable
+    for examples in (learner.train, learner.candidates):
+        assert torch.isfinite(examples.angles).all()
+        reached = task.teacher.forward(examples.angles.double())
+        assert ((reached - examples.positions.double()).norm(dim=1) <= task.teacher.tolerance + 1e-6).all()
+    from selfteach.genetics import rows_in
+    assert not rows_in(learner.rejected, learner.train.inputs).any()
+    assert not rows_in(learner.rejected, learner.candidates.inputs).any()
+    _, reachable = task.teacher.label(task.input_code.decode(learner.rejected).double())
+    assert not reachable.any()
+
+
+def test_a_candidate_set_that_cannot_be_refilled_ends_the_run_as_exhausted(tmp_path):
+    # Thermometer 1 unit per coordinate: 8 grid points, 4 reachable; the GA runs out in a few steps.
+    s = tiny(50)
+    s.task.input_code = CodeSettings("thermometer", 1)
+    summary = run_experiment(s, tmp_path / "run")
+    assert summary["stop_reason"] == "exhausted"
+    assert summary["steps"] < 50
+    assert summary["train_size"] + summary["candidates"] <= summary["grid_reachable"] == 4
+    assert json.loads((tmp_path / "run" / "summary.json").read_text())["stop_reason"] == "exhausted"
+    assert load_checkpoint(tmp_path / "run").step == summary["steps"]
+
+
+# ------------------------------------------------------------------------------- validation
+def test_the_defaults_and_every_experiment_are_valid():
+    from selfteach.config import CONFIG_DIR, compose_settings
+
+    validate_settings(ExperimentSettings())
+    for path in sorted((CONFIG_DIR / "experiment").glob("*.yaml")):
+        validate_settings(compose_settings([f"+experiment={path.stem}"]))
+
+
+BAD = [
+    ("selection__lam", 0, "selection.lam: must be an integer >= 1, got 0"),
+    ("development__nu", 0, "development.nu: must be an integer >= 1"),
+    ("development__max_stages_per_step", 0, "development.max_stages_per_step: must be an integer >= 1"),
+    ("creation__mu", 1.5, "creation.mu: must be a finite number in [0, 1], got 1.5"),
+    ("creation__mu", -0.1, "creation.mu"),
+    ("development__tolerance", 0.0, "development.tolerance: must be a finite number > 0"),
+    ("task__teacher__tolerance", -1e-3, "task.teacher.tolerance: must be a finite number > 0"),
+    ("task__teacher__rotation_tolerance", math.nan, "task.teacher.rotation_tolerance"),
+    ("adaptation__learning_rate", 0.0, "adaptation.learning_rate: must be a finite number > 0"),
+    ("adaptation__learning_rate", math.inf, "adaptation.learning_rate"),
+    ("adaptation__momentum", 1.0, "adaptation.momentum: must be a finite number in [0, 1)"),
+    ("adaptation__momentum", -0.5, "adaptation.momentum"),
+    ("adaptation__precision", 1.0, "adaptation.precision: must be a finite number in (0, 1)"),
+    ("adaptation__optimizer", "rmsprop", "adaptation.optimizer: must be one of sgd, adam; got 'rmsprop'"),
+    ("task__workspace_low", [0.4, -0.24, 0.0], "low must be < high on every axis, got x: 0.4 >= 0.36"),
+    ("task__workspace_high", [0.36, 0.24], "task.workspace_high: must have 3 values"),
+    ("task__input_code", CodeSettings("thermometer", 0), "task.input_code.units: must be an integer in [1, 1024]"),
+    ("task__input_code", CodeSettings("binary", 63), "task.input_code.units"),
+    ("task__input_code", CodeSettings("binary", 10), "grid points; at most 1,000,000"),
+    ("task__input_code", CodeSettings("morse", 4), "task.input_code.kind: must be one of binary, gray, thermometer, real"),
+    ("task__output_code", CodeSettings("real", 1, None), "levels is required for a real code"),
+    ("task__output_code", CodeSettings("thermometer", 6, 9), "has levels=7, got levels=9"),
+    ("seed_examples", 0, "seed_examples: must be an integer >= 1"),
+    ("selection__strategy", "best", "selection.strategy: must be one of criticality, random, igs"),
+    ("creation__source", "oracle", "creation.source: must be one of genetic, pool"),
+    ("creation__schedule", "sometimes", "creation.schedule: must be one of when_needed, every_step"),
+    ("creation__reproductivity", "class_balanced", "needs a task with categories"),
+    ("method", "active", "method: must be one of incremental, passive"),
+    ("device", "cuda", "device: this version runs on the CPU only"),
+    ("network__hidden", [], "network.hidden: must be a non-empty list"),
+    ("network__max_hidden", 0, "network.max_hidden"),
+    ("development__layer", 1, "development.layer: must index a hidden layer in [0, 0]"),
+    ("stopping__max_steps", 0, "stopping.max_steps"),
+    ("stopping__target_g", math.nan, "stopping.target_g"),
+    ("task__teacher__urdf", "urdf/nope.urdf", "task.teacher.urdf: file not found: 'urdf/nope.urdf'"),
+    ("task__teacher__end_link", "hand", "task.teacher.end_link: end link 'hand' is not a link of URDF"),
+    ("task__teacher__joints", ["waist", "shoulder", "elbow", "wrist"], "['wrist'] are not joints of the chain"),
+    ("task__teacher__joints", ["waist", "waist"], "names a joint twice"),
+    ("task__teacher__home", [0.0, 0.6, -1.2], "task.teacher.home: must have one angle per joint of the chain (5"),
+    ("task__teacher__home", [0.0, 3.0, -1.2, -0.97, 0.0], "puts joints beyond their limits"),
+    ("selection__lam", "5", "selection.lam: must be an integer >= 1, got '5'"),
+    ("resume", "/nowhere/at/all", "resume: no run directory '/nowhere/at/all'"),
+]
+
+
+@pytest.mark.parametrize("key, value, message", BAD, ids=[f"{k}={v!r}" for k, v, _ in BAD])
+def test_a_bad_setting_is_named_with_its_range(key, value, message):
+    with pytest.raises(ConfigError) as info:
+        validate_settings(tiny(**{key: value}))
+    assert message in str(info.value)
+    assert len(info.value.problems) >= 1
+
+
+def test_every_problem_is_listed_at_once_before_any_work(tmp_path):
+    s = tiny(selection__lam=0, development__nu=0, creation__mu=2.0, adaptation__momentum=1.0)
+    with pytest.raises(ConfigError) as info:
+        run_experiment(s, tmp_path / "run")
+    assert [p.split(":")[0] for p in info.value.problems] == [
+        "adaptation.momentum", "development.nu", "selection.lam", "creation.mu"]
+    assert not (tmp_path / "run").exists()  # nothing ran
+    assert isinstance(info.value, ValueError)
+
+
+@pytest.mark.parametrize("text, message", [
+    ("<robot name='r'><link name='a'/>", "malformed URDF"),
+    ("<robot name='r'></robot>", "it defines no <link>"),
+    ("<sdf/>", "the root element is <sdf>"),
+])
+def test_a_broken_urdf_is_named(tmp_path, text, message):
+    urdf = tmp_path / "bad.urdf"
+    urdf.write_text(text)
+    with pytest.raises(ConfigError) as info:
+        validate_settings(tiny(task__teacher__urdf=str(urdf)))
+    assert message in str(info.value) and str(urdf) in str(info.value)
+
+
+# ---------------------------------------------------------------------------- trained models
+@pytest.fixture(scope="module")
+def model(reference):
+    return load_model(reference)
+
+
+@pytest.mark.parametrize("positions, message", [
+    (torch.tensor([0.25, 0.05, 0.15]), "must have shape (N, 3) in metres, got (3,)"),
+    (torch.rand(2, 2), "got (2, 2)"),
+    (torch.rand(1, 2, 3), "got (1, 2, 3)"),
+    (torch.tensor([[math.nan, 0.0, 0.1]]), "NaN or infinite values (rows [0]"),
+    (torch.tensor([[0.2, 0.0, 0.1], [0.2, math.inf, 0.1]]), "NaN or infinite values (rows [1]"),
+    (torch.tensor([[0.25, 0.05, 0.15], [1.0, 0.0, 0.1]]), "outside the workspace box"),
+    ([[0.25, 0.05, 0.15], [1.0]], "array of numbers in metres"),
+    ("abc", "array of numbers in metres, got str"),
+    (None, "got NoneType"),
+    (torch.tensor([[True, False, True]]), "real numbers in metres, got dtype torch.bool"),
+    (torch.tensor([[0.25 + 1j, 0.05, 0.15]]), "complex64"),
+])
+def test_predict_rejects_bad_input_clearly(model, positions, message):
+    with pytest.raises(ValueError) as info:
+        model.predict(positions)
+    assert message in str(info.value)
+
+
+def test_predict_flags_or_clamps_rows_outside_the_box(model):
+    inside = [0.25, 0.05, 0.15]
+    p = torch.tensor([inside, [1.0, 0.0, 0.1], [math.nan, 0.0, 0.1], [0.2, -math.inf, 0.1]])
+    flags = model.inside(p)
+    assert flags.tolist() == [True, False, False, False]
+    nan = model.predict(p, outside="nan")
+    assert nan.shape == (4, 4)
+    assert torch.isfinite(nan[0]).all() and torch.isnan(nan[1:]).all()
+    assert torch.equal(nan[0], model.predict(p[:1])[0])  # the good row is answered as on its own
+    clamped = model.predict(p[:2], outside="clamp")
+    assert torch.equal(clamped[1], model.predict(torch.tensor([[0.36, 0.0, 0.1]]))[0])
+    with pytest.raises(ValueError, match="NaN"):
+        model.predict(p, outside="clamp")
+    with pytest.raises(ValueError, match="outside must be"):
+        model.predict(p[:1], outside="ignore")
+    assert model.predict(torch.zeros(0, 3)).shape == (0, 4)
+    assert model.predict([inside]).shape == (1, 4)  # lists are fine
+
+
+@pytest.mark.parametrize("make, message", [
+    (lambda p: None, "no model file at"),
+    (lambda p: p.write_text("hello"), "not a readable model file"),
+    (lambda p: torch.save({"format": "other"}, p), "not a selfteach model file"),
+    (lambda p: torch.save({"format": "selfteach-model/1", "network": {}}, p), "damaged selfteach model"),
+])
+def test_load_model_names_a_missing_or_foreign_file(tmp_path, make, message):
+    path = tmp_path / "model.pt"
+    make(path)
+    with pytest.raises(ModelFileError, match=message) as info:
+        load_model(path)
+    assert str(path) in str(info.value)
+
+
+def test_load_model_names_a_truncated_file(reference, tmp_path):
+    data = (reference / "model.pt").read_bytes()
+    (tmp_path / "model.pt").write_bytes(data[: len(data) // 2])
+    with pytest.raises(ModelFileError, match="truncated or foreign"):
+        load_model(tmp_path)
+
+
+# --------------------------------------------------------------------- real processes (slow)
+def _train(*args: str, **popen) -> subprocess.Popen:
+    env = dict(os.environ, PYTHONUNBUFFERED="1", OMP_NUM_THREADS="1")
+    return subprocess.Popen([sys.executable, str(ROOT / "scripts" / "train.py"), *args], cwd=ROOT, env=env,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **popen)
+
+
+# Steps of about 0.3 s: a signal lands inside a step, not between two.
+SMOKE = ["+experiment=smoke", "stopping.max_steps=8", "adaptation.max_epochs=1000", "adaptation.precision=0.01",
+         "logging.tensorboard=false", "logging.figures=false"]
+
+
+@pytest.fixture(scope="module")
+def smoke_reference(tmp_path_factory) -> Path:
+    from selfteach.config import compose_settings
+
+    run = tmp_path_factory.mktemp("smoke") / "run"
+    run_experiment(compose_settings(SMOKE), run)
+    return run
+
+
+def _wait_for_checkpoint(run: Path, proc: subprocess.Popen, step: int, timeout: float = 120) -> int:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        assert proc.poll() is None, proc.communicate()
+        if (run / CHECKPOINT_FILE).exists():
+            found = load_checkpoint(run).step  # atomic writes: never a torn file
+            if found >= step:
+                return found
+        time.sleep(0.02)
+    proc.kill()
+    raise AssertionError("no checkpoint in time")
+
+
+@pytest.mark.slow
+def test_a_run_killed_mid_step_resumes_from_the_last_completed_step(smoke_reference, tmp_path):
+    run = tmp_path / "run"
+    proc = _train(*SMOKE, f"hydra.run.dir={run}")
+    _wait_for_checkpoint(run, proc, 2)
+    proc.send_signal(signal.SIGKILL)
+    proc.communicate(timeout=60)
+    assert proc.returncode == -signal.SIGKILL
+    killed_at = load_checkpoint(run).step
+    assert 2 <= killed_at < 8
+    assert not (run / "summary.json").exists()  # it really died before the end
+
+    resumed = _train(f"resume={run}", f"hydra.run.dir={tmp_path / 'resume'}")
+    out, err = resumed.communicate(timeout=300)
+    assert resumed.returncode == 0, err
+    done = json.loads((run / "summary.json").read_text())
+    assert (done["steps"], done["stop_reason"]) == (8, "max_steps")
+    assert [r["step"] for r in metrics(run)] == list(range(1, 9))  # no step lost or repeated
+    assert metrics(run) == metrics(smoke_reference)
+    assert same_weights(weights(run), weights(smoke_reference))
+
+
+@pytest.mark.slow
+def test_ctrl_c_writes_a_checkpoint_and_summary_and_resumes(smoke_reference, tmp_path):
+    run = tmp_path / "run"
+    proc = _train(*SMOKE, f"hydra.run.dir={run}")
+    _wait_for_checkpoint(run, proc, 2)
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    summary = json.loads((run / "summary.json").read_text())
+    assert summary["stop_reason"] == "interrupted"
+    assert summary["steps"] == summary["checkpoint_step"] == load_checkpoint(run).step < 8
+    assert f"resume: python scripts/train.py resume={run}" in err
+    assert (run / "model.pt").exists()
+
+    resumed = _train(f"resume={run}", f"hydra.run.dir={tmp_path / 'resume'}")
+    out, err = resumed.communicate(timeout=300)
+    assert resumed.returncode == 0, err
+    assert metrics(run) == metrics(smoke_reference)
+    assert same_weights(weights(run), weights(smoke_reference))
+
+
+_POISONED_TRAIN = """
+import runpy, sys, torch
+from selfteach.adaptation import Adaptation
+original, calls = Adaptation.train, []
+def train(self, network, *args, **kwargs):
+    calls.append(1)
+    if len(calls) == 3:
+        with torch.no_grad():
+            network.layers[0].weight[0, 0] = float("nan")
+    return original(self, network, *args, **kwargs)
+Adaptation.train = train
+sys.argv = sys.argv[1:]
+runpy.run_path(sys.argv[0], run_name="__main__")
+"""
+
+
+@pytest.mark.slow
+def test_train_py_exits_non_zero_on_a_non_finite_loss_and_on_bad_settings(tmp_path):
+    run = tmp_path / "run"
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    proc = subprocess.run([sys.executable, "-c", _POISONED_TRAIN, str(ROOT / "scripts" / "train.py"), *SMOKE,
+                           f"hydra.run.dir={run}"], cwd=ROOT, env=env, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 1, proc.stderr
+    assert "the training error became nan" in proc.stderr and "Traceback" not in proc.stderr
+    assert "the checkpoint holds step 2" in proc.stderr
+    summary = json.loads((run / "summary.json").read_text())
+    assert (summary["stop_reason"], summary["checkpoint_step"]) == ("non_finite", 2)
+
+    bad = subprocess.run([sys.executable, str(ROOT / "scripts" / "train.py"), "+experiment=smoke", "selection.lam=0",
+                          "creation.mu=2", f"hydra.run.dir={tmp_path / 'bad'}"], cwd=ROOT, env=env,
+                         capture_output=True, text=True, timeout=300)
+    assert bad.returncode == 1
+    assert "selection.lam: must be an integer >= 1, got 0" in bad.stderr
+    assert "creation.mu: must be a finite number in [0, 1], got 2.0" in bad.stderr
+    assert "Traceback" not in bad.stderr
+    assert not (tmp_path / "bad" / "metrics.jsonl").exists()
