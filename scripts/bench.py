@@ -9,9 +9,10 @@ import time
 
 import torch
 
+from selfteach.metrics import evaluate
 from selfteach.network import GrowingMLP
 from selfteach.settings import TaskSettings
-from selfteach.task import IKTask, resolve_path
+from selfteach.task import Examples, IKTask, resolve_path
 from selfteach.teacher import KinematicTeacher
 
 
@@ -63,6 +64,27 @@ def main() -> None:
         print(f"training 30-61-24, {label} ({len(xs)} patterns): {results[1] * 1e3:.2f} ms/epoch on 1 thread, "
               f"{results[2] * 1e3:.2f} ms/epoch on 2 threads: 1 thread is {results[2] / results[1]:.2f}x as fast")
     torch.set_num_threads(1)
+    interpolation(task)
+
+
+def interpolation(task: IKTask, epochs: int = 6000) -> None:
+    """Off-grid error of a passively trained net: fractional thermometer input vs rounding to the grid."""
+    x, y = task.space.examples.inputs, task.space.examples.targets
+    net = GrowingMLP(x.shape[1], y.shape[1], [61], generator=torch.Generator().manual_seed(0))
+    opt = torch.optim.Adam(net.parameters(), lr=0.01)
+    for _ in range(epochs):
+        opt.zero_grad()
+        ((y - net(x)) ** 2).sum(1).mean().backward()
+        opt.step()
+    off, code = task.offgrid, task.input_code
+    snapped = code.level_to_value(code.value_to_level(off.positions).round())
+    rounded = Examples(off.positions, off.angles, task.encode_positions(snapped), off.targets)
+    grid = evaluate(net, task.space.examples, task)["position_error_mm"]
+    frac = evaluate(net, off, task)["position_error_mm"]
+    near = evaluate(net, rounded, task)["position_error_mm"]
+    print(f"interpolation (30-61-24 trained on the whole grid, Adam, {epochs} epochs): grid {grid:.1f} mm; "
+          f"{len(off)} off-grid targets {frac:.1f} mm with the fractional thermometer unit, "
+          f"{near:.1f} mm rounded to the nearest grid point")
 
 
 if __name__ == "__main__":
