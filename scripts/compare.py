@@ -1,7 +1,7 @@
 """Compare self-teaching with its baselines over seeds: one multirun, then a Markdown report and a figure.
 
 Usage:
-  python scripts/compare.py                      # every method x 5 seeds (about 25 min on 2 cores)
+  python scripts/compare.py                      # every method x 5 seeds, 60 s each (13.5 min on 2 shared cores)
   python scripts/compare.py --quick              # smoke-sized, 2 seeds, about a minute
   python scripts/compare.py --from <sweep dir>   # only rebuild report.md / comparison.png
   python scripts/compare.py --seeds 3 --methods rvm1,rvm1_random stopping.max_seconds=285

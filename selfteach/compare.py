@@ -27,8 +27,8 @@ from .sweeps import find_runs
 
 __all__ = [
     "METHODS", "DEFAULT_SEEDS", "DEFAULT_BUDGET", "QUICK_BUDGET", "G_LEVELS", "ERROR_LEVELS_MM",
-    "MethodRun", "Comparison", "sweep_command", "load_comparison", "first_reached", "method_table",
-    "threshold_table", "write_report",
+    "MethodRun", "Comparison", "sweep_command", "load_comparison", "first_reached", "value_at", "method_table",
+    "threshold_table", "at_budget_table", "add_coverage", "write_report",
 ]
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -299,6 +299,9 @@ def threshold_rows(comparison: Comparison, budget: str = "search/labelled", g_le
         for e in error_levels:
             row[f"error ≤ {e:g} mm"] = [first_reached(r.history, "grid/position_error_mm", e, below=True, budget=budget)
                                         for r in runs]
+        # The first development stage: until it, the net has its h0 units (the RV-M1 run: one).
+        row["first growth"] = [first_reached(r.history, "net/hidden", r.history[0]["net/hidden"] + 1, budget=budget)
+                               if r.history else None for r in runs]
         if coverage is not None and any("train/coverage" in (r.history or [{}])[-1] for r in runs):
             row[f"covered ≥ {coverage:g}"] = [first_reached(r.history, "train/coverage", coverage, budget=budget)
                                               for r in runs]
@@ -323,6 +326,44 @@ def threshold_table(comparison: Comparison, budget: str = "search/labelled", g_l
     return "\n".join(lines)
 
 
+def value_at(history: Sequence[Mapping], key: str, budget_value: float, budget: str = "search/labelled") -> float | None:
+    """``key`` at the last step whose ``budget`` was <= ``budget_value``; None if the run never spent that much
+    (its last record is below it, unless it stopped because it reached its target G: then its last
+    value holds) or had not started (its first record is above it)."""
+    best = None
+    for record in history:
+        spent = record.get(budget)
+        if spent is None:
+            continue
+        if spent <= budget_value:
+            best = record.get(key)
+    if not history or (history[-1].get(budget, -math.inf) < budget_value
+                       and history[-1].get("stop_reason") != "target_g"):
+        return None
+    return None if best is None else float(best)
+
+
+BUDGETS_LABELLED: tuple[int, ...] = (100, 200, 300)
+
+
+def at_budget_table(comparison: Comparison, budgets: Sequence[float] = BUDGETS_LABELLED) -> str:
+    """Markdown: G and grid position error (mean ± std) of each method once it had labelled ``budgets`` examples.
+
+    A method that labels the whole grid up front has every budget below its grid size marked "–": it
+    cannot be stopped there. "(k/n)": only k of n seeds got that far.
+    """
+    head = [f"{k} at {b:g} labelled" for b in budgets for k in ("G", "error (mm)")]
+    lines = ["| method | " + " | ".join(head) + " |", "|---|" + "---:|" * len(head)]
+    for method, runs in comparison.runs.items():
+        cells = []
+        for b in budgets:
+            for key, kind in (("grid/G", "3"), ("grid/position_error_mm", "g")):
+                values = [value_at(r.history, key, b) for r in runs]
+                cells.append(_reached_cell(values, kind).replace("not reached", "–"))
+        lines.append(f"| `{method}` | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
 # -------------------------------------------------------------------------------------- report
 def write_report(root: str | Path, title: str = "", command: str | None = None, sweep_seconds: float | None = None,
                  figure: bool = True, coverage: bool = True) -> Path:
@@ -335,6 +376,10 @@ def write_report(root: str | Path, title: str = "", command: str | None = None, 
     comparison = load_comparison(root)
     if not comparison.runs:
         raise FileNotFoundError(f"no finished run (summary.json + config.yaml) under {root}")
+    saved = root / "comparison.json"
+    if saved.is_file() and command is None and sweep_seconds is None:  # a rebuild keeps how the sweep was made
+        old = json.loads(saved.read_text())
+        command, sweep_seconds = old.get("command"), old.get("sweep_seconds")
     if coverage:
         add_coverage(comparison)
     parts = [f"# {title or 'Self-teaching against its baselines'}", ""]
@@ -348,6 +393,8 @@ def write_report(root: str | Path, title: str = "", command: str | None = None, 
     parts += ["", "## Final values (mean ± std over seeds)", "", method_table(comparison), "",
               "## Examples labelled to first reach a level (mean ± std over the seeds that reached it)", "",
               threshold_table(comparison, "search/labelled"), "",
+              "## G and grid position error at equal numbers of examples labelled", "",
+              at_budget_table(comparison), "",
               "## Weight modifications T to first reach a level", "",
               threshold_table(comparison, "net/weight_updates"), ""]
     if comparison.incomplete:
@@ -365,6 +412,7 @@ def write_report(root: str | Path, title: str = "", command: str | None = None, 
         "labelled_to_reach": threshold_rows(comparison, "search/labelled"),
         "T_to_reach": threshold_rows(comparison, "net/weight_updates"),
         "sweep_seconds": sweep_seconds,
+        "command": command,
     }, indent=1, default=str))
     path = root / "report.md"
     path.write_text("\n".join(parts))

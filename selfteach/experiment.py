@@ -33,6 +33,7 @@ def hparams_of(s: ExperimentSettings) -> dict:
         "growth_tolerance": s.development.tolerance,
         "mu": s.creation.mu,
         "offspring": s.creation.offspring,
+        "brood": s.creation.brood,
         "schedule": s.creation.schedule,
         "source": s.creation.source,
         "optimizer": s.adaptation.optimizer,

@@ -88,15 +88,17 @@ def growth_figure(history: Sequence[Mapping], title: str = "") -> Figure:
     axes = fig.subplots(2, 3, sharex="row")
     for row, (x, xlabel) in enumerate(((s, "selection step s"), (size, "training-set size |D|"))):
         a_h, a_t, a_g = axes[row]
-        a_h.step(x, h, where="post", color="tab:blue", lw=2)
+        # |D| never changes in passive learning: its column of points needs markers to be seen.
+        mark = {"marker": "o", "ms": 3} if np.nanmax(x) == np.nanmin(x) else {}
+        a_h.step(x, h, where="post", color="tab:blue", lw=2, **mark)
         a_h.plot(x[grew], h[grew], "o", color="tab:blue", ms=4, label=f"{len(grew)} development stages")
         a_h.set_ylabel("hidden units h")
         a_h.legend(loc="upper left", fontsize=9)
-        a_t.plot(x, T, color="tab:red", lw=2)
+        a_t.plot(x, T, color="tab:red", lw=2, **mark)
         if np.nanmax(T) > 0:
             a_t.set_yscale("log")
         a_t.set_ylabel("weight modifications T")
-        a_g.plot(x, G, color="tab:green", lw=2, label="grid")
+        a_g.plot(x, G, color="tab:green", lw=2, label="grid", **mark)
         a_g.plot(x, G_off, color="tab:green", lw=1, ls="--", label="off-grid targets")
         a_g.set_ylim(0, 1)
         a_g.set_ylabel("generalization G")
@@ -241,9 +243,10 @@ def joint_space_figure(train_angles, train_generation, joint_names: Sequence[str
 
 
 # ------------------------------------------------------------------------------------- comparison
-def curve_on_grid(x: np.ndarray, y: np.ndarray, grid: np.ndarray) -> np.ndarray:
+def curve_on_grid(x: np.ndarray, y: np.ndarray, grid: np.ndarray, hold_last: bool = False) -> np.ndarray:
     """The value a run had at each budget in ``grid``: y of its last record with x <= budget (NaN before
-    its first record and past its last one, so a finished run does not stretch to budgets it never spent)."""
+    its first record and, unless ``hold_last``, past its last one, so a run cut off by its budget does not
+    stretch to budgets it never spent; a run that stopped because it reached its target holds its value)."""
     x = np.asarray(x, dtype=float)
     y = np.asarray(y, dtype=float)
     keep = np.isfinite(x) & np.isfinite(y)
@@ -254,7 +257,7 @@ def curve_on_grid(x: np.ndarray, y: np.ndarray, grid: np.ndarray) -> np.ndarray:
     order = np.argsort(x, kind="stable")
     x, y = x[order], y[order]
     idx = np.searchsorted(x, grid, side="right") - 1
-    inside = (idx >= 0) & (grid <= x[-1])
+    inside = (idx >= 0) & ((grid <= x[-1]) | hold_last)
     out[inside] = y[idx[inside]]
     return out
 
@@ -272,7 +275,9 @@ def comparison_figure(runs: Mapping[str, Sequence[Sequence[Mapping]]], title: st
     """G and mean position error against examples labelled and against T, for every method.
 
     ``runs`` maps a method's name to its runs' histories (one per seed). Each curve is the mean over
-    seeds of what a run had reached at that budget, with a band from the lowest to the highest seed.
+    seeds of what a run had reached at that budget, with a band from the lowest to the highest seed;
+    a run that stopped at its target G keeps its last value, one cut off by a budget drops out, and
+    the curve ends where fewer than half the seeds are left.
     A method whose label count never changes (passive learning and selection from a labelled pool:
     the whole grid is labelled up front) is a vertical line at that count, from its first to its last
     value, with the last one marked ± its std over seeds. ``thresholds`` (y key -> values) draws
@@ -305,7 +310,8 @@ def comparison_figure(runs: Mapping[str, Sequence[Sequence[Mapping]]], title: st
                                 ms=7, capsize=4, label=label + ": all labelled up front")
                     continue
                 grid = _budget_grid(xs, xlog)
-                values = np.stack([curve_on_grid(x, y, grid) for x, y in zip(xs, ys)])
+                done = [h[-1].get("stop_reason") == "target_g" for h in histories]
+                values = np.stack([curve_on_grid(x, y, grid, d) for x, y, d in zip(xs, ys, done)])
                 count = np.isfinite(values).sum(axis=0)
                 shown = count >= max(1, math.ceil(len(histories) / 2))  # at least half the seeds
                 with np.errstate(all="ignore"):

@@ -165,3 +165,14 @@ def test_compare_script_rebuilds_a_report_from_a_sweep_dir(tiny_sweep):
 def test_report_of_an_empty_dir_fails(tmp_path):
     with pytest.raises(FileNotFoundError, match="no finished run"):
         compare.write_report(tmp_path)
+
+
+def test_value_at_reads_the_value_at_a_label_budget():
+    history = [{"search/labelled": 1, "grid/G": 0.1}, {"search/labelled": 6, "grid/G": 0.3},
+               {"search/labelled": 11, "grid/G": 0.5, "stop_reason": None}]
+    assert compare.value_at(history, "grid/G", 6) == 0.3
+    assert compare.value_at(history, "grid/G", 10) == 0.3
+    assert compare.value_at(history, "grid/G", 0) is None  # before its first record
+    assert compare.value_at(history, "grid/G", 12) is None  # it never spent that much
+    history[-1]["stop_reason"] = "target_g"  # done early: its last value holds
+    assert compare.value_at(history, "grid/G", 50) == 0.5

@@ -133,3 +133,8 @@ def test_a_run_writes_its_figures_when_asked(tmp_path, figures):
         events.Reload()
         assert {"figures/fig8_growth", "figures/fig9_workspace", "figures/fig10_joint_space"} <= set(
             events.Tags()["images"])
+
+
+def test_curve_on_grid_holds_a_finished_run():
+    got = curve_on_grid(np.array([1.0, 2.0]), np.array([0.5, 0.9]), np.array([2.0, 9.0]), hold_last=True)
+    np.testing.assert_allclose(got, [0.9, 0.9])
