@@ -2,7 +2,8 @@
 #   make train   -- runs the main job (the rvm1 experiment)
 #   make test    -- runs the tests
 # Both create .venv, install the CPU build of torch first (a plain `pip install torch` pulls a
-# multi-GB CUDA build), then the package with its test extras.
+# multi-GB CUDA build), then the package with its test extras. `make test` also installs the
+# cluster launchers (submitit, ray: about 360 MB) so that the tests compose and run every launcher.
 PYTHON ?= python3
 VENV ?= .venv
 PY := $(VENV)/bin/python
@@ -17,9 +18,13 @@ $(VENV)/.installed: pyproject.toml
 	$(PY) -m pip install --quiet -e ".[dev]"
 	touch $@
 
+$(VENV)/.installed-cluster: $(VENV)/.installed
+	$(PY) -m pip install --quiet -e ".[dev,cluster]"
+	touch $@
+
 install: $(VENV)/.installed
 
-test: install
+test: $(VENV)/.installed-cluster
 	$(PY) -m pytest -q $(ARGS)
 
 test-fast: install
@@ -27,6 +32,9 @@ test-fast: install
 
 train: install
 	$(PY) scripts/train.py +experiment=rvm1 $(ARGS)
+
+bench: install
+	$(PY) scripts/bench.py $(ARGS)
 
 clean:
 	rm -rf $(VENV) outputs multirun
