@@ -214,7 +214,7 @@ class SelfTeacher:
 
     def run(self, callback: Callable[[dict], None] | None = None) -> dict:
         """Run selection steps until a stopping rule holds; ``callback`` receives each step's metrics."""
-        self._start = time.perf_counter() - 0.0
+        self._start = time.perf_counter()  # time between construction and run() is not the run's
         try:
             while self.stop_reason is None:
                 record = self.run_step()
