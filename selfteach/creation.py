@@ -9,6 +9,7 @@ from torch import Tensor
 
 from .genetics import (breeder_mutation, class_balanced_reproductivity, flip_bits, reproductivity, rows_in,
                        sample_parents, two_point_crossover, unique_rows)
+from .selection import farthest_first
 from .task import Examples, IKTask
 
 __all__ = ["Creation", "CreationCounts", "SCHEDULES", "REPRODUCTIVITIES", "most_novel"]
@@ -48,13 +49,7 @@ def most_novel(candidates: Tensor, known: Tensor, k: int, low: Tensor, high: Ten
     if known.shape[0]:
         ref = (known.to(torch.float64) - low.to(torch.float64)) / scale
         nearest = torch.cdist(cand, ref).min(dim=1).values
-    chosen: list[int] = []
-    for _ in range(k):
-        i = int(torch.argmax(nearest))
-        chosen.append(i)
-        nearest = torch.minimum(nearest, (cand - cand[i]).norm(dim=1))
-        nearest[chosen] = -1.0
-    return torch.tensor(chosen, dtype=torch.long)
+    return farthest_first(nearest, lambda i: (cand - cand[i]).norm(dim=1), k)
 
 
 class Creation:
@@ -128,8 +123,7 @@ class Creation:
             positions, inputs = positions[keep], inputs[keep]
         counts.queries = positions.shape[0]
         if counts.queries == 0:
-            return Examples(*(t[:0] for t in (train.positions, train.angles, train.inputs, train.targets))), \
-                inputs, counts
+            return train.empty(), inputs, counts
         examples, reachable = self.task.label(positions)
         counts.unreachable = int((~reachable).sum())
         counts.labelled = len(examples)

@@ -8,7 +8,6 @@ from dataclasses import asdict
 from typing import Callable
 
 import torch
-from torch import Tensor
 
 from .adaptation import Adaptation, NonFiniteLossError
 from .creation import SCHEDULES, Creation, CreationCounts
@@ -26,14 +25,6 @@ SOURCES = ("genetic", "pool")
 STOP_REASONS = ("target_g", "max_queries", "max_steps", "max_seconds", "exhausted", "interrupted", "non_finite")
 # The stopping rules of StoppingSettings: a run they stopped may be resumed with a larger budget.
 BUDGETS = ("target_g", "max_queries", "max_steps", "max_seconds")
-
-
-def _empty_like(ex: Examples) -> Examples:
-    return ex.take(torch.zeros(0, dtype=torch.long))
-
-
-def _cat(a: Examples, b: Examples) -> Examples:
-    return Examples(*(torch.cat([getattr(a, f), getattr(b, f)]) for f in ("positions", "angles", "inputs", "targets")))
 
 
 class SelfTeacher:
@@ -94,7 +85,7 @@ class SelfTeacher:
             self.counts.queries = self.task.space.num_points
             self.counts.labelled = self.task.space.num_reachable
             self.counts.unreachable = self.task.space.num_points - self.task.space.num_reachable
-            self.candidates = _empty_like(space)
+            self.candidates = space.empty()
             self.candidate_generation = torch.zeros(0, dtype=torch.long)
             self.rejected = space.inputs[:0]
             return
@@ -110,7 +101,7 @@ class SelfTeacher:
                 self.counts.labelled = self.task.space.num_reachable
                 self.counts.unreachable = self.task.space.num_points - self.task.space.num_reachable
         else:
-            self.candidates = _empty_like(space)
+            self.candidates = space.empty()
         self.candidate_generation = torch.zeros(len(self.candidates), dtype=torch.long)
         self.rejected = space.inputs[:0]
 
@@ -124,14 +115,15 @@ class SelfTeacher:
         lam = self.selection.lam
         rounds = 0
         every = self.schedule == "every_step"
+        # Neither w nor D changes during creation, so the parents' criticality is computed once.
+        scores = criticality(self.network, self.train.inputs, self.train.targets)
         while (len(self.candidates) < lam or (every and rounds == 0)) and rounds < self.creation.max_rounds:
             if self.counts.queries >= self.stopping.max_queries:
                 break
-            scores = criticality(self.network, self.train.inputs, self.train.targets)
             known = torch.cat([self.train.inputs, self.candidates.inputs, self.rejected])
             new, rejected, counts = self.creation.round(self.train, scores, known, self.generator)
             self.counts.add(counts)
-            self.candidates = _cat(self.candidates, new)
+            self.candidates = Examples.cat([self.candidates, new])
             self.candidate_generation = torch.cat(
                 [self.candidate_generation, torch.full((len(new),), self.step, dtype=torch.long)])
             self.rejected = torch.cat([self.rejected, rejected])
@@ -147,7 +139,7 @@ class SelfTeacher:
             self.counts.labelled += len(chosen)
         keep = torch.ones(len(self.candidates), dtype=torch.bool)
         keep[chosen] = False
-        self.train = _cat(self.train, self.candidates.take(chosen))
+        self.train = Examples.cat([self.train, self.candidates.take(chosen)])
         self.train_generation = torch.cat(
             [self.train_generation, torch.full((len(chosen),), self.step, dtype=torch.long)])
         self.candidates = self.candidates.take(keep.nonzero().flatten())
@@ -290,9 +282,9 @@ class SelfTeacher:
         return {
             "network": self.network.state(),
             "optimizer": self.optimizer.state_dict(),
-            "train": asdict_examples(self.train),
+            "train": self.train.as_dict(),
             "train_generation": self.train_generation,
-            "candidates": asdict_examples(self.candidates),
+            "candidates": self.candidates.as_dict(),
             "candidate_generation": self.candidate_generation,
             "rejected": self.rejected,
             "counts": asdict(self.counts),
@@ -330,7 +322,3 @@ class SelfTeacher:
         self.stop_reason = state["stop_reason"]
         self.message = state.get("message")
         self.generator.set_state(state["generator"])
-
-
-def asdict_examples(ex: Examples) -> dict[str, Tensor]:
-    return {"positions": ex.positions, "angles": ex.angles, "inputs": ex.inputs, "targets": ex.targets}

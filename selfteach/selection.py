@@ -5,7 +5,8 @@ from __future__ import annotations
 import torch
 from torch import Tensor
 
-__all__ = ["criticality", "select_most_critical", "select_random", "greedy_sampling", "Selection", "STRATEGIES"]
+__all__ = ["criticality", "select_most_critical", "select_random", "greedy_sampling", "farthest_first", "Selection",
+           "STRATEGIES"]
 
 STRATEGIES = ("criticality", "random", "igs")
 
@@ -44,12 +45,22 @@ def greedy_sampling(cand_inputs: Tensor, cand_predictions: Tensor, train_inputs:
     dx = torch.cdist(cand_inputs, train_inputs)
     dy = torch.cdist(cand_predictions, train_targets)
     score = (dx * dy).min(dim=1).values
-    chosen = []
-    for _ in range(lam):
+
+    def distance_to(i: int) -> Tensor:
+        return (torch.cdist(cand_inputs, cand_inputs[i:i + 1]) * torch.cdist(cand_predictions, cand_predictions[i:i + 1]))[:, 0]
+
+    return farthest_first(score, distance_to, lam)
+
+
+def farthest_first(score: Tensor, distance_to, k: int) -> Tensor:
+    """Greedy max-min picks: each takes the highest score (ties: the earlier one), then every score
+    becomes the smaller of itself and its distance to the pick, ``distance_to(i)`` (N,)."""
+    score = score.clone()
+    chosen: list[int] = []
+    for _ in range(min(int(k), score.shape[0])):
         i = int(torch.argmax(score))
         chosen.append(i)
-        new = (torch.cdist(cand_inputs, cand_inputs[i:i + 1]) * torch.cdist(cand_predictions, cand_predictions[i:i + 1]))[:, 0]
-        score = torch.minimum(score, new)
+        score = torch.minimum(score, distance_to(i))
         score[chosen] = -1.0
     return torch.tensor(chosen, dtype=torch.long)
 

@@ -26,6 +26,9 @@ def resolve_path(path: str | Path) -> Path:
     return candidate if candidate.exists() else path
 
 
+EXAMPLE_FIELDS = ("positions", "angles", "inputs", "targets")
+
+
 @dataclass
 class Examples:
     """A batch of labelled examples: positions and angles, and their unit codes."""
@@ -40,6 +43,18 @@ class Examples:
 
     def take(self, index: Tensor) -> "Examples":
         return Examples(self.positions[index], self.angles[index], self.inputs[index], self.targets[index])
+
+    def empty(self) -> "Examples":
+        """No examples, with this batch's dtypes and widths."""
+        return self.take(torch.zeros(0, dtype=torch.long))
+
+    @staticmethod
+    def cat(parts: "list[Examples]") -> "Examples":
+        """One batch of the given batches, in order."""
+        return Examples(*(torch.cat([getattr(p, f) for p in parts]) for f in EXAMPLE_FIELDS))
+
+    def as_dict(self) -> dict[str, Tensor]:
+        return {f: getattr(self, f) for f in EXAMPLE_FIELDS}
 
 
 @dataclass
@@ -145,6 +160,5 @@ class IKTask:
             have += len(ex)
         if n and have == 0:
             raise ValueError(f"no reachable target found in the workspace box {low.tolist()}..{high.tolist()}")
-        cat = Examples(*(torch.cat([getattr(p, f) for p in parts]) for f in ("positions", "angles", "inputs", "targets"))) \
-            if parts else self.space.examples.take(torch.zeros(0, dtype=torch.long))
+        cat = Examples.cat(parts) if parts else self.space.examples.empty()
         return cat.take(torch.arange(min(n, len(cat))))
