@@ -1,10 +1,10 @@
 """Compare self-teaching with its baselines over seeds: one multirun, then a Markdown report and a figure.
 
 Usage:
-  python scripts/compare.py                      # every method x 5 seeds, 60 s each (13.5 min on 2 shared cores)
+  python scripts/compare.py                      # every method x 5 seeds, to 251 labels each
   python scripts/compare.py --quick              # smoke-sized, 2 seeds, about a minute
   python scripts/compare.py --from <sweep dir>   # only rebuild report.md / comparison.png
-  python scripts/compare.py --seeds 3 --methods rvm1,rvm1_random stopping.max_seconds=285
+  python scripts/compare.py --seeds 3 --methods rvm1,rvm1_random stopping.max_labels=101
 Extra key=value arguments go to every run (after the budget, so they win).
 """
 
@@ -33,12 +33,14 @@ def main() -> int:
         print(f"wrote {compare.write_report(args.source, command=None)}")
         return 0
     seeds = range(args.seeds or (compare.QUICK_SEEDS if args.quick else compare.DEFAULT_SEEDS))
-    budget = compare.QUICK_BUDGET if args.quick else compare.DEFAULT_BUDGET
     sweep_dir = Path(args.sweep_dir or f"multirun/compare{'_quick' if args.quick else ''}/{datetime.now():%Y-%m-%d_%H-%M-%S}")
-    cmd = compare.sweep_command(sweep_dir.resolve(), args.methods.split(","), seeds, [*budget, *args.overrides], args.jobs)
-    print(" ".join(shlex.quote(c) for c in cmd), flush=True)
+    commands = compare.sweep_commands(sweep_dir.resolve(), args.methods.split(","), seeds, args.overrides, args.jobs,
+                                      quick=args.quick)
     start = time.perf_counter()
-    rc = subprocess.run(cmd, cwd=compare.ROOT).returncode
+    rc = 0
+    for cmd in commands:
+        print(" ".join(shlex.quote(c) for c in cmd), flush=True)
+        rc = subprocess.run(cmd, cwd=compare.ROOT).returncode or rc
     seconds = time.perf_counter() - start
     if rc != 0:
         print(f"compare: the sweep failed (exit {rc}); a report of the runs that finished follows", file=sys.stderr)

@@ -1,4 +1,4 @@
-"""Adaptation: backpropagation with momentum on the training set (eq. 6, 8)."""
+"""Adaptation: training the network on D (eq. 6, 8), by momentum SGD (the paper), Adam or L-BFGS."""
 
 from __future__ import annotations
 
@@ -8,12 +8,32 @@ from dataclasses import dataclass, field
 import torch
 from torch import Tensor
 
+from .backprop import FlatMLP
 from .development import Development
 from .network import GrowingMLP
 
-__all__ = ["Adaptation", "AdaptationResult", "NonFiniteLossError", "OPTIMIZERS"]
+__all__ = ["Adaptation", "AdaptationResult", "NonFiniteLossError", "OPTIMIZERS", "NoOptimizerState"]
 
-OPTIMIZERS = ("sgd", "adam")
+OPTIMIZERS = ("sgd", "adam", "lbfgs")
+
+
+class NoOptimizerState:
+    """What the learner holds for an optimiser that keeps nothing between adaptation phases (L-BFGS).
+
+    L-BFGS starts every phase with an empty curvature history (D has changed since the last one),
+    warm-started from the weights alone, so there is nothing to carry, checkpoint or pad on growth.
+    """
+
+    param_groups: list = []
+    state: dict = {}
+
+    def state_dict(self) -> dict:
+        return {}
+
+    def load_state_dict(self, state: dict) -> None:
+        if state:
+            raise ValueError("an L-BFGS learner keeps no optimizer state, but the checkpoint holds some: "
+                             "it was written by another adaptation.optimizer")
 
 
 class NonFiniteLossError(FloatingPointError):
@@ -31,6 +51,8 @@ class AdaptationResult:
     max_unit_error: float = math.nan
     reached: bool = False  # every unit of every example within the desired precision
     grown: list = field(default_factory=list)  # (epoch, hidden sizes after growth) per development stage
+    iterations: int = 0  # L-BFGS iterations (epochs counts its function evaluations, each a full pass)
+    converged: bool = False  # L-BFGS: the objective stopped falling (relative criterion, see Adaptation)
 
 
 class Adaptation:
@@ -45,7 +67,8 @@ class Adaptation:
 
     def __init__(self, learning_rate: float = 2.0, momentum: float = 0.9, batch_size: int = 0,
                  precision: float = 0.1, max_epochs: int = 2000, generator: torch.Generator | None = None,
-                 optimizer: str = "sgd") -> None:
+                 optimizer: str = "sgd", weight_decay: float = 0.0, rtol: float = 1e-4, check_every: int = 25,
+                 history_size: int = 20, stop_at_precision: bool = True, atol: float = 1e-4) -> None:
         if optimizer not in OPTIMIZERS:
             raise ValueError(f"adaptation.optimizer must be one of {OPTIMIZERS}, got '{optimizer}'")
         if not (learning_rate > 0 and math.isfinite(learning_rate)):
@@ -58,6 +81,22 @@ class Adaptation:
             raise ValueError(f"adaptation.precision must be in (0, 1), got {precision}")
         if max_epochs < 1:
             raise ValueError(f"adaptation.max_epochs must be >= 1, got {max_epochs}")
+        if not (weight_decay >= 0 and math.isfinite(weight_decay)):
+            raise ValueError(f"adaptation.weight_decay (α) must be >= 0, got {weight_decay}")
+        if not (rtol > 0 and math.isfinite(rtol)):
+            raise ValueError(f"adaptation.rtol must be > 0, got {rtol}")
+        if check_every < 1:
+            raise ValueError(f"adaptation.check_every must be >= 1 iteration, got {check_every}")
+        if history_size < 1:
+            raise ValueError(f"adaptation.history_size must be >= 1, got {history_size}")
+        if not (atol >= 0 and math.isfinite(atol)):
+            raise ValueError(f"adaptation.atol must be >= 0, got {atol}")
+        self.atol = float(atol)
+        self.weight_decay = float(weight_decay)
+        self.rtol = float(rtol)
+        self.check_every = int(check_every)
+        self.history_size = int(history_size)
+        self.stop_at_precision = bool(stop_at_precision)
         self.learning_rate = float(learning_rate)
         self.momentum = float(momentum)
         self.batch_size = int(batch_size)
@@ -66,8 +105,11 @@ class Adaptation:
         self.generator = generator
         self.optimizer = optimizer
 
-    def make_optimizer(self, network: GrowingMLP) -> torch.optim.Optimizer:
-        """SGD with momentum is eq. 8; Adam (β1 = η) is offered beyond the paper: it fits far faster."""
+    def make_optimizer(self, network: GrowingMLP) -> torch.optim.Optimizer | NoOptimizerState:
+        """SGD with momentum is eq. 8; Adam (β1 = η) is offered beyond the paper: it fits far faster.
+        L-BFGS keeps nothing between phases (:class:`NoOptimizerState`)."""
+        if self.optimizer == "lbfgs":
+            return NoOptimizerState()
         if self.optimizer == "adam":
             return torch.optim.Adam(network.parameters(), lr=self.learning_rate, betas=(self.momentum, 0.999))
         return torch.optim.SGD(network.parameters(), lr=self.learning_rate, momentum=self.momentum)
@@ -78,6 +120,8 @@ class Adaptation:
         n = inputs.shape[0]
         if n == 0:
             raise ValueError("adaptation needs at least one training example")
+        if self.optimizer == "lbfgs":
+            return self._train_lbfgs(network, inputs, targets, development, max_epochs)
         result = AdaptationResult()
         if development is not None:
             development.reset()
@@ -131,4 +175,85 @@ class Adaptation:
             result.epochs += 1
             result.presentations += n
             result.weight_updates += n * network.num_weights
+        return result
+
+    # --------------------------------------------------------------------------------- L-BFGS
+    def _train_lbfgs(self, network: GrowingMLP, inputs: Tensor, targets: Tensor, development: Development | None,
+                     max_epochs: int | None) -> AdaptationResult:
+        """Full-batch L-BFGS with a strong-Wolfe line search, run until the phase is done.
+
+        The objective is eq. 6 summed over D plus α‖W‖² (``weight_decay``), its gradient the
+        hand-written pass of :class:`FlatMLP` (no autograd). Every ``check_every`` iterations the
+        phase ends when
+
+        - every output unit of every example is within ``precision`` (``reached``; only with
+          ``stop_at_precision``, the paper's rule), or
+        - the objective fell by less than ``rtol`` of itself over those iterations, the root mean
+          square unit error is at most ``atol`` (D is fitted exactly: without weight decay the
+          objective then keeps halving forever), or L-BFGS found no descent any more (``converged``), or
+        - ``max_epochs`` L-BFGS iterations were spent.
+
+        Growth follows convergence (eq. 9 read for a converged optimiser, docs/METHOD.md §5.1): a
+        phase that converged with some unit still farther than ``precision`` from its target asks
+        ``development.after_convergence`` whether to add ν units; if so the net grows and the phase
+        goes on with a fresh L-BFGS history. T counts weights × patterns for every function
+        evaluation, line-search evaluations included, the same unit as an SGD epoch.
+        """
+        result = AdaptationResult()
+        if development is not None:
+            development.reset()
+        budget = self.max_epochs if max_epochs is None else max_epochs
+        n = inputs.shape[0]
+        targets = targets.to(network.dtype)
+        iterations = 0
+        while True:  # one sub-phase per network size
+            flat = FlatMLP(network, inputs, targets, self.weight_decay)
+            theta = flat.theta
+            theta.grad = flat.grad  # LBFGS reads the gradient from .grad; loss_and_grad writes it there
+            opt = torch.optim.LBFGS([theta], lr=1.0, max_iter=self.check_every, history_size=self.history_size,
+                                    line_search_fn="strong_wolfe", tolerance_grad=1e-12, tolerance_change=1e-14)
+            previous, worst, rms = flat.objective()
+            converged = reached = False
+            while True:
+                if not math.isfinite(previous):
+                    raise NonFiniteLossError(
+                        f"the training error became {previous} in an L-BFGS phase (weight decay "
+                        f"α={self.weight_decay}); the weights are unusable")
+                if worst <= self.precision and self.stop_at_precision:
+                    reached = True
+                    break
+                if iterations >= budget:
+                    break
+                chunk = min(self.check_every, budget - iterations)
+                group = opt.param_groups[0]
+                group["max_iter"], group["max_eval"] = chunk, 10 * chunk
+                before = int(opt.state[theta].get("n_iter", 0)) if theta in opt.state else 0
+                opt.step(flat.loss_and_grad)
+                done = int(opt.state[theta]["n_iter"]) - before
+                iterations += done
+                current, worst, rms = flat.objective()  # at the accepted θ (a line search may end elsewhere)
+                if math.isfinite(current) and (done < chunk or previous - current <= self.rtol * abs(previous)
+                                               or rms <= self.atol):
+                    converged = True
+                    previous = current
+                    break
+                previous = current
+            flat.write_back()
+            result.epochs += flat.evaluations
+            result.presentations += flat.evaluations * n
+            result.weight_updates += flat.evaluations * n * flat.num_weights
+            result.iterations = iterations
+            result.max_unit_error = worst
+            result.reached = reached or worst <= self.precision
+            result.converged = converged
+            if not converged or result.reached or development is None:
+                break
+            if not development.after_convergence(previous, network, len(result.grown)):
+                break
+            if network.grow(development.nu, development.layer) == 0:
+                break
+            result.grown.append((iterations, network.hidden_sizes))
+        with torch.no_grad():
+            out = network(inputs)
+            result.error = float(((targets - out) ** 2).sum())
         return result

@@ -13,7 +13,7 @@ from .selection import Selection
 from .settings import ExperimentSettings
 from .task import IKTask
 
-__all__ = ["seed_everything", "build_task", "build_learner"]
+__all__ = ["seed_everything", "build_task", "build_learner", "DTYPES", "network_dtype"]
 
 
 def seed_everything(seed: int, threads: int | None = 1) -> torch.Generator:
@@ -24,8 +24,19 @@ def seed_everything(seed: int, threads: int | None = 1) -> torch.Generator:
     return torch.Generator().manual_seed(seed)
 
 
+DTYPES = {"float32": torch.float32, "float64": torch.float64}
+
+
+def network_dtype(settings: ExperimentSettings) -> torch.dtype:
+    """``network.dtype``; ``auto`` is float64 for L-BFGS (its line search stalls in float32), else float32."""
+    name = settings.network.dtype
+    if name == "auto":
+        name = "float64" if settings.adaptation.optimizer == "lbfgs" else "float32"
+    return DTYPES[name]
+
+
 def build_task(settings: ExperimentSettings) -> IKTask:
-    return IKTask.from_settings(settings.task)
+    return IKTask.from_settings(settings.task, dtype=network_dtype(settings))
 
 
 def build_learner(settings: ExperimentSettings, task: IKTask | None = None,
@@ -39,12 +50,16 @@ def build_learner(settings: ExperimentSettings, task: IKTask | None = None,
     n = settings.network
     network = GrowingMLP(task.num_inputs, task.num_outputs, hidden=list(n.hidden), max_hidden=n.max_hidden,
                          init_scale=n.init_scale, new_unit_scale=n.new_unit_scale,
-                         function_preserving=n.function_preserving, generator=generator)
+                         function_preserving=n.function_preserving, generator=generator,
+                         dtype=network_dtype(settings), output_activation=n.output_activation)
     a = settings.adaptation
     adaptation = Adaptation(a.learning_rate, a.momentum, a.batch_size, a.precision, a.max_epochs, generator,
-                            a.optimizer)
+                            a.optimizer, weight_decay=a.weight_decay, rtol=a.rtol, check_every=a.check_every,
+                            history_size=a.history_size, stop_at_precision=a.stop_at_precision,
+                            atol=a.atol)
     d = settings.development
-    development = Development(d.nu, d.interval, d.tolerance, d.enabled, d.layer, d.max_stages_per_step)
+    development = Development(d.nu, d.interval, d.tolerance, d.enabled, d.layer, d.max_stages_per_step,
+                              criterion=d.criterion, min_gain=d.min_gain)
     selection = Selection(settings.selection.lam, settings.selection.strategy)
     c = settings.creation
     creation = Creation(task, c.mu, c.offspring, c.reproductivity, c.max_rounds, brood=c.brood)

@@ -28,7 +28,8 @@ from .sweeps import find_runs
 __all__ = [
     "METHODS", "DEFAULT_SEEDS", "DEFAULT_BUDGET", "QUICK_BUDGET", "G_LEVELS", "ERROR_LEVELS_MM",
     "MethodRun", "Comparison", "sweep_command", "load_comparison", "first_reached", "value_at", "method_table",
-    "threshold_table", "at_budget_table", "add_coverage", "write_report",
+    "threshold_table", "at_budget_table", "at_budget_rows", "add_coverage", "write_report", "sweep_commands",
+    "learning_curve_figure", "LABEL_BUDGETS", "UP_FRONT",
 ]
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -45,9 +46,19 @@ DESCRIPTIONS = {
     "rvm1_passive": "conventional backprop on the whole grid, fixed h",
 }
 DEFAULT_SEEDS = 5
-# The default comparison must finish within 30 minutes on two shared cores: 30 runs, two at a time,
-# each about 15 s of set-up (labelling the grid) plus this much learning time.
-DEFAULT_BUDGET: tuple[str, ...] = ("stopping.max_seconds=60",)
+# Label budgets at which the report compares the methods (the issue tracker's peers were measured there).
+LABEL_BUDGETS: tuple[int, ...] = (11, 51, 101, 151, 251)
+# Every method that labels as it goes stops at the same number of labels, never at seconds: the
+# comparison does not depend on the machine's load. No early stop on G.
+DEFAULT_BUDGET: tuple[str, ...] = (f"stopping.max_labels={LABEL_BUDGETS[-1]}", "stopping.target_g=1.1",
+                                   "stopping.max_seconds=900")
+# Methods that label the whole grid before they start cannot be stopped at a label budget: passive
+# backprop trains until it converges (its experiment's own rules), criticality selection from the
+# labelled grid until it has trained on as many examples as the others labelled.
+UP_FRONT: dict[str, tuple[str, ...]] = {
+    "rvm1_passive": ("stopping.max_seconds=900",),
+    "rvm1_select_only": ("stopping.max_steps=51", "stopping.target_g=1.1", "stopping.max_seconds=900"),
+}
 # Smoke-sized: a 5 x 5 x 5 grid, a few steps; for trying the pipeline, not for conclusions.
 QUICK_BUDGET: tuple[str, ...] = ("task.input_code.units=4", "task.offgrid_targets=50", "adaptation.max_epochs=200",
                                  "stopping.max_steps=12", "stopping.max_seconds=20")
@@ -62,6 +73,29 @@ COVERAGE_LEVEL = 0.9  # of the reachable grid within one grid step of D (add_cov
 
 def joblib_available() -> bool:
     return importlib.util.find_spec("hydra_plugins.hydra_joblib_launcher") is not None
+
+
+def sweep_commands(sweep_dir: str | Path, methods: Sequence[str] = METHODS, seeds: Sequence[int] = range(DEFAULT_SEEDS),
+                   overrides: Sequence[str] = (), jobs: int = 2, quick: bool = False,
+                   python: str = sys.executable) -> list[list[str]]:
+    """The multiruns of a comparison into one sweep dir: the methods that label as they go under the
+    label budget, then each method of :data:`UP_FRONT` under its own rules. ``overrides`` go last.
+
+    ``quick`` replaces every budget with :data:`QUICK_BUDGET`.
+    """
+    budgeted = [m for m in methods if m not in UP_FRONT or quick]
+    commands = []
+    if budgeted:
+        budget = QUICK_BUDGET if quick else DEFAULT_BUDGET
+        commands.append(sweep_command(sweep_dir, budgeted, seeds, [*budget, *overrides], jobs, python))
+    if not quick:
+        for method in methods:
+            if method in UP_FRONT:
+                commands.append(sweep_command(sweep_dir, [method], seeds, [*UP_FRONT[method], *overrides], jobs,
+                                              python))
+    if not commands:
+        raise ValueError("a comparison needs at least one method")
+    return commands
 
 
 def sweep_command(sweep_dir: str | Path, methods: Sequence[str] = METHODS, seeds: Sequence[int] = range(DEFAULT_SEEDS),
@@ -343,25 +377,85 @@ def value_at(history: Sequence[Mapping], key: str, budget_value: float, budget: 
     return None if best is None else float(best)
 
 
-BUDGETS_LABELLED: tuple[int, ...] = (100, 200, 300)
+BUDGETS_LABELLED: tuple[int, ...] = LABEL_BUDGETS
 
 
-def at_budget_table(comparison: Comparison, budgets: Sequence[float] = BUDGETS_LABELLED) -> str:
-    """Markdown: G and grid position error (mean ± std) of each method once it had labelled ``budgets`` examples.
+def at_budget_table(comparison: Comparison, budgets: Sequence[float] = BUDGETS_LABELLED,
+                    key: str = "offgrid/position_error_mm", budget: str = "search/labelled", kind: str = "g") -> str:
+    """Markdown: ``key`` (mean ± std over seeds; default the off-grid position error) of each method
+    at the last step within each of ``budgets`` (default: examples labelled; or teacher queries).
 
     A method that labels the whole grid up front has every budget below its grid size marked "–": it
-    cannot be stopped there. "(k/n)": only k of n seeds got that far.
+    cannot be stopped there; its final value stands in the last column. "(k/n)": only k of n seeds
+    got that far.
     """
-    head = [f"{k} at {b:g} labelled" for b in budgets for k in ("G", "error (mm)")]
+    word = {"search/labelled": "labels", "search/queries": "queries", "train/size": "trained on"}.get(budget, budget)
+    head = [f"{b:g} {word}" for b in budgets] + ["at the end"]
     lines = ["| method | " + " | ".join(head) + " |", "|---|" + "---:|" * len(head)]
     for method, runs in comparison.runs.items():
         cells = []
         for b in budgets:
-            for key, kind in (("grid/G", "3"), ("grid/position_error_mm", "g")):
-                values = [value_at(r.history, key, b) for r in runs]
-                cells.append(_reached_cell(values, kind).replace("not reached", "–"))
-        lines.append(f"| `{method}` | " + " | ".join(cells) + " |")
+            values = [value_at(r.history, key, b, budget) for r in runs]
+            cells.append(_reached_cell(values, kind).replace("not reached", "–"))
+        ends = [r.history[-1].get(key) if r.history else None for r in runs]
+        spent = [r.history[-1].get(budget) if r.history else None for r in runs]
+        end = _reached_cell(ends, kind).replace("not reached", "–")
+        if any(v is not None for v in spent):
+            end += f" at {_cell(spent, 'int')}"
+        lines.append(f"| `{method}` | " + " | ".join(cells + [end]) + " |")
     return "\n".join(lines)
+
+
+def at_budget_rows(comparison: Comparison, budgets: Sequence[float], key: str, budget: str
+                   ) -> dict[str, dict[str, list[float | None]]]:
+    """Per method and budget, ``key`` of every seed at that budget (None where it never got there)."""
+    return {m: {f"{b:g}": [value_at(r.history, key, b, budget) for r in runs] for b in budgets}
+            for m, runs in comparison.runs.items()}
+
+
+def learning_curve_figure(comparison: Comparison, title: str = ""):
+    """Off-grid position error against examples labelled and against teacher queries, mean and
+    min-max band over seeds per method, log scale; methods that label everything up front as a line."""
+    import warnings
+
+    from .figures import _figure
+
+    fig = _figure(12, 4.6)
+    axes = fig.subplots(1, 2)
+    for ax, budget, word in zip(axes, ("search/labelled", "search/queries"), ("examples labelled", "teacher queries")):
+        for i, (method, runs) in enumerate(comparison.runs.items()):
+            color = f"C{i}"
+            grid = np.arange(1, LABEL_BUDGETS[-1] + 1)
+            curves = []
+            for r in runs:
+                if not r.history:
+                    continue
+                spent = np.array([h.get(budget, np.nan) for h in r.history], dtype=float)
+                err = np.array([h.get("offgrid/position_error_mm", np.nan) for h in r.history], dtype=float)
+                if spent[0] > LABEL_BUDGETS[-1]:  # labelled everything up front: its final error, as a line
+                    curves.append(np.full(grid.shape, err[-1]))
+                    continue
+                idx = np.searchsorted(spent, grid, side="right") - 1
+                curve = np.where(idx >= 0, err[np.clip(idx, 0, None)], np.nan)
+                curve[grid > spent[-1]] = np.nan
+                curves.append(curve)
+            if not curves:
+                continue
+            stack = np.vstack(curves)
+            with warnings.catch_warnings():  # all-NaN columns (no seed got that far) stay NaN
+                warnings.simplefilter("ignore", RuntimeWarning)
+                mean, low, high = np.nanmean(stack, 0), np.nanmin(stack, 0), np.nanmax(stack, 0)
+            ax.plot(grid, mean, color=color, label=f"{method} ({len(curves)})")
+            ax.fill_between(grid, low, high, color=color, alpha=0.15, linewidth=0)
+        ax.set_yscale("log")
+        ax.set_xlabel(word)
+        ax.set_ylabel("off-grid position error (mm)")
+        ax.grid(True, which="both", alpha=0.3)
+        for b in LABEL_BUDGETS:
+            ax.axvline(b, color="0.8", linewidth=0.8, zorder=0)
+    axes[0].legend(fontsize=8)
+    fig.suptitle(title or "Learning curves: mean and range over seeds")
+    return fig
 
 
 # -------------------------------------------------------------------------------------- report
@@ -393,8 +487,13 @@ def write_report(root: str | Path, title: str = "", command: str | None = None, 
     parts += ["", "## Final values (mean ± std over seeds)", "", method_table(comparison), "",
               "## Examples labelled to first reach a level (mean ± std over the seeds that reached it)", "",
               threshold_table(comparison, "search/labelled"), "",
-              "## G and grid position error at equal numbers of examples labelled", "",
+              "## Off-grid position error (mm) at equal numbers of examples labelled", "",
               at_budget_table(comparison), "",
+              "## Off-grid position error (mm) at equal numbers of teacher queries", "",
+              "Queries include the targets the teacher could not reach (no label comes back).", "",
+              at_budget_table(comparison, key="offgrid/position_error_mm", budget="search/queries"), "",
+              "## G (grid) at equal numbers of examples labelled", "",
+              at_budget_table(comparison, key="grid/G", kind="3"), "",
               "## Weight modifications T to first reach a level", "",
               threshold_table(comparison, "net/weight_updates"), ""]
     if comparison.incomplete:
@@ -405,12 +504,18 @@ def write_report(root: str | Path, title: str = "", command: str | None = None, 
         fig = comparison_figure(comparison.histories(), title,
                                 {"grid/G": G_LEVELS[1:4:2], "grid/position_error_mm": ERROR_LEVELS_MM[1:3]})
         fig.savefig(root / "comparison.png")
-        parts += ["![comparison](comparison.png)", ""]
+        curves = learning_curve_figure(comparison, title)
+        curves.savefig(root / "learning_curves.png")
+        parts += ["![comparison](comparison.png)", "", "![learning curves](learning_curves.png)", ""]
     (root / "comparison.json").write_text(json.dumps({
         "runs": {m: [{"seed": r.seed, "path": str(r.path), "summary": r.summary} for r in runs]
                  for m, runs in comparison.runs.items()},
         "labelled_to_reach": threshold_rows(comparison, "search/labelled"),
         "T_to_reach": threshold_rows(comparison, "net/weight_updates"),
+        "offgrid_error_at_labels": at_budget_rows(comparison, LABEL_BUDGETS, "offgrid/position_error_mm",
+                                                  "search/labelled"),
+        "offgrid_error_at_queries": at_budget_rows(comparison, LABEL_BUDGETS, "offgrid/position_error_mm",
+                                                   "search/queries"),
         "sweep_seconds": sweep_seconds,
         "command": command,
     }, indent=1, default=str))

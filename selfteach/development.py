@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-__all__ = ["Development"]
+__all__ = ["Development", "CRITERIA"]
+
+CRITERIA = ("absolute", "relative")
 
 
 class Development:
@@ -13,10 +15,19 @@ class Development:
     net, so (METHOD.md 5.1) it grows when ΔE_avg falls *below* the tolerance while the desired
     precision is not reached. After a growth the history starts afresh, giving the new units Δt
     epochs to show what they do before the next test.
+
+    ``criterion="relative"`` compares ΔE_avg with E_avg = E / (N·O) instead: grow when the error
+    fell by less than ``tolerance`` of itself per Δt epochs. The absolute test never fires on a
+    diverse training set whose error keeps falling slowly; the relative one does.
+
+    With a converged optimiser (L-BFGS) eq. 9 reads "the phase converged above the precision"
+    (docs/METHOD.md §5.1): :meth:`after_convergence` decides then. Growth stops on its own when the
+    last ν units lowered the converged error by less than ``min_gain`` of it: more units no longer help.
     """
 
     def __init__(self, nu: int = 5, interval: int = 50, tolerance: float = 1e-4, enabled: bool = True,
-                 layer: int = 0, max_stages_per_step: int | None = None) -> None:
+                 layer: int = 0, max_stages_per_step: int | None = None, criterion: str = "absolute",
+                 min_gain: float = 0.0) -> None:
         if nu < 1:
             raise ValueError(f"development.nu (ν) must be >= 1, got {nu}")
         if interval < 1:
@@ -33,6 +44,12 @@ class Development:
         # New units start with zero outgoing weights and a slow learner needs many epochs to use them,
         # so a stalled phase can grow again and again before they help: a cap spreads growth over steps.
         self.max_stages_per_step = max_stages_per_step
+        if criterion not in CRITERIA:
+            raise ValueError(f"development.criterion must be one of {CRITERIA}, got {criterion!r}")
+        if not 0 <= min_gain < 1:
+            raise ValueError(f"development.min_gain must be in [0, 1), got {min_gain}")
+        self.criterion = criterion
+        self.min_gain = float(min_gain)
         self.reset()
 
     def reset(self) -> None:
@@ -40,6 +57,7 @@ class Development:
         self.previous_error: float | None = None
         self.delta_sum = 0.0
         self.delta_avg: float | None = None
+        self.converged_error: float | None = None  # the converged error before the last growth
 
     def due(self, epoch: int) -> bool:
         return self.enabled and epoch > 0 and epoch % self.interval == 0
@@ -53,12 +71,33 @@ class Development:
         self.delta_sum = delta + 0.5 * self.delta_sum
         self.delta_avg = self.delta_sum / (num_examples * num_outputs)
         self.previous_error = error
+        if self.criterion == "relative":
+            return self.delta_avg < self.tolerance * error / (num_examples * num_outputs)
         return self.delta_avg < self.tolerance
 
+    def after_convergence(self, error: float, network, stages: int) -> bool:
+        """A phase converged with the precision not reached at ``error``; True if ν units should be added.
+
+        ``stages``: development stages already taken in this phase. No growth when development is
+        off, the layer is at ``max_hidden``, the per-step cap is spent, or the previous growth of this
+        phase lowered the converged error by less than ``min_gain`` of it.
+        """
+        if not self.enabled or not network.can_grow(self.layer):
+            return False
+        if self.max_stages_per_step is not None and stages >= self.max_stages_per_step:
+            return False
+        if stages > 0 and self.converged_error is not None \
+                and self.converged_error - error < self.min_gain * self.converged_error:
+            return False
+        self.converged_error = error
+        return True
+
     def state_dict(self) -> dict:
-        return {"previous_error": self.previous_error, "delta_sum": self.delta_sum, "delta_avg": self.delta_avg}
+        return {"previous_error": self.previous_error, "delta_sum": self.delta_sum, "delta_avg": self.delta_avg,
+                "converged_error": self.converged_error}
 
     def load_state_dict(self, state: dict) -> None:
         self.previous_error = state["previous_error"]
         self.delta_sum = state["delta_sum"]
         self.delta_avg = state["delta_avg"]
+        self.converged_error = state.get("converged_error")

@@ -22,9 +22,10 @@ __all__ = ["SelfTeacher", "METHODS", "SOURCES", "STOP_REASONS", "BUDGETS"]
 
 METHODS = ("incremental", "passive")
 SOURCES = ("genetic", "pool")
-STOP_REASONS = ("target_g", "max_queries", "max_steps", "max_seconds", "exhausted", "interrupted", "non_finite")
+STOP_REASONS = ("target_g", "max_queries", "max_labels", "max_steps", "max_seconds", "converged", "exhausted", "interrupted",
+                "non_finite")
 # The stopping rules of StoppingSettings: a run they stopped may be resumed with a larger budget.
-BUDGETS = ("target_g", "max_queries", "max_steps", "max_seconds")
+BUDGETS = ("target_g", "max_queries", "max_labels", "max_steps", "max_seconds")
 
 
 class SelfTeacher:
@@ -118,7 +119,7 @@ class SelfTeacher:
         # Neither w nor D changes during creation, so the parents' criticality is computed once.
         scores = criticality(self.network, self.train.inputs, self.train.targets)
         while (len(self.candidates) < lam or (every and rounds == 0)) and rounds < self.creation.max_rounds:
-            if self.counts.queries >= self.stopping.max_queries:
+            if self.counts.queries >= self.stopping.max_queries or self.counts.labelled >= self.stopping.max_labels:
                 break
             known = torch.cat([self.train.inputs, self.candidates.inputs, self.rejected])
             new, rejected, counts = self.creation.round(self.train, scores, known, self.generator)
@@ -152,6 +153,8 @@ class SelfTeacher:
             return "target_g"
         if self.counts.queries >= s.max_queries:
             return "max_queries"
+        if self.counts.labelled >= s.max_labels:
+            return "max_labels"
         if self.step >= s.max_steps:
             return "max_steps"
         if self.wall_time >= s.max_seconds:
@@ -168,7 +171,11 @@ class SelfTeacher:
         self.epochs += result.epochs
         self.weight_updates += result.weight_updates
         record = self._record(result)
-        self._finish_step(record, self._stop_reason(record))
+        reason = self._stop_reason(record)
+        if reason is None and self.method == "passive" and (result.converged or result.reached) \
+                and not result.grown:
+            reason = "converged"  # D never changes: a converged phase has nothing left to learn
+        self._finish_step(record, reason)
         self.history.append(record)
         return record
 
@@ -179,7 +186,8 @@ class SelfTeacher:
                 self._create()
             if self._select() == 0:
                 # Creation also stops at the query budget: an empty C then means the budget, not the GA.
-                reason = "max_queries" if self.counts.queries >= self.stopping.max_queries else "exhausted"
+                reason = ("max_queries" if self.counts.queries >= self.stopping.max_queries else
+                          "max_labels" if self.counts.labelled >= self.stopping.max_labels else "exhausted")
         record["train/added"] = len(self.train) - record["train/size"]
         self.stop_reason = reason
         record["stop_reason"] = reason
@@ -229,6 +237,7 @@ class SelfTeacher:
             "train/max_unit_error": result.max_unit_error,
             "train/reached_precision": float(result.reached),
             "train/epochs": result.epochs,
+            "train/converged": float(result.converged),
             "net/hidden": sum(self.network.hidden_sizes),
             "net/weights": self.network.num_weights,
             "net/weight_updates": self.weight_updates,

@@ -7,6 +7,8 @@ from typing import Any, Sequence
 import torch
 from torch import Tensor, nn
 
+OUTPUT_ACTIVATIONS = ("sigmoid", "identity")
+
 
 def _uniform(shape: tuple[int, ...], scale: float, generator: torch.Generator | None,
              like: Tensor) -> Tensor:
@@ -37,6 +39,8 @@ class GrowingMLP(nn.Module):
         generator: source of every random weight, at construction and when growing; ``None`` uses
             torch's global generator.
         dtype: floating dtype of the parameters.
+        output_activation: ``"sigmoid"`` (eq. 4 on the output layer too: outputs in (0, 1)) or
+            ``"identity"`` (linear output units, as regression MLPs have them; hidden units stay sigmoid).
     """
 
     def __init__(
@@ -50,6 +54,7 @@ class GrowingMLP(nn.Module):
         function_preserving: bool = True,
         generator: torch.Generator | None = None,
         dtype: torch.dtype = torch.float32,
+        output_activation: str = "sigmoid",
     ) -> None:
         super().__init__()
         hidden = [int(h) for h in hidden]
@@ -69,6 +74,8 @@ class GrowingMLP(nn.Module):
             raise ValueError(f"new_unit_scale must be >= 0, got {new_unit_scale}")
         if not dtype.is_floating_point:
             raise ValueError(f"dtype must be a floating dtype, got {dtype}")
+        if output_activation not in OUTPUT_ACTIVATIONS:
+            raise ValueError(f"output_activation must be one of {OUTPUT_ACTIVATIONS}, got {output_activation!r}")
 
         self.in_features = int(in_features)
         self.out_features = int(out_features)
@@ -77,6 +84,7 @@ class GrowingMLP(nn.Module):
         self.new_unit_scale = float(new_unit_scale)
         self.function_preserving = bool(function_preserving)
         self.dtype = dtype
+        self.output_activation = output_activation
         self.generator = generator
 
         sizes = [self.in_features, *hidden, self.out_features]
@@ -89,10 +97,12 @@ class GrowingMLP(nn.Module):
                 linear.bias.copy_(_uniform(tuple(linear.bias.shape), init_scale, generator, linear.bias))
 
     def forward(self, x: Tensor) -> Tensor:
-        """Map inputs ``(N, in_features)`` to outputs ``(N, out_features)`` in (0, 1)."""
-        for linear in self.layers:
+        """Map inputs ``(N, in_features)`` to outputs ``(N, out_features)`` (in (0, 1) for sigmoid outputs)."""
+        x = x.to(self.dtype)
+        for linear in self.layers[:-1]:
             x = torch.sigmoid(linear(x))
-        return x
+        x = self.layers[-1](x)
+        return x if self.output_activation == "identity" else torch.sigmoid(x)
 
     @property
     def hidden_sizes(self) -> list[int]:
@@ -181,6 +191,7 @@ class GrowingMLP(nn.Module):
             "new_unit_scale": self.new_unit_scale,
             "function_preserving": self.function_preserving,
             "dtype": self.dtype,
+            "output_activation": self.output_activation,
             "state_dict": {k: v.detach().clone() for k, v in self.state_dict().items()},
         }
 
@@ -199,6 +210,7 @@ class GrowingMLP(nn.Module):
             # advance the caller's random stream.
             generator=torch.Generator().manual_seed(0),
             dtype=state["dtype"],
+            output_activation=state.get("output_activation", "sigmoid"),
         )
         net.load_state_dict(state["state_dict"])
         net.generator = generator

@@ -78,18 +78,27 @@ class NetworkSettings:
     init_scale: float = 0.5
     new_unit_scale: float = 0.1
     function_preserving: bool = True  # new units start with zero outgoing weights
+    # auto: float64 with adaptation.optimizer=lbfgs (in float32 its line search stalls), else float32
+    dtype: str = "auto"  # auto | float32 | float64
+    output_activation: str = "sigmoid"  # sigmoid (eq. 4) | identity (linear output units)
 
 
 @dataclass
 class AdaptationSettings:
-    """Backpropagation with momentum on the sum-of-squares error (eq. 6, 8)."""
+    """Training on D: backpropagation with momentum (eq. 6, 8), Adam, or L-BFGS run to convergence."""
 
-    optimizer: str = "sgd"  # sgd: eq. 8 | adam: beyond the paper, with β1 = η
+    optimizer: str = "sgd"  # sgd: eq. 8 | adam: beyond the paper, with β1 = η | lbfgs: full batch, to convergence
     learning_rate: float = 0.1  # ε
     momentum: float = 0.9  # η
     batch_size: int = 0  # 1: per pattern as in the paper; 0: full batch; else mini-batches
     precision: float = 0.1  # done when every output unit of every training example is this close
-    max_epochs: int = 2000  # per selection step
+    max_epochs: int = 2000  # per selection step (lbfgs: L-BFGS iterations)
+    weight_decay: float = 0.0  # α: adds α·Σ‖W‖² to eq. 6 summed over D (lbfgs only)
+    rtol: float = 1.0e-4  # lbfgs: converged when the objective fell by less than this of itself ...
+    check_every: int = 25  # ... over this many iterations (also how often precision is tested)
+    atol: float = 1.0e-4  # lbfgs: also converged once the root mean square unit error is this small
+    history_size: int = 20  # lbfgs: curvature pairs kept
+    stop_at_precision: bool = True  # end the phase once every unit is within `precision` (the paper)
 
 
 @dataclass
@@ -102,6 +111,8 @@ class DevelopmentSettings:
     tolerance: float = 1e-6  # grow when ΔE_avg falls below this
     layer: int = 0  # which hidden layer grows
     max_stages_per_step: Optional[int] = None  # cap on growths in one adaptation phase; None: no cap
+    criterion: str = "absolute"  # eq. 9 for SGD: absolute (ΔE_avg < tolerance) | relative (ΔE_avg < tolerance·E_avg)
+    min_gain: float = 0.0  # lbfgs: stop growing when the last ν units lowered the converged error by less
 
 
 @dataclass
@@ -133,6 +144,7 @@ class StoppingSettings:
 
     target_g: float = 0.9  # generalization G on the reachable grid
     max_queries: int = 800  # examples sent to the teacher
+    max_labels: int = 1_000_000_000  # examples the teacher labelled (queries less the unreachable ones)
     max_steps: int = 300  # selection steps
     max_seconds: float = 285.0  # wall clock
 

@@ -97,7 +97,7 @@ class IKTask:
         self.offgrid = self._random_reachable(offgrid_targets, offgrid_seed)
 
     @classmethod
-    def from_settings(cls, s: TaskSettings) -> "IKTask":
+    def from_settings(cls, s: TaskSettings, dtype: torch.dtype = torch.float32) -> "IKTask":
         t = s.teacher
         teacher = KinematicTeacher.from_urdf(
             resolve_path(t.urdf), t.end_link, t.root_link, joints=list(t.joints), home=list(t.home),
@@ -108,7 +108,7 @@ class IKTask:
                                  list(s.workspace_high), levels=s.input_code.levels, names=["x", "y", "z"])
         output_code = vector_code(s.output_code.kind, s.output_code.units, teacher.angle_low.tolist(),
                                   teacher.angle_high.tolist(), levels=s.output_code.levels, names=teacher.joints)
-        return cls(teacher, input_code, output_code, s.offgrid_targets, s.offgrid_seed, s.name)
+        return cls(teacher, input_code, output_code, s.offgrid_targets, s.offgrid_seed, s.name, dtype=dtype)
 
     @property
     def num_inputs(self) -> int:

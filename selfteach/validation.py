@@ -18,7 +18,9 @@ from .adaptation import OPTIMIZERS
 from .checkpoint import CHECKPOINT_FILE
 from .codes import CODE_KINDS, make_code
 from .creation import REPRODUCTIVITIES, SCHEDULES
+from .development import CRITERIA
 from .learner import METHODS, SOURCES
+from .network import OUTPUT_ACTIVATIONS
 from .selection import STRATEGIES
 from .settings import ExperimentSettings, LoggingSettings
 from .task import resolve_path
@@ -243,6 +245,8 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
     c.real("network.init_scale", n.init_scale, 0)
     c.real("network.new_unit_scale", n.new_unit_scale, 0)
     c.boolean("network.function_preserving", n.function_preserving)
+    c.choice("network.dtype", getattr(n, "dtype", "float32"), ("auto", "float32", "float64"))
+    c.choice("network.output_activation", getattr(n, "output_activation", "sigmoid"), OUTPUT_ACTIVATIONS)
 
     # adaptation (eq. 8)
     a = s.adaptation
@@ -252,6 +256,17 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
     c.integer("adaptation.batch_size", a.batch_size, 0)
     c.real("adaptation.precision", a.precision, 0, 1, low_open=True, high_open=True)
     c.integer("adaptation.max_epochs", a.max_epochs, 1)
+    c.real("adaptation.weight_decay", a.weight_decay, 0)
+    c.real("adaptation.rtol", a.rtol, 0, low_open=True)
+    c.integer("adaptation.check_every", a.check_every, 1)
+    c.real("adaptation.atol", a.atol, 0)
+    c.integer("adaptation.history_size", a.history_size, 1)
+    c.boolean("adaptation.stop_at_precision", a.stop_at_precision)
+    if a.optimizer == "lbfgs" and a.batch_size != 0:
+        c.add("adaptation.batch_size", f"adaptation.optimizer=lbfgs is full batch: must be 0, got {a.batch_size}")
+    if a.weight_decay and a.optimizer != "lbfgs":
+        c.add("adaptation.weight_decay", f"is used by adaptation.optimizer=lbfgs only; got {a.weight_decay} "
+                                         f"with {a.optimizer}")
 
     # development (eq. 9)
     d = s.development
@@ -259,6 +274,8 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
     c.integer("development.nu", d.nu, 1)
     c.integer("development.interval", d.interval, 1)
     c.real("development.tolerance", d.tolerance, 0, low_open=True)
+    c.choice("development.criterion", d.criterion, CRITERIA)
+    c.real("development.min_gain", d.min_gain, 0, 1, high_open=True)
     stages = getattr(d, "max_stages_per_step", None)
     if stages is not None:
         c.integer("development.max_stages_per_step", stages, 1)
@@ -284,6 +301,7 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
     if not (_is_real(st.target_g) and not math.isnan(st.target_g)):
         c.add("stopping.target_g", f"must be a number (G in [0, 1]; above 1 never stops), got {st.target_g!r}")
     c.integer("stopping.max_queries", st.max_queries, 1)
+    c.integer("stopping.max_labels", st.max_labels, 1)
     c.integer("stopping.max_steps", st.max_steps, 1)
     if not (_is_real(st.max_seconds) and st.max_seconds > 0):  # .inf: no wall-clock limit
         c.add("stopping.max_seconds", f"must be a number > 0 (.inf: no limit), got {st.max_seconds!r}")

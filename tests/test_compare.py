@@ -41,18 +41,29 @@ def _differences(a, b, prefix=""):
     ("rvm1_random", ["creation.source", "name", "selection.strategy"]),
     ("rvm1_igs", ["creation.source", "name", "selection.strategy"]),
     ("rvm1_select_only", ["creation.source", "name", "stopping.max_queries"]),
-    ("rvm1_passive", ["adaptation.max_epochs", "development.enabled", "method", "name", "network.hidden",
-                      "stopping.max_queries", "stopping.max_steps"]),
+    ("rvm1_plus", ["creation.brood", "name"]),
+    ("rvm1_passive", ["adaptation.atol", "adaptation.max_epochs", "adaptation.rtol", "development.enabled", "method",
+                      "name", "network.hidden", "stopping.max_queries", "stopping.max_steps", "stopping.target_g"]),
 ])
 def test_a_baseline_changes_only_what_it_tests(name, changed):
-    rvm1 = compose_settings(["+experiment=rvm1"])
+    learner = compose_settings(["+experiment=rvm1_real"])  # every baseline shares rvm1_real's learner
     s = compose_settings([f"+experiment={name}"])
-    assert _differences(rvm1, s) == changed
-    if name != "rvm1_passive":
+    assert _differences(learner, s) == changed
+    if name == "rvm1_passive":
+        assert (s.method, s.development.enabled, s.network.hidden) == ("passive", False, [61])
+    elif name != "rvm1_plus":
         assert (s.creation.source, s.selection.strategy) == \
             ("pool", {"rvm1_random": "random", "rvm1_igs": "igs", "rvm1_select_only": "criticality"}[name])
-    else:
-        assert (s.method, s.development.enabled, s.network.hidden) == ("passive", False, [200])
+
+
+def test_the_shared_learner_differs_from_rvm1_only_in_its_outputs_and_adaptation():
+    rvm1, real = compose_settings(["+experiment=rvm1"]), compose_settings(["+experiment=rvm1_real"])
+    assert _differences(rvm1, real) == ["adaptation.precision", "adaptation.rtol", "adaptation.stop_at_precision",
+                                        "adaptation.weight_decay", "name", "task.output_code.kind",
+                                        "task.output_code.levels", "task.output_code.units"]
+    assert rvm1.adaptation.optimizer == real.adaptation.optimizer == "lbfgs"
+    # a group chosen on the command line wins over the experiment's choice
+    assert compose_settings(["+experiment=rvm1_random", "adaptation=sgd"]).adaptation.optimizer == "sgd"
 
 
 def test_plus_extends_rvm1():
@@ -71,7 +82,7 @@ def test_every_baseline_runs_two_selection_steps(tmp_path, name):
     reachable = summary["grid_reachable"]
     if name == "rvm1_passive":  # the whole reachable grid, from the start, on a fixed net
         assert summary["train_size"] == summary["labelled"] == reachable
-        assert summary["hidden"] == 200
+        assert summary["hidden"] == 61
         assert history[1]["net/weight_updates"] > history[0]["net/weight_updates"] > 0
     else:
         assert summary["train_size"] == 1 + s.selection.lam  # the last step stops before it selects

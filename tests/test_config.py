@@ -104,8 +104,10 @@ def test_rvm1_real_extends_rvm1_with_real_outputs():
     assert real.task.output_code.kind == "real"
     assert (real.task.output_code.units, real.task.output_code.levels) == (1, 7)
     assert real.name == "rvm1_real"
-    # Everything else is rvm1's search.
-    real.task.output_code, real.name = rvm1.task.output_code, rvm1.name
+    assert real.adaptation.optimizer == "lbfgs" and not real.adaptation.stop_at_precision
+    # Everything else is rvm1's search: the learner (codes, adaptation, h0) is what differs.
+    real.task.output_code, real.name, real.adaptation = rvm1.task.output_code, rvm1.name, rvm1.adaptation
+    real.network.hidden = rvm1.network.hidden
     assert real == rvm1
 
 

@@ -140,6 +140,24 @@ def test_run_of_k_steps_resumed_for_k_more_equals_a_run_of_2k(reference, tmp_pat
     assert load_checkpoint(run).step == 6
 
 
+def test_an_lbfgs_run_resumed_is_bit_identical_to_one_run_through(tmp_path):
+    """L-BFGS keeps no optimizer state between phases: weights, D and the RNG are all a resume needs."""
+    lbfgs = dict(adaptation__optimizer="lbfgs", adaptation__stop_at_precision=False, adaptation__precision=0.02,
+                 network__output_activation="identity", development__max_stages_per_step=1)
+    through = run_experiment(tiny(6, **lbfgs), tmp_path / "through")
+    assert through["hidden"] > 1  # it grew on convergence, so shapes changed between the halves
+    run = tmp_path / "halves"
+    run_experiment(tiny(3, **lbfgs), run)
+    assert load_checkpoint(run).learner["optimizer"] == {}
+    again = ExperimentSettings(resume=str(run))
+    again.stopping.max_steps = 6
+    summary = run_experiment(again, run)
+    assert metrics(run) == metrics(tmp_path / "through")
+    assert same_weights(weights(run), weights(tmp_path / "through"))
+    assert without_wall(summary) == without_wall(through)
+    assert weights(run)["layers.0.weight"].dtype == torch.float64  # network.dtype auto: float64 for lbfgs
+
+
 def test_the_same_seed_gives_the_same_run(reference, tmp_path):
     run_experiment(tiny(6), tmp_path / "same")
     assert metrics(tmp_path / "same") == metrics(reference)
@@ -342,7 +360,7 @@ BAD = [
     ("adaptation__momentum", 1.0, "adaptation.momentum: must be a finite number in [0, 1)"),
     ("adaptation__momentum", -0.5, "adaptation.momentum"),
     ("adaptation__precision", 1.0, "adaptation.precision: must be a finite number in (0, 1)"),
-    ("adaptation__optimizer", "rmsprop", "adaptation.optimizer: must be one of sgd, adam; got 'rmsprop'"),
+    ("adaptation__optimizer", "rmsprop", "adaptation.optimizer: must be one of sgd, adam, lbfgs; got 'rmsprop'"),
     ("task__workspace_low", [0.4, -0.24, 0.0], "low must be < high on every axis, got x: 0.4 >= 0.36"),
     ("task__workspace_high", [0.36, 0.24], "task.workspace_high: must have 3 values"),
     ("task__input_code", CodeSettings("thermometer", 0), "task.input_code.units: must be an integer in [1, 1024]"),

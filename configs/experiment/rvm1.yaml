@@ -1,11 +1,21 @@
 # @package _global_
-# The paper's RV-M1 run (METHOD.md §4): one seed example, a 30-1-24 net, ν = 5.
-# Written out even where equal to the defaults, to document the run.
+# The paper's RV-M1 run (docs/METHOD.md §4): one seed example, a 30-1-24 net, ν = 5, thermometer
+# codes (30 input, 24 output units), eq. 10 selection, genetic creation. Adaptation: L-BFGS run to
+# convergence in every phase; the net grows by ν when a phase converges above the precision
+# (docs/METHOD.md §5.1). The literal eq. 8 momentum-SGD run is `rvm1_sgd`.
 # Use: python scripts/train.py +experiment=rvm1
+defaults:
+  - override /adaptation: lbfgs
+  - _self_
+
 name: rvm1
 seed_examples: 1
 network:
   hidden: [1]  # h0 = 1
+  # Linear output units. With sigmoid ones (eq. 4) L-BFGS drives output units into saturation on the
+  # 0/1 thermometer targets, where their gradient vanishes: measured, seed 0, G = 0.61 and 81 mm
+  # off-grid after 800 queries with h at the cap of 200, against G = 0.91 and 14 mm here.
+  output_activation: identity
 task:
   input_code:  # 30 input units: 10 per coordinate
     kind: thermometer
@@ -13,21 +23,14 @@ task:
   output_code:  # 24 output units: 6 per angle
     kind: thermometer
     units: 6
+adaptation:
+  precision: 0.1
+  stop_at_precision: true  # the paper: a phase ends once every unit is within the precision ...
+  rtol: 1.0e-3  # ... or once the objective falls by less than 0.1 % over 25 iterations
 development:
   nu: 5  # ν
-  interval: 100  # Δt
-  tolerance: 1.0e-6
-  # At most one development stage per selection step: new units start with zero outgoing weights,
-  # so a slow momentum-SGD learner would otherwise grow again and again within one stalled phase
-  # (measured: 6 -> 186 units in five steps); one per step gives the paper's gradual staircase.
+  # One development stage per selection step: the paper's staircase of h = 1, 6, 11, ...
   max_stages_per_step: 1
-adaptation:
-  optimizer: sgd  # eq. 8
-  learning_rate: 0.1  # ε
-  momentum: 0.9  # η
-  batch_size: 0  # full batch: the same rule averaged over D, far faster here than per pattern
-  precision: 0.1
-  max_epochs: 2000
 selection:
   lam: 5  # λ
 creation:

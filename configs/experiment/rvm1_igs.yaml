@@ -4,7 +4,7 @@
 # predicted output. It needs no labels to choose, so only the picked examples are labelled.
 # Use: python scripts/train.py +experiment=rvm1_igs
 defaults:
-  - /experiment/rvm1
+  - /experiment/rvm1_real
   - _self_
 
 name: rvm1_igs

@@ -1,25 +1,28 @@
 # @package _global_
 # Baseline, conventional backprop (the paper's Figure 7a): every reachable grid example at once, a
-# fixed network of the size self-teaching ended with, no development. The rvm1 run grows to the cap
-# network.max_hidden = 200 before it reaches G >= 0.9 (seed 0: h = 200 at step 117, docs/REPRODUCTION.md),
-# so the fixed net has 200 hidden units.
+# fixed 30-61-24-style net (61 hidden units, what the paper's run ends with; one real-valued output
+# unit per angle as every baseline has), no development, L-BFGS until the objective stops falling
+# (stop reason `converged`). The reference every label budget is measured against.
 # Use: python scripts/train.py +experiment=rvm1_passive
 defaults:
-  - /experiment/rvm1
+  - /experiment/rvm1_real
   - _self_
 
 name: rvm1_passive
 method: passive
 network:
-  hidden: [200]
+  hidden: [61]
 development:
   enabled: false
 adaptation:
-  # One recorded step per 200 epochs: the resolution of its curves against T, not a budget (the
-  # optimizer and its momentum carry over from chunk to chunk).
-  max_epochs: 200
+  # One recorded step per 500 L-BFGS iterations: the resolution of its curves against T. Each step
+  # starts a fresh L-BFGS history from the last weights; the run ends when a step converges.
+  max_epochs: 500
+  rtol: 1.0e-6
+  atol: 0.0
 stopping:
+  target_g: 1.1  # never: it trains to convergence (G reaches 1.0 long before its error stops falling)
   # The whole grid (1331 queries) is labelled before training: a query budget would stop it after
-  # its first chunk, so time and G end it instead.
+  # its first chunk.
   max_queries: 1000000
-  max_steps: 100000  # steps are 200-epoch chunks here: time and G end it
+  max_steps: 100000

@@ -6,7 +6,7 @@
 # that join D, and no pool of given data is needed.
 # Use: python scripts/train.py +experiment=rvm1_plus
 defaults:
-  - /experiment/rvm1
+  - /experiment/rvm1_real
   - _self_
 
 name: rvm1_plus

@@ -1,9 +1,9 @@
 # @package _global_
-# Baseline: the rvm1 loop and growth, but the λ new examples are drawn at random from the reachable
-# grid (no creation, no criticality). Only the picked examples are labelled.
+# Baseline: the λ new examples drawn at random from the reachable grid (no creation, no
+# criticality); only the picked examples are labelled. The learner of rvm1_real.
 # Use: python scripts/train.py +experiment=rvm1_random
 defaults:
-  - /experiment/rvm1
+  - /experiment/rvm1_real
   - _self_
 
 name: rvm1_random

@@ -4,7 +4,7 @@
 # every candidate's label, so the whole grid is labelled before the first step.
 # Use: python scripts/train.py +experiment=rvm1_select_only
 defaults:
-  - /experiment/rvm1
+  - /experiment/rvm1_real
   - _self_
 
 name: rvm1_select_only

@@ -4,5 +4,6 @@ defaults:
 
 target_g: 0.9  # generalization G on the reachable grid
 max_queries: 800  # examples sent to the teacher
+max_labels: 1000000000  # examples the teacher labelled (queries less the unreachable)
 max_steps: 300  # selection steps s
 max_seconds: 285.0  # wall clock
