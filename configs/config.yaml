@@ -1,4 +1,4 @@
-# Primary config of a self-teaching run (Zhang 1993; docs/METHOD.md). Each group picks one option
+# Primary config of a self-teaching run (Zhang 1993; docs/METHOD.md §2). Each group picks one option
 # file; `+experiment=<name>` (configs/experiment/) then overrides the values a named run changes.
 # Typed by the `base_config` schema (selfteach.settings.ExperimentSettings, registered by
 # selfteach.config.register_configs): misspelled keys and wrong types fail at composition.
