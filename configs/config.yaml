@@ -30,7 +30,8 @@ hydra:
     dir: multirun/${name}/${now:%Y-%m-%d_%H-%M-%S}
     subdir: ${hydra.job.num}_${hydra.job.override_dirname}
   job:
-    # train.py reads the run dir from HydraConfig; relative paths stay relative to where it started.
+    name: train  # the log file and job name of every entry point (selfteach-train, scripts/train.py, python -m selfteach)
+    # selfteach-train reads the run dir from HydraConfig; relative paths stay relative to where it started.
     chdir: false
     config:
       override_dirname:

@@ -4,6 +4,7 @@ from .codes import VectorCode, make_code, vector_code
 from .learner import SelfTeacher
 from .model_io import TrainedModel, load_model, save_model
 from .network import GrowingMLP
+from .resources import urdf_path
 from .settings import ExperimentSettings
 from .task import Examples, ExampleSpace, IKTask
 from .teacher import KinematicTeacher, TeacherError
@@ -23,6 +24,7 @@ __all__ = [
     "TrainedModel",
     "load_model",
     "save_model",
+    "urdf_path",
 ]
 
 __version__ = "0.1.0"

@@ -249,7 +249,7 @@ def resume_settings(saved: ExperimentSettings, requested: ExperimentSettings,
 
     A key that ``requested`` leaves at its default (``defaults``, the dataclass defaults unless
     given; they equal the composed configs' defaults) is taken from ``saved``, so
-    ``train.py resume=<dir>`` needs nothing else. A key set to a new value is taken if it is a
+    ``selfteach-train resume=<dir>`` needs nothing else. A key set to a new value is taken if it is a
     ``stopping.*`` or ``logging.*`` key; any other key set to a value that differs from the saved
     run raises ``ConfigError`` listing them: a resumed run keeps its settings.
     """

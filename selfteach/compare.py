@@ -2,37 +2,44 @@
 
 The paper claims that a network taught by examples it creates itself converges faster and
 generalizes better than conventional learning. :func:`sweep_command` builds one Hydra multirun of
-``scripts/train.py`` over the methods (experiment configs) and seeds; :func:`load_comparison` reads
+``selfteach-train`` (as ``python -m selfteach``) over the methods (experiment configs) and seeds; :func:`load_comparison` reads
 the run directories back (``summary.json``, ``metrics.jsonl``, ``config.yaml``), and
 :func:`write_report` writes ``report.md`` (the table, the budgets each method needed to reach given
 G and position-error levels), ``comparison.json`` and ``comparison.png`` into the sweep directory.
-``scripts/compare.py`` is the command line.
+:func:`main` is the command line, ``selfteach-compare`` (and ``scripts/compare.py``).
 """
 
 from __future__ import annotations
 
+import argparse
 import importlib.util
 import json
 import math
+import shlex
 import statistics
+import subprocess
 import sys
+import time
 from dataclasses import dataclass, field
+from datetime import datetime
 from pathlib import Path
 from typing import Mapping, Sequence
 
 import numpy as np
 import yaml
 
+from .resources import config_dir
 from .sweeps import find_runs
 
 __all__ = [
     "METHODS", "DEFAULT_SEEDS", "DEFAULT_BUDGET", "QUICK_BUDGET", "G_LEVELS", "ERROR_LEVELS_MM",
     "MethodRun", "Comparison", "sweep_command", "load_comparison", "first_reached", "value_at", "method_table",
-    "threshold_table", "at_budget_table", "add_coverage", "write_report",
+    "threshold_table", "at_budget_table", "add_coverage", "write_report", "main",
 ]
 
-ROOT = Path(__file__).resolve().parents[1]
-TRAIN_SCRIPT = ROOT / "scripts" / "train.py"
+# How a sweep starts selfteach-train: as a module of the running Python, so it needs no console
+# script on PATH and no checkout (selfteach/__main__.py).
+TRAIN_MODULE = "selfteach"
 
 # configs/experiment/<name>.yaml: self-teaching (the paper's rvm1 run), its baselines, our improvement.
 METHODS: tuple[str, ...] = ("rvm1", "rvm1_plus", "rvm1_random", "rvm1_igs", "rvm1_select_only", "rvm1_passive")
@@ -52,7 +59,7 @@ DEFAULT_BUDGET: tuple[str, ...] = ("stopping.max_seconds=60",)
 QUICK_BUDGET: tuple[str, ...] = ("task.input_code.units=4", "task.offgrid_targets=50", "adaptation.max_epochs=200",
                                  "stopping.max_steps=12", "stopping.max_seconds=20")
 QUICK_SEEDS = 2
-# Every comparison run: no per-step console lines (train.py still prints one line per run) and no
+# Every comparison run: no per-step console lines (selfteach-train still prints one line per run) and no
 # per-step checkpoints (a comparison is rerun, not resumed).
 SWEEP_OVERRIDES: tuple[str, ...] = ("logging.console=false", "logging.checkpoint=false")
 G_LEVELS: tuple[float, ...] = (0.5, 0.6, 0.7, 0.8, 0.9)
@@ -66,7 +73,7 @@ def joblib_available() -> bool:
 
 def sweep_command(sweep_dir: str | Path, methods: Sequence[str] = METHODS, seeds: Sequence[int] = range(DEFAULT_SEEDS),
                   overrides: Sequence[str] = DEFAULT_BUDGET, jobs: int = 2, python: str = sys.executable) -> list[str]:
-    """The ``scripts/train.py -m`` command line of a comparison: every method x every seed.
+    """The ``python -m selfteach --multirun`` command line of a comparison: every method x every seed.
 
     With ``jobs`` > 1 and hydra-joblib-launcher installed, ``jobs`` runs go at once (one process and
     one torch thread each, ``configs/hydra/launcher/local_parallel.yaml``); otherwise Hydra's basic
@@ -76,12 +83,12 @@ def sweep_command(sweep_dir: str | Path, methods: Sequence[str] = METHODS, seeds
         raise ValueError("a comparison needs at least one method")
     if not seeds:
         raise ValueError("a comparison needs at least one seed")
-    cmd = [python, str(TRAIN_SCRIPT), "-m", f"+experiment={','.join(methods)}",
+    cmd = [python, "-m", TRAIN_MODULE, "--multirun", f"+experiment={','.join(methods)}",
            f"seed={','.join(str(int(s)) for s in seeds)}", f"hydra.sweep.dir={Path(sweep_dir)}",
            "hydra.sweep.subdir=${name}_seed${seed}",  # rvm1_random_seed3: what the report groups by
            *SWEEP_OVERRIDES, *overrides]
     if jobs > 1 and joblib_available():
-        launcher = "local_parallel" if (ROOT / "configs" / "hydra" / "launcher" / "local_parallel.yaml").is_file() \
+        launcher = "local_parallel" if (config_dir() / "hydra" / "launcher" / "local_parallel.yaml").is_file() \
             else "joblib"
         cmd += [f"hydra/launcher={launcher}", f"hydra.launcher.n_jobs={int(jobs)}"]
     return cmd
@@ -417,3 +424,47 @@ def write_report(root: str | Path, title: str = "", command: str | None = None, 
     path = root / "report.md"
     path.write_text("\n".join(parts))
     return path
+
+
+# ------------------------------------------------------------------------------ the command
+USAGE = """Compare self-teaching with its baselines over seeds: one multirun, then a Markdown report and a figure.
+
+Usage:
+  selfteach-compare                      # every method x 5 seeds, 60 s each (13.5 min on 2 shared cores)
+  selfteach-compare --quick              # smoke-sized, 2 seeds, about a minute
+  selfteach-compare --from <sweep dir>   # only rebuild report.md / comparison.png
+  selfteach-compare --seeds 3 --methods rvm1,rvm1_random stopping.max_seconds=285
+Extra key=value arguments go to every run (after the budget, so they win).
+"""
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``selfteach-compare``: run a comparison sweep (or read one back) and write its report; the exit status."""
+    p = argparse.ArgumentParser(prog="selfteach-compare", description=USAGE.splitlines()[0], epilog=USAGE,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("overrides", nargs="*", help="key=value overrides for every run")
+    p.add_argument("--seeds", type=int, help=f"seeds 0..N-1 (default {DEFAULT_SEEDS}; --quick {QUICK_SEEDS})")
+    p.add_argument("--methods", default=",".join(METHODS), help="experiment configs, comma-separated")
+    p.add_argument("--quick", action="store_true", help="smoke-sized budgets, for trying the pipeline")
+    p.add_argument("--jobs", type=int, default=2, help="runs at once (joblib launcher), default 2")
+    p.add_argument("--sweep-dir", help="where the runs go (default multirun/compare/<time>)")
+    p.add_argument("--from", dest="source", help="an existing sweep dir: only rebuild its report")
+    args = p.parse_args(argv)
+    if args.source:
+        print(f"wrote {write_report(args.source, command=None)}")
+        return 0
+    seeds = range(args.seeds or (QUICK_SEEDS if args.quick else DEFAULT_SEEDS))
+    budget = QUICK_BUDGET if args.quick else DEFAULT_BUDGET
+    sweep_dir = Path(args.sweep_dir or f"multirun/compare{'_quick' if args.quick else ''}/{datetime.now():%Y-%m-%d_%H-%M-%S}")
+    cmd = sweep_command(sweep_dir.resolve(), args.methods.split(","), seeds, [*budget, *args.overrides], args.jobs)
+    print(" ".join(shlex.quote(c) for c in cmd), flush=True)
+    start = time.perf_counter()
+    rc = subprocess.run(cmd).returncode
+    seconds = time.perf_counter() - start
+    if rc != 0:
+        print(f"compare: the sweep failed (exit {rc}); a report of the runs that finished follows", file=sys.stderr)
+    argv = sys.argv[1:] if argv is None else list(argv)
+    report = write_report(sweep_dir, command=" ".join(shlex.quote(a) for a in ["selfteach-compare", *argv]),
+                          sweep_seconds=seconds)
+    print(f"{seconds / 60:.1f} min; wrote {report}")
+    return rc

@@ -1,4 +1,5 @@
-"""Hydra glue: registers the settings dataclasses as config schemas and turns configs into settings.
+"""Hydra glue: registers the settings dataclasses as config schemas, turns configs into settings, and
+is the ``selfteach-train`` command.
 
 This is the only library module that imports hydra or omegaconf. The schema pattern follows hydra's
 ``examples/tutorials/structured_configs``: the root schema is stored as ``base_config`` and each
@@ -9,14 +10,19 @@ before anything runs. Everything past this module receives an :class:`Experiment
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+import hydra
 from hydra import compose, initialize_config_dir
 from hydra.core.config_store import ConfigStore
+from hydra.core.hydra_config import HydraConfig
+from hydra.types import RunMode
 from omegaconf import DictConfig, OmegaConf, open_dict
 
+from selfteach.resources import config_dir
 from selfteach.settings import (
     AdaptationSettings,
     CreationSettings,
@@ -29,10 +35,10 @@ from selfteach.settings import (
     TaskSettings,
 )
 
-__all__ = ["CONFIG_DIR", "GROUP_SCHEMAS", "register_configs", "to_settings", "compose_settings"]
+__all__ = ["CONFIG_DIR", "GROUP_SCHEMAS", "register_configs", "to_settings", "compose_settings", "train"]
 
-# The repository's configs/ folder, beside the package (an editable install keeps it there).
-CONFIG_DIR: Path = Path(__file__).resolve().parents[1] / "configs"
+# The packaged configs/ folder (selfteach.resources): the same in a checkout and in an installed wheel.
+CONFIG_DIR: Path = config_dir()
 
 # One schema per config group; the group YAML files say `defaults: [base_<group>]`.
 GROUP_SCHEMAS: dict[str, type] = {
@@ -90,10 +96,51 @@ def compose_settings(
     """
     if not CONFIG_DIR.is_dir():
         raise FileNotFoundError(
-            f"config directory {CONFIG_DIR} not found; selfteach expects the repository's configs/ "
-            "folder beside the package (install with `pip install -e .` from a checkout)"
+            f"config directory {CONFIG_DIR} not found; selfteach reads the configs/ folder it ships "
+            "as package data (reinstall the package)"
         )
     register_configs()
     with initialize_config_dir(config_dir=str(CONFIG_DIR), version_base="1.3"):
         cfg = compose(config_name=config_name, overrides=list(overrides))
     return to_settings(cfg)
+
+
+# ------------------------------------------------------------------------------- the command
+def _train_job(cfg: DictConfig) -> float:
+    """One Hydra job of ``selfteach-train``: compose -> settings -> run directory; returns the objective."""
+    from selfteach.checkpoint import FAULTS, CheckpointError  # the run machinery, only when a job runs
+    from selfteach.experiment import run_experiment
+    from selfteach.validation import ConfigError
+
+    settings = to_settings(cfg)  # typed: a misspelled key or a bad type fails here, before any work
+    # resume=<run dir> goes on in that directory, with the settings saved there (README "Resuming and faults").
+    run_dir = settings.resume or HydraConfig.get().runtime.output_dir
+    if not settings.resume:
+        OmegaConf.save(cfg, f"{run_dir}/config.yaml", resolve=True)
+    try:
+        summary = run_experiment(settings, run_dir)
+    except (ConfigError, CheckpointError) as err:  # the message names every bad key or file
+        raise SystemExit(f"error: {err}") from None
+    print(f"stopped: {summary['stop_reason']}  h={summary['hidden']}  |D|={summary['train_size']}  "
+          f"labelled={summary['labelled']}  T={summary['weight_updates']:.3e}  G={summary['grid_G']:.3f}  "
+          f"pos={summary['grid_position_error_mm']:.1f}mm  off-grid={summary['offgrid_position_error_mm']:.1f}mm  "
+          f"wall={summary['wall_time']:.0f}s  -> {run_dir}")
+    if summary["stop_reason"] in FAULTS:
+        print(f"{summary['message'] or 'interrupted'}\nthe checkpoint holds step {summary['checkpoint_step']}; "
+              f"resume: selfteach-train resume={run_dir}", file=sys.stderr)
+        if HydraConfig.get().mode == RunMode.RUN:  # a sweep goes on with its other jobs
+            raise SystemExit(130 if summary["stop_reason"] == "interrupted" else 1)
+    return float(summary["objective"])
+
+
+def train() -> None:
+    """``selfteach-train +experiment=rvm1 [key=value ...]`` (also ``python -m selfteach``, scripts/train.py).
+
+    Writes into Hydra's run directory: the resolved config, TensorBoard event files (tb/), metrics per
+    selection step (metrics.jsonl), summary.json, the trained model (model.pt) and a checkpoint after
+    every step (checkpoint.pt; ``resume=<run dir>`` continues the run there). Each job returns the
+    objective (mean off-grid position error in mm, lower is better) to Hydra's sweepers; the command
+    itself returns nothing, so that a console script does not turn the objective into an exit status.
+    """
+    register_configs()
+    hydra.main(version_base="1.3", config_path=str(CONFIG_DIR), config_name="config")(_train_job)()

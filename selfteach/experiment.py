@@ -1,4 +1,4 @@
-"""One whole run, from typed settings to a run directory: the body of ``scripts/train.py``."""
+"""One whole run, from typed settings to a run directory: the body of ``selfteach-train``."""
 
 from __future__ import annotations
 
@@ -17,7 +17,7 @@ from .validation import validate_settings
 
 __all__ = ["run_experiment", "hparams_of", "OBJECTIVE"]
 
-# What train.py returns to sweepers (lower is better): mean off-grid position error at the end of the run.
+# What selfteach-train returns to sweepers (lower is better): mean off-grid position error at the end of the run.
 OBJECTIVE = "offgrid_position_error_mm"
 
 
@@ -52,7 +52,7 @@ def run_experiment(settings: ExperimentSettings, run_dir: str | Path) -> dict:
     Settings are validated first (``ConfigError`` lists every problem). A checkpoint is kept after
     every completed step (``logging.checkpoint``). With ``settings.resume`` (a run directory) the run
     continues from its checkpoint with the saved settings (only ``stopping.*`` and ``logging.*`` may
-    change, see ``resume_settings``); ``scripts/train.py`` passes that directory as ``run_dir``, so the
+    change, see ``resume_settings``); ``selfteach-train`` passes that directory as ``run_dir``, so the
     run goes on in place: metrics.jsonl is continued and TensorBoard picks up at the step. A Ctrl-C or a
     non-finite loss stops the run at the last completed step (stop_reason ``interrupted`` or
     ``non_finite`` with ``message``); that step's state is what the checkpoint, model and summary hold.

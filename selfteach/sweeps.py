@@ -2,7 +2,7 @@
 
 A run directory is any folder under the sweep directory that holds ``summary.json`` (final metrics,
 written by :func:`selfteach.experiment.run_experiment`) and ``config.yaml`` (the resolved config,
-written by ``scripts/train.py``). Folders are found recursively, so the same reader serves Hydra's
+written by ``selfteach-train``). Folders are found recursively, so the same reader serves Hydra's
 basic, joblib, submitit and ray launchers (``<sweep>/<num>_<overrides>/``), an Optuna search
 (``<sweep>/trial_<num>/``), a single run directory, or a folder of several sweeps. Hidden folders
 (``.hydra``, ``.submitit``) are skipped. ``scripts/sweep_summary.py`` is the command line.
@@ -25,7 +25,7 @@ SUMMARY_FILE = "summary.json"
 CONFIG_FILE = "config.yaml"
 
 # What the printed table shows of summary.json (the CSV has every field). "objective" is the value
-# train.py returns to sweepers: the mean off-grid position error in mm (selfteach.experiment.OBJECTIVE).
+# selfteach-train returns to sweepers: the mean off-grid position error in mm (selfteach.experiment.OBJECTIVE).
 DEFAULT_METRICS: tuple[str, ...] = (
     "objective", "grid_G", "grid_position_error_mm", "offgrid_G", "hidden", "train_size", "queries",
     "weight_updates", "wall_time", "stop_reason",

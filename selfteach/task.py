@@ -9,21 +9,26 @@ import torch
 from torch import Tensor
 
 from .codes import VectorCode, vector_code
+from .resources import package_data
 from .settings import TaskSettings
 from .teacher import KinematicTeacher
 
 __all__ = ["Examples", "ExampleSpace", "IKTask", "resolve_path"]
 
-PROJECT_ROOT = Path(__file__).resolve().parents[1]
-
 
 def resolve_path(path: str | Path) -> Path:
-    """A config path as given if it exists, else relative to the project root (where urdf/ lives)."""
+    """A config path as given if it exists, else the packaged data of that name (``urdf/rvm1.urdf``).
+
+    So ``task.teacher.urdf: urdf/rvm1.urdf`` finds the RV-M1 that ships with selfteach from any working
+    directory, and a file of that name in the working directory still wins.
+    """
     path = Path(path)
     if path.is_absolute() or path.exists():
         return path
-    candidate = PROJECT_ROOT / path
-    return candidate if candidate.exists() else path
+    try:
+        return package_data(*path.parts)
+    except FileNotFoundError:
+        return path
 
 
 EXAMPLE_FIELDS = ("positions", "angles", "inputs", "targets")

@@ -6,12 +6,15 @@ import dataclasses
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 import yaml
 
 from selfteach import compare
 from selfteach.config import CONFIG_DIR, compose_settings
+
+ROOT = Path(__file__).resolve().parents[1]
 from selfteach.experiment import run_experiment
 
 BASELINES = ["rvm1_random", "rvm1_select_only", "rvm1_igs", "rvm1_passive", "rvm1_plus"]
@@ -93,7 +96,7 @@ def test_first_reached_takes_the_first_step_at_the_level():
 
 def test_sweep_command_runs_every_method_and_seed(tmp_path):
     cmd = compare.sweep_command(tmp_path, ["rvm1", "rvm1_random"], [0, 1, 2], ["stopping.max_seconds=9"], jobs=1)
-    assert cmd[1:4] == [str(compare.TRAIN_SCRIPT), "-m", "+experiment=rvm1,rvm1_random"]
+    assert cmd[1:5] == ["-m", "selfteach", "--multirun", "+experiment=rvm1,rvm1_random"]
     assert "seed=0,1,2" in cmd and f"hydra.sweep.dir={tmp_path}" in cmd
     assert cmd[-1] == "stopping.max_seconds=9"  # the caller's overrides come last and win
     assert not any(c.startswith("hydra/launcher=") for c in cmd)
@@ -156,7 +159,7 @@ def test_threshold_table_says_not_reached(tiny_sweep):
 def test_compare_script_rebuilds_a_report_from_a_sweep_dir(tiny_sweep):
     sweep, _ = tiny_sweep
     (sweep / "report.md").unlink(missing_ok=True)
-    proc = subprocess.run([sys.executable, str(compare.ROOT / "scripts" / "compare.py"), "--from", str(sweep)],
+    proc = subprocess.run([sys.executable, str(ROOT / "scripts" / "compare.py"), "--from", str(sweep)],
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
     assert (sweep / "report.md").is_file() and "rvm1_random" in (sweep / "report.md").read_text()

@@ -537,7 +537,7 @@ def test_ctrl_c_writes_a_checkpoint_and_summary_and_resumes(smoke_reference, tmp
     summary = json.loads((run / "summary.json").read_text())
     assert summary["stop_reason"] == "interrupted"
     assert summary["steps"] == summary["checkpoint_step"] == load_checkpoint(run).step < 8
-    assert f"resume: python scripts/train.py resume={run}" in err
+    assert f"resume: selfteach-train resume={run}" in err
     assert (run / "model.pt").exists()
 
     resumed = _train(f"resume={run}", f"hydra.run.dir={tmp_path / 'resume'}")

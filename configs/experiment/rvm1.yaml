@@ -1,7 +1,7 @@
 # @package _global_
 # The paper's RV-M1 run (METHOD.md §4): one seed example, a 30-1-24 net, ν = 5.
 # Written out even where equal to the defaults, to document the run.
-# Use: python scripts/train.py +experiment=rvm1
+# Use: selfteach-train +experiment=rvm1
 name: rvm1
 seed_examples: 1
 network:

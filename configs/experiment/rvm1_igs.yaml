@@ -2,7 +2,7 @@
 # Baseline, a modern query strategy: the rvm1 loop and growth, the λ new examples picked from the
 # reachable grid by improved greedy sampling (iGS, Wu, Lin & Huang 2019): far from D in input and in
 # predicted output. It needs no labels to choose, so only the picked examples are labelled.
-# Use: python scripts/train.py +experiment=rvm1_igs
+# Use: selfteach-train +experiment=rvm1_igs
 defaults:
   - /experiment/rvm1
   - _self_

@@ -3,7 +3,7 @@
 # fixed network of the size self-teaching ended with, no development. The rvm1 run grows to the cap
 # network.max_hidden = 200 before it reaches G >= 0.9 (seed 0: h = 200 at step 117, docs/REPRODUCTION.md),
 # so the fixed net has 200 hidden units.
-# Use: python scripts/train.py +experiment=rvm1_passive
+# Use: selfteach-train +experiment=rvm1_passive
 defaults:
   - /experiment/rvm1
   - _self_

@@ -4,7 +4,7 @@
 # from every known input to the teacher. Genetic creation from one seed example otherwise spreads
 # over the work space one mutation step at a time; criticality (eq. 10) still picks the λ of them
 # that join D, and no pool of given data is needed.
-# Use: python scripts/train.py +experiment=rvm1_plus
+# Use: selfteach-train +experiment=rvm1_plus
 defaults:
   - /experiment/rvm1
   - _self_

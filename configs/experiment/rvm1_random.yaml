@@ -1,7 +1,7 @@
 # @package _global_
 # Baseline: the rvm1 loop and growth, but the λ new examples are drawn at random from the reachable
 # grid (no creation, no criticality). Only the picked examples are labelled.
-# Use: python scripts/train.py +experiment=rvm1_random
+# Use: selfteach-train +experiment=rvm1_random
 defaults:
   - /experiment/rvm1
   - _self_

@@ -1,7 +1,7 @@
 # @package _global_
 # The RV-M1 run (METHOD.md §4) with real-valued output units: one unit per angle, 7 levels as
 # the thermometer's 6 units give, mutated as reals (eq. 13).
-# Use: python scripts/train.py +experiment=rvm1_real
+# Use: selfteach-train +experiment=rvm1_real
 defaults:
   - /experiment/rvm1
   - _self_

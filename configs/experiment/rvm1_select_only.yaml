@@ -2,7 +2,7 @@
 # Baseline: selection without creation (Zhang & Veenker 1991a). The rvm1 loop and growth, the λ most
 # critical examples (eq. 10) picked from a fixed pool, the whole reachable grid. Criticality needs
 # every candidate's label, so the whole grid is labelled before the first step.
-# Use: python scripts/train.py +experiment=rvm1_select_only
+# Use: selfteach-train +experiment=rvm1_select_only
 defaults:
   - /experiment/rvm1
   - _self_

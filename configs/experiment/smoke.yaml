@@ -1,6 +1,6 @@
 # @package _global_
 # A tiny budget for tests and quick checks: a 5 x 5 x 5 grid (125 points), three selection steps.
-# Use: python scripts/train.py +experiment=smoke
+# Use: selfteach-train +experiment=smoke
 name: smoke
 task:
   input_code:  # 4 units per coordinate -> 5 levels

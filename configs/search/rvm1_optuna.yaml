@@ -1,14 +1,14 @@
 # @package _global_
 # Optuna search (hydra-optuna-sweeper, TPE) over λ, ν, μ, the growth tolerance and ε.
-# It minimises what scripts/train.py returns: the mean off-grid position error in mm at the end of
+# It minimises what selfteach-train returns: the mean off-grid position error in mm at the end of
 # the run (OBJECTIVE in selfteach/experiment.py), at a fixed budget of teacher queries.
 # The budget is the stopping rule: every trial runs until stopping.max_queries examples went to the
 # teacher. target_g is moved out of the way (a trial that reaches G = 0.95 early would be compared
 # at a smaller budget) and max_seconds only guards against a runaway trial (wall clock depends on
 # the machine's load, so it must not be what stops a trial: the sweep summary shows stop_reason).
 # Use (after the experiment, so that these values win):
-#   python scripts/train.py -m +experiment=rvm1 +search=rvm1_optuna
-#   python scripts/train.py -m +experiment=rvm1 +search=rvm1_optuna hydra/launcher=local_parallel
+#   selfteach-train -m +experiment=rvm1 +search=rvm1_optuna
+#   selfteach-train -m +experiment=rvm1 +search=rvm1_optuna hydra/launcher=local_parallel
 defaults:
   - override /hydra/sweeper: optuna
 

@@ -5,8 +5,8 @@
 # and .venv must be at the same path on every node. num_cpus and object_store_memory stay null
 # for that case: Ray refuses them when it joins a cluster (and the plugin would otherwise put in
 # its own object_store_memory).
-#   python scripts/train.py -m hydra/launcher=ray_cpu +experiment=rvm1 seed=0,1,2,3
-#   python scripts/train.py -m hydra/launcher=ray_cpu hydra.launcher.ray.init.address=auto +experiment=rvm1 seed=0,1,2,3
+#   selfteach-train -m hydra/launcher=ray_cpu +experiment=rvm1 seed=0,1,2,3
+#   selfteach-train -m hydra/launcher=ray_cpu hydra.launcher.ray.init.address=auto +experiment=rvm1 seed=0,1,2,3
 defaults:
   - ray
 

@@ -1,8 +1,8 @@
 # A Slurm cluster, one CPU per job: hydra-submitit-launcher (pip install -e ".[cluster]").
-# Each job is one sbatch array task that runs scripts/train.py's main in the Python that submitted
+# Each job is one sbatch array task that runs selfteach-train's job in the Python that submitted
 # it, so the checkout and .venv must sit on a file system the nodes share. The values marked
 # "yours" are placeholders: set them here or on the command line, e.g.
-#   python scripts/train.py -m hydra/launcher=slurm_cpu hydra.launcher.partition=cpu \
+#   selfteach-train -m hydra/launcher=slurm_cpu hydra.launcher.partition=cpu \
 #       +experiment=rvm1 seed=0,1,2,3 selection.lam=5,10
 defaults:
   - submitit_slurm
