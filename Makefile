@@ -1,20 +1,27 @@
 # Two commands do all the set-up on a fresh machine:
 #   make train   -- runs the main job (the rvm1 experiment)
 #   make test    -- runs the tests
-# Both create .venv, install the CPU build of torch first (a plain `pip install torch` pulls a
-# multi-GB CUDA build), then the package with its test extras. `make test` also installs the
-# cluster launchers (submitit, ray: about 360 MB) so that the tests compose and run every launcher.
+# Both create .venv, install torch first, then the package with its test extras. `make test` also
+# installs the cluster launchers (submitit, ray: about 360 MB) so that the tests compose and run
+# every launcher.
+# Which torch build: by default pip's own configuration decides (pip.conf, PIP_INDEX_URL): PyPI's
+# Linux wheel of torch is the CUDA build (several GB); a machine configured for the CPU index gets
+# the CPU build. To choose, name the wheel index:
+#   make test TORCH_INDEX=https://download.pytorch.org/whl/cpu      # the CPU build (about 200 MB)
+#   make test TORCH_INDEX=https://download.pytorch.org/whl/cu126    # a CUDA build
 PYTHON ?= python3
 VENV ?= .venv
 PY := $(VENV)/bin/python
 TORCH ?= torch==2.13.0
+TORCH_INDEX ?=
+TORCH_INDEX_ARG := $(if $(strip $(TORCH_INDEX)),--index-url $(TORCH_INDEX))
 ARGS ?=
 
 .PHONY: install test test-fast train bench clean
 
 $(VENV)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install --quiet $(TORCH)
+	$(PY) -m pip install --quiet $(TORCH_INDEX_ARG) $(TORCH)
 	$(PY) -m pip install --quiet -e ".[dev]"
 	touch $@
 
@@ -31,7 +38,7 @@ test-fast: install
 	$(PY) -m pytest -q -m "not slow" $(ARGS)
 
 train: install
-	$(PY) scripts/train.py +experiment=rvm1 $(ARGS)
+	$(VENV)/bin/selfteach-train +experiment=rvm1 $(ARGS)
 
 bench: install
 	$(PY) scripts/bench.py $(ARGS)
