@@ -16,10 +16,8 @@ from __future__ import annotations
 import dataclasses
 import io
 import json
-import os
 import pickle
 import random
-import tempfile
 import time
 import typing
 import zipfile
@@ -29,6 +27,8 @@ from typing import Any, Callable
 
 import torch
 
+from .errors import ConfigError
+from .files import write_atomically
 from .logger import _clean
 from .settings import ExperimentSettings
 
@@ -98,33 +98,6 @@ def checkpoint_bytes(learner, settings: ExperimentSettings) -> bytes:
     buffer = io.BytesIO()
     torch.save(payload, buffer)
     return buffer.getvalue()
-
-
-def write_atomically(path: str | Path, data: bytes) -> Path:
-    """Write ``data`` to a temporary file beside ``path``, flush it to disk, then rename it over ``path``."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-            f.flush()
-            os.fsync(f.fileno())  # on disk before the rename, so a power cut cannot leave an empty file
-        os.replace(tmp, path)
-    except BaseException:  # KeyboardInterrupt included: leave no temporary file behind
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
-    try:  # make the rename itself durable; not every platform can open a directory
-        dir_fd = os.open(path.parent, os.O_RDONLY)
-        try:
-            os.fsync(dir_fd)
-        finally:
-            os.close(dir_fd)
-    except OSError:
-        pass
-    return path
 
 
 def save_checkpoint(path: str | Path, learner, settings: ExperimentSettings) -> Path:
@@ -253,8 +226,6 @@ def resume_settings(saved: ExperimentSettings, requested: ExperimentSettings,
     ``stopping.*`` or ``logging.*`` key; any other key set to a value that differs from the saved
     run raises ``ConfigError`` listing them: a resumed run keeps its settings.
     """
-    from .validation import ConfigError  # here, not at the top: validation imports this module
-
     defaults = ExperimentSettings() if defaults is None else defaults
     changed = settings_diff(requested, defaults)  # what the caller asked for
     conflicts = []
@@ -285,12 +256,7 @@ def _set(obj: Any, key: str, value: Any) -> None:
 # ----------------------------------------------------------------------------------- metrics
 def write_metrics(path: str | Path, records: list[dict]) -> None:
     """Rewrite a metrics.jsonl with ``records`` (the checkpoint's history), atomically."""
-    path = Path(path)
-    tmp = path.with_name(f".{path.name}.tmp")
-    with open(tmp, "w") as f:
-        for record in records:
-            f.write(json.dumps({k: _clean(v) for k, v in record.items()}) + "\n")
-    os.replace(tmp, path)
+    write_atomically(path, "".join(json.dumps({k: _clean(v) for k, v in record.items()}) + "\n" for record in records))
 
 
 # ------------------------------------------------------------------------------ during a run

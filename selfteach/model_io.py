@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
-import os
+import io
 import pickle
 import zipfile
 from pathlib import Path
@@ -13,6 +13,7 @@ from torch import Tensor
 
 from .checkpoint import _reason as _load_error  # the one informative line of torch.load's message
 from .codes import VectorCode, vector_code
+from .files import write_atomically
 from .network import GrowingMLP
 from .settings import CodeSettings, TaskSettings, TeacherSettings
 from .task import IKTask
@@ -128,10 +129,9 @@ def save_model(path: str | Path, network: GrowingMLP, task: IKTask, task_setting
         "angle_high": task.teacher.angle_high.tolist(),
         "summary": summary or {},
     }
-    tmp = path.with_name(path.name + ".tmp")
-    torch.save(payload, tmp)
-    os.replace(tmp, path)
-    return path
+    buffer = io.BytesIO()
+    torch.save(payload, buffer)
+    return write_atomically(path, buffer.getvalue())
 
 
 def load_model(path: str | Path) -> TrainedModel:

@@ -18,6 +18,7 @@ from .adaptation import OPTIMIZERS
 from .checkpoint import CHECKPOINT_FILE
 from .codes import CODE_KINDS, make_code
 from .creation import REPRODUCTIVITIES, SCHEDULES
+from .errors import ConfigError
 from .learner import METHODS, SOURCES
 from .selection import STRATEGIES
 from .settings import ExperimentSettings, LoggingSettings
@@ -31,17 +32,6 @@ MAX_GRID_POINTS = 1_000_000
 MAX_UNITS = 1024
 # torch.manual_seed accepts seeds in this range.
 _SEED_RANGE = (-(2**63), 2**64 - 1)
-
-
-class ConfigError(ValueError):
-    """Settings that cannot run; ``problems`` lists every one, each naming its key and allowed range."""
-
-    def __init__(self, problems: Sequence[str], header: str = "invalid settings") -> None:
-        self.problems = list(problems)
-        self.header = header
-        n = len(self.problems)
-        super().__init__(f"{header} ({n} problem{'s' if n != 1 else ''}):\n"
-                         + "\n".join(f"  - {p}" for p in self.problems))
 
 
 # ------------------------------------------------------------------------------- field checks

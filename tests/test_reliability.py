@@ -6,6 +6,7 @@ are marked slow (each pays python, torch and hydra start-up).
 
 from __future__ import annotations
 
+import ast
 import dataclasses
 import json
 import math
@@ -583,3 +584,45 @@ def test_train_py_exits_non_zero_on_a_non_finite_loss_and_on_bad_settings(tmp_pa
     assert "creation.mu: must be a finite number in [0, 1], got 2.0" in bad.stderr
     assert "Traceback" not in bad.stderr
     assert not (tmp_path / "bad" / "metrics.jsonl").exists()
+
+
+PACKAGE = ROOT / "selfteach"
+
+
+def _package_imports(path: Path) -> set[str]:
+    """The selfteach modules a module imports, at any depth of its code (function-level imports too)."""
+    names = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom) and node.level == 1:
+            names.add(node.module.split(".")[0] if node.module else "")
+        elif isinstance(node, ast.ImportFrom) and (node.module or "").startswith("selfteach."):
+            names.add(node.module.split(".")[1])
+    return names
+
+
+def test_no_two_modules_import_each_other():
+    graph = {p.stem: _package_imports(p) for p in PACKAGE.glob("*.py")}
+    circles = sorted((a, b) for a in graph for b in graph[a] if a < b and a in graph.get(b, ()))
+    assert not circles, circles
+
+
+def test_every_run_file_is_replaced_through_the_one_atomic_helper():
+    offenders = [p.name for p in PACKAGE.glob("*.py") if p.name != "files.py"
+                 and any(s in p.read_text() for s in ("os.replace(", "os.rename(", ".rename(", "tempfile."))]
+    assert not offenders, offenders
+
+
+def test_write_metrics_and_save_model_leave_no_partial_file(tmp_path, monkeypatch):
+    import selfteach.files as files
+    from selfteach.checkpoint import write_metrics
+
+    path = tmp_path / "metrics.jsonl"
+    write_metrics(path, [{"step": 1}])
+    synced = []
+    monkeypatch.setattr(files.os, "fsync", lambda fd: synced.append(fd))
+    monkeypatch.setattr(files.os, "replace", lambda *a: (_ for _ in ()).throw(OSError("disk full")))
+    with pytest.raises(OSError, match="disk full"):
+        write_metrics(path, [{"step": 1}, {"step": 2}])
+    assert synced  # flushed to disk before the rename
+    assert path.read_text() == '{"step": 1}\n'  # the old file, whole
+    assert [p.name for p in tmp_path.iterdir()] == ["metrics.jsonl"]  # no temporary file left
