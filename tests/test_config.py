@@ -9,6 +9,7 @@ import typing
 from pathlib import Path
 
 import pytest
+import yaml
 from hydra import compose, initialize_config_dir
 from hydra.errors import HydraException
 
@@ -87,36 +88,77 @@ def test_experiments_are_found():
     assert {"rvm1", "rvm1_real", "smoke"} <= set(EXPERIMENTS)
 
 
-def test_rvm1_is_the_papers_run():
-    s = compose_settings(["+experiment=rvm1"])
-    assert s.development.nu == 5
-    assert s.network.hidden == [1]
-    assert s.seed_examples == 1
-    assert (s.task.input_code.kind, s.task.input_code.units) == ("thermometer", 10)
-    assert len(s.task.workspace_low) == len(s.task.workspace_high) == 3  # 3 x 10 = 30 input units
-    assert (s.task.output_code.kind, s.task.output_code.units) == ("thermometer", 6)
-    assert len(s.task.teacher.joints) == 4  # 4 x 6 = 24 output units
+def _merge(base: dict, changes: dict) -> dict:
+    """``base`` with ``changes`` written over it, nested dicts merged key by key (as Hydra merges a file)."""
+    out = dict(base)
+    for key, value in changes.items():
+        out[key] = _merge(out[key], value) if isinstance(value, dict) and isinstance(out.get(key), dict) else value
+    return out
 
 
-def test_rvm1_real_extends_rvm1_with_real_outputs():
+def _experiment_file(name: str, configs: Path = CONFIG_DIR) -> tuple[str | None, dict]:
+    """The experiment an experiment file extends (None: the primary config) and the values it sets."""
+    data = yaml.safe_load((configs / "experiment" / f"{name}.yaml").read_text()) or {}
+    parents = [d for d in data.pop("defaults", []) if d != "_self_"]
+    assert all(isinstance(d, str) and d.startswith("/experiment/") for d in parents), parents
+    return (parents[0].removeprefix("/experiment/") if parents else None), data
+
+
+@pytest.mark.parametrize("experiment", EXPERIMENTS)
+def test_an_experiment_is_its_parent_with_its_own_values_on_top(experiment):
+    # Composition, not the values: the file's keys land at the top level (@package _global_), win over
+    # the experiment it extends (`_self_` after it) and over the group defaults, and change nothing else.
+    parent, own = _experiment_file(experiment)
+    base = compose_settings([f"+experiment={parent}"] if parent else [])
+    expected = _merge(dataclasses.asdict(base), own)
+    assert dataclasses.asdict(compose_settings([f"+experiment={experiment}"])) == expected
+
+
+def test_experiments_extend_rvm1_and_keep_what_they_do_not_set():
+    children = [e for e in EXPERIMENTS if _experiment_file(e)[0] == "rvm1"]
+    assert len(children) >= 5
     rvm1 = compose_settings(["+experiment=rvm1"])
-    real = compose_settings(["+experiment=rvm1_real"])
-    assert real.task.output_code.kind == "real"
-    assert (real.task.output_code.units, real.task.output_code.levels) == (1, 7)
-    assert real.name == "rvm1_real"
-    # Everything else is rvm1's search.
-    real.task.output_code, real.name = rvm1.task.output_code, rvm1.name
-    assert real == rvm1
+    plain = compose_settings()
+    for child in children:
+        s = compose_settings([f"+experiment={child}"])
+        # rvm1's own choice (development.max_stages_per_step: 1, not the group default) is inherited
+        # by every child that does not set it.
+        if "max_stages_per_step" not in _experiment_file(child)[1].get("development", {}):
+            assert s.development.max_stages_per_step == rvm1.development.max_stages_per_step \
+                != plain.development.max_stages_per_step
 
 
-def test_smoke_is_a_tiny_budget():
-    s = compose_settings(["+experiment=smoke"])
-    assert (s.task.input_code.kind, s.task.input_code.units) == ("thermometer", 4)  # 5^3 = 125 points
-    assert s.stopping.max_steps == 3
-    assert s.stopping.max_seconds == 60.0
-    assert s.adaptation.max_epochs == 200
-    assert s.task.offgrid_targets == 50
-    assert s.logging.console is False
+def test_an_override_of_a_key_the_parent_sets_reaches_the_child():
+    # rvm1 sets development.nu; rvm1_real extends rvm1 and does not: an override still wins in the child.
+    assert "nu" not in _experiment_file("rvm1_real")[1].get("development", {})
+    assert compose_settings(["+experiment=rvm1_real", "development.nu=2"]).development.nu == 2
+    # ... and one given before +experiment wins too: Hydra applies command-line values last.
+    assert compose_settings(["development.nu=2", "+experiment=rvm1_real"]).development.nu == 2
+
+
+def test_an_experiment_file_without_the_global_package_header_fails(config_copy):
+    # Without `# @package _global_` its keys would land under `experiment.`, which the schema refuses.
+    (config_copy / "experiment" / "headless.yaml").write_text("selection:\n  lam: 3\n")
+    register_configs()
+    with initialize_config_dir(config_dir=str(config_copy), version_base="1.3"):
+        with pytest.raises(Exception) as info:
+            to_settings(compose(config_name="config", overrides=["+experiment=headless"]))
+    assert "experiment" in _messages(info.value)
+
+
+def test_an_experiment_with_a_misspelled_key_fails_naming_it(config_copy):
+    (config_copy / "experiment" / "typo.yaml").write_text("# @package _global_\nselection:\n  lamda: 3\n")
+    register_configs()
+    with initialize_config_dir(config_dir=str(config_copy), version_base="1.3"):
+        with pytest.raises(Exception) as info:
+            to_settings(compose(config_name="config", overrides=["+experiment=typo"]))
+    assert "lamda" in _messages(info.value)
+
+
+def test_an_unknown_experiment_lists_the_ones_there_are():
+    with pytest.raises(HydraException) as info:
+        compose_settings(["+experiment=rvm2"])
+    assert "rvm2" in str(info.value) and all(e in str(info.value) for e in ("rvm1", "smoke"))
 
 
 def test_command_line_overrides_take_effect():

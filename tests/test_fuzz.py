@@ -13,7 +13,7 @@ from functools import lru_cache
 
 import pytest
 import torch
-from hypothesis import HealthCheck, event, given, settings
+from hypothesis import HealthCheck, event, example, given, settings
 from hypothesis import strategies as st
 
 from selfteach.adaptation import Adaptation
@@ -260,6 +260,10 @@ def tiny() -> ExperimentSettings:
 
 @settings(max_examples=2 * EXAMPLES, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(changes=st.lists(change, max_size=3), broken=st.one_of(no_break, no_break, no_break, breaks))
+# Always tried: a net at its cap, one with less room than ν, and one with more.
+@example(changes=[("network.max_hidden", 1)], broken=[])
+@example(changes=[("network.max_hidden", 3)], broken=[])
+@example(changes=[("network.max_hidden", 12)], broken=[])
 def test_validation_names_every_bad_key_or_lets_the_parts_build(changes, broken):
     s = tiny()
     for key, value in changes + broken:
@@ -285,7 +289,11 @@ def test_validation_names_every_bad_key_or_lets_the_parts_build(changes, broken)
     Selection(s.selection.lam, s.selection.strategy)
     Creation(None, s.creation.mu, s.creation.offspring, s.creation.reproductivity, s.creation.max_rounds)
     net = GrowingMLP(3, 2, n.hidden, n.max_hidden, n.init_scale, n.new_unit_scale, n.function_preserving)
-    assert net.can_grow(d.layer) in (True, False)
+    below_cap = n.max_hidden is None or n.hidden[d.layer] < n.max_hidden
+    assert net.can_grow(d.layer) is below_cap
+    added = net.grow(d.nu, d.layer)
+    room = d.nu if n.max_hidden is None else max(0, min(d.nu, n.max_hidden - n.hidden[d.layer]))
+    assert added == room and net.hidden_sizes[d.layer] == n.hidden[d.layer] + room
     tt = t.teacher
     teacher = KinematicTeacher.from_urdf(resolve_path(tt.urdf), tt.end_link, tt.root_link, joints=list(tt.joints),
                                          home=list(tt.home), tolerance=tt.tolerance,

@@ -48,8 +48,13 @@ def test_learning_improves_g_and_position_error(learned):
 
 def test_the_network_grows_and_d_grows_by_lambda(learned):
     learner, records = learned
-    assert records[0]["net/hidden"] == 1 or records[0]["net/grown"] > 0
-    assert records[-1]["net/hidden"] > 1
+    # h starts at 1 and every development stage adds exactly ν units, at most one stage a step here.
+    nu, hidden = learner.development.nu, 1
+    for r in records:
+        assert 0 <= r["net/grown"] <= learner.development.max_stages_per_step
+        hidden += nu * r["net/grown"]
+        assert r["net/hidden"] == hidden
+    assert hidden == learner.network.hidden_sizes[0] > 1  # it grew on this budget
     sizes = [r["train/size"] for r in records]
     assert sizes[0] == 1
     assert all(b - a == learner.selection.lam for a, b in zip(sizes, sizes[1:]))
