@@ -10,6 +10,7 @@ import torch
 
 from selfteach import load_model
 from selfteach.build import build_learner
+from selfteach.selection import Selection, criticality, select_most_critical
 from selfteach.settings import ExperimentSettings
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -133,3 +134,38 @@ def test_train_script_writes_logs_metrics_and_a_model(tmp_path):
     angles = model.predict(torch.tensor([[0.25, 0.05, 0.15], [0.30, -0.10, 0.05]]))
     assert angles.shape == (2, 4) and torch.isfinite(angles).all()
     assert model.network.hidden_sizes == [summary["hidden"]]
+
+
+class LeastCritical(Selection):
+    """Selection turned upside down: the λ candidates the network already fits best (lowest eq. 10)."""
+
+    def choose(self, network, cand_inputs, cand_targets, train_inputs, train_targets, generator):
+        return select_most_critical(-criticality(network, cand_inputs, cand_targets), self.lam)
+
+
+def _selection_run(seed: int, least: bool) -> dict:
+    # Candidates: the whole reachable 5 x 5 x 5 grid, labelled (creation.source: pool), so the only
+    # difference between the two runs is which λ of them selection moves into D. A fixed net fitted
+    # well by Adam each step makes D's content, not the optimiser, decide what is learned.
+    s = small_settings(max_steps=6)
+    s.seed = seed
+    s.creation.source = "pool"
+    s.network.hidden = [10]
+    s.development.enabled = False
+    s.adaptation.optimizer, s.adaptation.learning_rate, s.adaptation.max_epochs = "adam", 0.05, 300
+    learner = build_learner(s)
+    if least:
+        learner.selection = LeastCritical(learner.selection.lam, learner.selection.strategy)
+    records = []
+    learner.run(records.append)
+    assert len(records) == 6 and records[-1]["train/size"] == 1 + 5 * learner.selection.lam
+    return records[-1]
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_selection_in_the_loop_picks_what_teaches_most(seed):
+    # Measured (seeds 0, 1, 2): grid error 0.22-0.32 (most critical) vs 1.15-1.51 (least critical);
+    # grid position error 46-60 mm vs 77-99 mm.
+    most, least = _selection_run(seed, least=False), _selection_run(seed, least=True)
+    assert least["grid/error"] >= 2.0 * most["grid/error"], (most["grid/error"], least["grid/error"])
+    assert least["grid/position_error_mm"] >= 1.15 * most["grid/position_error_mm"]
