@@ -30,7 +30,7 @@ def _sections() -> set[str]:
 
 def test_nothing_points_outside_the_repository():
     offenders = [f"{p.relative_to(ROOT)}:{i}" for p in _files()
-                 for i, line in enumerate(p.read_text().splitlines(), 1) if "shared/" in line]
+                 for i, line in enumerate(p.read_text().splitlines(), 1) if "shared" + "/" in line]  # spelled so that this file passes the same grep
     assert not offenders, offenders
 
 
