@@ -23,7 +23,7 @@ from hydra.core.override_parser.overrides_parser import OverridesParser
 from selfteach.config import CONFIG_DIR, compose_settings, register_configs
 from selfteach.sweeps import find_runs, flatten, sweep_table, varying_keys
 
-ROOT = CONFIG_DIR.parent
+ROOT = Path(__file__).resolve().parents[1]
 TRAIN = ROOT / "scripts" / "train.py"
 SUMMARY = ROOT / "scripts" / "sweep_summary.py"
 LAUNCHERS = sorted(p.stem for p in (CONFIG_DIR / "hydra" / "launcher").glob("*.yaml"))
