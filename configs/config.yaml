@@ -1,4 +1,4 @@
-# Primary config of a self-teaching run (Zhang 1993; docs/METHOD.md). Each group picks one option
+# Primary config of a self-teaching run (Zhang 1993; docs/METHOD.md §2). Each group picks one option
 # file; `+experiment=<name>` (configs/experiment/) then overrides the values a named run changes.
 # Typed by the `base_config` schema (selfteach.settings.ExperimentSettings, registered by
 # selfteach.config.register_configs): misspelled keys and wrong types fail at composition.
@@ -30,7 +30,8 @@ hydra:
     dir: multirun/${name}/${now:%Y-%m-%d_%H-%M-%S}
     subdir: ${hydra.job.num}_${hydra.job.override_dirname}
   job:
-    # train.py reads the run dir from HydraConfig; relative paths stay relative to where it started.
+    name: train  # the log file and job name of every entry point (selfteach-train, scripts/train.py, python -m selfteach)
+    # selfteach-train reads the run dir from HydraConfig; relative paths stay relative to where it started.
     chdir: false
     config:
       override_dirname:

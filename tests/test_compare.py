@@ -6,12 +6,15 @@ import dataclasses
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 import yaml
 
 from selfteach import compare
 from selfteach.config import CONFIG_DIR, compose_settings
+
+ROOT = Path(__file__).resolve().parents[1]
 from selfteach.experiment import run_experiment
 
 BASELINES = ["rvm1_random", "rvm1_select_only", "rvm1_igs", "rvm1_passive", "rvm1_plus"]
@@ -59,7 +62,7 @@ def test_a_baseline_changes_only_what_it_tests(name, changed):
 def test_the_shared_learner_differs_from_rvm1_only_in_its_outputs_and_adaptation():
     rvm1, real = compose_settings(["+experiment=rvm1"]), compose_settings(["+experiment=rvm1_real"])
     assert _differences(rvm1, real) == ["adaptation.precision", "adaptation.rtol", "adaptation.stop_at_precision",
-                                        "adaptation.weight_decay", "name", "task.output_code.kind",
+                                        "adaptation.weight_decay", "name", "network.hidden", "task.output_code.kind",
                                         "task.output_code.levels", "task.output_code.units"]
     assert rvm1.adaptation.optimizer == real.adaptation.optimizer == "lbfgs"
     # a group chosen on the command line wins over the experiment's choice
@@ -104,7 +107,7 @@ def test_first_reached_takes_the_first_step_at_the_level():
 
 def test_sweep_command_runs_every_method_and_seed(tmp_path):
     cmd = compare.sweep_command(tmp_path, ["rvm1", "rvm1_random"], [0, 1, 2], ["stopping.max_seconds=9"], jobs=1)
-    assert cmd[1:4] == [str(compare.TRAIN_SCRIPT), "-m", "+experiment=rvm1,rvm1_random"]
+    assert cmd[1:5] == ["-m", "selfteach", "--multirun", "+experiment=rvm1,rvm1_random"]
     assert "seed=0,1,2" in cmd and f"hydra.sweep.dir={tmp_path}" in cmd
     assert cmd[-1] == "stopping.max_seconds=9"  # the caller's overrides come last and win
     assert not any(c.startswith("hydra/launcher=") for c in cmd)
@@ -167,7 +170,7 @@ def test_threshold_table_says_not_reached(tiny_sweep):
 def test_compare_script_rebuilds_a_report_from_a_sweep_dir(tiny_sweep):
     sweep, _ = tiny_sweep
     (sweep / "report.md").unlink(missing_ok=True)
-    proc = subprocess.run([sys.executable, str(compare.ROOT / "scripts" / "compare.py"), "--from", str(sweep)],
+    proc = subprocess.run([sys.executable, str(ROOT / "scripts" / "compare.py"), "--from", str(sweep)],
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
     assert (sweep / "report.md").is_file() and "rvm1_random" in (sweep / "report.md").read_text()

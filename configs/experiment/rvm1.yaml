@@ -3,7 +3,7 @@
 # codes (30 input, 24 output units), eq. 10 selection, genetic creation. Adaptation: L-BFGS run to
 # convergence in every phase; the net grows by ν when a phase converges above the precision
 # (docs/METHOD.md §5.1). The literal eq. 8 momentum-SGD run is `rvm1_sgd`.
-# Use: python scripts/train.py +experiment=rvm1
+# Use: selfteach-train +experiment=rvm1
 defaults:
   - override /adaptation: lbfgs
   - _self_

@@ -3,7 +3,7 @@
 # fixed 30-61-24-style net (61 hidden units, what the paper's run ends with; one real-valued output
 # unit per angle as every baseline has), no development, L-BFGS until the objective stops falling
 # (stop reason `converged`). The reference every label budget is measured against.
-# Use: python scripts/train.py +experiment=rvm1_passive
+# Use: selfteach-train +experiment=rvm1_passive
 defaults:
   - /experiment/rvm1_real
   - _self_

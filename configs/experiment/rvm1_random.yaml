@@ -1,7 +1,7 @@
 # @package _global_
 # Baseline: the λ new examples drawn at random from the reachable grid (no creation, no
 # criticality); only the picked examples are labelled. The learner of rvm1_real.
-# Use: python scripts/train.py +experiment=rvm1_random
+# Use: selfteach-train +experiment=rvm1_random
 defaults:
   - /experiment/rvm1_real
   - _self_

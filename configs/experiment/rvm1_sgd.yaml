@@ -3,7 +3,7 @@
 # `rvm1` was until L-BFGS replaced it (docs/REPRODUCTION.md, "Momentum SGD"): one seed example, a
 # 30-1-24 net, ν = 5, growth by the absolute eq. 9 test every Δt epochs.
 # Written out even where equal to the defaults, to document the run.
-# Use: python scripts/train.py +experiment=rvm1_sgd
+# Use: selfteach-train +experiment=rvm1_sgd
 name: rvm1_sgd
 seed_examples: 1
 network:
