@@ -50,4 +50,4 @@ def build_learner(settings: ExperimentSettings, task: IKTask | None = None,
     creation = Creation(task, c.mu, c.offspring, c.reproductivity, c.max_rounds, brood=c.brood)
     return SelfTeacher(task, network, adaptation, development, selection, creation, settings.stopping, generator,
                        seed_examples=settings.seed_examples, schedule=c.schedule, source=c.source,
-                       method=settings.method)
+                       method=settings.method, eval_every=settings.logging.eval_every)

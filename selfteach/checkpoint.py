@@ -351,8 +351,11 @@ class Checkpointer:
         if learner.stop_reason not in FAULTS or self.data is None:
             return False
         reason, message, elapsed = learner.stop_reason, learner.message, learner.wall_time
+        timers = dict(getattr(learner, "timers", {}))  # the broken step's time was spent: it stays counted
         restore_checkpoint(learner, _parse(self.path, self.data), rng=False)
         learner.stop_reason, learner.message, learner.elapsed = reason, message, elapsed
+        if timers:
+            learner.timers = timers
         if self.enabled:  # the good state once more: an interrupt may have cut the last write short
             write_atomically(self.path, self.data)
         return True

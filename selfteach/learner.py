@@ -18,13 +18,22 @@ from .selection import Selection, criticality
 from .settings import StoppingSettings
 from .task import Examples, IKTask
 
-__all__ = ["SelfTeacher", "METHODS", "SOURCES", "STOP_REASONS", "BUDGETS"]
+__all__ = ["SelfTeacher", "METHODS", "SOURCES", "STOP_REASONS", "BUDGETS", "PHASES", "WALL_CLOCK_KEYS"]
 
 METHODS = ("incremental", "passive")
 SOURCES = ("genetic", "pool")
 STOP_REASONS = ("target_g", "max_queries", "max_steps", "max_seconds", "exhausted", "interrupted", "non_finite")
 # The stopping rules of StoppingSettings: a run they stopped may be resumed with a larger budget.
 BUDGETS = ("target_g", "max_queries", "max_steps", "max_seconds")
+# Where a run's wall time goes: seconds per phase, kept by the learner (``SelfTeacher.timers``) and
+# recorded as ``time/<phase>`` in every step's record and ``time_<phase>`` in the summary. creation
+# holds the teacher's labelling and selection too; logging is the step callback (metrics, TensorBoard,
+# checkpoints). Together they cover the step loop, so their sum is the run's wall time.
+PHASES = ("adaptation", "evaluation", "creation", "logging")
+# Keys of records and summaries that hold wall-clock seconds: never equal between two runs.
+WALL_CLOCK_KEYS = ("time/wall", "wall_time", *(f"time/{p}" for p in PHASES), *(f"time_{p}" for p in PHASES))
+_EVALUATED = ("grid/", "offgrid/")
+_METRIC_NAMES = ("G", "angle_error_deg", "position_error_mm", "error")  # what metrics.evaluate returns
 
 
 class SelfTeacher:
@@ -40,7 +49,7 @@ class SelfTeacher:
     def __init__(self, task: IKTask, network: GrowingMLP, adaptation: Adaptation, development: Development,
                  selection: Selection, creation: Creation, stopping: StoppingSettings, generator: torch.Generator,
                  seed_examples: int = 1, schedule: str = "when_needed", source: str = "genetic",
-                 method: str = "incremental") -> None:
+                 method: str = "incremental", eval_every: int = 1) -> None:
         if seed_examples < 1:
             raise ValueError(f"seed_examples must be >= 1, got {seed_examples}")
         if seed_examples > task.space.num_reachable:
@@ -52,6 +61,8 @@ class SelfTeacher:
             raise ValueError(f"creation.source must be one of {SOURCES}, got '{source}'")
         if method not in METHODS:
             raise ValueError(f"method must be one of {METHODS}, got '{method}'")
+        if int(eval_every) < 1:
+            raise ValueError(f"logging.eval_every must be >= 1, got {eval_every}")
         self.task = task
         self.network = network
         self.adaptation = adaptation
@@ -63,12 +74,14 @@ class SelfTeacher:
         self.schedule = schedule
         self.source = source
         self.method = method
+        self.eval_every = int(eval_every)
         self.optimizer = adaptation.make_optimizer(network)
         self.counts = CreationCounts()
         self.step = 0
         self.epochs = 0
         self.weight_updates = 0
         self.elapsed = 0.0  # seconds spent in earlier sessions of this run (resume)
+        self.timers = {p: 0.0 for p in PHASES}  # seconds per phase, this session and earlier ones
         self.history: list[dict] = []
         self.stop_reason: str | None = None
         self.message: str | None = None  # why a fault (non_finite) stopped the run
@@ -164,13 +177,39 @@ class SelfTeacher:
             raise RuntimeError(f"the run has stopped ({self.stop_reason}); no further steps")
         self.step += 1
         dev = self.development if self.method == "incremental" else None
-        result = self.adaptation.train(self.network, self.optimizer, self.train.inputs, self.train.targets, dev)
+        clock = time.perf_counter()
+        try:
+            result = self.adaptation.train(self.network, self.optimizer, self.train.inputs, self.train.targets, dev)
+        finally:
+            clock = self._lap("adaptation", clock)
         self.epochs += result.epochs
         self.weight_updates += result.weight_updates
-        record = self._record(result)
-        self._finish_step(record, self._stop_reason(record))
+        record = self._record(result, evaluate=self.step % self.eval_every == 0)
+        reason = self._stop_reason(record)
+        if reason is not None and not self._evaluated(record):
+            self._evaluate(record)  # the step a run stops on is always evaluated
+            reason = self._stop_reason(record)
+        clock = self._lap("evaluation", clock)
+        self._finish_step(record, reason)
+        clock = self._lap("creation", clock)
+        if self.stop_reason is not None and not self._evaluated(record):  # exhausted, or the query budget
+            self._evaluate(record)
+            clock = self._lap("evaluation", clock)
+        self._time_record(record)
         self.history.append(record)
         return record
+
+    def _lap(self, phase: str, since: float) -> float:
+        """Add the seconds since ``since`` to ``phase``; returns now."""
+        now = time.perf_counter()
+        self.timers[phase] += now - since
+        return now
+
+    def _time_record(self, record: dict) -> None:
+        """Cumulative seconds per phase into ``record`` (logging: up to the previous step's callback)."""
+        for phase in PHASES:
+            record[f"time/{phase}"] = self.timers[phase]
+        record["time/wall"] = self.wall_time
 
     def _finish_step(self, record: dict, reason: str | None) -> None:
         """The second half of a step: creation and selection unless a stopping rule holds."""
@@ -201,7 +240,14 @@ class SelfTeacher:
         if reason is not None:
             self.stop_reason = record["stop_reason"] = reason
             return False
+        clock = time.perf_counter()
         self._finish_step(record, None)
+        self._lap("creation", clock)
+        if self.stop_reason is not None and not self._evaluated(record):
+            clock = time.perf_counter()
+            self._evaluate(record)
+            self._lap("evaluation", clock)
+        self._time_record(record)
         return self.stop_reason is None
 
     def run(self, callback: Callable[[dict], None] | None = None) -> dict:
@@ -211,7 +257,11 @@ class SelfTeacher:
             while self.stop_reason is None:
                 record = self.run_step()
                 if callback is not None:
-                    callback(record)
+                    clock = time.perf_counter()
+                    try:
+                        callback(record)
+                    finally:
+                        self._lap("logging", clock)
         except KeyboardInterrupt:
             self.stop_reason = "interrupted"  # mid-step: the caller may roll back to its last checkpoint
         except NonFiniteLossError as err:
@@ -221,7 +271,16 @@ class SelfTeacher:
         self._start = time.perf_counter()
         return self.summary()
 
-    def _record(self, result) -> dict:
+    def _evaluated(self, record: dict) -> bool:
+        return not math.isnan(record["grid/G"])
+
+    def _evaluate(self, record: dict) -> None:
+        """The grid and off-grid metrics of the current network into ``record``."""
+        for prefix, examples in (("grid/", self.task.space.examples), ("offgrid/", self.task.offgrid)):
+            for k, v in evaluate(self.network, examples, self.task).items():
+                record[prefix + k] = v
+
+    def _record(self, result, evaluate: bool = True) -> dict:
         record = {
             "step": self.step,
             "train/size": len(self.train),
@@ -241,14 +300,18 @@ class SelfTeacher:
             "search/duplicates": self.counts.duplicates,
             "search/bred": self.counts.bred,
         }
-        for prefix, examples in (("grid/", self.task.space.examples), ("offgrid/", self.task.offgrid)):
-            for k, v in evaluate(self.network, examples, self.task).items():
-                record[prefix + k] = v
+        # Skipped steps (logging.eval_every) hold NaN: G then never meets target_g.
+        for prefix in _EVALUATED:
+            for k in _METRIC_NAMES:
+                record[prefix + k] = math.nan
+        if evaluate:
+            self._evaluate(record)
         record["time/wall"] = self.wall_time
         return record
 
     def summary(self) -> dict:
-        last = self.history[-1] if self.history else {}
+        # The last evaluated step (the step a run stops on is evaluated, but a roll-back may land on a skipped one).
+        last = next((r for r in reversed(self.history) if self._evaluated(r)), {})
         return {
             "stop_reason": self.stop_reason,
             "method": self.method,
@@ -272,7 +335,9 @@ class SelfTeacher:
             "offgrid_G": last.get("offgrid/G", math.nan),
             "offgrid_angle_error_deg": last.get("offgrid/angle_error_deg", math.nan),
             "offgrid_position_error_mm": last.get("offgrid/position_error_mm", math.nan),
+            "evaluated_step": last.get("step"),
             "wall_time": self.wall_time,
+            **{f"time_{p}": self.timers[p] for p in PHASES},
             "message": self.message,
         }
 
@@ -292,6 +357,7 @@ class SelfTeacher:
             "epochs": self.epochs,
             "weight_updates": self.weight_updates,
             "elapsed": self.wall_time,
+            "timers": dict(self.timers),
             "history": [dict(r) for r in self.history],  # copies: resume() edits the last record
             "stop_reason": self.stop_reason,
             "message": self.message,
@@ -317,6 +383,8 @@ class SelfTeacher:
         self.epochs = state["epochs"]
         self.weight_updates = state["weight_updates"]
         self.elapsed = state["elapsed"]
+        self.timers = {p: 0.0 for p in PHASES}
+        self.timers.update(state.get("timers", {}))  # checkpoints before the phase timers have none
         self._start = time.perf_counter()
         self.history = [dict(r) for r in state["history"]]
         self.stop_reason = state["stop_reason"]

@@ -50,7 +50,8 @@ class RunLogger:
         if self._writer is not None:
             step = record["step"]
             for key, value in record.items():
-                if key != "step" and isinstance(value, (int, float)) and not isinstance(value, bool):
+                if key != "step" and isinstance(value, (int, float)) and not isinstance(value, bool) \
+                        and value == value:  # NaN: a step without evaluation (logging.eval_every) draws no point
                     self._writer.add_scalar(key, value, step)
             self._writer.flush()
         if self.console:

@@ -146,6 +146,9 @@ class LoggingSettings:
     save_model: bool = True
     checkpoint: bool = True  # a checkpoint after every selection step, for resume
     figures: bool = True  # the paper's figures 8-10 as PNG in the run dir and in TensorBoard
+    # Grid and off-grid metrics every k selection steps (and always at the step a run stops on);
+    # the steps between record NaN for them, and stopping.target_g is tested on evaluated steps only.
+    eval_every: int = 1
 
 
 @dataclass

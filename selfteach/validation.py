@@ -290,6 +290,10 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
     for f in dataclasses.fields(LoggingSettings):  # switches, all of them
         if isinstance(f.default, bool):
             c.boolean(f"logging.{f.name}", getattr(s.logging, f.name, None))
+    every = getattr(s.logging, "eval_every", 1)
+    if not (_is_int(every) and every >= 1):
+        c.add("logging.eval_every", f"must be an integer >= 1 (evaluate the grid and off-grid metrics every "
+                                    f"k selection steps; 1: every step), got {every!r}")
     return c.problems
 
 

@@ -25,13 +25,14 @@ from selfteach.build import build_learner, build_task, seed_everything
 from selfteach.checkpoint import (CHECKPOINT_FILE, CheckpointError, load_checkpoint, restore_checkpoint,
                                   resume_settings, save_checkpoint, write_atomically)
 from selfteach.experiment import run_experiment
+from selfteach.learner import WALL_CLOCK_KEYS
 from selfteach.model_io import ModelFileError
 from selfteach.settings import CodeSettings, ExperimentSettings
 from selfteach.validation import ConfigError, validate_settings
 
 torch.set_num_threads(1)
 ROOT = Path(__file__).resolve().parents[1]
-WALL = ("time/wall", "wall_time")  # wall-clock fields: never equal between two runs
+WALL = WALL_CLOCK_KEYS  # wall-clock fields (time/wall, the phase timers): never equal between two runs
 
 
 def tiny(steps: int = 6, **changes) -> ExperimentSettings:

@@ -7,3 +7,6 @@ console: true
 save_model: true
 checkpoint: true  # a checkpoint after every selection step, for resume
 figures: true  # the paper's figures 8-10 as PNG in the run dir and in TensorBoard
+# Grid and off-grid metrics every k selection steps, and always at the step the run stops on; the
+# steps between record NaN for them, and stopping.target_g is tested on evaluated steps only.
+eval_every: 1
