@@ -136,6 +136,47 @@ class KinematicTeacher:
             early_stopping_no_improvement_patience=self.patience,
             orientation_weight=1.0 if self.hand_down else 0.0,
         )
+        self._path = self._end_path()
+
+    def _end_path(self) -> list[tuple[Tensor, Tensor, Tensor | None, int, bool]] | None:
+        """What the end link's position needs, cached once: per frame from the end link back to the root,
+        (rotation, translation) of its fixed offset and, for a revolute frame, its joint axis and column
+        in the joint vector, and whether the offset moves the origin. None where the chain has prismatic joints (``forward`` then asks the chain).
+        """
+        chain = self.chain
+        try:
+            types = chain.joint_type_indices.tolist()
+            parents = chain._direct_parent_idx.tolist()
+            joint_of = chain._joint_indices_clamped.tolist()
+            offsets, axes = chain._static_offsets, chain.axes
+            frame = int(chain.get_frame_indices(chain._serial_frames[-1].name)[0])
+        except (AttributeError, IndexError, TypeError):  # another pytorch-kinematics layout
+            return None
+        path = []
+        while frame >= 0:
+            if types[frame] not in (0, 1):
+                return None
+            axis = axes[joint_of[frame]].clone() if types[frame] == 1 else None
+            path.append((offsets[frame, :3, :3].clone(), offsets[frame, :3, 3].clone(), axis, joint_of[frame],
+                         bool((offsets[frame, :3, 3] != 0).any())))
+            frame = parents[frame]
+        return path
+
+    def _end_position(self, q: Tensor) -> Tensor:
+        """The end link's position for full joint vectors ``q``: the chain's product of transforms applied to
+        the origin from the end back to the root, p <- R_offset (R_joint p) + t_offset, with R_joint p by
+        Rodrigues' formula; no 4x4 matrix of any intermediate frame is formed."""
+        p = torch.zeros(q.shape[0], 3, dtype=q.dtype)
+        origin = True  # p is still the end link's origin: rotations leave it there
+        for rotation, translation, axis, j, moves in self._path:
+            if axis is not None and not origin:
+                theta = q[:, j:j + 1]
+                c, s = torch.cos(theta), torch.sin(theta)
+                k = axis.expand_as(p)
+                p = p * c + torch.linalg.cross(k, p) * s + k * ((p @ axis)[:, None] * (1 - c))
+            p = p @ rotation.T + translation
+            origin = origin and not moves
+        return p
 
     @classmethod
     def from_urdf(cls, path: str | Path, end_link: str, root_link: str = "", **kwargs) -> "KinematicTeacher":
@@ -177,6 +218,8 @@ class KinematicTeacher:
             raise ValueError(f"angles must have shape (N, {self.num_angles}) for joints {self.joints}, "
                              f"got {tuple(angles.shape)}")
         out_dtype = angles.dtype if angles.is_floating_point() else torch.get_default_dtype()
+        if self._path is not None:
+            return self._end_position(self._full_config(angles)).to(out_dtype)
         m = self.chain.forward_kinematics(self._full_config(angles)).get_matrix()
         return m[:, :3, 3].to(out_dtype)
 

@@ -127,3 +127,19 @@ def test_bad_inputs_name_what_is_wrong(teacher, tmp_path):
         teacher.label(torch.tensor([[0.2, 0.0, float("nan")]]))
     with pytest.raises(ValueError, match="shape \\(N, 4\\)"):
         teacher.forward(torch.zeros(3, 5))
+
+
+def test_cached_forward_equals_the_chain_for_every_joint(teacher):
+    # teacher.forward walks a cached list of the chain's offsets and axes (evaluation runs it every
+    # step); it must equal pytorch-kinematics' own product of transforms, wrist roll and float32 too.
+    assert teacher._path is not None  # the RV-M1 chain takes the cached path
+    g = torch.Generator().manual_seed(7)
+    lo, hi = teacher.angle_low, teacher.angle_high
+    q = torch.rand(300, 4, generator=g, dtype=torch.float64) * (hi - lo) + lo
+    want = teacher.chain.forward_kinematics(teacher._full_config(q)).get_matrix()[:, :3, 3]
+    assert torch.allclose(teacher.forward(q), want, atol=1e-12, rtol=0)
+    assert teacher.forward(q.float()).dtype == torch.float32
+    other = KinematicTeacher.from_urdf(URDF, "tool0", joints=JOINTS + ["wrist_roll"], home=HOME)
+    q5 = torch.cat([q, torch.rand(300, 1, generator=g, dtype=torch.float64) * 2 - 1], dim=1)
+    want5 = other.chain.forward_kinematics(other._full_config(q5)).get_matrix()[:, :3, 3]
+    assert torch.allclose(other.forward(q5), want5, atol=1e-12, rtol=0)
