@@ -94,14 +94,21 @@ class Creation:
         count = self.offspring if count is None else int(count)
         probs = self.parent_probabilities(train, scores)
         a, b = sample_parents(probs, (count + 1) // 2, generator)
-        child_a, child_b = two_point_crossover(train.inputs[a], train.inputs[b], generator)
-        children = torch.cat([child_a, child_b])[:count]
         code = self.task.input_code
+        parents = train.inputs
+        # Bit strings breed as bool tensors (a quarter of the memory traffic, mutation a plain xor) and
+        # become the inputs' dtype at the end; the draws and so the children are those of the float path.
+        bits = not code.continuous and bool(((parents == 0) | (parents == 1)).all())
+        if bits:
+            parents = parents.bool()
+        child_a, child_b = two_point_crossover(parents[a], parents[b], generator)
+        children = torch.cat([child_a, child_b])[:count]
         if code.continuous:
             low = torch.zeros(code.units, dtype=children.dtype)
             high = torch.ones(code.units, dtype=children.dtype)
             return breeder_mutation(children, self.mu, low, high, generator)
-        return flip_bits(children, self.mu, generator)
+        children = flip_bits(children, self.mu, generator)
+        return children.to(train.inputs.dtype) if bits else children
 
     def round(self, train: Examples, scores: Tensor, known: Tensor, generator: torch.Generator
               ) -> tuple[Examples, Tensor, CreationCounts]:

@@ -6,6 +6,8 @@ All functions are pure and batched over individuals (rows); every random draw co
 
 from __future__ import annotations
 
+import functools
+
 import torch
 from torch import Tensor
 
@@ -158,11 +160,31 @@ def two_point_crossover(parents_a: Tensor, parents_b: Tensor,
     first = _randint(n + 1, (pairs,), generator, parents_a)
     second = _randint(n, (pairs,), generator, parents_a)
     second = second + (second >= first).long()  # distinct from `first`, uniform over the others
-    a = torch.minimum(first, second) + 1         # cut before gene a (1-based)
-    b = torch.maximum(first, second)             # cut after gene b
-    site = torch.arange(1, n + 1, device=parents_a.device)
-    inside = (site >= a[:, None]) & (site <= b[:, None])
+    if n <= _SEGMENT_TABLE_GENES:  # one gather from a table of every segment instead of four passes
+        inside = _segments(n, str(parents_a.device)).view(-1, n).index_select(0, first * (n + 1) + second)
+    else:
+        a = torch.minimum(first, second) + 1         # cut before gene a (1-based)
+        b = torch.maximum(first, second)             # cut after gene b
+        site = torch.arange(1, n + 1, device=parents_a.device)
+        inside = (site >= a[:, None]) & (site <= b[:, None])
+    if parents_a.dtype == torch.bool and parents_b.dtype == torch.bool:  # bit strings: xor is a tenth of where's cost
+        swap = parents_a ^ parents_b
+        swap &= inside
+        return parents_a ^ swap, parents_b ^ swap
     return torch.where(inside, parents_b, parents_a), torch.where(inside, parents_a, parents_b)
+
+
+_SEGMENT_TABLE_GENES = 64  # a table of (n + 1)^2 x n bools: 270 kB at 64 genes
+
+
+@functools.lru_cache(maxsize=16)
+def _segments(n: int, device: str) -> Tensor:
+    """(n + 1, n + 1, n) bool: the genes inside the segment between cut points ``first`` and ``second``
+    (distinct gaps 0..n; the diagonal, never drawn, is empty)."""
+    cut = torch.arange(n + 1, device=device)
+    lo, hi = torch.minimum(cut[:, None], cut[None, :]) + 1, torch.maximum(cut[:, None], cut[None, :])
+    site = torch.arange(1, n + 1, device=device)
+    return (site >= lo[..., None]) & (site <= hi[..., None])
 
 
 def flip_bits(genomes: Tensor, rate: float, generator: torch.Generator | None) -> Tensor:

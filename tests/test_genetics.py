@@ -265,3 +265,20 @@ def test_same_seed_same_results():
     first, again, other = run(9), run(9), run(10)
     assert all(torch.equal(a, b) for a, b in zip(first, again))
     assert not all(torch.equal(a, b) for a, b in zip(first, other))
+
+
+@pytest.mark.parametrize("n", [1, 2, 30, 64, 65, 100])  # 65 and 100: beyond the segment table
+def test_crossover_of_bit_strings_equals_the_float_path_draw_for_draw(n):
+    # Bits cross over as bool tensors with xor (and a segment table up to 64 genes); the children
+    # must be those of the float path with the same draws, and the segments those of the definition.
+    g = torch.Generator().manual_seed(n)
+    a, b = torch.rand(500, n, generator=g) < 0.5, torch.rand(500, n, generator=g) < 0.5
+    bits = two_point_crossover(a, b, torch.Generator().manual_seed(1))
+    floats = two_point_crossover(a.float(), b.float(), torch.Generator().manual_seed(1))
+    assert torch.equal(bits[0].float(), floats[0]) and torch.equal(bits[1].float(), floats[1])
+    g = torch.Generator().manual_seed(1)
+    first, second = torch.randint(n + 1, (500,), generator=g), torch.randint(n, (500,), generator=g)
+    second = second + (second >= first).long()
+    site = torch.arange(1, n + 1)
+    inside = (site >= torch.minimum(first, second)[:, None] + 1) & (site <= torch.maximum(first, second)[:, None])
+    assert torch.equal(floats[0], torch.where(inside, b.float(), a.float()))
