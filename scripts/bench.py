@@ -1,90 +1,308 @@
-"""Benchmarks that print their figures: teacher labels per second, training epochs per second by thread count.
+"""Benchmark table: every figure beside its reference, measured in the same process (docs/BENCHMARKS.md).
 
-Usage: python scripts/bench.py [--repeats 7]   (medians over repeats; these machines are noisy)
+Usage: python scripts/bench.py [--quick] [--json PATH] [--e2e-seconds 60] [--no-sweep]
+
+Rows (each a ratio, since these machines are noisy and shared):
+  gemm        single-thread float32 GEMM, small (250x30 @ 30x61) and large; the bound on weight
+              modifications per second is large-GEMM FLOP/s / 6 (forward 2, backward 4 FLOP a weight
+              and pattern: one multiply-add forward, two backward: input gradient and weight gradient)
+  adaptation  weight modifications per second (T per second: weights x patterns per epoch) of the
+              30-h-24 net, full batch, for every optimizer in selfteach.adaptation.OPTIMIZERS, as % of the bound
+  teacher     labels per second, one batch of targets against one target at a time
+  creation    offspring per second of Creation.breed against a DEAP loop (roulette parents, cxTwoPoint,
+              mutFlipBit) on the same parents, at 20 and at 20,000 children (needs `pip install -e .[bench]`)
+  end_to_end  a short rvm1 run (quick: smoke): its wall time split by the run's own phase timers
+  scaling     seconds per selection step against |D| and h (that run's records); a 4-job smoke sweep
+              with the joblib launcher at n_jobs 1 and 2
 """
 
+from __future__ import annotations
+
 import argparse
+import json
+import math
+import os
+import random
 import statistics
+import subprocess
+import sys
+import tempfile
 import time
+from pathlib import Path
 
 import torch
 
-from selfteach.metrics import evaluate
-from selfteach.network import GrowingMLP
-from selfteach.settings import TaskSettings
-from selfteach.task import Examples, IKTask, resolve_path
-from selfteach.teacher import KinematicTeacher
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from selfteach.adaptation import OPTIMIZERS, Adaptation  # noqa: E402
+from selfteach.creation import Creation  # noqa: E402
+from selfteach.learner import PHASES  # noqa: E402
+from selfteach.network import GrowingMLP  # noqa: E402
+from selfteach.settings import TaskSettings  # noqa: E402
+from selfteach.task import IKTask  # noqa: E402
+
+FLOP_PER_WEIGHT_UPDATE = 6  # forward 2 (multiply-add), backward 4 (input and weight gradients)
+SIZES = ((50, 6), (250, 61), (934, 61), (600, 200))  # (N patterns, h hidden units) of the 30-h-24 net
+LEARNING_RATES = {"sgd": 0.1, "adam": 0.01}  # others (lbfgs): the Adaptation default
 
 
-def median_time(fn, repeats: int) -> float:
-    times = []
+def timed(fn, min_seconds: float, repeats: int = 5) -> float:
+    """Median seconds of one call of ``fn``, each sample looping long enough to be measurable."""
+    fn()
+    start = time.perf_counter()
+    fn()
+    once = max(time.perf_counter() - start, 1e-7)
+    loops = max(1, int(min_seconds / repeats / once))
+    samples = []
     for _ in range(repeats):
         start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
+        for _ in range(loops):
+            fn()
+        samples.append((time.perf_counter() - start) / loops)
+    return statistics.median(samples)
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--repeats", type=int, default=7)
-    args = parser.parse_args()
-    torch.set_num_threads(1)
-    t = TaskSettings().teacher
-    teacher = KinematicTeacher.from_urdf(resolve_path(t.urdf), t.end_link, joints=t.joints, home=t.home)
+# ----------------------------------------------------------------------------------- rows
+def gemm(quick: bool) -> dict:
     g = torch.Generator().manual_seed(0)
-    low, high = torch.tensor(TaskSettings().workspace_low), torch.tensor(TaskSettings().workspace_high)
-    targets = (torch.rand(1000, 3, generator=g) * (high - low) + low).double()
-    sec = median_time(lambda: teacher.label(targets), args.repeats)
-    reach = teacher.label(targets)[1].float().mean().item()
-    print(f"teacher: 1000 random targets in the RV-M1 box labelled in {sec * 1e3:.0f} ms (median of {args.repeats}) "
-          f"= {1000 / sec:,.0f} labels/s on one thread; {reach:.1%} reachable")
-    task = IKTask.from_settings(TaskSettings())
-    print(f"grid: {task.space.num_reachable} of {task.space.num_points} grid points reachable "
-          f"({task.space.num_reachable / task.space.num_points:.1%})")
+    big = 512 if quick else 2048
+    a, b = torch.rand(big, big, generator=g), torch.rand(big, big, generator=g)
+    x, w = torch.rand(250, 30, generator=g), torch.rand(30, 61, generator=g)
+    large = 2 * big ** 3 / timed(lambda: a @ b, 0.2 if quick else 1.0)
+    small = 2 * 250 * 30 * 61 / timed(lambda: x @ w, 0.05 if quick else 0.3)
+    return {"large_n": big, "large_flops": large, "small_flops": small, "small_vs_large": small / large,
+            "bound_weight_updates_per_s": large / FLOP_PER_WEIGHT_UPDATE}
+
+
+def adaptation(task: IKTask, bound: float, quick: bool) -> list[dict]:
     x, y = task.space.examples.inputs, task.space.examples.targets
-    for batch, label in ((len(x), "full batch"), (1, "per pattern")):
-        results = {}
-        for threads in (1, 2):
-            torch.set_num_threads(threads)
-            net = GrowingMLP(x.shape[1], y.shape[1], [61], generator=torch.Generator().manual_seed(0))
-            opt = torch.optim.SGD(net.parameters(), lr=0.1, momentum=0.9)
-            n = len(x) if batch == 1 else None
-            xs, ys = (x[:250], y[:250]) if batch == 1 else (x, y)
+    rows = []
+    for name in OPTIMIZERS:
+        for n, h in SIZES:
+            n = min(n, len(x))
+            xs, ys = x[:n], y[:n]
+            gen = torch.Generator().manual_seed(0)
+            net = GrowingMLP(x.shape[1], y.shape[1], [h], generator=gen)
+            kwargs = {"learning_rate": LEARNING_RATES[name]} if name in LEARNING_RATES else {}
+            # precision tiny: never reached, so every call runs exactly max_epochs epochs.
+            adapt = Adaptation(batch_size=0, precision=1e-9, max_epochs=3, generator=gen, optimizer=name, **kwargs)
+            opt = adapt.make_optimizer(net)
+            start = time.perf_counter()
+            adapt.train(net, opt, xs, ys)  # warm-up, and a first estimate of an epoch
+            per_epoch = (time.perf_counter() - start) / 3
+            epochs = max(5, min(5000, int((0.05 if quick else 0.4) / max(per_epoch, 1e-6))))
+            start = time.perf_counter()
+            result = adapt.train(net, opt, xs, ys, max_epochs=epochs)
+            seconds = time.perf_counter() - start
+            rate = result.weight_updates / seconds
+            rows.append({"optimizer": name, "N": n, "h": h, "weights": net.num_weights, "epochs": result.epochs,
+                         "seconds": seconds, "ms_per_epoch": seconds / max(result.epochs, 1) * 1e3,
+                         "weight_updates_per_s": rate, "percent_of_bound": 100.0 * rate / bound})
+    return rows
 
-            def epoch():
-                for i in range(0, len(xs), batch):
-                    opt.zero_grad()
-                    ((ys[i:i + batch] - net(xs[i:i + batch])) ** 2).sum(1).mean().backward()
-                    opt.step()
 
-            reps = 20 if batch != 1 else 1
-            results[threads] = median_time(lambda: [epoch() for _ in range(reps)], args.repeats) / reps
-            del n
-        print(f"training 30-61-24, {label} ({len(xs)} patterns): {results[1] * 1e3:.2f} ms/epoch on 1 thread, "
-              f"{results[2] * 1e3:.2f} ms/epoch on 2 threads: 1 thread is {results[2] / results[1]:.2f}x as fast")
+def teacher(task: IKTask, quick: bool) -> dict:
+    s = TaskSettings()
+    g = torch.Generator().manual_seed(0)
+    low, high = torch.tensor(s.workspace_low), torch.tensor(s.workspace_high)
+    n, singles = (100, 5) if quick else (1000, 50)
+    targets = (torch.rand(n, 3, generator=g) * (high - low) + low).double()
+    t = task.teacher
+    batch = timed(lambda: t.label(targets), 0.1 if quick else 2.0, repeats=3)
+    start = time.perf_counter()
+    for i in range(singles):
+        t.label(targets[i:i + 1])
+    single = (time.perf_counter() - start) / singles
+    return {"targets": n, "singles_timed": singles, "batch_labels_per_s": n / batch,
+            "single_labels_per_s": 1.0 / single, "batch_vs_single": single * n / batch,
+            "reachable": float(t.label(targets)[1].float().mean())}
+
+
+def _deap_breed(parents: list, fitness: list, count: int, mu: float) -> list:
+    from deap import base, creator, tools
+
+    if not hasattr(creator, "BenchFitness"):
+        creator.create("BenchFitness", base.Fitness, weights=(1.0,))
+        creator.create("BenchIndividual", list, fitness=creator.BenchFitness)
+    population = []
+    for row, f in zip(parents, fitness):
+        ind = creator.BenchIndividual(row)
+        ind.fitness.values = (f,)
+        population.append(ind)
+
+    def breed() -> list:
+        chosen = tools.selRoulette(population, count + count % 2)
+        children = []
+        for i in range(0, len(chosen), 2):
+            a, b = creator.BenchIndividual(chosen[i]), creator.BenchIndividual(chosen[i + 1])
+            tools.cxTwoPoint(a, b)
+            tools.mutFlipBit(a, mu)
+            tools.mutFlipBit(b, mu)
+            children += (a, b)
+        return children[:count]
+    return breed
+
+
+def creation(task: IKTask, quick: bool) -> list[dict]:
+    g = torch.Generator().manual_seed(0)
+    space = task.space.examples
+    train = space.take(torch.randperm(len(space), generator=g)[:250])
+    scores = torch.rand(250, generator=g, dtype=torch.float64) + 1e-3  # criticality e_p > 0
+    c = Creation(task)
+    try:
+        breed_deap = _deap_breed([[int(v) for v in r] for r in train.inputs.tolist()], scores.tolist(), 0, c.mu)
+    except ImportError:
+        breed_deap = None
+    rows = []
+    for count in (20, 2000 if quick else 20000):
+        ours = timed(lambda: c.breed(train, scores, g, count), 0.05 if quick else 0.5)
+        row = {"children": count, "parents": len(train), "offspring_per_s": count / ours}
+        if breed_deap is not None:
+            random.seed(0)
+            deap_fn = _deap_breed([[int(v) for v in r] for r in train.inputs.tolist()], scores.tolist(), count, c.mu)
+            theirs = timed(deap_fn, 0.1 if quick else 1.0, repeats=3)
+            row.update({"deap_offspring_per_s": count / theirs, "vs_deap": theirs / ours})
+        else:
+            row.update({"deap_offspring_per_s": math.nan, "vs_deap": math.nan})
+        rows.append(row)
+    return rows
+
+
+def end_to_end(quick: bool, seconds: float, run_dir: Path) -> tuple[dict, list[dict]]:
+    from hydra import compose, initialize_config_dir
+
+    from selfteach.config import CONFIG_DIR, register_configs, to_settings
+    from selfteach.experiment import run_experiment
+
+    register_configs()
+    overrides = ["+experiment=smoke" if quick else "+experiment=rvm1", "logging.console=false",
+                 "logging.figures=false", "logging.save_model=false", "logging.tensorboard=true"]
+    if not quick:
+        overrides.append(f"stopping.max_seconds={seconds}")
+    with initialize_config_dir(config_dir=str(CONFIG_DIR), version_base="1.3"):
+        settings = to_settings(compose(config_name="config", overrides=overrides))
+    start = time.perf_counter()
+    summary = run_experiment(settings, run_dir)
+    total = time.perf_counter() - start
+    history = [json.loads(line) for line in (run_dir / "metrics.jsonl").read_text().splitlines()]
+    wall = summary["wall_time"]
+    row = {"experiment": settings.name, "steps": summary["steps"], "stop_reason": summary["stop_reason"],
+           "wall_time": wall, "process_seconds": total, "weight_updates": summary["weight_updates"],
+           "weight_updates_vs_paper": summary["weight_updates"] / 11.6e9, "grid_G": summary["grid_G"],
+           "timers_sum_vs_wall": sum(summary[f"time_{p}"] for p in PHASES) / wall}
+    for p in PHASES:
+        row[f"{p}_seconds"] = summary[f"time_{p}"]
+        row[f"{p}_fraction"] = summary[f"time_{p}"] / wall
+    row["evaluation_ms_per_step"] = summary["time_evaluation"] / max(summary["steps"], 1) * 1e3
+    steps, prev = [], {"time/wall": 0.0, "time/adaptation": 0.0}
+    for r in history:
+        steps.append({"step": r["step"], "train_size": r["train/size"], "hidden": r["net/hidden"],
+                      "epochs": r["train/epochs"], "seconds": r["time/wall"] - prev["time/wall"],
+                      "adaptation_seconds": r["time/adaptation"] - prev["time/adaptation"]})
+        prev = r
+    return row, steps
+
+
+def sweep(quick: bool, out: Path) -> dict:
+    jobs = 4
+    row = {"jobs": jobs}
+    base = [sys.executable, str(ROOT / "scripts" / "train.py"), "-m", "hydra/launcher=local_parallel",
+            "+experiment=smoke", f"seed={','.join(str(i) for i in range(jobs))}", "logging.tensorboard=false",
+            "logging.figures=false", "logging.save_model=false"]
+    if quick:
+        base.append("stopping.max_steps=1")
+    for n_jobs in (1, 2):
+        start = time.perf_counter()
+        done = subprocess.run(base + [f"hydra.launcher.n_jobs={n_jobs}", f"hydra.sweep.dir={out / str(n_jobs)}"],
+                              capture_output=True, text=True, cwd=ROOT, env={**os.environ, "PYTHONPATH": str(ROOT)})
+        if done.returncode != 0:
+            raise RuntimeError(f"sweep with n_jobs={n_jobs} failed:\n{done.stderr[-2000:]}")
+        row[f"seconds_n_jobs_{n_jobs}"] = time.perf_counter() - start
+    row["speedup_2_vs_1"] = row["seconds_n_jobs_1"] / row["seconds_n_jobs_2"]
+    return row
+
+
+# ---------------------------------------------------------------------------------- output
+def _g(v: float) -> str:
+    return f"{v:,.3g}" if isinstance(v, float) and abs(v) < 1e4 else f"{v:,.0f}" if isinstance(v, float) else str(v)
+
+
+def table(r: dict) -> str:
+    lines = [f"machine: {r['machine']}", "",
+             "| figure | measured | reference (same run) | ratio |", "|---|---|---|---|"]
+    gm = r["gemm"]
+    lines.append(f"| sgemm {gm['large_n']}^3, 1 thread | {gm['large_flops'] / 1e9:.1f} GFLOP/s | bound "
+                 f"{gm['bound_weight_updates_per_s']:.3g} weight mods/s (/6 FLOP) | - |")
+    lines.append(f"| sgemm (250x30)@(30x61) | {gm['small_flops'] / 1e9:.2f} GFLOP/s | large sgemm | "
+                 f"{gm['small_vs_large']:.1%} |")
+    for a in r["adaptation"]:
+        lines.append(f"| adaptation {a['optimizer']} (N, h) = ({a['N']}, {a['h']}) | {a['weight_updates_per_s']:.3g} "
+                     f"weight mods/s ({a['ms_per_epoch']:.3f} ms/epoch) | GEMM bound | {a['percent_of_bound']:.2f} % |")
+    t = r["teacher"]
+    lines.append(f"| teacher, {t['targets']} targets in one batch | {t['batch_labels_per_s']:,.0f} labels/s | "
+                 f"one at a time ({t['singles_timed']} timed): {t['single_labels_per_s']:,.0f} labels/s | "
+                 f"{t['batch_vs_single']:.1f}x |")
+    for c in r["creation"]:
+        lines.append(f"| creation, {c['children']:,} children from {c['parents']} parents | "
+                     f"{c['offspring_per_s']:,.0f} offspring/s | DEAP loop {c['deap_offspring_per_s']:,.0f}/s | "
+                     f"{c['vs_deap']:.0f}x |")
+    e = r["end_to_end"]
+    lines.append(f"| {e['experiment']} end to end: {e['steps']} steps ({e['stop_reason']}), T = "
+                 f"{e['weight_updates']:.3g} | {e['wall_time']:.1f} s wall | paper's T 1.16e10 | "
+                 f"T {e['weight_updates_vs_paper']:.2%} of the paper's |")
+    for p in PHASES:
+        lines.append(f"| - {p} | {e[p + '_seconds']:.2f} s | wall | {e[p + '_fraction']:.1%} |")
+    lines.append(f"| - phase timers summed | {sum(e[p + '_seconds'] for p in PHASES):.2f} s | wall | "
+                 f"{e['timers_sum_vs_wall']:.1%} |")
+    lines.append(f"| - evaluation per step | {e['evaluation_ms_per_step']:.2f} ms | - | - |")
+    if "sweep" in r:
+        s = r["sweep"]
+        lines.append(f"| sweep of {s['jobs']} smoke jobs, n_jobs 2 | {s['seconds_n_jobs_2']:.1f} s | n_jobs 1: "
+                     f"{s['seconds_n_jobs_1']:.1f} s | {s['speedup_2_vs_1']:.2f}x |")
+    lines += ["", "seconds per selection step against |D| and h (a sample of the run's steps):", "",
+              "| step | \\|D\\| | h | epochs | s/step | adaptation s |", "|---|---|---|---|---|---|"]
+    steps = r["scaling"]
+    pick = sorted({round(i * (len(steps) - 1) / 7) for i in range(8)}) if steps else []
+    for i in pick:
+        s = steps[i]
+        lines.append(f"| {s['step']} | {s['train_size']} | {s['hidden']} | {s['epochs']} | {s['seconds']:.3f} | "
+                     f"{s['adaptation_seconds']:.3f} |")
+    return "\n".join(lines)
+
+
+def machine() -> str:
+    try:
+        load = os.getloadavg()[0]
+    except OSError:
+        load = math.nan
+    cpu = next((line.split(":", 1)[1].strip() for line in Path("/proc/cpuinfo").read_text().splitlines()
+                if line.startswith("model name")), "?") if Path("/proc/cpuinfo").is_file() else "?"
+    return f"{cpu}, {os.cpu_count()} cores, load average {load:.2f}, torch {torch.__version__}, 1 intra-op thread"
+
+
+def main(argv: list[str] | None = None) -> dict:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="a few seconds: small sizes, the smoke run")
+    parser.add_argument("--json", type=Path, help="also write the figures here")
+    parser.add_argument("--e2e-seconds", type=float, default=60.0, help="the rvm1 run's stopping.max_seconds")
+    parser.add_argument("--no-sweep", action="store_true", help="leave out the 4-job sweep")
+    args = parser.parse_args(argv)
     torch.set_num_threads(1)
-    interpolation(task)
-
-
-def interpolation(task: IKTask, epochs: int = 6000) -> None:
-    """Off-grid error of a passively trained net: fractional thermometer input vs rounding to the grid."""
-    x, y = task.space.examples.inputs, task.space.examples.targets
-    net = GrowingMLP(x.shape[1], y.shape[1], [61], generator=torch.Generator().manual_seed(0))
-    opt = torch.optim.Adam(net.parameters(), lr=0.01)
-    for _ in range(epochs):
-        opt.zero_grad()
-        ((y - net(x)) ** 2).sum(1).mean().backward()
-        opt.step()
-    off, code = task.offgrid, task.input_code
-    snapped = code.level_to_value(code.value_to_level(off.positions).round())
-    rounded = Examples(off.positions, off.angles, task.encode_positions(snapped), off.targets)
-    grid = evaluate(net, task.space.examples, task)["position_error_mm"]
-    frac = evaluate(net, off, task)["position_error_mm"]
-    near = evaluate(net, rounded, task)["position_error_mm"]
-    print(f"interpolation (30-61-24 trained on the whole grid, Adam, {epochs} epochs): grid {grid:.1f} mm; "
-          f"{len(off)} off-grid targets {frac:.1f} mm with the fractional thermometer unit, "
-          f"{near:.1f} mm rounded to the nearest grid point")
+    task = IKTask.from_settings(TaskSettings())
+    r: dict = {"quick": args.quick, "machine": machine(), "command": " ".join([Path(sys.argv[0]).name, *(argv or sys.argv[1:])])}
+    r["gemm"] = gemm(args.quick)
+    r["adaptation"] = adaptation(task, r["gemm"]["bound_weight_updates_per_s"], args.quick)
+    r["teacher"] = teacher(task, args.quick)
+    r["creation"] = creation(task, args.quick)
+    with tempfile.TemporaryDirectory() as tmp:
+        r["end_to_end"], r["scaling"] = end_to_end(args.quick, args.e2e_seconds, Path(tmp) / "run")
+        if not args.no_sweep:
+            r["sweep"] = sweep(args.quick, Path(tmp) / "sweep")
+    print(table(r))
+    if args.json:
+        args.json.write_text(json.dumps(r, indent=2))
+    return r
 
 
 if __name__ == "__main__":
