@@ -19,7 +19,7 @@ $(VENV)/.installed: pyproject.toml
 	touch $@
 
 $(VENV)/.installed-cluster: $(VENV)/.installed
-	$(PY) -m pip install --quiet -e ".[dev,cluster]"
+	$(PY) -m pip install --quiet -e ".[dev,cluster,bench]"
 	touch $@
 
 install: $(VENV)/.installed
@@ -33,7 +33,7 @@ test-fast: install
 train: install
 	$(PY) scripts/train.py +experiment=rvm1 $(ARGS)
 
-bench: install
+bench: $(VENV)/.installed-cluster
 	$(PY) scripts/bench.py $(ARGS)
 
 clean:

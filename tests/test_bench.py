@@ -1,0 +1,146 @@
+"""The benchmark script, the run's phase timers and logging.eval_every."""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import math
+from pathlib import Path
+
+import pytest
+import torch
+
+import selfteach.learner as learner_module
+from selfteach.build import build_learner, build_task, seed_everything
+from selfteach.experiment import run_experiment
+from selfteach.learner import PHASES
+from selfteach.settings import CodeSettings, ExperimentSettings
+from selfteach.validation import ConfigError, validate_settings
+
+torch.set_num_threads(1)
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def load_bench():
+    spec = importlib.util.spec_from_file_location("bench", ROOT / "scripts" / "bench.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def tiny(steps: int = 6) -> ExperimentSettings:
+    s = ExperimentSettings()
+    s.task.input_code = CodeSettings("thermometer", 4)
+    s.task.offgrid_targets = 20
+    s.adaptation.max_epochs = 100
+    s.stopping.max_steps = steps
+    s.stopping.max_seconds = 600.0
+    s.logging.console = False
+    s.logging.figures = False
+    return s
+
+
+def positive(value) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value) and value > 0
+
+
+KEYS = {
+    "gemm": ("large_flops", "small_flops", "small_vs_large", "bound_weight_updates_per_s"),
+    "teacher": ("batch_labels_per_s", "single_labels_per_s", "batch_vs_single"),
+    "end_to_end": ("wall_time", "weight_updates", "weight_updates_vs_paper", "timers_sum_vs_wall",
+                   "evaluation_ms_per_step", *(f"{p}_seconds" for p in PHASES), *(f"{p}_fraction" for p in PHASES)),
+}
+
+
+def test_bench_quick_writes_json_with_every_ratio(tmp_path, capsys):
+    pytest.importorskip("deap")  # the creation reference (pip install -e ".[bench]")
+    bench = load_bench()
+    path = tmp_path / "bench.json"
+    bench.main(["--quick", "--no-sweep", "--json", str(path)])
+    assert "| adaptation" in capsys.readouterr().out
+    r = json.loads(path.read_text())
+    for section, keys in KEYS.items():
+        for key in keys:
+            assert positive(r[section][key]), (section, key, r[section].get(key))
+    from selfteach.adaptation import OPTIMIZERS
+
+    rows = r["adaptation"]
+    assert [(a["optimizer"], a["N"], a["h"]) for a in rows] == [(o, n, h) for o in OPTIMIZERS for n, h in bench.SIZES]
+    for a in rows:
+        assert positive(a["weight_updates_per_s"]) and positive(a["percent_of_bound"]) and a["epochs"] >= 5
+    assert [c["children"] for c in r["creation"]] == [20, 2000]
+    for c in r["creation"]:
+        assert positive(c["offspring_per_s"]) and positive(c["deap_offspring_per_s"]) and positive(c["vs_deap"])
+    assert r["end_to_end"]["steps"] == len(r["scaling"]) >= 1
+    for s in r["scaling"]:
+        assert positive(s["seconds"]) and s["train_size"] >= 1 and s["hidden"] >= 1
+
+
+@pytest.mark.slow
+def test_bench_sweep_times_four_jobs_at_one_and_two_at_once(tmp_path):
+    row = load_bench().sweep(True, tmp_path)
+    assert row["jobs"] == 4 and all(positive(row[k]) for k in ("seconds_n_jobs_1", "seconds_n_jobs_2",
+                                                                 "speedup_2_vs_1"))
+    assert len(list((tmp_path / "2").glob("*/summary.json"))) == 4
+
+
+def test_phase_timers_add_up_to_the_wall_time(tmp_path):
+    s = tiny(6)
+    s.logging.tensorboard = True  # the callback's work (TensorBoard, checkpoints) must be counted too
+    summary = run_experiment(s, tmp_path / "run")
+    total = sum(summary[f"time_{p}"] for p in PHASES)
+    assert all(summary[f"time_{p}"] > 0 for p in PHASES)
+    assert abs(total - summary["wall_time"]) <= 0.05 * summary["wall_time"], (total, summary["wall_time"])
+    records = [json.loads(line) for line in (tmp_path / "run" / "metrics.jsonl").read_text().splitlines()]
+    for p in PHASES:  # cumulative seconds in every record
+        column = [r[f"time/{p}"] for r in records]
+        assert column == sorted(column) and column[-1] <= summary[f"time_{p}"]
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    acc = EventAccumulator(str(tmp_path / "run" / "tb"))
+    acc.Reload()
+    assert [e.step for e in acc.Scalars("time/adaptation")] == [1, 2, 3, 4, 5, 6]
+
+
+def counting(monkeypatch) -> list:
+    calls = []
+    real = learner_module.evaluate
+
+    def evaluate(network, examples, task, prefix=""):
+        calls.append(len(examples))
+        return real(network, examples, task, prefix)
+    monkeypatch.setattr(learner_module, "evaluate", evaluate)
+    return calls
+
+
+def test_eval_every_skips_evaluation_between_and_always_evaluates_the_last_step(monkeypatch):
+    s = tiny(7)
+    s.logging.eval_every = 3
+    learner = build_learner(s, build_task(s), seed_everything(s.seed, 1))
+    calls = counting(monkeypatch)
+    summary = learner.run()
+    assert summary["stop_reason"] == "max_steps" and summary["steps"] == 7
+    evaluated = [r["step"] for r in learner.history if not math.isnan(r["grid/G"])]
+    assert evaluated == [3, 6, 7]  # every third step, and the step the run stops on
+    assert len(calls) == 2 * 3  # grid and off-grid, on those steps only
+    for r in learner.history:
+        if r["step"] not in evaluated:
+            assert all(math.isnan(r[k]) for k in r if k.startswith(("grid/", "offgrid/")))
+    assert summary["grid_G"] == learner.history[-1]["grid/G"] and summary["evaluated_step"] == 7
+
+
+def test_target_g_is_tested_on_evaluated_steps_only(monkeypatch):
+    s = tiny(7)
+    s.logging.eval_every = 2
+    s.stopping.target_g = 0.0  # met by any evaluated network
+    learner = build_learner(s, build_task(s), seed_everything(s.seed, 1))
+    calls = counting(monkeypatch)
+    summary = learner.run()
+    assert (summary["stop_reason"], summary["steps"], len(calls)) == ("target_g", 2, 2)
+
+
+def test_eval_every_must_be_a_positive_integer():
+    s = tiny()
+    s.logging.eval_every = 0
+    with pytest.raises(ConfigError, match="logging.eval_every"):
+        validate_settings(s)
