@@ -8,6 +8,8 @@ Rows (each a ratio, since these machines are noisy and shared):
               and pattern: one multiply-add forward, two backward: input gradient and weight gradient)
   adaptation  weight modifications per second (T per second: weights x patterns per epoch) of the
               30-h-24 net, full batch, for every optimizer in selfteach.adaptation.OPTIMIZERS, as % of the bound
+  evaluation  the grid and off-grid metrics of one step (metrics.evaluate): the teacher's cached forward
+              kinematics against pytorch-kinematics' chain
   teacher     labels per second, one batch of targets against one target at a time
   creation    offspring per second of Creation.breed against a DEAP loop (roulette parents, cxTwoPoint,
               mutFlipBit) on the same parents, at 20 and at 20,000 children (needs `pip install -e .[bench]`)
@@ -100,6 +102,24 @@ def adaptation(task: IKTask, bound: float, quick: bool) -> list[dict]:
                          "seconds": seconds, "ms_per_epoch": seconds / max(result.epochs, 1) * 1e3,
                          "weight_updates_per_s": rate, "percent_of_bound": 100.0 * rate / bound})
     return rows
+
+
+def evaluation(task: IKTask, quick: bool) -> dict:
+    from selfteach.metrics import evaluate
+
+    net = GrowingMLP(task.num_inputs, task.num_outputs, [61], generator=torch.Generator().manual_seed(0))
+
+    def step() -> None:
+        evaluate(net, task.space.examples, task)
+        evaluate(net, task.offgrid, task)
+    cached = timed(step, 0.1 if quick else 1.0)
+    path, task.teacher._path = task.teacher._path, None  # the chain's own forward kinematics
+    try:
+        chain = timed(step, 0.1 if quick else 1.0)
+    finally:
+        task.teacher._path = path
+    return {"grid": len(task.space.examples), "offgrid": len(task.offgrid), "ms_per_step": cached * 1e3,
+            "chain_ms_per_step": chain * 1e3, "chain_vs_cached": chain / cached}
 
 
 def teacher(task: IKTask, quick: bool) -> dict:
@@ -239,6 +259,9 @@ def table(r: dict) -> str:
     for a in r["adaptation"]:
         lines.append(f"| adaptation {a['optimizer']} (N, h) = ({a['N']}, {a['h']}) | {a['weight_updates_per_s']:.3g} "
                      f"weight mods/s ({a['ms_per_epoch']:.3f} ms/epoch) | GEMM bound | {a['percent_of_bound']:.2f} % |")
+    v = r["evaluation"]
+    lines.append(f"| evaluation of a step ({v['grid']} grid + {v['offgrid']} off-grid, h = 61) | {v['ms_per_step']:.2f} ms "
+                 f"(cached FK) | chain FK: {v['chain_ms_per_step']:.2f} ms | {v['chain_vs_cached']:.1f}x |")
     t = r["teacher"]
     lines.append(f"| teacher, {t['targets']} targets in one batch | {t['batch_labels_per_s']:,.0f} labels/s | "
                  f"one at a time ({t['singles_timed']} timed): {t['single_labels_per_s']:,.0f} labels/s | "
@@ -293,6 +316,7 @@ def main(argv: list[str] | None = None) -> dict:
     r: dict = {"quick": args.quick, "machine": machine(), "command": " ".join([Path(sys.argv[0]).name, *(argv or sys.argv[1:])])}
     r["gemm"] = gemm(args.quick)
     r["adaptation"] = adaptation(task, r["gemm"]["bound_weight_updates_per_s"], args.quick)
+    r["evaluation"] = evaluation(task, args.quick)
     r["teacher"] = teacher(task, args.quick)
     r["creation"] = creation(task, args.quick)
     with tempfile.TemporaryDirectory() as tmp:
