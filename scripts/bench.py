@@ -1,6 +1,6 @@
 """Benchmark table: every figure beside its reference, measured in the same process (docs/BENCHMARKS.md).
 
-Usage: python scripts/bench.py [--quick] [--json PATH] [--e2e-seconds 60] [--no-sweep]
+Usage: python scripts/bench.py [--quick] [--json PATH] [--e2e-seconds 60] [--no-sweep] | --table PATH
 
 Rows (each a ratio, since these machines are noisy and shared):
   gemm        single-thread float32 GEMM, small (250x30 @ 30x61) and large; the bound on weight
@@ -273,7 +273,7 @@ def table(r: dict) -> str:
     e = r["end_to_end"]
     lines.append(f"| {e['experiment']} end to end: {e['steps']} steps ({e['stop_reason']}), T = "
                  f"{e['weight_updates']:.3g} | {e['wall_time']:.1f} s wall | paper's T 1.16e10 | "
-                 f"T {e['weight_updates_vs_paper']:.2%} of the paper's |")
+                 f"T = {e['weight_updates_vs_paper']:.3g}x the paper's |")
     for p in PHASES:
         lines.append(f"| - {p} | {e[p + '_seconds']:.2f} s | wall | {e[p + '_fraction']:.1%} |")
     lines.append(f"| - phase timers summed | {sum(e[p + '_seconds'] for p in PHASES):.2f} s | wall | "
@@ -310,7 +310,12 @@ def main(argv: list[str] | None = None) -> dict:
     parser.add_argument("--json", type=Path, help="also write the figures here")
     parser.add_argument("--e2e-seconds", type=float, default=60.0, help="the rvm1 run's stopping.max_seconds")
     parser.add_argument("--no-sweep", action="store_true", help="leave out the 4-job sweep")
+    parser.add_argument("--table", type=Path, help="print the table of an earlier --json file and stop")
     args = parser.parse_args(argv)
+    if args.table:
+        r = json.loads(args.table.read_text())
+        print(table(r))
+        return r
     torch.set_num_threads(1)
     task = IKTask.from_settings(TaskSettings())
     r: dict = {"quick": args.quick, "machine": machine(), "command": " ".join([Path(sys.argv[0]).name, *(argv or sys.argv[1:])])}

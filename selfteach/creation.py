@@ -98,7 +98,8 @@ class Creation:
         parents = train.inputs
         # Bit strings breed as bool tensors (a quarter of the memory traffic, mutation a plain xor) and
         # become the inputs' dtype at the end; the draws and so the children are those of the float path.
-        bits = not code.continuous and bool(((parents == 0) | (parents == 1)).all())
+        # Below a few hundred children the conversions cost more than they save.
+        bits = not code.continuous and count >= 256 and bool(((parents == 0) | (parents == 1)).all())
         if bits:
             parents = parents.bool()
         child_a, child_b = two_point_crossover(parents[a], parents[b], generator)
