@@ -8,6 +8,7 @@ Rows (each a ratio, since these machines are noisy and shared):
               and pattern: one multiply-add forward, two backward: input gradient and weight gradient)
   adaptation  weight modifications per second (T per second: weights x patterns per epoch) of the
               30-h-24 net, full batch, for every optimizer in selfteach.adaptation.OPTIMIZERS, as % of the bound
+  per_pattern the paper's per-pattern SGD (batch_size 1) against full batch at (250, 61), ms per epoch
   evaluation  the grid and off-grid metrics of one step (metrics.evaluate): the teacher's cached forward
               kinematics against pytorch-kinematics' chain
   teacher     labels per second, one batch of targets against one target at a time
@@ -102,6 +103,24 @@ def adaptation(task: IKTask, bound: float, quick: bool) -> list[dict]:
                          "seconds": seconds, "ms_per_epoch": seconds / max(result.epochs, 1) * 1e3,
                          "weight_updates_per_s": rate, "percent_of_bound": 100.0 * rate / bound})
     return rows
+
+
+def per_pattern(task: IKTask, full: list[dict], quick: bool) -> dict:
+    """The paper's per-pattern rule (batch_size 1) against full batch, SGD at (250, 61): ms per epoch."""
+    x, y = task.space.examples.inputs, task.space.examples.targets
+    n, h = 250, 61
+    gen = torch.Generator().manual_seed(0)
+    net = GrowingMLP(x.shape[1], y.shape[1], [h], generator=gen)
+    adapt = Adaptation(learning_rate=0.1, batch_size=1, precision=1e-9, max_epochs=1, generator=gen)
+    opt = adapt.make_optimizer(net)
+    adapt.train(net, opt, x[:n], y[:n])
+    epochs = 1 if quick else 5
+    start = time.perf_counter()
+    adapt.train(net, opt, x[:n], y[:n], max_epochs=epochs)
+    ms = (time.perf_counter() - start) / epochs * 1e3
+    batch = next(a for a in full if (a["optimizer"], a["N"], a["h"]) == ("sgd", n, h))
+    return {"N": n, "h": h, "ms_per_epoch": ms, "full_batch_ms_per_epoch": batch["ms_per_epoch"],
+            "full_batch_vs_per_pattern": ms / batch["ms_per_epoch"]}
 
 
 def evaluation(task: IKTask, quick: bool) -> dict:
@@ -259,6 +278,11 @@ def table(r: dict) -> str:
     for a in r["adaptation"]:
         lines.append(f"| adaptation {a['optimizer']} (N, h) = ({a['N']}, {a['h']}) | {a['weight_updates_per_s']:.3g} "
                      f"weight mods/s ({a['ms_per_epoch']:.3f} ms/epoch) | GEMM bound | {a['percent_of_bound']:.2f} % |")
+    pp = r.get("per_pattern")
+    if pp:
+        lines.append(f"| adaptation sgd per pattern (batch_size 1) at ({pp['N']}, {pp['h']}) | {pp['ms_per_epoch']:.1f} ms/epoch | "
+                     f"full batch {pp['full_batch_ms_per_epoch']:.3f} ms/epoch | full batch "
+                     f"{pp['full_batch_vs_per_pattern']:.0f}x as fast |")
     v = r["evaluation"]
     lines.append(f"| evaluation of a step ({v['grid']} grid + {v['offgrid']} off-grid, h = 61) | {v['ms_per_step']:.2f} ms "
                  f"(cached FK) | chain FK: {v['chain_ms_per_step']:.2f} ms | {v['chain_vs_cached']:.1f}x |")
@@ -321,6 +345,8 @@ def main(argv: list[str] | None = None) -> dict:
     r: dict = {"quick": args.quick, "machine": machine(), "command": " ".join([Path(sys.argv[0]).name, *(argv or sys.argv[1:])])}
     r["gemm"] = gemm(args.quick)
     r["adaptation"] = adaptation(task, r["gemm"]["bound_weight_updates_per_s"], args.quick)
+    if "sgd" in OPTIMIZERS:
+        r["per_pattern"] = per_pattern(task, r["adaptation"], args.quick)
     r["evaluation"] = evaluation(task, args.quick)
     r["teacher"] = teacher(task, args.quick)
     r["creation"] = creation(task, args.quick)

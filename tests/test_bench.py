@@ -46,6 +46,7 @@ def positive(value) -> bool:
 
 KEYS = {
     "gemm": ("large_flops", "small_flops", "small_vs_large", "bound_weight_updates_per_s"),
+    "per_pattern": ("ms_per_epoch", "full_batch_ms_per_epoch", "full_batch_vs_per_pattern"),
     "evaluation": ("ms_per_step", "chain_ms_per_step", "chain_vs_cached"),
     "teacher": ("batch_labels_per_s", "single_labels_per_s", "batch_vs_single"),
     "end_to_end": ("wall_time", "weight_updates", "weight_updates_vs_paper", "timers_sum_vs_wall",
