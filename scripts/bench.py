@@ -280,11 +280,13 @@ def table(r: dict) -> str:
                      f"weight mods/s ({a['ms_per_epoch']:.3f} ms/epoch) | GEMM bound | {a['percent_of_bound']:.2f} % |")
     pp = r.get("per_pattern")
     if pp:
-        lines.append(f"| adaptation sgd per pattern (batch_size 1) at ({pp['N']}, {pp['h']}) | {pp['ms_per_epoch']:.1f} ms/epoch | "
+        lines.append(f"| adaptation sgd per pattern (batch_size 1) at ({pp['N']}, {pp['h']}) | "
+                     f"{pp['ms_per_epoch']:.1f} ms/epoch | "
                      f"full batch {pp['full_batch_ms_per_epoch']:.3f} ms/epoch | full batch "
                      f"{pp['full_batch_vs_per_pattern']:.0f}x as fast |")
     v = r["evaluation"]
-    lines.append(f"| evaluation of a step ({v['grid']} grid + {v['offgrid']} off-grid, h = 61) | {v['ms_per_step']:.2f} ms "
+    lines.append(f"| evaluation of a step ({v['grid']} grid + {v['offgrid']} off-grid, h = 61) | "
+                 f"{v['ms_per_step']:.2f} ms "
                  f"(cached FK) | chain FK: {v['chain_ms_per_step']:.2f} ms | {v['chain_vs_cached']:.1f}x |")
     t = r["teacher"]
     lines.append(f"| teacher, {t['targets']} targets in one batch | {t['batch_labels_per_s']:,.0f} labels/s | "
@@ -342,7 +344,8 @@ def main(argv: list[str] | None = None) -> dict:
         return r
     torch.set_num_threads(1)
     task = IKTask.from_settings(TaskSettings())
-    r: dict = {"quick": args.quick, "machine": machine(), "command": " ".join([Path(sys.argv[0]).name, *(argv or sys.argv[1:])])}
+    command = " ".join([Path(sys.argv[0]).name, *(sys.argv[1:] if argv is None else argv)])
+    r: dict = {"quick": args.quick, "machine": machine(), "command": command}
     r["gemm"] = gemm(args.quick)
     r["adaptation"] = adaptation(task, r["gemm"]["bound_weight_updates_per_s"], args.quick)
     if "sgd" in OPTIMIZERS:

@@ -141,7 +141,8 @@ class KinematicTeacher:
     def _end_path(self) -> list[tuple[Tensor, Tensor, Tensor | None, int, bool]] | None:
         """What the end link's position needs, cached once: per frame from the end link back to the root,
         (rotation, translation) of its fixed offset and, for a revolute frame, its joint axis and column
-        in the joint vector, and whether the offset moves the origin. None where the chain has prismatic joints (``forward`` then asks the chain).
+        in the joint vector, and whether the offset moves the origin. None where the chain has prismatic
+        joints (``forward`` then asks the chain).
         """
         chain = self.chain
         try:
