@@ -33,7 +33,8 @@ test-fast: install
 train: install
 	$(PY) scripts/train.py +experiment=rvm1 $(ARGS)
 
-bench: $(VENV)/.installed-cluster
+bench: install
+	$(PY) -m pip install --quiet -e ".[bench]"  # DEAP, the creation reference; the joblib launcher
 	$(PY) scripts/bench.py $(ARGS)
 
 clean:
