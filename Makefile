@@ -26,7 +26,7 @@ $(VENV)/.installed: pyproject.toml
 	touch $@
 
 $(VENV)/.installed-cluster: $(VENV)/.installed
-	$(PY) -m pip install --quiet -e ".[dev,cluster]"
+	$(PY) -m pip install --quiet -e ".[dev,cluster,bench]"
 	touch $@
 
 install: $(VENV)/.installed
@@ -41,6 +41,7 @@ train: install
 	$(VENV)/bin/selfteach-train +experiment=rvm1 $(ARGS)
 
 bench: install
+	$(PY) -m pip install --quiet -e ".[bench]"  # DEAP, the creation reference; the joblib launcher
 	$(PY) scripts/bench.py $(ARGS)
 
 clean:
