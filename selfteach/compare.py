@@ -43,14 +43,16 @@ __all__ = [
 TRAIN_MODULE = "selfteach"
 
 # configs/experiment/<name>.yaml: self-teaching (the paper's rvm1 run), its baselines, our improvement.
-METHODS: tuple[str, ...] = ("rvm1", "rvm1_plus", "rvm1_random", "rvm1_igs", "rvm1_select_only", "rvm1_passive")
+METHODS: tuple[str, ...] = ("rvm1", "rvm1_plus", "rvm1_random", "rvm1_igs", "rvm1_select_only", "rvm1_passive",
+                             "rvm1_sgd")
 DESCRIPTIONS = {
-    "rvm1": "self-teaching (the paper): genetic creation, criticality selection",
+    "rvm1": "self-teaching (the paper): genetic creation, criticality selection, L-BFGS, thermometer outputs",
     "rvm1_plus": "self-teaching, improved (docs/REPRODUCTION.md §5)",
     "rvm1_random": "random examples from the reachable grid",
     "rvm1_igs": "iGS greedy sampling from the reachable grid (Wu et al. 2019)",
     "rvm1_select_only": "criticality selection from the labelled grid, no creation",
-    "rvm1_passive": "conventional backprop on the whole grid, fixed h",
+    "rvm1_passive": "conventional backprop on the whole grid, fixed h = 61, to convergence",
+    "rvm1_sgd": "self-teaching with the paper's own adaptation, eq. 8 momentum SGD (rvm1 before L-BFGS)",
 }
 DEFAULT_SEEDS = 5
 # Label budgets at which the report compares the methods (the issue tracker's peers were measured there).
