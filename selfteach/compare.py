@@ -70,7 +70,8 @@ UP_FRONT: dict[str, tuple[str, ...]] = {
 }
 # Smoke-sized: a 5 x 5 x 5 grid, a few steps; for trying the pipeline, not for conclusions.
 QUICK_BUDGET: tuple[str, ...] = ("task.input_code.units=4", "task.offgrid_targets=50", "adaptation.max_epochs=200",
-                                 "stopping.max_steps=12", "stopping.max_seconds=20")
+                                 "stopping.max_steps=12", "stopping.max_seconds=20", "stopping.target_g=1.1",
+                                 "stopping.max_labels=51")
 QUICK_SEEDS = 2
 # Every comparison run: no per-step console lines (selfteach-train still prints one line per run) and no
 # per-step checkpoints (a comparison is rerun, not resumed).
@@ -501,6 +502,9 @@ def write_report(root: str | Path, title: str = "", command: str | None = None, 
               "## Off-grid position error (mm) at equal numbers of teacher queries", "",
               "Queries include the targets the teacher could not reach (no label comes back).", "",
               at_budget_table(comparison, key="offgrid/position_error_mm", budget="search/queries"), "",
+              "## Off-grid position error (mm) at equal numbers of examples trained on", "",
+              "For the methods that label the whole grid first, this is the budget that compares.", "",
+              at_budget_table(comparison, key="offgrid/position_error_mm", budget="train/size"), "",
               "## G (grid) at equal numbers of examples labelled", "",
               at_budget_table(comparison, key="grid/G", kind="3"), "",
               "## Weight modifications T to first reach a level", "",
