@@ -11,7 +11,7 @@ import torch
 from selfteach import load_model
 from selfteach.build import build_learner
 from selfteach.selection import Selection, criticality, select_most_critical
-from selfteach.settings import ExperimentSettings
+from selfteach.settings import CodeSettings, ExperimentSettings
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -169,3 +169,22 @@ def test_selection_in_the_loop_picks_what_teaches_most(seed):
     most, least = _selection_run(seed, least=False), _selection_run(seed, least=True)
     assert least["grid/error"] >= 2.0 * most["grid/error"], (most["grid/error"], least["grid/error"])
     assert least["grid/position_error_mm"] >= 1.15 * most["grid/position_error_mm"]
+
+
+def test_the_converged_learner_learns_on_a_small_budget():
+    """rvm1_real's learner (L-BFGS, real linear outputs, L2) on the 5 x 5 x 5 grid, 8 steps (36 examples):
+    bounds an untrained net cannot meet (measured: 284 mm and G 0.01 after step 1, 42 mm and G 0.63 at the end)."""
+    s = small_settings(max_steps=8)
+    s.adaptation.optimizer = "lbfgs"
+    s.network.output_activation = "identity"
+    s.adaptation.stop_at_precision = False
+    s.adaptation.precision, s.adaptation.weight_decay = 0.01, 1e-4
+    s.task.output_code = CodeSettings("real", 1, 7)
+    learner = build_learner(s)
+    records = []
+    learner.run(records.append)
+    first, last = records[0], records[-1]
+    # step 1 trains on the single seed example: its grid error is the untrained-like reference (~200 mm)
+    assert first["grid/position_error_mm"] > 100
+    assert last["grid/position_error_mm"] < 80 and last["grid/G"] > 0.5
+    assert learner.network.dtype == torch.float64  # network.dtype auto

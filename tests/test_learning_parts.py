@@ -62,12 +62,15 @@ def test_adaptation_reaches_precision_and_counts_T(optimizer, lr, batch):
 def test_adaptation_grows_a_stalled_network_and_keeps_training():
     x, y = _toy(16)
     net = GrowingMLP(6, 4, [1], max_hidden=11, generator=torch.Generator().manual_seed(0))
+    with torch.no_grad():
+        untrained = float(((y - net(x)) ** 2).sum())
     ad = Adaptation(learning_rate=1.0, momentum=0.9, precision=0.05, max_epochs=2000)
     dev = Development(nu=5, interval=50, tolerance=1e-3)
     res = ad.train(net, ad.make_optimizer(net), x, y, dev)
     assert [h for _, h in res.grown] == [[6], [11]]
     assert net.hidden_sizes == [11]
-    assert res.error < 16 * 4 * 0.25  # learned something with the grown net
+    # learned: a tenth of the untrained net's error (measured: untrained 14.4, trained below 0.5)
+    assert res.error < 0.1 * untrained
 
 
 def test_adaptation_stops_on_non_finite_error():
