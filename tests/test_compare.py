@@ -46,7 +46,7 @@ def _differences(a, b, prefix=""):
     ("rvm1_select_only", ["creation.source", "name", "stopping.max_queries"]),
     ("rvm1_plus", ["creation.brood", "name"]),
     ("rvm1_passive", ["adaptation.atol", "adaptation.max_epochs", "adaptation.rtol", "development.enabled", "method",
-                      "name", "network.hidden", "stopping.max_queries", "stopping.max_steps", "stopping.target_g"]),
+                      "name", "network.hidden", "stopping.max_queries", "stopping.max_steps"]),
 ])
 def test_a_baseline_changes_only_what_it_tests(name, changed):
     learner = compose_settings(["+experiment=rvm1_real"])  # every baseline shares rvm1_real's learner
@@ -62,7 +62,8 @@ def test_a_baseline_changes_only_what_it_tests(name, changed):
 def test_the_shared_learner_differs_from_rvm1_only_in_its_outputs_and_adaptation():
     rvm1, real = compose_settings(["+experiment=rvm1"]), compose_settings(["+experiment=rvm1_real"])
     assert _differences(rvm1, real) == ["adaptation.precision", "adaptation.rtol", "adaptation.stop_at_precision",
-                                        "adaptation.weight_decay", "name", "network.hidden", "task.output_code.kind",
+                                        "adaptation.weight_decay", "name", "network.hidden", "stopping.target_g",
+                                        "task.output_code.kind",
                                         "task.output_code.levels", "task.output_code.units"]
     assert rvm1.adaptation.optimizer == real.adaptation.optimizer == "lbfgs"
     # a group chosen on the command line wins over the experiment's choice

@@ -21,7 +21,6 @@ adaptation:
   rtol: 1.0e-6
   atol: 0.0
 stopping:
-  target_g: 1.1  # never: it trains to convergence (G reaches 1.0 long before its error stops falling)
   # The whole grid (1331 queries) is labelled before training: a query budget would stop it after
   # its first chunk.
   max_queries: 1000000

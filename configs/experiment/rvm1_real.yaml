@@ -27,3 +27,7 @@ adaptation:
   precision: 0.01  # growth: a converged phase with an angle off by more than 1 % of its range grows by ν
   rtol: 1.0e-4
   weight_decay: 1.0e-4  # α, as scikit-learn's MLPRegressor default
+stopping:
+  # This learner counts 90 % of the grid within half an output level (G >= 0.9) after some 40
+  # random labels, long before its error stops falling: runs end at their query or label budget.
+  target_g: 1.1
