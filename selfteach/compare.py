@@ -221,10 +221,11 @@ def add_coverage(comparison: Comparison) -> None:
                 settings = _task_settings_from_dict({**run.task, "offgrid_targets": 0})
                 task = IKTask.from_settings(settings)
                 code = task.input_code
-                tasks[key] = (code.value_to_level(task.space.examples.positions.double()).round().numpy(), code)
-            grid_levels, code = tasks[key]
+                grid = task.coordinates(task.space.examples.positions.double())
+                tasks[key] = (code.value_to_level(grid).round().numpy(), code, task.axes)
+            grid_levels, code, axes = tasks[key]
             positions = torch.tensor(ts["train_positions"], dtype=torch.float64).reshape(-1, 3)
-            train_levels = code.value_to_level(positions).round().numpy()
+            train_levels = code.value_to_level(positions[:, axes]).round().numpy()
             first = first_covered(grid_levels, train_levels, np.asarray(ts["train_generation"]))
             for record in run.history:
                 record["train/coverage"] = float((first < record["step"]).mean()) if first.size else math.nan

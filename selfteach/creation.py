@@ -125,9 +125,8 @@ class Creation:
         counts.duplicates = int((~fresh).sum())
         positions, inputs = positions[fresh], inputs[fresh]
         if self.brood > self.offspring and positions.shape[0] > self.offspring:
-            code = self.task.input_code
             known_positions = self.task.genomes_to_positions(known)[0] if known.shape[0] else positions[:0]
-            keep = most_novel(positions, known_positions, self.offspring, code.low, code.high)
+            keep = most_novel(positions, known_positions, self.offspring, self.task.low, self.task.high)
             positions, inputs = positions[keep], inputs[keep]
         counts.queries = positions.shape[0]
         if counts.queries == 0:

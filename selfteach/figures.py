@@ -130,6 +130,8 @@ def workspace_figure(train_positions, train_generation, grid_positions, grid_rea
     Grid points the teacher can reach are grey dots, unreachable ones red crosses (in the top view a
     column of the grid is red when no height in it is reachable). The robot's base sits at the origin;
     ``arm_points`` (K, 3), the arm's joint positions in some pose, draw the arm in the side view.
+    A planar work space (every grid point and arm point at one height: a planar arm) has no side
+    view: the top view alone, with the arm drawn in it.
     """
     pos = np.asarray(train_positions, dtype=float).reshape(-1, 3)
     gen = np.asarray(train_generation, dtype=float).reshape(-1)
@@ -140,8 +142,15 @@ def workspace_figure(train_positions, train_generation, grid_positions, grid_rea
     if grid.shape[0] != ok.shape[0]:
         raise ValueError(f"{grid.shape[0]} grid points but {ok.shape[0]} reachable flags")
     norm = Normalize(vmin=0, vmax=max(float(gen.max()) if gen.size else 1.0, 1.0))
-    fig = _figure(13, 5.8)
-    top, side = fig.subplots(1, 2, width_ratios=[1, 1.15])
+    arm = None if arm_points is None else np.asarray(arm_points, dtype=float).reshape(-1, 3)
+    heights = np.concatenate([grid[:, 2], pos[:, 2]] + ([] if arm is None else [arm[:, 2]]))
+    planar = bool(np.ptp(heights) < 1e-9) if heights.size else False
+    if planar:
+        fig = _figure(7.5, 6.2)
+        top = fig.subplots(1, 1)
+    else:
+        fig = _figure(13, 5.8)
+        top, side = fig.subplots(1, 2, width_ratios=[1, 1.15])
 
     # Top view: a grid column (x, y) is reachable if some height in it is.
     xy = np.round(grid[:, :2], 9)
@@ -149,7 +158,7 @@ def workspace_figure(train_positions, train_generation, grid_positions, grid_rea
     col_ok = np.zeros(len(columns), dtype=bool)
     np.logical_or.at(col_ok, inverse.reshape(-1), ok)
     top.scatter(columns[col_ok, 0], columns[col_ok, 1], s=10, c="0.75", marker="o", zorder=1,
-                label="grid, reachable at some height")
+                label="grid, reachable" if planar else "grid, reachable at some height")
     top.scatter(columns[~col_ok, 0], columns[~col_ok, 1], s=18, c="tab:red", marker="x", alpha=0.5,
                 zorder=1, label="grid, unreachable")
     top.add_patch(Circle((0, 0), 0.045, color="0.3", zorder=2))
@@ -160,6 +169,15 @@ def workspace_figure(train_positions, train_generation, grid_positions, grid_rea
     top.set_title("work space from above (xy-plane)")
     top.set_aspect("equal")
     top.set_xlim(min(-0.08, grid[:, 0].min() - 0.03), grid[:, 0].max() + 0.03)
+    if planar:
+        if arm is not None:
+            top.plot(arm[:, 0], arm[:, 1], "-o", color="0.3", lw=3, ms=5, zorder=2, label="arm (home pose)")
+        top.set_title("work space (the arm's plane)")
+        top.legend(loc="upper left", fontsize=8, framealpha=0.9)
+        cbar = fig.colorbar(sc, ax=[top], shrink=0.85, pad=0.01)
+        cbar.set_label("selection step s that added the example")
+        fig.suptitle(f"{title + ': ' if title else ''}{pos.shape[0]} training examples in the work space")
+        return fig
 
     # Side view: radius against height.
     r_grid = np.hypot(grid[:, 0], grid[:, 1])
@@ -352,7 +370,7 @@ def run_figures(history: Sequence[Mapping], train_positions, train_generation, t
     import torch  # the task's tensors; kept local so plotting from files needs no task at all
 
     space = task.space
-    grid = task.input_code.level_to_value(space.levels.to(torch.float64))
+    grid = task.grid_positions()
     arm = None
     try:
         frames = task.teacher.chain.forward_kinematics(task.teacher.home.unsqueeze(0), end_only=False)

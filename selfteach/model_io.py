@@ -16,7 +16,7 @@ from .codes import VectorCode, vector_code
 from .files import write_atomically
 from .network import GrowingMLP
 from .settings import CodeSettings, TaskSettings, TeacherSettings
-from .task import IKTask
+from .task import IKTask, coded_axes, input_code_of
 
 __all__ = ["TrainedModel", "save_model", "load_model", "ModelFileError", "MODEL_FILE", "FORMAT"]
 
@@ -47,9 +47,8 @@ class TrainedModel:
         self.angle_low = torch.tensor(angle_low)
         self.angle_high = torch.tensor(angle_high)
         self.summary = summary or {}
-        self.input_code: VectorCode = vector_code(task.input_code.kind, task.input_code.units,
-                                                  list(task.workspace_low), list(task.workspace_high),
-                                                  levels=task.input_code.levels, names=["x", "y", "z"])
+        self.input_code: VectorCode = input_code_of(task)
+        self.axes = coded_axes(task.workspace_low, task.workspace_high)
         self.output_code: VectorCode = vector_code(task.output_code.kind, task.output_code.units, angle_low,
                                                    angle_high, levels=task.output_code.levels, names=self.joints)
 
@@ -106,7 +105,7 @@ class TrainedModel:
             rows = (~inside).nonzero().flatten()[:5].tolist()
             raise ValueError(f"positions outside the workspace box {self.task.workspace_low}..{self.task.workspace_high} "
                              f"(rows {rows} ...); pass outside='nan' or 'clamp' to answer anyway")
-        units = self.input_code.encode(p.to(torch.float32))
+        units = self.input_code.encode(p[:, self.axes].to(torch.float32))
         angles = self.output_code.decode(self.network(units)).to(p.dtype)
         if outside == "nan":
             angles[~inside] = float("nan")

@@ -49,7 +49,9 @@ class TeacherSettings:
     home: List[float] = field(default_factory=lambda: list(RVM1_HOME))
     tolerance: float = 1e-3  # metres: a target missed by more is unreachable
     rotation_tolerance: float = 1e-2  # radians: how far the hand may tilt from straight down
-    hand_down: bool = True
+    hand_down: bool = True  # the RV-M1's rule: the tool axis points straight down
+    # A planar arm's rule: the end link's x axis at this angle (radians from +x) in the x-y plane; null: none.
+    end_yaw: Optional[float] = None
     max_iterations: int = 60
     step_size: float = 1.0
     patience: int = 3
@@ -57,7 +59,10 @@ class TeacherSettings:
 
 @dataclass
 class TaskSettings:
-    """The task: a workspace box, its codes and its teacher."""
+    """The task: a workspace box, its codes and its teacher.
+
+    An axis whose low equals its high is fixed and no input (a planar arm's z): the input code covers
+    the other axes."""
 
     name: str = "rvm1"
     teacher: TeacherSettings = field(default_factory=TeacherSettings)

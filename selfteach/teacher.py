@@ -56,12 +56,20 @@ def _hand_down_rotation(azimuth: Tensor) -> Tensor:
     return rot
 
 
+def _yaw_rotation(yaw: float, n: int, dtype: torch.dtype) -> Tensor:
+    """n copies of Rz(yaw): the end link's x axis at ``yaw`` from +x in the x-y plane, its z axis along +z."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    rot = torch.tensor([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]], dtype=dtype)
+    return rot.expand(n, 3, 3)
+
+
 class KinematicTeacher:
     """Leads the arm to a desired position and measures its joint angles (METHOD.md section 4).
 
     The answer comes from pytorch-kinematics' damped pseudo-inverse IK, started from one fixed home
     configuration, with the hand pointing straight down (METHOD.md 5.7: θ2 + θ3 + θ4 = −90° on the
-    RV-M1), which leaves one solution within the joint limits. Every answer is checked by forward
+    RV-M1), which leaves one solution within the joint limits. A planar arm fixes the end link's angle in
+    the plane instead (``end_yaw``: its x axis at that angle from +x, METHOD.md §7). Every answer is checked by forward
     kinematics: a target missed by more than ``tolerance`` metres, or one that needs a joint beyond its
     limit, is unreachable and gets no label.
     """
@@ -74,6 +82,7 @@ class KinematicTeacher:
         tolerance: float = 1e-3,
         rotation_tolerance: float = 1e-2,
         hand_down: bool = True,
+        end_yaw: float | None = None,
         max_iterations: int = 60,
         step_size: float = 1.0,
         patience: int = 3,
@@ -111,6 +120,11 @@ class KinematicTeacher:
                             ("step_size", step_size)):
             if not (value > 0 and math.isfinite(value)):
                 raise TeacherError(f"{name} must be a positive number, got {value}")
+        if end_yaw is not None and not math.isfinite(end_yaw):
+            raise TeacherError(f"end_yaw must be a finite angle in radians or None, got {end_yaw}")
+        if end_yaw is not None and hand_down:
+            raise TeacherError("hand_down and end_yaw are two orientation rules: set one of them "
+                               "(hand_down=False with end_yaw, or end_yaw=None)")
         if max_iterations < 1:
             raise TeacherError(f"max_iterations must be >= 1, got {max_iterations}")
         if patience < 1:
@@ -119,6 +133,7 @@ class KinematicTeacher:
         self.tolerance = float(tolerance)
         self.rotation_tolerance = float(rotation_tolerance)
         self.hand_down = bool(hand_down)
+        self.end_yaw = None if end_yaw is None else float(end_yaw)
         self.max_iterations = int(max_iterations)
         self.step_size = float(step_size)
         # Unreachable targets never converge; stopping them once they stall keeps a batch fast.
@@ -134,7 +149,7 @@ class KinematicTeacher:
             early_stopping_any_converged=True,
             early_stopping_no_improvement="any",
             early_stopping_no_improvement_patience=self.patience,
-            orientation_weight=1.0 if self.hand_down else 0.0,
+            orientation_weight=1.0 if self.hand_down or self.end_yaw is not None else 0.0,
         )
         self._path = self._end_path()
 
@@ -239,6 +254,8 @@ class KinematicTeacher:
         goal[:, :3, 3] = target
         if self.hand_down:
             goal[:, :3, :3] = _hand_down_rotation(torch.atan2(target[:, 1], target[:, 0]))
+        elif self.end_yaw is not None:
+            goal[:, :3, :3] = _yaw_rotation(self.end_yaw, n, self.dtype)
         solution = self._ik.solve(pk.Transform3d(matrix=goal, dtype=self.dtype))
         q = solution.solutions[:, 0]
         # The solver's own convergence flags are not trusted: the forward kinematics decides.
@@ -247,6 +264,9 @@ class KinematicTeacher:
         if self.hand_down:
             down = -m[:, :3, 2]  # the tool axis must point along -z
             reachable &= torch.acos(down[:, 2].clamp(-1.0, 1.0)) <= self.rotation_tolerance
+        elif self.end_yaw is not None:  # the end link's x axis must point along the yaw in the plane
+            want = torch.tensor([math.cos(self.end_yaw), math.sin(self.end_yaw), 0.0], dtype=self.dtype)
+            reachable &= torch.acos((m[:, :3, 0] @ want).clamp(-1.0, 1.0)) <= self.rotation_tolerance
         eps = 1e-9
         reachable &= ((q >= self.low - eps) & (q <= self.high + eps)).all(dim=1)
         reachable &= torch.isfinite(q).all(dim=1)

@@ -136,6 +136,10 @@ def _check_teacher(c: _Checker, t: Any) -> None:
     c.integer("task.teacher.max_iterations", getattr(t, "max_iterations", None), 1)
     c.integer("task.teacher.patience", getattr(t, "patience", None), 1)
     c.boolean("task.teacher.hand_down", getattr(t, "hand_down", None))
+    end_yaw = getattr(t, "end_yaw", None)
+    if end_yaw is not None and c.real("task.teacher.end_yaw", end_yaw) and getattr(t, "hand_down", None) is True:
+        c.add("task.teacher.end_yaw", f"hand_down and end_yaw are two orientation rules, set one: got hand_down=true "
+                                      f"and end_yaw={end_yaw} (a planar arm: hand_down: false)")
     joints = getattr(t, "joints", None)
     joints_ok = (isinstance(joints, Sequence) and not isinstance(joints, str) and len(joints) > 0
                  and all(isinstance(j, str) for j in joints))
@@ -210,12 +214,16 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
     low = c.vector("task.workspace_low", t.workspace_low, 3)
     high = c.vector("task.workspace_high", t.workspace_high, 3)
     if low is not None and high is not None:
-        bad = [f"{axis}: {lo:g} >= {hi:g}" for axis, lo, hi in zip("xyz", low, high) if not lo < hi]
+        bad = [f"{axis}: {lo:g} > {hi:g}" for axis, lo, hi in zip("xyz", low, high) if lo > hi]
         if bad:
-            c.add("task.workspace_low/high", f"low must be < high on every axis, got {', '.join(bad)}")
+            c.add("task.workspace_low/high", f"low must be <= high on every axis (equal: a fixed axis, no input), "
+                                             f"got {', '.join(bad)}")
+        elif not any(lo < hi for lo, hi in zip(low, high)):
+            c.add("task.workspace_low/high", f"at least one axis must have low < high (an input), got {low}..{high}")
+    dims = 3 if low is None or high is None else max(1, sum(lo < hi for lo, hi in zip(low, high)))
     levels = _check_code(c, "task.input_code", t.input_code)
-    if levels is not None and levels**3 > MAX_GRID_POINTS:
-        c.add("task.input_code", f"{levels}^3 = {levels**3:,} grid points; at most {MAX_GRID_POINTS:,} "
+    if levels is not None and levels**dims > MAX_GRID_POINTS:
+        c.add("task.input_code", f"{levels}^{dims} = {levels**dims:,} grid points; at most {MAX_GRID_POINTS:,} "
                                  f"(the teacher labels every one before the first step)")
     _check_code(c, "task.output_code", t.output_code)
     c.integer("task.offgrid_targets", t.offgrid_targets, 0)

@@ -363,7 +363,11 @@ BAD = [
     ("adaptation__momentum", -0.5, "adaptation.momentum"),
     ("adaptation__precision", 1.0, "adaptation.precision: must be a finite number in (0, 1)"),
     ("adaptation__optimizer", "rmsprop", "adaptation.optimizer: must be one of sgd, adam, lbfgs; got 'rmsprop'"),
-    ("task__workspace_low", [0.4, -0.24, 0.0], "low must be < high on every axis, got x: 0.4 >= 0.36"),
+    ("task__workspace_low", [0.4, -0.24, 0.0], "low must be <= high on every axis (equal: a fixed axis, no input), "
+                                               "got x: 0.4 > 0.36"),
+    ("task__workspace_low", [0.36, 0.24, 0.36], "at least one axis must have low < high"),
+    ("task__teacher__end_yaw", 0.5, "task.teacher.end_yaw: hand_down and end_yaw are two orientation rules"),
+    ("task__teacher__end_yaw", math.inf, "task.teacher.end_yaw: must be a finite number"),
     ("task__workspace_high", [0.36, 0.24], "task.workspace_high: must have 3 values"),
     ("task__input_code", CodeSettings("thermometer", 0), "task.input_code.units: must be an integer in [1, 1024]"),
     ("task__input_code", CodeSettings("binary", 63), "task.input_code.units"),
