@@ -33,7 +33,7 @@ def test_a_config_urdf_path_resolves_to_the_packaged_file_from_any_directory(tmp
     assert resolve_path("nothing/here.urdf").as_posix() == "nothing/here.urdf"  # left for the caller to report
 
 
-@pytest.mark.parametrize("name, match", [("nope.urdf", "ships: rvm1.urdf"), ("../configs/config.yaml", "name of"),
+@pytest.mark.parametrize("name, match", [("nope.urdf", "ships: planar3.urdf, rvm1.urdf"), ("../configs/config.yaml", "name of"),
                                          ("/etc/passwd", "name of"), ("", "name of")])
 def test_urdf_path_names_what_ships_on_a_bad_name(name, match):
     with pytest.raises((FileNotFoundError, ValueError), match=match):
