@@ -1,0 +1,97 @@
+"""What the self-teaching loop needs from a task: the ``Task`` protocol (issue 12, item 1).
+
+A task is an input domain with its code, a teacher that labels a batch and says which inputs it could
+not answer, an output code, and two reference sets (the grid of all possible inputs and targets off
+it) on which the metrics judge a model. :class:`selfteach.task.IKTask` is one implementation: any arm
+given by a URDF, selected by config alone (``task=rvm1``, ``task=planar3``). The loop
+(``selfteach.learner``, ``selfteach.creation``, ``selfteach.metrics``) touches a task only through the
+members below, so this is the checklist for a new one; ``tests/test_interface.py`` checks that
+``IKTask`` provides every member.
+
+Terms: a *genome* is a row of input units as the genetic operators see it (bits or real genes); a
+*position* is the teacher's input (for an arm: x, y, z in metres, coded axes or not); the *angles* are
+the teacher's answer, coded by ``output_code``.
+"""
+
+from __future__ import annotations
+
+from typing import Protocol, runtime_checkable
+
+import torch
+from torch import Tensor
+
+from .codes import VectorCode
+from .task import Examples, ExampleSpace
+
+__all__ = ["Task", "Teacher", "missing_members"]
+
+
+@runtime_checkable
+class Teacher(Protocol):
+    """The labeller: what the metrics and figures ask of it beyond labelling."""
+
+    joints: list[str]  # names of the labelled output values
+
+    @property
+    def angle_low(self) -> Tensor: ...  # (A,) lower bound of each labelled value
+
+    @property
+    def angle_high(self) -> Tensor: ...  # (A,) upper bound
+
+    def forward(self, angles: Tensor) -> Tensor:
+        """Positions (N, 3) an answer (N, A) leads to: the position error of a model's answer."""
+        ...
+
+
+@runtime_checkable
+class Task(Protocol):
+    """The members of a task that the loop uses, and nothing more."""
+
+    name: str
+    dtype: torch.dtype  # of examples' inputs and targets (the network's dtype)
+    input_code: VectorCode  # genomes <-> coded coordinates; ``.continuous``: real genes (breeder GA)
+    output_code: VectorCode  # answers <-> output units; G asks every decoded value within half a level
+    teacher: Teacher
+    space: ExampleSpace  # every grid input, which the teacher can answer, and those labelled (G's set)
+    offgrid: Examples  # labelled reference inputs off the grid (the off-grid errors)
+    low: Tensor  # (3,) the input box, float64: creation's novelty measure scales by it
+    high: Tensor
+
+    @property
+    def num_inputs(self) -> int: ...  # input units
+
+    @property
+    def num_outputs(self) -> int: ...  # output units
+
+    def label(self, positions: Tensor) -> tuple[Examples, Tensor]:
+        """Ask the teacher about positions (N, 3): the answered ones as Examples, and the (N,) answered mask."""
+        ...
+
+    def genomes_to_positions(self, genomes: Tensor) -> tuple[Tensor, Tensor]:
+        """Positions (N, 3) of genomes (N, num_inputs), and which genomes are valid codes (N,)."""
+        ...
+
+    def encode_positions(self, positions: Tensor) -> Tensor:
+        """Input units (N, num_inputs) of positions (N, 3): the canonical genome of each."""
+        ...
+
+    def decode_angles(self, outputs: Tensor) -> Tensor:
+        """Answers (N, A) read from output units (N, num_outputs)."""
+        ...
+
+    def grid_positions(self) -> Tensor:
+        """Positions (G, 3) of every grid input, in the order of ``space.levels`` (the work-space figure)."""
+        ...
+
+
+def missing_members(task: object) -> list[str]:
+    """The members of :class:`Task` (and of its teacher, :class:`Teacher`) that ``task`` lacks."""
+    def lacking(obj: object, proto: type) -> list[str]:
+        names = set(getattr(proto, "__annotations__", {})) | {
+            n for n in vars(proto) if not n.startswith("_") and n not in ("missing_members",)}
+        return sorted(n for n in names if not hasattr(obj, n))
+
+    out = lacking(task, Task)
+    if hasattr(task, "teacher"):
+        out += [f"teacher.{n}" for n in lacking(task.teacher, Teacher)]
+    return out
