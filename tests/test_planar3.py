@@ -14,6 +14,7 @@ from selfteach.build import build_task
 from selfteach.config import compose_settings
 from selfteach.experiment import run_experiment
 from selfteach.figures import workspace_figure
+from selfteach.model_io import load_model
 from selfteach.task import IKTask
 
 L1, L2, L3 = 0.300, 0.250, 0.100  # urdf/planar3.urdf
@@ -108,3 +109,7 @@ def test_planar3_experiment_runs_two_steps(tmp_path):
         assert (tmp_path / f"{name}.png").stat().st_size > 10_000
     positions = torch.tensor(json.loads((tmp_path / "training_set.json").read_text())["train_positions"])
     assert positions.shape[1] == 3 and bool((positions[:, 2] == 0).all())
+    # the saved model answers (x, y, z) positions of the plane like the RV-M1's
+    model = load_model(tmp_path / "model.pt")
+    angles = model.predict(torch.tensor([[0.3, -0.1, 0.0], [0.2, 0.1, 0.0]]))
+    assert angles.shape == (2, 3) and bool(torch.isfinite(angles).all())
