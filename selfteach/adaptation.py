@@ -11,6 +11,7 @@ from torch import Tensor
 from .backprop import FlatMLP
 from .development import Development
 from .network import GrowingMLP
+from .ranges import require
 
 __all__ = ["Adaptation", "AdaptationResult", "NonFiniteLossError", "OPTIMIZERS", "NoOptimizerState"]
 
@@ -69,28 +70,11 @@ class Adaptation:
                  precision: float = 0.1, max_epochs: int = 2000, generator: torch.Generator | None = None,
                  optimizer: str = "sgd", weight_decay: float = 0.0, rtol: float = 1e-4, check_every: int = 25,
                  history_size: int = 20, stop_at_precision: bool = True, atol: float = 1e-4) -> None:
-        if optimizer not in OPTIMIZERS:
-            raise ValueError(f"adaptation.optimizer must be one of {OPTIMIZERS}, got '{optimizer}'")
-        if not (learning_rate > 0 and math.isfinite(learning_rate)):
-            raise ValueError(f"adaptation.learning_rate (ε) must be > 0, got {learning_rate}")
-        if not 0 <= momentum < 1:
-            raise ValueError(f"adaptation.momentum (η) must be in [0, 1), got {momentum}")
-        if batch_size < 0:
-            raise ValueError(f"adaptation.batch_size must be >= 0 (0: full batch), got {batch_size}")
-        if not 0 < precision < 1:
-            raise ValueError(f"adaptation.precision must be in (0, 1), got {precision}")
-        if max_epochs < 1:
-            raise ValueError(f"adaptation.max_epochs must be >= 1, got {max_epochs}")
-        if not (weight_decay >= 0 and math.isfinite(weight_decay)):
-            raise ValueError(f"adaptation.weight_decay (α) must be >= 0, got {weight_decay}")
-        if not (rtol > 0 and math.isfinite(rtol)):
-            raise ValueError(f"adaptation.rtol must be > 0, got {rtol}")
-        if check_every < 1:
-            raise ValueError(f"adaptation.check_every must be >= 1 iteration, got {check_every}")
-        if history_size < 1:
-            raise ValueError(f"adaptation.history_size must be >= 1, got {history_size}")
-        if not (atol >= 0 and math.isfinite(atol)):
-            raise ValueError(f"adaptation.atol must be >= 0, got {atol}")
+        for key, value in (("optimizer", optimizer), ("learning_rate", learning_rate), ("momentum", momentum),
+                           ("batch_size", batch_size), ("precision", precision), ("max_epochs", max_epochs),
+                           ("weight_decay", weight_decay), ("rtol", rtol), ("check_every", check_every),
+                           ("history_size", history_size), ("atol", atol), ("stop_at_precision", stop_at_precision)):
+            require(f"adaptation.{key}", value)  # the ranges of selfteach.ranges, as validation checks them
         self.atol = float(atol)
         self.weight_decay = float(weight_decay)
         self.rtol = float(rtol)

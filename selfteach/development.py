@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from .ranges import require
+
 __all__ = ["Development", "CRITERIA"]
 
 CRITERIA = ("absolute", "relative")
@@ -28,26 +30,18 @@ class Development:
     def __init__(self, nu: int = 5, interval: int = 50, tolerance: float = 1e-4, enabled: bool = True,
                  layer: int = 0, max_stages_per_step: int | None = None, criterion: str = "absolute",
                  min_gain: float = 0.0) -> None:
-        if nu < 1:
-            raise ValueError(f"development.nu (ν) must be >= 1, got {nu}")
-        if interval < 1:
-            raise ValueError(f"development.interval (Δt) must be >= 1 epoch, got {interval}")
-        if not tolerance > 0:
-            raise ValueError(f"development.tolerance must be > 0, got {tolerance}")
+        for key, value in (("nu", nu), ("interval", interval), ("tolerance", tolerance), ("enabled", enabled),
+                           ("max_stages_per_step", max_stages_per_step), ("criterion", criterion),
+                           ("min_gain", min_gain)):
+            require(f"development.{key}", value)  # the ranges of selfteach.ranges, as validation checks them
         self.nu = int(nu)
         self.interval = int(interval)
         self.tolerance = float(tolerance)
         self.enabled = bool(enabled)
         self.layer = int(layer)
-        if max_stages_per_step is not None and max_stages_per_step < 1:
-            raise ValueError(f"development.max_stages_per_step must be >= 1 or null, got {max_stages_per_step}")
         # New units start with zero outgoing weights and a slow learner needs many epochs to use them,
         # so a stalled phase can grow again and again before they help: a cap spreads growth over steps.
         self.max_stages_per_step = max_stages_per_step
-        if criterion not in CRITERIA:
-            raise ValueError(f"development.criterion must be one of {CRITERIA}, got {criterion!r}")
-        if not 0 <= min_gain < 1:
-            raise ValueError(f"development.min_gain must be in [0, 1), got {min_gain}")
         self.criterion = criterion
         self.min_gain = float(min_gain)
         self.reset()

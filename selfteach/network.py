@@ -7,6 +7,8 @@ from typing import Any, Sequence
 import torch
 from torch import Tensor, nn
 
+from .ranges import require
+
 OUTPUT_ACTIVATIONS = ("sigmoid", "identity")
 
 
@@ -68,14 +70,11 @@ class GrowingMLP(nn.Module):
             raise ValueError(f"hidden sizes must all be >= 1, got hidden={hidden}")
         if max_hidden is not None and max_hidden < max(hidden):
             raise ValueError(f"max_hidden={max_hidden} is smaller than a hidden size in {hidden}")
-        if not init_scale >= 0:
-            raise ValueError(f"init_scale must be >= 0, got {init_scale}")
-        if not new_unit_scale >= 0:
-            raise ValueError(f"new_unit_scale must be >= 0, got {new_unit_scale}")
+        require("network.init_scale", init_scale)  # the ranges of selfteach.ranges, as validation checks them
+        require("network.new_unit_scale", new_unit_scale)
         if not dtype.is_floating_point:
             raise ValueError(f"dtype must be a floating dtype, got {dtype}")
-        if output_activation not in OUTPUT_ACTIVATIONS:
-            raise ValueError(f"output_activation must be one of {OUTPUT_ACTIVATIONS}, got {output_activation!r}")
+        require("network.output_activation", output_activation)
 
         self.in_features = int(in_features)
         self.out_features = int(out_features)

@@ -10,6 +10,8 @@ __all__ = ["criticality", "select_most_critical", "select_random", "greedy_sampl
 
 STRATEGIES = ("criticality", "random", "igs")
 
+from .ranges import require  # noqa: E402  (after STRATEGIES, which tests compare with its rule)
+
 
 @torch.no_grad()
 def criticality(network: torch.nn.Module, inputs: Tensor, targets: Tensor) -> Tensor:
@@ -69,10 +71,8 @@ class Selection:
     """Chooses λ candidates of C for D by one strategy: criticality (the paper), random, or iGS."""
 
     def __init__(self, lam: int = 5, strategy: str = "criticality") -> None:
-        if lam < 1:
-            raise ValueError(f"selection.lam (λ) must be >= 1, got {lam}")
-        if strategy not in STRATEGIES:
-            raise ValueError(f"selection.strategy must be one of {STRATEGIES}, got '{strategy}'")
+        require("selection.lam", lam)  # the ranges of selfteach.ranges, as validation checks them
+        require("selection.strategy", strategy)
         self.lam = int(lam)
         self.strategy = strategy
 

@@ -14,15 +14,13 @@ import numbers
 from pathlib import Path
 from typing import Any, Iterable, Sequence
 
-from .adaptation import OPTIMIZERS
 from .checkpoint import CHECKPOINT_FILE
 from .codes import CODE_KINDS, make_code
 from .creation import REPRODUCTIVITIES, SCHEDULES
-from .development import CRITERIA
 from .errors import ConfigError
 from .learner import METHODS, SOURCES
-from .network import OUTPUT_ACTIVATIONS
-from .selection import STRATEGIES
+from . import ranges
+from .ranges import RULES, problem
 from .settings import ExperimentSettings, LoggingSettings
 from .task import resolve_path
 
@@ -52,47 +50,25 @@ class _Checker:
     def add(self, key: str, text: str) -> None:
         self.problems.append(f"{key}: {text}")
 
+    # The message text comes from selfteach.ranges, which the constructors use too.
+    def _put(self, key: str, text: str | None) -> bool:
+        if text is not None:
+            self.add(key, text)
+        return text is None
+
     def integer(self, key: str, value: Any, low: int | None = None, high: int | None = None) -> bool:
-        allowed = ("an integer" + (f" >= {low}" if low is not None and high is None else "")
-                   + (f" in [{low}, {high}]" if low is not None and high is not None else "")
-                   + (f" <= {high}" if low is None and high is not None else ""))
-        if not _is_int(value) or (low is not None and value < low) or (high is not None and value > high):
-            self.add(key, f"must be {allowed}, got {value!r}")
-            return False
-        return True
+        return self._put(key, ranges.integer(value, low, high))
 
     def real(self, key: str, value: Any, low: float | None = None, high: float | None = None,
              low_open: bool = False, high_open: bool = False) -> bool:
         """A finite real in the interval; ``low_open``/``high_open`` exclude the end points."""
-        lo = "" if low is None else ("(" if low_open else "[") + f"{low:g}"
-        hi = "" if high is None else f"{high:g}" + (")" if high_open else "]")
-        if low is not None and high is not None:
-            allowed = f"a finite number in {lo}, {hi}"
-        elif low is not None:
-            allowed = f"a finite number {'>' if low_open else '>='} {low:g}"
-        elif high is not None:
-            allowed = f"a finite number {'<' if high_open else '<='} {high:g}"
-        else:
-            allowed = "a finite number"
-        ok = _is_real(value) and math.isfinite(value)
-        if ok and low is not None:
-            ok = value > low if low_open else value >= low
-        if ok and high is not None:
-            ok = value < high if high_open else value <= high
-        if not ok:
-            self.add(key, f"must be {allowed}, got {value!r}")
-        return ok
+        return self._put(key, ranges.real(value, low, high, low_open, high_open))
 
     def choice(self, key: str, value: Any, options: Iterable[str]) -> bool:
-        options = tuple(options)
-        if not isinstance(value, str) or value not in options:
-            self.add(key, f"must be one of {', '.join(options)}; got {value!r}")
-            return False
-        return True
+        return self._put(key, ranges.choice(value, tuple(options)))
 
     def boolean(self, key: str, value: Any) -> None:
-        if not isinstance(value, bool):
-            self.add(key, f"must be true or false, got {value!r}")
+        self._put(key, ranges.boolean(value))
 
     def vector(self, key: str, value: Any, length: int | None = None) -> list[float] | None:
         """A list of finite reals (of ``length`` items when given)."""
@@ -240,26 +216,18 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
     if n.max_hidden is not None and c.integer("network.max_hidden", n.max_hidden, 1) and hidden_ok \
             and n.max_hidden < max(hidden):
         c.add("network.max_hidden", f"must be >= every hidden size {list(hidden)}, got {n.max_hidden}")
-    c.real("network.init_scale", n.init_scale, 0)
-    c.real("network.new_unit_scale", n.new_unit_scale, 0)
     c.boolean("network.function_preserving", n.function_preserving)
     c.choice("network.dtype", getattr(n, "dtype", "float32"), ("auto", "float32", "float64"))
-    c.choice("network.output_activation", getattr(n, "output_activation", "sigmoid"), OUTPUT_ACTIVATIONS)
 
-    # adaptation (eq. 8)
+    # every setting with a range of its own: the table the constructors check too (selfteach.ranges)
+    for key in RULES:
+        section, name = key.split(".")
+        text = problem(key, getattr(getattr(s, section), name, None))
+        if text is not None:
+            c.problems.append(text)
+
+    # adaptation (eq. 8): what depends on more than one setting
     a = s.adaptation
-    c.choice("adaptation.optimizer", a.optimizer, OPTIMIZERS)
-    c.real("adaptation.learning_rate", a.learning_rate, 0, low_open=True)
-    c.real("adaptation.momentum", a.momentum, 0, 1, high_open=True)
-    c.integer("adaptation.batch_size", a.batch_size, 0)
-    c.real("adaptation.precision", a.precision, 0, 1, low_open=True, high_open=True)
-    c.integer("adaptation.max_epochs", a.max_epochs, 1)
-    c.real("adaptation.weight_decay", a.weight_decay, 0)
-    c.real("adaptation.rtol", a.rtol, 0, low_open=True)
-    c.integer("adaptation.check_every", a.check_every, 1)
-    c.real("adaptation.atol", a.atol, 0)
-    c.integer("adaptation.history_size", a.history_size, 1)
-    c.boolean("adaptation.stop_at_precision", a.stop_at_precision)
     if a.optimizer == "lbfgs" and a.batch_size != 0:
         c.add("adaptation.batch_size", f"adaptation.optimizer=lbfgs is full batch: must be 0, got {a.batch_size}")
     if a.weight_decay and a.optimizer != "lbfgs":
@@ -268,21 +236,10 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
 
     # development (eq. 9)
     d = s.development
-    c.boolean("development.enabled", d.enabled)
-    c.integer("development.nu", d.nu, 1)
-    c.integer("development.interval", d.interval, 1)
-    c.real("development.tolerance", d.tolerance, 0, low_open=True)
-    c.choice("development.criterion", d.criterion, CRITERIA)
-    c.real("development.min_gain", d.min_gain, 0, 1, high_open=True)
-    stages = getattr(d, "max_stages_per_step", None)
-    if stages is not None:
-        c.integer("development.max_stages_per_step", stages, 1)
     if c.integer("development.layer", d.layer, 0) and hidden_ok and d.layer >= len(hidden):
         c.add("development.layer", f"must index a hidden layer in [0, {len(hidden) - 1}], got {d.layer}")
 
     # selection (eq. 10) and creation (eq. 11-13, 15)
-    c.integer("selection.lam", s.selection.lam, 1)
-    c.choice("selection.strategy", s.selection.strategy, STRATEGIES)
     cr = s.creation
     c.choice("creation.source", cr.source, SOURCES)
     c.real("creation.mu", cr.mu, 0, 1)
