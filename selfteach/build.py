@@ -5,7 +5,8 @@ from __future__ import annotations
 import torch
 
 from .adaptation import Adaptation
-from .creation import Creation
+from .committee import Committee
+from .creation import Creation, Reachability
 from .development import Development
 from .learner import SelfTeacher
 from .network import GrowingMLP
@@ -62,7 +63,12 @@ def build_learner(settings: ExperimentSettings, task: IKTask | None = None,
                               criterion=d.criterion, min_gain=d.min_gain)
     selection = Selection(settings.selection.lam, settings.selection.strategy)
     c = settings.creation
-    creation = Creation(task, c.mu, c.offspring, c.reproductivity, c.max_rounds, brood=c.brood)
+    cm, r = c.committee, c.reachability
+    committee = Committee(cm.size, cm.hidden, cm.bootstrap, cm.weight_decay, cm.max_iter, cm.init_scale, cm.score) \
+        if cm.size else None
+    reachability = Reachability(r.k, r.radius, r.threshold) if r.enabled else None
+    creation = Creation(task, c.mu, c.offspring, c.reproductivity, c.max_rounds, brood=c.brood,
+                        reachability=reachability, power=cm.power, novelty=cm.novelty, committee=committee)
     return SelfTeacher(task, network, adaptation, development, selection, creation, settings.stopping, generator,
                        seed_examples=settings.seed_examples, schedule=c.schedule, source=c.source,
                        method=settings.method, eval_every=settings.logging.eval_every)

@@ -12,7 +12,8 @@ from .genetics import (breeder_mutation, class_balanced_reproductivity, flip_bit
 from .selection import farthest_first
 from .task import Examples, IKTask
 
-__all__ = ["Creation", "CreationCounts", "SCHEDULES", "REPRODUCTIVITIES", "most_novel"]
+__all__ = ["Creation", "CreationCounts", "SCHEDULES", "REPRODUCTIVITIES", "most_novel", "most_critical_novel",
+           "Reachability"]
 
 SCHEDULES = ("when_needed", "every_step")
 REPRODUCTIVITIES = ("general", "class_balanced")
@@ -28,6 +29,7 @@ class CreationCounts:
     queries: int = 0  # offspring sent to the teacher
     unreachable: int = 0  # queried, but the teacher could not reach or solve them
     labelled: int = 0  # queried and labelled: they joined C
+    skipped: int = 0  # not queried: judged probably unreachable by creation.reachability
 
     def add(self, other: "CreationCounts") -> None:
         for k in self.__dataclass_fields__:
@@ -52,6 +54,67 @@ def most_novel(candidates: Tensor, known: Tensor, k: int, low: Tensor, high: Ten
     return farthest_first(nearest, lambda i: (cand - cand[i]).norm(dim=1), k)
 
 
+def _unit(positions: Tensor, low: Tensor, high: Tensor) -> Tensor:
+    scale = (high - low).to(torch.float64).clamp_min(1e-12)
+    return (positions.to(torch.float64) - low.to(torch.float64)) / scale
+
+
+def most_critical_novel(candidates: Tensor, known: Tensor, estimate: Tensor, k: int, low: Tensor, high: Tensor,
+                        power: float = 1.0) -> Tensor:
+    """Indices of ``k`` candidates by farthest-first on distance × (estimate / max estimate)^power.
+
+    Each pick maximises its weighted distance to the nearest known or already picked position, the
+    weight being the candidate's estimated criticality relative to the brood's largest: power 0 is
+    :func:`most_novel`, a large power follows the estimate alone.
+    """
+    k = min(int(k), candidates.shape[0])
+    cand = _unit(candidates, low, high)
+    top = float(estimate.max()) if estimate.numel() else 0.0
+    weight = (estimate.to(torch.float64) / top).clamp_min(0.0) ** float(power) if top > 0 \
+        else torch.ones(cand.shape[0], dtype=torch.float64)
+    nearest = torch.full((cand.shape[0],), float("inf"), dtype=torch.float64)
+    if known.shape[0]:
+        nearest = torch.cdist(cand, _unit(known, low, high)).min(dim=1).values
+    # inf * 0 would be NaN: without known positions the first pick is the most critical one
+    score = torch.where(torch.isinf(nearest), weight * 1e12, nearest * weight)
+    return farthest_first(score, lambda i: (cand - cand[i]).norm(dim=1) * weight, k)
+
+
+class Reachability:
+    """A nearest-neighbour rule on the positions the teacher did and did not reach (issue 11, item 2).
+
+    A child is judged probably unreachable when, among its ``k`` nearest labelled positions within
+    ``radius`` (in the workspace box scaled to the unit cube), more than ``threshold`` of them were
+    rejected by the teacher. A child with no labelled neighbour that close is asked: nothing is known.
+    The rule holds no state: it is rebuilt from D, C and the rejected queries every round.
+    """
+
+    def __init__(self, k: int = 5, radius: float = 0.15, threshold: float = 0.5) -> None:
+        if k < 1:
+            raise ValueError(f"creation.reachability.k must be >= 1, got {k}")
+        if not radius > 0:
+            raise ValueError(f"creation.reachability.radius must be > 0, got {radius}")
+        if not 0 <= threshold < 1:
+            raise ValueError(f"creation.reachability.threshold must be in [0, 1), got {threshold}")
+        self.k, self.radius, self.threshold = int(k), float(radius), float(threshold)
+
+    def probably_unreachable(self, positions: Tensor, reachable: Tensor, unreachable: Tensor, low: Tensor,
+                             high: Tensor) -> Tensor:
+        """(N,) bool: which ``positions`` to skip, from labelled ``reachable`` and ``unreachable`` positions."""
+        n = positions.shape[0]
+        if n == 0 or unreachable.shape[0] == 0:
+            return torch.zeros(n, dtype=torch.bool)
+        ref = torch.cat([_unit(reachable, low, high), _unit(unreachable, low, high)])
+        bad = torch.cat([torch.zeros(reachable.shape[0]), torch.ones(unreachable.shape[0])]).to(torch.float64)
+        dist = torch.cdist(_unit(positions, low, high), ref)
+        k = min(self.k, ref.shape[0])
+        near, idx = dist.topk(k, dim=1, largest=False)
+        inside = (near <= self.radius).to(torch.float64)
+        count = inside.sum(dim=1)
+        share = (bad[idx] * inside).sum(dim=1) / count.clamp_min(1.0)
+        return (count > 0) & (share > self.threshold)
+
+
 class Creation:
     """Breeds offspring from D (eq. 11-13, 15): parents by reproductivity, two-point crossover, mutation.
 
@@ -62,7 +125,8 @@ class Creation:
     """
 
     def __init__(self, task: IKTask, mu: float = 0.05, offspring: int = 20, reproductivity: str = "general",
-                 max_rounds: int = 20, categories=None, brood: int = 0) -> None:
+                 max_rounds: int = 20, categories=None, brood: int = 0, reachability: Reachability | None = None,
+                 power: float = 1.0, novelty: bool = True, committee=None) -> None:
         if not 0.0 <= mu <= 1.0:
             raise ValueError(f"creation.mu (μ) must be in [0, 1], got {mu}")
         if offspring < 2:
@@ -83,6 +147,11 @@ class Creation:
         if brood < 0:
             raise ValueError(f"creation.brood must be >= 0 (0: query every child), got {brood}")
         self.brood = int(brood)  # > offspring: novelty pre-selection before the teacher (most_novel)
+        self.reachability = reachability  # None: every fresh child may be asked
+        self.power = float(power)  # with an estimate: most_critical_novel's weight exponent
+        self.novelty = bool(novelty)  # with an estimate: False ranks by the estimate alone
+        self.committee = committee  # a selfteach.committee.Committee: label-free criticality, or None
+        self.last_estimates: Tensor | None = None  # estimated criticality of the last round's labelled children
 
     def parent_probabilities(self, train: Examples, scores: Tensor) -> Tensor:
         if self.reproductivity == "class_balanced":
@@ -111,10 +180,17 @@ class Creation:
         children = flip_bits(children, self.mu, generator)
         return children.to(train.inputs.dtype) if bits else children
 
-    def round(self, train: Examples, scores: Tensor, known: Tensor, generator: torch.Generator
+    def round(self, train: Examples, scores: Tensor, known: Tensor, generator: torch.Generator,
+              estimate=None, reachable: Tensor | None = None, unreachable: Tensor | None = None
               ) -> tuple[Examples, Tensor, CreationCounts]:
-        """One creation round: (new labelled candidates, newly rejected inputs, counts)."""
+        """One creation round: (new labelled candidates, newly rejected inputs, counts).
+
+        ``estimate`` (inputs -> (N,) estimated criticality, e.g. a committee's) picks the children
+        to ask among the brood; ``reachable``/``unreachable`` (input codes of labelled and rejected
+        queries) feed the reachability rule when there is one.
+        """
         counts = CreationCounts()
+        self.last_estimates = None
         genomes = self.breed(train, scores, generator, max(self.offspring, self.brood))
         counts.bred = genomes.shape[0]
         positions, valid = self.task.genomes_to_positions(genomes)
@@ -124,15 +200,34 @@ class Creation:
         fresh = unique_rows(inputs) & ~rows_in(inputs, known)
         counts.duplicates = int((~fresh).sum())
         positions, inputs = positions[fresh], inputs[fresh]
-        if self.brood > self.offspring and positions.shape[0] > self.offspring:
-            code = self.task.input_code
+        code = self.task.input_code
+        if self.reachability is not None and unreachable is not None and unreachable.shape[0] and positions.shape[0]:
+            to_positions = lambda x: self.task.genomes_to_positions(x)[0] if x.shape[0] else positions[:0]  # noqa: E731
+            reach = to_positions(reachable if reachable is not None else known[:0])
+            skip = self.reachability.probably_unreachable(positions, reach, to_positions(unreachable),
+                                                          code.low, code.high)
+            counts.skipped = int(skip.sum())
+            positions, inputs = positions[~skip], inputs[~skip]
+        estimates = None
+        if estimate is not None and positions.shape[0]:
+            estimates = estimate(inputs)
+        if positions.shape[0] > self.offspring and (estimates is not None or self.brood > self.offspring):
             known_positions = self.task.genomes_to_positions(known)[0] if known.shape[0] else positions[:0]
-            keep = most_novel(positions, known_positions, self.offspring, code.low, code.high)
+            if estimates is None:
+                keep = most_novel(positions, known_positions, self.offspring, code.low, code.high)
+            elif self.novelty:
+                keep = most_critical_novel(positions, known_positions, estimates, self.offspring, code.low,
+                                           code.high, self.power)
+            else:
+                keep = torch.sort(estimates, descending=True, stable=True).indices[:self.offspring]
             positions, inputs = positions[keep], inputs[keep]
+            estimates = estimates[keep] if estimates is not None else None
         counts.queries = positions.shape[0]
         if counts.queries == 0:
             return train.empty(), inputs, counts
-        examples, reachable = self.task.label(positions)
-        counts.unreachable = int((~reachable).sum())
+        examples, reachable_mask = self.task.label(positions)
+        counts.unreachable = int((~reachable_mask).sum())
         counts.labelled = len(examples)
-        return examples, inputs[~reachable], counts
+        if estimates is not None:
+            self.last_estimates = estimates[reachable_mask]
+        return examples, inputs[~reachable_mask], counts

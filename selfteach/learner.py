@@ -10,6 +10,7 @@ from typing import Callable
 import torch
 
 from .adaptation import Adaptation, NonFiniteLossError
+from .committee import spearman
 from .creation import SCHEDULES, Creation, CreationCounts
 from .development import Development
 from .metrics import evaluate
@@ -86,6 +87,7 @@ class SelfTeacher:
         self.history: list[dict] = []
         self.stop_reason: str | None = None
         self.message: str | None = None  # why a fault (non_finite) stopped the run
+        self.rank_corr = math.nan  # Spearman of the committee's estimate against eq. 10, last creation phase
         self._start = time.perf_counter()
         self._init_sets(seed_examples)
 
@@ -131,17 +133,37 @@ class SelfTeacher:
         every = self.schedule == "every_step"
         # Neither w nor D changes during creation, so the parents' criticality is computed once.
         scores = criticality(self.network, self.train.inputs, self.train.targets)
+        # ... and so is the committee, rebuilt from D every phase from the run's generator (no state
+        # across steps: a resumed run draws the same bootstraps and weights).
+        estimate, committee, model = None, self.creation.committee, None
+        estimated, true = [], []
+        self.rank_corr = math.nan
+        if committee is not None and len(self.train) >= 2 and \
+                self.counts.queries < self.stopping.max_queries and self.counts.labelled < self.stopping.max_labels:
+            model = committee.fit(self.train.inputs, self.train.targets, self.generator, self.network.hidden_sizes[0],
+                                  identity_output=self.network.output_activation == "identity")
+
+            def estimate(inputs):
+                with torch.no_grad():
+                    return committee.estimate(model, inputs, self.network(inputs.to(self.network.dtype)))
         while (len(self.candidates) < lam or (every and rounds == 0)) and rounds < self.creation.max_rounds:
             if self.counts.queries >= self.stopping.max_queries or self.counts.labelled >= self.stopping.max_labels:
                 break
             known = torch.cat([self.train.inputs, self.candidates.inputs, self.rejected])
-            new, rejected, counts = self.creation.round(self.train, scores, known, self.generator)
+            reachable = torch.cat([self.train.inputs, self.candidates.inputs])
+            new, rejected, counts = self.creation.round(self.train, scores, known, self.generator, estimate=estimate,
+                                                        reachable=reachable, unreachable=self.rejected)
+            if self.creation.last_estimates is not None and len(new):
+                estimated.append(self.creation.last_estimates)
+                true.append(criticality(self.network, new.inputs, new.targets))
             self.counts.add(counts)
             self.candidates = Examples.cat([self.candidates, new])
             self.candidate_generation = torch.cat(
                 [self.candidate_generation, torch.full((len(new),), self.step, dtype=torch.long)])
             self.rejected = torch.cat([self.rejected, rejected])
             rounds += 1
+        if estimated:  # how well the label-free estimate ranked the labelled children (eq. 10's truth)
+            self.rank_corr = spearman(torch.cat(estimated), torch.cat(true))
 
     def _select(self) -> int:
         if len(self.candidates) == 0:
@@ -219,6 +241,7 @@ class SelfTeacher:
 
     def _finish_step(self, record: dict, reason: str | None) -> None:
         """The second half of a step: creation and selection unless a stopping rule holds."""
+        self.rank_corr = math.nan
         if reason is None and self.method == "incremental":
             if self.source == "genetic":
                 self._create()
@@ -227,6 +250,7 @@ class SelfTeacher:
                 reason = ("max_queries" if self.counts.queries >= self.stopping.max_queries else
                           "max_labels" if self.counts.labelled >= self.stopping.max_labels else "exhausted")
         record["train/added"] = len(self.train) - record["train/size"]
+        record["search/criticality_rank_corr"] = self.rank_corr if reason is None else math.nan
         self.stop_reason = reason
         record["stop_reason"] = reason
 
@@ -307,6 +331,10 @@ class SelfTeacher:
             "search/invalid": self.counts.invalid,
             "search/duplicates": self.counts.duplicates,
             "search/bred": self.counts.bred,
+            "search/skipped": self.counts.skipped,
+            # queries the teacher could not answer, of all queries so far (the seed examples included)
+            "search/wasted_share": self.counts.unreachable / max(self.counts.queries, 1),
+            "search/criticality_rank_corr": math.nan,  # set by creation with creation.committee
         }
         # Skipped steps (logging.eval_every) hold NaN: G then never meets target_g.
         for prefix in _EVALUATED:
@@ -333,6 +361,8 @@ class SelfTeacher:
             "unreachable": self.counts.unreachable,
             "invalid": self.counts.invalid,
             "duplicates": self.counts.duplicates,
+            "skipped": self.counts.skipped,
+            "wasted_share": self.counts.unreachable / max(self.counts.queries, 1),
             "weight_updates": self.weight_updates,
             "epochs": self.epochs,
             "grid_points": self.task.space.num_points,

@@ -20,6 +20,8 @@ __all__ = [
     "AdaptationSettings",
     "DevelopmentSettings",
     "SelectionSettings",
+    "CommitteeSettings",
+    "ReachabilitySettings",
     "CreationSettings",
     "StoppingSettings",
     "LoggingSettings",
@@ -124,6 +126,33 @@ class SelectionSettings:
 
 
 @dataclass
+class CommitteeSettings:
+    """Label-free criticality (issue 11): K networks on bootstraps of D estimate eq. 10 before the teacher."""
+
+    size: int = 0  # K networks in the committee; 0: off (every child queried before eq. 10 judges it)
+    bootstrap: bool = True  # each member fits a bootstrap resample of D (False: all of D, only the weights differ)
+    hidden: int = 0  # hidden units per member; 0: the learner's current first hidden layer
+    weight_decay: float = 1.0e-4  # α of the members' L2 penalty
+    max_iter: int = 200  # L-BFGS iterations per creation phase (all members at once)
+    init_scale: float = 0.5  # members' initial weights uniform in [-init_scale, init_scale]
+    score: str = "deviation"  # deviation: members' mean squared distance from the learner's net | variance
+    # Children are picked by farthest-first on (distance to known inputs) x (estimate / max)^power:
+    # 0 is novelty alone (rvm1_plus); large values follow the estimate alone.
+    power: float = 1.0
+    novelty: bool = True  # False: the `offspring` children of highest estimate, no distances
+
+
+@dataclass
+class ReachabilitySettings:
+    """Reachability-aware creation (issue 11): skip children that are probably unreachable before asking."""
+
+    enabled: bool = False
+    k: int = 5  # nearest labelled neighbours (reachable: D and C; unreachable: the rejected queries)
+    radius: float = 0.15  # only neighbours this close count (workspace box scaled to the unit cube)
+    threshold: float = 0.5  # skip a child whose neighbours are more than this share unreachable
+
+
+@dataclass
 class CreationSettings:
     """Breeds new candidate inputs from the training set (eq. 11-13, 15)."""
 
@@ -136,6 +165,8 @@ class CreationSettings:
     # Beyond the paper (docs/REPRODUCTION.md): breed this many children per round and send only the
     # `offspring` of them farthest from every known input to the teacher; 0: send every child.
     brood: int = 0
+    committee: CommitteeSettings = field(default_factory=CommitteeSettings)
+    reachability: ReachabilitySettings = field(default_factory=ReachabilitySettings)
 
 
 @dataclass

@@ -17,6 +17,7 @@ from typing import Any, Iterable, Sequence
 from .adaptation import OPTIMIZERS
 from .checkpoint import CHECKPOINT_FILE
 from .codes import CODE_KINDS, make_code
+from .committee import SCORES as COMMITTEE_SCORES
 from .creation import REPRODUCTIVITIES, SCHEDULES
 from .development import CRITERIA
 from .errors import ConfigError
@@ -285,6 +286,28 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
                                          "defines none: use 'general' (eq. 15)")
     c.integer("creation.max_rounds", cr.max_rounds, 1)
     c.integer("creation.brood", getattr(cr, "brood", 0), 0)
+    cm = getattr(cr, "committee", None)
+    if cm is not None:
+        if c.integer("creation.committee.size", cm.size, 0) and cm.size == 1:
+            c.add("creation.committee.size", "must be 0 (off) or >= 2 networks (one network cannot disagree), got 1")
+        c.boolean("creation.committee.bootstrap", cm.bootstrap)
+        c.integer("creation.committee.hidden", cm.hidden, 0)
+        c.real("creation.committee.weight_decay", cm.weight_decay, 0)
+        c.integer("creation.committee.max_iter", cm.max_iter, 1)
+        c.real("creation.committee.init_scale", cm.init_scale, 0, low_open=True)
+        c.choice("creation.committee.score", cm.score, COMMITTEE_SCORES)
+        c.real("creation.committee.power", cm.power, 0)
+        c.boolean("creation.committee.novelty", cm.novelty)
+        if _is_int(cm.size) and cm.size >= 2 and _is_int(cr.brood) and _is_int(cr.offspring) \
+                and not cr.brood > cr.offspring:
+            c.add("creation.committee.size", f"a committee scores a brood: set creation.brood > creation.offspring "
+                                             f"(got brood={cr.brood}, offspring={cr.offspring})")
+    re = getattr(cr, "reachability", None)
+    if re is not None:
+        c.boolean("creation.reachability.enabled", re.enabled)
+        c.integer("creation.reachability.k", re.k, 1)
+        c.real("creation.reachability.radius", re.radius, 0, low_open=True)
+        c.real("creation.reachability.threshold", re.threshold, 0, 1, high_open=True)
 
     # stopping and logging
     st = s.stopping
