@@ -68,7 +68,8 @@ def build_learner(settings: ExperimentSettings, task: IKTask | None = None,
         if cm.size else None
     reachability = Reachability(r.k, r.radius, r.threshold) if r.enabled else None
     creation = Creation(task, c.mu, c.offspring, c.reproductivity, c.max_rounds, brood=c.brood,
-                        reachability=reachability, power=cm.power, novelty=cm.novelty, committee=committee)
+                        reachability=reachability, power=cm.power, novelty=cm.novelty, committee=committee,
+                        immigrants=c.immigrants)
     return SelfTeacher(task, network, adaptation, development, selection, creation, settings.stopping, generator,
                        seed_examples=settings.seed_examples, schedule=c.schedule, source=c.source,
                        method=settings.method, eval_every=settings.logging.eval_every)

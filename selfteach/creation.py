@@ -126,7 +126,7 @@ class Creation:
 
     def __init__(self, task: IKTask, mu: float = 0.05, offspring: int = 20, reproductivity: str = "general",
                  max_rounds: int = 20, categories=None, brood: int = 0, reachability: Reachability | None = None,
-                 power: float = 1.0, novelty: bool = True, committee=None) -> None:
+                 power: float = 1.0, novelty: bool = True, committee=None, immigrants: int = 0) -> None:
         if not 0.0 <= mu <= 1.0:
             raise ValueError(f"creation.mu (μ) must be in [0, 1], got {mu}")
         if offspring < 2:
@@ -150,6 +150,9 @@ class Creation:
         self.reachability = reachability  # None: every fresh child may be asked
         self.power = float(power)  # with an estimate: most_critical_novel's weight exponent
         self.novelty = bool(novelty)  # with an estimate: False ranks by the estimate alone
+        if immigrants < 0:
+            raise ValueError(f"creation.immigrants must be >= 0, got {immigrants}")
+        self.immigrants = int(immigrants)  # children per round drawn uniformly in the box, not bred
         self.committee = committee  # a selfteach.committee.Committee: label-free criticality, or None
         self.last_estimates: Tensor | None = None  # estimated criticality of the last round's labelled children
 
@@ -180,6 +183,13 @@ class Creation:
         children = flip_bits(children, self.mu, generator)
         return children.to(train.inputs.dtype) if bits else children
 
+    def random_genomes(self, count: int, generator: torch.Generator) -> Tensor:
+        """``count`` random immigrants: the codes of grid points drawn uniformly (with replacement)."""
+        code = self.task.input_code
+        levels = code.grid_levels()
+        pick = torch.randint(levels.shape[0], (int(count),), generator=generator)
+        return self.task.encode_positions(code.level_to_value(levels[pick].to(torch.float64)).to(self.task.dtype))
+
     def round(self, train: Examples, scores: Tensor, known: Tensor, generator: torch.Generator,
               estimate=None, reachable: Tensor | None = None, unreachable: Tensor | None = None
               ) -> tuple[Examples, Tensor, CreationCounts]:
@@ -192,6 +202,8 @@ class Creation:
         counts = CreationCounts()
         self.last_estimates = None
         genomes = self.breed(train, scores, generator, max(self.offspring, self.brood))
+        if self.immigrants:
+            genomes = torch.cat([genomes, self.random_genomes(self.immigrants, generator).to(genomes.dtype)])
         counts.bred = genomes.shape[0]
         positions, valid = self.task.genomes_to_positions(genomes)
         counts.invalid = int((~valid).sum())

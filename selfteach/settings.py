@@ -165,6 +165,9 @@ class CreationSettings:
     # Beyond the paper (docs/REPRODUCTION.md): breed this many children per round and send only the
     # `offspring` of them farthest from every known input to the teacher; 0: send every child.
     brood: int = 0
+    # Beyond the paper (issue 11): this many more children per round are random immigrants, the codes
+    # of positions drawn uniformly in the box, so the brood is not confined to D's neighbourhood.
+    immigrants: int = 0
     committee: CommitteeSettings = field(default_factory=CommitteeSettings)
     reachability: ReachabilitySettings = field(default_factory=ReachabilitySettings)
 

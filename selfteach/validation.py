@@ -286,6 +286,7 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
                                          "defines none: use 'general' (eq. 15)")
     c.integer("creation.max_rounds", cr.max_rounds, 1)
     c.integer("creation.brood", getattr(cr, "brood", 0), 0)
+    c.integer("creation.immigrants", getattr(cr, "immigrants", 0), 0)
     cm = getattr(cr, "committee", None)
     if cm is not None:
         if c.integer("creation.committee.size", cm.size, 0) and cm.size == 1:
