@@ -17,6 +17,7 @@ __all__ = ["Creation", "CreationCounts", "SCHEDULES", "REPRODUCTIVITIES", "most_
 
 SCHEDULES = ("when_needed", "every_step")
 REPRODUCTIVITIES = ("general", "class_balanced")
+REACHABILITY_METHODS = ("knn", "logistic")
 
 
 @dataclass
@@ -89,7 +90,13 @@ class Reachability:
     The rule holds no state: it is rebuilt from D, C and the rejected queries every round.
     """
 
-    def __init__(self, k: int = 5, radius: float = 0.15, threshold: float = 0.5) -> None:
+    def __init__(self, k: int = 5, radius: float = 0.15, threshold: float = 0.5, method: str = "knn",
+                 l2: float = 1e-3) -> None:
+        if method not in REACHABILITY_METHODS:
+            raise ValueError(f"creation.reachability.method must be one of {REACHABILITY_METHODS}, got '{method}'")
+        if not l2 >= 0:
+            raise ValueError(f"creation.reachability.l2 must be >= 0, got {l2}")
+        self.method, self.l2 = method, float(l2)
         if k < 1:
             raise ValueError(f"creation.reachability.k must be >= 1, got {k}")
         if not radius > 0:
@@ -104,6 +111,10 @@ class Reachability:
         n = positions.shape[0]
         if n == 0 or unreachable.shape[0] == 0:
             return torch.zeros(n, dtype=torch.bool)
+        if self.method == "logistic":
+            if reachable.shape[0] == 0:
+                return torch.zeros(n, dtype=torch.bool)
+            return self.unreachable_probability(positions, reachable, unreachable, low, high) > self.threshold
         ref = torch.cat([_unit(reachable, low, high), _unit(unreachable, low, high)])
         bad = torch.cat([torch.zeros(reachable.shape[0]), torch.ones(unreachable.shape[0])]).to(torch.float64)
         dist = torch.cdist(_unit(positions, low, high), ref)
@@ -113,6 +124,36 @@ class Reachability:
         count = inside.sum(dim=1)
         share = (bad[idx] * inside).sum(dim=1) / count.clamp_min(1.0)
         return (count > 0) & (share > self.threshold)
+
+
+    @staticmethod
+    def _features(unit: Tensor) -> Tensor:
+        """1, the coordinates and their products of degree two: a quadric boundary (a shell) is linear in them."""
+        x = unit * 2.0 - 1.0
+        i, j = torch.triu_indices(x.shape[1], x.shape[1])
+        return torch.cat([torch.ones(x.shape[0], 1, dtype=x.dtype), x, x[:, i] * x[:, j]], dim=1)
+
+    def unreachable_probability(self, positions: Tensor, reachable: Tensor, unreachable: Tensor, low: Tensor,
+                                high: Tensor) -> Tensor:
+        """P(unreachable) of every position by L2-regularised logistic regression on quadratic features,
+        fitted (deterministically, Newton's method) to the labelled and rejected positions, classes
+        weighted to equal mass."""
+        feats = self._features(torch.cat([_unit(reachable, low, high), _unit(unreachable, low, high)]))
+        y = torch.cat([torch.zeros(reachable.shape[0]), torch.ones(unreachable.shape[0])]).to(torch.float64)
+        w = torch.where(y > 0, 0.5 / unreachable.shape[0], 0.5 / reachable.shape[0]).to(torch.float64)
+        beta = torch.zeros(feats.shape[1], dtype=torch.float64)
+        reg = self.l2 * torch.eye(feats.shape[1], dtype=torch.float64)
+        reg[0, 0] = 0.0  # no penalty on the intercept
+        for _ in range(25):
+            p = torch.sigmoid(feats @ beta)
+            grad = feats.t() @ (w * (p - y)) + reg @ beta
+            hess = feats.t() @ (feats * (w * p * (1 - p)).unsqueeze(1)) + reg + 1e-9 * torch.eye(feats.shape[1],
+                                                                                                 dtype=torch.float64)
+            step = torch.linalg.solve(hess, grad)
+            beta = beta - step
+            if float(step.abs().max()) < 1e-8:
+                break
+        return torch.sigmoid(self._features(_unit(positions, low, high)) @ beta)
 
 
 class Creation:

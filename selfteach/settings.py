@@ -147,9 +147,11 @@ class ReachabilitySettings:
     """Reachability-aware creation (issue 11): skip children that are probably unreachable before asking."""
 
     enabled: bool = False
+    method: str = "knn"  # knn: nearest labelled neighbours | logistic: regression on quadratic features of the position
+    l2: float = 1.0e-3  # logistic: L2 penalty on the weights
     k: int = 5  # nearest labelled neighbours (reachable: D and C; unreachable: the rejected queries)
     radius: float = 0.15  # only neighbours this close count (workspace box scaled to the unit cube)
-    threshold: float = 0.5  # skip a child whose neighbours are more than this share unreachable
+    threshold: float = 0.5  # skip a child whose neighbours (knn) or probability (logistic) say more unreachable
 
 
 @dataclass

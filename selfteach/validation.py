@@ -18,7 +18,7 @@ from .adaptation import OPTIMIZERS
 from .checkpoint import CHECKPOINT_FILE
 from .codes import CODE_KINDS, make_code
 from .committee import SCORES as COMMITTEE_SCORES
-from .creation import REPRODUCTIVITIES, SCHEDULES
+from .creation import REACHABILITY_METHODS, REPRODUCTIVITIES, SCHEDULES
 from .development import CRITERIA
 from .errors import ConfigError
 from .learner import METHODS, SOURCES
@@ -306,6 +306,8 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
     re = getattr(cr, "reachability", None)
     if re is not None:
         c.boolean("creation.reachability.enabled", re.enabled)
+        c.choice("creation.reachability.method", re.method, REACHABILITY_METHODS)
+        c.real("creation.reachability.l2", re.l2, 0)
         c.integer("creation.reachability.k", re.k, 1)
         c.real("creation.reachability.radius", re.radius, 0, low_open=True)
         c.real("creation.reachability.threshold", re.threshold, 0, 1, high_open=True)
