@@ -90,7 +90,7 @@ class Reachability:
     The rule holds no state: it is rebuilt from D, C and the rejected queries every round.
     """
 
-    def __init__(self, k: int = 5, radius: float = 0.15, threshold: float = 0.5, method: str = "knn",
+    def __init__(self, k: int = 3, radius: float = 1.0, threshold: float = 0.3, method: str = "knn",
                  l2: float = 1e-3) -> None:
         if method not in REACHABILITY_METHODS:
             raise ValueError(f"creation.reachability.method must be one of {REACHABILITY_METHODS}, got '{method}'")

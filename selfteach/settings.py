@@ -149,9 +149,9 @@ class ReachabilitySettings:
     enabled: bool = False
     method: str = "knn"  # knn: nearest labelled neighbours | logistic: regression on quadratic features of the position
     l2: float = 1.0e-3  # logistic: L2 penalty on the weights
-    k: int = 5  # nearest labelled neighbours (reachable: D and C; unreachable: the rejected queries)
-    radius: float = 0.15  # only neighbours this close count (workspace box scaled to the unit cube)
-    threshold: float = 0.5  # skip a child whose neighbours (knn) or probability (logistic) say more unreachable
+    k: int = 3  # nearest labelled neighbours (reachable: D and C; unreachable: the rejected queries)
+    radius: float = 1.0  # only neighbours this close count (workspace box scaled to the unit cube)
+    threshold: float = 0.3  # skip a child whose neighbours (knn) or probability (logistic) say more unreachable
 
 
 @dataclass

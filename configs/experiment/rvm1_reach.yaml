@@ -1,7 +1,8 @@
 # @package _global_
-# rvm1_plus with reachability-aware creation only (issue 11, item 2): a bred child whose nearest
-# labelled neighbours (within creation.reachability.radius) were mostly unreachable is skipped
-# before the teacher is asked. Novelty alone picks the 20 children asked, as in rvm1_plus.
+# rvm1_plus with a free brood and reachability-aware creation (issue 11, item 2), no committee:
+# each round breeds 200 children from D plus 200 random immigrants (random grid codes), skips the
+# children whose 3 nearest labelled positions were more than 30 % unreachable
+# (creation.reachability), and asks the teacher for the 20 farthest from every known input.
 # Use: selfteach-train +experiment=rvm1_reach
 defaults:
   - /experiment/rvm1_plus
@@ -9,5 +10,6 @@ defaults:
 
 name: rvm1_reach
 creation:
+  immigrants: 200
   reachability:
     enabled: true
