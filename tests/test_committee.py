@@ -1,0 +1,208 @@
+"""Issue 11: label-free criticality (a batched committee) and reachability-aware creation."""
+
+import math
+
+import pytest
+import torch
+
+from selfteach.build import build_learner
+from selfteach.committee import BatchedMLP, Committee, spearman
+from selfteach.config import compose_settings
+from selfteach.creation import Reachability, most_critical_novel
+from selfteach.learner import WALL_CLOCK_KEYS
+from selfteach.network import GrowingMLP
+from selfteach.settings import ExperimentSettings
+from selfteach.validation import settings_problems
+
+
+def _data(n=15, inputs=6, outputs=3, seed=0):
+    g = torch.Generator().manual_seed(seed)
+    x = (torch.rand(n, inputs, generator=g, dtype=torch.float64) > 0.5).to(torch.float64)
+    y = torch.rand(n, outputs, generator=g, dtype=torch.float64)
+    return x, y, g
+
+
+def _autograd(model: BatchedMLP, x, y, weights, alpha):
+    theta = model.theta.clone().requires_grad_(True)
+    w1, b1, w2, b2 = model._views(theta)
+    out = torch.stack([torch.sigmoid(x @ w1[k].t() + b1[k]) @ w2[k].t() + b2[k] for k in range(model.size)])
+    if not model.identity_output:
+        out = torch.sigmoid(out)
+    loss = (weights.unsqueeze(2) * (out - y) ** 2).sum() + alpha * ((w1 ** 2).sum() + (w2 ** 2).sum())
+    loss.backward()
+    return loss.detach(), theta.grad
+
+
+@pytest.mark.parametrize("identity,alpha,size", [(True, 0.0, 2), (True, 1e-2, 5), (False, 1e-3, 4)])
+def test_batched_gradient_equals_autograd_for_k_nets(identity, alpha, size):
+    x, y, g = _data()
+    weights = torch.randint(0, 3, (size, x.shape[0]), generator=g).to(torch.float64)  # bootstrap counts
+    model = BatchedMLP(size, x.shape[1], 7, y.shape[1], x, y, weights, alpha, identity)
+    model.initialise(1.0, g)
+    loss = model.loss_and_grad()
+    ref_loss, ref_grad = _autograd(model, x, y, weights, alpha)
+    assert float(loss) == pytest.approx(float(ref_loss), rel=1e-12)
+    assert (model.grad - ref_grad).norm() <= 1e-6 * ref_grad.norm()
+
+
+def test_the_batched_committee_predicts_what_k_separate_networks_with_its_weights_do():
+    x, y, g = _data()
+    model = BatchedMLP(3, x.shape[1], 5, y.shape[1], x, y, identity_output=True)
+    model.initialise(1.0, g)
+    pred = model.predict(x)
+    for k in range(3):
+        net = GrowingMLP(x.shape[1], y.shape[1], [5], dtype=torch.float64, output_activation="identity")
+        with torch.no_grad():
+            net.layers[0].weight.copy_(model.w1[k])
+            net.layers[0].bias.copy_(model.b1[k])
+            net.layers[1].weight.copy_(model.w2[k])
+            net.layers[1].bias.copy_(model.b2[k])
+            assert torch.allclose(net(x), pred[k], rtol=1e-12, atol=1e-12)
+
+
+def test_lbfgs_fits_every_member_of_the_committee():
+    x, y, g = _data(n=10)
+    model = BatchedMLP(4, x.shape[1], 12, y.shape[1], x, y)
+    model.initialise(0.5, g)
+    before = float(model.loss_and_grad())
+    model.fit(300)
+    assert float(model.loss_and_grad()) < 1e-3 * before
+    assert ((model.predict(x) - y) ** 2).mean(dim=(1, 2)).max() < 1e-3  # each member, not only their sum
+
+
+def test_spearman_is_one_for_a_monotone_map_and_minus_one_reversed():
+    a = torch.tensor([0.3, 1.0, -2.0, 5.0, 4.0])
+    assert spearman(a, a ** 3) == pytest.approx(1.0)
+    assert spearman(a, -a) == pytest.approx(-1.0)
+    assert math.isnan(spearman(a[:2], a[:2]))
+
+
+def test_the_committee_ranks_criticality_better_than_chance_on_a_fabricated_case():
+    """D covers x1 < 0.4 of a smooth map; the learner's net is fitted there. Far from D its error
+    grows, and so does the committee's disagreement: the estimate ranks the true error (eq. 10)."""
+    g = torch.Generator().manual_seed(1)
+
+    def f(x):
+        return torch.stack([torch.sin(3 * x[:, 0]) * x[:, 1], torch.cos(2 * x[:, 1]) + x[:, 0] ** 2], dim=1)
+
+    train_x = torch.rand(30, 2, generator=g, dtype=torch.float64) * torch.tensor([0.4, 1.0], dtype=torch.float64)
+    cand_x = torch.rand(200, 2, generator=g, dtype=torch.float64)
+    net = Committee(2, bootstrap=False, max_iter=300).fit(train_x, f(train_x), g, hidden=8)  # "the learner"
+    reference = net.predict(cand_x)[0]
+    true = ((f(cand_x) - reference) ** 2).mean(dim=1)
+    committee = Committee(size=8, max_iter=300)
+    model = committee.fit(train_x, f(train_x), g, hidden=8)
+    for score in ("deviation", "variance"):
+        committee.score = score
+        rho = spearman(committee.estimate(model, cand_x, reference), true)
+        assert rho > 0.4, (score, rho)  # chance is 0
+
+
+def test_committee_picks_follow_the_estimate_and_the_distance():
+    cand = torch.tensor([[0.0], [0.1], [0.9], [1.0]], dtype=torch.float64)
+    low, high = torch.zeros(1), torch.ones(1)
+    known = torch.tensor([[0.5]], dtype=torch.float64)
+    est = torch.tensor([1.0, 1.0, 0.01, 0.01], dtype=torch.float64)
+    # Novelty alone (power 0) takes both ends; with the estimate the critical left end comes first.
+    assert most_critical_novel(cand, known, est, 2, low, high, power=0.0).tolist() == [0, 3]
+    assert most_critical_novel(cand, known, est, 1, low, high, power=1.0).tolist() == [0]
+
+
+# ------------------------------------------------------------------------------- reachability
+LOW, HIGH = torch.zeros(3), torch.ones(3)
+
+
+def _grid(lo, hi, n=4):
+    t = torch.linspace(0, 1, n, dtype=torch.float64)
+    pts = torch.cartesian_prod(t, t, t)
+    return torch.tensor(lo, dtype=torch.float64) + pts * (torch.tensor(hi, dtype=torch.float64) -
+                                                           torch.tensor(lo, dtype=torch.float64))
+
+
+@pytest.mark.parametrize("method", ["knn", "logistic"])
+def test_the_reachability_filter_skips_children_in_a_region_that_was_all_unreachable(method):
+    reachable = _grid([0.0, 0.0, 0.0], [0.45, 1.0, 1.0])  # x < 0.5 reachable, x > 0.5 not
+    unreachable = _grid([0.55, 0.0, 0.0], [1.0, 1.0, 1.0])
+    children = torch.tensor([[0.8, 0.5, 0.5], [0.9, 0.1, 0.9], [0.7, 0.9, 0.2]], dtype=torch.float64)
+    skip = Reachability(method=method).probably_unreachable(children, reachable, unreachable, LOW, HIGH)
+    assert skip.all()
+
+
+@pytest.mark.parametrize("method", ["knn", "logistic"])
+def test_the_reachability_filter_never_drops_a_child_among_reachable_examples(method):
+    reachable = _grid([0.0, 0.0, 0.0], [0.45, 1.0, 1.0])
+    unreachable = _grid([0.55, 0.0, 0.0], [1.0, 1.0, 1.0])
+    children = torch.tensor([[0.2, 0.5, 0.5], [0.1, 0.1, 0.9], [0.3, 0.9, 0.2]], dtype=torch.float64)
+    skip = Reachability(method=method).probably_unreachable(children, reachable, unreachable, LOW, HIGH)
+    assert not skip.any()
+    # With nothing rejected yet nothing is skipped.
+    assert not Reachability().probably_unreachable(children, reachable, unreachable[:0], LOW, HIGH).any()
+
+
+# --------------------------------------------------------------------------------- the loop
+def _committee_settings(steps: int) -> ExperimentSettings:
+    return compose_settings(["+experiment=rvm1_committee", f"stopping.max_steps={steps}", "task.offgrid_targets=50",
+                             "creation.committee.max_iter=60", "adaptation.max_epochs=200",
+                             "creation.schedule=every_step"])  # a creation phase in every step
+
+
+@pytest.fixture(scope="module")
+def two_steps():
+    learner = build_learner(_committee_settings(3))
+    records = []
+    learner.run(records.append)
+    return learner, records
+
+
+def test_rvm1_committee_composes_and_runs_selection_steps(two_steps):
+    learner, records = two_steps
+    assert learner.creation.committee is not None and learner.creation.committee.size == 8
+    assert learner.creation.reachability is not None and learner.creation.immigrants == 200
+    assert [r["step"] for r in records] == [1, 2, 3]
+    assert len(learner.train) == 1 + 2 * learner.selection.lam  # the seed and two steps' λ
+    # Step 1 has one example in D (no committee: nothing to bootstrap); step 2's creation is ranked.
+    assert math.isnan(records[0]["search/criticality_rank_corr"])
+    assert -1.0 <= records[1]["search/criticality_rank_corr"] <= 1.0
+    assert learner.counts.queries > 1 and learner.counts.labelled > 1
+    for r in records:
+        assert 0.0 <= r["search/wasted_share"] <= 1.0
+        assert r["search/wasted_share"] == pytest.approx(r["search/unreachable"] / r["search/queries"])
+    # Only the `offspring` best of each round's brood are asked.
+    assert learner.counts.queries - 1 <= learner.creation.offspring * learner.creation.max_rounds
+
+
+def test_rvm1_committee_resumes_bit_identically(two_steps):
+    straight, _ = two_steps
+    first = build_learner(_committee_settings(2))
+    first.run()
+    state = first.state_dict()
+    second = build_learner(_committee_settings(3))
+    second.load_state_dict(state)
+    assert second.resume()
+    second.run()
+
+    def strip(history):
+        return [{k: v for k, v in r.items() if k not in WALL_CLOCK_KEYS} for r in history]
+
+    a, b = strip(straight.history), strip(second.history)
+    assert len(a) == len(b)
+    for ra, rb in zip(a, b):
+        assert ra.keys() == rb.keys()
+        for k in ra:
+            assert ra[k] == rb[k] or (isinstance(ra[k], float) and math.isnan(ra[k]) and math.isnan(rb[k])), k
+    assert torch.equal(straight.train.inputs, second.train.inputs)
+
+
+def test_committee_and_reachability_settings_are_validated_with_clear_messages():
+    s = ExperimentSettings()
+    s.creation.committee.size = 1
+    s.creation.committee.score = "nope"
+    s.creation.reachability.threshold = 1.5
+    s.creation.immigrants = -1
+    problems = "\n".join(settings_problems(s))
+    assert "creation.committee.size: must be 0 (off) or >= 2" in problems
+    assert "creation.committee.score: must be one of deviation, variance" in problems
+    assert "creation.reachability.threshold" in problems and "creation.immigrants" in problems
+    s = ExperimentSettings()
+    s.creation.committee.size = 4  # brood 0: nothing to score
+    assert any("set creation.brood > creation.offspring" in p for p in settings_problems(s))
