@@ -167,6 +167,8 @@ def test_rvm1_committee_composes_and_runs_selection_steps(two_steps):
     for r in records:
         assert 0.0 <= r["search/wasted_share"] <= 1.0
         assert r["search/wasted_share"] == pytest.approx(r["search/unreachable"] / r["search/queries"])
+    # Once the teacher has rejected targets, children near them are skipped unasked.
+    assert learner.counts.unreachable > 0 and 0 < learner.counts.skipped < learner.counts.bred
     # Only the `offspring` best of each round's brood are asked.
     assert learner.counts.queries - 1 <= learner.creation.offspring * learner.creation.max_rounds
 
