@@ -47,6 +47,8 @@ METHODS: tuple[str, ...] = ("rvm1", "rvm1_plus", "rvm1_random", "rvm1_igs", "rvm
 DESCRIPTIONS = {
     "rvm1": "self-teaching (the paper): genetic creation, criticality selection",
     "rvm1_plus": "self-teaching, improved (docs/REPRODUCTION.md §5)",
+    "rvm1_reach": "rvm1_plus with random immigrants and reachability-aware creation",
+    "rvm1_committee": "rvm1_reach with label-free criticality (a batched committee)",
     "rvm1_random": "random examples from the reachable grid",
     "rvm1_igs": "iGS greedy sampling from the reachable grid (Wu et al. 2019)",
     "rvm1_select_only": "criticality selection from the labelled grid, no creation",
