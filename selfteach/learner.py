@@ -250,7 +250,8 @@ class SelfTeacher:
                 reason = ("max_queries" if self.counts.queries >= self.stopping.max_queries else
                           "max_labels" if self.counts.labelled >= self.stopping.max_labels else "exhausted")
         record["train/added"] = len(self.train) - record["train/size"]
-        record["search/criticality_rank_corr"] = self.rank_corr if reason is None else math.nan
+        if self.creation.committee is not None:
+            record["search/criticality_rank_corr"] = self.rank_corr if reason is None else math.nan
         self.stop_reason = reason
         record["stop_reason"] = reason
 
@@ -334,8 +335,9 @@ class SelfTeacher:
             "search/skipped": self.counts.skipped,
             # queries the teacher could not answer, of all queries so far (the seed examples included)
             "search/wasted_share": self.counts.unreachable / max(self.counts.queries, 1),
-            "search/criticality_rank_corr": math.nan,  # set by creation with creation.committee
         }
+        if self.creation.committee is not None:  # set by the creation phase; NaN on steps without one
+            record["search/criticality_rank_corr"] = math.nan
         # Skipped steps (logging.eval_every) hold NaN: G then never meets target_g.
         for prefix in _EVALUATED:
             for k in _METRIC_NAMES:
