@@ -9,6 +9,10 @@
 #   inputs) x (estimated criticality);
 # - children whose 3 nearest labelled positions were more than 30 % unreachable are skipped unasked.
 # Eq. 10 still picks the λ labelled candidates that join D.
+# Measured (issue 11; 3 seeds, stopping.max_labels=251 stopping.target_g=1.1, mean off-grid mm at the
+# last step within 51 / 101 / 251 labels): 8.8 / 3.2 / 1.5 (rvm1_reach 9.2 / 3.4 / 1.5, rvm1_plus
+# 95 / 64 / 23, rvm1_random 7.4 / 3.2 / 1.5 on the same seeds); 16 % of queries unreachable
+# (rvm1_plus 19 %); Spearman of the estimate with eq. 10 on the children asked 0.13.
 # Use: selfteach-train +experiment=rvm1_committee
 defaults:
   - /experiment/rvm1_reach
