@@ -43,8 +43,8 @@ __all__ = [
 TRAIN_MODULE = "selfteach"
 
 # configs/experiment/<name>.yaml: self-teaching (the paper's rvm1 run), its baselines, our improvement.
-METHODS: tuple[str, ...] = ("rvm1", "rvm1_plus", "rvm1_random", "rvm1_igs", "rvm1_select_only", "rvm1_passive",
-                             "rvm1_sgd")
+METHODS: tuple[str, ...] = ("rvm1", "rvm1_plus", "rvm1_reach", "rvm1_committee", "rvm1_random", "rvm1_igs",
+                             "rvm1_select_only", "rvm1_passive", "rvm1_sgd")
 DESCRIPTIONS = {
     "rvm1": "self-teaching (the paper): genetic creation, criticality selection, L-BFGS, thermometer outputs",
     "rvm1_plus": "self-teaching, improved (docs/REPRODUCTION.md §5)",
