@@ -17,6 +17,8 @@ from __future__ import annotations
 import torch
 from torch import Tensor
 
+from .ranges import require
+
 __all__ = ["BatchedMLP", "Committee", "spearman", "SCORES"]
 
 SCORES = ("deviation", "variance")
@@ -155,16 +157,9 @@ class Committee:
                  max_iter: int = 200, init_scale: float = 0.5, score: str = "deviation") -> None:
         if size < 2:
             raise ValueError(f"creation.committee.size must be 0 (off) or >= 2 networks, got {size}")
-        if hidden < 0:
-            raise ValueError(f"creation.committee.hidden must be >= 0 (0: the learner's hidden size), got {hidden}")
-        if max_iter < 1:
-            raise ValueError(f"creation.committee.max_iter must be >= 1, got {max_iter}")
-        if not weight_decay >= 0:
-            raise ValueError(f"creation.committee.weight_decay must be >= 0, got {weight_decay}")
-        if not init_scale > 0:
-            raise ValueError(f"creation.committee.init_scale must be > 0, got {init_scale}")
-        if score not in SCORES:
-            raise ValueError(f"creation.committee.score must be one of {SCORES}, got '{score}'")
+        for key, value in (("hidden", hidden), ("max_iter", max_iter), ("weight_decay", weight_decay),
+                           ("init_scale", init_scale), ("score", score)):
+            require(f"creation.committee.{key}", value)  # selfteach.ranges, as validation checks them
         self.size, self.hidden, self.bootstrap = int(size), int(hidden), bool(bootstrap)
         self.weight_decay, self.max_iter, self.init_scale = float(weight_decay), int(max_iter), float(init_scale)
         self.score = score

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import torch
 from torch import Tensor
 
+from .ranges import require
 from .genetics import (breeder_mutation, class_balanced_reproductivity, flip_bits, reproductivity, rows_in,
                        sample_parents, two_point_crossover, unique_rows)
 from .selection import farthest_first
@@ -92,17 +93,9 @@ class Reachability:
 
     def __init__(self, k: int = 3, radius: float = 1.0, threshold: float = 0.3, method: str = "knn",
                  l2: float = 1e-3) -> None:
-        if method not in REACHABILITY_METHODS:
-            raise ValueError(f"creation.reachability.method must be one of {REACHABILITY_METHODS}, got '{method}'")
-        if not l2 >= 0:
-            raise ValueError(f"creation.reachability.l2 must be >= 0, got {l2}")
+        for key, value in (("method", method), ("l2", l2), ("k", k), ("radius", radius), ("threshold", threshold)):
+            require(f"creation.reachability.{key}", value)  # selfteach.ranges, as validation checks them
         self.method, self.l2 = method, float(l2)
-        if k < 1:
-            raise ValueError(f"creation.reachability.k must be >= 1, got {k}")
-        if not radius > 0:
-            raise ValueError(f"creation.reachability.radius must be > 0, got {radius}")
-        if not 0 <= threshold < 1:
-            raise ValueError(f"creation.reachability.threshold must be in [0, 1), got {threshold}")
         self.k, self.radius, self.threshold = int(k), float(radius), float(threshold)
 
     def probably_unreachable(self, positions: Tensor, reachable: Tensor, unreachable: Tensor, low: Tensor,
@@ -168,31 +161,23 @@ class Creation:
     def __init__(self, task: IKTask, mu: float = 0.05, offspring: int = 20, reproductivity: str = "general",
                  max_rounds: int = 20, categories=None, brood: int = 0, reachability: Reachability | None = None,
                  power: float = 1.0, novelty: bool = True, committee=None, immigrants: int = 0) -> None:
-        if not 0.0 <= mu <= 1.0:
-            raise ValueError(f"creation.mu (μ) must be in [0, 1], got {mu}")
-        if offspring < 2:
-            raise ValueError(f"creation.offspring must be >= 2 (crossover breeds pairs), got {offspring}")
-        if reproductivity not in REPRODUCTIVITIES:
-            raise ValueError(f"creation.reproductivity must be one of {REPRODUCTIVITIES}, got '{reproductivity}'")
+        for key, value in (("mu", mu), ("offspring", offspring), ("reproductivity", reproductivity),
+                           ("max_rounds", max_rounds), ("brood", brood), ("immigrants", immigrants)):
+            require(f"creation.{key}", value)  # selfteach.ranges, as validation checks them
+        require("creation.committee.power", power)
         if reproductivity == "class_balanced" and categories is None:
             raise ValueError("creation.reproductivity 'class_balanced' (eq. 11) needs a task with categories; "
                              "the IK task defines none: use 'general' (eq. 15)")
-        if max_rounds < 1:
-            raise ValueError(f"creation.max_rounds must be >= 1, got {max_rounds}")
         self.task = task
         self.mu = float(mu)
         self.offspring = int(offspring)
         self.reproductivity = reproductivity
         self.max_rounds = int(max_rounds)
         self.categories = categories  # callable: Examples -> (N,) long category per example
-        if brood < 0:
-            raise ValueError(f"creation.brood must be >= 0 (0: query every child), got {brood}")
         self.brood = int(brood)  # > offspring: novelty pre-selection before the teacher (most_novel)
         self.reachability = reachability  # None: every fresh child may be asked
         self.power = float(power)  # with an estimate: most_critical_novel's weight exponent
         self.novelty = bool(novelty)  # with an estimate: False ranks by the estimate alone
-        if immigrants < 0:
-            raise ValueError(f"creation.immigrants must be >= 0, got {immigrants}")
         self.immigrants = int(immigrants)  # children per round drawn uniformly in the box, not bred
         self.committee = committee  # a selfteach.committee.Committee: label-free criticality, or None
         self.last_estimates: Tensor | None = None  # estimated criticality of the last round's labelled children

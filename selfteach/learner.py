@@ -11,10 +11,11 @@ import torch
 
 from .adaptation import Adaptation, NonFiniteLossError
 from .committee import spearman
-from .creation import SCHEDULES, Creation, CreationCounts
+from .creation import Creation, CreationCounts
 from .development import Development
 from .metrics import evaluate
 from .network import GrowingMLP
+from .ranges import require
 from .selection import Selection, criticality
 from .settings import StoppingSettings
 from .task import Examples, IKTask
@@ -52,17 +53,12 @@ class SelfTeacher:
                  selection: Selection, creation: Creation, stopping: StoppingSettings, generator: torch.Generator,
                  seed_examples: int = 1, schedule: str = "when_needed", source: str = "genetic",
                  method: str = "incremental", eval_every: int = 1) -> None:
-        if seed_examples < 1:
-            raise ValueError(f"seed_examples must be >= 1, got {seed_examples}")
+        for key, value in (("seed_examples", seed_examples), ("creation.schedule", schedule),
+                           ("creation.source", source), ("method", method)):
+            require(key, value)  # selfteach.ranges, as validation checks them
         if seed_examples > task.space.num_reachable:
             raise ValueError(f"seed_examples={seed_examples} exceeds the {task.space.num_reachable} reachable "
                              f"grid examples")
-        if schedule not in SCHEDULES:
-            raise ValueError(f"creation.schedule must be one of {SCHEDULES}, got '{schedule}'")
-        if source not in SOURCES:
-            raise ValueError(f"creation.source must be one of {SOURCES}, got '{source}'")
-        if method not in METHODS:
-            raise ValueError(f"method must be one of {METHODS}, got '{method}'")
         if int(eval_every) < 1:
             raise ValueError(f"logging.eval_every must be >= 1, got {eval_every}")
         self.task = task

@@ -1,6 +1,7 @@
 """The allowed range of every simple setting, in one place.
 
-Both the constructors (``Adaptation``, ``Development``, ``Selection``, ``GrowingMLP``'s scales) and
+Both the constructors (``Adaptation``, ``Development``, ``Selection``, ``Creation``, ``Reachability``,
+``Committee``, ``SelfTeacher``, ``GrowingMLP``'s scales) and
 ``validation.settings_problems`` check a setting through this table, so the two can never disagree
 and a message reads the same wherever it is raised: ``<key>: must be <allowed>, got <value>``.
 Checks that involve several settings (lbfgs needs full batch, a hidden layer index must exist, the
@@ -14,7 +15,7 @@ import numbers
 from dataclasses import dataclass
 from typing import Any, Sequence
 
-__all__ = ["Rule", "integer", "real", "choice", "boolean", "RULES", "problem", "require"]
+__all__ = ["Rule", "integer", "real", "choice", "boolean", "RULES", "problem", "require", "value_of"]
 
 
 def _is_int(v: Any) -> bool:
@@ -128,11 +129,41 @@ RULES: dict[str, Rule] = {
     # selection (eq. 10)
     "selection.lam": _int(1),
     "selection.strategy": _choice("criticality", "random", "igs"),
+    # creation (eq. 11-13, 15) and the creation aids of issue 11
+    "creation.source": _choice("genetic", "pool"),
+    "creation.mu": _real(0, 1),
+    "creation.offspring": _int(2),  # crossover breeds pairs
+    "creation.schedule": _choice("when_needed", "every_step"),
+    "creation.reproductivity": _choice("general", "class_balanced"),
+    "creation.max_rounds": _int(1),
+    "creation.brood": _int(0),
+    "creation.immigrants": _int(0),
+    "creation.committee.hidden": _int(0),
+    "creation.committee.max_iter": _int(1),
+    "creation.committee.weight_decay": _real(0),
+    "creation.committee.init_scale": _real(0, low_open=True),
+    "creation.committee.score": _choice("deviation", "variance"),
+    "creation.committee.power": _real(0),
+    "creation.reachability.method": _choice("knn", "logistic"),
+    "creation.reachability.l2": _real(0),
+    "creation.reachability.k": _int(1),
+    "creation.reachability.radius": _real(0, low_open=True),
+    "creation.reachability.threshold": _real(0, 1, high_open=True),
+    # the run
+    "method": _choice("incremental", "passive"),
+    "seed_examples": _int(1),
     # network
     "network.init_scale": _real(0),
     "network.new_unit_scale": _real(0),
     "network.output_activation": _choice("sigmoid", "identity"),
 }
+
+
+def value_of(settings: Any, key: str) -> Any:
+    """The value of the dotted ``key`` in a settings object (None where a part is missing)."""
+    for part in key.split("."):
+        settings = getattr(settings, part, None)
+    return settings
 
 
 def problem(key: str, value: Any) -> str | None:

@@ -16,10 +16,7 @@ from typing import Any, Iterable, Sequence
 
 from .checkpoint import CHECKPOINT_FILE
 from .codes import CODE_KINDS, make_code
-from .committee import SCORES as COMMITTEE_SCORES
-from .creation import REACHABILITY_METHODS, REPRODUCTIVITIES, SCHEDULES
 from .errors import ConfigError
-from .learner import METHODS, SOURCES
 from . import ranges
 from .ranges import RULES, problem
 from .settings import ExperimentSettings, LoggingSettings
@@ -172,12 +169,10 @@ def _check_teacher(c: _Checker, t: Any) -> None:
 def settings_problems(s: ExperimentSettings) -> list[str]:
     """Every problem of ``s`` as a list of ``key: what is wrong`` lines (empty when it can run)."""
     c = _Checker()
-    c.choice("method", s.method, METHODS)
     c.integer("seed", s.seed, *_SEED_RANGE)
     if not (isinstance(s.device, str) and s.device.startswith("cpu")):
         c.add("device", f"this version runs on the CPU only: must be 'cpu', got {s.device!r}")
     c.integer("threads", s.threads, 0)
-    c.integer("seed_examples", s.seed_examples, 1)
     if s.resume is not None:
         if not isinstance(s.resume, (str, Path)) or not str(s.resume):
             c.add("resume", f"must be a run directory or null, got {s.resume!r}")
@@ -222,8 +217,10 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
 
     # every setting with a range of its own: the table the constructors check too (selfteach.ranges)
     for key in RULES:
-        section, name = key.split(".")
-        text = problem(key, getattr(getattr(s, section), name, None))
+        if key.startswith(("creation.committee.", "creation.reachability.")) and \
+                ranges.value_of(s, key.rsplit(".", 1)[0]) is None:
+            continue  # an aid that is off has no settings to check
+        text = problem(key, ranges.value_of(s, key))
         if text is not None:
             c.problems.append(text)
 
@@ -242,27 +239,14 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
 
     # selection (eq. 10) and creation (eq. 11-13, 15)
     cr = s.creation
-    c.choice("creation.source", cr.source, SOURCES)
-    c.real("creation.mu", cr.mu, 0, 1)
-    c.integer("creation.offspring", cr.offspring, 2)
-    c.choice("creation.schedule", cr.schedule, SCHEDULES)
-    if c.choice("creation.reproductivity", cr.reproductivity, REPRODUCTIVITIES) and cr.reproductivity == "class_balanced":
+    if cr.reproductivity == "class_balanced":
         c.add("creation.reproductivity", "'class_balanced' (eq. 11) needs a task with categories; the IK task "
                                          "defines none: use 'general' (eq. 15)")
-    c.integer("creation.max_rounds", cr.max_rounds, 1)
-    c.integer("creation.brood", getattr(cr, "brood", 0), 0)
-    c.integer("creation.immigrants", getattr(cr, "immigrants", 0), 0)
     cm = getattr(cr, "committee", None)
     if cm is not None:
         if c.integer("creation.committee.size", cm.size, 0) and cm.size == 1:
             c.add("creation.committee.size", "must be 0 (off) or >= 2 networks (one network cannot disagree), got 1")
         c.boolean("creation.committee.bootstrap", cm.bootstrap)
-        c.integer("creation.committee.hidden", cm.hidden, 0)
-        c.real("creation.committee.weight_decay", cm.weight_decay, 0)
-        c.integer("creation.committee.max_iter", cm.max_iter, 1)
-        c.real("creation.committee.init_scale", cm.init_scale, 0, low_open=True)
-        c.choice("creation.committee.score", cm.score, COMMITTEE_SCORES)
-        c.real("creation.committee.power", cm.power, 0)
         c.boolean("creation.committee.novelty", cm.novelty)
         if _is_int(cm.size) and cm.size >= 2 and _is_int(cr.brood) and _is_int(cr.offspring) \
                 and not cr.brood > cr.offspring:
@@ -271,11 +255,6 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
     re = getattr(cr, "reachability", None)
     if re is not None:
         c.boolean("creation.reachability.enabled", re.enabled)
-        c.choice("creation.reachability.method", re.method, REACHABILITY_METHODS)
-        c.real("creation.reachability.l2", re.l2, 0)
-        c.integer("creation.reachability.k", re.k, 1)
-        c.real("creation.reachability.radius", re.radius, 0, low_open=True)
-        c.real("creation.reachability.threshold", re.threshold, 0, 1, high_open=True)
 
     # stopping and logging
     st = s.stopping

@@ -6,6 +6,9 @@ import pytest
 
 from selfteach import ranges
 from selfteach.adaptation import OPTIMIZERS, Adaptation
+from selfteach.committee import SCORES, Committee
+from selfteach.creation import REACHABILITY_METHODS, REPRODUCTIVITIES, SCHEDULES, Reachability
+from selfteach.learner import METHODS, SOURCES
 from selfteach.development import CRITERIA, Development
 from selfteach.network import OUTPUT_ACTIVATIONS, GrowingMLP
 from selfteach.selection import STRATEGIES, Selection
@@ -18,14 +21,21 @@ def test_the_options_are_the_ones_the_code_implements():
     assert ranges.RULES["development.criterion"].options == CRITERIA
     assert ranges.RULES["selection.strategy"].options == STRATEGIES
     assert ranges.RULES["network.output_activation"].options == OUTPUT_ACTIVATIONS
+    assert ranges.RULES["creation.committee.score"].options == SCORES
+    assert ranges.RULES["creation.reachability.method"].options == REACHABILITY_METHODS
+    assert ranges.RULES["creation.reproductivity"].options == REPRODUCTIVITIES
+    assert ranges.RULES["creation.schedule"].options == SCHEDULES
+    assert ranges.RULES["creation.source"].options == SOURCES
+    assert ranges.RULES["method"].options == METHODS
 
 
 def test_every_rule_names_a_setting_and_accepts_its_default():
     s = ExperimentSettings()
     for key in ranges.RULES:
-        section, name = key.split(".")
-        assert name in {f.name for f in dataclasses.fields(getattr(s, section))}, key
-        assert ranges.problem(key, getattr(getattr(s, section), name)) is None, key
+        *parents, name = key.split(".")
+        owner = ranges.value_of(s, ".".join(parents)) if parents else s
+        assert name in {f.name for f in dataclasses.fields(owner)}, key
+        assert ranges.problem(key, ranges.value_of(s, key)) is None, key
 
 
 def _bad(rule):
@@ -38,8 +48,36 @@ def _bad(rule):
     return float("nan")
 
 
+def _task():
+    from selfteach.build import build_task
+    from selfteach.settings import CodeSettings
+    s = ExperimentSettings()
+    s.task.input_code = CodeSettings("thermometer", 2)
+    s.task.offgrid_targets = 0
+    return build_task(s)
+
+
+def _learner(name, v):
+    from selfteach.build import build_learner
+    s = ExperimentSettings()
+    s.task.input_code.units = 2
+    s.task.offgrid_targets = 0
+    learner = build_learner(s)
+    keys = {"seed_examples": "seed_examples", "schedule": "schedule", "source": "source", "method": "method"}
+    name = {"creation.schedule": "schedule", "creation.source": "source"}.get(name, name)
+    from selfteach.learner import SelfTeacher
+    kwargs = {"seed_examples": 1, "schedule": "when_needed", "source": "genetic", "method": "incremental", keys[name]: v}
+    return SelfTeacher(learner.task, learner.network, learner.adaptation, learner.development, learner.selection,
+                       learner.creation, s.stopping, learner.generator, **kwargs)
+
+
 BUILD = {
     "adaptation": lambda name, v: Adaptation(**{name: v}),
+    "creation": lambda name, v: __import__("selfteach.creation", fromlist=["Creation"]).Creation(_task(), **{name: v}),
+    "creation.committee": lambda name, v: Committee(**{name: v}),
+    "creation.reachability": lambda name, v: Reachability(**{name: v}),
+    "method": lambda name, v: _learner("method", v),
+    "seed_examples": lambda name, v: _learner("seed_examples", v),
     "development": lambda name, v: Development(**{name: v}),
     "selection": lambda name, v: Selection(**{name: v}),
     "network": lambda name, v: GrowingMLP(3, 2, [2], **{name: v}),
@@ -48,13 +86,22 @@ BUILD = {
 
 @pytest.mark.parametrize("key", sorted(ranges.RULES))
 def test_a_constructor_and_the_validator_refuse_a_bad_value_with_the_same_message(key):
-    section, name = key.split(".")
+    *parents, name = key.split(".")
+    section = ".".join(parents) if parents else name
+    if key in ("creation.schedule", "creation.source"):
+        section = "learner"
+    if key == "creation.committee.power":  # an argument of Creation (how estimates weigh against novelty)
+        section = "creation"
     value = _bad(ranges.RULES[key])
     message = ranges.problem(key, value)
     assert message is not None and message.startswith(f"{key}: must be")
     with pytest.raises(ValueError) as info:
-        BUILD[section](name, value)
+        if section == "learner":
+            _learner(name, value)
+        else:
+            BUILD[section](name, value)
     assert str(info.value) == message
     s = ExperimentSettings()
-    setattr(getattr(s, section), name, value)
+    owner = ranges.value_of(s, ".".join(parents)) if parents else s
+    setattr(owner, name, value)
     assert message in settings_problems(s)
