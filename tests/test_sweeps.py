@@ -28,8 +28,7 @@ TRAIN = ROOT / "scripts" / "train.py"
 SUMMARY = ROOT / "scripts" / "sweep_summary.py"
 LAUNCHERS = sorted(p.stem for p in (CONFIG_DIR / "hydra" / "launcher").glob("*.yaml"))
 SEARCHES = sorted(p.stem for p in (CONFIG_DIR / "search").glob("*.yaml"))
-SEARCH_KEYS = {"selection.lam", "development.nu", "creation.mu", "development.tolerance",
-               "adaptation.learning_rate"}
+SEARCH_KEYS = {"selection.lam", "development.nu", "creation.mu", "adaptation.precision", "adaptation.rtol"}
 
 # Which plugin each shipped launcher config extends, and the launcher class it must compose to.
 LAUNCHER_TARGETS = {
@@ -147,7 +146,7 @@ def test_search_space_is_a_valid_range_of_real_settings():
         # Both ends are values the typed settings accept for that key.
         for end in (distribution.low, distribution.high):
             compose_settings([f"{key}={end}"])
-    assert "log" in str(params["development.tolerance"]) and "log" in str(params["adaptation.learning_rate"])
+    assert "log" in str(params["adaptation.precision"]) and "log" in str(params["adaptation.rtol"])
 
 
 def test_run_dir_names_leave_out_the_experiment():

@@ -1,5 +1,6 @@
 # @package _global_
-# Optuna search (hydra-optuna-sweeper, TPE) over λ, ν, μ, the growth tolerance and ε.
+# Optuna search (hydra-optuna-sweeper, TPE) over λ, ν, μ, the precision (which decides when the net
+# grows and, in rvm1, when a phase ends) and the L-BFGS convergence tolerance.
 # It minimises what selfteach-train returns: the mean off-grid position error in mm at the end of
 # the run (OBJECTIVE in selfteach/experiment.py), at a fixed budget of teacher queries.
 # The budget is the stopping rule: every trial runs until stopping.max_queries examples went to the
@@ -37,5 +38,5 @@ hydra:
       selection.lam: int(interval(2, 20))  # λ
       development.nu: int(interval(1, 10))  # ν
       creation.mu: interval(0.01, 0.2)  # μ
-      development.tolerance: tag(log, interval(1e-6, 1e-2))  # grow when ΔE_avg falls below this
-      adaptation.learning_rate: tag(log, interval(0.01, 1.0))  # ε
+      adaptation.precision: tag(log, interval(0.02, 0.3))  # grow when a converged phase misses this
+      adaptation.rtol: tag(log, interval(1e-5, 1e-2))  # lbfgs: converged when F falls by less per 25 iterations
