@@ -5,7 +5,7 @@
 # real: the inputs stay thermometer bits, so creation flips bits (eq. 13's bit mutation); real genes
 # with breeder mutation are rvm1_realgenes. Every baseline and rvm1_plus inherit this learner
 # (real-valued inputs, one unit per coordinate, measured worse with it: the net grew to 140-170
-# units and rvm1_random reached only 4-6 mm at 251 labels against 1.5 mm).
+# units and rvm1_random reached 4.1-5.9 mm at 251 labels against 1.5-1.7 mm).
 # Use: selfteach-train +experiment=rvm1_real
 defaults:
   - /experiment/rvm1
