@@ -191,3 +191,43 @@ def test_value_at_reads_the_value_at_a_label_budget():
     assert compare.value_at(history, "grid/G", 12) is None  # it never spent that much
     history[-1]["stop_reason"] = "target_g"  # done early: its last value holds
     assert compare.value_at(history, "grid/G", 50) == 0.5
+
+
+def test_at_budget_table_reads_each_method_at_equal_labels_and_queries(tmp_path):
+    def run(method, seed, records):
+        return compare.MethodRun(method, seed, tmp_path, {}, records)
+    bred = [{"search/labelled": 1, "search/queries": 1, "offgrid/position_error_mm": 300.0},
+            {"search/labelled": 11, "search/queries": 14, "offgrid/position_error_mm": 60.0},
+            {"search/labelled": 51, "search/queries": 60, "offgrid/position_error_mm": 9.0, "stop_reason": "max_labels"}]
+    picked = [{"search/labelled": 1, "search/queries": 1, "offgrid/position_error_mm": 200.0},
+              {"search/labelled": 11, "search/queries": 11, "offgrid/position_error_mm": 40.0},
+              {"search/labelled": 51, "search/queries": 51, "offgrid/position_error_mm": 7.0,
+               "stop_reason": "max_labels"}]
+    upfront = [{"search/labelled": 934, "search/queries": 1331, "offgrid/position_error_mm": 1.6,
+                "stop_reason": "converged"}]
+    comparison = compare.Comparison(tmp_path, {"bred": [run("bred", 0, bred)], "picked": [run("picked", 0, picked)],
+                                               "upfront": [run("upfront", 0, upfront)]})
+    rows = compare.at_budget_table(comparison, budgets=(11, 51)).splitlines()[2:]
+    cells = {r.split("|")[1].strip(): [c.strip() for c in r.strip("|").split("|")[1:]] for r in rows}
+    assert cells["`bred`"] == ["60.0", "9.0", "9.0 at 51"]
+    assert cells["`picked`"] == ["40.0", "7.0", "7.0 at 51"]
+    assert cells["`upfront`"] == ["–", "–", "1.6 at 934"]  # labelled everything first: no label budget
+    by_query = compare.at_budget_table(comparison, budgets=(11, 51), budget="search/queries").splitlines()[2:]
+    assert [c.strip() for c in by_query[0].strip("|").split("|")][1:3] == ["300.0", "60.0"]  # 14 queries > 11
+    rows = compare.at_budget_rows(comparison, (11, 51), "offgrid/position_error_mm", "search/labelled")
+    assert rows["bred"] == {"11": [60.0], "51": [9.0]} and rows["upfront"]["51"] == [None]
+
+
+def test_sweep_commands_run_the_up_front_methods_on_their_own_rules(tmp_path):
+    commands = compare.sweep_commands(tmp_path, ["rvm1", "rvm1_random", "rvm1_passive", "rvm1_select_only"], [0, 1],
+                                      ["seed_examples=1"], jobs=1)
+    assert len(commands) == 3
+    first = commands[0]
+    assert "+experiment=rvm1,rvm1_random" in first and "stopping.max_labels=251" in first
+    assert first[-1] == "seed_examples=1"
+    passive, select_only = commands[1], commands[2]
+    assert "+experiment=rvm1_passive" in passive and not any("max_labels" in c for c in passive)
+    assert "+experiment=rvm1_select_only" in select_only and "stopping.max_steps=51" in select_only
+    assert all(f"hydra.sweep.dir={tmp_path}" in c for c in commands)  # one sweep dir, one report
+    quick = compare.sweep_commands(tmp_path, ["rvm1", "rvm1_passive"], [0], quick=True, jobs=1)
+    assert len(quick) == 1 and "stopping.max_labels=51" in quick[0]
