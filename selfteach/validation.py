@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import numbers
 from pathlib import Path
 from typing import Any, Iterable, Sequence
 
@@ -18,7 +17,7 @@ from .checkpoint import CHECKPOINT_FILE
 from .codes import CODE_KINDS, make_code
 from .errors import ConfigError
 from . import ranges
-from .ranges import RULES, problem
+from .ranges import RULES, _is_int, _is_real, problem
 from .settings import ExperimentSettings, LoggingSettings
 from .task import resolve_path
 
@@ -33,14 +32,6 @@ _SEED_RANGE = (-(2**63), 2**64 - 1)
 
 
 # ------------------------------------------------------------------------------- field checks
-def _is_int(v: Any) -> bool:
-    return isinstance(v, numbers.Integral) and not isinstance(v, bool)
-
-
-def _is_real(v: Any) -> bool:
-    return isinstance(v, numbers.Real) and not isinstance(v, bool)
-
-
 class _Checker:
     def __init__(self) -> None:
         self.problems: list[str] = []

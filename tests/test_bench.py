@@ -14,8 +14,9 @@ import selfteach.learner as learner_module
 from selfteach.build import build_learner, build_task, seed_everything
 from selfteach.experiment import run_experiment
 from selfteach.learner import PHASES
-from selfteach.settings import CodeSettings, ExperimentSettings
+from selfteach.settings import ExperimentSettings
 from selfteach.validation import ConfigError, validate_settings
+from tiny_settings import tiny as shared_tiny
 
 torch.set_num_threads(1)
 ROOT = Path(__file__).resolve().parents[1]
@@ -29,15 +30,7 @@ def load_bench():
 
 
 def tiny(steps: int = 6) -> ExperimentSettings:
-    s = ExperimentSettings()
-    s.task.input_code = CodeSettings("thermometer", 4)
-    s.task.offgrid_targets = 20
-    s.adaptation.max_epochs = 100
-    s.stopping.max_steps = steps
-    s.stopping.max_seconds = 600.0
-    s.logging.console = False
-    s.logging.figures = False
-    return s
+    return shared_tiny(steps, logging__tensorboard=True)  # the timers must cover TensorBoard's writes too
 
 
 def positive(value) -> bool:

@@ -32,28 +32,10 @@ from selfteach.settings import CodeSettings, ExperimentSettings
 from selfteach.validation import ConfigError, validate_settings
 
 torch.set_num_threads(1)
+from tiny_settings import tiny  # noqa: E402
+
 ROOT = Path(__file__).resolve().parents[1]
 WALL = WALL_CLOCK_KEYS  # wall-clock fields (time/wall, the phase timers): never equal between two runs
-
-
-def tiny(steps: int = 6, **changes) -> ExperimentSettings:
-    """A run of a few seconds: thermometer 4 units per coordinate (125 grid points), 100 epochs a step."""
-    s = ExperimentSettings()
-    s.task.input_code = CodeSettings("thermometer", 4)
-    s.task.offgrid_targets = 20
-    s.adaptation.max_epochs = 100
-    s.stopping.max_steps = steps
-    s.stopping.max_seconds = 600.0
-    s.logging.console = False
-    s.logging.tensorboard = False
-    s.logging.figures = False
-    for key, value in changes.items():
-        obj = s
-        *parents, last = key.split("__")
-        for p in parents:
-            obj = getattr(obj, p)
-        setattr(obj, last, value)
-    return s
 
 
 def metrics(run_dir: Path) -> list[dict]:
