@@ -6,7 +6,7 @@ from .model_io import TrainedModel, load_model, save_model
 from .network import GrowingMLP
 from .resources import urdf_path
 from .settings import ExperimentSettings
-from .task import Examples, ExampleSpace, IKTask
+from .task import Examples, ExampleSpace, FunctionTeacher, GridTask, IKTask, register_task
 from .teacher import KinematicTeacher, TeacherError
 
 __all__ = [
@@ -17,6 +17,9 @@ __all__ = [
     "make_code",
     "GrowingMLP",
     "IKTask",
+    "GridTask",
+    "FunctionTeacher",
+    "register_task",
     "Examples",
     "ExampleSpace",
     "SelfTeacher",

@@ -12,7 +12,7 @@ from .learner import SelfTeacher
 from .network import GrowingMLP
 from .selection import Selection
 from .settings import ExperimentSettings
-from .task import IKTask
+from .task import GridTask, build_task_of
 
 __all__ = ["seed_everything", "build_task", "build_learner", "DTYPES", "network_dtype"]
 
@@ -36,11 +36,12 @@ def network_dtype(settings: ExperimentSettings) -> torch.dtype:
     return DTYPES[name]
 
 
-def build_task(settings: ExperimentSettings) -> IKTask:
-    return IKTask.from_settings(settings.task, dtype=network_dtype(settings))
+def build_task(settings: ExperimentSettings) -> GridTask:
+    """The task of ``settings.task`` (its ``kind``: the arm, the spirals or a class of your own)."""
+    return build_task_of(settings.task, dtype=network_dtype(settings))
 
 
-def build_learner(settings: ExperimentSettings, task: IKTask | None = None,
+def build_learner(settings: ExperimentSettings, task: GridTask | None = None,
                   generator: torch.Generator | None = None) -> SelfTeacher:
     """The learner of ``settings``, on ``task`` (built if not given), drawing from ``generator``."""
     if settings.device != "cpu" and not settings.device.startswith("cpu"):
@@ -67,7 +68,8 @@ def build_learner(settings: ExperimentSettings, task: IKTask | None = None,
     committee = Committee(cm.size, cm.hidden, cm.bootstrap, cm.weight_decay, cm.max_iter, cm.init_scale, cm.score) \
         if cm.size else None
     reachability = Reachability(r.k, r.radius, r.threshold, r.method, r.l2) if r.enabled else None
-    creation = Creation(task, c.mu, c.offspring, c.reproductivity, c.max_rounds, brood=c.brood,
+    categories = task.categories if getattr(task, "has_categories", False) else None
+    creation = Creation(task, c.mu, c.offspring, c.reproductivity, c.max_rounds, categories=categories, brood=c.brood,
                         reachability=reachability, power=cm.power, novelty=cm.novelty, committee=committee,
                         immigrants=c.immigrants)
     return SelfTeacher(task, network, adaptation, development, selection, creation, settings.stopping, generator,

@@ -110,6 +110,7 @@ def _train_job(cfg: DictConfig) -> float:
     """One Hydra job of ``selfteach-train``: compose -> settings -> run directory; returns the objective."""
     from selfteach.checkpoint import FAULTS, CheckpointError  # the run machinery, only when a job runs
     from selfteach.experiment import run_experiment
+    from selfteach.logger import headline
     from selfteach.validation import ConfigError
 
     settings = to_settings(cfg)  # typed: a misspelled key or a bad type fails here, before any work
@@ -123,7 +124,7 @@ def _train_job(cfg: DictConfig) -> float:
         raise SystemExit(f"error: {err}") from None
     print(f"stopped: {summary['stop_reason']}  h={summary['hidden']}  |D|={summary['train_size']}  "
           f"labelled={summary['labelled']}  T={summary['weight_updates']:.3e}  G={summary['grid_G']:.3f}  "
-          f"pos={summary['grid_position_error_mm']:.1f}mm  off-grid={summary['offgrid_position_error_mm']:.1f}mm  "
+          f"{headline(summary, 'grid_', 'offgrid_')}  "
           f"wall={summary['wall_time']:.0f}s  -> {run_dir}")
     if summary["stop_reason"] in FAULTS:
         print(f"{summary['message'] or 'interrupted'}\nthe checkpoint holds step {summary['checkpoint_step']}; "

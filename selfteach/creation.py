@@ -11,7 +11,7 @@ from .ranges import require
 from .genetics import (breeder_mutation, class_balanced_reproductivity, flip_bits, reproductivity, rows_in,
                        sample_parents, two_point_crossover, unique_rows)
 from .selection import farthest_first
-from .task import Examples, IKTask
+from .task import Examples, GridTask
 
 __all__ = ["Creation", "CreationCounts", "SCHEDULES", "REPRODUCTIVITIES", "most_novel", "most_critical_novel",
            "Reachability"]
@@ -158,7 +158,7 @@ class Creation:
     Unreachable targets are remembered so that they are never asked again.
     """
 
-    def __init__(self, task: IKTask, mu: float = 0.05, offspring: int = 20, reproductivity: str = "general",
+    def __init__(self, task: GridTask, mu: float = 0.05, offspring: int = 20, reproductivity: str = "general",
                  max_rounds: int = 20, categories=None, brood: int = 0, reachability: Reachability | None = None,
                  power: float = 1.0, novelty: bool = True, committee=None, immigrants: int = 0) -> None:
         for key, value in (("mu", mu), ("offspring", offspring), ("reproductivity", reproductivity),
@@ -166,8 +166,8 @@ class Creation:
             require(f"creation.{key}", value)  # selfteach.ranges, as validation checks them
         require("creation.committee.power", power)
         if reproductivity == "class_balanced" and categories is None:
-            raise ValueError("creation.reproductivity 'class_balanced' (eq. 11) needs a task with categories; "
-                             "the IK task defines none: use 'general' (eq. 15)")
+            raise ValueError(f"creation.reproductivity 'class_balanced' (eq. 11) needs a task with categories; "
+                             f"the task '{getattr(task, 'name', task)}' defines none: use 'general' (eq. 15)")
         self.task = task
         self.mu = float(mu)
         self.offspring = int(offspring)
@@ -184,7 +184,8 @@ class Creation:
 
     def parent_probabilities(self, train: Examples, scores: Tensor) -> Tensor:
         if self.reproductivity == "class_balanced":
-            return class_balanced_reproductivity(scores, self.categories(train))
+            return class_balanced_reproductivity(scores, self.categories(train),
+                                                 num_categories=getattr(self.task, "num_categories", None))
         return reproductivity(scores)
 
     def breed(self, train: Examples, scores: Tensor, generator: torch.Generator, count: int | None = None) -> Tensor:

@@ -15,10 +15,16 @@ from .model_io import MODEL_FILE, save_model
 from .settings import ExperimentSettings
 from .validation import validate_settings
 
-__all__ = ["run_experiment", "hparams_of", "OBJECTIVE"]
+__all__ = ["run_experiment", "hparams_of", "OBJECTIVE", "objective_key"]
 
-# What selfteach-train returns to sweepers (lower is better): mean off-grid position error at the end of the run.
+# What selfteach-train returns to sweepers (lower is better): the task's objective on its reference set at
+# the end of the run; for an arm the mean off-grid position error.
 OBJECTIVE = "offgrid_position_error_mm"
+
+
+def objective_key(task) -> str:
+    """The summary key of ``task``'s objective: ``offgrid_`` + its ``objective`` metric."""
+    return f"offgrid_{getattr(task, 'objective', 'position_error_mm')}"
 
 
 def hparams_of(s: ExperimentSettings) -> dict:
@@ -46,6 +52,7 @@ def hparams_of(s: ExperimentSettings) -> dict:
         "precision": s.adaptation.precision,
         "h0": ",".join(str(h) for h in s.network.hidden),
         "output_code": s.task.output_code.kind,
+        "task": s.task.name,
     }
 
 
@@ -84,7 +91,8 @@ def run_experiment(settings: ExperimentSettings, run_dir: str | Path) -> dict:
         if checkpoints.roll_back(learner):  # stopped mid-step: back to the last completed one
             summary = learner.summary()
         summary["checkpoint_step"] = checkpoints.step if log.checkpoint else None
-        summary["objective"] = summary.get(OBJECTIVE, math.nan)
+        summary["objective"] = summary.get(objective_key(task), math.nan)
+        summary["objective_key"] = objective_key(task)
         if log.save_model:
             save_model(run_dir / MODEL_FILE, learner.network, task, settings.task, summary)
         generations = {"train_generation": learner.train_generation.tolist(),
@@ -95,7 +103,8 @@ def run_experiment(settings: ExperimentSettings, run_dir: str | Path) -> dict:
             from .figures import run_figures, save_figures
 
             save_figures(run_figures(learner.history, learner.train.positions, learner.train_generation,
-                                     learner.train.angles, task, settings.name), run_dir, logger.log_image,
+                                     learner.train.angles, task, settings.name, network=learner.network), run_dir,
+                         logger.log_image,
                          learner.step)
         logger.log_hparams(hparams_of(settings), summary)
     finally:

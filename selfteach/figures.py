@@ -362,29 +362,35 @@ def comparison_figure(runs: Mapping[str, Sequence[Sequence[Mapping]]], title: st
 
 # ------------------------------------------------------------------------------------ one run's set
 def run_figures(history: Sequence[Mapping], train_positions, train_generation, train_angles, task,
-                title: str = "") -> dict[str, Figure]:
-    """Figures 8, 9 and 10 of one run, named ``fig8_growth``, ``fig9_workspace``, ``fig10_joint_space``.
+                title: str = "", network=None) -> dict[str, Figure]:
+    """The figures of one run: Figure 8 (``fig8_growth``) for every task; for an arm also Figures 9
+    and 10 (``fig9_workspace``, ``fig10_joint_space``); and what the task draws of its own
+    (``task.figures(network, train_positions, train_generation, title)``, e.g. the spirals' class maps).
 
-    ``task`` is the run's :class:`~selfteach.task.IKTask` (its grid, reachability, joints and arm).
+    ``task`` is the run's task (:class:`~selfteach.task.GridTask`: its grid, reachability, values and,
+    for an arm, its chain); ``network`` the trained network, which a task's own figures may draw.
     """
     import torch  # the task's tensors; kept local so plotting from files needs no task at all
 
-    space = task.space
-    grid = task.grid_positions()
-    arm = None
-    try:
-        frames = task.teacher.chain.forward_kinematics(task.teacher.home.unsqueeze(0), end_only=False)
-        arm = torch.stack([t.get_matrix()[0, :3, 3] for t in frames.values()]).numpy()
-    except Exception:  # a chain that cannot list its links: the figure draws the base alone
-        arm = None
-    return {
-        "fig8_growth": growth_figure(history, title),
-        "fig9_workspace": workspace_figure(train_positions, train_generation, grid.numpy(),
-                                           space.reachable.numpy(), arm, title),
-        "fig10_joint_space": joint_space_figure(train_angles, train_generation, task.teacher.joints,
-                                                task.teacher.angle_low.numpy(), task.teacher.angle_high.numpy(),
-                                                space.examples.angles.numpy(), title),
-    }
+    out = {"fig8_growth": growth_figure(history, title)}
+    chain = getattr(task.teacher, "chain", None)
+    if chain is not None:  # an arm: its work space with the arm drawn, and its joint space
+        space = task.space
+        grid = task.grid_positions()
+        try:
+            frames = chain.forward_kinematics(task.teacher.home.unsqueeze(0), end_only=False)
+            arm = torch.stack([t.get_matrix()[0, :3, 3] for t in frames.values()]).numpy()
+        except Exception:  # a chain that cannot list its links: the figure draws the base alone
+            arm = None
+        out["fig9_workspace"] = workspace_figure(train_positions, train_generation, grid.numpy(),
+                                                 space.reachable.numpy(), arm, title)
+        out["fig10_joint_space"] = joint_space_figure(train_angles, train_generation, task.teacher.joints,
+                                                      task.teacher.angle_low.numpy(), task.teacher.angle_high.numpy(),
+                                                      space.examples.angles.numpy(), title)
+    own = getattr(task, "figures", None)
+    if callable(own):
+        out.update(own(network, train_positions, train_generation, title))
+    return out
 
 
 def save_figures(figures: Mapping[str, Figure], directory: str | Path,

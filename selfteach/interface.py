@@ -1,16 +1,21 @@
 """What the self-teaching loop needs from a task: the ``Task`` protocol (issue 12, item 1).
 
 A task is an input domain with its code, a teacher that labels a batch and says which inputs it could
-not answer, an output code, and two reference sets (the grid of all possible inputs and targets off
-it) on which the metrics judge a model. :class:`selfteach.task.IKTask` is one implementation: any arm
-given by a URDF, selected by config alone (``task=rvm1``, ``task=planar3``). The loop
-(``selfteach.learner``, ``selfteach.creation``, ``selfteach.metrics``) touches a task only through the
-members below, so this is the checklist for a new one; ``tests/test_interface.py`` checks that
-``IKTask`` provides every member.
+not answer, an output code, the metrics that judge a model, optional categories of a labelled example
+(eq. 11), and two reference sets (the grid of all possible inputs, and examples off it) on which the
+metrics judge it. The loop (``selfteach.learner``, ``selfteach.creation``, ``selfteach.metrics``)
+touches a task only through the members below, so this is the checklist for a new one.
+
+:class:`selfteach.task.GridTask` implements all of them for any teacher on a box of up to three
+coordinates; a new task subclasses it and defines ``make_teacher`` (README "Add your own task").
+Implementations: :class:`selfteach.task.IKTask` (any arm given by a URDF: ``task=rvm1``,
+``task=planar3``) and :class:`selfteach.spirals.SpiralsTask` (the two-spirals classifier,
+``task=spirals``). ``tests/test_interface.py`` checks that each provides every member.
 
 Terms: a *genome* is a row of input units as the genetic operators see it (bits or real genes); a
-*position* is the teacher's input (for an arm: x, y, z in metres, coded axes or not); the *angles* are
-the teacher's answer, coded by ``output_code``.
+*position* is the teacher's input (x, y, z; an axis whose box has low == high is fixed and no input);
+the *angles* are the teacher's answer (joint angles for an arm, the class for a classifier), coded by
+``output_code``.
 """
 
 from __future__ import annotations
@@ -28,7 +33,11 @@ __all__ = ["Task", "Teacher", "missing_members"]
 
 @runtime_checkable
 class Teacher(Protocol):
-    """The labeller: what the metrics and figures ask of it beyond labelling."""
+    """The labeller: what the loop and the metrics ask of it.
+
+    An arm's teacher (:class:`~selfteach.teacher.KinematicTeacher`) also has ``forward(angles)``, the
+    positions an answer leads to, which the arm's position error uses.
+    """
 
     joints: list[str]  # names of the labelled output values
 
@@ -38,8 +47,8 @@ class Teacher(Protocol):
     @property
     def angle_high(self) -> Tensor: ...  # (A,) upper bound
 
-    def forward(self, angles: Tensor) -> Tensor:
-        """Positions (N, 3) an answer (N, A) leads to: the position error of a model's answer."""
+    def label(self, positions: Tensor) -> tuple[Tensor, Tensor]:
+        """Values (N, A) for positions (N, 3) float64, and the (N,) mask of those it could answer."""
         ...
 
 
@@ -56,6 +65,9 @@ class Task(Protocol):
     offgrid: Examples  # labelled reference inputs off the grid (the off-grid errors)
     low: Tensor  # (3,) the input box, float64: creation's novelty measure scales by it
     high: Tensor
+    metric_names: tuple[str, ...]  # the keys ``metrics`` returns; "G" and "error" among them
+    objective: str  # the metric (of the reference set) a sweep minimises
+    has_categories: bool  # True: ``categories`` classes every labelled example (eq. 11)
 
     @property
     def num_inputs(self) -> int: ...  # input units
@@ -81,6 +93,14 @@ class Task(Protocol):
 
     def grid_positions(self) -> Tensor:
         """Positions (G, 3) of every grid input, in the order of ``space.levels`` (the work-space figure)."""
+        ...
+
+    def metrics(self, outputs: Tensor, examples: Examples) -> dict[str, float]:
+        """The ``metric_names`` of a model's outputs (N, num_outputs) on labelled examples."""
+        ...
+
+    def categories(self, examples: Examples) -> Tensor:
+        """(N,) integer class of each labelled example; called only when ``has_categories``."""
         ...
 
 

@@ -13,12 +13,12 @@ from .adaptation import Adaptation, NonFiniteLossError
 from .committee import spearman
 from .creation import Creation, CreationCounts
 from .development import Development
-from .metrics import evaluate
+from .metrics import evaluate, metric_names
 from .network import GrowingMLP
 from .ranges import require
 from .selection import Selection, criticality
 from .settings import StoppingSettings
-from .task import Examples, IKTask
+from .task import Examples, GridTask
 
 __all__ = ["SelfTeacher", "METHODS", "SOURCES", "STOP_REASONS", "BUDGETS", "PHASES", "WALL_CLOCK_KEYS"]
 
@@ -36,7 +36,6 @@ PHASES = ("adaptation", "evaluation", "creation", "logging")
 # Keys of records and summaries that hold wall-clock seconds: never equal between two runs.
 WALL_CLOCK_KEYS = ("time/wall", "wall_time", *(f"time/{p}" for p in PHASES), *(f"time_{p}" for p in PHASES))
 _EVALUATED = ("grid/", "offgrid/")
-_METRIC_NAMES = ("G", "angle_error_deg", "position_error_mm", "error")  # what metrics.evaluate returns
 
 
 class SelfTeacher:
@@ -49,7 +48,7 @@ class SelfTeacher:
     reachable grid instead of breeding them (selection from a fixed pool).
     """
 
-    def __init__(self, task: IKTask, network: GrowingMLP, adaptation: Adaptation, development: Development,
+    def __init__(self, task: GridTask, network: GrowingMLP, adaptation: Adaptation, development: Development,
                  selection: Selection, creation: Creation, stopping: StoppingSettings, generator: torch.Generator,
                  seed_examples: int = 1, schedule: str = "when_needed", source: str = "genetic",
                  method: str = "incremental", eval_every: int = 1) -> None:
@@ -336,7 +335,7 @@ class SelfTeacher:
             record["search/criticality_rank_corr"] = math.nan
         # Skipped steps (logging.eval_every) hold NaN: G then never meets target_g.
         for prefix in _EVALUATED:
-            for k in _METRIC_NAMES:
+            for k in metric_names(self.task):
                 record[prefix + k] = math.nan
         if evaluate:
             self._evaluate(record)
@@ -365,12 +364,8 @@ class SelfTeacher:
             "epochs": self.epochs,
             "grid_points": self.task.space.num_points,
             "grid_reachable": self.task.space.num_reachable,
-            "grid_G": last.get("grid/G", math.nan),
-            "grid_angle_error_deg": last.get("grid/angle_error_deg", math.nan),
-            "grid_position_error_mm": last.get("grid/position_error_mm", math.nan),
-            "offgrid_G": last.get("offgrid/G", math.nan),
-            "offgrid_angle_error_deg": last.get("offgrid/angle_error_deg", math.nan),
-            "offgrid_position_error_mm": last.get("offgrid/position_error_mm", math.nan),
+            **{f"{where}_{k}": last.get(f"{where}/{k}", math.nan)
+               for where in ("grid", "offgrid") for k in metric_names(self.task) if k != "error"},
             "evaluated_step": last.get("step"),
             "wall_time": self.wall_time,
             **{f"time_{p}": self.timers[p] for p in PHASES},

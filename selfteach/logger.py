@@ -7,7 +7,7 @@ import math
 from pathlib import Path
 from typing import Any
 
-__all__ = ["RunLogger", "progress_line"]
+__all__ = ["RunLogger", "progress_line", "headline"]
 
 
 def _clean(value: Any) -> Any:
@@ -21,8 +21,17 @@ def progress_line(record: dict) -> str:
     return (f"s={record['step']:4d}  |D|={record['train/size']:4d}  |C|={record['search/candidates']:4d}  "
             f"labelled={record['search/labelled']:5d}  h={record['net/hidden']:4d}  T={record['net/weight_updates']:.2e}  "
             f"E={record['train/error']:8.3f}  G={record['grid/G']:.3f}  "
-            f"pos={record['grid/position_error_mm']:6.1f}mm  off-grid={record['offgrid/position_error_mm']:6.1f}mm  "
-            f"t={record['time/wall']:6.1f}s")
+            f"{headline(record, 'grid/', 'offgrid/')}  t={record['time/wall']:6.1f}s")
+
+
+def headline(values: dict, grid: str = "grid/", offgrid: str = "offgrid/") -> str:
+    """The task's own error in one phrase: an arm's position error, a classifier's accuracy, else the value error."""
+    for key, label, fmt in (("position_error_mm", "pos", "{:6.1f}mm"), ("accuracy", "acc", "{:.3f}"),
+                            ("value_error", "err", "{:.4g}")):
+        if grid + key in values:
+            return (f"{label}={fmt.format(values[grid + key])}  "
+                    f"off-grid={fmt.format(values.get(offgrid + key, math.nan))}")
+    return ""
 
 
 class RunLogger:

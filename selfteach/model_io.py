@@ -16,7 +16,7 @@ from .codes import VectorCode, vector_code
 from .files import write_atomically
 from .network import GrowingMLP
 from .settings import CodeSettings, TaskSettings, TeacherSettings
-from .task import IKTask, coded_axes, input_code_of
+from .task import GridTask, build_task_of, coded_axes, input_code_of
 
 __all__ = ["TrainedModel", "save_model", "load_model", "ModelFileError", "MODEL_FILE", "FORMAT"]
 
@@ -33,6 +33,8 @@ def _task_settings_from_dict(d: dict) -> TaskSettings:
     d["teacher"] = TeacherSettings(**d["teacher"])
     d["input_code"] = CodeSettings(**d["input_code"])
     d["output_code"] = CodeSettings(**d["output_code"])
+    d.setdefault("kind", "ik")  # model files from before task kinds held arms only
+    d["params"] = dict(d.get("params") or {})
     return TaskSettings(**d)
 
 
@@ -40,10 +42,10 @@ class TrainedModel:
     """A trained network that knows its task: workspace box, joint limits, codes and URDF."""
 
     def __init__(self, network: GrowingMLP, task: TaskSettings, angle_low: list[float], angle_high: list[float],
-                 summary: dict | None = None) -> None:
+                 summary: dict | None = None, names: list[str] | None = None) -> None:
         self.network = network.eval()
         self.task = task
-        self.joints = list(task.teacher.joints)
+        self.joints = list(names) if names is not None else list(task.teacher.joints)  # the labelled values
         self.angle_low = torch.tensor(angle_low)
         self.angle_high = torch.tensor(angle_high)
         self.summary = summary or {}
@@ -111,12 +113,12 @@ class TrainedModel:
             angles[~inside] = float("nan")
         return angles
 
-    def build_task(self) -> IKTask:
-        """The task the model was trained on, with its teacher (labels the grid: about a second)."""
-        return IKTask.from_settings(self.task)
+    def build_task(self) -> GridTask:
+        """The task the model was trained on, with its teacher (labels the grid: about a second for an arm)."""
+        return build_task_of(self.task)
 
 
-def save_model(path: str | Path, network: GrowingMLP, task: IKTask, task_settings: TaskSettings,
+def save_model(path: str | Path, network: GrowingMLP, task: GridTask, task_settings: TaskSettings,
                summary: dict | None = None) -> Path:
     """Write the network and its task atomically (temporary file, then rename)."""
     path = Path(path)
@@ -126,6 +128,7 @@ def save_model(path: str | Path, network: GrowingMLP, task: IKTask, task_setting
         "task": dataclasses.asdict(task_settings),
         "angle_low": task.teacher.angle_low.tolist(),
         "angle_high": task.teacher.angle_high.tolist(),
+        "names": list(task.teacher.joints),
         "summary": summary or {},
     }
     buffer = io.BytesIO()
@@ -151,7 +154,8 @@ def load_model(path: str | Path) -> TrainedModel:
     try:
         network = GrowingMLP.from_state(payload["network"])
         task = _task_settings_from_dict(payload["task"])
-        model = TrainedModel(network, task, payload["angle_low"], payload["angle_high"], payload.get("summary"))
+        model = TrainedModel(network, task, payload["angle_low"], payload["angle_high"], payload.get("summary"),
+                             payload.get("names"))
     except (KeyError, TypeError, ValueError, RuntimeError, IndexError, AttributeError) as err:
         raise ModelFileError(f"'{path}' holds a damaged selfteach model: {type(err).__name__}: {err}") from None
     if (network.in_features, network.out_features) != (model.input_code.units, model.output_code.units):

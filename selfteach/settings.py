@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import List, Optional
+from typing import Any, Dict, List, Optional
 
 __all__ = [
     "CodeSettings",
@@ -67,6 +67,11 @@ class TaskSettings:
     the other axes."""
 
     name: str = "rvm1"
+    # Which task class: a built-in kind (ik: an arm from a URDF; spirals: the two-spirals classifier) or
+    # the import path of your own class, "package.module:Class" (README "Add your own task").
+    kind: str = "ik"
+    # The task class's own settings (``make_teacher(params)``); the arm reads ``teacher`` instead.
+    params: Dict[str, Any] = field(default_factory=dict)
     teacher: TeacherSettings = field(default_factory=TeacherSettings)
     workspace_low: List[float] = field(default_factory=lambda: [0.12, -0.24, 0.0])
     workspace_high: List[float] = field(default_factory=lambda: [0.36, 0.24, 0.36])

@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Sequence
+from typing import Any, Callable, Mapping, Sequence
 
 import torch
 from torch import Tensor
@@ -14,7 +15,8 @@ from .resources import package_data
 from .settings import TaskSettings
 from .teacher import KinematicTeacher
 
-__all__ = ["Examples", "ExampleSpace", "IKTask", "resolve_path", "coded_axes", "input_code_of"]
+__all__ = ["Examples", "ExampleSpace", "GridTask", "IKTask", "FunctionTeacher", "grid_scores", "resolve_path",
+           "coded_axes", "input_code_of", "TASK_KINDS", "register_task", "task_class", "build_task_of"]
 
 AXES = ("x", "y", "z")
 
@@ -96,18 +98,76 @@ class ExampleSpace:
         return len(self.examples)
 
 
-class IKTask:
-    """Inverse kinematics of an arm: positions in a workspace box to joint angles, both coded as units.
+class FunctionTeacher:
+    """A teacher given by a function: positions (N, 3) float64 -> values (N, A), NaN where it cannot answer.
 
-    Positions are always (x, y, z) in metres, the teacher's targets. The input code covers the box's
-    coded axes (all three for the RV-M1; x and y for a planar arm, whose box has low == high in z): a
-    fixed axis's coordinate is ``low`` of the box in every position and no input (``coded_axes``).
+    The simplest teacher of a new task (README "Add your own task"): ``fn`` labels a batch at once; a row
+    with any NaN counts as a query the teacher could not answer (an unreachable target for an arm).
+    ``names`` are the labelled values' names and ``low``/``high`` their ranges, which the output code covers.
     """
 
-    def __init__(self, teacher: KinematicTeacher, input_code: VectorCode, output_code: VectorCode,
-                 offgrid_targets: int = 500, offgrid_seed: int = 0, name: str = "ik",
+    def __init__(self, fn: Callable[[Tensor], Tensor], names: Sequence[str], low: Sequence[float],
+                 high: Sequence[float]) -> None:
+        if not (len(names) == len(low) == len(high)) or not names:
+            raise ValueError(f"a teacher needs one name, low and high per labelled value, got names={list(names)}, "
+                             f"low={list(low)}, high={list(high)}")
+        bad = [n for n, lo, hi in zip(names, low, high) if not lo < hi]
+        if bad:
+            raise ValueError(f"every labelled value needs low < high, not so for {bad}")
+        self.fn = fn
+        self.joints = list(names)
+        self._low = torch.tensor([float(v) for v in low], dtype=torch.float64)
+        self._high = torch.tensor([float(v) for v in high], dtype=torch.float64)
+
+    @property
+    def num_angles(self) -> int:
+        return len(self.joints)
+
+    @property
+    def angle_low(self) -> Tensor:
+        return self._low
+
+    @property
+    def angle_high(self) -> Tensor:
+        return self._high
+
+    def label(self, positions: Tensor) -> tuple[Tensor, Tensor]:
+        """Values (N, A), float64 (zeros where unanswered), and the (N,) answered mask."""
+        values = torch.as_tensor(self.fn(positions.to(torch.float64))).to(torch.float64)
+        if values.dim() == 1:
+            values = values.unsqueeze(1)
+        if values.shape != (positions.shape[0], self.num_angles):
+            raise ValueError(f"the teacher function returned shape {tuple(values.shape)} for {positions.shape[0]} "
+                             f"positions; expected ({positions.shape[0]}, {self.num_angles}) for {self.joints}")
+        answered = torch.isfinite(values).all(dim=1)
+        return torch.where(answered.unsqueeze(1), values, torch.zeros_like(values)), answered
+
+
+class GridTask:
+    """A task on a box of up to three coordinates: a teacher, its codes, the grid of all inputs, a reference set.
+
+    What every task of the loop shares (``selfteach.interface.Task``). Positions are always (x, y, z);
+    the input code covers the box's coded axes (those with low < high; a fixed axis's coordinate is
+    ``low`` of the box in every position and no input, see ``coded_axes``). The teacher's answers are
+    called *angles* for the arm they were first written for: any labelled values, coded by ``output_code``.
+
+    A new task subclasses this and defines ``make_teacher`` (README "Add your own task"); it may
+    override ``metrics`` (what judges a model), ``categories`` (eq. 11's classes of a labelled example)
+    and ``reference_set`` (the off-grid examples; default: random answered positions in the box).
+    """
+
+    #: The keys ``metrics`` returns (besides the prefix): every record and summary holds them.
+    metric_names: tuple[str, ...] = ("G", "value_error", "error")
+    #: The metric a sweep minimises, of the reference set: the summary key ``offgrid_<objective>``.
+    objective: str = "value_error"
+    #: Does ``categories`` give every labelled example a class (eq. 11 class-balanced reproductivity)?
+    has_categories: bool = False
+    num_categories: int | None = None
+
+    def __init__(self, teacher, input_code: VectorCode, output_code: VectorCode,
+                 offgrid_targets: int = 500, offgrid_seed: int = 0, name: str = "task",
                  dtype: torch.dtype = torch.float32, workspace_low: Sequence[float] | None = None,
-                 workspace_high: Sequence[float] | None = None) -> None:
+                 workspace_high: Sequence[float] | None = None, params: Mapping[str, Any] | None = None) -> None:
         if workspace_low is None and workspace_high is None:
             workspace_low, workspace_high = input_code.low.tolist(), input_code.high.tolist()
         if workspace_low is None or workspace_high is None or len(workspace_low) != 3 or len(workspace_high) != 3:
@@ -120,7 +180,7 @@ class IKTask:
                              f" whose low < high, it codes {input_code.dims}")
         if output_code.dims != teacher.num_angles:
             raise ValueError(f"the output code codes {output_code.dims} values; the teacher labels "
-                             f"{teacher.num_angles} joints {teacher.joints}")
+                             f"{teacher.num_angles} values {teacher.joints}")
         if offgrid_targets < 0:
             raise ValueError(f"offgrid_targets must be >= 0, got {offgrid_targets}")
         self.name = name
@@ -128,25 +188,47 @@ class IKTask:
         self.input_code = input_code
         self.output_code = output_code
         self.dtype = dtype
+        self.params = dict(params or {})
         self.low = torch.tensor([float(v) for v in workspace_low], dtype=torch.float64)
         self.high = torch.tensor([float(v) for v in workspace_high], dtype=torch.float64)
         self.offgrid_seed = offgrid_seed
         self.space = self._build_space()
-        self.offgrid = self._random_reachable(offgrid_targets, offgrid_seed)
+        self.offgrid = self.reference_set(offgrid_targets, offgrid_seed)
+
+    # ------------------------------------------------------------------ what a new task defines
+    @classmethod
+    def make_teacher(cls, params: Mapping[str, Any]):
+        """The teacher of this task from ``task.params`` (a :class:`FunctionTeacher` is the usual one)."""
+        raise NotImplementedError(f"{cls.__name__} must define make_teacher(params) (README 'Add your own task')")
 
     @classmethod
-    def from_settings(cls, s: TaskSettings, dtype: torch.dtype = torch.float32) -> "IKTask":
-        t = s.teacher
-        teacher = KinematicTeacher.from_urdf(
-            resolve_path(t.urdf), t.end_link, t.root_link, joints=list(t.joints), home=list(t.home),
-            tolerance=t.tolerance, rotation_tolerance=t.rotation_tolerance, hand_down=t.hand_down,
-            end_yaw=t.end_yaw, max_iterations=t.max_iterations, step_size=t.step_size, patience=t.patience,
-        )
-        input_code = input_code_of(s)
+    def from_settings(cls, s: TaskSettings, dtype: torch.dtype = torch.float32) -> "GridTask":
+        """The task of ``s``: its box and input code, the teacher of ``s.params``, an output code over its values."""
+        teacher = cls.make_teacher(dict(s.params))
         output_code = vector_code(s.output_code.kind, s.output_code.units, teacher.angle_low.tolist(),
                                   teacher.angle_high.tolist(), levels=s.output_code.levels, names=teacher.joints)
-        return cls(teacher, input_code, output_code, s.offgrid_targets, s.offgrid_seed, s.name, dtype=dtype,
-                   workspace_low=list(s.workspace_low), workspace_high=list(s.workspace_high))
+        return cls(teacher, input_code_of(s), output_code, s.offgrid_targets, s.offgrid_seed, s.name, dtype=dtype,
+                   workspace_low=list(s.workspace_low), workspace_high=list(s.workspace_high), params=s.params)
+
+    def metrics(self, outputs: Tensor, examples: Examples) -> dict[str, float]:
+        """What judges a model's ``outputs`` (N, output units) on labelled ``examples``: ``metric_names``.
+
+        G is the fraction of examples whose every decoded value lies within half an output level of the
+        teacher's (docs/METHOD.md §5.5); ``value_error`` the mean absolute difference of the decoded
+        values; ``error`` the mean squared error of the output units (eq. 7 per example).
+        """
+        values = self.decode_angles(outputs)
+        out = grid_scores(self.output_code, outputs, values, examples)
+        out["value_error"] = float((values.to(torch.float64) - examples.angles.to(torch.float64)).abs().mean())
+        return out
+
+    def categories(self, examples: Examples) -> Tensor:
+        """(N,) integer class of each labelled example (eq. 11); only tasks with ``has_categories``."""
+        raise NotImplementedError(f"the task '{self.name}' ({type(self).__name__}) defines no categories")
+
+    def reference_set(self, n: int, seed: int) -> "Examples":
+        """The labelled examples off the grid that the ``offgrid/`` metrics use: n random answered positions."""
+        return self._random_reachable(n, seed)
 
     @property
     def num_inputs(self) -> int:
@@ -213,3 +295,99 @@ class IKTask:
             raise ValueError(f"no reachable target found in the workspace box {low.tolist()}..{high.tolist()}")
         cat = Examples.cat(parts) if parts else self.space.examples.empty()
         return cat.take(torch.arange(min(n, len(cat))))
+
+
+class IKTask(GridTask):
+    """Inverse kinematics of an arm: positions in a workspace box to joint angles, both coded as units.
+
+    Any arm given by a URDF, chosen by config alone (``task=rvm1``, ``task=planar3``); its teacher is
+    :class:`~selfteach.teacher.KinematicTeacher` (pytorch-kinematics). Its metrics add the mean joint-angle
+    error (degrees) and the mean position error (mm) that the decoded angles lead to.
+    """
+
+    metric_names = ("G", "angle_error_deg", "position_error_mm", "error")
+    objective = "position_error_mm"
+
+    @classmethod
+    def from_settings(cls, s: TaskSettings, dtype: torch.dtype = torch.float32) -> "IKTask":
+        t = s.teacher
+        teacher = KinematicTeacher.from_urdf(
+            resolve_path(t.urdf), t.end_link, t.root_link, joints=list(t.joints), home=list(t.home),
+            tolerance=t.tolerance, rotation_tolerance=t.rotation_tolerance, hand_down=t.hand_down,
+            end_yaw=t.end_yaw, max_iterations=t.max_iterations, step_size=t.step_size, patience=t.patience,
+        )
+        input_code = input_code_of(s)
+        output_code = vector_code(s.output_code.kind, s.output_code.units, teacher.angle_low.tolist(),
+                                  teacher.angle_high.tolist(), levels=s.output_code.levels, names=teacher.joints)
+        return cls(teacher, input_code, output_code, s.offgrid_targets, s.offgrid_seed, s.name, dtype=dtype,
+                   workspace_low=list(s.workspace_low), workspace_high=list(s.workspace_high), params=s.params)
+
+    def metrics(self, outputs: Tensor, examples: Examples) -> dict[str, float]:
+        """G, mean joint-angle error (degrees), mean flange position error (mm) and the unit error.
+
+        The angle error compares the decoded outputs with the teacher's angles; the position error runs
+        the decoded angles through the teacher's forward kinematics and measures the distance to the target.
+        """
+        angles = self.decode_angles(outputs)
+        out = grid_scores(self.output_code, outputs, angles, examples)
+        out["angle_error_deg"] = float((angles - examples.angles).abs().mean() * 180.0 / math.pi)
+        reached = self.teacher.forward(angles.to(torch.float64))
+        out["position_error_mm"] = float((reached - examples.positions.to(torch.float64)).norm(dim=1).mean() * 1000.0)
+        return out
+
+
+def grid_scores(code: VectorCode, outputs: Tensor, values: Tensor, examples: Examples) -> dict[str, float]:
+    """G (every decoded value within half a level of the teacher's) and the mean squared unit error."""
+    true_levels = code.value_to_level(examples.angles.to(torch.float64))
+    levels = code.value_to_level(values.to(torch.float64))
+    correct = ((levels - true_levels).abs() <= 0.5 + 1e-9).all(dim=1)
+    return {"G": float(correct.float().mean()),
+            "error": float(((examples.targets.to(outputs.dtype) - outputs) ** 2).sum(dim=1).mean())}
+
+
+# ------------------------------------------------------------------------------- which class a kind names
+TASK_KINDS: dict[str, str] = {"ik": "selfteach.task:IKTask", "spirals": "selfteach.spirals:SpiralsTask"}
+
+
+def register_task(kind: str, cls: type | str) -> None:
+    """Make ``task.kind: <kind>`` build ``cls`` (a class, or its import path ``"package.module:Class"``)."""
+    if not isinstance(kind, str) or not kind or ":" in kind:
+        raise ValueError(f"a task kind is a plain name such as 'spirals', got {kind!r}")
+    TASK_KINDS[kind] = cls if isinstance(cls, str) else f"{cls.__module__}:{cls.__qualname__}"
+
+
+def task_class(kind: str) -> type:
+    """The task class of ``task.kind``: a registered kind or an import path ``package.module:Class``.
+
+    Raises ``ValueError`` naming the kind and what is wrong (unknown name, module not importable, no such
+    class, not a task class with ``from_settings``).
+    """
+    if not isinstance(kind, str) or not kind:
+        raise ValueError(f"task.kind must be a task name ({', '.join(sorted(TASK_KINDS))}) or 'package.module:Class', "
+                         f"got {kind!r}")
+    path = TASK_KINDS.get(kind, kind)
+    if ":" not in path:
+        raise ValueError(f"task.kind '{kind}' is not a known task ({', '.join(sorted(TASK_KINDS))}) nor an import "
+                         f"path 'package.module:Class'")
+    module_name, _, attr = path.partition(":")
+    import importlib
+
+    try:
+        module = importlib.import_module(module_name)
+    except ImportError as err:
+        raise ValueError(f"task.kind '{kind}': cannot import module '{module_name}' ({err}); is it on the Python "
+                         f"path (run from its folder, or PYTHONPATH)?") from None
+    cls = module
+    for part in attr.split("."):
+        cls = getattr(cls, part, None)
+        if cls is None:
+            raise ValueError(f"task.kind '{kind}': module '{module_name}' has no '{attr}'")
+    if not (isinstance(cls, type) and callable(getattr(cls, "from_settings", None))):
+        raise ValueError(f"task.kind '{kind}': '{path}' is not a task class with from_settings(settings, dtype) "
+                         f"(subclass selfteach.task.GridTask)")
+    return cls
+
+
+def build_task_of(s: TaskSettings, dtype: torch.dtype = torch.float32):
+    """The task of settings ``s``: ``task_class(s.kind).from_settings(s, dtype)``."""
+    return task_class(getattr(s, "kind", "ik")).from_settings(s, dtype=dtype)

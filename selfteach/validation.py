@@ -11,7 +11,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from pathlib import Path
-from typing import Any, Iterable, Sequence
+from typing import Any, Iterable, Mapping, Sequence
 
 from .checkpoint import CHECKPOINT_FILE
 from .codes import CODE_KINDS, make_code
@@ -19,7 +19,7 @@ from .errors import ConfigError
 from . import ranges
 from .ranges import RULES, _is_int, _is_real, problem
 from .settings import ExperimentSettings, LoggingSettings
-from .task import resolve_path
+from .task import IKTask, resolve_path, task_class
 
 __all__ = ["ConfigError", "validate_settings", "settings_problems", "MAX_GRID_POINTS", "MAX_UNITS"]
 
@@ -191,7 +191,18 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
     _check_code(c, "task.output_code", t.output_code)
     c.integer("task.offgrid_targets", t.offgrid_targets, 0)
     c.integer("task.offgrid_seed", t.offgrid_seed, *_SEED_RANGE)
-    _check_teacher(c, t.teacher)
+    task_cls = None
+    try:
+        task_cls = task_class(getattr(t, "kind", "ik"))
+    except ValueError as err:
+        c.add("task.kind", str(err).removeprefix("task.kind ").removeprefix(f"'{getattr(t, 'kind', '')}': "))
+    if not isinstance(getattr(t, "params", {}), Mapping):
+        c.add("task.params", f"must be a mapping of the task's own settings, got {t.params!r}")
+    if task_cls is not None and issubclass(task_cls, IKTask):  # an arm: its URDF and chain
+        _check_teacher(c, t.teacher)
+    elif task_cls is not None and hasattr(task_cls, "params_problems") and isinstance(getattr(t, "params", {}), Mapping):
+        for key, text in task_cls.params_problems(dict(t.params)):
+            c.add(f"task.params.{key}", text)
 
     # network
     n = s.network
@@ -230,9 +241,9 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
 
     # selection (eq. 10) and creation (eq. 11-13, 15)
     cr = s.creation
-    if cr.reproductivity == "class_balanced":
-        c.add("creation.reproductivity", "'class_balanced' (eq. 11) needs a task with categories; the IK task "
-                                         "defines none: use 'general' (eq. 15)")
+    if cr.reproductivity == "class_balanced" and task_cls is not None and not getattr(task_cls, "has_categories", False):
+        c.add("creation.reproductivity", f"'class_balanced' (eq. 11) needs a task with categories; the task "
+                                         f"'{t.kind}' ({task_cls.__name__}) defines none: use 'general' (eq. 15)")
     cm = getattr(cr, "committee", None)
     if cm is not None:
         if c.integer("creation.committee.size", cm.size, 0) and cm.size == 1:

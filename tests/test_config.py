@@ -48,6 +48,12 @@ def _value_errors(value: object, hint: object, key: str) -> list[str]:
         if not isinstance(value, list):
             return [f"{key}: {type(value).__name__} is not a list"]
         return [e for i, v in enumerate(value) for e in _value_errors(v, args[0], f"{key}[{i}]")]
+    if origin in (dict, typing.Dict):  # a task's own settings: free-form, keys are names
+        if not isinstance(value, dict) or not all(isinstance(k, str) for k in value):
+            return [f"{key}: {type(value).__name__} is not a dict of names"]
+        return []
+    if hint is typing.Any:
+        return []
     if dataclasses.is_dataclass(hint):
         if type(value) is not hint:
             return [f"{key}: {type(value).__name__} is not {hint.__name__}"]
@@ -105,7 +111,7 @@ def _experiment_file(name: str, configs: Path = CONFIG_DIR) -> tuple[str | None,
     data = yaml.safe_load((configs / "experiment" / f"{name}.yaml").read_text()) or {}
     parents = [d for d in data.pop("defaults", []) if d != "_self_" and not isinstance(d, dict)]
     assert all(isinstance(d, str) and d.startswith("/experiment/") for d in parents), parents
-    return (parents[0].removeprefix("/experiment/") if parents else None), data
+    return ",".join(d.removeprefix("/experiment/") for d in parents) or None, data
 
 
 @pytest.mark.parametrize("experiment", EXPERIMENTS)
@@ -116,15 +122,15 @@ def test_an_experiment_is_its_parent_with_its_own_values_on_top(experiment):
     # Group options the file chooses (`- override /adaptation: lbfgs`) are part of its base.
     groups = [f"{k.removeprefix('override /')}={v}" for d in _defaults(experiment) if isinstance(d, dict)
               for k, v in d.items()]
-    base = compose_settings(([f"+experiment={parent}"] if parent else []) + groups)
+    base = compose_settings(([f"+experiment=[{parent}]"] if parent else []) + groups)  # parents in order
     expected = _merge(dataclasses.asdict(base), own)
     assert dataclasses.asdict(compose_settings([f"+experiment={experiment}"])) == expected
 
 
 def test_experiments_extend_rvm1_and_keep_what_they_do_not_set():
     def extends_rvm1(e):
-        parent = _experiment_file(e)[0]
-        return parent == "rvm1" or (parent is not None and extends_rvm1(parent))
+        parents = (_experiment_file(e)[0] or "").split(",")
+        return "rvm1" in parents or any(p and extends_rvm1(p) for p in parents)
     children = [e for e in EXPERIMENTS if extends_rvm1(e)]
     assert len(children) >= 6
     rvm1 = compose_settings(["+experiment=rvm1"])

@@ -11,7 +11,7 @@ from selfteach.codes import vector_code
 from selfteach.development import Development
 from selfteach.metrics import evaluate
 from selfteach.network import GrowingMLP
-from selfteach.task import Examples
+from selfteach.task import Examples, IKTask
 
 
 def _toy(n=8, inputs=6, seed=0, dtype=torch.float64):
@@ -162,6 +162,9 @@ class _Teacher:
 
 
 class _Task:
+    metric_names = IKTask.metric_names
+    metrics = IKTask.metrics  # the arm's metrics, on a hand-made code and teacher
+
     def __init__(self, code):
         self.output_code = code
         self.teacher = _Teacher()

@@ -9,26 +9,12 @@
 # Use: selfteach-train +experiment=rvm1_real
 defaults:
   - /experiment/rvm1
+  - /experiment/converged  # the learner: L-BFGS to convergence, linear outputs, α = 1e-4, h0 = 21
   - _self_
 
 name: rvm1_real
-network:
-  # h0 = 21, growing on convergence as rvm1 does. With L2 and L-BFGS a larger net interpolates
-  # between sparse examples more smoothly: rvm1_random at 51 labels, mean of 5 seeds, off-grid
-  # 7.7 mm from h0 = 21 against 10.6 mm from h0 = 1 (where the net stays at 6 units: it already
-  # fits D within the precision).
-  hidden: [21]
 task:
   output_code:
     kind: real
     units: 1
     levels: 7
-adaptation:
-  stop_at_precision: false  # every phase to convergence
-  precision: 0.01  # growth: a converged phase with an angle off by more than 1 % of its range grows by ν
-  rtol: 1.0e-4
-  weight_decay: 1.0e-4  # α, as scikit-learn's MLPRegressor default
-stopping:
-  # This learner counts 90 % of the grid within half an output level (G >= 0.9) after some 40
-  # random labels, long before its error stops falling: runs end at their query or label budget.
-  target_g: 1.1
