@@ -71,7 +71,7 @@ def build_learner(settings: ExperimentSettings, task: GridTask | None = None,
     categories = task.categories if getattr(task, "has_categories", False) else None
     creation = Creation(task, c.mu, c.offspring, c.reproductivity, c.max_rounds, categories=categories, brood=c.brood,
                         reachability=reachability, power=cm.power, novelty=cm.novelty, committee=committee,
-                        immigrants=c.immigrants)
+                        immigrants=c.immigrants, genes=c.genes)
     return SelfTeacher(task, network, adaptation, development, selection, creation, settings.stopping, generator,
                        seed_examples=settings.seed_examples, schedule=c.schedule, source=c.source,
                        method=settings.method, eval_every=settings.logging.eval_every)

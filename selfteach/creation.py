@@ -160,9 +160,11 @@ class Creation:
 
     def __init__(self, task: GridTask, mu: float = 0.05, offspring: int = 20, reproductivity: str = "general",
                  max_rounds: int = 20, categories=None, brood: int = 0, reachability: Reachability | None = None,
-                 power: float = 1.0, novelty: bool = True, committee=None, immigrants: int = 0) -> None:
+                 power: float = 1.0, novelty: bool = True, committee=None, immigrants: int = 0,
+                 genes: str = "code") -> None:
         for key, value in (("mu", mu), ("offspring", offspring), ("reproductivity", reproductivity),
-                           ("max_rounds", max_rounds), ("brood", brood), ("immigrants", immigrants)):
+                           ("max_rounds", max_rounds), ("brood", brood), ("immigrants", immigrants),
+                           ("genes", genes)):
             require(f"creation.{key}", value)  # selfteach.ranges, as validation checks them
         require("creation.committee.power", power)
         if reproductivity == "class_balanced" and categories is None:
@@ -180,6 +182,8 @@ class Creation:
         self.novelty = bool(novelty)  # with an estimate: False ranks by the estimate alone
         self.immigrants = int(immigrants)  # children per round drawn uniformly in the box, not bred
         self.committee = committee  # a selfteach.committee.Committee: label-free criticality, or None
+        # real: genomes are the coded coordinates scaled to [0, 1] (CreationSettings.genes), not input units
+        self.genes = genes
         self.last_estimates: Tensor | None = None  # estimated criticality of the last round's labelled children
 
     def parent_probabilities(self, train: Examples, scores: Tensor) -> Tensor:
@@ -194,6 +198,12 @@ class Creation:
         probs = self.parent_probabilities(train, scores)
         a, b = sample_parents(probs, (count + 1) // 2, generator)
         code = self.task.input_code
+        if self.genes == "real":  # one real gene per coded coordinate, whatever the input code
+            parents = self.positions_to_genes(train.positions)
+            child_a, child_b = two_point_crossover(parents[a], parents[b], generator)
+            children = torch.cat([child_a, child_b])[:count]
+            ones = torch.ones(children.shape[1], dtype=children.dtype)
+            return breeder_mutation(children, self.mu, torch.zeros_like(ones), ones, generator)
         parents = train.inputs
         # Bit strings breed as bool tensors (a quarter of the memory traffic, mutation a plain xor) and
         # become the inputs' dtype at the end; the draws and so the children are those of the float path.
@@ -211,11 +221,30 @@ class Creation:
         return children.to(train.inputs.dtype) if bits else children
 
     def random_genomes(self, count: int, generator: torch.Generator) -> Tensor:
-        """``count`` random immigrants: the codes of grid points drawn uniformly (with replacement)."""
+        """``count`` random immigrants: the genomes of grid points drawn uniformly (with replacement)."""
         code = self.task.input_code
         levels = code.grid_levels()
         pick = torch.randint(levels.shape[0], (int(count),), generator=generator)
-        return self.task.encode_positions(code.level_to_value(levels[pick].to(torch.float64)).to(self.task.dtype))
+        coordinates = code.level_to_value(levels[pick].to(torch.float64))
+        if self.genes == "real":
+            return self.positions_to_genes(self.task.positions_of(coordinates))
+        return self.task.encode_positions(coordinates.to(self.task.dtype))
+
+    def positions_to_genes(self, positions: Tensor) -> Tensor:
+        """Real genes (N, coded axes) in [0, 1] of positions (N, 3): each coded coordinate scaled to the box."""
+        axes = self.task.axes
+        low, high = self.task.low[axes], self.task.high[axes]
+        return ((positions[:, axes].to(torch.float64) - low) / (high - low)).clamp(0.0, 1.0)
+
+    def genes_to_positions(self, genomes: Tensor) -> tuple[Tensor, Tensor]:
+        """Positions (N, 3) of genomes (N, genes) and which genomes are valid: input codes, or real genes."""
+        if self.genes != "real":
+            return self.task.genomes_to_positions(genomes)
+        axes = self.task.axes
+        low, high = self.task.low[axes], self.task.high[axes]
+        coordinates = low + genomes.to(torch.float64).clamp(0.0, 1.0) * (high - low)
+        return (self.task.positions_of(coordinates).to(self.task.dtype),
+                torch.ones(genomes.shape[0], dtype=torch.bool))
 
     def round(self, train: Examples, scores: Tensor, known: Tensor, generator: torch.Generator,
               estimate=None, reachable: Tensor | None = None, unreachable: Tensor | None = None
@@ -232,7 +261,7 @@ class Creation:
         if self.immigrants:
             genomes = torch.cat([genomes, self.random_genomes(self.immigrants, generator).to(genomes.dtype)])
         counts.bred = genomes.shape[0]
-        positions, valid = self.task.genomes_to_positions(genomes)
+        positions, valid = self.genes_to_positions(genomes)
         counts.invalid = int((~valid).sum())
         positions = positions[valid]
         inputs = self.task.encode_positions(positions)

@@ -138,6 +138,7 @@ RULES: dict[str, Rule] = {
     "creation.max_rounds": _int(1),
     "creation.brood": _int(0),
     "creation.immigrants": _int(0),
+    "creation.genes": _choice("code", "real"),
     "creation.committee.hidden": _int(0),
     "creation.committee.max_iter": _int(1),
     "creation.committee.weight_decay": _real(0),

@@ -180,6 +180,12 @@ class CreationSettings:
     # Beyond the paper (issue 11): this many more children per round are random immigrants, the codes
     # of positions drawn uniformly in the box, so the brood is not confined to D's neighbourhood.
     immigrants: int = 0
+    # What creation breeds (issue 12): code: the input units themselves (bit strings for a thermometer,
+    # binary or Gray input code: crossover and bit flips; real genes for a real input code); real: one
+    # real gene per coded coordinate (the position scaled to the box), whole-coordinate crossover and
+    # breeder mutation whatever the input code, each child labelled where it lies and fed to the net
+    # in the input code (a thermometer codes a position between levels by a fractional unit).
+    genes: str = "code"
     committee: CommitteeSettings = field(default_factory=CommitteeSettings)
     reachability: ReachabilitySettings = field(default_factory=ReachabilitySettings)
 

@@ -254,6 +254,10 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
                 and not cr.brood > cr.offspring:
             c.add("creation.committee.size", f"a committee scores a brood: set creation.brood > creation.offspring "
                                              f"(got brood={cr.brood}, offspring={cr.offspring})")
+    if getattr(cr, "genes", "code") == "real" and getattr(t.input_code, "kind", None) not in ("thermometer", "real"):
+        c.add("creation.genes", f"'real' labels children where they lie, between grid levels, which a "
+                                f"{t.input_code.kind} input code cannot code (it rounds to a level): use a "
+                                f"thermometer or real task.input_code, or genes 'code'")
     re = getattr(cr, "reachability", None)
     if re is not None:
         c.boolean("creation.reachability.enabled", re.enabled)

@@ -86,3 +86,46 @@ def test_a_real_genome_run_runs_two_steps(tmp_path):
                              dtype=torch.float64)
     levels = build_task(s).input_code.value_to_level(positions)
     assert ((levels - levels.round()).abs() > 1e-3).any(dim=1).sum() >= 1  # bred off the grid, labelled there
+
+
+# --------------------------------------------- real genes, thermometer inputs (creation.genes: real)
+THERMO = ["+experiment=rvm1_realgenes_thermo", "task.input_code.units=4", "task.offgrid_targets=0"]
+
+
+def test_real_genes_with_a_thermometer_input_code_breed_coordinates_inside_the_box():
+    s = compose_settings(THERMO)
+    assert (s.creation.genes, s.task.input_code.kind) == ("real", "thermometer")
+    task = build_task(s)
+    creation = Creation(task, mu=1.0, offspring=20, genes="real")
+    genes = torch.tensor([[a, b, c] for a in (0.0, 1.0) for b in (0.0, 1.0) for c in (0.0, 1.0)], dtype=torch.float64)
+    positions = creation.genes_to_positions(genes)[0]
+    train = Examples(positions, torch.zeros(8, 4, dtype=task.dtype), task.encode_positions(positions),
+                     torch.zeros(8, 4, dtype=task.dtype))
+    assert torch.allclose(creation.positions_to_genes(train.positions), genes, atol=1e-6)  # genes <-> positions
+    children = creation.breed(train, torch.ones(8, dtype=torch.float64), torch.Generator().manual_seed(0), count=4000)
+    assert children.shape == (4000, 3)  # one gene per coordinate, not the 12 thermometer units
+    assert bool(((children >= 0) & (children <= 1)).all())
+    assert 0.3 < ((children == 0) | (children == 1)).double().mean() < 0.7  # clipped at the walls, or inside
+    again = creation.breed(train, torch.ones(8, dtype=torch.float64), torch.Generator().manual_seed(0), count=4000)
+    assert torch.equal(children, again)
+
+
+def test_real_genes_with_thermometer_inputs_are_labelled_where_they_lie(tmp_path):
+    s = compose_settings(THERMO + ["task.offgrid_targets=10", "stopping.max_steps=3", "logging.console=false",
+                                   "logging.tensorboard=false", "logging.checkpoint=false", "logging.figures=false"])
+    summary = run_experiment(s, tmp_path)
+    assert (summary["stop_reason"], summary["steps"]) == ("max_steps", 3) and summary["labelled"] > 5
+    task = build_task(s)
+    positions = torch.tensor(json.loads((tmp_path / "training_set.json").read_text())["train_positions"],
+                             dtype=torch.float64)
+    levels = task.input_code.value_to_level(task.coordinates(positions))
+    assert ((levels - levels.round()).abs() > 1e-3).any(dim=1).sum() >= 1  # bred off the grid, labelled there
+    units = task.encode_positions(positions.to(task.dtype))
+    assert ((units > 1e-6) & (units < 1 - 1e-6)).any()  # ... and coded by fractional thermometer units
+
+
+def test_real_genes_need_an_input_code_that_codes_between_levels():
+    from selfteach.validation import ConfigError, validate_settings
+
+    with pytest.raises(ConfigError, match=r"creation\.genes: 'real' labels children where they lie.*binary"):
+        validate_settings(compose_settings(THERMO + ["task.input_code.kind=binary"]))

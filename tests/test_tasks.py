@@ -20,7 +20,7 @@ from selfteach.config import CONFIG_DIR, compose_settings
 from selfteach.experiment import run_experiment
 from selfteach.model_io import load_model
 from selfteach.spirals import SpiralsTask, spiral_class, spiral_points
-from selfteach.task import Examples, FunctionTeacher, GridTask, task_class
+from selfteach.task import FunctionTeacher, GridTask, task_class
 from selfteach.validation import ConfigError, validate_settings
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -60,6 +60,8 @@ def test_the_readme_example_task_runs_as_written(tmp_path):
     command = blocks["command"].strip()
     assert command.startswith("PYTHONPATH=. selfteach-train ")
     exe = shutil.which("selfteach-train") or str(Path(sys.executable).parent / "selfteach-train")
+    # the package under test first (the README's PYTHONPATH=. puts the example's folder on the path)
+    command = command.replace("PYTHONPATH=.", f"PYTHONPATH=.:{ROOT}", 1)
     command = command.replace("selfteach-train", exe, 1) + (
         f" stopping.max_labels=21 hydra.run.dir={tmp_path / 'run'} logging.tensorboard=false logging.checkpoint=false")
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}

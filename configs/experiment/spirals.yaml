@@ -2,9 +2,9 @@
 # Two spirals (configs/task/spirals.yaml) taught by genetic exploration: one seed example, eq. 10
 # criticality selection, creation with class-balanced reproductivity (eq. 11: parents of the class
 # rarer in D are drawn more often), and the converged learner (experiment `converged`: L-BFGS to
-# convergence, one linear output unit, α = 1e-4), growing by ν = 2 units from h0 = 4 whenever a
-# phase converges with a training example on the wrong side of 0.5. The anchor for the net size is
-# Cascade-Correlation's 12-19 hidden units (Fahlman & Lebiere 1990, with cascaded layers).
+# convergence, one linear output unit, α = 1e-4), from h0 = 12 hidden units (the low end of
+# Cascade-Correlation's 12-19, Fahlman & Lebiere 1990, whose units are cascaded), growing by ν = 2
+# whenever a phase converges with an output more than 0.1 off its class.
 # Random picks from the grid with the same net: creation.source=pool selection.strategy=random.
 # Use: selfteach-train +experiment=spirals
 defaults:
@@ -14,10 +14,13 @@ defaults:
 
 name: spirals
 network:
-  hidden: [4]
+  # Measured, random picks, seed 0, 401 labels, reference accuracy: h0 = 4 growing at precision 0.5
+  # (only on a misclassified example) stayed at 4 units, 0.705; h = 12: 0.822; h = 20 fixed: 0.848.
+  # A net that classifies D right does not grow, however poorly it generalizes.
+  hidden: [12]
   max_hidden: 60
 adaptation:
-  precision: 0.5  # a phase that converged with an output 0.5 or more off (a wrong class) grows
+  precision: 0.1
 development:
   nu: 2
 creation:
