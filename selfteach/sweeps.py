@@ -25,7 +25,8 @@ SUMMARY_FILE = "summary.json"
 CONFIG_FILE = "config.yaml"
 
 # What the printed table shows of summary.json (the CSV has every field). "objective" is the value
-# selfteach-train returns to sweepers: the mean off-grid position error in mm (selfteach.experiment.OBJECTIVE).
+# selfteach-train returns to sweepers: the task's objective, for an arm the mean off-grid position error in mm
+# (selfteach.experiment.objective_key).
 DEFAULT_METRICS: tuple[str, ...] = (
     "objective", "grid_G", "grid_position_error_mm", "offgrid_G", "hidden", "train_size", "queries",
     "weight_updates", "wall_time", "stop_reason",
