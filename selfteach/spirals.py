@@ -35,12 +35,13 @@ PARAMS = {"radius": 6.5, "turns": 3.0, "curve_points": 2000, "reference_levels":
 def spiral_points(n: int = 97, radius: float = 6.5, turns: float = 3.0) -> tuple[Tensor, Tensor]:
     """Lang & Witbrock's training set generalised: n points per spiral, (2n, 2) float64 and (2n,) classes.
 
-    With the defaults: their 194 points (φ_i = iπ/16, r_i = 6.5 (104 − i)/104, i = 0..96).
+    With the defaults: their 194 points (φ_i = iπ/16, r_i = 6.5 (104 − i)/104, i = 0..96). Other
+    ``turns`` keep the radii from ``radius`` down to 8/104 of it.
     """
-    i = torch.arange(n, dtype=torch.float64)
-    last = 16.0 * turns * 2.0  # φ of the last point over π/16: 96 for three turns
-    phi = i * (turns * 2.0 * math.pi) / max(n - 1, 1)
-    r = radius * (104.0 - i * last / max(n - 1, 1)) / 104.0
+    t = torch.arange(n, dtype=torch.float64) / max(n - 1, 1)  # 0 at the outer end, 1 at the inner one
+    phi = t * (turns * 2.0 * math.pi)
+    # The radius falls linearly from ``radius`` to 8/104 of it over the turns: 6.5 (104 - i)/104 for three.
+    r = radius * (1.0 - t * 96.0 / 104.0)
     one = torch.stack([r * torch.sin(phi), r * torch.cos(phi)], dim=1)
     return torch.cat([one, -one]), torch.cat([torch.ones(n), torch.zeros(n)]).to(torch.long)
 

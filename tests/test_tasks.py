@@ -98,7 +98,12 @@ def test_the_spirals_teacher_labels_lang_and_witbrocks_points_with_their_classes
     assert torch.allclose(points[0], torch.tensor([0.0, 6.5], dtype=torch.float64))  # i = 0: (r sin 0, r cos 0)
     assert torch.allclose(points[96], 6.5 * 8 / 104 * torch.tensor([math.sin(6 * math.pi), math.cos(6 * math.pi)],
                                                                    dtype=torch.float64))
+    i = torch.arange(97, dtype=torch.float64)  # Lang & Witbrock's formula, point by point
+    r = 6.5 * (104 - i) / 104
+    assert torch.allclose(points[:97], torch.stack([r * torch.sin(i * math.pi / 16), r * torch.cos(i * math.pi / 16)], 1))
     assert torch.equal(spiral_class(points), classes)
+    more, _ = spiral_points(50, 6.5, 5.0)  # five turns: the radii stay positive, falling to 8/104 of 6.5
+    assert float(more.norm(dim=1).min()) == pytest.approx(6.5 * 8 / 104)
     # a point just off a spiral keeps its class; mirrored through the origin it takes the other one
     g = torch.Generator().manual_seed(0)
     near = points + 0.05 * torch.randn(points.shape, generator=g, dtype=torch.float64)
