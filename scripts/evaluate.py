@@ -1,4 +1,4 @@
-"""Print a trained model's metrics on the task's grid and on fresh random reachable targets.
+"""Print a trained model's metrics on the task's grid and on fresh random targets the teacher answers.
 
 Usage: python scripts/evaluate.py <run dir or model.pt> [--targets 1000] [--seed 1]
 """
@@ -8,18 +8,17 @@ import json
 
 from selfteach import load_model
 from selfteach.metrics import evaluate
-from selfteach.task import IKTask
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("model", help="run directory or model file")
-    parser.add_argument("--targets", type=int, default=1000, help="fresh random reachable targets")
+    parser.add_argument("--targets", type=int, default=1000, help="fresh random targets (reachable, for an arm)")
     parser.add_argument("--seed", type=int, default=1, help="seed of the fresh targets")
     args = parser.parse_args()
     model = load_model(args.model)
     task = model.build_task()
-    fresh = IKTask(task.teacher, task.input_code, task.output_code, args.targets, args.seed).offgrid
+    fresh = task.random_answered(args.targets, args.seed)
     results = {
         "hidden": model.network.hidden_sizes,
         "grid": {"examples": len(task.space.examples), **evaluate(model.network, task.space.examples, task)},

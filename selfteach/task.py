@@ -228,7 +228,7 @@ class GridTask:
 
     def reference_set(self, n: int, seed: int) -> "Examples":
         """The labelled examples off the grid that the ``offgrid/`` metrics use: n random answered positions."""
-        return self._random_reachable(n, seed)
+        return self.random_answered(n, seed)
 
     @property
     def num_inputs(self) -> int:
@@ -279,8 +279,9 @@ class GridTask:
         examples, reachable = self.label(positions)
         return ExampleSpace(levels, reachable, examples)
 
-    def _random_reachable(self, n: int, seed: int) -> Examples:
-        """n random reachable targets anywhere in the box (off the grid almost surely), drawn by seed."""
+    def random_answered(self, n: int, seed: int) -> Examples:
+        """n random positions anywhere in the box (off the grid almost surely) that the teacher answered
+        (an arm: reachable targets), labelled, drawn by ``seed``."""
         g = torch.Generator().manual_seed(seed)
         low, high = self.low, self.high
         parts, have = [], 0

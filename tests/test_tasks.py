@@ -159,6 +159,13 @@ def test_spirals_experiment_runs_and_its_model_loads(tmp_path):
     assert model.joints == ["class"] and model.task.kind == "spirals"
     again = model.build_task()
     assert isinstance(again, SpiralsTask) and len(again.offgrid) == 400
+    # scripts/evaluate.py reads any task's model: the grid and fresh random points
+    done = subprocess.run([sys.executable, str(ROOT / "scripts" / "evaluate.py"), str(tmp_path), "--targets", "50"],
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr[-2000:]
+    report = json.loads(done.stdout)
+    assert report["fresh"]["examples"] == 50 and 0.0 <= report["fresh"]["accuracy"] <= 1.0
+    assert report["grid"]["accuracy"] == pytest.approx(summary["grid_accuracy"], abs=1e-6)
 
 
 # --------------------------------------------------------------------------------- bad tasks, named
