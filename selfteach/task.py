@@ -178,9 +178,9 @@ class GridTask:
             raise ValueError(f"the input code must code the {len(self.axes)} coordinates "
                              f"{[AXES[i] for i in self.axes]} of the box {list(workspace_low)}..{list(workspace_high)}"
                              f" whose low < high, it codes {input_code.dims}")
-        if output_code.dims != teacher.num_angles:
+        if output_code.dims != len(teacher.joints):
             raise ValueError(f"the output code codes {output_code.dims} values; the teacher labels "
-                             f"{teacher.num_angles} values {teacher.joints}")
+                             f"{len(teacher.joints)} values {teacher.joints}")
         if offgrid_targets < 0:
             raise ValueError(f"offgrid_targets must be >= 0, got {offgrid_targets}")
         self.name = name
