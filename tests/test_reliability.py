@@ -532,11 +532,26 @@ def test_a_run_killed_mid_step_resumes_from_the_last_completed_step(smoke_refere
     assert same_weights(weights(run), weights(smoke_reference))
 
 
+def _wait_for_steps(run: Path, proc: subprocess.Popen, steps: int, timeout: float = 120) -> None:
+    """Until metrics.jsonl holds ``steps`` lines: a text file read in microseconds, so a signal sent next
+    lands a fraction of a step later even on a loaded machine (loading the checkpoint to read its step
+    can take longer than the rest of a smoke run there)."""
+    deadline = time.monotonic() + timeout
+    path = run / "metrics.jsonl"
+    while time.monotonic() < deadline:
+        assert proc.poll() is None, proc.communicate()
+        if path.exists() and path.read_text().count("\n") >= steps:
+            return
+        time.sleep(0.005)
+    proc.kill()
+    raise AssertionError(f"fewer than {steps} steps in time")
+
+
 @pytest.mark.slow
 def test_ctrl_c_writes_a_checkpoint_and_summary_and_resumes(smoke_reference, tmp_path):
     run = tmp_path / "run"
     proc = _train(*SMOKE, f"hydra.run.dir={run}")
-    _wait_for_checkpoint(run, proc, 2)
+    _wait_for_steps(run, proc, 2)
     proc.send_signal(signal.SIGINT)
     out, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
