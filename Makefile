@@ -26,7 +26,7 @@ $(VENV)/.installed: pyproject.toml
 	touch $@
 
 $(VENV)/.installed-cluster: $(VENV)/.installed
-	$(PY) -m pip install --quiet -e ".[dev,cluster,bench]"
+	$(PY) -m pip install --quiet -e ".[dev,cluster,bench,peers]"
 	touch $@
 
 install: $(VENV)/.installed

@@ -28,6 +28,7 @@ from typing import Mapping, Sequence
 import numpy as np
 import yaml
 
+from .peers import PEER_DESCRIPTIONS, is_peer
 from .resources import config_dir
 from .sweeps import find_runs
 
@@ -35,7 +36,7 @@ __all__ = [
     "METHODS", "DEFAULT_SEEDS", "DEFAULT_BUDGET", "QUICK_BUDGET", "G_LEVELS", "ERROR_LEVELS_MM",
     "MethodRun", "Comparison", "sweep_command", "load_comparison", "first_reached", "value_at", "method_table",
     "threshold_table", "at_budget_table", "at_budget_rows", "add_coverage", "write_report", "sweep_commands",
-    "learning_curve_figure", "LABEL_BUDGETS", "UP_FRONT", "main",
+    "learning_curve_figure", "LABEL_BUDGETS", "UP_FRONT", "main", "DEFAULT_PEERS", "peer_commands", "run_commands",
 ]
 
 # How a sweep starts selfteach-train: as a module of the running Python, so it needs no console
@@ -56,6 +57,10 @@ DESCRIPTIONS = {
     "rvm1_passive": "conventional backprop on the whole grid, fixed h = 61, to convergence",
     "rvm1_sgd": "self-teaching with the paper's own adaptation, eq. 8 momentum SGD (rvm1 before L-BFGS)",
 }
+DESCRIPTIONS.update(PEER_DESCRIPTIONS)
+# Opt-in (--peers, or a peer's name in --methods): scikit-activeml's strategies on the reachable grid
+# with scikit-learn's MLPRegressor (selfteach/peers.py; pip install -e '.[peers]'), in the same tables.
+DEFAULT_PEERS: tuple[str, ...] = ("skactiveml_random", "skactiveml_gsi")
 DEFAULT_SEEDS = 5
 # Label budgets at which the report compares the methods (the issue tracker's peers were measured there).
 LABEL_BUDGETS: tuple[int, ...] = (11, 51, 101, 151, 251)
@@ -108,6 +113,35 @@ def sweep_commands(sweep_dir: str | Path, methods: Sequence[str] = METHODS, seed
     if not commands:
         raise ValueError("a comparison needs at least one method")
     return commands
+
+
+def peer_commands(sweep_dir: str | Path, peers: Sequence[str], seeds: Sequence[int] = range(DEFAULT_SEEDS),
+                  overrides: Sequence[str] = (), quick: bool = False, python: str = sys.executable) -> list[list[str]]:
+    """One ``python -m selfteach.peers`` command per peer and seed, into ``<sweep_dir>/<peer>_seed<seed>``.
+
+    A peer takes the ``task.*`` overrides and ``stopping.max_labels`` (default 251) and ignores the rest;
+    ``quick`` adds :data:`QUICK_BUDGET` first.
+    """
+    unknown = [p for p in peers if not is_peer(p)]
+    if unknown:
+        raise ValueError(f"not peers: {unknown}")
+    extra = [*(QUICK_BUDGET if quick else ()), *overrides]
+    return [[python, "-m", "selfteach.peers", "--method", peer, "--seed", str(int(seed)),
+             "--out", str(Path(sweep_dir) / f"{peer}_seed{int(seed)}"), *extra]
+            for peer in peers for seed in seeds]
+
+
+def run_commands(commands: Sequence[Sequence[str]], jobs: int = 2) -> int:
+    """Run ``commands`` as subprocesses, ``jobs`` at a time; the first non-zero exit status, or 0."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    def one(cmd):
+        print(" ".join(shlex.quote(c) for c in cmd), flush=True)
+        return subprocess.run(list(cmd)).returncode
+
+    with ThreadPoolExecutor(max(1, int(jobs))) as pool:
+        codes = list(pool.map(one, commands))
+    return next((c for c in codes if c), 0)
 
 
 def sweep_command(sweep_dir: str | Path, methods: Sequence[str] = METHODS, seeds: Sequence[int] = range(DEFAULT_SEEDS),
@@ -548,6 +582,8 @@ Usage:
   selfteach-compare --quick              # smoke-sized, 2 seeds, about a minute
   selfteach-compare --from <sweep dir>   # only rebuild report.md / comparison.png
   selfteach-compare --seeds 3 --methods rvm1,rvm1_random stopping.max_labels=101
+  selfteach-compare --peers              # every method and the scikit-activeml peers (pip install -e '.[peers]')
+  selfteach-compare --methods rvm1_reach,skactiveml_random,skactiveml_gsi_std   # peers by name
 Extra key=value arguments go to every run (after the budget, so they win).
 """
 
@@ -559,6 +595,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("overrides", nargs="*", help="key=value overrides for every run")
     p.add_argument("--seeds", type=int, help=f"seeds 0..N-1 (default {DEFAULT_SEEDS}; --quick {QUICK_SEEDS})")
     p.add_argument("--methods", default=",".join(METHODS), help="experiment configs, comma-separated")
+    p.add_argument("--peers", nargs="?", const=",".join(DEFAULT_PEERS), default="",
+                   help="also run scikit-activeml peers (selfteach/peers.py), comma-separated; alone: "
+                        f"{','.join(DEFAULT_PEERS)}")
     p.add_argument("--quick", action="store_true", help="smoke-sized budgets, for trying the pipeline")
     p.add_argument("--jobs", type=int, default=2, help="runs at once (joblib launcher), default 2")
     p.add_argument("--sweep-dir", help="where the runs go (default multirun/compare/<time>)")
@@ -569,13 +608,23 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 0
     seeds = range(args.seeds or (QUICK_SEEDS if args.quick else DEFAULT_SEEDS))
     sweep_dir = Path(args.sweep_dir or f"multirun/compare{'_quick' if args.quick else ''}/{datetime.now():%Y-%m-%d_%H-%M-%S}")
-    commands = sweep_commands(sweep_dir.resolve(), args.methods.split(","), seeds, args.overrides, args.jobs,
-                              quick=args.quick)
+    names = [m for m in args.methods.split(",") if m]
+    peers = list(dict.fromkeys([m for m in names if is_peer(m)] + [m for m in args.peers.split(",") if m]))
+    methods = [m for m in names if not is_peer(m)]
+    if peers:
+        from .peers import require_peers
+
+        require_peers()  # before any run: a missing extra says how to install it
+    commands = sweep_commands(sweep_dir.resolve(), methods, seeds, args.overrides, args.jobs,
+                              quick=args.quick) if methods else []
     start = time.perf_counter()
     rc = 0
     for cmd in commands:  # the methods under the label budget, then each that labels everything up front
         print(" ".join(shlex.quote(c) for c in cmd), flush=True)
         rc = subprocess.run(cmd).returncode or rc
+    if peers:  # the peers, ``jobs`` at a time
+        rc = run_commands(peer_commands(sweep_dir.resolve(), peers, seeds, args.overrides, args.quick),
+                          args.jobs) or rc
     seconds = time.perf_counter() - start
     if rc != 0:
         print(f"compare: the sweep failed (exit {rc}); a report of the runs that finished follows", file=sys.stderr)

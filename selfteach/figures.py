@@ -317,6 +317,8 @@ def comparison_figure(runs: Mapping[str, Sequence[Sequence[Mapping]]], title: st
                     continue
                 xs = [_column(h, xkey) for h in histories]
                 ys = [_column(h, ykey) for h in histories]
+                if not all(np.isfinite(x).any() for x in xs):
+                    continue  # a budget this method does not count (a scikit-learn peer's T)
                 color = colors[method]
                 label = f"{method} (n={len(histories)})"
                 if all(np.nanmax(x) == np.nanmin(x) for x in xs):

@@ -231,3 +231,23 @@ def test_sweep_commands_run_the_up_front_methods_on_their_own_rules(tmp_path):
     assert all(f"hydra.sweep.dir={tmp_path}" in c for c in commands)  # one sweep dir, one report
     quick = compare.sweep_commands(tmp_path, ["rvm1", "rvm1_passive"], [0], quick=True, jobs=1)
     assert len(quick) == 1 and "stopping.max_labels=51" in quick[0]
+
+
+def test_a_missing_peer_extra_says_how_to_install_it(monkeypatch):
+    from selfteach import peers
+
+    monkeypatch.setitem(sys.modules, "skactiveml", None)  # as if scikit-activeml were not installed
+    with pytest.raises(ImportError, match=r"pip install -e '\.\[peers\]'"):
+        peers.require_peers()
+    with pytest.raises(ImportError, match="peers"):
+        compare.main(["--methods", "skactiveml_random", "--sweep-dir", "/nonexistent/never/made"])
+
+
+def test_without_peers_the_sweep_runs_only_our_methods(tmp_path):
+    """--peers is opt-in: the default methods hold no peer, and a peer's name never reaches Hydra."""
+    from selfteach.peers import is_peer
+
+    assert not any(is_peer(m) for m in compare.METHODS)
+    assert is_peer("skactiveml_gsi") and is_peer("skactiveml_random_std") and not is_peer("rvm1_igs")
+    cmds = compare.sweep_commands(tmp_path, compare.METHODS, [0])
+    assert not any("skactiveml" in c for cmd in cmds for c in cmd)

@@ -28,3 +28,95 @@ def test_our_igs_picks_what_scikit_activemls_gsi_picks(seed, labelled, pool, bat
     ours = greedy_sampling(cand, torch.from_numpy(reg.predict(X[labelled:])).unsqueeze(1),
                            torch.from_numpy(X[:labelled]), torch.from_numpy(y[:labelled]).unsqueeze(1), batch)
     assert (ours.numpy() + labelled).tolist() == theirs.tolist()
+
+
+# --------------------------------------------------------------- the peers in the compare harness
+TINY_TASK = ["task.input_code.units=4", "task.offgrid_targets=20"]
+
+
+def test_the_peer_task_is_the_shared_learners_task():
+    from selfteach.config import compose_settings
+    from selfteach.peers import peer_task_settings
+
+    assert peer_task_settings() == compose_settings(["+experiment=rvm1_real"]).task
+    assert peer_task_settings(TINY_TASK) == compose_settings(["+experiment=rvm1_real", *TINY_TASK]).task
+
+
+@pytest.fixture(scope="module")
+def peer_sweep(tmp_path_factory):
+    """Two tiny peer runs (random and GSi, 31 labels on the 5 x 5 x 5 grid), laid out as a sweep directory."""
+    from selfteach.peers import peer_settings, peer_task_settings, run_peer
+
+    sweep = tmp_path_factory.mktemp("peers")
+    task = peer_task_settings(TINY_TASK)
+    summaries = {m: run_peer(peer_settings(m, 0, max_labels=31), task, sweep / f"{m}_seed0")
+                 for m in ("skactiveml_random", "skactiveml_gsi_std")}
+    return sweep, summaries
+
+
+def test_a_peer_writes_rows_the_label_budget_table_reads(peer_sweep):
+    from selfteach import compare
+
+    sweep, summaries = peer_sweep
+    comparison = compare.load_comparison(sweep)
+    assert list(comparison.runs) == ["skactiveml_gsi_std", "skactiveml_random"]
+    for method, runs in comparison.runs.items():
+        history = runs[0].history
+        assert [r["search/labelled"] for r in history] == [1, 11, 21, 31]  # one example, then batches of 10
+        assert all(r["search/queries"] == r["train/size"] == r["search/labelled"] for r in history)
+        assert summaries[method]["labelled"] == 31 and summaries[method]["stop_reason"] == "max_labels"
+    table = compare.at_budget_table(comparison, budgets=(11, 31)).splitlines()
+    assert len(table) == 4
+    for line in table[2:]:
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        assert cells[1] != "–" and cells[2] != "–"  # both budgets have a value
+        assert float(cells[2]) == pytest.approx(summaries[cells[0].strip("`")]["offgrid_position_error_mm"], abs=0.05)
+
+
+def test_a_peer_learns_below_an_untrained_bound(peer_sweep):
+    """After 31 labels the off-grid error is well below that of the regressor fitted to the one seed example."""
+    from selfteach import compare
+
+    sweep, _ = peer_sweep
+    for method, runs in compare.load_comparison(sweep).runs.items():
+        history = runs[0].history
+        untrained = history[0]["offgrid/position_error_mm"]  # one example: about the mean pose
+        assert untrained > 100.0
+        assert history[-1]["offgrid/position_error_mm"] < 0.5 * untrained, method
+
+
+def test_the_peers_are_scored_like_our_methods(peer_sweep):
+    """The same off-grid targets and forward kinematics as selfteach.metrics.evaluate on our runs: a
+    regressor that predicts the teacher's own angles scores 0 mm."""
+    import dataclasses
+
+    from selfteach.peers import _Regressor, _scaled_positions, _scores, peer_task_settings
+    from selfteach.task import IKTask
+
+    task = IKTask.from_settings(peer_task_settings(TINY_TASK), dtype=torch.float64)
+    grid, off = task.space.examples, task.offgrid
+    table = {tuple(np.round(x, 9)): y for x, y in zip(_scaled_positions(task, off.positions),
+                                                        off.targets.numpy())}
+
+    class Oracle:
+        def predict(self, X):
+            return np.stack([table.get(tuple(np.round(x, 9)), np.zeros(4)) for x in X])
+
+    scores = _scores(Oracle(), task, grid, _scaled_positions(task, grid.positions), off,
+                     _scaled_positions(task, off.positions))
+    assert scores["offgrid/position_error_mm"] < 1.5  # the teacher's own tolerance is 1 mm
+    assert dataclasses.asdict(peer_task_settings(TINY_TASK))["offgrid_targets"] == 20 == len(off)
+    assert isinstance(_Regressor(Oracle())(torch.zeros(2, 3, dtype=torch.float64)), torch.Tensor)
+
+
+def test_compare_sends_peers_to_the_peer_runner(tmp_path):
+    from selfteach import compare
+
+    cmds = compare.peer_commands(tmp_path, ["skactiveml_random", "skactiveml_gsi_std"], [0, 1],
+                                 ["stopping.max_labels=31", "task.offgrid_targets=20"])
+    assert len(cmds) == 4
+    assert cmds[0][1:7] == ["-m", "selfteach.peers", "--method", "skactiveml_random", "--seed", "0"]
+    assert cmds[-1][cmds[-1].index("--out") + 1] == str(tmp_path / "skactiveml_gsi_std_seed1")
+    assert cmds[0][-2:] == ["stopping.max_labels=31", "task.offgrid_targets=20"]
+    with pytest.raises(ValueError, match="not peers"):
+        compare.peer_commands(tmp_path, ["rvm1_random"], [0])
