@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import torch
@@ -18,7 +19,7 @@ __all__ = ["Creation", "CreationCounts", "SCHEDULES", "REPRODUCTIVITIES", "most_
 
 SCHEDULES = ("when_needed", "every_step")
 REPRODUCTIVITIES = ("general", "class_balanced")
-REACHABILITY_METHODS = ("knn", "logistic")
+REACHABILITY_METHODS = ("knn", "logistic", "shadow")
 
 
 @dataclass
@@ -83,41 +84,80 @@ def most_critical_novel(candidates: Tensor, known: Tensor, estimate: Tensor, k: 
 
 
 class Reachability:
-    """A nearest-neighbour rule on the positions the teacher did and did not reach (issue 11, item 2).
+    """A rule on the positions the teacher did and did not reach (issue 11, item 2).
 
-    A child is judged probably unreachable when, among its ``k`` nearest labelled positions within
-    ``radius`` (in the workspace box scaled to the unit cube), more than ``threshold`` of them were
-    rejected by the teacher. A child with no labelled neighbour that close is asked: nothing is known.
-    The rule holds no state: it is rebuilt from D, C and the rejected queries every round.
+    ``knn``: a child is judged probably unreachable when, among its ``k`` nearest labelled positions
+    within ``radius`` (in the workspace box scaled to the unit cube), more than ``threshold`` of them
+    were rejected by the teacher. A child with no labelled neighbour that close is asked: nothing is
+    known. ``logistic``: a logistic regression on the position's quadratic features. ``shadow``: the
+    knn rule, and besides it a child in the shadow of a rejected position is skipped: seen from the
+    centroid of the reachable positions, it lies within ``shadow_angle`` degrees of the ray through a
+    rejected position and no nearer to the centroid than it (a work space that is star-shaped about
+    its reachable centroid, a box cut by a shell, has nothing reachable behind an unreachable target
+    on that ray). Every rule uses only what the teacher said: labelled and rejected queries. The rule
+    holds no state: it is rebuilt from D, C and the rejected queries every round.
     """
 
     def __init__(self, k: int = 3, radius: float = 1.0, threshold: float = 0.3, method: str = "knn",
-                 l2: float = 1e-3) -> None:
-        for key, value in (("method", method), ("l2", l2), ("k", k), ("radius", radius), ("threshold", threshold)):
+                 l2: float = 1e-3, shadow_angle: float = 20.0, batch: int = 0) -> None:
+        for key, value in (("method", method), ("l2", l2), ("k", k), ("radius", radius), ("threshold", threshold),
+                           ("shadow_angle", shadow_angle), ("batch", batch)):
             require(f"creation.reachability.{key}", value)  # selfteach.ranges, as validation checks them
         self.method, self.l2 = method, float(l2)
         self.k, self.radius, self.threshold = int(k), float(radius), float(threshold)
+        self.shadow_angle = float(shadow_angle)
+        self.batch = int(batch)  # > 0: a round asks in sub-batches of this many, the rule refitted between them
+
+    def risk(self, positions: Tensor, reachable: Tensor, unreachable: Tensor, low: Tensor, high: Tensor) -> Tensor:
+        """(N,) float64 in [0, 1]: how unreachable each position looks (it is skipped above ``threshold``).
+
+        knn: the share of rejected positions among the near neighbours (0 with none near); logistic:
+        P(unreachable); shadow: 1 in a rejected position's shadow, else the knn share.
+        """
+        n = positions.shape[0]
+        if n == 0 or unreachable.shape[0] == 0:
+            return torch.zeros(n, dtype=torch.float64)
+        if self.method == "logistic":
+            if reachable.shape[0] == 0:
+                return torch.zeros(n, dtype=torch.float64)
+            return self.unreachable_probability(positions, reachable, unreachable, low, high)
+        ref = torch.cat([_unit(reachable, low, high), _unit(unreachable, low, high)])
+        bad = torch.cat([torch.zeros(reachable.shape[0]), torch.ones(unreachable.shape[0])]).to(torch.float64)
+        cand = _unit(positions, low, high)
+        dist = torch.cdist(cand, ref)
+        k = min(self.k, ref.shape[0])
+        near, idx = dist.topk(k, dim=1, largest=False)
+        inside = (near <= self.radius).to(torch.float64)
+        share = (bad[idx] * inside).sum(dim=1) / inside.sum(dim=1).clamp_min(1.0)
+        if self.method == "shadow" and reachable.shape[0]:
+            share = torch.where(self.in_shadow(cand, _unit(reachable, low, high), _unit(unreachable, low, high)),
+                                torch.ones_like(share), share)
+        return share
+
+    def in_shadow(self, cand: Tensor, reachable: Tensor, unreachable: Tensor) -> Tensor:
+        """(N,) bool: candidates (unit-cube positions) behind a rejected one as seen from the reachable centroid."""
+        centre = reachable.mean(dim=0)
+        c, u = cand - centre, unreachable - centre
+        cn, un = c.norm(dim=1, keepdim=True), u.norm(dim=1, keepdim=True)
+        cos = (c / cn.clamp_min(1e-12)) @ (u / un.clamp_min(1e-12)).t()  # (N, U)
+        behind = cn >= un.t() - 1e-9
+        return ((cos >= math.cos(math.radians(self.shadow_angle))) & behind & (un.t() > 1e-9)).any(dim=1)
 
     def probably_unreachable(self, positions: Tensor, reachable: Tensor, unreachable: Tensor, low: Tensor,
                              high: Tensor) -> Tensor:
         """(N,) bool: which ``positions`` to skip, from labelled ``reachable`` and ``unreachable`` positions."""
-        n = positions.shape[0]
-        if n == 0 or unreachable.shape[0] == 0:
-            return torch.zeros(n, dtype=torch.bool)
-        if self.method == "logistic":
-            if reachable.shape[0] == 0:
-                return torch.zeros(n, dtype=torch.bool)
-            return self.unreachable_probability(positions, reachable, unreachable, low, high) > self.threshold
-        ref = torch.cat([_unit(reachable, low, high), _unit(unreachable, low, high)])
-        bad = torch.cat([torch.zeros(reachable.shape[0]), torch.ones(unreachable.shape[0])]).to(torch.float64)
-        dist = torch.cdist(_unit(positions, low, high), ref)
-        k = min(self.k, ref.shape[0])
-        near, idx = dist.topk(k, dim=1, largest=False)
-        inside = (near <= self.radius).to(torch.float64)
-        count = inside.sum(dim=1)
-        share = (bad[idx] * inside).sum(dim=1) / count.clamp_min(1.0)
-        return (count > 0) & (share > self.threshold)
+        return self.risk(positions, reachable, unreachable, low, high) > self.threshold
 
+    def keep_at_least(self, risk: Tensor, count: int) -> Tensor:
+        """(N,) bool skip mask of ``risk > threshold``, but never fewer than ``count`` kept: the rule cannot
+        starve creation; when it would, the least risky of the flagged children are asked after all."""
+        skip = risk > self.threshold
+        need = min(int(count), risk.shape[0]) - int((~skip).sum())
+        if need > 0:
+            flagged = skip.nonzero().flatten()
+            order = torch.sort(risk[flagged], stable=True).indices[:need]
+            skip[flagged[order]] = False
+        return skip
 
     @staticmethod
     def _features(unit: Tensor) -> Tensor:
@@ -239,33 +279,66 @@ class Creation:
         counts.duplicates = int((~fresh).sum())
         positions, inputs = positions[fresh], inputs[fresh]
         low, high = self.task.low, self.task.high  # the task's box (a fixed axis included)
-        if self.reachability is not None and unreachable is not None and unreachable.shape[0] and positions.shape[0]:
-            to_positions = lambda x: self.task.genomes_to_positions(x)[0] if x.shape[0] else positions[:0]  # noqa: E731
-            reach = to_positions(reachable if reachable is not None else known[:0])
-            skip = self.reachability.probably_unreachable(positions, reach, to_positions(unreachable),
-                                                          low, high)
-            counts.skipped = int(skip.sum())
-            positions, inputs = positions[~skip], inputs[~skip]
-        estimates = None
-        if estimate is not None and positions.shape[0]:
-            estimates = estimate(inputs)
-        if positions.shape[0] > self.offspring and (estimates is not None or self.brood > self.offspring):
-            known_positions = self.task.genomes_to_positions(known)[0] if known.shape[0] else positions[:0]
-            if estimates is None:
-                keep = most_novel(positions, known_positions, self.offspring, low, high)
-            elif self.novelty:
-                keep = most_critical_novel(positions, known_positions, estimates, self.offspring, low,
-                                           high, self.power)
+        to_positions = lambda x: self.task.genomes_to_positions(x)[0] if x.shape[0] else positions[:0]  # noqa: E731
+        rule = self.reachability
+        rule_on = rule is not None and unreachable is not None
+        reach = to_positions(reachable if reachable is not None else known[:0]) if rule_on else positions[:0]
+        rejected_positions = to_positions(unreachable) if rule_on else positions[:0]
+        known_positions = to_positions(known)
+        estimates = estimate(inputs) if estimate is not None and positions.shape[0] else None
+        # One pass asks the whole round at once; with rule.batch, sub-batches of that many, each chosen
+        # after the teacher's answers to the last (new rejections shape the rule and the novelty).
+        batch = rule.batch if rule_on and rule.batch else 0
+        parts, rejected_parts, skipped = [], [], 0
+        asked = 0
+        while positions.shape[0]:
+            take = self.offspring - asked
+            if batch:
+                take = min(batch, take)
+            if take <= 0:
+                break
+            skip = torch.zeros(positions.shape[0], dtype=torch.bool)
+            if rule_on and rejected_positions.shape[0]:
+                risk = rule.risk(positions, reach, rejected_positions, low, high)
+                skip = rule.keep_at_least(risk, take if (batch or self.brood > self.offspring or estimates is not None)
+                                          else 1)
+            skipped = int(skip.sum())
+            cand_pos, cand_inp = positions[~skip], inputs[~skip]
+            cand_est = estimates[~skip] if estimates is not None else None
+            if cand_pos.shape[0] > take and (cand_est is not None or self.brood > self.offspring or batch):
+                if cand_est is None:
+                    keep = most_novel(cand_pos, known_positions, take, low, high)
+                elif self.novelty:
+                    keep = most_critical_novel(cand_pos, known_positions, cand_est, take, low, high, self.power)
+                else:
+                    keep = torch.sort(cand_est, descending=True, stable=True).indices[:take]
             else:
-                keep = torch.sort(estimates, descending=True, stable=True).indices[:self.offspring]
-            positions, inputs = positions[keep], inputs[keep]
-            estimates = estimates[keep] if estimates is not None else None
-        counts.queries = positions.shape[0]
-        if counts.queries == 0:
-            return train.empty(), inputs, counts
-        examples, reachable_mask = self.task.label(positions)
-        counts.unreachable = int((~reachable_mask).sum())
-        counts.labelled = len(examples)
-        if estimates is not None:
-            self.last_estimates = estimates[reachable_mask]
-        return examples, inputs[~reachable_mask], counts
+                keep = torch.arange(cand_pos.shape[0])
+            if keep.numel() == 0:
+                break
+            ask_pos, ask_inp = cand_pos[keep], cand_inp[keep]
+            ask_est = cand_est[keep] if cand_est is not None else None
+            examples, reachable_mask = self.task.label(ask_pos)
+            counts.queries += ask_pos.shape[0]
+            counts.unreachable += int((~reachable_mask).sum())
+            counts.labelled += len(examples)
+            parts.append(examples)
+            rejected_parts.append(ask_inp[~reachable_mask])
+            if ask_est is not None:
+                self.last_estimates = ask_est[reachable_mask] if self.last_estimates is None else \
+                    torch.cat([self.last_estimates, ask_est[reachable_mask]])
+            asked += ask_pos.shape[0]
+            if not batch:
+                break
+            # The answers join what the next sub-batch knows; the asked leave the brood.
+            reach = torch.cat([reach, ask_pos[reachable_mask].to(reach.dtype)])
+            rejected_positions = torch.cat([rejected_positions, ask_pos[~reachable_mask].to(reach.dtype)])
+            known_positions = torch.cat([known_positions, ask_pos.to(known_positions.dtype)])
+            left = torch.ones(positions.shape[0], dtype=torch.bool)
+            left[(~skip).nonzero().flatten()[keep]] = False
+            positions, inputs = positions[left], inputs[left]
+            estimates = estimates[left] if estimates is not None else None
+        counts.skipped = skipped
+        if not parts:
+            return train.empty(), inputs[:0], counts
+        return Examples.cat(parts), torch.cat(rejected_parts), counts

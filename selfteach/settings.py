@@ -152,11 +152,18 @@ class ReachabilitySettings:
     """Reachability-aware creation (issue 11): skip children that are probably unreachable before asking."""
 
     enabled: bool = False
-    method: str = "knn"  # knn: nearest labelled neighbours | logistic: regression on quadratic features of the position
+    # knn: nearest labelled neighbours | logistic: regression on quadratic features of the position |
+    # shadow: knn, and skip what lies behind a rejected position seen from the reachable centroid
+    method: str = "knn"
     l2: float = 1.0e-3  # logistic: L2 penalty on the weights
     k: int = 3  # nearest labelled neighbours (reachable: D and C; unreachable: the rejected queries)
     radius: float = 1.0  # only neighbours this close count (workspace box scaled to the unit cube)
     threshold: float = 0.3  # skip a child whose neighbours (knn) or probability (logistic) say more unreachable
+    shadow_angle: float = 20.0  # shadow: degrees around the ray from the reachable centroid through a rejected position
+    # > 0: a round asks its `offspring` children in sub-batches of this many, each chosen after the
+    # teacher's answers to the last; 0: all at once. The rule never leaves fewer children than a
+    # (sub-)batch asks for: when it would, the least risky flagged ones are asked after all.
+    batch: int = 0
 
 
 @dataclass

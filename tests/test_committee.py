@@ -119,7 +119,7 @@ def _grid(lo, hi, n=4):
                                                            torch.tensor(lo, dtype=torch.float64))
 
 
-@pytest.mark.parametrize("method", ["knn", "logistic"])
+@pytest.mark.parametrize("method", ["knn", "logistic", "shadow"])
 def test_the_reachability_filter_skips_children_in_a_region_that_was_all_unreachable(method):
     reachable = _grid([0.0, 0.0, 0.0], [0.45, 1.0, 1.0])  # x < 0.5 reachable, x > 0.5 not
     unreachable = _grid([0.55, 0.0, 0.0], [1.0, 1.0, 1.0])
@@ -128,7 +128,7 @@ def test_the_reachability_filter_skips_children_in_a_region_that_was_all_unreach
     assert skip.all()
 
 
-@pytest.mark.parametrize("method", ["knn", "logistic"])
+@pytest.mark.parametrize("method", ["knn", "logistic", "shadow"])
 def test_the_reachability_filter_never_drops_a_child_among_reachable_examples(method):
     reachable = _grid([0.0, 0.0, 0.0], [0.45, 1.0, 1.0])
     unreachable = _grid([0.55, 0.0, 0.0], [1.0, 1.0, 1.0])
@@ -136,7 +136,65 @@ def test_the_reachability_filter_never_drops_a_child_among_reachable_examples(me
     skip = Reachability(method=method).probably_unreachable(children, reachable, unreachable, LOW, HIGH)
     assert not skip.any()
     # With nothing rejected yet nothing is skipped.
-    assert not Reachability().probably_unreachable(children, reachable, unreachable[:0], LOW, HIGH).any()
+    assert not Reachability(method=method).probably_unreachable(children, reachable, unreachable[:0], LOW,
+                                                                HIGH).any()
+
+
+def test_the_shadow_rule_skips_what_lies_behind_a_rejected_target_and_nothing_in_front():
+    reachable = torch.tensor([[0.4, 0.5, 0.5], [0.6, 0.5, 0.5], [0.5, 0.4, 0.5], [0.5, 0.6, 0.5]],
+                             dtype=torch.float64)  # centroid (0.5, 0.5, 0.5)
+    rejected = torch.tensor([[0.8, 0.5, 0.5]], dtype=torch.float64)
+    children = torch.tensor([[0.95, 0.5, 0.5],  # straight behind it: skipped
+                             [0.95, 0.55, 0.5],  # 6° off the ray, farther out: skipped (shadow_angle 20°)
+                             [0.7, 0.5, 0.5],  # in front of it: asked
+                             [0.95, 0.95, 0.5],  # 45° off the ray: asked
+                             [0.1, 0.5, 0.5]], dtype=torch.float64)  # the other side: asked
+    rule = Reachability(method="shadow", radius=0.05)  # no neighbour near enough for the knn part
+    assert rule.probably_unreachable(children, reachable, rejected, LOW, HIGH).tolist() == \
+        [True, True, False, False, False]
+    assert not Reachability(method="knn", radius=0.05).probably_unreachable(children, reachable, rejected,
+                                                                            LOW, HIGH).any()
+
+
+def test_the_rule_never_starves_creation_when_it_flags_every_child():
+    rule = Reachability(threshold=0.3)
+    risk = torch.tensor([0.9, 0.5, 1.0, 0.4, 0.8], dtype=torch.float64)  # every one above the threshold
+    skip = rule.keep_at_least(risk, 2)
+    assert skip.tolist() == [True, False, True, False, True]  # the two least risky are asked after all
+    assert rule.keep_at_least(torch.tensor([0.1, 0.9]), 1).tolist() == [False, True]  # enough kept: as flagged
+    assert not rule.keep_at_least(risk, 10).any()  # asked for more than there are: all of them
+
+
+class _FlagsEverything(Reachability):
+    def risk(self, positions, reachable, unreachable, low, high):
+        return torch.ones(positions.shape[0], dtype=torch.float64)
+
+
+@pytest.mark.parametrize("batch", [0, 5])
+def test_a_round_asks_its_offspring_even_when_the_rule_flags_every_child(batch):
+    s = compose_settings(["+experiment=rvm1_reach", "task.offgrid_targets=10"])
+    learner = build_learner(s)
+    creation = learner.creation
+    creation.reachability = _FlagsEverything(batch=batch)
+    calls = []
+    label = learner.task.label
+    learner.task.label = lambda positions: calls.append(len(positions)) or label(positions)
+    rejected = learner.task.encode_positions(torch.tensor([[0.36, 0.24, 0.36]], dtype=learner.task.dtype))
+    known = torch.cat([learner.train.inputs, rejected])
+    _, _, counts = creation.round(learner.train, torch.ones(1), known, learner.generator,
+                                  reachable=learner.train.inputs, unreachable=rejected)
+    assert counts.queries == creation.offspring == 20
+    assert calls == ([20] if batch == 0 else [5, 5, 5, 5])  # sub-batches: the teacher asked four times
+    assert counts.skipped > 0
+
+
+def test_rvm1_reach_with_five_offspring_is_not_starved():
+    """A probe: creation.offspring=5 left seed 1 `exhausted` after 2 steps under the knn rule alone."""
+    s = compose_settings(["+experiment=rvm1_reach", "seed=1", "creation.offspring=5", "stopping.max_steps=8",
+                          "task.offgrid_targets=10", "adaptation.max_epochs=100"])
+    learner = build_learner(s)
+    learner.run()
+    assert learner.stop_reason == "max_steps", learner.stop_reason
 
 
 # --------------------------------------------------------------------------------- the loop
