@@ -164,6 +164,9 @@ class ReachabilitySettings:
     # teacher's answers to the last; 0: all at once. The rule never leaves fewer children than a
     # (sub-)batch asks for: when it would, the least risky flagged ones are asked after all.
     batch: int = 0
+    # > 0 (knn, shadow): once something was rejected, a child farther than this from every reachable
+    # position (unit cube) is flagged as probably unreachable too; 0: off
+    trust: float = 0.0
 
 
 @dataclass
