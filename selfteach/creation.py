@@ -95,20 +95,23 @@ class Reachability:
     rejected position and no nearer to the centroid than it (a work space that is star-shaped about
     its reachable centroid, a box cut by a shell, has nothing reachable behind an unreachable target
     on that ray). With ``trust`` > 0 (knn, shadow), once something was rejected, a child farther than
-    ``trust`` from every reachable position is flagged too. Every rule uses only what the teacher said: labelled and rejected queries. The rule
+    ``trust`` from every reachable position is flagged too, and with ``margin`` > 0 one whose nearest
+    rejected position is nearer than ``margin`` times its nearest reachable one. Every rule uses only what the teacher said: labelled and rejected queries. The rule
     holds no state: it is rebuilt from D, C and the rejected queries every round.
     """
 
     def __init__(self, k: int = 3, radius: float = 1.0, threshold: float = 0.3, method: str = "knn",
-                 l2: float = 1e-3, shadow_angle: float = 20.0, batch: int = 0, trust: float = 0.0) -> None:
+                 l2: float = 1e-3, shadow_angle: float = 20.0, batch: int = 0, trust: float = 0.0,
+                 margin: float = 0.0) -> None:
         for key, value in (("method", method), ("l2", l2), ("k", k), ("radius", radius), ("threshold", threshold),
-                           ("shadow_angle", shadow_angle), ("batch", batch), ("trust", trust)):
+                           ("shadow_angle", shadow_angle), ("batch", batch), ("trust", trust), ("margin", margin)):
             require(f"creation.reachability.{key}", value)  # selfteach.ranges, as validation checks them
         self.method, self.l2 = method, float(l2)
         self.k, self.radius, self.threshold = int(k), float(radius), float(threshold)
         self.shadow_angle = float(shadow_angle)
         self.batch = int(batch)  # > 0: a round asks in sub-batches of this many, the rule refitted between them
         self.trust = float(trust)  # > 0 (knn, shadow): flag children farther than this from every reachable position
+        self.margin = float(margin)  # > 0 (knn, shadow): flag children nearer a rejected position than margin x a reachable
 
     def risk(self, positions: Tensor, reachable: Tensor, unreachable: Tensor, low: Tensor, high: Tensor) -> Tensor:
         """(N,) float64 in [0, 1]: how unreachable each position looks (it is skipped above ``threshold``).
@@ -134,6 +137,14 @@ class Reachability:
         if self.method == "shadow" and reachable.shape[0]:
             share = torch.where(self.in_shadow(cand, _unit(reachable, low, high), _unit(unreachable, low, high)),
                                 torch.ones_like(share), share)
+        if self.margin and reachable.shape[0]:
+            # Asked only when clearly on the reachable side: its nearest rejected position at least
+            # `margin` times as far as its nearest reachable one; the closer the rejected, the riskier.
+            d_reach = dist[:, :reachable.shape[0]].min(dim=1).values
+            d_rej = dist[:, reachable.shape[0]:].min(dim=1).values
+            ratio = self.margin * d_reach / d_rej.clamp_min(1e-12)
+            share = torch.where(ratio > 1.0, torch.maximum(share, (self.threshold + 1e-6 + 0.1 * (ratio - 1.0))
+                                                          .clamp(max=1.0)), share)
         if self.trust and reachable.shape[0]:
             # Far from every reachable position (once the teacher has rejected something) is unknown
             # ground: flagged, the farther the riskier (keep_at_least asks the nearest first).

@@ -152,6 +152,7 @@ RULES: dict[str, Rule] = {
     "creation.reachability.shadow_angle": _real(0, 90, low_open=True, high_open=True),
     "creation.reachability.batch": _int(0),
     "creation.reachability.trust": _real(0),
+    "creation.reachability.margin": _real(0),
     # the run
     "method": _choice("incremental", "passive"),
     "seed_examples": _int(1),

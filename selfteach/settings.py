@@ -167,6 +167,9 @@ class ReachabilitySettings:
     # > 0 (knn, shadow): once something was rejected, a child farther than this from every reachable
     # position (unit cube) is flagged as probably unreachable too; 0: off
     trust: float = 0.0
+    # > 0 (knn, shadow): once something was rejected, a child whose nearest rejected position is nearer
+    # than margin x its nearest reachable one is flagged too; 0: off
+    margin: float = 0.0
 
 
 @dataclass
