@@ -128,16 +128,41 @@ def test_the_reachability_filter_skips_children_in_a_region_that_was_all_unreach
     assert skip.all()
 
 
-@pytest.mark.parametrize("method", ["knn", "logistic", "shadow"])
-def test_the_reachability_filter_never_drops_a_child_among_reachable_examples(method):
-    reachable = _grid([0.0, 0.0, 0.0], [0.45, 1.0, 1.0])
-    unreachable = _grid([0.55, 0.0, 0.0], [1.0, 1.0, 1.0])
+RULES = {"knn": {}, "logistic": {"method": "logistic"}, "shadow": {"method": "shadow"},
+         "knn_margin": {"margin": 2.0}, "knn_trust": {"trust": 0.3}, "shadow_margin_trust": {"method": "shadow",
+                                                                                            "margin": 2.0,
+                                                                                            "trust": 0.3}}
+
+
+@pytest.mark.parametrize("rule", RULES)
+def test_the_reachability_filter_never_drops_a_child_among_reachable_examples(rule):
+    reachable = _grid([0.0, 0.0, 0.0], [0.45, 1.0, 1.0], n=6)
+    unreachable = _grid([0.55, 0.0, 0.0], [1.0, 1.0, 1.0], n=6)
     children = torch.tensor([[0.2, 0.5, 0.5], [0.1, 0.1, 0.9], [0.3, 0.9, 0.2]], dtype=torch.float64)
-    skip = Reachability(method=method).probably_unreachable(children, reachable, unreachable, LOW, HIGH)
+    # Their neighbourhoods hold only reachable examples: the 3 nearest labelled ones, and every labelled
+    # one within twice the distance of the nearest (what margin 2 looks at).
+    d_reach, d_rej = torch.cdist(children, reachable), torch.cdist(children, unreachable)
+    assert (d_reach.topk(3, dim=1, largest=False).values.max(dim=1).values < d_rej.min(dim=1).values).all()
+    assert (2.0 * d_reach.min(dim=1).values < d_rej.min(dim=1).values).all()
+    skip = Reachability(**RULES[rule]).probably_unreachable(children, reachable, unreachable, LOW, HIGH)
     assert not skip.any()
     # With nothing rejected yet nothing is skipped.
-    assert not Reachability(method=method).probably_unreachable(children, reachable, unreachable[:0], LOW,
+    assert not Reachability(**RULES[rule]).probably_unreachable(children, reachable, unreachable[:0], LOW,
                                                                 HIGH).any()
+
+
+def test_the_margin_and_trust_rules_flag_what_the_knn_rule_asks():
+    reachable = torch.tensor([[0.1, 0.5, 0.5]], dtype=torch.float64)
+    rejected = torch.tensor([[0.6, 0.5, 0.5]], dtype=torch.float64)
+    children = torch.tensor([[0.3, 0.5, 0.5],  # 0.2 from the reachable, 0.3 from the rejected
+                             [0.15, 0.5, 0.5],  # 0.05 and 0.45: clearly on the reachable side
+                             [0.1, 0.5, 0.95]], dtype=torch.float64)  # 0.45 and 0.67: far from both
+    near = dict(k=1, radius=0.01)  # no neighbour near enough for the knn part
+    assert not Reachability(**near).probably_unreachable(children, reachable, rejected, LOW, HIGH).any()
+    assert Reachability(margin=2.0, **near).probably_unreachable(children, reachable, rejected, LOW,
+                                                                 HIGH).tolist() == [True, False, True]
+    assert Reachability(trust=0.3, **near).probably_unreachable(children, reachable, rejected, LOW,
+                                                                HIGH).tolist() == [False, False, True]
 
 
 def test_the_shadow_rule_skips_what_lies_behind_a_rejected_target_and_nothing_in_front():
