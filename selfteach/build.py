@@ -66,7 +66,7 @@ def build_learner(settings: ExperimentSettings, task: IKTask | None = None,
     cm, r = c.committee, c.reachability
     committee = Committee(cm.size, cm.hidden, cm.bootstrap, cm.weight_decay, cm.max_iter, cm.init_scale, cm.score) \
         if cm.size else None
-    reachability = Reachability(r.k, r.radius, r.threshold, r.method, r.l2, r.shadow_angle, r.batch, r.trust, r.margin) if r.enabled else None
+    reachability = Reachability(r.k, r.radius, r.threshold, r.method, r.l2, r.shadow_angle, r.batch, r.trust, r.margin, r.weight) if r.enabled else None
     creation = Creation(task, c.mu, c.offspring, c.reproductivity, c.max_rounds, brood=c.brood,
                         reachability=reachability, power=cm.power, novelty=cm.novelty, committee=committee,
                         immigrants=c.immigrants)

@@ -102,15 +102,17 @@ class Reachability:
 
     def __init__(self, k: int = 3, radius: float = 1.0, threshold: float = 0.3, method: str = "knn",
                  l2: float = 1e-3, shadow_angle: float = 20.0, batch: int = 0, trust: float = 0.0,
-                 margin: float = 0.0) -> None:
+                 margin: float = 0.0, weight: float = 0.0) -> None:
         for key, value in (("method", method), ("l2", l2), ("k", k), ("radius", radius), ("threshold", threshold),
-                           ("shadow_angle", shadow_angle), ("batch", batch), ("trust", trust), ("margin", margin)):
+                           ("shadow_angle", shadow_angle), ("batch", batch), ("trust", trust), ("margin", margin),
+                           ("weight", weight)):
             require(f"creation.reachability.{key}", value)  # selfteach.ranges, as validation checks them
         self.method, self.l2 = method, float(l2)
         self.k, self.radius, self.threshold = int(k), float(radius), float(threshold)
         self.shadow_angle = float(shadow_angle)
         self.batch = int(batch)  # > 0: a round asks in sub-batches of this many, the rule refitted between them
         self.trust = float(trust)  # > 0 (knn, shadow): flag children farther than this from every reachable position
+        self.weight = float(weight)  # > 0: novelty times P(reachable)^weight of the logistic rule
         self.margin = float(margin)  # > 0 (knn, shadow): flag children nearer a rejected position than margin x a reachable
 
     def risk(self, positions: Tensor, reachable: Tensor, unreachable: Tensor, low: Tensor, high: Tensor) -> Tensor:
@@ -323,11 +325,19 @@ class Creation:
             skipped = int(skip.sum())
             cand_pos, cand_inp = positions[~skip], inputs[~skip]
             cand_est = estimates[~skip] if estimates is not None else None
+            if rule_on and rule.weight and rejected_positions.shape[0] and reach.shape[0] and cand_pos.shape[0]:
+                # Novelty weighted by P(reachable)^weight of the logistic rule: far, but not where the
+                # teacher's rejections say the work space ends.
+                reach_weight = 1.0 - rule.unreachable_probability(cand_pos, reach, rejected_positions, low, high)
+                cand_est = reach_weight if cand_est is None else cand_est * reach_weight
+                power = rule.weight if estimates is None else self.power
+            else:
+                power = self.power
             if cand_pos.shape[0] > take and (cand_est is not None or self.brood > self.offspring or batch):
                 if cand_est is None:
                     keep = most_novel(cand_pos, known_positions, take, low, high)
-                elif self.novelty:
-                    keep = most_critical_novel(cand_pos, known_positions, cand_est, take, low, high, self.power)
+                elif self.novelty or estimates is None:
+                    keep = most_critical_novel(cand_pos, known_positions, cand_est, take, low, high, power)
                 else:
                     keep = torch.sort(cand_est, descending=True, stable=True).indices[:take]
             else:
@@ -335,7 +345,7 @@ class Creation:
             if keep.numel() == 0:
                 break
             ask_pos, ask_inp = cand_pos[keep], cand_inp[keep]
-            ask_est = cand_est[keep] if cand_est is not None else None
+            ask_est = cand_est[keep] if cand_est is not None and estimates is not None else None
             examples, reachable_mask = self.task.label(ask_pos)
             counts.queries += ask_pos.shape[0]
             counts.unreachable += int((~reachable_mask).sum())

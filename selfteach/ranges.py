@@ -153,6 +153,7 @@ RULES: dict[str, Rule] = {
     "creation.reachability.batch": _int(0),
     "creation.reachability.trust": _real(0),
     "creation.reachability.margin": _real(0),
+    "creation.reachability.weight": _real(0),
     # the run
     "method": _choice("incremental", "passive"),
     "seed_examples": _int(1),

@@ -170,6 +170,9 @@ class ReachabilitySettings:
     # > 0 (knn, shadow): once something was rejected, a child whose nearest rejected position is nearer
     # than margin x its nearest reachable one is flagged too; 0: off
     margin: float = 0.0
+    # > 0: the children asked are picked farthest-first on distance x P(reachable)^weight, P from the
+    # logistic rule fitted to the labelled and rejected positions; 0: distance alone
+    weight: float = 0.0
 
 
 @dataclass
