@@ -325,6 +325,7 @@ class Creation:
             skipped = int(skip.sum())
             cand_pos, cand_inp = positions[~skip], inputs[~skip]
             cand_est = estimates[~skip] if estimates is not None else None
+            label_free = cand_est  # the committee's own estimates (rank correlation), without any weight
             if rule_on and rule.weight and rejected_positions.shape[0] and reach.shape[0] and cand_pos.shape[0]:
                 # Novelty weighted by P(reachable)^weight of the logistic rule: far, but not where the
                 # teacher's rejections say the work space ends.
@@ -345,7 +346,7 @@ class Creation:
             if keep.numel() == 0:
                 break
             ask_pos, ask_inp = cand_pos[keep], cand_inp[keep]
-            ask_est = cand_est[keep] if cand_est is not None and estimates is not None else None
+            ask_est = label_free[keep] if label_free is not None else None
             examples, reachable_mask = self.task.label(ask_pos)
             counts.queries += ask_pos.shape[0]
             counts.unreachable += int((~reachable_mask).sum())
