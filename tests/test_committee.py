@@ -289,5 +289,13 @@ def test_committee_and_reachability_settings_are_validated_with_clear_messages()
     assert "creation.committee.score: must be one of deviation, variance" in problems
     assert "creation.reachability.threshold" in problems and "creation.immigrants" in problems
     s = ExperimentSettings()
+    r = s.creation.reachability
+    r.method, r.batch, r.trust, r.margin, r.weight, r.shadow_angle = "nope", -1, -0.1, -1.0, -2.0, 90.0
+    problems = "\n".join(settings_problems(s))
+    for key in ("method", "batch", "trust", "margin", "weight", "shadow_angle"):
+        assert f"creation.reachability.{key}" in problems, key
+    with pytest.raises(ValueError, match="creation.reachability.batch"):
+        Reachability(batch=-1)
+    s = ExperimentSettings()
     s.creation.committee.size = 4  # brood 0: nothing to score
     assert any("set creation.brood > creation.offspring" in p for p in settings_problems(s))
