@@ -633,3 +633,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                           sweep_seconds=seconds)
     print(f"{seconds / 60:.1f} min; wrote {report}")
     return rc
+
+
+if __name__ == "__main__":  # python -m selfteach.compare, as the console script selfteach-compare
+    sys.exit(main())
