@@ -477,10 +477,17 @@ def test_load_model_names_a_truncated_file(reference, tmp_path):
 
 
 # --------------------------------------------------------------------- real processes (slow)
+def _default_sigint() -> None:
+    # A shell without job control starts background commands with SIGINT ignored (`make test &`, nohup),
+    # and an ignored signal stays ignored across exec: Python then installs no KeyboardInterrupt handler.
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _train(*args: str, **popen) -> subprocess.Popen:
     env = dict(os.environ, PYTHONUNBUFFERED="1", OMP_NUM_THREADS="1")
     return subprocess.Popen([sys.executable, str(ROOT / "scripts" / "train.py"), *args], cwd=ROOT, env=env,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **popen)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=_default_sigint, **popen)
 
 
 # Steps of about 0.3 s: a signal lands inside a step, not between two.
