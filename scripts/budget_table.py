@@ -19,7 +19,7 @@ import sys
 from collections import defaultdict
 from pathlib import Path
 
-from selfteach.compare import value_at
+from selfteach.compare import _mean_std, value_at
 
 
 def run_dirs(paths: list[str]) -> list[Path]:
@@ -42,12 +42,8 @@ def _name(run: Path) -> str:
 
 
 def _cell(values: list[float], digits: int) -> str:
-    values = [v for v in values if v is not None and math.isfinite(v)]
-    if not values:
-        return "—"
-    mean = sum(values) / len(values)
-    std = math.sqrt(sum((v - mean) ** 2 for v in values) / (len(values) - 1)) if len(values) > 1 else 0.0
-    return f"{mean:.{digits}f} ± {std:.{digits}f}"
+    mean, std = _mean_std(values)  # over the finite values, as selfteach-compare's tables
+    return "—" if not math.isfinite(mean) else f"{mean:.{digits}f} ± {std:.{digits}f}"
 
 
 def table(runs: list[Path], key: str, budgets: list[int], digits: int = 3) -> str:

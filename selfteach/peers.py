@@ -45,7 +45,7 @@ import numpy as np
 import torch
 import yaml
 
-from .metrics import evaluate
+from .metrics import evaluate, metric_names
 from .settings import CodeSettings, TaskSettings
 from .task import Examples, IKTask
 
@@ -280,10 +280,9 @@ def run_peer(settings: PeerSettings, task_settings: TaskSettings, run_dir: str |
         "queries": last["search/queries"], "labelled": last["search/labelled"], "unreachable": 0,
         "skipped": 0, "wasted_share": 0.0, "weight_updates": math.nan, "epochs": iterations,
         "grid_points": task.space.num_points, "grid_reachable": task.space.num_reachable,
-        "grid_G": last["grid/G"], "grid_angle_error_deg": last["grid/angle_error_deg"],
-        "grid_position_error_mm": last["grid/position_error_mm"], "offgrid_G": last["offgrid/G"],
-        "offgrid_angle_error_deg": last["offgrid/angle_error_deg"],
-        "offgrid_position_error_mm": last["offgrid/position_error_mm"],
+        # the learner's summary keys (SelfTeacher.summary): every metric of the task on both sets
+        **{f"{where}_{k}": last[f"{where}/{k}"] for where in ("grid", "offgrid") for k in metric_names(task)
+           if k != "error"},
         "wall_time": time.perf_counter() - start,
     }
     config = {"name": name, "seed": s.seed, "peer": dataclasses.asdict(s),

@@ -46,11 +46,17 @@ def spiral_points(n: int = 97, radius: float = 6.5, turns: float = 3.0) -> tuple
     return torch.cat([one, -one]), torch.cat([torch.ones(n), torch.zeros(n)]).to(torch.long)
 
 
-def spiral_class(points: Tensor, radius: float = 6.5, turns: float = 3.0, curve_points: int = 2000) -> Tensor:
-    """(N,) class, 0 or 1, of points (N, 2+) in the plane: that of the nearer spiral curve."""
-    curve, classes = spiral_points(curve_points, radius, turns)
-    d = torch.cdist(points[:, :2].to(torch.float64), curve)
-    return classes[d.argmin(dim=1)]
+def spiral_class(points: Tensor, radius: float = 6.5, turns: float = 3.0, curve_points: int = 2000,
+                 curve: tuple[Tensor, Tensor] | None = None) -> Tensor:
+    """(N,) class, 0 or 1, of points (N, 2+) in the plane: that of the nearer spiral curve.
+
+    ``curve``: the curves' points and classes (``spiral_points(curve_points, radius, turns)``), when
+    already at hand. Distances go in chunks of rows, so a large reference grid needs no N × 2·curve_points
+    matrix at once."""
+    curve, classes = curve if curve is not None else spiral_points(curve_points, radius, turns)
+    xy = points[:, :2].to(torch.float64)
+    nearest = [torch.cdist(part, curve).argmin(dim=1) for part in xy.split(4096)]
+    return classes[torch.cat(nearest)] if nearest else classes[:0]
 
 
 class SpiralsTask(GridTask):
@@ -84,10 +90,10 @@ class SpiralsTask(GridTask):
         if problems:
             raise ValueError("; ".join(f"task.params.{k}: {t}" for k, t in problems))
         p = {**PARAMS, **params}
+        curve = spiral_points(int(p["curve_points"]), float(p["radius"]), float(p["turns"]))  # once per teacher
 
         def label(positions: Tensor) -> Tensor:
-            return spiral_class(positions, float(p["radius"]), float(p["turns"]),
-                                int(p["curve_points"])).to(torch.float64).unsqueeze(1)
+            return spiral_class(positions, curve=curve).to(torch.float64).unsqueeze(1)
 
         return FunctionTeacher(label, ["class"], [0.0], [1.0])
 

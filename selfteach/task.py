@@ -202,9 +202,14 @@ class GridTask:
         raise NotImplementedError(f"{cls.__name__} must define make_teacher(params) (README 'Add your own task')")
 
     @classmethod
+    def teacher_of(cls, s: TaskSettings):
+        """The teacher of settings ``s``: ``make_teacher(s.params)``; an arm reads ``s.teacher`` instead."""
+        return cls.make_teacher(dict(s.params))
+
+    @classmethod
     def from_settings(cls, s: TaskSettings, dtype: torch.dtype = torch.float32) -> "GridTask":
-        """The task of ``s``: its box and input code, the teacher of ``s.params``, an output code over its values."""
-        teacher = cls.make_teacher(dict(s.params))
+        """The task of ``s``: its box and input code, its teacher (``teacher_of``), an output code over its values."""
+        teacher = cls.teacher_of(s)
         output_code = vector_code(s.output_code.kind, s.output_code.units, teacher.angle_low.tolist(),
                                   teacher.angle_high.tolist(), levels=s.output_code.levels, names=teacher.joints)
         return cls(teacher, input_code_of(s), output_code, s.offgrid_targets, s.offgrid_seed, s.name, dtype=dtype,
@@ -310,18 +315,14 @@ class IKTask(GridTask):
     objective = "position_error_mm"
 
     @classmethod
-    def from_settings(cls, s: TaskSettings, dtype: torch.dtype = torch.float32) -> "IKTask":
+    def teacher_of(cls, s: TaskSettings) -> KinematicTeacher:
+        """The arm of ``s.teacher``: its URDF, chain, joints, home and orientation rule."""
         t = s.teacher
-        teacher = KinematicTeacher.from_urdf(
+        return KinematicTeacher.from_urdf(
             resolve_path(t.urdf), t.end_link, t.root_link, joints=list(t.joints), home=list(t.home),
             tolerance=t.tolerance, rotation_tolerance=t.rotation_tolerance, hand_down=t.hand_down,
             end_yaw=t.end_yaw, max_iterations=t.max_iterations, step_size=t.step_size, patience=t.patience,
         )
-        input_code = input_code_of(s)
-        output_code = vector_code(s.output_code.kind, s.output_code.units, teacher.angle_low.tolist(),
-                                  teacher.angle_high.tolist(), levels=s.output_code.levels, names=teacher.joints)
-        return cls(teacher, input_code, output_code, s.offgrid_targets, s.offgrid_seed, s.name, dtype=dtype,
-                   workspace_low=list(s.workspace_low), workspace_high=list(s.workspace_high), params=s.params)
 
     def metrics(self, outputs: Tensor, examples: Examples) -> dict[str, float]:
         """G, mean joint-angle error (degrees), mean flange position error (mm) and the unit error.
