@@ -1,7 +1,7 @@
 # Primary config of a self-teaching run (Zhang 1993; docs/METHOD.md §2). Each group picks one option
 # file; `+experiment=<name>` (configs/experiment/) then overrides the values a named run changes.
-# Typed by the `base_config` schema (selfteach.settings.ExperimentSettings, registered by
-# selfteach.config.register_configs): misspelled keys and wrong types fail at composition.
+# Typed by the `base_config` schema (selfteach.config.settings.ExperimentSettings, registered by
+# selfteach.cli.register_configs): misspelled keys and wrong types fail at composition.
 defaults:
   - base_config
   - task: rvm1

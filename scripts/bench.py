@@ -7,7 +7,7 @@ Rows (each a ratio, since these machines are noisy and shared):
               modifications per second is large-GEMM FLOP/s / 6 (forward 2, backward 4 FLOP a weight
               and pattern: one multiply-add forward, two backward: input gradient and weight gradient)
   adaptation  weight modifications per second (T per second: weights x patterns per epoch) of the
-              30-h-24 net, full batch, for every optimizer in selfteach.adaptation.OPTIMIZERS, as % of the bound
+              30-h-24 net, full batch, for every optimizer in selfteach.nets.adaptation.OPTIMIZERS, as % of the bound
   per_pattern the paper's per-pattern SGD (batch_size 1) against full batch at (250, 61), ms per epoch
   evaluation  the grid and off-grid metrics of one step (metrics.evaluate): the teacher's cached forward
               kinematics against pytorch-kinematics' chain
@@ -38,12 +38,12 @@ import torch
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from selfteach.adaptation import OPTIMIZERS, Adaptation  # noqa: E402
-from selfteach.creation import Creation  # noqa: E402
+from selfteach.nets.adaptation import OPTIMIZERS, Adaptation  # noqa: E402
+from selfteach.search.creation import Creation  # noqa: E402
 from selfteach.learner import PHASES  # noqa: E402
-from selfteach.network import GrowingMLP  # noqa: E402
-from selfteach.settings import TaskSettings  # noqa: E402
-from selfteach.task import IKTask  # noqa: E402
+from selfteach.nets.network import GrowingMLP  # noqa: E402
+from selfteach.config.settings import TaskSettings  # noqa: E402
+from selfteach.tasks.task import IKTask  # noqa: E402
 
 FLOP_PER_WEIGHT_UPDATE = 6  # forward 2 (multiply-add), backward 4 (input and weight gradients)
 SIZES = ((50, 6), (250, 61), (934, 61), (600, 200))  # (N patterns, h hidden units) of the 30-h-24 net
@@ -124,7 +124,7 @@ def per_pattern(task: IKTask, full: list[dict], quick: bool) -> dict:
 
 
 def evaluation(task: IKTask, quick: bool) -> dict:
-    from selfteach.metrics import evaluate
+    from selfteach.tasks.metrics import evaluate
 
     net = GrowingMLP(task.num_inputs, task.num_outputs, [61], generator=torch.Generator().manual_seed(0))
 
@@ -211,8 +211,8 @@ def creation(task: IKTask, quick: bool) -> list[dict]:
 def end_to_end(quick: bool, seconds: float, run_dir: Path) -> tuple[dict, list[dict]]:
     from hydra import compose, initialize_config_dir
 
-    from selfteach.config import CONFIG_DIR, register_configs, to_settings
-    from selfteach.experiment import run_experiment
+    from selfteach.cli import CONFIG_DIR, register_configs, to_settings
+    from selfteach.run.experiment import run_experiment
 
     register_configs()
     overrides = ["+experiment=smoke" if quick else "+experiment=rvm1", "logging.console=false",

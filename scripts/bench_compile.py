@@ -1,6 +1,6 @@
 """Does torch.compile beat the hand-written L-BFGS objective? One measurement for docs/BENCHMARKS.md.
 
-Times ``selfteach.backprop.FlatMLP.loss_and_grad`` (preallocated buffers, no autograd) against the
+Times ``selfteach.nets.backprop.FlatMLP.loss_and_grad`` (preallocated buffers, no autograd) against the
 same arithmetic written as plain eager tensor code and that code under ``torch.compile``, for the
 30-61-24 net on 250 examples, float64, one intra-op thread; medians of 5 repeats.
 
@@ -12,8 +12,8 @@ import time
 
 import torch
 
-from selfteach.backprop import FlatMLP
-from selfteach.network import GrowingMLP
+from selfteach.nets.backprop import FlatMLP
+from selfteach.nets.network import GrowingMLP
 
 N, HIDDEN, ALPHA = 250, 61, 1e-4
 

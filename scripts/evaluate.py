@@ -7,7 +7,7 @@ import argparse
 import json
 
 from selfteach import load_model
-from selfteach.metrics import evaluate
+from selfteach.tasks.metrics import evaluate
 
 
 def main() -> None:

@@ -17,12 +17,12 @@ import statistics
 
 import torch
 
-from selfteach import adaptation as adaptation_module
+from selfteach.nets import adaptation as adaptation_module
 from selfteach.build import build_learner, build_task, seed_everything
-from selfteach.codes import vector_code
-from selfteach.config import compose_settings
-from selfteach.network import _uniform
-from selfteach.task import Examples
+from selfteach.tasks.codes import vector_code
+from selfteach.cli import compose_settings
+from selfteach.nets.network import _uniform
+from selfteach.tasks.task import Examples
 
 
 def run(seed: int, outputs: str, start: str) -> float:

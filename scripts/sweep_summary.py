@@ -10,7 +10,7 @@ by default the objective, the mean off-grid position error in mm, lowest first.
 import argparse
 import sys
 
-from selfteach.sweeps import DEFAULT_METRICS, sweep_table
+from selfteach.analysis.sweeps import DEFAULT_METRICS, sweep_table
 
 
 def main() -> int:

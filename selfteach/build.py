@@ -4,15 +4,16 @@ from __future__ import annotations
 
 import torch
 
-from .adaptation import Adaptation
-from .committee import Committee
-from .creation import Creation, Reachability
-from .development import Development
+from .nets.adaptation import Adaptation
+from .search.committee import Committee
+from .search.creation import Creation
+from .search.reachability import Reachability
+from .nets.development import Development
 from .learner import SelfTeacher
-from .network import GrowingMLP
-from .selection import Selection
-from .settings import ExperimentSettings
-from .task import GridTask, build_task_of
+from .nets.network import GrowingMLP
+from .search.selection import Selection
+from .config.settings import ExperimentSettings
+from .tasks.task import GridTask, build_task_of
 
 __all__ = ["seed_everything", "build_task", "build_learner", "DTYPES", "network_dtype"]
 

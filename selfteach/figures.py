@@ -27,6 +27,8 @@ from matplotlib.patches import Circle, Rectangle
 from matplotlib.ticker import FuncFormatter
 
 __all__ = [
+    "new_figure",
+    "GENERATION_CMAP",
     "growth_figure",
     "workspace_figure",
     "joint_space_figure",
@@ -45,12 +47,13 @@ COMPARISON_AXES = {
           ("net/weight_updates", "weight modifications T", True)],
     "y": [("grid/G", "generalization G (grid)", False),
           ("grid/position_error_mm", "mean position error on the grid (mm)", True),
-          # drawn where the histories have it (selfteach.compare.add_coverage)
+          # drawn where the histories have it (selfteach.analysis.compare.add_coverage)
           ("train/coverage", "reachable grid within one step of D", False)],
 }
 
 
-def _figure(width: float, height: float) -> Figure:
+def new_figure(width: float, height: float) -> Figure:
+    """An empty figure of ``width`` x ``height`` inches on the Agg canvas (no display needed)."""
     fig = Figure(figsize=(width, height), dpi=100, layout="constrained")
     FigureCanvasAgg(fig)
     return fig
@@ -84,7 +87,7 @@ def growth_figure(history: Sequence[Mapping], title: str = "") -> Figure:
     G = _column(history, "grid/G")
     G_off = _column(history, "offgrid/G")
     grew = np.flatnonzero(np.diff(h, prepend=h[0]) > 0)
-    fig = _figure(13, 7)
+    fig = new_figure(13, 7)
     axes = fig.subplots(2, 3, sharex="row")
     for row, (x, xlabel) in enumerate(((s, "selection step s"), (size, "training-set size |D|"))):
         a_h, a_t, a_g = axes[row]
@@ -146,10 +149,10 @@ def workspace_figure(train_positions, train_generation, grid_positions, grid_rea
     heights = np.concatenate([grid[:, 2], pos[:, 2]] + ([] if arm is None else [arm[:, 2]]))
     planar = bool(np.ptp(heights) < 1e-9) if heights.size else False
     if planar:
-        fig = _figure(7.5, 6.2)
+        fig = new_figure(7.5, 6.2)
         top = fig.subplots(1, 1)
     else:
-        fig = _figure(13, 5.8)
+        fig = new_figure(13, 5.8)
         top, side = fig.subplots(1, 2, width_ratios=[1, 1.15])
 
     # Top view: a grid column (x, y) is reachable if some height in it is.
@@ -233,7 +236,7 @@ def joint_space_figure(train_angles, train_generation, joint_names: Sequence[str
     cols = min(3, len(pairs))
     rows = math.ceil(len(pairs) / cols)
     norm = Normalize(vmin=0, vmax=max(float(gen.max()) if gen.size else 1.0, 1.0))
-    fig = _figure(4.3 * cols + 1.2, 3.9 * rows)
+    fig = new_figure(4.3 * cols + 1.2, 3.9 * rows)
     axes = np.atleast_1d(fig.subplots(rows, cols)).reshape(-1)
     back = None if background_angles is None else np.degrees(np.asarray(background_angles, dtype=float))
     low = None if angle_low is None else np.degrees(np.asarray(angle_low, dtype=float))
@@ -305,7 +308,7 @@ def comparison_figure(runs: Mapping[str, Sequence[Sequence[Mapping]]], title: st
         raise ValueError("comparison_figure needs at least one method")
     rows_y = [y for y in COMPARISON_AXES["y"]
               if any(h and y[0] in h[-1] for histories in runs.values() for h in histories)]
-    fig = _figure(13, 4.5 * len(rows_y))
+    fig = new_figure(13, 4.5 * len(rows_y))
     axes = np.atleast_2d(fig.subplots(len(rows_y), 2))
     colors = {m: f"C{i}" for i, m in enumerate(runs)}
     for col, (xkey, xlabel, xlog) in enumerate(COMPARISON_AXES["x"]):
@@ -369,7 +372,7 @@ def run_figures(history: Sequence[Mapping], train_positions, train_generation, t
     and 10 (``fig9_workspace``, ``fig10_joint_space``); and what the task draws of its own
     (``task.figures(network, train_positions, train_generation, title)``, e.g. the spirals' class maps).
 
-    ``task`` is the run's task (:class:`~selfteach.task.GridTask`: its grid, reachability, values and,
+    ``task`` is the run's task (:class:`~selfteach.tasks.task.GridTask`: its grid, reachability, values and,
     for an arm, its chain); ``network`` the trained network, which a task's own figures may draw.
     """
     import torch  # the task's tensors; kept local so plotting from files needs no task at all

@@ -9,16 +9,16 @@ from typing import Callable
 
 import torch
 
-from .adaptation import Adaptation, NonFiniteLossError
-from .committee import spearman
-from .creation import Creation, CreationCounts
-from .development import Development
-from .metrics import evaluate, metric_names
-from .network import GrowingMLP
-from .ranges import require
-from .selection import Selection, criticality
-from .settings import StoppingSettings
-from .task import Examples, GridTask
+from .nets.adaptation import Adaptation, NonFiniteLossError
+from .search.committee import spearman
+from .search.creation import Creation, CreationCounts
+from .nets.development import Development
+from .tasks.metrics import evaluate, metric_names
+from .nets.network import GrowingMLP
+from .config.ranges import require
+from .search.selection import Selection, criticality
+from .config.settings import StoppingSettings
+from .tasks.task import Examples, GridTask
 
 __all__ = ["SelfTeacher", "METHODS", "SOURCES", "STOP_REASONS", "BUDGETS", "PHASES", "WALL_CLOCK_KEYS"]
 
@@ -54,7 +54,7 @@ class SelfTeacher:
                  method: str = "incremental", eval_every: int = 1) -> None:
         for key, value in (("seed_examples", seed_examples), ("creation.schedule", schedule),
                            ("creation.source", source), ("method", method)):
-            require(key, value)  # selfteach.ranges, as validation checks them
+            require(key, value)  # selfteach.config.ranges, as validation checks them
         if seed_examples > task.space.num_reachable:
             raise ValueError(f"seed_examples={seed_examples} exceeds the {task.space.num_reachable} reachable "
                              f"grid examples")

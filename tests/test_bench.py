@@ -12,10 +12,10 @@ import torch
 
 import selfteach.learner as learner_module
 from selfteach.build import build_learner, build_task, seed_everything
-from selfteach.experiment import run_experiment
+from selfteach.run.experiment import run_experiment
 from selfteach.learner import PHASES
-from selfteach.settings import ExperimentSettings
-from selfteach.validation import ConfigError, validate_settings
+from selfteach.config.settings import ExperimentSettings
+from selfteach.run.validation import ConfigError, validate_settings
 from tiny_settings import tiny as shared_tiny
 
 torch.set_num_threads(1)
@@ -57,7 +57,7 @@ def test_bench_quick_writes_json_with_every_ratio(tmp_path, capsys):
     for section, keys in KEYS.items():
         for key in keys:
             assert positive(r[section][key]), (section, key, r[section].get(key))
-    from selfteach.adaptation import OPTIMIZERS
+    from selfteach.nets.adaptation import OPTIMIZERS
 
     rows = r["adaptation"]
     assert [(a["optimizer"], a["N"], a["h"]) for a in rows] == [(o, n, h) for o in OPTIMIZERS for n, h in bench.SIZES]

@@ -1,4 +1,4 @@
-"""Tests for selfteach.codes: round trips, code properties, validity of bit strings, errors."""
+"""Tests for selfteach.tasks.codes: round trips, code properties, validity of bit strings, errors."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import torch
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from selfteach.codes import (
+from selfteach.tasks.codes import (
     BinaryCode,
     GrayCode,
     RealCode,

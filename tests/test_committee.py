@@ -6,13 +6,14 @@ import pytest
 import torch
 
 from selfteach.build import build_learner
-from selfteach.committee import BatchedMLP, Committee, spearman
-from selfteach.config import compose_settings
-from selfteach.creation import Reachability, most_critical_novel
+from selfteach.search.committee import BatchedMLP, Committee, spearman
+from selfteach.cli import compose_settings
+from selfteach.search.creation import most_critical_novel
+from selfteach.search.reachability import Reachability
 from selfteach.learner import WALL_CLOCK_KEYS
-from selfteach.network import GrowingMLP
-from selfteach.settings import ExperimentSettings
-from selfteach.validation import settings_problems
+from selfteach.nets.network import GrowingMLP
+from selfteach.config.settings import ExperimentSettings
+from selfteach.run.validation import settings_problems
 
 
 def _data(n=15, inputs=6, outputs=3, seed=0):

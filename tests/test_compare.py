@@ -11,11 +11,11 @@ from pathlib import Path
 import pytest
 import yaml
 
-from selfteach import compare
-from selfteach.config import CONFIG_DIR, compose_settings
+from selfteach.analysis import compare
+from selfteach.cli import CONFIG_DIR, compose_settings
 
 ROOT = Path(__file__).resolve().parents[1]
-from selfteach.experiment import run_experiment
+from selfteach.run.experiment import run_experiment
 
 BASELINES = ["rvm1_random", "rvm1_select_only", "rvm1_igs", "rvm1_passive", "rvm1_plus"]
 TINY = ["task.input_code.units=4", "task.offgrid_targets=20", "adaptation.max_epochs=100", "stopping.max_steps=2",
@@ -234,7 +234,7 @@ def test_sweep_commands_run_the_up_front_methods_on_their_own_rules(tmp_path):
 
 
 def test_a_missing_peer_extra_says_how_to_install_it(monkeypatch):
-    from selfteach import peers
+    from selfteach.analysis import peers
 
     monkeypatch.setitem(sys.modules, "skactiveml", None)  # as if scikit-activeml were not installed
     with pytest.raises(ImportError, match=r"pip install -e '\.\[peers\]'"):
@@ -245,7 +245,7 @@ def test_a_missing_peer_extra_says_how_to_install_it(monkeypatch):
 
 def test_without_peers_the_sweep_runs_only_our_methods(tmp_path):
     """--peers is opt-in: the default methods hold no peer, and a peer's name never reaches Hydra."""
-    from selfteach.peers import is_peer
+    from selfteach.analysis.peers import is_peer
 
     assert not any(is_peer(m) for m in compare.METHODS)
     assert is_peer("skactiveml_gsi") and is_peer("skactiveml_random_std") and not is_peer("rvm1_igs")

@@ -13,9 +13,9 @@ import yaml
 from hydra import compose, initialize_config_dir
 from hydra.errors import HydraException
 
-from selfteach import config as config_module
-from selfteach.config import CONFIG_DIR, compose_settings, register_configs, to_settings
-from selfteach.settings import (
+from selfteach import cli as config_module
+from selfteach.cli import CONFIG_DIR, compose_settings, register_configs, to_settings
+from selfteach.config.settings import (
     AdaptationSettings,
     CreationSettings,
     DevelopmentSettings,
@@ -291,10 +291,10 @@ def test_compose_settings_says_when_configs_are_missing(monkeypatch, tmp_path):
         compose_settings()
 
 
-LIBRARY_MODULES = sorted(p for p in PACKAGE_DIR.glob("*.py") if p.name != "config.py")
+LIBRARY_MODULES = sorted(p for p in PACKAGE_DIR.rglob("*.py") if p.name != "cli.py")
 
 
-@pytest.mark.parametrize("path", LIBRARY_MODULES, ids=lambda p: p.name)
+@pytest.mark.parametrize("path", LIBRARY_MODULES, ids=lambda p: str(p.relative_to(PACKAGE_DIR)))
 def test_library_modules_do_not_import_hydra(path):
     imported = set()
     for node in ast.walk(ast.parse(path.read_text(), filename=str(path))):

@@ -5,13 +5,13 @@ import math
 import pytest
 import torch
 
-from selfteach.adaptation import Adaptation, NoOptimizerState
-from selfteach.backprop import FlatMLP
-from selfteach.codes import vector_code
-from selfteach.development import Development
-from selfteach.metrics import evaluate
-from selfteach.network import GrowingMLP
-from selfteach.task import Examples, IKTask
+from selfteach.nets.adaptation import Adaptation, NoOptimizerState
+from selfteach.nets.backprop import FlatMLP
+from selfteach.tasks.codes import vector_code
+from selfteach.nets.development import Development
+from selfteach.tasks.metrics import evaluate
+from selfteach.nets.network import GrowingMLP
+from selfteach.tasks.task import Examples, IKTask
 
 
 def _toy(n=8, inputs=6, seed=0, dtype=torch.float64):

@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from selfteach.config import compose_settings
-from selfteach.experiment import run_experiment
+from selfteach.cli import compose_settings
+from selfteach.run.experiment import run_experiment
 from selfteach.figures import (comparison_figure, curve_on_grid, figure_to_rgb, growth_figure, joint_space_figure,
                                save_figures, workspace_figure)
 

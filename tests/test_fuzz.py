@@ -16,19 +16,19 @@ import torch
 from hypothesis import HealthCheck, event, example, given, settings
 from hypothesis import strategies as st
 
-from selfteach.adaptation import Adaptation
+from selfteach.nets.adaptation import Adaptation
 from selfteach.build import build_task
-from selfteach.codes import CODE_KINDS, make_code, vector_code
-from selfteach.creation import Creation
-from selfteach.development import Development
-from selfteach.genetics import rows_in, unique_rows
-from selfteach.network import GrowingMLP
-from selfteach.selection import Selection
-from selfteach.settings import CodeSettings, ExperimentSettings
-from selfteach.task import Examples
-from selfteach.teacher import KinematicTeacher
-from selfteach.task import resolve_path
-from selfteach.validation import ConfigError, validate_settings
+from selfteach.tasks.codes import CODE_KINDS, make_code, vector_code
+from selfteach.search.creation import Creation
+from selfteach.nets.development import Development
+from selfteach.search.genetics import rows_in, unique_rows
+from selfteach.nets.network import GrowingMLP
+from selfteach.search.selection import Selection
+from selfteach.config.settings import CodeSettings, ExperimentSettings
+from selfteach.tasks.task import Examples
+from selfteach.tasks.teacher import KinematicTeacher
+from selfteach.tasks.task import resolve_path
+from selfteach.run.validation import ConfigError, validate_settings
 
 torch.set_num_threads(1)
 # SELFTEACH_FUZZ_EXAMPLES=2000 for a deeper search than the suite's quick one.

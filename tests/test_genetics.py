@@ -5,7 +5,7 @@ import math
 import pytest
 import torch
 
-from selfteach.genetics import (
+from selfteach.search.genetics import (
     breeder_mutation,
     class_balanced_reproductivity,
     flip_bits,

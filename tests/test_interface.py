@@ -5,8 +5,8 @@ from __future__ import annotations
 import pytest
 
 from selfteach.build import build_task
-from selfteach.config import compose_settings
-from selfteach.interface import Task, Teacher, missing_members
+from selfteach.cli import compose_settings
+from selfteach.tasks.interface import Task, Teacher, missing_members
 
 
 @pytest.mark.parametrize("experiment", ["smoke", "planar3", "spirals"])

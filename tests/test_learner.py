@@ -10,8 +10,8 @@ import torch
 
 from selfteach import load_model
 from selfteach.build import build_learner
-from selfteach.selection import Selection, criticality, select_most_critical
-from selfteach.settings import CodeSettings, ExperimentSettings
+from selfteach.search.selection import Selection, criticality, select_most_critical
+from selfteach.config.settings import CodeSettings, ExperimentSettings
 
 ROOT = Path(__file__).resolve().parents[1]
 

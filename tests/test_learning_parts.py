@@ -5,10 +5,10 @@ import math
 import pytest
 import torch
 
-from selfteach.adaptation import Adaptation, NonFiniteLossError
-from selfteach.development import Development
-from selfteach.network import GrowingMLP
-from selfteach.selection import Selection, criticality, greedy_sampling, select_most_critical
+from selfteach.nets.adaptation import Adaptation, NonFiniteLossError
+from selfteach.nets.development import Development
+from selfteach.nets.network import GrowingMLP
+from selfteach.search.selection import Selection, criticality, greedy_sampling, select_most_critical
 
 
 def test_development_follows_eq9_by_hand():

@@ -5,7 +5,7 @@ import io
 import pytest
 import torch
 
-from selfteach.network import GrowingMLP
+from selfteach.nets.network import GrowingMLP
 
 
 def make(hidden=(3,), seed=0, **kwargs):

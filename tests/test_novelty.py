@@ -7,10 +7,10 @@ import pytest
 import torch
 
 from selfteach.build import build_task
-from selfteach.compare import first_covered
-from selfteach.config import compose_settings
-from selfteach.creation import Creation, most_novel
-from selfteach.genetics import rows_in
+from selfteach.analysis.compare import first_covered
+from selfteach.cli import compose_settings
+from selfteach.search.creation import Creation, most_novel
+from selfteach.search.genetics import rows_in
 
 LOW, HIGH = torch.zeros(3), torch.ones(3)
 

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import torch
 
-from selfteach.selection import greedy_sampling
+from selfteach.search.selection import greedy_sampling
 
 skactiveml = pytest.importorskip("skactiveml")
 from sklearn.linear_model import LinearRegression  # noqa: E402  (scikit-activeml brings scikit-learn)
@@ -35,8 +35,8 @@ TINY_TASK = ["task.input_code.units=4", "task.offgrid_targets=20"]
 
 
 def test_the_peer_task_is_the_shared_learners_task():
-    from selfteach.config import compose_settings
-    from selfteach.peers import peer_task_settings
+    from selfteach.cli import compose_settings
+    from selfteach.analysis.peers import peer_task_settings
 
     assert peer_task_settings() == compose_settings(["+experiment=rvm1_real"]).task
     assert peer_task_settings(TINY_TASK) == compose_settings(["+experiment=rvm1_real", *TINY_TASK]).task
@@ -45,7 +45,7 @@ def test_the_peer_task_is_the_shared_learners_task():
 @pytest.fixture(scope="module")
 def peer_sweep(tmp_path_factory):
     """Two tiny peer runs (random and GSi, 31 labels on the 5 x 5 x 5 grid), laid out as a sweep directory."""
-    from selfteach.peers import peer_settings, peer_task_settings, run_peer
+    from selfteach.analysis.peers import peer_settings, peer_task_settings, run_peer
 
     sweep = tmp_path_factory.mktemp("peers")
     task = peer_task_settings(TINY_TASK)
@@ -55,7 +55,7 @@ def peer_sweep(tmp_path_factory):
 
 
 def test_a_peer_writes_rows_the_label_budget_table_reads(peer_sweep):
-    from selfteach import compare
+    from selfteach.analysis import compare
 
     sweep, summaries = peer_sweep
     comparison = compare.load_comparison(sweep)
@@ -75,7 +75,7 @@ def test_a_peer_writes_rows_the_label_budget_table_reads(peer_sweep):
 
 def test_a_peer_learns_below_an_untrained_bound(peer_sweep):
     """After 31 labels the off-grid error is well below that of the regressor fitted to the one seed example."""
-    from selfteach import compare
+    from selfteach.analysis import compare
 
     sweep, _ = peer_sweep
     for method, runs in compare.load_comparison(sweep).runs.items():
@@ -86,12 +86,12 @@ def test_a_peer_learns_below_an_untrained_bound(peer_sweep):
 
 
 def test_the_peers_are_scored_like_our_methods(peer_sweep):
-    """The same off-grid targets and forward kinematics as selfteach.metrics.evaluate on our runs: a
+    """The same off-grid targets and forward kinematics as selfteach.tasks.metrics.evaluate on our runs: a
     regressor that predicts the teacher's own angles scores 0 mm."""
     import dataclasses
 
-    from selfteach.peers import _Regressor, _scaled_positions, _scores, peer_task_settings
-    from selfteach.task import IKTask
+    from selfteach.analysis.peers import _Regressor, _scaled_positions, _scores, peer_task_settings
+    from selfteach.tasks.task import IKTask
 
     task = IKTask.from_settings(peer_task_settings(TINY_TASK), dtype=torch.float64)
     grid, off = task.space.examples, task.offgrid
@@ -110,12 +110,12 @@ def test_the_peers_are_scored_like_our_methods(peer_sweep):
 
 
 def test_compare_sends_peers_to_the_peer_runner(tmp_path):
-    from selfteach import compare
+    from selfteach.analysis import compare
 
     cmds = compare.peer_commands(tmp_path, ["skactiveml_random", "skactiveml_gsi_std"], [0, 1],
                                  ["stopping.max_labels=31", "task.offgrid_targets=20"])
     assert len(cmds) == 4
-    assert cmds[0][1:7] == ["-m", "selfteach.peers", "--method", "skactiveml_random", "--seed", "0"]
+    assert cmds[0][1:7] == ["-m", "selfteach.analysis.peers", "--method", "skactiveml_random", "--seed", "0"]
     assert cmds[-1][cmds[-1].index("--out") + 1] == str(tmp_path / "skactiveml_gsi_std_seed1")
     assert cmds[0][-2:] == ["stopping.max_labels=31", "task.offgrid_targets=20"]
     with pytest.raises(ValueError, match="not peers"):

@@ -11,11 +11,11 @@ import pytest
 import torch
 
 from selfteach.build import build_task
-from selfteach.config import compose_settings
-from selfteach.experiment import run_experiment
+from selfteach.cli import compose_settings
+from selfteach.run.experiment import run_experiment
 from selfteach.figures import workspace_figure
-from selfteach.model_io import load_model
-from selfteach.task import IKTask
+from selfteach.run.model_io import load_model
+from selfteach.tasks.task import IKTask
 
 L1, L2, L3 = 0.300, 0.250, 0.100  # urdf/planar3.urdf
 YAW = -math.pi / 2  # configs/task/planar3.yaml: the end effector along -y

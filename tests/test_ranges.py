@@ -4,16 +4,17 @@ import dataclasses
 
 import pytest
 
-from selfteach import ranges
-from selfteach.adaptation import OPTIMIZERS, Adaptation
-from selfteach.committee import SCORES, Committee
-from selfteach.creation import REACHABILITY_METHODS, REPRODUCTIVITIES, SCHEDULES, Reachability
+from selfteach.config import ranges
+from selfteach.nets.adaptation import OPTIMIZERS, Adaptation
+from selfteach.search.committee import SCORES, Committee
+from selfteach.search.creation import REPRODUCTIVITIES, SCHEDULES
+from selfteach.search.reachability import REACHABILITY_METHODS, Reachability
 from selfteach.learner import METHODS, SOURCES
-from selfteach.development import CRITERIA, Development
-from selfteach.network import OUTPUT_ACTIVATIONS, GrowingMLP
-from selfteach.selection import STRATEGIES, Selection
-from selfteach.settings import ExperimentSettings
-from selfteach.validation import settings_problems
+from selfteach.nets.development import CRITERIA, Development
+from selfteach.nets.network import OUTPUT_ACTIVATIONS, GrowingMLP
+from selfteach.search.selection import STRATEGIES, Selection
+from selfteach.config.settings import ExperimentSettings
+from selfteach.run.validation import settings_problems
 
 
 def test_the_options_are_the_ones_the_code_implements():
@@ -50,7 +51,7 @@ def _bad(rule):
 
 def _task():
     from selfteach.build import build_task
-    from selfteach.settings import CodeSettings
+    from selfteach.config.settings import CodeSettings
     s = ExperimentSettings()
     s.task.input_code = CodeSettings("thermometer", 2)
     s.task.offgrid_targets = 0
@@ -73,7 +74,7 @@ def _learner(name, v):
 
 BUILD = {
     "adaptation": lambda name, v: Adaptation(**{name: v}),
-    "creation": lambda name, v: __import__("selfteach.creation", fromlist=["Creation"]).Creation(_task(), **{name: v}),
+    "creation": lambda name, v: __import__("selfteach.search.creation", fromlist=["Creation"]).Creation(_task(), **{name: v}),
     "creation.committee": lambda name, v: Committee(**{name: v}),
     "creation.reachability": lambda name, v: Reachability(**{name: v}),
     "method": lambda name, v: _learner("method", v),

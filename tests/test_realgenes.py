@@ -10,10 +10,10 @@ import pytest
 import torch
 
 from selfteach.build import build_task
-from selfteach.config import compose_settings
-from selfteach.creation import Creation
-from selfteach.experiment import run_experiment
-from selfteach.task import Examples
+from selfteach.cli import compose_settings
+from selfteach.search.creation import Creation
+from selfteach.run.experiment import run_experiment
+from selfteach.tasks.task import Examples
 
 REAL = ["+experiment=rvm1_realgenes", "task.input_code.levels=5", "task.offgrid_targets=0"]
 
@@ -125,7 +125,7 @@ def test_real_genes_with_thermometer_inputs_are_labelled_where_they_lie(tmp_path
 
 
 def test_real_genes_need_an_input_code_that_codes_between_levels():
-    from selfteach.validation import ConfigError, validate_settings
+    from selfteach.run.validation import ConfigError, validate_settings
 
     with pytest.raises(ConfigError, match=r"creation\.genes: 'real' labels children where they lie.*binary"):
         validate_settings(compose_settings(THERMO + ["task.input_code.kind=binary"]))

@@ -21,15 +21,15 @@ import pytest
 import torch
 
 from selfteach import load_model
-from selfteach.adaptation import Adaptation
+from selfteach.nets.adaptation import Adaptation
 from selfteach.build import build_learner, build_task, seed_everything
-from selfteach.checkpoint import (CHECKPOINT_FILE, CheckpointError, load_checkpoint, restore_checkpoint,
+from selfteach.run.checkpoint import (CHECKPOINT_FILE, CheckpointError, load_checkpoint, restore_checkpoint,
                                   resume_settings, save_checkpoint, write_atomically)
-from selfteach.experiment import run_experiment
+from selfteach.run.experiment import run_experiment
 from selfteach.learner import WALL_CLOCK_KEYS
-from selfteach.model_io import ModelFileError
-from selfteach.settings import CodeSettings, ExperimentSettings
-from selfteach.validation import ConfigError, validate_settings
+from selfteach.run.model_io import ModelFileError
+from selfteach.config.settings import CodeSettings, ExperimentSettings
+from selfteach.run.validation import ConfigError, validate_settings
 
 torch.set_num_threads(1)
 from tiny_settings import tiny  # noqa: E402
@@ -302,7 +302,7 @@ def test_unreachable_targets_are_counted_never_labelled():
         assert torch.isfinite(examples.angles).all()
         reached = task.teacher.forward(examples.angles.double())
         assert ((reached - examples.positions.double()).norm(dim=1) <= task.teacher.tolerance + 1e-6).all()
-    from selfteach.genetics import rows_in
+    from selfteach.search.genetics import rows_in
     assert not rows_in(learner.rejected, learner.train.inputs).any()
     assert not rows_in(learner.rejected, learner.candidates.inputs).any()
     _, reachable = task.teacher.label(task.input_code.decode(learner.rejected).double())
@@ -323,7 +323,7 @@ def test_a_candidate_set_that_cannot_be_refilled_ends_the_run_as_exhausted(tmp_p
 
 # ------------------------------------------------------------------------------- validation
 def test_the_defaults_and_every_experiment_are_valid():
-    from selfteach.config import CONFIG_DIR, compose_settings
+    from selfteach.cli import CONFIG_DIR, compose_settings
 
     validate_settings(ExperimentSettings())
     for path in sorted((CONFIG_DIR / "experiment").glob("*.yaml")):
@@ -497,7 +497,7 @@ SMOKE = ["+experiment=smoke", "stopping.max_steps=8", "adaptation.max_epochs=100
 
 @pytest.fixture(scope="module")
 def smoke_reference(tmp_path_factory) -> Path:
-    from selfteach.config import compose_settings
+    from selfteach.cli import compose_settings
 
     run = tmp_path_factory.mktemp("smoke") / "run"
     run_experiment(compose_settings(SMOKE), run)
@@ -577,7 +577,7 @@ def test_ctrl_c_writes_a_checkpoint_and_summary_and_resumes(smoke_reference, tmp
 
 _POISONED_TRAIN = """
 import runpy, sys, torch
-from selfteach.adaptation import Adaptation
+from selfteach.nets.adaptation import Adaptation
 original, calls = Adaptation.train, []
 def train(self, network, *args, **kwargs):
     calls.append(1)
@@ -616,32 +616,81 @@ def test_train_py_exits_non_zero_on_a_non_finite_loss_and_on_bad_settings(tmp_pa
 PACKAGE = ROOT / "selfteach"
 
 
-def _package_imports(path: Path) -> set[str]:
-    """The selfteach modules a module imports, at any depth of its code (function-level imports too)."""
-    names = set()
+def _module_name(path: Path) -> str:
+    """The dotted name below ``selfteach`` of a module file: ``search.creation``, ``learner``, ``tasks``."""
+    parts = list(path.relative_to(PACKAGE).with_suffix("").parts)
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def _package_imports(path: Path) -> set[tuple[str, str]]:
+    """(module, name) of every selfteach import of a module, at any depth of its code (function-level too);
+    module is the dotted name below selfteach, name the imported name ('' for ``import selfteach.x``)."""
+    here = _module_name(path).split(".") if _module_name(path) else []
+    package = here if path.name == "__init__.py" else here[:-1]
+    found = set()
     for node in ast.walk(ast.parse(path.read_text())):
-        if isinstance(node, ast.ImportFrom) and node.level == 1:
-            names.add(node.module.split(".")[0] if node.module else "")
-        elif isinstance(node, ast.ImportFrom) and (node.module or "").startswith("selfteach."):
-            names.add(node.module.split(".")[1])
-    return names
+        if isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package[: len(package) - (node.level - 1)]
+                module = ".".join(base + ([node.module] if node.module else []))
+            elif (node.module or "").startswith("selfteach."):
+                module = node.module[len("selfteach."):]
+            else:
+                continue
+            for alias in node.names:
+                submodule = f"{module}.{alias.name}".strip(".")
+                if (PACKAGE / (submodule.replace(".", "/") + ".py")).is_file() or (PACKAGE / submodule.replace(".", "/")).is_dir():
+                    found.add((submodule, ""))  # from .config import ranges: the module itself
+                else:
+                    found.add((module, alias.name))
+        elif isinstance(node, ast.Import):
+            found.update((a.name[len("selfteach."):], "") for a in node.names if a.name.startswith("selfteach."))
+    return found
+
+
+# The layers, bottom to top: a module imports only from its own layer or the ones below it.
+LAYERS = {"config": 0, "figures": 0, "tasks": 1, "nets": 2, "search": 3, "learner": 4, "build": 4, "run": 5,
+          "analysis": 6, "cli": 7, "": 8, "__main__": 8, "compare": 8, "peers": 8}
+
+
+def _layer(module: str) -> int:
+    return LAYERS[module.split(".")[0]]
+
+
+LIBRARY_FILES = sorted(PACKAGE.rglob("*.py"))
 
 
 def test_no_two_modules_import_each_other():
-    graph = {p.stem: _package_imports(p) for p in PACKAGE.glob("*.py")}
+    graph = {_module_name(p): {m for m, _ in _package_imports(p)} for p in LIBRARY_FILES}
     circles = sorted((a, b) for a in graph for b in graph[a] if a < b and a in graph.get(b, ()))
     assert not circles, circles
 
 
+def test_imports_run_down_the_layers():
+    upward = sorted((_module_name(p), m) for p in LIBRARY_FILES for m, _ in _package_imports(p)
+                    if m and _layer(m) > _layer(_module_name(p)))
+    assert not upward, upward
+
+
+def test_no_module_imports_another_modules_private_name():
+    private = sorted((_module_name(p), m, n) for p in LIBRARY_FILES for m, n in _package_imports(p)
+                     if n.startswith("_") and m != _module_name(p))
+    assert not private, private
+
+
+def test_every_package_module_has_a_layer():
+    assert all(_module_name(p).split(".")[0] in LAYERS for p in LIBRARY_FILES)
+
+
 def test_every_run_file_is_replaced_through_the_one_atomic_helper():
-    offenders = [p.name for p in PACKAGE.glob("*.py") if p.name != "files.py"
+    offenders = [p.name for p in LIBRARY_FILES if p.name != "files.py"
                  and any(s in p.read_text() for s in ("os.replace(", "os.rename(", ".rename(", "tempfile."))]
     assert not offenders, offenders
 
 
 def test_write_metrics_and_save_model_leave_no_partial_file(tmp_path, monkeypatch):
-    import selfteach.files as files
-    from selfteach.checkpoint import write_metrics
+    import selfteach.run.files as files
+    from selfteach.run.checkpoint import write_metrics
 
     path = tmp_path / "metrics.jsonl"
     write_metrics(path, [{"step": 1}])

@@ -5,10 +5,10 @@ from __future__ import annotations
 import pytest
 
 import selfteach
-from selfteach.config import CONFIG_DIR, compose_settings
-from selfteach.resources import config_dir, package_data, urdf_path
-from selfteach.task import resolve_path
-from selfteach.teacher import KinematicTeacher
+from selfteach.cli import CONFIG_DIR, compose_settings
+from selfteach.config.resources import config_dir, package_data, urdf_path
+from selfteach.tasks.task import resolve_path
+from selfteach.tasks.teacher import KinematicTeacher
 
 
 def test_the_configs_and_the_urdf_are_package_data():

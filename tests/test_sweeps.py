@@ -20,8 +20,8 @@ import yaml
 from hydra import compose, initialize_config_dir
 from hydra.core.override_parser.overrides_parser import OverridesParser
 
-from selfteach.config import CONFIG_DIR, compose_settings, register_configs
-from selfteach.sweeps import find_runs, flatten, sweep_table, varying_keys
+from selfteach.cli import CONFIG_DIR, compose_settings, register_configs
+from selfteach.analysis.sweeps import find_runs, flatten, sweep_table, varying_keys
 
 ROOT = Path(__file__).resolve().parents[1]
 TRAIN = ROOT / "scripts" / "train.py"

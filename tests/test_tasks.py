@@ -16,12 +16,12 @@ import pytest
 import torch
 
 from selfteach.build import build_learner, build_task
-from selfteach.config import CONFIG_DIR, compose_settings
-from selfteach.experiment import run_experiment
-from selfteach.model_io import load_model
-from selfteach.spirals import SpiralsTask, spiral_class, spiral_points
-from selfteach.task import FunctionTeacher, GridTask, task_class
-from selfteach.validation import ConfigError, validate_settings
+from selfteach.cli import CONFIG_DIR, compose_settings
+from selfteach.run.experiment import run_experiment
+from selfteach.run.model_io import load_model
+from selfteach.tasks.spirals import SpiralsTask, spiral_class, spiral_points
+from selfteach.tasks.task import FunctionTeacher, GridTask, task_class
+from selfteach.run.validation import ConfigError, validate_settings
 
 ROOT = Path(__file__).resolve().parents[1]
 TASKS = sorted(p.stem for p in (CONFIG_DIR / "task").glob("*.yaml"))
@@ -86,7 +86,7 @@ def test_an_untrained_net_misses_the_readme_task_bound(tmp_path, monkeypatch):
                           "task.output_code.kind=real", "task.output_code.units=1", "task.output_code.levels=11"])
     task = build_task(s)
     learner = build_learner(s, task)
-    from selfteach.metrics import evaluate
+    from selfteach.tasks.metrics import evaluate
 
     assert evaluate(learner.network, task.offgrid, task)["value_error"] > 0.25
 
@@ -177,9 +177,9 @@ def test_an_unknown_task_kind_is_named():
     with pytest.raises(ConfigError, match=r"task\.kind: cannot import module 'no_such_module'"):
         validate_settings(s)
     with pytest.raises(ValueError, match="has no 'Nothing'"):
-        task_class("selfteach.task:Nothing")
+        task_class("selfteach.tasks.task:Nothing")
     with pytest.raises(ValueError, match="not a task class"):
-        task_class("selfteach.task:coded_axes")
+        task_class("selfteach.tasks.task:coded_axes")
 
 
 def test_bad_spirals_params_and_class_balanced_without_categories_are_named():

@@ -6,7 +6,7 @@ from pathlib import Path
 import pytest
 import torch
 
-from selfteach.teacher import KinematicTeacher, TeacherError, load_serial_chain
+from selfteach.tasks.teacher import KinematicTeacher, TeacherError, load_serial_chain
 
 URDF = Path(__file__).resolve().parents[1] / "urdf" / "rvm1.urdf"
 JOINTS = ["waist", "shoulder", "elbow", "wrist_pitch"]

@@ -1,6 +1,6 @@
 """The tiny run several test files share: a few seconds, on a 5 x 5 x 5 grid (not itself a test module)."""
 
-from selfteach.settings import CodeSettings, ExperimentSettings
+from selfteach.config.settings import CodeSettings, ExperimentSettings
 
 
 def tiny(steps: int = 6, **changes) -> ExperimentSettings:

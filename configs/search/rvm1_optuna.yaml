@@ -2,7 +2,7 @@
 # Optuna search (hydra-optuna-sweeper, TPE) over λ, ν, μ, the precision (which decides when the net
 # grows and, in rvm1, when a phase ends) and the L-BFGS convergence tolerance.
 # It minimises what selfteach-train returns: the mean off-grid position error in mm at the end of
-# the run (OBJECTIVE in selfteach/experiment.py), at a fixed budget of teacher queries.
+# the run (OBJECTIVE in selfteach/run/experiment.py), at a fixed budget of teacher queries.
 # The budget is the stopping rule: every trial runs until stopping.max_queries examples went to the
 # teacher. target_g is moved out of the way (a trial that reaches G = 0.95 early would be compared
 # at a smaller budget) and max_seconds only guards against a runaway trial (wall clock depends on

@@ -1,4 +1,4 @@
-# Task: the two-spirals problem (Lang & Witbrock 1988; selfteach/spirals.py), a point (x, y) -> its
+# Task: the two-spirals problem (Lang & Witbrock 1988; selfteach/tasks/spirals.py), a point (x, y) -> its
 # class, 0 or 1: the class of the nearer of two interleaved spirals (three turns each, radius 6.5).
 # The teacher answers every point. Inputs are coded as for an arm: a thermometer per coordinate over
 # the box (z fixed, no input); one output unit holds the class. The reference set of the `offgrid/`

@@ -22,8 +22,8 @@ from hydra.core.hydra_config import HydraConfig
 from hydra.types import RunMode
 from omegaconf import DictConfig, OmegaConf, open_dict
 
-from selfteach.resources import config_dir
-from selfteach.settings import (
+from selfteach.config.resources import config_dir
+from selfteach.config.settings import (
     AdaptationSettings,
     CreationSettings,
     DevelopmentSettings,
@@ -37,7 +37,7 @@ from selfteach.settings import (
 
 __all__ = ["CONFIG_DIR", "GROUP_SCHEMAS", "register_configs", "to_settings", "compose_settings", "train"]
 
-# The packaged configs/ folder (selfteach.resources): the same in a checkout and in an installed wheel.
+# The packaged configs/ folder (selfteach.config.resources): the same in a checkout and in an installed wheel.
 CONFIG_DIR: Path = config_dir()
 
 # One schema per config group; the group YAML files say `defaults: [base_<group>]`.
@@ -108,10 +108,10 @@ def compose_settings(
 # ------------------------------------------------------------------------------- the command
 def _train_job(cfg: DictConfig) -> float:
     """One Hydra job of ``selfteach-train``: compose -> settings -> run directory; returns the objective."""
-    from selfteach.checkpoint import FAULTS, CheckpointError  # the run machinery, only when a job runs
-    from selfteach.experiment import run_experiment
-    from selfteach.logger import headline
-    from selfteach.validation import ConfigError
+    from selfteach.run.checkpoint import FAULTS, CheckpointError  # the run machinery, only when a job runs
+    from selfteach.run.experiment import run_experiment
+    from selfteach.run.logger import headline
+    from selfteach.run.validation import ConfigError
 
     settings = to_settings(cfg)  # typed: a misspelled key or a bad type fails here, before any work
     # resume=<run dir> goes on in that directory, with the settings saved there (README "Resuming and faults").

@@ -14,12 +14,12 @@ from pathlib import Path
 from typing import Any, Iterable, Mapping, Sequence
 
 from .checkpoint import CHECKPOINT_FILE
-from .codes import CODE_KINDS, make_code
-from .errors import ConfigError
-from . import ranges
-from .ranges import RULES, _is_int, _is_real, problem
-from .settings import ExperimentSettings, LoggingSettings
-from .task import IKTask, resolve_path, task_class
+from ..tasks.codes import CODE_KINDS, make_code
+from ..config.errors import ConfigError
+from ..config import ranges
+from ..config.ranges import RULES, is_int, is_real, problem
+from ..config.settings import ExperimentSettings, LoggingSettings
+from ..tasks.task import IKTask, resolve_path, task_class
 
 __all__ = ["ConfigError", "validate_settings", "settings_problems", "MAX_GRID_POINTS", "MAX_UNITS"]
 
@@ -39,7 +39,7 @@ class _Checker:
     def add(self, key: str, text: str) -> None:
         self.problems.append(f"{key}: {text}")
 
-    # The message text comes from selfteach.ranges, which the constructors use too.
+    # The message text comes from selfteach.config.ranges, which the constructors use too.
     def _put(self, key: str, text: str | None) -> bool:
         if text is not None:
             self.add(key, text)
@@ -64,7 +64,7 @@ class _Checker:
         if isinstance(value, (str, bytes)) or not isinstance(value, Sequence):
             self.add(key, f"must be a list of {length or ''} numbers, got {value!r}".replace("of  ", "of "))
             return None
-        bad = [v for v in value if not (_is_real(v) and math.isfinite(v))]
+        bad = [v for v in value if not (is_real(v) and math.isfinite(v))]
         if bad:
             self.add(key, f"must hold finite numbers only, got {list(value)!r}")
             return None
@@ -129,7 +129,7 @@ def _check_teacher(c: _Checker, t: Any) -> None:
     if not path.is_file():
         c.add("task.teacher.urdf", f"file not found: '{urdf}' (tried the working directory and the project root)")
         return
-    from .teacher import TeacherError, load_serial_chain  # pytorch_kinematics: only when there is a file
+    from ..tasks.teacher import TeacherError, load_serial_chain  # pytorch_kinematics: only when there is a file
 
     try:
         chain = load_serial_chain(path, end_link, root_link)
@@ -208,7 +208,7 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
     n = s.network
     hidden = n.hidden
     hidden_ok = (isinstance(hidden, Sequence) and not isinstance(hidden, str) and len(hidden) > 0
-                 and all(_is_int(h) and h >= 1 for h in hidden))
+                 and all(is_int(h) and h >= 1 for h in hidden))
     if not hidden_ok:
         c.add("network.hidden", f"must be a non-empty list of hidden layer sizes >= 1, got {hidden!r}")
     if n.max_hidden is not None and c.integer("network.max_hidden", n.max_hidden, 1) and hidden_ok \
@@ -217,7 +217,7 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
     c.boolean("network.function_preserving", n.function_preserving)
     c.choice("network.dtype", getattr(n, "dtype", "float32"), ("auto", "float32", "float64"))
 
-    # every setting with a range of its own: the table the constructors check too (selfteach.ranges)
+    # every setting with a range of its own: the table the constructors check too (selfteach.config.ranges)
     for key in RULES:
         if key.startswith(("creation.committee.", "creation.reachability.")) and \
                 ranges.value_of(s, key.rsplit(".", 1)[0]) is None:
@@ -250,7 +250,7 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
             c.add("creation.committee.size", "must be 0 (off) or >= 2 networks (one network cannot disagree), got 1")
         c.boolean("creation.committee.bootstrap", cm.bootstrap)
         c.boolean("creation.committee.novelty", cm.novelty)
-        if _is_int(cm.size) and cm.size >= 2 and _is_int(cr.brood) and _is_int(cr.offspring) \
+        if is_int(cm.size) and cm.size >= 2 and is_int(cr.brood) and is_int(cr.offspring) \
                 and not cr.brood > cr.offspring:
             c.add("creation.committee.size", f"a committee scores a brood: set creation.brood > creation.offspring "
                                              f"(got brood={cr.brood}, offspring={cr.offspring})")
@@ -264,18 +264,18 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
 
     # stopping and logging
     st = s.stopping
-    if not (_is_real(st.target_g) and not math.isnan(st.target_g)):
+    if not (is_real(st.target_g) and not math.isnan(st.target_g)):
         c.add("stopping.target_g", f"must be a number (G in [0, 1]; above 1 never stops), got {st.target_g!r}")
     c.integer("stopping.max_queries", st.max_queries, 1)
     c.integer("stopping.max_labels", st.max_labels, 1)
     c.integer("stopping.max_steps", st.max_steps, 1)
-    if not (_is_real(st.max_seconds) and st.max_seconds > 0):  # .inf: no wall-clock limit
+    if not (is_real(st.max_seconds) and st.max_seconds > 0):  # .inf: no wall-clock limit
         c.add("stopping.max_seconds", f"must be a number > 0 (.inf: no limit), got {st.max_seconds!r}")
     for f in dataclasses.fields(LoggingSettings):  # switches, all of them
         if isinstance(f.default, bool):
             c.boolean(f"logging.{f.name}", getattr(s.logging, f.name, None))
     every = getattr(s.logging, "eval_every", 1)
-    if not (_is_int(every) and every >= 1):
+    if not (is_int(every) and every >= 1):
         c.add("logging.eval_every", f"must be an integer >= 1 (evaluate the grid and off-grid metrics every "
                                     f"k selection steps; 1: every step), got {every!r}")
     return c.problems

@@ -24,7 +24,7 @@ def evaluate(network: torch.nn.Module, examples: Examples, task, prefix: str = "
     output level of the teacher's (docs/METHOD.md §5.5; the same question for every output code: for
     a binary or Gray code "every unit on the right side of 0.5", for a thermometer or real unit "the
     decoded level within ±0.5 of the true one"), and ``error``, the mean squared error of the output
-    units. The arm (:class:`~selfteach.task.IKTask`) adds the mean joint-angle error in degrees and the
+    units. The arm (:class:`~selfteach.tasks.task.IKTask`) adds the mean joint-angle error in degrees and the
     mean position error in mm of the decoded angles through forward kinematics; a classifier adds its
     accuracy. An empty set gives NaN for every metric.
     """

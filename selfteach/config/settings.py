@@ -1,6 +1,6 @@
 """Typed settings of every part of a run: plain dataclasses, the schemas of the Hydra configs.
 
-The library takes these objects (never a DictConfig); ``selfteach.config`` registers them with
+The library takes these objects (never a DictConfig); ``selfteach.cli`` registers them with
 Hydra's ConfigStore so that a misspelled key or a wrong type fails when the config is composed.
 Greek names follow the paper: λ is ``selection.lam``, ν is ``development.nu``, μ is ``creation.mu``,
 ε is ``adaptation.learning_rate`` and η is ``adaptation.momentum``.

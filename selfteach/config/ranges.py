@@ -15,14 +15,16 @@ import numbers
 from dataclasses import dataclass
 from typing import Any, Sequence
 
-__all__ = ["Rule", "integer", "real", "choice", "boolean", "RULES", "problem", "require", "value_of"]
+__all__ = ["Rule", "integer", "real", "choice", "boolean", "RULES", "problem", "require", "value_of", "is_int", "is_real"]
 
 
-def _is_int(v: Any) -> bool:
+def is_int(v: Any) -> bool:
+    """An integer, and not a bool (YAML's `true` is no count)."""
     return isinstance(v, numbers.Integral) and not isinstance(v, bool)
 
 
-def _is_real(v: Any) -> bool:
+def is_real(v: Any) -> bool:
+    """A real number, and not a bool."""
     return isinstance(v, numbers.Real) and not isinstance(v, bool)
 
 
@@ -54,7 +56,7 @@ def integer(value: Any, low: int | None = None, high: int | None = None) -> str 
     allowed = ("an integer" + (f" >= {low}" if low is not None and high is None else "")
                + (f" in [{low}, {high}]" if low is not None and high is not None else "")
                + (f" <= {high}" if low is None and high is not None else ""))
-    if not _is_int(value) or (low is not None and value < low) or (high is not None and value > high):
+    if not is_int(value) or (low is not None and value < low) or (high is not None and value > high):
         return f"must be {allowed}, got {value!r}"
     return None
 
@@ -72,7 +74,7 @@ def real(value: Any, low: float | None = None, high: float | None = None, low_op
         allowed = f"a finite number {'<' if high_open else '<='} {high:g}"
     else:
         allowed = "a finite number"
-    ok = _is_real(value) and math.isfinite(value)
+    ok = is_real(value) and math.isfinite(value)
     if ok and low is not None:
         ok = value > low if low_open else value >= low
     if ok and high is not None:

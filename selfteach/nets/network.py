@@ -7,7 +7,7 @@ from typing import Any, Sequence
 import torch
 from torch import Tensor, nn
 
-from .ranges import require
+from ..config.ranges import require
 
 OUTPUT_ACTIVATIONS = ("sigmoid", "identity")
 
@@ -70,7 +70,7 @@ class GrowingMLP(nn.Module):
             raise ValueError(f"hidden sizes must all be >= 1, got hidden={hidden}")
         if max_hidden is not None and max_hidden < max(hidden):
             raise ValueError(f"max_hidden={max_hidden} is smaller than a hidden size in {hidden}")
-        require("network.init_scale", init_scale)  # the ranges of selfteach.ranges, as validation checks them
+        require("network.init_scale", init_scale)  # the ranges of selfteach.config.ranges, as validation checks them
         require("network.new_unit_scale", new_unit_scale)
         if not dtype.is_floating_point:
             raise ValueError(f"dtype must be a floating dtype, got {dtype}")

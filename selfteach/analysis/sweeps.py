@@ -1,7 +1,7 @@
 """Read a sweep directory into one table: per run, the parameters that vary and the final metrics.
 
 A run directory is any folder under the sweep directory that holds ``summary.json`` (final metrics,
-written by :func:`selfteach.experiment.run_experiment`) and ``config.yaml`` (the resolved config,
+written by :func:`selfteach.run.experiment.run_experiment`) and ``config.yaml`` (the resolved config,
 written by ``selfteach-train``). Folders are found recursively, so the same reader serves Hydra's
 basic, joblib, submitit and ray launchers (``<sweep>/<num>_<overrides>/``), an Optuna search
 (``<sweep>/trial_<num>/``), a single run directory, or a folder of several sweeps. Hidden folders
@@ -26,7 +26,7 @@ CONFIG_FILE = "config.yaml"
 
 # What the printed table shows of summary.json (the CSV has every field). "objective" is the value
 # selfteach-train returns to sweepers: the task's objective, for an arm the mean off-grid position error in mm
-# (selfteach.experiment.objective_key).
+# (selfteach.run.experiment.objective_key).
 DEFAULT_METRICS: tuple[str, ...] = (
     "objective", "grid_G", "grid_position_error_mm", "offgrid_G", "hidden", "train_size", "queries",
     "weight_updates", "wall_time", "stop_reason",

@@ -7,7 +7,7 @@ with the learner's network), the learner's error is probably large.
 
 The K nets are one model: weights of shape (K, out, in), a forward and backward pass of batched
 matrix products (``torch.baddbmm``/``torch.bmm``) on one flat float64 parameter vector, minimised by
-full-batch L-BFGS like :class:`selfteach.backprop.FlatMLP`. The objective is the sum over members of
+full-batch L-BFGS like :class:`selfteach.nets.backprop.FlatMLP`. The objective is the sum over members of
 eq. 6 weighted by the member's bootstrap counts plus α‖W‖², so the members do not interact except
 through the shared line search. ``tests/test_committee.py`` checks the gradient against autograd's.
 """
@@ -17,7 +17,7 @@ from __future__ import annotations
 import torch
 from torch import Tensor
 
-from .ranges import require
+from ..config.ranges import require
 
 __all__ = ["BatchedMLP", "Committee", "spearman", "SCORES"]
 
@@ -159,7 +159,7 @@ class Committee:
             raise ValueError(f"creation.committee.size must be 0 (off) or >= 2 networks, got {size}")
         for key, value in (("hidden", hidden), ("max_iter", max_iter), ("weight_decay", weight_decay),
                            ("init_scale", init_scale), ("score", score)):
-            require(f"creation.committee.{key}", value)  # selfteach.ranges, as validation checks them
+            require(f"creation.committee.{key}", value)  # selfteach.config.ranges, as validation checks them
         self.size, self.hidden, self.bootstrap = int(size), int(hidden), bool(bootstrap)
         self.weight_decay, self.max_iter, self.init_scale = float(weight_decay), int(max_iter), float(init_scale)
         self.score = score

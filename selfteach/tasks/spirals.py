@@ -8,7 +8,7 @@ nearer of the two continuous spiral curves (φ from 0 to 6π, r(φ) = 6.5 (104 �
 plane is cut into two interleaved bands about one unit wide. Every query is answered (no target is
 "unreachable"), and the labelled value is the class, 0 or 1, coded by one output unit.
 
-The task is a :class:`~selfteach.task.GridTask`: inputs coded as for an arm (``task.input_code``
+The task is a :class:`~selfteach.tasks.task.GridTask`: inputs coded as for an arm (``task.input_code``
 over the box's x and y, z fixed), the grid of all inputs, and as reference set a dense grid of
 ``reference_levels`` × ``reference_levels`` cell centres over the box (the ``offgrid/`` metrics).
 Its categories are the classes, so ``creation.reproductivity: class_balanced`` (eq. 11) applies, and
@@ -128,11 +128,11 @@ def spirals_figure(task: SpiralsTask, network, train_positions, train_generation
     training examples by class and by the selection step that added them."""
     import numpy as np
 
-    from .figures import GENERATION_CMAP, _figure
+    from ..figures import GENERATION_CMAP, new_figure
 
     ref = task.offgrid
     k = int(round(math.sqrt(len(ref)))) if len(ref) else 0
-    fig = _figure(15, 5)
+    fig = new_figure(15, 5)
     axes = fig.subplots(1, 3)
     extent = [float(task.low[0]), float(task.high[0]), float(task.low[1]), float(task.high[1])]
     truth = ref.angles[:, 0].numpy()

@@ -7,10 +7,11 @@ import math
 from pathlib import Path
 from typing import Any
 
-__all__ = ["RunLogger", "progress_line", "headline"]
+__all__ = ["RunLogger", "progress_line", "headline", "json_value"]
 
 
-def _clean(value: Any) -> Any:
+def json_value(value: Any) -> Any:
+    """A record's value as JSON can hold it: a NaN or infinite float becomes None."""
     if isinstance(value, float) and not math.isfinite(value):
         return None  # JSON has no NaN
     return value
@@ -54,7 +55,7 @@ class RunLogger:
             self._writer = SummaryWriter(log_dir=str(self.run_dir / "tb"), purge_step=purge_step)
 
     def log(self, record: dict) -> None:
-        self._jsonl.write(json.dumps({k: _clean(v) for k, v in record.items()}) + "\n")
+        self._jsonl.write(json.dumps({k: json_value(v) for k, v in record.items()}) + "\n")
         self._jsonl.flush()
         if self._writer is not None:
             step = record["step"]

@@ -11,14 +11,15 @@ from pathlib import Path
 import torch
 from torch import Tensor
 
-from .checkpoint import _reason as _load_error  # the one informative line of torch.load's message
-from .codes import VectorCode, vector_code
+from .checkpoint import load_error_reason
+from ..tasks.codes import VectorCode, vector_code
 from .files import write_atomically
-from .network import GrowingMLP
-from .settings import CodeSettings, TaskSettings, TeacherSettings
-from .task import GridTask, build_task_of, coded_axes, input_code_of
+from ..nets.network import GrowingMLP
+from ..config.settings import CodeSettings, TaskSettings, TeacherSettings
+from ..tasks.task import GridTask, build_task_of, coded_axes, input_code_of
 
-__all__ = ["TrainedModel", "save_model", "load_model", "ModelFileError", "MODEL_FILE", "FORMAT"]
+__all__ = ["TrainedModel", "save_model", "load_model", "ModelFileError", "MODEL_FILE", "FORMAT",
+           "task_settings_from_dict"]
 
 MODEL_FILE = "model.pt"
 FORMAT = "selfteach-model/1"
@@ -28,7 +29,8 @@ class ModelFileError(ValueError):
     """A model file that is missing, truncated or not a selfteach model; the message names it."""
 
 
-def _task_settings_from_dict(d: dict) -> TaskSettings:
+def task_settings_from_dict(d: dict) -> TaskSettings:
+    """The TaskSettings a model file or a run's config.yaml wrote as a plain dict."""
     d = dict(d)
     d["teacher"] = TeacherSettings(**d["teacher"])
     d["input_code"] = CodeSettings(**d["input_code"])
@@ -148,12 +150,12 @@ def load_model(path: str | Path) -> TrainedModel:
     except (EOFError, RuntimeError, pickle.UnpicklingError, zipfile.BadZipFile, OSError, KeyError, IndexError,
             ValueError, TypeError, AttributeError, ImportError) as err:  # a text file can fail with KeyError
         raise ModelFileError(f"'{path}' is not a readable model file (truncated or foreign?): "
-                             f"{_load_error(err)}") from None
+                             f"{load_error_reason(err)}") from None
     if not isinstance(payload, dict) or payload.get("format") != FORMAT:
         raise ModelFileError(f"'{path}' is not a selfteach model file (format {FORMAT} expected)")
     try:
         network = GrowingMLP.from_state(payload["network"])
-        task = _task_settings_from_dict(payload["task"])
+        task = task_settings_from_dict(payload["task"])
         model = TrainedModel(network, task, payload["angle_low"], payload["angle_high"], payload.get("summary"),
                              payload.get("names"))
     except (KeyError, TypeError, ValueError, RuntimeError, IndexError, AttributeError) as err:

@@ -11,8 +11,8 @@ import torch
 from torch import Tensor
 
 from .codes import VectorCode, vector_code
-from .resources import package_data
-from .settings import TaskSettings
+from ..config.resources import package_data
+from ..config.settings import TaskSettings
 from .teacher import KinematicTeacher
 
 __all__ = ["Examples", "ExampleSpace", "GridTask", "IKTask", "FunctionTeacher", "grid_scores", "resolve_path",
@@ -146,7 +146,7 @@ class FunctionTeacher:
 class GridTask:
     """A task on a box of up to three coordinates: a teacher, its codes, the grid of all inputs, a reference set.
 
-    What every task of the loop shares (``selfteach.interface.Task``). Positions are always (x, y, z);
+    What every task of the loop shares (``selfteach.tasks.interface.Task``). Positions are always (x, y, z);
     the input code covers the box's coded axes (those with low < high; a fixed axis's coordinate is
     ``low`` of the box in every position and no input, see ``coded_axes``). The teacher's answers are
     called *angles* for the arm they were first written for: any labelled values, coded by ``output_code``.
@@ -307,7 +307,7 @@ class IKTask(GridTask):
     """Inverse kinematics of an arm: positions in a workspace box to joint angles, both coded as units.
 
     Any arm given by a URDF, chosen by config alone (``task=rvm1``, ``task=planar3``); its teacher is
-    :class:`~selfteach.teacher.KinematicTeacher` (pytorch-kinematics). Its metrics add the mean joint-angle
+    :class:`~selfteach.tasks.teacher.KinematicTeacher` (pytorch-kinematics). Its metrics add the mean joint-angle
     error (degrees) and the mean position error (mm) that the decoded angles lead to.
     """
 
@@ -348,7 +348,7 @@ def grid_scores(code: VectorCode, outputs: Tensor, values: Tensor, examples: Exa
 
 
 # ------------------------------------------------------------------------------- which class a kind names
-TASK_KINDS: dict[str, str] = {"ik": "selfteach.task:IKTask", "spirals": "selfteach.spirals:SpiralsTask"}
+TASK_KINDS: dict[str, str] = {"ik": "selfteach.tasks.task:IKTask", "spirals": "selfteach.tasks.spirals:SpiralsTask"}
 
 
 def register_task(kind: str, cls: type | str) -> None:
@@ -386,7 +386,7 @@ def task_class(kind: str) -> type:
             raise ValueError(f"task.kind '{kind}': module '{module_name}' has no '{attr}'")
     if not (isinstance(cls, type) and callable(getattr(cls, "from_settings", None))):
         raise ValueError(f"task.kind '{kind}': '{path}' is not a task class with from_settings(settings, dtype) "
-                         f"(subclass selfteach.task.GridTask)")
+                         f"(subclass selfteach.tasks.task.GridTask)")
     return cls
 
 

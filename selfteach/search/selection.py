@@ -10,7 +10,7 @@ __all__ = ["criticality", "select_most_critical", "select_random", "greedy_sampl
 
 STRATEGIES = ("criticality", "random", "igs")
 
-from .ranges import require  # noqa: E402  (after STRATEGIES, which tests compare with its rule)
+from ..config.ranges import require  # noqa: E402  (after STRATEGIES, which tests compare with its rule)
 
 
 @torch.no_grad()
@@ -71,7 +71,7 @@ class Selection:
     """Chooses λ candidates of C for D by one strategy: criticality (the paper), random, or iGS."""
 
     def __init__(self, lam: int = 5, strategy: str = "criticality") -> None:
-        require("selection.lam", lam)  # the ranges of selfteach.ranges, as validation checks them
+        require("selection.lam", lam)  # the ranges of selfteach.config.ranges, as validation checks them
         require("selection.strategy", strategy)
         self.lam = int(lam)
         self.strategy = strategy

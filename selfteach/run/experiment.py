@@ -8,11 +8,11 @@ from pathlib import Path
 
 import torch
 
-from .build import build_learner, build_task, seed_everything
+from ..build import build_learner, build_task, seed_everything
 from .checkpoint import CHECKPOINT_FILE, Checkpointer, load_checkpoint, resume_settings
 from .logger import RunLogger
 from .model_io import MODEL_FILE, save_model
-from .settings import ExperimentSettings
+from ..config.settings import ExperimentSettings
 from .validation import validate_settings
 
 __all__ = ["run_experiment", "hparams_of", "OBJECTIVE", "objective_key"]
@@ -100,7 +100,7 @@ def run_experiment(settings: ExperimentSettings, run_dir: str | Path) -> dict:
                        "train_angles": learner.train.angles.tolist()}
         (run_dir / "training_set.json").write_text(json.dumps(generations))
         if log.figures and learner.history:  # the paper's figures 8-10: PNG in run_dir and TensorBoard images
-            from .figures import run_figures, save_figures
+            from ..figures import run_figures, save_figures
 
             save_figures(run_figures(learner.history, learner.train.positions, learner.train_generation,
                                      learner.train.angles, task, settings.name, network=learner.network), run_dir,

@@ -27,10 +27,10 @@ from typing import Any, Callable
 
 import torch
 
-from .errors import ConfigError
+from ..config.errors import ConfigError
 from .files import write_atomically
-from .logger import _clean
-from .settings import ExperimentSettings
+from .logger import json_value
+from ..config.settings import ExperimentSettings
 
 __all__ = [
     "CHECKPOINT_FILE",
@@ -45,6 +45,7 @@ __all__ = [
     "save_checkpoint",
     "load_checkpoint",
     "restore_checkpoint",
+    "load_error_reason",
     "checkpoint_path",
     "settings_from_dict",
     "settings_diff",
@@ -127,7 +128,7 @@ def _parse(path: Path, data: bytes) -> Checkpoint:
     except (EOFError, RuntimeError, pickle.UnpicklingError, zipfile.BadZipFile, OSError, ValueError,
             TypeError, AttributeError, ImportError, IndexError, KeyError) as err:
         raise CheckpointError(f"'{path}' is not a readable checkpoint (truncated or foreign?): "
-                              f"{_reason(err)}") from None
+                              f"{load_error_reason(err)}") from None
     if not isinstance(payload, dict) or payload.get("format") != CHECKPOINT_FORMAT:
         found = payload.get("format") if isinstance(payload, dict) else type(payload).__name__
         raise CheckpointError(f"'{path}' is not a selfteach checkpoint (format '{CHECKPOINT_FORMAT}' expected, "
@@ -142,7 +143,7 @@ def _parse(path: Path, data: bytes) -> Checkpoint:
     return Checkpoint(path, settings, payload["learner"], payload["torch_rng"], tuple(payload["python_rng"]))
 
 
-def _reason(err: BaseException) -> str:
+def load_error_reason(err: BaseException) -> str:
     """The informative line of torch.load's error (its weights-only errors open with advice)."""
     text = str(err)
     marker = "WeightsUnpickler error:"
@@ -256,7 +257,7 @@ def _set(obj: Any, key: str, value: Any) -> None:
 # ----------------------------------------------------------------------------------- metrics
 def write_metrics(path: str | Path, records: list[dict]) -> None:
     """Rewrite a metrics.jsonl with ``records`` (the checkpoint's history), atomically."""
-    write_atomically(path, "".join(json.dumps({k: _clean(v) for k, v in record.items()}) + "\n" for record in records))
+    write_atomically(path, "".join(json.dumps({k: json_value(v) for k, v in record.items()}) + "\n" for record in records))
 
 
 # ------------------------------------------------------------------------------ during a run

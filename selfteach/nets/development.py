@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from .ranges import require
+from ..config.ranges import require
 
 __all__ = ["Development", "CRITERIA"]
 
@@ -33,7 +33,7 @@ class Development:
         for key, value in (("nu", nu), ("interval", interval), ("tolerance", tolerance), ("enabled", enabled),
                            ("max_stages_per_step", max_stages_per_step), ("criterion", criterion),
                            ("min_gain", min_gain)):
-            require(f"development.{key}", value)  # the ranges of selfteach.ranges, as validation checks them
+            require(f"development.{key}", value)  # the ranges of selfteach.config.ranges, as validation checks them
         self.nu = int(nu)
         self.interval = int(interval)
         self.tolerance = float(tolerance)

@@ -11,7 +11,7 @@ from torch import Tensor
 from .backprop import FlatMLP
 from .development import Development
 from .network import GrowingMLP
-from .ranges import require
+from ..config.ranges import require
 
 __all__ = ["Adaptation", "AdaptationResult", "NonFiniteLossError", "OPTIMIZERS", "NoOptimizerState"]
 
@@ -74,7 +74,7 @@ class Adaptation:
                            ("batch_size", batch_size), ("precision", precision), ("max_epochs", max_epochs),
                            ("weight_decay", weight_decay), ("rtol", rtol), ("check_every", check_every),
                            ("history_size", history_size), ("atol", atol), ("stop_at_precision", stop_at_precision)):
-            require(f"adaptation.{key}", value)  # the ranges of selfteach.ranges, as validation checks them
+            require(f"adaptation.{key}", value)  # the ranges of selfteach.config.ranges, as validation checks them
         self.atol = float(atol)
         self.weight_decay = float(weight_decay)
         self.rtol = float(rtol)

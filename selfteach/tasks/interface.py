@@ -3,13 +3,13 @@
 A task is an input domain with its code, a teacher that labels a batch and says which inputs it could
 not answer, an output code, the metrics that judge a model, optional categories of a labelled example
 (eq. 11), and two reference sets (the grid of all possible inputs, and examples off it) on which the
-metrics judge it. The loop (``selfteach.learner``, ``selfteach.creation``, ``selfteach.metrics``)
+metrics judge it. The loop (``selfteach.learner``, ``selfteach.search.creation``, ``selfteach.tasks.metrics``)
 touches a task only through the members below, so this is the checklist for a new one.
 
-:class:`selfteach.task.GridTask` implements all of them for any teacher on a box of up to three
+:class:`selfteach.tasks.task.GridTask` implements all of them for any teacher on a box of up to three
 coordinates; a new task subclasses it and defines ``make_teacher`` (README "Add your own task").
-Implementations: :class:`selfteach.task.IKTask` (any arm given by a URDF: ``task=rvm1``,
-``task=planar3``) and :class:`selfteach.spirals.SpiralsTask` (the two-spirals classifier,
+Implementations: :class:`selfteach.tasks.task.IKTask` (any arm given by a URDF: ``task=rvm1``,
+``task=planar3``) and :class:`selfteach.tasks.spirals.SpiralsTask` (the two-spirals classifier,
 ``task=spirals``). ``tests/test_interface.py`` checks that each provides every member.
 
 Terms: a *genome* is a row of input units as the genetic operators see it (bits or real genes); a
@@ -35,7 +35,7 @@ __all__ = ["Task", "Teacher", "missing_members"]
 class Teacher(Protocol):
     """The labeller: what the loop and the metrics ask of it.
 
-    An arm's teacher (:class:`~selfteach.teacher.KinematicTeacher`) also has ``forward(angles)``, the
+    An arm's teacher (:class:`~selfteach.tasks.teacher.KinematicTeacher`) also has ``forward(angles)``, the
     positions an answer leads to, which the arm's position error uses.
     """
 

@@ -1,0 +1,1 @@
+"""Reading runs: the comparison of methods, sweeps' summaries, the scikit-activeml peers."""

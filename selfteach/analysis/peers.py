@@ -1,0 +1,322 @@
+"""Published query strategies as peers in the comparison: scikit-activeml on the task's reachable grid (issue 11).
+
+Optional: ``pip install -e '.[peers]'`` (scikit-activeml, which brings scikit-learn and scipy); this
+module imports them only when a peer runs. A peer is what the issue tracker measured: scikit-learn's
+``MLPRegressor`` (61 logistic hidden units, L-BFGS to convergence, its default L2 penalty) on real
+inputs (the position scaled to the workspace box) and real outputs (each angle scaled to its joint
+range: the task's ``real`` output code), starting from ONE labelled example of the reachable grid
+(``task.space.examples``, handed to it for free), asking for batches of 10 until 251 labels. After
+every batch it is scored with :func:`selfteach.tasks.metrics.evaluate` on the same grid and off-grid
+targets and through the same teacher's forward kinematics as our methods, and its run directory
+(``config.yaml``, ``metrics.jsonl``, ``summary.json``) is what :func:`selfteach.analysis.compare.load_comparison`
+reads, so its rows join the same label-budget tables.
+
+The strategies (:data:`PEERS`):
+
+- ``skactiveml_random``: ``RandomSampling``.
+- ``skactiveml_gsx``: ``GreedySamplingX`` (far from the labelled inputs).
+- ``skactiveml_gsi``: ``GreedySamplingTarget(method="GSi")`` (far in input and in predicted output,
+  Wu et al. 2019's iGS). scikit-activeml's greedy sampling takes one target only (a 2-D ``y`` is
+  refused: "y should be a 1d array"), so the four scaled angles are handed to it as one: their
+  projection on the first principal axis of the regressor's predictions on the pool, recomputed every
+  batch (the one-dimensional target that keeps most of the spread of the outputs). Our own iGS
+  (``selection.strategy: igs``, ``rvm1_igs``) measures the four-dimensional distance;
+  ``tests/test_peers.py`` checks that it picks what scikit-activeml's GSi picks on one target.
+
+Each also runs as ``<name>_std`` (``PeerSettings.scaling: standard``): inputs in [-1, 1] and the
+targets z-scored on the labelled examples, the usual preprocessing for scikit-learn's MLP, whose
+L-BFGS (scipy's, stopping on a relative fall of the loss) ends far from the optimum on [0, 1] targets.
+
+``python -m selfteach.analysis.peers --method skactiveml_gsi --seed 0 --out DIR [task.key=value ...]`` runs one;
+``selfteach-compare --peers`` runs them beside our methods.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import math
+import time
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+import torch
+import yaml
+
+from ..tasks.metrics import evaluate, metric_names
+from ..config.settings import CodeSettings, TaskSettings
+from ..tasks.task import Examples, IKTask
+
+__all__ = ["PEERS", "STANDARD", "PEER_DESCRIPTIONS", "INSTALL_HINT", "PeerSettings", "require_peers",
+           "peer_task_settings", "peer_settings", "run_peer", "is_peer", "main"]
+
+PEERS: tuple[str, ...] = ("skactiveml_random", "skactiveml_gsi", "skactiveml_gsx")
+# Each peer with scaling "standard" (PeerSettings.scaling): the name plus this suffix.
+STANDARD = "_std"
+PEER_DESCRIPTIONS = {
+    "skactiveml_random": "scikit-activeml RandomSampling from the reachable grid, sklearn MLPRegressor (61 logistic, L-BFGS)",
+    "skactiveml_gsi": "scikit-activeml GreedySamplingTarget(method=GSi) from the reachable grid, the same regressor "
+                      "(one target: the first principal axis of the predicted angles)",
+    "skactiveml_gsx": "scikit-activeml GreedySamplingX from the reachable grid, the same regressor",
+}
+PEER_DESCRIPTIONS.update({m + STANDARD: d + "; inputs in [-1, 1], targets z-scored" for m, d in PEER_DESCRIPTIONS.items()})
+INSTALL_HINT = "pip install -e '.[peers]'"
+
+
+def is_peer(method: str) -> bool:
+    """A peer's name: one of :data:`PEERS`, optionally with the :data:`STANDARD` suffix."""
+    return method in PEERS or (method.endswith(STANDARD) and method[:-len(STANDARD)] in PEERS)
+
+
+def peer_settings(method: str, seed: int = 0, **kwargs) -> "PeerSettings":
+    """The settings of the peer called ``method`` (a ``_std`` name scales as ``standard``)."""
+    if not is_peer(method):
+        raise ValueError(f"unknown peer {method!r}; the peers are {list(PEERS)} (each also with '{STANDARD}')")
+    standard = method not in PEERS
+    return PeerSettings(method=method[:-len(STANDARD)] if standard else method, seed=seed,
+                        scaling="standard" if standard else "box", **kwargs)
+
+
+def require_peers():
+    """(skactiveml, sklearn) imported, or an ImportError that says how to install them."""
+    try:
+        import skactiveml
+        import sklearn
+    except ImportError as err:  # pragma: no cover - exercised where the extra is absent
+        raise ImportError(f"the scikit-activeml peers need scikit-activeml and scikit-learn: {INSTALL_HINT} "
+                          f"({err})") from err
+    return skactiveml, sklearn
+
+
+@dataclasses.dataclass
+class PeerSettings:
+    """One peer run: the strategy, the regressor and the label budget."""
+
+    method: str = "skactiveml_gsi"
+    seed: int = 0
+    seed_examples: int = 1  # labelled before the first query
+    batch: int = 10  # labels per query
+    max_labels: int = 251
+    hidden: int = 61
+    activation: str = "logistic"
+    alpha: float = 1.0e-4  # MLPRegressor's default L2 penalty
+    max_iter: int = 10_000  # L-BFGS iterations: to convergence (tol below), not to the cap
+    max_fun: int = 100_000
+    tol: float = 1.0e-6
+    # box: inputs in [0, 1] over the box, targets the angles in [0, 1] over their joint ranges (as
+    # the issue measured the peers). standard: inputs in [-1, 1], targets z-scored on the labelled
+    # examples (predictions mapped back): scikit-learn's L-BFGS stops on a relative fall of its loss
+    # (scipy's ftol), which on [0, 1] targets comes far from the optimum (docs/REPRODUCTION.md §3).
+    scaling: str = "box"
+
+
+def peer_task_settings(overrides: Sequence[str] = ()) -> TaskSettings:
+    """The task of ``rvm1_real`` (the rvm1 box, grid and teacher; one real output unit per angle, 7
+    levels), as ``configs/`` compose it (``tests/test_peers.py`` checks), with ``task.key=value``
+    overrides; other keys are ignored."""
+    task = dataclasses.asdict(TaskSettings(output_code=CodeSettings("real", 1, 7)))
+    for item in overrides:
+        key, _, value = item.partition("=")
+        if not key.startswith("task."):
+            continue
+        *path, last = key[len("task."):].split(".")
+        node = task
+        for part in path:
+            node = node[part]
+        if last not in node:
+            raise KeyError(f"{key}: not a task setting")
+        node[last] = yaml.safe_load(value)
+    from ..run.model_io import task_settings_from_dict
+
+    return task_settings_from_dict(task)
+
+
+def _scaled_positions(task: IKTask, positions: torch.Tensor) -> np.ndarray:
+    low, high = task.low[task.axes], task.high[task.axes]
+    coords = task.coordinates(positions.to(torch.float64))
+    return ((coords - low) / (high - low)).numpy()
+
+
+class _Scaled:
+    """A fitted MLPRegressor on scaled inputs and targets, predicting the angles scaled to their ranges."""
+
+    def __init__(self, model, a: float = 1.0, b: float = 0.0, mean=0.0, std=1.0) -> None:
+        self.model, self.a, self.b, self.mean, self.std = model, a, b, mean, std
+
+    def predict(self, X: np.ndarray) -> np.ndarray:
+        out = np.asarray(self.model.predict(X * self.a + self.b), dtype=np.float64).reshape(len(X), -1)
+        return out * self.std + self.mean
+
+
+class _Regressor:
+    """The fitted regressor as a torch callable on scaled positions (what metrics.evaluate calls)."""
+
+    def __init__(self, model) -> None:
+        self.model = model
+
+    def __call__(self, inputs: torch.Tensor) -> torch.Tensor:
+        return torch.from_numpy(self.model.predict(inputs.numpy()))
+
+
+def _scores(model, task: IKTask, grid: Examples, grid_x: np.ndarray, offgrid: Examples,
+            offgrid_x: np.ndarray) -> dict:
+    net = _Regressor(model)
+    record = {}
+    for prefix, ex, x in (("grid/", grid, grid_x), ("offgrid/", offgrid, offgrid_x)):
+        scaled = Examples(ex.positions, ex.angles, torch.from_numpy(x), ex.targets.to(torch.float64))
+        for k, v in evaluate(net, scaled, task).items():
+            record[prefix + k] = v
+    return record
+
+
+def run_peer(settings: PeerSettings, task_settings: TaskSettings, run_dir: str | Path,
+             task: IKTask | None = None) -> dict:
+    """One peer run into ``run_dir``; returns its summary (as ``summary.json``)."""
+    require_peers()
+    from skactiveml.base import SkactivemlRegressor
+    from skactiveml.pool import GreedySamplingTarget, GreedySamplingX, RandomSampling
+    from sklearn.neural_network import MLPRegressor
+    from threadpoolctl import threadpool_limits
+
+    s = settings
+    if s.method not in PEERS:
+        raise ValueError(f"unknown peer {s.method!r}; the peers are {list(PEERS)}")
+    if s.scaling not in ("box", "standard"):
+        raise ValueError(f"peer scaling must be 'box' or 'standard', got {s.scaling!r}")
+    if task_settings.output_code.kind != "real":
+        raise ValueError("a peer regresses real outputs: task.output_code.kind must be 'real'")
+    run_dir = Path(run_dir)
+    run_dir.mkdir(parents=True, exist_ok=True)
+    start = time.perf_counter()
+    task = task or IKTask.from_settings(task_settings, dtype=torch.float64)
+    grid, offgrid = task.space.examples, task.offgrid
+    X = _scaled_positions(task, grid.positions)
+    Y = grid.targets.to(torch.float64).numpy()  # each angle scaled to its joint range (the real code)
+    grid_x, offgrid_x = X, _scaled_positions(task, offgrid.positions)
+    n = X.shape[0]
+    rng = np.random.RandomState(s.seed)
+    labelled = np.zeros(n, dtype=bool)
+    labelled[rng.choice(n, size=min(s.seed_examples, n), replace=False)] = True
+    order = list(np.flatnonzero(labelled))
+    generation = [0] * len(order)
+
+    def fit():
+        model = MLPRegressor(hidden_layer_sizes=(s.hidden,), activation=s.activation, solver="lbfgs",
+                             alpha=s.alpha, max_iter=s.max_iter, max_fun=s.max_fun, tol=s.tol,
+                             random_state=s.seed)
+        import warnings
+
+        from sklearn.exceptions import ConvergenceWarning
+
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", ConvergenceWarning)
+            if s.scaling == "box":
+                return _Scaled(model.fit(X[labelled], Y[labelled])), model.n_iter_
+            mean, std = Y[labelled].mean(axis=0), Y[labelled].std(axis=0)
+            std = np.where(std > 1e-12, std, 1.0)
+            model.fit(2.0 * X[labelled] - 1.0, (Y[labelled] - mean) / std)
+            return _Scaled(model, 2.0, -1.0, mean, std), model.n_iter_
+
+    class Projected(SkactivemlRegressor):
+        """The fitted regressor's predictions on one axis: the one target scikit-activeml's GSi takes."""
+
+        def __init__(self, model=None, axis=None, centre=None):
+            super().__init__()
+            self.model, self.axis, self.centre = model, axis, centre
+
+        def fit(self, X, y, sample_weight=None):  # never called: query(fit_reg=False)
+            raise NotImplementedError
+
+        def predict(self, X):
+            return (np.asarray(self.model.predict(X)).reshape(len(X), -1) - self.centre) @ self.axis
+
+    strategy = {"skactiveml_random": lambda: RandomSampling(random_state=rng),
+                "skactiveml_gsx": lambda: GreedySamplingX(random_state=rng),
+                "skactiveml_gsi": lambda: GreedySamplingTarget(method="GSi", random_state=rng)}[s.method]()
+    history, step, iterations = [], 0, 0
+    with threadpool_limits(limits=1):
+        while True:
+            step += 1
+            model, n_iter = fit()
+            iterations += n_iter
+            count = int(labelled.sum())
+            record = {"step": step, "train/size": count, "search/queries": count, "search/labelled": count,
+                      "search/unreachable": 0, "search/wasted_share": 0.0, "net/hidden": s.hidden,
+                      "net/weight_updates": math.nan,  # not counted by scikit-learn
+                      "train/epochs": n_iter, **_scores(model, task, grid, grid_x, offgrid, offgrid_x)}
+            done = count >= min(s.max_labels, n)
+            record["stop_reason"] = ("max_labels" if count >= s.max_labels else "exhausted") if done else None
+            record["time/wall"] = time.perf_counter() - start
+            history.append(record)
+            if done:
+                break
+            batch = min(s.batch, s.max_labels - count, n - count)
+            if s.method == "skactiveml_gsi":
+                pred = np.asarray(model.predict(X)).reshape(n, -1)
+                centre = pred.mean(axis=0)
+                _, _, vt = np.linalg.svd(pred - centre, full_matrices=False)
+                axis = vt[0]
+                y = np.full(n, np.nan)
+                y[labelled] = (Y[labelled] - centre) @ axis
+                picks = strategy.query(X, y, Projected(model, axis, centre), fit_reg=False, batch_size=batch)
+            else:
+                y = np.full(n, np.nan)
+                y[labelled] = 0.0  # only which rows are labelled matters to these strategies
+                picks = strategy.query(X, y, batch_size=batch)
+            picks = np.asarray(picks, dtype=int).reshape(-1)
+            if labelled[picks].any() or len(set(picks.tolist())) != len(picks):
+                raise RuntimeError(f"{s.method} picked a labelled or repeated example: {picks.tolist()}")
+            labelled[picks] = True
+            order += picks.tolist()
+            generation += [step] * len(picks)
+
+    last = history[-1]
+    name = s.method + (STANDARD if s.scaling == "standard" else "")
+    summary = {
+        "stop_reason": last["stop_reason"], "method": name, "steps": step, "hidden": s.hidden,
+        "hidden_sizes": [s.hidden], "train_size": last["train/size"], "candidates": 0,
+        "queries": last["search/queries"], "labelled": last["search/labelled"], "unreachable": 0,
+        "skipped": 0, "wasted_share": 0.0, "weight_updates": math.nan, "epochs": iterations,
+        "grid_points": task.space.num_points, "grid_reachable": task.space.num_reachable,
+        # the learner's summary keys (SelfTeacher.summary): every metric of the task on both sets
+        **{f"{where}_{k}": last[f"{where}/{k}"] for where in ("grid", "offgrid") for k in metric_names(task)
+           if k != "error"},
+        "wall_time": time.perf_counter() - start,
+    }
+    config = {"name": name, "seed": s.seed, "peer": dataclasses.asdict(s),
+              "task": dataclasses.asdict(task_settings)}
+    (run_dir / "config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
+    (run_dir / "metrics.jsonl").write_text("".join(json.dumps(r) + "\n" for r in history))
+    picked = grid.positions[torch.tensor(order, dtype=torch.long)]
+    (run_dir / "training_set.json").write_text(json.dumps({
+        "train_positions": picked.tolist(), "train_generation": generation}))
+    (run_dir / "summary.json").write_text(json.dumps(summary, indent=1))
+    return summary
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``python -m selfteach.analysis.peers``: one peer run; the exit status."""
+    p = argparse.ArgumentParser(prog="python -m selfteach.analysis.peers", description="One scikit-activeml peer run "
+                                f"on the rvm1 task's reachable grid ({INSTALL_HINT}).")
+    p.add_argument("overrides", nargs="*", help="task.key=value (the task) and stopping.max_labels=N; others ignored")
+    p.add_argument("--method", default="skactiveml_gsi", help=f"one of {list(PEERS)}, each also with '{STANDARD}'")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--batch", type=int, default=PeerSettings.batch)
+    p.add_argument("--out", required=True, help="the run directory")
+    args = p.parse_args(argv)
+    max_labels = PeerSettings.max_labels
+    for item in args.overrides:
+        if item.startswith("stopping.max_labels="):
+            max_labels = int(item.partition("=")[2])
+    settings = peer_settings(args.method, args.seed, batch=args.batch, max_labels=max_labels)
+    torch.set_num_threads(1)
+    summary = run_peer(settings, peer_task_settings(args.overrides), args.out)
+    print(f"{args.method} seed {args.seed}: {summary['labelled']} labels, off-grid "
+          f"{summary['offgrid_position_error_mm']:.1f} mm ({summary['wall_time']:.0f} s)")
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    raise SystemExit(main())

@@ -1,0 +1,1 @@
+"""How examples are made and chosen: genetic operators, selection, creation, reachability, the committee."""

@@ -1,0 +1,149 @@
+"""Reachability: which children of a creation round are probably out of the teacher's reach (issue 11).
+
+Only what the teacher said is used: the positions it labelled and the ones it rejected.
+"""
+
+from __future__ import annotations
+
+import math
+
+import torch
+from torch import Tensor
+
+from ..config.ranges import require
+
+__all__ = ["Reachability", "REACHABILITY_METHODS", "unit_cube"]
+
+REACHABILITY_METHODS = ("knn", "logistic", "shadow")
+
+
+def unit_cube(positions: Tensor, low: Tensor, high: Tensor) -> Tensor:
+    """Positions in the box [low, high] scaled to the unit cube, in float64 (a fixed axis stays 0)."""
+    scale = (high - low).to(torch.float64).clamp_min(1e-12)
+    return (positions.to(torch.float64) - low.to(torch.float64)) / scale
+
+
+class Reachability:
+    """A rule on the positions the teacher did and did not reach (issue 11, item 2).
+
+    ``knn``: a child is judged probably unreachable when, among its ``k`` nearest labelled positions
+    within ``radius`` (in the workspace box scaled to the unit cube), more than ``threshold`` of them
+    were rejected by the teacher. A child with no labelled neighbour that close is asked: nothing is
+    known. ``logistic``: a logistic regression on the position's quadratic features. ``shadow``: the
+    knn rule, and besides it a child in the shadow of a rejected position is skipped: seen from the
+    centroid of the reachable positions, it lies within ``shadow_angle`` degrees of the ray through a
+    rejected position and no nearer to the centroid than it (a work space that is star-shaped about
+    its reachable centroid, a box cut by a shell, has nothing reachable behind an unreachable target
+    on that ray). With ``trust`` > 0 (knn, shadow), once something was rejected, a child farther than
+    ``trust`` from every reachable position is flagged too, and with ``margin`` > 0 one whose nearest
+    rejected position is nearer than ``margin`` times its nearest reachable one. Every rule uses only what the teacher said: labelled and rejected queries. The rule
+    holds no state: it is rebuilt from D, C and the rejected queries every round.
+    """
+
+    def __init__(self, k: int = 3, radius: float = 1.0, threshold: float = 0.3, method: str = "knn",
+                 l2: float = 1e-3, shadow_angle: float = 20.0, batch: int = 0, trust: float = 0.0,
+                 margin: float = 0.0, weight: float = 0.0) -> None:
+        for key, value in (("method", method), ("l2", l2), ("k", k), ("radius", radius), ("threshold", threshold),
+                           ("shadow_angle", shadow_angle), ("batch", batch), ("trust", trust), ("margin", margin),
+                           ("weight", weight)):
+            require(f"creation.reachability.{key}", value)  # selfteach.config.ranges, as validation checks them
+        self.method, self.l2 = method, float(l2)
+        self.k, self.radius, self.threshold = int(k), float(radius), float(threshold)
+        self.shadow_angle = float(shadow_angle)
+        self.batch = int(batch)  # > 0: a round asks in sub-batches of this many, the rule refitted between them
+        self.trust = float(trust)  # > 0 (knn, shadow): flag children farther than this from every reachable position
+        self.weight = float(weight)  # > 0: novelty times P(reachable)^weight of the logistic rule
+        self.margin = float(margin)  # > 0 (knn, shadow): flag children nearer a rejected position than margin x a reachable
+
+    def risk(self, positions: Tensor, reachable: Tensor, unreachable: Tensor, low: Tensor, high: Tensor) -> Tensor:
+        """(N,) float64 in [0, 1]: how unreachable each position looks (it is skipped above ``threshold``).
+
+        knn: the share of rejected positions among the near neighbours (0 with none near); logistic:
+        P(unreachable); shadow: 1 in a rejected position's shadow, else the knn share.
+        """
+        n = positions.shape[0]
+        if n == 0 or unreachable.shape[0] == 0:
+            return torch.zeros(n, dtype=torch.float64)
+        if self.method == "logistic":
+            if reachable.shape[0] == 0:
+                return torch.zeros(n, dtype=torch.float64)
+            return self.unreachable_probability(positions, reachable, unreachable, low, high)
+        ref = torch.cat([unit_cube(reachable, low, high), unit_cube(unreachable, low, high)])
+        bad = torch.cat([torch.zeros(reachable.shape[0]), torch.ones(unreachable.shape[0])]).to(torch.float64)
+        cand = unit_cube(positions, low, high)
+        dist = torch.cdist(cand, ref)
+        k = min(self.k, ref.shape[0])
+        near, idx = dist.topk(k, dim=1, largest=False)
+        inside = (near <= self.radius).to(torch.float64)
+        share = (bad[idx] * inside).sum(dim=1) / inside.sum(dim=1).clamp_min(1.0)
+        if self.method == "shadow" and reachable.shape[0]:
+            share = torch.where(self.in_shadow(cand, unit_cube(reachable, low, high), unit_cube(unreachable, low, high)),
+                                torch.ones_like(share), share)
+        if self.margin and reachable.shape[0]:
+            # Asked only when clearly on the reachable side: its nearest rejected position at least
+            # `margin` times as far as its nearest reachable one; the closer the rejected, the riskier.
+            d_reach = dist[:, :reachable.shape[0]].min(dim=1).values
+            d_rej = dist[:, reachable.shape[0]:].min(dim=1).values
+            ratio = self.margin * d_reach / d_rej.clamp_min(1e-12)
+            share = torch.where(ratio > 1.0, torch.maximum(share, (self.threshold + 1e-6 + 0.1 * (ratio - 1.0))
+                                                          .clamp(max=1.0)), share)
+        if self.trust and reachable.shape[0]:
+            # Far from every reachable position (once the teacher has rejected something) is unknown
+            # ground: flagged, the farther the riskier (keep_at_least asks the nearest first).
+            gap = dist[:, :reachable.shape[0]].min(dim=1).values - self.trust
+            share = torch.where(gap > 0, torch.maximum(share, (self.threshold + 1e-6 + gap).clamp(max=1.0)), share)
+        return share
+
+    def in_shadow(self, cand: Tensor, reachable: Tensor, unreachable: Tensor) -> Tensor:
+        """(N,) bool: candidates (unit-cube positions) behind a rejected one as seen from the reachable centroid."""
+        centre = reachable.mean(dim=0)
+        c, u = cand - centre, unreachable - centre
+        cn, un = c.norm(dim=1, keepdim=True), u.norm(dim=1, keepdim=True)
+        cos = (c / cn.clamp_min(1e-12)) @ (u / un.clamp_min(1e-12)).t()  # (N, U)
+        behind = cn >= un.t() - 1e-9
+        return ((cos >= math.cos(math.radians(self.shadow_angle))) & behind & (un.t() > 1e-9)).any(dim=1)
+
+    def probably_unreachable(self, positions: Tensor, reachable: Tensor, unreachable: Tensor, low: Tensor,
+                             high: Tensor) -> Tensor:
+        """(N,) bool: which ``positions`` to skip, from labelled ``reachable`` and ``unreachable`` positions."""
+        return self.risk(positions, reachable, unreachable, low, high) > self.threshold
+
+    def keep_at_least(self, risk: Tensor, count: int) -> Tensor:
+        """(N,) bool skip mask of ``risk > threshold``, but never fewer than ``count`` kept: the rule cannot
+        starve creation; when it would, the least risky of the flagged children are asked after all."""
+        skip = risk > self.threshold
+        need = min(int(count), risk.shape[0]) - int((~skip).sum())
+        if need > 0:
+            flagged = skip.nonzero().flatten()
+            order = torch.sort(risk[flagged], stable=True).indices[:need]
+            skip[flagged[order]] = False
+        return skip
+
+    @staticmethod
+    def _features(unit: Tensor) -> Tensor:
+        """1, the coordinates and their products of degree two: a quadric boundary (a shell) is linear in them."""
+        x = unit * 2.0 - 1.0
+        i, j = torch.triu_indices(x.shape[1], x.shape[1])
+        return torch.cat([torch.ones(x.shape[0], 1, dtype=x.dtype), x, x[:, i] * x[:, j]], dim=1)
+
+    def unreachable_probability(self, positions: Tensor, reachable: Tensor, unreachable: Tensor, low: Tensor,
+                                high: Tensor) -> Tensor:
+        """P(unreachable) of every position by L2-regularised logistic regression on quadratic features,
+        fitted (deterministically, Newton's method) to the labelled and rejected positions, classes
+        weighted to equal mass."""
+        feats = self._features(torch.cat([unit_cube(reachable, low, high), unit_cube(unreachable, low, high)]))
+        y = torch.cat([torch.zeros(reachable.shape[0]), torch.ones(unreachable.shape[0])]).to(torch.float64)
+        w = torch.where(y > 0, 0.5 / unreachable.shape[0], 0.5 / reachable.shape[0]).to(torch.float64)
+        beta = torch.zeros(feats.shape[1], dtype=torch.float64)
+        reg = self.l2 * torch.eye(feats.shape[1], dtype=torch.float64)
+        reg[0, 0] = 0.0  # no penalty on the intercept
+        for _ in range(25):
+            p = torch.sigmoid(feats @ beta)
+            grad = feats.t() @ (w * (p - y)) + reg @ beta
+            hess = feats.t() @ (feats * (w * p * (1 - p)).unsqueeze(1)) + reg + 1e-9 * torch.eye(feats.shape[1],
+                                                                                                 dtype=torch.float64)
+            step = torch.linalg.solve(hess, grad)
+            beta = beta - step
+            if float(step.abs().max()) < 1e-8:
+                break
+        return torch.sigmoid(self._features(unit_cube(positions, low, high)) @ beta)
