@@ -17,7 +17,7 @@ TORCH_INDEX ?=
 TORCH_INDEX_ARG := $(if $(strip $(TORCH_INDEX)),--index-url $(TORCH_INDEX))
 ARGS ?=
 
-.PHONY: install test test-fast train bench clean
+.PHONY: install test test-fast lint format train bench clean
 
 $(VENV)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -31,8 +31,17 @@ $(VENV)/.installed-cluster: $(VENV)/.installed
 
 install: $(VENV)/.installed
 
-test: $(VENV)/.installed-cluster
+test: $(VENV)/.installed-cluster lint
 	$(PY) -m pytest -q $(ARGS)
+
+# ruff (configured in pyproject.toml): the lint rules and the formatter's check; `make format` applies both.
+lint: $(VENV)/.installed
+	$(VENV)/bin/ruff check .
+	$(VENV)/bin/ruff format --check .
+
+format: $(VENV)/.installed
+	$(VENV)/bin/ruff check --fix .
+	$(VENV)/bin/ruff format .
 
 test-fast: install
 	$(PY) -m pytest -q -m "not slow" $(ARGS)

@@ -38,11 +38,11 @@ import torch
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from selfteach.nets.adaptation import OPTIMIZERS, Adaptation  # noqa: E402
-from selfteach.search.creation import Creation  # noqa: E402
-from selfteach.learner import PHASES  # noqa: E402
-from selfteach.nets.network import GrowingMLP  # noqa: E402
 from selfteach.config.settings import TaskSettings  # noqa: E402
+from selfteach.learner import PHASES  # noqa: E402
+from selfteach.nets.adaptation import OPTIMIZERS, Adaptation  # noqa: E402
+from selfteach.nets.network import GrowingMLP  # noqa: E402
+from selfteach.search.creation import Creation  # noqa: E402
 from selfteach.tasks.task import IKTask  # noqa: E402
 
 FLOP_PER_WEIGHT_UPDATE = 6  # forward 2 (multiply-add), backward 4 (input and weight gradients)
@@ -72,10 +72,15 @@ def gemm(quick: bool) -> dict:
     big = 512 if quick else 2048
     a, b = torch.rand(big, big, generator=g), torch.rand(big, big, generator=g)
     x, w = torch.rand(250, 30, generator=g), torch.rand(30, 61, generator=g)
-    large = 2 * big ** 3 / timed(lambda: a @ b, 0.2 if quick else 1.0)
+    large = 2 * big**3 / timed(lambda: a @ b, 0.2 if quick else 1.0)
     small = 2 * 250 * 30 * 61 / timed(lambda: x @ w, 0.05 if quick else 0.3)
-    return {"large_n": big, "large_flops": large, "small_flops": small, "small_vs_large": small / large,
-            "bound_weight_updates_per_s": large / FLOP_PER_WEIGHT_UPDATE}
+    return {
+        "large_n": big,
+        "large_flops": large,
+        "small_flops": small,
+        "small_vs_large": small / large,
+        "bound_weight_updates_per_s": large / FLOP_PER_WEIGHT_UPDATE,
+    }
 
 
 def adaptation(task: IKTask, bound: float, quick: bool) -> list[dict]:
@@ -99,9 +104,19 @@ def adaptation(task: IKTask, bound: float, quick: bool) -> list[dict]:
             result = adapt.train(net, opt, xs, ys, max_epochs=epochs)
             seconds = time.perf_counter() - start
             rate = result.weight_updates / seconds
-            rows.append({"optimizer": name, "N": n, "h": h, "weights": net.num_weights, "epochs": result.epochs,
-                         "seconds": seconds, "ms_per_epoch": seconds / max(result.epochs, 1) * 1e3,
-                         "weight_updates_per_s": rate, "percent_of_bound": 100.0 * rate / bound})
+            rows.append(
+                {
+                    "optimizer": name,
+                    "N": n,
+                    "h": h,
+                    "weights": net.num_weights,
+                    "epochs": result.epochs,
+                    "seconds": seconds,
+                    "ms_per_epoch": seconds / max(result.epochs, 1) * 1e3,
+                    "weight_updates_per_s": rate,
+                    "percent_of_bound": 100.0 * rate / bound,
+                }
+            )
     return rows
 
 
@@ -119,8 +134,13 @@ def per_pattern(task: IKTask, full: list[dict], quick: bool) -> dict:
     adapt.train(net, opt, x[:n], y[:n], max_epochs=epochs)
     ms = (time.perf_counter() - start) / epochs * 1e3
     batch = next(a for a in full if (a["optimizer"], a["N"], a["h"]) == ("sgd", n, h))
-    return {"N": n, "h": h, "ms_per_epoch": ms, "full_batch_ms_per_epoch": batch["ms_per_epoch"],
-            "full_batch_vs_per_pattern": ms / batch["ms_per_epoch"]}
+    return {
+        "N": n,
+        "h": h,
+        "ms_per_epoch": ms,
+        "full_batch_ms_per_epoch": batch["ms_per_epoch"],
+        "full_batch_vs_per_pattern": ms / batch["ms_per_epoch"],
+    }
 
 
 def evaluation(task: IKTask, quick: bool) -> dict:
@@ -131,14 +151,20 @@ def evaluation(task: IKTask, quick: bool) -> dict:
     def step() -> None:
         evaluate(net, task.space.examples, task)
         evaluate(net, task.offgrid, task)
+
     cached = timed(step, 0.1 if quick else 1.0)
     path, task.teacher._path = task.teacher._path, None  # the chain's own forward kinematics
     try:
         chain = timed(step, 0.1 if quick else 1.0)
     finally:
         task.teacher._path = path
-    return {"grid": len(task.space.examples), "offgrid": len(task.offgrid), "ms_per_step": cached * 1e3,
-            "chain_ms_per_step": chain * 1e3, "chain_vs_cached": chain / cached}
+    return {
+        "grid": len(task.space.examples),
+        "offgrid": len(task.offgrid),
+        "ms_per_step": cached * 1e3,
+        "chain_ms_per_step": chain * 1e3,
+        "chain_vs_cached": chain / cached,
+    }
 
 
 def teacher(task: IKTask, quick: bool) -> dict:
@@ -151,11 +177,16 @@ def teacher(task: IKTask, quick: bool) -> dict:
     batch = timed(lambda: t.label(targets), 0.1 if quick else 2.0, repeats=3)
     start = time.perf_counter()
     for i in range(singles):
-        t.label(targets[i:i + 1])
+        t.label(targets[i : i + 1])
     single = (time.perf_counter() - start) / singles
-    return {"targets": n, "singles_timed": singles, "batch_labels_per_s": n / batch,
-            "single_labels_per_s": 1.0 / single, "batch_vs_single": single * n / batch,
-            "reachable": float(t.label(targets)[1].float().mean())}
+    return {
+        "targets": n,
+        "singles_timed": singles,
+        "batch_labels_per_s": n / batch,
+        "single_labels_per_s": 1.0 / single,
+        "batch_vs_single": single * n / batch,
+        "reachable": float(t.label(targets)[1].float().mean()),
+    }
 
 
 def _deap_breed(parents: list, fitness: list, count: int, mu: float) -> list:
@@ -180,6 +211,7 @@ def _deap_breed(parents: list, fitness: list, count: int, mu: float) -> list:
             tools.mutFlipBit(b, mu)
             children += (a, b)
         return children[:count]
+
     return breed
 
 
@@ -195,7 +227,7 @@ def creation(task: IKTask, quick: bool) -> list[dict]:
         breed_deap = None
     rows = []
     for count in (20, 2000 if quick else 20000):
-        ours = timed(lambda: c.breed(train, scores, g, count), 0.05 if quick else 0.5)
+        ours = timed(lambda count=count: c.breed(train, scores, g, count), 0.05 if quick else 0.5)
         row = {"children": count, "parents": len(train), "offspring_per_s": count / ours}
         if breed_deap is not None:
             random.seed(0)
@@ -215,8 +247,13 @@ def end_to_end(quick: bool, seconds: float, run_dir: Path) -> tuple[dict, list[d
     from selfteach.run.experiment import run_experiment
 
     register_configs()
-    overrides = ["+experiment=smoke" if quick else "+experiment=rvm1", "logging.console=false",
-                 "logging.figures=false", "logging.save_model=false", "logging.tensorboard=true"]
+    overrides = [
+        "+experiment=smoke" if quick else "+experiment=rvm1",
+        "logging.console=false",
+        "logging.figures=false",
+        "logging.save_model=false",
+        "logging.tensorboard=true",
+    ]
     if not quick:
         overrides.append(f"stopping.max_seconds={seconds}")
     with initialize_config_dir(config_dir=str(CONFIG_DIR), version_base="1.3"):
@@ -226,19 +263,33 @@ def end_to_end(quick: bool, seconds: float, run_dir: Path) -> tuple[dict, list[d
     total = time.perf_counter() - start
     history = [json.loads(line) for line in (run_dir / "metrics.jsonl").read_text().splitlines()]
     wall = summary["wall_time"]
-    row = {"experiment": settings.name, "steps": summary["steps"], "stop_reason": summary["stop_reason"],
-           "wall_time": wall, "process_seconds": total, "weight_updates": summary["weight_updates"],
-           "weight_updates_vs_paper": summary["weight_updates"] / 11.6e9, "grid_G": summary["grid_G"],
-           "timers_sum_vs_wall": sum(summary[f"time_{p}"] for p in PHASES) / wall}
+    row = {
+        "experiment": settings.name,
+        "steps": summary["steps"],
+        "stop_reason": summary["stop_reason"],
+        "wall_time": wall,
+        "process_seconds": total,
+        "weight_updates": summary["weight_updates"],
+        "weight_updates_vs_paper": summary["weight_updates"] / 11.6e9,
+        "grid_G": summary["grid_G"],
+        "timers_sum_vs_wall": sum(summary[f"time_{p}"] for p in PHASES) / wall,
+    }
     for p in PHASES:
         row[f"{p}_seconds"] = summary[f"time_{p}"]
         row[f"{p}_fraction"] = summary[f"time_{p}"] / wall
     row["evaluation_ms_per_step"] = summary["time_evaluation"] / max(summary["steps"], 1) * 1e3
     steps, prev = [], {"time/wall": 0.0, "time/adaptation": 0.0}
     for r in history:
-        steps.append({"step": r["step"], "train_size": r["train/size"], "hidden": r["net/hidden"],
-                      "epochs": r["train/epochs"], "seconds": r["time/wall"] - prev["time/wall"],
-                      "adaptation_seconds": r["time/adaptation"] - prev["time/adaptation"]})
+        steps.append(
+            {
+                "step": r["step"],
+                "train_size": r["train/size"],
+                "hidden": r["net/hidden"],
+                "epochs": r["train/epochs"],
+                "seconds": r["time/wall"] - prev["time/wall"],
+                "adaptation_seconds": r["time/adaptation"] - prev["time/adaptation"],
+            }
+        )
         prev = r
     return row, steps
 
@@ -246,15 +297,28 @@ def end_to_end(quick: bool, seconds: float, run_dir: Path) -> tuple[dict, list[d
 def sweep(quick: bool, out: Path) -> dict:
     jobs = 4
     row = {"jobs": jobs}
-    base = [sys.executable, str(ROOT / "scripts" / "train.py"), "-m", "hydra/launcher=local_parallel",
-            "+experiment=smoke", f"seed={','.join(str(i) for i in range(jobs))}", "logging.tensorboard=false",
-            "logging.figures=false", "logging.save_model=false"]
+    base = [
+        sys.executable,
+        str(ROOT / "scripts" / "train.py"),
+        "-m",
+        "hydra/launcher=local_parallel",
+        "+experiment=smoke",
+        f"seed={','.join(str(i) for i in range(jobs))}",
+        "logging.tensorboard=false",
+        "logging.figures=false",
+        "logging.save_model=false",
+    ]
     if quick:
         base.append("stopping.max_steps=1")
     for n_jobs in (1, 2):
         start = time.perf_counter()
-        done = subprocess.run(base + [f"hydra.launcher.n_jobs={n_jobs}", f"hydra.sweep.dir={out / str(n_jobs)}"],
-                              capture_output=True, text=True, cwd=ROOT, env={**os.environ, "PYTHONPATH": str(ROOT)})
+        done = subprocess.run(
+            base + [f"hydra.launcher.n_jobs={n_jobs}", f"hydra.sweep.dir={out / str(n_jobs)}"],
+            capture_output=True,
+            text=True,
+            cwd=ROOT,
+            env={**os.environ, "PYTHONPATH": str(ROOT)},
+        )
         if done.returncode != 0:
             raise RuntimeError(f"sweep with n_jobs={n_jobs} failed:\n{done.stderr[-2000:]}")
         row[f"seconds_n_jobs_{n_jobs}"] = time.perf_counter() - start
@@ -268,55 +332,85 @@ def _g(v: float) -> str:
 
 
 def table(r: dict) -> str:
-    lines = [f"machine: {r['machine']}", "",
-             "| figure | measured | reference (same run) | ratio |", "|---|---|---|---|"]
+    lines = [
+        f"machine: {r['machine']}",
+        "",
+        "| figure | measured | reference (same run) | ratio |",
+        "|---|---|---|---|",
+    ]
     gm = r["gemm"]
-    lines.append(f"| sgemm {gm['large_n']}^3, 1 thread | {gm['large_flops'] / 1e9:.1f} GFLOP/s | bound "
-                 f"{gm['bound_weight_updates_per_s']:.3g} weight mods/s (/6 FLOP) | - |")
-    lines.append(f"| sgemm (250x30)@(30x61) | {gm['small_flops'] / 1e9:.2f} GFLOP/s | large sgemm | "
-                 f"{gm['small_vs_large']:.1%} |")
+    lines.append(
+        f"| sgemm {gm['large_n']}^3, 1 thread | {gm['large_flops'] / 1e9:.1f} GFLOP/s | bound "
+        f"{gm['bound_weight_updates_per_s']:.3g} weight mods/s (/6 FLOP) | - |"
+    )
+    lines.append(
+        f"| sgemm (250x30)@(30x61) | {gm['small_flops'] / 1e9:.2f} GFLOP/s | large sgemm | {gm['small_vs_large']:.1%} |"
+    )
     for a in r["adaptation"]:
-        lines.append(f"| adaptation {a['optimizer']} (N, h) = ({a['N']}, {a['h']}) | {a['weight_updates_per_s']:.3g} "
-                     f"weight mods/s ({a['ms_per_epoch']:.3f} ms/epoch) | GEMM bound | {a['percent_of_bound']:.2f} % |")
+        lines.append(
+            f"| adaptation {a['optimizer']} (N, h) = ({a['N']}, {a['h']}) | {a['weight_updates_per_s']:.3g} "
+            f"weight mods/s ({a['ms_per_epoch']:.3f} ms/epoch) | GEMM bound | {a['percent_of_bound']:.2f} % |"
+        )
     pp = r.get("per_pattern")
     if pp:
-        lines.append(f"| adaptation sgd per pattern (batch_size 1) at ({pp['N']}, {pp['h']}) | "
-                     f"{pp['ms_per_epoch']:.1f} ms/epoch | "
-                     f"full batch {pp['full_batch_ms_per_epoch']:.3f} ms/epoch | full batch "
-                     f"{pp['full_batch_vs_per_pattern']:.0f}x as fast |")
+        lines.append(
+            f"| adaptation sgd per pattern (batch_size 1) at ({pp['N']}, {pp['h']}) | "
+            f"{pp['ms_per_epoch']:.1f} ms/epoch | "
+            f"full batch {pp['full_batch_ms_per_epoch']:.3f} ms/epoch | full batch "
+            f"{pp['full_batch_vs_per_pattern']:.0f}x as fast |"
+        )
     v = r["evaluation"]
-    lines.append(f"| evaluation of a step ({v['grid']} grid + {v['offgrid']} off-grid, h = 61) | "
-                 f"{v['ms_per_step']:.2f} ms "
-                 f"(cached FK) | chain FK: {v['chain_ms_per_step']:.2f} ms | {v['chain_vs_cached']:.1f}x |")
+    lines.append(
+        f"| evaluation of a step ({v['grid']} grid + {v['offgrid']} off-grid, h = 61) | "
+        f"{v['ms_per_step']:.2f} ms "
+        f"(cached FK) | chain FK: {v['chain_ms_per_step']:.2f} ms | {v['chain_vs_cached']:.1f}x |"
+    )
     t = r["teacher"]
-    lines.append(f"| teacher, {t['targets']} targets in one batch | {t['batch_labels_per_s']:,.0f} labels/s | "
-                 f"one at a time ({t['singles_timed']} timed): {t['single_labels_per_s']:,.0f} labels/s | "
-                 f"{t['batch_vs_single']:.1f}x |")
+    lines.append(
+        f"| teacher, {t['targets']} targets in one batch | {t['batch_labels_per_s']:,.0f} labels/s | "
+        f"one at a time ({t['singles_timed']} timed): {t['single_labels_per_s']:,.0f} labels/s | "
+        f"{t['batch_vs_single']:.1f}x |"
+    )
     for c in r["creation"]:
-        lines.append(f"| creation, {c['children']:,} children from {c['parents']} parents | "
-                     f"{c['offspring_per_s']:,.0f} offspring/s | DEAP loop {c['deap_offspring_per_s']:,.0f}/s | "
-                     f"{c['vs_deap']:.0f}x |")
+        lines.append(
+            f"| creation, {c['children']:,} children from {c['parents']} parents | "
+            f"{c['offspring_per_s']:,.0f} offspring/s | DEAP loop {c['deap_offspring_per_s']:,.0f}/s | "
+            f"{c['vs_deap']:.0f}x |"
+        )
     e = r["end_to_end"]
-    lines.append(f"| {e['experiment']} end to end: {e['steps']} steps ({e['stop_reason']}), T = "
-                 f"{e['weight_updates']:.3g} | {e['wall_time']:.1f} s wall | paper's T 1.16e10 | "
-                 f"T = {e['weight_updates_vs_paper']:.3g}x the paper's |")
+    lines.append(
+        f"| {e['experiment']} end to end: {e['steps']} steps ({e['stop_reason']}), T = "
+        f"{e['weight_updates']:.3g} | {e['wall_time']:.1f} s wall | paper's T 1.16e10 | "
+        f"T = {e['weight_updates_vs_paper']:.3g}x the paper's |"
+    )
     for p in PHASES:
         lines.append(f"| - {p} | {e[p + '_seconds']:.2f} s | wall | {e[p + '_fraction']:.1%} |")
-    lines.append(f"| - phase timers summed | {sum(e[p + '_seconds'] for p in PHASES):.2f} s | wall | "
-                 f"{e['timers_sum_vs_wall']:.1%} |")
+    lines.append(
+        f"| - phase timers summed | {sum(e[p + '_seconds'] for p in PHASES):.2f} s | wall | "
+        f"{e['timers_sum_vs_wall']:.1%} |"
+    )
     lines.append(f"| - evaluation per step | {e['evaluation_ms_per_step']:.2f} ms | - | - |")
     if "sweep" in r:
         s = r["sweep"]
-        lines.append(f"| sweep of {s['jobs']} smoke jobs, n_jobs 2 | {s['seconds_n_jobs_2']:.1f} s | n_jobs 1: "
-                     f"{s['seconds_n_jobs_1']:.1f} s | {s['speedup_2_vs_1']:.2f}x |")
-    lines += ["", "seconds per selection step against |D| and h (a sample of the run's steps):", "",
-              "| step | \\|D\\| | h | epochs | s/step | adaptation s |", "|---|---|---|---|---|---|"]
+        lines.append(
+            f"| sweep of {s['jobs']} smoke jobs, n_jobs 2 | {s['seconds_n_jobs_2']:.1f} s | n_jobs 1: "
+            f"{s['seconds_n_jobs_1']:.1f} s | {s['speedup_2_vs_1']:.2f}x |"
+        )
+    lines += [
+        "",
+        "seconds per selection step against |D| and h (a sample of the run's steps):",
+        "",
+        "| step | \\|D\\| | h | epochs | s/step | adaptation s |",
+        "|---|---|---|---|---|---|",
+    ]
     steps = r["scaling"]
     pick = sorted({round(i * (len(steps) - 1) / 7) for i in range(8)}) if steps else []
     for i in pick:
         s = steps[i]
-        lines.append(f"| {s['step']} | {s['train_size']} | {s['hidden']} | {s['epochs']} | {s['seconds']:.3f} | "
-                     f"{s['adaptation_seconds']:.3f} |")
+        lines.append(
+            f"| {s['step']} | {s['train_size']} | {s['hidden']} | {s['epochs']} | {s['seconds']:.3f} | "
+            f"{s['adaptation_seconds']:.3f} |"
+        )
     return "\n".join(lines)
 
 
@@ -325,8 +419,18 @@ def machine() -> str:
         load = os.getloadavg()[0]
     except OSError:
         load = math.nan
-    cpu = next((line.split(":", 1)[1].strip() for line in Path("/proc/cpuinfo").read_text().splitlines()
-                if line.startswith("model name")), "?") if Path("/proc/cpuinfo").is_file() else "?"
+    cpu = (
+        next(
+            (
+                line.split(":", 1)[1].strip()
+                for line in Path("/proc/cpuinfo").read_text().splitlines()
+                if line.startswith("model name")
+            ),
+            "?",
+        )
+        if Path("/proc/cpuinfo").is_file()
+        else "?"
+    )
     return f"{cpu}, {os.cpu_count()} cores, load average {load:.2f}, torch {torch.__version__}, 1 intra-op thread"
 
 

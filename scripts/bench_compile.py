@@ -54,9 +54,11 @@ def main() -> None:
     compiled_fn(w1, b1, w2, b2)
     compile_seconds = time.perf_counter() - start
     compiled = milliseconds(lambda: compiled_fn(w1, b1, w2, b2))
-    print(f"(N, h) = ({N}, {HIDDEN}), float64, 1 thread: hand-written FlatMLP {hand:.3f} ms, "
-          f"the same math as eager code {eager:.3f} ms, torch.compile {compiled:.3f} ms "
-          f"(compile {compile_seconds:.1f} s)")
+    print(
+        f"(N, h) = ({N}, {HIDDEN}), float64, 1 thread: hand-written FlatMLP {hand:.3f} ms, "
+        f"the same math as eager code {eager:.3f} ms, torch.compile {compiled:.3f} ms "
+        f"(compile {compile_seconds:.1f} s)"
+    )
 
 
 if __name__ == "__main__":

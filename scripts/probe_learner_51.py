@@ -17,17 +17,24 @@ import statistics
 
 import torch
 
-from selfteach.nets import adaptation as adaptation_module
 from selfteach.build import build_learner, build_task, seed_everything
-from selfteach.tasks.codes import vector_code
 from selfteach.cli import compose_settings
+from selfteach.nets import adaptation as adaptation_module
 from selfteach.nets.network import _uniform
+from selfteach.tasks.codes import vector_code
 from selfteach.tasks.task import Examples
 
 
 def run(seed: int, outputs: str, start: str) -> float:
-    s = compose_settings(["+experiment=rvm1_random", f"seed={seed}", "stopping.max_labels=51",
-                          "stopping.target_g=1.1", "logging.console=false"])
+    s = compose_settings(
+        [
+            "+experiment=rvm1_random",
+            f"seed={seed}",
+            "stopping.max_labels=51",
+            "stopping.target_g=1.1",
+            "logging.console=false",
+        ]
+    )
     generator = seed_everything(s.seed, s.threads)
     task = build_task(s)
     if outputs != "joint":
@@ -67,8 +74,10 @@ def main() -> None:
         for start in args.start:
             errors = [run(seed, outputs, start) for seed in args.seeds]
             spread = statistics.stdev(errors) if len(errors) > 1 else 0.0
-            print(f"outputs={outputs:6s} start={start:5s} off-grid mm at 51 labels: "
-                  f"{statistics.mean(errors):.1f} ± {spread:.1f}  ({', '.join(f'{e:.1f}' for e in errors)})")
+            print(
+                f"outputs={outputs:6s} start={start:5s} off-grid mm at 51 labels: "
+                f"{statistics.mean(errors):.1f} ± {spread:.1f}  ({', '.join(f'{e:.1f}' for e in errors)})"
+            )
 
 
 if __name__ == "__main__":

@@ -19,8 +19,9 @@ def main() -> int:
     parser.add_argument("--csv", help="also write every run's varying parameters and summary fields here")
     parser.add_argument("--sort", default="objective", help="summary field or config key (default: objective)")
     parser.add_argument("--descending", action="store_true", help="largest first, e.g. with --sort grid_G")
-    parser.add_argument("--metrics", default=",".join(DEFAULT_METRICS),
-                        help="comma-separated summary fields for the printed table")
+    parser.add_argument(
+        "--metrics", default=",".join(DEFAULT_METRICS), help="comma-separated summary fields for the printed table"
+    )
     args = parser.parse_args()
     try:
         table = sweep_table(args.sweep_dir, args.sort, args.descending, args.metrics.split(","))

@@ -4,15 +4,15 @@ from __future__ import annotations
 
 import torch
 
+from .config.settings import ExperimentSettings
+from .learner import SelfTeacher
 from .nets.adaptation import Adaptation
+from .nets.development import Development
+from .nets.network import GrowingMLP
 from .search.committee import Committee
 from .search.creation import Creation
 from .search.reachability import Reachability
-from .nets.development import Development
-from .learner import SelfTeacher
-from .nets.network import GrowingMLP
 from .search.selection import Selection
-from .config.settings import ExperimentSettings
 from .tasks.task import GridTask, build_task_of
 
 __all__ = ["seed_everything", "build_task", "build_learner", "DTYPES", "network_dtype"]
@@ -42,8 +42,9 @@ def build_task(settings: ExperimentSettings) -> GridTask:
     return build_task_of(settings.task, dtype=network_dtype(settings))
 
 
-def build_learner(settings: ExperimentSettings, task: GridTask | None = None,
-                  generator: torch.Generator | None = None) -> SelfTeacher:
+def build_learner(
+    settings: ExperimentSettings, task: GridTask | None = None, generator: torch.Generator | None = None
+) -> SelfTeacher:
     """The learner of ``settings``, on ``task`` (built if not given), drawing from ``generator``."""
     if settings.device != "cpu" and not settings.device.startswith("cpu"):
         raise ValueError(f"device '{settings.device}': this version runs on the CPU only (device=cpu)")
@@ -51,29 +52,86 @@ def build_learner(settings: ExperimentSettings, task: GridTask | None = None,
         generator = seed_everything(settings.seed, settings.threads)
     task = task or build_task(settings)
     n = settings.network
-    network = GrowingMLP(task.num_inputs, task.num_outputs, hidden=list(n.hidden), max_hidden=n.max_hidden,
-                         init_scale=n.init_scale, new_unit_scale=n.new_unit_scale,
-                         function_preserving=n.function_preserving, generator=generator,
-                         dtype=network_dtype(settings), output_activation=n.output_activation)
+    network = GrowingMLP(
+        task.num_inputs,
+        task.num_outputs,
+        hidden=list(n.hidden),
+        max_hidden=n.max_hidden,
+        init_scale=n.init_scale,
+        new_unit_scale=n.new_unit_scale,
+        function_preserving=n.function_preserving,
+        generator=generator,
+        dtype=network_dtype(settings),
+        output_activation=n.output_activation,
+    )
     a = settings.adaptation
-    adaptation = Adaptation(a.learning_rate, a.momentum, a.batch_size, a.precision, a.max_epochs, generator,
-                            a.optimizer, weight_decay=a.weight_decay, rtol=a.rtol, check_every=a.check_every,
-                            history_size=a.history_size, stop_at_precision=a.stop_at_precision,
-                            atol=a.atol)
+    adaptation = Adaptation(
+        a.learning_rate,
+        a.momentum,
+        a.batch_size,
+        a.precision,
+        a.max_epochs,
+        generator,
+        a.optimizer,
+        weight_decay=a.weight_decay,
+        rtol=a.rtol,
+        check_every=a.check_every,
+        history_size=a.history_size,
+        stop_at_precision=a.stop_at_precision,
+        atol=a.atol,
+    )
     d = settings.development
-    development = Development(d.nu, d.interval, d.tolerance, d.enabled, d.layer, d.max_stages_per_step,
-                              criterion=d.criterion, min_gain=d.min_gain)
+    development = Development(
+        d.nu,
+        d.interval,
+        d.tolerance,
+        d.enabled,
+        d.layer,
+        d.max_stages_per_step,
+        criterion=d.criterion,
+        min_gain=d.min_gain,
+    )
     selection = Selection(settings.selection.lam, settings.selection.strategy)
     c = settings.creation
     cm, r = c.committee, c.reachability
-    committee = Committee(cm.size, cm.hidden, cm.bootstrap, cm.weight_decay, cm.max_iter, cm.init_scale, cm.score) \
-        if cm.size else None
-    reachability = Reachability(r.k, r.radius, r.threshold, r.method, r.l2, r.shadow_angle, r.batch, r.trust,
-                                r.margin, r.weight) if r.enabled else None
+    committee = (
+        Committee(cm.size, cm.hidden, cm.bootstrap, cm.weight_decay, cm.max_iter, cm.init_scale, cm.score)
+        if cm.size
+        else None
+    )
+    reachability = (
+        Reachability(r.k, r.radius, r.threshold, r.method, r.l2, r.shadow_angle, r.batch, r.trust, r.margin, r.weight)
+        if r.enabled
+        else None
+    )
     categories = task.categories if getattr(task, "has_categories", False) else None
-    creation = Creation(task, c.mu, c.offspring, c.reproductivity, c.max_rounds, categories=categories, brood=c.brood,
-                        reachability=reachability, power=cm.power, novelty=cm.novelty, committee=committee,
-                        immigrants=c.immigrants, genes=c.genes)
-    return SelfTeacher(task, network, adaptation, development, selection, creation, settings.stopping, generator,
-                       seed_examples=settings.seed_examples, schedule=c.schedule, source=c.source,
-                       method=settings.method, eval_every=settings.logging.eval_every)
+    creation = Creation(
+        task,
+        c.mu,
+        c.offspring,
+        c.reproductivity,
+        c.max_rounds,
+        categories=categories,
+        brood=c.brood,
+        reachability=reachability,
+        power=cm.power,
+        novelty=cm.novelty,
+        committee=committee,
+        immigrants=c.immigrants,
+        genes=c.genes,
+    )
+    return SelfTeacher(
+        task,
+        network,
+        adaptation,
+        development,
+        selection,
+        creation,
+        settings.stopping,
+        generator,
+        seed_examples=settings.seed_examples,
+        schedule=c.schedule,
+        source=c.source,
+        method=settings.method,
+        eval_every=settings.logging.eval_every,
+    )

@@ -87,9 +87,7 @@ def to_settings(cfg: DictConfig | dict[str, Any]) -> ExperimentSettings:
     return settings
 
 
-def compose_settings(
-    overrides: Sequence[str] = (), config_name: str = "config"
-) -> ExperimentSettings:
+def compose_settings(overrides: Sequence[str] = (), config_name: str = "config") -> ExperimentSettings:
     """Compose ``configs/<config_name>.yaml`` with command-line style overrides (tests, notebooks).
 
     Example: ``compose_settings(["+experiment=rvm1", "selection.lam=10"])``.
@@ -122,13 +120,18 @@ def _train_job(cfg: DictConfig) -> float:
         summary = run_experiment(settings, run_dir)
     except (ConfigError, CheckpointError) as err:  # the message names every bad key or file
         raise SystemExit(f"error: {err}") from None
-    print(f"stopped: {summary['stop_reason']}  h={summary['hidden']}  |D|={summary['train_size']}  "
-          f"labelled={summary['labelled']}  T={summary['weight_updates']:.3e}  G={summary['grid_G']:.3f}  "
-          f"{headline(summary, 'grid_', 'offgrid_')}  "
-          f"wall={summary['wall_time']:.0f}s  -> {run_dir}")
+    print(
+        f"stopped: {summary['stop_reason']}  h={summary['hidden']}  |D|={summary['train_size']}  "
+        f"labelled={summary['labelled']}  T={summary['weight_updates']:.3e}  G={summary['grid_G']:.3f}  "
+        f"{headline(summary, 'grid_', 'offgrid_')}  "
+        f"wall={summary['wall_time']:.0f}s  -> {run_dir}"
+    )
     if summary["stop_reason"] in FAULTS:
-        print(f"{summary['message'] or 'interrupted'}\nthe checkpoint holds step {summary['checkpoint_step']}; "
-              f"resume: selfteach-train resume={run_dir}", file=sys.stderr)
+        print(
+            f"{summary['message'] or 'interrupted'}\nthe checkpoint holds step {summary['checkpoint_step']}; "
+            f"resume: selfteach-train resume={run_dir}",
+            file=sys.stderr,
+        )
         if HydraConfig.get().mode == RunMode.RUN:  # a sweep goes on with its other jobs
             raise SystemExit(130 if summary["stop_reason"] == "interrupted" else 1)
     return float(summary["objective"])

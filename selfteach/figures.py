@@ -16,8 +16,8 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
-from typing import Callable, Mapping, Sequence
 
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -43,12 +43,16 @@ __all__ = [
 GENERATION_CMAP = "viridis"
 # (x key, x label, log x) of the comparison figure's columns and (y key, y label, log y) of its rows.
 COMPARISON_AXES = {
-    "x": [("search/labelled", "examples labelled by the teacher", False),
-          ("net/weight_updates", "weight modifications T", True)],
-    "y": [("grid/G", "generalization G (grid)", False),
-          ("grid/position_error_mm", "mean position error on the grid (mm)", True),
-          # drawn where the histories have it (selfteach.analysis.compare.add_coverage)
-          ("train/coverage", "reachable grid within one step of D", False)],
+    "x": [
+        ("search/labelled", "examples labelled by the teacher", False),
+        ("net/weight_updates", "weight modifications T", True),
+    ],
+    "y": [
+        ("grid/G", "generalization G (grid)", False),
+        ("grid/position_error_mm", "mean position error on the grid (mm)", True),
+        # drawn where the histories have it (selfteach.analysis.compare.add_coverage)
+        ("train/coverage", "reachable grid within one step of D", False),
+    ],
 }
 
 
@@ -110,9 +114,11 @@ def growth_figure(history: Sequence[Mapping], title: str = "") -> Figure:
             a.set_xlabel(xlabel)
             a.grid(alpha=0.3)
     last = history[-1]
-    fig.suptitle(f"{title + ': ' if title else ''}growth, cost and generalization "
-                 f"(final h={int(h[-1])}, |D|={int(size[-1] + last.get('train/added', 0))}, "
-                 f"T={T[-1]:.3g}, G={G[-1]:.3f})")
+    fig.suptitle(
+        f"{title + ': ' if title else ''}growth, cost and generalization "
+        f"(final h={int(h[-1])}, |D|={int(size[-1] + last.get('train/added', 0))}, "
+        f"T={T[-1]:.3g}, G={G[-1]:.3f})"
+    )
     return fig
 
 
@@ -121,12 +127,22 @@ def _generation_scatter(ax, x: np.ndarray, y: np.ndarray, generation: np.ndarray
     # Earliest on top: where a projection hides several points, the colour says when the region was
     # first reached.
     order = np.argsort(-generation, kind="stable")
-    return ax.scatter(x[order], y[order], c=generation[order], cmap=GENERATION_CMAP, norm=norm, s=28,
-                      edgecolors="black", linewidths=0.3, zorder=3)
+    return ax.scatter(
+        x[order],
+        y[order],
+        c=generation[order],
+        cmap=GENERATION_CMAP,
+        norm=norm,
+        s=28,
+        edgecolors="black",
+        linewidths=0.3,
+        zorder=3,
+    )
 
 
-def workspace_figure(train_positions, train_generation, grid_positions, grid_reachable,
-                     arm_points=None, title: str = "") -> Figure:
+def workspace_figure(
+    train_positions, train_generation, grid_positions, grid_reachable, arm_points=None, title: str = ""
+) -> Figure:
     """Figure 9: the training points in the work space, shaded by the selection step that added them.
 
     Two views: the xy-plane from above and the vertical radius-height plane (r = √(x² + y²)).
@@ -160,10 +176,25 @@ def workspace_figure(train_positions, train_generation, grid_positions, grid_rea
     columns, inverse = np.unique(xy, axis=0, return_inverse=True)
     col_ok = np.zeros(len(columns), dtype=bool)
     np.logical_or.at(col_ok, inverse.reshape(-1), ok)
-    top.scatter(columns[col_ok, 0], columns[col_ok, 1], s=10, c="0.75", marker="o", zorder=1,
-                label="grid, reachable" if planar else "grid, reachable at some height")
-    top.scatter(columns[~col_ok, 0], columns[~col_ok, 1], s=18, c="tab:red", marker="x", alpha=0.5,
-                zorder=1, label="grid, unreachable")
+    top.scatter(
+        columns[col_ok, 0],
+        columns[col_ok, 1],
+        s=10,
+        c="0.75",
+        marker="o",
+        zorder=1,
+        label="grid, reachable" if planar else "grid, reachable at some height",
+    )
+    top.scatter(
+        columns[~col_ok, 0],
+        columns[~col_ok, 1],
+        s=18,
+        c="tab:red",
+        marker="x",
+        alpha=0.5,
+        zorder=1,
+        label="grid, unreachable",
+    )
     top.add_patch(Circle((0, 0), 0.045, color="0.3", zorder=2))
     top.annotate("base", (0, 0), xytext=(0.0, -0.075), ha="center", fontsize=9)
     sc = _generation_scatter(top, pos[:, 0], pos[:, 1], gen, norm)
@@ -185,8 +216,9 @@ def workspace_figure(train_positions, train_generation, grid_positions, grid_rea
     # Side view: radius against height.
     r_grid = np.hypot(grid[:, 0], grid[:, 1])
     side.scatter(r_grid[ok], grid[ok, 2], s=8, c="0.75", zorder=1, label="grid, reachable")
-    side.scatter(r_grid[~ok], grid[~ok, 2], s=14, c="tab:red", marker="x", alpha=0.5, zorder=1,
-                 label="grid, unreachable")
+    side.scatter(
+        r_grid[~ok], grid[~ok, 2], s=14, c="tab:red", marker="x", alpha=0.5, zorder=1, label="grid, unreachable"
+    )
     if arm_points is not None:
         arm = np.asarray(arm_points, dtype=float).reshape(-1, 3)
         r_arm = np.hypot(arm[:, 0], arm[:, 1])
@@ -216,8 +248,15 @@ def workspace_figure(train_positions, train_generation, grid_positions, grid_rea
 
 
 # -------------------------------------------------------------------------------------- Figure 10
-def joint_space_figure(train_angles, train_generation, joint_names: Sequence[str], angle_low=None,
-                       angle_high=None, background_angles=None, title: str = "") -> Figure:
+def joint_space_figure(
+    train_angles,
+    train_generation,
+    joint_names: Sequence[str],
+    angle_low=None,
+    angle_high=None,
+    background_angles=None,
+    title: str = "",
+) -> Figure:
     """Figure 10: the pairwise projections of the joint angles of the training set, by generation.
 
     Angles are radians and drawn in degrees; with four joints there are six panels. Where given,
@@ -253,13 +292,15 @@ def joint_space_figure(train_angles, train_generation, joint_names: Sequence[str
             ax.set_xlim(low[i] - pad_i, high[i] + pad_i)
             ax.set_ylim(low[j] - pad_j, high[j] + pad_j)
         ax.grid(alpha=0.3)
-    for ax in axes[len(pairs):]:
+    for ax in axes[len(pairs) :]:
         ax.set_visible(False)
-    cbar = fig.colorbar(sc, ax=list(axes[:len(pairs)]), shrink=0.85, pad=0.01)
+    cbar = fig.colorbar(sc, ax=list(axes[: len(pairs)]), shrink=0.85, pad=0.01)
     cbar.set_label("selection step s that added the example")
     what = "grey: the labels of every reachable grid point" if back is not None else ""
-    fig.suptitle(f"{title + ': ' if title else ''}joint angles of the {ang.shape[0]} training examples"
-                 f"{' (' + what + ')' if what else ''}")
+    fig.suptitle(
+        f"{title + ': ' if title else ''}joint angles of the {ang.shape[0]} training examples"
+        f"{' (' + what + ')' if what else ''}"
+    )
     return fig
 
 
@@ -291,8 +332,11 @@ def _budget_grid(xs: list[np.ndarray], log: bool, points: int = 200) -> np.ndarr
     return np.linspace(lo, max(hi, lo + 1.0), points)
 
 
-def comparison_figure(runs: Mapping[str, Sequence[Sequence[Mapping]]], title: str = "",
-                      thresholds: Mapping[str, Sequence[float]] | None = None) -> Figure:
+def comparison_figure(
+    runs: Mapping[str, Sequence[Sequence[Mapping]]],
+    title: str = "",
+    thresholds: Mapping[str, Sequence[float]] | None = None,
+) -> Figure:
     """G and mean position error against examples labelled and against T, for every method.
 
     ``runs`` maps a method's name to its runs' histories (one per seed). Each curve is the mean over
@@ -306,8 +350,9 @@ def comparison_figure(runs: Mapping[str, Sequence[Sequence[Mapping]]], title: st
     """
     if not runs:
         raise ValueError("comparison_figure needs at least one method")
-    rows_y = [y for y in COMPARISON_AXES["y"]
-              if any(h and y[0] in h[-1] for histories in runs.values() for h in histories)]
+    rows_y = [
+        y for y in COMPARISON_AXES["y"] if any(h and y[0] in h[-1] for histories in runs.values() for h in histories)
+    ]
     fig = new_figure(13, 4.5 * len(rows_y))
     axes = np.atleast_2d(fig.subplots(len(rows_y), 2))
     colors = {m: f"C{i}" for i, m in enumerate(runs)}
@@ -329,8 +374,16 @@ def comparison_figure(runs: Mapping[str, Sequence[Sequence[Mapping]]], title: st
                     first = np.array([y[0] for y in ys])
                     last = np.array([y[-1] for y in ys])
                     ax.plot([x0, x0], [np.nanmean(first), np.nanmean(last)], color=color, lw=2, alpha=0.6)
-                    ax.errorbar([x0], [np.nanmean(last)], yerr=[np.nanstd(last)], fmt="s", color=color,
-                                ms=7, capsize=4, label=label + ": all labelled up front")
+                    ax.errorbar(
+                        [x0],
+                        [np.nanmean(last)],
+                        yerr=[np.nanstd(last)],
+                        fmt="s",
+                        color=color,
+                        ms=7,
+                        capsize=4,
+                        label=label + ": all labelled up front",
+                    )
                     continue
                 grid = _budget_grid(xs, xlog)
                 done = [h[-1].get("stop_reason") == "target_g" for h in histories]
@@ -360,14 +413,17 @@ def comparison_figure(runs: Mapping[str, Sequence[Sequence[Mapping]]], title: st
                 ax.grid(alpha=0.15, which="minor", axis="y")
     handles, labels = axes[0, 0].get_legend_handles_labels()
     fig.legend(handles, labels, loc="outside lower center", ncol=min(3, max(1, len(labels))), fontsize=10)
-    fig.suptitle(f"{title + ': ' if title else ''}G and position error against examples labelled and "
-                 f"against T (line: mean over seeds; band: lowest to highest seed)")
+    fig.suptitle(
+        f"{title + ': ' if title else ''}G and position error against examples labelled and "
+        f"against T (line: mean over seeds; band: lowest to highest seed)"
+    )
     return fig
 
 
 # ------------------------------------------------------------------------------------ one run's set
-def run_figures(history: Sequence[Mapping], train_positions, train_generation, train_angles, task,
-                title: str = "", network=None) -> dict[str, Figure]:
+def run_figures(
+    history: Sequence[Mapping], train_positions, train_generation, train_angles, task, title: str = "", network=None
+) -> dict[str, Figure]:
     """The figures of one run: Figure 8 (``fig8_growth``) for every task; for an arm also Figures 9
     and 10 (``fig9_workspace``, ``fig10_joint_space``); and what the task draws of its own
     (``task.figures(network, train_positions, train_generation, title)``, e.g. the spirals' class maps).
@@ -387,19 +443,30 @@ def run_figures(history: Sequence[Mapping], train_positions, train_generation, t
             arm = torch.stack([t.get_matrix()[0, :3, 3] for t in frames.values()]).numpy()
         except Exception:  # a chain that cannot list its links: the figure draws the base alone
             arm = None
-        out["fig9_workspace"] = workspace_figure(train_positions, train_generation, grid.numpy(),
-                                                 space.reachable.numpy(), arm, title)
-        out["fig10_joint_space"] = joint_space_figure(train_angles, train_generation, task.teacher.joints,
-                                                      task.teacher.angle_low.numpy(), task.teacher.angle_high.numpy(),
-                                                      space.examples.angles.numpy(), title)
+        out["fig9_workspace"] = workspace_figure(
+            train_positions, train_generation, grid.numpy(), space.reachable.numpy(), arm, title
+        )
+        out["fig10_joint_space"] = joint_space_figure(
+            train_angles,
+            train_generation,
+            task.teacher.joints,
+            task.teacher.angle_low.numpy(),
+            task.teacher.angle_high.numpy(),
+            space.examples.angles.numpy(),
+            title,
+        )
     own = getattr(task, "figures", None)
     if callable(own):
         out.update(own(network, train_positions, train_generation, title))
     return out
 
 
-def save_figures(figures: Mapping[str, Figure], directory: str | Path,
-                 log_image: Callable[[str, np.ndarray, int], None] | None = None, step: int = 0) -> list[Path]:
+def save_figures(
+    figures: Mapping[str, Figure],
+    directory: str | Path,
+    log_image: Callable[[str, np.ndarray, int], None] | None = None,
+    step: int = 0,
+) -> list[Path]:
     """Write each figure as ``<directory>/<name>.png`` and, with ``log_image``, log it as ``figures/<name>``."""
     directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)

@@ -4,28 +4,37 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import asdict
-from typing import Callable
 
 import torch
 
+from .config.ranges import require
+from .config.settings import StoppingSettings
 from .nets.adaptation import Adaptation, NonFiniteLossError
+from .nets.development import Development
+from .nets.network import GrowingMLP
 from .search.committee import spearman
 from .search.creation import Creation, CreationCounts
-from .nets.development import Development
-from .tasks.metrics import evaluate, metric_names
-from .nets.network import GrowingMLP
-from .config.ranges import require
 from .search.selection import Selection, criticality
-from .config.settings import StoppingSettings
+from .tasks.metrics import evaluate, metric_names
 from .tasks.task import Examples, GridTask
 
 __all__ = ["SelfTeacher", "METHODS", "SOURCES", "STOP_REASONS", "BUDGETS", "PHASES", "WALL_CLOCK_KEYS"]
 
 METHODS = ("incremental", "passive")
 SOURCES = ("genetic", "pool")
-STOP_REASONS = ("target_g", "max_queries", "max_labels", "max_steps", "max_seconds", "converged", "exhausted", "interrupted",
-                "non_finite")
+STOP_REASONS = (
+    "target_g",
+    "max_queries",
+    "max_labels",
+    "max_steps",
+    "max_seconds",
+    "converged",
+    "exhausted",
+    "interrupted",
+    "non_finite",
+)
 # The stopping rules of StoppingSettings: a run they stopped may be resumed with a larger budget.
 BUDGETS = ("target_g", "max_queries", "max_labels", "max_steps", "max_seconds")
 # Where a run's wall time goes: seconds per phase, kept by the learner (``SelfTeacher.timers``) and
@@ -48,16 +57,33 @@ class SelfTeacher:
     reachable grid instead of breeding them (selection from a fixed pool).
     """
 
-    def __init__(self, task: GridTask, network: GrowingMLP, adaptation: Adaptation, development: Development,
-                 selection: Selection, creation: Creation, stopping: StoppingSettings, generator: torch.Generator,
-                 seed_examples: int = 1, schedule: str = "when_needed", source: str = "genetic",
-                 method: str = "incremental", eval_every: int = 1) -> None:
-        for key, value in (("seed_examples", seed_examples), ("creation.schedule", schedule),
-                           ("creation.source", source), ("method", method)):
+    def __init__(
+        self,
+        task: GridTask,
+        network: GrowingMLP,
+        adaptation: Adaptation,
+        development: Development,
+        selection: Selection,
+        creation: Creation,
+        stopping: StoppingSettings,
+        generator: torch.Generator,
+        seed_examples: int = 1,
+        schedule: str = "when_needed",
+        source: str = "genetic",
+        method: str = "incremental",
+        eval_every: int = 1,
+    ) -> None:
+        for key, value in (
+            ("seed_examples", seed_examples),
+            ("creation.schedule", schedule),
+            ("creation.source", source),
+            ("method", method),
+        ):
             require(key, value)  # selfteach.config.ranges, as validation checks them
         if seed_examples > task.space.num_reachable:
-            raise ValueError(f"seed_examples={seed_examples} exceeds the {task.space.num_reachable} reachable "
-                             f"grid examples")
+            raise ValueError(
+                f"seed_examples={seed_examples} exceeds the {task.space.num_reachable} reachable grid examples"
+            )
         if int(eval_every) < 1:
             raise ValueError(f"logging.eval_every must be >= 1, got {eval_every}")
         self.task = task
@@ -133,28 +159,46 @@ class SelfTeacher:
         estimate, committee, model = None, self.creation.committee, None
         estimated, true = [], []
         self.rank_corr = math.nan
-        if committee is not None and len(self.train) >= 2 and \
-                self.counts.queries < self.stopping.max_queries and self.counts.labelled < self.stopping.max_labels:
-            model = committee.fit(self.train.inputs, self.train.targets, self.generator, self.network.hidden_sizes[0],
-                                  identity_output=self.network.output_activation == "identity")
+        if (
+            committee is not None
+            and len(self.train) >= 2
+            and self.counts.queries < self.stopping.max_queries
+            and self.counts.labelled < self.stopping.max_labels
+        ):
+            model = committee.fit(
+                self.train.inputs,
+                self.train.targets,
+                self.generator,
+                self.network.hidden_sizes[0],
+                identity_output=self.network.output_activation == "identity",
+            )
 
             def estimate(inputs):
                 with torch.no_grad():
                     return committee.estimate(model, inputs, self.network(inputs.to(self.network.dtype)))
+
         while (len(self.candidates) < lam or (every and rounds == 0)) and rounds < self.creation.max_rounds:
             if self.counts.queries >= self.stopping.max_queries or self.counts.labelled >= self.stopping.max_labels:
                 break
             known = torch.cat([self.train.inputs, self.candidates.inputs, self.rejected])
             reachable = torch.cat([self.train.inputs, self.candidates.inputs])
-            new, rejected, counts = self.creation.round(self.train, scores, known, self.generator, estimate=estimate,
-                                                        reachable=reachable, unreachable=self.rejected)
+            new, rejected, counts = self.creation.round(
+                self.train,
+                scores,
+                known,
+                self.generator,
+                estimate=estimate,
+                reachable=reachable,
+                unreachable=self.rejected,
+            )
             if self.creation.last_estimates is not None and len(new):
                 estimated.append(self.creation.last_estimates)
                 true.append(criticality(self.network, new.inputs, new.targets))
             self.counts.add(counts)
             self.candidates = Examples.cat([self.candidates, new])
             self.candidate_generation = torch.cat(
-                [self.candidate_generation, torch.full((len(new),), self.step, dtype=torch.long)])
+                [self.candidate_generation, torch.full((len(new),), self.step, dtype=torch.long)]
+            )
             self.rejected = torch.cat([self.rejected, rejected])
             rounds += 1
         if estimated:  # how well the label-free estimate ranked the labelled children (eq. 10's truth)
@@ -163,8 +207,14 @@ class SelfTeacher:
     def _select(self) -> int:
         if len(self.candidates) == 0:
             return 0
-        chosen = self.selection.choose(self.network, self.candidates.inputs, self.candidates.targets,
-                                       self.train.inputs, self.train.targets, self.generator)
+        chosen = self.selection.choose(
+            self.network,
+            self.candidates.inputs,
+            self.candidates.targets,
+            self.train.inputs,
+            self.train.targets,
+            self.generator,
+        )
         if self.source == "pool" and not self.selection.needs_labels:
             self.counts.queries += len(chosen)  # pool-based queries: only what is picked is labelled
             self.counts.labelled += len(chosen)
@@ -172,7 +222,8 @@ class SelfTeacher:
         keep[chosen] = False
         self.train = Examples.cat([self.train, self.candidates.take(chosen)])
         self.train_generation = torch.cat(
-            [self.train_generation, torch.full((len(chosen),), self.step, dtype=torch.long)])
+            [self.train_generation, torch.full((len(chosen),), self.step, dtype=torch.long)]
+        )
         self.candidates = self.candidates.take(keep.nonzero().flatten())
         self.candidate_generation = self.candidate_generation[keep]
         return len(chosen)
@@ -206,8 +257,7 @@ class SelfTeacher:
         self.weight_updates += result.weight_updates
         record = self._record(result, evaluate=self.step % self.eval_every == 0)
         reason = self._stop_reason(record)
-        if reason is None and self.method == "passive" and (result.converged or result.reached) \
-                and not result.grown:
+        if reason is None and self.method == "passive" and (result.converged or result.reached) and not result.grown:
             reason = "converged"  # D never changes: a converged phase has nothing left to learn
         if reason is not None and not self._evaluated(record):
             self._evaluate(record)  # the step a run stops on is always evaluated
@@ -242,8 +292,13 @@ class SelfTeacher:
                 self._create()
             if self._select() == 0:
                 # Creation also stops at the query budget: an empty C then means the budget, not the GA.
-                reason = ("max_queries" if self.counts.queries >= self.stopping.max_queries else
-                          "max_labels" if self.counts.labelled >= self.stopping.max_labels else "exhausted")
+                reason = (
+                    "max_queries"
+                    if self.counts.queries >= self.stopping.max_queries
+                    else "max_labels"
+                    if self.counts.labelled >= self.stopping.max_labels
+                    else "exhausted"
+                )
         record["train/added"] = len(self.train) - record["train/size"]
         if self.creation.committee is not None:
             record["search/criticality_rank_corr"] = self.rank_corr if reason is None else math.nan
@@ -364,8 +419,12 @@ class SelfTeacher:
             "epochs": self.epochs,
             "grid_points": self.task.space.num_points,
             "grid_reachable": self.task.space.num_reachable,
-            **{f"{where}_{k}": last.get(f"{where}/{k}", math.nan)
-               for where in ("grid", "offgrid") for k in metric_names(self.task) if k != "error"},
+            **{
+                f"{where}_{k}": last.get(f"{where}/{k}", math.nan)
+                for where in ("grid", "offgrid")
+                for k in metric_names(self.task)
+                if k != "error"
+            },
             "evaluated_step": last.get("step"),
             "wall_time": self.wall_time,
             **{f"time_{p}": self.timers[p] for p in PHASES},

@@ -9,14 +9,14 @@ from pathlib import Path
 
 import pytest
 import torch
+from tiny_settings import tiny as shared_tiny
 
 import selfteach.learner as learner_module
 from selfteach.build import build_learner, build_task, seed_everything
-from selfteach.run.experiment import run_experiment
-from selfteach.learner import PHASES
 from selfteach.config.settings import ExperimentSettings
+from selfteach.learner import PHASES
+from selfteach.run.experiment import run_experiment
 from selfteach.run.validation import ConfigError, validate_settings
-from tiny_settings import tiny as shared_tiny
 
 torch.set_num_threads(1)
 ROOT = Path(__file__).resolve().parents[1]
@@ -42,8 +42,15 @@ KEYS = {
     "per_pattern": ("ms_per_epoch", "full_batch_ms_per_epoch", "full_batch_vs_per_pattern"),
     "evaluation": ("ms_per_step", "chain_ms_per_step", "chain_vs_cached"),
     "teacher": ("batch_labels_per_s", "single_labels_per_s", "batch_vs_single"),
-    "end_to_end": ("wall_time", "weight_updates", "weight_updates_vs_paper", "timers_sum_vs_wall",
-                   "evaluation_ms_per_step", *(f"{p}_seconds" for p in PHASES), *(f"{p}_fraction" for p in PHASES)),
+    "end_to_end": (
+        "wall_time",
+        "weight_updates",
+        "weight_updates_vs_paper",
+        "timers_sum_vs_wall",
+        "evaluation_ms_per_step",
+        *(f"{p}_seconds" for p in PHASES),
+        *(f"{p}_fraction" for p in PHASES),
+    ),
 }
 
 
@@ -74,8 +81,9 @@ def test_bench_quick_writes_json_with_every_ratio(tmp_path, capsys):
 @pytest.mark.slow
 def test_bench_sweep_times_four_jobs_at_one_and_two_at_once(tmp_path):
     row = load_bench().sweep(True, tmp_path)
-    assert row["jobs"] == 4 and all(positive(row[k]) for k in ("seconds_n_jobs_1", "seconds_n_jobs_2",
-                                                                 "speedup_2_vs_1"))
+    assert row["jobs"] == 4 and all(
+        positive(row[k]) for k in ("seconds_n_jobs_1", "seconds_n_jobs_2", "speedup_2_vs_1")
+    )
     assert len(list((tmp_path / "2").glob("*/summary.json"))) == 4
 
 
@@ -104,6 +112,7 @@ def counting(monkeypatch) -> list:
     def evaluate(network, examples, task, prefix=""):
         calls.append(len(examples))
         return real(network, examples, task, prefix)
+
     monkeypatch.setattr(learner_module, "evaluate", evaluate)
     return calls
 

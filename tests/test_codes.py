@@ -59,9 +59,7 @@ def test_round_trip_fractional_levels(name):
 def test_binary_known_values():
     code = BinaryCode(4)
     bits = code.encode(torch.tensor([0.0, 5.0, 10.0, 15.0, 4.6]))
-    expected = torch.tensor(
-        [[0, 0, 0, 0], [0, 1, 0, 1], [1, 0, 1, 0], [1, 1, 1, 1], [0, 1, 0, 1]], dtype=torch.float32
-    )
+    expected = torch.tensor([[0, 0, 0, 0], [0, 1, 0, 1], [1, 0, 1, 0], [1, 1, 1, 1], [0, 1, 0, 1]], dtype=torch.float32)
     assert torch.equal(bits, expected)
 
 
@@ -69,8 +67,7 @@ def test_gray_known_values_and_adjacency():
     code = GrayCode(4)
     bits = code.encode(torch.arange(16, dtype=torch.float32))
     # Reflected Gray code of n is n ^ (n >> 1): check against Python ints.
-    expected = torch.tensor([[int(b) for b in f"{n ^ (n >> 1):04b}"] for n in range(16)],
-                            dtype=torch.float32)
+    expected = torch.tensor([[int(b) for b in f"{n ^ (n >> 1):04b}"] for n in range(16)], dtype=torch.float32)
     assert torch.equal(bits, expected)
     assert torch.equal((bits[1:] != bits[:-1]).sum(dim=1), torch.ones(15, dtype=torch.long))
 
@@ -86,11 +83,9 @@ def test_thermometer_adjacency_and_fractional_example():
 
 def test_real_code_values():
     code = RealCode(11)
-    torch.testing.assert_close(code.encode(torch.tensor([0.0, 5.0, 10.0])),
-                               torch.tensor([[0.0], [0.5], [1.0]]))
+    torch.testing.assert_close(code.encode(torch.tensor([0.0, 5.0, 10.0])), torch.tensor([[0.0], [0.5], [1.0]]))
     assert code.continuous and not ThermometerCode(3).continuous
-    assert code.valid(torch.tensor([[0.5], [1.5], [-0.1], [float("nan")]])).tolist() == [
-        True, False, False, False]
+    assert code.valid(torch.tensor([[0.5], [1.5], [-0.1], [float("nan")]])).tolist() == [True, False, False, False]
 
 
 def test_thermometer_decodes_outputs_clamped():
@@ -136,13 +131,13 @@ def test_random_bit_strings_thermometer():
 
 # -- VectorCode -----------------------------------------------------------------------------------
 def rv_m1_input() -> VectorCode:
-    return vector_code("thermometer", 10, low=[-400.0, -400.0, -50.0], high=[400.0, 400.0, 470.0],
-                       names=["px", "py", "pz"])
+    return vector_code(
+        "thermometer", 10, low=[-400.0, -400.0, -50.0], high=[400.0, 400.0, 470.0], names=["px", "py", "pz"]
+    )
 
 
 def test_vector_code_layout():
-    vc = vector_code(["binary", "thermometer", "real"], [3, 4, 1], low=[0, 0, 0], high=[1, 2, 3],
-                     levels=[6, None, 7])
+    vc = vector_code(["binary", "thermometer", "real"], [3, 4, 1], low=[0, 0, 0], high=[1, 2, 3], levels=[6, None, 7])
     assert vc.dims == 3 and vc.units == 8
     assert vc.slices == [slice(0, 3), slice(3, 7), slice(7, 8)]
     assert vc.levels.tolist() == [6, 5, 7] and vc.levels.dtype == torch.long
@@ -162,8 +157,13 @@ def test_vector_round_trip_random_values():
 
 
 def test_vector_round_trip_mixed_codes_on_grid():
-    vc = vector_code(["binary", "gray", "thermometer", "real"], [4, 3, 6, 1],
-                     low=[-1, 0, 10, -5], high=[1, 1, 20, 5], levels=[11, 8, None, 9])
+    vc = vector_code(
+        ["binary", "gray", "thermometer", "real"],
+        [4, 3, 6, 1],
+        low=[-1, 0, 10, -5],
+        high=[1, 1, 20, 5],
+        levels=[11, 8, None, 9],
+    )
     values = vc.grid_values()
     torch.testing.assert_close(vc.decode(vc.encode(values)), values)
     assert vc.valid(vc.encode(values)).all()
@@ -239,8 +239,7 @@ def test_error_unknown_kind():
 
 @pytest.mark.parametrize(
     "kind, units, levels",
-    [("binary", 0, None), ("gray", -1, None), ("thermometer", 0, None), ("real", 2, 11),
-     ("binary", 2.5, None)],
+    [("binary", 0, None), ("gray", -1, None), ("thermometer", 0, None), ("real", 2, 11), ("binary", 2.5, None)],
 )
 def test_error_bad_units(kind, units, levels):
     with pytest.raises(ValueError, match="units"):
@@ -291,8 +290,9 @@ PROPERTY_TOTAL = sum(PROPERTY_UNITS)
 
 @settings(max_examples=200, deadline=None)
 @given(
-    rows=st.lists(st.lists(st.integers(0, 1), min_size=PROPERTY_TOTAL, max_size=PROPERTY_TOTAL),
-                  min_size=1, max_size=20),
+    rows=st.lists(
+        st.lists(st.integers(0, 1), min_size=PROPERTY_TOTAL, max_size=PROPERTY_TOTAL), min_size=1, max_size=20
+    ),
     low=st.lists(st.floats(-1e3, 1e3), min_size=3, max_size=3),
     spread=st.lists(st.floats(0.1, 10.0), min_size=3, max_size=3),
 )

@@ -6,14 +6,14 @@ import pytest
 import torch
 
 from selfteach.build import build_learner
-from selfteach.search.committee import BatchedMLP, Committee, spearman
 from selfteach.cli import compose_settings
-from selfteach.search.creation import most_critical_novel
-from selfteach.search.reachability import Reachability
+from selfteach.config.settings import ExperimentSettings
 from selfteach.learner import WALL_CLOCK_KEYS
 from selfteach.nets.network import GrowingMLP
-from selfteach.config.settings import ExperimentSettings
 from selfteach.run.validation import settings_problems
+from selfteach.search.committee import BatchedMLP, Committee, spearman
+from selfteach.search.creation import most_critical_novel
+from selfteach.search.reachability import Reachability
 
 
 def _data(n=15, inputs=6, outputs=3, seed=0):
@@ -29,7 +29,7 @@ def _autograd(model: BatchedMLP, x, y, weights, alpha):
     out = torch.stack([torch.sigmoid(x @ w1[k].t() + b1[k]) @ w2[k].t() + b2[k] for k in range(model.size)])
     if not model.identity_output:
         out = torch.sigmoid(out)
-    loss = (weights.unsqueeze(2) * (out - y) ** 2).sum() + alpha * ((w1 ** 2).sum() + (w2 ** 2).sum())
+    loss = (weights.unsqueeze(2) * (out - y) ** 2).sum() + alpha * ((w1**2).sum() + (w2**2).sum())
     loss.backward()
     return loss.detach(), theta.grad
 
@@ -73,7 +73,7 @@ def test_lbfgs_fits_every_member_of_the_committee():
 
 def test_spearman_is_one_for_a_monotone_map_and_minus_one_reversed():
     a = torch.tensor([0.3, 1.0, -2.0, 5.0, 4.0])
-    assert spearman(a, a ** 3) == pytest.approx(1.0)
+    assert spearman(a, a**3) == pytest.approx(1.0)
     assert spearman(a, -a) == pytest.approx(-1.0)
     assert math.isnan(spearman(a[:2], a[:2]))
 
@@ -116,8 +116,9 @@ LOW, HIGH = torch.zeros(3), torch.ones(3)
 def _grid(lo, hi, n=4):
     t = torch.linspace(0, 1, n, dtype=torch.float64)
     pts = torch.cartesian_prod(t, t, t)
-    return torch.tensor(lo, dtype=torch.float64) + pts * (torch.tensor(hi, dtype=torch.float64) -
-                                                           torch.tensor(lo, dtype=torch.float64))
+    return torch.tensor(lo, dtype=torch.float64) + pts * (
+        torch.tensor(hi, dtype=torch.float64) - torch.tensor(lo, dtype=torch.float64)
+    )
 
 
 @pytest.mark.parametrize("method", ["knn", "logistic", "shadow"])
@@ -129,10 +130,14 @@ def test_the_reachability_filter_skips_children_in_a_region_that_was_all_unreach
     assert skip.all()
 
 
-RULES = {"knn": {}, "logistic": {"method": "logistic"}, "shadow": {"method": "shadow"},
-         "knn_margin": {"margin": 2.0}, "knn_trust": {"trust": 0.3}, "shadow_margin_trust": {"method": "shadow",
-                                                                                            "margin": 2.0,
-                                                                                            "trust": 0.3}}
+RULES = {
+    "knn": {},
+    "logistic": {"method": "logistic"},
+    "shadow": {"method": "shadow"},
+    "knn_margin": {"margin": 2.0},
+    "knn_trust": {"trust": 0.3},
+    "shadow_margin_trust": {"method": "shadow", "margin": 2.0, "trust": 0.3},
+}
 
 
 @pytest.mark.parametrize("rule", RULES)
@@ -148,38 +153,60 @@ def test_the_reachability_filter_never_drops_a_child_among_reachable_examples(ru
     skip = Reachability(**RULES[rule]).probably_unreachable(children, reachable, unreachable, LOW, HIGH)
     assert not skip.any()
     # With nothing rejected yet nothing is skipped.
-    assert not Reachability(**RULES[rule]).probably_unreachable(children, reachable, unreachable[:0], LOW,
-                                                                HIGH).any()
+    assert not Reachability(**RULES[rule]).probably_unreachable(children, reachable, unreachable[:0], LOW, HIGH).any()
 
 
 def test_the_margin_and_trust_rules_flag_what_the_knn_rule_asks():
     reachable = torch.tensor([[0.1, 0.5, 0.5]], dtype=torch.float64)
     rejected = torch.tensor([[0.6, 0.5, 0.5]], dtype=torch.float64)
-    children = torch.tensor([[0.3, 0.5, 0.5],  # 0.2 from the reachable, 0.3 from the rejected
-                             [0.15, 0.5, 0.5],  # 0.05 and 0.45: clearly on the reachable side
-                             [0.1, 0.5, 0.95]], dtype=torch.float64)  # 0.45 and 0.67: far from both
+    children = torch.tensor(
+        [
+            [0.3, 0.5, 0.5],  # 0.2 from the reachable, 0.3 from the rejected
+            [0.15, 0.5, 0.5],  # 0.05 and 0.45: clearly on the reachable side
+            [0.1, 0.5, 0.95],
+        ],
+        dtype=torch.float64,
+    )  # 0.45 and 0.67: far from both
     near = dict(k=1, radius=0.01)  # no neighbour near enough for the knn part
     assert not Reachability(**near).probably_unreachable(children, reachable, rejected, LOW, HIGH).any()
-    assert Reachability(margin=2.0, **near).probably_unreachable(children, reachable, rejected, LOW,
-                                                                 HIGH).tolist() == [True, False, True]
-    assert Reachability(trust=0.3, **near).probably_unreachable(children, reachable, rejected, LOW,
-                                                                HIGH).tolist() == [False, False, True]
+    assert Reachability(margin=2.0, **near).probably_unreachable(children, reachable, rejected, LOW, HIGH).tolist() == [
+        True,
+        False,
+        True,
+    ]
+    assert Reachability(trust=0.3, **near).probably_unreachable(children, reachable, rejected, LOW, HIGH).tolist() == [
+        False,
+        False,
+        True,
+    ]
 
 
 def test_the_shadow_rule_skips_what_lies_behind_a_rejected_target_and_nothing_in_front():
-    reachable = torch.tensor([[0.4, 0.5, 0.5], [0.6, 0.5, 0.5], [0.5, 0.4, 0.5], [0.5, 0.6, 0.5]],
-                             dtype=torch.float64)  # centroid (0.5, 0.5, 0.5)
+    reachable = torch.tensor(
+        [[0.4, 0.5, 0.5], [0.6, 0.5, 0.5], [0.5, 0.4, 0.5], [0.5, 0.6, 0.5]], dtype=torch.float64
+    )  # centroid (0.5, 0.5, 0.5)
     rejected = torch.tensor([[0.8, 0.5, 0.5]], dtype=torch.float64)
-    children = torch.tensor([[0.95, 0.5, 0.5],  # straight behind it: skipped
-                             [0.95, 0.55, 0.5],  # 6° off the ray, farther out: skipped (shadow_angle 20°)
-                             [0.7, 0.5, 0.5],  # in front of it: asked
-                             [0.95, 0.95, 0.5],  # 45° off the ray: asked
-                             [0.1, 0.5, 0.5]], dtype=torch.float64)  # the other side: asked
+    children = torch.tensor(
+        [
+            [0.95, 0.5, 0.5],  # straight behind it: skipped
+            [0.95, 0.55, 0.5],  # 6° off the ray, farther out: skipped (shadow_angle 20°)
+            [0.7, 0.5, 0.5],  # in front of it: asked
+            [0.95, 0.95, 0.5],  # 45° off the ray: asked
+            [0.1, 0.5, 0.5],
+        ],
+        dtype=torch.float64,
+    )  # the other side: asked
     rule = Reachability(method="shadow", radius=0.05)  # no neighbour near enough for the knn part
-    assert rule.probably_unreachable(children, reachable, rejected, LOW, HIGH).tolist() == \
-        [True, True, False, False, False]
-    assert not Reachability(method="knn", radius=0.05).probably_unreachable(children, reachable, rejected,
-                                                                            LOW, HIGH).any()
+    assert rule.probably_unreachable(children, reachable, rejected, LOW, HIGH).tolist() == [
+        True,
+        True,
+        False,
+        False,
+        False,
+    ]
+    assert (
+        not Reachability(method="knn", radius=0.05).probably_unreachable(children, reachable, rejected, LOW, HIGH).any()
+    )
 
 
 def test_the_rule_never_starves_creation_when_it_flags_every_child():
@@ -207,8 +234,9 @@ def test_a_round_asks_its_offspring_even_when_the_rule_flags_every_child(batch):
     learner.task.label = lambda positions: calls.append(len(positions)) or label(positions)
     rejected = learner.task.encode_positions(torch.tensor([[0.36, 0.24, 0.36]], dtype=learner.task.dtype))
     known = torch.cat([learner.train.inputs, rejected])
-    _, _, counts = creation.round(learner.train, torch.ones(1), known, learner.generator,
-                                  reachable=learner.train.inputs, unreachable=rejected)
+    _, _, counts = creation.round(
+        learner.train, torch.ones(1), known, learner.generator, reachable=learner.train.inputs, unreachable=rejected
+    )
     assert counts.queries == creation.offspring == 20
     assert calls == ([20] if batch == 0 else [5, 5, 5, 5])  # sub-batches: the teacher asked four times
     assert counts.skipped > 0
@@ -216,8 +244,16 @@ def test_a_round_asks_its_offspring_even_when_the_rule_flags_every_child(batch):
 
 def test_rvm1_reach_with_five_offspring_is_not_starved():
     """A probe: creation.offspring=5 left seed 1 `exhausted` after 2 steps under the knn rule alone."""
-    s = compose_settings(["+experiment=rvm1_reach", "seed=1", "creation.offspring=5", "stopping.max_steps=8",
-                          "task.offgrid_targets=10", "adaptation.max_epochs=100"])
+    s = compose_settings(
+        [
+            "+experiment=rvm1_reach",
+            "seed=1",
+            "creation.offspring=5",
+            "stopping.max_steps=8",
+            "task.offgrid_targets=10",
+            "adaptation.max_epochs=100",
+        ]
+    )
     learner = build_learner(s)
     learner.run()
     assert learner.stop_reason == "max_steps", learner.stop_reason
@@ -225,9 +261,16 @@ def test_rvm1_reach_with_five_offspring_is_not_starved():
 
 # --------------------------------------------------------------------------------- the loop
 def _committee_settings(steps: int) -> ExperimentSettings:
-    return compose_settings(["+experiment=rvm1_committee", f"stopping.max_steps={steps}", "task.offgrid_targets=50",
-                             "creation.committee.max_iter=60", "adaptation.max_epochs=200",
-                             "creation.schedule=every_step"])  # a creation phase in every step
+    return compose_settings(
+        [
+            "+experiment=rvm1_committee",
+            f"stopping.max_steps={steps}",
+            "task.offgrid_targets=50",
+            "creation.committee.max_iter=60",
+            "adaptation.max_epochs=200",
+            "creation.schedule=every_step",
+        ]
+    )  # a creation phase in every step
 
 
 @pytest.fixture(scope="module")

@@ -13,13 +13,21 @@ import yaml
 
 from selfteach.analysis import compare
 from selfteach.cli import CONFIG_DIR, compose_settings
-
-ROOT = Path(__file__).resolve().parents[1]
 from selfteach.run.experiment import run_experiment
 
+ROOT = Path(__file__).resolve().parents[1]
+
 BASELINES = ["rvm1_random", "rvm1_select_only", "rvm1_igs", "rvm1_passive", "rvm1_plus"]
-TINY = ["task.input_code.units=4", "task.offgrid_targets=20", "adaptation.max_epochs=100", "stopping.max_steps=2",
-        "logging.console=false", "logging.checkpoint=false", "logging.figures=false", "logging.tensorboard=false"]
+TINY = [
+    "task.input_code.units=4",
+    "task.offgrid_targets=20",
+    "adaptation.max_epochs=100",
+    "stopping.max_steps=2",
+    "logging.console=false",
+    "logging.checkpoint=false",
+    "logging.figures=false",
+    "logging.tensorboard=false",
+]
 
 
 def test_every_method_has_a_config():
@@ -40,14 +48,29 @@ def _differences(a, b, prefix=""):
     return sorted(out)
 
 
-@pytest.mark.parametrize("name, changed", [
-    ("rvm1_random", ["creation.source", "name", "selection.strategy"]),
-    ("rvm1_igs", ["creation.source", "name", "selection.strategy"]),
-    ("rvm1_select_only", ["creation.source", "name", "stopping.max_queries"]),
-    ("rvm1_plus", ["creation.brood", "name"]),
-    ("rvm1_passive", ["adaptation.atol", "adaptation.max_epochs", "adaptation.rtol", "development.enabled", "method",
-                      "name", "network.hidden", "stopping.max_queries", "stopping.max_steps"]),
-])
+@pytest.mark.parametrize(
+    "name, changed",
+    [
+        ("rvm1_random", ["creation.source", "name", "selection.strategy"]),
+        ("rvm1_igs", ["creation.source", "name", "selection.strategy"]),
+        ("rvm1_select_only", ["creation.source", "name", "stopping.max_queries"]),
+        ("rvm1_plus", ["creation.brood", "name"]),
+        (
+            "rvm1_passive",
+            [
+                "adaptation.atol",
+                "adaptation.max_epochs",
+                "adaptation.rtol",
+                "development.enabled",
+                "method",
+                "name",
+                "network.hidden",
+                "stopping.max_queries",
+                "stopping.max_steps",
+            ],
+        ),
+    ],
+)
 def test_a_baseline_changes_only_what_it_tests(name, changed):
     learner = compose_settings(["+experiment=rvm1_real"])  # every baseline shares rvm1_real's learner
     s = compose_settings([f"+experiment={name}"])
@@ -55,16 +78,26 @@ def test_a_baseline_changes_only_what_it_tests(name, changed):
     if name == "rvm1_passive":
         assert (s.method, s.development.enabled, s.network.hidden) == ("passive", False, [61])
     elif name != "rvm1_plus":
-        assert (s.creation.source, s.selection.strategy) == \
-            ("pool", {"rvm1_random": "random", "rvm1_igs": "igs", "rvm1_select_only": "criticality"}[name])
+        assert (s.creation.source, s.selection.strategy) == (
+            "pool",
+            {"rvm1_random": "random", "rvm1_igs": "igs", "rvm1_select_only": "criticality"}[name],
+        )
 
 
 def test_the_shared_learner_differs_from_rvm1_only_in_its_outputs_and_adaptation():
     rvm1, real = compose_settings(["+experiment=rvm1"]), compose_settings(["+experiment=rvm1_real"])
-    assert _differences(rvm1, real) == ["adaptation.precision", "adaptation.rtol", "adaptation.stop_at_precision",
-                                        "adaptation.weight_decay", "name", "network.hidden", "stopping.target_g",
-                                        "task.output_code.kind",
-                                        "task.output_code.levels", "task.output_code.units"]
+    assert _differences(rvm1, real) == [
+        "adaptation.precision",
+        "adaptation.rtol",
+        "adaptation.stop_at_precision",
+        "adaptation.weight_decay",
+        "name",
+        "network.hidden",
+        "stopping.target_g",
+        "task.output_code.kind",
+        "task.output_code.levels",
+        "task.output_code.units",
+    ]
     assert rvm1.adaptation.optimizer == real.adaptation.optimizer == "lbfgs"
     # a group chosen on the command line wins over the experiment's choice
     assert compose_settings(["+experiment=rvm1_random", "adaptation=sgd"]).adaptation.optimizer == "sgd"
@@ -97,8 +130,12 @@ def test_every_baseline_runs_two_selection_steps(tmp_path, name):
 
 
 def test_first_reached_takes_the_first_step_at_the_level():
-    history = [{"grid/G": 0.1, "e": 90.0, "search/labelled": 5}, {"grid/G": 0.6, "e": 40.0, "search/labelled": 9},
-               {"grid/G": None, "e": 20.0, "search/labelled": 12}, {"grid/G": 0.8, "e": 30.0, "search/labelled": 20}]
+    history = [
+        {"grid/G": 0.1, "e": 90.0, "search/labelled": 5},
+        {"grid/G": 0.6, "e": 40.0, "search/labelled": 9},
+        {"grid/G": None, "e": 20.0, "search/labelled": 12},
+        {"grid/G": 0.8, "e": 30.0, "search/labelled": 20},
+    ]
     assert compare.first_reached(history, "grid/G", 0.6) == 9
     assert compare.first_reached(history, "grid/G", 0.7) == 20
     assert compare.first_reached(history, "grid/G", 0.9) is None
@@ -171,8 +208,12 @@ def test_threshold_table_says_not_reached(tiny_sweep):
 def test_compare_script_rebuilds_a_report_from_a_sweep_dir(tiny_sweep):
     sweep, _ = tiny_sweep
     (sweep / "report.md").unlink(missing_ok=True)
-    proc = subprocess.run([sys.executable, str(ROOT / "scripts" / "compare.py"), "--from", str(sweep)],
-                          capture_output=True, text=True, timeout=120)
+    proc = subprocess.run(
+        [sys.executable, str(ROOT / "scripts" / "compare.py"), "--from", str(sweep)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert proc.returncode == 0, proc.stderr
     assert (sweep / "report.md").is_file() and "rvm1_random" in (sweep / "report.md").read_text()
 
@@ -183,8 +224,11 @@ def test_report_of_an_empty_dir_fails(tmp_path):
 
 
 def test_value_at_reads_the_value_at_a_label_budget():
-    history = [{"search/labelled": 1, "grid/G": 0.1}, {"search/labelled": 6, "grid/G": 0.3},
-               {"search/labelled": 11, "grid/G": 0.5, "stop_reason": None}]
+    history = [
+        {"search/labelled": 1, "grid/G": 0.1},
+        {"search/labelled": 6, "grid/G": 0.3},
+        {"search/labelled": 11, "grid/G": 0.5, "stop_reason": None},
+    ]
     assert compare.value_at(history, "grid/G", 6) == 0.3
     assert compare.value_at(history, "grid/G", 10) == 0.3
     assert compare.value_at(history, "grid/G", 0) is None  # before its first record
@@ -196,17 +240,24 @@ def test_value_at_reads_the_value_at_a_label_budget():
 def test_at_budget_table_reads_each_method_at_equal_labels_and_queries(tmp_path):
     def run(method, seed, records):
         return compare.MethodRun(method, seed, tmp_path, {}, records)
-    bred = [{"search/labelled": 1, "search/queries": 1, "offgrid/position_error_mm": 300.0},
-            {"search/labelled": 11, "search/queries": 14, "offgrid/position_error_mm": 60.0},
-            {"search/labelled": 51, "search/queries": 60, "offgrid/position_error_mm": 9.0, "stop_reason": "max_labels"}]
-    picked = [{"search/labelled": 1, "search/queries": 1, "offgrid/position_error_mm": 200.0},
-              {"search/labelled": 11, "search/queries": 11, "offgrid/position_error_mm": 40.0},
-              {"search/labelled": 51, "search/queries": 51, "offgrid/position_error_mm": 7.0,
-               "stop_reason": "max_labels"}]
-    upfront = [{"search/labelled": 934, "search/queries": 1331, "offgrid/position_error_mm": 1.6,
-                "stop_reason": "converged"}]
-    comparison = compare.Comparison(tmp_path, {"bred": [run("bred", 0, bred)], "picked": [run("picked", 0, picked)],
-                                               "upfront": [run("upfront", 0, upfront)]})
+
+    bred = [
+        {"search/labelled": 1, "search/queries": 1, "offgrid/position_error_mm": 300.0},
+        {"search/labelled": 11, "search/queries": 14, "offgrid/position_error_mm": 60.0},
+        {"search/labelled": 51, "search/queries": 60, "offgrid/position_error_mm": 9.0, "stop_reason": "max_labels"},
+    ]
+    picked = [
+        {"search/labelled": 1, "search/queries": 1, "offgrid/position_error_mm": 200.0},
+        {"search/labelled": 11, "search/queries": 11, "offgrid/position_error_mm": 40.0},
+        {"search/labelled": 51, "search/queries": 51, "offgrid/position_error_mm": 7.0, "stop_reason": "max_labels"},
+    ]
+    upfront = [
+        {"search/labelled": 934, "search/queries": 1331, "offgrid/position_error_mm": 1.6, "stop_reason": "converged"}
+    ]
+    comparison = compare.Comparison(
+        tmp_path,
+        {"bred": [run("bred", 0, bred)], "picked": [run("picked", 0, picked)], "upfront": [run("upfront", 0, upfront)]},
+    )
     rows = compare.at_budget_table(comparison, budgets=(11, 51)).splitlines()[2:]
     cells = {r.split("|")[1].strip(): [c.strip() for c in r.strip("|").split("|")[1:]] for r in rows}
     assert cells["`bred`"] == ["60.0", "9.0", "9.0 at 51"]
@@ -219,8 +270,9 @@ def test_at_budget_table_reads_each_method_at_equal_labels_and_queries(tmp_path)
 
 
 def test_sweep_commands_run_the_up_front_methods_on_their_own_rules(tmp_path):
-    commands = compare.sweep_commands(tmp_path, ["rvm1", "rvm1_random", "rvm1_passive", "rvm1_select_only"], [0, 1],
-                                      ["seed_examples=1"], jobs=1)
+    commands = compare.sweep_commands(
+        tmp_path, ["rvm1", "rvm1_random", "rvm1_passive", "rvm1_select_only"], [0, 1], ["seed_examples=1"], jobs=1
+    )
     assert len(commands) == 3
     first = commands[0]
     assert "+experiment=rvm1,rvm1_random" in first and "stopping.max_labels=251" in first

@@ -44,11 +44,11 @@ def _value_errors(value: object, hint: object, key: str) -> list[str]:
             return []
         (inner,) = [a for a in args if a is not type(None)]
         return _value_errors(value, inner, key)
-    if origin in (list, typing.List):
+    if origin in (list, list):
         if not isinstance(value, list):
             return [f"{key}: {type(value).__name__} is not a list"]
         return [e for i, v in enumerate(value) for e in _value_errors(v, args[0], f"{key}[{i}]")]
-    if origin in (dict, typing.Dict):  # a task's own settings: free-form, keys are names
+    if origin in (dict, dict):  # a task's own settings: free-form, keys are names
         if not isinstance(value, dict) or not all(isinstance(k, str) for k in value):
             return [f"{key}: {type(value).__name__} is not a dict of names"]
         return []
@@ -120,8 +120,12 @@ def test_an_experiment_is_its_parent_with_its_own_values_on_top(experiment):
     # the experiment it extends (`_self_` after it) and over the group defaults, and change nothing else.
     parent, own = _experiment_file(experiment)
     # Group options the file chooses (`- override /adaptation: lbfgs`) are part of its base.
-    groups = [f"{k.removeprefix('override /')}={v}" for d in _defaults(experiment) if isinstance(d, dict)
-              for k, v in d.items()]
+    groups = [
+        f"{k.removeprefix('override /')}={v}"
+        for d in _defaults(experiment)
+        if isinstance(d, dict)
+        for k, v in d.items()
+    ]
     base = compose_settings(([f"+experiment=[{parent}]"] if parent else []) + groups)  # parents in order
     expected = _merge(dataclasses.asdict(base), own)
     assert dataclasses.asdict(compose_settings([f"+experiment={experiment}"])) == expected
@@ -131,6 +135,7 @@ def test_experiments_extend_rvm1_and_keep_what_they_do_not_set():
     def extends_rvm1(e):
         parents = (_experiment_file(e)[0] or "").split(",")
         return "rvm1" in parents or any(p and extends_rvm1(p) for p in parents)
+
     children = [e for e in EXPERIMENTS if extends_rvm1(e)]
     assert len(children) >= 6
     rvm1 = compose_settings(["+experiment=rvm1"])
@@ -140,8 +145,11 @@ def test_experiments_extend_rvm1_and_keep_what_they_do_not_set():
         # rvm1's own choice (development.max_stages_per_step: 1, not the group default) is inherited
         # by every child that does not set it.
         if "max_stages_per_step" not in _experiment_file(child)[1].get("development", {}):
-            assert s.development.max_stages_per_step == rvm1.development.max_stages_per_step \
+            assert (
+                s.development.max_stages_per_step
+                == rvm1.development.max_stages_per_step
                 != plain.development.max_stages_per_step
+            )
 
 
 def test_an_override_of_a_key_the_parent_sets_reaches_the_child():
@@ -178,13 +186,21 @@ def test_an_unknown_experiment_lists_the_ones_there_are():
 
 
 def test_command_line_overrides_take_effect():
-    s = compose_settings([
-        "selection.lam=10", "development.nu=3", "creation.mu=0.1",
-        "adaptation.learning_rate=0.5", "adaptation.momentum=0.8",
-        "development.interval=25", "development.tolerance=1e-3",
-        "adaptation.precision=0.05", "task.teacher.tolerance=2e-3",
-        "seed=7", "device=cpu",
-    ])
+    s = compose_settings(
+        [
+            "selection.lam=10",
+            "development.nu=3",
+            "creation.mu=0.1",
+            "adaptation.learning_rate=0.5",
+            "adaptation.momentum=0.8",
+            "development.interval=25",
+            "development.tolerance=1e-3",
+            "adaptation.precision=0.05",
+            "task.teacher.tolerance=2e-3",
+            "seed=7",
+            "device=cpu",
+        ]
+    )
     assert s.selection.lam == 10
     assert s.development.nu == 3
     assert s.creation.mu == 0.1
@@ -203,12 +219,15 @@ def test_overrides_beat_the_experiment():
     assert (s.development.nu, s.name) == (3, "mine")
 
 
-@pytest.mark.parametrize("group, option, expected", [
-    ("adaptation", "per_pattern", AdaptationSettings(learning_rate=0.3, batch_size=1)),
-    ("development", "off", DevelopmentSettings(enabled=False)),
-    ("selection", "random", SelectionSettings(strategy="random")),
-    ("creation", "every_step", CreationSettings(schedule="every_step")),
-])
+@pytest.mark.parametrize(
+    "group, option, expected",
+    [
+        ("adaptation", "per_pattern", AdaptationSettings(learning_rate=0.3, batch_size=1)),
+        ("development", "off", DevelopmentSettings(enabled=False)),
+        ("selection", "random", SelectionSettings(strategy="random")),
+        ("creation", "every_step", CreationSettings(schedule="every_step")),
+    ],
+)
 def test_group_options_change_only_what_they_say(group, option, expected):
     s = compose_settings([f"{group}={option}"])
     assert getattr(s, group) == expected
@@ -216,24 +235,30 @@ def test_group_options_change_only_what_they_say(group, option, expected):
     assert s == ExperimentSettings()
 
 
-@pytest.mark.parametrize("override", [
-    "selection.lamda=3",
-    "+selection.lamda=3",
-    "++selection.lamda=3",
-    "+lamda=3",
-    "task.teacher.tolerence=1e-3",
-])
+@pytest.mark.parametrize(
+    "override",
+    [
+        "selection.lamda=3",
+        "+selection.lamda=3",
+        "++selection.lamda=3",
+        "+lamda=3",
+        "task.teacher.tolerence=1e-3",
+    ],
+)
 def test_a_misspelled_key_fails(override):
     with pytest.raises(Exception, match="lamda|tolerence"):
         compose_settings([override])
 
 
-@pytest.mark.parametrize("override, key", [
-    ("selection.lam=abc", "selection.lam"),
-    ("adaptation.learning_rate=fast", "adaptation.learning_rate"),
-    ("development.enabled=maybe", "development.enabled"),
-    ("network.hidden=[a]", "network.hidden"),
-])
+@pytest.mark.parametrize(
+    "override, key",
+    [
+        ("selection.lam=abc", "selection.lam"),
+        ("adaptation.learning_rate=fast", "adaptation.learning_rate"),
+        ("development.enabled=maybe", "development.enabled"),
+        ("network.hidden=[a]", "network.hidden"),
+    ],
+)
 def test_a_wrong_type_fails_naming_the_key(override, key):
     with pytest.raises(Exception) as info:
         compose_settings([override])
@@ -252,10 +277,13 @@ def config_copy(tmp_path):
     return Path(shutil.copytree(CONFIG_DIR, tmp_path / "configs"))
 
 
-@pytest.mark.parametrize("text, key", [
-    ("defaults:\n  - base_selection\n\nlamda: 3\n", "lamda"),
-    ("defaults:\n  - base_selection\n\nlam: many\n", "lam"),
-])
+@pytest.mark.parametrize(
+    "text, key",
+    [
+        ("defaults:\n  - base_selection\n\nlamda: 3\n", "lamda"),
+        ("defaults:\n  - base_selection\n\nlam: many\n", "lam"),
+    ],
+)
 def test_a_bad_group_file_fails_at_composition(config_copy, text, key):
     # The schema in the group's defaults catches mistakes in the YAML itself, not only in overrides.
     (config_copy / "selection" / "bad.yaml").write_text(text)

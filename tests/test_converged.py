@@ -7,10 +7,10 @@ import torch
 
 from selfteach.nets.adaptation import Adaptation, NoOptimizerState
 from selfteach.nets.backprop import FlatMLP
-from selfteach.tasks.codes import vector_code
 from selfteach.nets.development import Development
-from selfteach.tasks.metrics import evaluate
 from selfteach.nets.network import GrowingMLP
+from selfteach.tasks.codes import vector_code
+from selfteach.tasks.metrics import evaluate
 from selfteach.tasks.task import Examples, IKTask
 
 
@@ -23,7 +23,7 @@ def _toy(n=8, inputs=6, seed=0, dtype=torch.float64):
 
 def _autograd(net, x, y, alpha):
     net.zero_grad(set_to_none=True)
-    loss = ((y - net(x)) ** 2).sum() + alpha * sum((lin.weight ** 2).sum() for lin in net.layers)
+    loss = ((y - net(x)) ** 2).sum() + alpha * sum((lin.weight**2).sum() for lin in net.layers)
     loss.backward()
     grads = []
     for lin in net.layers:
@@ -31,12 +31,27 @@ def _autograd(net, x, y, alpha):
     return loss.item(), torch.cat(grads)
 
 
-@pytest.mark.parametrize("hidden,act,alpha", [([1], "sigmoid", 0.0), ([7], "identity", 0.0), ([13], "sigmoid", 1e-2),
-                                              ([5, 4], "identity", 1e-3), ([3, 6, 2], "sigmoid", 0.0)])
+@pytest.mark.parametrize(
+    "hidden,act,alpha",
+    [
+        ([1], "sigmoid", 0.0),
+        ([7], "identity", 0.0),
+        ([13], "sigmoid", 1e-2),
+        ([5, 4], "identity", 1e-3),
+        ([3, 6, 2], "sigmoid", 0.0),
+    ],
+)
 def test_hand_written_gradient_equals_autograd(hidden, act, alpha):
     x, y = _toy(12)
-    net = GrowingMLP(6, 4, hidden, generator=torch.Generator().manual_seed(3), dtype=torch.float64,
-                     output_activation=act, init_scale=1.0)
+    net = GrowingMLP(
+        6,
+        4,
+        hidden,
+        generator=torch.Generator().manual_seed(3),
+        dtype=torch.float64,
+        output_activation=act,
+        init_scale=1.0,
+    )
     flat = FlatMLP(net, x, y, weight_decay=alpha)
     loss = flat.loss_and_grad()
     ref_loss, ref_grad = _autograd(net, x, y, alpha)
@@ -47,8 +62,9 @@ def test_hand_written_gradient_equals_autograd(hidden, act, alpha):
 
 def test_hand_written_gradient_equals_autograd_after_growth():
     x, y = _toy(10)
-    net = GrowingMLP(6, 4, [3], generator=torch.Generator().manual_seed(5), dtype=torch.float64,
-                     function_preserving=False)
+    net = GrowingMLP(
+        6, 4, [3], generator=torch.Generator().manual_seed(5), dtype=torch.float64, function_preserving=False
+    )
     net.grow(4)
     flat = FlatMLP(net, x, y, weight_decay=1e-3)
     flat.loss_and_grad()
@@ -70,8 +86,10 @@ def test_write_back_moves_theta_into_the_same_parameters():
 
 def test_lbfgs_reaches_the_precision_with_far_fewer_evaluations_than_sgd():
     x, y = _toy(16)
+
     def fresh():
         return GrowingMLP(6, 4, [8], generator=torch.Generator().manual_seed(1), dtype=torch.float64)
+
     lbfgs = Adaptation(optimizer="lbfgs", precision=0.05, max_epochs=5000)
     net = fresh()
     res = lbfgs.train(net, lbfgs.make_optimizer(net), x, y)
@@ -98,8 +116,15 @@ def test_lbfgs_stops_when_the_objective_stops_falling():
 
 def test_growth_fires_when_a_phase_converges_above_the_precision():
     x, y = _toy(16)
-    net = GrowingMLP(6, 4, [1], max_hidden=31, generator=torch.Generator().manual_seed(0), dtype=torch.float64,
-                     output_activation="identity")
+    net = GrowingMLP(
+        6,
+        4,
+        [1],
+        max_hidden=31,
+        generator=torch.Generator().manual_seed(0),
+        dtype=torch.float64,
+        output_activation="identity",
+    )
     ad = Adaptation(optimizer="lbfgs", precision=0.05, max_epochs=20000, stop_at_precision=False, atol=1e-3)
     dev = Development(nu=5)
     res = ad.train(net, ad.make_optimizer(net), x, y, dev)
@@ -110,13 +135,15 @@ def test_growth_fires_when_a_phase_converges_above_the_precision():
 
 def test_no_growth_when_the_precision_is_reached_or_the_cap_is_one_stage():
     x, y = _toy(16)
-    net = GrowingMLP(6, 4, [12], generator=torch.Generator().manual_seed(0), dtype=torch.float64,
-                     output_activation="identity")
+    net = GrowingMLP(
+        6, 4, [12], generator=torch.Generator().manual_seed(0), dtype=torch.float64, output_activation="identity"
+    )
     ad = Adaptation(optimizer="lbfgs", precision=0.05, max_epochs=20000, stop_at_precision=False, atol=1e-3)
     res = ad.train(net, ad.make_optimizer(net), x, y, Development(nu=5))
     assert res.reached and not res.grown and net.hidden_sizes == [12]
-    small = GrowingMLP(6, 4, [1], generator=torch.Generator().manual_seed(0), dtype=torch.float64,
-                       output_activation="identity")
+    small = GrowingMLP(
+        6, 4, [1], generator=torch.Generator().manual_seed(0), dtype=torch.float64, output_activation="identity"
+    )
     res = ad.train(small, ad.make_optimizer(small), x, y, Development(nu=2, max_stages_per_step=1))
     assert len(res.grown) == 1 and small.hidden_sizes == [3]
 
@@ -176,10 +203,13 @@ class _Task:
 @pytest.mark.parametrize("kind,units", [("binary", 3), ("gray", 3), ("thermometer", 6), ("real", 1)])
 def test_g_counts_every_decoded_angle_within_half_a_level(kind, units):
     levels = 7 if kind in ("thermometer", "real") else 8
-    code = vector_code(kind, units, [0.0] * 4, [float(levels - 1)] * 4, levels=None if kind == "thermometer" else levels)
+    code = vector_code(
+        kind, units, [0.0] * 4, [float(levels - 1)] * 4, levels=None if kind == "thermometer" else levels
+    )
     # angles in level units: one level = 1.0, so half a level is 0.5
-    true = torch.tensor([[2.0, 3.0, 1.0, 4.0], [2.0, 3.0, 1.0, 4.0], [2.2, 3.0, 1.0, 4.0], [5.0, 0.0, 6.0, 1.0]],
-                        dtype=torch.float64)
+    true = torch.tensor(
+        [[2.0, 3.0, 1.0, 4.0], [2.0, 3.0, 1.0, 4.0], [2.2, 3.0, 1.0, 4.0], [5.0, 0.0, 6.0, 1.0]], dtype=torch.float64
+    )
     predicted = true.clone()
     predicted[1, 2] += 1.0  # one angle a whole level off: wrong
     predicted[2, 0] = 2.0  # 0.2 of a level off: right
@@ -192,23 +222,29 @@ def test_g_counts_every_decoded_angle_within_half_a_level(kind, units):
         expected = [0.0, 0.0, 1.0, 1.0]
     else:
         expected = [1.0, 0.0, 1.0, 1.0]
-    examples = Examples(positions=_Teacher.forward(true), angles=true, inputs=torch.zeros(4, 1), targets=code.encode(true))
+    examples = Examples(
+        positions=_Teacher.forward(true), angles=true, inputs=torch.zeros(4, 1), targets=code.encode(true)
+    )
     got = evaluate(_FixedOutputs(outputs), examples, _Task(code))
     assert got["G"] == pytest.approx(sum(expected) / 4)
     # each example alone: which of them count as right
     for i, want in enumerate(expected):
-        one = Examples(examples.positions[i:i + 1], true[i:i + 1], torch.zeros(1, 1), examples.targets[i:i + 1])
-        assert evaluate(_FixedOutputs(outputs[i:i + 1]), one, _Task(code))["G"] == want, (kind, i)
+        one = Examples(examples.positions[i : i + 1], true[i : i + 1], torch.zeros(1, 1), examples.targets[i : i + 1])
+        assert evaluate(_FixedOutputs(outputs[i : i + 1]), one, _Task(code))["G"] == want, (kind, i)
 
 
 def test_lbfgs_stops_once_d_is_fitted_exactly():
     x, y = _toy(16)
+
     def run(atol):
-        net = GrowingMLP(6, 4, [12], generator=torch.Generator().manual_seed(0), dtype=torch.float64,
-                         output_activation="identity")
-        ad = Adaptation(optimizer="lbfgs", precision=0.05, max_epochs=3000, stop_at_precision=False, atol=atol,
-                        rtol=1e-12)
+        net = GrowingMLP(
+            6, 4, [12], generator=torch.Generator().manual_seed(0), dtype=torch.float64, output_activation="identity"
+        )
+        ad = Adaptation(
+            optimizer="lbfgs", precision=0.05, max_epochs=3000, stop_at_precision=False, atol=atol, rtol=1e-12
+        )
         return ad.train(net, ad.make_optimizer(net), x, y)
+
     fitted, endless = run(1e-3), run(0.0)
     assert fitted.converged and math.sqrt(fitted.error / 64) <= 1e-3
     assert fitted.iterations * 3 < endless.iterations == 3000  # without atol it runs to the budget

@@ -29,16 +29,25 @@ def _sections() -> set[str]:
 
 
 def test_nothing_points_outside_the_repository():
-    offenders = [f"{p.relative_to(ROOT)}:{i}" for p in _files()
-                 for i, line in enumerate(p.read_text().splitlines(), 1) if "shared" + "/" in line]  # spelled so that this file passes the same grep
+    offenders = [
+        f"{p.relative_to(ROOT)}:{i}"
+        for p in _files()
+        for i, line in enumerate(p.read_text().splitlines(), 1)
+        if "shared" + "/" in line
+    ]  # spelled so that this file passes the same grep
     assert not offenders, offenders
 
 
 def test_every_cited_method_section_exists():
     sections = _sections()
     assert {"1", "2", "3", "4", "5", "6", "5.1", "5.5", "5.7"} <= sections
-    cited = {(str(p.relative_to(ROOT)), s) for p in _files() for m in CITATION.finditer(p.read_text())
-             for s in m.groups() if s}
+    cited = {
+        (str(p.relative_to(ROOT)), s)
+        for p in _files()
+        for m in CITATION.finditer(p.read_text())
+        for s in m.groups()
+        if s
+    }
     assert len(cited) >= 10  # the pattern finds the citations there are
     missing = sorted((f, s) for f, s in cited if s not in sections)
     assert not missing, missing

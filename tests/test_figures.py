@@ -8,25 +8,46 @@ import numpy as np
 import pytest
 
 from selfteach.cli import compose_settings
+from selfteach.figures import (
+    comparison_figure,
+    curve_on_grid,
+    figure_to_rgb,
+    growth_figure,
+    joint_space_figure,
+    save_figures,
+    workspace_figure,
+)
 from selfteach.run.experiment import run_experiment
-from selfteach.figures import (comparison_figure, curve_on_grid, figure_to_rgb, growth_figure, joint_space_figure,
-                               save_figures, workspace_figure)
 
 PNG = b"\x89PNG\r\n\x1a\n"
-TINY = ["+experiment=smoke", "task.input_code.units=4", "task.offgrid_targets=20", "adaptation.max_epochs=100",
-        "stopping.max_steps=2", "logging.console=false", "logging.checkpoint=false"]
+TINY = [
+    "+experiment=smoke",
+    "task.input_code.units=4",
+    "task.offgrid_targets=20",
+    "adaptation.max_epochs=100",
+    "stopping.max_steps=2",
+    "logging.console=false",
+    "logging.checkpoint=false",
+]
 
 
 def _history(steps=6, lam=5, labelled_per_step=7, scale=1.0):
     """A fabricated run: |D| grows by λ, h grows every other step, G rises, the error falls."""
     out = []
     for s in range(1, steps + 1):
-        out.append({
-            "step": s, "train/size": 1 + lam * (s - 1), "train/added": lam, "net/hidden": 1 + 5 * (s // 2),
-            "net/weight_updates": scale * 1e4 * s ** 3, "search/labelled": 1 + labelled_per_step * (s - 1),
-            "grid/G": min(1.0, 0.1 * s), "offgrid/G": min(1.0, 0.12 * s),
-            "grid/position_error_mm": 300.0 / s,
-        })
+        out.append(
+            {
+                "step": s,
+                "train/size": 1 + lam * (s - 1),
+                "train/added": lam,
+                "net/hidden": 1 + 5 * (s // 2),
+                "net/weight_updates": scale * 1e4 * s**3,
+                "search/labelled": 1 + labelled_per_step * (s - 1),
+                "grid/G": min(1.0, 0.1 * s),
+                "offgrid/G": min(1.0, 0.12 * s),
+                "grid/position_error_mm": 300.0 / s,
+            }
+        )
     return out
 
 
@@ -82,8 +103,14 @@ def test_workspace_figure_checks_shapes():
 def test_joint_space_figure_has_six_panels_for_four_joints(tmp_path):
     rng = np.random.default_rng(0)
     angles = rng.uniform(-1, 1, size=(30, 4))
-    fig = joint_space_figure(angles, np.arange(30) // 5, ["waist", "shoulder", "elbow", "pitch"],
-                             [-2.6, -0.5, -1.9, -1.6], [2.6, 1.7, 0.0, 1.6], rng.uniform(-1, 1, size=(80, 4)))
+    fig = joint_space_figure(
+        angles,
+        np.arange(30) // 5,
+        ["waist", "shoulder", "elbow", "pitch"],
+        [-2.6, -0.5, -1.9, -1.6],
+        [2.6, 1.7, 0.0, 1.6],
+        rng.uniform(-1, 1, size=(80, 4)),
+    )
     (path,) = save_figures({"fig10": fig}, tmp_path)
     assert _is_png(path)
     panels = [a for a in fig.axes if a.get_visible() and a.get_xlabel()]
@@ -94,9 +121,12 @@ def test_joint_space_figure_has_six_panels_for_four_joints(tmp_path):
 
 
 def test_comparison_figure_writes_a_png_with_every_method(tmp_path):
-    runs = {"self-teaching": [_history(), _history(steps=5, scale=2.0)], "random": [_history(labelled_per_step=5)],
-            # labelled up front: a constant label count, drawn as a vertical line and a marker
-            "passive": [[{**r, "search/labelled": 64} for r in _history()]]}
+    runs = {
+        "self-teaching": [_history(), _history(steps=5, scale=2.0)],
+        "random": [_history(labelled_per_step=5)],
+        # labelled up front: a constant label count, drawn as a vertical line and a marker
+        "passive": [[{**r, "search/labelled": 64} for r in _history()]],
+    }
     fig = comparison_figure(runs, "fabricated", {"grid/G": [0.5]})
     (path,) = save_figures({"comparison": fig}, tmp_path)
     assert _is_png(path)
@@ -132,7 +162,8 @@ def test_a_run_writes_its_figures_when_asked(tmp_path, figures):
         events = EventAccumulator(str(tmp_path / "tb"), size_guidance={"images": 0})
         events.Reload()
         assert {"figures/fig8_growth", "figures/fig9_workspace", "figures/fig10_joint_space"} <= set(
-            events.Tags()["images"])
+            events.Tags()["images"]
+        )
 
 
 def test_curve_on_grid_holds_a_finished_run():

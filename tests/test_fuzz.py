@@ -9,26 +9,25 @@ from __future__ import annotations
 import dataclasses
 import math
 import os
-from functools import lru_cache
+from functools import cache
 
 import pytest
 import torch
 from hypothesis import HealthCheck, event, example, given, settings
 from hypothesis import strategies as st
 
-from selfteach.nets.adaptation import Adaptation
 from selfteach.build import build_task
-from selfteach.tasks.codes import CODE_KINDS, make_code, vector_code
-from selfteach.search.creation import Creation
-from selfteach.nets.development import Development
-from selfteach.search.genetics import rows_in, unique_rows
-from selfteach.nets.network import GrowingMLP
-from selfteach.search.selection import Selection
 from selfteach.config.settings import CodeSettings, ExperimentSettings
-from selfteach.tasks.task import Examples
-from selfteach.tasks.teacher import KinematicTeacher
-from selfteach.tasks.task import resolve_path
+from selfteach.nets.adaptation import Adaptation
+from selfteach.nets.development import Development
+from selfteach.nets.network import GrowingMLP
 from selfteach.run.validation import ConfigError, validate_settings
+from selfteach.search.creation import Creation
+from selfteach.search.genetics import rows_in, unique_rows
+from selfteach.search.selection import Selection
+from selfteach.tasks.codes import CODE_KINDS, make_code, vector_code
+from selfteach.tasks.task import Examples, resolve_path
+from selfteach.tasks.teacher import KinematicTeacher
 
 torch.set_num_threads(1)
 # SELFTEACH_FUZZ_EXAMPLES=2000 for a deeper search than the suite's quick one.
@@ -65,8 +64,7 @@ def test_scalar_codes_take_any_bit_string(kind, units, levels, data):
         return
     n = data.draw(st.integers(0, 12))
     if code.continuous:
-        genes = data.draw(st.lists(st.floats(allow_nan=True, allow_infinity=True, width=32),
-                                   min_size=n, max_size=n))
+        genes = data.draw(st.lists(st.floats(allow_nan=True, allow_infinity=True, width=32), min_size=n, max_size=n))
         strings = torch.tensor(genes, dtype=torch.float32).reshape(n, 1)
     else:
         bits = data.draw(st.lists(st.integers(0, 1), min_size=n * code.units, max_size=n * code.units))
@@ -88,10 +86,14 @@ anything = st.floats(allow_nan=True, allow_infinity=True, width=32)
 
 
 @FUZZ
-@given(kind=st.sampled_from(CODE_KINDS), units=st.integers(1, 8), levels=st.one_of(st.none(), st.integers(2, 40)),
-       low=st.lists(st.one_of(finite, anything), min_size=1, max_size=4),
-       width=st.lists(st.one_of(st.floats(1e-3, 1e3), st.floats(-1, 0), anything), min_size=1, max_size=4),
-       data=st.data())
+@given(
+    kind=st.sampled_from(CODE_KINDS),
+    units=st.integers(1, 8),
+    levels=st.one_of(st.none(), st.integers(2, 40)),
+    low=st.lists(st.one_of(finite, anything), min_size=1, max_size=4),
+    width=st.lists(st.one_of(st.floats(1e-3, 1e3), st.floats(-1, 0), anything), min_size=1, max_size=4),
+    data=st.data(),
+)
 def test_vector_codes_take_any_box_and_any_values(kind, units, levels, low, width, data):
     if kind == "real":
         units = 1
@@ -101,8 +103,9 @@ def test_vector_codes_take_any_box_and_any_values(kind, units, levels, low, widt
     if code is None:
         return
     n = data.draw(st.integers(0, 8))
-    values = data.draw(st.lists(st.lists(st.one_of(finite, anything), min_size=code.dims, max_size=code.dims),
-                                min_size=n, max_size=n))
+    values = data.draw(
+        st.lists(st.lists(st.one_of(finite, anything), min_size=code.dims, max_size=code.dims), min_size=n, max_size=n)
+    )
     values = torch.tensor(values, dtype=torch.float64).reshape(n, code.dims)
     units_out, err = attempt(code.encode, values)
     event("encoded" if units_out is not None else "encode rejected")
@@ -120,7 +123,7 @@ def test_vector_codes_take_any_box_and_any_values(kind, units, levels, low, widt
 
 
 # ---------------------------------------------------------------------------------- creation
-@lru_cache(maxsize=None)
+@cache
 def task_of(kind: str, units: int, levels: int | None):
     s = ExperimentSettings()
     s.task.input_code = CodeSettings(kind, units, levels)
@@ -132,13 +135,19 @@ TASKS = [("thermometer", 4, None), ("binary", 3, 5), ("gray", 3, 6), ("real", 1,
 
 
 @FUZZ
-@given(which=st.sampled_from(TASKS), mu=st.one_of(st.floats(0, 1), st.floats(-1, 2), st.just(math.nan)),
-       offspring=st.integers(-1, 30), size=st.integers(1, 12),
-       scores=st.lists(st.one_of(st.floats(0, 10), st.just(0.0)), min_size=12, max_size=12),
-       odd_score=st.one_of(st.none(), st.sampled_from([math.inf, math.nan, -1.0, 1e308])),
-       scrambled=st.booleans(), seed=st.integers(0, 2**32))
-def test_creation_rounds_give_valid_candidates_or_clear_errors(which, mu, offspring, size, scores, odd_score,
-                                                               scrambled, seed):
+@given(
+    which=st.sampled_from(TASKS),
+    mu=st.one_of(st.floats(0, 1), st.floats(-1, 2), st.just(math.nan)),
+    offspring=st.integers(-1, 30),
+    size=st.integers(1, 12),
+    scores=st.lists(st.one_of(st.floats(0, 10), st.just(0.0)), min_size=12, max_size=12),
+    odd_score=st.one_of(st.none(), st.sampled_from([math.inf, math.nan, -1.0, 1e308])),
+    scrambled=st.booleans(),
+    seed=st.integers(0, 2**32),
+)
+def test_creation_rounds_give_valid_candidates_or_clear_errors(
+    which, mu, offspring, size, scores, odd_score, scrambled, seed
+):
     task = task_of(*which)
     creation, err = attempt(Creation, task, mu, offspring)
     event("creation built" if creation is not None else "rejected")
@@ -155,7 +164,7 @@ def test_creation_rounds_give_valid_candidates_or_clear_errors(which, mu, offspr
     if odd_score is not None:
         scores[seed % len(train)] = odd_score
     result, err = attempt(creation.round, train, torch.tensor(scores[: len(train)]), known, g)
-    event("round done" if result is not None else f"round rejected")
+    event("round done" if result is not None else "round rejected")
     if result is None:
         return
     event("new candidates" if len(result[0]) else "no new candidates")
@@ -184,23 +193,66 @@ def leaves(obj, prefix=""):
 
 DEFAULTS = dict(leaves(ExperimentSettings()))
 KEYS = sorted(DEFAULTS)
-SECTIONS = ["task", "task.teacher", "task.input_code", "task.output_code", "network", "adaptation",
-            "development", "selection", "creation", "stopping", "logging"]
-NAMES = ["sgd", "adam", "criticality", "random", "igs", "genetic", "pool", "when_needed", "every_step",
-         "general", "class_balanced", "incremental", "passive", "thermometer", "binary", "gray", "real", "cpu",
-         "tool0", "base_link", "waist", "wrist_roll", "urdf/rvm1.urdf", "nope"]
+SECTIONS = [
+    "task",
+    "task.teacher",
+    "task.input_code",
+    "task.output_code",
+    "network",
+    "adaptation",
+    "development",
+    "selection",
+    "creation",
+    "stopping",
+    "logging",
+]
+NAMES = [
+    "sgd",
+    "adam",
+    "criticality",
+    "random",
+    "igs",
+    "genetic",
+    "pool",
+    "when_needed",
+    "every_step",
+    "general",
+    "class_balanced",
+    "incremental",
+    "passive",
+    "thermometer",
+    "binary",
+    "gray",
+    "real",
+    "cpu",
+    "tool0",
+    "base_link",
+    "waist",
+    "wrist_roll",
+    "urdf/rvm1.urdf",
+    "nope",
+]
 wild = st.one_of(
-    st.none(), st.booleans(), st.integers(-2**70, 2**70), st.floats(allow_nan=True, allow_infinity=True),
-    st.sampled_from(NAMES), st.text(max_size=4),
+    st.none(),
+    st.booleans(),
+    st.integers(-(2**70), 2**70),
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.sampled_from(NAMES),
+    st.text(max_size=4),
     st.lists(st.one_of(st.integers(-2, 300), st.floats(-1, 1), st.sampled_from(NAMES)), max_size=6),
 )
 
 
-OPTIONS = {"method": ["incremental", "passive"], "adaptation.optimizer": ["sgd", "adam"],
-           "selection.strategy": ["criticality", "random", "igs"], "creation.source": ["genetic", "pool"],
-           "creation.schedule": ["when_needed", "every_step"], "creation.reproductivity": ["general"],
-           "task.input_code.kind": ["thermometer", "binary", "gray", "real"],
-           "task.output_code.kind": ["thermometer", "binary", "gray", "real"]}
+OPTIONS = {
+    "method": ["incremental", "passive"],
+    "adaptation.optimizer": ["sgd", "adam"],
+    "selection.strategy": ["criticality", "random", "igs"],
+    "creation.source": ["genetic", "pool"],
+    "creation.schedule": ["when_needed", "every_step"],
+    "creation.reproductivity": ["general"],
+    "task.input_code.kind": ["thermometer", "binary", "gray", "real"],
+    "task.output_code.kind": ["thermometer", "binary", "gray", "real"],
+}
 
 
 def plausible(key, default):
@@ -217,21 +269,29 @@ def plausible(key, default):
         return st.sampled_from(NAMES + [default])
     if isinstance(default, list):
         return st.lists(st.sampled_from(default), min_size=0, max_size=len(default) + 1).map(
-            lambda xs: xs if xs or not default else list(default)) | st.just(list(default))
+            lambda xs: xs if xs or not default else list(default)
+        ) | st.just(list(default))
     return st.one_of(st.none(), st.integers(0, 12))  # optional fields (levels, resume, ...)
 
 
 change = st.sampled_from(KEYS).flatmap(
-    lambda k: st.tuples(st.just(k), st.one_of(plausible(k, DEFAULTS[k]), plausible(k, DEFAULTS[k]), wild)))
+    lambda k: st.tuples(st.just(k), st.one_of(plausible(k, DEFAULTS[k]), plausible(k, DEFAULTS[k]), wild))
+)
 no_break = st.just([])
 breaks = st.lists(st.tuples(st.sampled_from(SECTIONS), st.sampled_from([None, 3, "x"])), min_size=1, max_size=1)
 
 # A problem may name a key that depends on the one changed (the chain decides which joints exist).
 TEACHER = {"task.teacher.urdf", "task.teacher.end_link", "task.teacher.root_link"}
-DEPENDS = {"development.layer": {"network.hidden"}, "network.max_hidden": {"network.hidden"},
-           "task.teacher.joints": TEACHER, "task.teacher.home": TEACHER, "task.teacher.end_link": TEACHER,
-           "task.teacher.urdf": TEACHER, "task.teacher.root_link": TEACHER,
-           "task.workspace_low/high": {"task.workspace_low", "task.workspace_high"}}
+DEPENDS = {
+    "development.layer": {"network.hidden"},
+    "network.max_hidden": {"network.hidden"},
+    "task.teacher.joints": TEACHER,
+    "task.teacher.home": TEACHER,
+    "task.teacher.end_link": TEACHER,
+    "task.teacher.urdf": TEACHER,
+    "task.teacher.root_link": TEACHER,
+    "task.workspace_low/high": {"task.workspace_low", "task.workspace_high"},
+}
 
 
 def explained(problem_key: str, changed: set[str]) -> bool:
@@ -295,15 +355,28 @@ def test_validation_names_every_bad_key_or_lets_the_parts_build(changes, broken)
     room = d.nu if n.max_hidden is None else max(0, min(d.nu, n.max_hidden - n.hidden[d.layer]))
     assert added == room and net.hidden_sizes[d.layer] == n.hidden[d.layer] + room
     tt = t.teacher
-    teacher = KinematicTeacher.from_urdf(resolve_path(tt.urdf), tt.end_link, tt.root_link, joints=list(tt.joints),
-                                         home=list(tt.home), tolerance=tt.tolerance,
-                                         rotation_tolerance=tt.rotation_tolerance, hand_down=tt.hand_down,
-                                         max_iterations=tt.max_iterations, step_size=tt.step_size,
-                                         patience=tt.patience)
+    teacher = KinematicTeacher.from_urdf(
+        resolve_path(tt.urdf),
+        tt.end_link,
+        tt.root_link,
+        joints=list(tt.joints),
+        home=list(tt.home),
+        tolerance=tt.tolerance,
+        rotation_tolerance=tt.rotation_tolerance,
+        hand_down=tt.hand_down,
+        max_iterations=tt.max_iterations,
+        step_size=tt.step_size,
+        patience=tt.patience,
+    )
     code = vector_code(t.input_code.kind, t.input_code.units, t.workspace_low, t.workspace_high, t.input_code.levels)
     assert code.num_grid_points() <= 1_000_000
-    vector_code(t.output_code.kind, t.output_code.units, teacher.angle_low.tolist(), teacher.angle_high.tolist(),
-                t.output_code.levels)
+    vector_code(
+        t.output_code.kind,
+        t.output_code.units,
+        teacher.angle_low.tolist(),
+        teacher.angle_high.tolist(),
+        t.output_code.levels,
+    )
     torch.Generator().manual_seed(s.seed)
     torch.Generator().manual_seed(t.offgrid_seed)
 

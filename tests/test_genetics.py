@@ -27,6 +27,7 @@ def within_sigmas(observed, n, p, k=4.0):
 
 # --- reproductivity (eq. 15) ------------------------------------------------------------------
 
+
 def test_reproductivity_is_proportional_and_sums_to_one():
     r = reproductivity(torch.tensor([1.0, 3.0, 0.0, 4.0]))
     assert torch.allclose(r, torch.tensor([0.125, 0.375, 0.0, 0.5]))
@@ -44,6 +45,7 @@ def test_reproductivity_rejects_negative_or_nan(bad):
 
 
 # --- class-balanced reproductivity (eq. 11/23, 19) --------------------------------------------
+
 
 def test_class_balanced_hand_computed():
     # N = 4, N_0 = 3, N_1 = 1, M = 2: R_0 = 1/2 * 1/4 = 1/8, R_1 = 1/2 * 3/4 = 3/8.
@@ -82,8 +84,9 @@ def test_class_balanced_masses_and_within_category_proportions():
 def test_class_balanced_absent_categories_do_not_change_result_without_priors():
     e = torch.tensor([1.0, 1.0, 2.0, 5.0])
     y = torch.tensor([0, 0, 0, 3])
-    assert torch.allclose(class_balanced_reproductivity(e, y, num_categories=5),
-                          torch.tensor([1.0, 1.0, 2.0, 12.0]) / 16)
+    assert torch.allclose(
+        class_balanced_reproductivity(e, y, num_categories=5), torch.tensor([1.0, 1.0, 2.0, 12.0]) / 16
+    )
 
 
 def test_class_balanced_zero_sum_category_is_spread_uniformly():
@@ -109,6 +112,7 @@ def test_class_balanced_validation():
 
 # --- parent sampling ---------------------------------------------------------------------------
 
+
 def test_sample_parents_follow_probabilities():
     p = torch.tensor([0.1, 0.2, 0.7, 0.0])
     a, b = sample_parents(p, 30000, gen())
@@ -126,6 +130,7 @@ def test_sample_parents_zero_pairs():
 
 
 # --- two-point crossover (eq. 12) --------------------------------------------------------------
+
 
 def test_crossover_swaps_one_contiguous_segment_uniformly():
     pairs, n = 21000, 6
@@ -161,6 +166,7 @@ def test_crossover_on_real_genes_takes_segment_from_other_parent():
 
 # --- bit mutation (eq. 13) ---------------------------------------------------------------------
 
+
 def test_flip_bits_rate_is_statistically_right():
     genomes = (torch.rand(1000, 100, generator=gen(1)) < 0.5).float()
     mutated = flip_bits(genomes, 0.1, gen(2))
@@ -188,6 +194,7 @@ def test_flip_bits_validation():
 
 
 # --- breeder mutation (eq. 13, real genes) -----------------------------------------------------
+
 
 def test_breeder_mutation_stays_within_bounds():
     low, high = torch.tensor([0.0, -1.0, 10.0]), torch.tensor([1.0, 1.0, 10.5])
@@ -229,6 +236,7 @@ def test_breeder_mutation_rate_zero_and_validation():
 
 # --- duplicate filters -------------------------------------------------------------------------
 
+
 def test_unique_rows_keeps_first_occurrences():
     x = torch.tensor([[1, 0, 1], [0, 0, 0], [1, 0, 1], [1, 1, 1], [0, 0, 0], [1, 0, 1]]).float()
     assert unique_rows(x).tolist() == [True, True, False, True, False, False]
@@ -252,6 +260,7 @@ def test_rows_in_reference():
 
 # --- determinism -------------------------------------------------------------------------------
 
+
 def test_same_seed_same_results():
     bits = (torch.rand(40, 12, generator=gen(1)) < 0.5).float()
     real = torch.rand(40, 12, generator=gen(2))
@@ -259,8 +268,12 @@ def test_same_seed_same_results():
 
     def run(seed):
         g = gen(seed)
-        return [*sample_parents(p, 30, g), *two_point_crossover(bits[:20], bits[20:], g),
-                flip_bits(bits, 0.2, g), breeder_mutation(real, 0.5, 0.0, 1.0, g)]
+        return [
+            *sample_parents(p, 30, g),
+            *two_point_crossover(bits[:20], bits[20:], g),
+            flip_bits(bits, 0.2, g),
+            breeder_mutation(real, 0.5, 0.0, 1.0, g),
+        ]
 
     first, again, other = run(9), run(9), run(10)
     assert all(torch.equal(a, b) for a, b in zip(first, again))

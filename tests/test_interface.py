@@ -11,9 +11,16 @@ from selfteach.tasks.interface import Task, Teacher, missing_members
 
 @pytest.mark.parametrize("experiment", ["smoke", "planar3", "spirals"])
 def test_every_task_implements_the_task_protocol(experiment):
-    task = build_task(compose_settings([f"+experiment={experiment}", "task.input_code.units=4",
-                                        "task.offgrid_targets=5", "task.params.reference_levels=5"]
-                                       [:4 if experiment == "spirals" else 3]))
+    task = build_task(
+        compose_settings(
+            [
+                f"+experiment={experiment}",
+                "task.input_code.units=4",
+                "task.offgrid_targets=5",
+                "task.params.reference_levels=5",
+            ][: 4 if experiment == "spirals" else 3]
+        )
+    )
     assert missing_members(task) == []
     assert isinstance(task, Task) and isinstance(task.teacher, Teacher)
 

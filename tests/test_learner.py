@@ -10,8 +10,8 @@ import torch
 
 from selfteach import load_model
 from selfteach.build import build_learner
-from selfteach.search.selection import Selection, criticality, select_most_critical
 from selfteach.config.settings import CodeSettings, ExperimentSettings
+from selfteach.search.selection import Selection, criticality, select_most_critical
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -86,10 +86,15 @@ def test_stopping_rules_are_recorded():
     assert learner.run()["stop_reason"] == "target_g" and learner.step == 1
 
 
-@pytest.mark.parametrize("method,source,strategy", [("passive", "genetic", "criticality"),
-                                                    ("incremental", "pool", "criticality"),
-                                                    ("incremental", "pool", "random"),
-                                                    ("incremental", "pool", "igs")])
+@pytest.mark.parametrize(
+    "method,source,strategy",
+    [
+        ("passive", "genetic", "criticality"),
+        ("incremental", "pool", "criticality"),
+        ("incremental", "pool", "random"),
+        ("incremental", "pool", "igs"),
+    ],
+)
 def test_baseline_modes_run(method, source, strategy):
     s = small_settings(max_steps=3)
     s.method, s.creation.source, s.selection.strategy = method, source, strategy
@@ -109,17 +114,35 @@ def test_baseline_modes_run(method, source, strategy):
 def test_train_script_writes_logs_metrics_and_a_model(tmp_path):
     run_dir = tmp_path / "run"
     out = subprocess.run(
-        [sys.executable, str(ROOT / "scripts" / "train.py"), "+experiment=smoke", f"hydra.run.dir={run_dir}",
-         "logging.console=true", "selection.lam=4"],
-        capture_output=True, text=True, timeout=300, cwd=tmp_path,
+        [
+            sys.executable,
+            str(ROOT / "scripts" / "train.py"),
+            "+experiment=smoke",
+            f"hydra.run.dir={run_dir}",
+            "logging.console=true",
+            "selection.lam=4",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        cwd=tmp_path,
     )
     assert out.returncode == 0, out.stderr[-3000:]
     assert "s=   3" in out.stdout and "stopped: max_steps" in out.stdout
     lines = (run_dir / "metrics.jsonl").read_text().splitlines()
     assert [json.loads(line)["step"] for line in lines] == [1, 2, 3]
     summary = json.loads((run_dir / "summary.json").read_text())
-    for key in ("stop_reason", "hidden", "train_size", "labelled", "weight_updates", "grid_G",
-                "grid_position_error_mm", "offgrid_position_error_mm", "wall_time"):
+    for key in (
+        "stop_reason",
+        "hidden",
+        "train_size",
+        "labelled",
+        "weight_updates",
+        "grid_G",
+        "grid_position_error_mm",
+        "offgrid_position_error_mm",
+        "wall_time",
+    ):
         assert key in summary
     assert summary["train_size"] == 1 + 2 * 4
     assert "lam: 4" in (run_dir / "config.yaml").read_text()

@@ -1,7 +1,5 @@
 """Adaptation, development and selection on hand-made tensors."""
 
-import math
-
 import pytest
 import torch
 
@@ -48,8 +46,15 @@ def _toy(n=8, seed=0):
 def test_adaptation_reaches_precision_and_counts_T(optimizer, lr, batch):
     x, y = _toy()
     net = GrowingMLP(6, 4, [8], generator=torch.Generator().manual_seed(1))
-    ad = Adaptation(learning_rate=lr, momentum=0.9, batch_size=batch, precision=0.2, max_epochs=3000,
-                    generator=torch.Generator().manual_seed(2), optimizer=optimizer)
+    ad = Adaptation(
+        learning_rate=lr,
+        momentum=0.9,
+        batch_size=batch,
+        precision=0.2,
+        max_epochs=3000,
+        generator=torch.Generator().manual_seed(2),
+        optimizer=optimizer,
+    )
     opt = ad.make_optimizer(net)
     before = float(((y - net(x).detach()) ** 2).sum())
     res = ad.train(net, opt, x, y)
@@ -83,9 +88,17 @@ def test_adaptation_stops_on_non_finite_error():
         ad.train(net, ad.make_optimizer(net), x, y)
 
 
-@pytest.mark.parametrize("kw,key", [({"learning_rate": 0}, "learning_rate"), ({"momentum": 1.0}, "momentum"),
-                                    ({"precision": 0}, "precision"), ({"optimizer": "rmsprop"}, "optimizer"),
-                                    ({"batch_size": -1}, "batch_size"), ({"max_epochs": 0}, "max_epochs")])
+@pytest.mark.parametrize(
+    "kw,key",
+    [
+        ({"learning_rate": 0}, "learning_rate"),
+        ({"momentum": 1.0}, "momentum"),
+        ({"precision": 0}, "precision"),
+        ({"optimizer": "rmsprop"}, "optimizer"),
+        ({"batch_size": -1}, "batch_size"),
+        ({"max_epochs": 0}, "max_epochs"),
+    ],
+)
 def test_adaptation_validates(kw, key):
     with pytest.raises(ValueError, match=key):
         Adaptation(**kw)
@@ -110,8 +123,9 @@ def test_criticality_is_eq10_and_selection_takes_top_lambda():
 def test_random_and_igs_selection():
     g = torch.Generator().manual_seed(0)
     sel = Selection(3, "random")
-    picked = sel.choose(GrowingMLP(2, 1, [1]), torch.rand(10, 2), torch.rand(10, 1), torch.rand(2, 2),
-                        torch.rand(2, 1), g)
+    picked = sel.choose(
+        GrowingMLP(2, 1, [1]), torch.rand(10, 2), torch.rand(10, 1), torch.rand(2, 2), torch.rand(2, 1), g
+    )
     assert len(set(picked.tolist())) == 3
     # iGS picks the candidate farthest from D in input x output first, then spreads out
     cand_x = torch.tensor([[0.0], [1.0], [0.3], [0.8]])

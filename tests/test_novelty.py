@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 import torch
 
-from selfteach.build import build_task
 from selfteach.analysis.compare import first_covered
+from selfteach.build import build_task
 from selfteach.cli import compose_settings
 from selfteach.search.creation import Creation, most_novel
 from selfteach.search.genetics import rows_in

@@ -10,9 +10,9 @@ import torch
 from selfteach.search.selection import greedy_sampling
 
 skactiveml = pytest.importorskip("skactiveml")
-from sklearn.linear_model import LinearRegression  # noqa: E402  (scikit-activeml brings scikit-learn)
 from skactiveml.pool import GreedySamplingTarget  # noqa: E402
 from skactiveml.regressor import SklearnRegressor  # noqa: E402
+from sklearn.linear_model import LinearRegression  # noqa: E402  (scikit-activeml brings scikit-learn)
 
 
 @pytest.mark.parametrize("seed,labelled,pool,batch", [(0, 3, 40, 5), (1, 7, 60, 10), (2, 20, 100, 8)])
@@ -25,8 +25,13 @@ def test_our_igs_picks_what_scikit_activemls_gsi_picks(seed, labelled, pool, bat
     reg = SklearnRegressor(LinearRegression()).fit(X, y)  # the fixed state: one fitted regressor
     theirs = GreedySamplingTarget(method="GSi").query(X, y, reg, fit_reg=False, batch_size=batch)
     cand = torch.from_numpy(X[labelled:])
-    ours = greedy_sampling(cand, torch.from_numpy(reg.predict(X[labelled:])).unsqueeze(1),
-                           torch.from_numpy(X[:labelled]), torch.from_numpy(y[:labelled]).unsqueeze(1), batch)
+    ours = greedy_sampling(
+        cand,
+        torch.from_numpy(reg.predict(X[labelled:])).unsqueeze(1),
+        torch.from_numpy(X[:labelled]),
+        torch.from_numpy(y[:labelled]).unsqueeze(1),
+        batch,
+    )
     assert (ours.numpy() + labelled).tolist() == theirs.tolist()
 
 
@@ -35,8 +40,8 @@ TINY_TASK = ["task.input_code.units=4", "task.offgrid_targets=20"]
 
 
 def test_the_peer_task_is_the_shared_learners_task():
-    from selfteach.cli import compose_settings
     from selfteach.analysis.peers import peer_task_settings
+    from selfteach.cli import compose_settings
 
     assert peer_task_settings() == compose_settings(["+experiment=rvm1_real"]).task
     assert peer_task_settings(TINY_TASK) == compose_settings(["+experiment=rvm1_real", *TINY_TASK]).task
@@ -49,8 +54,10 @@ def peer_sweep(tmp_path_factory):
 
     sweep = tmp_path_factory.mktemp("peers")
     task = peer_task_settings(TINY_TASK)
-    summaries = {m: run_peer(peer_settings(m, 0, max_labels=31), task, sweep / f"{m}_seed0")
-                 for m in ("skactiveml_random", "skactiveml_gsi_std")}
+    summaries = {
+        m: run_peer(peer_settings(m, 0, max_labels=31), task, sweep / f"{m}_seed0")
+        for m in ("skactiveml_random", "skactiveml_gsi_std")
+    }
     return sweep, summaries
 
 
@@ -95,15 +102,15 @@ def test_the_peers_are_scored_like_our_methods(peer_sweep):
 
     task = IKTask.from_settings(peer_task_settings(TINY_TASK), dtype=torch.float64)
     grid, off = task.space.examples, task.offgrid
-    table = {tuple(np.round(x, 9)): y for x, y in zip(_scaled_positions(task, off.positions),
-                                                        off.targets.numpy())}
+    table = {tuple(np.round(x, 9)): y for x, y in zip(_scaled_positions(task, off.positions), off.targets.numpy())}
 
     class Oracle:
         def predict(self, X):
             return np.stack([table.get(tuple(np.round(x, 9)), np.zeros(4)) for x in X])
 
-    scores = _scores(Oracle(), task, grid, _scaled_positions(task, grid.positions), off,
-                     _scaled_positions(task, off.positions))
+    scores = _scores(
+        Oracle(), task, grid, _scaled_positions(task, grid.positions), off, _scaled_positions(task, off.positions)
+    )
     assert scores["offgrid/position_error_mm"] < 1.5  # the teacher's own tolerance is 1 mm
     assert dataclasses.asdict(peer_task_settings(TINY_TASK))["offgrid_targets"] == 20 == len(off)
     assert isinstance(_Regressor(Oracle())(torch.zeros(2, 3, dtype=torch.float64)), torch.Tensor)
@@ -112,8 +119,12 @@ def test_the_peers_are_scored_like_our_methods(peer_sweep):
 def test_compare_sends_peers_to_the_peer_runner(tmp_path):
     from selfteach.analysis import compare
 
-    cmds = compare.peer_commands(tmp_path, ["skactiveml_random", "skactiveml_gsi_std"], [0, 1],
-                                 ["stopping.max_labels=31", "task.offgrid_targets=20"])
+    cmds = compare.peer_commands(
+        tmp_path,
+        ["skactiveml_random", "skactiveml_gsi_std"],
+        [0, 1],
+        ["stopping.max_labels=31", "task.offgrid_targets=20"],
+    )
     assert len(cmds) == 4
     assert cmds[0][1:7] == ["-m", "selfteach.analysis.peers", "--method", "skactiveml_random", "--seed", "0"]
     assert cmds[-1][cmds[-1].index("--out") + 1] == str(tmp_path / "skactiveml_gsi_std_seed1")

@@ -5,15 +5,14 @@ from __future__ import annotations
 
 import json
 import math
-from pathlib import Path
 
 import pytest
 import torch
 
 from selfteach.build import build_task
 from selfteach.cli import compose_settings
-from selfteach.run.experiment import run_experiment
 from selfteach.figures import workspace_figure
+from selfteach.run.experiment import run_experiment
 from selfteach.run.model_io import load_model
 from selfteach.tasks.task import IKTask
 
@@ -91,15 +90,28 @@ def test_the_flat_box_codes_x_and_y_only(task):
 
 def test_a_planar_work_space_is_drawn_from_above_alone(task):
     grid = task.grid_positions().numpy()
-    fig = workspace_figure(grid[:4], [0, 1, 1, 2], grid, task.space.reachable.numpy(),
-                           [[0, 0, 0], [0.3, 0, 0], [0.55, 0, 0], [0.55, -0.1, 0]])
+    fig = workspace_figure(
+        grid[:4],
+        [0, 1, 1, 2],
+        grid,
+        task.space.reachable.numpy(),
+        [[0, 0, 0], [0.3, 0, 0], [0.55, 0, 0], [0.55, -0.1, 0]],
+    )
     panels = [a for a in fig.axes if a.get_label() != "<colorbar>"]
     assert len(panels) == 1 and panels[0].get_title() == "work space (the arm's plane)"
 
 
 def test_planar3_experiment_runs_two_steps(tmp_path):
-    s = compose_settings(["+experiment=planar3", "task.offgrid_targets=20", "stopping.max_steps=2",
-                          "logging.console=false", "logging.tensorboard=false", "logging.checkpoint=false"])
+    s = compose_settings(
+        [
+            "+experiment=planar3",
+            "task.offgrid_targets=20",
+            "stopping.max_steps=2",
+            "logging.console=false",
+            "logging.tensorboard=false",
+            "logging.checkpoint=false",
+        ]
+    )
     assert (s.name, s.task.name, s.task.teacher.urdf) == ("planar3", "planar3", "urdf/planar3.urdf")
     summary = run_experiment(s, tmp_path)
     assert (summary["stop_reason"], summary["steps"]) == ("max_steps", 2)

@@ -5,16 +5,16 @@ import dataclasses
 import pytest
 
 from selfteach.config import ranges
+from selfteach.config.settings import ExperimentSettings
+from selfteach.learner import METHODS, SOURCES
 from selfteach.nets.adaptation import OPTIMIZERS, Adaptation
+from selfteach.nets.development import CRITERIA, Development
+from selfteach.nets.network import OUTPUT_ACTIVATIONS, GrowingMLP
+from selfteach.run.validation import settings_problems
 from selfteach.search.committee import SCORES, Committee
 from selfteach.search.creation import REPRODUCTIVITIES, SCHEDULES
 from selfteach.search.reachability import REACHABILITY_METHODS, Reachability
-from selfteach.learner import METHODS, SOURCES
-from selfteach.nets.development import CRITERIA, Development
-from selfteach.nets.network import OUTPUT_ACTIVATIONS, GrowingMLP
 from selfteach.search.selection import STRATEGIES, Selection
-from selfteach.config.settings import ExperimentSettings
-from selfteach.run.validation import settings_problems
 
 
 def test_the_options_are_the_ones_the_code_implements():
@@ -52,6 +52,7 @@ def _bad(rule):
 def _task():
     from selfteach.build import build_task
     from selfteach.config.settings import CodeSettings
+
     s = ExperimentSettings()
     s.task.input_code = CodeSettings("thermometer", 2)
     s.task.offgrid_targets = 0
@@ -60,6 +61,7 @@ def _task():
 
 def _learner(name, v):
     from selfteach.build import build_learner
+
     s = ExperimentSettings()
     s.task.input_code.units = 2
     s.task.offgrid_targets = 0
@@ -67,14 +69,32 @@ def _learner(name, v):
     keys = {"seed_examples": "seed_examples", "schedule": "schedule", "source": "source", "method": "method"}
     name = {"creation.schedule": "schedule", "creation.source": "source"}.get(name, name)
     from selfteach.learner import SelfTeacher
-    kwargs = {"seed_examples": 1, "schedule": "when_needed", "source": "genetic", "method": "incremental", keys[name]: v}
-    return SelfTeacher(learner.task, learner.network, learner.adaptation, learner.development, learner.selection,
-                       learner.creation, s.stopping, learner.generator, **kwargs)
+
+    kwargs = {
+        "seed_examples": 1,
+        "schedule": "when_needed",
+        "source": "genetic",
+        "method": "incremental",
+        keys[name]: v,
+    }
+    return SelfTeacher(
+        learner.task,
+        learner.network,
+        learner.adaptation,
+        learner.development,
+        learner.selection,
+        learner.creation,
+        s.stopping,
+        learner.generator,
+        **kwargs,
+    )
 
 
 BUILD = {
     "adaptation": lambda name, v: Adaptation(**{name: v}),
-    "creation": lambda name, v: __import__("selfteach.search.creation", fromlist=["Creation"]).Creation(_task(), **{name: v}),
+    "creation": lambda name, v: __import__("selfteach.search.creation", fromlist=["Creation"]).Creation(
+        _task(), **{name: v}
+    ),
     "creation.committee": lambda name, v: Committee(**{name: v}),
     "creation.reachability": lambda name, v: Reachability(**{name: v}),
     "method": lambda name, v: _learner("method", v),

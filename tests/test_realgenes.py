@@ -11,8 +11,8 @@ import torch
 
 from selfteach.build import build_task
 from selfteach.cli import compose_settings
-from selfteach.search.creation import Creation
 from selfteach.run.experiment import run_experiment
+from selfteach.search.creation import Creation
 from selfteach.tasks.task import Examples
 
 REAL = ["+experiment=rvm1_realgenes", "task.input_code.levels=5", "task.offgrid_targets=0"]
@@ -26,8 +26,7 @@ def task():
 def _corners(task) -> Examples:
     """A fabricated training set at the eight corners of the box (genes 0 and 1): every mutation that
     points outwards would leave the box unless it is clipped at the wall."""
-    genes = torch.tensor([[a, b, c] for a in (0.0, 1.0) for b in (0.0, 1.0) for c in (0.0, 1.0)],
-                         dtype=task.dtype)
+    genes = torch.tensor([[a, b, c] for a in (0.0, 1.0) for b in (0.0, 1.0) for c in (0.0, 1.0)], dtype=task.dtype)
     positions = task.genomes_to_positions(genes)[0]
     return Examples(positions, torch.zeros(8, 4, dtype=task.dtype), genes, torch.zeros(8, 4, dtype=task.dtype))
 
@@ -37,8 +36,11 @@ def test_the_experiment_uses_real_genes_and_breeder_rate():
     assert (s.task.input_code.kind, s.task.input_code.units, s.task.input_code.levels) == ("real", 1, 11)
     assert s.creation.mu == pytest.approx(1 / 3)  # 1/n for n = 3 genes
     real = compose_settings(["+experiment=rvm1_real"])
-    assert (real.task.input_code.kind, s.task.output_code, s.network) == ("thermometer", real.task.output_code,
-                                                                          real.network)
+    assert (real.task.input_code.kind, s.task.output_code, s.network) == (
+        "thermometer",
+        real.task.output_code,
+        real.network,
+    )
 
 
 def test_breeder_mutation_keeps_children_inside_the_box(task):
@@ -74,16 +76,25 @@ def test_off_grid_children_are_labelled_where_they_lie(task):
 
 
 def test_a_real_genome_run_runs_two_steps(tmp_path):
-    s = compose_settings(["+experiment=rvm1_realgenes", "task.offgrid_targets=20", "stopping.max_steps=2",
-                          "logging.console=false", "logging.tensorboard=false", "logging.checkpoint=false",
-                          "logging.figures=false"])
+    s = compose_settings(
+        [
+            "+experiment=rvm1_realgenes",
+            "task.offgrid_targets=20",
+            "stopping.max_steps=2",
+            "logging.console=false",
+            "logging.tensorboard=false",
+            "logging.checkpoint=false",
+            "logging.figures=false",
+        ]
+    )
     summary = run_experiment(s, tmp_path)
     assert (summary["stop_reason"], summary["steps"]) == ("max_steps", 2)
     records = [json.loads(line) for line in (tmp_path / "metrics.jsonl").read_text().splitlines()]
     assert records[-1]["search/bred"] > 0 and records[-1]["search/invalid"] == 0
     assert all(math.isfinite(r["offgrid/position_error_mm"]) for r in records)
-    positions = torch.tensor(json.loads((tmp_path / "training_set.json").read_text())["train_positions"],
-                             dtype=torch.float64)
+    positions = torch.tensor(
+        json.loads((tmp_path / "training_set.json").read_text())["train_positions"], dtype=torch.float64
+    )
     levels = build_task(s).input_code.value_to_level(positions)
     assert ((levels - levels.round()).abs() > 1e-3).any(dim=1).sum() >= 1  # bred off the grid, labelled there
 
@@ -99,8 +110,12 @@ def test_real_genes_with_a_thermometer_input_code_breed_coordinates_inside_the_b
     creation = Creation(task, mu=1.0, offspring=20, genes="real")
     genes = torch.tensor([[a, b, c] for a in (0.0, 1.0) for b in (0.0, 1.0) for c in (0.0, 1.0)], dtype=torch.float64)
     positions = creation.genes_to_positions(genes)[0]
-    train = Examples(positions, torch.zeros(8, 4, dtype=task.dtype), task.encode_positions(positions),
-                     torch.zeros(8, 4, dtype=task.dtype))
+    train = Examples(
+        positions,
+        torch.zeros(8, 4, dtype=task.dtype),
+        task.encode_positions(positions),
+        torch.zeros(8, 4, dtype=task.dtype),
+    )
     assert torch.allclose(creation.positions_to_genes(train.positions), genes, atol=1e-6)  # genes <-> positions
     children = creation.breed(train, torch.ones(8, dtype=torch.float64), torch.Generator().manual_seed(0), count=4000)
     assert children.shape == (4000, 3)  # one gene per coordinate, not the 12 thermometer units
@@ -111,13 +126,23 @@ def test_real_genes_with_a_thermometer_input_code_breed_coordinates_inside_the_b
 
 
 def test_real_genes_with_thermometer_inputs_are_labelled_where_they_lie(tmp_path):
-    s = compose_settings(THERMO + ["task.offgrid_targets=10", "stopping.max_steps=3", "logging.console=false",
-                                   "logging.tensorboard=false", "logging.checkpoint=false", "logging.figures=false"])
+    s = compose_settings(
+        THERMO
+        + [
+            "task.offgrid_targets=10",
+            "stopping.max_steps=3",
+            "logging.console=false",
+            "logging.tensorboard=false",
+            "logging.checkpoint=false",
+            "logging.figures=false",
+        ]
+    )
     summary = run_experiment(s, tmp_path)
     assert (summary["stop_reason"], summary["steps"]) == ("max_steps", 3) and summary["labelled"] > 5
     task = build_task(s)
-    positions = torch.tensor(json.loads((tmp_path / "training_set.json").read_text())["train_positions"],
-                             dtype=torch.float64)
+    positions = torch.tensor(
+        json.loads((tmp_path / "training_set.json").read_text())["train_positions"], dtype=torch.float64
+    )
     levels = task.input_code.value_to_level(task.coordinates(positions))
     assert ((levels - levels.round()).abs() > 1e-3).any(dim=1).sum() >= 1  # bred off the grid, labelled there
     units = task.encode_positions(positions.to(task.dtype))

@@ -7,7 +7,6 @@ are marked slow (each pays python, torch and hydra start-up).
 from __future__ import annotations
 
 import ast
-import dataclasses
 import json
 import math
 import os
@@ -21,14 +20,21 @@ import pytest
 import torch
 
 from selfteach import load_model
-from selfteach.nets.adaptation import Adaptation
 from selfteach.build import build_learner, build_task, seed_everything
-from selfteach.run.checkpoint import (CHECKPOINT_FILE, CheckpointError, load_checkpoint, restore_checkpoint,
-                                  resume_settings, save_checkpoint, write_atomically)
-from selfteach.run.experiment import run_experiment
-from selfteach.learner import WALL_CLOCK_KEYS
-from selfteach.run.model_io import ModelFileError
 from selfteach.config.settings import CodeSettings, ExperimentSettings
+from selfteach.learner import WALL_CLOCK_KEYS
+from selfteach.nets.adaptation import Adaptation
+from selfteach.run.checkpoint import (
+    CHECKPOINT_FILE,
+    CheckpointError,
+    load_checkpoint,
+    restore_checkpoint,
+    resume_settings,
+    save_checkpoint,
+    write_atomically,
+)
+from selfteach.run.experiment import run_experiment
+from selfteach.run.model_io import ModelFileError
 from selfteach.run.validation import ConfigError, validate_settings
 
 torch.set_num_threads(1)
@@ -67,8 +73,13 @@ def reference(tmp_path_factory) -> Path:
 @pytest.mark.parametrize("optimizer, lr", [("sgd", 0.1), ("adam", 0.01)])
 def test_a_restored_learner_continues_exactly(optimizer, lr, tmp_path):
     # Growth every 10 epochs, so the network and the optimizer state change shape before the save.
-    s = tiny(adaptation__optimizer=optimizer, adaptation__learning_rate=lr, development__interval=10,
-             development__tolerance=1.0, network__max_hidden=30)
+    s = tiny(
+        adaptation__optimizer=optimizer,
+        adaptation__learning_rate=lr,
+        development__interval=10,
+        development__tolerance=1.0,
+        network__max_hidden=30,
+    )
     learner = build_learner(s, build_task(s), seed_everything(s.seed, 1))
     for _ in range(3):
         learner.run_step()
@@ -93,8 +104,12 @@ def test_a_restored_learner_continues_exactly(optimizer, lr, tmp_path):
         assert torch.equal(getattr(learner.candidates, name), getattr(other.candidates, name))
     assert torch.equal(learner.train_generation, other.train_generation)
     assert torch.equal(learner.candidate_generation, other.candidate_generation)
-    assert (learner.counts, learner.step, learner.epochs, learner.weight_updates) == \
-        (other.counts, other.step, other.epochs, other.weight_updates)
+    assert (learner.counts, learner.step, learner.epochs, learner.weight_updates) == (
+        other.counts,
+        other.step,
+        other.epochs,
+        other.weight_updates,
+    )
     assert learner.history == other.history
     assert torch.equal(learner.generator.get_state(), other.generator.get_state())
 
@@ -126,8 +141,13 @@ def test_run_of_k_steps_resumed_for_k_more_equals_a_run_of_2k(reference, tmp_pat
 
 def test_an_lbfgs_run_resumed_is_bit_identical_to_one_run_through(tmp_path):
     """L-BFGS keeps no optimizer state between phases: weights, D and the RNG are all a resume needs."""
-    lbfgs = dict(adaptation__optimizer="lbfgs", adaptation__stop_at_precision=False, adaptation__precision=0.02,
-                 network__output_activation="identity", development__max_stages_per_step=1)
+    lbfgs = dict(
+        adaptation__optimizer="lbfgs",
+        adaptation__stop_at_precision=False,
+        adaptation__precision=0.02,
+        network__output_activation="identity",
+        development__max_stages_per_step=1,
+    )
     through = run_experiment(tiny(6, **lbfgs), tmp_path / "through")
     assert through["hidden"] > 1  # it grew on convergence, so shapes changed between the halves
     run = tmp_path / "halves"
@@ -192,15 +212,18 @@ def _write_model_like(path: Path) -> None:
     torch.save({"format": "selfteach-model/1", "network": {}}, path)
 
 
-@pytest.mark.parametrize("make, message", [
-    (lambda p: None, "no run directory or checkpoint"),
-    (lambda p: p.mkdir(), "no checkpoint 'checkpoint.pt' in"),
-    (lambda p: p.write_text("not a checkpoint at all"), "not a readable checkpoint"),
-    (lambda p: p.write_bytes(b""), "not a readable checkpoint"),
-    (_write_model_like, "not a selfteach checkpoint"),
-    (lambda p: torch.save([1, 2, 3], p), "not a selfteach checkpoint"),
-    (lambda p: torch.save({"format": "selfteach-checkpoint/1"}, p), "damaged selfteach checkpoint"),
-])
+@pytest.mark.parametrize(
+    "make, message",
+    [
+        (lambda p: None, "no run directory or checkpoint"),
+        (lambda p: p.mkdir(), "no checkpoint 'checkpoint.pt' in"),
+        (lambda p: p.write_text("not a checkpoint at all"), "not a readable checkpoint"),
+        (lambda p: p.write_bytes(b""), "not a readable checkpoint"),
+        (_write_model_like, "not a selfteach checkpoint"),
+        (lambda p: torch.save([1, 2, 3], p), "not a selfteach checkpoint"),
+        (lambda p: torch.save({"format": "selfteach-checkpoint/1"}, p), "damaged selfteach checkpoint"),
+    ],
+)
 def test_a_missing_or_foreign_checkpoint_is_named(tmp_path, make, message):
     path = tmp_path / "thing"
     make(path)
@@ -303,6 +326,7 @@ def test_unreachable_targets_are_counted_never_labelled():
         reached = task.teacher.forward(examples.angles.double())
         assert ((reached - examples.positions.double()).norm(dim=1) <= task.teacher.tolerance + 1e-6).all()
     from selfteach.search.genetics import rows_in
+
     assert not rows_in(learner.rejected, learner.train.inputs).any()
     assert not rows_in(learner.rejected, learner.candidates.inputs).any()
     _, reachable = task.teacher.label(task.input_code.decode(learner.rejected).double())
@@ -345,8 +369,11 @@ BAD = [
     ("adaptation__momentum", -0.5, "adaptation.momentum"),
     ("adaptation__precision", 1.0, "adaptation.precision: must be a finite number in (0, 1)"),
     ("adaptation__optimizer", "rmsprop", "adaptation.optimizer: must be one of sgd, adam, lbfgs; got 'rmsprop'"),
-    ("task__workspace_low", [0.4, -0.24, 0.0], "low must be <= high on every axis (equal: a fixed axis, no input), "
-                                               "got x: 0.4 > 0.36"),
+    (
+        "task__workspace_low",
+        [0.4, -0.24, 0.0],
+        "low must be <= high on every axis (equal: a fixed axis, no input), got x: 0.4 > 0.36",
+    ),
     ("task__workspace_low", [0.36, 0.24, 0.36], "at least one axis must have low < high"),
     ("task__teacher__end_yaw", 0.5, "task.teacher.end_yaw: hand_down and end_yaw are two orientation rules"),
     ("task__teacher__end_yaw", math.inf, "task.teacher.end_yaw: must be a finite number"),
@@ -354,7 +381,11 @@ BAD = [
     ("task__input_code", CodeSettings("thermometer", 0), "task.input_code.units: must be an integer in [1, 1024]"),
     ("task__input_code", CodeSettings("binary", 63), "task.input_code.units"),
     ("task__input_code", CodeSettings("binary", 10), "grid points; at most 1,000,000"),
-    ("task__input_code", CodeSettings("morse", 4), "task.input_code.kind: must be one of binary, gray, thermometer, real"),
+    (
+        "task__input_code",
+        CodeSettings("morse", 4),
+        "task.input_code.kind: must be one of binary, gray, thermometer, real",
+    ),
     ("task__output_code", CodeSettings("real", 1, None), "levels is required for a real code"),
     ("task__output_code", CodeSettings("thermometer", 6, 9), "has levels=7, got levels=9"),
     ("seed_examples", 0, "seed_examples: must be an integer >= 1"),
@@ -393,16 +424,23 @@ def test_every_problem_is_listed_at_once_before_any_work(tmp_path):
     with pytest.raises(ConfigError) as info:
         run_experiment(s, tmp_path / "run")
     assert [p.split(":")[0] for p in info.value.problems] == [
-        "adaptation.momentum", "development.nu", "selection.lam", "creation.mu"]
+        "adaptation.momentum",
+        "development.nu",
+        "selection.lam",
+        "creation.mu",
+    ]
     assert not (tmp_path / "run").exists()  # nothing ran
     assert isinstance(info.value, ValueError)
 
 
-@pytest.mark.parametrize("text, message", [
-    ("<robot name='r'><link name='a'/>", "malformed URDF"),
-    ("<robot name='r'></robot>", "it defines no <link>"),
-    ("<sdf/>", "the root element is <sdf>"),
-])
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("<robot name='r'><link name='a'/>", "malformed URDF"),
+        ("<robot name='r'></robot>", "it defines no <link>"),
+        ("<sdf/>", "the root element is <sdf>"),
+    ],
+)
 def test_a_broken_urdf_is_named(tmp_path, text, message):
     urdf = tmp_path / "bad.urdf"
     urdf.write_text(text)
@@ -417,19 +455,22 @@ def model(reference):
     return load_model(reference)
 
 
-@pytest.mark.parametrize("positions, message", [
-    (torch.tensor([0.25, 0.05, 0.15]), "must have shape (N, 3) in metres, got (3,)"),
-    (torch.rand(2, 2), "got (2, 2)"),
-    (torch.rand(1, 2, 3), "got (1, 2, 3)"),
-    (torch.tensor([[math.nan, 0.0, 0.1]]), "NaN or infinite values (rows [0]"),
-    (torch.tensor([[0.2, 0.0, 0.1], [0.2, math.inf, 0.1]]), "NaN or infinite values (rows [1]"),
-    (torch.tensor([[0.25, 0.05, 0.15], [1.0, 0.0, 0.1]]), "outside the workspace box"),
-    ([[0.25, 0.05, 0.15], [1.0]], "array of numbers in metres"),
-    ("abc", "array of numbers in metres, got str"),
-    (None, "got NoneType"),
-    (torch.tensor([[True, False, True]]), "real numbers in metres, got dtype torch.bool"),
-    (torch.tensor([[0.25 + 1j, 0.05, 0.15]]), "complex64"),
-])
+@pytest.mark.parametrize(
+    "positions, message",
+    [
+        (torch.tensor([0.25, 0.05, 0.15]), "must have shape (N, 3) in metres, got (3,)"),
+        (torch.rand(2, 2), "got (2, 2)"),
+        (torch.rand(1, 2, 3), "got (1, 2, 3)"),
+        (torch.tensor([[math.nan, 0.0, 0.1]]), "NaN or infinite values (rows [0]"),
+        (torch.tensor([[0.2, 0.0, 0.1], [0.2, math.inf, 0.1]]), "NaN or infinite values (rows [1]"),
+        (torch.tensor([[0.25, 0.05, 0.15], [1.0, 0.0, 0.1]]), "outside the workspace box"),
+        ([[0.25, 0.05, 0.15], [1.0]], "array of numbers in metres"),
+        ("abc", "array of numbers in metres, got str"),
+        (None, "got NoneType"),
+        (torch.tensor([[True, False, True]]), "real numbers in metres, got dtype torch.bool"),
+        (torch.tensor([[0.25 + 1j, 0.05, 0.15]]), "complex64"),
+    ],
+)
 def test_predict_rejects_bad_input_clearly(model, positions, message):
     with pytest.raises(ValueError) as info:
         model.predict(positions)
@@ -455,12 +496,15 @@ def test_predict_flags_or_clamps_rows_outside_the_box(model):
     assert model.predict([inside]).shape == (1, 4)  # lists are fine
 
 
-@pytest.mark.parametrize("make, message", [
-    (lambda p: None, "no model file at"),
-    (lambda p: p.write_text("hello"), "not a readable model file"),
-    (lambda p: torch.save({"format": "other"}, p), "not a selfteach model file"),
-    (lambda p: torch.save({"format": "selfteach-model/1", "network": {}}, p), "damaged selfteach model"),
-])
+@pytest.mark.parametrize(
+    "make, message",
+    [
+        (lambda p: None, "no model file at"),
+        (lambda p: p.write_text("hello"), "not a readable model file"),
+        (lambda p: torch.save({"format": "other"}, p), "not a selfteach model file"),
+        (lambda p: torch.save({"format": "selfteach-model/1", "network": {}}, p), "damaged selfteach model"),
+    ],
+)
 def test_load_model_names_a_missing_or_foreign_file(tmp_path, make, message):
     path = tmp_path / "model.pt"
     make(path)
@@ -485,14 +529,27 @@ def _default_sigint() -> None:
 
 def _train(*args: str, **popen) -> subprocess.Popen:
     env = dict(os.environ, PYTHONUNBUFFERED="1", OMP_NUM_THREADS="1")
-    return subprocess.Popen([sys.executable, str(ROOT / "scripts" / "train.py"), *args], cwd=ROOT, env=env,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            preexec_fn=_default_sigint, **popen)
+    return subprocess.Popen(
+        [sys.executable, str(ROOT / "scripts" / "train.py"), *args],
+        cwd=ROOT,
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        preexec_fn=_default_sigint,
+        **popen,
+    )
 
 
 # Steps of about 0.3 s: a signal lands inside a step, not between two.
-SMOKE = ["+experiment=smoke", "stopping.max_steps=8", "adaptation.max_epochs=1000", "adaptation.precision=0.01",
-         "logging.tensorboard=false", "logging.figures=false"]
+SMOKE = [
+    "+experiment=smoke",
+    "stopping.max_steps=8",
+    "adaptation.max_epochs=1000",
+    "adaptation.precision=0.01",
+    "logging.tensorboard=false",
+    "logging.figures=false",
+]
 
 
 @pytest.fixture(scope="module")
@@ -595,17 +652,35 @@ runpy.run_path(sys.argv[0], run_name="__main__")
 def test_train_py_exits_non_zero_on_a_non_finite_loss_and_on_bad_settings(tmp_path):
     run = tmp_path / "run"
     env = dict(os.environ, OMP_NUM_THREADS="1")
-    proc = subprocess.run([sys.executable, "-c", _POISONED_TRAIN, str(ROOT / "scripts" / "train.py"), *SMOKE,
-                           f"hydra.run.dir={run}"], cwd=ROOT, env=env, capture_output=True, text=True, timeout=300)
+    proc = subprocess.run(
+        [sys.executable, "-c", _POISONED_TRAIN, str(ROOT / "scripts" / "train.py"), *SMOKE, f"hydra.run.dir={run}"],
+        cwd=ROOT,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert proc.returncode == 1, proc.stderr
     assert "the training error became nan" in proc.stderr and "Traceback" not in proc.stderr
     assert "the checkpoint holds step 2" in proc.stderr
     summary = json.loads((run / "summary.json").read_text())
     assert (summary["stop_reason"], summary["checkpoint_step"]) == ("non_finite", 2)
 
-    bad = subprocess.run([sys.executable, str(ROOT / "scripts" / "train.py"), "+experiment=smoke", "selection.lam=0",
-                          "creation.mu=2", f"hydra.run.dir={tmp_path / 'bad'}"], cwd=ROOT, env=env,
-                         capture_output=True, text=True, timeout=300)
+    bad = subprocess.run(
+        [
+            sys.executable,
+            str(ROOT / "scripts" / "train.py"),
+            "+experiment=smoke",
+            "selection.lam=0",
+            "creation.mu=2",
+            f"hydra.run.dir={tmp_path / 'bad'}",
+        ],
+        cwd=ROOT,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert bad.returncode == 1
     assert "selection.lam: must be an integer >= 1, got 0" in bad.stderr
     assert "creation.mu: must be a finite number in [0, 1], got 2.0" in bad.stderr
@@ -634,23 +709,39 @@ def _package_imports(path: Path) -> set[tuple[str, str]]:
                 base = package[: len(package) - (node.level - 1)]
                 module = ".".join(base + ([node.module] if node.module else []))
             elif (node.module or "").startswith("selfteach."):
-                module = node.module[len("selfteach."):]
+                module = node.module[len("selfteach.") :]
             else:
                 continue
             for alias in node.names:
                 submodule = f"{module}.{alias.name}".strip(".")
-                if (PACKAGE / (submodule.replace(".", "/") + ".py")).is_file() or (PACKAGE / submodule.replace(".", "/")).is_dir():
+                if (PACKAGE / (submodule.replace(".", "/") + ".py")).is_file() or (
+                    PACKAGE / submodule.replace(".", "/")
+                ).is_dir():
                     found.add((submodule, ""))  # from .config import ranges: the module itself
                 else:
                     found.add((module, alias.name))
         elif isinstance(node, ast.Import):
-            found.update((a.name[len("selfteach."):], "") for a in node.names if a.name.startswith("selfteach."))
+            found.update((a.name[len("selfteach.") :], "") for a in node.names if a.name.startswith("selfteach."))
     return found
 
 
 # The layers, bottom to top: a module imports only from its own layer or the ones below it.
-LAYERS = {"config": 0, "figures": 0, "tasks": 1, "nets": 2, "search": 3, "learner": 4, "build": 4, "run": 5,
-          "analysis": 6, "cli": 7, "": 8, "__main__": 8, "compare": 8, "peers": 8}
+LAYERS = {
+    "config": 0,
+    "figures": 0,
+    "tasks": 1,
+    "nets": 2,
+    "search": 3,
+    "learner": 4,
+    "build": 4,
+    "run": 5,
+    "analysis": 6,
+    "cli": 7,
+    "": 8,
+    "__main__": 8,
+    "compare": 8,
+    "peers": 8,
+}
 
 
 def _layer(module: str) -> int:
@@ -667,14 +758,22 @@ def test_no_two_modules_import_each_other():
 
 
 def test_imports_run_down_the_layers():
-    upward = sorted((_module_name(p), m) for p in LIBRARY_FILES for m, _ in _package_imports(p)
-                    if m and _layer(m) > _layer(_module_name(p)))
+    upward = sorted(
+        (_module_name(p), m)
+        for p in LIBRARY_FILES
+        for m, _ in _package_imports(p)
+        if m and _layer(m) > _layer(_module_name(p))
+    )
     assert not upward, upward
 
 
 def test_no_module_imports_another_modules_private_name():
-    private = sorted((_module_name(p), m, n) for p in LIBRARY_FILES for m, n in _package_imports(p)
-                     if n.startswith("_") and m != _module_name(p))
+    private = sorted(
+        (_module_name(p), m, n)
+        for p in LIBRARY_FILES
+        for m, n in _package_imports(p)
+        if n.startswith("_") and m != _module_name(p)
+    )
     assert not private, private
 
 
@@ -683,8 +782,12 @@ def test_every_package_module_has_a_layer():
 
 
 def test_every_run_file_is_replaced_through_the_one_atomic_helper():
-    offenders = [p.name for p in LIBRARY_FILES if p.name != "files.py"
-                 and any(s in p.read_text() for s in ("os.replace(", "os.rename(", ".rename(", "tempfile."))]
+    offenders = [
+        p.name
+        for p in LIBRARY_FILES
+        if p.name != "files.py"
+        and any(s in p.read_text() for s in ("os.replace(", "os.rename(", ".rename(", "tempfile."))
+    ]
     assert not offenders, offenders
 
 

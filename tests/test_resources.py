@@ -22,9 +22,12 @@ def test_a_config_urdf_path_resolves_to_the_packaged_file_from_any_directory(tmp
     monkeypatch.chdir(tmp_path)
     settings = compose_settings(["+experiment=smoke"])
     assert resolve_path(settings.task.teacher.urdf) == urdf_path("rvm1.urdf")
-    teacher = KinematicTeacher.from_urdf(urdf_path("rvm1.urdf"), "tool0",
-                                         joints=["waist", "shoulder", "elbow", "wrist_pitch"],
-                                         home=[0.0, 0.6, -1.2, -0.97, 0.0])
+    teacher = KinematicTeacher.from_urdf(
+        urdf_path("rvm1.urdf"),
+        "tool0",
+        joints=["waist", "shoulder", "elbow", "wrist_pitch"],
+        home=[0.0, 0.6, -1.2, -0.97, 0.0],
+    )
     assert teacher.num_angles == 4
     # A file of that name in the working directory wins over the packaged one.
     (tmp_path / "urdf").mkdir()
@@ -33,8 +36,15 @@ def test_a_config_urdf_path_resolves_to_the_packaged_file_from_any_directory(tmp
     assert resolve_path("nothing/here.urdf").as_posix() == "nothing/here.urdf"  # left for the caller to report
 
 
-@pytest.mark.parametrize("name, match", [("nope.urdf", "ships: planar3.urdf, rvm1.urdf"), ("../configs/config.yaml", "name of"),
-                                         ("/etc/passwd", "name of"), ("", "name of")])
+@pytest.mark.parametrize(
+    "name, match",
+    [
+        ("nope.urdf", "ships: planar3.urdf, rvm1.urdf"),
+        ("../configs/config.yaml", "name of"),
+        ("/etc/passwd", "name of"),
+        ("", "name of"),
+    ],
+)
 def test_urdf_path_names_what_ships_on_a_bad_name(name, match):
     with pytest.raises((FileNotFoundError, ValueError), match=match):
         urdf_path(name)

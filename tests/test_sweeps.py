@@ -20,8 +20,8 @@ import yaml
 from hydra import compose, initialize_config_dir
 from hydra.core.override_parser.overrides_parser import OverridesParser
 
-from selfteach.cli import CONFIG_DIR, compose_settings, register_configs
 from selfteach.analysis.sweeps import find_runs, flatten, sweep_table, varying_keys
+from selfteach.cli import CONFIG_DIR, compose_settings, register_configs
 
 ROOT = Path(__file__).resolve().parents[1]
 TRAIN = ROOT / "scripts" / "train.py"
@@ -47,9 +47,14 @@ def _hydra_config(overrides: list[str]):
 def _multirun(sweep_dir: Path, *overrides: str, timeout: float = 300) -> subprocess.CompletedProcess:
     """scripts/train.py -m in a scratch working dir, failing the test with its output if it fails."""
     sweep_dir.parent.mkdir(parents=True, exist_ok=True)
-    proc = subprocess.run([sys.executable, str(TRAIN), "-m", *overrides, f"hydra.sweep.dir={sweep_dir}"],
-                          cwd=sweep_dir.parent, capture_output=True, text=True, timeout=timeout,
-                          env={**os.environ, "HYDRA_FULL_ERROR": "1"})
+    proc = subprocess.run(
+        [sys.executable, str(TRAIN), "-m", *overrides, f"hydra.sweep.dir={sweep_dir}"],
+        cwd=sweep_dir.parent,
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+        env={**os.environ, "HYDRA_FULL_ERROR": "1"},
+    )
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
     return proc
 
@@ -59,6 +64,7 @@ def _summaries(sweep_dir: Path) -> dict[str, dict]:
 
 
 # --- composition -------------------------------------------------------------------------------
+
 
 def test_every_shipped_launcher_is_known_here():
     assert set(LAUNCHERS) == set(LAUNCHER_TARGETS)
@@ -91,11 +97,14 @@ def test_slurm_cpu_has_the_placeholders_and_one_cpu_per_job():
     assert launcher.gpus_per_node is None
 
 
-@pytest.mark.parametrize("launcher, module, target", [
-    ("joblib", "hydra_plugins.hydra_joblib_launcher", "JoblibLauncher"),
-    ("submitit_local", "hydra_plugins.hydra_submitit_launcher", "LocalLauncher"),
-    ("submitit_slurm", "hydra_plugins.hydra_submitit_launcher", "SlurmLauncher"),
-])
+@pytest.mark.parametrize(
+    "launcher, module, target",
+    [
+        ("joblib", "hydra_plugins.hydra_joblib_launcher", "JoblibLauncher"),
+        ("submitit_local", "hydra_plugins.hydra_submitit_launcher", "LocalLauncher"),
+        ("submitit_slurm", "hydra_plugins.hydra_submitit_launcher", "SlurmLauncher"),
+    ],
+)
 def test_the_plugins_own_launchers_compose(launcher, module, target):
     # The README also names these directly (hydra/launcher=submitit_local tries the Slurm set-up locally).
     pytest.importorskip(module)
@@ -113,8 +122,9 @@ def test_ray_cpu_file_extends_the_ray_launcher():
 
 
 def test_ray_cpu_composes():
-    pytest.importorskip("hydra_plugins.hydra_ray_launcher",
-                        reason="hydra-ray-launcher is not installed (pip install -e '.[cluster]')")
+    pytest.importorskip(
+        "hydra_plugins.hydra_ray_launcher", reason="hydra-ray-launcher is not installed (pip install -e '.[cluster]')"
+    )
     launcher = _hydra_config(["hydra/launcher=ray_cpu", "hydra.launcher.ray.init.address=auto"]).hydra.launcher
     assert launcher.ray.init.address == "auto"
     assert launcher.ray.remote.num_cpus == 1
@@ -158,6 +168,7 @@ def test_run_dir_names_leave_out_the_experiment():
 
 # --- the summary table from fabricated run dirs ------------------------------------------------
 
+
 def _fake_run(path: Path, config: dict, summary: dict | None) -> Path:
     path.mkdir(parents=True)
     (path / "config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
@@ -169,12 +180,17 @@ def _fake_run(path: Path, config: dict, summary: dict | None) -> Path:
 @pytest.fixture
 def fake_sweep(tmp_path):
     root = tmp_path / "sweep"
-    base = {"name": "rvm1", "seed": 0, "selection": {"lam": 5, "strategy": "criticality"},
-            "network": {"hidden": [1]}}
-    _fake_run(root / "0_seed=0,selection.lam=5", base,
-              {"objective": 20.5, "grid_G": 0.5, "hidden": 11, "stop_reason": "max_queries", "hidden_sizes": [11]})
-    _fake_run(root / "1_seed=1,selection.lam=10", {**base, "seed": 1, "selection": {"lam": 10, "strategy": "criticality"}},
-              {"objective": 12.25, "grid_G": 0.75, "hidden": 16, "stop_reason": "max_queries", "hidden_sizes": [16]})
+    base = {"name": "rvm1", "seed": 0, "selection": {"lam": 5, "strategy": "criticality"}, "network": {"hidden": [1]}}
+    _fake_run(
+        root / "0_seed=0,selection.lam=5",
+        base,
+        {"objective": 20.5, "grid_G": 0.5, "hidden": 11, "stop_reason": "max_queries", "hidden_sizes": [11]},
+    )
+    _fake_run(
+        root / "1_seed=1,selection.lam=10",
+        {**base, "seed": 1, "selection": {"lam": 10, "strategy": "criticality"}},
+        {"objective": 12.25, "grid_G": 0.75, "hidden": 16, "stop_reason": "max_queries", "hidden_sizes": [16]},
+    )
     _fake_run(root / "2_seed=2", {**base, "seed": 2}, None)  # a job that died
     # Hydra's own copy of the unresolved config and submitit's folder are not runs.
     _fake_run(root / "0_seed=0,selection.lam=5" / ".hydra", {"seed": 99}, {"objective": 0.0})
@@ -199,13 +215,16 @@ def test_table_from_two_fabricated_run_dirs(fake_sweep, tmp_path):
     out = table.write_csv(tmp_path / "out.csv")
     rows = out.read_text().splitlines()
     assert rows[0] == "run,seed,selection.lam,objective,grid_G,hidden,stop_reason,hidden_sizes"
-    assert rows[1] == "\"1_seed=1,selection.lam=10\",1,10,12.25,0.75,16,max_queries,[16]"
+    assert rows[1] == '"1_seed=1,selection.lam=10",1,10,12.25,0.75,16,max_queries,[16]'
 
 
 def test_table_sorts_by_any_field_with_missing_values_last(fake_sweep):
     run = fake_sweep / "3_seed=3"
-    _fake_run(run, {"name": "rvm1", "seed": 3, "selection": {"lam": 5, "strategy": "criticality"},
-                    "network": {"hidden": [1]}}, {"objective": math.nan, "grid_G": 0.9})
+    _fake_run(
+        run,
+        {"name": "rvm1", "seed": 3, "selection": {"lam": 5, "strategy": "criticality"}, "network": {"hidden": [1]}},
+        {"objective": math.nan, "grid_G": 0.9},
+    )
     names = lambda t: [t.name(r) for r in t.runs]  # noqa: E731
     assert names(sweep_table(fake_sweep))[-1] == "3_seed=3"  # NaN objective last
     assert names(sweep_table(fake_sweep, sort="grid_G", descending=True))[0] == "3_seed=3"
@@ -224,19 +243,25 @@ def test_varying_keys_counts_a_key_missing_in_one_run(tmp_path):
 
 def test_sweep_summary_command(fake_sweep, tmp_path):
     out = tmp_path / "table.csv"
-    proc = subprocess.run([sys.executable, str(SUMMARY), str(fake_sweep), "--csv", str(out), "--sort", "grid_G",
-                           "--descending"], capture_output=True, text=True, timeout=120)
+    proc = subprocess.run(
+        [sys.executable, str(SUMMARY), str(fake_sweep), "--csv", str(out), "--sort", "grid_G", "--descending"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert proc.returncode == 0, proc.stderr
     lines = proc.stdout.splitlines()
     assert lines[0].startswith("2 runs in") and "sorted by grid_G" in lines[0]
     assert lines[3].startswith("1_seed=1,selection.lam=10")
     assert out.read_text().splitlines()[1].startswith('"1_seed=1')
-    empty = subprocess.run([sys.executable, str(SUMMARY), str(tmp_path / "nothing_here")],
-                           capture_output=True, text=True, timeout=120)
+    empty = subprocess.run(
+        [sys.executable, str(SUMMARY), str(tmp_path / "nothing_here")], capture_output=True, text=True, timeout=120
+    )
     assert empty.returncode == 2 and "not found" in empty.stderr
 
 
 # --- real multiruns on the smoke experiment ----------------------------------------------------
+
 
 def _hparams(tb_dir: Path) -> tuple[dict, dict]:
     """The HParams plugin's session hparams and the final/* scalars, read back from the event files."""
@@ -260,8 +285,12 @@ def test_basic_multirun_writes_one_readable_run_dir_per_job_with_hparams(tmp_pat
     sweep = tmp_path / "multirun" / "basic"
     _multirun(sweep, "+experiment=smoke", "seed=0,1", "selection.lam=5,10")
     dirs = sorted(p.name for p in sweep.iterdir() if p.is_dir())
-    assert dirs == ["0_seed=0,selection.lam=5", "1_seed=0,selection.lam=10",
-                    "2_seed=1,selection.lam=5", "3_seed=1,selection.lam=10"]
+    assert dirs == [
+        "0_seed=0,selection.lam=5",
+        "1_seed=0,selection.lam=10",
+        "2_seed=1,selection.lam=5",
+        "3_seed=1,selection.lam=10",
+    ]
     for name, summary in _summaries(sweep).items():
         hparams, finals = _hparams(sweep / name / "tb")
         seed, lam = int(name.split("seed=")[1][0]), int(name.split("lam=")[1])
@@ -283,8 +312,10 @@ def test_joblib_jobs_run_in_parallel_workers_with_their_own_thread_setting(tmp_p
     summaries = _summaries(sweep)
     # threads=1 is what keeps n_jobs jobs on n_jobs cores; threads=2 shows that the setting, not
     # joblib's own limit, decides inside the worker.
-    assert {name: s["torch_threads"] for name, s in summaries.items()} == {"0_seed=0,threads=1": 1,
-                                                                          "1_seed=0,threads=2": 2}
+    assert {name: s["torch_threads"] for name, s in summaries.items()} == {
+        "0_seed=0,threads=1": 1,
+        "1_seed=0,threads=2": 2,
+    }
     # Same seed, same result, whichever worker ran it.
     assert summaries["0_seed=0,threads=1"]["objective"] == summaries["1_seed=0,threads=2"]["objective"]
     assert len(sweep_table(sweep).runs) == 2
@@ -305,8 +336,9 @@ def test_submitit_local_runs_a_two_job_sweep(tmp_path):
 
 @pytest.mark.slow
 def test_ray_runs_a_two_job_sweep(tmp_path):
-    pytest.importorskip("hydra_plugins.hydra_ray_launcher",
-                        reason="hydra-ray-launcher is not installed (pip install -e '.[cluster]')")
+    pytest.importorskip(
+        "hydra_plugins.hydra_ray_launcher", reason="hydra-ray-launcher is not installed (pip install -e '.[cluster]')"
+    )
     sweep = tmp_path / "multirun" / "ray"
     _multirun(sweep, "hydra/launcher=ray_cpu", "hydra.launcher.ray.init.num_cpus=2", "+experiment=smoke", "seed=0,1")
     summaries = _summaries(sweep)

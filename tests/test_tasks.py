@@ -19,14 +19,20 @@ from selfteach.build import build_learner, build_task
 from selfteach.cli import CONFIG_DIR, compose_settings
 from selfteach.run.experiment import run_experiment
 from selfteach.run.model_io import load_model
+from selfteach.run.validation import ConfigError, validate_settings
 from selfteach.tasks.spirals import SpiralsTask, spiral_class, spiral_points
 from selfteach.tasks.task import FunctionTeacher, GridTask, task_class
-from selfteach.run.validation import ConfigError, validate_settings
 
 ROOT = Path(__file__).resolve().parents[1]
 TASKS = sorted(p.stem for p in (CONFIG_DIR / "task").glob("*.yaml"))
-SMALL = ["task.offgrid_targets=10", "stopping.max_steps=2", "logging.tensorboard=false", "logging.console=false",
-         "logging.checkpoint=false", "logging.figures=false"]
+SMALL = [
+    "task.offgrid_targets=10",
+    "stopping.max_steps=2",
+    "logging.tensorboard=false",
+    "logging.console=false",
+    "logging.checkpoint=false",
+    "logging.figures=false",
+]
 
 
 # ------------------------------------------------------------------ every task config, two selection steps
@@ -63,7 +69,8 @@ def test_the_readme_example_task_runs_as_written(tmp_path):
     # the package under test first (the README's PYTHONPATH=. puts the example's folder on the path)
     command = command.replace("PYTHONPATH=.", f"PYTHONPATH=.:{ROOT}", 1)
     command = command.replace("selfteach-train", exe, 1) + (
-        f" stopping.max_labels=21 hydra.run.dir={tmp_path / 'run'} logging.tensorboard=false logging.checkpoint=false")
+        f" stopping.max_labels=21 hydra.run.dir={tmp_path / 'run'} logging.tensorboard=false logging.checkpoint=false"
+    )
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
     done = subprocess.run(["bash", "-c", command], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=600)
     assert done.returncode == 0, done.stderr[-2000:]
@@ -81,9 +88,18 @@ def test_an_untrained_net_misses_the_readme_task_bound(tmp_path, monkeypatch):
     blocks = _readme_examples()
     (tmp_path / "my_tasks.py").write_text(blocks["my_tasks.py"])
     monkeypatch.syspath_prepend(str(tmp_path))
-    s = compose_settings(["+experiment=converged", "task=rvm1", "task.kind=my_tasks:DomeTask",
-                          "task.workspace_low=[-1.0,-1.0,0.0]", "task.workspace_high=[1.0,1.0,0.0]",
-                          "task.output_code.kind=real", "task.output_code.units=1", "task.output_code.levels=11"])
+    s = compose_settings(
+        [
+            "+experiment=converged",
+            "task=rvm1",
+            "task.kind=my_tasks:DomeTask",
+            "task.workspace_low=[-1.0,-1.0,0.0]",
+            "task.workspace_high=[1.0,1.0,0.0]",
+            "task.output_code.kind=real",
+            "task.output_code.units=1",
+            "task.output_code.levels=11",
+        ]
+    )
     task = build_task(s)
     learner = build_learner(s, task)
     from selfteach.tasks.metrics import evaluate
@@ -96,11 +112,14 @@ def test_the_spirals_teacher_labels_lang_and_witbrocks_points_with_their_classes
     points, classes = spiral_points()
     assert points.shape == (194, 2)
     assert torch.allclose(points[0], torch.tensor([0.0, 6.5], dtype=torch.float64))  # i = 0: (r sin 0, r cos 0)
-    assert torch.allclose(points[96], 6.5 * 8 / 104 * torch.tensor([math.sin(6 * math.pi), math.cos(6 * math.pi)],
-                                                                   dtype=torch.float64))
+    assert torch.allclose(
+        points[96], 6.5 * 8 / 104 * torch.tensor([math.sin(6 * math.pi), math.cos(6 * math.pi)], dtype=torch.float64)
+    )
     i = torch.arange(97, dtype=torch.float64)  # Lang & Witbrock's formula, point by point
     r = 6.5 * (104 - i) / 104
-    assert torch.allclose(points[:97], torch.stack([r * torch.sin(i * math.pi / 16), r * torch.cos(i * math.pi / 16)], 1))
+    assert torch.allclose(
+        points[:97], torch.stack([r * torch.sin(i * math.pi / 16), r * torch.cos(i * math.pi / 16)], 1)
+    )
     assert torch.equal(spiral_class(points), classes)
     more, _ = spiral_points(50, 6.5, 5.0)  # five turns: the radii stay positive, falling to 8/104 of 6.5
     assert float(more.norm(dim=1).min()) == pytest.approx(6.5 * 8 / 104)
@@ -147,8 +166,16 @@ def test_class_balanced_reproductivity_of_the_spirals_gives_eq11_probabilities()
 
 
 def test_spirals_experiment_runs_and_its_model_loads(tmp_path):
-    s = compose_settings(["+experiment=spirals", "task.input_code.units=8", "task.params.reference_levels=20",
-                          "stopping.max_steps=3", "logging.tensorboard=false", "logging.console=false"])
+    s = compose_settings(
+        [
+            "+experiment=spirals",
+            "task.input_code.units=8",
+            "task.params.reference_levels=20",
+            "stopping.max_steps=3",
+            "logging.tensorboard=false",
+            "logging.console=false",
+        ]
+    )
     summary = run_experiment(s, tmp_path)
     assert summary["steps"] == 3 and summary["unreachable"] == 0
     assert summary["objective_key"] == "offgrid_error_rate"
@@ -160,8 +187,12 @@ def test_spirals_experiment_runs_and_its_model_loads(tmp_path):
     again = model.build_task()
     assert isinstance(again, SpiralsTask) and len(again.offgrid) == 400
     # scripts/evaluate.py reads any task's model: the grid and fresh random points
-    done = subprocess.run([sys.executable, str(ROOT / "scripts" / "evaluate.py"), str(tmp_path), "--targets", "50"],
-                          capture_output=True, text=True, timeout=300)
+    done = subprocess.run(
+        [sys.executable, str(ROOT / "scripts" / "evaluate.py"), str(tmp_path), "--targets", "50"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert done.returncode == 0, done.stderr[-2000:]
     report = json.loads(done.stdout)
     assert report["fresh"]["examples"] == 50 and 0.0 <= report["fresh"]["accuracy"] <= 1.0
@@ -189,8 +220,11 @@ def test_bad_spirals_params_and_class_balanced_without_categories_are_named():
     text = str(err.value)
     assert "task.params.turns: must be a number > 0" in text and "task.params.colour: is not a setting" in text
     s = compose_settings(["+experiment=rvm1", "creation.reproductivity=class_balanced"])
-    with pytest.raises(ConfigError, match=r"creation\.reproductivity: 'class_balanced' \(eq\. 11\) needs a task "
-                                          r"with categories; the task 'ik' \(IKTask\) defines none"):
+    with pytest.raises(
+        ConfigError,
+        match=r"creation\.reproductivity: 'class_balanced' \(eq\. 11\) needs a task "
+        r"with categories; the task 'ik' \(IKTask\) defines none",
+    ):
         validate_settings(s)
 
 

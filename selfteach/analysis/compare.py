@@ -20,23 +20,45 @@ import statistics
 import subprocess
 import sys
 import time
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from datetime import datetime
 from pathlib import Path
-from typing import Mapping, Sequence
 
 import numpy as np
 import yaml
 
-from .peers import PEER_DESCRIPTIONS, is_peer
 from ..config.resources import config_dir
+from .peers import PEER_DESCRIPTIONS, is_peer
 from .sweeps import find_runs
 
 __all__ = [
-    "METHODS", "DEFAULT_SEEDS", "DEFAULT_BUDGET", "QUICK_BUDGET", "G_LEVELS", "ERROR_LEVELS_MM",
-    "MethodRun", "Comparison", "sweep_command", "load_comparison", "first_reached", "value_at", "method_table",
-    "threshold_table", "at_budget_table", "at_budget_rows", "add_coverage", "write_report", "sweep_commands",
-    "learning_curve_figure", "LABEL_BUDGETS", "UP_FRONT", "main", "DEFAULT_PEERS", "peer_commands", "run_commands",
+    "METHODS",
+    "DEFAULT_SEEDS",
+    "DEFAULT_BUDGET",
+    "QUICK_BUDGET",
+    "G_LEVELS",
+    "ERROR_LEVELS_MM",
+    "MethodRun",
+    "Comparison",
+    "sweep_command",
+    "load_comparison",
+    "first_reached",
+    "value_at",
+    "method_table",
+    "threshold_table",
+    "at_budget_table",
+    "at_budget_rows",
+    "add_coverage",
+    "write_report",
+    "sweep_commands",
+    "learning_curve_figure",
+    "LABEL_BUDGETS",
+    "UP_FRONT",
+    "main",
+    "DEFAULT_PEERS",
+    "peer_commands",
+    "run_commands",
 ]
 
 # How a sweep starts selfteach-train: as a module of the running Python, so it needs no console
@@ -44,8 +66,17 @@ __all__ = [
 TRAIN_MODULE = "selfteach"
 
 # configs/experiment/<name>.yaml: self-teaching (the paper's rvm1 run), its baselines, our improvement.
-METHODS: tuple[str, ...] = ("rvm1", "rvm1_plus", "rvm1_reach", "rvm1_committee", "rvm1_random", "rvm1_igs",
-                             "rvm1_select_only", "rvm1_passive", "rvm1_sgd")
+METHODS: tuple[str, ...] = (
+    "rvm1",
+    "rvm1_plus",
+    "rvm1_reach",
+    "rvm1_committee",
+    "rvm1_random",
+    "rvm1_igs",
+    "rvm1_select_only",
+    "rvm1_passive",
+    "rvm1_sgd",
+)
 DESCRIPTIONS = {
     "rvm1": "self-teaching (the paper): genetic creation, criticality selection, L-BFGS, thermometer outputs",
     "rvm1_plus": "self-teaching, improved (docs/REPRODUCTION.md §5)",
@@ -66,8 +97,11 @@ DEFAULT_SEEDS = 5
 LABEL_BUDGETS: tuple[int, ...] = (11, 51, 101, 151, 251)
 # Every method that labels as it goes stops at the same number of labels, never at seconds: the
 # comparison does not depend on the machine's load. No early stop on G.
-DEFAULT_BUDGET: tuple[str, ...] = (f"stopping.max_labels={LABEL_BUDGETS[-1]}", "stopping.target_g=1.1",
-                                   "stopping.max_seconds=900")
+DEFAULT_BUDGET: tuple[str, ...] = (
+    f"stopping.max_labels={LABEL_BUDGETS[-1]}",
+    "stopping.target_g=1.1",
+    "stopping.max_seconds=900",
+)
 # Methods that label the whole grid before they start cannot be stopped at a label budget: passive
 # backprop trains until it converges (its experiment's own rules), criticality selection from the
 # labelled grid until it has trained on as many examples as the others labelled.
@@ -76,9 +110,15 @@ UP_FRONT: dict[str, tuple[str, ...]] = {
     "rvm1_select_only": ("stopping.max_steps=51", "stopping.target_g=1.1", "stopping.max_seconds=900"),
 }
 # Smoke-sized: a 5 x 5 x 5 grid, a few steps; for trying the pipeline, not for conclusions.
-QUICK_BUDGET: tuple[str, ...] = ("task.input_code.units=4", "task.offgrid_targets=50", "adaptation.max_epochs=200",
-                                 "stopping.max_steps=12", "stopping.max_seconds=20", "stopping.target_g=1.1",
-                                 "stopping.max_labels=51")
+QUICK_BUDGET: tuple[str, ...] = (
+    "task.input_code.units=4",
+    "task.offgrid_targets=50",
+    "adaptation.max_epochs=200",
+    "stopping.max_steps=12",
+    "stopping.max_seconds=20",
+    "stopping.target_g=1.1",
+    "stopping.max_labels=51",
+)
 QUICK_SEEDS = 2
 # Every comparison run: no per-step console lines (selfteach-train still prints one line per run) and no
 # per-step checkpoints (a comparison is rerun, not resumed).
@@ -92,9 +132,15 @@ def joblib_available() -> bool:
     return importlib.util.find_spec("hydra_plugins.hydra_joblib_launcher") is not None
 
 
-def sweep_commands(sweep_dir: str | Path, methods: Sequence[str] = METHODS, seeds: Sequence[int] = range(DEFAULT_SEEDS),
-                   overrides: Sequence[str] = (), jobs: int = 2, quick: bool = False,
-                   python: str = sys.executable) -> list[list[str]]:
+def sweep_commands(
+    sweep_dir: str | Path,
+    methods: Sequence[str] = METHODS,
+    seeds: Sequence[int] = range(DEFAULT_SEEDS),
+    overrides: Sequence[str] = (),
+    jobs: int = 2,
+    quick: bool = False,
+    python: str = sys.executable,
+) -> list[list[str]]:
     """The multiruns of a comparison into one sweep dir: the methods that label as they go under the
     label budget, then each method of :data:`UP_FRONT` under its own rules. ``overrides`` go last.
 
@@ -108,15 +154,22 @@ def sweep_commands(sweep_dir: str | Path, methods: Sequence[str] = METHODS, seed
     if not quick:
         for method in methods:
             if method in UP_FRONT:
-                commands.append(sweep_command(sweep_dir, [method], seeds, [*UP_FRONT[method], *overrides], jobs,
-                                              python))
+                commands.append(
+                    sweep_command(sweep_dir, [method], seeds, [*UP_FRONT[method], *overrides], jobs, python)
+                )
     if not commands:
         raise ValueError("a comparison needs at least one method")
     return commands
 
 
-def peer_commands(sweep_dir: str | Path, peers: Sequence[str], seeds: Sequence[int] = range(DEFAULT_SEEDS),
-                  overrides: Sequence[str] = (), quick: bool = False, python: str = sys.executable) -> list[list[str]]:
+def peer_commands(
+    sweep_dir: str | Path,
+    peers: Sequence[str],
+    seeds: Sequence[int] = range(DEFAULT_SEEDS),
+    overrides: Sequence[str] = (),
+    quick: bool = False,
+    python: str = sys.executable,
+) -> list[list[str]]:
     """One ``python -m selfteach.analysis.peers`` command per peer and seed, into ``<sweep_dir>/<peer>_seed<seed>``.
 
     A peer takes the ``task.*`` overrides and ``stopping.max_labels`` (default 251) and ignores the rest;
@@ -126,9 +179,22 @@ def peer_commands(sweep_dir: str | Path, peers: Sequence[str], seeds: Sequence[i
     if unknown:
         raise ValueError(f"not peers: {unknown}")
     extra = [*(QUICK_BUDGET if quick else ()), *overrides]
-    return [[python, "-m", "selfteach.analysis.peers", "--method", peer, "--seed", str(int(seed)),
-             "--out", str(Path(sweep_dir) / f"{peer}_seed{int(seed)}"), *extra]
-            for peer in peers for seed in seeds]
+    return [
+        [
+            python,
+            "-m",
+            "selfteach.analysis.peers",
+            "--method",
+            peer,
+            "--seed",
+            str(int(seed)),
+            "--out",
+            str(Path(sweep_dir) / f"{peer}_seed{int(seed)}"),
+            *extra,
+        ]
+        for peer in peers
+        for seed in seeds
+    ]
 
 
 def run_commands(commands: Sequence[Sequence[str]], jobs: int = 2) -> int:
@@ -144,8 +210,14 @@ def run_commands(commands: Sequence[Sequence[str]], jobs: int = 2) -> int:
     return next((c for c in codes if c), 0)
 
 
-def sweep_command(sweep_dir: str | Path, methods: Sequence[str] = METHODS, seeds: Sequence[int] = range(DEFAULT_SEEDS),
-                  overrides: Sequence[str] = DEFAULT_BUDGET, jobs: int = 2, python: str = sys.executable) -> list[str]:
+def sweep_command(
+    sweep_dir: str | Path,
+    methods: Sequence[str] = METHODS,
+    seeds: Sequence[int] = range(DEFAULT_SEEDS),
+    overrides: Sequence[str] = DEFAULT_BUDGET,
+    jobs: int = 2,
+    python: str = sys.executable,
+) -> list[str]:
     """The ``python -m selfteach --multirun`` command line of a comparison: every method x every seed.
 
     With ``jobs`` > 1 and hydra-joblib-launcher installed, ``jobs`` runs go at once (one process and
@@ -156,13 +228,22 @@ def sweep_command(sweep_dir: str | Path, methods: Sequence[str] = METHODS, seeds
         raise ValueError("a comparison needs at least one method")
     if not seeds:
         raise ValueError("a comparison needs at least one seed")
-    cmd = [python, "-m", TRAIN_MODULE, "--multirun", f"+experiment={','.join(methods)}",
-           f"seed={','.join(str(int(s)) for s in seeds)}", f"hydra.sweep.dir={Path(sweep_dir)}",
-           "hydra.sweep.subdir=${name}_seed${seed}",  # rvm1_random_seed3: what the report groups by
-           *SWEEP_OVERRIDES, *overrides]
+    cmd = [
+        python,
+        "-m",
+        TRAIN_MODULE,
+        "--multirun",
+        f"+experiment={','.join(methods)}",
+        f"seed={','.join(str(int(s)) for s in seeds)}",
+        f"hydra.sweep.dir={Path(sweep_dir)}",
+        "hydra.sweep.subdir=${name}_seed${seed}",  # rvm1_random_seed3: what the report groups by
+        *SWEEP_OVERRIDES,
+        *overrides,
+    ]
     if jobs > 1 and joblib_available():
-        launcher = "local_parallel" if (config_dir() / "hydra" / "launcher" / "local_parallel.yaml").is_file() \
-            else "joblib"
+        launcher = (
+            "local_parallel" if (config_dir() / "hydra" / "launcher" / "local_parallel.yaml").is_file() else "joblib"
+        )
         cmd += [f"hydra/launcher={launcher}", f"hydra.launcher.n_jobs={int(jobs)}"]
     return cmd
 
@@ -213,9 +294,16 @@ def load_comparison(root: str | Path) -> Comparison:
     for run in runs:
         method = str(run.config.get("name", run.path.name))
         nested = yaml.safe_load((run.path / "config.yaml").read_text()) or {}
-        grouped.setdefault(method, []).append(MethodRun(method, int(run.config.get("seed", 0)), run.path,
-                                                        run.summary, _read_history(run.path / "metrics.jsonl"),
-                                                        nested.get("task", {})))
+        grouped.setdefault(method, []).append(
+            MethodRun(
+                method,
+                int(run.config.get("seed", 0)),
+                run.path,
+                run.summary,
+                _read_history(run.path / "metrics.jsonl"),
+                nested.get("task", {}),
+            )
+        )
     order = [m for m in METHODS if m in grouped] + sorted(m for m in grouped if m not in METHODS)
     return Comparison(Path(root), {m: sorted(grouped[m], key=lambda r: r.seed) for m in order}, incomplete)
 
@@ -254,8 +342,9 @@ def add_coverage(comparison: Comparison) -> None:
             ts = run.training_set()
             if not ts or not run.task or not run.history:
                 continue
-            key = json.dumps({k: v for k, v in run.task.items() if k not in ("offgrid_targets", "offgrid_seed")},
-                             sort_keys=True)
+            key = json.dumps(
+                {k: v for k, v in run.task.items() if k not in ("offgrid_targets", "offgrid_seed")}, sort_keys=True
+            )
             if key not in tasks:
                 settings = task_settings_from_dict({**run.task, "offgrid_targets": 0})
                 task = IKTask.from_settings(settings)
@@ -271,8 +360,9 @@ def add_coverage(comparison: Comparison) -> None:
 
 
 # ------------------------------------------------------------------------------------ measures
-def first_reached(history: Sequence[Mapping], key: str, level: float, below: bool = False,
-                  budget: str = "search/labelled") -> float | None:
+def first_reached(
+    history: Sequence[Mapping], key: str, level: float, below: bool = False, budget: str = "search/labelled"
+) -> float | None:
     """The ``budget`` (examples labelled, T, ...) at the first step where ``key`` reached ``level``.
 
     ``key`` reaches it when it is >= level (G), or <= level with ``below`` (an error); None if no
@@ -353,7 +443,9 @@ def method_table(comparison: Comparison) -> str:
         reasons: dict[str, int] = {}
         for r in runs:
             reasons[str(r.summary.get("stop_reason"))] = reasons.get(str(r.summary.get("stop_reason")), 0) + 1
-        cells = [f"`{method}`", str(len(runs))] + [_cell(_column_values(runs, key), kind) for _, key, kind in TABLE_COLUMNS]
+        cells = [f"`{method}`", str(len(runs))] + [
+            _cell(_column_values(runs, key), kind) for _, key, kind in TABLE_COLUMNS
+        ]
         cells.append(", ".join(f"{k} {v}" for k, v in sorted(reasons.items())))
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)
@@ -367,9 +459,13 @@ def _reached_cell(values: Sequence[float | None], kind: str) -> str:
     return cell if len(got) == len(values) else f"{cell} ({len(got)}/{len(values)})"
 
 
-def threshold_rows(comparison: Comparison, budget: str = "search/labelled", g_levels: Sequence[float] = G_LEVELS,
-                   error_levels: Sequence[float] = ERROR_LEVELS_MM, coverage: float | None = COVERAGE_LEVEL
-                   ) -> dict[str, dict[str, list[float | None]]]:
+def threshold_rows(
+    comparison: Comparison,
+    budget: str = "search/labelled",
+    g_levels: Sequence[float] = G_LEVELS,
+    error_levels: Sequence[float] = ERROR_LEVELS_MM,
+    coverage: float | None = COVERAGE_LEVEL,
+) -> dict[str, dict[str, list[float | None]]]:
     """Per method and level ("G ≥ 0.6", "error ≤ 25 mm", "covered ≥ 0.9" where the histories have
     ``train/coverage``), the budget each seed needed to first reach it (None: not reached)."""
     rows: dict[str, dict[str, list[float | None]]] = {}
@@ -378,20 +474,28 @@ def threshold_rows(comparison: Comparison, budget: str = "search/labelled", g_le
         for g in g_levels:
             row[f"G ≥ {g:g}"] = [first_reached(r.history, "grid/G", g, budget=budget) for r in runs]
         for e in error_levels:
-            row[f"error ≤ {e:g} mm"] = [first_reached(r.history, "grid/position_error_mm", e, below=True, budget=budget)
-                                        for r in runs]
+            row[f"error ≤ {e:g} mm"] = [
+                first_reached(r.history, "grid/position_error_mm", e, below=True, budget=budget) for r in runs
+            ]
         # The first development stage: until it, the net has its h0 units (the RV-M1 run: one).
-        row["first growth"] = [first_reached(r.history, "net/hidden", r.history[0]["net/hidden"] + 1, budget=budget)
-                               if r.history else None for r in runs]
+        row["first growth"] = [
+            first_reached(r.history, "net/hidden", r.history[0]["net/hidden"] + 1, budget=budget) if r.history else None
+            for r in runs
+        ]
         if coverage is not None and any("train/coverage" in (r.history or [{}])[-1] for r in runs):
-            row[f"covered ≥ {coverage:g}"] = [first_reached(r.history, "train/coverage", coverage, budget=budget)
-                                              for r in runs]
+            row[f"covered ≥ {coverage:g}"] = [
+                first_reached(r.history, "train/coverage", coverage, budget=budget) for r in runs
+            ]
         rows[method] = row
     return rows
 
 
-def threshold_table(comparison: Comparison, budget: str = "search/labelled", g_levels: Sequence[float] = G_LEVELS,
-                    error_levels: Sequence[float] = ERROR_LEVELS_MM) -> str:
+def threshold_table(
+    comparison: Comparison,
+    budget: str = "search/labelled",
+    g_levels: Sequence[float] = G_LEVELS,
+    error_levels: Sequence[float] = ERROR_LEVELS_MM,
+) -> str:
     """Markdown: per method, the ``budget`` needed to first reach each G and grid position-error level.
 
     A cell is mean ± std over the seeds that reached the level, "(k/n)" when only k of n did, and
@@ -407,7 +511,9 @@ def threshold_table(comparison: Comparison, budget: str = "search/labelled", g_l
     return "\n".join(lines)
 
 
-def value_at(history: Sequence[Mapping], key: str, budget_value: float, budget: str = "search/labelled") -> float | None:
+def value_at(
+    history: Sequence[Mapping], key: str, budget_value: float, budget: str = "search/labelled"
+) -> float | None:
     """``key`` at the last step whose ``budget`` was <= ``budget_value``; None if the run never spent that much
     (its last record is below it, unless it stopped because it reached its target G: then its last
     value holds) or had not started (its first record is above it)."""
@@ -418,8 +524,9 @@ def value_at(history: Sequence[Mapping], key: str, budget_value: float, budget: 
             continue
         if spent <= budget_value:
             best = record.get(key)
-    if not history or (history[-1].get(budget, -math.inf) < budget_value
-                       and history[-1].get("stop_reason") != "target_g"):
+    if not history or (
+        history[-1].get(budget, -math.inf) < budget_value and history[-1].get("stop_reason") != "target_g"
+    ):
         return None
     return None if best is None else float(best)
 
@@ -427,8 +534,13 @@ def value_at(history: Sequence[Mapping], key: str, budget_value: float, budget: 
 BUDGETS_LABELLED: tuple[int, ...] = LABEL_BUDGETS
 
 
-def at_budget_table(comparison: Comparison, budgets: Sequence[float] = BUDGETS_LABELLED,
-                    key: str = "offgrid/position_error_mm", budget: str = "search/labelled", kind: str = "g") -> str:
+def at_budget_table(
+    comparison: Comparison,
+    budgets: Sequence[float] = BUDGETS_LABELLED,
+    key: str = "offgrid/position_error_mm",
+    budget: str = "search/labelled",
+    kind: str = "g",
+) -> str:
     """Markdown: ``key`` (mean ± std over seeds; default the off-grid position error) of each method
     at the last step within each of ``budgets`` (default: examples labelled; or teacher queries).
 
@@ -453,11 +565,14 @@ def at_budget_table(comparison: Comparison, budgets: Sequence[float] = BUDGETS_L
     return "\n".join(lines)
 
 
-def at_budget_rows(comparison: Comparison, budgets: Sequence[float], key: str, budget: str
-                   ) -> dict[str, dict[str, list[float | None]]]:
+def at_budget_rows(
+    comparison: Comparison, budgets: Sequence[float], key: str, budget: str
+) -> dict[str, dict[str, list[float | None]]]:
     """Per method and budget, ``key`` of every seed at that budget (None where it never got there)."""
-    return {m: {f"{b:g}": [value_at(r.history, key, b, budget) for r in runs] for b in budgets}
-            for m, runs in comparison.runs.items()}
+    return {
+        m: {f"{b:g}": [value_at(r.history, key, b, budget) for r in runs] for b in budgets}
+        for m, runs in comparison.runs.items()
+    }
 
 
 def learning_curve_figure(comparison: Comparison, title: str = ""):
@@ -506,8 +621,14 @@ def learning_curve_figure(comparison: Comparison, title: str = ""):
 
 
 # -------------------------------------------------------------------------------------- report
-def write_report(root: str | Path, title: str = "", command: str | None = None, sweep_seconds: float | None = None,
-                 figure: bool = True, coverage: bool = True) -> Path:
+def write_report(
+    root: str | Path,
+    title: str = "",
+    command: str | None = None,
+    sweep_seconds: float | None = None,
+    figure: bool = True,
+    coverage: bool = True,
+) -> Path:
     """Write ``report.md``, ``comparison.json`` and (``figure``) ``comparison.png`` into the sweep dir ``root``.
 
     With ``coverage``, each history gains ``train/coverage`` (:func:`add_coverage`; labels the grid
@@ -531,44 +652,75 @@ def write_report(root: str | Path, title: str = "", command: str | None = None, 
     parts += [f"{comparison.num_runs} runs in `{root}`: seeds {seeds}{timing}.", ""]
     parts += ["| method | what it is |", "|---|---|"]
     parts += [f"| `{m}` | {DESCRIPTIONS.get(m, '')} |" for m in comparison.runs]
-    parts += ["", "## Final values (mean ± std over seeds)", "", method_table(comparison), "",
-              "## Examples labelled to first reach a level (mean ± std over the seeds that reached it)", "",
-              threshold_table(comparison, "search/labelled"), "",
-              "## Off-grid position error (mm) at equal numbers of examples labelled", "",
-              at_budget_table(comparison), "",
-              "## Off-grid position error (mm) at equal numbers of teacher queries", "",
-              "Queries include the targets the teacher could not reach (no label comes back).", "",
-              at_budget_table(comparison, key="offgrid/position_error_mm", budget="search/queries"), "",
-              "## Off-grid position error (mm) at equal numbers of examples trained on", "",
-              "For the methods that label the whole grid first, this is the budget that compares.", "",
-              at_budget_table(comparison, key="offgrid/position_error_mm", budget="train/size"), "",
-              "## G (grid) at equal numbers of examples labelled", "",
-              at_budget_table(comparison, key="grid/G", kind="3"), "",
-              "## Weight modifications T to first reach a level", "",
-              threshold_table(comparison, "net/weight_updates"), ""]
+    parts += [
+        "",
+        "## Final values (mean ± std over seeds)",
+        "",
+        method_table(comparison),
+        "",
+        "## Examples labelled to first reach a level (mean ± std over the seeds that reached it)",
+        "",
+        threshold_table(comparison, "search/labelled"),
+        "",
+        "## Off-grid position error (mm) at equal numbers of examples labelled",
+        "",
+        at_budget_table(comparison),
+        "",
+        "## Off-grid position error (mm) at equal numbers of teacher queries",
+        "",
+        "Queries include the targets the teacher could not reach (no label comes back).",
+        "",
+        at_budget_table(comparison, key="offgrid/position_error_mm", budget="search/queries"),
+        "",
+        "## Off-grid position error (mm) at equal numbers of examples trained on",
+        "",
+        "For the methods that label the whole grid first, this is the budget that compares.",
+        "",
+        at_budget_table(comparison, key="offgrid/position_error_mm", budget="train/size"),
+        "",
+        "## G (grid) at equal numbers of examples labelled",
+        "",
+        at_budget_table(comparison, key="grid/G", kind="3"),
+        "",
+        "## Weight modifications T to first reach a level",
+        "",
+        threshold_table(comparison, "net/weight_updates"),
+        "",
+    ]
     if comparison.incomplete:
         parts += [f"Left out, no summary.json: {', '.join(str(p) for p in comparison.incomplete)}", ""]
     if figure:
         from ..figures import comparison_figure
 
-        fig = comparison_figure(comparison.histories(), title,
-                                {"grid/G": G_LEVELS[1:4:2], "grid/position_error_mm": ERROR_LEVELS_MM[1:3]})
+        fig = comparison_figure(
+            comparison.histories(), title, {"grid/G": G_LEVELS[1:4:2], "grid/position_error_mm": ERROR_LEVELS_MM[1:3]}
+        )
         fig.savefig(root / "comparison.png")
         curves = learning_curve_figure(comparison, title)
         curves.savefig(root / "learning_curves.png")
         parts += ["![comparison](comparison.png)", "", "![learning curves](learning_curves.png)", ""]
-    (root / "comparison.json").write_text(json.dumps({
-        "runs": {m: [{"seed": r.seed, "path": str(r.path), "summary": r.summary} for r in runs]
-                 for m, runs in comparison.runs.items()},
-        "labelled_to_reach": threshold_rows(comparison, "search/labelled"),
-        "T_to_reach": threshold_rows(comparison, "net/weight_updates"),
-        "offgrid_error_at_labels": at_budget_rows(comparison, LABEL_BUDGETS, "offgrid/position_error_mm",
-                                                  "search/labelled"),
-        "offgrid_error_at_queries": at_budget_rows(comparison, LABEL_BUDGETS, "offgrid/position_error_mm",
-                                                   "search/queries"),
-        "sweep_seconds": sweep_seconds,
-        "command": command,
-    }, indent=1, default=str))
+    (root / "comparison.json").write_text(
+        json.dumps(
+            {
+                "runs": {
+                    m: [{"seed": r.seed, "path": str(r.path), "summary": r.summary} for r in runs]
+                    for m, runs in comparison.runs.items()
+                },
+                "labelled_to_reach": threshold_rows(comparison, "search/labelled"),
+                "T_to_reach": threshold_rows(comparison, "net/weight_updates"),
+                "offgrid_error_at_labels": at_budget_rows(
+                    comparison, LABEL_BUDGETS, "offgrid/position_error_mm", "search/labelled"
+                ),
+                "offgrid_error_at_queries": at_budget_rows(
+                    comparison, LABEL_BUDGETS, "offgrid/position_error_mm", "search/queries"
+                ),
+                "sweep_seconds": sweep_seconds,
+                "command": command,
+            },
+            indent=1,
+            default=str,
+        )
+    )
     path = root / "report.md"
     path.write_text("\n".join(parts))
     return path
@@ -590,14 +742,23 @@ Extra key=value arguments go to every run (after the budget, so they win).
 
 def main(argv: Sequence[str] | None = None) -> int:
     """``selfteach-compare``: run a comparison sweep (or read one back) and write its report; the exit status."""
-    p = argparse.ArgumentParser(prog="selfteach-compare", description=USAGE.splitlines()[0], epilog=USAGE,
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = argparse.ArgumentParser(
+        prog="selfteach-compare",
+        description=USAGE.splitlines()[0],
+        epilog=USAGE,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     p.add_argument("overrides", nargs="*", help="key=value overrides for every run")
     p.add_argument("--seeds", type=int, help=f"seeds 0..N-1 (default {DEFAULT_SEEDS}; --quick {QUICK_SEEDS})")
     p.add_argument("--methods", default=",".join(METHODS), help="experiment configs, comma-separated")
-    p.add_argument("--peers", nargs="?", const=",".join(DEFAULT_PEERS), default="",
-                   help="also run scikit-activeml peers (selfteach/analysis/peers.py), comma-separated; alone: "
-                        f"{','.join(DEFAULT_PEERS)}")
+    p.add_argument(
+        "--peers",
+        nargs="?",
+        const=",".join(DEFAULT_PEERS),
+        default="",
+        help="also run scikit-activeml peers (selfteach/analysis/peers.py), comma-separated; alone: "
+        f"{','.join(DEFAULT_PEERS)}",
+    )
     p.add_argument("--quick", action="store_true", help="smoke-sized budgets, for trying the pipeline")
     p.add_argument("--jobs", type=int, default=2, help="runs at once (joblib launcher), default 2")
     p.add_argument("--sweep-dir", help="where the runs go (default multirun/compare/<time>)")
@@ -607,7 +768,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"wrote {write_report(args.source, command=None)}")
         return 0
     seeds = range(args.seeds or (QUICK_SEEDS if args.quick else DEFAULT_SEEDS))
-    sweep_dir = Path(args.sweep_dir or f"multirun/compare{'_quick' if args.quick else ''}/{datetime.now():%Y-%m-%d_%H-%M-%S}")
+    sweep_dir = Path(
+        args.sweep_dir or f"multirun/compare{'_quick' if args.quick else ''}/{datetime.now():%Y-%m-%d_%H-%M-%S}"
+    )
     names = [m for m in args.methods.split(",") if m]
     peers = list(dict.fromkeys([m for m in names if is_peer(m)] + [m for m in args.peers.split(",") if m]))
     methods = [m for m in names if not is_peer(m)]
@@ -615,22 +778,25 @@ def main(argv: Sequence[str] | None = None) -> int:
         from .peers import require_peers
 
         require_peers()  # before any run: a missing extra says how to install it
-    commands = sweep_commands(sweep_dir.resolve(), methods, seeds, args.overrides, args.jobs,
-                              quick=args.quick) if methods else []
+    commands = (
+        sweep_commands(sweep_dir.resolve(), methods, seeds, args.overrides, args.jobs, quick=args.quick)
+        if methods
+        else []
+    )
     start = time.perf_counter()
     rc = 0
     for cmd in commands:  # the methods under the label budget, then each that labels everything up front
         print(" ".join(shlex.quote(c) for c in cmd), flush=True)
         rc = subprocess.run(cmd).returncode or rc
     if peers:  # the peers, ``jobs`` at a time
-        rc = run_commands(peer_commands(sweep_dir.resolve(), peers, seeds, args.overrides, args.quick),
-                          args.jobs) or rc
+        rc = run_commands(peer_commands(sweep_dir.resolve(), peers, seeds, args.overrides, args.quick), args.jobs) or rc
     seconds = time.perf_counter() - start
     if rc != 0:
         print(f"compare: the sweep failed (exit {rc}); a report of the runs that finished follows", file=sys.stderr)
     argv = sys.argv[1:] if argv is None else list(argv)
-    report = write_report(sweep_dir, command=" ".join(shlex.quote(a) for a in ["selfteach-compare", *argv]),
-                          sweep_seconds=seconds)
+    report = write_report(
+        sweep_dir, command=" ".join(shlex.quote(a) for a in ["selfteach-compare", *argv]), sweep_seconds=seconds
+    )
     print(f"{seconds / 60:.1f} min; wrote {report}")
     return rc
 

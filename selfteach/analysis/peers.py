@@ -38,19 +38,30 @@ import dataclasses
 import json
 import math
 import time
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 
 import numpy as np
 import torch
 import yaml
 
-from ..tasks.metrics import evaluate, metric_names
 from ..config.settings import CodeSettings, TaskSettings
+from ..tasks.metrics import evaluate, metric_names
 from ..tasks.task import Examples, IKTask
 
-__all__ = ["PEERS", "STANDARD", "PEER_DESCRIPTIONS", "INSTALL_HINT", "PeerSettings", "require_peers",
-           "peer_task_settings", "peer_settings", "run_peer", "is_peer", "main"]
+__all__ = [
+    "PEERS",
+    "STANDARD",
+    "PEER_DESCRIPTIONS",
+    "INSTALL_HINT",
+    "PeerSettings",
+    "require_peers",
+    "peer_task_settings",
+    "peer_settings",
+    "run_peer",
+    "is_peer",
+    "main",
+]
 
 PEERS: tuple[str, ...] = ("skactiveml_random", "skactiveml_gsi", "skactiveml_gsx")
 # Each peer with scaling "standard" (PeerSettings.scaling): the name plus this suffix.
@@ -58,25 +69,31 @@ STANDARD = "_std"
 PEER_DESCRIPTIONS = {
     "skactiveml_random": "scikit-activeml RandomSampling from the reachable grid, sklearn MLPRegressor (61 logistic, L-BFGS)",
     "skactiveml_gsi": "scikit-activeml GreedySamplingTarget(method=GSi) from the reachable grid, the same regressor "
-                      "(one target: the first principal axis of the predicted angles)",
+    "(one target: the first principal axis of the predicted angles)",
     "skactiveml_gsx": "scikit-activeml GreedySamplingX from the reachable grid, the same regressor",
 }
-PEER_DESCRIPTIONS.update({m + STANDARD: d + "; inputs in [-1, 1], targets z-scored" for m, d in PEER_DESCRIPTIONS.items()})
+PEER_DESCRIPTIONS.update(
+    {m + STANDARD: d + "; inputs in [-1, 1], targets z-scored" for m, d in PEER_DESCRIPTIONS.items()}
+)
 INSTALL_HINT = "pip install -e '.[peers]'"
 
 
 def is_peer(method: str) -> bool:
     """A peer's name: one of :data:`PEERS`, optionally with the :data:`STANDARD` suffix."""
-    return method in PEERS or (method.endswith(STANDARD) and method[:-len(STANDARD)] in PEERS)
+    return method in PEERS or (method.endswith(STANDARD) and method[: -len(STANDARD)] in PEERS)
 
 
-def peer_settings(method: str, seed: int = 0, **kwargs) -> "PeerSettings":
+def peer_settings(method: str, seed: int = 0, **kwargs) -> PeerSettings:
     """The settings of the peer called ``method`` (a ``_std`` name scales as ``standard``)."""
     if not is_peer(method):
         raise ValueError(f"unknown peer {method!r}; the peers are {list(PEERS)} (each also with '{STANDARD}')")
     standard = method not in PEERS
-    return PeerSettings(method=method[:-len(STANDARD)] if standard else method, seed=seed,
-                        scaling="standard" if standard else "box", **kwargs)
+    return PeerSettings(
+        method=method[: -len(STANDARD)] if standard else method,
+        seed=seed,
+        scaling="standard" if standard else "box",
+        **kwargs,
+    )
 
 
 def require_peers():
@@ -85,8 +102,9 @@ def require_peers():
         import skactiveml
         import sklearn
     except ImportError as err:  # pragma: no cover - exercised where the extra is absent
-        raise ImportError(f"the scikit-activeml peers need scikit-activeml and scikit-learn: {INSTALL_HINT} "
-                          f"({err})") from err
+        raise ImportError(
+            f"the scikit-activeml peers need scikit-activeml and scikit-learn: {INSTALL_HINT} ({err})"
+        ) from err
     return skactiveml, sklearn
 
 
@@ -121,7 +139,7 @@ def peer_task_settings(overrides: Sequence[str] = ()) -> TaskSettings:
         key, _, value = item.partition("=")
         if not key.startswith("task."):
             continue
-        *path, last = key[len("task."):].split(".")
+        *path, last = key[len("task.") :].split(".")
         node = task
         for part in path:
             node = node[part]
@@ -160,8 +178,7 @@ class _Regressor:
         return torch.from_numpy(self.model.predict(inputs.numpy()))
 
 
-def _scores(model, task: IKTask, grid: Examples, grid_x: np.ndarray, offgrid: Examples,
-            offgrid_x: np.ndarray) -> dict:
+def _scores(model, task: IKTask, grid: Examples, grid_x: np.ndarray, offgrid: Examples, offgrid_x: np.ndarray) -> dict:
     net = _Regressor(model)
     record = {}
     for prefix, ex, x in (("grid/", grid, grid_x), ("offgrid/", offgrid, offgrid_x)):
@@ -171,8 +188,9 @@ def _scores(model, task: IKTask, grid: Examples, grid_x: np.ndarray, offgrid: Ex
     return record
 
 
-def run_peer(settings: PeerSettings, task_settings: TaskSettings, run_dir: str | Path,
-             task: IKTask | None = None) -> dict:
+def run_peer(
+    settings: PeerSettings, task_settings: TaskSettings, run_dir: str | Path, task: IKTask | None = None
+) -> dict:
     """One peer run into ``run_dir``; returns its summary (as ``summary.json``)."""
     require_peers()
     from skactiveml.base import SkactivemlRegressor
@@ -203,9 +221,16 @@ def run_peer(settings: PeerSettings, task_settings: TaskSettings, run_dir: str |
     generation = [0] * len(order)
 
     def fit():
-        model = MLPRegressor(hidden_layer_sizes=(s.hidden,), activation=s.activation, solver="lbfgs",
-                             alpha=s.alpha, max_iter=s.max_iter, max_fun=s.max_fun, tol=s.tol,
-                             random_state=s.seed)
+        model = MLPRegressor(
+            hidden_layer_sizes=(s.hidden,),
+            activation=s.activation,
+            solver="lbfgs",
+            alpha=s.alpha,
+            max_iter=s.max_iter,
+            max_fun=s.max_fun,
+            tol=s.tol,
+            random_state=s.seed,
+        )
         import warnings
 
         from sklearn.exceptions import ConvergenceWarning
@@ -232,9 +257,11 @@ def run_peer(settings: PeerSettings, task_settings: TaskSettings, run_dir: str |
         def predict(self, X):
             return (np.asarray(self.model.predict(X)).reshape(len(X), -1) - self.centre) @ self.axis
 
-    strategy = {"skactiveml_random": lambda: RandomSampling(random_state=rng),
-                "skactiveml_gsx": lambda: GreedySamplingX(random_state=rng),
-                "skactiveml_gsi": lambda: GreedySamplingTarget(method="GSi", random_state=rng)}[s.method]()
+    strategy = {
+        "skactiveml_random": lambda: RandomSampling(random_state=rng),
+        "skactiveml_gsx": lambda: GreedySamplingX(random_state=rng),
+        "skactiveml_gsi": lambda: GreedySamplingTarget(method="GSi", random_state=rng),
+    }[s.method]()
     history, step, iterations = [], 0, 0
     with threadpool_limits(limits=1):
         while True:
@@ -242,10 +269,18 @@ def run_peer(settings: PeerSettings, task_settings: TaskSettings, run_dir: str |
             model, n_iter = fit()
             iterations += n_iter
             count = int(labelled.sum())
-            record = {"step": step, "train/size": count, "search/queries": count, "search/labelled": count,
-                      "search/unreachable": 0, "search/wasted_share": 0.0, "net/hidden": s.hidden,
-                      "net/weight_updates": math.nan,  # not counted by scikit-learn
-                      "train/epochs": n_iter, **_scores(model, task, grid, grid_x, offgrid, offgrid_x)}
+            record = {
+                "step": step,
+                "train/size": count,
+                "search/queries": count,
+                "search/labelled": count,
+                "search/unreachable": 0,
+                "search/wasted_share": 0.0,
+                "net/hidden": s.hidden,
+                "net/weight_updates": math.nan,  # not counted by scikit-learn
+                "train/epochs": n_iter,
+                **_scores(model, task, grid, grid_x, offgrid, offgrid_x),
+            }
             done = count >= min(s.max_labels, n)
             record["stop_reason"] = ("max_labels" if count >= s.max_labels else "exhausted") if done else None
             record["time/wall"] = time.perf_counter() - start
@@ -275,31 +310,48 @@ def run_peer(settings: PeerSettings, task_settings: TaskSettings, run_dir: str |
     last = history[-1]
     name = s.method + (STANDARD if s.scaling == "standard" else "")
     summary = {
-        "stop_reason": last["stop_reason"], "method": name, "steps": step, "hidden": s.hidden,
-        "hidden_sizes": [s.hidden], "train_size": last["train/size"], "candidates": 0,
-        "queries": last["search/queries"], "labelled": last["search/labelled"], "unreachable": 0,
-        "skipped": 0, "wasted_share": 0.0, "weight_updates": math.nan, "epochs": iterations,
-        "grid_points": task.space.num_points, "grid_reachable": task.space.num_reachable,
+        "stop_reason": last["stop_reason"],
+        "method": name,
+        "steps": step,
+        "hidden": s.hidden,
+        "hidden_sizes": [s.hidden],
+        "train_size": last["train/size"],
+        "candidates": 0,
+        "queries": last["search/queries"],
+        "labelled": last["search/labelled"],
+        "unreachable": 0,
+        "skipped": 0,
+        "wasted_share": 0.0,
+        "weight_updates": math.nan,
+        "epochs": iterations,
+        "grid_points": task.space.num_points,
+        "grid_reachable": task.space.num_reachable,
         # the learner's summary keys (SelfTeacher.summary): every metric of the task on both sets
-        **{f"{where}_{k}": last[f"{where}/{k}"] for where in ("grid", "offgrid") for k in metric_names(task)
-           if k != "error"},
+        **{
+            f"{where}_{k}": last[f"{where}/{k}"]
+            for where in ("grid", "offgrid")
+            for k in metric_names(task)
+            if k != "error"
+        },
         "wall_time": time.perf_counter() - start,
     }
-    config = {"name": name, "seed": s.seed, "peer": dataclasses.asdict(s),
-              "task": dataclasses.asdict(task_settings)}
+    config = {"name": name, "seed": s.seed, "peer": dataclasses.asdict(s), "task": dataclasses.asdict(task_settings)}
     (run_dir / "config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
     (run_dir / "metrics.jsonl").write_text("".join(json.dumps(r) + "\n" for r in history))
     picked = grid.positions[torch.tensor(order, dtype=torch.long)]
-    (run_dir / "training_set.json").write_text(json.dumps({
-        "train_positions": picked.tolist(), "train_generation": generation}))
+    (run_dir / "training_set.json").write_text(
+        json.dumps({"train_positions": picked.tolist(), "train_generation": generation})
+    )
     (run_dir / "summary.json").write_text(json.dumps(summary, indent=1))
     return summary
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """``python -m selfteach.analysis.peers``: one peer run; the exit status."""
-    p = argparse.ArgumentParser(prog="python -m selfteach.analysis.peers", description="One scikit-activeml peer run "
-                                f"on the rvm1 task's reachable grid ({INSTALL_HINT}).")
+    p = argparse.ArgumentParser(
+        prog="python -m selfteach.analysis.peers",
+        description=f"One scikit-activeml peer run on the rvm1 task's reachable grid ({INSTALL_HINT}).",
+    )
     p.add_argument("overrides", nargs="*", help="task.key=value (the task) and stopping.max_labels=N; others ignored")
     p.add_argument("--method", default="skactiveml_gsi", help=f"one of {list(PEERS)}, each also with '{STANDARD}'")
     p.add_argument("--seed", type=int, default=0)
@@ -313,8 +365,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     settings = peer_settings(args.method, args.seed, batch=args.batch, max_labels=max_labels)
     torch.set_num_threads(1)
     summary = run_peer(settings, peer_task_settings(args.overrides), args.out)
-    print(f"{args.method} seed {args.seed}: {summary['labelled']} labels, off-grid "
-          f"{summary['offgrid_position_error_mm']:.1f} mm ({summary['wall_time']:.0f} s)")
+    print(
+        f"{args.method} seed {args.seed}: {summary['labelled']} labels, off-grid "
+        f"{summary['offgrid_position_error_mm']:.1f} mm ({summary['wall_time']:.0f} s)"
+    )
     return 0
 
 

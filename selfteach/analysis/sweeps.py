@@ -13,9 +13,10 @@ from __future__ import annotations
 import csv
 import json
 import math
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Iterable, Sequence
+from typing import Any
 
 import yaml
 
@@ -28,8 +29,16 @@ CONFIG_FILE = "config.yaml"
 # selfteach-train returns to sweepers: the task's objective, for an arm the mean off-grid position error in mm
 # (selfteach.run.experiment.objective_key).
 DEFAULT_METRICS: tuple[str, ...] = (
-    "objective", "grid_G", "grid_position_error_mm", "offgrid_G", "hidden", "train_size", "queries",
-    "weight_updates", "wall_time", "stop_reason",
+    "objective",
+    "grid_G",
+    "grid_position_error_mm",
+    "offgrid_G",
+    "hidden",
+    "train_size",
+    "queries",
+    "weight_updates",
+    "wall_time",
+    "stop_reason",
 )
 
 
@@ -105,8 +114,9 @@ def varying_keys(runs: Sequence[Run]) -> list[str]:
     order: dict[str, None] = {}
     for run in runs:
         order.update(dict.fromkeys(run.config))
-    return [key for key in order
-            if len({_key(run.config[key]) if key in run.config else "<missing>" for run in runs}) > 1]
+    return [
+        key for key in order if len({_key(run.config[key]) if key in run.config else "<missing>" for run in runs}) > 1
+    ]
 
 
 def _sort_key(value: Any, descending: bool) -> tuple:
@@ -141,16 +151,20 @@ class SweepTable:
     def rows(self, metrics: Iterable[str] | None = None) -> list[dict[str, Any]]:
         """One dict per run: run, the varying parameters, then the metrics (default: the table's)."""
         metrics = list(self.metrics if metrics is None else metrics)
-        return [{"run": self.name(run), **{p: run.config.get(p) for p in self.params},
-                 **{m: run.value(m) for m in metrics}} for run in self.runs]
+        return [
+            {"run": self.name(run), **{p: run.config.get(p) for p in self.params}, **{m: run.value(m) for m in metrics}}
+            for run in self.runs
+        ]
 
     def to_text(self) -> str:
         """The table as aligned text: numbers to four significant digits, best run first."""
         cells = [self.columns] + [[_cell(row[c]) for c in self.columns] for row in self.rows()]
         numeric = [all(_is_number(row.get(c)) for row in self.rows()) for c in self.columns]
         widths = [max(len(r[i]) for r in cells) for i in range(len(self.columns))]
-        lines = ["  ".join(cell.rjust(w) if num else cell.ljust(w)
-                           for cell, w, num in zip(r, widths, numeric)).rstrip() for r in cells]
+        lines = [
+            "  ".join(cell.rjust(w) if num else cell.ljust(w) for cell, w, num in zip(r, widths, numeric)).rstrip()
+            for r in cells
+        ]
         lines.insert(1, "  ".join("-" * w for w in widths))
         order = "highest" if self.descending else "lowest"
         lines.insert(0, f"{len(self.runs)} runs in {self.root}, sorted by {self.sort}, {order} first")
@@ -164,7 +178,9 @@ class SweepTable:
         fields: dict[str, None] = {}
         for run in self.runs:
             fields.update(dict.fromkeys(run.summary))
-        rows = self.rows(metrics=[m for m in self.metrics if m in fields] + [f for f in fields if f not in self.metrics])
+        rows = self.rows(
+            metrics=[m for m in self.metrics if m in fields] + [f for f in fields if f not in self.metrics]
+        )
         path = Path(path)
         with path.open("w", newline="") as handle:
             writer = csv.DictWriter(handle, fieldnames=list(rows[0]) if rows else self.columns)
@@ -188,8 +204,9 @@ def _cell(value: Any) -> str:
     return str(value)
 
 
-def sweep_table(root: str | Path, sort: str = "objective", descending: bool = False,
-                metrics: Sequence[str] = DEFAULT_METRICS) -> SweepTable:
+def sweep_table(
+    root: str | Path, sort: str = "objective", descending: bool = False, metrics: Sequence[str] = DEFAULT_METRICS
+) -> SweepTable:
     """Read every run under ``root`` into a :class:`SweepTable`, sorted by ``sort``.
 
     ``sort`` is a summary field or a config key; ascending by default, as the objective (the mean

@@ -14,5 +14,6 @@ class ConfigError(ValueError):
         self.problems = list(problems)
         self.header = header
         n = len(self.problems)
-        super().__init__(f"{header} ({n} problem{'s' if n != 1 else ''}):\n"
-                         + "\n".join(f"  - {p}" for p in self.problems))
+        super().__init__(
+            f"{header} ({n} problem{'s' if n != 1 else ''}):\n" + "\n".join(f"  - {p}" for p in self.problems)
+        )

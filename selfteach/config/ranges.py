@@ -12,10 +12,23 @@ from __future__ import annotations
 
 import math
 import numbers
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, Sequence
+from typing import Any
 
-__all__ = ["Rule", "integer", "real", "choice", "boolean", "RULES", "problem", "require", "value_of", "is_int", "is_real"]
+__all__ = [
+    "Rule",
+    "integer",
+    "real",
+    "choice",
+    "boolean",
+    "RULES",
+    "problem",
+    "require",
+    "value_of",
+    "is_int",
+    "is_real",
+]
 
 
 def is_int(v: Any) -> bool:
@@ -53,16 +66,20 @@ class Rule:
 
 
 def integer(value: Any, low: int | None = None, high: int | None = None) -> str | None:
-    allowed = ("an integer" + (f" >= {low}" if low is not None and high is None else "")
-               + (f" in [{low}, {high}]" if low is not None and high is not None else "")
-               + (f" <= {high}" if low is None and high is not None else ""))
+    allowed = (
+        "an integer"
+        + (f" >= {low}" if low is not None and high is None else "")
+        + (f" in [{low}, {high}]" if low is not None and high is not None else "")
+        + (f" <= {high}" if low is None and high is not None else "")
+    )
     if not is_int(value) or (low is not None and value < low) or (high is not None and value > high):
         return f"must be {allowed}, got {value!r}"
     return None
 
 
-def real(value: Any, low: float | None = None, high: float | None = None, low_open: bool = False,
-         high_open: bool = False) -> str | None:
+def real(
+    value: Any, low: float | None = None, high: float | None = None, low_open: bool = False, high_open: bool = False
+) -> str | None:
     """A finite real in the interval; ``low_open``/``high_open`` exclude the end points."""
     lo = "" if low is None else ("(" if low_open else "[") + f"{low:g}"
     hi = "" if high is None else f"{high:g}" + (")" if high_open else "]")

@@ -22,8 +22,10 @@ def package_data(*parts: str) -> Path:
         hint = ""
         link = Path(str(root.joinpath(parts[0]))) if parts else None
         if link is not None and link.is_file() and not link.is_symlink():
-            hint = (f"; {link} is a plain file, not the link to ../{parts[0]}: clone with symbolic links "
-                    "enabled (git config core.symlinks true)")
+            hint = (
+                f"; {link} is a plain file, not the link to ../{parts[0]}: clone with symbolic links "
+                "enabled (git config core.symlinks true)"
+            )
         raise FileNotFoundError(f"selfteach's packaged data '{'/'.join(parts)}' not found at {path}{hint}")
     return path
 

@@ -8,10 +8,10 @@ from dataclasses import dataclass, field
 import torch
 from torch import Tensor
 
+from ..config.ranges import require
 from .backprop import FlatMLP
 from .development import Development
 from .network import GrowingMLP
-from ..config.ranges import require
 
 __all__ = ["Adaptation", "AdaptationResult", "NonFiniteLossError", "OPTIMIZERS", "NoOptimizerState"]
 
@@ -33,8 +33,10 @@ class NoOptimizerState:
 
     def load_state_dict(self, state: dict) -> None:
         if state:
-            raise ValueError("an L-BFGS learner keeps no optimizer state, but the checkpoint holds some: "
-                             "it was written by another adaptation.optimizer")
+            raise ValueError(
+                "an L-BFGS learner keeps no optimizer state, but the checkpoint holds some: "
+                "it was written by another adaptation.optimizer"
+            )
 
 
 class NonFiniteLossError(FloatingPointError):
@@ -66,14 +68,36 @@ class Adaptation:
     its momentum for the old weights.
     """
 
-    def __init__(self, learning_rate: float = 2.0, momentum: float = 0.9, batch_size: int = 0,
-                 precision: float = 0.1, max_epochs: int = 2000, generator: torch.Generator | None = None,
-                 optimizer: str = "sgd", weight_decay: float = 0.0, rtol: float = 1e-4, check_every: int = 25,
-                 history_size: int = 20, stop_at_precision: bool = True, atol: float = 1e-4) -> None:
-        for key, value in (("optimizer", optimizer), ("learning_rate", learning_rate), ("momentum", momentum),
-                           ("batch_size", batch_size), ("precision", precision), ("max_epochs", max_epochs),
-                           ("weight_decay", weight_decay), ("rtol", rtol), ("check_every", check_every),
-                           ("history_size", history_size), ("atol", atol), ("stop_at_precision", stop_at_precision)):
+    def __init__(
+        self,
+        learning_rate: float = 2.0,
+        momentum: float = 0.9,
+        batch_size: int = 0,
+        precision: float = 0.1,
+        max_epochs: int = 2000,
+        generator: torch.Generator | None = None,
+        optimizer: str = "sgd",
+        weight_decay: float = 0.0,
+        rtol: float = 1e-4,
+        check_every: int = 25,
+        history_size: int = 20,
+        stop_at_precision: bool = True,
+        atol: float = 1e-4,
+    ) -> None:
+        for key, value in (
+            ("optimizer", optimizer),
+            ("learning_rate", learning_rate),
+            ("momentum", momentum),
+            ("batch_size", batch_size),
+            ("precision", precision),
+            ("max_epochs", max_epochs),
+            ("weight_decay", weight_decay),
+            ("rtol", rtol),
+            ("check_every", check_every),
+            ("history_size", history_size),
+            ("atol", atol),
+            ("stop_at_precision", stop_at_precision),
+        ):
             require(f"adaptation.{key}", value)  # the ranges of selfteach.config.ranges, as validation checks them
         self.atol = float(atol)
         self.weight_decay = float(weight_decay)
@@ -98,8 +122,15 @@ class Adaptation:
             return torch.optim.Adam(network.parameters(), lr=self.learning_rate, betas=(self.momentum, 0.999))
         return torch.optim.SGD(network.parameters(), lr=self.learning_rate, momentum=self.momentum)
 
-    def train(self, network: GrowingMLP, optimizer: torch.optim.Optimizer, inputs: Tensor, targets: Tensor,
-              development: Development | None = None, max_epochs: int | None = None) -> AdaptationResult:
+    def train(
+        self,
+        network: GrowingMLP,
+        optimizer: torch.optim.Optimizer,
+        inputs: Tensor,
+        targets: Tensor,
+        development: Development | None = None,
+        max_epochs: int | None = None,
+    ) -> AdaptationResult:
         """One adaptation phase on (inputs, targets); grows ``network`` in place when development says so."""
         n = inputs.shape[0]
         if n == 0:
@@ -136,8 +167,12 @@ class Adaptation:
                 break
             if epoch == budget:
                 break
-            if (development is not None and development.due(epoch) and network.can_grow(development.layer)
-                    and (development.max_stages_per_step is None or len(result.grown) < development.max_stages_per_step)):
+            if (
+                development is not None
+                and development.due(epoch)
+                and network.can_grow(development.layer)
+                and (development.max_stages_per_step is None or len(result.grown) < development.max_stages_per_step)
+            ):
                 if development.observe(error, n, targets.shape[1]):
                     if network.grow(development.nu, development.layer, optimizer):
                         result.grown.append((epoch, network.hidden_sizes))
@@ -152,7 +187,7 @@ class Adaptation:
             else:
                 order = torch.randperm(n, generator=self.generator)
                 for start in range(0, n, batch):
-                    idx = order[start:start + batch]
+                    idx = order[start : start + batch]
                     optimizer.zero_grad(set_to_none=True)
                     ((targets[idx] - network(inputs[idx])) ** 2).sum(dim=1).mean().backward()
                     optimizer.step()
@@ -162,8 +197,14 @@ class Adaptation:
         return result
 
     # --------------------------------------------------------------------------------- L-BFGS
-    def _train_lbfgs(self, network: GrowingMLP, inputs: Tensor, targets: Tensor, development: Development | None,
-                     max_epochs: int | None) -> AdaptationResult:
+    def _train_lbfgs(
+        self,
+        network: GrowingMLP,
+        inputs: Tensor,
+        targets: Tensor,
+        development: Development | None,
+        max_epochs: int | None,
+    ) -> AdaptationResult:
         """Full-batch L-BFGS with a strong-Wolfe line search, run until the phase is done.
 
         The objective is eq. 6 summed over D plus α‖W‖² (``weight_decay``), its gradient the
@@ -194,15 +235,23 @@ class Adaptation:
             flat = FlatMLP(network, inputs, targets, self.weight_decay)
             theta = flat.theta
             theta.grad = flat.grad  # LBFGS reads the gradient from .grad; loss_and_grad writes it there
-            opt = torch.optim.LBFGS([theta], lr=1.0, max_iter=self.check_every, history_size=self.history_size,
-                                    line_search_fn="strong_wolfe", tolerance_grad=1e-12, tolerance_change=1e-14)
+            opt = torch.optim.LBFGS(
+                [theta],
+                lr=1.0,
+                max_iter=self.check_every,
+                history_size=self.history_size,
+                line_search_fn="strong_wolfe",
+                tolerance_grad=1e-12,
+                tolerance_change=1e-14,
+            )
             previous, worst, rms = flat.objective()
             converged = reached = False
             while True:
                 if not math.isfinite(previous):
                     raise NonFiniteLossError(
                         f"the training error became {previous} in an L-BFGS phase (weight decay "
-                        f"α={self.weight_decay}); the weights are unusable")
+                        f"α={self.weight_decay}); the weights are unusable"
+                    )
                 if worst <= self.precision and self.stop_at_precision:
                     reached = True
                     break
@@ -216,8 +265,9 @@ class Adaptation:
                 done = int(opt.state[theta]["n_iter"]) - before
                 iterations += done
                 current, worst, rms = flat.objective()  # at the accepted θ (a line search may end elsewhere)
-                if math.isfinite(current) and (done < chunk or previous - current <= self.rtol * abs(previous)
-                                               or rms <= self.atol):
+                if math.isfinite(current) and (
+                    done < chunk or previous - current <= self.rtol * abs(previous) or rms <= self.atol
+                ):
                     converged = True
                     previous = current
                     break

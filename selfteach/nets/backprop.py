@@ -48,11 +48,11 @@ class FlatMLP:
         self.weights, self.biases, self.grad_weights, self.grad_biases = [], [], [], []
         offset = 0
         for o, i in self.shapes:
-            self.weights.append(self.theta[offset:offset + o * i].view(o, i))
-            self.grad_weights.append(self.grad[offset:offset + o * i].view(o, i))
+            self.weights.append(self.theta[offset : offset + o * i].view(o, i))
+            self.grad_weights.append(self.grad[offset : offset + o * i].view(o, i))
             offset += o * i
-            self.biases.append(self.theta[offset:offset + o])
-            self.grad_biases.append(self.grad[offset:offset + o])
+            self.biases.append(self.theta[offset : offset + o])
+            self.grad_biases.append(self.grad[offset : offset + o])
             offset += o
         with torch.no_grad():
             for lin, w, b in zip(network.layers, self.weights, self.biases):
@@ -70,10 +70,10 @@ class FlatMLP:
     def forward(self) -> Tensor:
         """Outputs of the current θ on the inputs, (N, O); fills the activation buffers."""
         last = len(self.shapes) - 1
-        for l, (w, b) in enumerate(zip(self.weights, self.biases)):
-            out = self.acts[l + 1]
-            torch.addmm(b, self.acts[l], w.t(), out=out)
-            if l < last or not self.identity_output:
+        for layer, (w, b) in enumerate(zip(self.weights, self.biases)):
+            out = self.acts[layer + 1]
+            torch.addmm(b, self.acts[layer], w.t(), out=out)
+            if layer < last or not self.identity_output:
                 torch.sigmoid(out, out=out)
         return self.acts[-1]
 
@@ -88,16 +88,16 @@ class FlatMLP:
         d.mul_(2.0)
         if not self.identity_output:
             d.mul_(out * (1.0 - out))
-        for l in range(last, -1, -1):
-            d = self.deltas[l]
-            a_prev = self.acts[l]
-            torch.mm(d.t(), a_prev, out=self.grad_weights[l])
-            torch.sum(d, dim=0, out=self.grad_biases[l])
+        for layer in range(last, -1, -1):
+            d = self.deltas[layer]
+            a_prev = self.acts[layer]
+            torch.mm(d.t(), a_prev, out=self.grad_weights[layer])
+            torch.sum(d, dim=0, out=self.grad_biases[layer])
             if self.weight_decay:
-                self.grad_weights[l].add_(self.weights[l], alpha=2.0 * self.weight_decay)
-            if l > 0:
-                prev = self.deltas[l - 1]
-                torch.mm(d, self.weights[l], out=prev)
+                self.grad_weights[layer].add_(self.weights[layer], alpha=2.0 * self.weight_decay)
+            if layer > 0:
+                prev = self.deltas[layer - 1]
+                torch.mm(d, self.weights[layer], out=prev)
                 prev.mul_(a_prev * (1.0 - a_prev))
         if self.weight_decay:
             loss = loss + self.weight_decay * sum((w * w).sum() for w in self.weights)

@@ -27,12 +27,26 @@ class Development:
     last ν units lowered the converged error by less than ``min_gain`` of it: more units no longer help.
     """
 
-    def __init__(self, nu: int = 5, interval: int = 50, tolerance: float = 1e-4, enabled: bool = True,
-                 layer: int = 0, max_stages_per_step: int | None = None, criterion: str = "absolute",
-                 min_gain: float = 0.0) -> None:
-        for key, value in (("nu", nu), ("interval", interval), ("tolerance", tolerance), ("enabled", enabled),
-                           ("max_stages_per_step", max_stages_per_step), ("criterion", criterion),
-                           ("min_gain", min_gain)):
+    def __init__(
+        self,
+        nu: int = 5,
+        interval: int = 50,
+        tolerance: float = 1e-4,
+        enabled: bool = True,
+        layer: int = 0,
+        max_stages_per_step: int | None = None,
+        criterion: str = "absolute",
+        min_gain: float = 0.0,
+    ) -> None:
+        for key, value in (
+            ("nu", nu),
+            ("interval", interval),
+            ("tolerance", tolerance),
+            ("enabled", enabled),
+            ("max_stages_per_step", max_stages_per_step),
+            ("criterion", criterion),
+            ("min_gain", min_gain),
+        ):
             require(f"development.{key}", value)  # the ranges of selfteach.config.ranges, as validation checks them
         self.nu = int(nu)
         self.interval = int(interval)
@@ -80,15 +94,22 @@ class Development:
             return False
         if self.max_stages_per_step is not None and stages >= self.max_stages_per_step:
             return False
-        if stages > 0 and self.converged_error is not None \
-                and self.converged_error - error < self.min_gain * self.converged_error:
+        if (
+            stages > 0
+            and self.converged_error is not None
+            and self.converged_error - error < self.min_gain * self.converged_error
+        ):
             return False
         self.converged_error = error
         return True
 
     def state_dict(self) -> dict:
-        return {"previous_error": self.previous_error, "delta_sum": self.delta_sum, "delta_avg": self.delta_avg,
-                "converged_error": self.converged_error}
+        return {
+            "previous_error": self.previous_error,
+            "delta_sum": self.delta_sum,
+            "delta_avg": self.delta_avg,
+            "converged_error": self.converged_error,
+        }
 
     def load_state_dict(self, state: dict) -> None:
         self.previous_error = state["previous_error"]

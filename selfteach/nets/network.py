@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from typing import Any, Sequence
+from collections.abc import Sequence
+from typing import Any
 
 import torch
 from torch import Tensor, nn
@@ -12,8 +13,7 @@ from ..config.ranges import require
 OUTPUT_ACTIVATIONS = ("sigmoid", "identity")
 
 
-def _uniform(shape: tuple[int, ...], scale: float, generator: torch.Generator | None,
-             like: Tensor) -> Tensor:
+def _uniform(shape: tuple[int, ...], scale: float, generator: torch.Generator | None, like: Tensor) -> Tensor:
     # Drawn on the generator's own device so that one seed gives one network on any device.
     device = generator.device if generator is not None else torch.device("cpu")
     draw = torch.rand(shape, generator=generator, device=device, dtype=torch.float64)
@@ -195,7 +195,7 @@ class GrowingMLP(nn.Module):
         }
 
     @classmethod
-    def from_state(cls, state: dict[str, Any], generator: torch.Generator | None = None) -> "GrowingMLP":
+    def from_state(cls, state: dict[str, Any], generator: torch.Generator | None = None) -> GrowingMLP:
         """Rebuild a network saved by ``state``; ``generator`` is used for later growth."""
         net = cls(
             state["in_features"],
@@ -216,8 +216,9 @@ class GrowingMLP(nn.Module):
         return net
 
 
-def _retarget(optimizer: torch.optim.Optimizer, old: nn.Parameter, new: nn.Parameter,
-              old_block: tuple[slice, ...]) -> None:
+def _retarget(
+    optimizer: torch.optim.Optimizer, old: nn.Parameter, new: nn.Parameter, old_block: tuple[slice, ...]
+) -> None:
     """Make ``optimizer`` optimize ``new`` in place of ``old``, padding its state with zeros."""
     for group in optimizer.param_groups:
         group["params"] = [new if p is old else p for p in group["params"]]

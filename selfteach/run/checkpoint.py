@@ -21,16 +21,17 @@ import random
 import time
 import typing
 import zipfile
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import torch
 
 from ..config.errors import ConfigError
+from ..config.settings import ExperimentSettings
 from .files import write_atomically
 from .logger import json_value
-from ..config.settings import ExperimentSettings
 
 __all__ = [
     "CHECKPOINT_FILE",
@@ -113,8 +114,10 @@ def load_checkpoint(path: str | Path) -> Checkpoint:
         raise CheckpointError(f"no run directory or checkpoint at '{given}'")
     path = checkpoint_path(given)
     if not path.is_file():
-        raise CheckpointError(f"no checkpoint '{CHECKPOINT_FILE}' in '{given}' (not a run directory, or the "
-                              f"run had logging.checkpoint=false)")
+        raise CheckpointError(
+            f"no checkpoint '{CHECKPOINT_FILE}' in '{given}' (not a run directory, or the "
+            f"run had logging.checkpoint=false)"
+        )
     try:
         data = path.read_bytes()
     except OSError as err:
@@ -125,14 +128,27 @@ def load_checkpoint(path: str | Path) -> Checkpoint:
 def _parse(path: Path, data: bytes) -> Checkpoint:
     try:
         payload = torch.load(io.BytesIO(data), map_location="cpu", weights_only=True)
-    except (EOFError, RuntimeError, pickle.UnpicklingError, zipfile.BadZipFile, OSError, ValueError,
-            TypeError, AttributeError, ImportError, IndexError, KeyError) as err:
-        raise CheckpointError(f"'{path}' is not a readable checkpoint (truncated or foreign?): "
-                              f"{load_error_reason(err)}") from None
+    except (
+        EOFError,
+        RuntimeError,
+        pickle.UnpicklingError,
+        zipfile.BadZipFile,
+        OSError,
+        ValueError,
+        TypeError,
+        AttributeError,
+        ImportError,
+        IndexError,
+        KeyError,
+    ) as err:
+        raise CheckpointError(
+            f"'{path}' is not a readable checkpoint (truncated or foreign?): {load_error_reason(err)}"
+        ) from None
     if not isinstance(payload, dict) or payload.get("format") != CHECKPOINT_FORMAT:
         found = payload.get("format") if isinstance(payload, dict) else type(payload).__name__
-        raise CheckpointError(f"'{path}' is not a selfteach checkpoint (format '{CHECKPOINT_FORMAT}' expected, "
-                              f"found {found!r})")
+        raise CheckpointError(
+            f"'{path}' is not a selfteach checkpoint (format '{CHECKPOINT_FORMAT}' expected, found {found!r})"
+        )
     missing = [k for k in _REQUIRED if k not in payload]
     if missing or not isinstance(payload["learner"], dict) or "step" not in payload["learner"]:
         raise CheckpointError(f"'{path}' is a damaged selfteach checkpoint: missing {missing or ['learner.step']}")
@@ -165,8 +181,9 @@ def restore_checkpoint(learner, checkpoint: Checkpoint, rng: bool = True) -> Non
             torch.set_rng_state(checkpoint.torch_rng)
             random.setstate(_as_random_state(checkpoint.python_rng))
     except (KeyError, TypeError, ValueError, RuntimeError, IndexError) as err:
-        raise CheckpointError(f"'{checkpoint.path}' does not fit the run it claims to be: "
-                              f"{type(err).__name__}: {err}") from None
+        raise CheckpointError(
+            f"'{checkpoint.path}' does not fit the run it claims to be: {type(err).__name__}: {err}"
+        ) from None
 
 
 def _as_random_state(state: Any) -> tuple:
@@ -217,8 +234,9 @@ def _resumable(key: str) -> bool:
     return any(key == p or key.startswith(p) for p in RESUMABLE_PREFIXES)
 
 
-def resume_settings(saved: ExperimentSettings, requested: ExperimentSettings,
-                    defaults: ExperimentSettings | None = None) -> ExperimentSettings:
+def resume_settings(
+    saved: ExperimentSettings, requested: ExperimentSettings, defaults: ExperimentSettings | None = None
+) -> ExperimentSettings:
     """The settings of a resumed run: ``saved``, with the budgets and logging ``requested`` asks for.
 
     A key that ``requested`` leaves at its default (``defaults``, the dataclass defaults unless
@@ -238,9 +256,13 @@ def resume_settings(saved: ExperimentSettings, requested: ExperimentSettings,
         elif value != flat_saved[key]:
             conflicts.append(f"{key}: {value!r} given, the run was made with {flat_saved[key]!r}")
     if conflicts:
-        raise ConfigError(conflicts, header=(
-            f"cannot resume {requested.resume!r} with different settings (a resumed run keeps the settings "
-            f"saved in its checkpoint; only stopping.* and logging.* may change). Drop these overrides"))
+        raise ConfigError(
+            conflicts,
+            header=(
+                f"cannot resume {requested.resume!r} with different settings (a resumed run keeps the settings "
+                f"saved in its checkpoint; only stopping.* and logging.* may change). Drop these overrides"
+            ),
+        )
     return result
 
 
@@ -257,7 +279,9 @@ def _set(obj: Any, key: str, value: Any) -> None:
 # ----------------------------------------------------------------------------------- metrics
 def write_metrics(path: str | Path, records: list[dict]) -> None:
     """Rewrite a metrics.jsonl with ``records`` (the checkpoint's history), atomically."""
-    write_atomically(path, "".join(json.dumps({k: json_value(v) for k, v in record.items()}) + "\n" for record in records))
+    write_atomically(
+        path, "".join(json.dumps({k: json_value(v) for k, v in record.items()}) + "\n" for record in records)
+    )
 
 
 # ------------------------------------------------------------------------------ during a run
@@ -311,6 +335,7 @@ class Checkpointer:
             if callback is not None:
                 callback(record)
             self.keep(learner)
+
         return on_step
 
     def roll_back(self, learner) -> bool:

@@ -9,10 +9,10 @@ from pathlib import Path
 import torch
 
 from ..build import build_learner, build_task, seed_everything
+from ..config.settings import ExperimentSettings
 from .checkpoint import CHECKPOINT_FILE, Checkpointer, load_checkpoint, resume_settings
 from .logger import RunLogger
 from .model_io import MODEL_FILE, save_model
-from ..config.settings import ExperimentSettings
 from .validation import validate_settings
 
 __all__ = ["run_experiment", "hparams_of", "OBJECTIVE", "objective_key"]
@@ -80,8 +80,9 @@ def run_experiment(settings: ExperimentSettings, run_dir: str | Path) -> dict:
     log = settings.logging
     checkpoints = Checkpointer(run_dir / CHECKPOINT_FILE, settings, enabled=log.checkpoint)
     purge = checkpoints.start(learner, resumed, run_dir / "metrics.jsonl")
-    logger = RunLogger(run_dir, tensorboard=log.tensorboard, console=log.console, append=resumed is not None,
-                       purge_step=purge)
+    logger = RunLogger(
+        run_dir, tensorboard=log.tensorboard, console=log.console, append=resumed is not None, purge_step=purge
+    )
     try:
         if resumed is not None and log.console:
             print(f"resuming {resumed.path} at step {learner.step}: {learner.stop_reason or 'going on'}")
@@ -95,17 +96,29 @@ def run_experiment(settings: ExperimentSettings, run_dir: str | Path) -> dict:
         summary["objective_key"] = objective_key(task)
         if log.save_model:
             save_model(run_dir / MODEL_FILE, learner.network, task, settings.task, summary)
-        generations = {"train_generation": learner.train_generation.tolist(),
-                       "train_positions": learner.train.positions.tolist(),
-                       "train_angles": learner.train.angles.tolist()}
+        generations = {
+            "train_generation": learner.train_generation.tolist(),
+            "train_positions": learner.train.positions.tolist(),
+            "train_angles": learner.train.angles.tolist(),
+        }
         (run_dir / "training_set.json").write_text(json.dumps(generations))
         if log.figures and learner.history:  # the paper's figures 8-10: PNG in run_dir and TensorBoard images
             from ..figures import run_figures, save_figures
 
-            save_figures(run_figures(learner.history, learner.train.positions, learner.train_generation,
-                                     learner.train.angles, task, settings.name, network=learner.network), run_dir,
-                         logger.log_image,
-                         learner.step)
+            save_figures(
+                run_figures(
+                    learner.history,
+                    learner.train.positions,
+                    learner.train_generation,
+                    learner.train.angles,
+                    task,
+                    settings.name,
+                    network=learner.network,
+                ),
+                run_dir,
+                logger.log_image,
+                learner.step,
+            )
         logger.log_hparams(hparams_of(settings), summary)
     finally:
         logger.close()

@@ -19,19 +19,25 @@ def json_value(value: Any) -> Any:
 
 def progress_line(record: dict) -> str:
     """One line per selection step, for the console."""
-    return (f"s={record['step']:4d}  |D|={record['train/size']:4d}  |C|={record['search/candidates']:4d}  "
-            f"labelled={record['search/labelled']:5d}  h={record['net/hidden']:4d}  T={record['net/weight_updates']:.2e}  "
-            f"E={record['train/error']:8.3f}  G={record['grid/G']:.3f}  "
-            f"{headline(record, 'grid/', 'offgrid/')}  t={record['time/wall']:6.1f}s")
+    return (
+        f"s={record['step']:4d}  |D|={record['train/size']:4d}  |C|={record['search/candidates']:4d}  "
+        f"labelled={record['search/labelled']:5d}  h={record['net/hidden']:4d}  T={record['net/weight_updates']:.2e}  "
+        f"E={record['train/error']:8.3f}  G={record['grid/G']:.3f}  "
+        f"{headline(record, 'grid/', 'offgrid/')}  t={record['time/wall']:6.1f}s"
+    )
 
 
 def headline(values: dict, grid: str = "grid/", offgrid: str = "offgrid/") -> str:
     """The task's own error in one phrase: an arm's position error, a classifier's accuracy, else the value error."""
-    for key, label, fmt in (("position_error_mm", "pos", "{:6.1f}mm"), ("accuracy", "acc", "{:.3f}"),
-                            ("value_error", "err", "{:.4g}")):
+    for key, label, fmt in (
+        ("position_error_mm", "pos", "{:6.1f}mm"),
+        ("accuracy", "acc", "{:.3f}"),
+        ("value_error", "err", "{:.4g}"),
+    ):
         if grid + key in values:
-            return (f"{label}={fmt.format(values[grid + key])}  "
-                    f"off-grid={fmt.format(values.get(offgrid + key, math.nan))}")
+            return (
+                f"{label}={fmt.format(values[grid + key])}  off-grid={fmt.format(values.get(offgrid + key, math.nan))}"
+            )
     return ""
 
 
@@ -41,8 +47,14 @@ class RunLogger:
     The learner never sees this object: the script passes its ``log`` method as the step callback.
     """
 
-    def __init__(self, run_dir: str | Path, tensorboard: bool = True, console: bool = True,
-                 append: bool = False, purge_step: int | None = None) -> None:
+    def __init__(
+        self,
+        run_dir: str | Path,
+        tensorboard: bool = True,
+        console: bool = True,
+        append: bool = False,
+        purge_step: int | None = None,
+    ) -> None:
         self.run_dir = Path(run_dir)
         self.run_dir.mkdir(parents=True, exist_ok=True)
         self.console = console
@@ -60,8 +72,9 @@ class RunLogger:
         if self._writer is not None:
             step = record["step"]
             for key, value in record.items():
-                if key != "step" and isinstance(value, (int, float)) and not isinstance(value, bool) \
-                        and value == value:  # NaN: a step without evaluation (logging.eval_every) draws no point
+                if (
+                    key != "step" and isinstance(value, (int, float)) and not isinstance(value, bool) and value == value
+                ):  # NaN: a step without evaluation (logging.eval_every) draws no point
                     self._writer.add_scalar(key, value, step)
             self._writer.flush()
         if self.console:
@@ -78,8 +91,11 @@ class RunLogger:
         if self._writer is None:
             return
         hp = {k: (v if isinstance(v, (int, float, str, bool)) else str(v)) for k, v in hparams.items()}
-        mt = {f"final/{k}": float(v) for k, v in metrics.items()
-              if isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(float(v))}
+        mt = {
+            f"final/{k}": float(v)
+            for k, v in metrics.items()
+            if isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(float(v))
+        }
         self._writer.add_hparams(hp, mt, run_name=".")
         self._writer.flush()
 

@@ -11,15 +11,22 @@ from pathlib import Path
 import torch
 from torch import Tensor
 
-from .checkpoint import load_error_reason
-from ..tasks.codes import VectorCode, vector_code
-from .files import write_atomically
-from ..nets.network import GrowingMLP
 from ..config.settings import CodeSettings, TaskSettings, TeacherSettings
+from ..nets.network import GrowingMLP
+from ..tasks.codes import VectorCode, vector_code
 from ..tasks.task import GridTask, build_task_of, coded_axes, input_code_of
+from .checkpoint import load_error_reason
+from .files import write_atomically
 
-__all__ = ["TrainedModel", "save_model", "load_model", "ModelFileError", "MODEL_FILE", "FORMAT",
-           "task_settings_from_dict"]
+__all__ = [
+    "TrainedModel",
+    "save_model",
+    "load_model",
+    "ModelFileError",
+    "MODEL_FILE",
+    "FORMAT",
+    "task_settings_from_dict",
+]
 
 MODEL_FILE = "model.pt"
 FORMAT = "selfteach-model/1"
@@ -43,8 +50,15 @@ def task_settings_from_dict(d: dict) -> TaskSettings:
 class TrainedModel:
     """A trained network that knows its task: workspace box, joint limits, codes and URDF."""
 
-    def __init__(self, network: GrowingMLP, task: TaskSettings, angle_low: list[float], angle_high: list[float],
-                 summary: dict | None = None, names: list[str] | None = None) -> None:
+    def __init__(
+        self,
+        network: GrowingMLP,
+        task: TaskSettings,
+        angle_low: list[float],
+        angle_high: list[float],
+        summary: dict | None = None,
+        names: list[str] | None = None,
+    ) -> None:
         self.network = network.eval()
         self.task = task
         self.joints = list(names) if names is not None else list(task.teacher.joints)  # the labelled values
@@ -53,8 +67,14 @@ class TrainedModel:
         self.summary = summary or {}
         self.input_code: VectorCode = input_code_of(task)
         self.axes = coded_axes(task.workspace_low, task.workspace_high)
-        self.output_code: VectorCode = vector_code(task.output_code.kind, task.output_code.units, angle_low,
-                                                   angle_high, levels=task.output_code.levels, names=self.joints)
+        self.output_code: VectorCode = vector_code(
+            task.output_code.kind,
+            task.output_code.units,
+            angle_low,
+            angle_high,
+            levels=task.output_code.levels,
+            names=self.joints,
+        )
 
     @property
     def workspace_low(self) -> Tensor:
@@ -76,8 +96,9 @@ class TrainedModel:
         try:
             p = torch.as_tensor(positions)
         except (TypeError, ValueError, RuntimeError) as err:  # str, None, ragged lists, object arrays
-            raise ValueError(f"positions must be an (N, 3) array of numbers in metres, got "
-                             f"{type(positions).__name__}: {err}") from None
+            raise ValueError(
+                f"positions must be an (N, 3) array of numbers in metres, got {type(positions).__name__}: {err}"
+            ) from None
         if p.ndim != 2 or p.shape[1] != 3:
             raise ValueError(f"positions must have shape (N, 3) in metres, got {tuple(p.shape)}")
         if p.dtype == torch.bool or p.is_complex():
@@ -86,8 +107,10 @@ class TrainedModel:
             p = p.to(torch.float32)
         if finite and not torch.isfinite(p).all():
             rows = (~torch.isfinite(p).all(dim=1)).nonzero().flatten()[:5].tolist()
-            raise ValueError(f"positions hold NaN or infinite values (rows {rows} ...); pass outside='nan' "
-                             f"to get NaN angles in those rows instead")
+            raise ValueError(
+                f"positions hold NaN or infinite values (rows {rows} ...); pass outside='nan' "
+                f"to get NaN angles in those rows instead"
+            )
         return p
 
     @torch.no_grad()
@@ -107,8 +130,10 @@ class TrainedModel:
             p = torch.where(inside[:, None], p, self.workspace_low.to(p.dtype))  # answered, then set to NaN
         if outside == "raise" and not inside.all():
             rows = (~inside).nonzero().flatten()[:5].tolist()
-            raise ValueError(f"positions outside the workspace box {self.task.workspace_low}..{self.task.workspace_high} "
-                             f"(rows {rows} ...); pass outside='nan' or 'clamp' to answer anyway")
+            raise ValueError(
+                f"positions outside the workspace box {self.task.workspace_low}..{self.task.workspace_high} "
+                f"(rows {rows} ...); pass outside='nan' or 'clamp' to answer anyway"
+            )
         units = self.input_code.encode(p[:, self.axes].to(torch.float32))
         angles = self.output_code.decode(self.network(units)).to(p.dtype)
         if outside == "nan":
@@ -120,8 +145,9 @@ class TrainedModel:
         return build_task_of(self.task)
 
 
-def save_model(path: str | Path, network: GrowingMLP, task: GridTask, task_settings: TaskSettings,
-               summary: dict | None = None) -> Path:
+def save_model(
+    path: str | Path, network: GrowingMLP, task: GridTask, task_settings: TaskSettings, summary: dict | None = None
+) -> Path:
     """Write the network and its task atomically (temporary file, then rename)."""
     path = Path(path)
     payload = {
@@ -147,21 +173,36 @@ def load_model(path: str | Path) -> TrainedModel:
         raise ModelFileError(f"no model file at '{path}'")
     try:
         payload = torch.load(path, map_location="cpu", weights_only=True)
-    except (EOFError, RuntimeError, pickle.UnpicklingError, zipfile.BadZipFile, OSError, KeyError, IndexError,
-            ValueError, TypeError, AttributeError, ImportError) as err:  # a text file can fail with KeyError
-        raise ModelFileError(f"'{path}' is not a readable model file (truncated or foreign?): "
-                             f"{load_error_reason(err)}") from None
+    except (
+        EOFError,
+        RuntimeError,
+        pickle.UnpicklingError,
+        zipfile.BadZipFile,
+        OSError,
+        KeyError,
+        IndexError,
+        ValueError,
+        TypeError,
+        AttributeError,
+        ImportError,
+    ) as err:  # a text file can fail with KeyError
+        raise ModelFileError(
+            f"'{path}' is not a readable model file (truncated or foreign?): {load_error_reason(err)}"
+        ) from None
     if not isinstance(payload, dict) or payload.get("format") != FORMAT:
         raise ModelFileError(f"'{path}' is not a selfteach model file (format {FORMAT} expected)")
     try:
         network = GrowingMLP.from_state(payload["network"])
         task = task_settings_from_dict(payload["task"])
-        model = TrainedModel(network, task, payload["angle_low"], payload["angle_high"], payload.get("summary"),
-                             payload.get("names"))
+        model = TrainedModel(
+            network, task, payload["angle_low"], payload["angle_high"], payload.get("summary"), payload.get("names")
+        )
     except (KeyError, TypeError, ValueError, RuntimeError, IndexError, AttributeError) as err:
         raise ModelFileError(f"'{path}' holds a damaged selfteach model: {type(err).__name__}: {err}") from None
     if (network.in_features, network.out_features) != (model.input_code.units, model.output_code.units):
-        raise ModelFileError(f"'{path}' holds a damaged selfteach model: a {network.in_features}-input, "
-                             f"{network.out_features}-output network for codes of {model.input_code.units} "
-                             f"and {model.output_code.units} units")
+        raise ModelFileError(
+            f"'{path}' holds a damaged selfteach model: a {network.in_features}-input, "
+            f"{network.out_features}-output network for codes of {model.input_code.units} "
+            f"and {model.output_code.units} units"
+        )
     return model

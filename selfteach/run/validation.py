@@ -10,16 +10,17 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
-from typing import Any, Iterable, Mapping, Sequence
+from typing import Any
 
-from .checkpoint import CHECKPOINT_FILE
-from ..tasks.codes import CODE_KINDS, make_code
-from ..config.errors import ConfigError
 from ..config import ranges
+from ..config.errors import ConfigError
 from ..config.ranges import RULES, is_int, is_real, problem
 from ..config.settings import ExperimentSettings, LoggingSettings
+from ..tasks.codes import CODE_KINDS, make_code
 from ..tasks.task import IKTask, resolve_path, task_class
+from .checkpoint import CHECKPOINT_FILE
 
 __all__ = ["ConfigError", "validate_settings", "settings_problems", "MAX_GRID_POINTS", "MAX_UNITS"]
 
@@ -48,8 +49,15 @@ class _Checker:
     def integer(self, key: str, value: Any, low: int | None = None, high: int | None = None) -> bool:
         return self._put(key, ranges.integer(value, low, high))
 
-    def real(self, key: str, value: Any, low: float | None = None, high: float | None = None,
-             low_open: bool = False, high_open: bool = False) -> bool:
+    def real(
+        self,
+        key: str,
+        value: Any,
+        low: float | None = None,
+        high: float | None = None,
+        low_open: bool = False,
+        high_open: bool = False,
+    ) -> bool:
         """A finite real in the interval; ``low_open``/``high_open`` exclude the end points."""
         return self._put(key, ranges.real(value, low, high, low_open, high_open))
 
@@ -88,8 +96,10 @@ def _check_code(c: _Checker, key: str, code: Any) -> int | None:
         scalar = make_code(kind, units, levels)
     except ValueError as err:  # the code's own limits: 62 bits, levels <= 2**units, real needs levels, ...
         field = str(err).split(" ")[0]
-        c.add(f"{key}.{field}" if field in ("units", "levels") else key,
-              f"{kind} code with units={units}, levels={levels}: {err}")
+        c.add(
+            f"{key}.{field}" if field in ("units", "levels") else key,
+            f"{kind} code with units={units}, levels={levels}: {err}",
+        )
         return None
     return scalar.levels
 
@@ -103,11 +113,18 @@ def _check_teacher(c: _Checker, t: Any) -> None:
     c.boolean("task.teacher.hand_down", getattr(t, "hand_down", None))
     end_yaw = getattr(t, "end_yaw", None)
     if end_yaw is not None and c.real("task.teacher.end_yaw", end_yaw) and getattr(t, "hand_down", None) is True:
-        c.add("task.teacher.end_yaw", f"hand_down and end_yaw are two orientation rules, set one: got hand_down=true "
-                                      f"and end_yaw={end_yaw} (a planar arm: hand_down: false)")
+        c.add(
+            "task.teacher.end_yaw",
+            f"hand_down and end_yaw are two orientation rules, set one: got hand_down=true "
+            f"and end_yaw={end_yaw} (a planar arm: hand_down: false)",
+        )
     joints = getattr(t, "joints", None)
-    joints_ok = (isinstance(joints, Sequence) and not isinstance(joints, str) and len(joints) > 0
-                 and all(isinstance(j, str) for j in joints))
+    joints_ok = (
+        isinstance(joints, Sequence)
+        and not isinstance(joints, str)
+        and len(joints) > 0
+        and all(isinstance(j, str) for j in joints)
+    )
     if not joints_ok:
         c.add("task.teacher.joints", f"must be a non-empty list of joint names, got {joints!r}")
     elif len(set(joints)) != len(joints):
@@ -135,24 +152,36 @@ def _check_teacher(c: _Checker, t: Any) -> None:
         chain = load_serial_chain(path, end_link, root_link)
     except (TeacherError, OSError, UnicodeDecodeError) as err:
         text = str(err)
-        key = ("task.teacher.end_link" if text.startswith("end link") else
-               "task.teacher.root_link" if text.startswith("root link") else "task.teacher.urdf")
+        key = (
+            "task.teacher.end_link"
+            if text.startswith("end link")
+            else "task.teacher.root_link"
+            if text.startswith("root link")
+            else "task.teacher.urdf"
+        )
         c.add(key, text)
         return
     names = list(chain.get_joint_parameter_names(exclude_fixed=True))
     if joints_ok:
         unknown = [j for j in joints if j not in names]
         if unknown:
-            c.add("task.teacher.joints", f"{unknown} are not joints of the chain '{path.name}' to '{end_link}'; "
-                                         f"its joints are {names}")
+            c.add(
+                "task.teacher.joints",
+                f"{unknown} are not joints of the chain '{path.name}' to '{end_link}'; its joints are {names}",
+            )
     if home is not None:
         if len(home) != len(names):
-            c.add("task.teacher.home", f"must have one angle per joint of the chain ({len(names)}: {names}), "
-                                       f"got {len(home)}")
+            c.add(
+                "task.teacher.home",
+                f"must have one angle per joint of the chain ({len(names)}: {names}), got {len(home)}",
+            )
         else:
             low, high = (list(map(float, v)) for v in chain.get_joint_limits())
-            beyond = [f"{n}={h:g} not in [{lo:g}, {hi:g}]" for n, h, lo, hi in zip(names, home, low, high)
-                      if not lo <= h <= hi]
+            beyond = [
+                f"{n}={h:g} not in [{lo:g}, {hi:g}]"
+                for n, h, lo, hi in zip(names, home, low, high)
+                if not lo <= h <= hi
+            ]
             if beyond:
                 c.add("task.teacher.home", f"puts joints beyond their limits (radians): {', '.join(beyond)}")
 
@@ -179,15 +208,20 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
     if low is not None and high is not None:
         bad = [f"{axis}: {lo:g} > {hi:g}" for axis, lo, hi in zip("xyz", low, high) if lo > hi]
         if bad:
-            c.add("task.workspace_low/high", f"low must be <= high on every axis (equal: a fixed axis, no input), "
-                                             f"got {', '.join(bad)}")
+            c.add(
+                "task.workspace_low/high",
+                f"low must be <= high on every axis (equal: a fixed axis, no input), got {', '.join(bad)}",
+            )
         elif not any(lo < hi for lo, hi in zip(low, high)):
             c.add("task.workspace_low/high", f"at least one axis must have low < high (an input), got {low}..{high}")
     dims = 3 if low is None or high is None else max(1, sum(lo < hi for lo, hi in zip(low, high)))
     levels = _check_code(c, "task.input_code", t.input_code)
     if levels is not None and levels**dims > MAX_GRID_POINTS:
-        c.add("task.input_code", f"{levels}^{dims} = {levels**dims:,} grid points; at most {MAX_GRID_POINTS:,} "
-                                 f"(the teacher labels every one before the first step)")
+        c.add(
+            "task.input_code",
+            f"{levels}^{dims} = {levels**dims:,} grid points; at most {MAX_GRID_POINTS:,} "
+            f"(the teacher labels every one before the first step)",
+        )
     _check_code(c, "task.output_code", t.output_code)
     c.integer("task.offgrid_targets", t.offgrid_targets, 0)
     c.integer("task.offgrid_seed", t.offgrid_seed, *_SEED_RANGE)
@@ -200,27 +234,39 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
         c.add("task.params", f"must be a mapping of the task's own settings, got {t.params!r}")
     if task_cls is not None and issubclass(task_cls, IKTask):  # an arm: its URDF and chain
         _check_teacher(c, t.teacher)
-    elif task_cls is not None and hasattr(task_cls, "params_problems") and isinstance(getattr(t, "params", {}), Mapping):
+    elif (
+        task_cls is not None and hasattr(task_cls, "params_problems") and isinstance(getattr(t, "params", {}), Mapping)
+    ):
         for key, text in task_cls.params_problems(dict(t.params)):
             c.add(f"task.params.{key}", text)
 
     # network
     n = s.network
     hidden = n.hidden
-    hidden_ok = (isinstance(hidden, Sequence) and not isinstance(hidden, str) and len(hidden) > 0
-                 and all(is_int(h) and h >= 1 for h in hidden))
+    hidden_ok = (
+        isinstance(hidden, Sequence)
+        and not isinstance(hidden, str)
+        and len(hidden) > 0
+        and all(is_int(h) and h >= 1 for h in hidden)
+    )
     if not hidden_ok:
         c.add("network.hidden", f"must be a non-empty list of hidden layer sizes >= 1, got {hidden!r}")
-    if n.max_hidden is not None and c.integer("network.max_hidden", n.max_hidden, 1) and hidden_ok \
-            and n.max_hidden < max(hidden):
+    if (
+        n.max_hidden is not None
+        and c.integer("network.max_hidden", n.max_hidden, 1)
+        and hidden_ok
+        and n.max_hidden < max(hidden)
+    ):
         c.add("network.max_hidden", f"must be >= every hidden size {list(hidden)}, got {n.max_hidden}")
     c.boolean("network.function_preserving", n.function_preserving)
     c.choice("network.dtype", getattr(n, "dtype", "float32"), ("auto", "float32", "float64"))
 
     # every setting with a range of its own: the table the constructors check too (selfteach.config.ranges)
     for key in RULES:
-        if key.startswith(("creation.committee.", "creation.reachability.")) and \
-                ranges.value_of(s, key.rsplit(".", 1)[0]) is None:
+        if (
+            key.startswith(("creation.committee.", "creation.reachability."))
+            and ranges.value_of(s, key.rsplit(".", 1)[0]) is None
+        ):
             continue  # an aid that is off has no settings to check
         text = problem(key, ranges.value_of(s, key))
         if text is not None:
@@ -231,8 +277,10 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
     if a.optimizer == "lbfgs" and a.batch_size != 0:
         c.add("adaptation.batch_size", f"adaptation.optimizer=lbfgs is full batch: must be 0, got {a.batch_size}")
     if a.weight_decay and a.optimizer != "lbfgs":
-        c.add("adaptation.weight_decay", f"is used by adaptation.optimizer=lbfgs only; got {a.weight_decay} "
-                                         f"with {a.optimizer}")
+        c.add(
+            "adaptation.weight_decay",
+            f"is used by adaptation.optimizer=lbfgs only; got {a.weight_decay} with {a.optimizer}",
+        )
 
     # development (eq. 9)
     d = s.development
@@ -241,23 +289,41 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
 
     # selection (eq. 10) and creation (eq. 11-13, 15)
     cr = s.creation
-    if cr.reproductivity == "class_balanced" and task_cls is not None and not getattr(task_cls, "has_categories", False):
-        c.add("creation.reproductivity", f"'class_balanced' (eq. 11) needs a task with categories; the task "
-                                         f"'{t.kind}' ({task_cls.__name__}) defines none: use 'general' (eq. 15)")
+    if (
+        cr.reproductivity == "class_balanced"
+        and task_cls is not None
+        and not getattr(task_cls, "has_categories", False)
+    ):
+        c.add(
+            "creation.reproductivity",
+            f"'class_balanced' (eq. 11) needs a task with categories; the task "
+            f"'{t.kind}' ({task_cls.__name__}) defines none: use 'general' (eq. 15)",
+        )
     cm = getattr(cr, "committee", None)
     if cm is not None:
         if c.integer("creation.committee.size", cm.size, 0) and cm.size == 1:
             c.add("creation.committee.size", "must be 0 (off) or >= 2 networks (one network cannot disagree), got 1")
         c.boolean("creation.committee.bootstrap", cm.bootstrap)
         c.boolean("creation.committee.novelty", cm.novelty)
-        if is_int(cm.size) and cm.size >= 2 and is_int(cr.brood) and is_int(cr.offspring) \
-                and not cr.brood > cr.offspring:
-            c.add("creation.committee.size", f"a committee scores a brood: set creation.brood > creation.offspring "
-                                             f"(got brood={cr.brood}, offspring={cr.offspring})")
+        if (
+            is_int(cm.size)
+            and cm.size >= 2
+            and is_int(cr.brood)
+            and is_int(cr.offspring)
+            and not cr.brood > cr.offspring
+        ):
+            c.add(
+                "creation.committee.size",
+                f"a committee scores a brood: set creation.brood > creation.offspring "
+                f"(got brood={cr.brood}, offspring={cr.offspring})",
+            )
     if getattr(cr, "genes", "code") == "real" and getattr(t.input_code, "kind", None) not in ("thermometer", "real"):
-        c.add("creation.genes", f"'real' labels children where they lie, between grid levels, which a "
-                                f"{t.input_code.kind} input code cannot code (it rounds to a level): use a "
-                                f"thermometer or real task.input_code, or genes 'code'")
+        c.add(
+            "creation.genes",
+            f"'real' labels children where they lie, between grid levels, which a "
+            f"{t.input_code.kind} input code cannot code (it rounds to a level): use a "
+            f"thermometer or real task.input_code, or genes 'code'",
+        )
     re = getattr(cr, "reachability", None)
     if re is not None:
         c.boolean("creation.reachability.enabled", re.enabled)
@@ -276,8 +342,11 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
             c.boolean(f"logging.{f.name}", getattr(s.logging, f.name, None))
     every = getattr(s.logging, "eval_every", 1)
     if not (is_int(every) and every >= 1):
-        c.add("logging.eval_every", f"must be an integer >= 1 (evaluate the grid and off-grid metrics every "
-                                    f"k selection steps; 1: every step), got {every!r}")
+        c.add(
+            "logging.eval_every",
+            f"must be an integer >= 1 (evaluate the grid and off-grid metrics every "
+            f"k selection steps; 1: every step), got {every!r}",
+        )
     return c.problems
 
 

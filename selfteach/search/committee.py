@@ -30,9 +30,19 @@ class BatchedMLP:
     ``weights`` (K, N) are per-member example weights (bootstrap counts); None: every example once.
     """
 
-    def __init__(self, size: int, in_features: int, hidden: int, out_features: int, inputs: Tensor,
-                 targets: Tensor, weights: Tensor | None = None, weight_decay: float = 0.0,
-                 identity_output: bool = True, dtype: torch.dtype = torch.float64) -> None:
+    def __init__(
+        self,
+        size: int,
+        in_features: int,
+        hidden: int,
+        out_features: int,
+        inputs: Tensor,
+        targets: Tensor,
+        weights: Tensor | None = None,
+        weight_decay: float = 0.0,
+        identity_output: bool = True,
+        dtype: torch.dtype = torch.float64,
+    ) -> None:
         self.size, self.hidden = int(size), int(hidden)
         self.in_features, self.out_features = int(in_features), int(out_features)
         k, h, i, o = self.size, self.hidden, self.in_features, self.out_features
@@ -52,7 +62,7 @@ class BatchedMLP:
         views, offset = [], 0
         for s in self.shapes:
             n = torch.Size(s).numel()
-            views.append(flat[offset:offset + n].view(s))
+            views.append(flat[offset : offset + n].view(s))
             offset += n
         return views
 
@@ -113,9 +123,16 @@ class BatchedMLP:
         """Full-batch L-BFGS (strong Wolfe) on the stacked θ for at most ``max_iter`` iterations."""
         theta = self.theta
         theta.grad = self.grad
-        opt = torch.optim.LBFGS([theta], lr=1.0, max_iter=int(max_iter), max_eval=10 * int(max_iter),
-                                history_size=history_size, line_search_fn="strong_wolfe",
-                                tolerance_grad=1e-10, tolerance_change=1e-12)
+        opt = torch.optim.LBFGS(
+            [theta],
+            lr=1.0,
+            max_iter=int(max_iter),
+            max_eval=10 * int(max_iter),
+            history_size=history_size,
+            line_search_fn="strong_wolfe",
+            tolerance_grad=1e-10,
+            tolerance_change=1e-12,
+        )
         opt.step(self.loss_and_grad)
         return int(opt.state[theta].get("n_iter", 0))
 
@@ -153,19 +170,33 @@ class Committee:
     committee's mean and the network), both averaged over the output units like eq. 10.
     """
 
-    def __init__(self, size: int = 8, hidden: int = 0, bootstrap: bool = True, weight_decay: float = 1e-4,
-                 max_iter: int = 200, init_scale: float = 0.5, score: str = "deviation") -> None:
+    def __init__(
+        self,
+        size: int = 8,
+        hidden: int = 0,
+        bootstrap: bool = True,
+        weight_decay: float = 1e-4,
+        max_iter: int = 200,
+        init_scale: float = 0.5,
+        score: str = "deviation",
+    ) -> None:
         if size < 2:
             raise ValueError(f"creation.committee.size must be 0 (off) or >= 2 networks, got {size}")
-        for key, value in (("hidden", hidden), ("max_iter", max_iter), ("weight_decay", weight_decay),
-                           ("init_scale", init_scale), ("score", score)):
+        for key, value in (
+            ("hidden", hidden),
+            ("max_iter", max_iter),
+            ("weight_decay", weight_decay),
+            ("init_scale", init_scale),
+            ("score", score),
+        ):
             require(f"creation.committee.{key}", value)  # selfteach.config.ranges, as validation checks them
         self.size, self.hidden, self.bootstrap = int(size), int(hidden), bool(bootstrap)
         self.weight_decay, self.max_iter, self.init_scale = float(weight_decay), int(max_iter), float(init_scale)
         self.score = score
 
-    def fit(self, inputs: Tensor, targets: Tensor, generator: torch.Generator, hidden: int,
-            identity_output: bool = True) -> BatchedMLP:
+    def fit(
+        self, inputs: Tensor, targets: Tensor, generator: torch.Generator, hidden: int, identity_output: bool = True
+    ) -> BatchedMLP:
         """A fitted committee on (inputs, targets); every draw (bootstraps, weights) from ``generator``."""
         n = inputs.shape[0]
         h = self.hidden or int(hidden)
@@ -173,9 +204,19 @@ class Committee:
         if self.bootstrap:
             picks = torch.randint(n, (self.size, n), generator=generator)
             weights = torch.zeros(self.size, n, dtype=torch.float64).scatter_add_(
-                1, picks, torch.ones(self.size, n, dtype=torch.float64))
-        model = BatchedMLP(self.size, inputs.shape[1], h, targets.shape[1], inputs, targets, weights,
-                           self.weight_decay, identity_output)
+                1, picks, torch.ones(self.size, n, dtype=torch.float64)
+            )
+        model = BatchedMLP(
+            self.size,
+            inputs.shape[1],
+            h,
+            targets.shape[1],
+            inputs,
+            targets,
+            weights,
+            self.weight_decay,
+            identity_output,
+        )
         model.initialise(self.init_scale, generator)
         model.fit(self.max_iter)
         return model

@@ -8,11 +8,19 @@ import torch
 from torch import Tensor
 
 from ..config.ranges import require
-from .genetics import (breeder_mutation, class_balanced_reproductivity, flip_bits, reproductivity, rows_in,
-                       sample_parents, two_point_crossover, unique_rows)
+from ..tasks.task import Examples, GridTask
+from .genetics import (
+    breeder_mutation,
+    class_balanced_reproductivity,
+    flip_bits,
+    reproductivity,
+    rows_in,
+    sample_parents,
+    two_point_crossover,
+    unique_rows,
+)
 from .reachability import Reachability, unit_cube
 from .selection import farthest_first
-from ..tasks.task import Examples, GridTask
 
 __all__ = ["Creation", "CreationCounts", "SCHEDULES", "REPRODUCTIVITIES", "most_novel", "most_critical_novel"]
 
@@ -32,7 +40,7 @@ class CreationCounts:
     labelled: int = 0  # queried and labelled: they joined C
     skipped: int = 0  # not queried: judged probably unreachable by creation.reachability
 
-    def add(self, other: "CreationCounts") -> None:
+    def add(self, other: CreationCounts) -> None:
         for k in self.__dataclass_fields__:
             setattr(self, k, getattr(self, k) + getattr(other, k))
 
@@ -55,8 +63,9 @@ def most_novel(candidates: Tensor, known: Tensor, k: int, low: Tensor, high: Ten
     return farthest_first(nearest, lambda i: (cand - cand[i]).norm(dim=1), k)
 
 
-def most_critical_novel(candidates: Tensor, known: Tensor, estimate: Tensor, k: int, low: Tensor, high: Tensor,
-                        power: float = 1.0) -> Tensor:
+def most_critical_novel(
+    candidates: Tensor, known: Tensor, estimate: Tensor, k: int, low: Tensor, high: Tensor, power: float = 1.0
+) -> Tensor:
     """Indices of ``k`` candidates by farthest-first on distance × (estimate / max estimate)^power.
 
     Each pick maximises its weighted distance to the nearest known or already picked position, the
@@ -66,8 +75,11 @@ def most_critical_novel(candidates: Tensor, known: Tensor, estimate: Tensor, k: 
     k = min(int(k), candidates.shape[0])
     cand = unit_cube(candidates, low, high)
     top = float(estimate.max()) if estimate.numel() else 0.0
-    weight = (estimate.to(torch.float64) / top).clamp_min(0.0) ** float(power) if top > 0 \
+    weight = (
+        (estimate.to(torch.float64) / top).clamp_min(0.0) ** float(power)
+        if top > 0
         else torch.ones(cand.shape[0], dtype=torch.float64)
+    )
     nearest = torch.full((cand.shape[0],), float("inf"), dtype=torch.float64)
     if known.shape[0]:
         nearest = torch.cdist(cand, unit_cube(known, low, high)).min(dim=1).values
@@ -85,18 +97,38 @@ class Creation:
     Unreachable targets are remembered so that they are never asked again.
     """
 
-    def __init__(self, task: GridTask, mu: float = 0.05, offspring: int = 20, reproductivity: str = "general",
-                 max_rounds: int = 20, categories=None, brood: int = 0, reachability: Reachability | None = None,
-                 power: float = 1.0, novelty: bool = True, committee=None, immigrants: int = 0,
-                 genes: str = "code") -> None:
-        for key, value in (("mu", mu), ("offspring", offspring), ("reproductivity", reproductivity),
-                           ("max_rounds", max_rounds), ("brood", brood), ("immigrants", immigrants),
-                           ("genes", genes)):
+    def __init__(
+        self,
+        task: GridTask,
+        mu: float = 0.05,
+        offspring: int = 20,
+        reproductivity: str = "general",
+        max_rounds: int = 20,
+        categories=None,
+        brood: int = 0,
+        reachability: Reachability | None = None,
+        power: float = 1.0,
+        novelty: bool = True,
+        committee=None,
+        immigrants: int = 0,
+        genes: str = "code",
+    ) -> None:
+        for key, value in (
+            ("mu", mu),
+            ("offspring", offspring),
+            ("reproductivity", reproductivity),
+            ("max_rounds", max_rounds),
+            ("brood", brood),
+            ("immigrants", immigrants),
+            ("genes", genes),
+        ):
             require(f"creation.{key}", value)  # selfteach.config.ranges, as validation checks them
         require("creation.committee.power", power)
         if reproductivity == "class_balanced" and categories is None:
-            raise ValueError(f"creation.reproductivity 'class_balanced' (eq. 11) needs a task with categories; "
-                             f"the task '{getattr(task, 'name', task)}' defines none: use 'general' (eq. 15)")
+            raise ValueError(
+                f"creation.reproductivity 'class_balanced' (eq. 11) needs a task with categories; "
+                f"the task '{getattr(task, 'name', task)}' defines none: use 'general' (eq. 15)"
+            )
         self.task = task
         self.mu = float(mu)
         self.offspring = int(offspring)
@@ -115,8 +147,9 @@ class Creation:
 
     def parent_probabilities(self, train: Examples, scores: Tensor) -> Tensor:
         if self.reproductivity == "class_balanced":
-            return class_balanced_reproductivity(scores, self.categories(train),
-                                                 num_categories=getattr(self.task, "num_categories", None))
+            return class_balanced_reproductivity(
+                scores, self.categories(train), num_categories=getattr(self.task, "num_categories", None)
+            )
         return reproductivity(scores)
 
     def breed(self, train: Examples, scores: Tensor, generator: torch.Generator, count: int | None = None) -> Tensor:
@@ -170,12 +203,18 @@ class Creation:
         axes = self.task.axes
         low, high = self.task.low[axes], self.task.high[axes]
         coordinates = low + genomes.to(torch.float64).clamp(0.0, 1.0) * (high - low)
-        return (self.task.positions_of(coordinates).to(self.task.dtype),
-                torch.ones(genomes.shape[0], dtype=torch.bool))
+        return (self.task.positions_of(coordinates).to(self.task.dtype), torch.ones(genomes.shape[0], dtype=torch.bool))
 
-    def round(self, train: Examples, scores: Tensor, known: Tensor, generator: torch.Generator,
-              estimate=None, reachable: Tensor | None = None, unreachable: Tensor | None = None
-              ) -> tuple[Examples, Tensor, CreationCounts]:
+    def round(
+        self,
+        train: Examples,
+        scores: Tensor,
+        known: Tensor,
+        generator: torch.Generator,
+        estimate=None,
+        reachable: Tensor | None = None,
+        unreachable: Tensor | None = None,
+    ) -> tuple[Examples, Tensor, CreationCounts]:
         """One creation round: (new labelled candidates, newly rejected inputs, counts).
 
         ``estimate`` (inputs -> (N,) estimated criticality, e.g. a committee's) picks the children
@@ -217,8 +256,9 @@ class Creation:
             skip = torch.zeros(positions.shape[0], dtype=torch.bool)
             if rule_on and rejected_positions.shape[0]:
                 risk = rule.risk(positions, reach, rejected_positions, low, high)
-                skip = rule.keep_at_least(risk, take if (batch or self.brood > self.offspring or estimates is not None)
-                                          else 1)
+                skip = rule.keep_at_least(
+                    risk, take if (batch or self.brood > self.offspring or estimates is not None) else 1
+                )
             skipped = int(skip.sum())
             cand_pos, cand_inp = positions[~skip], inputs[~skip]
             cand_est = estimates[~skip] if estimates is not None else None
@@ -251,8 +291,11 @@ class Creation:
             parts.append(examples)
             rejected_parts.append(ask_inp[~reachable_mask])
             if ask_est is not None:
-                self.last_estimates = ask_est[reachable_mask] if self.last_estimates is None else \
-                    torch.cat([self.last_estimates, ask_est[reachable_mask]])
+                self.last_estimates = (
+                    ask_est[reachable_mask]
+                    if self.last_estimates is None
+                    else torch.cat([self.last_estimates, ask_est[reachable_mask]])
+                )
             asked += ask_pos.shape[0]
             if not batch:
                 break

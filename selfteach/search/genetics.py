@@ -111,14 +111,13 @@ def class_balanced_reproductivity(
 
     present = counts > 0
     m = num_categories if num_categories is not None else int(present.sum())
-    weight = (priors.to(torch.float64) if priors is not None else torch.full_like(counts, 1.0 / m))
+    weight = priors.to(torch.float64) if priors is not None else torch.full_like(counts, 1.0 / m)
     r_category = weight * (1.0 - counts / n_total) * present
     if not r_category.sum() > 0:
         return reproductivity(criticality)
 
     category_sum, category_count = sums[categories], counts[categories]
-    within = torch.where(category_sum > 0, e / category_sum.clamp_min(torch.finfo(e.dtype).tiny),
-                         1.0 / category_count)
+    within = torch.where(category_sum > 0, e / category_sum.clamp_min(torch.finfo(e.dtype).tiny), 1.0 / category_count)
     raw = within * r_category[categories]
     return (raw / raw.sum()).to(_float(criticality))
 
@@ -142,8 +141,9 @@ def sample_parents(probabilities: Tensor, num_pairs: int, generator: torch.Gener
     return drawn[:num_pairs], drawn[num_pairs:]
 
 
-def two_point_crossover(parents_a: Tensor, parents_b: Tensor,
-                        generator: torch.Generator | None) -> tuple[Tensor, Tensor]:
+def two_point_crossover(
+    parents_a: Tensor, parents_b: Tensor, generator: torch.Generator | None
+) -> tuple[Tensor, Tensor]:
     """Two-point crossover (eq. 12): each pair's children swap the segment of sites a..b.
 
     Sites are 1-based and inclusive, 1 <= a <= b <= n, and every such (a, b) is equally likely: the
@@ -152,8 +152,10 @@ def two_point_crossover(parents_a: Tensor, parents_b: Tensor,
     parent a with parent b's segment, child_b the complement.
     """
     if parents_a.shape != parents_b.shape or parents_a.ndim != 2:
-        raise ValueError(f"parents must be two (P, n) tensors of one shape, got "
-                         f"{tuple(parents_a.shape)} and {tuple(parents_b.shape)}")
+        raise ValueError(
+            f"parents must be two (P, n) tensors of one shape, got "
+            f"{tuple(parents_a.shape)} and {tuple(parents_b.shape)}"
+        )
     pairs, n = parents_a.shape
     if n < 1:
         raise ValueError("genomes must have at least one gene")
@@ -163,8 +165,8 @@ def two_point_crossover(parents_a: Tensor, parents_b: Tensor,
     if n <= _SEGMENT_TABLE_GENES:  # one gather from a table of every segment instead of four passes
         inside = _segments(n, str(parents_a.device)).view(-1, n).index_select(0, first * (n + 1) + second)
     else:
-        a = torch.minimum(first, second) + 1         # cut before gene a (1-based)
-        b = torch.maximum(first, second)             # cut after gene b
+        a = torch.minimum(first, second) + 1  # cut before gene a (1-based)
+        b = torch.maximum(first, second)  # cut after gene b
         site = torch.arange(1, n + 1, device=parents_a.device)
         inside = (site >= a[:, None]) & (site <= b[:, None])
     if parents_a.dtype == torch.bool and parents_b.dtype == torch.bool:  # bit strings: xor is a tenth of where's cost
@@ -201,8 +203,14 @@ def flip_bits(genomes: Tensor, rate: float, generator: torch.Generator | None) -
     return torch.where(flip, 1 - genomes, genomes)
 
 
-def breeder_mutation(genomes: Tensor, rate: float, low: float | Tensor, high: float | Tensor,
-                     generator: torch.Generator | None, precision: int = 16) -> Tensor:
+def breeder_mutation(
+    genomes: Tensor,
+    rate: float,
+    low: float | Tensor,
+    high: float | Tensor,
+    generator: torch.Generator | None,
+    precision: int = 16,
+) -> Tensor:
     """Real-valued mutation (eq. 13), the breeder GA operator of Mühlenbein & Schlierkamp-Voosen 1993.
 
     Each component mutates with probability ``rate`` to x' = x ± range * sum_{i<precision} alpha_i 2^-i,
@@ -259,4 +267,4 @@ def rows_in(x: Tensor, reference: Tensor) -> Tensor:
         return torch.zeros(x.shape[0], dtype=torch.bool, device=x.device)
     common = torch.promote_types(x.dtype, reference.dtype)
     ids = _row_ids(torch.cat([reference.to(device=x.device, dtype=common), x.to(common)]))
-    return torch.isin(ids[reference.shape[0]:], ids[:reference.shape[0]])
+    return torch.isin(ids[reference.shape[0] :], ids[: reference.shape[0]])

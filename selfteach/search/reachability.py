@@ -40,12 +40,31 @@ class Reachability:
     holds no state: it is rebuilt from D, C and the rejected queries every round.
     """
 
-    def __init__(self, k: int = 3, radius: float = 1.0, threshold: float = 0.3, method: str = "knn",
-                 l2: float = 1e-3, shadow_angle: float = 20.0, batch: int = 0, trust: float = 0.0,
-                 margin: float = 0.0, weight: float = 0.0) -> None:
-        for key, value in (("method", method), ("l2", l2), ("k", k), ("radius", radius), ("threshold", threshold),
-                           ("shadow_angle", shadow_angle), ("batch", batch), ("trust", trust), ("margin", margin),
-                           ("weight", weight)):
+    def __init__(
+        self,
+        k: int = 3,
+        radius: float = 1.0,
+        threshold: float = 0.3,
+        method: str = "knn",
+        l2: float = 1e-3,
+        shadow_angle: float = 20.0,
+        batch: int = 0,
+        trust: float = 0.0,
+        margin: float = 0.0,
+        weight: float = 0.0,
+    ) -> None:
+        for key, value in (
+            ("method", method),
+            ("l2", l2),
+            ("k", k),
+            ("radius", radius),
+            ("threshold", threshold),
+            ("shadow_angle", shadow_angle),
+            ("batch", batch),
+            ("trust", trust),
+            ("margin", margin),
+            ("weight", weight),
+        ):
             require(f"creation.reachability.{key}", value)  # selfteach.config.ranges, as validation checks them
         self.method, self.l2 = method, float(l2)
         self.k, self.radius, self.threshold = int(k), float(radius), float(threshold)
@@ -53,7 +72,9 @@ class Reachability:
         self.batch = int(batch)  # > 0: a round asks in sub-batches of this many, the rule refitted between them
         self.trust = float(trust)  # > 0 (knn, shadow): flag children farther than this from every reachable position
         self.weight = float(weight)  # > 0: novelty times P(reachable)^weight of the logistic rule
-        self.margin = float(margin)  # > 0 (knn, shadow): flag children nearer a rejected position than margin x a reachable
+        self.margin = float(
+            margin
+        )  # > 0 (knn, shadow): flag children nearer a rejected position than margin x a reachable
 
     def risk(self, positions: Tensor, reachable: Tensor, unreachable: Tensor, low: Tensor, high: Tensor) -> Tensor:
         """(N,) float64 in [0, 1]: how unreachable each position looks (it is skipped above ``threshold``).
@@ -77,20 +98,24 @@ class Reachability:
         inside = (near <= self.radius).to(torch.float64)
         share = (bad[idx] * inside).sum(dim=1) / inside.sum(dim=1).clamp_min(1.0)
         if self.method == "shadow" and reachable.shape[0]:
-            share = torch.where(self.in_shadow(cand, unit_cube(reachable, low, high), unit_cube(unreachable, low, high)),
-                                torch.ones_like(share), share)
+            share = torch.where(
+                self.in_shadow(cand, unit_cube(reachable, low, high), unit_cube(unreachable, low, high)),
+                torch.ones_like(share),
+                share,
+            )
         if self.margin and reachable.shape[0]:
             # Asked only when clearly on the reachable side: its nearest rejected position at least
             # `margin` times as far as its nearest reachable one; the closer the rejected, the riskier.
-            d_reach = dist[:, :reachable.shape[0]].min(dim=1).values
-            d_rej = dist[:, reachable.shape[0]:].min(dim=1).values
+            d_reach = dist[:, : reachable.shape[0]].min(dim=1).values
+            d_rej = dist[:, reachable.shape[0] :].min(dim=1).values
             ratio = self.margin * d_reach / d_rej.clamp_min(1e-12)
-            share = torch.where(ratio > 1.0, torch.maximum(share, (self.threshold + 1e-6 + 0.1 * (ratio - 1.0))
-                                                          .clamp(max=1.0)), share)
+            share = torch.where(
+                ratio > 1.0, torch.maximum(share, (self.threshold + 1e-6 + 0.1 * (ratio - 1.0)).clamp(max=1.0)), share
+            )
         if self.trust and reachable.shape[0]:
             # Far from every reachable position (once the teacher has rejected something) is unknown
             # ground: flagged, the farther the riskier (keep_at_least asks the nearest first).
-            gap = dist[:, :reachable.shape[0]].min(dim=1).values - self.trust
+            gap = dist[:, : reachable.shape[0]].min(dim=1).values - self.trust
             share = torch.where(gap > 0, torch.maximum(share, (self.threshold + 1e-6 + gap).clamp(max=1.0)), share)
         return share
 
@@ -103,8 +128,9 @@ class Reachability:
         behind = cn >= un.t() - 1e-9
         return ((cos >= math.cos(math.radians(self.shadow_angle))) & behind & (un.t() > 1e-9)).any(dim=1)
 
-    def probably_unreachable(self, positions: Tensor, reachable: Tensor, unreachable: Tensor, low: Tensor,
-                             high: Tensor) -> Tensor:
+    def probably_unreachable(
+        self, positions: Tensor, reachable: Tensor, unreachable: Tensor, low: Tensor, high: Tensor
+    ) -> Tensor:
         """(N,) bool: which ``positions`` to skip, from labelled ``reachable`` and ``unreachable`` positions."""
         return self.risk(positions, reachable, unreachable, low, high) > self.threshold
 
@@ -126,8 +152,9 @@ class Reachability:
         i, j = torch.triu_indices(x.shape[1], x.shape[1])
         return torch.cat([torch.ones(x.shape[0], 1, dtype=x.dtype), x, x[:, i] * x[:, j]], dim=1)
 
-    def unreachable_probability(self, positions: Tensor, reachable: Tensor, unreachable: Tensor, low: Tensor,
-                                high: Tensor) -> Tensor:
+    def unreachable_probability(
+        self, positions: Tensor, reachable: Tensor, unreachable: Tensor, low: Tensor, high: Tensor
+    ) -> Tensor:
         """P(unreachable) of every position by L2-regularised logistic regression on quadratic features,
         fitted (deterministically, Newton's method) to the labelled and rejected positions, classes
         weighted to equal mass."""
@@ -140,8 +167,11 @@ class Reachability:
         for _ in range(25):
             p = torch.sigmoid(feats @ beta)
             grad = feats.t() @ (w * (p - y)) + reg @ beta
-            hess = feats.t() @ (feats * (w * p * (1 - p)).unsqueeze(1)) + reg + 1e-9 * torch.eye(feats.shape[1],
-                                                                                                 dtype=torch.float64)
+            hess = (
+                feats.t() @ (feats * (w * p * (1 - p)).unsqueeze(1))
+                + reg
+                + 1e-9 * torch.eye(feats.shape[1], dtype=torch.float64)
+            )
             step = torch.linalg.solve(hess, grad)
             beta = beta - step
             if float(step.abs().max()) < 1e-8:

@@ -5,8 +5,15 @@ from __future__ import annotations
 import torch
 from torch import Tensor
 
-__all__ = ["criticality", "select_most_critical", "select_random", "greedy_sampling", "farthest_first", "Selection",
-           "STRATEGIES"]
+__all__ = [
+    "criticality",
+    "select_most_critical",
+    "select_random",
+    "greedy_sampling",
+    "farthest_first",
+    "Selection",
+    "STRATEGIES",
+]
 
 STRATEGIES = ("criticality", "random", "igs")
 
@@ -35,8 +42,9 @@ def select_random(num_candidates: int, lam: int, generator: torch.Generator) -> 
 
 
 @torch.no_grad()
-def greedy_sampling(cand_inputs: Tensor, cand_predictions: Tensor, train_inputs: Tensor, train_targets: Tensor,
-                    lam: int) -> Tensor:
+def greedy_sampling(
+    cand_inputs: Tensor, cand_predictions: Tensor, train_inputs: Tensor, train_targets: Tensor, lam: int
+) -> Tensor:
     """Improved greedy sampling, iGS (Wu, Lin & Huang 2019): λ candidates far from D in input and output.
 
     Each pick maximises min over labelled q of ‖x − x_q‖ · ‖f(x) − y_q‖, with the network's
@@ -49,7 +57,10 @@ def greedy_sampling(cand_inputs: Tensor, cand_predictions: Tensor, train_inputs:
     score = (dx * dy).min(dim=1).values
 
     def distance_to(i: int) -> Tensor:
-        return (torch.cdist(cand_inputs, cand_inputs[i:i + 1]) * torch.cdist(cand_predictions, cand_predictions[i:i + 1]))[:, 0]
+        return (
+            torch.cdist(cand_inputs, cand_inputs[i : i + 1])
+            * torch.cdist(cand_predictions, cand_predictions[i : i + 1])
+        )[:, 0]
 
     return farthest_first(score, distance_to, lam)
 
@@ -81,8 +92,15 @@ class Selection:
         """Whether every candidate must be labelled before selection (eq. 10 needs y_p)."""
         return self.strategy == "criticality"
 
-    def choose(self, network: torch.nn.Module, cand_inputs: Tensor, cand_targets: Tensor, train_inputs: Tensor,
-               train_targets: Tensor, generator: torch.Generator) -> Tensor:
+    def choose(
+        self,
+        network: torch.nn.Module,
+        cand_inputs: Tensor,
+        cand_targets: Tensor,
+        train_inputs: Tensor,
+        train_targets: Tensor,
+        generator: torch.Generator,
+    ) -> Tensor:
         if self.strategy == "criticality":
             return select_most_critical(criticality(network, cand_inputs, cand_targets), self.lam)
         if self.strategy == "random":

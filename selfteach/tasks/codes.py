@@ -90,8 +90,9 @@ class ScalarCode(abc.ABC):
         if not isinstance(level, Tensor):
             level = torch.as_tensor(level, dtype=torch.get_default_dtype())
         if level.ndim != 1:
-            raise ValueError(f"{type(self).__name__}.encode expected a 1-D level tensor (N,), "
-                             f"got shape {tuple(level.shape)}")
+            raise ValueError(
+                f"{type(self).__name__}.encode expected a 1-D level tensor (N,), got shape {tuple(level.shape)}"
+            )
         if torch.isnan(level).any():
             raise ValueError(f"{type(self).__name__}.encode: level contains NaN")
         return level.to(_float_dtype(level))
@@ -100,8 +101,9 @@ class ScalarCode(abc.ABC):
         if not isinstance(units, Tensor):
             units = torch.as_tensor(units)
         if units.ndim != 2 or units.shape[1] != self.units:
-            raise ValueError(f"{type(self).__name__}.{method} expected shape (N, {self.units}), "
-                             f"got {tuple(units.shape)}")
+            raise ValueError(
+                f"{type(self).__name__}.{method} expected shape (N, {self.units}), got {tuple(units.shape)}"
+            )
         return units
 
     def __repr__(self) -> str:
@@ -256,8 +258,7 @@ def make_code(kind: str, units: int, levels: int | None = None) -> ScalarCode:
     if kind == "thermometer":
         units = _check_int("units", units, 1)
         if levels is not None and levels != units + 1:
-            raise ValueError(f"a thermometer code with units={units} has levels={units + 1}, "
-                             f"got levels={levels}")
+            raise ValueError(f"a thermometer code with units={units} has levels={units + 1}, got levels={levels}")
         return ThermometerCode(units)
     # real
     if units != 1:
@@ -305,8 +306,9 @@ class VectorCode:
                 raise ValueError(f"codes[{i}] must be a ScalarCode, got {type(c).__name__}")
         low64, high64 = _as_vector("low", low), _as_vector("high", high)
         if not (len(codes) == len(low64) == len(high64)):
-            raise ValueError(f"len(codes), len(low) and len(high) must match, got "
-                             f"{len(codes)}, {len(low64)} and {len(high64)}")
+            raise ValueError(
+                f"len(codes), len(low) and len(high) must match, got {len(codes)}, {len(low64)} and {len(high64)}"
+            )
         if len(codes) == 0:
             raise ValueError("codes must hold at least one dimension, got none")
         if names is None:
@@ -316,11 +318,9 @@ class VectorCode:
             raise ValueError(f"len(names) must equal len(codes), got {len(names)} and {len(codes)}")
         for i, (n, lo, hi) in enumerate(zip(names, low64.tolist(), high64.tolist())):
             if not (math.isfinite(lo) and math.isfinite(hi)):
-                raise ValueError(f"dimension {n!r} (index {i}): low and high must be finite, "
-                                 f"got low={lo}, high={hi}")
+                raise ValueError(f"dimension {n!r} (index {i}): low and high must be finite, got low={lo}, high={hi}")
             if not lo < hi:
-                raise ValueError(f"dimension {n!r} (index {i}): low must be < high, "
-                                 f"got low={lo}, high={hi}")
+                raise ValueError(f"dimension {n!r} (index {i}): low must be < high, got low={lo}, high={hi}")
 
         self.codes = codes
         self.names = names
@@ -352,15 +352,13 @@ class VectorCode:
         if not isinstance(x, Tensor):
             x = torch.as_tensor(x)
         if x.ndim != 2 or x.shape[1] != columns:
-            raise ValueError(f"VectorCode.{method} expected {what} of shape (N, {columns}), "
-                             f"got {tuple(x.shape)}")
+            raise ValueError(f"VectorCode.{method} expected {what} of shape (N, {columns}), got {tuple(x.shape)}")
         return x
 
     def _box(self, like: Tensor) -> tuple[Tensor, Tensor, Tensor]:
         dtype = like.dtype if like.is_floating_point() else self.dtype
         dev = like.device
-        return (self.low.to(dev, dtype), self.high.to(dev, dtype),
-                (self.levels - 1).to(dev, dtype))
+        return (self.low.to(dev, dtype), self.high.to(dev, dtype), (self.levels - 1).to(dev, dtype))
 
     # -- maps -----------------------------------------------------------------------------------
     def value_to_level(self, values: Tensor) -> Tensor:
@@ -421,8 +419,10 @@ class VectorCode:
         return int(math.prod(int(n) for n in self.levels))
 
     def __repr__(self) -> str:
-        dims = ", ".join(f"{n}: {c!r} [{lo:g}, {hi:g}]" for n, c, lo, hi in
-                         zip(self.names, self.codes, self.low.tolist(), self.high.tolist()))
+        dims = ", ".join(
+            f"{n}: {c!r} [{lo:g}, {hi:g}]"
+            for n, c, lo, hi in zip(self.names, self.codes, self.low.tolist(), self.high.tolist())
+        )
         return f"VectorCode({dims})"
 
 

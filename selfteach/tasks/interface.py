@@ -106,9 +106,11 @@ class Task(Protocol):
 
 def missing_members(task: object) -> list[str]:
     """The members of :class:`Task` (and of its teacher, :class:`Teacher`) that ``task`` lacks."""
+
     def lacking(obj: object, proto: type) -> list[str]:
         names = set(getattr(proto, "__annotations__", {})) | {
-            n for n in vars(proto) if not n.startswith("_") and n not in ("missing_members",)}
+            n for n in vars(proto) if not n.startswith("_") and n not in ("missing_members",)
+        }
         return sorted(n for n in names if not hasattr(obj, n))
 
     out = lacking(task, Task)

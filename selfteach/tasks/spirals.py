@@ -19,7 +19,8 @@ same fraction) and the unit error.
 from __future__ import annotations
 
 import math
-from typing import Any, Mapping
+from collections.abc import Mapping
+from typing import Any
 
 import torch
 from torch import Tensor
@@ -46,8 +47,13 @@ def spiral_points(n: int = 97, radius: float = 6.5, turns: float = 3.0) -> tuple
     return torch.cat([one, -one]), torch.cat([torch.ones(n), torch.zeros(n)]).to(torch.long)
 
 
-def spiral_class(points: Tensor, radius: float = 6.5, turns: float = 3.0, curve_points: int = 2000,
-                 curve: tuple[Tensor, Tensor] | None = None) -> Tensor:
+def spiral_class(
+    points: Tensor,
+    radius: float = 6.5,
+    turns: float = 3.0,
+    curve_points: int = 2000,
+    curve: tuple[Tensor, Tensor] | None = None,
+) -> Tensor:
     """(N,) class, 0 or 1, of points (N, 2+) in the plane: that of the nearer spiral curve.
 
     ``curve``: the curves' points and classes (``spiral_points(curve_points, radius, turns)``), when
@@ -136,28 +142,56 @@ def spirals_figure(task: SpiralsTask, network, train_positions, train_generation
     axes = fig.subplots(1, 3)
     extent = [float(task.low[0]), float(task.high[0]), float(task.low[1]), float(task.high[1])]
     truth = ref.angles[:, 0].numpy()
-    guess = task.decode_angles(network(ref.inputs))[:, 0].clamp(0, 1).round().numpy() if network is not None \
+    guess = (
+        task.decode_angles(network(ref.inputs))[:, 0].clamp(0, 1).round().numpy()
+        if network is not None
         else np.full_like(truth, np.nan)
+    )
     accuracy = float(np.mean(guess == truth)) if len(truth) else math.nan
-    for ax, values, name in ((axes[0], truth, "teacher: class of the nearer spiral"),
-                             (axes[1], guess, f"network: accuracy {accuracy:.3f} on {len(truth)} cells")):
+    for ax, values, name in (
+        (axes[0], truth, "teacher: class of the nearer spiral"),
+        (axes[1], guess, f"network: accuracy {accuracy:.3f} on {len(truth)} cells"),
+    ):
         if k * k == len(values) and k:
-            ax.imshow(values.reshape(k, k).T, origin="lower", extent=extent, cmap="coolwarm", vmin=0, vmax=1,
-                      alpha=0.8, interpolation="nearest")
+            ax.imshow(
+                values.reshape(k, k).T,
+                origin="lower",
+                extent=extent,
+                cmap="coolwarm",
+                vmin=0,
+                vmax=1,
+                alpha=0.8,
+                interpolation="nearest",
+            )
         ax.set_title(name, fontsize=10)
     pos = np.asarray(train_positions, dtype=float).reshape(-1, 3)
     gen = np.asarray(train_generation, dtype=float).reshape(-1)
-    cls = spiral_class(torch.as_tensor(pos), **{key: task.params.get(key, PARAMS[key])
-                                                for key in ("radius", "turns", "curve_points")}).numpy() \
-        if len(pos) else np.zeros(0)
+    cls = (
+        spiral_class(
+            torch.as_tensor(pos),
+            **{key: task.params.get(key, PARAMS[key]) for key in ("radius", "turns", "curve_points")},
+        ).numpy()
+        if len(pos)
+        else np.zeros(0)
+    )
     a = axes[2]
     if k * k == len(truth) and k:
         a.imshow(truth.reshape(k, k).T, origin="lower", extent=extent, cmap="coolwarm", vmin=0, vmax=1, alpha=0.15)
     for c, marker in ((1, "o"), (0, "s")):
         m = cls == c
-        sc = a.scatter(pos[m, 0], pos[m, 1], c=gen[m], cmap=GENERATION_CMAP, s=22, marker=marker,
-                       vmin=float(gen.min()) if len(gen) else 0, vmax=float(gen.max()) if len(gen) else 1,
-                       edgecolors="black", linewidths=0.3, label=f"class {c}")
+        sc = a.scatter(
+            pos[m, 0],
+            pos[m, 1],
+            c=gen[m],
+            cmap=GENERATION_CMAP,
+            s=22,
+            marker=marker,
+            vmin=float(gen.min()) if len(gen) else 0,
+            vmax=float(gen.max()) if len(gen) else 1,
+            edgecolors="black",
+            linewidths=0.3,
+            label=f"class {c}",
+        )
     if len(pos):
         fig.colorbar(sc, ax=a, label="selection step that added it")
         a.legend(loc="upper right", fontsize=8)

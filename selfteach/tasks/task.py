@@ -3,20 +3,34 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable, Mapping, Sequence
+from typing import Any
 
 import torch
 from torch import Tensor
 
-from .codes import VectorCode, vector_code
 from ..config.resources import package_data
 from ..config.settings import TaskSettings
+from .codes import VectorCode, vector_code
 from .teacher import KinematicTeacher
 
-__all__ = ["Examples", "ExampleSpace", "GridTask", "IKTask", "FunctionTeacher", "grid_scores", "resolve_path",
-           "coded_axes", "input_code_of", "TASK_KINDS", "register_task", "task_class", "build_task_of"]
+__all__ = [
+    "Examples",
+    "ExampleSpace",
+    "GridTask",
+    "IKTask",
+    "FunctionTeacher",
+    "grid_scores",
+    "resolve_path",
+    "coded_axes",
+    "input_code_of",
+    "TASK_KINDS",
+    "register_task",
+    "task_class",
+    "build_task_of",
+]
 
 AXES = ("x", "y", "z")
 
@@ -30,9 +44,14 @@ def coded_axes(low: Sequence[float], high: Sequence[float]) -> list[int]:
 def input_code_of(s: TaskSettings) -> VectorCode:
     """The input code of a task's settings: one code per coded axis of its workspace box."""
     axes = coded_axes(s.workspace_low, s.workspace_high)
-    return vector_code(s.input_code.kind, s.input_code.units, [s.workspace_low[i] for i in axes],
-                       [s.workspace_high[i] for i in axes], levels=s.input_code.levels,
-                       names=[AXES[i] for i in axes])
+    return vector_code(
+        s.input_code.kind,
+        s.input_code.units,
+        [s.workspace_low[i] for i in axes],
+        [s.workspace_high[i] for i in axes],
+        levels=s.input_code.levels,
+        names=[AXES[i] for i in axes],
+    )
 
 
 def resolve_path(path: str | Path) -> Path:
@@ -65,15 +84,15 @@ class Examples:
     def __len__(self) -> int:
         return self.positions.shape[0]
 
-    def take(self, index: Tensor) -> "Examples":
+    def take(self, index: Tensor) -> Examples:
         return Examples(self.positions[index], self.angles[index], self.inputs[index], self.targets[index])
 
-    def empty(self) -> "Examples":
+    def empty(self) -> Examples:
         """No examples, with this batch's dtypes and widths."""
         return self.take(torch.zeros(0, dtype=torch.long))
 
     @staticmethod
-    def cat(parts: "list[Examples]") -> "Examples":
+    def cat(parts: list[Examples]) -> Examples:
         """One batch of the given batches, in order."""
         return Examples(*(torch.cat([getattr(p, f) for p in parts]) for f in EXAMPLE_FIELDS))
 
@@ -106,11 +125,14 @@ class FunctionTeacher:
     ``names`` are the labelled values' names and ``low``/``high`` their ranges, which the output code covers.
     """
 
-    def __init__(self, fn: Callable[[Tensor], Tensor], names: Sequence[str], low: Sequence[float],
-                 high: Sequence[float]) -> None:
+    def __init__(
+        self, fn: Callable[[Tensor], Tensor], names: Sequence[str], low: Sequence[float], high: Sequence[float]
+    ) -> None:
         if not (len(names) == len(low) == len(high)) or not names:
-            raise ValueError(f"a teacher needs one name, low and high per labelled value, got names={list(names)}, "
-                             f"low={list(low)}, high={list(high)}")
+            raise ValueError(
+                f"a teacher needs one name, low and high per labelled value, got names={list(names)}, "
+                f"low={list(low)}, high={list(high)}"
+            )
         bad = [n for n, lo, hi in zip(names, low, high) if not lo < hi]
         if bad:
             raise ValueError(f"every labelled value needs low < high, not so for {bad}")
@@ -137,8 +159,10 @@ class FunctionTeacher:
         if values.dim() == 1:
             values = values.unsqueeze(1)
         if values.shape != (positions.shape[0], self.num_angles):
-            raise ValueError(f"the teacher function returned shape {tuple(values.shape)} for {positions.shape[0]} "
-                             f"positions; expected ({positions.shape[0]}, {self.num_angles}) for {self.joints}")
+            raise ValueError(
+                f"the teacher function returned shape {tuple(values.shape)} for {positions.shape[0]} "
+                f"positions; expected ({positions.shape[0]}, {self.num_angles}) for {self.joints}"
+            )
         answered = torch.isfinite(values).all(dim=1)
         return torch.where(answered.unsqueeze(1), values, torch.zeros_like(values)), answered
 
@@ -164,23 +188,37 @@ class GridTask:
     has_categories: bool = False
     num_categories: int | None = None
 
-    def __init__(self, teacher, input_code: VectorCode, output_code: VectorCode,
-                 offgrid_targets: int = 500, offgrid_seed: int = 0, name: str = "task",
-                 dtype: torch.dtype = torch.float32, workspace_low: Sequence[float] | None = None,
-                 workspace_high: Sequence[float] | None = None, params: Mapping[str, Any] | None = None) -> None:
+    def __init__(
+        self,
+        teacher,
+        input_code: VectorCode,
+        output_code: VectorCode,
+        offgrid_targets: int = 500,
+        offgrid_seed: int = 0,
+        name: str = "task",
+        dtype: torch.dtype = torch.float32,
+        workspace_low: Sequence[float] | None = None,
+        workspace_high: Sequence[float] | None = None,
+        params: Mapping[str, Any] | None = None,
+    ) -> None:
         if workspace_low is None and workspace_high is None:
             workspace_low, workspace_high = input_code.low.tolist(), input_code.high.tolist()
         if workspace_low is None or workspace_high is None or len(workspace_low) != 3 or len(workspace_high) != 3:
-            raise ValueError(f"the workspace box needs 3 lows and 3 highs (x, y, z), got {workspace_low} and "
-                             f"{workspace_high}")
+            raise ValueError(
+                f"the workspace box needs 3 lows and 3 highs (x, y, z), got {workspace_low} and {workspace_high}"
+            )
         self.axes = coded_axes(workspace_low, workspace_high)
         if input_code.dims != len(self.axes):
-            raise ValueError(f"the input code must code the {len(self.axes)} coordinates "
-                             f"{[AXES[i] for i in self.axes]} of the box {list(workspace_low)}..{list(workspace_high)}"
-                             f" whose low < high, it codes {input_code.dims}")
+            raise ValueError(
+                f"the input code must code the {len(self.axes)} coordinates "
+                f"{[AXES[i] for i in self.axes]} of the box {list(workspace_low)}..{list(workspace_high)}"
+                f" whose low < high, it codes {input_code.dims}"
+            )
         if output_code.dims != len(teacher.joints):
-            raise ValueError(f"the output code codes {output_code.dims} values; the teacher labels "
-                             f"{len(teacher.joints)} values {teacher.joints}")
+            raise ValueError(
+                f"the output code codes {output_code.dims} values; the teacher labels "
+                f"{len(teacher.joints)} values {teacher.joints}"
+            )
         if offgrid_targets < 0:
             raise ValueError(f"offgrid_targets must be >= 0, got {offgrid_targets}")
         self.name = name
@@ -207,13 +245,29 @@ class GridTask:
         return cls.make_teacher(dict(s.params))
 
     @classmethod
-    def from_settings(cls, s: TaskSettings, dtype: torch.dtype = torch.float32) -> "GridTask":
+    def from_settings(cls, s: TaskSettings, dtype: torch.dtype = torch.float32) -> GridTask:
         """The task of ``s``: its box and input code, its teacher (``teacher_of``), an output code over its values."""
         teacher = cls.teacher_of(s)
-        output_code = vector_code(s.output_code.kind, s.output_code.units, teacher.angle_low.tolist(),
-                                  teacher.angle_high.tolist(), levels=s.output_code.levels, names=teacher.joints)
-        return cls(teacher, input_code_of(s), output_code, s.offgrid_targets, s.offgrid_seed, s.name, dtype=dtype,
-                   workspace_low=list(s.workspace_low), workspace_high=list(s.workspace_high), params=s.params)
+        output_code = vector_code(
+            s.output_code.kind,
+            s.output_code.units,
+            teacher.angle_low.tolist(),
+            teacher.angle_high.tolist(),
+            levels=s.output_code.levels,
+            names=teacher.joints,
+        )
+        return cls(
+            teacher,
+            input_code_of(s),
+            output_code,
+            s.offgrid_targets,
+            s.offgrid_seed,
+            s.name,
+            dtype=dtype,
+            workspace_low=list(s.workspace_low),
+            workspace_high=list(s.workspace_high),
+            params=s.params,
+        )
 
     def metrics(self, outputs: Tensor, examples: Examples) -> dict[str, float]:
         """What judges a model's ``outputs`` (N, output units) on labelled ``examples``: ``metric_names``.
@@ -231,7 +285,7 @@ class GridTask:
         """(N,) integer class of each labelled example (eq. 11); only tasks with ``has_categories``."""
         raise NotImplementedError(f"the task '{self.name}' ({type(self).__name__}) defines no categories")
 
-    def reference_set(self, n: int, seed: int) -> "Examples":
+    def reference_set(self, n: int, seed: int) -> Examples:
         """The labelled examples off the grid that the ``offgrid/`` metrics use: n random answered positions."""
         return self.random_answered(n, seed)
 
@@ -319,9 +373,18 @@ class IKTask(GridTask):
         """The arm of ``s.teacher``: its URDF, chain, joints, home and orientation rule."""
         t = s.teacher
         return KinematicTeacher.from_urdf(
-            resolve_path(t.urdf), t.end_link, t.root_link, joints=list(t.joints), home=list(t.home),
-            tolerance=t.tolerance, rotation_tolerance=t.rotation_tolerance, hand_down=t.hand_down,
-            end_yaw=t.end_yaw, max_iterations=t.max_iterations, step_size=t.step_size, patience=t.patience,
+            resolve_path(t.urdf),
+            t.end_link,
+            t.root_link,
+            joints=list(t.joints),
+            home=list(t.home),
+            tolerance=t.tolerance,
+            rotation_tolerance=t.rotation_tolerance,
+            hand_down=t.hand_down,
+            end_yaw=t.end_yaw,
+            max_iterations=t.max_iterations,
+            step_size=t.step_size,
+            patience=t.patience,
         )
 
     def metrics(self, outputs: Tensor, examples: Examples) -> dict[str, float]:
@@ -343,8 +406,10 @@ def grid_scores(code: VectorCode, outputs: Tensor, values: Tensor, examples: Exa
     true_levels = code.value_to_level(examples.angles.to(torch.float64))
     levels = code.value_to_level(values.to(torch.float64))
     correct = ((levels - true_levels).abs() <= 0.5 + 1e-9).all(dim=1)
-    return {"G": float(correct.float().mean()),
-            "error": float(((examples.targets.to(outputs.dtype) - outputs) ** 2).sum(dim=1).mean())}
+    return {
+        "G": float(correct.float().mean()),
+        "error": float(((examples.targets.to(outputs.dtype) - outputs) ** 2).sum(dim=1).mean()),
+    }
 
 
 # ------------------------------------------------------------------------------- which class a kind names
@@ -365,28 +430,35 @@ def task_class(kind: str) -> type:
     class, not a task class with ``from_settings``).
     """
     if not isinstance(kind, str) or not kind:
-        raise ValueError(f"task.kind must be a task name ({', '.join(sorted(TASK_KINDS))}) or 'package.module:Class', "
-                         f"got {kind!r}")
+        raise ValueError(
+            f"task.kind must be a task name ({', '.join(sorted(TASK_KINDS))}) or 'package.module:Class', got {kind!r}"
+        )
     path = TASK_KINDS.get(kind, kind)
     if ":" not in path:
-        raise ValueError(f"task.kind '{kind}' is not a known task ({', '.join(sorted(TASK_KINDS))}) nor an import "
-                         f"path 'package.module:Class'")
+        raise ValueError(
+            f"task.kind '{kind}' is not a known task ({', '.join(sorted(TASK_KINDS))}) nor an import "
+            f"path 'package.module:Class'"
+        )
     module_name, _, attr = path.partition(":")
     import importlib
 
     try:
         module = importlib.import_module(module_name)
     except ImportError as err:
-        raise ValueError(f"task.kind '{kind}': cannot import module '{module_name}' ({err}); is it on the Python "
-                         f"path (run from its folder, or PYTHONPATH)?") from None
+        raise ValueError(
+            f"task.kind '{kind}': cannot import module '{module_name}' ({err}); is it on the Python "
+            f"path (run from its folder, or PYTHONPATH)?"
+        ) from None
     cls = module
     for part in attr.split("."):
         cls = getattr(cls, part, None)
         if cls is None:
             raise ValueError(f"task.kind '{kind}': module '{module_name}' has no '{attr}'")
     if not (isinstance(cls, type) and callable(getattr(cls, "from_settings", None))):
-        raise ValueError(f"task.kind '{kind}': '{path}' is not a task class with from_settings(settings, dtype) "
-                         f"(subclass selfteach.tasks.task.GridTask)")
+        raise ValueError(
+            f"task.kind '{kind}': '{path}' is not a task class with from_settings(settings, dtype) "
+            f"(subclass selfteach.tasks.task.GridTask)"
+        )
     return cls
 
 

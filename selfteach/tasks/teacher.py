@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import math
 import xml.etree.ElementTree as ET
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 
 import pytorch_kinematics as pk
 import torch
@@ -116,15 +116,20 @@ class KinematicTeacher:
         if outside.any():
             names = [self.joint_names[i] for i in outside.nonzero().flatten().tolist()]
             raise TeacherError(f"home puts joints {names} beyond their limits")
-        for name, value in (("tolerance", tolerance), ("rotation_tolerance", rotation_tolerance),
-                            ("step_size", step_size)):
+        for name, value in (
+            ("tolerance", tolerance),
+            ("rotation_tolerance", rotation_tolerance),
+            ("step_size", step_size),
+        ):
             if not (value > 0 and math.isfinite(value)):
                 raise TeacherError(f"{name} must be a positive number, got {value}")
         if end_yaw is not None and not math.isfinite(end_yaw):
             raise TeacherError(f"end_yaw must be a finite angle in radians or None, got {end_yaw}")
         if end_yaw is not None and hand_down:
-            raise TeacherError("hand_down and end_yaw are two orientation rules: set one of them "
-                               "(hand_down=False with end_yaw, or end_yaw=None)")
+            raise TeacherError(
+                "hand_down and end_yaw are two orientation rules: set one of them "
+                "(hand_down=False with end_yaw, or end_yaw=None)"
+            )
         if max_iterations < 1:
             raise TeacherError(f"max_iterations must be >= 1, got {max_iterations}")
         if patience < 1:
@@ -173,8 +178,15 @@ class KinematicTeacher:
             if types[frame] not in (0, 1):
                 return None
             axis = axes[joint_of[frame]].clone() if types[frame] == 1 else None
-            path.append((offsets[frame, :3, :3].clone(), offsets[frame, :3, 3].clone(), axis, joint_of[frame],
-                         bool((offsets[frame, :3, 3] != 0).any())))
+            path.append(
+                (
+                    offsets[frame, :3, :3].clone(),
+                    offsets[frame, :3, 3].clone(),
+                    axis,
+                    joint_of[frame],
+                    bool((offsets[frame, :3, 3] != 0).any()),
+                )
+            )
             frame = parents[frame]
         return path
 
@@ -186,7 +198,7 @@ class KinematicTeacher:
         origin = True  # p is still the end link's origin: rotations leave it there
         for rotation, translation, axis, j, moves in self._path:
             if axis is not None and not origin:
-                theta = q[:, j:j + 1]
+                theta = q[:, j : j + 1]
                 c, s = torch.cos(theta), torch.sin(theta)
                 k = axis.expand_as(p)
                 p = p * c + torch.linalg.cross(k, p) * s + k * ((p @ axis)[:, None] * (1 - c))
@@ -195,7 +207,7 @@ class KinematicTeacher:
         return p
 
     @classmethod
-    def from_urdf(cls, path: str | Path, end_link: str, root_link: str = "", **kwargs) -> "KinematicTeacher":
+    def from_urdf(cls, path: str | Path, end_link: str, root_link: str = "", **kwargs) -> KinematicTeacher:
         """Build a teacher from a URDF file; keyword arguments are those of the constructor."""
         return cls(load_serial_chain(path, end_link, root_link), **kwargs)
 
@@ -231,8 +243,9 @@ class KinematicTeacher:
         """Flange positions (N, 3), metres, for angles (N, len(joints)) of the labelled joints, radians."""
         angles = torch.as_tensor(angles)
         if angles.ndim != 2 or angles.shape[1] != self.num_angles:
-            raise ValueError(f"angles must have shape (N, {self.num_angles}) for joints {self.joints}, "
-                             f"got {tuple(angles.shape)}")
+            raise ValueError(
+                f"angles must have shape (N, {self.num_angles}) for joints {self.joints}, got {tuple(angles.shape)}"
+            )
         out_dtype = angles.dtype if angles.is_floating_point() else torch.get_default_dtype()
         if self._path is not None:
             return self._end_position(self._full_config(angles)).to(out_dtype)
