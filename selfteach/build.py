@@ -9,6 +9,7 @@ from .learner import SelfTeacher
 from .nets.adaptation import Adaptation
 from .nets.development import Development
 from .nets.network import GrowingMLP
+from .nets.scaling import Scaling
 from .search.committee import Committee
 from .search.creation import Creation
 from .search.reachability import Reachability
@@ -52,8 +53,10 @@ def build_learner(
         generator = seed_everything(settings.seed, settings.threads)
     task = task or build_task(settings)
     n = settings.network
+    # what the net reads and emits (issue 19): the input code or its coordinates, scaled; targets standardised
+    scaling = Scaling.of_code(task.input_code, n.inputs, n.input_scaling, n.target_scaling)
     network = GrowingMLP(
-        task.num_inputs,
+        scaling.num_features(task.num_inputs),
         task.num_outputs,
         hidden=list(n.hidden),
         max_hidden=n.max_hidden,
@@ -134,4 +137,5 @@ def build_learner(
         source=c.source,
         method=settings.method,
         eval_every=settings.logging.eval_every,
+        scaling=scaling,
     )

@@ -14,6 +14,7 @@ from .config.settings import StoppingSettings
 from .nets.adaptation import Adaptation, NonFiniteLossError
 from .nets.development import Development
 from .nets.network import GrowingMLP
+from .nets.scaling import ScaledNetwork, Scaling
 from .search.committee import spearman
 from .search.creation import Creation, CreationCounts
 from .search.selection import Selection, criticality
@@ -72,6 +73,7 @@ class SelfTeacher:
         source: str = "genetic",
         method: str = "incremental",
         eval_every: int = 1,
+        scaling: Scaling | None = None,
     ) -> None:
         for key, value in (
             ("seed_examples", seed_examples),
@@ -86,6 +88,12 @@ class SelfTeacher:
             )
         if int(eval_every) < 1:
             raise ValueError(f"logging.eval_every must be >= 1, got {eval_every}")
+        scaling = scaling or Scaling()
+        if scaling.scales_targets and network.output_activation != "identity":
+            raise ValueError(
+                f"network.target_scaling={scaling.target_scaling} needs linear output units "
+                f"(network.output_activation=identity), got {network.output_activation}"
+            )
         self.task = task
         self.network = network
         self.adaptation = adaptation
@@ -98,6 +106,11 @@ class SelfTeacher:
         self.source = source
         self.method = method
         self.eval_every = int(eval_every)
+        # What the net reads and emits (nets/scaling.py): ``model`` is the net as the loop sees it (input
+        # code in, coded targets out); ``network`` the GrowingMLP adaptation trains on the scaled problem.
+        self.scaling = scaling
+        self.model = ScaledNetwork(network, scaling)
+        self.precision = adaptation.precision  # in coded units; adaptation gets it in the net's
         self.optimizer = adaptation.make_optimizer(network)
         self.counts = CreationCounts()
         self.step = 0
@@ -153,7 +166,7 @@ class SelfTeacher:
         rounds = 0
         every = self.schedule == "every_step"
         # Neither w nor D changes during creation, so the parents' criticality is computed once.
-        scores = criticality(self.network, self.train.inputs, self.train.targets)
+        scores = criticality(self.model, self.train.inputs, self.train.targets)
         # ... and so is the committee, rebuilt from D every phase from the run's generator (no state
         # across steps: a resumed run draws the same bootstraps and weights).
         estimate, committee, model = None, self.creation.committee, None
@@ -165,9 +178,10 @@ class SelfTeacher:
             and self.counts.queries < self.stopping.max_queries
             and self.counts.labelled < self.stopping.max_labels
         ):
+            features = self.scaling.features
             model = committee.fit(
-                self.train.inputs,
-                self.train.targets,
+                features(self.train.inputs),
+                self.scaling.scale_targets(self.train.targets),
                 self.generator,
                 self.network.hidden_sizes[0],
                 identity_output=self.network.output_activation == "identity",
@@ -175,7 +189,8 @@ class SelfTeacher:
 
             def estimate(inputs):
                 with torch.no_grad():
-                    return committee.estimate(model, inputs, self.network(inputs.to(self.network.dtype)))
+                    x = features(inputs)
+                    return committee.estimate(model, x, self.network(x.to(self.network.dtype)))
 
         while (len(self.candidates) < lam or (every and rounds == 0)) and rounds < self.creation.max_rounds:
             if self.counts.queries >= self.stopping.max_queries or self.counts.labelled >= self.stopping.max_labels:
@@ -193,7 +208,7 @@ class SelfTeacher:
             )
             if self.creation.last_estimates is not None and len(new):
                 estimated.append(self.creation.last_estimates)
-                true.append(criticality(self.network, new.inputs, new.targets))
+                true.append(criticality(self.model, new.inputs, new.targets))
             self.counts.add(counts)
             self.candidates = Examples.cat([self.candidates, new])
             self.candidate_generation = torch.cat(
@@ -208,7 +223,7 @@ class SelfTeacher:
         if len(self.candidates) == 0:
             return 0
         chosen = self.selection.choose(
-            self.network,
+            self.model,
             self.candidates.inputs,
             self.candidates.targets,
             self.train.inputs,
@@ -249,8 +264,13 @@ class SelfTeacher:
         self.step += 1
         dev = self.development if self.method == "incremental" else None
         clock = time.perf_counter()
+        inputs, targets = self.train.inputs, self.train.targets
+        if not self.scaling.identity:  # the net's own inputs and targets (nets/scaling.py)
+            self.model.refit_targets(targets)
+            inputs, targets = self.scaling.features(inputs), self.scaling.scale_targets(targets)
+            self.adaptation.precision = self.scaling.precision(self.precision)
         try:
-            result = self.adaptation.train(self.network, self.optimizer, self.train.inputs, self.train.targets, dev)
+            result = self.adaptation.train(self.network, self.optimizer, inputs, targets, dev)
         finally:
             clock = self._lap("adaptation", clock)
         self.epochs += result.epochs
@@ -359,15 +379,20 @@ class SelfTeacher:
     def _evaluate(self, record: dict) -> None:
         """The grid and off-grid metrics of the current network into ``record``."""
         for prefix, examples in (("grid/", self.task.space.examples), ("offgrid/", self.task.offgrid)):
-            for k, v in evaluate(self.network, examples, self.task).items():
+            for k, v in evaluate(self.model, examples, self.task).items():
                 record[prefix + k] = v
 
     def _record(self, result, evaluate: bool = True) -> dict:
+        error, worst = result.error, result.max_unit_error
+        if not self.scaling.identity:  # adaptation saw the net's units: the errors in coded units
+            with torch.no_grad():
+                diff = self.train.targets - self.model(self.train.inputs)
+            error, worst = float((diff**2).sum()), float(diff.abs().max())
         record = {
             "step": self.step,
             "train/size": len(self.train),
-            "train/error": result.error,
-            "train/max_unit_error": result.max_unit_error,
+            "train/error": error,
+            "train/max_unit_error": worst,
             "train/reached_precision": float(result.reached),
             "train/epochs": result.epochs,
             "train/converged": float(result.converged),
@@ -452,15 +477,19 @@ class SelfTeacher:
             "stop_reason": self.stop_reason,
             "message": self.message,
             "generator": self.generator.get_state(),
+            "scaling": self.scaling.state(),
         }
 
     def load_state_dict(self, state: dict) -> None:
-        """Continue from ``state_dict()``. ``self.network`` and ``self.optimizer`` become new objects:
+        """Continue from ``state_dict()``. ``self.network``, ``self.model`` and ``self.optimizer`` become new objects:
         re-read them after this call, never keep the old ones."""
         # The rebuilt network grows from the learner's generator, as the original did.
         self.network = GrowingMLP.from_state(state["network"], generator=self.generator)
         # A fresh optimizer lists the Parameters in the network's order, which is the order the saved
         # one had (growth swaps Parameters in place), so the saved state maps onto the right tensors.
+        if "scaling" in state:  # checkpoints before issue 19 have none: the paper's identity
+            self.scaling.load_state(state["scaling"])
+        self.model = ScaledNetwork(self.network, self.scaling)
         self.optimizer = self.adaptation.make_optimizer(self.network)
         self.optimizer.load_state_dict(state["optimizer"])
         self.train = Examples(**state["train"])

@@ -10,6 +10,7 @@ from selfteach.learner import METHODS, SOURCES
 from selfteach.nets.adaptation import OPTIMIZERS, Adaptation
 from selfteach.nets.development import CRITERIA, Development
 from selfteach.nets.network import OUTPUT_ACTIVATIONS, GrowingMLP
+from selfteach.nets.scaling import INPUT_SCALINGS, INPUTS, TARGET_SCALINGS, Scaling
 from selfteach.run.validation import settings_problems
 from selfteach.search.committee import SCORES, Committee
 from selfteach.search.creation import REPRODUCTIVITIES, SCHEDULES
@@ -28,6 +29,9 @@ def test_the_options_are_the_ones_the_code_implements():
     assert ranges.RULES["creation.schedule"].options == SCHEDULES
     assert ranges.RULES["creation.source"].options == SOURCES
     assert ranges.RULES["method"].options == METHODS
+    assert ranges.RULES["network.inputs"].options == INPUTS
+    assert ranges.RULES["network.input_scaling"].options == INPUT_SCALINGS
+    assert ranges.RULES["network.target_scaling"].options == TARGET_SCALINGS
 
 
 def test_every_rule_names_a_setting_and_accepts_its_default():
@@ -102,6 +106,7 @@ BUILD = {
     "development": lambda name, v: Development(**{name: v}),
     "selection": lambda name, v: Selection(**{name: v}),
     "network": lambda name, v: GrowingMLP(3, 2, [2], **{name: v}),
+    "scaling": lambda name, v: Scaling(**{name: v}),
 }
 
 
@@ -113,6 +118,8 @@ def test_a_constructor_and_the_validator_refuse_a_bad_value_with_the_same_messag
         section = "learner"
     if key == "creation.committee.power":  # an argument of Creation (how estimates weigh against novelty)
         section = "creation"
+    if key in ("network.inputs", "network.input_scaling", "network.target_scaling"):
+        section = "scaling"  # what the net reads and emits: selfteach.nets.scaling.Scaling
     value = _bad(ranges.RULES[key])
     message = ranges.problem(key, value)
     assert message is not None and message.startswith(f"{key}: must be")

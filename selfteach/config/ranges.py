@@ -181,6 +181,9 @@ RULES: dict[str, Rule] = {
     "network.init_scale": _real(0),
     "network.new_unit_scale": _real(0),
     "network.output_activation": _choice("sigmoid", "identity"),
+    "network.inputs": _choice("code", "coordinates"),
+    "network.input_scaling": _choice("none", "centred"),
+    "network.target_scaling": _choice("none", "standard", "pooled"),
 }
 
 

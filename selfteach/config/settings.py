@@ -93,6 +93,13 @@ class NetworkSettings:
     # auto: float64 with adaptation.optimizer=lbfgs (in float32 its line search stalls), else float32
     dtype: str = "auto"  # auto | float32 | float64
     output_activation: str = "sigmoid"  # sigmoid (eq. 4) | identity (linear output units)
+    # What the net reads (issue 19, nets/scaling.py), whatever creation breeds: code: the input units (the
+    # paper); coordinates: the input code decoded to its position, one input per coded axis over the box.
+    inputs: str = "code"
+    input_scaling: str = "none"  # none: inputs in [0, 1] | centred: mapped to [-1, 1]
+    # none: the coded targets | standard: each output unit z-scored on D | pooled: centred per unit on D,
+    # divided by one common spread. Refitted on D every phase, predictions mapped back (linear outputs only).
+    target_scaling: str = "none"
 
 
 @dataclass

@@ -95,7 +95,7 @@ def run_experiment(settings: ExperimentSettings, run_dir: str | Path) -> dict:
         summary["objective"] = summary.get(objective_key(task), math.nan)
         summary["objective_key"] = objective_key(task)
         if log.save_model:
-            save_model(run_dir / MODEL_FILE, learner.network, task, settings.task, summary)
+            save_model(run_dir / MODEL_FILE, learner.network, task, settings.task, summary, learner.scaling)
         generations = {
             "train_generation": learner.train_generation.tolist(),
             "train_positions": learner.train.positions.tolist(),
@@ -113,7 +113,7 @@ def run_experiment(settings: ExperimentSettings, run_dir: str | Path) -> dict:
                     learner.train.angles,
                     task,
                     settings.name,
-                    network=learner.network,
+                    network=learner.model,
                 ),
                 run_dir,
                 logger.log_image,

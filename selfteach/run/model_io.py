@@ -13,6 +13,7 @@ from torch import Tensor
 
 from ..config.settings import CodeSettings, TaskSettings, TeacherSettings
 from ..nets.network import GrowingMLP
+from ..nets.scaling import ScaledNetwork, Scaling
 from ..tasks.codes import VectorCode, vector_code
 from ..tasks.task import GridTask, build_task_of, coded_axes, input_code_of
 from .checkpoint import load_error_reason
@@ -58,14 +59,18 @@ class TrainedModel:
         angle_high: list[float],
         summary: dict | None = None,
         names: list[str] | None = None,
+        scaling: dict | None = None,
     ) -> None:
-        self.network = network.eval()
         self.task = task
         self.joints = list(names) if names is not None else list(task.teacher.joints)  # the labelled values
         self.angle_low = torch.tensor(angle_low)
         self.angle_high = torch.tensor(angle_high)
         self.summary = summary or {}
         self.input_code: VectorCode = input_code_of(task)
+        # the trained net and what it reads and emits (nets/scaling.py; None: the input code, the coded targets)
+        self.core = network.eval()
+        self.scaling = Scaling.from_state(scaling, self.input_code)
+        self.network = ScaledNetwork(self.core, self.scaling).eval()
         self.axes = coded_axes(task.workspace_low, task.workspace_high)
         self.output_code: VectorCode = vector_code(
             task.output_code.kind,
@@ -146,9 +151,14 @@ class TrainedModel:
 
 
 def save_model(
-    path: str | Path, network: GrowingMLP, task: GridTask, task_settings: TaskSettings, summary: dict | None = None
+    path: str | Path,
+    network: GrowingMLP,
+    task: GridTask,
+    task_settings: TaskSettings,
+    summary: dict | None = None,
+    scaling: Scaling | None = None,
 ) -> Path:
-    """Write the network and its task atomically (temporary file, then rename)."""
+    """Write the network, what it reads and emits (``scaling``) and its task atomically (temporary file, then rename)."""
     path = Path(path)
     payload = {
         "format": FORMAT,
@@ -158,6 +168,7 @@ def save_model(
         "angle_high": task.teacher.angle_high.tolist(),
         "names": list(task.teacher.joints),
         "summary": summary or {},
+        "scaling": None if scaling is None else scaling.state(),
     }
     buffer = io.BytesIO()
     torch.save(payload, buffer)
@@ -195,14 +206,21 @@ def load_model(path: str | Path) -> TrainedModel:
         network = GrowingMLP.from_state(payload["network"])
         task = task_settings_from_dict(payload["task"])
         model = TrainedModel(
-            network, task, payload["angle_low"], payload["angle_high"], payload.get("summary"), payload.get("names")
+            network,
+            task,
+            payload["angle_low"],
+            payload["angle_high"],
+            payload.get("summary"),
+            payload.get("names"),
+            payload.get("scaling"),
         )
     except (KeyError, TypeError, ValueError, RuntimeError, IndexError, AttributeError) as err:
         raise ModelFileError(f"'{path}' holds a damaged selfteach model: {type(err).__name__}: {err}") from None
-    if (network.in_features, network.out_features) != (model.input_code.units, model.output_code.units):
+    inputs = model.scaling.num_features(model.input_code.units)
+    if (network.in_features, network.out_features) != (inputs, model.output_code.units):
         raise ModelFileError(
             f"'{path}' holds a damaged selfteach model: a {network.in_features}-input, "
-            f"{network.out_features}-output network for codes of {model.input_code.units} "
-            f"and {model.output_code.units} units"
+            f"{network.out_features}-output network for {inputs} inputs ({model.scaling.inputs}) "
+            f"and {model.output_code.units} output units"
         )
     return model

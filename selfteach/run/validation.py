@@ -260,6 +260,12 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
         c.add("network.max_hidden", f"must be >= every hidden size {list(hidden)}, got {n.max_hidden}")
     c.boolean("network.function_preserving", n.function_preserving)
     c.choice("network.dtype", getattr(n, "dtype", "float32"), ("auto", "float32", "float64"))
+    if getattr(n, "target_scaling", "none") != "none" and n.output_activation != "identity":
+        c.add(
+            "network.target_scaling",
+            f"standardised targets need linear output units (network.output_activation=identity), "
+            f"got {n.target_scaling!r} with {n.output_activation!r}",
+        )
 
     # every setting with a range of its own: the table the constructors check too (selfteach.config.ranges)
     for key in RULES:
