@@ -51,6 +51,7 @@ from ..tasks.task import Examples, IKTask
 
 __all__ = [
     "PEERS",
+    "GP_PEERS",
     "STANDARD",
     "PEER_DESCRIPTIONS",
     "INSTALL_HINT",
@@ -64,6 +65,8 @@ __all__ = [
 ]
 
 PEERS: tuple[str, ...] = ("skactiveml_random", "skactiveml_gsi", "skactiveml_gsx")
+# A Gaussian process beside the nets, random picks (issue 19): selfteach/analysis/gp.py, run like a peer.
+GP_PEERS: tuple[str, ...] = ("gp_random",)
 # Each peer with scaling "standard" (PeerSettings.scaling): the name plus this suffix.
 STANDARD = "_std"
 PEER_DESCRIPTIONS = {
@@ -75,12 +78,16 @@ PEER_DESCRIPTIONS = {
 PEER_DESCRIPTIONS.update(
     {m + STANDARD: d + "; inputs in [-1, 1], targets z-scored" for m, d in PEER_DESCRIPTIONS.items()}
 )
+PEER_DESCRIPTIONS["gp_random"] = (
+    "random picks from the reachable grid, sklearn GaussianProcessRegressor (ARD RBF + white noise, "
+    "normalize_y), inputs in [-1, 1]"
+)
 INSTALL_HINT = "pip install -e '.[peers]'"
 
 
 def is_peer(method: str) -> bool:
     """A peer's name: one of :data:`PEERS`, optionally with the :data:`STANDARD` suffix."""
-    return method in PEERS or (method.endswith(STANDARD) and method[: -len(STANDARD)] in PEERS)
+    return method in PEERS or method in GP_PEERS or (method.endswith(STANDARD) and method[: -len(STANDARD)] in PEERS)
 
 
 def peer_settings(method: str, seed: int = 0, **kwargs) -> PeerSettings:
@@ -353,7 +360,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         description=f"One scikit-activeml peer run on the rvm1 task's reachable grid ({INSTALL_HINT}).",
     )
     p.add_argument("overrides", nargs="*", help="task.key=value (the task) and stopping.max_labels=N; others ignored")
-    p.add_argument("--method", default="skactiveml_gsi", help=f"one of {list(PEERS)}, each also with '{STANDARD}'")
+    p.add_argument(
+        "--method",
+        default="skactiveml_gsi",
+        help=f"one of {list(PEERS)}, each also with '{STANDARD}', or {list(GP_PEERS)}",
+    )
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--batch", type=int, default=PeerSettings.batch)
     p.add_argument("--out", required=True, help="the run directory")
@@ -362,6 +373,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     for item in args.overrides:
         if item.startswith("stopping.max_labels="):
             max_labels = int(item.partition("=")[2])
+    torch.set_num_threads(1)
+    if args.method in GP_PEERS:  # the Gaussian process (selfteach/analysis/gp.py)
+        from .gp import GPSettings, run_gp
+
+        gp = GPSettings(args.method, args.seed, batch=args.batch, max_labels=max_labels)
+        summary = run_gp(gp, peer_task_settings(args.overrides), args.out)
+        print(
+            f"{args.method} seed {args.seed}: {summary['labelled']} labels, off-grid {summary['offgrid_position_error_mm']:.1f} mm"
+        )
+        return 0
     settings = peer_settings(args.method, args.seed, batch=args.batch, max_labels=max_labels)
     torch.set_num_threads(1)
     summary = run_peer(settings, peer_task_settings(args.overrides), args.out)

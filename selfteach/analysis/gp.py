@@ -1,0 +1,182 @@
+"""A Gaussian process beside the nets (issue 19): ``gp_random`` in ``selfteach-compare``.
+
+Optional, like the scikit-activeml peers (``pip install -e '.[peers]'``, which brings scikit-learn).
+scikit-learn's ``GaussianProcessRegressor`` with an ARD RBF kernel (one length scale per coordinate,
+times a constant) plus white noise, ``normalize_y`` (each target standardised on the labelled
+examples), its marginal likelihood maximised by L-BFGS-B from the default start. It reads what the
+nets read with ``network.inputs=coordinates network.input_scaling=centred``: the position scaled to
+the workspace box, in [-1, 1]; it predicts the real output code (each angle over its joint range,
+the task of ``rvm1_real``). Picks are random from the reachable grid, starting from ONE labelled
+example, in batches of 10 up to 251 labels, as ``skactiveml_random``; after every batch it is scored
+with :func:`selfteach.tasks.metrics.evaluate` on the same grid and off-grid targets, and its run
+directory (``config.yaml``, ``metrics.jsonl``, ``summary.json``) joins the comparison's tables.
+
+``python -m selfteach.analysis.peers --method gp_random --seed 0 --out DIR`` runs one;
+``selfteach-compare --methods gp_random`` runs it beside our methods.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import time
+import warnings
+from pathlib import Path
+
+import numpy as np
+import torch
+import yaml
+
+from ..config.settings import TaskSettings
+from ..tasks.metrics import evaluate, metric_names
+from ..tasks.task import Examples, IKTask
+from .peers import GP_PEERS, require_peers
+
+__all__ = ["GPSettings", "run_gp", "make_gp", "box_inputs"]
+
+
+@dataclasses.dataclass
+class GPSettings:
+    """One GP run: random picks from the reachable grid, the kernel's starting values and bounds."""
+
+    method: str = "gp_random"
+    seed: int = 0
+    seed_examples: int = 1  # labelled before the first batch
+    batch: int = 10  # labels per batch
+    max_labels: int = 251
+    length_scale: float = 1.0  # ARD RBF: the starting length scale of every coordinate (inputs in [-1, 1])
+    length_scale_bounds: tuple[float, float] = (1e-2, 1e2)
+    noise: float = 1e-5  # WhiteKernel: the starting noise level (of the standardised targets)
+    noise_bounds: tuple[float, float] = (1e-10, 1e-1)
+    restarts: int = 0  # n_restarts_optimizer
+
+
+def box_inputs(task: IKTask, positions: torch.Tensor) -> np.ndarray:
+    """The coded coordinates of positions (N, 3) scaled to the box, in [-1, 1] (the nets' centred coordinates)."""
+    low, high = task.low[task.axes], task.high[task.axes]
+    coords = task.coordinates(positions.to(torch.float64))
+    return (2.0 * (coords - low) / (high - low) - 1.0).numpy()
+
+
+def make_gp(s: GPSettings, dims: int):
+    """An unfitted ``GaussianProcessRegressor``: constant x ARD RBF + white noise, normalize_y."""
+    require_peers()
+    from sklearn.gaussian_process import GaussianProcessRegressor
+    from sklearn.gaussian_process.kernels import RBF, ConstantKernel, WhiteKernel
+
+    kernel = ConstantKernel(1.0, (1e-3, 1e3)) * RBF(
+        length_scale=np.full(dims, s.length_scale), length_scale_bounds=s.length_scale_bounds
+    ) + WhiteKernel(noise_level=s.noise, noise_level_bounds=s.noise_bounds)
+    return GaussianProcessRegressor(
+        kernel=kernel, normalize_y=True, n_restarts_optimizer=s.restarts, random_state=s.seed
+    )
+
+
+class _Predictor:
+    """The fitted GP as a torch callable on scaled positions (what metrics.evaluate calls)."""
+
+    def __init__(self, model) -> None:
+        self.model = model
+
+    def __call__(self, inputs: torch.Tensor) -> torch.Tensor:
+        out = np.asarray(self.model.predict(inputs.numpy()), dtype=np.float64)
+        return torch.from_numpy(out.reshape(inputs.shape[0], -1))
+
+
+def run_gp(settings: GPSettings, task_settings: TaskSettings, run_dir: str | Path, task: IKTask | None = None) -> dict:
+    """One ``gp_random`` run into ``run_dir``; returns its summary (as ``summary.json``)."""
+    require_peers()
+    from sklearn.exceptions import ConvergenceWarning
+    from threadpoolctl import threadpool_limits
+
+    s = settings
+    if s.method not in GP_PEERS:
+        raise ValueError(f"unknown GP method {s.method!r}; the GP methods are {list(GP_PEERS)}")
+    if task_settings.output_code.kind != "real":
+        raise ValueError("the GP regresses real outputs: task.output_code.kind must be 'real'")
+    run_dir = Path(run_dir)
+    run_dir.mkdir(parents=True, exist_ok=True)
+    start = time.perf_counter()
+    task = task or IKTask.from_settings(task_settings, dtype=torch.float64)
+    grid, offgrid = task.space.examples, task.offgrid
+    X, X_off = box_inputs(task, grid.positions), box_inputs(task, offgrid.positions)
+    Y = grid.targets.to(torch.float64).numpy()
+    n = X.shape[0]
+    rng = np.random.RandomState(s.seed)
+    labelled = np.zeros(n, dtype=bool)
+    labelled[rng.choice(n, size=min(s.seed_examples, n), replace=False)] = True
+    order = list(np.flatnonzero(labelled))
+    generation = [0] * len(order)
+    history, step = [], 0
+    with threadpool_limits(limits=1):
+        while True:
+            step += 1
+            model = make_gp(s, X.shape[1])
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", ConvergenceWarning)
+                model.fit(X[labelled], Y[labelled])
+            count = int(labelled.sum())
+            record = {
+                "step": step,
+                "train/size": count,
+                "search/queries": count,
+                "search/labelled": count,
+                "search/unreachable": 0,
+                "search/wasted_share": 0.0,
+                "net/hidden": math.nan,  # no hidden units
+                "net/weight_updates": math.nan,
+                "gp/log_marginal_likelihood": float(model.log_marginal_likelihood_value_),
+            }
+            net = _Predictor(model)
+            for prefix, ex, x in (("grid/", grid, X), ("offgrid/", offgrid, X_off)):
+                scaled = Examples(ex.positions, ex.angles, torch.from_numpy(x), ex.targets.to(torch.float64))
+                for k, v in evaluate(net, scaled, task).items():
+                    record[prefix + k] = v
+            done = count >= min(s.max_labels, n)
+            record["stop_reason"] = ("max_labels" if count >= s.max_labels else "exhausted") if done else None
+            record["time/wall"] = time.perf_counter() - start
+            history.append(record)
+            if done:
+                break
+            batch = min(s.batch, s.max_labels - count, n - count)
+            picks = rng.choice(np.flatnonzero(~labelled), size=batch, replace=False)
+            labelled[picks] = True
+            order += picks.tolist()
+            generation += [step] * len(picks)
+    last = history[-1]
+    summary = {
+        "stop_reason": last["stop_reason"],
+        "method": s.method,
+        "steps": step,
+        "hidden": math.nan,
+        "hidden_sizes": [],
+        "train_size": last["train/size"],
+        "candidates": 0,
+        "queries": last["search/queries"],
+        "labelled": last["search/labelled"],
+        "unreachable": 0,
+        "skipped": 0,
+        "wasted_share": 0.0,
+        "weight_updates": math.nan,
+        "epochs": 0,
+        "grid_points": task.space.num_points,
+        "grid_reachable": task.space.num_reachable,
+        **{
+            f"{where}_{k}": last[f"{where}/{k}"]
+            for where in ("grid", "offgrid")
+            for k in metric_names(task)
+            if k != "error"
+        },
+        "kernel": str(model.kernel_),
+        "wall_time": time.perf_counter() - start,
+    }
+    config = {"name": s.method, "seed": s.seed, "gp": dataclasses.asdict(s), "task": dataclasses.asdict(task_settings)}
+    (run_dir / "config.yaml").write_text(yaml.safe_dump(json.loads(json.dumps(config)), sort_keys=False))
+    (run_dir / "metrics.jsonl").write_text("".join(json.dumps(r) + "\n" for r in history))
+    picked = grid.positions[torch.tensor(order, dtype=torch.long)]
+    (run_dir / "training_set.json").write_text(
+        json.dumps({"train_positions": picked.tolist(), "train_generation": generation})
+    )
+    (run_dir / "summary.json").write_text(json.dumps(summary, indent=1))
+    return summary

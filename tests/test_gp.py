@@ -1,0 +1,73 @@
+"""The Gaussian process beside the nets (issue 19, selfteach/analysis/gp.py): a row of the comparison's tables.
+
+Optional: ``pip install -e '.[peers]'``; skipped where scikit-learn is absent.
+"""
+
+import numpy as np
+import pytest
+import torch
+
+pytest.importorskip("sklearn")
+pytest.importorskip("skactiveml")
+
+TINY_TASK = ["task.input_code.units=4", "task.offgrid_targets=20"]
+
+
+@pytest.fixture(scope="module")
+def gp_sweep(tmp_path_factory):
+    """One tiny gp_random run (31 labels on the 5 x 5 x 5 grid) through the peer runner's command line."""
+    from selfteach.analysis import peers
+
+    sweep = tmp_path_factory.mktemp("gp")
+    assert peers.main(["--method", "gp_random", "--seed", "0", "--out", str(sweep / "gp_random_seed0"),
+                       "stopping.max_labels=31", *TINY_TASK]) == 0  # fmt: skip
+    return sweep
+
+
+def test_the_gp_row_appears_in_the_label_budget_table(gp_sweep):
+    import json
+
+    from selfteach.analysis import compare
+
+    comparison = compare.load_comparison(gp_sweep)
+    assert list(comparison.runs) == ["gp_random"]
+    history = comparison.runs["gp_random"][0].history
+    assert [r["search/labelled"] for r in history] == [1, 11, 21, 31]  # one example, then batches of 10
+    summary = json.loads((gp_sweep / "gp_random_seed0" / "summary.json").read_text())
+    table = compare.at_budget_table(comparison, budgets=(11, 31)).splitlines()
+    row = [c.strip() for c in table[2].strip("|").split("|")]
+    assert row[0].strip("`") == "gp_random"
+    assert float(row[2]) == pytest.approx(summary["offgrid_position_error_mm"], abs=0.05)
+    assert "gp_random" in compare.DESCRIPTIONS
+
+
+def test_the_gp_learns_below_an_untrained_bound(gp_sweep):
+    from selfteach.analysis import compare
+
+    history = compare.load_comparison(gp_sweep).runs["gp_random"][0].history
+    untrained = history[0]["offgrid/position_error_mm"]  # one example: the mean pose
+    assert untrained > 100.0
+    assert history[-1]["offgrid/position_error_mm"] < 0.2 * untrained
+
+
+def test_the_gp_reads_the_nets_centred_coordinates_and_its_kernel_is_ard():
+    from selfteach.analysis.gp import GPSettings, box_inputs, make_gp
+    from selfteach.analysis.peers import peer_task_settings
+    from selfteach.nets.scaling import Scaling
+    from selfteach.tasks.task import IKTask
+
+    task = IKTask.from_settings(peer_task_settings(TINY_TASK), dtype=torch.float64)
+    grid = task.space.examples
+    x = box_inputs(task, grid.positions)
+    nets = Scaling.of_code(task.input_code, "coordinates", "centred").features(grid.inputs)
+    assert np.allclose(x, nets.numpy(), atol=1e-6)  # the same up to the float32 box of the code
+    assert x.min() == pytest.approx(-1.0, abs=1e-6) and x.max() == pytest.approx(1.0, abs=1e-6)
+    gp = make_gp(GPSettings(), 3).fit(x, grid.targets.numpy())
+    assert len(gp.kernel_.k1.k2.length_scale) == 3  # one length scale per coordinate
+
+
+def test_compare_sends_the_gp_to_the_peer_runner(tmp_path):
+    from selfteach.analysis import compare
+
+    cmds = compare.peer_commands(tmp_path, ["gp_random"], [0, 1], ["stopping.max_labels=31"])
+    assert [c[c.index("--method") + 1] for c in cmds] == ["gp_random", "gp_random"]
