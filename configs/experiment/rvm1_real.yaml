@@ -1,11 +1,14 @@
 # @package _global_
 # The RV-M1 run with real-valued output units: one linear unit per angle (the angle scaled into
 # [0, 1] over its joint range; 7 levels, as the thermometer's 6 units give, set what "half a level"
-# means for G), L-BFGS to convergence in every phase with a small L2 penalty. Only the outputs are
-# real: the inputs stay thermometer bits, so creation flips bits (eq. 13's bit mutation); real genes
-# with breeder mutation are rvm1_realgenes. Every baseline and rvm1_plus inherit this learner
-# (real-valued inputs, one unit per coordinate, measured worse with it: the net grew to 140-170
-# units and rvm1_random reached 4.1-5.9 mm at 251 labels against 1.5-1.7 mm).
+# means for G), L-BFGS to convergence in every phase with a small L2 penalty. The genome stays the
+# thermometer bits, so creation flips bits (eq. 13's bit mutation); real genes with breeder mutation
+# are rvm1_realgenes. The net reads the position those bits decode to, centred in [-1, 1] over the box,
+# and fits the angles z-scored on D (METHOD.md §9, issue 19): rvm1_random, 5 seeds, off-grid
+# 5.2 / 2.6 / 1.1 mm at 51 / 101 / 251 labels against 7.7 / 3.2 / 1.5 reading the 30 thermometer
+# units unscaled, and 10.8 / 4.2 / 1.4 reading them centred with z-scored targets (docs/REPRODUCTION.md
+# §4). Every baseline and rvm1_plus inherit this learner. The learner before issue 19:
+# network.inputs=code network.input_scaling=none network.target_scaling=none.
 # Use: selfteach-train +experiment=rvm1_real
 defaults:
   - /experiment/rvm1
@@ -13,6 +16,10 @@ defaults:
   - _self_
 
 name: rvm1_real
+network:
+  inputs: coordinates
+  input_scaling: centred
+  target_scaling: standard
 task:
   output_code:
     kind: real
