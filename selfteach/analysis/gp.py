@@ -50,6 +50,9 @@ class GPSettings:
     noise: float = 1e-5  # WhiteKernel: the starting noise level (of the standardised targets)
     noise_bounds: tuple[float, float] = (1e-10, 1e-1)
     restarts: int = 0  # n_restarts_optimizer
+    # Also start the marginal likelihood's optimiser from the last fit's kernel and keep the better of
+    # the two optima: from the default start alone, 2 of 5 seeds fell to length scales of 0.01 (190 mm).
+    warm_start: bool = True
 
 
 def box_inputs(task: IKTask, positions: torch.Tensor) -> np.ndarray:
@@ -59,15 +62,17 @@ def box_inputs(task: IKTask, positions: torch.Tensor) -> np.ndarray:
     return (2.0 * (coords - low) / (high - low) - 1.0).numpy()
 
 
-def make_gp(s: GPSettings, dims: int):
-    """An unfitted ``GaussianProcessRegressor``: constant x ARD RBF + white noise, normalize_y."""
+def make_gp(s: GPSettings, dims: int, kernel=None):
+    """An unfitted ``GaussianProcessRegressor``: constant x ARD RBF + white noise, normalize_y; its
+    optimiser starts from ``kernel`` (a fitted one's ``kernel_``) if given, else from the settings."""
     require_peers()
     from sklearn.gaussian_process import GaussianProcessRegressor
     from sklearn.gaussian_process.kernels import RBF, ConstantKernel, WhiteKernel
 
-    kernel = ConstantKernel(1.0, (1e-3, 1e3)) * RBF(
-        length_scale=np.full(dims, s.length_scale), length_scale_bounds=s.length_scale_bounds
-    ) + WhiteKernel(noise_level=s.noise, noise_level_bounds=s.noise_bounds)
+    if kernel is None:
+        kernel = ConstantKernel(1.0, (1e-3, 1e3)) * RBF(
+            length_scale=np.full(dims, s.length_scale), length_scale_bounds=s.length_scale_bounds
+        ) + WhiteKernel(noise_level=s.noise, noise_level_bounds=s.noise_bounds)
     return GaussianProcessRegressor(
         kernel=kernel, normalize_y=True, n_restarts_optimizer=s.restarts, random_state=s.seed
     )
@@ -108,14 +113,20 @@ def run_gp(settings: GPSettings, task_settings: TaskSettings, run_dir: str | Pat
     labelled[rng.choice(n, size=min(s.seed_examples, n), replace=False)] = True
     order = list(np.flatnonzero(labelled))
     generation = [0] * len(order)
-    history, step = [], 0
+    history, step, last_kernel = [], 0, None
     with threadpool_limits(limits=1):
         while True:
             step += 1
-            model = make_gp(s, X.shape[1])
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore", ConvergenceWarning)
-                model.fit(X[labelled], Y[labelled])
+            starts = [None] + ([last_kernel] if s.warm_start and last_kernel is not None else [])
+            fits = []
+            for kernel in starts:
+                gp = make_gp(s, X.shape[1], kernel)
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore", ConvergenceWarning)
+                    fits.append(gp.fit(X[labelled], Y[labelled]))
+            # the higher marginal likelihood; ties to the default start
+            model = max(fits, key=lambda m: m.log_marginal_likelihood_value_)
+            last_kernel = model.kernel_
             count = int(labelled.sum())
             record = {
                 "step": step,

@@ -47,6 +47,9 @@ def hparams_of(s: ExperimentSettings) -> dict:
         "weight_decay": s.adaptation.weight_decay,
         "rtol": s.adaptation.rtol,
         "output_activation": s.network.output_activation,
+        "inputs": s.network.inputs,  # what the net reads and emits (METHOD.md §9)
+        "input_scaling": s.network.input_scaling,
+        "target_scaling": s.network.target_scaling,
         "momentum": s.adaptation.momentum,
         "batch_size": s.adaptation.batch_size,
         "precision": s.adaptation.precision,
