@@ -6,7 +6,7 @@ example the two-spirals comparison of docs/TASKS.md:
     python scripts/budget_table.py outputs/spirals_cmp --key offgrid/accuracy --budgets 51 101 201 401
 
 Runs are grouped by their ``name`` (config.yaml); a group's row holds, per budget, the key's value at
-the last step whose labelled count (``search/labelled``) was within the budget (selfteach.analysis.compare.
+the last step whose labelled count (``search/labelled``) was within the budget (selfteach.analysis.report.
 value_at), then the hidden units and labels at the end. A run that never spent a budget leaves it out.
 """
 
@@ -19,7 +19,7 @@ import sys
 from collections import defaultdict
 from pathlib import Path
 
-from selfteach.analysis.compare import _mean_std, value_at
+from selfteach.analysis.report import mean_std, value_at
 
 
 def run_dirs(paths: list[str]) -> list[Path]:
@@ -42,7 +42,7 @@ def _name(run: Path) -> str:
 
 
 def _cell(values: list[float], digits: int) -> str:
-    mean, std = _mean_std(values)  # over the finite values, as selfteach-compare's tables
+    mean, std = mean_std(values)  # over the finite values, as selfteach-compare's tables
     return "—" if not math.isfinite(mean) else f"{mean:.{digits}f} ± {std:.{digits}f}"
 
 

@@ -50,7 +50,7 @@ COMPARISON_AXES = {
     "y": [
         ("grid/G", "generalization G (grid)", False),
         ("grid/position_error_mm", "mean position error on the grid (mm)", True),
-        # drawn where the histories have it (selfteach.analysis.compare.add_coverage)
+        # drawn where the histories have it (selfteach.analysis.report.add_coverage)
         ("train/coverage", "reachable grid within one step of D", False),
     ],
 }

@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from selfteach.analysis import compare
+from selfteach.analysis import compare, launch, report
 from selfteach.cli import CONFIG_DIR, compose_settings
 from selfteach.run.experiment import run_experiment
 
@@ -32,8 +32,8 @@ TINY = [
 
 def test_every_method_has_a_config():
     shipped = {p.stem for p in (CONFIG_DIR / "experiment").glob("*.yaml")}
-    assert set(compare.METHODS) <= shipped
-    assert set(BASELINES) <= set(compare.METHODS)
+    assert set(launch.METHODS) <= shipped
+    assert set(BASELINES) <= set(launch.METHODS)
 
 
 def _differences(a, b, prefix=""):
@@ -136,24 +136,24 @@ def test_first_reached_takes_the_first_step_at_the_level():
         {"grid/G": None, "e": 20.0, "search/labelled": 12},
         {"grid/G": 0.8, "e": 30.0, "search/labelled": 20},
     ]
-    assert compare.first_reached(history, "grid/G", 0.6) == 9
-    assert compare.first_reached(history, "grid/G", 0.7) == 20
-    assert compare.first_reached(history, "grid/G", 0.9) is None
-    assert compare.first_reached(history, "e", 25.0, below=True) == 12
-    assert compare.first_reached(history, "e", 50.0, below=True, budget="grid/G") == 0.6
+    assert report.first_reached(history, "grid/G", 0.6) == 9
+    assert report.first_reached(history, "grid/G", 0.7) == 20
+    assert report.first_reached(history, "grid/G", 0.9) is None
+    assert report.first_reached(history, "e", 25.0, below=True) == 12
+    assert report.first_reached(history, "e", 50.0, below=True, budget="grid/G") == 0.6
 
 
 def test_sweep_command_runs_every_method_and_seed(tmp_path):
-    cmd = compare.sweep_command(tmp_path, ["rvm1", "rvm1_random"], [0, 1, 2], ["stopping.max_seconds=9"], jobs=1)
+    cmd = launch.sweep_command(tmp_path, ["rvm1", "rvm1_random"], [0, 1, 2], ["stopping.max_seconds=9"], jobs=1)
     assert cmd[1:5] == ["-m", "selfteach", "--multirun", "+experiment=rvm1,rvm1_random"]
     assert "seed=0,1,2" in cmd and f"hydra.sweep.dir={tmp_path}" in cmd
     assert cmd[-1] == "stopping.max_seconds=9"  # the caller's overrides come last and win
     assert not any(c.startswith("hydra/launcher=") for c in cmd)
-    if compare.joblib_available():
-        parallel = compare.sweep_command(tmp_path, ["rvm1"], [0], jobs=2)
+    if launch.joblib_available():
+        parallel = launch.sweep_command(tmp_path, ["rvm1"], [0], jobs=2)
         assert "hydra.launcher.n_jobs=2" in parallel
     with pytest.raises(ValueError, match="seed"):
-        compare.sweep_command(tmp_path, ["rvm1"], [])
+        launch.sweep_command(tmp_path, ["rvm1"], [])
 
 
 def _tiny_run(sweep, name, seed):
@@ -174,11 +174,11 @@ def tiny_sweep(tmp_path_factory):
 
 def test_the_report_builds_its_table_from_two_tiny_runs(tiny_sweep):
     sweep, summaries = tiny_sweep
-    comparison = compare.load_comparison(sweep)
-    compare.add_coverage(comparison)
+    comparison = report.load_comparison(sweep)
+    report.add_coverage(comparison)
     assert list(comparison.runs) == ["rvm1", "rvm1_random"]  # METHODS order
     assert [len(r) for r in comparison.runs.values()] == [1, 1]
-    table = compare.method_table(comparison).splitlines()
+    table = report.method_table(comparison).splitlines()
     assert len(table) == 4
     for line, name in zip(table[2:], ["rvm1", "rvm1_random"]):
         cells = [c.strip() for c in line.strip("|").split("|")]
@@ -188,7 +188,7 @@ def test_the_report_builds_its_table_from_two_tiny_runs(tiny_sweep):
         assert cells[8] == f"{s['grid_G']:.3f}"
         assert cells[-1] == "max_steps 1"
         assert 0 < float(cells[11]) <= 1  # grid covered: within one grid step of D
-    path = compare.write_report(sweep, figure=True)
+    path = report.write_report(sweep, figure=True)
     text = path.read_text()
     assert "| `rvm1_random` |" in text and "## Examples labelled to first reach a level" in text
     assert (sweep / "comparison.png").read_bytes()[:4] == b"\x89PNG"
@@ -198,7 +198,7 @@ def test_the_report_builds_its_table_from_two_tiny_runs(tiny_sweep):
 
 def test_threshold_table_says_not_reached(tiny_sweep):
     sweep, _ = tiny_sweep
-    table = compare.threshold_table(compare.load_comparison(sweep), g_levels=[0.0, 0.999], error_levels=[1e6])
+    table = report.threshold_table(report.load_comparison(sweep), g_levels=[0.0, 0.999], error_levels=[1e6])
     rows = table.splitlines()[2:]
     # G >= 0 holds at the first step (1 example labelled); G >= 0.999 is out of reach in two steps.
     assert [r.split("|")[2].strip() for r in rows] == ["1", "1"]
@@ -220,7 +220,7 @@ def test_compare_script_rebuilds_a_report_from_a_sweep_dir(tiny_sweep):
 
 def test_report_of_an_empty_dir_fails(tmp_path):
     with pytest.raises(FileNotFoundError, match="no finished run"):
-        compare.write_report(tmp_path)
+        report.write_report(tmp_path)
 
 
 def test_value_at_reads_the_value_at_a_label_budget():
@@ -229,17 +229,17 @@ def test_value_at_reads_the_value_at_a_label_budget():
         {"search/labelled": 6, "grid/G": 0.3},
         {"search/labelled": 11, "grid/G": 0.5, "stop_reason": None},
     ]
-    assert compare.value_at(history, "grid/G", 6) == 0.3
-    assert compare.value_at(history, "grid/G", 10) == 0.3
-    assert compare.value_at(history, "grid/G", 0) is None  # before its first record
-    assert compare.value_at(history, "grid/G", 12) is None  # it never spent that much
+    assert report.value_at(history, "grid/G", 6) == 0.3
+    assert report.value_at(history, "grid/G", 10) == 0.3
+    assert report.value_at(history, "grid/G", 0) is None  # before its first record
+    assert report.value_at(history, "grid/G", 12) is None  # it never spent that much
     history[-1]["stop_reason"] = "target_g"  # done early: its last value holds
-    assert compare.value_at(history, "grid/G", 50) == 0.5
+    assert report.value_at(history, "grid/G", 50) == 0.5
 
 
 def test_at_budget_table_reads_each_method_at_equal_labels_and_queries(tmp_path):
     def run(method, seed, records):
-        return compare.MethodRun(method, seed, tmp_path, {}, records)
+        return report.MethodRun(method, seed, tmp_path, {}, records)
 
     bred = [
         {"search/labelled": 1, "search/queries": 1, "offgrid/position_error_mm": 300.0},
@@ -254,23 +254,23 @@ def test_at_budget_table_reads_each_method_at_equal_labels_and_queries(tmp_path)
     upfront = [
         {"search/labelled": 934, "search/queries": 1331, "offgrid/position_error_mm": 1.6, "stop_reason": "converged"}
     ]
-    comparison = compare.Comparison(
+    comparison = report.Comparison(
         tmp_path,
         {"bred": [run("bred", 0, bred)], "picked": [run("picked", 0, picked)], "upfront": [run("upfront", 0, upfront)]},
     )
-    rows = compare.at_budget_table(comparison, budgets=(11, 51)).splitlines()[2:]
+    rows = report.at_budget_table(comparison, budgets=(11, 51)).splitlines()[2:]
     cells = {r.split("|")[1].strip(): [c.strip() for c in r.strip("|").split("|")[1:]] for r in rows}
     assert cells["`bred`"] == ["60.0", "9.0", "9.0 at 51"]
     assert cells["`picked`"] == ["40.0", "7.0", "7.0 at 51"]
     assert cells["`upfront`"] == ["–", "–", "1.6 at 934"]  # labelled everything first: no label budget
-    by_query = compare.at_budget_table(comparison, budgets=(11, 51), budget="search/queries").splitlines()[2:]
+    by_query = report.at_budget_table(comparison, budgets=(11, 51), budget="search/queries").splitlines()[2:]
     assert [c.strip() for c in by_query[0].strip("|").split("|")][1:3] == ["300.0", "60.0"]  # 14 queries > 11
-    rows = compare.at_budget_rows(comparison, (11, 51), "offgrid/position_error_mm", "search/labelled")
+    rows = report.at_budget_rows(comparison, (11, 51), "offgrid/position_error_mm", "search/labelled")
     assert rows["bred"] == {"11": [60.0], "51": [9.0]} and rows["upfront"]["51"] == [None]
 
 
 def test_sweep_commands_run_the_up_front_methods_on_their_own_rules(tmp_path):
-    commands = compare.sweep_commands(
+    commands = launch.sweep_commands(
         tmp_path, ["rvm1", "rvm1_random", "rvm1_passive", "rvm1_select_only"], [0, 1], ["seed_examples=1"], jobs=1
     )
     assert len(commands) == 3
@@ -281,7 +281,7 @@ def test_sweep_commands_run_the_up_front_methods_on_their_own_rules(tmp_path):
     assert "+experiment=rvm1_passive" in passive and not any("max_labels" in c for c in passive)
     assert "+experiment=rvm1_select_only" in select_only and "stopping.max_steps=51" in select_only
     assert all(f"hydra.sweep.dir={tmp_path}" in c for c in commands)  # one sweep dir, one report
-    quick = compare.sweep_commands(tmp_path, ["rvm1", "rvm1_passive"], [0], quick=True, jobs=1)
+    quick = launch.sweep_commands(tmp_path, ["rvm1", "rvm1_passive"], [0], quick=True, jobs=1)
     assert len(quick) == 1 and "stopping.max_labels=51" in quick[0]
 
 
@@ -299,7 +299,7 @@ def test_without_peers_the_sweep_runs_only_our_methods(tmp_path):
     """--peers is opt-in: the default methods hold no peer, and a peer's name never reaches Hydra."""
     from selfteach.analysis.peers import is_peer
 
-    assert not any(is_peer(m) for m in compare.METHODS)
+    assert not any(is_peer(m) for m in launch.METHODS)
     assert is_peer("skactiveml_gsi") and is_peer("skactiveml_random_std") and not is_peer("rvm1_igs")
-    cmds = compare.sweep_commands(tmp_path, compare.METHODS, [0])
+    cmds = launch.sweep_commands(tmp_path, launch.METHODS, [0])
     assert not any("skactiveml" in c for cmd in cmds for c in cmd)

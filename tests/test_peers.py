@@ -62,17 +62,17 @@ def peer_sweep(tmp_path_factory):
 
 
 def test_a_peer_writes_rows_the_label_budget_table_reads(peer_sweep):
-    from selfteach.analysis import compare
+    from selfteach.analysis import report
 
     sweep, summaries = peer_sweep
-    comparison = compare.load_comparison(sweep)
+    comparison = report.load_comparison(sweep)
     assert list(comparison.runs) == ["skactiveml_gsi_std", "skactiveml_random"]
     for method, runs in comparison.runs.items():
         history = runs[0].history
         assert [r["search/labelled"] for r in history] == [1, 11, 21, 31]  # one example, then batches of 10
         assert all(r["search/queries"] == r["train/size"] == r["search/labelled"] for r in history)
         assert summaries[method]["labelled"] == 31 and summaries[method]["stop_reason"] == "max_labels"
-    table = compare.at_budget_table(comparison, budgets=(11, 31)).splitlines()
+    table = report.at_budget_table(comparison, budgets=(11, 31)).splitlines()
     assert len(table) == 4
     for line in table[2:]:
         cells = [c.strip() for c in line.strip("|").split("|")]
@@ -82,10 +82,10 @@ def test_a_peer_writes_rows_the_label_budget_table_reads(peer_sweep):
 
 def test_a_peer_learns_below_an_untrained_bound(peer_sweep):
     """After 31 labels the off-grid error is well below that of the regressor fitted to the one seed example."""
-    from selfteach.analysis import compare
+    from selfteach.analysis import report
 
     sweep, _ = peer_sweep
-    for method, runs in compare.load_comparison(sweep).runs.items():
+    for method, runs in report.load_comparison(sweep).runs.items():
         history = runs[0].history
         untrained = history[0]["offgrid/position_error_mm"]  # one example: about the mean pose
         assert untrained > 100.0
@@ -117,9 +117,9 @@ def test_the_peers_are_scored_like_our_methods(peer_sweep):
 
 
 def test_compare_sends_peers_to_the_peer_runner(tmp_path):
-    from selfteach.analysis import compare
+    from selfteach.analysis import launch
 
-    cmds = compare.peer_commands(
+    cmds = launch.peer_commands(
         tmp_path,
         ["skactiveml_random", "skactiveml_gsi_std"],
         [0, 1],
@@ -130,4 +130,4 @@ def test_compare_sends_peers_to_the_peer_runner(tmp_path):
     assert cmds[-1][cmds[-1].index("--out") + 1] == str(tmp_path / "skactiveml_gsi_std_seed1")
     assert cmds[0][-2:] == ["stopping.max_labels=31", "task.offgrid_targets=20"]
     with pytest.raises(ValueError, match="not peers"):
-        compare.peer_commands(tmp_path, ["rvm1_random"], [0])
+        launch.peer_commands(tmp_path, ["rvm1_random"], [0])

@@ -8,7 +8,7 @@ range: the task's ``real`` output code), starting from ONE labelled example of t
 (``task.space.examples``, handed to it for free), asking for batches of 10 until 251 labels. After
 every batch it is scored with :func:`selfteach.tasks.metrics.evaluate` on the same grid and off-grid
 targets and through the same teacher's forward kinematics as our methods, and its run directory
-(``config.yaml``, ``metrics.jsonl``, ``summary.json``) is what :func:`selfteach.analysis.compare.load_comparison`
+(``config.yaml``, ``metrics.jsonl``, ``summary.json``) is what :func:`selfteach.analysis.report.load_comparison`
 reads, so its rows join the same label-budget tables.
 
 The strategies (:data:`PEERS`):
