@@ -108,6 +108,7 @@ def _train_job(cfg: DictConfig) -> float:
     """One Hydra job of ``selfteach-train``: compose -> settings -> run directory; returns the objective."""
     from selfteach.run.checkpoint import FAULTS, CheckpointError  # the run machinery, only when a job runs
     from selfteach.run.experiment import run_experiment
+    from selfteach.run.files import CONFIG_FILE, write_atomically
     from selfteach.run.logger import headline
     from selfteach.run.validation import ConfigError
 
@@ -115,7 +116,7 @@ def _train_job(cfg: DictConfig) -> float:
     # resume=<run dir> goes on in that directory, with the settings saved there (README "Resuming and faults").
     run_dir = settings.resume or HydraConfig.get().runtime.output_dir
     if not settings.resume:
-        OmegaConf.save(cfg, f"{run_dir}/config.yaml", resolve=True)
+        write_atomically(Path(run_dir) / CONFIG_FILE, OmegaConf.to_yaml(cfg, resolve=True))
     try:
         summary = run_experiment(settings, run_dir)
     except (ConfigError, CheckpointError) as err:  # the message names every bad key or file

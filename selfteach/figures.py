@@ -14,6 +14,7 @@ directory as well as from a live learner:
 
 from __future__ import annotations
 
+import io
 import itertools
 import math
 from collections.abc import Callable, Mapping, Sequence
@@ -36,6 +37,7 @@ __all__ = [
     "curve_on_grid",
     "run_figures",
     "save_figures",
+    "figure_png",
     "figure_to_rgb",
     "COMPARISON_AXES",
 ]
@@ -61,6 +63,13 @@ def new_figure(width: float, height: float) -> Figure:
     fig = Figure(figsize=(width, height), dpi=100, layout="constrained")
     FigureCanvasAgg(fig)
     return fig
+
+
+def figure_png(fig: Figure) -> bytes:
+    """The figure as a PNG file's bytes (for writing atomically)."""
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png")
+    return buffer.getvalue()
 
 
 def figure_to_rgb(fig: Figure) -> np.ndarray:

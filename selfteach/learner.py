@@ -20,7 +20,7 @@ from .search.selection import Selection, criticality
 from .tasks.metrics import evaluate, metric_names
 from .tasks.task import Examples, GridTask
 
-__all__ = ["SelfTeacher", "METHODS", "SOURCES", "STOP_REASONS", "BUDGETS", "PHASES", "WALL_CLOCK_KEYS"]
+__all__ = ["SelfTeacher", "run_summary", "METHODS", "SOURCES", "STOP_REASONS", "BUDGETS", "PHASES", "WALL_CLOCK_KEYS"]
 
 METHODS = ("incremental", "passive")
 SOURCES = ("genetic", "pool")
@@ -45,6 +45,64 @@ PHASES = ("adaptation", "evaluation", "creation", "logging")
 # Keys of records and summaries that hold wall-clock seconds: never equal between two runs.
 WALL_CLOCK_KEYS = ("time/wall", "wall_time", *(f"time/{p}" for p in PHASES), *(f"time_{p}" for p in PHASES))
 _EVALUATED = ("grid/", "offgrid/")
+
+
+def run_summary(
+    task: GridTask,
+    last: dict,
+    *,
+    stop_reason: str | None,
+    method: str,
+    steps: int,
+    hidden_sizes: list[int],
+    train_size: int,
+    queries: int,
+    labelled: int,
+    weight_updates: float,
+    epochs: int,
+    wall_time: float,
+    candidates: int = 0,
+    unreachable: int = 0,
+    invalid: int = 0,
+    duplicates: int = 0,
+    skipped: int = 0,
+    timers: dict[str, float] | None = None,
+    message: str | None = None,
+) -> dict:
+    """A run's summary (summary.json): its counts and every metric of ``task`` at ``last``, the last evaluated
+    step's record; the same keys for the learner (:meth:`SelfTeacher.summary`) and for anything else that
+    writes a run the comparison reads (the peers). A phase missing from ``timers`` is NaN."""
+    timers = timers or {}
+    return {
+        "stop_reason": stop_reason,
+        "method": method,
+        "steps": steps,
+        "hidden": sum(hidden_sizes),
+        "hidden_sizes": list(hidden_sizes),
+        "train_size": train_size,
+        "candidates": candidates,
+        "queries": queries,
+        "labelled": labelled,
+        "unreachable": unreachable,
+        "invalid": invalid,
+        "duplicates": duplicates,
+        "skipped": skipped,
+        "wasted_share": unreachable / max(queries, 1),
+        "weight_updates": weight_updates,
+        "epochs": epochs,
+        "grid_points": task.space.num_points,
+        "grid_reachable": task.space.num_reachable,
+        **{
+            f"{where}_{k}": last.get(f"{where}/{k}", math.nan)
+            for where in ("grid", "offgrid")
+            for k in metric_names(task)
+            if k != "error"
+        },
+        "evaluated_step": last.get("step"),
+        "wall_time": wall_time,
+        **{f"time_{p}": timers.get(p, math.nan) for p in PHASES},
+        "message": message,
+    }
 
 
 class SelfTeacher:
@@ -400,36 +458,27 @@ class SelfTeacher:
     def summary(self) -> dict:
         # The last evaluated step (the step a run stops on is evaluated, but a roll-back may land on a skipped one).
         last = next((r for r in reversed(self.history) if self._evaluated(r)), {})
-        return {
-            "stop_reason": self.stop_reason,
-            "method": self.method,
-            "steps": self.step,
-            "hidden": sum(self.network.hidden_sizes),
-            "hidden_sizes": self.network.hidden_sizes,
-            "train_size": len(self.train),
-            "candidates": len(self.candidates),
-            "queries": self.counts.queries,
-            "labelled": self.counts.labelled,
-            "unreachable": self.counts.unreachable,
-            "invalid": self.counts.invalid,
-            "duplicates": self.counts.duplicates,
-            "skipped": self.counts.skipped,
-            "wasted_share": self.counts.unreachable / max(self.counts.queries, 1),
-            "weight_updates": self.weight_updates,
-            "epochs": self.epochs,
-            "grid_points": self.task.space.num_points,
-            "grid_reachable": self.task.space.num_reachable,
-            **{
-                f"{where}_{k}": last.get(f"{where}/{k}", math.nan)
-                for where in ("grid", "offgrid")
-                for k in metric_names(self.task)
-                if k != "error"
-            },
-            "evaluated_step": last.get("step"),
-            "wall_time": self.wall_time,
-            **{f"time_{p}": self.timers[p] for p in PHASES},
-            "message": self.message,
-        }
+        return run_summary(
+            self.task,
+            last,
+            stop_reason=self.stop_reason,
+            method=self.method,
+            steps=self.step,
+            hidden_sizes=self.network.hidden_sizes,
+            train_size=len(self.train),
+            candidates=len(self.candidates),
+            queries=self.counts.queries,
+            labelled=self.counts.labelled,
+            unreachable=self.counts.unreachable,
+            invalid=self.counts.invalid,
+            duplicates=self.counts.duplicates,
+            skipped=self.counts.skipped,
+            weight_updates=self.weight_updates,
+            epochs=self.epochs,
+            wall_time=self.wall_time,
+            timers=self.timers,
+            message=self.message,
+        )
 
     # ------------------------------------------------------------------------- checkpoints
     def state_dict(self) -> dict:

@@ -31,9 +31,9 @@ from selfteach.run.checkpoint import (
     restore_checkpoint,
     resume_settings,
     save_checkpoint,
-    write_atomically,
 )
 from selfteach.run.experiment import run_experiment
+from selfteach.run.files import write_atomically
 from selfteach.run.model_io import ModelFileError
 from selfteach.run.validation import ConfigError, validate_settings
 
@@ -781,19 +781,116 @@ def test_every_package_module_has_a_layer():
     assert all(_module_name(p).split(".")[0] in LAYERS for p in LIBRARY_FILES)
 
 
-def test_every_run_file_is_replaced_through_the_one_atomic_helper():
+# Plain file writes the library is allowed, and why: everything else goes through run/files.py's write_atomically.
+PLAIN_WRITES = {
+    # metrics.jsonl, a line per step as the run goes (a crash cuts at most the last line; a resume rewrites
+    # the file from the checkpoint, run/files.py's write_metrics)
+    ("run/logger.py", "open"),
+    # a run's PNG figures (figures.py is below run/ and cannot import it); drawn from the run files, never read
+    ("figures.py", "savefig"),
+}
+
+
+def _file_writes(path: Path) -> list[tuple[str, int]]:
+    """(what, line) of every call in a module that writes a file in place rather than through write_atomically:
+    Path.write_text/write_bytes, open()/Path.open() for writing, os.replace/os.rename/Path.rename,
+    tempfile, torch.save/savefig/OmegaConf.save into anything but an io.BytesIO made in the module."""
+    tree = ast.parse(path.read_text())
+    buffers = {
+        t.id
+        for node in ast.walk(tree)
+        if isinstance(node, ast.Assign)
+        and isinstance(node.value, ast.Call)
+        and ast.unparse(node.value.func).endswith("BytesIO")
+        for t in node.targets
+        if isinstance(t, ast.Name)
+    }
+    found = []
+    for node in ast.walk(tree):
+        if not isinstance(node, ast.Call):
+            continue
+        func = ast.unparse(node.func)
+        name = func.rsplit(".", 1)[-1]
+        if name in ("write_text", "write_bytes", "rename", "replace") and (name != "replace" or func == "os.replace"):
+            found.append((name, node.lineno))
+        elif func.startswith("tempfile."):
+            found.append(("tempfile", node.lineno))
+        elif name == "open" and func in ("open", "os.open", "io.open") or func.endswith(".open"):
+            modes = [a for a in node.args[1 if func in ("open", "io.open") else 0 :][:1]]
+            modes += [k.value for k in node.keywords if k.arg in ("mode", "flags")]
+            text = " ".join(ast.unparse(m) for m in modes)
+            if func == "os.open" and "O_RDONLY" in text and "O_WRONLY" not in text:
+                continue
+            if any(c in text for c in "wax+") or "O_W" in text or "O_CREAT" in text:
+                found.append(("open", node.lineno))
+        elif name in ("save", "savefig", "dump"):
+            target = node.args[0] if name == "savefig" and node.args else (node.args[1] if len(node.args) > 1 else None)
+            if target is None or not (isinstance(target, ast.Name) and target.id in buffers):
+                found.append((name, node.lineno))
+    return sorted(found, key=lambda f: f[1])
+
+
+def test_every_library_file_write_goes_through_the_one_atomic_helper():
     offenders = [
-        p.name
+        (str(p.relative_to(PACKAGE)), what, line)
         for p in LIBRARY_FILES
         if p.name != "files.py"
-        and any(s in p.read_text() for s in ("os.replace(", "os.rename(", ".rename(", "tempfile."))
+        for what, line in _file_writes(p)
+        if (str(p.relative_to(PACKAGE)), what) not in PLAIN_WRITES
     ]
     assert not offenders, offenders
 
 
+def test_the_file_write_finder_sees_plain_writes(tmp_path):
+    """The finder above, on the plain writes the peers and the learner made before (they slipped past a grep)."""
+    module = tmp_path / "m.py"
+    module.write_text(
+        "import io, json, os, torch\n"
+        "(run_dir / 'summary.json').write_text(json.dumps(summary))\n"
+        "path.write_bytes(b'')\n"
+        "with open(path, 'w') as f: pass\n"
+        "with path.open('a') as f: pass\n"
+        "torch.save(payload, path)\n"
+        "fig.savefig(root / 'x.png')\n"
+        "os.replace(a, b)\n"
+        "buffer = io.BytesIO()\n"
+        "torch.save(payload, buffer)\n"
+        "fig.savefig(buffer, format='png')\n"
+        "json.loads(path.read_text())\n"
+        "with open(path) as f: pass\n"
+        "s.replace('a', 'b')\n"
+    )
+    assert [w for w, _ in _file_writes(module)] == [
+        "write_text",
+        "write_bytes",
+        "open",
+        "open",
+        "save",
+        "savefig",
+        "replace",
+    ]
+
+
+def test_a_peer_writes_its_run_files_atomically(tmp_path, monkeypatch):
+    """The peers' run files go through write_atomically: when the rename fails, no half-written file is left."""
+    pytest.importorskip("skactiveml")
+    import selfteach.run.files as files
+    from selfteach.analysis.peers import peer_settings, peer_task_settings, run_peer
+
+    written = []
+    real = files.write_atomically
+    monkeypatch.setattr(
+        files, "write_atomically", lambda path, data: written.append(Path(path).name) or real(path, data)
+    )
+    task = ["task.input_code.units=4", "task.offgrid_targets=20"]
+    run_peer(peer_settings("skactiveml_random", max_labels=11), peer_task_settings(task), tmp_path / "run")
+    assert written == ["config.yaml", "metrics.jsonl", "training_set.json", "summary.json"]
+    assert sorted(p.name for p in (tmp_path / "run").iterdir()) == sorted(written)
+
+
 def test_write_metrics_and_save_model_leave_no_partial_file(tmp_path, monkeypatch):
     import selfteach.run.files as files
-    from selfteach.run.checkpoint import write_metrics
+    from selfteach.run.files import write_metrics
 
     path = tmp_path / "metrics.jsonl"
     write_metrics(path, [{"step": 1}])

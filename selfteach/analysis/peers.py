@@ -35,7 +35,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import json
 import math
 import time
 from collections.abc import Sequence
@@ -46,7 +45,9 @@ import torch
 import yaml
 
 from ..config.settings import CodeSettings, TaskSettings
-from ..tasks.metrics import evaluate, metric_names
+from ..learner import run_summary
+from ..run.files import write_run_files
+from ..tasks.metrics import evaluate
 from ..tasks.task import Examples, IKTask
 
 __all__ = [
@@ -58,6 +59,7 @@ __all__ = [
     "require_peers",
     "peer_task_settings",
     "peer_settings",
+    "check_peer",
     "run_peer",
     "is_peer",
     "main",
@@ -188,65 +190,60 @@ def _scores(model, task: IKTask, grid: Examples, grid_x: np.ndarray, offgrid: Ex
     return record
 
 
-def run_peer(
-    settings: PeerSettings, task_settings: TaskSettings, run_dir: str | Path, task: IKTask | None = None
-) -> dict:
-    """One peer run into ``run_dir``; returns its summary (as ``summary.json``)."""
-    require_peers()
-    from skactiveml.base import SkactivemlRegressor
-    from skactiveml.pool import GreedySamplingTarget, GreedySamplingX, RandomSampling
-    from sklearn.neural_network import MLPRegressor
-    from threadpoolctl import threadpool_limits
-
-    s = settings
-    if s.method not in PEERS:
-        raise ValueError(f"unknown peer {s.method!r}; the peers are {list(PEERS)}")
-    if s.scaling not in ("box", "standard"):
-        raise ValueError(f"peer scaling must be 'box' or 'standard', got {s.scaling!r}")
+def check_peer(settings: PeerSettings, task_settings: TaskSettings) -> None:
+    """A ValueError naming what is wrong with a peer's settings, before anything runs."""
+    if settings.method not in PEERS:
+        raise ValueError(f"unknown peer {settings.method!r}; the peers are {list(PEERS)}")
+    if settings.scaling not in ("box", "standard"):
+        raise ValueError(f"peer scaling must be 'box' or 'standard', got {settings.scaling!r}")
     if task_settings.output_code.kind != "real":
         raise ValueError("a peer regresses real outputs: task.output_code.kind must be 'real'")
-    run_dir = Path(run_dir)
-    run_dir.mkdir(parents=True, exist_ok=True)
-    start = time.perf_counter()
-    task = task or IKTask.from_settings(task_settings, dtype=torch.float64)
-    grid, offgrid = task.space.examples, task.offgrid
-    X = _scaled_positions(task, grid.positions)
-    Y = grid.targets.to(torch.float64).numpy()  # each angle scaled to its joint range (the real code)
-    grid_x, offgrid_x = X, _scaled_positions(task, offgrid.positions)
-    n = X.shape[0]
-    rng = np.random.RandomState(s.seed)
-    labelled = np.zeros(n, dtype=bool)
-    labelled[rng.choice(n, size=min(s.seed_examples, n), replace=False)] = True
-    order = list(np.flatnonzero(labelled))
-    generation = [0] * len(order)
 
-    def fit():
-        model = MLPRegressor(
-            hidden_layer_sizes=(s.hidden,),
-            activation=s.activation,
-            solver="lbfgs",
-            alpha=s.alpha,
-            max_iter=s.max_iter,
-            max_fun=s.max_fun,
-            tol=s.tol,
-            random_state=s.seed,
-        )
-        import warnings
 
-        from sklearn.exceptions import ConvergenceWarning
+def _fit(s: PeerSettings, X: np.ndarray, Y: np.ndarray) -> tuple[_Scaled, int]:
+    """scikit-learn's MLPRegressor fitted to the labelled rows ``X``, ``Y``, scaled as ``s.scaling`` says; its
+    L-BFGS iterations."""
+    import warnings
 
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", ConvergenceWarning)
-            if s.scaling == "box":
-                return _Scaled(model.fit(X[labelled], Y[labelled])), model.n_iter_
-            mean, std = Y[labelled].mean(axis=0), Y[labelled].std(axis=0)
-            std = np.where(std > 1e-12, std, 1.0)
-            model.fit(2.0 * X[labelled] - 1.0, (Y[labelled] - mean) / std)
-            return _Scaled(model, 2.0, -1.0, mean, std), model.n_iter_
+    from sklearn.exceptions import ConvergenceWarning
+    from sklearn.neural_network import MLPRegressor
+
+    model = MLPRegressor(
+        hidden_layer_sizes=(s.hidden,),
+        activation=s.activation,
+        solver="lbfgs",
+        alpha=s.alpha,
+        max_iter=s.max_iter,
+        max_fun=s.max_fun,
+        tol=s.tol,
+        random_state=s.seed,
+    )
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ConvergenceWarning)
+        if s.scaling == "box":
+            return _Scaled(model.fit(X, Y)), model.n_iter_
+        mean, std = Y.mean(axis=0), Y.std(axis=0)
+        std = np.where(std > 1e-12, std, 1.0)
+        model.fit(2.0 * X - 1.0, (Y - mean) / std)
+        return _Scaled(model, 2.0, -1.0, mean, std), model.n_iter_
+
+
+def _strategy(method: str, rng: np.random.RandomState):
+    """The scikit-activeml query strategy of the peer ``method``."""
+    from skactiveml.pool import GreedySamplingTarget, GreedySamplingX, RandomSampling
+
+    return {
+        "skactiveml_random": lambda: RandomSampling(random_state=rng),
+        "skactiveml_gsx": lambda: GreedySamplingX(random_state=rng),
+        "skactiveml_gsi": lambda: GreedySamplingTarget(method="GSi", random_state=rng),
+    }[method]()
+
+
+def _projected(model: _Scaled, axis: np.ndarray, centre: np.ndarray):
+    """The fitted regressor's predictions on one axis: the one target scikit-activeml's GSi takes."""
+    from skactiveml.base import SkactivemlRegressor
 
     class Projected(SkactivemlRegressor):
-        """The fitted regressor's predictions on one axis: the one target scikit-activeml's GSi takes."""
-
         def __init__(self, model=None, axis=None, centre=None):
             super().__init__()
             self.model, self.axis, self.centre = model, axis, centre
@@ -257,92 +254,118 @@ def run_peer(
         def predict(self, X):
             return (np.asarray(self.model.predict(X)).reshape(len(X), -1) - self.centre) @ self.axis
 
-    strategy = {
-        "skactiveml_random": lambda: RandomSampling(random_state=rng),
-        "skactiveml_gsx": lambda: GreedySamplingX(random_state=rng),
-        "skactiveml_gsi": lambda: GreedySamplingTarget(method="GSi", random_state=rng),
-    }[s.method]()
+    return Projected(model, axis, centre)
+
+
+def _query(
+    strategy, method: str, model: _Scaled, X: np.ndarray, Y: np.ndarray, labelled: np.ndarray, batch: int
+) -> np.ndarray:
+    """The ``batch`` unlabelled rows of ``X`` the strategy picks next; a RuntimeError if it repeats one."""
+    n = X.shape[0]
+    y = np.full(n, np.nan)
+    if method == "skactiveml_gsi":  # one target: the predictions' first principal axis (the module's docstring)
+        pred = np.asarray(model.predict(X)).reshape(n, -1)
+        centre = pred.mean(axis=0)
+        _, _, vt = np.linalg.svd(pred - centre, full_matrices=False)
+        y[labelled] = (Y[labelled] - centre) @ vt[0]
+        picks = strategy.query(X, y, _projected(model, vt[0], centre), fit_reg=False, batch_size=batch)
+    else:
+        y[labelled] = 0.0  # only which rows are labelled matters to these strategies
+        picks = strategy.query(X, y, batch_size=batch)
+    picks = np.asarray(picks, dtype=int).reshape(-1)
+    if labelled[picks].any() or len(set(picks.tolist())) != len(picks):
+        raise RuntimeError(f"{method} picked a labelled or repeated example: {picks.tolist()}")
+    return picks
+
+
+def _record(s: PeerSettings, step: int, count: int, n_iter: int, scores: dict) -> dict:
+    """One step's metrics record, with the learner's keys (``search/…``, ``net/…``, ``train/…``)."""
+    return {
+        "step": step,
+        "train/size": count,
+        "search/queries": count,
+        "search/labelled": count,
+        "search/unreachable": 0,
+        "search/wasted_share": 0.0,
+        "net/hidden": s.hidden,
+        "net/weight_updates": math.nan,  # not counted by scikit-learn
+        "train/epochs": n_iter,
+        **scores,
+    }
+
+
+def run_peer(
+    settings: PeerSettings, task_settings: TaskSettings, run_dir: str | Path, task: IKTask | None = None
+) -> dict:
+    """One peer run into ``run_dir``; returns its summary (as ``summary.json``).
+
+    Label ``seed_examples`` grid points at random, then until ``max_labels``: fit the regressor to the
+    labelled points, score it (grid and off grid), ask the strategy for the next batch.
+    """
+    require_peers()
+    from threadpoolctl import threadpool_limits
+
+    s = settings
+    check_peer(s, task_settings)
+    start = time.perf_counter()
+    task = task or IKTask.from_settings(task_settings, dtype=torch.float64)
+    grid, offgrid = task.space.examples, task.offgrid
+    X = _scaled_positions(task, grid.positions)
+    Y = grid.targets.to(torch.float64).numpy()  # each angle scaled to its joint range (the real code)
+    offgrid_x = _scaled_positions(task, offgrid.positions)
+    n = X.shape[0]
+    rng = np.random.RandomState(s.seed)
+    labelled = np.zeros(n, dtype=bool)
+    labelled[rng.choice(n, size=min(s.seed_examples, n), replace=False)] = True
+    order = list(np.flatnonzero(labelled))
+    generation = [0] * len(order)
+    strategy = _strategy(s.method, rng)
     history, step, iterations = [], 0, 0
     with threadpool_limits(limits=1):
         while True:
             step += 1
-            model, n_iter = fit()
+            model, n_iter = _fit(s, X[labelled], Y[labelled])
             iterations += n_iter
             count = int(labelled.sum())
-            record = {
-                "step": step,
-                "train/size": count,
-                "search/queries": count,
-                "search/labelled": count,
-                "search/unreachable": 0,
-                "search/wasted_share": 0.0,
-                "net/hidden": s.hidden,
-                "net/weight_updates": math.nan,  # not counted by scikit-learn
-                "train/epochs": n_iter,
-                **_scores(model, task, grid, grid_x, offgrid, offgrid_x),
-            }
+            record = _record(s, step, count, n_iter, _scores(model, task, grid, X, offgrid, offgrid_x))
             done = count >= min(s.max_labels, n)
             record["stop_reason"] = ("max_labels" if count >= s.max_labels else "exhausted") if done else None
             record["time/wall"] = time.perf_counter() - start
             history.append(record)
             if done:
                 break
-            batch = min(s.batch, s.max_labels - count, n - count)
-            if s.method == "skactiveml_gsi":
-                pred = np.asarray(model.predict(X)).reshape(n, -1)
-                centre = pred.mean(axis=0)
-                _, _, vt = np.linalg.svd(pred - centre, full_matrices=False)
-                axis = vt[0]
-                y = np.full(n, np.nan)
-                y[labelled] = (Y[labelled] - centre) @ axis
-                picks = strategy.query(X, y, Projected(model, axis, centre), fit_reg=False, batch_size=batch)
-            else:
-                y = np.full(n, np.nan)
-                y[labelled] = 0.0  # only which rows are labelled matters to these strategies
-                picks = strategy.query(X, y, batch_size=batch)
-            picks = np.asarray(picks, dtype=int).reshape(-1)
-            if labelled[picks].any() or len(set(picks.tolist())) != len(picks):
-                raise RuntimeError(f"{s.method} picked a labelled or repeated example: {picks.tolist()}")
+            picks = _query(strategy, s.method, model, X, Y, labelled, min(s.batch, s.max_labels - count, n - count))
             labelled[picks] = True
             order += picks.tolist()
             generation += [step] * len(picks)
 
-    last = history[-1]
     name = s.method + (STANDARD if s.scaling == "standard" else "")
-    summary = {
-        "stop_reason": last["stop_reason"],
-        "method": name,
-        "steps": step,
-        "hidden": s.hidden,
-        "hidden_sizes": [s.hidden],
-        "train_size": last["train/size"],
-        "candidates": 0,
-        "queries": last["search/queries"],
-        "labelled": last["search/labelled"],
-        "unreachable": 0,
-        "skipped": 0,
-        "wasted_share": 0.0,
-        "weight_updates": math.nan,
-        "epochs": iterations,
-        "grid_points": task.space.num_points,
-        "grid_reachable": task.space.num_reachable,
-        # the learner's summary keys (SelfTeacher.summary): every metric of the task on both sets
-        **{
-            f"{where}_{k}": last[f"{where}/{k}"]
-            for where in ("grid", "offgrid")
-            for k in metric_names(task)
-            if k != "error"
-        },
-        "wall_time": time.perf_counter() - start,
-    }
-    config = {"name": name, "seed": s.seed, "peer": dataclasses.asdict(s), "task": dataclasses.asdict(task_settings)}
-    (run_dir / "config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
-    (run_dir / "metrics.jsonl").write_text("".join(json.dumps(r) + "\n" for r in history))
-    picked = grid.positions[torch.tensor(order, dtype=torch.long)]
-    (run_dir / "training_set.json").write_text(
-        json.dumps({"train_positions": picked.tolist(), "train_generation": generation})
+    last = history[-1]
+    summary = run_summary(
+        task,
+        last,
+        stop_reason=last["stop_reason"],
+        method=name,
+        steps=step,
+        hidden_sizes=[s.hidden],
+        train_size=last["train/size"],
+        queries=last["search/queries"],
+        labelled=last["search/labelled"],
+        weight_updates=math.nan,
+        epochs=iterations,
+        wall_time=time.perf_counter() - start,
     )
-    (run_dir / "summary.json").write_text(json.dumps(summary, indent=1))
+    config = {"name": name, "seed": s.seed, "peer": dataclasses.asdict(s), "task": dataclasses.asdict(task_settings)}
+    picked = torch.tensor(order, dtype=torch.long)
+    write_run_files(
+        run_dir,
+        summary,
+        train_positions=grid.positions[picked].tolist(),
+        train_generation=generation,
+        train_angles=grid.angles[picked].tolist(),
+        metrics=history,
+        config=yaml.safe_dump(config, sort_keys=False),
+    )
     return summary
 
 

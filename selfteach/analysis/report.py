@@ -489,14 +489,14 @@ def write_report(
     if comparison.incomplete:
         parts += [f"Left out, no summary.json: {', '.join(str(p) for p in comparison.incomplete)}", ""]
     if figure:
-        from ..figures import comparison_figure
+        from ..figures import comparison_figure, figure_png
 
         fig = comparison_figure(
             comparison.histories(), title, {"grid/G": G_LEVELS[1:4:2], "grid/position_error_mm": ERROR_LEVELS_MM[1:3]}
         )
-        fig.savefig(root / "comparison.png")
+        write_atomically(root / "comparison.png", figure_png(fig))
         curves = learning_curve_figure(comparison, title)
-        curves.savefig(root / "learning_curves.png")
+        write_atomically(root / "learning_curves.png", figure_png(curves))
         parts += ["![comparison](comparison.png)", "", "![learning curves](learning_curves.png)", ""]
     write_atomically(
         root / "comparison.json",

@@ -11,6 +11,7 @@ basic, joblib, submitit and ray launchers (``<sweep>/<num>_<overrides>/``), an O
 from __future__ import annotations
 
 import csv
+import io
 import json
 import math
 from collections.abc import Iterable, Sequence
@@ -19,6 +20,8 @@ from pathlib import Path
 from typing import Any
 
 import yaml
+
+from ..run.files import write_atomically
 
 __all__ = ["Run", "SweepTable", "DEFAULT_METRICS", "find_runs", "flatten", "varying_keys", "sweep_table"]
 
@@ -181,13 +184,12 @@ class SweepTable:
         rows = self.rows(
             metrics=[m for m in self.metrics if m in fields] + [f for f in fields if f not in self.metrics]
         )
-        path = Path(path)
-        with path.open("w", newline="") as handle:
-            writer = csv.DictWriter(handle, fieldnames=list(rows[0]) if rows else self.columns)
-            writer.writeheader()
-            for row in rows:
-                writer.writerow({k: json.dumps(v) if isinstance(v, (list, dict)) else v for k, v in row.items()})
-        return path
+        handle = io.StringIO(newline="")
+        writer = csv.DictWriter(handle, fieldnames=list(rows[0]) if rows else self.columns)
+        writer.writeheader()
+        for row in rows:
+            writer.writerow({k: json.dumps(v) if isinstance(v, (list, dict)) else v for k, v in row.items()})
+        return write_atomically(path, handle.getvalue())
 
 
 def _is_number(value: Any) -> bool:

@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import dataclasses
 import io
-import json
 import pickle
 import random
 import time
@@ -30,8 +29,7 @@ import torch
 
 from ..config.errors import ConfigError
 from ..config.settings import ExperimentSettings
-from .files import write_atomically
-from .logger import json_value
+from .files import write_atomically, write_metrics
 
 __all__ = [
     "CHECKPOINT_FILE",
@@ -42,7 +40,6 @@ __all__ = [
     "Checkpointer",
     "FAULTS",
     "checkpoint_bytes",
-    "write_atomically",
     "save_checkpoint",
     "load_checkpoint",
     "restore_checkpoint",
@@ -51,7 +48,6 @@ __all__ = [
     "settings_from_dict",
     "settings_diff",
     "resume_settings",
-    "write_metrics",
 ]
 
 CHECKPOINT_FILE = "checkpoint.pt"
@@ -274,14 +270,6 @@ def _set(obj: Any, key: str, value: Any) -> None:
         setattr(obj, p, copy)
         obj = copy
     setattr(obj, last, value)
-
-
-# ----------------------------------------------------------------------------------- metrics
-def write_metrics(path: str | Path, records: list[dict]) -> None:
-    """Rewrite a metrics.jsonl with ``records`` (the checkpoint's history), atomically."""
-    write_atomically(
-        path, "".join(json.dumps({k: json_value(v) for k, v in record.items()}) + "\n" for record in records)
-    )
 
 
 # ------------------------------------------------------------------------------ during a run

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import math
 from pathlib import Path
 
@@ -11,6 +10,7 @@ import torch
 from ..build import build_learner, build_task, seed_everything
 from ..config.settings import ExperimentSettings
 from .checkpoint import CHECKPOINT_FILE, Checkpointer, load_checkpoint, resume_settings
+from .files import METRICS_FILE, write_run_files
 from .logger import RunLogger
 from .model_io import MODEL_FILE, save_model
 from .validation import validate_settings
@@ -79,7 +79,7 @@ def run_experiment(settings: ExperimentSettings, run_dir: str | Path) -> dict:
     learner = build_learner(settings, task, generator)
     log = settings.logging
     checkpoints = Checkpointer(run_dir / CHECKPOINT_FILE, settings, enabled=log.checkpoint)
-    purge = checkpoints.start(learner, resumed, run_dir / "metrics.jsonl")
+    purge = checkpoints.start(learner, resumed, run_dir / METRICS_FILE)
     logger = RunLogger(
         run_dir, tensorboard=log.tensorboard, console=log.console, append=resumed is not None, purge_step=purge
     )
@@ -96,12 +96,6 @@ def run_experiment(settings: ExperimentSettings, run_dir: str | Path) -> dict:
         summary["objective_key"] = objective_key(task)
         if log.save_model:
             save_model(run_dir / MODEL_FILE, learner.network, task, settings.task, summary)
-        generations = {
-            "train_generation": learner.train_generation.tolist(),
-            "train_positions": learner.train.positions.tolist(),
-            "train_angles": learner.train.angles.tolist(),
-        }
-        (run_dir / "training_set.json").write_text(json.dumps(generations))
         if log.figures and learner.history:  # the paper's figures 8-10: PNG in run_dir and TensorBoard images
             from ..figures import run_figures, save_figures
 
@@ -124,5 +118,11 @@ def run_experiment(settings: ExperimentSettings, run_dir: str | Path) -> dict:
         logger.close()
     # What the job really ran with: parallel launchers must not oversubscribe the cores (tests/test_sweeps.py).
     summary["torch_threads"] = torch.get_num_threads()
-    (run_dir / "summary.json").write_text(json.dumps(summary, indent=2, default=str))
+    write_run_files(
+        run_dir,
+        summary,
+        train_positions=learner.train.positions.tolist(),
+        train_generation=learner.train_generation.tolist(),
+        train_angles=learner.train.angles.tolist(),
+    )
     return summary

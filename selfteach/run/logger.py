@@ -2,19 +2,12 @@
 
 from __future__ import annotations
 
-import json
 import math
 from pathlib import Path
-from typing import Any
 
-__all__ = ["RunLogger", "progress_line", "headline", "json_value"]
+from .files import METRICS_FILE, metrics_text
 
-
-def json_value(value: Any) -> Any:
-    """A record's value as JSON can hold it: a NaN or infinite float becomes None."""
-    if isinstance(value, float) and not math.isfinite(value):
-        return None  # JSON has no NaN
-    return value
+__all__ = ["RunLogger", "progress_line", "headline"]
 
 
 def progress_line(record: dict) -> str:
@@ -58,7 +51,7 @@ class RunLogger:
         self.run_dir = Path(run_dir)
         self.run_dir.mkdir(parents=True, exist_ok=True)
         self.console = console
-        self._jsonl = open(self.run_dir / "metrics.jsonl", "a" if append else "w")
+        self._jsonl = open(self.run_dir / METRICS_FILE, "a" if append else "w")
         self._writer = None
         if tensorboard:
             from torch.utils.tensorboard import SummaryWriter
@@ -67,7 +60,7 @@ class RunLogger:
             self._writer = SummaryWriter(log_dir=str(self.run_dir / "tb"), purge_step=purge_step)
 
     def log(self, record: dict) -> None:
-        self._jsonl.write(json.dumps({k: json_value(v) for k, v in record.items()}) + "\n")
+        self._jsonl.write(metrics_text([record]))
         self._jsonl.flush()
         if self._writer is not None:
             step = record["step"]
