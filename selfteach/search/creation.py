@@ -26,6 +26,9 @@ __all__ = ["Creation", "CreationCounts", "SCHEDULES", "REPRODUCTIVITIES", "most_
 
 SCHEDULES = ("when_needed", "every_step")
 REPRODUCTIVITIES = ("general", "class_balanced")
+# most_critical_novel's distance of a child when nothing is known yet: farther than any two points of the unit
+# cube (at most sqrt(3) apart) and finite, so that its weight still ranks the children (inf x 0 is NaN).
+NO_KNOWN_DISTANCE = 1e12
 
 
 @dataclass
@@ -54,12 +57,10 @@ def most_novel(candidates: Tensor, known: Tensor, k: int, low: Tensor, high: Ten
     one mutation step at a time, which leaves most of the work space untaught for many steps.
     """
     k = min(int(k), candidates.shape[0])
-    scale = (high - low).to(torch.float64).clamp_min(1e-12)
-    cand = (candidates.to(torch.float64) - low.to(torch.float64)) / scale
+    cand = unit_cube(candidates, low, high)
     nearest = torch.full((cand.shape[0],), float("inf"), dtype=torch.float64)
     if known.shape[0]:
-        ref = (known.to(torch.float64) - low.to(torch.float64)) / scale
-        nearest = torch.cdist(cand, ref).min(dim=1).values
+        nearest = torch.cdist(cand, unit_cube(known, low, high)).min(dim=1).values
     return farthest_first(nearest, lambda i: (cand - cand[i]).norm(dim=1), k)
 
 
@@ -84,7 +85,7 @@ def most_critical_novel(
     if known.shape[0]:
         nearest = torch.cdist(cand, unit_cube(known, low, high)).min(dim=1).values
     # inf * 0 would be NaN: without known positions the first pick is the most critical one
-    score = torch.where(torch.isinf(nearest), weight * 1e12, nearest * weight)
+    score = torch.where(torch.isinf(nearest), weight * NO_KNOWN_DISTANCE, nearest * weight)
     return farthest_first(score, lambda i: (cand - cand[i]).norm(dim=1) * weight, k)
 
 
@@ -217,12 +218,61 @@ class Creation:
     ) -> tuple[Examples, Tensor, CreationCounts]:
         """One creation round: (new labelled candidates, newly rejected inputs, counts).
 
+        Breed a brood and keep its fresh children (:meth:`fresh_children`); then, in one pass or in
+        sub-batches of ``reachability.batch`` (each chosen after the teacher's answers to the last):
+        skip the children the reachability rule flags (:meth:`skip_unreachable`), choose the ones to ask
+        (:meth:`choose`: by novelty, estimated criticality, P(reachable)) and have the teacher label them.
+
         ``estimate`` (inputs -> (N,) estimated criticality, e.g. a committee's) picks the children
         to ask among the brood; ``reachable``/``unreachable`` (input codes of labelled and rejected
         queries) feed the reachability rule when there is one.
         """
         counts = CreationCounts()
         self.last_estimates = None
+        positions, inputs = self.fresh_children(train, scores, known, generator, counts)
+        rule_on = self.reachability is not None and unreachable is not None
+        told = self._answers_so_far(positions, known, reachable, unreachable, rule_on)
+        estimates = estimate(inputs) if estimate is not None and positions.shape[0] else None
+        batch = self.reachability.batch if rule_on and self.reachability.batch else 0
+        parts, rejected_parts, skipped = [], [], 0
+        asked = 0
+        while positions.shape[0]:
+            take = self.offspring - asked
+            if batch:
+                take = min(batch, take)
+            if take <= 0:
+                break
+            skip = self.skip_unreachable(positions, told, take, bool(batch), estimates, rule_on)
+            skipped = int(skip.sum())
+            cand_pos, cand_inp = positions[~skip], inputs[~skip]
+            label_free = estimates[~skip] if estimates is not None else None  # the committee's own estimates
+            keep = self.choose(cand_pos, label_free, told, take, bool(batch), rule_on)
+            if keep.numel() == 0:
+                break
+            ask_pos = cand_pos[keep]
+            examples, reachable_mask = self.ask(ask_pos, label_free[keep] if label_free is not None else None, counts)
+            parts.append(examples)
+            rejected_parts.append(cand_inp[keep][~reachable_mask])
+            asked += ask_pos.shape[0]
+            if not batch:
+                break
+            # The answers join what the next sub-batch knows; the asked leave the brood.
+            told = told.with_answers(ask_pos, reachable_mask)
+            left = torch.ones(positions.shape[0], dtype=torch.bool)
+            left[(~skip).nonzero().flatten()[keep]] = False
+            positions, inputs = positions[left], inputs[left]
+            estimates = estimates[left] if estimates is not None else None
+        counts.skipped = skipped
+        if not parts:
+            return train.empty(), inputs[:0], counts
+        return Examples.cat(parts), torch.cat(rejected_parts), counts
+
+    # ------------------------------------------------------------------ the steps of a round
+    def fresh_children(
+        self, train: Examples, scores: Tensor, known: Tensor, generator: torch.Generator, counts: CreationCounts
+    ) -> tuple[Tensor, Tensor]:
+        """(positions, inputs) of a brood's valid children not yet known (in D, C or rejected) nor twice in it:
+        ``max(offspring, brood)`` bred from D and the random immigrants. Counts bred, invalid, duplicates."""
         genomes = self.breed(train, scores, generator, max(self.offspring, self.brood))
         if self.immigrants:
             genomes = torch.cat([genomes, self.random_genomes(self.immigrants, generator).to(genomes.dtype)])
@@ -233,81 +283,89 @@ class Creation:
         inputs = self.task.encode_positions(positions)
         fresh = unique_rows(inputs) & ~rows_in(inputs, known)
         counts.duplicates = int((~fresh).sum())
-        positions, inputs = positions[fresh], inputs[fresh]
-        low, high = self.task.low, self.task.high  # the task's box (a fixed axis included)
-        to_positions = lambda x: self.task.genomes_to_positions(x)[0] if x.shape[0] else positions[:0]  # noqa: E731
-        rule = self.reachability
-        rule_on = rule is not None and unreachable is not None
+        return positions[fresh], inputs[fresh]
+
+    def _answers_so_far(
+        self, positions: Tensor, known: Tensor, reachable: Tensor | None, unreachable: Tensor | None, rule_on: bool
+    ) -> _Answers:
+        """The positions of what the teacher said so far (for the rule: reached, rejected) and of every known input."""
+
+        def to_positions(x: Tensor) -> Tensor:
+            return self.task.genomes_to_positions(x)[0] if x.shape[0] else positions[:0]
+
         reach = to_positions(reachable if reachable is not None else known[:0]) if rule_on else positions[:0]
-        rejected_positions = to_positions(unreachable) if rule_on else positions[:0]
-        known_positions = to_positions(known)
-        estimates = estimate(inputs) if estimate is not None and positions.shape[0] else None
-        # One pass asks the whole round at once; with rule.batch, sub-batches of that many, each chosen
-        # after the teacher's answers to the last (new rejections shape the rule and the novelty).
-        batch = rule.batch if rule_on and rule.batch else 0
-        parts, rejected_parts, skipped = [], [], 0
-        asked = 0
-        while positions.shape[0]:
-            take = self.offspring - asked
-            if batch:
-                take = min(batch, take)
-            if take <= 0:
-                break
-            skip = torch.zeros(positions.shape[0], dtype=torch.bool)
-            if rule_on and rejected_positions.shape[0]:
-                risk = rule.risk(positions, reach, rejected_positions, low, high)
-                skip = rule.keep_at_least(
-                    risk, take if (batch or self.brood > self.offspring or estimates is not None) else 1
-                )
-            skipped = int(skip.sum())
-            cand_pos, cand_inp = positions[~skip], inputs[~skip]
-            cand_est = estimates[~skip] if estimates is not None else None
-            label_free = cand_est  # the committee's own estimates (rank correlation), without any weight
-            if rule_on and rule.weight and rejected_positions.shape[0] and reach.shape[0] and cand_pos.shape[0]:
-                # Novelty weighted by P(reachable)^weight of the logistic rule: far, but not where the
-                # teacher's rejections say the work space ends.
-                reach_weight = 1.0 - rule.unreachable_probability(cand_pos, reach, rejected_positions, low, high)
-                cand_est = reach_weight if cand_est is None else cand_est * reach_weight
-                power = rule.weight if estimates is None else self.power
-            else:
-                power = self.power
-            if cand_pos.shape[0] > take and (cand_est is not None or self.brood > self.offspring or batch):
-                if cand_est is None:
-                    keep = most_novel(cand_pos, known_positions, take, low, high)
-                elif self.novelty or estimates is None:
-                    keep = most_critical_novel(cand_pos, known_positions, cand_est, take, low, high, power)
-                else:
-                    keep = torch.sort(cand_est, descending=True, stable=True).indices[:take]
-            else:
-                keep = torch.arange(cand_pos.shape[0])
-            if keep.numel() == 0:
-                break
-            ask_pos, ask_inp = cand_pos[keep], cand_inp[keep]
-            ask_est = label_free[keep] if label_free is not None else None
-            examples, reachable_mask = self.task.label(ask_pos)
-            counts.queries += ask_pos.shape[0]
-            counts.unreachable += int((~reachable_mask).sum())
-            counts.labelled += len(examples)
-            parts.append(examples)
-            rejected_parts.append(ask_inp[~reachable_mask])
-            if ask_est is not None:
-                self.last_estimates = (
-                    ask_est[reachable_mask]
-                    if self.last_estimates is None
-                    else torch.cat([self.last_estimates, ask_est[reachable_mask]])
-                )
-            asked += ask_pos.shape[0]
-            if not batch:
-                break
-            # The answers join what the next sub-batch knows; the asked leave the brood.
-            reach = torch.cat([reach, ask_pos[reachable_mask].to(reach.dtype)])
-            rejected_positions = torch.cat([rejected_positions, ask_pos[~reachable_mask].to(reach.dtype)])
-            known_positions = torch.cat([known_positions, ask_pos.to(known_positions.dtype)])
-            left = torch.ones(positions.shape[0], dtype=torch.bool)
-            left[(~skip).nonzero().flatten()[keep]] = False
-            positions, inputs = positions[left], inputs[left]
-            estimates = estimates[left] if estimates is not None else None
-        counts.skipped = skipped
-        if not parts:
-            return train.empty(), inputs[:0], counts
-        return Examples.cat(parts), torch.cat(rejected_parts), counts
+        rejected = to_positions(unreachable) if rule_on else positions[:0]
+        return _Answers(reach, rejected, to_positions(known))
+
+    def skip_unreachable(
+        self, positions: Tensor, told: _Answers, take: int, batch: bool, estimates: Tensor | None, rule_on: bool
+    ) -> Tensor:
+        """(N,) bool: the children the reachability rule judges probably unreachable, once the teacher has
+        rejected something. It never starves the round: at least ``take`` are kept where the round chooses
+        among the children (sub-batches, a brood, an estimate), else at least one."""
+        skip = torch.zeros(positions.shape[0], dtype=torch.bool)
+        if rule_on and told.rejected.shape[0]:
+            rule = self.reachability
+            risk = rule.risk(positions, told.reach, told.rejected, self.task.low, self.task.high)
+            chooses = batch or self.brood > self.offspring or estimates is not None
+            skip = rule.keep_at_least(risk, take if chooses else 1)
+        return skip
+
+    def choose(
+        self, positions: Tensor, estimates: Tensor | None, told: _Answers, take: int, batch: bool, rule_on: bool
+    ) -> Tensor:
+        """Indices of the (at most) ``take`` children to ask among ``positions``.
+
+        With no estimate: the most novel (:func:`most_novel`). With one (a committee's ``estimates``, or
+        P(reachable)^weight of the logistic rule with ``reachability.weight``, or their product):
+        farthest-first weighted by it (:func:`most_critical_novel`), or with ``novelty`` off the highest
+        estimates. All of them when there are no more than ``take`` or the round makes no choice.
+        """
+        low, high = self.task.low, self.task.high  # the task's box (a fixed axis included)
+        weights, power = estimates, self.power
+        rule = self.reachability
+        if rule_on and rule.weight and told.rejected.shape[0] and told.reach.shape[0] and positions.shape[0]:
+            # Novelty weighted by P(reachable)^weight of the logistic rule: far, but not where the
+            # teacher's rejections say the work space ends.
+            reach_weight = 1.0 - rule.unreachable_probability(positions, told.reach, told.rejected, low, high)
+            weights = reach_weight if weights is None else weights * reach_weight
+            power = rule.weight if estimates is None else self.power
+        if not (positions.shape[0] > take and (weights is not None or self.brood > self.offspring or batch)):
+            return torch.arange(positions.shape[0])
+        if weights is None:
+            return most_novel(positions, told.known, take, low, high)
+        if self.novelty or estimates is None:
+            return most_critical_novel(positions, told.known, weights, take, low, high, power)
+        return torch.sort(weights, descending=True, stable=True).indices[:take]
+
+    def ask(self, positions: Tensor, estimates: Tensor | None, counts: CreationCounts) -> tuple[Examples, Tensor]:
+        """The teacher labels ``positions``: (the labelled examples, which positions it reached). Counts the
+        queries; the reached ones' ``estimates`` join :attr:`last_estimates`."""
+        examples, reached = self.task.label(positions)
+        counts.queries += positions.shape[0]
+        counts.unreachable += int((~reached).sum())
+        counts.labelled += len(examples)
+        if estimates is not None:
+            self.last_estimates = (
+                estimates[reached]
+                if self.last_estimates is None
+                else torch.cat([self.last_estimates, estimates[reached]])
+            )
+        return examples, reached
+
+
+@dataclass
+class _Answers:
+    """What a creation round knows, as positions: the teacher's reached and rejected queries, every known input."""
+
+    reach: Tensor
+    rejected: Tensor
+    known: Tensor
+
+    def with_answers(self, asked: Tensor, reached: Tensor) -> _Answers:
+        """Knowing also the teacher's answers to ``asked``."""
+        return _Answers(
+            torch.cat([self.reach, asked[reached].to(self.reach.dtype)]),
+            torch.cat([self.rejected, asked[~reached].to(self.reach.dtype)]),
+            torch.cat([self.known, asked.to(self.known.dtype)]),
+        )

@@ -15,11 +15,25 @@ from ..config.ranges import require
 __all__ = ["Reachability", "REACHABILITY_METHODS", "unit_cube"]
 
 REACHABILITY_METHODS = ("knn", "logistic", "shadow")
+# A length below which a scale or a distance counts as zero (a fixed axis of the box, a child on a rejected
+# position): divisions are clamped to it.
+TINY = 1e-12
+# Two distances from the reachable centroid this close are equal (in_shadow's "no nearer than").
+SAME_DISTANCE = 1e-9
+# The margin and trust rules flag a child with a risk just above the threshold (risk > threshold is skipped),
+# rising with how far past the rule's line it is: keep_at_least, short of children, asks the least risky first.
+JUST_ABOVE = 1e-6
+MARGIN_RISK_PER_RATIO = 0.1  # margin: the risk's rise per unit of (margin x d_reachable / d_rejected) above 1
+# The logistic rule's Newton iterations: at most NEWTON_STEPS, stopping when no coefficient moves NEWTON_TOLERANCE;
+# HESSIAN_JITTER keeps the Hessian invertible where a feature is constant (a fixed axis).
+NEWTON_STEPS = 25
+NEWTON_TOLERANCE = 1e-8
+HESSIAN_JITTER = 1e-9
 
 
 def unit_cube(positions: Tensor, low: Tensor, high: Tensor) -> Tensor:
     """Positions in the box [low, high] scaled to the unit cube, in float64 (a fixed axis stays 0)."""
-    scale = (high - low).to(torch.float64).clamp_min(1e-12)
+    scale = (high - low).to(torch.float64).clamp_min(TINY)
     return (positions.to(torch.float64) - low.to(torch.float64)) / scale
 
 
@@ -108,15 +122,16 @@ class Reachability:
             # `margin` times as far as its nearest reachable one; the closer the rejected, the riskier.
             d_reach = dist[:, : reachable.shape[0]].min(dim=1).values
             d_rej = dist[:, reachable.shape[0] :].min(dim=1).values
-            ratio = self.margin * d_reach / d_rej.clamp_min(1e-12)
-            share = torch.where(
-                ratio > 1.0, torch.maximum(share, (self.threshold + 1e-6 + 0.1 * (ratio - 1.0)).clamp(max=1.0)), share
-            )
+            ratio = self.margin * d_reach / d_rej.clamp_min(TINY)
+            flagged = (self.threshold + JUST_ABOVE + MARGIN_RISK_PER_RATIO * (ratio - 1.0)).clamp(max=1.0)
+            share = torch.where(ratio > 1.0, torch.maximum(share, flagged), share)
         if self.trust and reachable.shape[0]:
             # Far from every reachable position (once the teacher has rejected something) is unknown
             # ground: flagged, the farther the riskier (keep_at_least asks the nearest first).
             gap = dist[:, : reachable.shape[0]].min(dim=1).values - self.trust
-            share = torch.where(gap > 0, torch.maximum(share, (self.threshold + 1e-6 + gap).clamp(max=1.0)), share)
+            share = torch.where(
+                gap > 0, torch.maximum(share, (self.threshold + JUST_ABOVE + gap).clamp(max=1.0)), share
+            )
         return share
 
     def in_shadow(self, cand: Tensor, reachable: Tensor, unreachable: Tensor) -> Tensor:
@@ -124,9 +139,9 @@ class Reachability:
         centre = reachable.mean(dim=0)
         c, u = cand - centre, unreachable - centre
         cn, un = c.norm(dim=1, keepdim=True), u.norm(dim=1, keepdim=True)
-        cos = (c / cn.clamp_min(1e-12)) @ (u / un.clamp_min(1e-12)).t()  # (N, U)
-        behind = cn >= un.t() - 1e-9
-        return ((cos >= math.cos(math.radians(self.shadow_angle))) & behind & (un.t() > 1e-9)).any(dim=1)
+        cos = (c / cn.clamp_min(TINY)) @ (u / un.clamp_min(TINY)).t()  # (N, U)
+        behind = cn >= un.t() - SAME_DISTANCE
+        return ((cos >= math.cos(math.radians(self.shadow_angle))) & behind & (un.t() > SAME_DISTANCE)).any(dim=1)
 
     def probably_unreachable(
         self, positions: Tensor, reachable: Tensor, unreachable: Tensor, low: Tensor, high: Tensor
@@ -164,16 +179,16 @@ class Reachability:
         beta = torch.zeros(feats.shape[1], dtype=torch.float64)
         reg = self.l2 * torch.eye(feats.shape[1], dtype=torch.float64)
         reg[0, 0] = 0.0  # no penalty on the intercept
-        for _ in range(25):
+        for _ in range(NEWTON_STEPS):
             p = torch.sigmoid(feats @ beta)
             grad = feats.t() @ (w * (p - y)) + reg @ beta
             hess = (
                 feats.t() @ (feats * (w * p * (1 - p)).unsqueeze(1))
                 + reg
-                + 1e-9 * torch.eye(feats.shape[1], dtype=torch.float64)
+                + HESSIAN_JITTER * torch.eye(feats.shape[1], dtype=torch.float64)
             )
             step = torch.linalg.solve(hess, grad)
             beta = beta - step
-            if float(step.abs().max()) < 1e-8:
+            if float(step.abs().max()) < NEWTON_TOLERANCE:
                 break
         return torch.sigmoid(self._features(unit_cube(positions, low, high)) @ beta)
