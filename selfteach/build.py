@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import torch
 
+from .config.ranges import require
 from .config.settings import ExperimentSettings
 from .learner import SelfTeacher
 from .nets.adaptation import Adaptation
@@ -46,8 +47,7 @@ def build_learner(
     settings: ExperimentSettings, task: GridTask | None = None, generator: torch.Generator | None = None
 ) -> SelfTeacher:
     """The learner of ``settings``, on ``task`` (built if not given), drawing from ``generator``."""
-    if settings.device != "cpu" and not settings.device.startswith("cpu"):
-        raise ValueError(f"device '{settings.device}': this version runs on the CPU only (device=cpu)")
+    require("device", settings.device)  # selfteach.config.ranges, as validation checks it
     if generator is None:
         generator = seed_everything(settings.seed, settings.threads)
     task = task or build_task(settings)

@@ -136,14 +136,13 @@ class SelfTeacher:
             ("creation.schedule", schedule),
             ("creation.source", source),
             ("method", method),
+            ("logging.eval_every", eval_every),
         ):
             require(key, value)  # selfteach.config.ranges, as validation checks them
         if seed_examples > task.space.num_reachable:
             raise ValueError(
                 f"seed_examples={seed_examples} exceeds the {task.space.num_reachable} reachable grid examples"
             )
-        if int(eval_every) < 1:
-            raise ValueError(f"logging.eval_every must be >= 1, got {eval_every}")
         self.task = task
         self.network = network
         self.adaptation = adaptation

@@ -44,6 +44,8 @@ def _bad(rule):
         return "nonsense"
     if rule.kind == "boolean":
         return "yes"
+    if rule.kind == "device":
+        return "cuda"
     if rule.low is not None:
         return rule.low - 1 if rule.kind == "integer" else (rule.low if rule.low_open else rule.low - 0.5)
     return float("nan")
@@ -67,6 +69,7 @@ def _learner(name, v):
     s.task.offgrid_targets = 0
     learner = build_learner(s)
     keys = {"seed_examples": "seed_examples", "schedule": "schedule", "source": "source", "method": "method"}
+    keys["eval_every"] = "eval_every"
     name = {"creation.schedule": "schedule", "creation.source": "source"}.get(name, name)
     from selfteach.learner import SelfTeacher
 
@@ -99,6 +102,10 @@ BUILD = {
     "creation.reachability": lambda name, v: Reachability(**{name: v}),
     "method": lambda name, v: _learner("method", v),
     "seed_examples": lambda name, v: _learner("seed_examples", v),
+    "logging": lambda name, v: _learner(name, v),
+    "device": lambda name, v: __import__("selfteach.build", fromlist=["build_learner"]).build_learner(
+        ExperimentSettings(device=v)
+    ),
     "development": lambda name, v: Development(**{name: v}),
     "selection": lambda name, v: Selection(**{name: v}),
     "network": lambda name, v: GrowingMLP(3, 2, [2], **{name: v}),

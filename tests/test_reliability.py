@@ -394,7 +394,7 @@ BAD = [
     ("creation__schedule", "sometimes", "creation.schedule: must be one of when_needed, every_step"),
     ("creation__reproductivity", "class_balanced", "needs a task with categories"),
     ("method", "active", "method: must be one of incremental, passive"),
-    ("device", "cuda", "device: this version runs on the CPU only"),
+    ("device", "cuda", "device: must be 'cpu' (this version runs on the CPU only)"),
     ("network__hidden", [], "network.hidden: must be a non-empty list"),
     ("network__max_hidden", 0, "network.max_hidden"),
     ("development__layer", 1, "development.layer: must index a hidden layer in [0, 0]"),

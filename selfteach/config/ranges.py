@@ -1,7 +1,7 @@
 """The allowed range of every simple setting, in one place.
 
 Both the constructors (``Adaptation``, ``Development``, ``Selection``, ``Creation``, ``Reachability``,
-``Committee``, ``SelfTeacher``, ``GrowingMLP``'s scales) and
+``Committee``, ``SelfTeacher``, ``GrowingMLP``'s scales, ``build_learner``'s device) and
 ``validation.settings_problems`` check a setting through this table, so the two can never disagree
 and a message reads the same wherever it is raised: ``<key>: must be <allowed>, got <value>``.
 Checks that involve several settings (lbfgs needs full batch, a hidden layer index must exist, the
@@ -22,6 +22,8 @@ __all__ = [
     "real",
     "choice",
     "boolean",
+    "sizes",
+    "device",
     "RULES",
     "problem",
     "require",
@@ -45,7 +47,7 @@ def is_real(v: Any) -> bool:
 class Rule:
     """What one setting may be; :meth:`check` says what is wrong with a value (None: nothing)."""
 
-    kind: str  # integer | real | choice | boolean
+    kind: str  # integer | real | choice | boolean | device
     low: float | None = None
     high: float | None = None
     low_open: bool = False
@@ -62,6 +64,8 @@ class Rule:
             return real(value, self.low, self.high, self.low_open, self.high_open)
         if self.kind == "choice":
             return choice(value, self.options)
+        if self.kind == "device":
+            return device(value)
         return boolean(value)
 
 
@@ -103,6 +107,24 @@ def choice(value: Any, options: Sequence[str]) -> str | None:
     if not isinstance(value, str) or value not in options:
         return f"must be one of {', '.join(options)}; got {value!r}"
     return None
+
+
+def sizes(value: Any, low: int = 1) -> str | None:
+    """A non-empty list of integers >= ``low`` (hidden layer sizes)."""
+    ok = (
+        isinstance(value, Sequence)
+        and not isinstance(value, str)
+        and len(value) > 0
+        and all(is_int(v) and v >= low for v in value)
+    )
+    return None if ok else f"must be a non-empty list of sizes >= {low}, got {value!r}"
+
+
+def device(value: Any) -> str | None:
+    """A torch device this version runs on: the CPU."""
+    if isinstance(value, str) and value.startswith("cpu"):
+        return None
+    return f"must be 'cpu' (this version runs on the CPU only), got {value!r}"
 
 
 def boolean(value: Any) -> str | None:
@@ -177,7 +199,9 @@ RULES: dict[str, Rule] = {
     # the run
     "method": _choice("incremental", "passive"),
     "seed_examples": _int(1),
-    # network
+    "device": Rule("device"),
+    "logging.eval_every": _int(1),  # evaluate the grid and off-grid metrics every k selection steps
+    # network (network.hidden's rule is ranges.sizes, which validation applies; GrowingMLP checks its own)
     "network.init_scale": _real(0),
     "network.new_unit_scale": _real(0),
     "network.output_activation": _choice("sigmoid", "identity"),

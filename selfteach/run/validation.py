@@ -67,6 +67,9 @@ class _Checker:
     def boolean(self, key: str, value: Any) -> None:
         self._put(key, ranges.boolean(value))
 
+    def sizes(self, key: str, value: Any, low: int = 1) -> bool:
+        return self._put(key, ranges.sizes(value, low))
+
     def vector(self, key: str, value: Any, length: int | None = None) -> list[float] | None:
         """A list of finite reals (of ``length`` items when given)."""
         if isinstance(value, (str, bytes)) or not isinstance(value, Sequence):
@@ -190,8 +193,6 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
     """Every problem of ``s`` as a list of ``key: what is wrong`` lines (empty when it can run)."""
     c = _Checker()
     c.integer("seed", s.seed, *_SEED_RANGE)
-    if not (isinstance(s.device, str) and s.device.startswith("cpu")):
-        c.add("device", f"this version runs on the CPU only: must be 'cpu', got {s.device!r}")
     c.integer("threads", s.threads, 0)
     if s.resume is not None:
         if not isinstance(s.resume, (str, Path)) or not str(s.resume):
@@ -243,14 +244,7 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
     # network
     n = s.network
     hidden = n.hidden
-    hidden_ok = (
-        isinstance(hidden, Sequence)
-        and not isinstance(hidden, str)
-        and len(hidden) > 0
-        and all(is_int(h) and h >= 1 for h in hidden)
-    )
-    if not hidden_ok:
-        c.add("network.hidden", f"must be a non-empty list of hidden layer sizes >= 1, got {hidden!r}")
+    hidden_ok = c.sizes("network.hidden", hidden)
     if (
         n.max_hidden is not None
         and c.integer("network.max_hidden", n.max_hidden, 1)
@@ -340,13 +334,6 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
     for f in dataclasses.fields(LoggingSettings):  # switches, all of them
         if isinstance(f.default, bool):
             c.boolean(f"logging.{f.name}", getattr(s.logging, f.name, None))
-    every = getattr(s.logging, "eval_every", 1)
-    if not (is_int(every) and every >= 1):
-        c.add(
-            "logging.eval_every",
-            f"must be an integer >= 1 (evaluate the grid and off-grid metrics every "
-            f"k selection steps; 1: every step), got {every!r}",
-        )
     return c.problems
 
 
