@@ -461,7 +461,7 @@ def run_figures(
             task.teacher.joints,
             task.teacher.angle_low.numpy(),
             task.teacher.angle_high.numpy(),
-            space.examples.angles.numpy(),
+            space.examples.values.numpy(),
             title,
         )
     own = getattr(task, "figures", None)

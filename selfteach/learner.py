@@ -511,9 +511,9 @@ class SelfTeacher:
         # one had (growth swaps Parameters in place), so the saved state maps onto the right tensors.
         self.optimizer = self.adaptation.make_optimizer(self.network)
         self.optimizer.load_state_dict(state["optimizer"])
-        self.train = Examples(**state["train"])
+        self.train = Examples.from_dict(state["train"])
         self.train_generation = state["train_generation"]
-        self.candidates = Examples(**state["candidates"])
+        self.candidates = Examples.from_dict(state["candidates"])
         self.candidate_generation = state["candidate_generation"]
         self.rejected = state["rejected"]
         self.counts = CreationCounts(**state["counts"])

@@ -223,7 +223,7 @@ def test_g_counts_every_decoded_angle_within_half_a_level(kind, units):
     else:
         expected = [1.0, 0.0, 1.0, 1.0]
     examples = Examples(
-        positions=_Teacher.forward(true), angles=true, inputs=torch.zeros(4, 1), targets=code.encode(true)
+        positions=_Teacher.forward(true), values=true, inputs=torch.zeros(4, 1), targets=code.encode(true)
     )
     got = evaluate(_FixedOutputs(outputs), examples, _Task(code))
     assert got["G"] == pytest.approx(sum(expected) / 4)

@@ -7,6 +7,7 @@ are marked slow (each pays python, torch and hydra start-up).
 from __future__ import annotations
 
 import ast
+import io
 import json
 import math
 import os
@@ -27,6 +28,7 @@ from selfteach.nets.adaptation import Adaptation
 from selfteach.run.checkpoint import (
     CHECKPOINT_FILE,
     CheckpointError,
+    checkpoint_bytes,
     load_checkpoint,
     restore_checkpoint,
     resume_settings,
@@ -198,6 +200,30 @@ def test_resume_keeps_the_saved_settings_and_refuses_changes(tmp_path):
     assert saved.stopping.max_steps == 1  # not mutated
     with pytest.raises(ConfigError, match="seed"):
         run_experiment(ExperimentSettings(resume=str(run), seed=5), run)
+
+
+def test_a_checkpoint_from_before_examples_had_values_restores(tmp_path):
+    """Checkpoints written while Examples called the teacher's answers ``angles`` (before issue 17) still
+    restore, and the run goes on as it would have."""
+    s = tiny(steps=4)
+    learner = build_learner(s, build_task(s), seed_everything(s.seed, 1))
+    for _ in range(2):
+        learner.run_step()
+    payload = torch.load(io.BytesIO(checkpoint_bytes(learner, s)), weights_only=True)
+    for key in ("train", "candidates"):
+        state = payload["learner"][key]
+        payload["learner"][key] = {("angles" if k == "values" else k): v for k, v in state.items()}
+    assert "angles" in payload["learner"]["train"] and "values" not in payload["learner"]["train"]
+    torch.save(payload, tmp_path / CHECKPOINT_FILE)
+    other = build_learner(s, build_task(s), seed_everything(s.seed + 1, 1))
+    restore_checkpoint(other, load_checkpoint(tmp_path))
+    assert torch.equal(other.train.values, learner.train.values) and len(other.train) == len(learner.train)
+    assert torch.equal(other.candidates.values, learner.candidates.values)
+    assert metrics_of(other.run_step()) == metrics_of(learner.run_step())
+
+
+def metrics_of(record: dict) -> dict:
+    return {k: v for k, v in record.items() if k not in WALL and v == v}
 
 
 def test_checkpoints_off_writes_none_and_cannot_be_resumed(tmp_path):

@@ -184,7 +184,7 @@ def _scores(model, task: IKTask, grid: Examples, grid_x: np.ndarray, offgrid: Ex
     net = _Regressor(model)
     record = {}
     for prefix, ex, x in (("grid/", grid, grid_x), ("offgrid/", offgrid, offgrid_x)):
-        scaled = Examples(ex.positions, ex.angles, torch.from_numpy(x), ex.targets.to(torch.float64))
+        scaled = Examples(ex.positions, ex.values, torch.from_numpy(x), ex.targets.to(torch.float64))
         for k, v in evaluate(net, scaled, task).items():
             record[prefix + k] = v
     return record
@@ -362,7 +362,7 @@ def run_peer(
         summary,
         train_positions=grid.positions[picked].tolist(),
         train_generation=generation,
-        train_angles=grid.angles[picked].tolist(),
+        train_angles=grid.values[picked].tolist(),
         metrics=history,
         config=yaml.safe_dump(config, sort_keys=False),
     )

@@ -104,7 +104,7 @@ def run_experiment(settings: ExperimentSettings, run_dir: str | Path) -> dict:
                     learner.history,
                     learner.train.positions,
                     learner.train_generation,
-                    learner.train.angles,
+                    learner.train.values,
                     task,
                     settings.name,
                     network=learner.network,
@@ -123,6 +123,6 @@ def run_experiment(settings: ExperimentSettings, run_dir: str | Path) -> dict:
         summary,
         train_positions=learner.train.positions.tolist(),
         train_generation=learner.train_generation.tolist(),
-        train_angles=learner.train.angles.tolist(),
+        train_angles=learner.train.values.tolist(),
     )
     return summary

@@ -1,14 +1,35 @@
-"""Generalization measures of a network on a set of labelled examples (METHOD.md 5.5)."""
+"""Generalization measures of a network on a set of labelled examples (METHOD.md 5.5).
+
+:func:`grid_scores` is what every task measures (G and the unit error); a task's ``metrics`` adds its own
+(an arm's angle and position errors, a classifier's accuracy); :func:`evaluate` asks a task for them.
+"""
 
 from __future__ import annotations
 
 import math
 
 import torch
+from torch import Tensor
 
-from .task import Examples
+from .codes import VectorCode
+from .examples import Examples
 
-__all__ = ["evaluate", "metric_names"]
+__all__ = ["evaluate", "metric_names", "grid_scores", "HALF_LEVEL"]
+
+# G's tolerance: a decoded value counts as right within half an output level of the teacher's (plus rounding).
+HALF_LEVEL = 0.5 + 1e-9
+
+
+def grid_scores(code: VectorCode, outputs: Tensor, values: Tensor, examples: Examples) -> dict[str, float]:
+    """G (the share of examples whose every decoded value lies within half a level of the teacher's) and
+    ``error``, the mean over examples of the squared unit errors summed over output units (eq. 7)."""
+    true_levels = code.value_to_level(examples.values.to(torch.float64))
+    levels = code.value_to_level(values.to(torch.float64))
+    correct = ((levels - true_levels).abs() <= HALF_LEVEL).all(dim=1)
+    return {
+        "G": float(correct.float().mean()),
+        "error": float(((examples.targets.to(outputs.dtype) - outputs) ** 2).sum(dim=1).mean()),
+    }
 
 
 def metric_names(task) -> tuple[str, ...]:

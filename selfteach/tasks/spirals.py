@@ -25,7 +25,8 @@ from typing import Any
 import torch
 from torch import Tensor
 
-from .task import Examples, FunctionTeacher, GridTask, grid_scores
+from .metrics import grid_scores
+from .task import Examples, FunctionTeacher, GridTask
 
 __all__ = ["SpiralsTask", "spiral_points", "spiral_class", "spirals_figure", "PARAMS"]
 
@@ -104,14 +105,14 @@ class SpiralsTask(GridTask):
         return FunctionTeacher(label, ["class"], [0.0], [1.0])
 
     def categories(self, examples: Examples) -> Tensor:
-        return examples.angles[:, 0].round().long()
+        return examples.values[:, 0].round().long()
 
     def metrics(self, outputs: Tensor, examples: Examples) -> dict[str, float]:
         """G, accuracy (decoded class == the teacher's) and the unit error."""
         values = self.decode_angles(outputs)
         out = grid_scores(self.output_code, outputs, values, examples)
         predicted = values[:, 0].to(torch.float64).clamp(0.0, 1.0).round()
-        out["accuracy"] = float((predicted == examples.angles[:, 0].to(torch.float64)).to(torch.float64).mean())
+        out["accuracy"] = float((predicted == examples.values[:, 0].to(torch.float64)).to(torch.float64).mean())
         out["error_rate"] = 1.0 - out["accuracy"]
         return out
 
@@ -141,7 +142,7 @@ def spirals_figure(task: SpiralsTask, network, train_positions, train_generation
     fig = new_figure(15, 5)
     axes = fig.subplots(1, 3)
     extent = [float(task.low[0]), float(task.high[0]), float(task.low[1]), float(task.high[1])]
-    truth = ref.angles[:, 0].numpy()
+    truth = ref.values[:, 0].numpy()
     guess = (
         task.decode_angles(network(ref.inputs))[:, 0].clamp(0, 1).round().numpy()
         if network is not None

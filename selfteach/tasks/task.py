@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -14,15 +13,17 @@ from torch import Tensor
 from ..config.resources import package_data
 from ..config.settings import TaskSettings
 from .codes import VectorCode, vector_code
+from .examples import EXAMPLE_FIELDS, Examples, ExampleSpace
+from .metrics import grid_scores
 from .teacher import KinematicTeacher
 
 __all__ = [
-    "Examples",
+    "Examples",  # from .examples, where they live; importable from here as before
     "ExampleSpace",
+    "EXAMPLE_FIELDS",
     "GridTask",
     "IKTask",
     "FunctionTeacher",
-    "grid_scores",
     "resolve_path",
     "coded_axes",
     "input_code_of",
@@ -69,54 +70,6 @@ def resolve_path(path: str | Path) -> Path:
         return path
 
 
-EXAMPLE_FIELDS = ("positions", "angles", "inputs", "targets")
-
-
-@dataclass
-class Examples:
-    """A batch of labelled examples: positions and angles, and their unit codes."""
-
-    positions: Tensor  # (N, 3) metres
-    angles: Tensor  # (N, A) radians
-    inputs: Tensor  # (N, input units)
-    targets: Tensor  # (N, output units)
-
-    def __len__(self) -> int:
-        return self.positions.shape[0]
-
-    def take(self, index: Tensor) -> Examples:
-        return Examples(self.positions[index], self.angles[index], self.inputs[index], self.targets[index])
-
-    def empty(self) -> Examples:
-        """No examples, with this batch's dtypes and widths."""
-        return self.take(torch.zeros(0, dtype=torch.long))
-
-    @staticmethod
-    def cat(parts: list[Examples]) -> Examples:
-        """One batch of the given batches, in order."""
-        return Examples(*(torch.cat([getattr(p, f) for p in parts]) for f in EXAMPLE_FIELDS))
-
-    def as_dict(self) -> dict[str, Tensor]:
-        return {f: getattr(self, f) for f in EXAMPLE_FIELDS}
-
-
-@dataclass
-class ExampleSpace:
-    """Every possible input of the task's grid with the teacher's labels (the paper's "all possible examples")."""
-
-    levels: Tensor  # (G, coded axes) integer grid levels of every grid point
-    reachable: Tensor  # (G,) bool
-    examples: Examples  # the reachable grid points, labelled
-
-    @property
-    def num_points(self) -> int:
-        return self.levels.shape[0]
-
-    @property
-    def num_reachable(self) -> int:
-        return len(self.examples)
-
-
 class FunctionTeacher:
     """A teacher given by a function: positions (N, 3) float64 -> values (N, A), NaN where it cannot answer.
 
@@ -142,7 +95,7 @@ class FunctionTeacher:
         self._high = torch.tensor([float(v) for v in high], dtype=torch.float64)
 
     @property
-    def num_angles(self) -> int:
+    def num_values(self) -> int:
         return len(self.joints)
 
     @property
@@ -158,10 +111,10 @@ class FunctionTeacher:
         values = torch.as_tensor(self.fn(positions.to(torch.float64))).to(torch.float64)
         if values.dim() == 1:
             values = values.unsqueeze(1)
-        if values.shape != (positions.shape[0], self.num_angles):
+        if values.shape != (positions.shape[0], self.num_values):
             raise ValueError(
                 f"the teacher function returned shape {tuple(values.shape)} for {positions.shape[0]} "
-                f"positions; expected ({positions.shape[0]}, {self.num_angles}) for {self.joints}"
+                f"positions; expected ({positions.shape[0]}, {self.num_values}) for {self.joints}"
             )
         answered = torch.isfinite(values).all(dim=1)
         return torch.where(answered.unsqueeze(1), values, torch.zeros_like(values)), answered
@@ -278,7 +231,7 @@ class GridTask:
         """
         values = self.decode_angles(outputs)
         out = grid_scores(self.output_code, outputs, values, examples)
-        out["value_error"] = float((values.to(torch.float64) - examples.angles.to(torch.float64)).abs().mean())
+        out["value_error"] = float((values.to(torch.float64) - examples.values.to(torch.float64)).abs().mean())
         return out
 
     def categories(self, examples: Examples) -> Tensor:
@@ -399,17 +352,6 @@ class IKTask(GridTask):
         reached = self.teacher.forward(angles.to(torch.float64))
         out["position_error_mm"] = float((reached - examples.positions.to(torch.float64)).norm(dim=1).mean() * 1000.0)
         return out
-
-
-def grid_scores(code: VectorCode, outputs: Tensor, values: Tensor, examples: Examples) -> dict[str, float]:
-    """G (every decoded value within half a level of the teacher's) and the mean squared unit error."""
-    true_levels = code.value_to_level(examples.angles.to(torch.float64))
-    levels = code.value_to_level(values.to(torch.float64))
-    correct = ((levels - true_levels).abs() <= 0.5 + 1e-9).all(dim=1)
-    return {
-        "G": float(correct.float().mean()),
-        "error": float(((examples.targets.to(outputs.dtype) - outputs) ** 2).sum(dim=1).mean()),
-    }
 
 
 # ------------------------------------------------------------------------------- which class a kind names
