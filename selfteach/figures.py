@@ -14,6 +14,7 @@ directory as well as from a live learner:
 
 from __future__ import annotations
 
+import io
 import itertools
 import math
 from collections.abc import Callable, Mapping, Sequence
@@ -36,6 +37,7 @@ __all__ = [
     "curve_on_grid",
     "run_figures",
     "save_figures",
+    "figure_png",
     "figure_to_rgb",
     "COMPARISON_AXES",
 ]
@@ -50,7 +52,7 @@ COMPARISON_AXES = {
     "y": [
         ("grid/G", "generalization G (grid)", False),
         ("grid/position_error_mm", "mean position error on the grid (mm)", True),
-        # drawn where the histories have it (selfteach.analysis.compare.add_coverage)
+        # drawn where the histories have it (selfteach.analysis.report.add_coverage)
         ("train/coverage", "reachable grid within one step of D", False),
     ],
 }
@@ -61,6 +63,13 @@ def new_figure(width: float, height: float) -> Figure:
     fig = Figure(figsize=(width, height), dpi=100, layout="constrained")
     FigureCanvasAgg(fig)
     return fig
+
+
+def figure_png(fig: Figure) -> bytes:
+    """The figure as a PNG file's bytes (for writing atomically)."""
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png")
+    return buffer.getvalue()
 
 
 def figure_to_rgb(fig: Figure) -> np.ndarray:
