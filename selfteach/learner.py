@@ -113,6 +113,8 @@ class SelfTeacher:
     most critical candidates into D. ``method='passive'`` trains instead on every reachable grid
     example at once (conventional backprop); ``source='pool'`` takes candidates from the whole
     reachable grid instead of breeding them (selection from a fixed pool).
+
+    The sets: ``training_set`` is D, ``candidates`` C, ``rejected`` the inputs the teacher could not answer.
     """
 
     def __init__(
@@ -173,7 +175,7 @@ class SelfTeacher:
     def _init_sets(self, seed_examples: int) -> None:
         space = self.task.space.examples
         if self.method == "passive":
-            self.train = space
+            self.training_set = space
             self.train_generation = torch.zeros(len(space), dtype=torch.long)
             # Every grid point is asked; only the reachable ones come back labelled (as in creation).
             self.counts.queries = self.task.space.num_points
@@ -184,7 +186,7 @@ class SelfTeacher:
             self.rejected = space.inputs[:0]
             return
         order = torch.randperm(len(space), generator=self.generator)
-        self.train = space.take(order[:seed_examples])
+        self.training_set = space.take(order[:seed_examples])
         self.train_generation = torch.zeros(seed_examples, dtype=torch.long)
         self.counts.queries = self.counts.labelled = seed_examples
         if self.source == "pool":
@@ -210,7 +212,7 @@ class SelfTeacher:
         rounds = 0
         every = self.schedule == "every_step"
         # Neither w nor D changes during creation, so the parents' criticality is computed once.
-        scores = criticality(self.network, self.train.inputs, self.train.targets)
+        scores = criticality(self.network, self.training_set.inputs, self.training_set.targets)
         # ... and so is the committee, rebuilt from D every phase from the run's generator (no state
         # across steps: a resumed run draws the same bootstraps and weights).
         estimate, committee, model = None, self.creation.committee, None
@@ -218,13 +220,13 @@ class SelfTeacher:
         self.rank_corr = math.nan
         if (
             committee is not None
-            and len(self.train) >= 2
+            and len(self.training_set) >= 2
             and self.counts.queries < self.stopping.max_queries
             and self.counts.labelled < self.stopping.max_labels
         ):
             model = committee.fit(
-                self.train.inputs,
-                self.train.targets,
+                self.training_set.inputs,
+                self.training_set.targets,
                 self.generator,
                 self.network.hidden_sizes[0],
                 identity_output=self.network.output_activation == "identity",
@@ -237,10 +239,10 @@ class SelfTeacher:
         while (len(self.candidates) < lam or (every and rounds == 0)) and rounds < self.creation.max_rounds:
             if self.counts.queries >= self.stopping.max_queries or self.counts.labelled >= self.stopping.max_labels:
                 break
-            known = torch.cat([self.train.inputs, self.candidates.inputs, self.rejected])
-            reachable = torch.cat([self.train.inputs, self.candidates.inputs])
+            known = torch.cat([self.training_set.inputs, self.candidates.inputs, self.rejected])
+            reachable = torch.cat([self.training_set.inputs, self.candidates.inputs])
             new, rejected, counts = self.creation.round(
-                self.train,
+                self.training_set,
                 scores,
                 known,
                 self.generator,
@@ -268,8 +270,8 @@ class SelfTeacher:
             self.network,
             self.candidates.inputs,
             self.candidates.targets,
-            self.train.inputs,
-            self.train.targets,
+            self.training_set.inputs,
+            self.training_set.targets,
             self.generator,
         )
         if self.source == "pool" and not self.selection.needs_labels:
@@ -277,7 +279,7 @@ class SelfTeacher:
             self.counts.labelled += len(chosen)
         keep = torch.ones(len(self.candidates), dtype=torch.bool)
         keep[chosen] = False
-        self.train = Examples.cat([self.train, self.candidates.take(chosen)])
+        self.training_set = Examples.cat([self.training_set, self.candidates.take(chosen)])
         self.train_generation = torch.cat(
             [self.train_generation, torch.full((len(chosen),), self.step, dtype=torch.long)]
         )
@@ -307,7 +309,9 @@ class SelfTeacher:
         dev = self.development if self.method == "incremental" else None
         clock = time.perf_counter()
         try:
-            result = self.adaptation.train(self.network, self.optimizer, self.train.inputs, self.train.targets, dev)
+            result = self.adaptation.train(
+                self.network, self.optimizer, self.training_set.inputs, self.training_set.targets, dev
+            )
         finally:
             clock = self._lap("adaptation", clock)
         self.epochs += result.epochs
@@ -356,7 +360,7 @@ class SelfTeacher:
                     if self.counts.labelled >= self.stopping.max_labels
                     else "exhausted"
                 )
-        record["train/added"] = len(self.train) - record["train/size"]
+        record["train/added"] = len(self.training_set) - record["train/size"]
         if self.creation.committee is not None:
             record["search/criticality_rank_corr"] = self.rank_corr if reason is None else math.nan
         self.stop_reason = reason
@@ -422,7 +426,7 @@ class SelfTeacher:
     def _record(self, result, evaluate: bool = True) -> dict:
         record = {
             "step": self.step,
-            "train/size": len(self.train),
+            "train/size": len(self.training_set),
             "train/error": result.error,
             "train/max_unit_error": result.max_unit_error,
             "train/reached_precision": float(result.reached),
@@ -464,7 +468,7 @@ class SelfTeacher:
             method=self.method,
             steps=self.step,
             hidden_sizes=self.network.hidden_sizes,
-            train_size=len(self.train),
+            train_size=len(self.training_set),
             candidates=len(self.candidates),
             queries=self.counts.queries,
             labelled=self.counts.labelled,
@@ -485,7 +489,7 @@ class SelfTeacher:
         return {
             "network": self.network.state(),
             "optimizer": self.optimizer.state_dict(),
-            "train": self.train.as_dict(),
+            "train": self.training_set.as_dict(),
             "train_generation": self.train_generation,
             "candidates": self.candidates.as_dict(),
             "candidate_generation": self.candidate_generation,
@@ -511,7 +515,7 @@ class SelfTeacher:
         # one had (growth swaps Parameters in place), so the saved state maps onto the right tensors.
         self.optimizer = self.adaptation.make_optimizer(self.network)
         self.optimizer.load_state_dict(state["optimizer"])
-        self.train = Examples.from_dict(state["train"])
+        self.training_set = Examples.from_dict(state["train"])
         self.train_generation = state["train_generation"]
         self.candidates = Examples.from_dict(state["candidates"])
         self.candidate_generation = state["candidate_generation"]

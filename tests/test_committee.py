@@ -233,9 +233,14 @@ def test_a_round_asks_its_offspring_even_when_the_rule_flags_every_child(batch):
     label = learner.task.label
     learner.task.label = lambda positions: calls.append(len(positions)) or label(positions)
     rejected = learner.task.encode_positions(torch.tensor([[0.36, 0.24, 0.36]], dtype=learner.task.dtype))
-    known = torch.cat([learner.train.inputs, rejected])
+    known = torch.cat([learner.training_set.inputs, rejected])
     _, _, counts = creation.round(
-        learner.train, torch.ones(1), known, learner.generator, reachable=learner.train.inputs, unreachable=rejected
+        learner.training_set,
+        torch.ones(1),
+        known,
+        learner.generator,
+        reachable=learner.training_set.inputs,
+        unreachable=rejected,
     )
     assert counts.queries == creation.offspring == 20
     assert calls == ([20] if batch == 0 else [5, 5, 5, 5])  # sub-batches: the teacher asked four times
@@ -286,7 +291,7 @@ def test_rvm1_committee_composes_and_runs_selection_steps(two_steps):
     assert learner.creation.committee is not None and learner.creation.committee.size == 8
     assert learner.creation.reachability is not None and learner.creation.immigrants == 200
     assert [r["step"] for r in records] == [1, 2, 3]
-    assert len(learner.train) == 1 + 2 * learner.selection.lam  # the seed and two steps' λ
+    assert len(learner.training_set) == 1 + 2 * learner.selection.lam  # the seed and two steps' λ
     # Step 1 has one example in D (no committee: nothing to bootstrap); step 2's creation is ranked.
     assert math.isnan(records[0]["search/criticality_rank_corr"])
     assert -1.0 <= records[1]["search/criticality_rank_corr"] <= 1.0
@@ -319,7 +324,7 @@ def test_rvm1_committee_resumes_bit_identically(two_steps):
         assert ra.keys() == rb.keys()
         for k in ra:
             assert ra[k] == rb[k] or (isinstance(ra[k], float) and math.isnan(ra[k]) and math.isnan(rb[k])), k
-    assert torch.equal(straight.train.inputs, second.train.inputs)
+    assert torch.equal(straight.training_set.inputs, second.training_set.inputs)
 
 
 def test_committee_and_reachability_settings_are_validated_with_clear_messages():

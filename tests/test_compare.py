@@ -32,8 +32,8 @@ TINY = [
 
 def test_every_method_has_a_config():
     shipped = {p.stem for p in (CONFIG_DIR / "experiment").glob("*.yaml")}
-    assert set(launch.METHODS) <= shipped
-    assert set(BASELINES) <= set(launch.METHODS)
+    assert set(launch.EXPERIMENTS) <= shipped
+    assert set(BASELINES) <= set(launch.EXPERIMENTS)
 
 
 def _differences(a, b, prefix=""):
@@ -176,7 +176,7 @@ def test_the_report_builds_its_table_from_two_tiny_runs(tiny_sweep):
     sweep, summaries = tiny_sweep
     comparison = report.load_comparison(sweep)
     report.add_coverage(comparison)
-    assert list(comparison.runs) == ["rvm1", "rvm1_random"]  # METHODS order
+    assert list(comparison.runs) == ["rvm1", "rvm1_random"]  # EXPERIMENTS order
     assert [len(r) for r in comparison.runs.values()] == [1, 1]
     table = report.method_table(comparison).splitlines()
     assert len(table) == 4
@@ -299,7 +299,7 @@ def test_without_peers_the_sweep_runs_only_our_methods(tmp_path):
     """--peers is opt-in: the default methods hold no peer, and a peer's name never reaches Hydra."""
     from selfteach.analysis.peers import is_peer
 
-    assert not any(is_peer(m) for m in launch.METHODS)
+    assert not any(is_peer(m) for m in launch.EXPERIMENTS)
     assert is_peer("skactiveml_gsi") and is_peer("skactiveml_random_std") and not is_peer("rvm1_igs")
-    cmds = launch.sweep_commands(tmp_path, launch.METHODS, [0])
+    cmds = launch.sweep_commands(tmp_path, launch.EXPERIMENTS, [0])
     assert not any("skactiveml" in c for cmd in cmds for c in cmd)

@@ -67,13 +67,13 @@ def test_counters_and_generations_are_consistent(learned):
     last = records[-1]
     assert last["search/queries"] == last["search/labelled"] + last["search/unreachable"]
     # every labelled example is either in D or still a candidate
-    assert last["search/labelled"] == len(learner.train) + len(learner.candidates)
+    assert last["search/labelled"] == len(learner.training_set) + len(learner.candidates)
     assert learner.train_generation.tolist() == sorted(learner.train_generation.tolist())
     assert learner.train_generation[0] == 0 and learner.train_generation[-1] == learner.step - 1
     # D holds distinct grid points, each labelled consistently with the teacher
-    assert torch.unique(learner.train.inputs, dim=0).shape[0] == len(learner.train)
-    reached = learner.task.teacher.forward(learner.train.angles.double())
-    assert (reached - learner.train.positions.double()).norm(dim=1).max() <= 1e-3 + 1e-6
+    assert torch.unique(learner.training_set.inputs, dim=0).shape[0] == len(learner.training_set)
+    reached = learner.task.teacher.forward(learner.training_set.angles.double())
+    assert (reached - learner.training_set.positions.double()).norm(dim=1).max() <= 1e-3 + 1e-6
     T = sum(r["train/epochs"] for r in records)
     assert last["net/weight_updates"] > 0 and learner.epochs == T
 

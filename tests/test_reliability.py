@@ -102,7 +102,7 @@ def test_a_restored_learner_continues_exactly(optimizer, lr, tmp_path):
             if value.ndim:
                 assert other.optimizer.state[q][key].shape == q.shape
     for name in ("positions", "inputs", "targets"):
-        assert torch.equal(getattr(learner.train, name), getattr(other.train, name))
+        assert torch.equal(getattr(learner.training_set, name), getattr(other.training_set, name))
         assert torch.equal(getattr(learner.candidates, name), getattr(other.candidates, name))
     assert torch.equal(learner.train_generation, other.train_generation)
     assert torch.equal(learner.candidate_generation, other.candidate_generation)
@@ -217,7 +217,9 @@ def test_a_checkpoint_from_before_examples_had_values_restores(tmp_path):
     torch.save(payload, tmp_path / CHECKPOINT_FILE)
     other = build_learner(s, build_task(s), seed_everything(s.seed + 1, 1))
     restore_checkpoint(other, load_checkpoint(tmp_path))
-    assert torch.equal(other.train.values, learner.train.values) and len(other.train) == len(learner.train)
+    assert torch.equal(other.training_set.values, learner.training_set.values) and len(other.training_set) == len(
+        learner.training_set
+    )
     assert torch.equal(other.candidates.values, learner.candidates.values)
     assert metrics_of(other.run_step()) == metrics_of(learner.run_step())
 
@@ -347,13 +349,13 @@ def test_unreachable_targets_are_counted_never_labelled():
     assert c.unreachable > 0  # the box holds points the arm cannot reach (43 of 125 on the grid)
     assert c.queries == c.labelled + c.unreachable
     assert len(learner.rejected) == c.unreachable
-    for examples in (learner.train, learner.candidates):
+    for examples in (learner.training_set, learner.candidates):
         assert torch.isfinite(examples.angles).all()
         reached = task.teacher.forward(examples.angles.double())
         assert ((reached - examples.positions.double()).norm(dim=1) <= task.teacher.tolerance + 1e-6).all()
     from selfteach.search.genetics import rows_in
 
-    assert not rows_in(learner.rejected, learner.train.inputs).any()
+    assert not rows_in(learner.rejected, learner.training_set.inputs).any()
     assert not rows_in(learner.rejected, learner.candidates.inputs).any()
     _, reachable = task.teacher.label(task.input_code.decode(learner.rejected).double())
     assert not reachable.any()

@@ -18,7 +18,7 @@ from collections.abc import Sequence
 from datetime import datetime
 from pathlib import Path
 
-from .launch import DEFAULT_PEERS, DEFAULT_SEEDS, METHODS, QUICK_SEEDS, run_sweep
+from .launch import DEFAULT_PEERS, DEFAULT_SEEDS, EXPERIMENTS, QUICK_SEEDS, run_sweep
 from .peers import is_peer
 from .report import write_report
 
@@ -48,7 +48,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
     p.add_argument("overrides", nargs="*", help="key=value overrides for every run")
     p.add_argument("--seeds", type=int, help=f"seeds 0..N-1 (default {DEFAULT_SEEDS}; --quick {QUICK_SEEDS})")
-    p.add_argument("--methods", default=",".join(METHODS), help="experiment configs, comma-separated")
+    p.add_argument("--methods", default=",".join(EXPERIMENTS), help="experiment configs, comma-separated")
     p.add_argument(
         "--peers",
         nargs="?",

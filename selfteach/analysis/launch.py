@@ -20,7 +20,7 @@ from ..config.resources import config_dir
 from .peers import PEER_DESCRIPTIONS, is_peer
 
 __all__ = [
-    "METHODS",
+    "EXPERIMENTS",
     "DESCRIPTIONS",
     "DEFAULT_PEERS",
     "DEFAULT_SEEDS",
@@ -42,8 +42,10 @@ __all__ = [
 # script on PATH and no checkout (selfteach/__main__.py).
 TRAIN_MODULE = "selfteach"
 
-# configs/experiment/<name>.yaml: self-teaching (the paper's rvm1 run), its baselines, our improvement.
-METHODS: tuple[str, ...] = (
+# The methods a comparison runs, by the name of their experiment config (configs/experiment/<name>.yaml):
+# self-teaching (the paper's rvm1 run), its baselines, our improvement. (The setting `method`, incremental or
+# passive, is one of the things they set: selfteach.learner.METHODS.)
+EXPERIMENTS: tuple[str, ...] = (
     "rvm1",
     "rvm1_plus",
     "rvm1_reach",
@@ -108,7 +110,7 @@ def joblib_available() -> bool:
 
 def sweep_commands(
     sweep_dir: str | Path,
-    methods: Sequence[str] = METHODS,
+    methods: Sequence[str] = EXPERIMENTS,
     seeds: Sequence[int] = range(DEFAULT_SEEDS),
     overrides: Sequence[str] = (),
     jobs: int = 2,
@@ -186,7 +188,7 @@ def run_commands(commands: Sequence[Sequence[str]], jobs: int = 2) -> int:
 
 def sweep_command(
     sweep_dir: str | Path,
-    methods: Sequence[str] = METHODS,
+    methods: Sequence[str] = EXPERIMENTS,
     seeds: Sequence[int] = range(DEFAULT_SEEDS),
     overrides: Sequence[str] = DEFAULT_BUDGET,
     jobs: int = 2,
@@ -224,7 +226,7 @@ def sweep_command(
 
 def run_sweep(
     sweep_dir: str | Path,
-    methods: Sequence[str] = METHODS,
+    methods: Sequence[str] = EXPERIMENTS,
     peers: Sequence[str] = (),
     seeds: Sequence[int] = range(DEFAULT_SEEDS),
     overrides: Sequence[str] = (),

@@ -21,7 +21,7 @@ import numpy as np
 import yaml
 
 from ..run.files import write_atomically
-from .launch import DESCRIPTIONS, LABEL_BUDGETS, METHODS
+from .launch import DESCRIPTIONS, EXPERIMENTS, LABEL_BUDGETS
 from .sweeps import find_runs
 
 __all__ = [
@@ -69,7 +69,7 @@ class MethodRun:
 
 @dataclass
 class Comparison:
-    """The runs of a comparison grouped by method, in :data:`METHODS` order, then any others."""
+    """The runs of a comparison grouped by method, in :data:`EXPERIMENTS` order, then any others."""
 
     root: Path
     runs: dict[str, list[MethodRun]]
@@ -106,7 +106,7 @@ def load_comparison(root: str | Path) -> Comparison:
                 nested.get("task", {}),
             )
         )
-    order = [m for m in METHODS if m in grouped] + sorted(m for m in grouped if m not in METHODS)
+    order = [m for m in EXPERIMENTS if m in grouped] + sorted(m for m in grouped if m not in EXPERIMENTS)
     return Comparison(Path(root), {m: sorted(grouped[m], key=lambda r: r.seed) for m in order}, incomplete)
 
 

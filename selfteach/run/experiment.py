@@ -102,9 +102,9 @@ def run_experiment(settings: ExperimentSettings, run_dir: str | Path) -> dict:
             save_figures(
                 run_figures(
                     learner.history,
-                    learner.train.positions,
+                    learner.training_set.positions,
                     learner.train_generation,
-                    learner.train.values,
+                    learner.training_set.values,
                     task,
                     settings.name,
                     network=learner.network,
@@ -121,8 +121,8 @@ def run_experiment(settings: ExperimentSettings, run_dir: str | Path) -> dict:
     write_run_files(
         run_dir,
         summary,
-        train_positions=learner.train.positions.tolist(),
+        train_positions=learner.training_set.positions.tolist(),
         train_generation=learner.train_generation.tolist(),
-        train_angles=learner.train.values.tolist(),
+        train_angles=learner.training_set.values.tolist(),
     )
     return summary
