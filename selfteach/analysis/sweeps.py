@@ -21,12 +21,10 @@ from typing import Any
 
 import yaml
 
-from ..run.files import write_atomically
+from ..run.files import CONFIG_FILE, SUMMARY_FILE, write_atomically
 
 __all__ = ["Run", "SweepTable", "DEFAULT_METRICS", "find_runs", "flatten", "varying_keys", "sweep_table"]
 
-SUMMARY_FILE = "summary.json"
-CONFIG_FILE = "config.yaml"
 
 # What the printed table shows of summary.json (the CSV has every field). "objective" is the value
 # selfteach-train returns to sweepers: the task's objective, for an arm the mean off-grid position error in mm

@@ -61,7 +61,10 @@ class Development:
         self.reset()
 
     def reset(self) -> None:
-        """Forget the error history (a new adaptation phase, or a growth, starts one)."""
+        """Forget the error history (a new adaptation phase, or a growth, starts one).
+
+        Every adaptation phase starts with a reset, so nothing of it lives from one step to the next and a
+        checkpoint holds none of it."""
         self.previous_error: float | None = None
         self.delta_sum = 0.0
         self.delta_avg: float | None = None
@@ -102,17 +105,3 @@ class Development:
             return False
         self.converged_error = error
         return True
-
-    def state_dict(self) -> dict:
-        return {
-            "previous_error": self.previous_error,
-            "delta_sum": self.delta_sum,
-            "delta_avg": self.delta_avg,
-            "converged_error": self.converged_error,
-        }
-
-    def load_state_dict(self, state: dict) -> None:
-        self.previous_error = state["previous_error"]
-        self.delta_sum = state["delta_sum"]
-        self.delta_avg = state["delta_avg"]
-        self.converged_error = state.get("converged_error")

@@ -29,7 +29,7 @@ import torch
 
 from ..config.errors import ConfigError
 from ..config.settings import ExperimentSettings
-from .files import write_atomically, write_metrics
+from .files import CHECKPOINT_FILE, write_atomically, write_metrics
 
 __all__ = [
     "CHECKPOINT_FILE",
@@ -50,7 +50,6 @@ __all__ = [
     "resume_settings",
 ]
 
-CHECKPOINT_FILE = "checkpoint.pt"
 CHECKPOINT_FORMAT = "selfteach-checkpoint/1"
 # Settings a resumed run may change: budgets, what is logged, and resume itself.
 RESUMABLE_PREFIXES = ("stopping.", "logging.", "resume")

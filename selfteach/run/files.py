@@ -24,6 +24,7 @@ __all__ = [
     "METRICS_FILE",
     "TRAINING_SET_FILE",
     "SUMMARY_FILE",
+    "CHECKPOINT_FILE",
     "write_atomically",
     "json_value",
     "metrics_text",
@@ -35,6 +36,7 @@ CONFIG_FILE = "config.yaml"
 METRICS_FILE = "metrics.jsonl"
 TRAINING_SET_FILE = "training_set.json"
 SUMMARY_FILE = "summary.json"
+CHECKPOINT_FILE = "checkpoint.pt"  # the last completed step (run/checkpoint.py)
 
 
 def write_atomically(path: str | Path, data: bytes | str) -> Path:

@@ -20,7 +20,7 @@ from ..config.ranges import RULES, is_int, is_real, problem
 from ..config.settings import ExperimentSettings, LoggingSettings
 from ..tasks.codes import CODE_KINDS, make_code
 from ..tasks.task import IKTask, resolve_path, task_class
-from .checkpoint import CHECKPOINT_FILE
+from .files import CHECKPOINT_FILE
 
 __all__ = ["ConfigError", "validate_settings", "settings_problems", "MAX_GRID_POINTS", "MAX_UNITS"]
 
