@@ -1,28 +1,70 @@
-"""The task protocol: IKTask provides every member the loop uses, for both arms."""
+"""The task protocol: every task provides it, and the loop uses nothing else of a task."""
 
 from __future__ import annotations
 
 import pytest
 
-from selfteach.build import build_task
+from selfteach.build import build_learner, build_task, seed_everything
 from selfteach.cli import compose_settings
 from selfteach.tasks.interface import Task, Teacher, missing_members
 
 
-@pytest.mark.parametrize("experiment", ["smoke", "planar3", "spirals"])
-def test_every_task_implements_the_task_protocol(experiment):
-    task = build_task(
-        compose_settings(
-            [
-                f"+experiment={experiment}",
-                "task.input_code.units=4",
-                "task.offgrid_targets=5",
-                "task.params.reference_levels=5",
-            ][: 4 if experiment == "spirals" else 3]
-        )
+def _protocol_members(proto: type) -> set[str]:
+    return set(getattr(proto, "__annotations__", {})) | {n for n in vars(proto) if not n.startswith("_")}
+
+
+class _Only:
+    """``obj`` seen through ``proto``: any member the protocol does not list raises, naming it."""
+
+    def __init__(self, obj, proto: type, wrap: dict | None = None) -> None:
+        self._obj, self._members, self._wrap = obj, _protocol_members(proto), wrap or {}
+        self.used: set[str] = set()
+
+    def __getattr__(self, name: str):
+        if name not in self._members:
+            raise AttributeError(f"the loop used {name!r}, which {type(self._obj).__name__}'s protocol does not list")
+        self.used.add(name)
+        return self._wrap.get(name) or getattr(self._obj, name)
+
+
+# Creation's aids on, so that every part of the loop that touches the task runs: a brood, immigrants, the
+# reachability rule in sub-batches with its P(reachable) weight, real genes, class-balanced reproductivity
+# where the task has classes.
+AIDS = [
+    "creation.brood=60",
+    "creation.immigrants=10",
+    "creation.reachability.enabled=true",
+    "creation.reachability.method=logistic",
+    "creation.reachability.batch=5",
+    "creation.reachability.weight=1.0",
+    "adaptation.max_epochs=50",
+]
+
+
+@pytest.mark.parametrize(
+    "experiment,extra",
+    [
+        ("smoke", ["creation.genes=real"]),
+        ("planar3", []),  # a fixed axis: positions_of fills it in
+        ("spirals", ["task.params.reference_levels=5", "creation.reproductivity=class_balanced"]),
+    ],
+)
+def test_the_loop_uses_only_what_the_task_protocol_lists(experiment, extra):
+    """README: "the loop asks of a task only what selfteach.tasks.interface.Task lists". Three selection steps
+    and the summary on a task (and teacher) that has nothing else; a member the protocol lacks fails here."""
+    settings = compose_settings(
+        [f"+experiment={experiment}", "task.input_code.units=4", "task.offgrid_targets=5", *AIDS, *extra]
     )
+    settings.stopping.max_steps = 3
+    task = build_task(settings)
     assert missing_members(task) == []
     assert isinstance(task, Task) and isinstance(task.teacher, Teacher)
+    teacher = _Only(task.teacher, Teacher)
+    seen = _Only(task, Task, wrap={"teacher": teacher})
+    learner = build_learner(settings, seen, seed_everything(settings.seed, 1))
+    learner.run()
+    assert learner.step == 3 and learner.counts.queries > 0
+    assert {"label", "space", "offgrid", "metrics", "low", "high", "genomes_to_positions"} <= seen.used
 
 
 def test_a_task_lacking_a_member_is_named():

@@ -14,8 +14,9 @@ Implementations: :class:`selfteach.tasks.task.IKTask` (any arm given by a URDF: 
 
 Terms: a *genome* is a row of input units as the genetic operators see it (bits or real genes); a
 *position* is the teacher's input (x, y, z; an axis whose box has low == high is fixed and no input);
-the *angles* are the teacher's answer (joint angles for an arm, the class for a classifier), coded by
-``output_code``.
+the *values* are the teacher's answer (``Examples.values``: joint angles for an arm, the class for a
+classifier), coded by ``output_code``; ``decode_angles`` and the teacher's ``angle_low``/``angle_high``
+keep the arm's word for them.
 """
 
 from __future__ import annotations
@@ -65,6 +66,7 @@ class Task(Protocol):
     offgrid: Examples  # labelled reference inputs off the grid (the off-grid errors)
     low: Tensor  # (3,) the input box, float64: creation's novelty measure scales by it
     high: Tensor
+    axes: list[int]  # the coded axes of the box (low < high): the coordinates the input code covers
     metric_names: tuple[str, ...]  # the keys ``metrics`` returns; "G" and "error" among them
     objective: str  # the metric (of the reference set) a sweep minimises
     has_categories: bool  # True: ``categories`` classes every labelled example (eq. 11)
@@ -85,6 +87,10 @@ class Task(Protocol):
 
     def encode_positions(self, positions: Tensor) -> Tensor:
         """Input units (N, num_inputs) of positions (N, 3): the canonical genome of each."""
+        ...
+
+    def positions_of(self, coordinates: Tensor) -> Tensor:
+        """Positions (N, 3) of coded coordinates (N, len(axes)), a fixed axis at its value (real genes)."""
         ...
 
     def decode_angles(self, outputs: Tensor) -> Tensor:
