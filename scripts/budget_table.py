@@ -5,7 +5,8 @@ example the two-spirals comparison of docs/TASKS.md:
 
     python scripts/budget_table.py outputs/spirals_cmp --key offgrid/accuracy --budgets 51 101 201 401
 
-Runs are grouped by their ``name`` (config.yaml); a group's row holds, per budget, the key's value at
+Finished runs (summary.json and config.yaml; found and read as ``selfteach-compare`` finds them,
+:func:`selfteach.analysis.report.load_comparison`) are grouped by their ``name``; a group's row holds, per budget, the key's value at
 the last step whose labelled count (``search/labelled``) was within the budget (selfteach.analysis.report.
 value_at), then the hidden units and labels at the end. A run that never spent a budget leaves it out.
 """
@@ -13,32 +14,25 @@ value_at), then the hidden units and labels at the end. A run that never spent a
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
-from collections import defaultdict
 from pathlib import Path
 
-from selfteach.analysis.report import mean_std, value_at
+from selfteach.analysis.report import MethodRun, load_comparison, mean_std, value_at
 
 
-def run_dirs(paths: list[str]) -> list[Path]:
-    """Every folder under ``paths`` (or given) that holds a metrics.jsonl and a config.yaml."""
-    out = []
+def runs_by_name(paths: list[str]) -> dict[str, list[MethodRun]]:
+    """The finished runs (summary.json and config.yaml, :func:`selfteach.analysis.sweeps.find_runs`) under
+    ``paths``, grouped by their config's ``name``."""
+    groups: dict[str, list[MethodRun]] = {}
     for p in map(Path, paths):
         if not p.exists():
             raise SystemExit(f"error: no such folder '{p}'")
-        out += sorted(m.parent for m in p.rglob("metrics.jsonl") if (m.parent / "config.yaml").is_file())
-    if not out:
-        raise SystemExit(f"error: no run directory (metrics.jsonl and config.yaml) under {paths}")
-    return out
-
-
-def _name(run: Path) -> str:
-    for line in (run / "config.yaml").read_text().splitlines():
-        if line.startswith("name:"):
-            return line.split(":", 1)[1].strip()
-    return run.name
+        for name, runs in load_comparison(p).runs.items():
+            groups.setdefault(name, []).extend(runs)
+    if not groups:
+        raise SystemExit(f"error: no finished run directory (summary.json and config.yaml) under {paths}")
+    return groups
 
 
 def _cell(values: list[float], digits: int) -> str:
@@ -46,17 +40,13 @@ def _cell(values: list[float], digits: int) -> str:
     return "—" if not math.isfinite(mean) else f"{mean:.{digits}f} ± {std:.{digits}f}"
 
 
-def table(runs: list[Path], key: str, budgets: list[int], digits: int = 3) -> str:
-    groups: dict[str, list[list[dict]]] = defaultdict(list)
-    for run in runs:
-        history = [json.loads(x) for x in (run / "metrics.jsonl").read_text().splitlines() if x.strip()]
-        summary = run / "summary.json"
-        if history and summary.is_file():  # value_at reads the stop reason from the last record
-            history[-1] = {**history[-1], "stop_reason": json.loads(summary.read_text()).get("stop_reason")}
-        groups[_name(run)].append(history)
+def table(groups: dict[str, list[MethodRun]], key: str, budgets: list[int], digits: int = 3) -> str:
     head = ["run", "seeds", *(f"{key} at {b} labels" for b in budgets), "hidden units at the end", "labels at the end"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-    for name, histories in sorted(groups.items()):
+    for name, runs in sorted(groups.items()):
+        histories = [r.history for r in runs if r.history]
+        for run, history in zip(runs, histories):  # value_at reads the stop reason from the last record
+            history[-1] = {**history[-1], "stop_reason": run.summary.get("stop_reason")}
         cells = [_cell([value_at(h, key, b) for h in histories], digits) for b in budgets]
         hidden = _cell([h[-1].get("net/hidden") for h in histories], 1)
         labels = _cell([h[-1].get("search/labelled") for h in histories], 0)
@@ -71,7 +61,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--budgets", nargs="+", type=int, default=[11, 51, 101, 151, 251])
     parser.add_argument("--digits", type=int, default=3)
     args = parser.parse_args(argv)
-    print(table(run_dirs(args.paths), args.key, args.budgets, args.digits))
+    print(table(runs_by_name(args.paths), args.key, args.budgets, args.digits))
     return 0
 
 

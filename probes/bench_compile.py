@@ -4,7 +4,7 @@ Times ``selfteach.nets.backprop.FlatMLP.loss_and_grad`` (preallocated buffers, n
 same arithmetic written as plain eager tensor code and that code under ``torch.compile``, for the
 30-61-24 net on 250 examples, float64, one intra-op thread; medians of 5 repeats.
 
-Usage: python scripts/bench_compile.py        (the compile takes about 30 s)
+Usage: python probes/bench_compile.py        (the compile takes about 30 s)
 """
 
 import statistics
