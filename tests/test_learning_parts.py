@@ -17,13 +17,16 @@ def test_development_follows_eq9_by_hand():
     assert dev.delta_sum == pytest.approx(4.0) and dev.delta_avg == pytest.approx(0.4)
     assert dev.observe(5.0, n, o) is False  # ΔE = 1, ΔE_sum = 1 + 2 = 3, avg 0.3
     assert dev.delta_sum == pytest.approx(3.0)
-    dev.observe(5.0, n, o)  # ΔE = 0, sum 1.5
-    dev.observe(5.0, n, o)  # 0.75
-    dev.observe(5.0, n, o)  # 0.375
-    dev.observe(5.0, n, o)  # 0.1875
-    dev.observe(5.0, n, o)  # 0.09375 -> avg 0.009375 < 0.01: stalled
+    # ΔE = 0 from here: ΔE_sum halves, 1.5, 0.75, 0.375, 0.1875 (ΔE_avg 0.15 ... 0.01875, all >= 0.01) ...
+    assert [dev.observe(5.0, n, o) for _ in range(4)] == [False, False, False, False]
+    assert dev.delta_avg == pytest.approx(0.01875)
+    assert dev.observe(5.0, n, o) is True  # ... 0.09375 -> ΔE_avg 0.009375 < 0.01: stalled, grow
     assert dev.delta_avg == pytest.approx(0.009375)
     assert dev.due(20) and not dev.due(15) and not dev.due(0)
+    # the relative criterion compares ΔE_avg with tolerance x E_avg = 0.01 x 5 / 10 = 0.005 instead: not yet
+    rel = Development(nu=5, interval=10, tolerance=0.01, criterion="relative")
+    assert [rel.observe(e, n, o) for e in (10.0, 6.0, 5.0, 5.0, 5.0, 5.0, 5.0, 5.0)] == [False] * 7 + [False]
+    assert rel.observe(5.0, n, o) is True  # ΔE_avg 0.0046875 < 0.005
 
 
 def test_development_validates():
