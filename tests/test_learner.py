@@ -12,6 +12,7 @@ from selfteach import load_model
 from selfteach.build import build_learner
 from selfteach.config.settings import CodeSettings, ExperimentSettings
 from selfteach.search.selection import Selection, criticality, select_most_critical
+from selfteach.tasks.metrics import evaluate
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -74,8 +75,21 @@ def test_counters_and_generations_are_consistent(learned):
     assert torch.unique(learner.training_set.inputs, dim=0).shape[0] == len(learner.training_set)
     reached = learner.task.teacher.forward(learner.training_set.angles.double())
     assert (reached - learner.training_set.positions.double()).norm(dim=1).max() <= 1e-3 + 1e-6
-    T = sum(r["train/epochs"] for r in records)
-    assert last["net/weight_updates"] > 0 and learner.epochs == T
+    # T (METHOD.md §5.6): every epoch presents |D| examples to every weight. A step that did not grow spent
+    # exactly epochs x |D| x weights; one that grew lies between the counts at its start and end widths.
+    ins, outs = learner.task.num_inputs, learner.task.num_outputs
+    weights = lambda h: (ins + 1) * h + (h + 1) * outs  # noqa: E731
+    T, hidden, grew = 0, 1, 0
+    for r in records:
+        spent, low, high = r["net/weight_updates"] - T, weights(hidden), weights(r["net/hidden"])
+        per_weight = r["train/epochs"] * r["train/size"]
+        if r["net/grown"]:
+            grew += 1
+            assert per_weight * low < spent < per_weight * high, r["step"]
+        else:
+            assert spent == per_weight * low, r["step"]
+        T, hidden = r["net/weight_updates"], r["net/hidden"]
+    assert grew and learner.weight_updates == T and learner.epochs == sum(r["train/epochs"] for r in records)
 
 
 def test_stopping_rules_are_recorded():
@@ -95,17 +109,27 @@ def test_stopping_rules_are_recorded():
         ("incremental", "pool", "igs"),
     ],
 )
-def test_baseline_modes_run(method, source, strategy):
-    s = small_settings(max_steps=3)
+def test_baseline_modes_run_and_learn(method, source, strategy):
+    """Each baseline labels what it should and learns: after 5 steps its off-grid error is below that of the
+    best constant answer (the mean pose of the reachable grid) and its G above the untrained net's."""
+    s = small_settings(max_steps=5)
     s.method, s.creation.source, s.selection.strategy = method, source, strategy
     learner = build_learner(s)
+    task = learner.task
+    untrained = evaluate(learner.network, task.offgrid, task)
+    untrained_g = evaluate(learner.network, task.space.examples, task)["G"]
+    mean_pose = task.space.examples.values.double().mean(0, keepdim=True).expand(len(task.offgrid), -1)
+    constant_mm = float((task.teacher.forward(mean_pose) - task.offgrid.positions.double()).norm(dim=1).mean()) * 1e3
+    assert constant_mm < untrained["position_error_mm"]
     summary = learner.run()
-    reachable = learner.task.space.num_reachable
+    assert summary["offgrid_position_error_mm"] < constant_mm
+    assert summary["grid_G"] > untrained_g + 0.02
+    reachable = task.space.num_reachable
     if method == "passive":
         assert summary["train_size"] == reachable and summary["labelled"] == reachable
-        assert summary["queries"] == learner.task.space.num_points
+        assert summary["queries"] == task.space.num_points
     else:
-        assert summary["train_size"] == 1 + 2 * s.selection.lam
+        assert summary["train_size"] == 1 + 4 * s.selection.lam
         expected = reachable if strategy == "criticality" else summary["train_size"]
         assert summary["labelled"] == expected
         assert summary["train_size"] + summary["candidates"] == reachable
