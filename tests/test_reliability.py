@@ -7,6 +7,7 @@ are marked slow (each pays python, torch and hydra start-up).
 from __future__ import annotations
 
 import ast
+import io
 import json
 import math
 import os
@@ -27,6 +28,7 @@ from selfteach.nets.adaptation import Adaptation
 from selfteach.run.checkpoint import (
     CHECKPOINT_FILE,
     CheckpointError,
+    checkpoint_bytes,
     load_checkpoint,
     restore_checkpoint,
     resume_settings,
@@ -100,7 +102,7 @@ def test_a_restored_learner_continues_exactly(optimizer, lr, tmp_path):
             if value.ndim:
                 assert other.optimizer.state[q][key].shape == q.shape
     for name in ("positions", "inputs", "targets"):
-        assert torch.equal(getattr(learner.train, name), getattr(other.train, name))
+        assert torch.equal(getattr(learner.training_set, name), getattr(other.training_set, name))
         assert torch.equal(getattr(learner.candidates, name), getattr(other.candidates, name))
     assert torch.equal(learner.train_generation, other.train_generation)
     assert torch.equal(learner.candidate_generation, other.candidate_generation)
@@ -198,6 +200,32 @@ def test_resume_keeps_the_saved_settings_and_refuses_changes(tmp_path):
     assert saved.stopping.max_steps == 1  # not mutated
     with pytest.raises(ConfigError, match="seed"):
         run_experiment(ExperimentSettings(resume=str(run), seed=5), run)
+
+
+def test_a_checkpoint_from_before_examples_had_values_restores(tmp_path):
+    """Checkpoints written while Examples called the teacher's answers ``angles`` (before issue 17) still
+    restore, and the run goes on as it would have."""
+    s = tiny(steps=4)
+    learner = build_learner(s, build_task(s), seed_everything(s.seed, 1))
+    for _ in range(2):
+        learner.run_step()
+    payload = torch.load(io.BytesIO(checkpoint_bytes(learner, s)), weights_only=True)
+    for key in ("train", "candidates"):
+        state = payload["learner"][key]
+        payload["learner"][key] = {("angles" if k == "values" else k): v for k, v in state.items()}
+    assert "angles" in payload["learner"]["train"] and "values" not in payload["learner"]["train"]
+    torch.save(payload, tmp_path / CHECKPOINT_FILE)
+    other = build_learner(s, build_task(s), seed_everything(s.seed + 1, 1))
+    restore_checkpoint(other, load_checkpoint(tmp_path))
+    assert torch.equal(other.training_set.values, learner.training_set.values) and len(other.training_set) == len(
+        learner.training_set
+    )
+    assert torch.equal(other.candidates.values, learner.candidates.values)
+    assert metrics_of(other.run_step()) == metrics_of(learner.run_step())
+
+
+def metrics_of(record: dict) -> dict:
+    return {k: v for k, v in record.items() if k not in WALL and v == v}
 
 
 def test_checkpoints_off_writes_none_and_cannot_be_resumed(tmp_path):
@@ -321,13 +349,13 @@ def test_unreachable_targets_are_counted_never_labelled():
     assert c.unreachable > 0  # the box holds points the arm cannot reach (43 of 125 on the grid)
     assert c.queries == c.labelled + c.unreachable
     assert len(learner.rejected) == c.unreachable
-    for examples in (learner.train, learner.candidates):
+    for examples in (learner.training_set, learner.candidates):
         assert torch.isfinite(examples.angles).all()
         reached = task.teacher.forward(examples.angles.double())
         assert ((reached - examples.positions.double()).norm(dim=1) <= task.teacher.tolerance + 1e-6).all()
     from selfteach.search.genetics import rows_in
 
-    assert not rows_in(learner.rejected, learner.train.inputs).any()
+    assert not rows_in(learner.rejected, learner.training_set.inputs).any()
     assert not rows_in(learner.rejected, learner.candidates.inputs).any()
     _, reachable = task.teacher.label(task.input_code.decode(learner.rejected).double())
     assert not reachable.any()
@@ -394,7 +422,7 @@ BAD = [
     ("creation__schedule", "sometimes", "creation.schedule: must be one of when_needed, every_step"),
     ("creation__reproductivity", "class_balanced", "needs a task with categories"),
     ("method", "active", "method: must be one of incremental, passive"),
-    ("device", "cuda", "device: this version runs on the CPU only"),
+    ("device", "cuda", "device: must be 'cpu' (this version runs on the CPU only)"),
     ("network__hidden", [], "network.hidden: must be a non-empty list"),
     ("network__max_hidden", 0, "network.max_hidden"),
     ("development__layer", 1, "development.layer: must index a hidden layer in [0, 0]"),
