@@ -9,9 +9,11 @@ from selfteach.build import build_learner
 from selfteach.cli import compose_settings
 from selfteach.config.settings import ExperimentSettings
 from selfteach.learner import WALL_CLOCK_KEYS
+from selfteach.nets.backprop import FlatMLP
+from selfteach.nets.lbfgs import LBFGS
 from selfteach.nets.network import GrowingMLP
 from selfteach.run.validation import settings_problems
-from selfteach.search.committee import BatchedMLP, Committee, spearman
+from selfteach.search.committee import Committee, spearman
 from selfteach.search.creation import most_critical_novel
 from selfteach.search.reachability import Reachability
 
@@ -23,22 +25,31 @@ def _data(n=15, inputs=6, outputs=3, seed=0):
     return x, y, g
 
 
-def _autograd(model: BatchedMLP, x, y, weights, alpha):
+def _autograd(model: FlatMLP, x, y, weights, alpha):
     theta = model.theta.clone().requires_grad_(True)
-    w1, b1, w2, b2 = model._views(theta)
-    out = torch.stack([torch.sigmoid(x @ w1[k].t() + b1[k]) @ w2[k].t() + b2[k] for k in range(model.size)])
-    if not model.identity_output:
-        out = torch.sigmoid(out)
-    loss = (weights.unsqueeze(2) * (out - y) ** 2).sum() + alpha * ((w1**2).sum() + (w2**2).sum())
+    ws, bs = model._views(theta)
+    outs = []
+    for k in range(model.members):
+        a = x
+        for layer, (w, b) in enumerate(zip(ws, bs)):
+            a = a @ w[k].t() + b[k]
+            if layer < len(ws) - 1 or not model.identity_output:
+                a = torch.sigmoid(a)
+        outs.append(a)
+    out = torch.stack(outs)
+    loss = (weights.unsqueeze(2) * (out - y) ** 2).sum() + alpha * sum((w**2).sum() for w in ws)
     loss.backward()
     return loss.detach(), theta.grad
 
 
-@pytest.mark.parametrize("identity,alpha,size", [(True, 0.0, 2), (True, 1e-2, 5), (False, 1e-3, 4)])
-def test_batched_gradient_equals_autograd_for_k_nets(identity, alpha, size):
+@pytest.mark.parametrize(
+    "identity,alpha,size,hidden",
+    [(True, 0.0, 2, [7]), (True, 1e-2, 5, [7]), (False, 1e-3, 4, [7]), (True, 1e-3, 3, [5, 4]), (False, 0.0, 1, [6])],
+)
+def test_batched_gradient_equals_autograd_for_k_nets(identity, alpha, size, hidden):
     x, y, g = _data()
     weights = torch.randint(0, 3, (size, x.shape[0]), generator=g).to(torch.float64)  # bootstrap counts
-    model = BatchedMLP(size, x.shape[1], 7, y.shape[1], x, y, weights, alpha, identity)
+    model = FlatMLP.batched([x.shape[1], *hidden, y.shape[1]], size, x, y, alpha, weights, identity)
     model.initialise(1.0, g)
     loss = model.loss_and_grad()
     ref_loss, ref_grad = _autograd(model, x, y, weights, alpha)
@@ -48,25 +59,26 @@ def test_batched_gradient_equals_autograd_for_k_nets(identity, alpha, size):
 
 def test_the_batched_committee_predicts_what_k_separate_networks_with_its_weights_do():
     x, y, g = _data()
-    model = BatchedMLP(3, x.shape[1], 5, y.shape[1], x, y, identity_output=True)
+    model = FlatMLP.batched([x.shape[1], 5, y.shape[1]], 3, x, y, identity_output=True)
     model.initialise(1.0, g)
     pred = model.predict(x)
+    model.loss_and_grad()
+    assert torch.allclose(model.outputs, pred, rtol=1e-12, atol=1e-12)  # the pass's outputs are predict's
     for k in range(3):
         net = GrowingMLP(x.shape[1], y.shape[1], [5], dtype=torch.float64, output_activation="identity")
         with torch.no_grad():
-            net.layers[0].weight.copy_(model.w1[k])
-            net.layers[0].bias.copy_(model.b1[k])
-            net.layers[1].weight.copy_(model.w2[k])
-            net.layers[1].bias.copy_(model.b2[k])
+            for lin, w, b in zip(net.layers, model.weights, model.biases):
+                lin.weight.copy_(w[k])
+                lin.bias.copy_(b[k])
             assert torch.allclose(net(x), pred[k], rtol=1e-12, atol=1e-12)
 
 
 def test_lbfgs_fits_every_member_of_the_committee():
     x, y, g = _data(n=10)
-    model = BatchedMLP(4, x.shape[1], 12, y.shape[1], x, y)
+    model = FlatMLP.batched([x.shape[1], 12, y.shape[1]], 4, x, y)
     model.initialise(0.5, g)
     before = float(model.loss_and_grad())
-    model.fit(300)
+    LBFGS(model.theta, model.grad, model.loss_and_grad).minimize(300)
     assert float(model.loss_and_grad()) < 1e-3 * before
     assert ((model.predict(x) - y) ** 2).mean(dim=(1, 2)).max() < 1e-3  # each member, not only their sum
 

@@ -25,9 +25,8 @@ def _autograd(net, x, y, alpha):
     net.zero_grad(set_to_none=True)
     loss = ((y - net(x)) ** 2).sum() + alpha * sum((lin.weight**2).sum() for lin in net.layers)
     loss.backward()
-    grads = []
-    for lin in net.layers:
-        grads += [lin.weight.grad.reshape(-1), lin.bias.grad]
+    # FlatMLP's layout: every weight matrix (row-major), then every bias
+    grads = [lin.weight.grad.reshape(-1) for lin in net.layers] + [lin.bias.grad for lin in net.layers]
     return loss.item(), torch.cat(grads)
 
 
@@ -81,7 +80,7 @@ def test_write_back_moves_theta_into_the_same_parameters():
     flat.theta.add_(1.0)
     flat.write_back()
     assert net.layers[0].weight is weight
-    assert torch.equal(flat.forward(), net(x))
+    assert torch.equal(flat.forward()[0], net(x))
 
 
 def test_lbfgs_reaches_the_precision_with_far_fewer_evaluations_than_sgd():

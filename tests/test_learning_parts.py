@@ -60,8 +60,7 @@ def test_adaptation_reaches_precision_and_counts_T(optimizer, lr, batch):
     res = ad.train(net, opt, x, y)
     assert res.reached and res.max_unit_error <= 0.2 < 1.0
     assert res.error < before
-    assert res.presentations == res.epochs * len(x)
-    assert res.weight_updates == res.presentations * net.num_weights
+    assert res.weight_updates == res.epochs * len(x) * net.num_weights
 
 
 def test_adaptation_grows_a_stalled_network_and_keeps_training():

@@ -11,6 +11,7 @@ from torch import Tensor
 from ..config.ranges import require
 from .backprop import FlatMLP
 from .development import Development
+from .lbfgs import LBFGS
 from .network import GrowingMLP
 
 __all__ = ["Adaptation", "AdaptationResult", "NonFiniteLossError", "OPTIMIZERS", "NoOptimizerState"]
@@ -24,9 +25,6 @@ class NoOptimizerState:
     L-BFGS starts every phase with an empty curvature history (D has changed since the last one),
     warm-started from the weights alone, so there is nothing to carry, checkpoint or pad on growth.
     """
-
-    param_groups: list = []
-    state: dict = {}
 
     def state_dict(self) -> dict:
         return {}
@@ -47,15 +45,15 @@ class NonFiniteLossError(FloatingPointError):
 class AdaptationResult:
     """What one adaptation phase did."""
 
-    epochs: int = 0
-    presentations: int = 0  # pattern presentations
+    epochs: int = 0  # SGD/Adam: epochs; L-BFGS: function evaluations (each a full pass over D)
     weight_updates: int = 0  # T: weights x presentations (METHOD.md 5.6)
     error: float = math.nan  # E, eq. 6 summed over the training set, at the last epoch
     max_unit_error: float = math.nan
     reached: bool = False  # every unit of every example within the desired precision
     grown: list = field(default_factory=list)  # (epoch, hidden sizes after growth) per development stage
     iterations: int = 0  # L-BFGS iterations (epochs counts its function evaluations, each a full pass)
-    converged: bool = False  # L-BFGS: the objective stopped falling (relative criterion, see Adaptation)
+    converged: bool = False  # L-BFGS: the objective stopped falling (stop_reason fitted, converged or no_descent)
+    stop_reason: str = ""  # L-BFGS: why the last sub-phase ended (selfteach.nets.lbfgs.STOP_REASONS)
 
 
 class Adaptation:
@@ -70,7 +68,7 @@ class Adaptation:
 
     def __init__(
         self,
-        learning_rate: float = 2.0,
+        learning_rate: float = 0.1,
         momentum: float = 0.9,
         batch_size: int = 0,
         precision: float = 0.1,
@@ -192,7 +190,6 @@ class Adaptation:
                     ((targets[idx] - network(inputs[idx])) ** 2).sum(dim=1).mean().backward()
                     optimizer.step()
             result.epochs += 1
-            result.presentations += n
             result.weight_updates += n * network.num_weights
         return result
 
@@ -205,24 +202,27 @@ class Adaptation:
         development: Development | None,
         max_epochs: int | None,
     ) -> AdaptationResult:
-        """Full-batch L-BFGS with a strong-Wolfe line search, run until the phase is done.
+        """Full-batch L-BFGS (:class:`selfteach.nets.lbfgs.LBFGS`, strong-Wolfe line search), run until the phase is done.
 
         The objective is eq. 6 summed over D plus α‖W‖² (``weight_decay``), its gradient the
         hand-written pass of :class:`FlatMLP` (no autograd). Every ``check_every`` iterations the
-        phase ends when
+        phase ends (``stop_reason``) when
 
-        - every output unit of every example is within ``precision`` (``reached``; only with
-          ``stop_at_precision``, the paper's rule), or
-        - the objective fell by less than ``rtol`` of itself over those iterations, the root mean
-          square unit error is at most ``atol`` (D is fitted exactly: without weight decay the
-          objective then keeps halving forever), or L-BFGS found no descent any more (``converged``), or
-        - ``max_epochs`` L-BFGS iterations were spent.
+        - every output unit of every example is within ``precision`` (``precision``, ``reached``;
+          only with ``stop_at_precision``, the paper's rule), or
+        - the root mean square unit error is at most ``atol`` (``fitted``: D is fitted exactly;
+          without weight decay the objective then keeps halving forever), the objective fell by less
+          than ``rtol`` of itself over those iterations (``converged``), or the line search found
+          no lower point (``no_descent``): all three are convergence, or
+        - ``max_epochs`` L-BFGS iterations (``iterations``) or ten times as many function
+          evaluations (``evaluations``) were spent: a budget, not convergence.
 
-        Growth follows convergence (eq. 9 read for a converged optimiser, docs/METHOD.md §5.1): a
-        phase that converged with some unit still farther than ``precision`` from its target asks
+        Growth follows convergence only (eq. 9 read for a converged optimiser, docs/METHOD.md §5.1):
+        a phase that converged with some unit still farther than ``precision`` from its target asks
         ``development.after_convergence`` whether to add ν units; if so the net grows and the phase
-        goes on with a fresh L-BFGS history. T counts weights × patterns for every function
-        evaluation, line-search evaluations included, the same unit as an SGD epoch.
+        goes on with a fresh L-BFGS history. A spent budget never grows the net. T counts weights ×
+        patterns for every function evaluation, line-search evaluations included, the same unit as
+        an SGD epoch.
         """
         result = AdaptationResult()
         if development is not None:
@@ -233,56 +233,40 @@ class Adaptation:
         iterations = 0
         while True:  # one sub-phase per network size
             flat = FlatMLP(network, inputs, targets, self.weight_decay)
-            theta = flat.theta
-            theta.grad = flat.grad  # LBFGS reads the gradient from .grad; loss_and_grad writes it there
-            opt = torch.optim.LBFGS(
-                [theta],
-                lr=1.0,
-                max_iter=self.check_every,
-                history_size=self.history_size,
-                line_search_fn="strong_wolfe",
-                tolerance_grad=1e-12,
-                tolerance_change=1e-14,
-            )
-            previous, worst, rms = flat.objective()
-            converged = reached = False
-            while True:
-                if not math.isfinite(previous):
+            driver = LBFGS(flat.theta, flat.grad, flat.loss_and_grad, self.history_size)
+            worst = math.nan
+
+            def check(_iteration: int, loss: float, flat: FlatMLP = flat) -> str | None:
+                nonlocal worst
+                if not math.isfinite(loss):
                     raise NonFiniteLossError(
-                        f"the training error became {previous} in an L-BFGS phase (weight decay "
+                        f"the training error became {loss} in an L-BFGS phase (weight decay "
                         f"α={self.weight_decay}); the weights are unusable"
                     )
+                worst, rms = flat.unit_errors()
                 if worst <= self.precision and self.stop_at_precision:
-                    reached = True
-                    break
-                if iterations >= budget:
-                    break
-                chunk = min(self.check_every, budget - iterations)
-                group = opt.param_groups[0]
-                group["max_iter"], group["max_eval"] = chunk, 10 * chunk
-                before = int(opt.state[theta].get("n_iter", 0)) if theta in opt.state else 0
-                opt.step(flat.loss_and_grad)
-                done = int(opt.state[theta]["n_iter"]) - before
-                iterations += done
-                current, worst, rms = flat.objective()  # at the accepted θ (a line search may end elsewhere)
-                if math.isfinite(current) and (
-                    done < chunk or previous - current <= self.rtol * abs(previous) or rms <= self.atol
-                ):
-                    converged = True
-                    previous = current
-                    break
-                previous = current
+                    return "precision"
+                if rms <= self.atol:
+                    return "fitted"
+                return None
+
+            remaining = max(budget - iterations, 0)
+            run = driver.minimize(remaining, 10 * remaining, self.check_every, self.rtol, check)
+            if not math.isfinite(run.loss):
+                check(run.iterations, run.loss)
+            iterations += run.iterations
+            worst = flat.unit_errors()[0]
             flat.write_back()
-            result.epochs += flat.evaluations
-            result.presentations += flat.evaluations * n
-            result.weight_updates += flat.evaluations * n * flat.num_weights
+            result.epochs += run.evaluations
+            result.weight_updates += run.evaluations * n * flat.num_weights
             result.iterations = iterations
             result.max_unit_error = worst
-            result.reached = reached or worst <= self.precision
-            result.converged = converged
-            if not converged or result.reached or development is None:
+            result.reached = worst <= self.precision
+            result.converged = run.converged
+            result.stop_reason = run.reason
+            if not run.converged or result.reached or development is None:
                 break
-            if not development.after_convergence(previous, network, len(result.grown)):
+            if not development.after_convergence(run.loss, network, len(result.grown)):
                 break
             if network.grow(development.nu, development.layer) == 0:
                 break

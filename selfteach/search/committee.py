@@ -5,11 +5,11 @@ can judge it. A committee of K one-hidden-layer nets, each fitted to a bootstrap
 initial weights, estimates it without the label: where the members disagree with each other (or
 with the learner's network), the learner's error is probably large.
 
-The K nets are one model: weights of shape (K, out, in), a forward and backward pass of batched
-matrix products (``torch.baddbmm``/``torch.bmm``) on one flat float64 parameter vector, minimised by
-full-batch L-BFGS like :class:`selfteach.nets.backprop.FlatMLP`. The objective is the sum over members of
-eq. 6 weighted by the member's bootstrap counts plus α‖W‖², so the members do not interact except
-through the shared line search. ``tests/test_committee.py`` checks the gradient against autograd's.
+The K nets are one model: the learner's own pass (:class:`selfteach.nets.backprop.FlatMLP` with
+K members: weights of shape (K, out, in), batched matrix products on one flat float64 parameter
+vector) minimised by the learner's own driver (:class:`selfteach.nets.lbfgs.LBFGS`). The objective is
+the sum over members of eq. 6 weighted by the member's bootstrap counts plus α‖W‖², so the members
+do not interact except through the shared line search.
 """
 
 from __future__ import annotations
@@ -18,123 +18,13 @@ import torch
 from torch import Tensor
 
 from ..config.ranges import require
+from ..nets.backprop import FlatMLP
+from ..nets.lbfgs import LBFGS
 
-__all__ = ["BatchedMLP", "Committee", "spearman", "SCORES"]
+__all__ = ["Committee", "spearman", "SCORES"]
 
 SCORES = ("deviation", "variance")
-
-
-class BatchedMLP:
-    """K sigmoid-hidden MLPs (in → hidden → out) on one flat θ; outputs identity or sigmoid.
-
-    ``weights`` (K, N) are per-member example weights (bootstrap counts); None: every example once.
-    """
-
-    def __init__(
-        self,
-        size: int,
-        in_features: int,
-        hidden: int,
-        out_features: int,
-        inputs: Tensor,
-        targets: Tensor,
-        weights: Tensor | None = None,
-        weight_decay: float = 0.0,
-        identity_output: bool = True,
-        dtype: torch.dtype = torch.float64,
-    ) -> None:
-        self.size, self.hidden = int(size), int(hidden)
-        self.in_features, self.out_features = int(in_features), int(out_features)
-        k, h, i, o = self.size, self.hidden, self.in_features, self.out_features
-        self.dtype = dtype
-        self.weight_decay = float(weight_decay)
-        self.identity_output = bool(identity_output)
-        self.shapes = [(k, h, i), (k, h), (k, o, h), (k, o)]
-        numel = sum(torch.Size(s).numel() for s in self.shapes)
-        self.theta = torch.zeros(numel, dtype=dtype)
-        self.grad = torch.zeros(numel, dtype=dtype)
-        self.w1, self.b1, self.w2, self.b2 = self._views(self.theta)
-        self.g_w1, self.g_b1, self.g_w2, self.g_b2 = self._views(self.grad)
-        self.set_data(inputs, targets, weights)
-        self.evaluations = 0
-
-    def _views(self, flat: Tensor) -> list[Tensor]:
-        views, offset = [], 0
-        for s in self.shapes:
-            n = torch.Size(s).numel()
-            views.append(flat[offset : offset + n].view(s))
-            offset += n
-        return views
-
-    def set_data(self, inputs: Tensor, targets: Tensor, weights: Tensor | None = None) -> None:
-        self.inputs = inputs.to(self.dtype)
-        self.targets = targets.to(self.dtype)
-        n = self.inputs.shape[0]
-        if weights is None:
-            weights = torch.ones(self.size, n, dtype=self.dtype)
-        self.example_weights = weights.to(self.dtype).reshape(self.size, n, 1)
-
-    def initialise(self, scale: float, generator: torch.Generator | None) -> None:
-        """Every weight and bias uniform in [-scale, scale], one draw for all members."""
-        draw = torch.rand(self.theta.shape, generator=generator, dtype=torch.float64)
-        self.theta.copy_(((2.0 * draw - 1.0) * scale).to(self.dtype))
-
-    @property
-    def num_weights(self) -> int:
-        return self.theta.numel()
-
-    def _forward(self, inputs: Tensor) -> tuple[Tensor, Tensor, Tensor]:
-        x = inputs.to(self.dtype).unsqueeze(0).expand(self.size, -1, -1)  # (K, N, in), no copy
-        a1 = torch.sigmoid(torch.baddbmm(self.b1.unsqueeze(1), x, self.w1.transpose(1, 2)))  # (K, N, h)
-        out = torch.baddbmm(self.b2.unsqueeze(1), a1, self.w2.transpose(1, 2))  # (K, N, out)
-        if not self.identity_output:
-            out = torch.sigmoid(out)
-        return x, a1, out
-
-    @torch.no_grad()
-    def predict(self, inputs: Tensor) -> Tensor:
-        """Every member's outputs on ``inputs``: (K, M, out)."""
-        return self._forward(inputs)[2]
-
-    @torch.no_grad()
-    def loss_and_grad(self) -> Tensor:
-        """Σ_k Σ_p c_kp ‖y_p − f_k(x_p)‖² + α Σ_k ‖W_k‖²; the gradient lands in ``self.grad``."""
-        self.evaluations += 1
-        x, a1, out = self._forward(self.inputs)
-        diff = out - self.targets.unsqueeze(0)
-        wdiff = diff * self.example_weights
-        loss = (wdiff * diff).sum()
-        d2 = 2.0 * wdiff
-        if not self.identity_output:
-            d2 = d2 * out * (1.0 - out)
-        torch.bmm(d2.transpose(1, 2), a1, out=self.g_w2)
-        torch.sum(d2, dim=1, out=self.g_b2)
-        d1 = torch.bmm(d2, self.w2) * a1 * (1.0 - a1)
-        torch.bmm(d1.transpose(1, 2), x, out=self.g_w1)
-        torch.sum(d1, dim=1, out=self.g_b1)
-        if self.weight_decay:
-            a = self.weight_decay
-            self.g_w1.add_(self.w1, alpha=2.0 * a)
-            self.g_w2.add_(self.w2, alpha=2.0 * a)
-            loss = loss + a * ((self.w1 * self.w1).sum() + (self.w2 * self.w2).sum())
-        return loss
-
-    def fit(self, max_iter: int, history_size: int = 20) -> int:
-        """Full-batch L-BFGS (strong Wolfe) on the stacked θ for at most ``max_iter`` iterations."""
-        theta = self.theta
-        theta.grad = self.grad
-        opt = torch.optim.LBFGS(
-            [theta],
-            lr=1.0,
-            max_iter=int(max_iter),
-            max_eval=10 * int(max_iter),
-            history_size=history_size,
-            line_search_fn="strong_wolfe",
-            tolerance_grad=1e-10,
-            tolerance_change=1e-12,
-        )
-        opt.step(self.loss_and_grad)
-        return int(opt.state[theta].get("n_iter", 0))
+HISTORY = 20  # L-BFGS curvature pairs, as the learner's adaptation.history_size
 
 
 def spearman(a: Tensor, b: Tensor) -> float:
@@ -196,8 +86,10 @@ class Committee:
 
     def fit(
         self, inputs: Tensor, targets: Tensor, generator: torch.Generator, hidden: int, identity_output: bool = True
-    ) -> BatchedMLP:
-        """A fitted committee on (inputs, targets); every draw (bootstraps, weights) from ``generator``."""
+    ) -> FlatMLP:
+        """A fitted committee on (inputs, targets); every draw (bootstraps, weights) from ``generator``.
+
+        L-BFGS runs for ``max_iter`` iterations unless its line search finds no lower point first."""
         n = inputs.shape[0]
         h = self.hidden or int(hidden)
         weights = None
@@ -206,23 +98,23 @@ class Committee:
             weights = torch.zeros(self.size, n, dtype=torch.float64).scatter_add_(
                 1, picks, torch.ones(self.size, n, dtype=torch.float64)
             )
-        model = BatchedMLP(
+        model = FlatMLP.batched(
+            [inputs.shape[1], h, targets.shape[1]],
             self.size,
-            inputs.shape[1],
-            h,
-            targets.shape[1],
             inputs,
             targets,
-            weights,
             self.weight_decay,
+            weights,
             identity_output,
         )
         model.initialise(self.init_scale, generator)
-        model.fit(self.max_iter)
+        LBFGS(model.theta, model.grad, model.loss_and_grad, HISTORY).minimize(
+            self.max_iter, 10 * self.max_iter, check_every=self.max_iter
+        )
         return model
 
     @torch.no_grad()
-    def estimate(self, model: BatchedMLP, inputs: Tensor, reference: Tensor | None = None) -> Tensor:
+    def estimate(self, model: FlatMLP, inputs: Tensor, reference: Tensor | None = None) -> Tensor:
         """Estimated criticality of every input, (M,), from the members' disagreement."""
         pred = model.predict(inputs)  # (K, M, O)
         if self.score == "deviation" and reference is not None:

@@ -1,0 +1,328 @@
+"""One full-batch L-BFGS driver: compact-form two-loop-free directions over preallocated buffers.
+
+Everything that trains a net to convergence (the learner's adaptation, the committee) minimises a
+smooth objective F(θ) whose value and gradient come from one hand-written pass
+(:class:`selfteach.nets.backprop.FlatMLP`). This module is the optimiser around that pass.
+
+Why not ``torch.optim.LBFGS`` or ``scipy.optimize.minimize(method="L-BFGS-B")`` (docs/BENCHMARKS.md
+measures all three at (N, h) = (250, 61), n = 3,379 weights, m = 20 pairs): torch's LBFGS runs the
+two-loop recursion as 4m tiny tensor calls per iteration and its strong-Wolfe search clones the
+gradient at every trial, several times the pass's own time; scipy's compiled L-BFGS-B (the C code
+since 1.15) spends about 0.5 ms of its own per iteration at these sizes (its generalised Cauchy
+point and subspace minimisation are O(m n) loops written for bounds this problem does not have),
+again more than the pass. Here an iteration is two matrix-vector products with the (2m, n)
+history buffer (the compact representation of Byrd, Nocedal & Schnabel 1994 for H_k: S^T g and
+Y^T g in one product, the direction in another), a few m x m solves, and a strong-Wolfe line search
+(the bracketing and cubic zoom of torch.optim.lbfgs, on Python floats: a trial point needs only
+F and the slope gᵀd, so no gradient is copied).
+
+The stop rules are those of docs/METHOD.md §3, checked inline every ``check_every`` iterations:
+
+- ``check`` (the caller's test at the accepted point: "precision", "fitted", or None),
+- ``converged``: F fell by less than ``rtol`` of itself over the last ``check_every`` iterations,
+- ``no_descent``: the line search found no lower point along a descent direction (or none exists),
+- ``iterations``: ``max_iter`` iterations spent,
+- ``evaluations``: ``max_eval`` evaluations of F spent (a budget, not convergence).
+
+Every stop leaves θ at the accepted point with the pass's buffers (its outputs, ``grad``) holding
+that point's evaluation. Deterministic: the same θ and data give the same iterates.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+from scipy.linalg.blas import dtrsv as _dtrsv
+from torch import Tensor
+
+__all__ = ["LBFGS", "LBFGSResult", "STOP_REASONS", "CONVERGED_REASONS"]
+
+STOP_REASONS = ("precision", "fitted", "converged", "no_descent", "iterations", "evaluations")
+CONVERGED_REASONS = ("fitted", "converged", "no_descent")  # the objective will not fall any further
+
+
+@dataclass
+class LBFGSResult:
+    """How a minimisation ended."""
+
+    reason: str  # one of STOP_REASONS
+    iterations: int
+    evaluations: int
+    loss: float  # F at the accepted θ
+
+    @property
+    def converged(self) -> bool:
+        return self.reason in CONVERGED_REASONS
+
+
+def _trsv(r_mat: np.ndarray, v: np.ndarray, trans: int = 0) -> np.ndarray:
+    """R^{-1} v (trans 1: R^{-T} v) for an upper triangular R."""
+    return _dtrsv(r_mat, v, trans=trans)
+
+
+def _cubic_min(x1: float, f1: float, g1: float, x2: float, f2: float, g2: float, lo: float, hi: float) -> float:
+    """The minimiser of the cubic through (x1, f1, g1) and (x2, f2, g2), clipped to [lo, hi]."""
+    d1 = g1 + g2 - 3.0 * (f1 - f2) / (x1 - x2)
+    d2_square = d1 * d1 - g1 * g2
+    if d2_square >= 0.0:
+        d2 = math.sqrt(d2_square)
+        if x1 <= x2:
+            t = x2 - (x2 - x1) * ((g2 + d2 - d1) / (g2 - g1 + 2.0 * d2))
+        else:
+            t = x1 - (x1 - x2) * ((g1 + d2 - d1) / (g1 - g2 + 2.0 * d2))
+        if math.isfinite(t):
+            return min(max(t, lo), hi)
+    return 0.5 * (lo + hi)
+
+
+class LBFGS:
+    """Minimises ``objective`` over the flat vector ``theta`` in place, with ``m = history`` curvature pairs.
+
+    ``objective()`` evaluates F at the current ``theta``, writes ∇F into ``grad`` and returns F
+    (a float or a 0-d tensor). The buffers (history, the last point and gradient, the direction)
+    are allocated once here; :meth:`minimize` may be called many times (a fresh history each call).
+    """
+
+    def __init__(self, theta: Tensor, grad: Tensor, objective: Callable[[], Tensor | float], history: int = 20) -> None:
+        if theta.dim() != 1 or grad.shape != theta.shape:
+            raise ValueError(f"theta and grad must be flat vectors of one size, got {theta.shape} and {grad.shape}")
+        if history < 1:
+            raise ValueError(f"history must be >= 1 curvature pairs, got {history}")
+        self.theta, self.grad, self.objective = theta, grad, objective
+        self.m = int(history)
+        n, dtype = theta.numel(), theta.dtype
+        self.slots = torch.zeros(self.m, 2, n, dtype=dtype)  # slot j: s_j, y_j (rows 2j, 2j + 1 of pairs)
+        self.pairs = self.slots.view(2 * self.m, n)
+        self.x0 = torch.empty(n, dtype=dtype)  # the last accepted point
+        self.g0 = torch.empty(n, dtype=dtype)  # its gradient
+        self.d = torch.empty(n, dtype=dtype)  # the search direction
+        self.proj = torch.zeros(2 * self.m, dtype=dtype)  # [S; Y] g
+        self.coef = torch.zeros(2 * self.m, dtype=dtype)  # the direction's coefficients on [S; Y]
+        self.proj_np, self.coef_np = self.proj.numpy(), self.coef.numpy()
+        self.cross = torch.empty(2, 2 * self.m, dtype=dtype)  # [s; y] [S; Y]^T
+        self.cross_np = self.cross.numpy()
+        # In chronological order (0 = oldest of the k pairs kept): R[i, j] = s_i . y_j for i <= j
+        # (upper triangular, Fortran order for BLAS trsv) and YY[i, j] = y_i . y_j.
+        self.r_mat = np.zeros((self.m, self.m), order="F")
+        self.yy = np.zeros((self.m, self.m))
+        self.order: list[int] = []  # the slot of every kept pair, oldest first
+        self.evaluations = 0
+
+    # ------------------------------------------------------------------ pieces
+    def _evaluate(self) -> float:
+        self.evaluations += 1
+        return float(self.objective())
+
+    def _set_point(self, t: float) -> None:
+        torch.add(self.x0, self.d, alpha=t, out=self.theta)
+
+    def _direction(self, gamma: float) -> None:
+        """d = −H g by the compact representation of the kept pairs (Byrd, Nocedal & Schnabel 1994, eq. 3.13)."""
+        g, d, k = self.grad, self.d, len(self.order)
+        if k == 0:
+            torch.mul(g, -gamma, out=d)
+            return
+        order = self.order
+        torch.mv(self.pairs, g, out=self.proj)  # [S; Y]^T g, by slot
+        p = self.proj_np
+        a = p[[2 * j for j in order]]
+        b = p[[2 * j + 1 for j in order]]
+        r_mat = self.r_mat[:k, :k]
+        r = _trsv(r_mat, a)  # R^{-1} S^T g
+        inner = np.diagonal(r_mat) * r + gamma * (self.yy[:k, :k] @ r - b)
+        top = _trsv(r_mat, inner, trans=1)  # R^{-T} (...)
+        c = self.coef_np
+        c[:] = 0.0
+        c[[2 * j for j in order]] = top
+        c[[2 * j + 1 for j in order]] = -gamma * r
+        # H g = γ g + S top − γ Y r; d = −H g
+        torch.addmv(g, self.pairs.t(), self.coef, beta=-gamma, alpha=-1.0, out=d)
+
+    def _keep_pair(self, t: float, ys: float) -> float:
+        """Store s = t d, y = g_new − g_old (overwriting the oldest pair when m are kept); returns γ."""
+        m, order = self.m, self.order
+        if len(order) == m:  # drop the oldest: its slot takes the new pair
+            slot = order.pop(0)
+            self.r_mat[:-1, :-1] = self.r_mat[1:, 1:].copy()
+            self.yy[:-1, :-1] = self.yy[1:, 1:].copy()
+        else:
+            slot = len(order)
+        new = self.slots[slot]
+        torch.mul(self.d, t, out=new[0])
+        torch.sub(self.grad, self.g0, out=new[1])
+        torch.mm(new, self.pairs.t(), out=self.cross)  # the new pair against every slot
+        q, k = self.cross_np, len(order)
+        s_y_new = q[1, [2 * j for j in order]]  # s_i . y_new
+        y_y_new = q[1, [2 * j + 1 for j in order]]  # y_i . y_new
+        yy_new = q[1, 2 * slot + 1]
+        self.r_mat[:k, k] = s_y_new
+        self.r_mat[k, :k] = 0.0
+        self.r_mat[k, k] = ys
+        self.yy[:k, k] = y_y_new
+        self.yy[k, :k] = y_y_new
+        self.yy[k, k] = yy_new
+        order.append(slot)
+        return ys / yy_new
+
+    def _line_search(self, f: float, gtd: float, t: float, max_eval: int) -> tuple[float, float, bool]:
+        """Strong-Wolfe search along d from x0 (F = f, slope gtd < 0), first trial step t.
+
+        Returns (accepted t, F there, found); θ, ``grad`` and the pass hold the accepted point.
+        ``found`` is False when no point lower than x0 was found (t = 0: θ is x0 again).
+        """
+        c1, c2, tol = 1e-4, 0.9, 1e-9
+        budget = max_eval - self.evaluations
+        self._set_point(t)
+        f_new = self._evaluate()
+        gtd_new = float(self.grad.dot(self.d))
+        last_t = t
+        t_prev, f_prev, gtd_prev = 0.0, f, gtd
+        done = False
+        trials = 1
+        bracket = bracket_f = bracket_g = None
+        while trials < budget:
+            if not math.isfinite(f_new) or f_new > f + c1 * t * gtd or (trials > 2 and f_new >= f_prev):
+                bracket, bracket_f, bracket_g = [t_prev, t], [f_prev, f_new], [gtd_prev, gtd_new]
+                break
+            if abs(gtd_new) <= -c2 * gtd:
+                bracket, bracket_f, bracket_g, done = [t], [f_new], [gtd_new], True
+                break
+            if gtd_new >= 0:
+                bracket, bracket_f, bracket_g = [t_prev, t], [f_prev, f_new], [gtd_prev, gtd_new]
+                break
+            lo, hi = t + 0.01 * (t - t_prev), t * 10.0
+            t_next = _cubic_min(t_prev, f_prev, gtd_prev, t, f_new, gtd_new, lo, hi)
+            t_prev, f_prev, gtd_prev = t, f_new, gtd_new
+            t = t_next
+            t = lo if not math.isfinite(t) else t
+            self._set_point(t)
+            f_new = self._evaluate()
+            gtd_new = float(self.grad.dot(self.d))
+            last_t = t
+            trials += 1
+        if bracket is None:  # budget spent while still extrapolating
+            bracket, bracket_f, bracket_g = [t_prev, t], [f_prev, f_new], [gtd_prev, gtd_new]
+        if not done:
+            d_norm = float(self.d.abs().max())
+            insufficient = False
+            low, high = (0, 1) if bracket_f[0] <= bracket_f[1] else (1, 0)
+            while trials < budget:
+                if abs(bracket[1] - bracket[0]) * d_norm < tol:
+                    break
+                bmin, bmax = min(bracket), max(bracket)
+                f0, f1 = bracket_f
+                if not math.isfinite(f0) or not math.isfinite(f1):
+                    t = 0.5 * (bmin + bmax)
+                else:
+                    t = _cubic_min(bracket[0], f0, bracket_g[0], bracket[1], f1, bracket_g[1], bmin, bmax)
+                eps = 0.1 * (bmax - bmin)
+                if min(bmax - t, t - bmin) < eps:
+                    if insufficient or t >= bmax or t <= bmin:
+                        t = bmax - eps if abs(t - bmax) < abs(t - bmin) else bmin + eps
+                        insufficient = False
+                    else:
+                        insufficient = True
+                else:
+                    insufficient = False
+                self._set_point(t)
+                f_new = self._evaluate()
+                gtd_new = float(self.grad.dot(self.d))
+                last_t = t
+                trials += 1
+                if not math.isfinite(f_new) or f_new > f + c1 * t * gtd or f_new >= bracket_f[low]:
+                    bracket[high], bracket_f[high], bracket_g[high] = t, f_new, gtd_new
+                    low, high = (0, 1) if bracket_f[0] <= bracket_f[1] else (1, 0)
+                else:
+                    if abs(gtd_new) <= -c2 * gtd:
+                        done = True
+                    elif gtd_new * (bracket[high] - bracket[low]) >= 0:
+                        bracket[high], bracket_f[high], bracket_g[high] = bracket[low], bracket_f[low], bracket_g[low]
+                    bracket[low], bracket_f[low], bracket_g[low] = t, f_new, gtd_new
+                    if done:
+                        break
+            t, f_new = bracket[low], bracket_f[low]
+        else:
+            t, f_new = bracket[0], bracket_f[0]
+        if not (math.isfinite(f_new) and f_new < f) or t == 0.0:
+            self.theta.copy_(self.x0)  # nothing lower: back to x0, evaluated again so that the pass holds it
+            self._evaluate()
+            return 0.0, f, False
+        if t != last_t:  # the pass holds another trial: evaluate the accepted point again
+            self._set_point(t)
+            f_new = self._evaluate()
+        return t, f_new, True
+
+    # ------------------------------------------------------------------ driver
+    def minimize(
+        self,
+        max_iter: int,
+        max_eval: int | None = None,
+        check_every: int = 25,
+        rtol: float = 0.0,
+        check: Callable[[int, float], str | None] | None = None,
+    ) -> LBFGSResult:
+        """Run from the current ``theta`` with an empty history until a stop rule holds.
+
+        ``check(iterations, F)`` is called at the start and every ``check_every`` iterations, at the
+        accepted point (the pass's buffers hold it); a string it returns is the stop reason. Then
+        the relative fall of F over those iterations is tested against ``rtol``.
+        """
+        max_eval = 10 * max(int(max_iter), 1) if max_eval is None else int(max_eval)
+        self.evaluations = 0
+        theta, grad, d = self.theta, self.grad, self.d
+        f = self._evaluate()
+        if not math.isfinite(f):
+            return LBFGSResult("no_descent", 0, self.evaluations, f)
+        gamma = 1.0
+        self.order = []
+        self.slots.zero_()
+        window_f = f
+        it = 0
+        reason = None
+        while True:
+            if it % check_every == 0:
+                if check is not None:
+                    reason = check(it, f)
+                    if reason is not None:
+                        break
+                if it > 0:
+                    if window_f - f <= rtol * abs(window_f):
+                        reason = "converged"
+                        break
+                    window_f = f
+            if it >= max_iter:
+                reason = "iterations"
+                break
+            if self.evaluations >= max_eval:
+                reason = "evaluations"
+                break
+            self._direction(gamma)
+            gtd = float(grad.dot(d))
+            if not gtd < 0.0:  # not a descent direction: restart from steepest descent
+                if not self.order:
+                    reason = "no_descent"
+                    break
+                self.order, gamma = [], 1.0
+                self.slots.zero_()
+                self._direction(gamma)
+                gtd = float(grad.dot(d))
+                if not gtd < 0.0:
+                    reason = "no_descent"
+                    break
+            t0 = min(1.0, 1.0 / float(grad.abs().sum())) if not self.order else 1.0
+            self.x0.copy_(theta)
+            self.g0.copy_(grad)
+            t, f_new, found = self._line_search(f, gtd, t0, max_eval)
+            if not found:
+                reason = "no_descent" if self.evaluations < max_eval else "evaluations"
+                break
+            it += 1
+            ys = t * (float(grad.dot(d)) - gtd)  # s . y
+            if ys > 1e-10:  # else the pair is dropped (curvature too small to keep)
+                gamma = self._keep_pair(t, ys)
+            f = f_new
+        return LBFGSResult(reason, it, self.evaluations, f)
