@@ -110,6 +110,7 @@ class LBFGS:
         self.r_mat = np.zeros((self.m, self.m), order="F")
         self.yy = np.zeros((self.m, self.m))
         self.order: list[int] = []  # the slot of every kept pair, oldest first
+        self._index()
         self.evaluations = 0
 
     # ------------------------------------------------------------------ pieces
@@ -126,19 +127,19 @@ class LBFGS:
         if k == 0:
             torch.mul(g, -gamma, out=d)
             return
-        order = self.order
         torch.mv(self.pairs, g, out=self.proj)  # [S; Y]^T g, by slot
         p = self.proj_np
-        a = p[[2 * j for j in order]]
-        b = p[[2 * j + 1 for j in order]]
+        s_idx, y_idx = self.s_idx, self.y_idx
+        a = p[s_idx]
+        b = p[y_idx]
         r_mat = self.r_mat[:k, :k]
         r = _trsv(r_mat, a)  # R^{-1} S^T g
         inner = np.diagonal(r_mat) * r + gamma * (self.yy[:k, :k] @ r - b)
         top = _trsv(r_mat, inner, trans=1)  # R^{-T} (...)
         c = self.coef_np
         c[:] = 0.0
-        c[[2 * j for j in order]] = top
-        c[[2 * j + 1 for j in order]] = -gamma * r
+        c[s_idx] = top
+        c[y_idx] = -gamma * r
         # H g = γ g + S top − γ Y r; d = −H g
         torch.addmv(g, self.pairs.t(), self.coef, beta=-gamma, alpha=-1.0, out=d)
 
@@ -156,8 +157,8 @@ class LBFGS:
         torch.sub(self.grad, self.g0, out=new[1])
         torch.mm(new, self.pairs.t(), out=self.cross)  # the new pair against every slot
         q, k = self.cross_np, len(order)
-        s_y_new = q[1, [2 * j for j in order]]  # s_i . y_new
-        y_y_new = q[1, [2 * j + 1 for j in order]]  # y_i . y_new
+        s_y_new = q[1, self.s_idx[-k:] if k else self.s_idx[:0]]  # s_i . y_new
+        y_y_new = q[1, self.y_idx[-k:] if k else self.y_idx[:0]]  # y_i . y_new
         yy_new = q[1, 2 * slot + 1]
         self.r_mat[:k, k] = s_y_new
         self.r_mat[k, :k] = 0.0
@@ -166,7 +167,13 @@ class LBFGS:
         self.yy[k, :k] = y_y_new
         self.yy[k, k] = yy_new
         order.append(slot)
+        self._index()
         return ys / yy_new
+
+    def _index(self) -> None:
+        """The rows of the kept s_i and y_i in ``pairs``, oldest first."""
+        self.s_idx = 2 * np.asarray(self.order, dtype=np.int64)
+        self.y_idx = self.s_idx + 1
 
     def _line_search(self, f: float, gtd: float, t: float, max_eval: int) -> tuple[float, float, bool]:
         """Strong-Wolfe search along d from x0 (F = f, slope gtd < 0), first trial step t.
@@ -279,6 +286,7 @@ class LBFGS:
             return LBFGSResult("no_descent", 0, self.evaluations, f)
         gamma = 1.0
         self.order = []
+        self._index()
         self.slots.zero_()
         window_f = f
         it = 0
@@ -307,6 +315,7 @@ class LBFGS:
                     reason = "no_descent"
                     break
                 self.order, gamma = [], 1.0
+                self._index()
                 self.slots.zero_()
                 self._direction(gamma)
                 gtd = float(grad.dot(d))
