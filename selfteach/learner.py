@@ -14,10 +14,9 @@ from .config.settings import StoppingSettings
 from .nets.adaptation import Adaptation, NonFiniteLossError
 from .nets.development import Development
 from .nets.network import GrowingMLP
-from .search.committee import spearman
 from .search.creation import Creation, CreationCounts
 from .search.selection import Selection, criticality
-from .tasks.metrics import evaluate, metric_names
+from .tasks.metrics import evaluate, metric_names, spearman
 from .tasks.task import Examples, GridTask
 
 __all__ = ["SelfTeacher", "METHODS", "SOURCES", "STOP_REASONS", "BUDGETS", "PHASES", "WALL_CLOCK_KEYS"]

@@ -13,9 +13,10 @@ from selfteach.nets.backprop import FlatMLP
 from selfteach.nets.lbfgs import LBFGS
 from selfteach.nets.network import GrowingMLP
 from selfteach.run.validation import settings_problems
-from selfteach.search.committee import Committee, spearman
+from selfteach.search.committee import Committee
 from selfteach.search.creation import most_critical_novel
 from selfteach.search.reachability import Reachability
+from selfteach.tasks.metrics import spearman
 
 
 def _data(n=15, inputs=6, outputs=3, seed=0):
@@ -341,7 +342,10 @@ def test_committee_and_reachability_settings_are_validated_with_clear_messages()
     s.creation.reachability.threshold = 1.5
     s.creation.immigrants = -1
     problems = "\n".join(settings_problems(s))
-    assert "creation.committee.size: must be 0 (off) or >= 2" in problems
+    assert "creation.committee.size: must not be 1 (0: off, else >= 2" in problems
+    assert problems.count("creation.committee.size") == 1  # one rule, checked once (selfteach.config.ranges)
+    with pytest.raises(ValueError, match="creation.committee.size: must not be 1"):
+        Committee(size=1)  # the constructor says the same
     assert "creation.committee.score: must be one of deviation, variance" in problems
     assert "creation.reachability.threshold" in problems and "creation.immigrants" in problems
     s = ExperimentSettings()

@@ -52,12 +52,17 @@ class Rule:
     high_open: bool = False
     options: tuple[str, ...] = ()
     optional: bool = False  # None is allowed too
+    excluded: tuple[int, ...] = ()  # integers in the range that are refused all the same ...
+    why: str = ""  # ... and why, as the message says it
 
     def check(self, value: Any) -> str | None:
         if self.optional and value is None:
             return None
         if self.kind == "integer":
-            return integer(value, self.low, self.high)
+            text = integer(value, self.low, self.high)
+            if text is None and value in self.excluded:
+                text = f"must not be {value}{self.why}, got {value!r}"
+            return text
         if self.kind == "real":
             return real(value, self.low, self.high, self.low_open, self.high_open)
         if self.kind == "choice":
@@ -158,6 +163,9 @@ RULES: dict[str, Rule] = {
     "creation.brood": _int(0),
     "creation.immigrants": _int(0),
     "creation.genes": _choice("code", "real"),
+    "creation.committee.size": Rule(
+        "integer", 0, excluded=(1,), why=" (0: off, else >= 2: one network cannot disagree)"
+    ),
     "creation.committee.hidden": _int(0),
     "creation.committee.max_iter": _int(1),
     "creation.committee.weight_decay": _real(0),

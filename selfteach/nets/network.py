@@ -1,4 +1,4 @@
-"""The learner's network: a sigmoid multilayer perceptron that can grow its hidden layers."""
+"""The learner's network: a multilayer perceptron with sigmoid hidden units that can grow its hidden layers."""
 
 from __future__ import annotations
 
@@ -21,11 +21,12 @@ def _uniform(shape: tuple[int, ...], scale: float, generator: torch.Generator | 
 
 
 class GrowingMLP(nn.Module):
-    """Sigmoid MLP (eq. 3-5) whose hidden layers are widened in place during development.
+    """MLP (eq. 3-5) with sigmoid hidden units whose hidden layers are widened in place during development.
 
-    Every layer, the output layer included, is followed by the logistic sigmoid of eq. 4, so outputs
-    lie in (0, 1) like the paper's binary-coded targets. ``grow`` is the development step: it adds
-    hidden units to a layer without replacing the ``nn.Linear`` modules, and with
+    Every hidden layer is followed by the logistic sigmoid of eq. 4. The output layer is too with
+    ``output_activation="sigmoid"`` (the paper: outputs in (0, 1) like its binary-coded targets) and
+    is linear with ``"identity"`` (as regression MLPs have it; ``rvm1`` and every baseline).
+    ``grow`` is the development step: it adds hidden units to a layer without replacing the ``nn.Linear`` modules, and with
     ``function_preserving`` the new units start with zero outgoing weights, so the network computes
     exactly the same function right after growing and training carries on where it was.
 

@@ -301,8 +301,6 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
         )
     cm = getattr(cr, "committee", None)
     if cm is not None:
-        if c.integer("creation.committee.size", cm.size, 0) and cm.size == 1:
-            c.add("creation.committee.size", "must be 0 (off) or >= 2 networks (one network cannot disagree), got 1")
         c.boolean("creation.committee.bootstrap", cm.bootstrap)
         c.boolean("creation.committee.novelty", cm.novelty)
         if (

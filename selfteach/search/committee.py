@@ -21,34 +21,10 @@ from ..config.ranges import require
 from ..nets.backprop import FlatMLP
 from ..nets.lbfgs import LBFGS
 
-__all__ = ["Committee", "spearman", "SCORES"]
+__all__ = ["Committee", "SCORES"]
 
 SCORES = ("deviation", "variance")
 HISTORY = 20  # L-BFGS curvature pairs, as the learner's adaptation.history_size
-
-
-def spearman(a: Tensor, b: Tensor) -> float:
-    """Spearman's rank correlation of two 1-D tensors (NaN below 3 pairs or for a constant one)."""
-    if a.numel() < 3 or a.numel() != b.numel():
-        return float("nan")
-
-    def ranks(v: Tensor) -> Tensor:
-        v = v.to(torch.float64).flatten()
-        order = torch.argsort(v, stable=True)
-        r = torch.empty_like(v)
-        r[order] = torch.arange(v.numel(), dtype=torch.float64)
-        # ties share their mean rank
-        uniq, inverse = torch.unique(v, return_inverse=True)
-        if uniq.numel() < v.numel():
-            sums = torch.zeros(uniq.numel(), dtype=torch.float64).index_add_(0, inverse, r)
-            counts = torch.zeros(uniq.numel(), dtype=torch.float64).index_add_(0, inverse, torch.ones_like(r))
-            r = (sums / counts)[inverse]
-        return r
-
-    ra, rb = ranks(a), ranks(b)
-    ra, rb = ra - ra.mean(), rb - rb.mean()
-    denom = float(ra.norm() * rb.norm())
-    return float((ra * rb).sum()) / denom if denom > 0 else float("nan")
 
 
 class Committee:
@@ -70,8 +46,9 @@ class Committee:
         init_scale: float = 0.5,
         score: str = "deviation",
     ) -> None:
-        if size < 2:
-            raise ValueError(f"creation.committee.size must be 0 (off) or >= 2 networks, got {size}")
+        require("creation.committee.size", size)  # selfteach.config.ranges: 0 (off) or >= 2
+        if size == 0:
+            raise ValueError("creation.committee.size: 0 is off; a Committee needs >= 2 networks")
         for key, value in (
             ("hidden", hidden),
             ("max_iter", max_iter),

@@ -8,7 +8,7 @@ import torch
 
 from .task import Examples
 
-__all__ = ["evaluate", "metric_names"]
+__all__ = ["evaluate", "metric_names", "spearman"]
 
 
 def metric_names(task) -> tuple[str, ...]:
@@ -32,3 +32,27 @@ def evaluate(network: torch.nn.Module, examples: Examples, task, prefix: str = "
         return {f"{prefix}{k}": math.nan for k in metric_names(task)}
     out = task.metrics(network(examples.inputs), examples)
     return {f"{prefix}{k}": out[k] for k in metric_names(task)}
+
+
+def spearman(a: torch.Tensor, b: torch.Tensor) -> float:
+    """Spearman's rank correlation of two 1-D tensors (NaN below 3 pairs or for a constant one)."""
+    if a.numel() < 3 or a.numel() != b.numel():
+        return float("nan")
+
+    def ranks(v: torch.Tensor) -> torch.Tensor:
+        v = v.to(torch.float64).flatten()
+        order = torch.argsort(v, stable=True)
+        r = torch.empty_like(v)
+        r[order] = torch.arange(v.numel(), dtype=torch.float64)
+        # ties share their mean rank
+        uniq, inverse = torch.unique(v, return_inverse=True)
+        if uniq.numel() < v.numel():
+            sums = torch.zeros(uniq.numel(), dtype=torch.float64).index_add_(0, inverse, r)
+            counts = torch.zeros(uniq.numel(), dtype=torch.float64).index_add_(0, inverse, torch.ones_like(r))
+            r = (sums / counts)[inverse]
+        return r
+
+    ra, rb = ranks(a), ranks(b)
+    ra, rb = ra - ra.mean(), rb - rb.mean()
+    denom = float(ra.norm() * rb.norm())
+    return float((ra * rb).sum()) / denom if denom > 0 else float("nan")
