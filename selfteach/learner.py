@@ -15,13 +15,12 @@ from .nets.adaptation import Adaptation, NonFiniteLossError
 from .nets.development import Development
 from .nets.network import GrowingMLP
 from .nets.scaling import ScaledNetwork, Scaling
-from .search.committee import spearman
 from .search.creation import Creation, CreationCounts
 from .search.selection import Selection, criticality
-from .tasks.metrics import evaluate, metric_names
+from .tasks.metrics import evaluate, metric_names, spearman
 from .tasks.task import Examples, GridTask
 
-__all__ = ["SelfTeacher", "METHODS", "SOURCES", "STOP_REASONS", "BUDGETS", "PHASES", "WALL_CLOCK_KEYS"]
+__all__ = ["SelfTeacher", "run_summary", "METHODS", "SOURCES", "STOP_REASONS", "BUDGETS", "PHASES", "WALL_CLOCK_KEYS"]
 
 METHODS = ("incremental", "passive")
 SOURCES = ("genetic", "pool")
@@ -48,6 +47,64 @@ WALL_CLOCK_KEYS = ("time/wall", "wall_time", *(f"time/{p}" for p in PHASES), *(f
 _EVALUATED = ("grid/", "offgrid/")
 
 
+def run_summary(
+    task: GridTask,
+    last: dict,
+    *,
+    stop_reason: str | None,
+    method: str,
+    steps: int,
+    hidden_sizes: list[int],
+    train_size: int,
+    queries: int,
+    labelled: int,
+    weight_updates: float,
+    epochs: int,
+    wall_time: float,
+    candidates: int = 0,
+    unreachable: int = 0,
+    invalid: int = 0,
+    duplicates: int = 0,
+    skipped: int = 0,
+    timers: dict[str, float] | None = None,
+    message: str | None = None,
+) -> dict:
+    """A run's summary (summary.json): its counts and every metric of ``task`` at ``last``, the last evaluated
+    step's record; the same keys for the learner (:meth:`SelfTeacher.summary`) and for anything else that
+    writes a run the comparison reads (the peers). A phase missing from ``timers`` is NaN."""
+    timers = timers or {}
+    return {
+        "stop_reason": stop_reason,
+        "method": method,
+        "steps": steps,
+        "hidden": sum(hidden_sizes),
+        "hidden_sizes": list(hidden_sizes),
+        "train_size": train_size,
+        "candidates": candidates,
+        "queries": queries,
+        "labelled": labelled,
+        "unreachable": unreachable,
+        "invalid": invalid,
+        "duplicates": duplicates,
+        "skipped": skipped,
+        "wasted_share": unreachable / max(queries, 1),
+        "weight_updates": weight_updates,
+        "epochs": epochs,
+        "grid_points": task.space.num_points,
+        "grid_reachable": task.space.num_reachable,
+        **{
+            f"{where}_{k}": last.get(f"{where}/{k}", math.nan)
+            for where in ("grid", "offgrid")
+            for k in metric_names(task)
+            if k != "error"
+        },
+        "evaluated_step": last.get("step"),
+        "wall_time": wall_time,
+        **{f"time_{p}": timers.get(p, math.nan) for p in PHASES},
+        "message": message,
+    }
+
+
 class SelfTeacher:
     """A network that creates its own training examples by genetic search and grows when it needs to.
 
@@ -56,6 +113,8 @@ class SelfTeacher:
     most critical candidates into D. ``method='passive'`` trains instead on every reachable grid
     example at once (conventional backprop); ``source='pool'`` takes candidates from the whole
     reachable grid instead of breeding them (selection from a fixed pool).
+
+    The sets: ``training_set`` is D, ``candidates`` C, ``rejected`` the inputs the teacher could not answer.
     """
 
     def __init__(
@@ -80,14 +139,13 @@ class SelfTeacher:
             ("creation.schedule", schedule),
             ("creation.source", source),
             ("method", method),
+            ("logging.eval_every", eval_every),
         ):
             require(key, value)  # selfteach.config.ranges, as validation checks them
         if seed_examples > task.space.num_reachable:
             raise ValueError(
                 f"seed_examples={seed_examples} exceeds the {task.space.num_reachable} reachable grid examples"
             )
-        if int(eval_every) < 1:
-            raise ValueError(f"logging.eval_every must be >= 1, got {eval_every}")
         scaling = scaling or Scaling()
         if scaling.scales_targets and network.output_activation != "identity":
             raise ValueError(
@@ -129,7 +187,7 @@ class SelfTeacher:
     def _init_sets(self, seed_examples: int) -> None:
         space = self.task.space.examples
         if self.method == "passive":
-            self.train = space
+            self.training_set = space
             self.train_generation = torch.zeros(len(space), dtype=torch.long)
             # Every grid point is asked; only the reachable ones come back labelled (as in creation).
             self.counts.queries = self.task.space.num_points
@@ -140,7 +198,7 @@ class SelfTeacher:
             self.rejected = space.inputs[:0]
             return
         order = torch.randperm(len(space), generator=self.generator)
-        self.train = space.take(order[:seed_examples])
+        self.training_set = space.take(order[:seed_examples])
         self.train_generation = torch.zeros(seed_examples, dtype=torch.long)
         self.counts.queries = self.counts.labelled = seed_examples
         if self.source == "pool":
@@ -166,7 +224,7 @@ class SelfTeacher:
         rounds = 0
         every = self.schedule == "every_step"
         # Neither w nor D changes during creation, so the parents' criticality is computed once.
-        scores = criticality(self.model, self.train.inputs, self.train.targets)
+        scores = criticality(self.model, self.training_set.inputs, self.training_set.targets)
         # ... and so is the committee, rebuilt from D every phase from the run's generator (no state
         # across steps: a resumed run draws the same bootstraps and weights).
         estimate, committee, model = None, self.creation.committee, None
@@ -174,14 +232,14 @@ class SelfTeacher:
         self.rank_corr = math.nan
         if (
             committee is not None
-            and len(self.train) >= 2
+            and len(self.training_set) >= 2
             and self.counts.queries < self.stopping.max_queries
             and self.counts.labelled < self.stopping.max_labels
         ):
             features = self.scaling.features
             model = committee.fit(
-                features(self.train.inputs),
-                self.scaling.scale_targets(self.train.targets),
+                features(self.training_set.inputs),
+                self.scaling.scale_targets(self.training_set.targets),
                 self.generator,
                 self.network.hidden_sizes[0],
                 identity_output=self.network.output_activation == "identity",
@@ -195,10 +253,10 @@ class SelfTeacher:
         while (len(self.candidates) < lam or (every and rounds == 0)) and rounds < self.creation.max_rounds:
             if self.counts.queries >= self.stopping.max_queries or self.counts.labelled >= self.stopping.max_labels:
                 break
-            known = torch.cat([self.train.inputs, self.candidates.inputs, self.rejected])
-            reachable = torch.cat([self.train.inputs, self.candidates.inputs])
+            known = torch.cat([self.training_set.inputs, self.candidates.inputs, self.rejected])
+            reachable = torch.cat([self.training_set.inputs, self.candidates.inputs])
             new, rejected, counts = self.creation.round(
-                self.train,
+                self.training_set,
                 scores,
                 known,
                 self.generator,
@@ -226,8 +284,8 @@ class SelfTeacher:
             self.model,
             self.candidates.inputs,
             self.candidates.targets,
-            self.train.inputs,
-            self.train.targets,
+            self.training_set.inputs,
+            self.training_set.targets,
             self.generator,
         )
         if self.source == "pool" and not self.selection.needs_labels:
@@ -235,7 +293,7 @@ class SelfTeacher:
             self.counts.labelled += len(chosen)
         keep = torch.ones(len(self.candidates), dtype=torch.bool)
         keep[chosen] = False
-        self.train = Examples.cat([self.train, self.candidates.take(chosen)])
+        self.training_set = Examples.cat([self.training_set, self.candidates.take(chosen)])
         self.train_generation = torch.cat(
             [self.train_generation, torch.full((len(chosen),), self.step, dtype=torch.long)]
         )
@@ -264,7 +322,7 @@ class SelfTeacher:
         self.step += 1
         dev = self.development if self.method == "incremental" else None
         clock = time.perf_counter()
-        inputs, targets = self.train.inputs, self.train.targets
+        inputs, targets = self.training_set.inputs, self.training_set.targets
         if not self.scaling.identity:  # the net's own inputs and targets (nets/scaling.py)
             self.model.refit_targets(targets)
             inputs, targets = self.scaling.features(inputs), self.scaling.scale_targets(targets)
@@ -319,7 +377,7 @@ class SelfTeacher:
                     if self.counts.labelled >= self.stopping.max_labels
                     else "exhausted"
                 )
-        record["train/added"] = len(self.train) - record["train/size"]
+        record["train/added"] = len(self.training_set) - record["train/size"]
         if self.creation.committee is not None:
             record["search/criticality_rank_corr"] = self.rank_corr if reason is None else math.nan
         self.stop_reason = reason
@@ -386,11 +444,11 @@ class SelfTeacher:
         error, worst = result.error, result.max_unit_error
         if not self.scaling.identity:  # adaptation saw the net's units: the errors in coded units
             with torch.no_grad():
-                diff = self.train.targets - self.model(self.train.inputs)
+                diff = self.training_set.targets - self.model(self.training_set.inputs)
             error, worst = float((diff**2).sum()), float(diff.abs().max())
         record = {
             "step": self.step,
-            "train/size": len(self.train),
+            "train/size": len(self.training_set),
             "train/error": error,
             "train/max_unit_error": worst,
             "train/reached_precision": float(result.reached),
@@ -425,36 +483,27 @@ class SelfTeacher:
     def summary(self) -> dict:
         # The last evaluated step (the step a run stops on is evaluated, but a roll-back may land on a skipped one).
         last = next((r for r in reversed(self.history) if self._evaluated(r)), {})
-        return {
-            "stop_reason": self.stop_reason,
-            "method": self.method,
-            "steps": self.step,
-            "hidden": sum(self.network.hidden_sizes),
-            "hidden_sizes": self.network.hidden_sizes,
-            "train_size": len(self.train),
-            "candidates": len(self.candidates),
-            "queries": self.counts.queries,
-            "labelled": self.counts.labelled,
-            "unreachable": self.counts.unreachable,
-            "invalid": self.counts.invalid,
-            "duplicates": self.counts.duplicates,
-            "skipped": self.counts.skipped,
-            "wasted_share": self.counts.unreachable / max(self.counts.queries, 1),
-            "weight_updates": self.weight_updates,
-            "epochs": self.epochs,
-            "grid_points": self.task.space.num_points,
-            "grid_reachable": self.task.space.num_reachable,
-            **{
-                f"{where}_{k}": last.get(f"{where}/{k}", math.nan)
-                for where in ("grid", "offgrid")
-                for k in metric_names(self.task)
-                if k != "error"
-            },
-            "evaluated_step": last.get("step"),
-            "wall_time": self.wall_time,
-            **{f"time_{p}": self.timers[p] for p in PHASES},
-            "message": self.message,
-        }
+        return run_summary(
+            self.task,
+            last,
+            stop_reason=self.stop_reason,
+            method=self.method,
+            steps=self.step,
+            hidden_sizes=self.network.hidden_sizes,
+            train_size=len(self.training_set),
+            candidates=len(self.candidates),
+            queries=self.counts.queries,
+            labelled=self.counts.labelled,
+            unreachable=self.counts.unreachable,
+            invalid=self.counts.invalid,
+            duplicates=self.counts.duplicates,
+            skipped=self.counts.skipped,
+            weight_updates=self.weight_updates,
+            epochs=self.epochs,
+            wall_time=self.wall_time,
+            timers=self.timers,
+            message=self.message,
+        )
 
     # ------------------------------------------------------------------------- checkpoints
     def state_dict(self) -> dict:
@@ -462,7 +511,7 @@ class SelfTeacher:
         return {
             "network": self.network.state(),
             "optimizer": self.optimizer.state_dict(),
-            "train": self.train.as_dict(),
+            "train": self.training_set.as_dict(),
             "train_generation": self.train_generation,
             "candidates": self.candidates.as_dict(),
             "candidate_generation": self.candidate_generation,
@@ -492,9 +541,9 @@ class SelfTeacher:
         self.model = ScaledNetwork(self.network, self.scaling)
         self.optimizer = self.adaptation.make_optimizer(self.network)
         self.optimizer.load_state_dict(state["optimizer"])
-        self.train = Examples(**state["train"])
+        self.training_set = Examples.from_dict(state["train"])
         self.train_generation = state["train_generation"]
-        self.candidates = Examples(**state["candidates"])
+        self.candidates = Examples.from_dict(state["candidates"])
         self.candidate_generation = state["candidate_generation"]
         self.rejected = state["rejected"]
         self.counts = CreationCounts(**state["counts"])

@@ -27,24 +27,24 @@ def gp_sweep(tmp_path_factory):
 def test_the_gp_row_appears_in_the_label_budget_table(gp_sweep):
     import json
 
-    from selfteach.analysis import compare
+    from selfteach.analysis import launch, report
 
-    comparison = compare.load_comparison(gp_sweep)
+    comparison = report.load_comparison(gp_sweep)
     assert list(comparison.runs) == ["gp_random"]
     history = comparison.runs["gp_random"][0].history
     assert [r["search/labelled"] for r in history] == [1, 11, 21, 31]  # one example, then batches of 10
     summary = json.loads((gp_sweep / "gp_random_seed0" / "summary.json").read_text())
-    table = compare.at_budget_table(comparison, budgets=(11, 31)).splitlines()
+    table = report.at_budget_table(comparison, budgets=(11, 31)).splitlines()
     row = [c.strip() for c in table[2].strip("|").split("|")]
     assert row[0].strip("`") == "gp_random"
     assert float(row[2]) == pytest.approx(summary["offgrid_position_error_mm"], abs=0.05)
-    assert "gp_random" in compare.DESCRIPTIONS
+    assert "gp_random" in launch.DESCRIPTIONS
 
 
 def test_the_gp_learns_below_an_untrained_bound(gp_sweep):
-    from selfteach.analysis import compare
+    from selfteach.analysis import report
 
-    history = compare.load_comparison(gp_sweep).runs["gp_random"][0].history
+    history = report.load_comparison(gp_sweep).runs["gp_random"][0].history
     untrained = history[0]["offgrid/position_error_mm"]  # one example: the mean pose
     assert untrained > 100.0
     assert history[-1]["offgrid/position_error_mm"] < 0.2 * untrained
@@ -67,7 +67,7 @@ def test_the_gp_reads_the_nets_centred_coordinates_and_its_kernel_is_ard():
 
 
 def test_compare_sends_the_gp_to_the_peer_runner(tmp_path):
-    from selfteach.analysis import compare
+    from selfteach.analysis import launch
 
-    cmds = compare.peer_commands(tmp_path, ["gp_random"], [0, 1], ["stopping.max_labels=31"])
+    cmds = launch.peer_commands(tmp_path, ["gp_random"], [0, 1], ["stopping.max_labels=31"])
     assert [c[c.index("--method") + 1] for c in cmds] == ["gp_random", "gp_random"]

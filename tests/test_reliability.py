@@ -7,6 +7,7 @@ are marked slow (each pays python, torch and hydra start-up).
 from __future__ import annotations
 
 import ast
+import io
 import json
 import math
 import os
@@ -27,13 +28,14 @@ from selfteach.nets.adaptation import Adaptation
 from selfteach.run.checkpoint import (
     CHECKPOINT_FILE,
     CheckpointError,
+    checkpoint_bytes,
     load_checkpoint,
     restore_checkpoint,
     resume_settings,
     save_checkpoint,
-    write_atomically,
 )
 from selfteach.run.experiment import run_experiment
+from selfteach.run.files import write_atomically
 from selfteach.run.model_io import ModelFileError
 from selfteach.run.validation import ConfigError, validate_settings
 
@@ -100,7 +102,7 @@ def test_a_restored_learner_continues_exactly(optimizer, lr, tmp_path):
             if value.ndim:
                 assert other.optimizer.state[q][key].shape == q.shape
     for name in ("positions", "inputs", "targets"):
-        assert torch.equal(getattr(learner.train, name), getattr(other.train, name))
+        assert torch.equal(getattr(learner.training_set, name), getattr(other.training_set, name))
         assert torch.equal(getattr(learner.candidates, name), getattr(other.candidates, name))
     assert torch.equal(learner.train_generation, other.train_generation)
     assert torch.equal(learner.candidate_generation, other.candidate_generation)
@@ -198,6 +200,32 @@ def test_resume_keeps_the_saved_settings_and_refuses_changes(tmp_path):
     assert saved.stopping.max_steps == 1  # not mutated
     with pytest.raises(ConfigError, match="seed"):
         run_experiment(ExperimentSettings(resume=str(run), seed=5), run)
+
+
+def test_a_checkpoint_from_before_examples_had_values_restores(tmp_path):
+    """Checkpoints written while Examples called the teacher's answers ``angles`` (before issue 17) still
+    restore, and the run goes on as it would have."""
+    s = tiny(steps=4)
+    learner = build_learner(s, build_task(s), seed_everything(s.seed, 1))
+    for _ in range(2):
+        learner.run_step()
+    payload = torch.load(io.BytesIO(checkpoint_bytes(learner, s)), weights_only=True)
+    for key in ("train", "candidates"):
+        state = payload["learner"][key]
+        payload["learner"][key] = {("angles" if k == "values" else k): v for k, v in state.items()}
+    assert "angles" in payload["learner"]["train"] and "values" not in payload["learner"]["train"]
+    torch.save(payload, tmp_path / CHECKPOINT_FILE)
+    other = build_learner(s, build_task(s), seed_everything(s.seed + 1, 1))
+    restore_checkpoint(other, load_checkpoint(tmp_path))
+    assert torch.equal(other.training_set.values, learner.training_set.values) and len(other.training_set) == len(
+        learner.training_set
+    )
+    assert torch.equal(other.candidates.values, learner.candidates.values)
+    assert metrics_of(other.run_step()) == metrics_of(learner.run_step())
+
+
+def metrics_of(record: dict) -> dict:
+    return {k: v for k, v in record.items() if k not in WALL and v == v}
 
 
 def test_checkpoints_off_writes_none_and_cannot_be_resumed(tmp_path):
@@ -321,13 +349,13 @@ def test_unreachable_targets_are_counted_never_labelled():
     assert c.unreachable > 0  # the box holds points the arm cannot reach (43 of 125 on the grid)
     assert c.queries == c.labelled + c.unreachable
     assert len(learner.rejected) == c.unreachable
-    for examples in (learner.train, learner.candidates):
+    for examples in (learner.training_set, learner.candidates):
         assert torch.isfinite(examples.angles).all()
         reached = task.teacher.forward(examples.angles.double())
         assert ((reached - examples.positions.double()).norm(dim=1) <= task.teacher.tolerance + 1e-6).all()
     from selfteach.search.genetics import rows_in
 
-    assert not rows_in(learner.rejected, learner.train.inputs).any()
+    assert not rows_in(learner.rejected, learner.training_set.inputs).any()
     assert not rows_in(learner.rejected, learner.candidates.inputs).any()
     _, reachable = task.teacher.label(task.input_code.decode(learner.rejected).double())
     assert not reachable.any()
@@ -394,7 +422,7 @@ BAD = [
     ("creation__schedule", "sometimes", "creation.schedule: must be one of when_needed, every_step"),
     ("creation__reproductivity", "class_balanced", "needs a task with categories"),
     ("method", "active", "method: must be one of incremental, passive"),
-    ("device", "cuda", "device: this version runs on the CPU only"),
+    ("device", "cuda", "device: must be 'cpu' (this version runs on the CPU only)"),
     ("network__hidden", [], "network.hidden: must be a non-empty list"),
     ("network__max_hidden", 0, "network.max_hidden"),
     ("development__layer", 1, "development.layer: must index a hidden layer in [0, 0]"),
@@ -781,19 +809,116 @@ def test_every_package_module_has_a_layer():
     assert all(_module_name(p).split(".")[0] in LAYERS for p in LIBRARY_FILES)
 
 
-def test_every_run_file_is_replaced_through_the_one_atomic_helper():
+# Plain file writes the library is allowed, and why: everything else goes through run/files.py's write_atomically.
+PLAIN_WRITES = {
+    # metrics.jsonl, a line per step as the run goes (a crash cuts at most the last line; a resume rewrites
+    # the file from the checkpoint, run/files.py's write_metrics)
+    ("run/logger.py", "open"),
+    # a run's PNG figures (figures.py is below run/ and cannot import it); drawn from the run files, never read
+    ("figures.py", "savefig"),
+}
+
+
+def _file_writes(path: Path) -> list[tuple[str, int]]:
+    """(what, line) of every call in a module that writes a file in place rather than through write_atomically:
+    Path.write_text/write_bytes, open()/Path.open() for writing, os.replace/os.rename/Path.rename,
+    tempfile, torch.save/savefig/OmegaConf.save into anything but an io.BytesIO made in the module."""
+    tree = ast.parse(path.read_text())
+    buffers = {
+        t.id
+        for node in ast.walk(tree)
+        if isinstance(node, ast.Assign)
+        and isinstance(node.value, ast.Call)
+        and ast.unparse(node.value.func).endswith("BytesIO")
+        for t in node.targets
+        if isinstance(t, ast.Name)
+    }
+    found = []
+    for node in ast.walk(tree):
+        if not isinstance(node, ast.Call):
+            continue
+        func = ast.unparse(node.func)
+        name = func.rsplit(".", 1)[-1]
+        if name in ("write_text", "write_bytes", "rename", "replace") and (name != "replace" or func == "os.replace"):
+            found.append((name, node.lineno))
+        elif func.startswith("tempfile."):
+            found.append(("tempfile", node.lineno))
+        elif name == "open" and func in ("open", "os.open", "io.open") or func.endswith(".open"):
+            modes = [a for a in node.args[1 if func in ("open", "io.open") else 0 :][:1]]
+            modes += [k.value for k in node.keywords if k.arg in ("mode", "flags")]
+            text = " ".join(ast.unparse(m) for m in modes)
+            if func == "os.open" and "O_RDONLY" in text and "O_WRONLY" not in text:
+                continue
+            if any(c in text for c in "wax+") or "O_W" in text or "O_CREAT" in text:
+                found.append(("open", node.lineno))
+        elif name in ("save", "savefig", "dump"):
+            target = node.args[0] if name == "savefig" and node.args else (node.args[1] if len(node.args) > 1 else None)
+            if target is None or not (isinstance(target, ast.Name) and target.id in buffers):
+                found.append((name, node.lineno))
+    return sorted(found, key=lambda f: f[1])
+
+
+def test_every_library_file_write_goes_through_the_one_atomic_helper():
     offenders = [
-        p.name
+        (str(p.relative_to(PACKAGE)), what, line)
         for p in LIBRARY_FILES
         if p.name != "files.py"
-        and any(s in p.read_text() for s in ("os.replace(", "os.rename(", ".rename(", "tempfile."))
+        for what, line in _file_writes(p)
+        if (str(p.relative_to(PACKAGE)), what) not in PLAIN_WRITES
     ]
     assert not offenders, offenders
 
 
+def test_the_file_write_finder_sees_plain_writes(tmp_path):
+    """The finder above, on the plain writes the peers and the learner made before (they slipped past a grep)."""
+    module = tmp_path / "m.py"
+    module.write_text(
+        "import io, json, os, torch\n"
+        "(run_dir / 'summary.json').write_text(json.dumps(summary))\n"
+        "path.write_bytes(b'')\n"
+        "with open(path, 'w') as f: pass\n"
+        "with path.open('a') as f: pass\n"
+        "torch.save(payload, path)\n"
+        "fig.savefig(root / 'x.png')\n"
+        "os.replace(a, b)\n"
+        "buffer = io.BytesIO()\n"
+        "torch.save(payload, buffer)\n"
+        "fig.savefig(buffer, format='png')\n"
+        "json.loads(path.read_text())\n"
+        "with open(path) as f: pass\n"
+        "s.replace('a', 'b')\n"
+    )
+    assert [w for w, _ in _file_writes(module)] == [
+        "write_text",
+        "write_bytes",
+        "open",
+        "open",
+        "save",
+        "savefig",
+        "replace",
+    ]
+
+
+def test_a_peer_writes_its_run_files_atomically(tmp_path, monkeypatch):
+    """The peers' run files go through write_atomically: when the rename fails, no half-written file is left."""
+    pytest.importorskip("skactiveml")
+    import selfteach.run.files as files
+    from selfteach.analysis.peers import peer_settings, peer_task_settings, run_peer
+
+    written = []
+    real = files.write_atomically
+    monkeypatch.setattr(
+        files, "write_atomically", lambda path, data: written.append(Path(path).name) or real(path, data)
+    )
+    task = ["task.input_code.units=4", "task.offgrid_targets=20"]
+    run_peer(peer_settings("skactiveml_random", max_labels=11), peer_task_settings(task), tmp_path / "run")
+    assert written == ["config.yaml", "metrics.jsonl", "training_set.json", "summary.json"]
+    assert sorted(p.name for p in (tmp_path / "run").iterdir()) == sorted(written)
+
+
 def test_write_metrics_and_save_model_leave_no_partial_file(tmp_path, monkeypatch):
     import selfteach.run.files as files
-    from selfteach.run.checkpoint import write_metrics
+    from selfteach.run.files import write_metrics
 
     path = tmp_path / "metrics.jsonl"
     write_metrics(path, [{"step": 1}])

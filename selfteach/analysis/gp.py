@@ -141,7 +141,7 @@ def run_gp(settings: GPSettings, task_settings: TaskSettings, run_dir: str | Pat
             }
             net = _Predictor(model)
             for prefix, ex, x in (("grid/", grid, X), ("offgrid/", offgrid, X_off)):
-                scaled = Examples(ex.positions, ex.angles, torch.from_numpy(x), ex.targets.to(torch.float64))
+                scaled = Examples(ex.positions, ex.values, torch.from_numpy(x), ex.targets.to(torch.float64))
                 for k, v in evaluate(net, scaled, task).items():
                     record[prefix + k] = v
             done = count >= min(s.max_labels, n)

@@ -1,6 +1,6 @@
 """What the mean of K nets would give on random labels (issue 19, item 3, measured before the ensemble exists).
 
-    python scripts/probe_ensemble.py --seeds 0 1 2 3 4 --budgets 51 101 251 --members 5 [overrides ...]
+    python probes/probe_ensemble.py --seeds 0 1 2 3 4 --budgets 51 101 251 --members 5 [overrides ...]
 
 For each seed the reachable grid is put in a random order (the seed's generator) and D at budget b is
 its first b examples, as random picks draw them. K nets of the shared learner (``+experiment=
@@ -27,7 +27,7 @@ def fit_member(settings, task, train, member_seed: int):
     settings.seed = member_seed
     generator = seed_everything(member_seed, settings.threads)
     learner = build_learner(settings, task, generator)
-    learner.train = train
+    learner.training_set = train
     start = time.perf_counter()
     scaling, network = learner.scaling, learner.network
     learner.model.refit_targets(train.targets)
