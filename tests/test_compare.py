@@ -84,15 +84,19 @@ def test_a_baseline_changes_only_what_it_tests(name, changed):
         )
 
 
-def test_the_shared_learner_differs_from_rvm1_only_in_its_outputs_and_adaptation():
+def test_the_shared_learner_differs_from_rvm1_only_in_its_outputs_inputs_and_adaptation():
     rvm1, real = compose_settings(["+experiment=rvm1"]), compose_settings(["+experiment=rvm1_real"])
     assert _differences(rvm1, real) == [
+        "adaptation.max_epochs",
         "adaptation.precision",
         "adaptation.rtol",
         "adaptation.stop_at_precision",
         "adaptation.weight_decay",
         "name",
         "network.hidden",
+        "network.input_scaling",  # what the net reads and emits (issue 19, METHOD.md §9)
+        "network.inputs",
+        "network.target_scaling",
         "stopping.target_g",
         "task.output_code.kind",
         "task.output_code.levels",

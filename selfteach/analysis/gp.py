@@ -29,11 +29,29 @@ import torch
 import yaml
 
 from ..config.settings import TaskSettings
-from ..tasks.metrics import evaluate, metric_names
+from ..learner import run_summary
+from ..run.files import write_run_files
+from ..tasks.metrics import evaluate
 from ..tasks.task import Examples, IKTask
-from .peers import GP_PEERS, require_peers
 
-__all__ = ["GPSettings", "run_gp", "make_gp", "box_inputs"]
+__all__ = ["GP_PEERS", "GP_DESCRIPTIONS", "GPSettings", "run_gp", "make_gp", "box_inputs", "require_sklearn"]
+
+# The Gaussian-process methods (random picks); the peer runner (peers.py) runs them by these names.
+GP_PEERS: tuple[str, ...] = ("gp_random",)
+GP_DESCRIPTIONS = {
+    "gp_random": "random picks from the reachable grid, sklearn GaussianProcessRegressor (ARD RBF + white noise, "
+    "normalize_y), inputs in [-1, 1]"
+}
+INSTALL_HINT = "pip install -e '.[peers]'"
+
+
+def require_sklearn():
+    """sklearn imported, or an ImportError that says how to install it."""
+    try:
+        import sklearn
+    except ImportError as err:  # pragma: no cover - exercised where the extra is absent
+        raise ImportError(f"gp_random needs scikit-learn: {INSTALL_HINT} ({err})") from err
+    return sklearn
 
 
 @dataclasses.dataclass
@@ -65,7 +83,7 @@ def box_inputs(task: IKTask, positions: torch.Tensor) -> np.ndarray:
 def make_gp(s: GPSettings, dims: int, kernel=None):
     """An unfitted ``GaussianProcessRegressor``: constant x ARD RBF + white noise, normalize_y; its
     optimiser starts from ``kernel`` (a fitted one's ``kernel_``) if given, else from the settings."""
-    require_peers()
+    require_sklearn()
     from sklearn.gaussian_process import GaussianProcessRegressor
     from sklearn.gaussian_process.kernels import RBF, ConstantKernel, WhiteKernel
 
@@ -91,7 +109,7 @@ class _Predictor:
 
 def run_gp(settings: GPSettings, task_settings: TaskSettings, run_dir: str | Path, task: IKTask | None = None) -> dict:
     """One ``gp_random`` run into ``run_dir``; returns its summary (as ``summary.json``)."""
-    require_peers()
+    require_sklearn()
     from sklearn.exceptions import ConvergenceWarning
     from threadpoolctl import threadpool_limits
 
@@ -156,38 +174,30 @@ def run_gp(settings: GPSettings, task_settings: TaskSettings, run_dir: str | Pat
             order += picks.tolist()
             generation += [step] * len(picks)
     last = history[-1]
-    summary = {
-        "stop_reason": last["stop_reason"],
-        "method": s.method,
-        "steps": step,
-        "hidden": math.nan,
-        "hidden_sizes": [],
-        "train_size": last["train/size"],
-        "candidates": 0,
-        "queries": last["search/queries"],
-        "labelled": last["search/labelled"],
-        "unreachable": 0,
-        "skipped": 0,
-        "wasted_share": 0.0,
-        "weight_updates": math.nan,
-        "epochs": 0,
-        "grid_points": task.space.num_points,
-        "grid_reachable": task.space.num_reachable,
-        **{
-            f"{where}_{k}": last[f"{where}/{k}"]
-            for where in ("grid", "offgrid")
-            for k in metric_names(task)
-            if k != "error"
-        },
-        "kernel": str(model.kernel_),
-        "wall_time": time.perf_counter() - start,
-    }
-    config = {"name": s.method, "seed": s.seed, "gp": dataclasses.asdict(s), "task": dataclasses.asdict(task_settings)}
-    (run_dir / "config.yaml").write_text(yaml.safe_dump(json.loads(json.dumps(config)), sort_keys=False))
-    (run_dir / "metrics.jsonl").write_text("".join(json.dumps(r) + "\n" for r in history))
-    picked = grid.positions[torch.tensor(order, dtype=torch.long)]
-    (run_dir / "training_set.json").write_text(
-        json.dumps({"train_positions": picked.tolist(), "train_generation": generation})
+    summary = run_summary(
+        task,
+        last,
+        stop_reason=last["stop_reason"],
+        method=s.method,
+        steps=step,
+        hidden_sizes=[],
+        train_size=last["train/size"],
+        queries=last["search/queries"],
+        labelled=last["search/labelled"],
+        weight_updates=math.nan,
+        epochs=0,
+        wall_time=time.perf_counter() - start,
     )
-    (run_dir / "summary.json").write_text(json.dumps(summary, indent=1))
+    summary["kernel"] = str(model.kernel_)
+    config = {"name": s.method, "seed": s.seed, "gp": dataclasses.asdict(s), "task": dataclasses.asdict(task_settings)}
+    picked = torch.tensor(order, dtype=torch.long)
+    write_run_files(
+        run_dir,
+        summary,
+        train_positions=grid.positions[picked].tolist(),
+        train_generation=generation,
+        train_angles=grid.values[picked].tolist(),
+        metrics=history,
+        config=yaml.safe_dump(json.loads(json.dumps(config)), sort_keys=False),
+    )
     return summary

@@ -49,6 +49,7 @@ from ..learner import run_summary
 from ..run.files import write_run_files
 from ..tasks.metrics import evaluate
 from ..tasks.task import Examples, IKTask
+from .gp import GP_DESCRIPTIONS, GP_PEERS, GPSettings, run_gp
 
 __all__ = [
     "PEERS",
@@ -67,8 +68,6 @@ __all__ = [
 ]
 
 PEERS: tuple[str, ...] = ("skactiveml_random", "skactiveml_gsi", "skactiveml_gsx")
-# A Gaussian process beside the nets, random picks (issue 19): selfteach/analysis/gp.py, run like a peer.
-GP_PEERS: tuple[str, ...] = ("gp_random",)
 # Each peer with scaling "standard" (PeerSettings.scaling): the name plus this suffix.
 STANDARD = "_std"
 PEER_DESCRIPTIONS = {
@@ -80,10 +79,7 @@ PEER_DESCRIPTIONS = {
 PEER_DESCRIPTIONS.update(
     {m + STANDARD: d + "; inputs in [-1, 1], targets z-scored" for m, d in PEER_DESCRIPTIONS.items()}
 )
-PEER_DESCRIPTIONS["gp_random"] = (
-    "random picks from the reachable grid, sklearn GaussianProcessRegressor (ARD RBF + white noise, "
-    "normalize_y), inputs in [-1, 1]"
-)
+PEER_DESCRIPTIONS.update(GP_DESCRIPTIONS)  # the Gaussian process beside the nets (issue 19), run like a peer
 INSTALL_HINT = "pip install -e '.[peers]'"
 
 
@@ -398,8 +394,6 @@ def main(argv: Sequence[str] | None = None) -> int:
             max_labels = int(item.partition("=")[2])
     torch.set_num_threads(1)
     if args.method in GP_PEERS:  # the Gaussian process (selfteach/analysis/gp.py)
-        from .gp import GPSettings, run_gp
-
         gp = GPSettings(args.method, args.seed, batch=args.batch, max_labels=max_labels)
         summary = run_gp(gp, peer_task_settings(args.overrides), args.out)
         print(
