@@ -1,11 +1,20 @@
 """Benchmark table: every figure beside its reference, measured in the same process (docs/BENCHMARKS.md).
 
-Usage: python scripts/bench.py [--quick] [--json PATH] [--e2e-seconds 60] [--no-sweep] | --table PATH
+Usage: python scripts/bench.py [--quick] [--json PATH] [--e2e-seconds 60] [--no-sweep] [--no-sklearn] | --table PATH
 
 Rows (each a ratio, since these machines are noisy and shared):
-  gemm        single-thread float32 GEMM, small (250x30 @ 30x61) and large; the bound on weight
-              modifications per second is large-GEMM FLOP/s / 6 (forward 2, backward 4 FLOP a weight
-              and pattern: one multiply-add forward, two backward: input gradient and weight gradient)
+  gemm        single-thread GEMM, float32 and float64 (the pass's dtype), small (250x30 @ 30x61) and large;
+              the bound on weight modifications per second is large-GEMM FLOP/s / 6 (forward 2, backward
+              4 FLOP a weight and pattern: one multiply-add forward, two backward: input gradient and
+              weight gradient); float32 for the SGD/Adam rows, float64 for L-BFGS
+  driver      one L-BFGS function evaluation at (N, h) = (250, 61) of the 30-h-24 net, optimiser step
+              included: our driver (selfteach.nets.lbfgs) against scipy's L-BFGS-B and torch.optim.LBFGS
+              on the same pass, each against the pass's float64 FLOP time (the GEMM bound)
+  sklearn     one fit to convergence, scikit-learn MLPRegressor(solver="lbfgs") against ours on identical
+              data (3 real inputs in [-1, 1], z-scored angles, h = 21 and 61, N = 51, 101, 251, the same
+              initial weights); ours stopped at the objective value sklearn's fit ends at
+  random      rvm1_random to 251 labels against the skactiveml_random_std peer (python -m
+              selfteach.peers), seed 0, each one process, side by side
   adaptation  weight modifications per second (T per second: weights x patterns per epoch) of the
               30-h-24 net, full batch, for every optimizer in selfteach.nets.adaptation.OPTIMIZERS, as % of the bound
   per_pattern the paper's per-pattern SGD (batch_size 1) against full batch at (250, 61), ms per epoch
@@ -41,6 +50,8 @@ sys.path.insert(0, str(ROOT))
 from selfteach.config.settings import TaskSettings  # noqa: E402
 from selfteach.learner import PHASES  # noqa: E402
 from selfteach.nets.adaptation import OPTIMIZERS, Adaptation  # noqa: E402
+from selfteach.nets.backprop import FlatMLP  # noqa: E402
+from selfteach.nets.lbfgs import LBFGS  # noqa: E402
 from selfteach.nets.network import GrowingMLP  # noqa: E402
 from selfteach.search.creation import Creation  # noqa: E402
 from selfteach.tasks.task import IKTask  # noqa: E402
@@ -74,16 +85,20 @@ def gemm(quick: bool) -> dict:
     x, w = torch.rand(250, 30, generator=g), torch.rand(30, 61, generator=g)
     large = 2 * big**3 / timed(lambda: a @ b, 0.2 if quick else 1.0)
     small = 2 * 250 * 30 * 61 / timed(lambda: x @ w, 0.05 if quick else 0.3)
+    a64, b64 = a.double(), b.double()
+    large64 = 2 * big**3 / timed(lambda: a64 @ b64, 0.2 if quick else 1.0)
     return {
         "large_n": big,
         "large_flops": large,
+        "large_flops_float64": large64,
         "small_flops": small,
         "small_vs_large": small / large,
         "bound_weight_updates_per_s": large / FLOP_PER_WEIGHT_UPDATE,
+        "bound_weight_updates_per_s_float64": large64 / FLOP_PER_WEIGHT_UPDATE,
     }
 
 
-def adaptation(task: IKTask, bound: float, quick: bool) -> list[dict]:
+def adaptation(task: IKTask, bound: float, bound64: float, quick: bool) -> list[dict]:
     x, y = task.space.examples.inputs, task.space.examples.targets
     rows = []
     for name in OPTIMIZERS:
@@ -91,7 +106,8 @@ def adaptation(task: IKTask, bound: float, quick: bool) -> list[dict]:
             n = min(n, len(x))
             xs, ys = x[:n], y[:n]
             gen = torch.Generator().manual_seed(0)
-            net = GrowingMLP(x.shape[1], y.shape[1], [h], generator=gen)
+            dtype = torch.float64 if name == "lbfgs" else torch.float32  # network.dtype auto
+            net = GrowingMLP(x.shape[1], y.shape[1], [h], generator=gen, dtype=dtype, output_activation="identity")
             kwargs = {"learning_rate": LEARNING_RATES[name]} if name in LEARNING_RATES else {}
             # precision tiny: never reached, so every call runs exactly max_epochs epochs.
             adapt = Adaptation(batch_size=0, precision=1e-9, max_epochs=3, generator=gen, optimizer=name, **kwargs)
@@ -104,6 +120,7 @@ def adaptation(task: IKTask, bound: float, quick: bool) -> list[dict]:
             result = adapt.train(net, opt, xs, ys, max_epochs=epochs)
             seconds = time.perf_counter() - start
             rate = result.weight_updates / seconds
+            bound_here = bound64 if name == "lbfgs" else bound  # L-BFGS runs in float64
             rows.append(
                 {
                     "optimizer": name,
@@ -114,7 +131,8 @@ def adaptation(task: IKTask, bound: float, quick: bool) -> list[dict]:
                     "seconds": seconds,
                     "ms_per_epoch": seconds / max(result.epochs, 1) * 1e3,
                     "weight_updates_per_s": rate,
-                    "percent_of_bound": 100.0 * rate / bound,
+                    "percent_of_bound": 100.0 * rate / bound_here,
+                    "bound_dtype": "float64" if name == "lbfgs" else "float32",
                 }
             )
     return rows
@@ -294,6 +312,199 @@ def end_to_end(quick: bool, seconds: float, run_dir: Path) -> tuple[dict, list[d
     return row, steps
 
 
+def _flop(n: int, sizes: list[int]) -> float:
+    """FLOP of one forward and backward pass over n patterns (6 a weight and pattern)."""
+    return FLOP_PER_WEIGHT_UPDATE * n * sum(o * i + o for i, o in zip(sizes[:-1], sizes[1:]))
+
+
+def driver(task: IKTask, flops64: float, quick: bool) -> dict:
+    """ms per function evaluation at (250, 61), optimiser step included: ours, scipy's L-BFGS-B, torch's LBFGS."""
+    import numpy as np
+    import scipy.optimize
+
+    x, y = task.space.examples.inputs[:250].double(), task.space.examples.targets[:250].double()
+    n, h = x.shape[0], 61
+    iters = 60 if quick else 400
+
+    def fresh() -> FlatMLP:
+        net = GrowingMLP(x.shape[1], y.shape[1], [h], generator=torch.Generator().manual_seed(0), dtype=torch.float64)
+        net.output_activation = "identity"
+        return FlatMLP(net, x, y, 1e-4)
+
+    flat = fresh()
+    pass_s = timed(flat.loss_and_grad, 0.1 if quick else 0.5)
+    rows = {"N": n, "h": h, "weights": flat.num_weights, "history": 20, "iterations": iters}
+    rows["flop"] = _flop(n, flat.sizes)
+    rows["bound_ms"] = rows["flop"] / flops64 * 1e3
+    rows["pass_ms"] = pass_s * 1e3
+    # ours
+    flat = fresh()
+    start = time.perf_counter()
+    res = LBFGS(flat.theta, flat.grad, flat.loss_and_grad, 20).minimize(iters, 100 * iters)
+    rows["ours_ms"] = (time.perf_counter() - start) / res.evaluations * 1e3
+    rows["ours_evaluations"] = res.evaluations
+    # scipy L-BFGS-B, the same pass behind it
+    flat = fresh()
+
+    def fun(theta: np.ndarray):
+        flat.theta.copy_(torch.from_numpy(theta))
+        return float(flat.loss_and_grad()), flat.grad.numpy().copy()
+
+    from threadpoolctl import threadpool_limits  # scipy's BLAS on one thread, like everything else here
+
+    start = time.perf_counter()
+    with threadpool_limits(1):
+        out = scipy.optimize.minimize(
+            fun,
+            flat.theta.numpy().copy(),
+            jac=True,
+            method="L-BFGS-B",
+            options={"maxiter": iters, "maxfun": 100 * iters, "maxcor": 20, "ftol": 0.0, "gtol": 0.0},
+        )
+    rows["scipy_ms"] = (time.perf_counter() - start) / out.nfev * 1e3
+    rows["scipy_evaluations"] = int(out.nfev)
+    # torch.optim.LBFGS, the same pass behind it (what the learner used before)
+    flat = fresh()
+    flat.theta.grad = flat.grad
+    opt = torch.optim.LBFGS(
+        [flat.theta],
+        lr=1.0,
+        max_iter=iters,
+        max_eval=100 * iters,
+        history_size=20,
+        line_search_fn="strong_wolfe",
+        tolerance_grad=0.0,
+        tolerance_change=0.0,
+    )
+    start = time.perf_counter()
+    opt.step(flat.loss_and_grad)
+    rows["torch_ms"] = (time.perf_counter() - start) / flat.evaluations * 1e3
+    rows["torch_evaluations"] = flat.evaluations
+    for k in ("pass", "ours", "scipy", "torch"):
+        rows[f"{k}_percent_of_bound"] = 100.0 * rows["bound_ms"] / rows[f"{k}_ms"]
+    return rows
+
+
+def _sklearn_init(net: GrowingMLP, seed: int) -> None:
+    """scikit-learn's initial weights for MLPRegressor(random_state=seed, activation="logistic"): per layer
+    Glorot-uniform with bound sqrt(2 / (fan_in + fan_out)), the coefficients then the intercepts, drawn
+    from one RandomState in that order (MLPRegressor._init_coef)."""
+    import numpy as np
+
+    rs = np.random.RandomState(seed)
+    with torch.no_grad():
+        for lin in net.layers:
+            fan_in, fan_out = lin.in_features, lin.out_features
+            bound = math.sqrt(2.0 / (fan_in + fan_out))
+            lin.weight.copy_(torch.from_numpy(rs.uniform(-bound, bound, (fan_in, fan_out)).T.copy()))
+            lin.bias.copy_(torch.from_numpy(rs.uniform(-bound, bound, fan_out)))
+
+
+def versus_sklearn(task: IKTask, quick: bool) -> list[dict]:
+    """One fit to convergence: MLPRegressor(solver="lbfgs") against ours stopped at sklearn's final objective."""
+    import warnings
+
+    import numpy as np
+    from sklearn.exceptions import ConvergenceWarning
+    from sklearn.neural_network import MLPRegressor
+    from threadpoolctl import threadpool_limits
+
+    grid = task.space.examples
+    low, high = task.low[task.axes], task.high[task.axes]
+    positions = 2.0 * (task.coordinates(grid.positions.double()) - low) / (high - low) - 1.0
+    angles = grid.angles.double()
+    alpha = 1e-4
+    cases = ((51, 21), (251, 61)) if quick else ((51, 21), (101, 21), (251, 21), (51, 61), (101, 61), (251, 61))
+    seeds = (0,) if quick else (0, 1, 2)
+    rows = []
+    for n, h in cases:
+        samples = []
+        for seed in seeds:
+            pick = torch.from_numpy(np.random.RandomState(100 + seed).choice(len(grid), n, replace=False))
+            x = positions[pick]
+            y = angles[pick]
+            y = (y - y.mean(0)) / y.std(0)
+            mlp = MLPRegressor(
+                hidden_layer_sizes=(h,),
+                activation="logistic",
+                solver="lbfgs",
+                alpha=alpha,
+                max_iter=10_000,
+                max_fun=100_000,
+                tol=1e-6,
+                random_state=seed,
+            )
+            with warnings.catch_warnings(), threadpool_limits(1):
+                warnings.simplefilter("ignore", ConvergenceWarning)
+                start = time.perf_counter()
+                mlp.fit(x.numpy(), y.numpy())
+                theirs = time.perf_counter() - start
+            o = y.shape[1]
+            target = 2.0 * n * o * float(mlp.loss_)  # sklearn: SSE/(2 N O) + α‖W‖²/(2N); ours: SSE + α O ‖W‖²
+            net = GrowingMLP(3, o, [h], dtype=torch.float64, output_activation="identity")
+            _sklearn_init(net, seed)
+            flat = FlatMLP(net, x, y, alpha * o)
+            start = time.perf_counter()
+            res = LBFGS(flat.theta, flat.grad, flat.loss_and_grad, 10).minimize(
+                100_000, 1_000_000, check_every=1, check=lambda _i, f, target=target: "fitted" if f <= target else None
+            )
+            ours = time.perf_counter() - start
+            samples.append(
+                {
+                    "sklearn_s": theirs,
+                    "ours_s": ours,
+                    "sklearn_iterations": int(mlp.n_iter_),
+                    "ours_iterations": res.iterations,
+                    "reached": res.reason == "fitted",
+                }
+            )
+        rows.append(
+            {
+                "N": n,
+                "h": h,
+                "seeds": len(seeds),
+                "sklearn_s": statistics.median(r["sklearn_s"] for r in samples),
+                "ours_s": statistics.median(r["ours_s"] for r in samples),
+                "ratio": statistics.median(r["ours_s"] / r["sklearn_s"] for r in samples),
+                "sklearn_iterations": statistics.median(r["sklearn_iterations"] for r in samples),
+                "ours_iterations": statistics.median(r["ours_iterations"] for r in samples),
+                "reached": sum(r["reached"] for r in samples),
+            }
+        )
+    return rows
+
+
+def random_vs_peer(out: Path) -> dict:
+    """rvm1_random to 251 labels against the skactiveml_random_std peer, seed 0, one process each, side by side."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    ours_dir, peer_dir = out / "ours", out / "peer"
+    ours_cmd = [
+        sys.executable,
+        str(ROOT / "scripts" / "train.py"),
+        "+experiment=rvm1_random",
+        "stopping.max_labels=251",
+        "logging.console=false",
+        "logging.tensorboard=false",
+        "logging.figures=false",
+        "logging.save_model=false",
+        f"hydra.run.dir={ours_dir}",
+    ]
+    peer_cmd = [sys.executable, "-m", "selfteach.peers", "--method", "skactiveml_random_std", "--out", str(peer_dir)]
+    row = {}
+    for key, cmd, run_dir in (("ours", ours_cmd, ours_dir), ("peer", peer_cmd, peer_dir)):
+        start = time.perf_counter()
+        done = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, env=env)
+        if done.returncode != 0:
+            raise RuntimeError(f"{' '.join(cmd)} failed:\n{done.stderr[-2000:]}")
+        row[f"{key}_process_s"] = time.perf_counter() - start
+        summary = json.loads((run_dir / "summary.json").read_text())
+        row[f"{key}_wall_s"] = summary["wall_time"]
+        row[f"{key}_labels"] = summary.get("labelled")
+        row[f"{key}_offgrid_mm"] = summary.get("offgrid_position_error_mm")
+    row["ours_vs_peer"] = row["ours_wall_s"] / row["peer_wall_s"]
+    return row
+
+
 def sweep(quick: bool, out: Path) -> dict:
     jobs = 4
     row = {"jobs": jobs}
@@ -346,10 +557,42 @@ def table(r: dict) -> str:
     lines.append(
         f"| sgemm (250x30)@(30x61) | {gm['small_flops'] / 1e9:.2f} GFLOP/s | large sgemm | {gm['small_vs_large']:.1%} |"
     )
+    if "large_flops_float64" in gm:
+        lines.append(
+            f"| dgemm {gm['large_n']}^3, 1 thread | {gm['large_flops_float64'] / 1e9:.1f} GFLOP/s | bound "
+            f"{gm['bound_weight_updates_per_s_float64']:.3g} weight mods/s (/6 FLOP) | - |"
+        )
     for a in r["adaptation"]:
         lines.append(
             f"| adaptation {a['optimizer']} (N, h) = ({a['N']}, {a['h']}) | {a['weight_updates_per_s']:.3g} "
-            f"weight mods/s ({a['ms_per_epoch']:.3f} ms/epoch) | GEMM bound | {a['percent_of_bound']:.2f} % |"
+            f"weight mods/s ({a['ms_per_epoch']:.3f} ms/epoch) | {a.get('bound_dtype', 'float32')} GEMM bound | "
+            f"{a['percent_of_bound']:.2f} % |"
+        )
+    dr = r.get("driver")
+    if dr:
+        for k, label in (
+            ("pass", "the pass alone (FlatMLP.loss_and_grad)"),
+            ("ours", "our L-BFGS (selfteach.nets.lbfgs)"),
+            ("scipy", "scipy L-BFGS-B, same pass"),
+            ("torch", "torch.optim.LBFGS, same pass"),
+        ):
+            lines.append(
+                f"| one evaluation at ({dr['N']}, {dr['h']}), {label}, m = {dr['history']} | {dr[k + '_ms']:.3f} ms | "
+                f"float64 FLOP time {dr['bound_ms']:.3f} ms ({dr['flop'] / 1e6:.2f} MFLOP) | "
+                f"{dr[k + '_percent_of_bound']:.1f} % of the bound |"
+            )
+    for c in r.get("sklearn", []):
+        lines.append(
+            f"| fit to sklearn's final objective, N = {c['N']}, h = {c['h']} (median of {c['seeds']} seeds; "
+            f"reached {c['reached']}/{c['seeds']}) | ours {c['ours_s']:.3f} s ({c['ours_iterations']:.0f} it) | "
+            f"MLPRegressor lbfgs {c['sklearn_s']:.3f} s ({c['sklearn_iterations']:.0f} it) | {c['ratio']:.2f}x |"
+        )
+    rd = r.get("random")
+    if rd:
+        lines.append(
+            f"| rvm1_random to {rd['ours_labels']} labels, seed 0 | {rd['ours_wall_s']:.1f} s wall "
+            f"({rd['ours_offgrid_mm']:.1f} mm off-grid) | skactiveml_random_std {rd['peer_wall_s']:.1f} s "
+            f"({rd['peer_offgrid_mm']:.1f} mm) | {rd['ours_vs_peer']:.2f}x |"
         )
     pp = r.get("per_pattern")
     if pp:
@@ -440,6 +683,7 @@ def main(argv: list[str] | None = None) -> dict:
     parser.add_argument("--json", type=Path, help="also write the figures here")
     parser.add_argument("--e2e-seconds", type=float, default=60.0, help="the rvm1 run's stopping.max_seconds")
     parser.add_argument("--no-sweep", action="store_true", help="leave out the 4-job sweep")
+    parser.add_argument("--no-sklearn", action="store_true", help="leave out the scikit-learn rows (no peers extra)")
     parser.add_argument("--table", type=Path, help="print the table of an earlier --json file and stop")
     args = parser.parse_args(argv)
     if args.table:
@@ -451,7 +695,13 @@ def main(argv: list[str] | None = None) -> dict:
     command = " ".join([Path(sys.argv[0]).name, *(sys.argv[1:] if argv is None else argv)])
     r: dict = {"quick": args.quick, "machine": machine(), "command": command}
     r["gemm"] = gemm(args.quick)
-    r["adaptation"] = adaptation(task, r["gemm"]["bound_weight_updates_per_s"], args.quick)
+    gm = r["gemm"]
+    r["adaptation"] = adaptation(
+        task, gm["bound_weight_updates_per_s"], gm["bound_weight_updates_per_s_float64"], args.quick
+    )
+    r["driver"] = driver(task, gm["large_flops_float64"], args.quick)
+    if not args.no_sklearn:
+        r["sklearn"] = versus_sklearn(task, args.quick)
     if "sgd" in OPTIMIZERS:
         r["per_pattern"] = per_pattern(task, r["adaptation"], args.quick)
     r["evaluation"] = evaluation(task, args.quick)
@@ -461,6 +711,8 @@ def main(argv: list[str] | None = None) -> dict:
         r["end_to_end"], r["scaling"] = end_to_end(args.quick, args.e2e_seconds, Path(tmp) / "run")
         if not args.no_sweep:
             r["sweep"] = sweep(args.quick, Path(tmp) / "sweep")
+        if not args.quick and not args.no_sklearn:
+            r["random"] = random_vs_peer(Path(tmp) / "random")
     print(table(r))
     if args.json:
         args.json.write_text(json.dumps(r, indent=2))

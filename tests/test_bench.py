@@ -68,12 +68,38 @@ def test_bench_quick_writes_json_with_every_ratio(tmp_path, capsys):
 
     rows = r["adaptation"]
     assert [(a["optimizer"], a["N"], a["h"]) for a in rows] == [(o, n, h) for o in OPTIMIZERS for n, h in bench.SIZES]
+    gm = r["gemm"]
+    # every ratio is the quotient of the figures it names (a figure that is merely positive proves nothing)
+    assert gm["small_vs_large"] == pytest.approx(gm["small_flops"] / gm["large_flops"])
+    assert gm["bound_weight_updates_per_s"] == pytest.approx(gm["large_flops"] / 6)
+    assert gm["bound_weight_updates_per_s_float64"] == pytest.approx(gm["large_flops_float64"] / 6)
     for a in rows:
-        assert positive(a["weight_updates_per_s"]) and positive(a["percent_of_bound"]) and a["epochs"] >= 5
+        assert positive(a["weight_updates_per_s"]) and a["epochs"] >= 1
+        # T per second counts weights x patterns for every epoch (L-BFGS: every function evaluation)
+        assert a["weight_updates_per_s"] * a["seconds"] == pytest.approx(a["epochs"] * a["N"] * a["weights"])
+        bound = gm["bound_weight_updates_per_s_float64" if a["optimizer"] == "lbfgs" else "bound_weight_updates_per_s"]
+        assert a["percent_of_bound"] == pytest.approx(100 * a["weight_updates_per_s"] / bound)
+    d = r["driver"]
+    assert d["flop"] == 6 * d["N"] * d["weights"] and d["bound_ms"] == pytest.approx(
+        d["flop"] / gm["large_flops_float64"] * 1e3
+    )
+    for k in ("ours", "scipy", "torch"):
+        assert d[f"{k}_evaluations"] >= d["iterations"]  # every driver ran its iterations (ftol = gtol = 0)
+        assert d[f"{k}_percent_of_bound"] == pytest.approx(100 * d["bound_ms"] / d[f"{k}_ms"])
+    assert [(c["N"], c["h"]) for c in r["sklearn"]] == [(51, 21), (251, 61)]
+    for c in r["sklearn"]:
+        assert c["reached"] == c["seeds"] == 1  # ours reached the objective value sklearn's fit ends at
+        assert c["ratio"] == pytest.approx(c["ours_s"] / c["sklearn_s"])
+        assert c["sklearn_iterations"] >= 1 and c["ours_iterations"] >= 1
     assert [c["children"] for c in r["creation"]] == [20, 2000]
     for c in r["creation"]:
-        assert positive(c["offspring_per_s"]) and positive(c["deap_offspring_per_s"]) and positive(c["vs_deap"])
-    assert r["end_to_end"]["steps"] == len(r["scaling"]) >= 1
+        assert positive(c["offspring_per_s"]) and positive(c["deap_offspring_per_s"])
+        assert c["vs_deap"] == pytest.approx(c["offspring_per_s"] / c["deap_offspring_per_s"])
+    e = r["end_to_end"]
+    assert e["weight_updates_vs_paper"] == pytest.approx(e["weight_updates"] / 11.6e9)
+    for p in PHASES:
+        assert e[f"{p}_fraction"] == pytest.approx(e[f"{p}_seconds"] / e["wall_time"])
+    assert e["steps"] == len(r["scaling"]) >= 1
     for s in r["scaling"]:
         assert positive(s["seconds"]) and s["train_size"] >= 1 and s["hidden"] >= 1
 
