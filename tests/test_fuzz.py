@@ -1,7 +1,8 @@
 """Fuzzing with hypothesis: random bit strings, values and configs, inside and outside their ranges.
 
 Through the codes, creation and validation every input must give either a valid result or a clear
-error (a ValueError subclass with a message), never a crash (IndexError, RuntimeError, ...).
+error (a ValueError subclass with a message), never a crash (IndexError, RuntimeError, ...). And an input
+inside the documented ranges must give a result: a part that rejects everything fails here too.
 """
 
 from __future__ import annotations
@@ -50,6 +51,22 @@ def attempt(fn, *args, **kwargs):
 
 
 # ------------------------------------------------------------------------------------- codes
+def is_int(v) -> bool:
+    return isinstance(v, int) and not isinstance(v, bool)
+
+
+def in_range(kind, units, levels) -> bool:
+    """Arguments make_code must accept (codes.py's ranges, kept well inside them); outside, either may be right."""
+    if not isinstance(kind, str) or kind.lower() not in CODE_KINDS or not is_int(units):
+        return False
+    kind = kind.lower()
+    if kind == "thermometer":
+        return units >= 1 and (levels is None or (is_int(levels) and levels == units + 1))
+    if kind in ("binary", "gray"):
+        return 1 <= units <= 30 and (levels is None or (is_int(levels) and 2 <= levels <= 2**units))
+    return units == 1 and is_int(levels) and 2 <= levels <= 10**6
+
+
 kinds = st.one_of(st.sampled_from(CODE_KINDS), st.sampled_from(["BINARY", "morse", "", "real "]))
 unit_counts = st.one_of(st.integers(-3, 70), st.sampled_from([1.0, 2.5, True, None, "4"]))
 level_counts = st.one_of(st.none(), st.integers(-3, 300), st.sampled_from([2**62, 2**70, 7.0, False]))
@@ -60,6 +77,10 @@ level_counts = st.one_of(st.none(), st.integers(-3, 300), st.sampled_from([2**62
 def test_scalar_codes_take_any_bit_string(kind, units, levels, data):
     code, err = attempt(make_code, kind, units, levels)
     event("code built" if code is not None else "rejected")
+    if in_range(kind, units, levels):
+        assert code is not None, f"make_code({kind!r}, {units!r}, {levels!r}) refused valid arguments: {err}"
+    if not (isinstance(kind, str) and kind.lower() in CODE_KINDS):
+        assert code is None and "unknown code kind" in str(err)
     if code is None:
         return
     n = data.draw(st.integers(0, 12))
@@ -100,6 +121,11 @@ def test_vector_codes_take_any_box_and_any_values(kind, units, levels, low, widt
     high = [lo + w for lo, w in zip(low, width)]
     code, err = attempt(vector_code, kind, units, low, high, levels)
     event("code built" if code is not None else "rejected")
+    box = len(low) == len(width) and all(
+        math.isfinite(lo) and math.isfinite(hi) and lo < hi for lo, hi in zip(low, high)
+    )
+    if box and in_range(kind, units, levels if kind != "real" or levels is not None else None):
+        assert code is not None, f"vector_code refused a valid box {low}..{high} ({kind}, {units}, {levels}): {err}"
     if code is None:
         return
     n = data.draw(st.integers(0, 8))
@@ -151,6 +177,8 @@ def test_creation_rounds_give_valid_candidates_or_clear_errors(
     task = task_of(*which)
     creation, err = attempt(Creation, task, mu, offspring)
     event("creation built" if creation is not None else "rejected")
+    valid = 0.0 <= mu <= 1.0 and offspring >= 2  # creation.mu, creation.offspring (config/ranges.py)
+    assert (creation is not None) is valid, (mu, offspring, err)
     if creation is None:
         return
     g = torch.Generator().manual_seed(seed)
@@ -159,12 +187,14 @@ def test_creation_rounds_give_valid_candidates_or_clear_errors(
     train = space.take(pick)
     if scrambled and not task.input_code.continuous:  # D's genomes need not be canonical codes
         bits = (torch.rand(train.inputs.shape, generator=g) < 0.5).to(train.inputs.dtype)
-        train = Examples(train.positions, train.angles, bits, train.targets)
+        train = Examples(train.positions, train.values, bits, train.targets)
     known = train.inputs
     if odd_score is not None:
         scores[seed % len(train)] = odd_score
     result, err = attempt(creation.round, train, torch.tensor(scores[: len(train)]), known, g)
     event("round done" if result is not None else "round rejected")
+    if odd_score is None:  # finite scores >= 0 (all zero: parents drawn uniformly): the round must run
+        assert result is not None, f"a round with valid scores was refused: {err}"
     if result is None:
         return
     event("new candidates" if len(result[0]) else "no new candidates")
@@ -174,7 +204,7 @@ def test_creation_rounds_give_valid_candidates_or_clear_errors(
     assert counts.labelled + counts.unreachable == counts.queries
     assert len(new) == counts.labelled and len(rejected) == counts.unreachable
     if len(new):
-        assert torch.isfinite(new.angles).all()
+        assert torch.isfinite(new.values).all()
         assert torch.equal(new.inputs, task.encode_positions(new.positions))  # canonical codes
         assert unique_rows(new.inputs).all() and not rows_in(new.inputs, known).any()
         inside = (new.positions >= task.input_code.low - 1e-6) & (new.positions <= task.input_code.high + 1e-6)
@@ -209,6 +239,7 @@ SECTIONS = [
 NAMES = [
     "sgd",
     "adam",
+    "lbfgs",
     "criticality",
     "random",
     "igs",
@@ -245,7 +276,7 @@ wild = st.one_of(
 
 OPTIONS = {
     "method": ["incremental", "passive"],
-    "adaptation.optimizer": ["sgd", "adam"],
+    "adaptation.optimizer": ["sgd", "adam", "lbfgs"],
     "selection.strategy": ["criticality", "random", "igs"],
     "creation.source": ["genetic", "pool"],
     "creation.schedule": ["when_needed", "every_step"],
@@ -324,6 +355,8 @@ def tiny() -> ExperimentSettings:
 @example(changes=[("network.max_hidden", 1)], broken=[])
 @example(changes=[("network.max_hidden", 3)], broken=[])
 @example(changes=[("network.max_hidden", 12)], broken=[])
+@example(changes=[("adaptation.optimizer", "lbfgs"), ("adaptation.batch_size", 3)], broken=[])
+@example(changes=[("adaptation.weight_decay", 0.1)], broken=[])
 def test_validation_names_every_bad_key_or_lets_the_parts_build(changes, broken):
     s = tiny()
     for key, value in changes + broken:
@@ -344,7 +377,10 @@ def test_validation_names_every_bad_key_or_lets_the_parts_build(changes, broken)
     event(f"valid with {len(changes)} changes")
     assert not broken
     a, d, n, t = s.adaptation, s.development, s.network, s.task
-    Adaptation(a.learning_rate, a.momentum, a.batch_size, a.precision, a.max_epochs, None, a.optimizer)
+    Adaptation(**{f.name: getattr(a, f.name) for f in dataclasses.fields(a)})  # every adaptation setting
+    # What no constructor checks, the validator must: L-BFGS is full batch; weight decay is L-BFGS's alone.
+    assert a.optimizer != "lbfgs" or a.batch_size == 0, (a.optimizer, a.batch_size)
+    assert a.optimizer == "lbfgs" or not a.weight_decay, (a.optimizer, a.weight_decay)
     Development(d.nu, d.interval, d.tolerance, d.enabled, d.layer, d.max_stages_per_step)
     Selection(s.selection.lam, s.selection.strategy)
     Creation(None, s.creation.mu, s.creation.offspring, s.creation.reproductivity, s.creation.max_rounds)
