@@ -294,7 +294,7 @@ def test_rvm1_committee_composes_and_runs_selection_steps(two_steps):
     assert len(learner.training_set) == 1 + 2 * learner.selection.lam  # the seed and two steps' λ
     # Step 1 has one example in D (no committee: nothing to bootstrap); step 2's creation is ranked.
     assert math.isnan(records[0]["search/criticality_rank_corr"])
-    assert -1.0 <= records[1]["search/criticality_rank_corr"] <= 1.0
+    assert math.isfinite(records[1]["search/criticality_rank_corr"])  # its value: the test below
     assert learner.counts.queries > 1 and learner.counts.labelled > 1
     for r in records:
         assert 0.0 <= r["search/wasted_share"] <= 1.0
@@ -303,6 +303,38 @@ def test_rvm1_committee_composes_and_runs_selection_steps(two_steps):
     assert learner.counts.unreachable > 0 and 0 < learner.counts.skipped < learner.counts.bred
     # Only the `offspring` best of each round's brood are asked.
     assert learner.counts.queries - 1 <= learner.creation.offspring * learner.creation.max_rounds
+
+
+def test_the_recorded_rank_correlation_is_the_committees_estimate_against_eq10():
+    """search/criticality_rank_corr of a step is Spearman's rho (scipy's) between the committee's estimates of
+    the children labelled in that step's creation and their criticality (eq. 10) under the step's network,
+    measured here as each round returns."""
+    stats = pytest.importorskip("scipy.stats")
+    learner = build_learner(_committee_settings(3))
+    seen: dict[int, list[tuple[torch.Tensor, torch.Tensor]]] = {}
+    round_ = learner.creation.round
+
+    def watched(*args, **kwargs):
+        out = round_(*args, **kwargs)
+        new, estimates = out[0], learner.creation.last_estimates
+        if estimates is not None and len(new):
+            with torch.no_grad():
+                truth = ((new.targets - learner.network(new.inputs)) ** 2).mean(dim=1)
+            seen.setdefault(learner.step, []).append((estimates.clone(), truth))
+        return out
+
+    learner.creation.round = watched
+    records = []
+    learner.run(records.append)
+    checked = 0
+    for r in records:
+        if r["step"] not in seen or r["stop_reason"] is not None:
+            continue
+        estimates = torch.cat([e for e, _ in seen[r["step"]]]).double().numpy()
+        truth = torch.cat([t for _, t in seen[r["step"]]]).double().numpy()
+        assert r["search/criticality_rank_corr"] == pytest.approx(stats.spearmanr(estimates, truth)[0], abs=1e-9)
+        checked += 1
+    assert checked >= 1
 
 
 def test_rvm1_committee_resumes_bit_identically(two_steps):
