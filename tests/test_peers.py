@@ -93,27 +93,41 @@ def test_a_peer_learns_below_an_untrained_bound(peer_sweep):
 
 
 def test_the_peers_are_scored_like_our_methods(peer_sweep):
-    """The same off-grid targets and forward kinematics as selfteach.tasks.metrics.evaluate on our runs: a
-    regressor that predicts the teacher's own angles scores 0 mm."""
+    """The same grid, off-grid targets, metrics and forward kinematics as selfteach.tasks.metrics.evaluate on
+    our runs: a regressor that predicts the teacher's own angles scores G = 1 and 0 mm on both sets, one that
+    predicts the middle of every joint range does not, and the keys are the learner's."""
     import dataclasses
 
     from selfteach.analysis.peers import _Regressor, _scaled_positions, _scores, peer_task_settings
+    from selfteach.tasks.metrics import metric_names
     from selfteach.tasks.task import IKTask
 
     task = IKTask.from_settings(peer_task_settings(TINY_TASK), dtype=torch.float64)
     grid, off = task.space.examples, task.offgrid
-    table = {tuple(np.round(x, 9)): y for x, y in zip(_scaled_positions(task, off.positions), off.targets.numpy())}
+    grid_x, off_x = _scaled_positions(task, grid.positions), _scaled_positions(task, off.positions)
+    table = {}
+    for x, y in zip(np.concatenate([grid_x, off_x]), np.concatenate([grid.targets.numpy(), off.targets.numpy()])):
+        table[tuple(np.round(x, 9))] = y
 
     class Oracle:
         def predict(self, X):
-            return np.stack([table.get(tuple(np.round(x, 9)), np.zeros(4)) for x in X])
+            return np.stack([table[tuple(np.round(x, 9))] for x in X])
 
-    scores = _scores(
-        Oracle(), task, grid, _scaled_positions(task, grid.positions), off, _scaled_positions(task, off.positions)
-    )
-    assert scores["offgrid/position_error_mm"] < 1.5  # the teacher's own tolerance is 1 mm
+    class Middle:
+        def predict(self, X):
+            return np.full((len(X), 4), 0.5)
+
+    scores = _scores(Oracle(), task, grid, grid_x, off, off_x)
+    assert set(scores) == {f"{where}/{k}" for where in ("grid", "offgrid") for k in metric_names(task)}
+    for where in ("grid", "offgrid"):
+        assert scores[f"{where}/G"] == 1.0
+        assert scores[f"{where}/position_error_mm"] < 1.5  # the teacher's own tolerance is 1 mm
+        assert scores[f"{where}/angle_error_deg"] < 1e-6
+    middle = _scores(Middle(), task, grid, grid_x, off, off_x)
+    assert middle["grid/position_error_mm"] > 100 and middle["offgrid/position_error_mm"] > 100
+    assert middle["grid/G"] < 0.2
     assert dataclasses.asdict(peer_task_settings(TINY_TASK))["offgrid_targets"] == 20 == len(off)
-    assert isinstance(_Regressor(Oracle())(torch.zeros(2, 3, dtype=torch.float64)), torch.Tensor)
+    assert isinstance(_Regressor(Oracle())(torch.from_numpy(grid_x[:2])), torch.Tensor)
 
 
 def test_compare_sends_peers_to_the_peer_runner(tmp_path):
