@@ -69,42 +69,65 @@ def test_the_readme_example_task_runs_as_written(tmp_path):
     # the package under test first (the README's PYTHONPATH=. puts the example's folder on the path)
     command = command.replace("PYTHONPATH=.", f"PYTHONPATH=.:{ROOT}", 1)
     command = command.replace("selfteach-train", exe, 1) + (
-        f" stopping.max_labels=21 hydra.run.dir={tmp_path / 'run'} logging.tensorboard=false logging.checkpoint=false"
+        f" hydra.run.dir={tmp_path / 'run'} logging.tensorboard=false logging.checkpoint=false"
     )
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
     done = subprocess.run(["bash", "-c", command], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=600)
     assert done.returncode == 0, done.stderr[-2000:]
     summary = json.loads((tmp_path / "run" / "summary.json").read_text())
-    assert summary["stop_reason"] == "max_labels" and summary["labelled"] >= 21
+    assert summary["stop_reason"] == "max_labels" and summary["labelled"] >= 51
     # the dome has no answer off the unit disc: the teacher refused the grid's corners
     assert 0 < summary["grid_reachable"] < summary["grid_points"] == 21 * 21
     assert "offgrid_value_error" in summary and (tmp_path / "run" / "fig8_growth.png").is_file()
-    # A learning bound an untrained net cannot meet: the height of a dome (in [0, 1]) within 0.25 on average.
-    assert summary["offgrid_value_error"] < 0.25
+    # A learning bound no constant answer meets: the best constant height (the reference set's median, which
+    # minimises the mean absolute error) misses by about 0.2 on average; the net must do at least 3x better.
+    bounds = _dome_bounds(tmp_path)
+    assert summary["offgrid_value_error"] < bounds["best constant"] / 3
 
 
-def test_an_untrained_net_misses_the_readme_task_bound(tmp_path, monkeypatch):
-    """The bound above is one training moves past: the same task, no training step, is well outside it."""
+def _dome_bounds(tmp_path) -> dict[str, float]:
+    """The README task's reference set (as dome.yaml builds it) scored by the best constant answer and by an
+    untrained net."""
+    import sys
+
     blocks = _readme_examples()
     (tmp_path / "my_tasks.py").write_text(blocks["my_tasks.py"])
-    monkeypatch.syspath_prepend(str(tmp_path))
-    s = compose_settings(
-        [
-            "+experiment=converged",
-            "task=rvm1",
-            "task.kind=my_tasks:DomeTask",
-            "task.workspace_low=[-1.0,-1.0,0.0]",
-            "task.workspace_high=[1.0,1.0,0.0]",
-            "task.output_code.kind=real",
-            "task.output_code.units=1",
-            "task.output_code.levels=11",
-        ]
-    )
-    task = build_task(s)
-    learner = build_learner(s, task)
+    sys.path.insert(0, str(tmp_path))
+    try:
+        s = compose_settings(
+            [
+                "+experiment=converged",
+                "task=rvm1",
+                "task.kind=my_tasks:DomeTask",
+                "task.workspace_low=[-1.0,-1.0,0.0]",
+                "task.workspace_high=[1.0,1.0,0.0]",
+                "task.input_code.units=20",
+                "task.output_code.kind=real",
+                "task.output_code.units=1",
+                "task.output_code.levels=11",
+                "task.offgrid_targets=200",
+            ]
+        )
+        task = build_task(s)
+        learner = build_learner(s, task)
+    finally:
+        sys.path.remove(str(tmp_path))
+        sys.modules.pop("my_tasks", None)
     from selfteach.tasks.metrics import evaluate
 
-    assert evaluate(learner.network, task.offgrid, task)["value_error"] > 0.25
+    heights = task.offgrid.values.double()[:, 0]
+    return {
+        "best constant": float((heights - heights.median()).abs().mean()),
+        "untrained": evaluate(learner.network, task.offgrid, task)["value_error"],
+    }
+
+
+def test_no_constant_answer_and_no_untrained_net_meets_the_readme_task_bound(tmp_path):
+    """The bound above is one only learning moves past: the best constant answer is at 3x it, as far as a
+    constant 0.7 (0.195: the old bound of 0.25 let it pass), and an untrained net is farther still."""
+    bounds = _dome_bounds(tmp_path)
+    assert 0.15 < bounds["best constant"] < 0.25
+    assert bounds["untrained"] > bounds["best constant"]
 
 
 # --------------------------------------------------------------------------------------- two spirals
