@@ -246,9 +246,14 @@ def test_a_round_asks_its_offspring_even_when_the_rule_flags_every_child(batch):
     label = learner.task.label
     learner.task.label = lambda positions: calls.append(len(positions)) or label(positions)
     rejected = learner.task.encode_positions(torch.tensor([[0.36, 0.24, 0.36]], dtype=learner.task.dtype))
-    known = torch.cat([learner.train.inputs, rejected])
+    known = torch.cat([learner.training_set.inputs, rejected])
     _, _, counts = creation.round(
-        learner.train, torch.ones(1), known, learner.generator, reachable=learner.train.inputs, unreachable=rejected
+        learner.training_set,
+        torch.ones(1),
+        known,
+        learner.generator,
+        reachable=learner.training_set.inputs,
+        unreachable=rejected,
     )
     assert counts.queries == creation.offspring == 20
     assert calls == ([20] if batch == 0 else [5, 5, 5, 5])  # sub-batches: the teacher asked four times
@@ -299,10 +304,10 @@ def test_rvm1_committee_composes_and_runs_selection_steps(two_steps):
     assert learner.creation.committee is not None and learner.creation.committee.size == 8
     assert learner.creation.reachability is not None and learner.creation.immigrants == 200
     assert [r["step"] for r in records] == [1, 2, 3]
-    assert len(learner.train) == 1 + 2 * learner.selection.lam  # the seed and two steps' λ
+    assert len(learner.training_set) == 1 + 2 * learner.selection.lam  # the seed and two steps' λ
     # Step 1 has one example in D (no committee: nothing to bootstrap); step 2's creation is ranked.
     assert math.isnan(records[0]["search/criticality_rank_corr"])
-    assert -1.0 <= records[1]["search/criticality_rank_corr"] <= 1.0
+    assert math.isfinite(records[1]["search/criticality_rank_corr"])  # its value: the test below
     assert learner.counts.queries > 1 and learner.counts.labelled > 1
     for r in records:
         assert 0.0 <= r["search/wasted_share"] <= 1.0
@@ -311,6 +316,38 @@ def test_rvm1_committee_composes_and_runs_selection_steps(two_steps):
     assert learner.counts.unreachable > 0 and 0 < learner.counts.skipped < learner.counts.bred
     # Only the `offspring` best of each round's brood are asked.
     assert learner.counts.queries - 1 <= learner.creation.offspring * learner.creation.max_rounds
+
+
+def test_the_recorded_rank_correlation_is_the_committees_estimate_against_eq10():
+    """search/criticality_rank_corr of a step is Spearman's rho (scipy's) between the committee's estimates of
+    the children labelled in that step's creation and their criticality (eq. 10) under the step's network,
+    measured here as each round returns."""
+    stats = pytest.importorskip("scipy.stats")
+    learner = build_learner(_committee_settings(3))
+    seen: dict[int, list[tuple[torch.Tensor, torch.Tensor]]] = {}
+    round_ = learner.creation.round
+
+    def watched(*args, **kwargs):
+        out = round_(*args, **kwargs)
+        new, estimates = out[0], learner.creation.last_estimates
+        if estimates is not None and len(new):
+            with torch.no_grad():
+                truth = ((new.targets - learner.network(new.inputs)) ** 2).mean(dim=1)
+            seen.setdefault(learner.step, []).append((estimates.clone(), truth))
+        return out
+
+    learner.creation.round = watched
+    records = []
+    learner.run(records.append)
+    checked = 0
+    for r in records:
+        if r["step"] not in seen or r["stop_reason"] is not None:
+            continue
+        estimates = torch.cat([e for e, _ in seen[r["step"]]]).double().numpy()
+        truth = torch.cat([t for _, t in seen[r["step"]]]).double().numpy()
+        assert r["search/criticality_rank_corr"] == pytest.approx(stats.spearmanr(estimates, truth)[0], abs=1e-9)
+        checked += 1
+    assert checked >= 1
 
 
 def test_rvm1_committee_resumes_bit_identically(two_steps):
@@ -332,7 +369,7 @@ def test_rvm1_committee_resumes_bit_identically(two_steps):
         assert ra.keys() == rb.keys()
         for k in ra:
             assert ra[k] == rb[k] or (isinstance(ra[k], float) and math.isnan(ra[k]) and math.isnan(rb[k])), k
-    assert torch.equal(straight.train.inputs, second.train.inputs)
+    assert torch.equal(straight.training_set.inputs, second.training_set.inputs)
 
 
 def test_committee_and_reachability_settings_are_validated_with_clear_messages():

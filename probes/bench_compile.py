@@ -4,7 +4,7 @@ Times ``selfteach.nets.backprop.FlatMLP.loss_and_grad`` (preallocated buffers, n
 same arithmetic written as plain eager tensor code and that code under ``torch.compile``, for the
 30-61-24 net on 250 examples, float64, one intra-op thread; medians of 5 repeats.
 
-Usage: python scripts/bench_compile.py        (the compile takes about 30 s)
+Usage: python probes/bench_compile.py        (the compile takes about 30 s)
 """
 
 import statistics
@@ -37,7 +37,9 @@ def main() -> None:
     y = torch.rand(N, 24, generator=g).double()
     net = GrowingMLP(30, 24, [HIDDEN], generator=g, dtype=torch.float64, output_activation="identity")
     flat = FlatMLP(net, x, y, ALPHA)
-    w1, b1, w2, b2 = (t.clone() for t in (flat.weights[0], flat.biases[0], flat.weights[1], flat.biases[1]))
+    w1, b1, w2, b2 = (
+        t[0].clone() for t in (flat.weights[0], flat.biases[0], flat.weights[1], flat.biases[1])
+    )  # member 0 of K = 1
 
     def functional(w1, b1, w2, b2):
         a = torch.sigmoid(torch.addmm(b1, x, w1.t()))
