@@ -37,7 +37,9 @@ def main() -> None:
     y = torch.rand(N, 24, generator=g).double()
     net = GrowingMLP(30, 24, [HIDDEN], generator=g, dtype=torch.float64, output_activation="identity")
     flat = FlatMLP(net, x, y, ALPHA)
-    w1, b1, w2, b2 = (t.clone() for t in (flat.weights[0], flat.biases[0], flat.weights[1], flat.biases[1]))
+    w1, b1, w2, b2 = (
+        t[0].clone() for t in (flat.weights[0], flat.biases[0], flat.weights[1], flat.biases[1])
+    )  # member 0 of K = 1
 
     def functional(w1, b1, w2, b2):
         a = torch.sigmoid(torch.addmm(b1, x, w1.t()))
