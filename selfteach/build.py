@@ -132,6 +132,7 @@ def build_learner(
         seed_examples=settings.seed_examples,
         schedule=c.schedule,
         source=c.source,
+        pool=c.pool,
         method=settings.method,
         eval_every=settings.logging.eval_every,
     )

@@ -20,10 +20,22 @@ from .search.selection import Selection, criticality
 from .tasks.metrics import evaluate, metric_names
 from .tasks.task import Examples, GridTask
 
-__all__ = ["SelfTeacher", "run_summary", "METHODS", "SOURCES", "STOP_REASONS", "BUDGETS", "PHASES", "WALL_CLOCK_KEYS"]
+__all__ = [
+    "SelfTeacher",
+    "run_summary",
+    "METHODS",
+    "SOURCES",
+    "POOLS",
+    "FINAL_FIT_AFTER",
+    "STOP_REASONS",
+    "BUDGETS",
+    "PHASES",
+    "WALL_CLOCK_KEYS",
+]
 
 METHODS = ("incremental", "passive")
 SOURCES = ("genetic", "pool")
+POOLS = ("reachable", "box")
 STOP_REASONS = (
     "target_g",
     "max_queries",
@@ -37,6 +49,9 @@ STOP_REASONS = (
 )
 # The stopping rules of StoppingSettings: a run they stopped may be resumed with a larger budget.
 BUDGETS = ("target_g", "max_queries", "max_labels", "max_steps", "max_seconds")
+# The budgets after which stopping.final_fit trains once more on every labelled example (target_g met
+# needs no more training).
+FINAL_FIT_AFTER = ("max_queries", "max_labels", "max_steps", "max_seconds")
 # Where a run's wall time goes: seconds per phase, kept by the learner (``SelfTeacher.timers``) and
 # recorded as ``time/<phase>`` in every step's record and ``time_<phase>`` in the summary. creation
 # holds the teacher's labelling and selection too; logging is the step callback (metrics, TensorBoard,
@@ -130,14 +145,17 @@ class SelfTeacher:
         source: str = "genetic",
         method: str = "incremental",
         eval_every: int = 1,
+        pool: str = "reachable",
     ) -> None:
         for key, value in (
             ("seed_examples", seed_examples),
             ("creation.schedule", schedule),
             ("creation.source", source),
+            ("creation.pool", pool),
             ("method", method),
         ):
             require(key, value)  # selfteach.config.ranges, as validation checks them
+        require("stopping.final_fit", stopping.final_fit)
         if seed_examples > task.space.num_reachable:
             raise ValueError(
                 f"seed_examples={seed_examples} exceeds the {task.space.num_reachable} reachable grid examples"
@@ -154,6 +172,7 @@ class SelfTeacher:
         self.generator = generator
         self.schedule = schedule
         self.source = source
+        self.pool = pool
         self.method = method
         self.eval_every = int(eval_every)
         self.optimizer = adaptation.make_optimizer(network)
@@ -167,8 +186,10 @@ class SelfTeacher:
         self.stop_reason: str | None = None
         self.message: str | None = None  # why a fault (non_finite) stopped the run
         self.rank_corr = math.nan  # Spearman of the committee's estimate against eq. 10, last creation phase
+        self.final_fitted = False  # stopping.final_fit has moved C into D (it happens once)
         self._start = time.perf_counter()
         self._init_sets(seed_examples)
+        self._check_up_front_budget()
 
     # ----------------------------------------------------------------------------------- state
     def _init_sets(self, seed_examples: int) -> None:
@@ -195,10 +216,42 @@ class SelfTeacher:
                 self.counts.queries = self.task.space.num_points
                 self.counts.labelled = self.task.space.num_reachable
                 self.counts.unreachable = self.task.space.num_points - self.task.space.num_reachable
+            elif self.pool == "box":
+                # The unreachable grid points join the pool unlabelled (NaN): picking one costs a query.
+                self.candidates = Examples.cat([self.candidates, self._unreachable_grid()])
         else:
             self.candidates = space.empty()
         self.candidate_generation = torch.zeros(len(self.candidates), dtype=torch.long)
         self.rejected = space.inputs[:0]
+
+    def _unreachable_grid(self) -> Examples:
+        """The grid points the teacher cannot answer, as Examples with NaN values and targets."""
+        like = self.task.space.examples
+        positions = self.task.grid_positions()[~self.task.space.reachable].to(like.positions.dtype)
+        n = positions.shape[0]
+        return Examples(
+            positions,
+            torch.full((n, like.angles.shape[1]), math.nan, dtype=like.angles.dtype),
+            self.task.encode_positions(positions).to(like.inputs.dtype),
+            torch.full((n, like.targets.shape[1]), math.nan, dtype=like.targets.dtype),
+        )
+
+    def _check_up_front_budget(self) -> None:
+        """Methods that label the whole grid before their first step cannot keep a smaller budget: refuse."""
+        s, c = self.stopping, self.counts
+        for key, spent, budget in (("max_queries", c.queries, s.max_queries), ("max_labels", c.labelled, s.max_labels)):
+            if spent > budget:
+                what = "passive training" if self.method == "passive" else "selection by eq. 10 from the pool"
+                raise ValueError(
+                    f"stopping.{key}={budget} is below the {spent} {key[4:]} that {what} spends before its first "
+                    f"step (it labels the whole grid up front); raise stopping.{key} or pick a method that "
+                    "labels as it goes"
+                )
+
+    def budget_left(self) -> int:
+        """Teacher queries the budgets still allow: the fewer of the queries and the labels left."""
+        s, c = self.stopping, self.counts
+        return max(0, min(s.max_queries - c.queries, s.max_labels - c.labelled))
 
     @property
     def wall_time(self) -> float:
@@ -248,6 +301,7 @@ class SelfTeacher:
                 estimate=estimate,
                 reachable=reachable,
                 unreachable=self.rejected,
+                limit=self.budget_left(),
             )
             if self.creation.last_estimates is not None and len(new):
                 estimated.append(self.creation.last_estimates)
@@ -263,7 +317,12 @@ class SelfTeacher:
             self.rank_corr = spearman(torch.cat(estimated), torch.cat(true))
 
     def _select(self) -> int:
+        """Move the chosen candidates into D; the number of candidates taken out of C (asked, for a pool)."""
         if len(self.candidates) == 0:
+            return 0
+        pays = self.source == "pool" and not self.selection.needs_labels  # only what is picked is asked
+        count = min(self.selection.lam, self.budget_left()) if pays else self.selection.lam
+        if count == 0:
             return 0
         chosen = self.selection.choose(
             self.network,
@@ -272,19 +331,25 @@ class SelfTeacher:
             self.train.inputs,
             self.train.targets,
             self.generator,
+            count=count,
         )
-        if self.source == "pool" and not self.selection.needs_labels:
-            self.counts.queries += len(chosen)  # pool-based queries: only what is picked is labelled
-            self.counts.labelled += len(chosen)
         keep = torch.ones(len(self.candidates), dtype=torch.bool)
         keep[chosen] = False
+        if pays:
+            answered = torch.isfinite(self.candidates.targets[chosen]).all(dim=1)  # NaN: off the box pool's reach
+            self.counts.queries += len(chosen)
+            self.counts.labelled += int(answered.sum())
+            self.counts.unreachable += int((~answered).sum())
+            rejected = self.candidates.inputs[chosen[~answered]].to(self.rejected.dtype)
+            self.rejected = torch.cat([self.rejected, rejected])
+            chosen = chosen[answered]
         self.train = Examples.cat([self.train, self.candidates.take(chosen)])
         self.train_generation = torch.cat(
             [self.train_generation, torch.full((len(chosen),), self.step, dtype=torch.long)]
         )
         self.candidates = self.candidates.take(keep.nonzero().flatten())
         self.candidate_generation = self.candidate_generation[keep]
-        return len(chosen)
+        return int((~keep).sum())
 
     def _stop_reason(self, record: dict) -> str | None:
         s = self.stopping
@@ -357,11 +422,29 @@ class SelfTeacher:
                     if self.counts.labelled >= self.stopping.max_labels
                     else "exhausted"
                 )
+        record["train/final_fit"] = 0
+        if reason in FINAL_FIT_AFTER and self._final_fit():
+            record["train/final_fit"] = len(self.train) - record["train/size"]
+            reason = None  # one more step adapts on every labelled example, then the budget stops the run
         record["train/added"] = len(self.train) - record["train/size"]
+        record["search/budget_left"] = self.budget_left()
         if self.creation.committee is not None:
             record["search/criticality_rank_corr"] = self.rank_corr if reason is None else math.nan
         self.stop_reason = reason
         record["stop_reason"] = reason
+
+    def _final_fit(self) -> bool:
+        """stopping.final_fit: move the labelled candidates still in C into D, once; True if any moved.
+
+        Only bred candidates are labelled (a pool's are not, or were all labelled up front)."""
+        if not self.stopping.final_fit or self.final_fitted or self.source != "genetic" or not len(self.candidates):
+            return False
+        self.final_fitted = True
+        self.train = Examples.cat([self.train, self.candidates])
+        self.train_generation = torch.cat([self.train_generation, self.candidate_generation])
+        self.candidates = self.candidates.take(torch.zeros(0, dtype=torch.long))
+        self.candidate_generation = self.candidate_generation[:0]
+        return True
 
     def resume(self) -> bool:
         """Reopen a run restored from a checkpoint under the current stopping rules; True if it goes on.
@@ -441,6 +524,7 @@ class SelfTeacher:
             "search/duplicates": self.counts.duplicates,
             "search/bred": self.counts.bred,
             "search/skipped": self.counts.skipped,
+            "search/budget_limited": self.counts.limited,  # creation rounds a budget cut short, so far
             # queries the teacher could not answer, of all queries so far (the seed examples included)
             "search/wasted_share": self.counts.unreachable / max(self.counts.queries, 1),
         }
@@ -500,6 +584,7 @@ class SelfTeacher:
             "history": [dict(r) for r in self.history],  # copies: resume() edits the last record
             "stop_reason": self.stop_reason,
             "message": self.message,
+            "final_fitted": self.final_fitted,
             "generator": self.generator.get_state(),
         }
 
@@ -528,4 +613,5 @@ class SelfTeacher:
         self.history = [dict(r) for r in state["history"]]
         self.stop_reason = state["stop_reason"]
         self.message = state.get("message")
+        self.final_fitted = bool(state.get("final_fitted", False))  # older checkpoints: no final fit yet
         self.generator.set_state(state["generator"])

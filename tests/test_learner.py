@@ -162,8 +162,8 @@ def test_train_script_writes_logs_metrics_and_a_model(tmp_path):
 class LeastCritical(Selection):
     """Selection turned upside down: the λ candidates the network already fits best (lowest eq. 10)."""
 
-    def choose(self, network, cand_inputs, cand_targets, train_inputs, train_targets, generator):
-        return select_most_critical(-criticality(network, cand_inputs, cand_targets), self.lam)
+    def choose(self, network, cand_inputs, cand_targets, train_inputs, train_targets, generator, count=None):
+        return select_most_critical(-criticality(network, cand_inputs, cand_targets), count or self.lam)
 
 
 def _selection_run(seed: int, least: bool) -> dict:

@@ -6,7 +6,7 @@ import pytest
 
 from selfteach.config import ranges
 from selfteach.config.settings import ExperimentSettings
-from selfteach.learner import METHODS, SOURCES
+from selfteach.learner import METHODS, POOLS, SOURCES
 from selfteach.nets.adaptation import OPTIMIZERS, Adaptation
 from selfteach.nets.development import CRITERIA, Development
 from selfteach.nets.network import OUTPUT_ACTIVATIONS, GrowingMLP
@@ -27,6 +27,7 @@ def test_the_options_are_the_ones_the_code_implements():
     assert ranges.RULES["creation.reproductivity"].options == REPRODUCTIVITIES
     assert ranges.RULES["creation.schedule"].options == SCHEDULES
     assert ranges.RULES["creation.source"].options == SOURCES
+    assert ranges.RULES["creation.pool"].options == POOLS
     assert ranges.RULES["method"].options == METHODS
 
 
@@ -66,8 +67,16 @@ def _learner(name, v):
     s.task.input_code.units = 2
     s.task.offgrid_targets = 0
     learner = build_learner(s)
-    keys = {"seed_examples": "seed_examples", "schedule": "schedule", "source": "source", "method": "method"}
-    name = {"creation.schedule": "schedule", "creation.source": "source"}.get(name, name)
+    keys = {
+        "seed_examples": "seed_examples",
+        "schedule": "schedule",
+        "source": "source",
+        "method": "method",
+        "pool": "pool",
+    }
+    name = {"creation.schedule": "schedule", "creation.source": "source", "creation.pool": "pool"}.get(name, name)
+    if name.startswith("stopping."):  # read from the StoppingSettings the learner is given
+        setattr(s.stopping, name.partition(".")[2], v)
     from selfteach.learner import SelfTeacher
 
     kwargs = {
@@ -75,8 +84,9 @@ def _learner(name, v):
         "schedule": "when_needed",
         "source": "genetic",
         "method": "incremental",
-        keys[name]: v,
     }
+    if name in keys:
+        kwargs[keys[name]] = v
     return SelfTeacher(
         learner.task,
         learner.network,
@@ -99,6 +109,7 @@ BUILD = {
     "creation.reachability": lambda name, v: Reachability(**{name: v}),
     "method": lambda name, v: _learner("method", v),
     "seed_examples": lambda name, v: _learner("seed_examples", v),
+    "stopping": lambda name, v: _learner(f"stopping.{name}", v),
     "development": lambda name, v: Development(**{name: v}),
     "selection": lambda name, v: Selection(**{name: v}),
     "network": lambda name, v: GrowingMLP(3, 2, [2], **{name: v}),
@@ -109,7 +120,7 @@ BUILD = {
 def test_a_constructor_and_the_validator_refuse_a_bad_value_with_the_same_message(key):
     *parents, name = key.split(".")
     section = ".".join(parents) if parents else name
-    if key in ("creation.schedule", "creation.source"):
+    if key in ("creation.schedule", "creation.source", "creation.pool"):
         section = "learner"
     if key == "creation.committee.power":  # an argument of Creation (how estimates weigh against novelty)
         section = "creation"

@@ -150,6 +150,7 @@ RULES: dict[str, Rule] = {
     "selection.strategy": _choice("criticality", "random", "igs"),
     # creation (eq. 11-13, 15) and the creation aids of issue 11
     "creation.source": _choice("genetic", "pool"),
+    "creation.pool": _choice("reachable", "box"),
     "creation.mu": _real(0, 1),
     "creation.offspring": _int(2),  # crossover breeds pairs
     "creation.schedule": _choice("when_needed", "every_step"),
@@ -176,6 +177,7 @@ RULES: dict[str, Rule] = {
     "creation.reachability.weight": _real(0),
     # the run
     "method": _choice("incremental", "passive"),
+    "stopping.final_fit": Rule("boolean"),
     "seed_examples": _int(1),
     # network
     "network.init_scale": _real(0),

@@ -184,7 +184,11 @@ class ReachabilitySettings:
 class CreationSettings:
     """Breeds new candidate inputs from the training set (eq. 11-13, 15)."""
 
-    source: str = "genetic"  # genetic: bred from D; pool: the candidates are the whole reachable grid
+    source: str = "genetic"  # genetic: bred from D; pool: the candidates are a fixed pool, the grid
+    # Which grid a pool-based method (source: pool) picks from (issue 20): reachable, the oracle's pool
+    # (it is told which targets the arm can reach, so it never wastes a query); box, every point of the
+    # box's grid, where an unreachable pick costs a query and returns no label, as for self-teaching.
+    pool: str = "reachable"
     mu: float = 0.05  # μ: mutation rate per gene
     offspring: int = 20  # children bred per creation round
     schedule: str = "when_needed"  # when_needed (the paper: |C| < λ) | every_step
@@ -215,6 +219,11 @@ class StoppingSettings:
     max_labels: int = 1_000_000_000  # examples the teacher labelled (queries less the unreachable ones)
     max_steps: int = 300  # selection steps
     max_seconds: float = 285.0  # wall clock
+    # Budgets are hard: creation asks only for what max_queries and max_labels have left. With
+    # final_fit, a run of bred examples (source: genetic) that a budget stops moves the labelled
+    # candidates still in C into D and adapts once more (one more step, at the same labels), so every
+    # label paid for is trained on (issue 20).
+    final_fit: bool = False
 
 
 @dataclass

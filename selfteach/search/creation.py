@@ -39,6 +39,7 @@ class CreationCounts:
     unreachable: int = 0  # queried, but the teacher could not reach or solve them
     labelled: int = 0  # queried and labelled: they joined C
     skipped: int = 0  # not queried: judged probably unreachable by creation.reachability
+    limited: int = 0  # rounds that asked fewer than creation.offspring because a budget had less left
 
     def add(self, other: CreationCounts) -> None:
         for k in self.__dataclass_fields__:
@@ -214,8 +215,12 @@ class Creation:
         estimate=None,
         reachable: Tensor | None = None,
         unreachable: Tensor | None = None,
+        limit: int | None = None,
     ) -> tuple[Examples, Tensor, CreationCounts]:
         """One creation round: (new labelled candidates, newly rejected inputs, counts).
+
+        ``limit`` caps the queries of the round (what the run's budgets have left; ``counts.limited``
+        says the cap cut the round below ``offspring``).
 
         ``estimate`` (inputs -> (N,) estimated criticality, e.g. a committee's) picks the children
         to ask among the brood; ``reachable``/``unreachable`` (input codes of labelled and rejected
@@ -247,8 +252,10 @@ class Creation:
         batch = rule.batch if rule_on and rule.batch else 0
         parts, rejected_parts, skipped = [], [], 0
         asked = 0
+        wanted = self.offspring if limit is None else min(self.offspring, max(0, int(limit)))
+        counts.limited = int(wanted < self.offspring)
         while positions.shape[0]:
-            take = self.offspring - asked
+            take = wanted - asked
             if batch:
                 take = min(batch, take)
             if take <= 0:
@@ -279,7 +286,7 @@ class Creation:
                 else:
                     keep = torch.sort(cand_est, descending=True, stable=True).indices[:take]
             else:
-                keep = torch.arange(cand_pos.shape[0])
+                keep = torch.arange(min(cand_pos.shape[0], take))  # take: offspring, or what a budget left
             if keep.numel() == 0:
                 break
             ask_pos, ask_inp = cand_pos[keep], cand_inp[keep]

@@ -100,11 +100,14 @@ class Selection:
         train_inputs: Tensor,
         train_targets: Tensor,
         generator: torch.Generator,
+        count: int | None = None,
     ) -> Tensor:
+        """Indices of the candidates for D: λ of them, or ``count`` (what a budget has left)."""
+        lam = self.lam if count is None else int(count)
         if self.strategy == "criticality":
-            return select_most_critical(criticality(network, cand_inputs, cand_targets), self.lam)
+            return select_most_critical(criticality(network, cand_inputs, cand_targets), lam)
         if self.strategy == "random":
-            return select_random(cand_inputs.shape[0], self.lam, generator)
+            return select_random(cand_inputs.shape[0], lam, generator)
         with torch.no_grad():
             predictions = network(cand_inputs)
-        return greedy_sampling(cand_inputs, predictions, train_inputs, train_targets, self.lam)
+        return greedy_sampling(cand_inputs, predictions, train_inputs, train_targets, lam)
