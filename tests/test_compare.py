@@ -282,7 +282,8 @@ def test_sweep_commands_run_the_up_front_methods_on_their_own_rules(tmp_path):
     assert "+experiment=rvm1_select_only" in select_only and "stopping.max_steps=51" in select_only
     assert all(f"hydra.sweep.dir={tmp_path}" in c for c in commands)  # one sweep dir, one report
     quick = launch.sweep_commands(tmp_path, ["rvm1", "rvm1_passive"], [0], quick=True, jobs=1)
-    assert len(quick) == 1 and "stopping.max_labels=51" in quick[0]
+    assert len(quick) == 2 and "stopping.max_labels=51" in quick[0] and "+experiment=rvm1" in quick[0]
+    assert "+experiment=rvm1_passive" in quick[1] and not any("max_labels" in c for c in quick[1])
 
 
 def test_a_missing_peer_extra_says_how_to_install_it(monkeypatch):

@@ -29,6 +29,7 @@ __all__ = [
     "DEFAULT_BUDGET",
     "UP_FRONT",
     "QUICK_BUDGET",
+    "QUICK_UP_FRONT",
     "SWEEP_OVERRIDES",
     "joblib_available",
     "sweep_command",
@@ -97,6 +98,9 @@ QUICK_BUDGET: tuple[str, ...] = (
     "stopping.max_labels=51",
 )
 QUICK_SEEDS = 2
+# The up-front methods' quick budget: no label budget (they label the whole grid before their first
+# step, and a budget below that is refused).
+QUICK_UP_FRONT: tuple[str, ...] = tuple(o for o in QUICK_BUDGET if not o.startswith("stopping.max_labels="))
 # Every comparison run: no per-step console lines (selfteach-train still prints one line per run) and no
 # per-step checkpoints (a comparison is rerun, not resumed).
 SWEEP_OVERRIDES: tuple[str, ...] = ("logging.console=false", "logging.checkpoint=false")
@@ -118,19 +122,20 @@ def sweep_commands(
     """The multiruns of a comparison into one sweep dir: the methods that label as they go under the
     label budget, then each method of :data:`UP_FRONT` under its own rules. ``overrides`` go last.
 
-    ``quick`` replaces every budget with :data:`QUICK_BUDGET`.
+    ``quick`` replaces every budget with :data:`QUICK_BUDGET` (:data:`QUICK_UP_FRONT` for the up-front methods,
+    in one multirun).
     """
-    budgeted = [m for m in methods if m not in UP_FRONT or quick]
+    budgeted = [m for m in methods if m not in UP_FRONT]
+    up_front = [m for m in methods if m in UP_FRONT]
     commands = []
     if budgeted:
         budget = QUICK_BUDGET if quick else DEFAULT_BUDGET
         commands.append(sweep_command(sweep_dir, budgeted, seeds, [*budget, *overrides], jobs, python))
-    if not quick:
-        for method in methods:
-            if method in UP_FRONT:
-                commands.append(
-                    sweep_command(sweep_dir, [method], seeds, [*UP_FRONT[method], *overrides], jobs, python)
-                )
+    if quick and up_front:
+        commands.append(sweep_command(sweep_dir, up_front, seeds, [*QUICK_UP_FRONT, *overrides], jobs, python))
+    elif up_front:
+        for method in up_front:
+            commands.append(sweep_command(sweep_dir, [method], seeds, [*UP_FRONT[method], *overrides], jobs, python))
     if not commands:
         raise ValueError("a comparison needs at least one method")
     return commands
