@@ -53,6 +53,8 @@ def _differences(a, b, prefix=""):
     [
         ("rvm1_random", ["creation.source", "name", "selection.strategy"]),
         ("rvm1_igs", ["creation.source", "name", "selection.strategy"]),
+        ("rvm1_random_box", ["creation.pool", "creation.source", "name", "selection.strategy"]),
+        ("rvm1_igs_box", ["creation.pool", "creation.source", "name", "selection.strategy"]),
         ("rvm1_select_only", ["creation.source", "name", "stopping.max_queries"]),
         ("rvm1_plus", ["creation.brood", "name"]),
         (
@@ -80,8 +82,9 @@ def test_a_baseline_changes_only_what_it_tests(name, changed):
     elif name != "rvm1_plus":
         assert (s.creation.source, s.selection.strategy) == (
             "pool",
-            {"rvm1_random": "random", "rvm1_igs": "igs", "rvm1_select_only": "criticality"}[name],
+            {"rvm1_random": "random", "rvm1_igs": "igs", "rvm1_select_only": "criticality"}[name.removesuffix("_box")],
         )
+        assert s.creation.pool == ("box" if name.endswith("_box") else "reachable")
 
 
 def test_the_shared_learner_differs_from_rvm1_only_in_its_outputs_and_adaptation():

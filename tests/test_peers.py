@@ -131,3 +131,31 @@ def test_compare_sends_peers_to_the_peer_runner(tmp_path):
     assert cmds[0][-2:] == ["stopping.max_labels=31", "task.offgrid_targets=20"]
     with pytest.raises(ValueError, match="not peers"):
         launch.peer_commands(tmp_path, ["rvm1_random"], [0])
+
+
+def test_a_peer_name_says_its_scaling_and_its_pool():
+    from selfteach.analysis.peers import is_peer, peer_name, peer_settings
+
+    s = peer_settings("skactiveml_gsi_std_box", 3)
+    assert (s.method, s.scaling, s.pool, s.seed) == ("skactiveml_gsi", "standard", "box", 3)
+    assert peer_settings("skactiveml_random").pool == "reachable"
+    assert peer_name(s) == "skactiveml_gsi_std_box" and is_peer("skactiveml_random_box")
+    assert not is_peer("skactiveml_random_box_std")  # the suffixes come in one order
+
+
+def test_a_box_pool_peer_pays_for_unreachable_picks_and_keeps_its_budgets(tmp_path):
+    """From the box's whole grid an unreachable pick costs a query and brings no label; neither budget is
+    exceeded, and only answered picks enter the training set."""
+    import json
+
+    from selfteach.analysis.peers import peer_settings, peer_task_settings, run_peer
+
+    task = peer_task_settings(TINY_TASK)
+    summary = run_peer(peer_settings("skactiveml_random_std_box", 0, max_labels=31, max_queries=33), task, tmp_path)
+    history = [json.loads(line) for line in (tmp_path / "metrics.jsonl").read_text().splitlines()]
+    assert max(r["search/queries"] for r in history) <= 33 and max(r["search/labelled"] for r in history) <= 31
+    assert summary["unreachable"] > 0 and summary["queries"] == summary["labelled"] + summary["unreachable"]
+    assert summary["stop_reason"] in ("max_labels", "max_queries") and summary["method"].endswith("_box")
+    trained = json.loads((tmp_path / "training_set.json").read_text())
+    assert len(trained["train_positions"]) == summary["labelled"]
+    assert np.isfinite(np.array(trained["train_angles"])).all()

@@ -27,6 +27,11 @@ Each also runs as ``<name>_std`` (``PeerSettings.scaling: standard``): inputs in
 targets z-scored on the labelled examples, the usual preprocessing for scikit-learn's MLP, whose
 L-BFGS (scipy's, stopping on a relative fall of the loss) ends far from the optimum on [0, 1] targets.
 
+Each also runs as ``<name>_box`` (``PeerSettings.pool: box``, issue 20): it picks from the whole grid of the
+box, not only the reachable points; an unreachable pick costs a query and returns no label, as for
+self-teaching. The plain names pick from the reachable grid: an oracle's pool, told in advance which
+targets the arm can reach.
+
 ``python -m selfteach.analysis.peers --method skactiveml_gsi --seed 0 --out DIR [task.key=value ...]`` runs one;
 ``selfteach-compare --peers`` runs them beside our methods.
 """
@@ -53,6 +58,7 @@ from ..tasks.task import Examples, IKTask
 __all__ = [
     "PEERS",
     "STANDARD",
+    "BOX",
     "PEER_DESCRIPTIONS",
     "INSTALL_HINT",
     "PeerSettings",
@@ -68,6 +74,8 @@ __all__ = [
 PEERS: tuple[str, ...] = ("skactiveml_random", "skactiveml_gsi", "skactiveml_gsx")
 # Each peer with scaling "standard" (PeerSettings.scaling): the name plus this suffix.
 STANDARD = "_std"
+# Each peer (either scaling) picking from the box's whole grid (PeerSettings.pool: box): the name plus this.
+BOX = "_box"
 PEER_DESCRIPTIONS = {
     "skactiveml_random": "scikit-activeml RandomSampling from the reachable grid, sklearn MLPRegressor (61 logistic, L-BFGS)",
     "skactiveml_gsi": "scikit-activeml GreedySamplingTarget(method=GSi) from the reachable grid, the same regressor "
@@ -77,25 +85,48 @@ PEER_DESCRIPTIONS = {
 PEER_DESCRIPTIONS.update(
     {m + STANDARD: d + "; inputs in [-1, 1], targets z-scored" for m, d in PEER_DESCRIPTIONS.items()}
 )
+PEER_DESCRIPTIONS.update(
+    {
+        m + BOX: d.replace("from the reachable grid", "from the box's whole grid (unreachable picks cost a query)")
+        for m, d in PEER_DESCRIPTIONS.items()
+    }
+)
 INSTALL_HINT = "pip install -e '.[peers]'"
 
 
+def _parts(method: str) -> tuple[str, bool, bool]:
+    """(base name, standard scaling, box pool) of a peer's name ``<base>[_std][_box]``."""
+    box = method.endswith(BOX)
+    method = method[: -len(BOX)] if box else method
+    standard = method.endswith(STANDARD)
+    return (method[: -len(STANDARD)] if standard else method), standard, box
+
+
 def is_peer(method: str) -> bool:
-    """A peer's name: one of :data:`PEERS`, optionally with the :data:`STANDARD` suffix."""
-    return method in PEERS or (method.endswith(STANDARD) and method[: -len(STANDARD)] in PEERS)
+    """A peer's name: one of :data:`PEERS`, optionally with the :data:`STANDARD` and then the :data:`BOX` suffix."""
+    return _parts(method)[0] in PEERS
 
 
 def peer_settings(method: str, seed: int = 0, **kwargs) -> PeerSettings:
-    """The settings of the peer called ``method`` (a ``_std`` name scales as ``standard``)."""
+    """The settings of the peer called ``method`` (a ``_std`` name scales as ``standard``, a ``_box`` one picks
+    from the box's whole grid)."""
     if not is_peer(method):
-        raise ValueError(f"unknown peer {method!r}; the peers are {list(PEERS)} (each also with '{STANDARD}')")
-    standard = method not in PEERS
+        raise ValueError(
+            f"unknown peer {method!r}; the peers are {list(PEERS)} (each also with '{STANDARD}', then '{BOX}')"
+        )
+    base, standard, box = _parts(method)
     return PeerSettings(
-        method=method[: -len(STANDARD)] if standard else method,
+        method=base,
         seed=seed,
         scaling="standard" if standard else "box",
+        pool="box" if box else "reachable",
         **kwargs,
     )
+
+
+def peer_name(s: PeerSettings) -> str:
+    """The run name of a peer's settings: the method and its suffixes."""
+    return s.method + (STANDARD if s.scaling == "standard" else "") + (BOX if s.pool == "box" else "")
 
 
 def require_peers():
@@ -119,6 +150,9 @@ class PeerSettings:
     seed_examples: int = 1  # labelled before the first query
     batch: int = 10  # labels per query
     max_labels: int = 251
+    max_queries: int = 1_000_000_000  # examples sent to the teacher (only the box pool wastes some)
+    # reachable: the reachable grid (an oracle's pool); box: every grid point, unreachable picks cost a query
+    pool: str = "reachable"
     hidden: int = 61
     activation: str = "logistic"
     alpha: float = 1.0e-4  # MLPRegressor's default L2 penalty
@@ -196,6 +230,11 @@ def check_peer(settings: PeerSettings, task_settings: TaskSettings) -> None:
         raise ValueError(f"unknown peer {settings.method!r}; the peers are {list(PEERS)}")
     if settings.scaling not in ("box", "standard"):
         raise ValueError(f"peer scaling must be 'box' or 'standard', got {settings.scaling!r}")
+    if settings.pool not in ("reachable", "box"):
+        raise ValueError(f"peer pool must be 'reachable' or 'box', got {settings.pool!r}")
+    for key in ("max_labels", "max_queries", "batch", "seed_examples"):
+        if int(getattr(settings, key)) < 1:
+            raise ValueError(f"peer {key} must be at least 1, got {getattr(settings, key)!r}")
     if task_settings.output_code.kind != "real":
         raise ValueError("a peer regresses real outputs: task.output_code.kind must be 'real'")
 
@@ -278,15 +317,15 @@ def _query(
     return picks
 
 
-def _record(s: PeerSettings, step: int, count: int, n_iter: int, scores: dict) -> dict:
+def _record(s: PeerSettings, step: int, count: int, queries: int, n_iter: int, scores: dict) -> dict:
     """One step's metrics record, with the learner's keys (``search/…``, ``net/…``, ``train/…``)."""
     return {
         "step": step,
         "train/size": count,
-        "search/queries": count,
+        "search/queries": queries,
         "search/labelled": count,
-        "search/unreachable": 0,
-        "search/wasted_share": 0.0,
+        "search/unreachable": queries - count,
+        "search/wasted_share": (queries - count) / max(queries, 1),
         "net/hidden": s.hidden,
         "net/weight_updates": math.nan,  # not counted by scikit-learn
         "train/epochs": n_iter,
@@ -310,13 +349,20 @@ def run_peer(
     start = time.perf_counter()
     task = task or IKTask.from_settings(task_settings, dtype=torch.float64)
     grid, offgrid = task.space.examples, task.offgrid
-    X = _scaled_positions(task, grid.positions)
+    grid_x = _scaled_positions(task, grid.positions)
     Y = grid.targets.to(torch.float64).numpy()  # each angle scaled to its joint range (the real code)
+    pool_positions, answered = grid.positions.to(torch.float64), np.ones(len(grid), dtype=bool)
+    if s.pool == "box":  # every grid point; the unreachable ones have no label to give
+        pool_positions, answered = task.grid_positions(), task.space.reachable.numpy()
+        Y = np.full((len(answered), Y.shape[1]), np.nan)
+        Y[answered] = grid.targets.to(torch.float64).numpy()  # space.examples: the reachable points in grid order
+    X = _scaled_positions(task, pool_positions)
     offgrid_x = _scaled_positions(task, offgrid.positions)
-    n = X.shape[0]
     rng = np.random.RandomState(s.seed)
-    labelled = np.zeros(n, dtype=bool)
-    labelled[rng.choice(n, size=min(s.seed_examples, n), replace=False)] = True
+    labelled = np.zeros(len(X), dtype=bool)
+    seeds = np.flatnonzero(answered)  # the seed examples are handed over labelled, as for our methods
+    labelled[seeds[rng.choice(len(seeds), size=min(s.seed_examples, len(seeds)), replace=False)]] = True
+    wasted = np.zeros(len(X), dtype=bool)  # asked, and the teacher could not answer
     order = list(np.flatnonzero(labelled))
     generation = [0] * len(order)
     strategy = _strategy(s.method, rng)
@@ -326,20 +372,30 @@ def run_peer(
             step += 1
             model, n_iter = _fit(s, X[labelled], Y[labelled])
             iterations += n_iter
-            count = int(labelled.sum())
-            record = _record(s, step, count, n_iter, _scores(model, task, grid, X, offgrid, offgrid_x))
-            done = count >= min(s.max_labels, n)
-            record["stop_reason"] = ("max_labels" if count >= s.max_labels else "exhausted") if done else None
+            count, queries = int(labelled.sum()), int(labelled.sum() + wasted.sum())
+            record = _record(s, step, count, queries, n_iter, _scores(model, task, grid, grid_x, offgrid, offgrid_x))
+            left = min(s.max_labels - count, s.max_queries - queries)  # hard budgets: never more than this
+            pool = np.flatnonzero(~wasted)  # what the strategy may pick from (the labelled rows stay as its D)
+            unasked = len(pool) - count
+            done = left <= 0 or unasked == 0
+            reason = (
+                "max_labels" if count >= s.max_labels else "max_queries" if queries >= s.max_queries else "exhausted"
+            )
+            record["stop_reason"] = reason if done else None
+            record["search/budget_left"] = max(left, 0)
             record["time/wall"] = time.perf_counter() - start
             history.append(record)
             if done:
                 break
-            picks = _query(strategy, s.method, model, X, Y, labelled, min(s.batch, s.max_labels - count, n - count))
-            labelled[picks] = True
-            order += picks.tolist()
-            generation += [step] * len(picks)
+            picks = pool[
+                _query(strategy, s.method, model, X[pool], Y[pool], labelled[pool], min(s.batch, left, unasked))
+            ]
+            labelled[picks[answered[picks]]] = True
+            wasted[picks[~answered[picks]]] = True
+            order += picks[answered[picks]].tolist()
+            generation += [step] * int(answered[picks].sum())
 
-    name = s.method + (STANDARD if s.scaling == "standard" else "")
+    name = peer_name(s)
     last = history[-1]
     summary = run_summary(
         task,
@@ -351,18 +407,21 @@ def run_peer(
         train_size=last["train/size"],
         queries=last["search/queries"],
         labelled=last["search/labelled"],
+        unreachable=last["search/unreachable"],
         weight_updates=math.nan,
         epochs=iterations,
         wall_time=time.perf_counter() - start,
     )
     config = {"name": name, "seed": s.seed, "peer": dataclasses.asdict(s), "task": dataclasses.asdict(task_settings)}
     picked = torch.tensor(order, dtype=torch.long)
+    # the picked rows of the pool, as rows of the reachable grid (space.examples)
+    in_grid = torch.from_numpy(np.cumsum(answered) - 1)[picked]
     write_run_files(
         run_dir,
         summary,
-        train_positions=grid.positions[picked].tolist(),
+        train_positions=grid.positions[in_grid].tolist(),
         train_generation=generation,
-        train_angles=grid.angles[picked].tolist(),
+        train_angles=grid.angles[in_grid].tolist(),
         metrics=history,
         config=yaml.safe_dump(config, sort_keys=False),
     )
@@ -375,17 +434,22 @@ def main(argv: Sequence[str] | None = None) -> int:
         prog="python -m selfteach.analysis.peers",
         description=f"One scikit-activeml peer run on the rvm1 task's reachable grid ({INSTALL_HINT}).",
     )
-    p.add_argument("overrides", nargs="*", help="task.key=value (the task) and stopping.max_labels=N; others ignored")
+    p.add_argument(
+        "overrides",
+        nargs="*",
+        help="task.key=value (the task), stopping.max_labels=N, stopping.max_queries=N; others ignored",
+    )
     p.add_argument("--method", default="skactiveml_gsi", help=f"one of {list(PEERS)}, each also with '{STANDARD}'")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--batch", type=int, default=PeerSettings.batch)
     p.add_argument("--out", required=True, help="the run directory")
     args = p.parse_args(argv)
-    max_labels = PeerSettings.max_labels
+    budgets = {}
     for item in args.overrides:
-        if item.startswith("stopping.max_labels="):
-            max_labels = int(item.partition("=")[2])
-    settings = peer_settings(args.method, args.seed, batch=args.batch, max_labels=max_labels)
+        key, _, value = item.partition("=")
+        if key in ("stopping.max_labels", "stopping.max_queries"):
+            budgets[key.partition(".")[2]] = int(value)
+    settings = peer_settings(args.method, args.seed, batch=args.batch, **budgets)
     torch.set_num_threads(1)
     summary = run_peer(settings, peer_task_settings(args.overrides), args.out)
     print(

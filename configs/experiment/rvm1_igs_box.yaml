@@ -1,0 +1,12 @@
+# @package _global_
+# Baseline without the oracle (issue 20): rvm1_igs, picking from the grid of the whole box instead of
+# the reachable grid. It is not told which targets the arm can reach: an unreachable pick costs a
+# teacher query and returns no label, exactly as an unreachable child does for self-teaching.
+# Use: selfteach-train +experiment=rvm1_igs_box
+defaults:
+  - /experiment/rvm1_igs
+  - _self_
+
+name: rvm1_igs_box
+creation:
+  pool: box
