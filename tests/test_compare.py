@@ -307,3 +307,64 @@ def test_without_peers_the_sweep_runs_only_our_methods(tmp_path):
     assert is_peer("skactiveml_gsi") and is_peer("skactiveml_random_std") and not is_peer("rvm1_igs")
     cmds = launch.sweep_commands(tmp_path, launch.METHODS, [0])
     assert not any("skactiveml" in c for cmd in cmds for c in cmd)
+
+
+def test_speed_table_gives_t_and_wall_time_to_first_reach_each_error(tmp_path):
+    def run(method, seed, records):
+        return report.MethodRun(method, seed, tmp_path, {}, records)
+
+    def history(errors, t_step, wall_step):
+        return [
+            {"offgrid/position_error_mm": e, "net/weight_updates": t_step * (i + 1), "time/wall": wall_step * (i + 1)}
+            for i, e in enumerate(errors)
+        ]
+
+    comparison = report.Comparison(
+        tmp_path,
+        {
+            "fast": [
+                run("fast", 0, history([30.0, 8.0, 4.0], 1e6, 1.0)),
+                run("fast", 1, history([9.0, 6.0], 3e6, 3.0)),
+            ],
+            "slow": [run("slow", 0, history([40.0, 20.0, 12.0], 1e7, 10.0))],
+        },
+    )
+    rows = report.speed_rows(comparison, (25.0, 5.0))
+    assert rows["fast"]["≤ 25 mm"] == ([2e6, 3e6], [2.0, 3.0])  # each seed's first step at or below 25 mm
+    assert rows["fast"]["≤ 5 mm"] == ([3e6, None], [3.0, None])
+    assert rows["slow"]["≤ 25 mm"] == ([2e7], [20.0]) and rows["slow"]["≤ 5 mm"] == ([None], [None])
+    lines = report.speed_table(comparison, (25.0, 5.0)).splitlines()
+    assert lines[2] == "| `fast` | 2.50e+06 (2 s) | 3.00e+06 (3 s) (1/2) |"
+    assert lines[3] == "| `slow` | 2.00e+07 (20 s) | not reached |"
+
+
+def test_the_report_leads_with_queries_and_states_the_final_fit(tmp_path):
+    history = [
+        {"step": 1, "search/labelled": 1, "search/queries": 1, "train/final_fit": 0, "offgrid/position_error_mm": 90.0},
+        {
+            "step": 2,
+            "search/labelled": 11,
+            "search/queries": 13,
+            "train/final_fit": 3,
+            "offgrid/position_error_mm": 9.0,
+        },
+        {
+            "step": 3,
+            "search/labelled": 11,
+            "search/queries": 13,
+            "train/final_fit": 0,
+            "offgrid/position_error_mm": 7.0,
+            "stop_reason": "max_labels",
+        },
+    ]
+    for i, r in enumerate(history):  # the keys every run's records hold
+        r.update({"net/hidden": 1, "grid/G": 0.1 * i, "grid/position_error_mm": r["offgrid/position_error_mm"]})
+        r.update({"net/weight_updates": 1e6 * (i + 1), "time/wall": float(i + 1), "train/size": r["search/labelled"]})
+    run_dir = tmp_path / "rvm1_reach_seed0"
+    run_dir.mkdir()
+    (run_dir / "config.yaml").write_text("name: rvm1_reach\nseed: 0\n")
+    (run_dir / "summary.json").write_text(json.dumps({"stop_reason": "max_labels"}))
+    (run_dir / "metrics.jsonl").write_text("".join(json.dumps(r) + "\n" for r in history))
+    text = report.write_report(tmp_path, figure=False, coverage=False).read_text()
+    assert text.index("equal numbers of teacher queries") < text.index("equal numbers of examples labelled")
+    assert "1 of the runs that a budget stopped" in text and "Convergence speed" in text

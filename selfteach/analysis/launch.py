@@ -78,11 +78,14 @@ DEFAULT_SEEDS = 5
 # Label budgets at which the report compares the methods (the issue tracker's peers were measured there).
 LABEL_BUDGETS: tuple[int, ...] = (11, 51, 101, 151, 251)
 # Every method that labels as it goes stops at the same number of labels, never at seconds: the
-# comparison does not depend on the machine's load. No early stop on G.
+# comparison does not depend on the machine's load. No early stop on G. Budgets are hard, and a
+# bred run that a budget stops trains once more on every example it labelled (stopping.final_fit):
+# labels paid for are used, as a user whose labels cost a robot's time would want (issue 20).
 DEFAULT_BUDGET: tuple[str, ...] = (
     f"stopping.max_labels={LABEL_BUDGETS[-1]}",
     "stopping.target_g=1.1",
     "stopping.max_seconds=900",
+    "stopping.final_fit=true",
 )
 # Methods that label the whole grid before they start cannot be stopped at a label budget: passive
 # backprop trains until it converges (its experiment's own rules), criticality selection from the
@@ -100,6 +103,7 @@ QUICK_BUDGET: tuple[str, ...] = (
     "stopping.max_seconds=20",
     "stopping.target_g=1.1",
     "stopping.max_labels=51",
+    "stopping.final_fit=true",
 )
 QUICK_SEEDS = 2
 # The up-front methods' quick budget: no label budget (they label the whole grid before their first

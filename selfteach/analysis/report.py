@@ -35,6 +35,9 @@ __all__ = [
     "add_coverage",
     "first_reached",
     "value_at",
+    "speed_rows",
+    "speed_table",
+    "SPEED_LEVELS_MM",
     "mean_std",
     "method_table",
     "threshold_rows",
@@ -47,6 +50,9 @@ __all__ = [
 
 G_LEVELS: tuple[float, ...] = (0.5, 0.6, 0.7, 0.8, 0.9)
 ERROR_LEVELS_MM: tuple[float, ...] = (100.0, 50.0, 25.0, 15.0)
+# The paper's other claim, convergence speed (issue 20): the weight modifications T, and the wall
+# time beside them, each method needed to first reach these off-grid position errors.
+SPEED_LEVELS_MM: tuple[float, ...] = (25.0, 10.0, 5.0, 3.0, 2.0)
 COVERAGE_LEVEL = 0.9  # of the reachable grid within one grid step of D (add_coverage)
 
 
@@ -313,6 +319,49 @@ def threshold_table(
     return "\n".join(lines)
 
 
+def speed_rows(
+    comparison: Comparison, levels: Sequence[float] = SPEED_LEVELS_MM, key: str = "offgrid/position_error_mm"
+) -> dict[str, dict[str, tuple[list[float | None], list[float | None]]]]:
+    """Per method and level, (T, wall seconds) of each seed at the first step where ``key`` fell to the level."""
+    return {
+        method: {
+            f"≤ {level:g} mm": (
+                [first_reached(r.history, key, level, below=True, budget="net/weight_updates") for r in runs],
+                [first_reached(r.history, key, level, below=True, budget="time/wall") for r in runs],
+            )
+            for level in levels
+        }
+        for method, runs in comparison.runs.items()
+    }
+
+
+def speed_table(
+    comparison: Comparison, levels: Sequence[float] = SPEED_LEVELS_MM, key: str = "offgrid/position_error_mm"
+) -> str:
+    """Markdown: weight modifications T (wall seconds in brackets) to first reach each off-grid error level.
+
+    Cells are means over the seeds that reached the level ("(k/n)" when only k of n did). T counts one
+    weight modification per weight and training example presented (the paper's measure); the wall
+    time depends on the machine and its load, and is given only beside it."""
+    rows = speed_rows(comparison, levels, key)
+    names = [f"≤ {level:g} mm" for level in levels]
+    lines = ["| method | " + " | ".join(names) + " |", "|---|" + "---:|" * len(names)]
+    for method, row in rows.items():
+        cells = []
+        for name in names:
+            ts, walls = row[name]
+            got = [(t, w) for t, w in zip(ts, walls) if t is not None and math.isfinite(t)]
+            if not got:
+                cells.append("not reached")
+                continue
+            t_mean = statistics.fmean(t for t, _ in got)
+            w_mean = statistics.fmean(w for _, w in got if w is not None)
+            cell = f"{t_mean:.2e} ({w_mean:.0f} s)"
+            cells.append(cell if len(got) == len(ts) else f"{cell} ({len(got)}/{len(ts)})")
+        lines.append(f"| `{method}` | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
 def value_at(
     history: Sequence[Mapping], key: str, budget_value: float, budget: str = "search/labelled"
 ) -> float | None:
@@ -449,9 +498,29 @@ def write_report(
     seeds = sorted({r.seed for runs in comparison.runs.values() for r in runs})
     timing = f"; the whole sweep took {sweep_seconds / 60:.1f} min" if sweep_seconds else ""
     parts += [f"{comparison.num_runs} runs in `{root}`: seeds {seeds}{timing}.", ""]
+    fitted = [r for runs in comparison.runs.values() for r in runs if any(h.get("train/final_fit") for h in r.history)]
+    parts += [
+        "Budgets are hard (no run labels or asks more than it was allowed). "
+        f"{len(fitted)} of the runs that a budget stopped with labelled examples still untrained made a final "
+        "fit on every labelled example (`stopping.final_fit=true`, one more step at the same labels).",
+        "",
+    ]
     parts += ["| method | what it is |", "|---|---|"]
     parts += [f"| `{m}` | {DESCRIPTIONS.get(m, '')} |" for m in comparison.runs]
     parts += [
+        "",
+        "## Off-grid position error (mm) at equal numbers of teacher queries",
+        "",
+        "The fair comparison for self-teaching, which has to find the work space by asking: queries include",
+        "the targets the teacher could not reach (no label comes back). Methods that pick from the reachable",
+        "grid are told in advance which targets the arm can reach (an oracle's pool) and never waste a query;",
+        "the `_box` methods pick from the box's whole grid, as a user who does not know the work space would.",
+        "",
+        at_budget_table(comparison, key="offgrid/position_error_mm", budget="search/queries"),
+        "",
+        "## Off-grid position error (mm) at equal numbers of examples labelled",
+        "",
+        at_budget_table(comparison),
         "",
         "## Final values (mean ± std over seeds)",
         "",
@@ -461,15 +530,12 @@ def write_report(
         "",
         threshold_table(comparison, "search/labelled"),
         "",
-        "## Off-grid position error (mm) at equal numbers of examples labelled",
+        "## Convergence speed: weight modifications T (wall time) to first reach an off-grid error",
         "",
-        at_budget_table(comparison),
+        "The paper's other claim, measured as the paper measures time (T); the wall time beside it depends on",
+        "the machine and its load.",
         "",
-        "## Off-grid position error (mm) at equal numbers of teacher queries",
-        "",
-        "Queries include the targets the teacher could not reach (no label comes back).",
-        "",
-        at_budget_table(comparison, key="offgrid/position_error_mm", budget="search/queries"),
+        speed_table(comparison),
         "",
         "## Off-grid position error (mm) at equal numbers of examples trained on",
         "",
