@@ -66,7 +66,7 @@ def test_the_box_pool_charges_unreachable_picks_as_queries():
     assert grid.num_points > grid.num_reachable  # the tiny box has unreachable targets
     assert c.unreachable > 0 and c.queries == c.labelled + c.unreachable
     assert learner.rejected.shape[0] == c.unreachable  # every wasted pick is remembered
-    assert torch.isfinite(learner.train.targets).all() and len(learner.train) == c.labelled
+    assert torch.isfinite(learner.training_set.targets).all() and len(learner.training_set) == c.labelled
     oracle, _ = _run("pool_random", stopping__max_labels=40)
     assert oracle.counts.unreachable == 0 and oracle.counts.queries == 40  # the reachable pool wastes nothing
 
@@ -74,7 +74,7 @@ def test_the_box_pool_charges_unreachable_picks_as_queries():
 def test_the_box_pool_holds_the_whole_grid():
     s = tiny(1, creation__source="pool", selection__strategy="random", creation__pool="box")
     learner = build_learner(s)
-    assert len(learner.candidates) + len(learner.train) == learner.task.space.num_points
+    assert len(learner.candidates) + len(learner.training_set) == learner.task.space.num_points
     unanswered = ~torch.isfinite(learner.candidates.targets).all(dim=1)
     assert int(unanswered.sum()) == learner.task.space.num_points - learner.task.space.num_reachable
 
@@ -99,7 +99,7 @@ def test_the_final_fit_trains_on_every_labelled_example():
     plain, plain_records = _run("genetic", stopping__max_labels=17)
     fitted, records = _run("genetic", stopping__max_labels=17, stopping__final_fit=True)
     assert len(plain.candidates) > 0  # without it, labels paid for are left in C
-    assert len(fitted.candidates) == 0 and len(fitted.train) == fitted.counts.labelled == 17
+    assert len(fitted.candidates) == 0 and len(fitted.training_set) == fitted.counts.labelled == 17
     assert len(records) == len(plain_records) + 1  # one more step, at the same labels
     assert records[-2]["train/final_fit"] == len(plain.candidates) and records[-2]["stop_reason"] is None
     assert records[-1]["search/labelled"] == records[-2]["search/labelled"] == 17

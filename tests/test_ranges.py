@@ -45,6 +45,8 @@ def _bad(rule):
         return "nonsense"
     if rule.kind == "boolean":
         return "yes"
+    if rule.kind == "device":
+        return "cuda"
     if rule.low is not None:
         return rule.low - 1 if rule.kind == "integer" else (rule.low if rule.low_open else rule.low - 0.5)
     return float("nan")
@@ -73,6 +75,7 @@ def _learner(name, v):
         "source": "source",
         "method": "method",
         "pool": "pool",
+        "eval_every": "eval_every",
     }
     name = {"creation.schedule": "schedule", "creation.source": "source", "creation.pool": "pool"}.get(name, name)
     if name.startswith("stopping."):  # read from the StoppingSettings the learner is given
@@ -110,6 +113,10 @@ BUILD = {
     "method": lambda name, v: _learner("method", v),
     "seed_examples": lambda name, v: _learner("seed_examples", v),
     "stopping": lambda name, v: _learner(f"stopping.{name}", v),
+    "logging": lambda name, v: _learner(name, v),
+    "device": lambda name, v: __import__("selfteach.build", fromlist=["build_learner"]).build_learner(
+        ExperimentSettings(device=v)
+    ),
     "development": lambda name, v: Development(**{name: v}),
     "selection": lambda name, v: Selection(**{name: v}),
     "network": lambda name, v: GrowingMLP(3, 2, [2], **{name: v}),

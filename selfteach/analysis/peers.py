@@ -218,7 +218,7 @@ def _scores(model, task: IKTask, grid: Examples, grid_x: np.ndarray, offgrid: Ex
     net = _Regressor(model)
     record = {}
     for prefix, ex, x in (("grid/", grid, grid_x), ("offgrid/", offgrid, offgrid_x)):
-        scaled = Examples(ex.positions, ex.angles, torch.from_numpy(x), ex.targets.to(torch.float64))
+        scaled = Examples(ex.positions, ex.values, torch.from_numpy(x), ex.targets.to(torch.float64))
         for k, v in evaluate(net, scaled, task).items():
             record[prefix + k] = v
     return record
@@ -421,7 +421,7 @@ def run_peer(
         summary,
         train_positions=grid.positions[in_grid].tolist(),
         train_generation=generation,
-        train_angles=grid.angles[in_grid].tolist(),
+        train_angles=grid.values[in_grid].tolist(),
         metrics=history,
         config=yaml.safe_dump(config, sort_keys=False),
     )
