@@ -368,3 +368,68 @@ def test_the_report_leads_with_queries_and_states_the_final_fit(tmp_path):
     text = report.write_report(tmp_path, figure=False, coverage=False).read_text()
     assert text.index("equal numbers of teacher queries") < text.index("equal numbers of examples labelled")
     assert "1 of the runs that a budget stopped" in text and "Convergence speed" in text
+
+
+def test_missing_runs_are_the_ones_without_a_summary(tmp_path):
+    for name in ("rvm1_seed0", "rvm1_seed1", "rvm1_random_seed1"):
+        (tmp_path / name).mkdir()
+    (tmp_path / "rvm1_seed0" / "summary.json").write_text("{}")
+    (tmp_path / "rvm1_random_seed1" / "summary.json").write_text("{}")
+    # rvm1_seed1 started but did not finish: it runs again
+    assert launch.missing_runs(tmp_path, ["rvm1", "rvm1_random"], [0, 1]) == {"rvm1": [1], "rvm1_random": [0]}
+
+
+def test_a_resumed_comparison_runs_only_what_is_missing(tmp_path, monkeypatch):
+    (tmp_path / "rvm1_seed0").mkdir()
+    (tmp_path / "rvm1_seed0" / "summary.json").write_text("{}")
+    (tmp_path / "rvm1_random_seed0").mkdir()
+    (tmp_path / "rvm1_random_seed0" / "summary.json").write_text("{}")
+    ran = []
+
+    class Done:
+        returncode = 0
+
+    monkeypatch.setattr(launch.subprocess, "run", lambda cmd, *a, **k: ran.append(list(cmd)) or Done())
+    rc = launch.run_sweep(tmp_path, ["rvm1", "rvm1_random", "rvm1_passive"], [], [0, 1], jobs=1, resume=True)
+    assert rc == 0
+    multiruns = {(c[c.index("--multirun") + 1], c[c.index("--multirun") + 2]) for c in ran}
+    # rvm1 and rvm1_random miss seed 1 (one multirun); rvm1_passive misses both, under its own rules
+    assert multiruns == {("+experiment=rvm1,rvm1_random", "seed=1"), ("+experiment=rvm1_passive", "seed=0,1")}
+    ran.clear()
+    launch.run_sweep(tmp_path, ["rvm1"], [], [0, 1], jobs=1)  # without resume: everything again
+    assert [c[c.index("--multirun") + 2] for c in ran] == ["seed=0,1"]
+
+
+def test_progress_says_how_many_runs_finished_and_how_long_is_left():
+    assert launch.progress_line(0, 10, 60.0) == "compare: 0/10 runs finished, 1.0 min so far"
+    assert launch.progress_line(2, 10, 120.0) == "compare: 2/10 runs finished, 2.0 min so far, about 8.0 min left"
+    # resumed with 4 done already: the estimate comes from this session's 2 runs in 2 min
+    assert launch.progress_line(6, 10, 120.0, already=4) == (
+        "compare: 6/10 runs finished, 2.0 min so far, about 4.0 min left"
+    )
+    assert launch.progress_line(10, 10, 600.0) == "compare: 10/10 runs finished, 10.0 min so far"
+
+
+def test_an_unknown_task_has_no_comparison(capsys):
+    with pytest.raises(SystemExit):
+        compare.main(["task=nothing", "--sweep-dir", "/nonexistent/never/made"])
+    assert "no comparison for task 'nothing'" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        compare.main(["--resume"])
+
+
+@pytest.mark.slow
+def test_a_spirals_comparison_reports_the_tasks_own_metric(tmp_path):
+    """selfteach-compare task=spirals runs the spirals' methods and reports their error rate, not mm."""
+    rc = compare.main(["task=spirals", "--quick", "--seeds", "1", "--jobs", "1", "--sweep-dir", str(tmp_path)])
+    assert rc == 0
+    text = (tmp_path / "report.md").read_text()
+    assert "## Off-grid error rate at equal numbers of teacher queries" in text
+    assert all(f"| `{m}` |" in text for m in ("spirals", "spirals_plus", "spirals_random"))
+    assert "position error (mm) at equal" not in text
+    saved = json.loads((tmp_path / "comparison.json").read_text())
+    assert saved["objective"] == "offgrid/error_rate" and set(saved["runs"]) == {
+        "spirals",
+        "spirals_plus",
+        "spirals_random",
+    }

@@ -18,7 +18,7 @@ from collections.abc import Sequence
 from datetime import datetime
 from pathlib import Path
 
-from .launch import DEFAULT_PEERS, DEFAULT_SEEDS, EXPERIMENTS, QUICK_SEEDS, run_sweep
+from .launch import DEFAULT_PEERS, DEFAULT_SEEDS, QUICK_SEEDS, run_sweep, task_comparison
 from .peers import is_peer
 from .report import write_report
 
@@ -34,7 +34,9 @@ Usage:
   selfteach-compare --seeds 3 --methods rvm1,rvm1_random stopping.max_labels=101
   selfteach-compare --peers              # every method and the scikit-activeml peers (pip install -e '.[peers]')
   selfteach-compare --methods rvm1_reach,skactiveml_random,skactiveml_gsi_std   # peers by name
-Extra key=value arguments go to every run (after the budget, so they win).
+  selfteach-compare task=spirals         # another task's comparison (rvm1, planar3, spirals), its own metric
+  selfteach-compare --sweep-dir DIR --resume   # finish a comparison cut short: only the runs without summary.json
+Extra key=value arguments go to every run (after the budget, so they win); task=<name> picks the comparison.
 """
 
 
@@ -48,7 +50,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
     p.add_argument("overrides", nargs="*", help="key=value overrides for every run")
     p.add_argument("--seeds", type=int, help=f"seeds 0..N-1 (default {DEFAULT_SEEDS}; --quick {QUICK_SEEDS})")
-    p.add_argument("--methods", default=",".join(EXPERIMENTS), help="experiment configs, comma-separated")
+    p.add_argument("--methods", help="experiment configs, comma-separated (default: the task's methods)")
     p.add_argument(
         "--peers",
         nargs="?",
@@ -61,19 +63,31 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--jobs", type=int, default=2, help="runs at once (joblib launcher), default 2")
     p.add_argument("--sweep-dir", help="where the runs go (default multirun/compare/<time>)")
     p.add_argument("--from", dest="source", help="an existing sweep dir: only rebuild its report")
+    p.add_argument("--resume", action="store_true", help="with --sweep-dir: run only the runs that did not finish")
+    p.add_argument("--progress", type=float, default=60.0, help="seconds between progress lines (default 60)")
     args = p.parse_args(argv)
     if args.source:
         print(f"wrote {write_report(args.source, command=None)}")
         return 0
+    if args.resume and not args.sweep_dir:
+        p.error("--resume needs --sweep-dir (the comparison to finish)")
+    tasks = [o.partition("=")[2] for o in args.overrides if o.startswith("task=")]
+    overrides = [o for o in args.overrides if not o.startswith("task=")]  # the comparison's task, not a run's
+    try:
+        spec = task_comparison(tasks[-1] if tasks else "rvm1")
+    except ValueError as err:
+        p.error(str(err))
     seeds = range(args.seeds or (QUICK_SEEDS if args.quick else DEFAULT_SEEDS))
     sweep_dir = Path(
         args.sweep_dir or f"multirun/compare{'_quick' if args.quick else ''}/{datetime.now():%Y-%m-%d_%H-%M-%S}"
     )
-    names = [m for m in args.methods.split(",") if m]
+    names = [m for m in (args.methods or ",".join(spec.experiments)).split(",") if m]
     peers = list(dict.fromkeys([m for m in names if is_peer(m)] + [m for m in args.peers.split(",") if m]))
+    if peers and not spec.peers:
+        p.error(f"the peers regress an arm's angles on the rvm1 task; task={spec.task} has none")
     methods = [m for m in names if not is_peer(m)]
     start = time.perf_counter()
-    rc = run_sweep(sweep_dir, methods, peers, seeds, args.overrides, args.jobs, args.quick)
+    rc = run_sweep(sweep_dir, methods, peers, seeds, overrides, args.jobs, args.quick, spec, args.resume, args.progress)
     seconds = time.perf_counter() - start
     if rc != 0:
         print(f"compare: the sweep failed (exit {rc}); a report of the runs that finished follows", file=sys.stderr)

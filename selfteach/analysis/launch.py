@@ -13,7 +13,10 @@ import importlib.util
 import shlex
 import subprocess
 import sys
+import threading
+import time
 from collections.abc import Sequence
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..config.resources import config_dir
@@ -31,6 +34,11 @@ __all__ = [
     "QUICK_BUDGET",
     "QUICK_UP_FRONT",
     "SWEEP_OVERRIDES",
+    "TaskComparison",
+    "TASK_COMPARISONS",
+    "task_comparison",
+    "missing_runs",
+    "progress_line",
     "joblib_available",
     "sweep_command",
     "sweep_commands",
@@ -71,6 +79,12 @@ DESCRIPTIONS = {
     "rvm1_select_only": "criticality selection from the labelled grid, no creation",
     "rvm1_passive": "conventional backprop on the whole grid, fixed h = 61, to convergence",
     "rvm1_sgd": "self-teaching with the paper's own adaptation, eq. 8 momentum SGD (rvm1 before L-BFGS)",
+    "planar3": "self-teaching on the planar three-link arm (genetic creation, criticality selection)",
+    "planar3_random": "random examples from the planar arm's reachable grid",
+    "planar3_random_box": "random examples from the planar arm's whole box grid (no oracle)",
+    "spirals": "self-teaching on the two spirals (genetic creation, eq. 11 class-balanced reproductivity)",
+    "spirals_plus": "spirals with broods and random immigrants (docs/TASKS.md)",
+    "spirals_random": "random examples from the spirals' grid (every point is answered)",
 }
 DESCRIPTIONS.update(PEER_DESCRIPTIONS)
 # Opt-in (--peers, or a peer's name in --methods): scikit-activeml's strategies on the reachable grid
@@ -116,6 +130,91 @@ QUICK_UP_FRONT: tuple[str, ...] = tuple(o for o in QUICK_BUDGET if not o.startsw
 SWEEP_OVERRIDES: tuple[str, ...] = ("logging.console=false", "logging.checkpoint=false")
 
 
+@dataclass(frozen=True)
+class TaskComparison:
+    """What ``selfteach-compare task=<name>`` runs for one task: its methods and budgets (issue 20).
+
+    The report reads the task's own metric from the runs (the summary's ``objective_key``: mm for an
+    arm, the error rate for the spirals, the value error for a task of your own)."""
+
+    task: str
+    experiments: tuple[str, ...]  # configs/experiment/<name>.yaml
+    label_budgets: tuple[int, ...]  # the table's columns; the last is every run's max_labels
+    up_front: dict[str, tuple[str, ...]] = field(default_factory=dict)  # methods that label the grid first
+    speed_levels: tuple[float, ...] = ()  # the objective's levels of the convergence-speed table
+    peers: bool = False  # the scikit-activeml peers and the GP regress this task's angles
+
+    def budget(self) -> tuple[str, ...]:
+        """The budget overrides of its methods that label as they go."""
+        return (f"stopping.max_labels={self.label_budgets[-1]}", *DEFAULT_BUDGET[1:])
+
+
+TASK_COMPARISONS: dict[str, TaskComparison] = {
+    "rvm1": TaskComparison("rvm1", EXPERIMENTS, LABEL_BUDGETS, UP_FRONT, (25.0, 10.0, 5.0, 3.0, 2.0), True),
+    "planar3": TaskComparison(
+        "planar3", ("planar3", "planar3_random", "planar3_random_box"), (11, 25, 51, 101), {}, (25.0, 10.0, 5.0, 3.0)
+    ),
+    "spirals": TaskComparison(
+        "spirals", ("spirals", "spirals_plus", "spirals_random"), (51, 101, 201, 301, 401), {}, (0.4, 0.3, 0.2, 0.15)
+    ),
+}
+
+
+def task_comparison(task: str) -> TaskComparison:
+    """The comparison of ``task`` (a key of :data:`TASK_COMPARISONS`), or a ValueError naming the ones there are."""
+    if task not in TASK_COMPARISONS:
+        raise ValueError(f"no comparison for task {task!r}; there are: {', '.join(TASK_COMPARISONS)}")
+    return TASK_COMPARISONS[task]
+
+
+def missing_runs(sweep_dir: str | Path, names: Sequence[str], seeds: Sequence[int]) -> dict[str, list[int]]:
+    """Per method or peer name, the seeds whose run ``<sweep_dir>/<name>_seed<s>`` has no ``summary.json`` yet
+    (a run writes it last, so a run without it did not finish): what resuming a comparison runs."""
+    root = Path(sweep_dir)
+    return {
+        name: missing
+        for name in names
+        if (missing := [int(s) for s in seeds if not (root / f"{name}_seed{int(s)}" / "summary.json").is_file()])
+    }
+
+
+def progress_line(done: int, total: int, seconds: float, already: int = 0) -> str:
+    """``k/N runs finished`` with the time so far and, once a run of this session has finished, an estimate
+    of the time left (from this session's runs: ``already`` of them had finished before it began)."""
+    text = f"compare: {done}/{total} runs finished, {seconds / 60:.1f} min so far"
+    if already < done < total:
+        text += f", about {seconds / (done - already) * (total - done) / 60:.1f} min left"
+    return text
+
+
+class _Progress:
+    """Prints :func:`progress_line` every ``every`` seconds while a comparison runs (finished = summary.json)."""
+
+    def __init__(self, sweep_dir: Path, total: int, already: int, every: float = 60.0) -> None:
+        self.sweep_dir, self.total, self.already, self.every = sweep_dir, total, already, every
+        self.start, self._stop = time.perf_counter(), threading.Event()
+        self._thread = threading.Thread(target=self._run, daemon=True)
+
+    def done(self) -> int:
+        return sum(1 for _ in self.sweep_dir.glob("*/summary.json"))
+
+    def _run(self) -> None:
+        while not self._stop.wait(self.every):
+            print(self.line(), flush=True)
+
+    def line(self) -> str:
+        return progress_line(self.done(), self.total, time.perf_counter() - self.start, self.already)
+
+    def __enter__(self):
+        self._thread.start()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self._stop.set()
+        self._thread.join()
+        print(self.line(), flush=True)
+
+
 def joblib_available() -> bool:
     return importlib.util.find_spec("hydra_plugins.hydra_joblib_launcher") is not None
 
@@ -128,24 +227,27 @@ def sweep_commands(
     jobs: int = 2,
     quick: bool = False,
     python: str = sys.executable,
+    spec: TaskComparison | None = None,
 ) -> list[list[str]]:
     """The multiruns of a comparison into one sweep dir: the methods that label as they go under the
     label budget, then each method of :data:`UP_FRONT` under its own rules. ``overrides`` go last.
 
     ``quick`` replaces every budget with :data:`QUICK_BUDGET` (:data:`QUICK_UP_FRONT` for the up-front methods,
-    in one multirun).
+    in one multirun). ``spec``: another task's comparison (its budget and up-front methods; default rvm1's).
     """
-    budgeted = [m for m in methods if m not in UP_FRONT]
-    up_front = [m for m in methods if m in UP_FRONT]
+    spec = spec or TASK_COMPARISONS["rvm1"]
+    budgeted = [m for m in methods if m not in spec.up_front]
+    up_front = [m for m in methods if m in spec.up_front]
     commands = []
     if budgeted:
-        budget = QUICK_BUDGET if quick else DEFAULT_BUDGET
+        budget = QUICK_BUDGET if quick else spec.budget()
         commands.append(sweep_command(sweep_dir, budgeted, seeds, [*budget, *overrides], jobs, python))
     if quick and up_front:
         commands.append(sweep_command(sweep_dir, up_front, seeds, [*QUICK_UP_FRONT, *overrides], jobs, python))
     elif up_front:
         for method in up_front:
-            commands.append(sweep_command(sweep_dir, [method], seeds, [*UP_FRONT[method], *overrides], jobs, python))
+            rules = spec.up_front[method]
+            commands.append(sweep_command(sweep_dir, [method], seeds, [*rules, *overrides], jobs, python))
     if not commands:
         raise ValueError("a comparison needs at least one method")
     return commands
@@ -245,20 +347,42 @@ def run_sweep(
     overrides: Sequence[str] = (),
     jobs: int = 2,
     quick: bool = False,
+    spec: TaskComparison | None = None,
+    resume: bool = False,
+    progress_every: float = 60.0,
 ) -> int:
     """Run a comparison into ``sweep_dir``: the methods (:func:`sweep_commands`, one multirun after
     another), then the peers (:func:`peer_commands`, ``jobs`` at a time). Every command runs even
-    when one fails; the exit status is the last failure's, or 0."""
+    when one fails; the exit status is the last failure's, or 0. It prints its progress (runs finished
+    of all, an estimate of the time left) every ``progress_every`` seconds. With ``resume`` only the
+    runs without a ``summary.json`` run (:func:`missing_runs`): a comparison cut short is finished."""
     if peers:
         from .peers import require_peers
 
         require_peers()  # before any run: a missing extra says how to install it
     sweep_dir = Path(sweep_dir).resolve()
-    commands = sweep_commands(sweep_dir, methods, seeds, overrides, jobs, quick=quick) if methods else []
+    seeds = [int(s) for s in seeds]
+    todo = missing_runs(sweep_dir, [*methods, *peers], seeds) if resume else {m: seeds for m in [*methods, *peers]}
+    commands = []
+    by_seeds: dict[tuple[int, ...], list[str]] = {}
+    for method in methods:  # one set of multiruns per set of missing seeds
+        if method in todo:
+            by_seeds.setdefault(tuple(todo[method]), []).append(method)
+    for group_seeds, group in by_seeds.items():
+        commands += sweep_commands(sweep_dir, group, group_seeds, overrides, jobs, quick=quick, spec=spec)
+    peer_cmds = [
+        cmd for peer in peers if peer in todo for cmd in peer_commands(sweep_dir, [peer], todo[peer], overrides, quick)
+    ]
+    total = (len(methods) + len(peers)) * len(seeds)
+    left = sum(len(v) for v in todo.values())
+    if resume:
+        print(f"compare: resuming {sweep_dir}: {total - left} of {total} runs had finished, {left} to run", flush=True)
     rc = 0
-    for cmd in commands:  # the methods under the label budget, then each that labels everything up front
-        print(" ".join(shlex.quote(c) for c in cmd), flush=True)
-        rc = subprocess.run(cmd).returncode or rc
-    if peers:
-        rc = run_commands(peer_commands(sweep_dir, peers, seeds, overrides, quick), jobs) or rc
+    sweep_dir.mkdir(parents=True, exist_ok=True)
+    with _Progress(sweep_dir, total, total - left, progress_every):
+        for cmd in commands:  # the methods under the label budget, then each that labels everything up front
+            print(" ".join(shlex.quote(c) for c in cmd), flush=True)
+            rc = subprocess.run(cmd).returncode or rc
+        if peer_cmds:
+            rc = run_commands(peer_cmds, jobs) or rc
     return rc

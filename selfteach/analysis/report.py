@@ -21,7 +21,7 @@ import numpy as np
 import yaml
 
 from ..run.files import write_atomically
-from .launch import DESCRIPTIONS, EXPERIMENTS, LABEL_BUDGETS
+from .launch import DESCRIPTIONS, EXPERIMENTS, LABEL_BUDGETS, TASK_COMPARISONS
 from .sweeps import find_runs
 
 __all__ = [
@@ -123,8 +123,10 @@ def first_covered(grid_levels: np.ndarray, train_levels: np.ndarray, train_gener
     One grid step: every integer level differs by at most 1 (Chebyshev distance <= 1). +inf where no
     training example ever came that close.
     """
-    grid_levels = np.asarray(grid_levels, dtype=float).reshape(-1, 3)
-    train_levels = np.asarray(train_levels, dtype=float).reshape(-1, 3)
+    grid_levels = np.asarray(grid_levels, dtype=float)
+    axes = grid_levels.shape[-1] if grid_levels.ndim == 2 else 3  # the coded coordinates (2 for the spirals)
+    grid_levels = grid_levels.reshape(-1, axes)
+    train_levels = np.asarray(train_levels, dtype=float).reshape(-1, axes)
     gen = np.asarray(train_generation, dtype=float).reshape(-1)
     if train_levels.shape[0] == 0:
         return np.full(grid_levels.shape[0], np.inf)
@@ -142,7 +144,7 @@ def add_coverage(comparison: Comparison) -> None:
     import torch
 
     from ..run.model_io import task_settings_from_dict
-    from ..tasks.task import IKTask
+    from ..tasks.task import build_task_of
 
     tasks: dict[str, tuple[np.ndarray, object]] = {}
     for runs in comparison.runs.values():
@@ -155,7 +157,7 @@ def add_coverage(comparison: Comparison) -> None:
             )
             if key not in tasks:
                 settings = task_settings_from_dict({**run.task, "offgrid_targets": 0})
-                task = IKTask.from_settings(settings)
+                task = build_task_of(settings)  # an arm, the spirals, a task of your own
                 code = task.input_code
                 grid = task.coordinates(task.space.examples.positions.double())
                 tasks[key] = (code.value_to_level(grid).round().numpy(), code, task.axes)
@@ -245,15 +247,20 @@ def _column_values(runs: Sequence[MethodRun], key) -> list[float]:
 
 def method_table(comparison: Comparison) -> str:
     """Markdown: per method, the final values (mean ± std over seeds) and why the runs stopped."""
-    head = ["method", "runs", *(c[0] for c in TABLE_COLUMNS), "stopped by"]
+    key = objective(comparison)
+    columns = list(TABLE_COLUMNS)
+    if not key.endswith("_mm"):  # another task's metric instead of an arm's position errors
+        summary_key = key.replace("/", "_", 1)
+        columns = [c for c in columns if not (isinstance(c[1], str) and "position_error" in c[1])] + [
+            (f"{metric_label(key)}, off grid", summary_key, "g")
+        ]
+    head = ["method", "runs", *(c[0] for c in columns), "stopped by"]
     lines = ["| " + " | ".join(head) + " |", "|" + "|".join(["---"] + ["---:"] * (len(head) - 2) + ["---"]) + "|"]
     for method, runs in comparison.runs.items():
         reasons: dict[str, int] = {}
         for r in runs:
             reasons[str(r.summary.get("stop_reason"))] = reasons.get(str(r.summary.get("stop_reason")), 0) + 1
-        cells = [f"`{method}`", str(len(runs))] + [
-            _cell(_column_values(runs, key), kind) for _, key, kind in TABLE_COLUMNS
-        ]
+        cells = [f"`{method}`", str(len(runs))] + [_cell(_column_values(runs, k), kind) for _, k, kind in columns]
         cells.append(", ".join(f"{k} {v}" for k, v in sorted(reasons.items())))
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)
@@ -319,13 +326,36 @@ def threshold_table(
     return "\n".join(lines)
 
 
+def objective(comparison: Comparison) -> str:
+    """The record key of the comparison's metric: the runs' ``objective_key`` (``offgrid_position_error_mm``
+    for an arm, ``offgrid_error_rate`` for the spirals, ``offgrid_value_error`` for a task of your own)."""
+    keys = [r.summary.get("objective_key") for runs in comparison.runs.values() for r in runs]
+    key = next((k for k in keys if k), "offgrid_position_error_mm")
+    return key.replace("_", "/", 1)
+
+
+def metric_label(key: str) -> str:
+    """``offgrid/position_error_mm`` -> ``position error (mm)``: a metric key as a table's title reads it."""
+    name = key.split("/", 1)[-1]
+    unit = " (mm)" if name.endswith("_mm") else ""
+    return name.removesuffix("_mm").replace("_", " ") + unit
+
+
+def task_budgets(comparison: Comparison) -> tuple[tuple[int, ...], tuple[float, ...]]:
+    """(label budgets, convergence-speed levels) of the task comparison whose methods these runs are."""
+    for spec in TASK_COMPARISONS.values():
+        if any(m in spec.experiments for m in comparison.runs):
+            return spec.label_budgets, spec.speed_levels
+    return LABEL_BUDGETS, SPEED_LEVELS_MM
+
+
 def speed_rows(
     comparison: Comparison, levels: Sequence[float] = SPEED_LEVELS_MM, key: str = "offgrid/position_error_mm"
 ) -> dict[str, dict[str, tuple[list[float | None], list[float | None]]]]:
     """Per method and level, (T, wall seconds) of each seed at the first step where ``key`` fell to the level."""
     return {
         method: {
-            f"≤ {level:g} mm": (
+            f"≤ {level:g}{' mm' if key.endswith('_mm') else ''}": (
                 [first_reached(r.history, key, level, below=True, budget="net/weight_updates") for r in runs],
                 [first_reached(r.history, key, level, below=True, budget="time/wall") for r in runs],
             )
@@ -344,7 +374,7 @@ def speed_table(
     weight modification per weight and training example presented (the paper's measure); the wall
     time depends on the machine and its load, and is given only beside it."""
     rows = speed_rows(comparison, levels, key)
-    names = [f"≤ {level:g} mm" for level in levels]
+    names = [f"≤ {level:g}{' mm' if key.endswith('_mm') else ''}" for level in levels]
     lines = ["| method | " + " | ".join(names) + " |", "|---|" + "---:|" * len(names)]
     for method, row in rows.items():
         cells = []
@@ -424,25 +454,28 @@ def at_budget_rows(
 
 
 def learning_curve_figure(comparison: Comparison, title: str = ""):
-    """Off-grid position error against examples labelled and against teacher queries, mean and
-    min-max band over seeds per method, log scale; methods that label everything up front as a line."""
+    """The off-grid metric (the task's: position error for an arm) against examples labelled and against
+    teacher queries, mean and min-max band over seeds per method, log scale; methods that label
+    everything up front as a line."""
     import warnings
 
     from ..figures import new_figure
+
+    key, (budgets, _) = objective(comparison), task_budgets(comparison)
 
     fig = new_figure(12, 4.6)
     axes = fig.subplots(1, 2)
     for ax, budget, word in zip(axes, ("search/labelled", "search/queries"), ("examples labelled", "teacher queries")):
         for i, (method, runs) in enumerate(comparison.runs.items()):
             color = f"C{i}"
-            grid = np.arange(1, LABEL_BUDGETS[-1] + 1)
+            grid = np.arange(1, budgets[-1] + 1)
             curves = []
             for r in runs:
                 if not r.history:
                     continue
                 spent = np.array([h.get(budget, np.nan) for h in r.history], dtype=float)
-                err = np.array([h.get("offgrid/position_error_mm", np.nan) for h in r.history], dtype=float)
-                if spent[0] > LABEL_BUDGETS[-1]:  # labelled everything up front: its final error, as a line
+                err = np.array([h.get(key, np.nan) for h in r.history], dtype=float)
+                if spent[0] > budgets[-1]:  # labelled everything up front: its final error, as a line
                     curves.append(np.full(grid.shape, err[-1]))
                     continue
                 idx = np.searchsorted(spent, grid, side="right") - 1
@@ -459,9 +492,9 @@ def learning_curve_figure(comparison: Comparison, title: str = ""):
             ax.fill_between(grid, low, high, color=color, alpha=0.15, linewidth=0)
         ax.set_yscale("log")
         ax.set_xlabel(word)
-        ax.set_ylabel("off-grid position error (mm)")
+        ax.set_ylabel(f"off-grid {metric_label(key)}")
         ax.grid(True, which="both", alpha=0.3)
-        for b in LABEL_BUDGETS:
+        for b in budgets:
             ax.axvline(b, color="0.8", linewidth=0.8, zorder=0)
     axes[0].legend(fontsize=8)
     fig.suptitle(title or "Learning curves: mean and range over seeds")
@@ -507,20 +540,22 @@ def write_report(
     ]
     parts += ["| method | what it is |", "|---|---|"]
     parts += [f"| `{m}` | {DESCRIPTIONS.get(m, '')} |" for m in comparison.runs]
+    key, (budgets, levels) = objective(comparison), task_budgets(comparison)
+    label, arm = metric_label(key), key.endswith("_mm")
     parts += [
         "",
-        "## Off-grid position error (mm) at equal numbers of teacher queries",
+        f"## Off-grid {label} at equal numbers of teacher queries",
         "",
         "The fair comparison for self-teaching, which has to find the work space by asking: queries include",
         "the targets the teacher could not reach (no label comes back). Methods that pick from the reachable",
         "grid are told in advance which targets the arm can reach (an oracle's pool) and never waste a query;",
         "the `_box` methods pick from the box's whole grid, as a user who does not know the work space would.",
         "",
-        at_budget_table(comparison, key="offgrid/position_error_mm", budget="search/queries"),
+        at_budget_table(comparison, budgets, key=key, budget="search/queries"),
         "",
-        "## Off-grid position error (mm) at equal numbers of examples labelled",
+        f"## Off-grid {label} at equal numbers of examples labelled",
         "",
-        at_budget_table(comparison),
+        at_budget_table(comparison, budgets, key=key),
         "",
         "## Final values (mean ± std over seeds)",
         "",
@@ -528,28 +563,28 @@ def write_report(
         "",
         "## Examples labelled to first reach a level (mean ± std over the seeds that reached it)",
         "",
-        threshold_table(comparison, "search/labelled"),
+        threshold_table(comparison, "search/labelled", error_levels=ERROR_LEVELS_MM if arm else ()),
         "",
-        "## Convergence speed: weight modifications T (wall time) to first reach an off-grid error",
+        f"## Convergence speed: weight modifications T (wall time) to first reach an off-grid {label}",
         "",
         "The paper's other claim, measured as the paper measures time (T); the wall time beside it depends on",
         "the machine and its load.",
         "",
-        speed_table(comparison),
+        speed_table(comparison, levels, key),
         "",
-        "## Off-grid position error (mm) at equal numbers of examples trained on",
+        f"## Off-grid {label} at equal numbers of examples trained on",
         "",
         "For the methods that label the whole grid first, this is the budget that compares.",
         "",
-        at_budget_table(comparison, key="offgrid/position_error_mm", budget="train/size"),
+        at_budget_table(comparison, budgets, key=key, budget="train/size"),
         "",
         "## G (grid) at equal numbers of examples labelled",
         "",
-        at_budget_table(comparison, key="grid/G", kind="3"),
+        at_budget_table(comparison, budgets, key="grid/G", kind="3"),
         "",
         "## Weight modifications T to first reach a level",
         "",
-        threshold_table(comparison, "net/weight_updates"),
+        threshold_table(comparison, "net/weight_updates", error_levels=ERROR_LEVELS_MM if arm else ()),
         "",
     ]
     if comparison.incomplete:
@@ -557,9 +592,8 @@ def write_report(
     if figure:
         from ..figures import comparison_figure, figure_png
 
-        fig = comparison_figure(
-            comparison.histories(), title, {"grid/G": G_LEVELS[1:4:2], "grid/position_error_mm": ERROR_LEVELS_MM[1:3]}
-        )
+        marks = {"grid/G": G_LEVELS[1:4:2], **({"grid/position_error_mm": ERROR_LEVELS_MM[1:3]} if arm else {})}
+        fig = comparison_figure(comparison.histories(), title, marks)
         write_atomically(root / "comparison.png", figure_png(fig))
         curves = learning_curve_figure(comparison, title)
         write_atomically(root / "learning_curves.png", figure_png(curves))
@@ -574,12 +608,10 @@ def write_report(
                 },
                 "labelled_to_reach": threshold_rows(comparison, "search/labelled"),
                 "T_to_reach": threshold_rows(comparison, "net/weight_updates"),
-                "offgrid_error_at_labels": at_budget_rows(
-                    comparison, LABEL_BUDGETS, "offgrid/position_error_mm", "search/labelled"
-                ),
-                "offgrid_error_at_queries": at_budget_rows(
-                    comparison, LABEL_BUDGETS, "offgrid/position_error_mm", "search/queries"
-                ),
+                "objective": key,
+                "offgrid_error_at_labels": at_budget_rows(comparison, budgets, key, "search/labelled"),
+                "offgrid_error_at_queries": at_budget_rows(comparison, budgets, key, "search/queries"),
+                "T_to_reach_offgrid": speed_rows(comparison, levels, key),
                 "sweep_seconds": sweep_seconds,
                 "command": command,
             },

@@ -1,0 +1,11 @@
+# @package _global_
+# Baseline on the planar arm without the oracle: random picks from the grid of the whole box; an
+# unreachable pick costs a teacher query and returns no label, as for self-teaching.
+# Use: selfteach-train +experiment=planar3_random_box
+defaults:
+  - /experiment/planar3_random
+  - _self_
+
+name: planar3_random_box
+creation:
+  pool: box

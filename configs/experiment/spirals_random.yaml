@@ -1,0 +1,13 @@
+# @package _global_
+# Baseline on the two spirals: the spirals learner, the λ new examples drawn at random from the grid
+# (every point of the plane is answered, so the grid is the box's). docs/TASKS.md "Two spirals".
+# Use: selfteach-train +experiment=spirals_random
+defaults:
+  - /experiment/spirals
+  - _self_
+
+name: spirals_random
+creation:
+  source: pool
+selection:
+  strategy: random
