@@ -9,6 +9,7 @@ from dataclasses import asdict
 
 import torch
 
+from .config.errors import ConfigError
 from .config.ranges import require
 from .config.settings import StoppingSettings
 from .nets.adaptation import Adaptation, NonFiniteLossError
@@ -242,10 +243,13 @@ class SelfTeacher:
         for key, spent, budget in (("max_queries", c.queries, s.max_queries), ("max_labels", c.labelled, s.max_labels)):
             if spent > budget:
                 what = "passive training" if self.method == "passive" else "selection by eq. 10 from the pool"
-                raise ValueError(
-                    f"stopping.{key}={budget} is below the {spent} {key[4:]} that {what} spends before its first "
-                    f"step (it labels the whole grid up front); raise stopping.{key} or pick a method that "
-                    "labels as it goes"
+                raise ConfigError(
+                    [
+                        f"stopping.{key}={budget} is below the {spent} {key[4:]} that {what} spends before its "
+                        f"first step (it labels the whole grid up front); raise stopping.{key} or pick a method "
+                        "that labels as it goes"
+                    ],
+                    "a budget this method cannot keep",
                 )
 
     def budget_left(self) -> int:
