@@ -42,6 +42,7 @@ class CreationCounts:
     unreachable: int = 0  # queried, but the teacher could not reach or solve them
     labelled: int = 0  # queried and labelled: they joined C
     skipped: int = 0  # not queried: judged probably unreachable by creation.reachability
+    limited: int = 0  # rounds that asked fewer than creation.offspring because a budget had less left
 
     def add(self, other: CreationCounts) -> None:
         for k in self.__dataclass_fields__:
@@ -215,6 +216,7 @@ class Creation:
         estimate=None,
         reachable: Tensor | None = None,
         unreachable: Tensor | None = None,
+        limit: int | None = None,
     ) -> tuple[Examples, Tensor, CreationCounts]:
         """One creation round: (new labelled candidates, newly rejected inputs, counts).
 
@@ -225,7 +227,8 @@ class Creation:
 
         ``estimate`` (inputs -> (N,) estimated criticality, e.g. a committee's) picks the children
         to ask among the brood; ``reachable``/``unreachable`` (input codes of labelled and rejected
-        queries) feed the reachability rule when there is one.
+        queries) feed the reachability rule when there is one. ``limit`` caps the round's queries (what
+        the run's budgets have left; ``counts.limited`` says it cut the round below ``offspring``).
         """
         counts = CreationCounts()
         self.last_estimates = None
@@ -236,8 +239,10 @@ class Creation:
         batch = self.reachability.batch if rule_on and self.reachability.batch else 0
         parts, rejected_parts, skipped = [], [], 0
         asked = 0
+        wanted = self.offspring if limit is None else min(self.offspring, max(0, int(limit)))
+        counts.limited = int(wanted < self.offspring)
         while positions.shape[0]:
-            take = self.offspring - asked
+            take = wanted - asked
             if batch:
                 take = min(batch, take)
             if take <= 0:
@@ -331,7 +336,7 @@ class Creation:
             weights = reach_weight if weights is None else weights * reach_weight
             power = rule.weight if estimates is None else self.power
         if not (positions.shape[0] > take and (weights is not None or self.brood > self.offspring or batch)):
-            return torch.arange(positions.shape[0])
+            return torch.arange(min(positions.shape[0], take))  # take: offspring, or what a budget left
         if weights is None:
             return most_novel(positions, told.known, take, low, high)
         if self.novelty or estimates is None:
