@@ -75,7 +75,8 @@ def test_the_readme_example_task_runs_as_written(tmp_path):
     done = subprocess.run(["bash", "-c", command], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=600)
     assert done.returncode == 0, done.stderr[-2000:]
     summary = json.loads((tmp_path / "run" / "summary.json").read_text())
-    assert summary["stop_reason"] == "max_labels" and summary["labelled"] >= 51
+    budget = int(re.search(r"stopping\.max_labels=(\d+)", command).group(1))
+    assert summary["stop_reason"] == "max_labels" and summary["labelled"] == budget  # a hard budget
     # the dome has no answer off the unit disc: the teacher refused the grid's corners
     assert 0 < summary["grid_reachable"] < summary["grid_points"] == 21 * 21
     assert "offgrid_value_error" in summary and (tmp_path / "run" / "fig8_growth.png").is_file()
