@@ -53,6 +53,8 @@ def _differences(a, b, prefix=""):
     [
         ("rvm1_random", ["creation.source", "name", "selection.strategy"]),
         ("rvm1_igs", ["creation.source", "name", "selection.strategy"]),
+        ("rvm1_random_box", ["creation.pool", "creation.source", "name", "selection.strategy"]),
+        ("rvm1_igs_box", ["creation.pool", "creation.source", "name", "selection.strategy"]),
         ("rvm1_select_only", ["creation.source", "name", "stopping.max_queries"]),
         ("rvm1_plus", ["creation.brood", "name"]),
         (
@@ -80,8 +82,9 @@ def test_a_baseline_changes_only_what_it_tests(name, changed):
     elif name != "rvm1_plus":
         assert (s.creation.source, s.selection.strategy) == (
             "pool",
-            {"rvm1_random": "random", "rvm1_igs": "igs", "rvm1_select_only": "criticality"}[name],
+            {"rvm1_random": "random", "rvm1_igs": "igs", "rvm1_select_only": "criticality"}[name.removesuffix("_box")],
         )
+        assert s.creation.pool == ("box" if name.endswith("_box") else "reachable")
 
 
 def test_the_shared_learner_differs_from_rvm1_only_in_its_outputs_inputs_and_adaptation():
@@ -286,7 +289,8 @@ def test_sweep_commands_run_the_up_front_methods_on_their_own_rules(tmp_path):
     assert "+experiment=rvm1_select_only" in select_only and "stopping.max_steps=51" in select_only
     assert all(f"hydra.sweep.dir={tmp_path}" in c for c in commands)  # one sweep dir, one report
     quick = launch.sweep_commands(tmp_path, ["rvm1", "rvm1_passive"], [0], quick=True, jobs=1)
-    assert len(quick) == 1 and "stopping.max_labels=51" in quick[0]
+    assert len(quick) == 2 and "stopping.max_labels=51" in quick[0] and "+experiment=rvm1" in quick[0]
+    assert "+experiment=rvm1_passive" in quick[1] and not any("max_labels" in c for c in quick[1])
 
 
 def test_a_missing_peer_extra_says_how_to_install_it(monkeypatch):
@@ -307,3 +311,129 @@ def test_without_peers_the_sweep_runs_only_our_methods(tmp_path):
     assert is_peer("skactiveml_gsi") and is_peer("skactiveml_random_std") and not is_peer("rvm1_igs")
     cmds = launch.sweep_commands(tmp_path, launch.EXPERIMENTS, [0])
     assert not any("skactiveml" in c for cmd in cmds for c in cmd)
+
+
+def test_speed_table_gives_t_and_wall_time_to_first_reach_each_error(tmp_path):
+    def run(method, seed, records):
+        return report.MethodRun(method, seed, tmp_path, {}, records)
+
+    def history(errors, t_step, wall_step):
+        return [
+            {"offgrid/position_error_mm": e, "net/weight_updates": t_step * (i + 1), "time/wall": wall_step * (i + 1)}
+            for i, e in enumerate(errors)
+        ]
+
+    comparison = report.Comparison(
+        tmp_path,
+        {
+            "fast": [
+                run("fast", 0, history([30.0, 8.0, 4.0], 1e6, 1.0)),
+                run("fast", 1, history([9.0, 6.0], 3e6, 3.0)),
+            ],
+            "slow": [run("slow", 0, history([40.0, 20.0, 12.0], 1e7, 10.0))],
+        },
+    )
+    rows = report.speed_rows(comparison, (25.0, 5.0))
+    assert rows["fast"]["≤ 25 mm"] == ([2e6, 3e6], [2.0, 3.0])  # each seed's first step at or below 25 mm
+    assert rows["fast"]["≤ 5 mm"] == ([3e6, None], [3.0, None])
+    assert rows["slow"]["≤ 25 mm"] == ([2e7], [20.0]) and rows["slow"]["≤ 5 mm"] == ([None], [None])
+    lines = report.speed_table(comparison, (25.0, 5.0)).splitlines()
+    assert lines[2] == "| `fast` | 2.50e+06 (2 s) | 3.00e+06 (3 s) (1/2) |"
+    assert lines[3] == "| `slow` | 2.00e+07 (20 s) | not reached |"
+
+
+def test_the_report_leads_with_queries_and_states_the_final_fit(tmp_path):
+    history = [
+        {"step": 1, "search/labelled": 1, "search/queries": 1, "train/final_fit": 0, "offgrid/position_error_mm": 90.0},
+        {
+            "step": 2,
+            "search/labelled": 11,
+            "search/queries": 13,
+            "train/final_fit": 3,
+            "offgrid/position_error_mm": 9.0,
+        },
+        {
+            "step": 3,
+            "search/labelled": 11,
+            "search/queries": 13,
+            "train/final_fit": 0,
+            "offgrid/position_error_mm": 7.0,
+            "stop_reason": "max_labels",
+        },
+    ]
+    for i, r in enumerate(history):  # the keys every run's records hold
+        r.update({"net/hidden": 1, "grid/G": 0.1 * i, "grid/position_error_mm": r["offgrid/position_error_mm"]})
+        r.update({"net/weight_updates": 1e6 * (i + 1), "time/wall": float(i + 1), "train/size": r["search/labelled"]})
+    run_dir = tmp_path / "rvm1_reach_seed0"
+    run_dir.mkdir()
+    (run_dir / "config.yaml").write_text("name: rvm1_reach\nseed: 0\n")
+    (run_dir / "summary.json").write_text(json.dumps({"stop_reason": "max_labels"}))
+    (run_dir / "metrics.jsonl").write_text("".join(json.dumps(r) + "\n" for r in history))
+    text = report.write_report(tmp_path, figure=False, coverage=False).read_text()
+    assert text.index("equal numbers of teacher queries") < text.index("equal numbers of examples labelled")
+    assert "1 of the runs that a budget stopped" in text and "Convergence speed" in text
+
+
+def test_missing_runs_are_the_ones_without_a_summary(tmp_path):
+    for name in ("rvm1_seed0", "rvm1_seed1", "rvm1_random_seed1"):
+        (tmp_path / name).mkdir()
+    (tmp_path / "rvm1_seed0" / "summary.json").write_text("{}")
+    (tmp_path / "rvm1_random_seed1" / "summary.json").write_text("{}")
+    # rvm1_seed1 started but did not finish: it runs again
+    assert launch.missing_runs(tmp_path, ["rvm1", "rvm1_random"], [0, 1]) == {"rvm1": [1], "rvm1_random": [0]}
+
+
+def test_a_resumed_comparison_runs_only_what_is_missing(tmp_path, monkeypatch):
+    (tmp_path / "rvm1_seed0").mkdir()
+    (tmp_path / "rvm1_seed0" / "summary.json").write_text("{}")
+    (tmp_path / "rvm1_random_seed0").mkdir()
+    (tmp_path / "rvm1_random_seed0" / "summary.json").write_text("{}")
+    ran = []
+
+    class Done:
+        returncode = 0
+
+    monkeypatch.setattr(launch.subprocess, "run", lambda cmd, *a, **k: ran.append(list(cmd)) or Done())
+    rc = launch.run_sweep(tmp_path, ["rvm1", "rvm1_random", "rvm1_passive"], [], [0, 1], jobs=1, resume=True)
+    assert rc == 0
+    multiruns = {(c[c.index("--multirun") + 1], c[c.index("--multirun") + 2]) for c in ran}
+    # rvm1 and rvm1_random miss seed 1 (one multirun); rvm1_passive misses both, under its own rules
+    assert multiruns == {("+experiment=rvm1,rvm1_random", "seed=1"), ("+experiment=rvm1_passive", "seed=0,1")}
+    ran.clear()
+    launch.run_sweep(tmp_path, ["rvm1"], [], [0, 1], jobs=1)  # without resume: everything again
+    assert [c[c.index("--multirun") + 2] for c in ran] == ["seed=0,1"]
+
+
+def test_progress_says_how_many_runs_finished_and_how_long_is_left():
+    assert launch.progress_line(0, 10, 60.0) == "compare: 0/10 runs finished, 1.0 min so far"
+    assert launch.progress_line(2, 10, 120.0) == "compare: 2/10 runs finished, 2.0 min so far, about 8.0 min left"
+    # resumed with 4 done already: the estimate comes from this session's 2 runs in 2 min
+    assert launch.progress_line(6, 10, 120.0, already=4) == (
+        "compare: 6/10 runs finished, 2.0 min so far, about 4.0 min left"
+    )
+    assert launch.progress_line(10, 10, 600.0) == "compare: 10/10 runs finished, 10.0 min so far"
+
+
+def test_an_unknown_task_has_no_comparison(capsys):
+    with pytest.raises(SystemExit):
+        compare.main(["task=nothing", "--sweep-dir", "/nonexistent/never/made"])
+    assert "no comparison for task 'nothing'" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        compare.main(["--resume"])
+
+
+@pytest.mark.slow
+def test_a_spirals_comparison_reports_the_tasks_own_metric(tmp_path):
+    """selfteach-compare task=spirals runs the spirals' methods and reports their error rate, not mm."""
+    rc = compare.main(["task=spirals", "--quick", "--seeds", "1", "--jobs", "1", "--sweep-dir", str(tmp_path)])
+    assert rc == 0
+    text = (tmp_path / "report.md").read_text()
+    assert "## Off-grid error rate at equal numbers of teacher queries" in text
+    assert all(f"| `{m}` |" in text for m in ("spirals", "spirals_plus", "spirals_random"))
+    assert "position error (mm) at equal" not in text
+    saved = json.loads((tmp_path / "comparison.json").read_text())
+    assert saved["objective"] == "offgrid/error_rate" and set(saved["runs"]) == {
+        "spirals",
+        "spirals_plus",
+        "spirals_random",
+    }
