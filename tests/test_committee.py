@@ -332,7 +332,7 @@ def test_the_recorded_rank_correlation_is_the_committees_estimate_against_eq10()
         new, estimates = out[0], learner.creation.last_estimates
         if estimates is not None and len(new):
             with torch.no_grad():
-                truth = ((new.targets - learner.network(new.inputs)) ** 2).mean(dim=1)
+                truth = ((new.targets - learner.model(new.inputs)) ** 2).mean(dim=1)  # the net as the loop sees it
             seen.setdefault(learner.step, []).append((estimates.clone(), truth))
         return out
 
