@@ -15,6 +15,7 @@ from .config.settings import StoppingSettings
 from .nets.adaptation import Adaptation, NonFiniteLossError
 from .nets.development import Development
 from .nets.network import GrowingMLP
+from .nets.scaling import ScaledNetwork, Scaling
 from .search.creation import Creation, CreationCounts
 from .search.selection import Selection, criticality
 from .tasks.metrics import evaluate, metric_names, spearman
@@ -148,6 +149,7 @@ class SelfTeacher:
         method: str = "incremental",
         eval_every: int = 1,
         pool: str = "reachable",
+        scaling: Scaling | None = None,
     ) -> None:
         for key, value in (
             ("seed_examples", seed_examples),
@@ -163,6 +165,12 @@ class SelfTeacher:
             raise ValueError(
                 f"seed_examples={seed_examples} exceeds the {task.space.num_reachable} reachable grid examples"
             )
+        scaling = scaling or Scaling()
+        if scaling.scales_targets and network.output_activation != "identity":
+            raise ValueError(
+                f"network.target_scaling={scaling.target_scaling} needs linear output units "
+                f"(network.output_activation=identity), got {network.output_activation}"
+            )
         self.task = task
         self.network = network
         self.adaptation = adaptation
@@ -176,6 +184,11 @@ class SelfTeacher:
         self.pool = pool
         self.method = method
         self.eval_every = int(eval_every)
+        # What the net reads and emits (nets/scaling.py): ``model`` is the net as the loop sees it (input
+        # code in, coded targets out); ``network`` the GrowingMLP adaptation trains on the scaled problem.
+        self.scaling = scaling
+        self.model = ScaledNetwork(network, scaling)
+        self.precision = adaptation.precision  # in coded units; adaptation gets it in the net's
         self.optimizer = adaptation.make_optimizer(network)
         self.counts = CreationCounts()
         self.step = 0
@@ -268,7 +281,7 @@ class SelfTeacher:
         rounds = 0
         every = self.schedule == "every_step"
         # Neither w nor D changes during creation, so the parents' criticality is computed once.
-        scores = criticality(self.network, self.training_set.inputs, self.training_set.targets)
+        scores = criticality(self.model, self.training_set.inputs, self.training_set.targets)
         # ... and so is the committee, rebuilt from D every phase from the run's generator (no state
         # across steps: a resumed run draws the same bootstraps and weights).
         estimate, committee, model = None, self.creation.committee, None
@@ -280,9 +293,10 @@ class SelfTeacher:
             and self.counts.queries < self.stopping.max_queries
             and self.counts.labelled < self.stopping.max_labels
         ):
+            features = self.scaling.features
             model = committee.fit(
-                self.training_set.inputs,
-                self.training_set.targets,
+                features(self.training_set.inputs),
+                self.scaling.scale_targets(self.training_set.targets),
                 self.generator,
                 self.network.hidden_sizes[0],
                 identity_output=self.network.output_activation == "identity",
@@ -290,7 +304,8 @@ class SelfTeacher:
 
             def estimate(inputs):
                 with torch.no_grad():
-                    return committee.estimate(model, inputs, self.network(inputs.to(self.network.dtype)))
+                    x = features(inputs)
+                    return committee.estimate(model, x, self.network(x.to(self.network.dtype)))
 
         while (len(self.candidates) < lam or (every and rounds == 0)) and rounds < self.creation.max_rounds:
             if self.counts.queries >= self.stopping.max_queries or self.counts.labelled >= self.stopping.max_labels:
@@ -309,7 +324,7 @@ class SelfTeacher:
             )
             if self.creation.last_estimates is not None and len(new):
                 estimated.append(self.creation.last_estimates)
-                true.append(criticality(self.network, new.inputs, new.targets))
+                true.append(criticality(self.model, new.inputs, new.targets))
             self.counts.add(counts)
             self.candidates = Examples.cat([self.candidates, new])
             self.candidate_generation = torch.cat(
@@ -329,7 +344,7 @@ class SelfTeacher:
         if count == 0:
             return 0
         chosen = self.selection.choose(
-            self.network,
+            self.model,
             self.candidates.inputs,
             self.candidates.targets,
             self.training_set.inputs,
@@ -376,10 +391,13 @@ class SelfTeacher:
         self.step += 1
         dev = self.development if self.method == "incremental" else None
         clock = time.perf_counter()
+        inputs, targets = self.training_set.inputs, self.training_set.targets
+        if not self.scaling.identity:  # the net's own inputs and targets (nets/scaling.py)
+            self.model.refit_targets(targets)
+            inputs, targets = self.scaling.features(inputs), self.scaling.scale_targets(targets)
+            self.adaptation.precision = self.scaling.precision(self.precision)
         try:
-            result = self.adaptation.train(
-                self.network, self.optimizer, self.training_set.inputs, self.training_set.targets, dev
-            )
+            result = self.adaptation.train(self.network, self.optimizer, inputs, targets, dev)
         finally:
             clock = self._lap("adaptation", clock)
         self.epochs += result.epochs
@@ -506,15 +524,20 @@ class SelfTeacher:
     def _evaluate(self, record: dict) -> None:
         """The grid and off-grid metrics of the current network into ``record``."""
         for prefix, examples in (("grid/", self.task.space.examples), ("offgrid/", self.task.offgrid)):
-            for k, v in evaluate(self.network, examples, self.task).items():
+            for k, v in evaluate(self.model, examples, self.task).items():
                 record[prefix + k] = v
 
     def _record(self, result, evaluate: bool = True) -> dict:
+        error, worst = result.error, result.max_unit_error
+        if not self.scaling.identity:  # adaptation saw the net's units: the errors in coded units
+            with torch.no_grad():
+                diff = self.training_set.targets - self.model(self.training_set.inputs)
+            error, worst = float((diff**2).sum()), float(diff.abs().max())
         record = {
             "step": self.step,
             "train/size": len(self.training_set),
-            "train/error": result.error,
-            "train/max_unit_error": result.max_unit_error,
+            "train/error": error,
+            "train/max_unit_error": worst,
             "train/reached_precision": float(result.reached),
             "train/epochs": result.epochs,
             "train/converged": float(result.converged),
@@ -592,15 +615,19 @@ class SelfTeacher:
             "message": self.message,
             "final_fitted": self.final_fitted,
             "generator": self.generator.get_state(),
+            "scaling": self.scaling.state(),
         }
 
     def load_state_dict(self, state: dict) -> None:
-        """Continue from ``state_dict()``. ``self.network`` and ``self.optimizer`` become new objects:
+        """Continue from ``state_dict()``. ``self.network``, ``self.model`` and ``self.optimizer`` become new objects:
         re-read them after this call, never keep the old ones."""
         # The rebuilt network grows from the learner's generator, as the original did.
         self.network = GrowingMLP.from_state(state["network"], generator=self.generator)
         # A fresh optimizer lists the Parameters in the network's order, which is the order the saved
         # one had (growth swaps Parameters in place), so the saved state maps onto the right tensors.
+        if "scaling" in state:  # checkpoints before issue 19 have none: the paper's identity
+            self.scaling.load_state(state["scaling"])
+        self.model = ScaledNetwork(self.network, self.scaling)
         self.optimizer = self.adaptation.make_optimizer(self.network)
         self.optimizer.load_state_dict(state["optimizer"])
         self.training_set = Examples.from_dict(state["train"])

@@ -54,9 +54,11 @@ from ..learner import run_summary
 from ..run.files import write_run_files
 from ..tasks.metrics import evaluate
 from ..tasks.task import Examples, IKTask
+from .gp import GP_DESCRIPTIONS, GP_PEERS, GPSettings, run_gp
 
 __all__ = [
     "PEERS",
+    "GP_PEERS",
     "STANDARD",
     "BOX",
     "PEER_DESCRIPTIONS",
@@ -91,6 +93,7 @@ PEER_DESCRIPTIONS.update(
         for m, d in PEER_DESCRIPTIONS.items()
     }
 )
+PEER_DESCRIPTIONS.update(GP_DESCRIPTIONS)  # the Gaussian process beside the nets (issue 19), run like a peer
 INSTALL_HINT = "pip install -e '.[peers]'"
 
 
@@ -103,8 +106,9 @@ def _parts(method: str) -> tuple[str, bool, bool]:
 
 
 def is_peer(method: str) -> bool:
-    """A peer's name: one of :data:`PEERS`, optionally with the :data:`STANDARD` and then the :data:`BOX` suffix."""
-    return _parts(method)[0] in PEERS
+    """A peer's name: one of :data:`PEERS`, optionally with the :data:`STANDARD` and then the :data:`BOX` suffix,
+    or one of :data:`GP_PEERS` (the Gaussian process, selfteach/analysis/gp.py)."""
+    return method in GP_PEERS or _parts(method)[0] in PEERS
 
 
 def peer_settings(method: str, seed: int = 0, **kwargs) -> PeerSettings:
@@ -439,7 +443,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         nargs="*",
         help="task.key=value (the task), stopping.max_labels=N, stopping.max_queries=N; others ignored",
     )
-    p.add_argument("--method", default="skactiveml_gsi", help=f"one of {list(PEERS)}, each also with '{STANDARD}'")
+    p.add_argument(
+        "--method",
+        default="skactiveml_gsi",
+        help=f"one of {list(PEERS)}, each also with '{STANDARD}', or {list(GP_PEERS)}",
+    )
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--batch", type=int, default=PeerSettings.batch)
     p.add_argument("--out", required=True, help="the run directory")
@@ -449,6 +457,16 @@ def main(argv: Sequence[str] | None = None) -> int:
         key, _, value = item.partition("=")
         if key in ("stopping.max_labels", "stopping.max_queries"):
             budgets[key.partition(".")[2]] = int(value)
+    torch.set_num_threads(1)
+    if args.method in GP_PEERS:  # the Gaussian process (selfteach/analysis/gp.py): random picks, a label budget
+        gp = GPSettings(
+            args.method, args.seed, batch=args.batch, max_labels=budgets.get("max_labels", GPSettings.max_labels)
+        )
+        summary = run_gp(gp, peer_task_settings(args.overrides), args.out)
+        print(
+            f"{args.method} seed {args.seed}: {summary['labelled']} labels, off-grid {summary['offgrid_position_error_mm']:.1f} mm"
+        )
+        return 0
     settings = peer_settings(args.method, args.seed, batch=args.batch, **budgets)
     torch.set_num_threads(1)
     summary = run_peer(settings, peer_task_settings(args.overrides), args.out)

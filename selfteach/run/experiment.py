@@ -47,6 +47,9 @@ def hparams_of(s: ExperimentSettings) -> dict:
         "weight_decay": s.adaptation.weight_decay,
         "rtol": s.adaptation.rtol,
         "output_activation": s.network.output_activation,
+        "inputs": s.network.inputs,  # what the net reads and emits (METHOD.md §9)
+        "input_scaling": s.network.input_scaling,
+        "target_scaling": s.network.target_scaling,
         "momentum": s.adaptation.momentum,
         "batch_size": s.adaptation.batch_size,
         "precision": s.adaptation.precision,
@@ -95,7 +98,7 @@ def run_experiment(settings: ExperimentSettings, run_dir: str | Path) -> dict:
         summary["objective"] = summary.get(objective_key(task), math.nan)
         summary["objective_key"] = objective_key(task)
         if log.save_model:
-            save_model(run_dir / MODEL_FILE, learner.network, task, settings.task, summary)
+            save_model(run_dir / MODEL_FILE, learner.network, task, settings.task, summary, learner.scaling)
         if log.figures and learner.history:  # the paper's figures 8-10: PNG in run_dir and TensorBoard images
             from ..figures import run_figures, save_figures
 
@@ -107,7 +110,7 @@ def run_experiment(settings: ExperimentSettings, run_dir: str | Path) -> dict:
                     learner.training_set.values,
                     task,
                     settings.name,
-                    network=learner.network,
+                    network=learner.model,
                 ),
                 run_dir,
                 logger.log_image,
