@@ -71,3 +71,35 @@ def test_compare_sends_the_gp_to_the_peer_runner(tmp_path):
 
     cmds = launch.peer_commands(tmp_path, ["gp_random"], [0, 1], ["stopping.max_labels=31"])
     assert [c[c.index("--method") + 1] for c in cmds] == ["gp_random", "gp_random"]
+
+
+def test_gp_alc_from_the_box_keeps_its_budgets_and_pays_for_unreachable_picks(tmp_path):
+    """gp_alc_box (issue 20): ALC picks from the box's whole grid; an unreachable pick costs a query and brings
+    no label, neither budget is exceeded, and only answered picks enter the training set."""
+    import json
+
+    from selfteach.analysis.gp import gp_settings, run_gp
+    from selfteach.analysis.peers import peer_task_settings
+
+    summary = run_gp(
+        gp_settings("gp_alc_box", 0, max_labels=31, max_queries=33), peer_task_settings(TINY_TASK), tmp_path
+    )
+    history = [json.loads(line) for line in (tmp_path / "metrics.jsonl").read_text().splitlines()]
+    assert max(r["search/queries"] for r in history) <= 33 and max(r["search/labelled"] for r in history) <= 31
+    assert summary["unreachable"] > 0 and summary["queries"] == summary["labelled"] + summary["unreachable"]
+    trained = json.loads((tmp_path / "training_set.json").read_text())
+    assert len(trained["train_positions"]) == summary["labelled"] and np.isfinite(trained["train_angles"]).all()
+    with pytest.raises(ValueError, match="gp_random"):
+        gp_settings("gp_nothing")
+
+
+def test_gp_alc_picks_what_alc_scores_highest(tmp_path, monkeypatch):
+    """The batch gp_alc asks is alc_batch's under the fitted kernel, not random picks."""
+    from selfteach.analysis import alc, gp
+    from selfteach.analysis.peers import peer_task_settings
+
+    asked = []
+    real = alc.alc_batch
+    monkeypatch.setattr(alc, "alc_batch", lambda *a: asked.append(real(*a)) or asked[-1])
+    summary = gp.run_gp(gp.gp_settings("gp_alc", 0, max_labels=21), peer_task_settings(TINY_TASK), tmp_path)
+    assert summary["labelled"] == 21 and len(asked) == 2 and all(len(b) == 10 for b in asked)

@@ -34,13 +34,28 @@ from ..run.files import write_run_files
 from ..tasks.metrics import evaluate
 from ..tasks.task import Examples, IKTask
 
-__all__ = ["GP_PEERS", "GP_DESCRIPTIONS", "GPSettings", "run_gp", "make_gp", "box_inputs", "require_sklearn"]
+__all__ = [
+    "GP_PEERS",
+    "GP_DESCRIPTIONS",
+    "GPSettings",
+    "gp_settings",
+    "run_gp",
+    "make_gp",
+    "box_inputs",
+    "require_sklearn",
+]
 
-# The Gaussian-process methods (random picks); the peer runner (peers.py) runs them by these names.
-GP_PEERS: tuple[str, ...] = ("gp_random",)
+# The Gaussian-process methods; the peer runner (peers.py) runs them by these names. gp_alc picks the
+# batch that most reduces the integrated predictive variance over the pool (Cohn, Ghahramani & Jordan
+# 1996; selfteach/analysis/alc.py, issue 20); a _box name picks from the box's whole grid, where an
+# unreachable pick costs a query and brings no label.
+GP_PEERS: tuple[str, ...] = ("gp_random", "gp_alc", "gp_random_box", "gp_alc_box")
+_GP = "sklearn GaussianProcessRegressor (ARD RBF + white noise, normalize_y), inputs in [-1, 1]"
 GP_DESCRIPTIONS = {
-    "gp_random": "random picks from the reachable grid, sklearn GaussianProcessRegressor (ARD RBF + white noise, "
-    "normalize_y), inputs in [-1, 1]"
+    "gp_random": f"random picks from the reachable grid, {_GP}",
+    "gp_alc": f"ALC picks (Cohn et al. 1996: the most integrated variance removed) from the reachable grid, {_GP}",
+    "gp_random_box": f"random picks from the box's whole grid (unreachable picks cost a query), {_GP}",
+    "gp_alc_box": f"ALC picks from the box's whole grid (unreachable picks cost a query), {_GP}",
 }
 INSTALL_HINT = "pip install -e '.[peers]'"
 
@@ -58,11 +73,12 @@ def require_sklearn():
 class GPSettings:
     """One GP run: random picks from the reachable grid, the kernel's starting values and bounds."""
 
-    method: str = "gp_random"
+    method: str = "gp_random"  # one of GP_PEERS: the picks (random, alc) and the pool (_box: the box's grid)
     seed: int = 0
     seed_examples: int = 1  # labelled before the first batch
     batch: int = 10  # labels per batch
     max_labels: int = 251
+    max_queries: int = 1_000_000_000  # examples sent to the teacher (only the box pool wastes some)
     length_scale: float = 1.0  # ARD RBF: the starting length scale of every coordinate (inputs in [-1, 1])
     length_scale_bounds: tuple[float, float] = (1e-2, 1e2)
     noise: float = 1e-5  # WhiteKernel: the starting noise level (of the standardised targets)
@@ -71,6 +87,24 @@ class GPSettings:
     # Also start the marginal likelihood's optimiser from the last fit's kernel and keep the better of
     # the two optima: from the default start alone, 2 of 5 seeds fell to length scales of 0.01 (190 mm).
     warm_start: bool = True
+
+
+def gp_settings(method: str, seed: int = 0, **kwargs) -> GPSettings:
+    """The settings of the GP method ``method`` (one of :data:`GP_PEERS`), or a ValueError naming them."""
+    if method not in GP_PEERS:
+        raise ValueError(f"unknown GP method {method!r}; the GP methods are {list(GP_PEERS)}")
+    return GPSettings(method, seed, **kwargs)
+
+
+def _alc_picks(model, X: np.ndarray, pool: np.ndarray, labelled: np.ndarray, batch: int) -> np.ndarray:
+    """``batch`` rows of ``X`` (among ``pool``, not ``labelled``) by greedy ALC under the fitted kernel: the
+    reference set is the pool itself (a pool-based learner's input distribution)."""
+    from .alc import alc_batch, posterior_covariance
+
+    latent, noise = model.kernel_.k1, float(model.kernel_.k2.noise_level)  # constant x RBF; white noise
+    xp, xd = X[pool], X[labelled]
+    cov = posterior_covariance(latent(xp), latent(xp, xd), latent(xd), noise)
+    return pool[alc_batch(cov, noise, ~labelled[pool], batch)]
 
 
 def box_inputs(task: IKTask, positions: torch.Tensor) -> np.ndarray:
@@ -108,14 +142,14 @@ class _Predictor:
 
 
 def run_gp(settings: GPSettings, task_settings: TaskSettings, run_dir: str | Path, task: IKTask | None = None) -> dict:
-    """One ``gp_random`` run into ``run_dir``; returns its summary (as ``summary.json``)."""
+    """One run of a GP method (:data:`GP_PEERS`) into ``run_dir``; returns its summary (as ``summary.json``)."""
     require_sklearn()
     from sklearn.exceptions import ConvergenceWarning
     from threadpoolctl import threadpool_limits
 
     s = settings
-    if s.method not in GP_PEERS:
-        raise ValueError(f"unknown GP method {s.method!r}; the GP methods are {list(GP_PEERS)}")
+    gp_settings(s.method)  # a known method, or the error that names them
+    box, alc = s.method.endswith("_box"), s.method.startswith("gp_alc")
     if task_settings.output_code.kind != "real":
         raise ValueError("the GP regresses real outputs: task.output_code.kind must be 'real'")
     run_dir = Path(run_dir)
@@ -123,12 +157,19 @@ def run_gp(settings: GPSettings, task_settings: TaskSettings, run_dir: str | Pat
     start = time.perf_counter()
     task = task or IKTask.from_settings(task_settings, dtype=torch.float64)
     grid, offgrid = task.space.examples, task.offgrid
-    X, X_off = box_inputs(task, grid.positions), box_inputs(task, offgrid.positions)
+    X_grid, X_off = box_inputs(task, grid.positions), box_inputs(task, offgrid.positions)
     Y = grid.targets.to(torch.float64).numpy()
+    X, answered = X_grid, np.ones(len(grid), dtype=bool)
+    if box:  # every grid point; the unreachable ones have no label to give
+        X, answered = box_inputs(task, task.grid_positions()), task.space.reachable.numpy()
+        Y = np.full((len(answered), Y.shape[1]), np.nan)
+        Y[answered] = grid.targets.to(torch.float64).numpy()  # space.examples: the reachable points in grid order
     n = X.shape[0]
     rng = np.random.RandomState(s.seed)
     labelled = np.zeros(n, dtype=bool)
-    labelled[rng.choice(n, size=min(s.seed_examples, n), replace=False)] = True
+    seeds = np.flatnonzero(answered)  # the seed examples are handed over labelled
+    labelled[seeds[rng.choice(len(seeds), size=min(s.seed_examples, len(seeds)), replace=False)]] = True
+    wasted = np.zeros(n, dtype=bool)  # asked, and the teacher could not answer
     order = list(np.flatnonzero(labelled))
     generation = [0] * len(order)
     history, step, last_kernel = [], 0, None
@@ -145,34 +186,45 @@ def run_gp(settings: GPSettings, task_settings: TaskSettings, run_dir: str | Pat
             # the higher marginal likelihood; ties to the default start
             model = max(fits, key=lambda m: m.log_marginal_likelihood_value_)
             last_kernel = model.kernel_
-            count = int(labelled.sum())
+            count, queries = int(labelled.sum()), int(labelled.sum() + wasted.sum())
             record = {
                 "step": step,
                 "train/size": count,
-                "search/queries": count,
+                "search/queries": queries,
                 "search/labelled": count,
-                "search/unreachable": 0,
-                "search/wasted_share": 0.0,
+                "search/unreachable": queries - count,
+                "search/wasted_share": (queries - count) / max(queries, 1),
                 "net/hidden": math.nan,  # no hidden units
                 "net/weight_updates": math.nan,
                 "gp/log_marginal_likelihood": float(model.log_marginal_likelihood_value_),
             }
             net = _Predictor(model)
-            for prefix, ex, x in (("grid/", grid, X), ("offgrid/", offgrid, X_off)):
+            for prefix, ex, x in (("grid/", grid, X_grid), ("offgrid/", offgrid, X_off)):
                 scaled = Examples(ex.positions, ex.values, torch.from_numpy(x), ex.targets.to(torch.float64))
                 for k, v in evaluate(net, scaled, task).items():
                     record[prefix + k] = v
-            done = count >= min(s.max_labels, n)
-            record["stop_reason"] = ("max_labels" if count >= s.max_labels else "exhausted") if done else None
+            left = min(s.max_labels - count, s.max_queries - queries)  # hard budgets: never more than this
+            pool = np.flatnonzero(~wasted)  # what may be picked from (the labelled rows stay as D)
+            unasked = len(pool) - count
+            done = left <= 0 or unasked == 0
+            reason = (
+                "max_labels" if count >= s.max_labels else "max_queries" if queries >= s.max_queries else "exhausted"
+            )
+            record["stop_reason"] = reason if done else None
+            record["search/budget_left"] = max(left, 0)
             record["time/wall"] = time.perf_counter() - start
             history.append(record)
             if done:
                 break
-            batch = min(s.batch, s.max_labels - count, n - count)
-            picks = rng.choice(np.flatnonzero(~labelled), size=batch, replace=False)
-            labelled[picks] = True
-            order += picks.tolist()
-            generation += [step] * len(picks)
+            batch = min(s.batch, left, unasked)
+            if alc:
+                picks = _alc_picks(model, X, pool, labelled, batch)
+            else:
+                picks = rng.choice(np.flatnonzero(~labelled & ~wasted), size=batch, replace=False)
+            labelled[picks[answered[picks]]] = True
+            wasted[picks[~answered[picks]]] = True
+            order += picks[answered[picks]].tolist()
+            generation += [step] * int(answered[picks].sum())
     last = history[-1]
     summary = run_summary(
         task,
@@ -184,13 +236,14 @@ def run_gp(settings: GPSettings, task_settings: TaskSettings, run_dir: str | Pat
         train_size=last["train/size"],
         queries=last["search/queries"],
         labelled=last["search/labelled"],
+        unreachable=last["search/unreachable"],
         weight_updates=math.nan,
         epochs=0,
         wall_time=time.perf_counter() - start,
     )
     summary["kernel"] = str(model.kernel_)
     config = {"name": s.method, "seed": s.seed, "gp": dataclasses.asdict(s), "task": dataclasses.asdict(task_settings)}
-    picked = torch.tensor(order, dtype=torch.long)
+    picked = torch.from_numpy(np.cumsum(answered) - 1)[torch.tensor(order, dtype=torch.long)]  # rows of the grid
     write_run_files(
         run_dir,
         summary,

@@ -54,7 +54,7 @@ from ..learner import run_summary
 from ..run.files import write_run_files
 from ..tasks.metrics import evaluate
 from ..tasks.task import Examples, IKTask
-from .gp import GP_DESCRIPTIONS, GP_PEERS, GPSettings, run_gp
+from .gp import GP_DESCRIPTIONS, GP_PEERS, gp_settings, run_gp
 
 __all__ = [
     "PEERS",
@@ -459,9 +459,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             budgets[key.partition(".")[2]] = int(value)
     torch.set_num_threads(1)
     if args.method in GP_PEERS:  # the Gaussian process (selfteach/analysis/gp.py): random picks, a label budget
-        gp = GPSettings(
-            args.method, args.seed, batch=args.batch, max_labels=budgets.get("max_labels", GPSettings.max_labels)
-        )
+        gp = gp_settings(args.method, args.seed, batch=args.batch, **budgets)
         summary = run_gp(gp, peer_task_settings(args.overrides), args.out)
         print(
             f"{args.method} seed {args.seed}: {summary['labelled']} labels, off-grid {summary['offgrid_position_error_mm']:.1f} mm"
