@@ -437,3 +437,32 @@ def test_a_spirals_comparison_reports_the_tasks_own_metric(tmp_path):
         "spirals_plus",
         "spirals_random",
     }
+
+
+def test_a_report_of_methods_without_hidden_units_or_weight_counts(tmp_path):
+    """A GP's records hold no hidden units and no weight modifications (null in JSON): the report still builds,
+    and the tables that need them say 'not reached' instead of failing."""
+    history = [
+        {
+            "step": i + 1,
+            "search/labelled": n,
+            "search/queries": n,
+            "train/size": n,
+            "net/hidden": None,
+            "net/weight_updates": None,
+            "time/wall": float(i),
+            "grid/G": g,
+            "grid/position_error_mm": e,
+            "offgrid/position_error_mm": e,
+        }
+        for i, (n, g, e) in enumerate([(1, 0.1, 200.0), (11, 0.6, 20.0), (21, 0.9, 4.0)])
+    ]
+    run_dir = tmp_path / "gp_random_seed0"
+    run_dir.mkdir()
+    (run_dir / "config.yaml").write_text("name: gp_random\nseed: 0\n")
+    (run_dir / "summary.json").write_text(json.dumps({"stop_reason": "max_labels"}))
+    (run_dir / "metrics.jsonl").write_text("".join(json.dumps(r) + "\n" for r in history))
+    text = report.write_report(tmp_path, figure=False, coverage=False).read_text()
+    speed = text[text.index("## Convergence speed") :].split("\n\n")[2]
+    assert "| `gp_random` | not reached |" in speed  # no T to report
+    assert report.first_reached(history, "grid/G", 0.5) == 11.0

@@ -183,7 +183,9 @@ def first_reached(
         if value is None or (isinstance(value, float) and math.isnan(value)):
             continue
         if (value <= level) if below else (value >= level):
-            return float(record[budget])
+            spent = record.get(budget)
+            # a method that does not count this budget (a GP has no weight modifications): no answer
+            return None if spent is None or not math.isfinite(float(spent)) else float(spent)
     return None
 
 
@@ -294,7 +296,9 @@ def threshold_rows(
             ]
         # The first development stage: until it, the net has its h0 units (the RV-M1 run: one).
         row["first growth"] = [
-            first_reached(r.history, "net/hidden", r.history[0]["net/hidden"] + 1, budget=budget) if r.history else None
+            first_reached(r.history, "net/hidden", r.history[0]["net/hidden"] + 1, budget=budget)
+            if r.history and isinstance(r.history[0].get("net/hidden"), (int, float))  # a GP has no hidden units
+            else None
             for r in runs
         ]
         if coverage is not None and any("train/coverage" in (r.history or [{}])[-1] for r in runs):
