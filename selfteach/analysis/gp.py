@@ -33,6 +33,7 @@ from ..learner import run_summary
 from ..run.files import write_run_files
 from ..tasks.metrics import evaluate
 from ..tasks.task import Examples, IKTask
+from .pool import Pool
 
 __all__ = [
     "GP_PEERS",
@@ -158,20 +159,9 @@ def run_gp(settings: GPSettings, task_settings: TaskSettings, run_dir: str | Pat
     task = task or IKTask.from_settings(task_settings, dtype=torch.float64)
     grid, offgrid = task.space.examples, task.offgrid
     X_grid, X_off = box_inputs(task, grid.positions), box_inputs(task, offgrid.positions)
-    Y = grid.targets.to(torch.float64).numpy()
-    X, answered = X_grid, np.ones(len(grid), dtype=bool)
-    if box:  # every grid point; the unreachable ones have no label to give
-        X, answered = box_inputs(task, task.grid_positions()), task.space.reachable.numpy()
-        Y = np.full((len(answered), Y.shape[1]), np.nan)
-        Y[answered] = grid.targets.to(torch.float64).numpy()  # space.examples: the reachable points in grid order
-    n = X.shape[0]
     rng = np.random.RandomState(s.seed)
-    labelled = np.zeros(n, dtype=bool)
-    seeds = np.flatnonzero(answered)  # the seed examples are handed over labelled
-    labelled[seeds[rng.choice(len(seeds), size=min(s.seed_examples, len(seeds)), replace=False)]] = True
-    wasted = np.zeros(n, dtype=bool)  # asked, and the teacher could not answer
-    order = list(np.flatnonzero(labelled))
-    generation = [0] * len(order)
+    pool = Pool(task, box, s.seed_examples, rng)
+    X, Y = box_inputs(task, pool.positions), pool.targets
     history, step, last_kernel = [], 0, None
     with threadpool_limits(limits=1):
         while True:
@@ -182,11 +172,11 @@ def run_gp(settings: GPSettings, task_settings: TaskSettings, run_dir: str | Pat
                 gp = make_gp(s, X.shape[1], kernel)
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore", ConvergenceWarning)
-                    fits.append(gp.fit(X[labelled], Y[labelled]))
+                    fits.append(gp.fit(X[pool.labelled], Y[pool.labelled]))
             # the higher marginal likelihood; ties to the default start
             model = max(fits, key=lambda m: m.log_marginal_likelihood_value_)
             last_kernel = model.kernel_
-            count, queries = int(labelled.sum()), int(labelled.sum() + wasted.sum())
+            count, queries = pool.count, pool.queries
             record = {
                 "step": step,
                 "train/size": count,
@@ -203,28 +193,19 @@ def run_gp(settings: GPSettings, task_settings: TaskSettings, run_dir: str | Pat
                 scaled = Examples(ex.positions, ex.values, torch.from_numpy(x), ex.targets.to(torch.float64))
                 for k, v in evaluate(net, scaled, task).items():
                     record[prefix + k] = v
-            left = min(s.max_labels - count, s.max_queries - queries)  # hard budgets: never more than this
-            pool = np.flatnonzero(~wasted)  # what may be picked from (the labelled rows stay as D)
-            unasked = len(pool) - count
-            done = left <= 0 or unasked == 0
-            reason = (
-                "max_labels" if count >= s.max_labels else "max_queries" if queries >= s.max_queries else "exhausted"
-            )
-            record["stop_reason"] = reason if done else None
-            record["search/budget_left"] = max(left, 0)
+            left, unasked, reason = pool.budget(s.max_labels, s.max_queries)
+            record["stop_reason"] = reason
+            record["search/budget_left"] = left
             record["time/wall"] = time.perf_counter() - start
             history.append(record)
-            if done:
+            if reason is not None:
                 break
             batch = min(s.batch, left, unasked)
             if alc:
-                picks = _alc_picks(model, X, pool, labelled, batch)
+                picks = _alc_picks(model, X, pool.open_rows(), pool.labelled, batch)
             else:
-                picks = rng.choice(np.flatnonzero(~labelled & ~wasted), size=batch, replace=False)
-            labelled[picks[answered[picks]]] = True
-            wasted[picks[~answered[picks]]] = True
-            order += picks[answered[picks]].tolist()
-            generation += [step] * int(answered[picks].sum())
+                picks = rng.choice(np.flatnonzero(~pool.labelled & ~pool.wasted), size=batch, replace=False)
+            pool.add(picks, step)
     last = history[-1]
     summary = run_summary(
         task,
@@ -243,12 +224,12 @@ def run_gp(settings: GPSettings, task_settings: TaskSettings, run_dir: str | Pat
     )
     summary["kernel"] = str(model.kernel_)
     config = {"name": s.method, "seed": s.seed, "gp": dataclasses.asdict(s), "task": dataclasses.asdict(task_settings)}
-    picked = torch.from_numpy(np.cumsum(answered) - 1)[torch.tensor(order, dtype=torch.long)]  # rows of the grid
+    picked = pool.labelled_grid_rows()
     write_run_files(
         run_dir,
         summary,
         train_positions=grid.positions[picked].tolist(),
-        train_generation=generation,
+        train_generation=pool.generation,
         train_angles=grid.values[picked].tolist(),
         metrics=history,
         config=yaml.safe_dump(json.loads(json.dumps(config)), sort_keys=False),

@@ -55,6 +55,7 @@ from ..run.files import write_run_files
 from ..tasks.metrics import evaluate
 from ..tasks.task import Examples, IKTask
 from .gp import GP_DESCRIPTIONS, GP_PEERS, gp_settings, run_gp
+from .pool import Pool
 
 __all__ = [
     "PEERS",
@@ -354,50 +355,29 @@ def run_peer(
     task = task or IKTask.from_settings(task_settings, dtype=torch.float64)
     grid, offgrid = task.space.examples, task.offgrid
     grid_x = _scaled_positions(task, grid.positions)
-    Y = grid.targets.to(torch.float64).numpy()  # each angle scaled to its joint range (the real code)
-    pool_positions, answered = grid.positions.to(torch.float64), np.ones(len(grid), dtype=bool)
-    if s.pool == "box":  # every grid point; the unreachable ones have no label to give
-        pool_positions, answered = task.grid_positions(), task.space.reachable.numpy()
-        Y = np.full((len(answered), Y.shape[1]), np.nan)
-        Y[answered] = grid.targets.to(torch.float64).numpy()  # space.examples: the reachable points in grid order
-    X = _scaled_positions(task, pool_positions)
-    offgrid_x = _scaled_positions(task, offgrid.positions)
     rng = np.random.RandomState(s.seed)
-    labelled = np.zeros(len(X), dtype=bool)
-    seeds = np.flatnonzero(answered)  # the seed examples are handed over labelled, as for our methods
-    labelled[seeds[rng.choice(len(seeds), size=min(s.seed_examples, len(seeds)), replace=False)]] = True
-    wasted = np.zeros(len(X), dtype=bool)  # asked, and the teacher could not answer
-    order = list(np.flatnonzero(labelled))
-    generation = [0] * len(order)
+    pool = Pool(task, s.pool == "box", s.seed_examples, rng)
+    X, Y = _scaled_positions(task, pool.positions), pool.targets  # targets: each angle over its joint range
+    offgrid_x = _scaled_positions(task, offgrid.positions)
     strategy = _strategy(s.method, rng)
     history, step, iterations = [], 0, 0
     with threadpool_limits(limits=1):
         while True:
             step += 1
-            model, n_iter = _fit(s, X[labelled], Y[labelled])
+            model, n_iter = _fit(s, X[pool.labelled], Y[pool.labelled])
             iterations += n_iter
-            count, queries = int(labelled.sum()), int(labelled.sum() + wasted.sum())
-            record = _record(s, step, count, queries, n_iter, _scores(model, task, grid, grid_x, offgrid, offgrid_x))
-            left = min(s.max_labels - count, s.max_queries - queries)  # hard budgets: never more than this
-            pool = np.flatnonzero(~wasted)  # what the strategy may pick from (the labelled rows stay as its D)
-            unasked = len(pool) - count
-            done = left <= 0 or unasked == 0
-            reason = (
-                "max_labels" if count >= s.max_labels else "max_queries" if queries >= s.max_queries else "exhausted"
-            )
-            record["stop_reason"] = reason if done else None
-            record["search/budget_left"] = max(left, 0)
+            scores = _scores(model, task, grid, grid_x, offgrid, offgrid_x)
+            record = _record(s, step, pool.count, pool.queries, n_iter, scores)
+            left, unasked, reason = pool.budget(s.max_labels, s.max_queries)
+            record["stop_reason"] = reason
+            record["search/budget_left"] = left
             record["time/wall"] = time.perf_counter() - start
             history.append(record)
-            if done:
+            if reason is not None:
                 break
-            picks = pool[
-                _query(strategy, s.method, model, X[pool], Y[pool], labelled[pool], min(s.batch, left, unasked))
-            ]
-            labelled[picks[answered[picks]]] = True
-            wasted[picks[~answered[picks]]] = True
-            order += picks[answered[picks]].tolist()
-            generation += [step] * int(answered[picks].sum())
+            rows = pool.open_rows()  # what the strategy may pick from (the labelled rows stay as its D)
+            batch = min(s.batch, left, unasked)
+            pool.add(rows[_query(strategy, s.method, model, X[rows], Y[rows], pool.labelled[rows], batch)], step)
 
     name = peer_name(s)
     last = history[-1]
@@ -417,14 +397,12 @@ def run_peer(
         wall_time=time.perf_counter() - start,
     )
     config = {"name": name, "seed": s.seed, "peer": dataclasses.asdict(s), "task": dataclasses.asdict(task_settings)}
-    picked = torch.tensor(order, dtype=torch.long)
-    # the picked rows of the pool, as rows of the reachable grid (space.examples)
-    in_grid = torch.from_numpy(np.cumsum(answered) - 1)[picked]
+    in_grid = pool.labelled_grid_rows()
     write_run_files(
         run_dir,
         summary,
         train_positions=grid.positions[in_grid].tolist(),
-        train_generation=generation,
+        train_generation=pool.generation,
         train_angles=grid.values[in_grid].tolist(),
         metrics=history,
         config=yaml.safe_dump(config, sort_keys=False),

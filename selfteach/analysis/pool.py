@@ -1,0 +1,72 @@
+"""The grid a pool-based reference picks from, what it has labelled and asked in vain, and its hard budgets.
+
+Shared by the scikit-activeml peers (:mod:`selfteach.analysis.peers`) and the Gaussian processes
+(:mod:`selfteach.analysis.gp`): the reachable grid (an oracle's pool) or the box's whole grid, where an
+unreachable pick costs a query and brings no label (issue 20).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+
+from ..tasks.task import GridTask
+
+__all__ = ["Pool"]
+
+
+class Pool:
+    """The pool's rows (``positions``, ``targets`` with NaN where the teacher has no answer), the rows
+    ``labelled`` and ``wasted`` so far, and the order and generation in which the labelled ones came."""
+
+    def __init__(self, task: GridTask, box: bool, seed_examples: int, rng: np.random.RandomState) -> None:
+        grid = task.space.examples
+        targets = grid.targets.to(torch.float64).numpy()
+        self.positions, self.answered = grid.positions.to(torch.float64), np.ones(len(grid), dtype=bool)
+        if box:  # every grid point; the unreachable ones have no label to give
+            self.positions, self.answered = task.grid_positions(), task.space.reachable.numpy()
+            full = np.full((len(self.answered), targets.shape[1]), np.nan)
+            full[self.answered] = targets  # space.examples: the reachable points in grid order
+            targets = full
+        self.targets = targets
+        n = len(self.answered)
+        self.labelled = np.zeros(n, dtype=bool)
+        seeds = np.flatnonzero(self.answered)  # the seed examples are handed over labelled, as for our methods
+        self.labelled[seeds[rng.choice(len(seeds), size=min(seed_examples, len(seeds)), replace=False)]] = True
+        self.wasted = np.zeros(n, dtype=bool)  # asked, and the teacher could not answer
+        self.order = list(np.flatnonzero(self.labelled))
+        self.generation = [0] * len(self.order)
+
+    @property
+    def count(self) -> int:
+        return int(self.labelled.sum())
+
+    @property
+    def queries(self) -> int:
+        return int(self.labelled.sum() + self.wasted.sum())
+
+    def open_rows(self) -> np.ndarray:
+        """The rows a strategy may pick from or learn on: all but those asked in vain."""
+        return np.flatnonzero(~self.wasted)
+
+    def budget(self, max_labels: int, max_queries: int) -> tuple[int, int, str | None]:
+        """(queries the budgets have left, rows not yet asked, the stop reason or None): budgets are hard."""
+        count, queries = self.count, self.queries
+        left = min(max_labels - count, max_queries - queries)
+        unasked = len(self.open_rows()) - count
+        if left > 0 and unasked > 0:
+            return left, unasked, None
+        reason = "max_labels" if count >= max_labels else "max_queries" if queries >= max_queries else "exhausted"
+        return max(left, 0), unasked, reason
+
+    def add(self, picks: np.ndarray, step: int) -> None:
+        """The teacher's answers to ``picks`` (pool rows): the answered are labelled, the others wasted."""
+        answered = self.answered[picks]
+        self.labelled[picks[answered]] = True
+        self.wasted[picks[~answered]] = True
+        self.order += picks[answered].tolist()
+        self.generation += [step] * int(answered.sum())
+
+    def labelled_grid_rows(self) -> torch.Tensor:
+        """The labelled rows, in the order they came, as rows of the reachable grid (``space.examples``)."""
+        return torch.from_numpy(np.cumsum(self.answered) - 1)[torch.tensor(self.order, dtype=torch.long)]
