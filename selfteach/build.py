@@ -9,6 +9,7 @@ from .config.settings import ExperimentSettings
 from .learner import SelfTeacher
 from .nets.adaptation import Adaptation
 from .nets.development import Development
+from .nets.ensemble import GrowingEnsemble
 from .nets.network import GrowingMLP
 from .nets.scaling import Scaling
 from .search.committee import Committee
@@ -27,6 +28,9 @@ def seed_everything(seed: int, threads: int | None = 1) -> torch.Generator:
         torch.set_num_threads(int(threads))
     return torch.Generator().manual_seed(seed)
 
+
+# The seed of an ensemble's members 1..K-1 (and of its bootstrap counts) is this plus the run's seed.
+MEMBER_SEED = 7_919_000
 
 DTYPES = {"float32": torch.float32, "float64": torch.float64}
 
@@ -55,9 +59,9 @@ def build_learner(
     n = settings.network
     # what the net reads and emits (issue 19): the input code or its coordinates, scaled; targets standardised
     scaling = Scaling.of_code(task.input_code, n.inputs, n.input_scaling, n.target_scaling)
-    network = GrowingMLP(
-        scaling.num_features(task.num_inputs),
-        task.num_outputs,
+    require("network.members", n.members)
+    require("network.bootstrap", n.bootstrap)
+    net_args = dict(
         hidden=list(n.hidden),
         max_hidden=n.max_hidden,
         init_scale=n.init_scale,
@@ -67,6 +71,15 @@ def build_learner(
         dtype=network_dtype(settings),
         output_activation=n.output_activation,
     )
+    sizes = (scaling.num_features(task.num_inputs), task.num_outputs)
+    # K = 1 is the single net, drawn exactly as before; K > 1 draws the members one after the other (issue 19)
+    if n.members == 1:
+        network = GrowingMLP(*sizes, **net_args)
+    else:  # members 1..K-1 draw from their own stream: the run's stream (and every random pick) is K = 1's
+        members = torch.Generator().manual_seed(MEMBER_SEED + settings.seed)
+        network = GrowingEnsemble.build(n.members, *sizes, member_generator=members, **net_args)
+    # Bootstrap counts are a function of the seed and the example's place in D (nets/ensemble.py)
+    bootstrap_seed = MEMBER_SEED + settings.seed if n.bootstrap else None
     a = settings.adaptation
     adaptation = Adaptation(
         a.learning_rate,
@@ -139,4 +152,5 @@ def build_learner(
         method=settings.method,
         eval_every=settings.logging.eval_every,
         scaling=scaling,
+        bootstrap_seed=bootstrap_seed,
     )

@@ -14,6 +14,7 @@ from .config.ranges import require
 from .config.settings import StoppingSettings
 from .nets.adaptation import Adaptation, NonFiniteLossError
 from .nets.development import Development
+from .nets.ensemble import GrowingEnsemble, bootstrap_weights, network_from_state
 from .nets.network import GrowingMLP
 from .nets.scaling import ScaledNetwork, Scaling
 from .search.creation import Creation, CreationCounts
@@ -136,7 +137,7 @@ class SelfTeacher:
     def __init__(
         self,
         task: GridTask,
-        network: GrowingMLP,
+        network: GrowingMLP | GrowingEnsemble,
         adaptation: Adaptation,
         development: Development,
         selection: Selection,
@@ -150,6 +151,7 @@ class SelfTeacher:
         eval_every: int = 1,
         pool: str = "reachable",
         scaling: Scaling | None = None,
+        bootstrap_seed: int | None = None,
     ) -> None:
         for key, value in (
             ("seed_examples", seed_examples),
@@ -190,6 +192,10 @@ class SelfTeacher:
         self.model = ScaledNetwork(network, scaling)
         self.precision = adaptation.precision  # in coded units; adaptation gets it in the net's
         self.optimizer = adaptation.make_optimizer(network)
+        # An ensemble's members weigh D's examples by their own Poisson(1) counts (network.bootstrap); None: all 1
+        if bootstrap_seed is not None and self.model.members < 2:
+            raise ValueError("network.bootstrap needs an ensemble (network.members >= 2)")
+        self.bootstrap_seed = bootstrap_seed
         self.counts = CreationCounts()
         self.step = 0
         self.epochs = 0
@@ -287,7 +293,14 @@ class SelfTeacher:
         estimate, committee, model = None, self.creation.committee, None
         estimated, true = [], []
         self.rank_corr = math.nan
-        if (
+        if committee is not None and self.model.members > 1:
+            # The ensemble is the committee (issue 19): its members' disagreement, no second set of nets.
+            def estimate(inputs):
+                with torch.no_grad():
+                    members = self.model.member_outputs(inputs)
+                    return committee.disagreement(members, members.mean(dim=0))
+
+        elif (
             committee is not None
             and len(self.training_set) >= 2
             and self.counts.queries < self.stopping.max_queries
@@ -396,8 +409,11 @@ class SelfTeacher:
             self.model.refit_targets(targets)
             inputs, targets = self.scaling.features(inputs), self.scaling.scale_targets(targets)
             self.adaptation.precision = self.scaling.precision(self.precision)
+        weights = None
+        if self.bootstrap_seed is not None:
+            weights = bootstrap_weights(self.bootstrap_seed, self.model.members, len(self.training_set))
         try:
-            result = self.adaptation.train(self.network, self.optimizer, inputs, targets, dev)
+            result = self.adaptation.train(self.network, self.optimizer, inputs, targets, dev, example_weights=weights)
         finally:
             clock = self._lap("adaptation", clock)
         self.epochs += result.epochs
@@ -526,6 +542,10 @@ class SelfTeacher:
         for prefix, examples in (("grid/", self.task.space.examples), ("offgrid/", self.task.offgrid)):
             for k, v in evaluate(self.model, examples, self.task).items():
                 record[prefix + k] = v
+        if self.model.members > 1:  # how far the members are apart off the grid: the ensemble's own doubt
+            with torch.no_grad():
+                members = self.model.member_outputs(self.task.offgrid.inputs)
+                record["offgrid/member_spread"] = float(members.var(dim=0, unbiased=False).mean().sqrt())
 
     def _record(self, result, evaluate: bool = True) -> dict:
         error, worst = result.error, result.max_unit_error
@@ -559,6 +579,9 @@ class SelfTeacher:
         }
         if self.creation.committee is not None:  # set by the creation phase; NaN on steps without one
             record["search/criticality_rank_corr"] = math.nan
+        if self.model.members > 1:  # an ensemble (issue 19): K, and the members' spread on evaluated steps
+            record["net/members"] = self.model.members
+            record["offgrid/member_spread"] = math.nan
         # Skipped steps (logging.eval_every) hold NaN: G then never meets target_g.
         for prefix in _EVALUATED:
             for k in metric_names(self.task):
@@ -622,7 +645,7 @@ class SelfTeacher:
         """Continue from ``state_dict()``. ``self.network``, ``self.model`` and ``self.optimizer`` become new objects:
         re-read them after this call, never keep the old ones."""
         # The rebuilt network grows from the learner's generator, as the original did.
-        self.network = GrowingMLP.from_state(state["network"], generator=self.generator)
+        self.network = network_from_state(state["network"], generator=self.generator)
         # A fresh optimizer lists the Parameters in the network's order, which is the order the saved
         # one had (growth swaps Parameters in place), so the saved state maps onto the right tensors.
         if "scaling" in state:  # checkpoints before issue 19 have none: the paper's identity

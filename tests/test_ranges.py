@@ -125,7 +125,16 @@ BUILD = {
     "selection": lambda name, v: Selection(**{name: v}),
     "network": lambda name, v: GrowingMLP(3, 2, [2], **{name: v}),
     "scaling": lambda name, v: Scaling(**{name: v}),
+    "ensemble": lambda name, v: __import__("selfteach.build", fromlist=["build_learner"]).build_learner(
+        _with(ExperimentSettings(), f"network.{name}", v)
+    ),
 }
+
+
+def _with(settings: ExperimentSettings, key: str, value):
+    *parents, name = key.split(".")
+    setattr(ranges.value_of(settings, ".".join(parents)), name, value)
+    return settings
 
 
 @pytest.mark.parametrize("key", sorted(ranges.RULES))
@@ -138,6 +147,8 @@ def test_a_constructor_and_the_validator_refuse_a_bad_value_with_the_same_messag
         section = "creation"
     if key in ("network.inputs", "network.input_scaling", "network.target_scaling"):
         section = "scaling"  # what the net reads and emits: selfteach.nets.scaling.Scaling
+    if key in ("network.members", "network.bootstrap"):
+        section = "ensemble"  # the ensemble as the network: build_learner makes it (selfteach.nets.ensemble)
     value = _bad(ranges.RULES[key])
     message = ranges.problem(key, value)
     assert message is not None and message.startswith(f"{key}: must be")

@@ -218,6 +218,8 @@ RULES: dict[str, Rule] = {
     "network.inputs": _choice("code", "coordinates"),
     "network.input_scaling": _choice("none", "centred"),
     "network.target_scaling": _choice("none", "standard", "pooled"),
+    "network.members": _int(1),  # K nets trained as one batched model; 1: the single net
+    "network.bootstrap": Rule("boolean"),
 }
 
 

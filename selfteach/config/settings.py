@@ -100,6 +100,10 @@ class NetworkSettings:
     # none: the coded targets | standard: each output unit z-scored on D | pooled: centred per unit on D,
     # divided by one common spread. Refitted on D every phase, predictions mapped back (linear outputs only).
     target_scaling: str = "none"
+    # The ensemble as the network (issue 19, nets/ensemble.py): K nets of one shape trained as one batched
+    # model (L-BFGS only), predicting their mean; growth widens every member. 1: the single net.
+    members: int = 1
+    bootstrap: bool = False  # members > 1: each member weighs D's examples by its own Poisson(1) counts
 
 
 @dataclass

@@ -11,6 +11,7 @@ from torch import Tensor
 from ..config.ranges import require
 from .backprop import FlatMLP
 from .development import Development
+from .ensemble import GrowingEnsemble
 from .lbfgs import LBFGS
 from .network import GrowingMLP
 
@@ -111,11 +112,17 @@ class Adaptation:
         self.generator = generator
         self.optimizer = optimizer
 
-    def make_optimizer(self, network: GrowingMLP) -> torch.optim.Optimizer | NoOptimizerState:
+    def make_optimizer(self, network: GrowingMLP | GrowingEnsemble) -> torch.optim.Optimizer | NoOptimizerState:
         """SGD with momentum is eq. 8; Adam (β1 = η) is offered beyond the paper: it fits far faster.
-        L-BFGS keeps nothing between phases (:class:`NoOptimizerState`)."""
+        L-BFGS keeps nothing between phases (:class:`NoOptimizerState`). An ensemble trains on the
+        batched L-BFGS pass only."""
         if self.optimizer == "lbfgs":
             return NoOptimizerState()
+        if isinstance(network, GrowingEnsemble):
+            raise ValueError(
+                f"network.members={network.size}: an ensemble trains as one batched model on the L-BFGS pass; "
+                f"set adaptation.optimizer=lbfgs (got {self.optimizer})"
+            )
         if self.optimizer == "adam":
             return torch.optim.Adam(network.parameters(), lr=self.learning_rate, betas=(self.momentum, 0.999))
         return torch.optim.SGD(network.parameters(), lr=self.learning_rate, momentum=self.momentum)
@@ -128,13 +135,19 @@ class Adaptation:
         targets: Tensor,
         development: Development | None = None,
         max_epochs: int | None = None,
+        example_weights: Tensor | None = None,
     ) -> AdaptationResult:
-        """One adaptation phase on (inputs, targets); grows ``network`` in place when development says so."""
+        """One adaptation phase on (inputs, targets); grows ``network`` in place when development says so.
+
+        ``example_weights`` (members, N): each member's weight on each example (an ensemble's bootstrap;
+        L-BFGS only); None weighs every example 1."""
         n = inputs.shape[0]
         if n == 0:
             raise ValueError("adaptation needs at least one training example")
         if self.optimizer == "lbfgs":
-            return self._train_lbfgs(network, inputs, targets, development, max_epochs)
+            return self._train_lbfgs(network, inputs, targets, development, max_epochs, example_weights)
+        if example_weights is not None:
+            raise ValueError(f"example weights need adaptation.optimizer=lbfgs, got {self.optimizer}")
         result = AdaptationResult()
         if development is not None:
             development.reset()
@@ -201,6 +214,7 @@ class Adaptation:
         targets: Tensor,
         development: Development | None,
         max_epochs: int | None,
+        example_weights: Tensor | None = None,
     ) -> AdaptationResult:
         """Full-batch L-BFGS (:class:`selfteach.nets.lbfgs.LBFGS`, strong-Wolfe line search), run until the phase is done.
 
@@ -223,6 +237,11 @@ class Adaptation:
         goes on with a fresh L-BFGS history. A spent budget never grows the net. T counts weights ×
         patterns for every function evaluation, line-search evaluations included, the same unit as
         an SGD epoch.
+
+        An ensemble (:class:`GrowingEnsemble`) is one model of K members here: the objective is the
+        sum of theirs, precision and ``atol`` are judged on every member's units (every member within
+        the precision puts their mean within it too), growth widens every member, and T counts
+        every member's weights.
         """
         result = AdaptationResult()
         if development is not None:
@@ -232,7 +251,7 @@ class Adaptation:
         targets = targets.to(network.dtype)
         iterations = 0
         while True:  # one sub-phase per network size
-            flat = FlatMLP(network, inputs, targets, self.weight_decay)
+            flat = FlatMLP(network, inputs, targets, self.weight_decay, example_weights=example_weights)
             driver = LBFGS(flat.theta, flat.grad, flat.loss_and_grad, self.history_size)
             worst = math.nan
 

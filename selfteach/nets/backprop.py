@@ -30,6 +30,7 @@ from collections.abc import Sequence
 import torch
 from torch import Tensor
 
+from .ensemble import GrowingEnsemble, members_of
 from .network import GrowingMLP
 
 __all__ = ["FlatMLP"]
@@ -38,14 +39,15 @@ __all__ = ["FlatMLP"]
 class FlatMLP:
     """The loss and gradient of K nets of layer sizes ``sizes`` on (inputs, targets), on a flat θ.
 
-    ``FlatMLP(network, inputs, targets, weight_decay)`` is one :class:`GrowingMLP` (K = 1), θ a copy
-    of its weights (:meth:`write_back` copies θ into it); :meth:`batched` builds K nets of one
-    shape. Buffers are sized for the given batch once.
+    ``FlatMLP(network, inputs, targets, weight_decay)`` is one :class:`GrowingMLP` (K = 1) or a
+    :class:`GrowingEnsemble` (K = its members), θ a copy of its weights (:meth:`write_back` copies θ
+    into it); :meth:`batched` builds K nets of one shape from zero. Buffers are sized for the given
+    batch once.
     """
 
     def __init__(
         self,
-        network: GrowingMLP | None,
+        network: GrowingMLP | GrowingEnsemble | None,
         inputs: Tensor,
         targets: Tensor,
         weight_decay: float = 0.0,
@@ -60,7 +62,7 @@ class FlatMLP:
             sizes = [network.in_features, *network.hidden_sizes, network.out_features]
             identity_output = network.output_activation == "identity"
             dtype = network.dtype
-            members = 1
+            members = len(members_of(network))
         if sizes is None or len(sizes) < 2:
             raise ValueError("FlatMLP needs a network or layer sizes [in, hidden..., out]")
         dtype = torch.float64 if dtype is None else dtype
@@ -86,9 +88,10 @@ class FlatMLP:
         self.set_data(inputs, targets, example_weights)
         if network is not None:
             with torch.no_grad():
-                for lin, w, b in zip(network.layers, self.weights, self.biases):
-                    w[0].copy_(lin.weight)
-                    b[0].copy_(lin.bias)
+                for k, net in enumerate(members_of(network)):
+                    for lin, w, b in zip(net.layers, self.weights, self.biases):
+                        w[k].copy_(lin.weight)
+                        b[k].copy_(lin.bias)
         self.evaluations = 0
 
     @classmethod
@@ -273,12 +276,15 @@ class FlatMLP:
                 a = torch.sigmoid(a)
         return a if self.members > 1 else a.unsqueeze(0)
 
-    def write_back(self, network: GrowingMLP | None = None) -> None:
-        """Copy θ (K = 1) into the network's Parameters (in place: the Parameters stay the same objects)."""
+    def write_back(self, network: GrowingMLP | GrowingEnsemble | None = None) -> None:
+        """Copy θ into the network's Parameters, member k's block into member k (in place: the Parameters
+        stay the same objects)."""
         network = self.network if network is None else network
-        if network is None or self.members != 1:
-            raise ValueError("write_back needs one network (K = 1)")
+        nets = [] if network is None else members_of(network)
+        if len(nets) != self.members:
+            raise ValueError(f"write_back needs a network of {self.members} member(s), got {len(nets)}")
         with torch.no_grad():
-            for lin, w, b in zip(network.layers, self.weights, self.biases):
-                lin.weight.copy_(w[0])
-                lin.bias.copy_(b[0])
+            for k, net in enumerate(nets):
+                for lin, w, b in zip(net.layers, self.weights, self.biases):
+                    lin.weight.copy_(w[k])
+                    lin.bias.copy_(b[k])

@@ -29,6 +29,7 @@ import torch
 from torch import Tensor, nn
 
 from ..config.ranges import require
+from .ensemble import GrowingEnsemble, members_of
 from .network import GrowingMLP
 
 __all__ = ["Scaling", "ScaledNetwork", "INPUTS", "INPUT_SCALINGS", "TARGET_SCALINGS"]
@@ -166,7 +167,7 @@ class Scaling:
 class ScaledNetwork(nn.Module):
     """The net as the loop sees it: input code in, coded targets out, around the trained ``core``."""
 
-    def __init__(self, core: GrowingMLP, scaling: Scaling) -> None:
+    def __init__(self, core: GrowingMLP | GrowingEnsemble, scaling: Scaling) -> None:
         super().__init__()
         self.core = core
         self.scaling = scaling
@@ -187,11 +188,22 @@ class ScaledNetwork(nn.Module):
     def output_activation(self) -> str:
         return self.core.output_activation
 
+    @property
+    def members(self) -> int:
+        """K: 1 for a single net, an ensemble's size."""
+        return len(members_of(self.core))
+
     def forward(self, units: Tensor) -> Tensor:
         s = self.scaling
         if s.identity:
             return self.core(units)
         return s.unscale(self.core(s.features(units)))
+
+    def member_outputs(self, units: Tensor) -> Tensor:
+        """Every member's coded outputs (K, N, O) (K = 1 for a single net); their mean is ``forward``."""
+        s = self.scaling
+        x = units if s.identity else s.features(units)
+        return torch.stack([s.unscale(m(x)) for m in members_of(self.core)])
 
     @torch.no_grad()
     def refit_targets(self, targets: Tensor) -> None:
@@ -207,7 +219,8 @@ class ScaledNetwork(nn.Module):
         if m0 is None:
             return
         m1, s1 = self.scaling.mean, self.scaling.std
-        last = self.core.layers[-1]
-        ratio = (s0 / s1).to(last.weight.dtype)
-        last.weight.mul_(ratio.unsqueeze(1))
-        last.bias.copy_(((last.bias.to(torch.float64) * s0 + m0 - m1) / s1).to(last.bias.dtype))
+        for net in members_of(self.core):  # every member's output layer (the mean is re-expressed with them)
+            last = net.layers[-1]
+            ratio = (s0 / s1).to(last.weight.dtype)
+            last.weight.mul_(ratio.unsqueeze(1))
+            last.bias.copy_(((last.bias.to(torch.float64) * s0 + m0 - m1) / s1).to(last.bias.dtype))

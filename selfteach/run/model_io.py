@@ -12,6 +12,7 @@ import torch
 from torch import Tensor
 
 from ..config.settings import CodeSettings, TaskSettings, TeacherSettings
+from ..nets.ensemble import GrowingEnsemble, network_from_state
 from ..nets.network import GrowingMLP
 from ..nets.scaling import ScaledNetwork, Scaling
 from ..tasks.codes import VectorCode, vector_code
@@ -53,7 +54,7 @@ class TrainedModel:
 
     def __init__(
         self,
-        network: GrowingMLP,
+        network: GrowingMLP | GrowingEnsemble,
         task: TaskSettings,
         angle_low: list[float],
         angle_high: list[float],
@@ -152,7 +153,7 @@ class TrainedModel:
 
 def save_model(
     path: str | Path,
-    network: GrowingMLP,
+    network: GrowingMLP | GrowingEnsemble,
     task: GridTask,
     task_settings: TaskSettings,
     summary: dict | None = None,
@@ -203,7 +204,7 @@ def load_model(path: str | Path) -> TrainedModel:
     if not isinstance(payload, dict) or payload.get("format") != FORMAT:
         raise ModelFileError(f"'{path}' is not a selfteach model file (format {FORMAT} expected)")
     try:
-        network = GrowingMLP.from_state(payload["network"])
+        network = network_from_state(payload["network"])
         task = task_settings_from_dict(payload["task"])
         model = TrainedModel(
             network,

@@ -276,6 +276,15 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
     a = s.adaptation
     if a.optimizer == "lbfgs" and a.batch_size != 0:
         c.add("adaptation.batch_size", f"adaptation.optimizer=lbfgs is full batch: must be 0, got {a.batch_size}")
+    members = s.network.members if is_int(s.network.members) else 1
+    if members > 1 and a.optimizer != "lbfgs":
+        c.add(
+            "network.members",
+            f"an ensemble ({members} members) trains as one batched model on the L-BFGS pass: "
+            f"set adaptation.optimizer=lbfgs (got {a.optimizer})",
+        )
+    if s.network.bootstrap is True and members < 2:
+        c.add("network.bootstrap", "bootstrap weights differ between ensemble members: needs network.members >= 2")
     if a.weight_decay and a.optimizer != "lbfgs":
         c.add(
             "adaptation.weight_decay",

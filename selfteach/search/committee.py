@@ -10,6 +10,11 @@ K members: weights of shape (K, out, in), batched matrix products on one flat fl
 vector) minimised by the learner's own driver (:class:`selfteach.nets.lbfgs.LBFGS`). The objective is
 the sum over members of eq. 6 weighted by the member's bootstrap counts plus α‖W‖², so the members
 do not interact except through the shared line search.
+
+With an ensemble as the network (``network.members`` > 1, :mod:`selfteach.nets.ensemble`) the
+committee's nets are not built: the network's own members are the committee and
+:meth:`Committee.disagreement` scores them (``size``, ``hidden``, ``bootstrap``, ``max_iter`` and
+``init_scale`` then go unused).
 """
 
 from __future__ import annotations
@@ -93,7 +98,12 @@ class Committee:
     @torch.no_grad()
     def estimate(self, model: FlatMLP, inputs: Tensor, reference: Tensor | None = None) -> Tensor:
         """Estimated criticality of every input, (M,), from the members' disagreement."""
-        pred = model.predict(inputs)  # (K, M, O)
+        return self.disagreement(model.predict(inputs), reference)
+
+    def disagreement(self, predictions: Tensor, reference: Tensor | None = None) -> Tensor:
+        """The score of members' predictions (K, M, O) per input, (M,): ``variance`` around their mean, or
+        ``deviation`` from ``reference`` (M, O); an ensemble network passes its own members and their mean,
+        where the two scores are the same."""
         if self.score == "deviation" and reference is not None:
-            return ((pred - reference.to(pred.dtype).unsqueeze(0)) ** 2).mean(dim=(0, 2))
-        return pred.var(dim=0, unbiased=False).mean(dim=1)
+            return ((predictions - reference.to(predictions.dtype).unsqueeze(0)) ** 2).mean(dim=(0, 2))
+        return predictions.var(dim=0, unbiased=False).mean(dim=1)
