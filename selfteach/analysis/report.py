@@ -376,11 +376,17 @@ def speed_table(
 
     Cells are means over the seeds that reached the level ("(k/n)" when only k of n did). T counts one
     weight modification per weight and training example presented (the paper's measure); the wall
-    time depends on the machine and its load, and is given only beside it."""
+    time depends on the machine and its load, and is given only beside it. A method that counts no T
+    (the scikit-learn peers and the GP: no weight modifications of ours) has "–" in every cell, not
+    "not reached"."""
     rows = speed_rows(comparison, levels, key)
     names = [f"≤ {level:g}{' mm' if key.endswith('_mm') else ''}" for level in levels]
     lines = ["| method | " + " | ".join(names) + " |", "|---|" + "---:|" * len(names)]
     for method, row in rows.items():
+        counted = any("net/weight_updates" in rec for run in comparison.runs[method] for rec in run.history)
+        if not counted:
+            lines.append(f"| `{method}` | " + " | ".join("–" for _ in names) + " |")
+            continue
         cells = []
         for name in names:
             ts, walls = row[name]
