@@ -66,6 +66,10 @@ EXPERIMENTS: tuple[str, ...] = (
     "rvm1_select_only",
     "rvm1_passive",
     "rvm1_sgd",
+    "rvm1_reach_k5",
+    "rvm1_committee_k5",
+    "rvm1_random_k5",
+    "rvm1_random_box_k5",
 )
 DESCRIPTIONS = {
     "rvm1": "self-teaching (the paper): genetic creation, criticality selection, L-BFGS, thermometer outputs",
@@ -79,6 +83,10 @@ DESCRIPTIONS = {
     "rvm1_select_only": "criticality selection from the labelled grid, no creation",
     "rvm1_passive": "conventional backprop on the whole grid, fixed h = 61, to convergence",
     "rvm1_sgd": "self-teaching with the paper's own adaptation, eq. 8 momentum SGD (rvm1 before L-BFGS)",
+    "rvm1_reach_k5": "rvm1_reach with the ensemble of 5 nets as the network (network.members=5)",
+    "rvm1_committee_k5": "rvm1_committee, its label-free criticality read from the ensemble's 5 members",
+    "rvm1_random_k5": "rvm1_random with the ensemble of 5 nets as the network",
+    "rvm1_random_box_k5": "rvm1_random_box with the ensemble of 5 nets as the network (no oracle)",
     "planar3": "self-teaching on the planar three-link arm (genetic creation, criticality selection)",
     "planar3_random": "random examples from the planar arm's reachable grid",
     "planar3_random_box": "random examples from the planar arm's whole box grid (no oracle)",

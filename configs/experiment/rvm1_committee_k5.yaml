@@ -1,0 +1,11 @@
+# @package _global_
+# rvm1_committee with the ensemble as the network (issue 19, docs/METHOD.md §11): 5 nets of one shape trained
+# as one batched model, predicting their mean, grown together. The label-free criticality is read
+# from the ensemble's members: no committee nets of its own.
+defaults:
+  - /experiment/rvm1_committee
+  - _self_
+
+name: rvm1_committee_k5
+network:
+  members: 5

@@ -1,0 +1,11 @@
+# @package _global_
+# rvm1_random_box with the ensemble as the network (issue 19, docs/METHOD.md §11): 5 nets of one shape trained
+# as one batched model, predicting their mean, grown together:
+# random examples from the box's whole grid (unreachable picks cost a query).
+defaults:
+  - /experiment/rvm1_random_box
+  - _self_
+
+name: rvm1_random_box_k5
+network:
+  members: 5

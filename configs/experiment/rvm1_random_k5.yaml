@@ -1,0 +1,11 @@
+# @package _global_
+# rvm1_random with the ensemble as the network (issue 19, docs/METHOD.md §11): 5 nets of one shape trained
+# as one batched model, predicting their mean, grown together:
+# random examples from the reachable grid.
+defaults:
+  - /experiment/rvm1_random
+  - _self_
+
+name: rvm1_random_k5
+network:
+  members: 5
