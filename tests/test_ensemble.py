@@ -243,3 +243,24 @@ def test_with_an_ensemble_the_committee_is_its_members(monkeypatch):
     members = learner.model.member_outputs(x)
     expected = members.var(dim=0, unbiased=False).mean(dim=1)
     assert torch.allclose(learner.creation.committee.disagreement(members, members.mean(dim=0)), expected)
+
+
+def test_a_bootstrap_member_is_judged_only_on_the_examples_it_trains_on():
+    """Precision and the fitted test read the units of the (member, example) pairs with weight > 0: an example
+    a member never sees cannot keep a phase from ending or make the ensemble grow."""
+    ens = ensemble(2)
+    x = torch.rand(4, 3, dtype=torch.float64)
+    with torch.no_grad():
+        y = ens.member_outputs(x).mean(dim=0)
+    y[0] += 5.0  # far from both members
+    c = torch.ones(2, 4, dtype=torch.float64)
+    flat = FlatMLP(ens, x, y, example_weights=c)
+    flat.loss_and_grad()
+    assert flat.unit_errors()[0] >= 5.0
+    c[:, 0] = 0.0  # neither member trains on example 0
+    flat = FlatMLP(ens, x, y, example_weights=c)
+    flat.loss_and_grad()
+    worst, rms = flat.unit_errors()
+    members = ens.member_outputs(x).detach()[:, 1:]
+    assert worst == pytest.approx(float((members - y[1:]).abs().max()))
+    assert rms == pytest.approx(float(((members - y[1:]) ** 2).mean().sqrt()))

@@ -147,6 +147,7 @@ class FlatMLP:
         self.deltas = [torch.empty(k, n, o, dtype=dtype) for o, _ in self.shapes]
         self.residual = torch.empty(k, n, self.sizes[-1], dtype=dtype)  # f − y, per member
         self.targets_k = self.targets.unsqueeze(0).expand(k, n, -1)
+        self.seen = None
         if example_weights is None:
             self.example_weights = None
             self.weighted = self.residual
@@ -157,6 +158,9 @@ class FlatMLP:
                 )
             self.example_weights = example_weights.to(dtype).reshape(k, n, 1)
             self.weighted = torch.empty(k, n, self.sizes[-1], dtype=dtype)
+            # the (member, example) pairs with weight > 0: a member is judged on the examples it trains on
+            seen = (self.example_weights > 0).expand(k, n, self.sizes[-1])
+            self.seen = None if bool(seen.all()) else seen
         self.output_slope = None if self.identity_output else torch.empty(k, n, self.sizes[-1], dtype=dtype)
         self.flat_residual = self.residual.view(-1)
         self.flat_weighted = self.weighted.view(-1)
@@ -246,7 +250,11 @@ class FlatMLP:
     @torch.no_grad()
     def unit_errors(self) -> tuple[float, float]:
         """The largest |target − output| of any unit and the root mean square unit error, of the last
-        evaluation (no pass: read from its buffers)."""
+        evaluation (no pass: read from its buffers). With example weights only the examples a member
+        trains on (weight > 0) count for it: a bootstrap member is not asked to fit what it never sees."""
+        if self.seen is not None:
+            r = self.residual[self.seen]
+            return float(r.abs().max()), math.sqrt(float(torch.dot(r, r)) / r.numel())
         r = self.residual
         return float(r.abs().max()), math.sqrt(float(torch.dot(self.flat_residual, self.flat_residual)) / r.numel())
 
