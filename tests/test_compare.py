@@ -469,3 +469,14 @@ def test_a_report_of_methods_without_hidden_units_or_weight_counts(tmp_path):
     speed = text[text.index("## Convergence speed") :].split("\n\n")[2]
     assert "| `gp_random` | not reached |" in speed  # no T to report
     assert report.first_reached(history, "grid/G", 0.5) == 11.0
+
+
+def test_progress_counts_only_the_comparisons_own_runs(tmp_path):
+    """A sweep directory may hold other runs (an earlier comparison, a copied run): they are not this one's."""
+    for name in ("rvm1_seed0", "rvm1_seed1", "other_seed0", "other_seed1", "rvm1_random_seed7"):
+        (tmp_path / name).mkdir()
+        (tmp_path / name / "summary.json").write_text("{}")
+    (tmp_path / "rvm1_random_seed0").mkdir()  # started, not finished
+    progress = launch._Progress(tmp_path, ["rvm1", "rvm1_random"], [0, 1], already=0)
+    assert (progress.total, progress.done()) == (4, 2)
+    assert progress.line().startswith("compare: 2/4 runs finished")

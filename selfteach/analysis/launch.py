@@ -196,15 +196,25 @@ def progress_line(done: int, total: int, seconds: float, already: int = 0) -> st
 
 
 class _Progress:
-    """Prints :func:`progress_line` every ``every`` seconds while a comparison runs (finished = summary.json)."""
+    """Prints :func:`progress_line` every ``every`` seconds while a comparison runs (finished = summary.json).
 
-    def __init__(self, sweep_dir: Path, total: int, already: int, every: float = 60.0) -> None:
-        self.sweep_dir, self.total, self.already, self.every = sweep_dir, total, already, every
+    Only this comparison's runs count (``names`` x ``seeds``): a sweep directory may hold other runs."""
+
+    def __init__(
+        self,
+        sweep_dir: Path,
+        names: Sequence[str],
+        seeds: Sequence[int],
+        already: int,
+        every: float = 60.0,
+    ) -> None:
+        self.sweep_dir, self.names, self.seeds = sweep_dir, list(names), list(seeds)
+        self.total, self.already, self.every = len(self.names) * len(self.seeds), already, every
         self.start, self._stop = time.perf_counter(), threading.Event()
         self._thread = threading.Thread(target=self._run, daemon=True)
 
     def done(self) -> int:
-        return sum(1 for _ in self.sweep_dir.glob("*/summary.json"))
+        return self.total - sum(len(v) for v in missing_runs(self.sweep_dir, self.names, self.seeds).values())
 
     def _run(self) -> None:
         while not self._stop.wait(self.every):
@@ -387,7 +397,7 @@ def run_sweep(
         print(f"compare: resuming {sweep_dir}: {total - left} of {total} runs had finished, {left} to run", flush=True)
     rc = 0
     sweep_dir.mkdir(parents=True, exist_ok=True)
-    with _Progress(sweep_dir, total, total - left, progress_every):
+    with _Progress(sweep_dir, [*methods, *peers], seeds, total - left, progress_every):
         for cmd in commands:  # the methods under the label budget, then each that labels everything up front
             print(" ".join(shlex.quote(c) for c in cmd), flush=True)
             rc = subprocess.run(cmd).returncode or rc
