@@ -480,3 +480,32 @@ def test_progress_counts_only_the_comparisons_own_runs(tmp_path):
     progress = launch._Progress(tmp_path, ["rvm1", "rvm1_random"], [0, 1], already=0)
     assert (progress.total, progress.done()) == (4, 2)
     assert progress.line().startswith("compare: 2/4 runs finished")
+
+
+def test_an_error_rate_is_reported_to_three_decimals(tmp_path):
+    """The spirals' metric is a rate in [0, 1]: one decimal would print every method as 0.4 ± 0.0."""
+    history = [
+        {"step": 1, "search/labelled": 51, "search/queries": 51, "offgrid/error_rate": 0.4567},
+        {
+            "step": 2,
+            "search/labelled": 101,
+            "search/queries": 101,
+            "offgrid/error_rate": 0.1234,
+            "stop_reason": "max_labels",
+        },
+    ]
+    for i, r in enumerate(history):
+        r.update({"net/hidden": 1, "grid/G": 0.5, "net/weight_updates": 1e6 * (i + 1), "time/wall": 1.0 + i})
+        r["train/size"] = r["search/labelled"]
+    run_dir = tmp_path / "spirals_seed0"
+    run_dir.mkdir()
+    (run_dir / "config.yaml").write_text("name: spirals\nseed: 0\n")
+    summary = {"stop_reason": "max_labels", "objective_key": "offgrid_error_rate", "offgrid_error_rate": 0.1234}
+    (run_dir / "summary.json").write_text(json.dumps(summary))
+    (run_dir / "metrics.jsonl").write_text("".join(json.dumps(r) + "\n" for r in history))
+    text = report.write_report(tmp_path, figure=False, coverage=False).read_text()
+    queries = text[text.index("equal numbers of teacher queries") :]
+    row = next(line for line in queries.splitlines() if line.startswith("| `spirals`"))
+    assert "0.457" in row and "0.123" in row
+    final = text[text.index("## Final values") :]
+    assert "0.123" in next(line for line in final.splitlines() if line.startswith("| `spirals`"))

@@ -254,7 +254,7 @@ def method_table(comparison: Comparison) -> str:
     if not key.endswith("_mm"):  # another task's metric instead of an arm's position errors
         summary_key = key.replace("/", "_", 1)
         columns = [c for c in columns if not (isinstance(c[1], str) and "position_error" in c[1])] + [
-            (f"{metric_label(key)}, off grid", summary_key, "g")
+            (f"{metric_label(key)}, off grid", summary_key, "3")  # a rate or a value error: three decimals
         ]
     head = ["method", "runs", *(c[0] for c in columns), "stopped by"]
     lines = ["| " + " | ".join(head) + " |", "|" + "|".join(["---"] + ["---:"] * (len(head) - 2) + ["---"]) + "|"]
@@ -552,6 +552,7 @@ def write_report(
     parts += [f"| `{m}` | {DESCRIPTIONS.get(m, '')} |" for m in comparison.runs]
     key, (budgets, levels) = objective(comparison), task_budgets(comparison)
     label, arm = metric_label(key), key.endswith("_mm")
+    kind = "g" if arm else "3"  # millimetres to 0.1; an error rate or a value error to 0.001
     parts += [
         "",
         f"## Off-grid {label} at equal numbers of teacher queries",
@@ -561,11 +562,11 @@ def write_report(
         "grid are told in advance which targets the arm can reach (an oracle's pool) and never waste a query;",
         "the `_box` methods pick from the box's whole grid, as a user who does not know the work space would.",
         "",
-        at_budget_table(comparison, budgets, key=key, budget="search/queries"),
+        at_budget_table(comparison, budgets, key=key, budget="search/queries", kind=kind),
         "",
         f"## Off-grid {label} at equal numbers of examples labelled",
         "",
-        at_budget_table(comparison, budgets, key=key),
+        at_budget_table(comparison, budgets, key=key, kind=kind),
         "",
         "## Final values (mean ± std over seeds)",
         "",
@@ -586,7 +587,7 @@ def write_report(
         "",
         "For the methods that label the whole grid first, this is the budget that compares.",
         "",
-        at_budget_table(comparison, budgets, key=key, budget="train/size"),
+        at_budget_table(comparison, budgets, key=key, budget="train/size", kind=kind),
         "",
         "## G (grid) at equal numbers of examples labelled",
         "",
