@@ -333,6 +333,10 @@ def test_speed_table_gives_t_and_wall_time_to_first_reach_each_error(tmp_path):
             "slow": [run("slow", 0, history([40.0, 20.0, 12.0], 1e7, 10.0))],
             # a GP or a scikit-learn peer: it reaches 5 mm, but counts no weight modifications of ours
             "gp": [run("gp", 0, [{"offgrid/position_error_mm": 3.0, "time/wall": 1.0}])],
+            # the peers' and the GP's records hold the key with null (summary.json and metrics.jsonl alike)
+            "peer": [
+                run("peer", 0, [{"offgrid/position_error_mm": 3.0, "net/weight_updates": None, "time/wall": 1.0}])
+            ],
         },
     )
     rows = report.speed_rows(comparison, (25.0, 5.0))
@@ -343,6 +347,7 @@ def test_speed_table_gives_t_and_wall_time_to_first_reach_each_error(tmp_path):
     assert lines[2] == "| `fast` | 2.50e+06 (2 s) | 3.00e+06 (3 s) (1/2) |"
     assert lines[3] == "| `slow` | 2.00e+07 (20 s) | not reached |"
     assert lines[4] == "| `gp` | – | – |"
+    assert lines[5] == "| `peer` | – | – |"
 
 
 def test_the_report_leads_with_queries_and_states_the_final_fit(tmp_path):
