@@ -383,7 +383,9 @@ def speed_table(
     names = [f"≤ {level:g}{' mm' if key.endswith('_mm') else ''}" for level in levels]
     lines = ["| method | " + " | ".join(names) + " |", "|---|" + "---:|" * len(names)]
     for method, row in rows.items():
-        counted = any(rec.get("net/weight_updates") is not None for run in comparison.runs[method] for rec in run.history)
+        counted = any(
+            rec.get("net/weight_updates") is not None for run in comparison.runs[method] for rec in run.history
+        )
         if not counted:
             lines.append(f"| `{method}` | " + " | ".join("–" for _ in names) + " |")
             continue
