@@ -23,18 +23,10 @@ from selfteach.run.validation import ConfigError, validate_settings
 from selfteach.search.committee import Committee
 
 torch.set_num_threads(1)
-from tiny_settings import tiny  # noqa: E402
+from tiny_settings import LBFGS as CONVERGED  # noqa: E402
+from tiny_settings import SCALED, tiny  # noqa: E402
 
-LBFGS = dict(
-    adaptation__optimizer="lbfgs",
-    adaptation__stop_at_precision=False,
-    adaptation__precision=0.02,
-    network__output_activation="identity",
-    development__max_stages_per_step=1,
-    network__inputs="coordinates",
-    network__input_scaling="centred",
-    network__target_scaling="standard",
-)
+LBFGS = {**CONVERGED, **SCALED}  # the shared learner on the tiny run
 
 
 def records(run_dir: Path) -> list[dict]:

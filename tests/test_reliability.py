@@ -40,7 +40,7 @@ from selfteach.run.model_io import ModelFileError
 from selfteach.run.validation import ConfigError, validate_settings
 
 torch.set_num_threads(1)
-from tiny_settings import tiny  # noqa: E402
+from tiny_settings import LBFGS, tiny  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 WALL = WALL_CLOCK_KEYS  # wall-clock fields (time/wall, the phase timers): never equal between two runs
@@ -143,13 +143,7 @@ def test_run_of_k_steps_resumed_for_k_more_equals_a_run_of_2k(reference, tmp_pat
 
 def test_an_lbfgs_run_resumed_is_bit_identical_to_one_run_through(tmp_path):
     """L-BFGS keeps no optimizer state between phases: weights, D and the RNG are all a resume needs."""
-    lbfgs = dict(
-        adaptation__optimizer="lbfgs",
-        adaptation__stop_at_precision=False,
-        adaptation__precision=0.02,
-        network__output_activation="identity",
-        development__max_stages_per_step=1,
-    )
+    lbfgs = LBFGS
     through = run_experiment(tiny(6, **lbfgs), tmp_path / "through")
     assert through["hidden"] > 1  # it grew on convergence, so shapes changed between the halves
     run = tmp_path / "halves"

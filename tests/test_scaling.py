@@ -20,16 +20,7 @@ from selfteach.run.validation import ConfigError, validate_settings
 from selfteach.tasks.codes import vector_code
 
 torch.set_num_threads(1)
-from tiny_settings import tiny  # noqa: E402
-
-LBFGS = dict(
-    adaptation__optimizer="lbfgs",
-    adaptation__stop_at_precision=False,
-    adaptation__precision=0.02,
-    network__output_activation="identity",
-    development__max_stages_per_step=1,
-)
-SCALED = dict(network__inputs="coordinates", network__input_scaling="centred", network__target_scaling="standard")
+from tiny_settings import LBFGS, SCALED, tiny  # noqa: E402
 
 
 def records(run_dir: Path) -> list[dict]:

@@ -2,6 +2,17 @@
 
 from selfteach.config.settings import CodeSettings, ExperimentSettings
 
+# The converged learner on the tiny run: L-BFGS, linear outputs, growth one stage a step (pass as **LBFGS).
+LBFGS = dict(
+    adaptation__optimizer="lbfgs",
+    adaptation__stop_at_precision=False,
+    adaptation__precision=0.02,
+    network__output_activation="identity",
+    development__max_stages_per_step=1,
+)
+# What the shared learner reads and emits (issue 19): the decoded position centred, z-scored targets.
+SCALED = dict(network__inputs="coordinates", network__input_scaling="centred", network__target_scaling="standard")
+
 
 def tiny(steps: int = 6, **changes) -> ExperimentSettings:
     """A run of a few seconds: thermometer 4 units per coordinate (125 grid points), 100 epochs a step.

@@ -240,8 +240,8 @@ class Adaptation:
 
         An ensemble (:class:`GrowingEnsemble`) is one model of K members here: the objective is the
         sum of theirs, precision and ``atol`` are judged on every member's units (every member within
-        the precision puts their mean within it too), growth widens every member, and T counts
-        every member's weights.
+        the precision puts their mean within it too; with bootstrap weights, on the examples each member
+        trains on), growth widens every member, and T counts every member's weights.
         """
         result = AdaptationResult()
         if development is not None:
