@@ -472,7 +472,7 @@ def test_a_report_of_methods_without_hidden_units_or_weight_counts(tmp_path):
     (run_dir / "metrics.jsonl").write_text("".join(json.dumps(r) + "\n" for r in history))
     text = report.write_report(tmp_path, figure=False, coverage=False).read_text()
     speed = text[text.index("## Convergence speed") :].split("\n\n")[2]
-    assert "| `gp_random` | not reached |" in speed  # no T to report
+    assert "| `gp_random` | – | – | – | – | – |" in speed  # no T to report: "–", not "not reached"
     assert report.first_reached(history, "grid/G", 0.5) == 11.0
 
 
