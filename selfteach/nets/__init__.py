@@ -1,1 +1,1 @@
-"""The network and how it learns: the growing MLP, its hand-written pass, adaptation and development."""
+"""The network and how it learns: the growing MLP and the ensemble of them, its hand-written pass, adaptation and development."""
