@@ -88,6 +88,7 @@ DESCRIPTIONS = {
     "rvm1_random_k5": "rvm1_random with the ensemble of 5 nets as the network",
     "rvm1_random_box_k5": "rvm1_random_box with the ensemble of 5 nets as the network (no oracle)",
     "planar3": "self-teaching on the planar three-link arm (genetic creation, criticality selection)",
+    "planar3_reach": "planar3 with rvm1_reach's creation (broods, random immigrants, reachability-aware)",
     "planar3_random": "random examples from the planar arm's reachable grid",
     "planar3_random_box": "random examples from the planar arm's whole box grid (no oracle)",
     "spirals": "self-teaching on the two spirals (genetic creation, eq. 11 class-balanced reproductivity)",
@@ -160,7 +161,11 @@ class TaskComparison:
 TASK_COMPARISONS: dict[str, TaskComparison] = {
     "rvm1": TaskComparison("rvm1", EXPERIMENTS, LABEL_BUDGETS, UP_FRONT, (25.0, 10.0, 5.0, 3.0, 2.0), True),
     "planar3": TaskComparison(
-        "planar3", ("planar3", "planar3_random", "planar3_random_box"), (11, 25, 51, 101), {}, (25.0, 10.0, 5.0, 3.0)
+        "planar3",
+        ("planar3", "planar3_reach", "planar3_random", "planar3_random_box"),
+        (11, 25, 51, 101),
+        {},
+        (25.0, 10.0, 5.0, 3.0),
     ),
     "spirals": TaskComparison(
         "spirals", ("spirals", "spirals_plus", "spirals_random"), (51, 101, 201, 301, 401), {}, (0.4, 0.3, 0.2, 0.15)
