@@ -18,7 +18,6 @@ directory (``config.yaml``, ``metrics.jsonl``, ``summary.json``) joins the compa
 from __future__ import annotations
 
 import dataclasses
-import json
 import math
 import time
 import warnings
@@ -26,11 +25,9 @@ from pathlib import Path
 
 import numpy as np
 import torch
-import yaml
 
 from ..config.settings import TaskSettings
 from ..learner import run_summary
-from ..run.files import write_run_files
 from ..tasks.metrics import evaluate
 from ..tasks.task import Examples, IKTask
 from .pool import Pool
@@ -224,14 +221,5 @@ def run_gp(settings: GPSettings, task_settings: TaskSettings, run_dir: str | Pat
     )
     summary["kernel"] = str(model.kernel_)
     config = {"name": s.method, "seed": s.seed, "gp": dataclasses.asdict(s), "task": dataclasses.asdict(task_settings)}
-    picked = pool.labelled_grid_rows()
-    write_run_files(
-        run_dir,
-        summary,
-        train_positions=grid.positions[picked].tolist(),
-        train_generation=pool.generation,
-        train_angles=grid.values[picked].tolist(),
-        metrics=history,
-        config=yaml.safe_dump(json.loads(json.dumps(config)), sort_keys=False),
-    )
+    pool.write_run_files(run_dir, summary, grid, history, config)
     return summary

@@ -51,7 +51,6 @@ import yaml
 
 from ..config.settings import CodeSettings, TaskSettings
 from ..learner import run_summary
-from ..run.files import write_run_files
 from ..tasks.metrics import evaluate
 from ..tasks.task import Examples, IKTask
 from .gp import GP_DESCRIPTIONS, GP_PEERS, gp_settings, run_gp
@@ -397,16 +396,7 @@ def run_peer(
         wall_time=time.perf_counter() - start,
     )
     config = {"name": name, "seed": s.seed, "peer": dataclasses.asdict(s), "task": dataclasses.asdict(task_settings)}
-    in_grid = pool.labelled_grid_rows()
-    write_run_files(
-        run_dir,
-        summary,
-        train_positions=grid.positions[in_grid].tolist(),
-        train_generation=pool.generation,
-        train_angles=grid.values[in_grid].tolist(),
-        metrics=history,
-        config=yaml.safe_dump(config, sort_keys=False),
-    )
+    pool.write_run_files(run_dir, summary, grid, history, config)
     return summary
 
 

@@ -7,10 +7,15 @@ unreachable pick costs a query and brings no label (issue 20).
 
 from __future__ import annotations
 
+import json
+from pathlib import Path
+
 import numpy as np
 import torch
+import yaml
 
-from ..tasks.task import GridTask
+from ..run.files import write_run_files
+from ..tasks.task import Examples, GridTask
 
 __all__ = ["Pool"]
 
@@ -70,3 +75,17 @@ class Pool:
     def labelled_grid_rows(self) -> torch.Tensor:
         """The labelled rows, in the order they came, as rows of the reachable grid (``space.examples``)."""
         return torch.from_numpy(np.cumsum(self.answered) - 1)[torch.tensor(self.order, dtype=torch.long)]
+
+    def write_run_files(self, run_dir: str | Path, summary: dict, grid: Examples, history: list, config: dict) -> None:
+        """The run's files (:func:`selfteach.run.files.write_run_files`), its training set the labelled rows of
+        ``grid`` (the reachable grid) in the order they came; ``config`` (plain data) as config.yaml."""
+        picked = self.labelled_grid_rows()
+        write_run_files(
+            run_dir,
+            summary,
+            train_positions=grid.positions[picked].tolist(),
+            train_generation=self.generation,
+            train_angles=grid.values[picked].tolist(),
+            metrics=history,
+            config=yaml.safe_dump(json.loads(json.dumps(config)), sort_keys=False),
+        )

@@ -44,6 +44,7 @@ __all__ = [
     "load_checkpoint",
     "restore_checkpoint",
     "load_error_reason",
+    "LOAD_ERRORS",
     "checkpoint_path",
     "settings_from_dict",
     "settings_diff",
@@ -123,19 +124,7 @@ def load_checkpoint(path: str | Path) -> Checkpoint:
 def _parse(path: Path, data: bytes) -> Checkpoint:
     try:
         payload = torch.load(io.BytesIO(data), map_location="cpu", weights_only=True)
-    except (
-        EOFError,
-        RuntimeError,
-        pickle.UnpicklingError,
-        zipfile.BadZipFile,
-        OSError,
-        ValueError,
-        TypeError,
-        AttributeError,
-        ImportError,
-        IndexError,
-        KeyError,
-    ) as err:
+    except LOAD_ERRORS as err:
         raise CheckpointError(
             f"'{path}' is not a readable checkpoint (truncated or foreign?): {load_error_reason(err)}"
         ) from None
@@ -152,6 +141,23 @@ def _parse(path: Path, data: bytes) -> Checkpoint:
     except (TypeError, ValueError, KeyError) as err:
         raise CheckpointError(f"'{path}' holds settings this version cannot read: {err}") from None
     return Checkpoint(path, settings, payload["learner"], payload["torch_rng"], tuple(payload["python_rng"]))
+
+
+# What torch.load raises on a file that is truncated, foreign or not a zip at all (a text file can fail
+# with KeyError): the checkpoint and the model file name their file instead.
+LOAD_ERRORS = (
+    EOFError,
+    RuntimeError,
+    pickle.UnpicklingError,
+    zipfile.BadZipFile,
+    OSError,
+    ValueError,
+    TypeError,
+    AttributeError,
+    ImportError,
+    IndexError,
+    KeyError,
+)
 
 
 def load_error_reason(err: BaseException) -> str:

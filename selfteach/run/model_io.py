@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import dataclasses
 import io
-import pickle
-import zipfile
 from pathlib import Path
 
 import torch
@@ -17,7 +15,7 @@ from ..nets.network import GrowingMLP
 from ..nets.scaling import ScaledNetwork, Scaling
 from ..tasks.codes import VectorCode, vector_code
 from ..tasks.task import GridTask, build_task_of, coded_axes, input_code_of
-from .checkpoint import load_error_reason
+from .checkpoint import LOAD_ERRORS, load_error_reason
 from .files import write_atomically
 
 __all__ = [
@@ -185,19 +183,7 @@ def load_model(path: str | Path) -> TrainedModel:
         raise ModelFileError(f"no model file at '{path}'")
     try:
         payload = torch.load(path, map_location="cpu", weights_only=True)
-    except (
-        EOFError,
-        RuntimeError,
-        pickle.UnpicklingError,
-        zipfile.BadZipFile,
-        OSError,
-        KeyError,
-        IndexError,
-        ValueError,
-        TypeError,
-        AttributeError,
-        ImportError,
-    ) as err:  # a text file can fail with KeyError
+    except LOAD_ERRORS as err:
         raise ModelFileError(
             f"'{path}' is not a readable model file (truncated or foreign?): {load_error_reason(err)}"
         ) from None
