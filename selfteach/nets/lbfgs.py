@@ -36,7 +36,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import torch
-from scipy.linalg.blas import dtrsv as _dtrsv
+from scipy.linalg.blas import dtrsv as _dtrsv  # R^{-1} v (trans=1: R^{-T} v), R upper triangular
 from torch import Tensor
 
 __all__ = ["LBFGS", "LBFGSResult", "STOP_REASONS", "CONVERGED_REASONS"]
@@ -57,11 +57,6 @@ class LBFGSResult:
     @property
     def converged(self) -> bool:
         return self.reason in CONVERGED_REASONS
-
-
-def _trsv(r_mat: np.ndarray, v: np.ndarray, trans: int = 0) -> np.ndarray:
-    """R^{-1} v (trans 1: R^{-T} v) for an upper triangular R."""
-    return _dtrsv(r_mat, v, trans=trans)
 
 
 def _cubic_min(x1: float, f1: float, g1: float, x2: float, f2: float, g2: float, lo: float, hi: float) -> float:
@@ -93,25 +88,40 @@ class LBFGS:
         if history < 1:
             raise ValueError(f"history must be >= 1 curvature pairs, got {history}")
         self.theta, self.grad, self.objective = theta, grad, objective
-        self.m = int(history)
+        self.m = m = int(history)
         n, dtype = theta.numel(), theta.dtype
-        self.slots = torch.zeros(self.m, 2, n, dtype=dtype)  # slot j: s_j, y_j (rows 2j, 2j + 1 of pairs)
-        self.pairs = self.slots.view(2 * self.m, n)
+        self.slots = torch.zeros(m, 2, n, dtype=dtype)  # slot j: s_j, y_j (rows 2j, 2j + 1 of pairs)
+        self.pairs = self.slots.view(2 * m, n)
+        self.pairs_t = self.pairs.t()
         self.x0 = torch.empty(n, dtype=dtype)  # the last accepted point
         self.g0 = torch.empty(n, dtype=dtype)  # its gradient
         self.d = torch.empty(n, dtype=dtype)  # the search direction
-        self.proj = torch.zeros(2 * self.m, dtype=dtype)  # [S; Y] g
-        self.coef = torch.zeros(2 * self.m, dtype=dtype)  # the direction's coefficients on [S; Y]
+        self.proj = torch.zeros(2 * m, dtype=dtype)  # [S; Y] g
+        self.coef = torch.zeros(2 * m, dtype=dtype)  # the direction's coefficients on [S; Y]
         self.proj_np, self.coef_np = self.proj.numpy(), self.coef.numpy()
-        self.cross = torch.empty(2, 2 * self.m, dtype=dtype)  # [s; y] [S; Y]^T
-        self.cross_np = self.cross.numpy()
+        self.cross = torch.empty(2, 2 * m, dtype=dtype)  # [s; y] [S; Y]^T
+        self.cross_row = self.cross.numpy()[1]  # y . [S; Y]: the only row the history needs
         # In chronological order (0 = oldest of the k pairs kept): R[i, j] = s_i . y_j for i <= j
         # (upper triangular, Fortran order for BLAS trsv) and YY[i, j] = y_i . y_j.
-        self.r_mat = np.zeros((self.m, self.m), order="F")
-        self.yy = np.zeros((self.m, self.m))
-        self.order: list[int] = []  # the slot of every kept pair, oldest first
+        self.r_mat = np.zeros((m, m), order="F")
+        self.yy = np.zeros((m, m))
+        # The kept pairs are slots oldest, oldest + 1, ... (mod m): for every oldest slot and count k
+        # the rows of their s_i and y_i in ``pairs``, and the views of R and YY for k pairs, made once.
+        chrono = [(start + np.arange(m)) % m for start in range(m)]
+        self._s_rows = [2 * c for c in chrono]
+        self._y_rows = [2 * c + 1 for c in chrono]
+        self._r_views = [self.r_mat[:k, :k] for k in range(m + 1)]
+        self._yy_views = [self.yy[:k, :k] for k in range(m + 1)]
+        self._diag_views = [np.diagonal(v) for v in self._r_views]
+        self.oldest = 0  # the slot of the oldest kept pair
+        self.k = 0  # how many pairs are kept
         self._index()
         self.evaluations = 0
+
+    @property
+    def order(self) -> list[int]:
+        """The slot of every kept pair, oldest first."""
+        return [(self.oldest + i) % self.m for i in range(self.k)]
 
     # ------------------------------------------------------------------ pieces
     def _evaluate(self) -> float:
@@ -121,64 +131,68 @@ class LBFGS:
     def _set_point(self, t: float) -> None:
         torch.add(self.x0, self.d, alpha=t, out=self.theta)
 
+    def _forget(self) -> None:
+        """An empty history (steepest descent next)."""
+        self.oldest = self.k = 0
+        self._index()
+        self.slots.zero_()
+
     def _direction(self, gamma: float) -> None:
         """d = −H g by the compact representation of the kept pairs (Byrd, Nocedal & Schnabel 1994, eq. 3.13)."""
-        g, d, k = self.grad, self.d, len(self.order)
+        k = self.k
         if k == 0:
-            torch.mul(g, -gamma, out=d)
+            torch.mul(self.grad, -gamma, out=self.d)
             return
-        torch.mv(self.pairs, g, out=self.proj)  # [S; Y]^T g, by slot
-        p = self.proj_np
-        s_idx, y_idx = self.s_idx, self.y_idx
-        a = p[s_idx]
-        b = p[y_idx]
-        r_mat = self.r_mat[:k, :k]
-        r = _trsv(r_mat, a)  # R^{-1} S^T g
-        inner = np.diagonal(r_mat) * r + gamma * (self.yy[:k, :k] @ r - b)
-        top = _trsv(r_mat, inner, trans=1)  # R^{-T} (...)
+        torch.mv(self.pairs, self.grad, out=self.proj)  # [S; Y]^T g, by slot
+        p, s_idx, y_idx = self.proj_np, self.s_idx, self.y_idx
+        r_mat = self._r_views[k]
+        r = _dtrsv(r_mat, p[s_idx])  # R^{-1} S^T g
+        inner = self._diag_views[k] * r + gamma * (self._yy_views[k] @ r - p[y_idx])
         c = self.coef_np
-        c[:] = 0.0
-        c[s_idx] = top
+        if k < self.m:  # the empty slots' rows of pairs are zero; so are their coefficients
+            c[:] = 0.0
+        c[s_idx] = _dtrsv(r_mat, inner, trans=1)  # R^{-T} (...)
         c[y_idx] = -gamma * r
         # H g = γ g + S top − γ Y r; d = −H g
-        torch.addmv(g, self.pairs.t(), self.coef, beta=-gamma, alpha=-1.0, out=d)
+        torch.addmv(self.grad, self.pairs_t, self.coef, beta=-gamma, alpha=-1.0, out=self.d)
 
     def _keep_pair(self, t: float, ys: float) -> float:
         """Store s = t d, y = g_new − g_old (overwriting the oldest pair when m are kept); returns γ."""
-        m, order = self.m, self.order
-        if len(order) == m:  # drop the oldest: its slot takes the new pair
-            slot = order.pop(0)
-            self.r_mat[:-1, :-1] = self.r_mat[1:, 1:].copy()
-            self.yy[:-1, :-1] = self.yy[1:, 1:].copy()
+        m, k, r_mat, yy = self.m, self.k, self.r_mat, self.yy
+        if k == m:  # drop the oldest: its slot takes the new pair
+            slot = self.oldest
+            self.oldest = (slot + 1) % m
+            k -= 1
+            r_mat[:-1, :-1] = r_mat[1:, 1:]  # numpy copies overlapping blocks through a buffer
+            yy[:-1, :-1] = yy[1:, 1:]
         else:
-            slot = len(order)
+            slot = k
         new = self.slots[slot]
         torch.mul(self.d, t, out=new[0])
         torch.sub(self.grad, self.g0, out=new[1])
-        torch.mm(new, self.pairs.t(), out=self.cross)  # the new pair against every slot
-        q, k = self.cross_np, len(order)
-        s_y_new = q[1, self.s_idx[-k:] if k else self.s_idx[:0]]  # s_i . y_new
-        y_y_new = q[1, self.y_idx[-k:] if k else self.y_idx[:0]]  # y_i . y_new
-        yy_new = q[1, 2 * slot + 1]
-        self.r_mat[:k, k] = s_y_new
-        self.r_mat[k, :k] = 0.0
-        self.r_mat[k, k] = ys
-        self.yy[:k, k] = y_y_new
-        self.yy[k, :k] = y_y_new
-        self.yy[k, k] = yy_new
-        order.append(slot)
+        torch.mm(new, self.pairs_t, out=self.cross)  # the new pair against every slot
+        q = self.cross_row
+        y_y_new = q[self.y_idx[-k:]] if k else q[:0]  # y_i . y_new
+        r_mat[:k, k] = q[self.s_idx[-k:]] if k else q[:0]  # s_i . y_new
+        r_mat[k, :k] = 0.0
+        r_mat[k, k] = ys
+        yy[:k, k] = y_y_new
+        yy[k, :k] = y_y_new
+        yy_new = yy[k, k] = q[2 * slot + 1]
+        self.k = k + 1
         self._index()
         return ys / yy_new
 
     def _index(self) -> None:
         """The rows of the kept s_i and y_i in ``pairs``, oldest first."""
-        self.s_idx = 2 * np.asarray(self.order, dtype=np.int64)
-        self.y_idx = self.s_idx + 1
+        self.s_idx = self._s_rows[self.oldest][: self.k]
+        self.y_idx = self._y_rows[self.oldest][: self.k]
 
-    def _line_search(self, f: float, gtd: float, t: float, max_eval: int) -> tuple[float, float, bool]:
+    def _line_search(self, f: float, gtd: float, t: float, max_eval: int) -> tuple[float, float, float, bool]:
         """Strong-Wolfe search along d from x0 (F = f, slope gtd < 0), first trial step t.
 
-        Returns (accepted t, F there, found); θ, ``grad`` and the pass hold the accepted point.
+        Returns (accepted t, F there, the slope gᵀd there, found); θ, ``grad`` and the pass hold the
+        accepted point.
         ``found`` is False when no point lower than x0 was found (t = 0: θ is x0 again).
         """
         c1, c2, tol = 1e-4, 0.9, 1e-9
@@ -257,11 +271,12 @@ class LBFGS:
         if not (math.isfinite(f_new) and f_new < f) or t == 0.0:
             self.theta.copy_(self.x0)  # nothing lower: back to x0, evaluated again so that the pass holds it
             self._evaluate()
-            return 0.0, f, False
+            return 0.0, f, gtd, False
         if t != last_t:  # the pass holds another trial: evaluate the accepted point again
             self._set_point(t)
             f_new = self._evaluate()
-        return t, f_new, True
+            gtd_new = float(self.grad.dot(self.d))
+        return t, f_new, gtd_new, True
 
     # ------------------------------------------------------------------ driver
     def minimize(
@@ -285,9 +300,7 @@ class LBFGS:
         if not math.isfinite(f):
             return LBFGSResult("no_descent", 0, self.evaluations, f)
         gamma = 1.0
-        self.order = []
-        self._index()
-        self.slots.zero_()
+        self._forget()
         window_f = f
         it = 0
         reason = None
@@ -311,26 +324,25 @@ class LBFGS:
             self._direction(gamma)
             gtd = float(grad.dot(d))
             if not gtd < 0.0:  # not a descent direction: restart from steepest descent
-                if not self.order:
+                if not self.k:
                     reason = "no_descent"
                     break
-                self.order, gamma = [], 1.0
-                self._index()
-                self.slots.zero_()
+                gamma = 1.0
+                self._forget()
                 self._direction(gamma)
                 gtd = float(grad.dot(d))
                 if not gtd < 0.0:
                     reason = "no_descent"
                     break
-            t0 = min(1.0, 1.0 / float(grad.abs().sum())) if not self.order else 1.0
+            t0 = min(1.0, 1.0 / float(grad.abs().sum())) if not self.k else 1.0
             self.x0.copy_(theta)
             self.g0.copy_(grad)
-            t, f_new, found = self._line_search(f, gtd, t0, max_eval)
+            t, f_new, gtd_new, found = self._line_search(f, gtd, t0, max_eval)
             if not found:
                 reason = "no_descent" if self.evaluations < max_eval else "evaluations"
                 break
             it += 1
-            ys = t * (float(grad.dot(d)) - gtd)  # s . y
+            ys = t * (gtd_new - gtd)  # s . y
             if ys > 1e-10:  # else the pair is dropped (curvature too small to keep)
                 gamma = self._keep_pair(t, ys)
             f = f_new
