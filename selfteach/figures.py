@@ -72,10 +72,17 @@ def figure_png(fig: Figure) -> bytes:
     return buffer.getvalue()
 
 
-def figure_to_rgb(fig: Figure) -> np.ndarray:
-    """The figure as an (H, W, 3) uint8 array, for TensorBoard."""
+def figure_to_rgb(fig: Figure, redraw: bool = True) -> np.ndarray:
+    """The figure as an (H, W, 3) uint8 array, for TensorBoard.
+
+    ``redraw=False`` reads what the Agg canvas drew last (after ``fig.savefig``: the PNG's pixels)
+    instead of drawing the figure again; a figure not drawn yet on an Agg canvas is drawn.
+    """
     canvas = fig.canvas if isinstance(fig.canvas, FigureCanvasAgg) else FigureCanvasAgg(fig)
-    canvas.draw()
+    drawn = getattr(canvas, "renderer", None)
+    width, height = (int(round(v)) for v in fig.bbox.size)
+    if redraw or drawn is None or (drawn.width, drawn.height) != (width, height):
+        canvas.draw()
     return np.asarray(canvas.buffer_rgba())[..., :3].copy()
 
 
@@ -476,7 +483,11 @@ def save_figures(
     log_image: Callable[[str, np.ndarray, int], None] | None = None,
     step: int = 0,
 ) -> list[Path]:
-    """Write each figure as ``<directory>/<name>.png`` and, with ``log_image``, log it as ``figures/<name>``."""
+    """Write each figure as ``<directory>/<name>.png`` and, with ``log_image``, log it as ``figures/<name>``.
+
+    Each figure is drawn once: TensorBoard gets the pixels the PNG was written from (a second draw
+    runs the constrained layout again, costs a third of a figure's time and moves a few pixels).
+    """
     directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
     paths = []
@@ -484,6 +495,6 @@ def save_figures(
         path = directory / f"{name}.png"
         fig.savefig(path)
         if log_image is not None:
-            log_image(f"figures/{name}", figure_to_rgb(fig), step)
+            log_image(f"figures/{name}", figure_to_rgb(fig, redraw=False), step)
         paths.append(path)
     return paths

@@ -164,6 +164,27 @@ def test_a_run_writes_its_figures_when_asked(tmp_path, figures):
         assert {"figures/fig8_growth", "figures/fig9_workspace", "figures/fig10_joint_space"} <= set(
             events.Tags()["images"]
         )
+        # TensorBoard shows the PNG's pixels: the figure is drawn once (a second draw moves a few)
+        import io
+
+        from PIL import Image
+
+        for name in names:
+            (image,) = events.Images(f"figures/{name[:-4]}")
+            logged = np.asarray(Image.open(io.BytesIO(image.encoded_image_string)).convert("RGB"))
+            written = np.asarray(Image.open(tmp_path / name).convert("RGB"))
+            assert np.array_equal(logged, written), name
+
+
+def test_figure_to_rgb_without_a_redraw_reads_the_saved_pixels(tmp_path):
+    from PIL import Image
+
+    fig = growth_figure(_history())
+    (path,) = save_figures({"fig8": fig}, tmp_path)
+    written = np.asarray(Image.open(path).convert("RGB"))
+    assert np.array_equal(figure_to_rgb(fig, redraw=False), written)
+    fresh = growth_figure(_history())  # never drawn: drawn now, the same picture as the saved one
+    assert np.array_equal(figure_to_rgb(fresh, redraw=False), written)
 
 
 def test_curve_on_grid_holds_a_finished_run():
