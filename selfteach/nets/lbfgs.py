@@ -14,7 +14,10 @@ again more than the pass. Here an iteration is two matrix-vector products with t
 history buffer (the compact representation of Byrd, Nocedal & Schnabel 1994 for H_k: S^T g and
 Y^T g in one product, the direction in another), a few m x m solves, and a strong-Wolfe line search
 (the bracketing and cubic zoom of torch.optim.lbfgs, on Python floats: a trial point needs only
-F and the slope gᵀd, so no gradient is copied).
+F and the slope gᵀd, so no gradient is copied). The bookkeeping allocates nothing per iteration
+(the history's rows for every oldest slot and the views of R and YY for every history length are
+made once): between two passes every call counts, because the pass leaves the caches cold
+(docs/BENCHMARKS.md, "Driver").
 
 The stop rules are those of docs/METHOD.md §3, checked inline every ``check_every`` iterations:
 
