@@ -270,7 +270,8 @@ class Adaptation:
                 return None
 
             remaining = max(budget - iterations, 0)
-            run = driver.minimize(remaining, 10 * remaining, self.check_every, self.rtol, check)
+            with torch.inference_mode():  # the pass needs no autograd: the dispatcher skips its keys (bit-identical)
+                run = driver.minimize(remaining, 10 * remaining, self.check_every, self.rtol, check)
             if not math.isfinite(run.loss):
                 check(run.iterations, run.loss)
             iterations += run.iterations

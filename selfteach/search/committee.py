@@ -90,9 +90,10 @@ class Committee:
             identity_output,
         )
         model.initialise(self.init_scale, generator)
-        LBFGS(model.theta, model.grad, model.loss_and_grad, HISTORY).minimize(
-            self.max_iter, 10 * self.max_iter, check_every=self.max_iter
-        )
+        with torch.inference_mode():  # no autograd in the hand-written pass (bit-identical, fewer dispatch keys)
+            LBFGS(model.theta, model.grad, model.loss_and_grad, HISTORY).minimize(
+                self.max_iter, 10 * self.max_iter, check_every=self.max_iter
+            )
         return model
 
     @torch.no_grad()
