@@ -262,7 +262,14 @@ class KinematicTeacher:
         n = positions.shape[0]
         if n == 0:
             return torch.empty(0, self.num_angles, dtype=out_dtype), torch.empty(0, dtype=torch.bool)
-        target = positions.to(self.dtype)
+        with torch.inference_mode():  # the IK needs no autograd: fewer dispatch keys per op, the same numbers
+            angles, reachable = self._label(positions.to(self.dtype))
+        # clones made outside inference mode are ordinary tensors: labels may meet autograd later
+        return angles.to(out_dtype).clone(), reachable.clone()
+
+    def _label(self, target: Tensor) -> tuple[Tensor, Tensor]:
+        """The IK answer and the FK check for targets (N, 3) in the teacher's dtype."""
+        n = target.shape[0]
         goal = torch.eye(4, dtype=self.dtype).repeat(n, 1, 1)
         goal[:, :3, 3] = target
         if self.hand_down:
@@ -285,4 +292,4 @@ class KinematicTeacher:
         reachable &= torch.isfinite(q).all(dim=1)
         angles = q[:, self.index].clone()
         angles[~reachable] = float("nan")
-        return angles.to(out_dtype), reachable
+        return angles, reachable
