@@ -318,70 +318,82 @@ def _flop(n: int, sizes: list[int]) -> float:
 
 
 def driver(task: IKTask, flops64: float, quick: bool) -> dict:
-    """ms per function evaluation at (250, 61), optimiser step included: ours, scipy's L-BFGS-B, torch's LBFGS."""
+    """ms per function evaluation at (250, 61), optimiser step included: ours, scipy's L-BFGS-B, torch's LBFGS.
+
+    Every driver runs the same pass in ``torch.inference_mode`` (as the learner's phases do), from the same
+    start; the four are measured in turn, ``repeats`` rounds, and each figure is the median of its rounds.
+    """
     import numpy as np
     import scipy.optimize
+    from threadpoolctl import threadpool_limits  # scipy's BLAS on one thread, like everything else here
 
     x, y = task.space.examples.inputs[:250].double(), task.space.examples.targets[:250].double()
     n, h = x.shape[0], 61
     iters = 60 if quick else 400
+    repeats = 1 if quick else 3
 
     def fresh() -> FlatMLP:
         net = GrowingMLP(x.shape[1], y.shape[1], [h], generator=torch.Generator().manual_seed(0), dtype=torch.float64)
         net.output_activation = "identity"
         return FlatMLP(net, x, y, 1e-4)
 
-    flat = fresh()
-    pass_s = timed(flat.loss_and_grad, 0.1 if quick else 0.5)
-    rows = {"N": n, "h": h, "weights": flat.num_weights, "history": 20, "iterations": iters}
+    def ours() -> tuple[float, int]:
+        flat = fresh()
+        start = time.perf_counter()
+        res = LBFGS(flat.theta, flat.grad, flat.loss_and_grad, 20).minimize(iters, 100 * iters)
+        return time.perf_counter() - start, res.evaluations
+
+    def scipy_lbfgsb() -> tuple[float, int]:
+        flat = fresh()
+
+        def fun(theta: np.ndarray):
+            flat.theta.copy_(torch.from_numpy(theta))
+            return float(flat.loss_and_grad()), flat.grad.numpy().copy()
+
+        start = time.perf_counter()
+        with threadpool_limits(1):
+            out = scipy.optimize.minimize(
+                fun,
+                flat.theta.numpy().copy(),
+                jac=True,
+                method="L-BFGS-B",
+                options={"maxiter": iters, "maxfun": 100 * iters, "maxcor": 20, "ftol": 0.0, "gtol": 0.0},
+            )
+        return time.perf_counter() - start, int(out.nfev)
+
+    def torch_lbfgs() -> tuple[float, int]:  # the same pass behind torch.optim.LBFGS (what the learner used before)
+        flat = fresh()
+        flat.theta.grad = flat.grad
+        opt = torch.optim.LBFGS(
+            [flat.theta],
+            lr=1.0,
+            max_iter=iters,
+            max_eval=100 * iters,
+            history_size=20,
+            line_search_fn="strong_wolfe",
+            tolerance_grad=0.0,
+            tolerance_change=0.0,
+        )
+        start = time.perf_counter()
+        opt.step(flat.loss_and_grad)
+        return time.perf_counter() - start, flat.evaluations
+
+    rows = {"N": n, "h": h, "history": 20, "iterations": iters, "repeats": repeats}
+    samples: dict[str, list[float]] = {"pass": [], "ours": [], "scipy": [], "torch": []}
+    with torch.inference_mode():
+        flat = fresh()
+        rows["weights"] = flat.num_weights
+        for _ in range(repeats):
+            samples["pass"].append(timed(flat.loss_and_grad, 0.1 if quick else 0.5))
+            for key, run in (("ours", ours), ("scipy", scipy_lbfgsb), ("torch", torch_lbfgs)):
+                seconds, evaluations = run()
+                samples[key].append(seconds / evaluations)
+                rows[f"{key}_evaluations"] = evaluations
     rows["flop"] = _flop(n, flat.sizes)
     rows["bound_ms"] = rows["flop"] / flops64 * 1e3
-    rows["pass_ms"] = pass_s * 1e3
-    # ours
-    flat = fresh()
-    start = time.perf_counter()
-    res = LBFGS(flat.theta, flat.grad, flat.loss_and_grad, 20).minimize(iters, 100 * iters)
-    rows["ours_ms"] = (time.perf_counter() - start) / res.evaluations * 1e3
-    rows["ours_evaluations"] = res.evaluations
-    # scipy L-BFGS-B, the same pass behind it
-    flat = fresh()
-
-    def fun(theta: np.ndarray):
-        flat.theta.copy_(torch.from_numpy(theta))
-        return float(flat.loss_and_grad()), flat.grad.numpy().copy()
-
-    from threadpoolctl import threadpool_limits  # scipy's BLAS on one thread, like everything else here
-
-    start = time.perf_counter()
-    with threadpool_limits(1):
-        out = scipy.optimize.minimize(
-            fun,
-            flat.theta.numpy().copy(),
-            jac=True,
-            method="L-BFGS-B",
-            options={"maxiter": iters, "maxfun": 100 * iters, "maxcor": 20, "ftol": 0.0, "gtol": 0.0},
-        )
-    rows["scipy_ms"] = (time.perf_counter() - start) / out.nfev * 1e3
-    rows["scipy_evaluations"] = int(out.nfev)
-    # torch.optim.LBFGS, the same pass behind it (what the learner used before)
-    flat = fresh()
-    flat.theta.grad = flat.grad
-    opt = torch.optim.LBFGS(
-        [flat.theta],
-        lr=1.0,
-        max_iter=iters,
-        max_eval=100 * iters,
-        history_size=20,
-        line_search_fn="strong_wolfe",
-        tolerance_grad=0.0,
-        tolerance_change=0.0,
-    )
-    start = time.perf_counter()
-    opt.step(flat.loss_and_grad)
-    rows["torch_ms"] = (time.perf_counter() - start) / flat.evaluations * 1e3
-    rows["torch_evaluations"] = flat.evaluations
-    for k in ("pass", "ours", "scipy", "torch"):
-        rows[f"{k}_percent_of_bound"] = 100.0 * rows["bound_ms"] / rows[f"{k}_ms"]
+    for key, values in samples.items():
+        rows[f"{key}_ms"] = statistics.median(values) * 1e3
+        rows[f"{key}_percent_of_bound"] = 100.0 * rows["bound_ms"] / rows[f"{key}_ms"]
     return rows
 
 
@@ -445,9 +457,13 @@ def versus_sklearn(task: IKTask, quick: bool) -> list[dict]:
             _sklearn_init(net, seed)
             flat = FlatMLP(net, x, y, alpha * o)
             start = time.perf_counter()
-            res = LBFGS(flat.theta, flat.grad, flat.loss_and_grad, 10).minimize(
-                100_000, 1_000_000, check_every=1, check=lambda _i, f, target=target: "fitted" if f <= target else None
-            )
+            with torch.inference_mode():  # as the learner's phases run
+                res = LBFGS(flat.theta, flat.grad, flat.loss_and_grad, 10).minimize(
+                    100_000,
+                    1_000_000,
+                    check_every=1,
+                    check=lambda _i, f, target=target: "fitted" if f <= target else None,
+                )
             ours = time.perf_counter() - start
             samples.append(
                 {
