@@ -397,7 +397,7 @@ def driver(task: IKTask, flops64: float, quick: bool) -> dict:
     return rows
 
 
-def _sklearn_init(net: GrowingMLP, seed: int) -> None:
+def sklearn_init(net: GrowingMLP, seed: int) -> None:
     """scikit-learn's initial weights for MLPRegressor(random_state=seed, activation="logistic"): per layer
     Glorot-uniform with bound sqrt(2 / (fan_in + fan_out)), the coefficients then the intercepts, drawn
     from one RandomState in that order (MLPRegressor._init_coef)."""
@@ -454,7 +454,7 @@ def versus_sklearn(task: IKTask, quick: bool) -> list[dict]:
             o = y.shape[1]
             target = 2.0 * n * o * float(mlp.loss_)  # sklearn: SSE/(2 N O) + α‖W‖²/(2N); ours: SSE + α O ‖W‖²
             net = GrowingMLP(3, o, [h], dtype=torch.float64, output_activation="identity")
-            _sklearn_init(net, seed)
+            sklearn_init(net, seed)
             flat = FlatMLP(net, x, y, alpha * o)
             start = time.perf_counter()
             with torch.inference_mode():  # as the learner's phases run

@@ -174,3 +174,14 @@ def test_eval_every_must_be_a_positive_integer():
     s.logging.eval_every = 0
     with pytest.raises(ConfigError, match="logging.eval_every"):
         validate_settings(s)
+
+
+def test_the_levenberg_marquardt_probe_reaches_sklearn_s_objective_in_few_iterations():
+    pytest.importorskip("sklearn")
+    spec = importlib.util.spec_from_file_location("lm_probe", ROOT / "scripts" / "lm_probe.py")
+    probe = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(probe)
+    (row,) = probe.main(["--quick"])
+    assert row["lm_reached"] == 1 and row["lbfgs_reached"] == 1
+    # a Gauss-Newton step with the right Jacobian needs tens of iterations where L-BFGS needs a thousand
+    assert 0 < row["lm_iterations"] < row["lbfgs_iterations"] / 10
