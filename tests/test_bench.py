@@ -178,7 +178,7 @@ def test_eval_every_must_be_a_positive_integer():
 
 def test_the_levenberg_marquardt_probe_reaches_sklearn_s_objective_in_few_iterations():
     pytest.importorskip("sklearn")
-    spec = importlib.util.spec_from_file_location("lm_probe", ROOT / "scripts" / "lm_probe.py")
+    spec = importlib.util.spec_from_file_location("probe_lm", ROOT / "probes" / "probe_lm.py")
     probe = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(probe)
     (row,) = probe.main(["--quick"])

@@ -1,6 +1,6 @@
 """Levenberg-Marquardt against our L-BFGS and scikit-learn's, to scikit-learn's final objective (docs/BENCHMARKS.md).
 
-Usage: python scripts/lm_probe.py [--quick] [--json PATH]      (needs `pip install -e .[peers]`: scikit-learn)
+Usage: python probes/probe_lm.py [--quick] [--json PATH]      (needs `pip install -e .[peers]`: scikit-learn)
 
 A measurement, not a learner: the cases of ``scripts/bench.py``'s scikit-learn rows (N random picks of
 the RV-M1's reachable grid, the position scaled to [-1, 1], the four angles z-scored, a 3-h-4 net with
