@@ -19,7 +19,6 @@ import json
 import statistics
 import sys
 import time
-import warnings
 from pathlib import Path
 
 import torch
@@ -28,15 +27,11 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "scripts"))
 
-from bench import sklearn_init  # noqa: E402  (scikit-learn's initial weights for our net)
+from bench import SKLEARN_CASES, lbfgs_to_target, sklearn_case  # noqa: E402  (the scikit-learn rows' cases)
 
 from selfteach.config.settings import TaskSettings  # noqa: E402
-from selfteach.nets.backprop import FlatMLP  # noqa: E402
-from selfteach.nets.lbfgs import LBFGS  # noqa: E402
-from selfteach.nets.network import GrowingMLP  # noqa: E402
+from selfteach.nets.network import GrowingMLP  # noqa: E402  (lm_fit's argument)
 from selfteach.tasks.task import IKTask  # noqa: E402
-
-ALPHA = 1e-4
 
 
 def lm_fit(net: GrowingMLP, x: torch.Tensor, y: torch.Tensor, weight_decay: float, target: float, max_iter: int = 2000):
@@ -105,64 +100,29 @@ def lm_fit(net: GrowingMLP, x: torch.Tensor, y: torch.Tensor, weight_decay: floa
 
 
 def run(quick: bool) -> list[dict]:
-    import numpy as np
-    from sklearn.exceptions import ConvergenceWarning
-    from sklearn.neural_network import MLPRegressor
     from threadpoolctl import threadpool_limits
 
     torch.set_num_threads(1)
     task = IKTask.from_settings(TaskSettings())
-    grid = task.space.examples
-    low, high = task.low[task.axes], task.high[task.axes]
-    positions = 2.0 * (task.coordinates(grid.positions.double()) - low) / (high - low) - 1.0
-    angles = grid.angles.double()
-    cases = ((51, 21),) if quick else ((51, 21), (101, 21), (251, 21), (51, 61), (101, 61), (251, 61))
+    cases = ((51, 21),) if quick else SKLEARN_CASES
     seeds = (0,) if quick else (0, 1, 2)
     rows = []
     for n, h in cases:
         samples = []
         for seed in seeds:
-            pick = torch.from_numpy(np.random.RandomState(100 + seed).choice(len(grid), n, replace=False))
-            x, y = positions[pick], angles[pick]
-            y = (y - y.mean(0)) / y.std(0)
-            mlp = MLPRegressor(
-                hidden_layer_sizes=(h,),
-                activation="logistic",
-                solver="lbfgs",
-                alpha=ALPHA,
-                max_iter=10_000,
-                max_fun=100_000,
-                tol=1e-6,
-                random_state=seed,
-            )
-            with warnings.catch_warnings(), threadpool_limits(1):
-                warnings.simplefilter("ignore", ConvergenceWarning)
-                start = time.perf_counter()
-                mlp.fit(x.numpy(), y.numpy())
-                sklearn_s = time.perf_counter() - start
-            o = y.shape[1]
-            target = 2.0 * n * o * float(mlp.loss_)  # sklearn: SSE/(2 N O) + α‖W‖²/(2N); ours: SSE + α O ‖W‖²
-            net = GrowingMLP(3, o, [h], dtype=torch.float64, output_activation="identity")
-            sklearn_init(net, seed)
+            case = sklearn_case(task, n, h, seed)
+            x, y, net, target, decay = case["x"], case["y"], case["net"], case["target"], case["weight_decay"]
             with torch.inference_mode(), threadpool_limits(1):
                 start = time.perf_counter()
-                f_lm, lm_it, lm_reached = lm_fit(net, x, y, ALPHA * o, target)
+                f_lm, lm_it, lm_reached = lm_fit(net, x, y, decay, target)
                 lm_s = time.perf_counter() - start
-                flat = FlatMLP(net, x, y, ALPHA * o)
-                start = time.perf_counter()
-                res = LBFGS(flat.theta, flat.grad, flat.loss_and_grad, 10).minimize(
-                    100_000,
-                    1_000_000,
-                    check_every=1,
-                    check=lambda _i, f, target=target: "fitted" if f <= target else None,
-                )
-                lbfgs_s = time.perf_counter() - start
+            lbfgs_s, res = lbfgs_to_target(case)
             samples.append(
                 {
-                    "sklearn_s": sklearn_s,
+                    "sklearn_s": case["sklearn_s"],
                     "lbfgs_s": lbfgs_s,
                     "lm_s": lm_s,
-                    "sklearn_iterations": int(mlp.n_iter_),
+                    "sklearn_iterations": case["sklearn_iterations"],
                     "lbfgs_iterations": res.iterations,
                     "lm_iterations": lm_it,
                     "lm_reached": lm_reached,

@@ -412,8 +412,14 @@ def sklearn_init(net: GrowingMLP, seed: int) -> None:
             lin.bias.copy_(torch.from_numpy(rs.uniform(-bound, bound, fan_out)))
 
 
-def versus_sklearn(task: IKTask, quick: bool) -> list[dict]:
-    """One fit to convergence: MLPRegressor(solver="lbfgs") against ours stopped at sklearn's final objective."""
+SKLEARN_ALPHA = 1e-4  # MLPRegressor's default L2 penalty
+SKLEARN_CASES = ((51, 21), (101, 21), (251, 21), (51, 61), (101, 61), (251, 61))  # (N picks, h hidden units)
+
+
+def sklearn_case(task: IKTask, n: int, h: int, seed: int) -> dict:
+    """One case of the scikit-learn rows: ``n`` random picks of the reachable grid (the position scaled to
+    [-1, 1] over the box, the angles z-scored on the picks), ``MLPRegressor(solver="lbfgs")`` fitted and
+    timed, its final objective in our units (``target``) and our net with scikit-learn's initial weights."""
     import warnings
 
     import numpy as np
@@ -424,52 +430,69 @@ def versus_sklearn(task: IKTask, quick: bool) -> list[dict]:
     grid = task.space.examples
     low, high = task.low[task.axes], task.high[task.axes]
     positions = 2.0 * (task.coordinates(grid.positions.double()) - low) / (high - low) - 1.0
-    angles = grid.angles.double()
-    alpha = 1e-4
-    cases = ((51, 21), (251, 61)) if quick else ((51, 21), (101, 21), (251, 21), (51, 61), (101, 61), (251, 61))
+    pick = torch.from_numpy(np.random.RandomState(100 + seed).choice(len(grid), n, replace=False))
+    x = positions[pick]
+    y = grid.angles.double()[pick]
+    y = (y - y.mean(0)) / y.std(0)
+    mlp = MLPRegressor(
+        hidden_layer_sizes=(h,),
+        activation="logistic",
+        solver="lbfgs",
+        alpha=SKLEARN_ALPHA,
+        max_iter=10_000,
+        max_fun=100_000,
+        tol=1e-6,
+        random_state=seed,
+    )
+    with warnings.catch_warnings(), threadpool_limits(1):
+        warnings.simplefilter("ignore", ConvergenceWarning)
+        start = time.perf_counter()
+        mlp.fit(x.numpy(), y.numpy())
+        seconds = time.perf_counter() - start
+    o = y.shape[1]
+    net = GrowingMLP(3, o, [h], dtype=torch.float64, output_activation="identity")
+    sklearn_init(net, seed)
+    return {
+        "x": x,
+        "y": y,
+        "sklearn_s": seconds,
+        "sklearn_iterations": int(mlp.n_iter_),
+        # sklearn: SSE/(2 N O) + α‖W‖²/(2N); ours: SSE + α O ‖W‖²
+        "target": 2.0 * n * o * float(mlp.loss_),
+        "weight_decay": SKLEARN_ALPHA * o,
+        "net": net,
+    }
+
+
+def lbfgs_to_target(case: dict):
+    """Our L-BFGS (m = 10, like scikit-learn's) from the case's net until its objective is at or below the
+    case's target, in inference mode as the learner's phases run: (seconds, LBFGSResult)."""
+    flat = FlatMLP(case["net"], case["x"], case["y"], case["weight_decay"])
+    target = case["target"]
+    start = time.perf_counter()
+    with torch.inference_mode():
+        res = LBFGS(flat.theta, flat.grad, flat.loss_and_grad, 10).minimize(
+            100_000, 1_000_000, check_every=1, check=lambda _i, f: "fitted" if f <= target else None
+        )
+    return time.perf_counter() - start, res
+
+
+def versus_sklearn(task: IKTask, quick: bool) -> list[dict]:
+    """One fit to convergence: MLPRegressor(solver="lbfgs") against ours stopped at sklearn's final objective."""
+    cases = ((51, 21), (251, 61)) if quick else SKLEARN_CASES
     seeds = (0,) if quick else (0, 1, 2)
     rows = []
     for n, h in cases:
         samples = []
         for seed in seeds:
-            pick = torch.from_numpy(np.random.RandomState(100 + seed).choice(len(grid), n, replace=False))
-            x = positions[pick]
-            y = angles[pick]
-            y = (y - y.mean(0)) / y.std(0)
-            mlp = MLPRegressor(
-                hidden_layer_sizes=(h,),
-                activation="logistic",
-                solver="lbfgs",
-                alpha=alpha,
-                max_iter=10_000,
-                max_fun=100_000,
-                tol=1e-6,
-                random_state=seed,
-            )
-            with warnings.catch_warnings(), threadpool_limits(1):
-                warnings.simplefilter("ignore", ConvergenceWarning)
-                start = time.perf_counter()
-                mlp.fit(x.numpy(), y.numpy())
-                theirs = time.perf_counter() - start
-            o = y.shape[1]
-            target = 2.0 * n * o * float(mlp.loss_)  # sklearn: SSE/(2 N O) + α‖W‖²/(2N); ours: SSE + α O ‖W‖²
-            net = GrowingMLP(3, o, [h], dtype=torch.float64, output_activation="identity")
-            sklearn_init(net, seed)
-            flat = FlatMLP(net, x, y, alpha * o)
-            start = time.perf_counter()
-            with torch.inference_mode():  # as the learner's phases run
-                res = LBFGS(flat.theta, flat.grad, flat.loss_and_grad, 10).minimize(
-                    100_000,
-                    1_000_000,
-                    check_every=1,
-                    check=lambda _i, f, target=target: "fitted" if f <= target else None,
-                )
-            ours = time.perf_counter() - start
+            case = sklearn_case(task, n, h, seed)
+            theirs = case["sklearn_s"]
+            ours, res = lbfgs_to_target(case)
             samples.append(
                 {
                     "sklearn_s": theirs,
                     "ours_s": ours,
-                    "sklearn_iterations": int(mlp.n_iter_),
+                    "sklearn_iterations": case["sklearn_iterations"],
                     "ours_iterations": res.iterations,
                     "reached": res.reason == "fitted",
                 }
