@@ -264,8 +264,8 @@ class KinematicTeacher:
             return torch.empty(0, self.num_angles, dtype=out_dtype), torch.empty(0, dtype=torch.bool)
         with torch.inference_mode():  # the IK needs no autograd: fewer dispatch keys per op, the same numbers
             angles, reachable = self._label(positions.to(self.dtype))
-        # clones made outside inference mode are ordinary tensors: labels may meet autograd later
-        return angles.to(out_dtype).clone(), reachable.clone()
+        # copies made outside inference mode are ordinary tensors: labels may meet autograd later
+        return angles.to(out_dtype, copy=True), reachable.clone()
 
     def _label(self, target: Tensor) -> tuple[Tensor, Tensor]:
         """The IK answer and the FK check for targets (N, 3) in the teacher's dtype."""
