@@ -7,7 +7,7 @@ import torch
 from .config.ranges import require
 from .config.settings import ExperimentSettings
 from .learner import SelfTeacher
-from .nets.adaptation import Adaptation
+from .nets.adaptation import CONVERGED_OPTIMIZERS, Adaptation
 from .nets.development import Development
 from .nets.ensemble import GrowingEnsemble
 from .nets.network import GrowingMLP
@@ -36,10 +36,10 @@ DTYPES = {"float32": torch.float32, "float64": torch.float64}
 
 
 def network_dtype(settings: ExperimentSettings) -> torch.dtype:
-    """``network.dtype``; ``auto`` is float64 for L-BFGS (its line search stalls in float32), else float32."""
+    """``network.dtype``; ``auto`` is float64 for lbfgs and lm (L-BFGS's line search stalls in float32), else float32."""
     name = settings.network.dtype
     if name == "auto":
-        name = "float64" if settings.adaptation.optimizer == "lbfgs" else "float32"
+        name = "float64" if settings.adaptation.optimizer in CONVERGED_OPTIMIZERS else "float32"
     return DTYPES[name]
 
 

@@ -141,9 +141,10 @@ def test_run_of_k_steps_resumed_for_k_more_equals_a_run_of_2k(reference, tmp_pat
     assert load_checkpoint(run).step == 6
 
 
-def test_an_lbfgs_run_resumed_is_bit_identical_to_one_run_through(tmp_path):
-    """L-BFGS keeps no optimizer state between phases: weights, D and the RNG are all a resume needs."""
-    lbfgs = LBFGS
+@pytest.mark.parametrize("optimizer", ["lbfgs", "lm"])
+def test_an_lbfgs_run_resumed_is_bit_identical_to_one_run_through(tmp_path, optimizer):
+    """L-BFGS and LM keep no optimizer state between phases: weights, D and the RNG are all a resume needs."""
+    lbfgs = {**LBFGS, "adaptation__optimizer": optimizer}
     through = run_experiment(tiny(6, **lbfgs), tmp_path / "through")
     assert through["hidden"] > 1  # it grew on convergence, so shapes changed between the halves
     run = tmp_path / "halves"
@@ -155,7 +156,7 @@ def test_an_lbfgs_run_resumed_is_bit_identical_to_one_run_through(tmp_path):
     assert metrics(run) == metrics(tmp_path / "through")
     assert same_weights(weights(run), weights(tmp_path / "through"))
     assert without_wall(summary) == without_wall(through)
-    assert weights(run)["layers.0.weight"].dtype == torch.float64  # network.dtype auto: float64 for lbfgs
+    assert weights(run)["layers.0.weight"].dtype == torch.float64  # network.dtype auto: float64 for lbfgs and lm
 
 
 def test_the_same_seed_gives_the_same_run(reference, tmp_path):

@@ -152,7 +152,7 @@ def _choice(*options: str) -> Rule:
 # only as names, and tests/test_ranges.py checks that the two lists agree.
 RULES: dict[str, Rule] = {
     # adaptation (eq. 8, L-BFGS)
-    "adaptation.optimizer": _choice("sgd", "adam", "lbfgs"),
+    "adaptation.optimizer": _choice("sgd", "adam", "lbfgs", "lm"),
     "adaptation.learning_rate": _real(0, low_open=True),
     "adaptation.momentum": _real(0, 1, high_open=True),
     "adaptation.batch_size": _int(0),

@@ -90,7 +90,7 @@ class NetworkSettings:
     init_scale: float = 0.5
     new_unit_scale: float = 0.1
     function_preserving: bool = True  # new units start with zero outgoing weights
-    # auto: float64 with adaptation.optimizer=lbfgs (in float32 its line search stalls), else float32
+    # auto: float64 with adaptation.optimizer=lbfgs or lm (in float32 its line search stalls), else float32
     dtype: str = "auto"  # auto | float32 | float64
     output_activation: str = "sigmoid"  # sigmoid (eq. 4) | identity (linear output units)
     # What the net reads (issue 19, nets/scaling.py), whatever creation breeds: code: the input units (the
@@ -101,7 +101,7 @@ class NetworkSettings:
     # divided by one common spread. Refitted on D every phase, predictions mapped back (linear outputs only).
     target_scaling: str = "none"
     # The ensemble as the network (issue 19, nets/ensemble.py): K nets of one shape trained as one batched
-    # model (L-BFGS only), predicting their mean; growth widens every member. 1: the single net.
+    # model (lbfgs or lm only), predicting their mean; growth widens every member. 1: the single net.
     members: int = 1
     bootstrap: bool = False  # members > 1: each member weighs D's examples by its own Poisson(1) counts
 
@@ -110,16 +110,16 @@ class NetworkSettings:
 class AdaptationSettings:
     """Training on D: backpropagation with momentum (eq. 6, 8), Adam, or L-BFGS run to convergence."""
 
-    optimizer: str = "sgd"  # sgd: eq. 8 | adam: beyond the paper, with β1 = η | lbfgs: full batch, to convergence
+    optimizer: str = "sgd"  # sgd: eq. 8 | adam: beyond the paper, β1 = η | lbfgs, lm: full batch, to convergence
     learning_rate: float = 0.1  # ε
     momentum: float = 0.9  # η
     batch_size: int = 0  # 1: per pattern as in the paper; 0: full batch; else mini-batches
     precision: float = 0.1  # done when every output unit of every training example is this close
-    max_epochs: int = 2000  # per selection step (lbfgs: L-BFGS iterations)
-    weight_decay: float = 0.0  # α: adds α·Σ‖W‖² to eq. 6 summed over D (lbfgs only)
-    rtol: float = 1.0e-4  # lbfgs: converged when the objective fell by less than this of itself ...
+    max_epochs: int = 2000  # per selection step (lbfgs, lm: their iterations)
+    weight_decay: float = 0.0  # α: adds α·Σ‖W‖² to eq. 6 summed over D (lbfgs, lm)
+    rtol: float = 1.0e-4  # lbfgs, lm: converged when the objective fell by less than this of itself ...
     check_every: int = 25  # ... over this many iterations (also how often precision is tested)
-    atol: float = 1.0e-4  # lbfgs: also converged once the root mean square unit error is this small
+    atol: float = 1.0e-4  # lbfgs, lm: also converged once the root mean square unit error is this small
     history_size: int = 20  # lbfgs: curvature pairs kept
     stop_at_precision: bool = True  # end the phase once every unit is within `precision` (the paper)
 

@@ -1,4 +1,4 @@
-"""Adaptation: training the network on D (eq. 6, 8), by momentum SGD (the paper), Adam or L-BFGS."""
+"""Adaptation: training the network on D (eq. 6, 8), by momentum SGD (the paper), Adam, L-BFGS or Levenberg-Marquardt."""
 
 from __future__ import annotations
 
@@ -13,11 +13,20 @@ from .backprop import FlatMLP
 from .development import Development
 from .ensemble import GrowingEnsemble
 from .lbfgs import LBFGS
+from .lm import LevenbergMarquardt
 from .network import GrowingMLP
 
-__all__ = ["Adaptation", "AdaptationResult", "NonFiniteLossError", "OPTIMIZERS", "NoOptimizerState"]
+__all__ = [
+    "Adaptation",
+    "AdaptationResult",
+    "NonFiniteLossError",
+    "OPTIMIZERS",
+    "CONVERGED_OPTIMIZERS",
+    "NoOptimizerState",
+]
 
-OPTIMIZERS = ("sgd", "adam", "lbfgs")
+OPTIMIZERS = ("sgd", "adam", "lbfgs", "lm")
+CONVERGED_OPTIMIZERS = ("lbfgs", "lm")  # full batch, run to convergence on the hand-written pass
 
 
 class NoOptimizerState:
@@ -114,14 +123,14 @@ class Adaptation:
 
     def make_optimizer(self, network: GrowingMLP | GrowingEnsemble) -> torch.optim.Optimizer | NoOptimizerState:
         """SGD with momentum is eq. 8; Adam (β1 = η) is offered beyond the paper: it fits far faster.
-        L-BFGS keeps nothing between phases (:class:`NoOptimizerState`). An ensemble trains on the
-        batched L-BFGS pass only."""
-        if self.optimizer == "lbfgs":
+        L-BFGS and Levenberg-Marquardt keep nothing between phases (:class:`NoOptimizerState`). An
+        ensemble trains on the batched hand-written pass (lbfgs or lm) only."""
+        if self.optimizer in CONVERGED_OPTIMIZERS:
             return NoOptimizerState()
         if isinstance(network, GrowingEnsemble):
             raise ValueError(
-                f"network.members={network.size}: an ensemble trains as one batched model on the L-BFGS pass; "
-                f"set adaptation.optimizer=lbfgs (got {self.optimizer})"
+                f"network.members={network.size}: an ensemble trains as one batched model on the hand-written pass; "
+                f"set adaptation.optimizer=lbfgs or lm (got {self.optimizer})"
             )
         if self.optimizer == "adam":
             return torch.optim.Adam(network.parameters(), lr=self.learning_rate, betas=(self.momentum, 0.999))
@@ -144,10 +153,10 @@ class Adaptation:
         n = inputs.shape[0]
         if n == 0:
             raise ValueError("adaptation needs at least one training example")
-        if self.optimizer == "lbfgs":
+        if self.optimizer in CONVERGED_OPTIMIZERS:
             return self._train_lbfgs(network, inputs, targets, development, max_epochs, example_weights)
         if example_weights is not None:
-            raise ValueError(f"example weights need adaptation.optimizer=lbfgs, got {self.optimizer}")
+            raise ValueError(f"example weights need adaptation.optimizer=lbfgs or lm, got {self.optimizer}")
         result = AdaptationResult()
         if development is not None:
             development.reset()
@@ -238,6 +247,10 @@ class Adaptation:
         patterns for every function evaluation, line-search evaluations included, the same unit as
         an SGD epoch.
 
+        ``optimizer="lm"`` runs :class:`selfteach.nets.lm.LevenbergMarquardt` instead, with the same stop
+        rules (its iterations are LM steps) and growth; T then also counts each step's Jacobian as one
+        pass over D (its normal equations, N·O·n² multiply-adds, are not weight modifications).
+
         An ensemble (:class:`GrowingEnsemble`) is one model of K members here: the objective is the
         sum of theirs, precision and ``atol`` are judged on every member's units (every member within
         the precision puts their mean within it too; with bootstrap weights, on the examples each member
@@ -252,7 +265,10 @@ class Adaptation:
         iterations = 0
         while True:  # one sub-phase per network size
             flat = FlatMLP(network, inputs, targets, self.weight_decay, example_weights=example_weights)
-            driver = LBFGS(flat.theta, flat.grad, flat.loss_and_grad, self.history_size)
+            if self.optimizer == "lm":
+                driver = LevenbergMarquardt(flat)
+            else:
+                driver = LBFGS(flat.theta, flat.grad, flat.loss_and_grad, self.history_size)
             worst = math.nan
 
             def check(_iteration: int, loss: float, flat: FlatMLP = flat) -> str | None:
@@ -278,7 +294,9 @@ class Adaptation:
             worst = flat.unit_errors()[0]
             flat.write_back()
             result.epochs += run.evaluations
-            result.weight_updates += run.evaluations * n * flat.num_weights
+            # LM: each iteration's Jacobian is one more pass over D (its normal equations are not counted)
+            passes = run.evaluations + (run.iterations if self.optimizer == "lm" else 0)
+            result.weight_updates += passes * n * flat.num_weights
             result.iterations = iterations
             result.max_unit_error = worst
             result.reached = worst <= self.precision

@@ -18,6 +18,7 @@ from ..config import ranges
 from ..config.errors import ConfigError
 from ..config.ranges import RULES, is_int, is_real, problem
 from ..config.settings import ExperimentSettings, LoggingSettings
+from ..nets.adaptation import CONVERGED_OPTIMIZERS
 from ..tasks.codes import CODE_KINDS, make_code
 from ..tasks.task import IKTask, resolve_path, task_class
 from .files import CHECKPOINT_FILE
@@ -274,21 +275,23 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
 
     # adaptation (eq. 8): what depends on more than one setting
     a = s.adaptation
-    if a.optimizer == "lbfgs" and a.batch_size != 0:
-        c.add("adaptation.batch_size", f"adaptation.optimizer=lbfgs is full batch: must be 0, got {a.batch_size}")
+    if a.optimizer in CONVERGED_OPTIMIZERS and a.batch_size != 0:
+        c.add(
+            "adaptation.batch_size", f"adaptation.optimizer={a.optimizer} is full batch: must be 0, got {a.batch_size}"
+        )
     members = s.network.members if is_int(s.network.members) else 1
-    if members > 1 and a.optimizer != "lbfgs":
+    if members > 1 and a.optimizer not in CONVERGED_OPTIMIZERS:
         c.add(
             "network.members",
-            f"an ensemble ({members} members) trains as one batched model on the L-BFGS pass: "
-            f"set adaptation.optimizer=lbfgs (got {a.optimizer})",
+            f"an ensemble ({members} members) trains as one batched model on the hand-written pass: "
+            f"set adaptation.optimizer=lbfgs or lm (got {a.optimizer})",
         )
     if s.network.bootstrap is True and members < 2:
         c.add("network.bootstrap", "bootstrap weights differ between ensemble members: needs network.members >= 2")
-    if a.weight_decay and a.optimizer != "lbfgs":
+    if a.weight_decay and a.optimizer not in CONVERGED_OPTIMIZERS:
         c.add(
             "adaptation.weight_decay",
-            f"is used by adaptation.optimizer=lbfgs only; got {a.weight_decay} with {a.optimizer}",
+            f"is used by adaptation.optimizer=lbfgs or lm only; got {a.weight_decay} with {a.optimizer}",
         )
 
     # development (eq. 9)
