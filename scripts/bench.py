@@ -16,7 +16,7 @@ Rows (each a ratio, since these machines are noisy and shared):
   random      rvm1_random to 251 labels against the skactiveml_random_std peer (python -m
               selfteach.peers), seed 0, each one process, side by side
   adaptation  weight modifications per second (T per second: weights x patterns per epoch) of the
-              30-h-24 net, full batch, for every optimizer in selfteach.nets.adaptation.OPTIMIZERS, as % of the bound
+              30-h-24 net, full batch, for every optimizer in selfteach.nets.adaptation.OPTIMIZERS but lm, as % of the bound
   per_pattern the paper's per-pattern SGD (batch_size 1) against full batch at (250, 61), ms per epoch
   evaluation  the grid and off-grid metrics of one step (metrics.evaluate): the teacher's cached forward
               kinematics against pytorch-kinematics' chain
@@ -50,6 +50,11 @@ sys.path.insert(0, str(ROOT))
 from selfteach.config.settings import TaskSettings  # noqa: E402
 from selfteach.learner import PHASES  # noqa: E402
 from selfteach.nets.adaptation import OPTIMIZERS, Adaptation  # noqa: E402
+
+# The adaptation rows' optimisers: every one but Levenberg-Marquardt, whose step is its normal equations
+# (N·O·n² multiply-adds: 68 GFLOP at (250, 61) with 24 outputs), which T does not count, so a rate of T
+# says nothing about it; it is measured as a learner at equal labels (docs/BENCHMARKS.md).
+ADAPTATION_OPTIMIZERS = tuple(o for o in OPTIMIZERS if o != "lm")
 from selfteach.nets.backprop import FlatMLP  # noqa: E402
 from selfteach.nets.lbfgs import LBFGS  # noqa: E402
 from selfteach.nets.network import GrowingMLP  # noqa: E402
@@ -101,7 +106,7 @@ def gemm(quick: bool) -> dict:
 def adaptation(task: IKTask, bound: float, bound64: float, quick: bool) -> list[dict]:
     x, y = task.space.examples.inputs, task.space.examples.targets
     rows = []
-    for name in OPTIMIZERS:
+    for name in ADAPTATION_OPTIMIZERS:
         for n, h in SIZES:
             n = min(n, len(x))
             xs, ys = x[:n], y[:n]

@@ -66,8 +66,11 @@ def test_bench_quick_writes_json_with_every_ratio(tmp_path, capsys):
             assert positive(r[section][key]), (section, key, r[section].get(key))
     from selfteach.nets.adaptation import OPTIMIZERS
 
+    assert set(OPTIMIZERS) - set(bench.ADAPTATION_OPTIMIZERS) == {"lm"}  # a new optimiser gets its rows
     rows = r["adaptation"]
-    assert [(a["optimizer"], a["N"], a["h"]) for a in rows] == [(o, n, h) for o in OPTIMIZERS for n, h in bench.SIZES]
+    assert [(a["optimizer"], a["N"], a["h"]) for a in rows] == [
+        (o, n, h) for o in bench.ADAPTATION_OPTIMIZERS for n, h in bench.SIZES
+    ]
     gm = r["gemm"]
     # every ratio is the quotient of the figures it names (a figure that is merely positive proves nothing)
     assert gm["small_vs_large"] == pytest.approx(gm["small_flops"] / gm["large_flops"])

@@ -391,7 +391,7 @@ BAD = [
     ("adaptation__momentum", 1.0, "adaptation.momentum: must be a finite number in [0, 1)"),
     ("adaptation__momentum", -0.5, "adaptation.momentum"),
     ("adaptation__precision", 1.0, "adaptation.precision: must be a finite number in (0, 1)"),
-    ("adaptation__optimizer", "rmsprop", "adaptation.optimizer: must be one of sgd, adam, lbfgs; got 'rmsprop'"),
+    ("adaptation__optimizer", "rmsprop", "adaptation.optimizer: must be one of sgd, adam, lbfgs, lm; got 'rmsprop'"),
     (
         "task__workspace_low",
         [0.4, -0.24, 0.0],
