@@ -155,6 +155,7 @@ def test_sweep_command_runs_every_method_and_seed(tmp_path):
     assert cmd[1:5] == ["-m", "selfteach", "--multirun", "+experiment=rvm1,rvm1_random"]
     assert "seed=0,1,2" in cmd and f"hydra.sweep.dir={tmp_path}" in cmd
     assert cmd[-1] == "stopping.max_seconds=9"  # the caller's overrides come last and win
+    assert cmd.index("logging.figures=false") < cmd.index("stopping.max_seconds=9")  # no per-run figures
     assert not any(c.startswith("hydra/launcher=") for c in cmd)
     if launch.joblib_available():
         parallel = launch.sweep_command(tmp_path, ["rvm1"], [0], jobs=2)

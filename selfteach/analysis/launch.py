@@ -134,9 +134,11 @@ QUICK_SEEDS = 2
 # The up-front methods' quick budget: no label budget (they label the whole grid before their first
 # step, and a budget below that is refused).
 QUICK_UP_FRONT: tuple[str, ...] = tuple(o for o in QUICK_BUDGET if not o.startswith("stopping.max_labels="))
-# Every comparison run: no per-step console lines (selfteach-train still prints one line per run) and no
-# per-step checkpoints (a comparison is rerun, not resumed).
-SWEEP_OVERRIDES: tuple[str, ...] = ("logging.console=false", "logging.checkpoint=false")
+# Every comparison run: no per-step console lines (selfteach-train still prints one line per run), no
+# per-step checkpoints (a comparison is rerun, not resumed) and no per-run figures (the report draws its
+# own from the records; drawing a run's three took 1-3 s of every run, records unchanged). The caller's
+# overrides come after these: `logging.figures=true` brings the figures back.
+SWEEP_OVERRIDES: tuple[str, ...] = ("logging.console=false", "logging.checkpoint=false", "logging.figures=false")
 
 
 @dataclass(frozen=True)
