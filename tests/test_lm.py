@@ -3,6 +3,7 @@
 import pytest
 import torch
 
+from selfteach.nets import lm as lm_module
 from selfteach.nets.adaptation import Adaptation, NoOptimizerState
 from selfteach.nets.backprop import FlatMLP
 from selfteach.nets.development import Development
@@ -171,3 +172,14 @@ def test_an_ensemble_phase_trains_every_member():
     assert res.converged and res.max_unit_error <= 0.05
     for net in ens.members:
         assert (net(x).detach() - y).abs().max().item() <= 0.05
+
+
+def test_a_jacobian_too_large_is_refused_with_its_size(monkeypatch):
+    flat = _flat([3, 6, 2], members=2, n=30)  # J: 2 x 30 x 2 x 38 doubles = 36,480 bytes
+    monkeypatch.setattr(lm_module, "MAX_JACOBIAN_BYTES", 36_479)
+    with pytest.raises(
+        ValueError, match=r"Jacobian would take .*2 member\(s\) x 30 examples x 2 outputs x 38 weights.*lbfgs"
+    ):
+        LevenbergMarquardt(flat)
+    monkeypatch.setattr(lm_module, "MAX_JACOBIAN_BYTES", 36_480)
+    LevenbergMarquardt(flat)  # exactly at the limit: allowed

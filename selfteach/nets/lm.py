@@ -42,6 +42,7 @@ __all__ = ["LevenbergMarquardt"]
 
 _MAX_DAMPING = 1e16  # a member whose λ passes this found no lower point: it stays where it is
 _DIAG_FLOOR = 1e-10  # ε of D = diag(JᵀJ) + ε: a unit with no curvature still gets a damped, finite step
+MAX_JACOBIAN_BYTES = 2 * 1024**3  # a larger Jacobian is refused: LM is for small nets (L-BFGS needs no J)
 
 
 class LevenbergMarquardt:
@@ -78,6 +79,13 @@ class LevenbergMarquardt:
     def _size_buffers(self) -> None:
         flat, k, n = self.flat, self.flat.members, self.n
         rows = flat.num_examples * flat.sizes[-1]
+        size = k * rows * n * flat.theta.element_size()
+        if size > MAX_JACOBIAN_BYTES:
+            raise ValueError(
+                f"adaptation.optimizer=lm: this phase's Jacobian would take {size / 1024**3:.1f} GiB "
+                f"({k} member(s) x {flat.num_examples} examples x {flat.sizes[-1]} outputs x {n} weights; "
+                f"at most {MAX_JACOBIAN_BYTES / 1024**3:.0f} GiB): use adaptation.optimizer=lbfgs, which needs none"
+            )
         self.rows = rows
         self.jac = torch.empty(k, flat.num_examples, flat.sizes[-1], n, dtype=flat.dtype)
         self.jac2 = self.jac.view(k, rows, n)
@@ -87,6 +95,7 @@ class LevenbergMarquardt:
         )
         out = flat.sizes[-1]
         self.eye_out = torch.eye(out, dtype=flat.dtype).view(1, out, 1, out)
+        self.eye_rows = torch.eye(rows, dtype=flat.dtype).expand(k, -1, -1) if self.dual else None
 
     # ------------------------------------------------------------------ pieces
     def _evaluate(self) -> Tensor:
@@ -196,7 +205,7 @@ class LevenbergMarquardt:
                     d_inv = 1.0 / d
                     gd = g * d_inv
                     inner = torch.baddbmm(
-                        torch.eye(self.rows, dtype=flat.dtype).expand(k, -1, -1),
+                        self.eye_rows,
                         jac * d_inv.unsqueeze(1),
                         jac.transpose(1, 2),
                     )
