@@ -42,7 +42,7 @@ import torch
 from scipy.linalg.blas import dtrsv as _dtrsv  # R^{-1} v (trans=1: R^{-T} v), R upper triangular
 from torch import Tensor
 
-__all__ = ["LBFGS", "LBFGSResult", "STOP_REASONS", "CONVERGED_REASONS"]
+__all__ = ["LBFGS", "LBFGSResult", "StopRules", "STOP_REASONS", "CONVERGED_REASONS"]
 
 STOP_REASONS = ("precision", "fitted", "converged", "no_descent", "iterations", "evaluations")
 CONVERGED_REASONS = ("fitted", "converged", "no_descent")  # the objective will not fall any further
@@ -60,6 +60,44 @@ class LBFGSResult:
     @property
     def converged(self) -> bool:
         return self.reason in CONVERGED_REASONS
+
+
+class StopRules:
+    """The stop rules of docs/METHOD.md §3 for a minimisation from F = ``f``, asked once an iteration.
+
+    Every ``check_every`` iterations ``check(iterations, F)`` (the caller's test at the accepted point)
+    and then the relative fall of F over those iterations against ``rtol`` (``converged``); then the
+    budgets, ``max_iter`` iterations and ``max_eval`` evaluations. Shared by every driver (L-BFGS, LM).
+    """
+
+    def __init__(
+        self,
+        f: float,
+        max_iter: int,
+        max_eval: int,
+        check_every: int,
+        rtol: float,
+        check: Callable[[int, float], str | None] | None,
+    ) -> None:
+        self.window_f, self.max_iter, self.max_eval = f, max_iter, max_eval
+        self.check_every, self.rtol, self.check = check_every, rtol, check
+
+    def __call__(self, it: int, f: float, evaluations: int) -> str | None:
+        """The reason to stop after ``it`` iterations at F = ``f``, or None."""
+        if it % self.check_every == 0:
+            if self.check is not None:
+                reason = self.check(it, f)
+                if reason is not None:
+                    return reason
+            if it > 0:
+                if self.window_f - f <= self.rtol * abs(self.window_f):
+                    return "converged"
+                self.window_f = f
+        if it >= self.max_iter:
+            return "iterations"
+        if evaluations >= self.max_eval:
+            return "evaluations"
+        return None
 
 
 def _cubic_min(x1: float, f1: float, g1: float, x2: float, f2: float, g2: float, lo: float, hi: float) -> float:
@@ -304,25 +342,11 @@ class LBFGS:
             return LBFGSResult("no_descent", 0, self.evaluations, f)
         gamma = 1.0
         self._forget()
-        window_f = f
+        stop = StopRules(f, max_iter, max_eval, check_every, rtol, check)
         it = 0
-        reason = None
         while True:
-            if it % check_every == 0:
-                if check is not None:
-                    reason = check(it, f)
-                    if reason is not None:
-                        break
-                if it > 0:
-                    if window_f - f <= rtol * abs(window_f):
-                        reason = "converged"
-                        break
-                    window_f = f
-            if it >= max_iter:
-                reason = "iterations"
-                break
-            if self.evaluations >= max_eval:
-                reason = "evaluations"
+            reason = stop(it, f, self.evaluations)
+            if reason is not None:
                 break
             self._direction(gamma)
             gtd = float(grad.dot(d))

@@ -36,7 +36,7 @@ import torch
 from torch import Tensor
 
 from .backprop import FlatMLP
-from .lbfgs import LBFGSResult
+from .lbfgs import LBFGSResult, StopRules
 
 __all__ = ["LevenbergMarquardt"]
 
@@ -167,23 +167,11 @@ class LevenbergMarquardt:
         damping = torch.full((k,), self.damping, dtype=flat.dtype)
         growth = torch.full((k,), 2.0, dtype=flat.dtype)
         decay = self.decay
-        window_f, it, reason = f, 0, None
+        stop = StopRules(f, max_iter, max_eval, check_every, rtol, check)
+        it = 0
         while True:
-            if it % check_every == 0:
-                if check is not None:
-                    reason = check(it, f)
-                    if reason is not None:
-                        break
-                if it > 0:
-                    if window_f - f <= rtol * abs(window_f):
-                        reason = "converged"
-                        break
-                    window_f = f
-            if it >= max_iter:
-                reason = "iterations"
-                break
-            if self.evaluations >= max_eval:
-                reason = "evaluations"
+            reason = stop(it, f, self.evaluations)
+            if reason is not None:
                 break
             self._jacobian()
             self._gather()
