@@ -57,6 +57,7 @@ from selfteach.nets.adaptation import OPTIMIZERS, Adaptation  # noqa: E402
 ADAPTATION_OPTIMIZERS = tuple(o for o in OPTIMIZERS if o != "lm")
 from selfteach.nets.backprop import FlatMLP  # noqa: E402
 from selfteach.nets.lbfgs import LBFGS  # noqa: E402
+from selfteach.nets.lm import LevenbergMarquardt  # noqa: E402
 from selfteach.nets.network import GrowingMLP  # noqa: E402
 from selfteach.search.creation import Creation  # noqa: E402
 from selfteach.tasks.task import IKTask  # noqa: E402
@@ -469,16 +470,19 @@ def sklearn_case(task: IKTask, n: int, h: int, seed: int) -> dict:
     }
 
 
-def lbfgs_to_target(case: dict):
-    """Our L-BFGS (m = 10, like scikit-learn's) from the case's net until its objective is at or below the
-    case's target, in inference mode as the learner's phases run: (seconds, LBFGSResult)."""
+def fit_to_target(case: dict, optimizer: str = "lbfgs"):
+    """Our L-BFGS (m = 10, like scikit-learn's) or Levenberg-Marquardt (``optimizer="lm"``) from the case's
+    net until its objective is at or below the case's target, in inference mode as the learner's phases
+    run: (seconds, LBFGSResult; reason "fitted" once the target is reached)."""
     flat = FlatMLP(case["net"], case["x"], case["y"], case["weight_decay"])
     target = case["target"]
     start = time.perf_counter()
     with torch.inference_mode():
-        res = LBFGS(flat.theta, flat.grad, flat.loss_and_grad, 10).minimize(
-            100_000, 1_000_000, check_every=1, check=lambda _i, f: "fitted" if f <= target else None
-        )
+        if optimizer == "lm":
+            driver = LevenbergMarquardt(flat)
+        else:
+            driver = LBFGS(flat.theta, flat.grad, flat.loss_and_grad, 10)
+        res = driver.minimize(100_000, 1_000_000, check_every=1, check=lambda _i, f: "fitted" if f <= target else None)
     return time.perf_counter() - start, res
 
 
@@ -492,7 +496,7 @@ def versus_sklearn(task: IKTask, quick: bool) -> list[dict]:
         for seed in seeds:
             case = sklearn_case(task, n, h, seed)
             theirs = case["sklearn_s"]
-            ours, res = lbfgs_to_target(case)
+            ours, res = fit_to_target(case)
             samples.append(
                 {
                     "sklearn_s": theirs,
