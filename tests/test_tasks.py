@@ -52,7 +52,7 @@ def test_every_task_config_composes_and_runs_two_selection_steps(task, tmp_path)
 
 # ------------------------------------------------------------------------ the README's task, as written
 def _readme_examples() -> dict[str, str]:
-    text = (ROOT / "README.md").read_text()
+    text = (ROOT / "docs" / "TASKS.md").read_text()
     return {m.group(1): m.group(2) for m in re.finditer(r"<!-- example: (\S+) -->\n```\w*\n(.*?)```", text, re.S)}
 
 
