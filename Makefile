@@ -49,8 +49,10 @@ test-fast: install
 train: install
 	$(VENV)/bin/selfteach-train +experiment=rvm1 $(ARGS)
 
+# The benchmark table (docs/BENCHMARKS.md); `make bench ARGS="--headline 0 1 2 3 4"` runs `make train`'s job
+# for those seeds and prints the band of its figures (h, labels, T, off-grid mm).
 bench: install
-	$(PY) -m pip install --quiet -e ".[bench]"  # DEAP, the creation reference; the joblib launcher
+	$(PY) -m pip install --quiet -e ".[bench,peers]"  # DEAP and the joblib launcher; scikit-learn's rows
 	$(PY) scripts/bench.py $(ARGS)
 
 clean:

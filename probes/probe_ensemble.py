@@ -1,4 +1,4 @@
-"""What the mean of K nets would give on random labels (issue 19, item 3, measured before the ensemble exists).
+"""What the mean of K nets gives on random labels, each net fitted on its own (the case for ``network.members``).
 
     python probes/probe_ensemble.py --seeds 0 1 2 3 4 --budgets 51 101 251 --members 5 [overrides ...]
 
@@ -7,7 +7,8 @@ its first b examples, as random picks draw them. K nets of the shared learner (`
 rvm1_random`` and the overrides; by default the settings of ``converged``) are each fitted to D from
 their own initial weights (member k: seed 1000·k + seed), in adaptation phases from scratch until a
 phase ends without growth, and the off-grid position error of every member and of the members' mean
-output is printed, with the median fit time per member. A probe only: no ensemble in the library yet.
+output is printed, with the median fit time per member. The library's ensemble is ``network.members``;
+this probe fits the members one after another, from the public API only.
 """
 
 from __future__ import annotations

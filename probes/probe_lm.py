@@ -2,8 +2,8 @@
 
 Usage: python probes/probe_lm.py [--quick] [--json PATH]      (needs `pip install -e .[peers]`: scikit-learn)
 
-A measurement of one fit, not of the learner: the cases of ``scripts/bench.py``'s scikit-learn rows (N
-random picks of the RV-M1's reachable grid, the position scaled to [-1, 1], the four angles z-scored, a
+A measurement of one fit, not of the learner: the cases of the benchmark's scikit-learn rows
+(:mod:`selfteach.analysis.bench`: N random picks of the RV-M1's reachable grid, the position scaled to [-1, 1], the four angles z-scored, a
 3-h-4 net with linear outputs, α = 1e-4, scikit-learn's initial weights). scikit-learn's
 ``MLPRegressor(solver="lbfgs")`` fits first; its final objective, converted to ours (SSE + αO‖W‖²), is
 the target that our L-BFGS (:class:`selfteach.nets.lbfgs.LBFGS`, m = 10 like scikit-learn's) and the
@@ -17,19 +17,13 @@ from __future__ import annotations
 import argparse
 import json
 import statistics
-import sys
 from pathlib import Path
 
 import torch
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-sys.path.insert(0, str(ROOT / "scripts"))
-
-from bench import SKLEARN_CASES, fit_to_target, sklearn_case  # noqa: E402  (the scikit-learn rows' cases and fit)
-
-from selfteach.config.settings import TaskSettings  # noqa: E402
-from selfteach.tasks.task import IKTask  # noqa: E402
+from selfteach.analysis.bench import SKLEARN_CASES, fit_to_target, sklearn_case  # the scikit-learn rows' cases
+from selfteach.config.settings import TaskSettings
+from selfteach.tasks.task import IKTask
 
 
 def run(quick: bool) -> list[dict]:

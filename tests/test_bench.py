@@ -1,10 +1,11 @@
-"""The benchmark script, the run's phase timers and logging.eval_every."""
+"""The benchmark (selfteach.analysis.bench and its command), the run's phase timers and logging.eval_every."""
 
 from __future__ import annotations
 
-import importlib.util
 import json
 import math
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -12,7 +13,9 @@ import torch
 from tiny_settings import tiny as shared_tiny
 
 import selfteach.learner as learner_module
+from selfteach.analysis import bench
 from selfteach.build import build_learner, build_task, seed_everything
+from selfteach.cli import compose_settings
 from selfteach.config.settings import ExperimentSettings
 from selfteach.learner import PHASES
 from selfteach.run.experiment import run_experiment
@@ -20,13 +23,6 @@ from selfteach.run.validation import ConfigError, validate_settings
 
 torch.set_num_threads(1)
 ROOT = Path(__file__).resolve().parents[1]
-
-
-def load_bench():
-    spec = importlib.util.spec_from_file_location("bench", ROOT / "scripts" / "bench.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
 
 
 def tiny(steps: int = 6) -> ExperimentSettings:
@@ -54,13 +50,19 @@ KEYS = {
 }
 
 
-def test_bench_quick_writes_json_with_every_ratio(tmp_path, capsys):
+def test_bench_quick_measures_every_ratio_and_its_command_prints_the_table(tmp_path):
     pytest.importorskip("deap")  # the creation reference (pip install -e ".[bench]")
-    bench = load_bench()
-    path = tmp_path / "bench.json"
-    bench.main(["--quick", "--no-sweep", "--json", str(path)])
-    assert "| adaptation" in capsys.readouterr().out
-    r = json.loads(path.read_text())
+    settings = compose_settings(bench.end_to_end_overrides(True, 60.0))
+    r = json.loads(json.dumps(bench.measure(True, tmp_path, settings, with_sweep=False)))  # as --json writes it
+    assert "sweep" not in r and "random" not in r  # the quick table leaves the random row out
+    (tmp_path / "bench.json").write_text(json.dumps(r))
+    done = subprocess.run(
+        [sys.executable, str(ROOT / "scripts" / "bench.py"), "--table", str(tmp_path / "bench.json")],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    assert done.stdout.strip() == bench.table(r) and "| adaptation" in done.stdout
     for section, keys in KEYS.items():
         for key in keys:
             assert positive(r[section][key]), (section, key, r[section].get(key))
@@ -109,7 +111,7 @@ def test_bench_quick_writes_json_with_every_ratio(tmp_path, capsys):
 
 @pytest.mark.slow
 def test_bench_sweep_times_four_jobs_at_one_and_two_at_once(tmp_path):
-    row = load_bench().sweep(True, tmp_path)
+    row = bench.sweep(True, tmp_path)
     assert row["jobs"] == 4 and all(
         positive(row[k]) for k in ("seconds_n_jobs_1", "seconds_n_jobs_2", "speedup_2_vs_1")
     )
@@ -179,12 +181,19 @@ def test_eval_every_must_be_a_positive_integer():
         validate_settings(s)
 
 
-def test_the_levenberg_marquardt_probe_reaches_sklearn_s_objective_in_few_iterations():
+def test_the_levenberg_marquardt_probe_reaches_sklearn_s_objective_in_few_iterations(tmp_path):
     pytest.importorskip("sklearn")
-    spec = importlib.util.spec_from_file_location("probe_lm", ROOT / "probes" / "probe_lm.py")
-    probe = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(probe)
-    (row,) = probe.main(["--quick"])
+    out = tmp_path / "lm.json"
+    subprocess.run([sys.executable, str(ROOT / "probes" / "probe_lm.py"), "--quick", "--json", str(out)], check=True)
+    (row,) = json.loads(out.read_text())
     assert row["lm_reached"] == 1 and row["lbfgs_reached"] == 1
     # a Gauss-Newton step with the right Jacobian needs tens of iterations where L-BFGS needs a thousand
     assert 0 < row["lm_iterations"] < row["lbfgs_iterations"] / 10
+
+
+def test_the_bench_imports_without_its_extra_and_says_how_to_install_it(monkeypatch):
+    code = "import sys; sys.modules['deap'] = None; import selfteach.analysis.bench"  # None: an ImportError
+    subprocess.run([sys.executable, "-c", code], check=True)
+    monkeypatch.setitem(sys.modules, "deap", None)
+    with pytest.raises(ImportError, match=r"pip install -e '\.\[bench\]'"):
+        bench.require_deap()

@@ -1,0 +1,874 @@
+"""The benchmark table: every figure beside its reference, measured in the same process (docs/BENCHMARKS.md).
+
+``python scripts/bench.py`` (``make bench``) is the command; :func:`measure` runs every row and
+:func:`table` prints them. Each row is a function of its own, for tests and probes:
+
+Rows (each a ratio, since these machines are noisy and shared):
+  gemm        single-thread GEMM, float32 and float64 (the pass's dtype), small (250x30 @ 30x61) and large;
+              the bound on weight modifications per second is large-GEMM FLOP/s / 6 (forward 2, backward
+              4 FLOP a weight and pattern: one multiply-add forward, two backward: input gradient and
+              weight gradient); float32 for the SGD/Adam rows, float64 for L-BFGS
+  driver      one L-BFGS function evaluation at (N, h) = (250, 61) of the 30-h-24 net, optimiser step
+              included: our driver (selfteach.nets.lbfgs) against scipy's L-BFGS-B and torch.optim.LBFGS
+              on the same pass, each against the pass's float64 FLOP time (the GEMM bound)
+  sklearn     one fit to convergence, scikit-learn MLPRegressor(solver="lbfgs") against ours on identical
+              data (3 real inputs in [-1, 1], z-scored angles, h = 21 and 61, N = 51, 101, 251, the same
+              initial weights); ours stopped at the objective value sklearn's fit ends at
+  random      rvm1_random to 251 labels against the skactiveml_random_std peer (python -m
+              selfteach.analysis.peers), seed 0, each one process, side by side
+  adaptation  weight modifications per second (T per second: weights x patterns per epoch) of the
+              30-h-24 net, full batch, for every optimizer in selfteach.nets.adaptation.OPTIMIZERS but lm, as % of the bound
+  per_pattern the paper's per-pattern SGD (batch_size 1) against full batch at (250, 61), ms per epoch
+  evaluation  the grid and off-grid metrics of one step (metrics.evaluate): the teacher's cached forward
+              kinematics against pytorch-kinematics' chain
+  teacher     labels per second, one batch of targets against one target at a time
+  creation    offspring per second of Creation.breed against a DEAP loop (roulette parents, cxTwoPoint,
+              mutFlipBit) on the same parents, at 20 and at 20,000 children (DEAP: the ``bench`` extra)
+  end_to_end  a short rvm1 run (quick: smoke): its wall time split by the run's own phase timers
+  scaling     seconds per selection step against |D| and h (that run's records); a 4-job smoke sweep
+              with the joblib launcher at n_jobs 1 and 2
+
+Apart from the table, :func:`headline` runs the README's main job (``selfteach-train +experiment=rvm1``)
+for some seeds and :func:`band` spreads its figures (h, labels, T, off-grid mm) over them: one seed's
+exact path depends on the CPU's floating point, so the claim is the band, not one machine's digits.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import math
+import os
+import random
+import statistics
+import subprocess
+import sys
+import time
+import warnings
+from collections.abc import Sequence
+from pathlib import Path
+
+import torch
+
+from ..config.settings import ExperimentSettings, TaskSettings
+from ..learner import PHASES
+from ..nets.adaptation import OPTIMIZERS, Adaptation
+from ..nets.backprop import FlatMLP
+from ..nets.lbfgs import LBFGS
+from ..nets.lm import LevenbergMarquardt
+from ..nets.network import GrowingMLP
+from ..search.creation import Creation
+from ..tasks.task import IKTask
+
+BENCH_HINT = "pip install -e '.[bench]'"  # DEAP and the joblib launcher (make bench installs them)
+# The checkout (or site-packages) that holds this package: the subprocess runs import it from there.
+PACKAGE_PARENT = Path(__file__).resolve().parents[2]
+
+# The adaptation rows' optimisers: every one but Levenberg-Marquardt, whose step is its normal equations
+# (N·O·n² multiply-adds: 68 GFLOP at (250, 61) with 24 outputs), which T does not count, so a rate of T
+# says nothing about it; it is measured as a learner at equal labels (docs/BENCHMARKS.md).
+ADAPTATION_OPTIMIZERS = tuple(o for o in OPTIMIZERS if o != "lm")
+
+FLOP_PER_WEIGHT_UPDATE = 6  # forward 2 (multiply-add), backward 4 (input and weight gradients)
+SIZES = ((50, 6), (250, 61), (934, 61), (600, 200))  # (N patterns, h hidden units) of the 30-h-24 net
+LEARNING_RATES = {"sgd": 0.1, "adam": 0.01}  # others (lbfgs): the Adaptation default
+
+
+def timed(fn, min_seconds: float, repeats: int = 5) -> float:
+    """Median seconds of one call of ``fn``, each sample looping long enough to be measurable."""
+    fn()
+    start = time.perf_counter()
+    fn()
+    once = max(time.perf_counter() - start, 1e-7)
+    loops = max(1, int(min_seconds / repeats / once))
+    samples = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        for _ in range(loops):
+            fn()
+        samples.append((time.perf_counter() - start) / loops)
+    return statistics.median(samples)
+
+
+# ----------------------------------------------------------------------------------- rows
+def gemm(quick: bool) -> dict:
+    g = torch.Generator().manual_seed(0)
+    big = 512 if quick else 2048
+    a, b = torch.rand(big, big, generator=g), torch.rand(big, big, generator=g)
+    x, w = torch.rand(250, 30, generator=g), torch.rand(30, 61, generator=g)
+    large = 2 * big**3 / timed(lambda: a @ b, 0.2 if quick else 1.0)
+    small = 2 * 250 * 30 * 61 / timed(lambda: x @ w, 0.05 if quick else 0.3)
+    a64, b64 = a.double(), b.double()
+    large64 = 2 * big**3 / timed(lambda: a64 @ b64, 0.2 if quick else 1.0)
+    return {
+        "large_n": big,
+        "large_flops": large,
+        "large_flops_float64": large64,
+        "small_flops": small,
+        "small_vs_large": small / large,
+        "bound_weight_updates_per_s": large / FLOP_PER_WEIGHT_UPDATE,
+        "bound_weight_updates_per_s_float64": large64 / FLOP_PER_WEIGHT_UPDATE,
+    }
+
+
+def adaptation(task: IKTask, bound: float, bound64: float, quick: bool) -> list[dict]:
+    x, y = task.space.examples.inputs, task.space.examples.targets
+    rows = []
+    for name in ADAPTATION_OPTIMIZERS:
+        for n, h in SIZES:
+            n = min(n, len(x))
+            xs, ys = x[:n], y[:n]
+            gen = torch.Generator().manual_seed(0)
+            dtype = torch.float64 if name == "lbfgs" else torch.float32  # network.dtype auto
+            net = GrowingMLP(x.shape[1], y.shape[1], [h], generator=gen, dtype=dtype, output_activation="identity")
+            kwargs = {"learning_rate": LEARNING_RATES[name]} if name in LEARNING_RATES else {}
+            # precision tiny: never reached, so every call runs exactly max_epochs epochs.
+            adapt = Adaptation(batch_size=0, precision=1e-9, max_epochs=3, generator=gen, optimizer=name, **kwargs)
+            opt = adapt.make_optimizer(net)
+            start = time.perf_counter()
+            adapt.train(net, opt, xs, ys)  # warm-up, and a first estimate of an epoch
+            per_epoch = (time.perf_counter() - start) / 3
+            epochs = max(5, min(5000, int((0.05 if quick else 0.4) / max(per_epoch, 1e-6))))
+            start = time.perf_counter()
+            result = adapt.train(net, opt, xs, ys, max_epochs=epochs)
+            seconds = time.perf_counter() - start
+            rate = result.weight_updates / seconds
+            bound_here = bound64 if name == "lbfgs" else bound  # L-BFGS runs in float64
+            rows.append(
+                {
+                    "optimizer": name,
+                    "N": n,
+                    "h": h,
+                    "weights": net.num_weights,
+                    "epochs": result.epochs,
+                    "seconds": seconds,
+                    "ms_per_epoch": seconds / max(result.epochs, 1) * 1e3,
+                    "weight_updates_per_s": rate,
+                    "percent_of_bound": 100.0 * rate / bound_here,
+                    "bound_dtype": "float64" if name == "lbfgs" else "float32",
+                }
+            )
+    return rows
+
+
+def per_pattern(task: IKTask, full: list[dict], quick: bool) -> dict:
+    """The paper's per-pattern rule (batch_size 1) against full batch, SGD at (250, 61): ms per epoch."""
+    x, y = task.space.examples.inputs, task.space.examples.targets
+    n, h = 250, 61
+    gen = torch.Generator().manual_seed(0)
+    net = GrowingMLP(x.shape[1], y.shape[1], [h], generator=gen)
+    adapt = Adaptation(learning_rate=0.1, batch_size=1, precision=1e-9, max_epochs=1, generator=gen)
+    opt = adapt.make_optimizer(net)
+    adapt.train(net, opt, x[:n], y[:n])
+    epochs = 1 if quick else 5
+    start = time.perf_counter()
+    adapt.train(net, opt, x[:n], y[:n], max_epochs=epochs)
+    ms = (time.perf_counter() - start) / epochs * 1e3
+    batch = next(a for a in full if (a["optimizer"], a["N"], a["h"]) == ("sgd", n, h))
+    return {
+        "N": n,
+        "h": h,
+        "ms_per_epoch": ms,
+        "full_batch_ms_per_epoch": batch["ms_per_epoch"],
+        "full_batch_vs_per_pattern": ms / batch["ms_per_epoch"],
+    }
+
+
+def evaluation(task: IKTask, quick: bool) -> dict:
+    from selfteach.tasks.metrics import evaluate
+
+    net = GrowingMLP(task.num_inputs, task.num_outputs, [61], generator=torch.Generator().manual_seed(0))
+
+    def step() -> None:
+        evaluate(net, task.space.examples, task)
+        evaluate(net, task.offgrid, task)
+
+    cached = timed(step, 0.1 if quick else 1.0)
+    path, task.teacher._path = task.teacher._path, None  # the chain's own forward kinematics
+    try:
+        chain = timed(step, 0.1 if quick else 1.0)
+    finally:
+        task.teacher._path = path
+    return {
+        "grid": len(task.space.examples),
+        "offgrid": len(task.offgrid),
+        "ms_per_step": cached * 1e3,
+        "chain_ms_per_step": chain * 1e3,
+        "chain_vs_cached": chain / cached,
+    }
+
+
+def teacher(task: IKTask, quick: bool) -> dict:
+    s = TaskSettings()
+    g = torch.Generator().manual_seed(0)
+    low, high = torch.tensor(s.workspace_low), torch.tensor(s.workspace_high)
+    n, singles = (100, 5) if quick else (1000, 50)
+    targets = (torch.rand(n, 3, generator=g) * (high - low) + low).double()
+    t = task.teacher
+    batch = timed(lambda: t.label(targets), 0.1 if quick else 2.0, repeats=3)
+    start = time.perf_counter()
+    for i in range(singles):
+        t.label(targets[i : i + 1])
+    single = (time.perf_counter() - start) / singles
+    return {
+        "targets": n,
+        "singles_timed": singles,
+        "batch_labels_per_s": n / batch,
+        "single_labels_per_s": 1.0 / single,
+        "batch_vs_single": single * n / batch,
+        "reachable": float(t.label(targets)[1].float().mean()),
+    }
+
+
+def require_deap():
+    """DEAP's (base, creator, tools), imported here only: an ImportError that says how to install it."""
+    try:
+        from deap import base, creator, tools
+    except ImportError as err:
+        raise ImportError(f"the creation rows' reference loop needs DEAP: {BENCH_HINT} ({err})") from err
+    return base, creator, tools
+
+
+def _deap_breed(parents: list, fitness: list, count: int, mu: float) -> list:
+    base, creator, tools = require_deap()
+
+    if not hasattr(creator, "BenchFitness"):
+        creator.create("BenchFitness", base.Fitness, weights=(1.0,))
+        creator.create("BenchIndividual", list, fitness=creator.BenchFitness)
+    population = []
+    for row, f in zip(parents, fitness):
+        ind = creator.BenchIndividual(row)
+        ind.fitness.values = (f,)
+        population.append(ind)
+
+    def breed() -> list:
+        chosen = tools.selRoulette(population, count + count % 2)
+        children = []
+        for i in range(0, len(chosen), 2):
+            a, b = creator.BenchIndividual(chosen[i]), creator.BenchIndividual(chosen[i + 1])
+            tools.cxTwoPoint(a, b)
+            tools.mutFlipBit(a, mu)
+            tools.mutFlipBit(b, mu)
+            children += (a, b)
+        return children[:count]
+
+    return breed
+
+
+def creation(task: IKTask, quick: bool) -> list[dict]:
+    g = torch.Generator().manual_seed(0)
+    space = task.space.examples
+    train = space.take(torch.randperm(len(space), generator=g)[:250])
+    scores = torch.rand(250, generator=g, dtype=torch.float64) + 1e-3  # criticality e_p > 0
+    c = Creation(task)
+    try:
+        breed_deap = _deap_breed([[int(v) for v in r] for r in train.inputs.tolist()], scores.tolist(), 0, c.mu)
+    except ImportError as err:  # the rows stand without their reference (NaN), and say why
+        warnings.warn(str(err), stacklevel=2)
+        breed_deap = None
+    rows = []
+    for count in (20, 2000 if quick else 20000):
+        ours = timed(lambda count=count: c.breed(train, scores, g, count), 0.05 if quick else 0.5)
+        row = {"children": count, "parents": len(train), "offspring_per_s": count / ours}
+        if breed_deap is not None:
+            random.seed(0)
+            deap_fn = _deap_breed([[int(v) for v in r] for r in train.inputs.tolist()], scores.tolist(), count, c.mu)
+            theirs = timed(deap_fn, 0.1 if quick else 1.0, repeats=3)
+            row.update({"deap_offspring_per_s": count / theirs, "vs_deap": theirs / ours})
+        else:
+            row.update({"deap_offspring_per_s": math.nan, "vs_deap": math.nan})
+        rows.append(row)
+    return rows
+
+
+def end_to_end_overrides(quick: bool, seconds: float) -> list[str]:
+    """The end-to-end row's run as ``selfteach-train`` overrides: rvm1 cut at ``seconds`` (quick: smoke)."""
+    overrides = [
+        "+experiment=smoke" if quick else "+experiment=rvm1",
+        "logging.console=false",
+        "logging.figures=false",
+        "logging.save_model=false",
+        "logging.tensorboard=true",
+    ]
+    if not quick:
+        overrides.append(f"stopping.max_seconds={seconds}")
+    return overrides
+
+
+def end_to_end(settings: ExperimentSettings, run_dir: Path) -> tuple[dict, list[dict]]:
+    """One run in this process (``settings`` composed from :func:`end_to_end_overrides` by the caller, as
+    ``selfteach.cli.compose_settings`` does): its wall time split by its phase timers, and its steps."""
+    from ..run.experiment import run_experiment
+
+    start = time.perf_counter()
+    summary = run_experiment(settings, run_dir)
+    total = time.perf_counter() - start
+    history = [json.loads(line) for line in (run_dir / "metrics.jsonl").read_text().splitlines()]
+    wall = summary["wall_time"]
+    row = {
+        "experiment": settings.name,
+        "steps": summary["steps"],
+        "stop_reason": summary["stop_reason"],
+        "wall_time": wall,
+        "process_seconds": total,
+        "weight_updates": summary["weight_updates"],
+        "weight_updates_vs_paper": summary["weight_updates"] / 11.6e9,
+        "grid_G": summary["grid_G"],
+        "timers_sum_vs_wall": sum(summary[f"time_{p}"] for p in PHASES) / wall,
+    }
+    for p in PHASES:
+        row[f"{p}_seconds"] = summary[f"time_{p}"]
+        row[f"{p}_fraction"] = summary[f"time_{p}"] / wall
+    row["evaluation_ms_per_step"] = summary["time_evaluation"] / max(summary["steps"], 1) * 1e3
+    steps, prev = [], {"time/wall": 0.0, "time/adaptation": 0.0}
+    for r in history:
+        steps.append(
+            {
+                "step": r["step"],
+                "train_size": r["train/size"],
+                "hidden": r["net/hidden"],
+                "epochs": r["train/epochs"],
+                "seconds": r["time/wall"] - prev["time/wall"],
+                "adaptation_seconds": r["time/adaptation"] - prev["time/adaptation"],
+            }
+        )
+        prev = r
+    return row, steps
+
+
+def _flop(n: int, sizes: list[int]) -> float:
+    """FLOP of one forward and backward pass over n patterns (6 a weight and pattern)."""
+    return FLOP_PER_WEIGHT_UPDATE * n * sum(o * i + o for i, o in zip(sizes[:-1], sizes[1:]))
+
+
+def driver(task: IKTask, flops64: float, quick: bool) -> dict:
+    """ms per function evaluation at (250, 61), optimiser step included: ours, scipy's L-BFGS-B, torch's LBFGS.
+
+    Every driver runs the same pass in ``torch.inference_mode`` (as the learner's phases do), from the same
+    start; the four are measured in turn, ``repeats`` rounds, and each figure is the median of its rounds.
+    """
+    import numpy as np
+    import scipy.optimize
+    from threadpoolctl import threadpool_limits  # scipy's BLAS on one thread, like everything else here
+
+    x, y = task.space.examples.inputs[:250].double(), task.space.examples.targets[:250].double()
+    n, h = x.shape[0], 61
+    iters = 60 if quick else 400
+    repeats = 1 if quick else 3
+
+    def fresh() -> FlatMLP:
+        net = GrowingMLP(x.shape[1], y.shape[1], [h], generator=torch.Generator().manual_seed(0), dtype=torch.float64)
+        net.output_activation = "identity"
+        return FlatMLP(net, x, y, 1e-4)
+
+    def ours() -> tuple[float, int]:
+        flat = fresh()
+        start = time.perf_counter()
+        res = LBFGS(flat.theta, flat.grad, flat.loss_and_grad, 20).minimize(iters, 100 * iters)
+        return time.perf_counter() - start, res.evaluations
+
+    def scipy_lbfgsb() -> tuple[float, int]:
+        flat = fresh()
+
+        def fun(theta: np.ndarray):
+            flat.theta.copy_(torch.from_numpy(theta))
+            return float(flat.loss_and_grad()), flat.grad.numpy().copy()
+
+        start = time.perf_counter()
+        with threadpool_limits(1):
+            out = scipy.optimize.minimize(
+                fun,
+                flat.theta.numpy().copy(),
+                jac=True,
+                method="L-BFGS-B",
+                options={"maxiter": iters, "maxfun": 100 * iters, "maxcor": 20, "ftol": 0.0, "gtol": 0.0},
+            )
+        return time.perf_counter() - start, int(out.nfev)
+
+    def torch_lbfgs() -> tuple[float, int]:  # the same pass behind torch.optim.LBFGS (what the learner used before)
+        flat = fresh()
+        flat.theta.grad = flat.grad
+        opt = torch.optim.LBFGS(
+            [flat.theta],
+            lr=1.0,
+            max_iter=iters,
+            max_eval=100 * iters,
+            history_size=20,
+            line_search_fn="strong_wolfe",
+            tolerance_grad=0.0,
+            tolerance_change=0.0,
+        )
+        start = time.perf_counter()
+        opt.step(flat.loss_and_grad)
+        return time.perf_counter() - start, flat.evaluations
+
+    rows = {"N": n, "h": h, "history": 20, "iterations": iters, "repeats": repeats}
+    samples: dict[str, list[float]] = {"pass": [], "ours": [], "scipy": [], "torch": []}
+    with torch.inference_mode():
+        flat = fresh()
+        rows["weights"] = flat.num_weights
+        for _ in range(repeats):
+            samples["pass"].append(timed(flat.loss_and_grad, 0.1 if quick else 0.5))
+            for key, run in (("ours", ours), ("scipy", scipy_lbfgsb), ("torch", torch_lbfgs)):
+                seconds, evaluations = run()
+                samples[key].append(seconds / evaluations)
+                rows[f"{key}_evaluations"] = evaluations
+    rows["flop"] = _flop(n, flat.sizes)
+    rows["bound_ms"] = rows["flop"] / flops64 * 1e3
+    for key, values in samples.items():
+        rows[f"{key}_ms"] = statistics.median(values) * 1e3
+        rows[f"{key}_percent_of_bound"] = 100.0 * rows["bound_ms"] / rows[f"{key}_ms"]
+    return rows
+
+
+def sklearn_init(net: GrowingMLP, seed: int) -> None:
+    """scikit-learn's initial weights for MLPRegressor(random_state=seed, activation="logistic"): per layer
+    Glorot-uniform with bound sqrt(2 / (fan_in + fan_out)), the coefficients then the intercepts, drawn
+    from one RandomState in that order (MLPRegressor._init_coef)."""
+    import numpy as np
+
+    rs = np.random.RandomState(seed)
+    with torch.no_grad():
+        for lin in net.layers:
+            fan_in, fan_out = lin.in_features, lin.out_features
+            bound = math.sqrt(2.0 / (fan_in + fan_out))
+            lin.weight.copy_(torch.from_numpy(rs.uniform(-bound, bound, (fan_in, fan_out)).T.copy()))
+            lin.bias.copy_(torch.from_numpy(rs.uniform(-bound, bound, fan_out)))
+
+
+SKLEARN_ALPHA = 1e-4  # MLPRegressor's default L2 penalty
+SKLEARN_CASES = ((51, 21), (101, 21), (251, 21), (51, 61), (101, 61), (251, 61))  # (N picks, h hidden units)
+
+
+def sklearn_case(task: IKTask, n: int, h: int, seed: int) -> dict:
+    """One case of the scikit-learn rows: ``n`` random picks of the reachable grid (the position scaled to
+    [-1, 1] over the box, the angles z-scored on the picks), ``MLPRegressor(solver="lbfgs")`` fitted and
+    timed, its final objective in our units (``target``) and our net with scikit-learn's initial weights."""
+    import warnings
+
+    import numpy as np
+    from sklearn.exceptions import ConvergenceWarning
+    from sklearn.neural_network import MLPRegressor
+    from threadpoolctl import threadpool_limits
+
+    grid = task.space.examples
+    low, high = task.low[task.axes], task.high[task.axes]
+    positions = 2.0 * (task.coordinates(grid.positions.double()) - low) / (high - low) - 1.0
+    pick = torch.from_numpy(np.random.RandomState(100 + seed).choice(len(grid), n, replace=False))
+    x = positions[pick]
+    y = grid.angles.double()[pick]
+    y = (y - y.mean(0)) / y.std(0)
+    mlp = MLPRegressor(
+        hidden_layer_sizes=(h,),
+        activation="logistic",
+        solver="lbfgs",
+        alpha=SKLEARN_ALPHA,
+        max_iter=10_000,
+        max_fun=100_000,
+        tol=1e-6,
+        random_state=seed,
+    )
+    with warnings.catch_warnings(), threadpool_limits(1):
+        warnings.simplefilter("ignore", ConvergenceWarning)
+        start = time.perf_counter()
+        mlp.fit(x.numpy(), y.numpy())
+        seconds = time.perf_counter() - start
+    o = y.shape[1]
+    net = GrowingMLP(3, o, [h], dtype=torch.float64, output_activation="identity")
+    sklearn_init(net, seed)
+    return {
+        "x": x,
+        "y": y,
+        "sklearn_s": seconds,
+        "sklearn_iterations": int(mlp.n_iter_),
+        # sklearn: SSE/(2 N O) + α‖W‖²/(2N); ours: SSE + α O ‖W‖²
+        "target": 2.0 * n * o * float(mlp.loss_),
+        "weight_decay": SKLEARN_ALPHA * o,
+        "net": net,
+    }
+
+
+def fit_to_target(case: dict, optimizer: str = "lbfgs"):
+    """Our L-BFGS (m = 10, like scikit-learn's) or Levenberg-Marquardt (``optimizer="lm"``) from the case's
+    net until its objective is at or below the case's target, in inference mode as the learner's phases
+    run: (seconds, LBFGSResult; reason "fitted" once the target is reached)."""
+    flat = FlatMLP(case["net"], case["x"], case["y"], case["weight_decay"])
+    target = case["target"]
+    start = time.perf_counter()
+    with torch.inference_mode():
+        if optimizer == "lm":
+            driver = LevenbergMarquardt(flat)
+        else:
+            driver = LBFGS(flat.theta, flat.grad, flat.loss_and_grad, 10)
+        res = driver.minimize(100_000, 1_000_000, check_every=1, check=lambda _i, f: "fitted" if f <= target else None)
+    return time.perf_counter() - start, res
+
+
+def versus_sklearn(task: IKTask, quick: bool) -> list[dict]:
+    """One fit to convergence: MLPRegressor(solver="lbfgs") against ours stopped at sklearn's final objective."""
+    cases = ((51, 21), (251, 61)) if quick else SKLEARN_CASES
+    seeds = (0,) if quick else (0, 1, 2)
+    rows = []
+    for n, h in cases:
+        samples = []
+        for seed in seeds:
+            case = sklearn_case(task, n, h, seed)
+            theirs = case["sklearn_s"]
+            ours, res = fit_to_target(case)
+            samples.append(
+                {
+                    "sklearn_s": theirs,
+                    "ours_s": ours,
+                    "sklearn_iterations": case["sklearn_iterations"],
+                    "ours_iterations": res.iterations,
+                    "reached": res.reason == "fitted",
+                }
+            )
+        rows.append(
+            {
+                "N": n,
+                "h": h,
+                "seeds": len(seeds),
+                "sklearn_s": statistics.median(r["sklearn_s"] for r in samples),
+                "ours_s": statistics.median(r["ours_s"] for r in samples),
+                "ratio": statistics.median(r["ours_s"] / r["sklearn_s"] for r in samples),
+                "sklearn_iterations": statistics.median(r["sklearn_iterations"] for r in samples),
+                "ours_iterations": statistics.median(r["ours_iterations"] for r in samples),
+                "reached": sum(r["reached"] for r in samples),
+            }
+        )
+    return rows
+
+
+def random_vs_peer(out: Path) -> dict:
+    """rvm1_random to 251 labels against the skactiveml_random_std peer, seed 0, one process each, side by side."""
+    env = {**os.environ, "PYTHONPATH": str(PACKAGE_PARENT)}
+    ours_dir, peer_dir = out / "ours", out / "peer"
+    ours_cmd = [
+        sys.executable,
+        "-m",
+        "selfteach",
+        "+experiment=rvm1_random",
+        "stopping.max_labels=251",
+        "logging.console=false",
+        "logging.tensorboard=false",
+        "logging.figures=false",
+        "logging.save_model=false",
+        f"hydra.run.dir={ours_dir}",
+    ]
+    peer = ["-m", "selfteach.analysis.peers", "--method", "skactiveml_random_std", "--out", str(peer_dir)]
+    peer_cmd = [sys.executable, *peer]
+    row = {}
+    for key, cmd, run_dir in (("ours", ours_cmd, ours_dir), ("peer", peer_cmd, peer_dir)):
+        start = time.perf_counter()
+        done = subprocess.run(cmd, capture_output=True, text=True, cwd=PACKAGE_PARENT, env=env)
+        if done.returncode != 0:
+            raise RuntimeError(f"{' '.join(cmd)} failed:\n{done.stderr[-2000:]}")
+        row[f"{key}_process_s"] = time.perf_counter() - start
+        summary = json.loads((run_dir / "summary.json").read_text())
+        row[f"{key}_wall_s"] = summary["wall_time"]
+        row[f"{key}_labels"] = summary.get("labelled")
+        row[f"{key}_offgrid_mm"] = summary.get("offgrid_position_error_mm")
+    row["ours_vs_peer"] = row["ours_wall_s"] / row["peer_wall_s"]
+    return row
+
+
+def sweep(quick: bool, out: Path) -> dict:
+    jobs = 4
+    row = {"jobs": jobs}
+    if importlib.util.find_spec("hydra_plugins.hydra_joblib_launcher") is None:
+        raise ImportError(f"the sweep row runs the joblib launcher: {BENCH_HINT}")
+    base = [
+        sys.executable,
+        "-m",
+        "selfteach",
+        "-m",
+        "hydra/launcher=local_parallel",
+        "+experiment=smoke",
+        f"seed={','.join(str(i) for i in range(jobs))}",
+        "logging.tensorboard=false",
+        "logging.figures=false",
+        "logging.save_model=false",
+    ]
+    if quick:
+        base.append("stopping.max_steps=1")
+    for n_jobs in (1, 2):
+        start = time.perf_counter()
+        done = subprocess.run(
+            base + [f"hydra.launcher.n_jobs={n_jobs}", f"hydra.sweep.dir={out / str(n_jobs)}"],
+            capture_output=True,
+            text=True,
+            cwd=PACKAGE_PARENT,
+            env={**os.environ, "PYTHONPATH": str(PACKAGE_PARENT)},
+        )
+        if done.returncode != 0:
+            raise RuntimeError(f"sweep with n_jobs={n_jobs} failed:\n{done.stderr[-2000:]}")
+        row[f"seconds_n_jobs_{n_jobs}"] = time.perf_counter() - start
+    row["speedup_2_vs_1"] = row["seconds_n_jobs_1"] / row["seconds_n_jobs_2"]
+    return row
+
+
+# ---------------------------------------------------------------------------------- output
+def table(r: dict) -> str:
+    lines = [
+        f"machine: {r['machine']}",
+        "",
+        "| figure | measured | reference (same run) | ratio |",
+        "|---|---|---|---|",
+    ]
+    gm = r["gemm"]
+    lines.append(
+        f"| sgemm {gm['large_n']}^3, 1 thread | {gm['large_flops'] / 1e9:.1f} GFLOP/s | bound "
+        f"{gm['bound_weight_updates_per_s']:.3g} weight mods/s (/6 FLOP) | - |"
+    )
+    lines.append(
+        f"| sgemm (250x30)@(30x61) | {gm['small_flops'] / 1e9:.2f} GFLOP/s | large sgemm | {gm['small_vs_large']:.1%} |"
+    )
+    if "large_flops_float64" in gm:
+        lines.append(
+            f"| dgemm {gm['large_n']}^3, 1 thread | {gm['large_flops_float64'] / 1e9:.1f} GFLOP/s | bound "
+            f"{gm['bound_weight_updates_per_s_float64']:.3g} weight mods/s (/6 FLOP) | - |"
+        )
+    for a in r["adaptation"]:
+        lines.append(
+            f"| adaptation {a['optimizer']} (N, h) = ({a['N']}, {a['h']}) | {a['weight_updates_per_s']:.3g} "
+            f"weight mods/s ({a['ms_per_epoch']:.3f} ms/epoch) | {a.get('bound_dtype', 'float32')} GEMM bound | "
+            f"{a['percent_of_bound']:.2f} % |"
+        )
+    dr = r.get("driver")
+    if dr:
+        for k, label in (
+            ("pass", "the pass alone (FlatMLP.loss_and_grad)"),
+            ("ours", "our L-BFGS (selfteach.nets.lbfgs)"),
+            ("scipy", "scipy L-BFGS-B, same pass"),
+            ("torch", "torch.optim.LBFGS, same pass"),
+        ):
+            lines.append(
+                f"| one evaluation at ({dr['N']}, {dr['h']}), {label}, m = {dr['history']} | {dr[k + '_ms']:.3f} ms | "
+                f"float64 FLOP time {dr['bound_ms']:.3f} ms ({dr['flop'] / 1e6:.2f} MFLOP) | "
+                f"{dr[k + '_percent_of_bound']:.1f} % of the bound |"
+            )
+    for c in r.get("sklearn", []):
+        lines.append(
+            f"| fit to sklearn's final objective, N = {c['N']}, h = {c['h']} (median of {c['seeds']} seeds; "
+            f"reached {c['reached']}/{c['seeds']}) | ours {c['ours_s']:.3f} s ({c['ours_iterations']:.0f} it) | "
+            f"MLPRegressor lbfgs {c['sklearn_s']:.3f} s ({c['sklearn_iterations']:.0f} it) | {c['ratio']:.2f}x |"
+        )
+    rd = r.get("random")
+    if rd:
+        lines.append(
+            f"| rvm1_random to {rd['ours_labels']} labels, seed 0 | {rd['ours_wall_s']:.1f} s wall "
+            f"({rd['ours_offgrid_mm']:.1f} mm off-grid) | skactiveml_random_std {rd['peer_wall_s']:.1f} s "
+            f"({rd['peer_offgrid_mm']:.1f} mm) | {rd['ours_vs_peer']:.2f}x |"
+        )
+    pp = r.get("per_pattern")
+    if pp:
+        lines.append(
+            f"| adaptation sgd per pattern (batch_size 1) at ({pp['N']}, {pp['h']}) | "
+            f"{pp['ms_per_epoch']:.1f} ms/epoch | "
+            f"full batch {pp['full_batch_ms_per_epoch']:.3f} ms/epoch | full batch "
+            f"{pp['full_batch_vs_per_pattern']:.0f}x as fast |"
+        )
+    v = r["evaluation"]
+    lines.append(
+        f"| evaluation of a step ({v['grid']} grid + {v['offgrid']} off-grid, h = 61) | "
+        f"{v['ms_per_step']:.2f} ms "
+        f"(cached FK) | chain FK: {v['chain_ms_per_step']:.2f} ms | {v['chain_vs_cached']:.1f}x |"
+    )
+    t = r["teacher"]
+    lines.append(
+        f"| teacher, {t['targets']} targets in one batch | {t['batch_labels_per_s']:,.0f} labels/s | "
+        f"one at a time ({t['singles_timed']} timed): {t['single_labels_per_s']:,.0f} labels/s | "
+        f"{t['batch_vs_single']:.1f}x |"
+    )
+    for c in r["creation"]:
+        lines.append(
+            f"| creation, {c['children']:,} children from {c['parents']} parents | "
+            f"{c['offspring_per_s']:,.0f} offspring/s | DEAP loop {c['deap_offspring_per_s']:,.0f}/s | "
+            f"{c['vs_deap']:.0f}x |"
+        )
+    e = r["end_to_end"]
+    lines.append(
+        f"| {e['experiment']} end to end: {e['steps']} steps ({e['stop_reason']}), T = "
+        f"{e['weight_updates']:.3g} | {e['wall_time']:.1f} s wall | paper's T 1.16e10 | "
+        f"T = {e['weight_updates_vs_paper']:.3g}x the paper's |"
+    )
+    for p in PHASES:
+        lines.append(f"| - {p} | {e[p + '_seconds']:.2f} s | wall | {e[p + '_fraction']:.1%} |")
+    lines.append(
+        f"| - phase timers summed | {sum(e[p + '_seconds'] for p in PHASES):.2f} s | wall | "
+        f"{e['timers_sum_vs_wall']:.1%} |"
+    )
+    lines.append(f"| - evaluation per step | {e['evaluation_ms_per_step']:.2f} ms | - | - |")
+    if "sweep" in r:
+        s = r["sweep"]
+        lines.append(
+            f"| sweep of {s['jobs']} smoke jobs, n_jobs 2 | {s['seconds_n_jobs_2']:.1f} s | n_jobs 1: "
+            f"{s['seconds_n_jobs_1']:.1f} s | {s['speedup_2_vs_1']:.2f}x |"
+        )
+    lines += [
+        "",
+        "seconds per selection step against |D| and h (a sample of the run's steps):",
+        "",
+        "| step | \\|D\\| | h | epochs | s/step | adaptation s |",
+        "|---|---|---|---|---|---|",
+    ]
+    steps = r["scaling"]
+    pick = sorted({round(i * (len(steps) - 1) / 7) for i in range(8)}) if steps else []
+    for i in pick:
+        s = steps[i]
+        lines.append(
+            f"| {s['step']} | {s['train_size']} | {s['hidden']} | {s['epochs']} | {s['seconds']:.3f} | "
+            f"{s['adaptation_seconds']:.3f} |"
+        )
+    return "\n".join(lines)
+
+
+def machine() -> str:
+    try:
+        load = os.getloadavg()[0]
+    except OSError:
+        load = math.nan
+    cpu = (
+        next(
+            (
+                line.split(":", 1)[1].strip()
+                for line in Path("/proc/cpuinfo").read_text().splitlines()
+                if line.startswith("model name")
+            ),
+            "?",
+        )
+        if Path("/proc/cpuinfo").is_file()
+        else "?"
+    )
+    return f"{cpu}, {os.cpu_count()} cores, load average {load:.2f}, torch {torch.__version__}, 1 intra-op thread"
+
+
+def measure(
+    quick: bool,
+    work_dir: Path,
+    end_to_end_settings: ExperimentSettings,
+    *,
+    with_sweep: bool = True,
+    with_sklearn: bool = True,
+    command: str = "",
+) -> dict:
+    """Every row of the table, in one process on one intra-op thread: the figures :func:`table` prints.
+
+    ``work_dir`` receives the runs (end to end, the sweep, the random row); ``end_to_end_settings`` is the
+    end-to-end row's run (:func:`end_to_end_overrides`). ``with_sklearn`` needs the ``peers`` extra,
+    ``with_sweep`` the joblib launcher; the random row runs only in the full table with scikit-learn.
+    """
+    torch.set_num_threads(1)
+    task = IKTask.from_settings(TaskSettings())
+    r: dict = {"quick": quick, "machine": machine(), "command": command}
+    r["gemm"] = gemm(quick)
+    gm = r["gemm"]
+    r["adaptation"] = adaptation(
+        task, gm["bound_weight_updates_per_s"], gm["bound_weight_updates_per_s_float64"], quick
+    )
+    r["driver"] = driver(task, gm["large_flops_float64"], quick)
+    if with_sklearn:
+        r["sklearn"] = versus_sklearn(task, quick)
+    if "sgd" in OPTIMIZERS:
+        r["per_pattern"] = per_pattern(task, r["adaptation"], quick)
+    r["evaluation"] = evaluation(task, quick)
+    r["teacher"] = teacher(task, quick)
+    r["creation"] = creation(task, quick)
+    r["end_to_end"], r["scaling"] = end_to_end(end_to_end_settings, work_dir / "run")
+    if with_sweep:
+        r["sweep"] = sweep(quick, work_dir / "sweep")
+    if not quick and with_sklearn:
+        r["random"] = random_vs_peer(work_dir / "random")
+    return r
+
+
+# ------------------------------------------------------------------------------- the headline
+HEADLINE_EXPERIMENT = "rvm1"  # the README's main job: make train = selfteach-train +experiment=rvm1
+# A headline run's figures, the summary.json key of each: the band spreads these over seeds.
+HEADLINE_FIGURES = {
+    "hidden": "hidden",
+    "train_size": "train_size",
+    "labelled": "labelled",
+    "weight_updates": "weight_updates",
+    "offgrid_mm": "offgrid_position_error_mm",
+    "grid_mm": "grid_position_error_mm",
+    "grid_G": "grid_G",
+    "steps": "steps",
+    "wall_time": "wall_time",
+}
+
+
+def headline_command(seed: int, run_dir: Path, python: str = sys.executable) -> list[str]:
+    """The README's main job for one seed as a command line (figures and TensorBoard off: no record changes)."""
+    return [
+        python,
+        "-m",
+        "selfteach",
+        f"+experiment={HEADLINE_EXPERIMENT}",
+        f"seed={seed}",
+        f"hydra.run.dir={run_dir}",
+        "logging.figures=false",
+        "logging.tensorboard=false",
+    ]
+
+
+def headline_figures(summary: dict) -> dict:
+    """The headline's figures of one run's summary.json (:data:`HEADLINE_FIGURES`) and its stop reason."""
+    row = {name: summary[key] for name, key in HEADLINE_FIGURES.items()}
+    row["stop_reason"] = summary["stop_reason"]
+    return row
+
+
+def headline(seeds: Sequence[int], out: Path, python: str = sys.executable) -> list[dict]:
+    """The README's main job for each seed, one process after another into ``out/seed<S>``: a row each."""
+    rows = []
+    for seed in seeds:
+        run_dir = out / f"seed{seed}"
+        cmd = headline_command(seed, run_dir, python)
+        start = time.perf_counter()
+        env = {**os.environ, "PYTHONPATH": str(PACKAGE_PARENT)}
+        done = subprocess.run(cmd, capture_output=True, text=True, cwd=PACKAGE_PARENT, env=env)
+        if done.returncode != 0:
+            raise RuntimeError(f"{' '.join(cmd)} failed:\n{done.stderr[-2000:]}")
+        seconds = time.perf_counter() - start
+        summary = json.loads((run_dir / "summary.json").read_text())
+        rows.append({"seed": seed, **headline_figures(summary), "process_s": seconds})
+    return rows
+
+
+def band(rows: Sequence[dict]) -> dict[str, tuple[float, float, float]]:
+    """(min, median, max) over the rows of every headline figure."""
+    return {
+        name: (min(v), statistics.median(v), max(v)) for name in HEADLINE_FIGURES for v in [[r[name] for r in rows]]
+    }
+
+
+def _headline_cells(row: dict) -> list[str]:
+    return [
+        f"{row['hidden']:g}",
+        f"{row['train_size']:g} / {row['labelled']:g}",
+        f"{row['weight_updates']:.3g}",
+        f"{row['offgrid_mm']:.1f}",
+        f"{row['grid_mm']:.1f}",
+        f"{row['grid_G']:.3f}",
+        f"{row['steps']:g}",
+        f"{row['wall_time']:.1f}",
+    ]
+
+
+def headline_table(rows: Sequence[dict]) -> str:
+    """Markdown: a line per seed, then the band's min, median and max."""
+    lines = [
+        f"machine: {machine()}",
+        "",
+        "| seed | h | \\|D\\| / labelled | T | off-grid mm | grid mm | G | steps | wall s | stop |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        lines.append(f"| {r['seed']} | " + " | ".join(_headline_cells(r)) + f" | {r['stop_reason']} |")
+    spread = band(rows)
+    for i, label in enumerate(("min", "median", "max")):
+        cells = _headline_cells({name: values[i] for name, values in spread.items()})
+        lines.append(f"| {label} | " + " | ".join(cells) + " | |")
+    return "\n".join(lines)
