@@ -385,7 +385,7 @@ def driver(task: IKTask, flops64: float, quick: bool) -> dict:
             )
         return time.perf_counter() - start, int(out.nfev)
 
-    def torch_lbfgs() -> tuple[float, int]:  # the same pass behind torch.optim.LBFGS (what the learner used before)
+    def torch_lbfgs() -> tuple[float, int]:  # the same pass behind PyTorch's own L-BFGS
         flat = fresh()
         flat.theta.grad = flat.grad
         opt = torch.optim.LBFGS(
