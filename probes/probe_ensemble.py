@@ -32,9 +32,9 @@ def fit_member(settings, task, train, member_seed: int):
     scaling, network = learner.scaling, learner.network
     learner.model.refit_targets(train.targets)
     x, y = scaling.features(train.inputs), scaling.scale_targets(train.targets)
-    learner.adaptation.precision = scaling.precision(learner.precision)
+    precision = scaling.precision(learner.adaptation.precision)
     for _ in range(100):  # phases until one ends without growing (development.max_stages_per_step)
-        result = learner.adaptation.train(network, learner.optimizer, x, y, learner.development)
+        result = learner.adaptation.train(network, learner.optimizer, x, y, learner.development, precision=precision)
         if not result.grown:
             break
     return learner.model, time.perf_counter() - start

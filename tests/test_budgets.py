@@ -1,4 +1,4 @@
-"""Hard budgets, the box pool and the final fit (issue 20): what a run is allowed to spend, it never exceeds."""
+"""Hard budgets, the box pool and the final fit (METHOD.md §10): what a run is allowed to spend, it never exceeds."""
 
 from __future__ import annotations
 

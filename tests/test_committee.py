@@ -247,14 +247,14 @@ def test_a_round_asks_its_offspring_even_when_the_rule_flags_every_child(batch):
     learner.task.label = lambda positions: calls.append(len(positions)) or label(positions)
     rejected = learner.task.encode_positions(torch.tensor([[0.36, 0.24, 0.36]], dtype=learner.task.dtype))
     known = torch.cat([learner.training_set.inputs, rejected])
-    _, _, counts = creation.round(
+    counts = creation.round(
         learner.training_set,
         torch.ones(1),
         known,
         learner.generator,
         reachable=learner.training_set.inputs,
         unreachable=rejected,
-    )
+    ).counts
     assert counts.queries == creation.offspring == 20
     assert calls == ([20] if batch == 0 else [5, 5, 5, 5])  # sub-batches: the teacher asked four times
     assert counts.skipped > 0
@@ -329,7 +329,7 @@ def test_the_recorded_rank_correlation_is_the_committees_estimate_against_eq10()
 
     def watched(*args, **kwargs):
         out = round_(*args, **kwargs)
-        new, estimates = out[0], learner.creation.last_estimates
+        new, estimates = out.examples, out.estimates
         if estimates is not None and len(new):
             with torch.no_grad():
                 truth = ((new.targets - learner.model(new.inputs)) ** 2).mean(dim=1)  # the net as the loop sees it

@@ -69,8 +69,10 @@ def test_counters_and_generations_are_consistent(learned):
     assert last["search/queries"] == last["search/labelled"] + last["search/unreachable"]
     # every labelled example is either in D or still a candidate
     assert last["search/labelled"] == len(learner.training_set) + len(learner.candidates)
-    assert learner.train_generation.tolist() == sorted(learner.train_generation.tolist())
-    assert learner.train_generation[0] == 0 and learner.train_generation[-1] == learner.step - 1
+    generation = learner.training_set.generation.tolist()
+    assert generation == sorted(generation) and generation[0] == 0 and generation[-1] == learner.step - 1
+    # C's candidates were bred in a step of this run and have not been selected
+    assert all(0 < g <= learner.step for g in learner.candidates.generation.tolist())
     # D holds distinct grid points, each labelled consistently with the teacher
     assert torch.unique(learner.training_set.inputs, dim=0).shape[0] == len(learner.training_set)
     reached = learner.task.teacher.forward(learner.training_set.angles.double())

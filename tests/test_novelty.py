@@ -48,18 +48,18 @@ def _one_round(task, brood, seed=0):
 
 
 def test_a_brood_is_bred_but_only_offspring_go_to_the_teacher(task):
-    (new, rejected, counts), train = _one_round(task, brood=100)
-    assert counts.bred == 100
-    assert counts.queries <= 4 and counts.queries == len(new) + len(rejected)
-    assert not rows_in(new.inputs, train.inputs).any()
+    made, train = _one_round(task, brood=100)
+    assert made.counts.bred == 100
+    assert made.counts.queries <= 4 and made.counts.queries == len(made.examples) + len(made.rejected)
+    assert not rows_in(made.examples.inputs, train.inputs).any()
 
 
 def test_the_brood_sends_farther_children_than_plain_creation(task):
     def mean_distance(brood):
         out = []
         for seed in range(5):
-            (new, rejected, _), train = _one_round(task, brood, seed)
-            positions, _ = task.genomes_to_positions(torch.cat([new.inputs, rejected]))
+            made, train = _one_round(task, brood, seed)
+            positions, _ = task.genomes_to_positions(torch.cat([made.examples.inputs, made.rejected]))
             scale = task.input_code.high - task.input_code.low
             out.append(float(((positions - train.positions) / scale).norm(dim=1).mean()))
         return np.mean(out)
@@ -68,8 +68,8 @@ def test_the_brood_sends_farther_children_than_plain_creation(task):
 
 
 def test_brood_zero_is_the_papers_creation(task):
-    (_, _, counts), _ = _one_round(task, brood=0)
-    assert counts.bred == 4
+    made, _ = _one_round(task, brood=0)
+    assert made.counts.bred == 4
     with pytest.raises(ValueError, match="brood"):
         Creation(task, brood=-1)
 

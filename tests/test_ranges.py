@@ -66,47 +66,6 @@ def _task():
     return build_task(s)
 
 
-def _learner(name, v):
-    from selfteach.build import build_learner
-
-    s = ExperimentSettings()
-    s.task.input_code.units = 2
-    s.task.offgrid_targets = 0
-    learner = build_learner(s)
-    keys = {
-        "seed_examples": "seed_examples",
-        "schedule": "schedule",
-        "source": "source",
-        "method": "method",
-        "pool": "pool",
-        "eval_every": "eval_every",
-    }
-    name = {"creation.schedule": "schedule", "creation.source": "source", "creation.pool": "pool"}.get(name, name)
-    if name.startswith("stopping."):  # read from the StoppingSettings the learner is given
-        setattr(s.stopping, name.partition(".")[2], v)
-    from selfteach.learner import SelfTeacher
-
-    kwargs = {
-        "seed_examples": 1,
-        "schedule": "when_needed",
-        "source": "genetic",
-        "method": "incremental",
-    }
-    if name in keys:
-        kwargs[keys[name]] = v
-    return SelfTeacher(
-        learner.task,
-        learner.network,
-        learner.adaptation,
-        learner.development,
-        learner.selection,
-        learner.creation,
-        s.stopping,
-        learner.generator,
-        **kwargs,
-    )
-
-
 BUILD = {
     "adaptation": lambda name, v: Adaptation(**{name: v}),
     "creation": lambda name, v: __import__("selfteach.search.creation", fromlist=["Creation"]).Creation(
@@ -114,10 +73,6 @@ BUILD = {
     ),
     "creation.committee": lambda name, v: Committee(**{name: v}),
     "creation.reachability": lambda name, v: Reachability(**{name: v}),
-    "method": lambda name, v: _learner("method", v),
-    "seed_examples": lambda name, v: _learner("seed_examples", v),
-    "stopping": lambda name, v: _learner(f"stopping.{name}", v),
-    "logging": lambda name, v: _learner(name, v),
     "device": lambda name, v: __import__("selfteach.build", fromlist=["build_learner"]).build_learner(
         ExperimentSettings(device=v)
     ),
@@ -129,6 +84,10 @@ BUILD = {
         _with(ExperimentSettings(), f"network.{name}", v)
     ),
 }
+
+
+# Settings of the loop itself: the learner trusts them, validation alone checks them (below).
+LEARNER = ("learner", "method", "seed_examples", "stopping", "logging")
 
 
 def _with(settings: ExperimentSettings, key: str, value):
@@ -152,12 +111,10 @@ def test_a_constructor_and_the_validator_refuse_a_bad_value_with_the_same_messag
     value = _bad(ranges.RULES[key])
     message = ranges.problem(key, value)
     assert message is not None and message.startswith(f"{key}: must be")
-    with pytest.raises(ValueError) as info:
-        if section == "learner":
-            _learner(name, value)
-        else:
+    if section not in LEARNER:
+        with pytest.raises(ValueError) as info:
             BUILD[section](name, value)
-    assert str(info.value) == message
+        assert str(info.value) == message
     s = ExperimentSettings()
     owner = ranges.value_of(s, ".".join(parents)) if parents else s
     setattr(owner, name, value)

@@ -64,7 +64,8 @@ def test_off_grid_children_are_labelled_where_they_lie(task):
     g = torch.Generator().manual_seed(1)
     train = task.space.examples.take(torch.arange(0, len(task.space.examples), 7))
     scores = torch.ones(len(train), dtype=torch.float64)
-    examples, rejected, counts = creation.round(train, scores, train.inputs, g)
+    made = creation.round(train, scores, train.inputs, g)
+    examples, counts = made.examples, made.counts
     assert counts.labelled == len(examples) > 10 and counts.invalid == 0
     levels = task.input_code.value_to_level(examples.positions.double())
     # Children keep the genes they were bred with: most lie off the grid (those of unmutated genes, or

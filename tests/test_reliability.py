@@ -27,6 +27,7 @@ from selfteach.learner import WALL_CLOCK_KEYS
 from selfteach.nets.adaptation import Adaptation
 from selfteach.run.checkpoint import (
     CHECKPOINT_FILE,
+    CHECKPOINT_FORMAT,
     CheckpointError,
     checkpoint_bytes,
     load_checkpoint,
@@ -101,11 +102,11 @@ def test_a_restored_learner_continues_exactly(optimizer, lr, tmp_path):
             assert torch.equal(value, other.optimizer.state[q][key]), key
             if value.ndim:
                 assert other.optimizer.state[q][key].shape == q.shape
-    for name in ("positions", "inputs", "targets"):
+    for name in ("positions", "values", "inputs", "targets", "generation"):
         assert torch.equal(getattr(learner.training_set, name), getattr(other.training_set, name))
         assert torch.equal(getattr(learner.candidates, name), getattr(other.candidates, name))
-    assert torch.equal(learner.train_generation, other.train_generation)
-    assert torch.equal(learner.candidate_generation, other.candidate_generation)
+    # the generations are the steps' (selected in step 3, bred in step 1), not all 0
+    assert learner.training_set.generation[-1] == 3 and learner.candidates.generation.min() >= 1
     assert (learner.counts, learner.step, learner.epochs, learner.weight_updates) == (
         other.counts,
         other.step,
@@ -197,25 +198,32 @@ def test_resume_keeps_the_saved_settings_and_refuses_changes(tmp_path):
         run_experiment(ExperimentSettings(resume=str(run), seed=5), run)
 
 
-def test_a_checkpoint_from_before_examples_had_values_restores(tmp_path):
-    """Checkpoints written while Examples called the teacher's answers ``angles`` (before issue 17) still
-    restore, and the run goes on as it would have."""
+def test_a_checkpoint_of_another_version_is_refused_by_its_version(tmp_path):
+    """A checkpoint names its format's version; one of another version (another selfteach wrote it) is
+    refused with that version, and one of this version that lacks a part of the learner's state is damaged."""
     s = tiny(steps=4)
     learner = build_learner(s, build_task(s), seed_everything(s.seed, 1))
     for _ in range(2):
         learner.run_step()
     payload = torch.load(io.BytesIO(checkpoint_bytes(learner, s)), weights_only=True)
-    for key in ("train", "candidates"):
-        state = payload["learner"][key]
-        payload["learner"][key] = {("angles" if k == "values" else k): v for k, v in state.items()}
-    assert "angles" in payload["learner"]["train"] and "values" not in payload["learner"]["train"]
-    torch.save(payload, tmp_path / CHECKPOINT_FILE)
-    other = build_learner(s, build_task(s), seed_everything(s.seed + 1, 1))
+    assert payload["format"] == CHECKPOINT_FORMAT == "selfteach-checkpoint/2"
+    path = tmp_path / CHECKPOINT_FILE
+    for version in ("1", "3"):
+        torch.save({**payload, "format": f"selfteach-checkpoint/{version}"}, path)
+        with pytest.raises(
+            CheckpointError, match=f"version '{version}'; this selfteach reads version '2' only"
+        ) as info:
+            load_checkpoint(tmp_path)
+        assert str(path) in str(info.value)
+    # the layout of version 1: D's generations beside D, not in it
+    train = dict(payload["learner"]["train"])
+    old = {**payload["learner"], "train": train, "train_generation": train.pop("generation")}
+    torch.save({**payload, "learner": old}, path)
+    other = build_learner(s, build_task(s), seed_everything(s.seed, 1))
+    with pytest.raises(CheckpointError, match="does not fit the run.*generation"):
+        restore_checkpoint(other, load_checkpoint(tmp_path))
+    torch.save(payload, path)  # as written, it restores and goes on as the run would have
     restore_checkpoint(other, load_checkpoint(tmp_path))
-    assert torch.equal(other.training_set.values, learner.training_set.values) and len(other.training_set) == len(
-        learner.training_set
-    )
-    assert torch.equal(other.candidates.values, learner.candidates.values)
     assert metrics_of(other.run_step()) == metrics_of(learner.run_step())
 
 
@@ -244,7 +252,8 @@ def _write_model_like(path: Path) -> None:
         (lambda p: p.write_bytes(b""), "not a readable checkpoint"),
         (_write_model_like, "not a selfteach checkpoint"),
         (lambda p: torch.save([1, 2, 3], p), "not a selfteach checkpoint"),
-        (lambda p: torch.save({"format": "selfteach-checkpoint/1"}, p), "damaged selfteach checkpoint"),
+        (lambda p: torch.save({"format": CHECKPOINT_FORMAT}, p), "damaged selfteach checkpoint"),
+        (lambda p: torch.save({"format": "selfteach-checkpoint/0"}, p), "checkpoint of version '0'"),
     ],
 )
 def test_a_missing_or_foreign_checkpoint_is_named(tmp_path, make, message):

@@ -145,16 +145,19 @@ class Adaptation:
         development: Development | None = None,
         max_epochs: int | None = None,
         example_weights: Tensor | None = None,
+        precision: float | None = None,
     ) -> AdaptationResult:
         """One adaptation phase on (inputs, targets); grows ``network`` in place when development says so.
 
         ``example_weights`` (members, N): each member's weight on each example (an ensemble's bootstrap;
-        L-BFGS only); None weighs every example 1."""
+        L-BFGS only); None weighs every example 1. ``precision``: this phase's tolerance in the units of
+        ``targets`` (scaled targets: ``Scaling.precision``); None: ``self.precision``."""
+        precision = self.precision if precision is None else float(precision)
         n = inputs.shape[0]
         if n == 0:
             raise ValueError("adaptation needs at least one training example")
         if self.optimizer in CONVERGED_OPTIMIZERS:
-            return self._train_lbfgs(network, inputs, targets, development, max_epochs, example_weights)
+            return self._train_lbfgs(network, inputs, targets, development, max_epochs, example_weights, precision)
         if example_weights is not None:
             raise ValueError(f"example weights need adaptation.optimizer=lbfgs or lm, got {self.optimizer}")
         result = AdaptationResult()
@@ -182,7 +185,7 @@ class Adaptation:
                     f"(learning rate ε={self.learning_rate}, momentum η={self.momentum}); lower ε"
                 )
             result.error, result.max_unit_error = error, worst
-            if worst <= self.precision:
+            if worst <= precision:
                 result.reached = True
                 break
             if epoch == budget:
@@ -224,6 +227,7 @@ class Adaptation:
         development: Development | None,
         max_epochs: int | None,
         example_weights: Tensor | None = None,
+        precision: float | None = None,
     ) -> AdaptationResult:
         """Full-batch L-BFGS (:class:`selfteach.nets.lbfgs.LBFGS`, strong-Wolfe line search), run until the phase is done.
 
@@ -256,6 +260,7 @@ class Adaptation:
         the precision puts their mean within it too; with bootstrap weights, on the examples each member
         trains on), growth widens every member, and T counts every member's weights.
         """
+        precision = self.precision if precision is None else precision
         result = AdaptationResult()
         if development is not None:
             development.reset()
@@ -279,7 +284,7 @@ class Adaptation:
                         f"α={self.weight_decay}); the weights are unusable"
                     )
                 worst, rms = flat.unit_errors()
-                if worst <= self.precision and self.stop_at_precision:
+                if worst <= precision and self.stop_at_precision:
                     return "precision"
                 if rms <= self.atol:
                     return "fitted"
@@ -299,7 +304,7 @@ class Adaptation:
             result.weight_updates += passes * n * flat.num_weights
             result.iterations = iterations
             result.max_unit_error = worst
-            result.reached = worst <= self.precision
+            result.reached = worst <= precision
             result.converged = run.converged
             result.stop_reason = run.reason
             if not run.converged or result.reached or development is None:

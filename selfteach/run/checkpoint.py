@@ -44,6 +44,7 @@ __all__ = [
     "load_checkpoint",
     "restore_checkpoint",
     "load_error_reason",
+    "format_problem",
     "LOAD_ERRORS",
     "checkpoint_path",
     "settings_from_dict",
@@ -51,7 +52,9 @@ __all__ = [
     "resume_settings",
 ]
 
-CHECKPOINT_FORMAT = "selfteach-checkpoint/1"
+# What a checkpoint holds and how (the learner's ``state_dict``): a change to either is a new version, and a
+# checkpoint of another version is refused by name, never read in part.
+CHECKPOINT_FORMAT = "selfteach-checkpoint/2"
 # Settings a resumed run may change: budgets, what is logged, and resume itself.
 RESUMABLE_PREFIXES = ("stopping.", "logging.", "resume")
 _REQUIRED = ("format", "settings", "learner", "torch_rng", "python_rng")
@@ -128,10 +131,11 @@ def _parse(path: Path, data: bytes) -> Checkpoint:
         raise CheckpointError(
             f"'{path}' is not a readable checkpoint (truncated or foreign?): {load_error_reason(err)}"
         ) from None
-    if not isinstance(payload, dict) or payload.get("format") != CHECKPOINT_FORMAT:
-        found = payload.get("format") if isinstance(payload, dict) else type(payload).__name__
+    problem = format_problem(payload, CHECKPOINT_FORMAT, "selfteach checkpoint")
+    if problem is not None:
         raise CheckpointError(
-            f"'{path}' is not a selfteach checkpoint (format '{CHECKPOINT_FORMAT}' expected, found {found!r})"
+            f"'{path}' {problem}"
+            + ("" if problem.startswith("is not") else "; resume it with the selfteach that wrote it, or start it anew")
         )
     missing = [k for k in _REQUIRED if k not in payload]
     if missing or not isinstance(payload["learner"], dict) or "step" not in payload["learner"]:
@@ -158,6 +162,21 @@ LOAD_ERRORS = (
     IndexError,
     KeyError,
 )
+
+
+def format_problem(payload: Any, expected: str, what: str) -> str | None:
+    """What is wrong with the ``format`` of a loaded file that should be ``expected`` ('family/version'),
+    as the end of a sentence that opens with the file's name; None: nothing.
+
+    A file of the same family but another version is named by its version: another selfteach wrote it."""
+    found = payload.get("format") if isinstance(payload, dict) else None
+    if found == expected:
+        return None
+    family, _, version = expected.rpartition("/")
+    if isinstance(found, str) and found.startswith(family + "/"):
+        return f"is a {what} of version {found[len(family) + 1 :]!r}; this selfteach reads version {version!r} only"
+    shown = repr(found) if isinstance(payload, dict) else type(payload).__name__
+    return f"is not a {what} (format '{expected}' expected, found {shown})"
 
 
 def load_error_reason(err: BaseException) -> str:
@@ -336,11 +355,10 @@ class Checkpointer:
         if learner.stop_reason not in FAULTS or self.data is None:
             return False
         reason, message, elapsed = learner.stop_reason, learner.message, learner.wall_time
-        timers = dict(getattr(learner, "timers", {}))  # the broken step's time was spent: it stays counted
+        seconds = dict(learner.timers.seconds)  # the broken step's time was spent: it stays counted
         restore_checkpoint(learner, _parse(self.path, self.data), rng=False)
         learner.stop_reason, learner.message, learner.elapsed = reason, message, elapsed
-        if timers:
-            learner.timers = timers
+        learner.timers.seconds.update(seconds)
         if self.enabled:  # the good state once more: an interrupt may have cut the last write short
             write_atomically(self.path, self.data)
         return True

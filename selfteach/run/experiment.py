@@ -106,7 +106,7 @@ def run_experiment(settings: ExperimentSettings, run_dir: str | Path) -> dict:
                 run_figures(
                     learner.history,
                     learner.training_set.positions,
-                    learner.train_generation,
+                    learner.training_set.generation,
                     learner.training_set.values,
                     task,
                     settings.name,
@@ -125,7 +125,7 @@ def run_experiment(settings: ExperimentSettings, run_dir: str | Path) -> dict:
         run_dir,
         summary,
         train_positions=learner.training_set.positions.tolist(),
-        train_generation=learner.train_generation.tolist(),
+        train_generation=learner.training_set.generation.tolist(),
         train_angles=learner.training_set.values.tolist(),
     )
     return summary

@@ -15,7 +15,7 @@ from ..nets.network import GrowingMLP
 from ..nets.scaling import ScaledNetwork, Scaling
 from ..tasks.codes import VectorCode, vector_code
 from ..tasks.task import GridTask, build_task_of, coded_axes, input_code_of
-from .checkpoint import LOAD_ERRORS, load_error_reason
+from .checkpoint import LOAD_ERRORS, format_problem, load_error_reason
 from .files import write_atomically
 
 __all__ = [
@@ -42,7 +42,6 @@ def task_settings_from_dict(d: dict) -> TaskSettings:
     d["teacher"] = TeacherSettings(**d["teacher"])
     d["input_code"] = CodeSettings(**d["input_code"])
     d["output_code"] = CodeSettings(**d["output_code"])
-    d.setdefault("kind", "ik")  # model files from before task kinds held arms only
     d["params"] = dict(d.get("params") or {})
     return TaskSettings(**d)
 
@@ -187,8 +186,9 @@ def load_model(path: str | Path) -> TrainedModel:
         raise ModelFileError(
             f"'{path}' is not a readable model file (truncated or foreign?): {load_error_reason(err)}"
         ) from None
-    if not isinstance(payload, dict) or payload.get("format") != FORMAT:
-        raise ModelFileError(f"'{path}' is not a selfteach model file (format {FORMAT} expected)")
+    problem = format_problem(payload, FORMAT, "selfteach model file")
+    if problem is not None:
+        raise ModelFileError(f"'{path}' {problem}")
     try:
         network = network_from_state(payload["network"])
         task = task_settings_from_dict(payload["task"])
@@ -197,9 +197,9 @@ def load_model(path: str | Path) -> TrainedModel:
             task,
             payload["angle_low"],
             payload["angle_high"],
-            payload.get("summary"),
-            payload.get("names"),
-            payload.get("scaling"),
+            payload["summary"],
+            payload["names"],
+            payload["scaling"],
         )
     except (KeyError, TypeError, ValueError, RuntimeError, IndexError, AttributeError) as err:
         raise ModelFileError(f"'{path}' holds a damaged selfteach model: {type(err).__name__}: {err}") from None

@@ -9,6 +9,7 @@ from torch import Tensor
 
 from ..config.ranges import require
 from ..tasks.task import Examples, GridTask
+from .estimate import Estimate
 from .genetics import (
     breeder_mutation,
     class_balanced_reproductivity,
@@ -22,7 +23,15 @@ from .genetics import (
 from .reachability import Reachability, unit_cube
 from .selection import farthest_first
 
-__all__ = ["Creation", "CreationCounts", "SCHEDULES", "REPRODUCTIVITIES", "most_novel", "most_critical_novel"]
+__all__ = [
+    "Creation",
+    "CreationCounts",
+    "CreationRound",
+    "SCHEDULES",
+    "REPRODUCTIVITIES",
+    "most_novel",
+    "most_critical_novel",
+]
 
 SCHEDULES = ("when_needed", "every_step")
 REPRODUCTIVITIES = ("general", "class_balanced")
@@ -47,6 +56,17 @@ class CreationCounts:
     def add(self, other: CreationCounts) -> None:
         for k in self.__dataclass_fields__:
             setattr(self, k, getattr(self, k) + getattr(other, k))
+
+
+@dataclass
+class CreationRound:
+    """What one creation round gives back: the labelled children (they join C), the inputs the teacher could
+    not answer, the round's counts, and the estimator's scores of the labelled children (None: no estimator)."""
+
+    examples: Examples
+    rejected: Tensor  # input codes of the unanswered queries
+    counts: CreationCounts
+    estimates: Tensor | None = None  # (len(examples),) the label-free estimate of each labelled child
 
 
 def most_novel(candidates: Tensor, known: Tensor, k: int, low: Tensor, high: Tensor) -> Tensor:
@@ -145,7 +165,6 @@ class Creation:
         self.committee = committee  # a selfteach.search.committee.Committee: label-free criticality, or None
         # real: genomes are the coded coordinates scaled to [0, 1] (CreationSettings.genes), not input units
         self.genes = genes
-        self.last_estimates: Tensor | None = None  # estimated criticality of the last round's labelled children
 
     def parent_probabilities(self, train: Examples, scores: Tensor) -> Tensor:
         if self.reproductivity == "class_balanced":
@@ -213,31 +232,30 @@ class Creation:
         scores: Tensor,
         known: Tensor,
         generator: torch.Generator,
-        estimate=None,
+        estimate: Estimate | None = None,
         reachable: Tensor | None = None,
         unreachable: Tensor | None = None,
         limit: int | None = None,
-    ) -> tuple[Examples, Tensor, CreationCounts]:
-        """One creation round: (new labelled candidates, newly rejected inputs, counts).
+    ) -> CreationRound:
+        """One creation round: the new labelled candidates, the newly rejected inputs, counts, estimates.
 
         Breed a brood and keep its fresh children (:meth:`fresh_children`); then, in one pass or in
         sub-batches of ``reachability.batch`` (each chosen after the teacher's answers to the last):
         skip the children the reachability rule flags (:meth:`skip_unreachable`), choose the ones to ask
         (:meth:`choose`: by novelty, estimated criticality, P(reachable)) and have the teacher label them.
 
-        ``estimate`` (inputs -> (N,) estimated criticality, e.g. a committee's) picks the children
-        to ask among the brood; ``reachable``/``unreachable`` (input codes of labelled and rejected
+        ``estimate`` (inputs -> (N,) estimated criticality, :mod:`selfteach.search.estimate`) picks the
+        children to ask among the brood, and its scores of those labelled come back with them; ``reachable``/``unreachable`` (input codes of labelled and rejected
         queries) feed the reachability rule when there is one. ``limit`` caps the round's queries (what
         the run's budgets have left; ``counts.limited`` says it cut the round below ``offspring``).
         """
         counts = CreationCounts()
-        self.last_estimates = None
         positions, inputs = self.fresh_children(train, scores, known, generator, counts)
         rule_on = self.reachability is not None and unreachable is not None
         told = self._answers_so_far(positions, known, reachable, unreachable, rule_on)
         estimates = estimate(inputs) if estimate is not None and positions.shape[0] else None
         batch = self.reachability.batch if rule_on and self.reachability.batch else 0
-        parts, rejected_parts, skipped = [], [], 0
+        parts, rejected_parts, estimate_parts, skipped = [], [], [], 0
         asked = 0
         wanted = self.offspring if limit is None else min(self.offspring, max(0, int(limit)))
         counts.limited = int(wanted < self.offspring)
@@ -255,8 +273,10 @@ class Creation:
             if keep.numel() == 0:
                 break
             ask_pos = cand_pos[keep]
-            examples, reachable_mask = self.ask(ask_pos, label_free[keep] if label_free is not None else None, counts)
+            examples, reachable_mask = self.ask(ask_pos, counts)
             parts.append(examples)
+            if label_free is not None:
+                estimate_parts.append(label_free[keep][reachable_mask])
             rejected_parts.append(cand_inp[keep][~reachable_mask])
             asked += ask_pos.shape[0]
             if not batch:
@@ -269,8 +289,9 @@ class Creation:
             estimates = estimates[left] if estimates is not None else None
         counts.skipped = skipped
         if not parts:
-            return train.empty(), inputs[:0], counts
-        return Examples.cat(parts), torch.cat(rejected_parts), counts
+            return CreationRound(train.empty(), inputs[:0], counts)
+        labelled = torch.cat(estimate_parts) if estimate_parts else None
+        return CreationRound(Examples.cat(parts), torch.cat(rejected_parts), counts, labelled)
 
     # ------------------------------------------------------------------ the steps of a round
     def fresh_children(
@@ -343,19 +364,12 @@ class Creation:
             return most_critical_novel(positions, told.known, weights, take, low, high, power)
         return torch.sort(weights, descending=True, stable=True).indices[:take]
 
-    def ask(self, positions: Tensor, estimates: Tensor | None, counts: CreationCounts) -> tuple[Examples, Tensor]:
-        """The teacher labels ``positions``: (the labelled examples, which positions it reached). Counts the
-        queries; the reached ones' ``estimates`` join :attr:`last_estimates`."""
+    def ask(self, positions: Tensor, counts: CreationCounts) -> tuple[Examples, Tensor]:
+        """The teacher labels ``positions``: (the labelled examples, which positions it reached). Counts the queries."""
         examples, reached = self.task.label(positions)
         counts.queries += positions.shape[0]
         counts.unreachable += int((~reached).sum())
         counts.labelled += len(examples)
-        if estimates is not None:
-            self.last_estimates = (
-                estimates[reached]
-                if self.last_estimates is None
-                else torch.cat([self.last_estimates, estimates[reached]])
-            )
         return examples, reached
 
 

@@ -10,21 +10,30 @@ from torch import Tensor
 
 __all__ = ["Examples", "ExampleSpace", "EXAMPLE_FIELDS"]
 
-EXAMPLE_FIELDS = ("positions", "values", "inputs", "targets")
+EXAMPLE_FIELDS = ("positions", "values", "inputs", "targets", "generation")
 
 
 @dataclass
 class Examples:
-    """A batch of labelled examples: the teacher's inputs (positions) and answers (values), and their unit codes.
+    """A batch of labelled examples: the teacher's inputs (positions) and answers (values), their unit codes,
+    and the selection step each example was made or chosen in.
 
     ``values`` are the teacher's answers in the task's own terms: an arm's joint angles (radians; also
-    readable as ``angles``), a classifier's class.
+    readable as ``angles``), a classifier's class. ``generation`` is the step s an example joined the
+    learner's sets (METHOD.md §2): 0 for the seed examples, a pool and the grid, s for a child bred in
+    step s (in C) or a candidate selected into D in step s; the run's figures and training_set.json
+    read it from D.
     """
 
     positions: Tensor  # (N, 3): the teacher's inputs (an arm's flange targets, metres)
     values: Tensor  # (N, A): the teacher's answers (an arm's joint angles, radians; the spirals' class)
     inputs: Tensor  # (N, input units)
     targets: Tensor  # (N, output units): the values in the output code
+    generation: Tensor | None = None  # (N,) long; None: every example of generation 0
+
+    def __post_init__(self) -> None:
+        if self.generation is None:
+            self.generation = torch.zeros(self.positions.shape[0], dtype=torch.long)
 
     @property
     def angles(self) -> Tensor:
@@ -35,11 +44,21 @@ class Examples:
         return self.positions.shape[0]
 
     def take(self, index: Tensor) -> Examples:
-        return Examples(self.positions[index], self.values[index], self.inputs[index], self.targets[index])
+        return Examples(*(getattr(self, f)[index] for f in EXAMPLE_FIELDS))
 
     def empty(self) -> Examples:
         """No examples, with this batch's dtypes and widths."""
         return self.take(torch.zeros(0, dtype=torch.long))
+
+    def of_generation(self, step: int) -> Examples:
+        """These examples, all of generation ``step`` (made or chosen in that selection step)."""
+        return Examples(
+            self.positions,
+            self.values,
+            self.inputs,
+            self.targets,
+            torch.full((len(self),), int(step), dtype=torch.long),
+        )
 
     @staticmethod
     def cat(parts: list[Examples]) -> Examples:
@@ -51,10 +70,9 @@ class Examples:
 
     @staticmethod
     def from_dict(data: Mapping[str, Tensor]) -> Examples:
-        """The batch :meth:`as_dict` gave; also from a checkpoint written before ``values`` was called ``angles``."""
-        data = dict(data)
-        if "values" not in data and "angles" in data:
-            data["values"] = data.pop("angles")
+        """The batch :meth:`as_dict` gave; ValueError unless it holds exactly ``EXAMPLE_FIELDS``."""
+        if set(data) != set(EXAMPLE_FIELDS):
+            raise ValueError(f"Examples are {', '.join(EXAMPLE_FIELDS)}; got {', '.join(sorted(data))}")
         return Examples(**data)
 
 

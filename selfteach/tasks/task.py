@@ -18,7 +18,7 @@ from .metrics import grid_scores
 from .teacher import KinematicTeacher
 
 __all__ = [
-    "Examples",  # from .examples, where they live; importable from here as before
+    "Examples",  # from .examples, where they live
     "ExampleSpace",
     "EXAMPLE_FIELDS",
     "GridTask",
