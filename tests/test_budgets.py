@@ -9,6 +9,10 @@ import torch
 from tiny_settings import tiny
 
 from selfteach.build import build_learner
+from selfteach.config.errors import ConfigError
+from selfteach.config.settings import StoppingSettings
+from selfteach.learner import Budget
+from selfteach.search.creation import CreationCounts
 from selfteach.search.selection import Selection
 
 # (creation.source, selection.strategy, extra changes): every way the loop asks the teacher.
@@ -121,3 +125,27 @@ def test_selection_takes_a_count():
     assert len(sel.choose(net, x, x[:, :2], x[:3], x[:3, :2], g, count=2)) == 2
     assert len(sel.choose(net, x, x[:, :2], x[:3], x[:3, :2], g)) == 5
     assert not math.isnan(float(sel.choose(net, x, x[:, :2], x[:3], x[:3, :2], g, count=1)[0]))
+
+
+def test_the_budget_says_what_is_left_and_why_a_run_stops():
+    budget = Budget(StoppingSettings(target_g=0.9, max_queries=10, max_labels=8, max_steps=5, max_seconds=60.0))
+    counts = CreationCounts(queries=7, labelled=6)
+    assert budget.left(counts) == 2 and budget.spent(counts) is None  # the labels are nearer their end
+    assert budget.stop_reason(math.nan, counts, 4, 1.0) is None  # an unevaluated step never meets target_g
+    assert budget.stop_reason(0.95, counts, 5, 60.0) == "target_g"  # the first rule that holds
+    assert budget.stop_reason(0.5, counts, 5, 60.0) == "max_steps"
+    assert budget.stop_reason(0.5, counts, 4, 60.0) == "max_seconds"
+    assert budget.empty_reason(counts) == "exhausted"  # nothing new to select with budget left
+    counts.labelled = 8
+    assert budget.left(counts) == 0 and budget.spent(counts) == budget.empty_reason(counts) == "max_labels"
+    counts.queries = 10
+    assert budget.stop_reason(0.5, counts, 5, 60.0) == "max_queries"
+    assert budget.may_resume("max_queries") and not budget.may_resume("exhausted")
+    assert not budget.final_fit_after("max_labels")  # stopping.final_fit is off
+    assert Budget(StoppingSettings(final_fit=True)).final_fit_after("max_labels")
+    assert not Budget(StoppingSettings(final_fit=True)).final_fit_after("target_g")
+
+
+def test_seed_examples_over_a_budget_are_refused_as_such():
+    with pytest.raises(ConfigError, match="stopping.max_labels=2 is below the 3 labels the seed examples cost"):
+        build_learner(tiny(2, seed_examples=3, stopping__max_labels=2))

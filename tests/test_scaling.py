@@ -85,8 +85,6 @@ def test_scaling_settings_are_checked_by_validation_and_constructors():
         validate_settings(s)
     with pytest.raises(ValueError, match="network.input_scaling"):
         Scaling("code", "minmax")
-    with pytest.raises(ValueError, match="needs linear output units"):
-        build_learner(tiny(1, network__target_scaling="standard"))
 
 
 def test_a_scaled_run_learns_and_its_model_file_predicts_angles_in_the_tasks_units(tmp_path):

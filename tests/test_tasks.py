@@ -263,3 +263,26 @@ def test_a_function_teacher_counts_nan_rows_as_unanswered_and_checks_its_shape()
         FunctionTeacher(lambda p: p, ["v"], [1.0], [1.0])
     with pytest.raises(NotImplementedError, match="make_teacher"):
         GridTask.make_teacher({})
+
+
+def test_examples_carry_their_generation_through_take_cat_and_a_state():
+    """Each example keeps the step it joined D or C in: new examples are of generation 0, ``of_generation``
+    sets it, ``take`` and ``cat`` carry it row by row, and ``as_dict``/``from_dict`` round-trip it."""
+    from selfteach.tasks.examples import Examples
+
+    def batch(n: int, first: float) -> Examples:
+        x = torch.arange(first, first + n, dtype=torch.float64).unsqueeze(1)
+        return Examples(x.expand(n, 3), x, x.expand(n, 2), x)
+
+    seeds, bred = batch(2, 0.0), batch(3, 10.0).of_generation(4)
+    assert seeds.generation.tolist() == [0, 0] and seeds.generation.dtype == torch.long
+    both = Examples.cat([seeds, bred])
+    assert both.generation.tolist() == [0, 0, 4, 4, 4]
+    picked = both.take(torch.tensor([3, 0]))
+    assert picked.generation.tolist() == [4, 0] and picked.positions[:, 0].tolist() == [11.0, 0.0]
+    again = Examples.from_dict(picked.as_dict())
+    assert all(torch.equal(getattr(again, f), getattr(picked, f)) for f in ("positions", "generation"))
+    state = picked.as_dict()
+    del state["generation"]
+    with pytest.raises(ValueError, match="generation"):
+        Examples.from_dict(state)  # a state without generations is not silently of generation 0

@@ -133,10 +133,7 @@ def _parse(path: Path, data: bytes) -> Checkpoint:
         ) from None
     problem = format_problem(payload, CHECKPOINT_FORMAT, "selfteach checkpoint")
     if problem is not None:
-        raise CheckpointError(
-            f"'{path}' {problem}"
-            + ("" if problem.startswith("is not") else "; resume it with the selfteach that wrote it, or start it anew")
-        )
+        raise CheckpointError(f"'{path}' {problem}")
     missing = [k for k in _REQUIRED if k not in payload]
     if missing or not isinstance(payload["learner"], dict) or "step" not in payload["learner"]:
         raise CheckpointError(f"'{path}' is a damaged selfteach checkpoint: missing {missing or ['learner.step']}")
@@ -168,13 +165,17 @@ def format_problem(payload: Any, expected: str, what: str) -> str | None:
     """What is wrong with the ``format`` of a loaded file that should be ``expected`` ('family/version'),
     as the end of a sentence that opens with the file's name; None: nothing.
 
-    A file of the same family but another version is named by its version: another selfteach wrote it."""
+    A file of the same family but another version is named by its version: another selfteach wrote it,
+    and only that one reads it."""
     found = payload.get("format") if isinstance(payload, dict) else None
     if found == expected:
         return None
     family, _, version = expected.rpartition("/")
     if isinstance(found, str) and found.startswith(family + "/"):
-        return f"is a {what} of version {found[len(family) + 1 :]!r}; this selfteach reads version {version!r} only"
+        return (
+            f"is a {what} of version {found[len(family) + 1 :]!r}; this selfteach reads version {version!r} only "
+            "(use the selfteach that wrote it, or make the file anew)"
+        )
     shown = repr(found) if isinstance(payload, dict) else type(payload).__name__
     return f"is not a {what} (format '{expected}' expected, found {shown})"
 
