@@ -197,8 +197,8 @@ def test_creation_rounds_give_valid_candidates_or_clear_errors(
         assert result is not None, f"a round with valid scores was refused: {err}"
     if result is None:
         return
-    event("new candidates" if len(result[0]) else "no new candidates")
-    new, rejected, counts = result
+    event("new candidates" if len(result.examples) else "no new candidates")
+    new, rejected, counts = result.examples, result.rejected, result.counts
     assert counts.bred == offspring
     assert counts.invalid + counts.duplicates + counts.queries == counts.bred
     assert counts.labelled + counts.unreachable == counts.queries
