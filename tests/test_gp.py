@@ -1,4 +1,4 @@
-"""The Gaussian process beside the nets (issue 19, selfteach/analysis/gp.py): a row of the comparison's tables.
+"""The Gaussian process beside the nets (selfteach/analysis/gp.py): a row of the comparison's tables.
 
 Optional: ``pip install -e '.[peers]'``; skipped where scikit-learn is absent.
 """
@@ -51,14 +51,15 @@ def test_the_gp_learns_below_an_untrained_bound(gp_sweep):
 
 
 def test_the_gp_reads_the_nets_centred_coordinates_and_its_kernel_is_ard():
-    from selfteach.analysis.gp import GPSettings, box_inputs, make_gp
+    from selfteach.analysis.gp import GPSettings, make_gp
+    from selfteach.analysis.loop import box_inputs
     from selfteach.analysis.peers import peer_task_settings
     from selfteach.nets.scaling import Scaling
     from selfteach.tasks.task import IKTask
 
     task = IKTask.from_settings(peer_task_settings(TINY_TASK), dtype=torch.float64)
     grid = task.space.examples
-    x = box_inputs(task, grid.positions)
+    x = box_inputs(task, grid.positions, centred=True)
     nets = Scaling.of_code(task.input_code, "coordinates", "centred").features(grid.inputs)
     assert np.allclose(x, nets.numpy(), atol=1e-6)  # the same up to the float32 box of the code
     assert x.min() == pytest.approx(-1.0, abs=1e-6) and x.max() == pytest.approx(1.0, abs=1e-6)
@@ -74,7 +75,7 @@ def test_compare_sends_the_gp_to_the_peer_runner(tmp_path):
 
 
 def test_gp_alc_from_the_box_keeps_its_budgets_and_pays_for_unreachable_picks(tmp_path):
-    """gp_alc_box (issue 20): ALC picks from the box's whole grid; an unreachable pick costs a query and brings
+    """gp_alc_box: ALC picks from the box's whole grid; an unreachable pick costs a query and brings
     no label, neither budget is exceeded, and only answered picks enter the training set."""
     import json
 

@@ -98,13 +98,14 @@ def test_the_peers_are_scored_like_our_methods(peer_sweep):
     predicts the middle of every joint range does not, and the keys are the learner's."""
     import dataclasses
 
-    from selfteach.analysis.peers import _Regressor, _scaled_positions, _scores, peer_task_settings
+    from selfteach.analysis.loop import Predictor, box_inputs, score
+    from selfteach.analysis.peers import peer_task_settings
     from selfteach.tasks.metrics import metric_names
     from selfteach.tasks.task import IKTask
 
     task = IKTask.from_settings(peer_task_settings(TINY_TASK), dtype=torch.float64)
     grid, off = task.space.examples, task.offgrid
-    grid_x, off_x = _scaled_positions(task, grid.positions), _scaled_positions(task, off.positions)
+    grid_x, off_x = box_inputs(task, grid.positions), box_inputs(task, off.positions)
     table = {}
     for x, y in zip(np.concatenate([grid_x, off_x]), np.concatenate([grid.targets.numpy(), off.targets.numpy()])):
         table[tuple(np.round(x, 9))] = y
@@ -117,6 +118,9 @@ def test_the_peers_are_scored_like_our_methods(peer_sweep):
         def predict(self, X):
             return np.full((len(X), 4), 0.5)
 
+    def _scores(model, task, grid, grid_x, off, off_x):
+        return score(model, task, [("grid/", grid, grid_x), ("offgrid/", off, off_x)])
+
     scores = _scores(Oracle(), task, grid, grid_x, off, off_x)
     assert set(scores) == {f"{where}/{k}" for where in ("grid", "offgrid") for k in metric_names(task)}
     for where in ("grid", "offgrid"):
@@ -127,7 +131,7 @@ def test_the_peers_are_scored_like_our_methods(peer_sweep):
     assert middle["grid/position_error_mm"] > 100 and middle["offgrid/position_error_mm"] > 100
     assert middle["grid/G"] < 0.2
     assert dataclasses.asdict(peer_task_settings(TINY_TASK))["offgrid_targets"] == 20 == len(off)
-    assert isinstance(_Regressor(Oracle())(torch.from_numpy(grid_x[:2])), torch.Tensor)
+    assert isinstance(Predictor(Oracle())(torch.from_numpy(grid_x[:2])), torch.Tensor)
 
 
 def test_compare_sends_peers_to_the_peer_runner(tmp_path):

@@ -1,15 +1,12 @@
-"""Published query strategies as peers in the comparison: scikit-activeml on the task's reachable grid (issue 11).
+"""Published query strategies as references in the comparison: scikit-activeml on the task's grid.
 
 Optional: ``pip install -e '.[peers]'`` (scikit-activeml, which brings scikit-learn and scipy); this
-module imports them only when a peer runs. A peer is what the issue tracker measured: scikit-learn's
-``MLPRegressor`` (61 logistic hidden units, L-BFGS to convergence, its default L2 penalty) on real
-inputs (the position scaled to the workspace box) and real outputs (each angle scaled to its joint
-range: the task's ``real`` output code), starting from ONE labelled example of the reachable grid
-(``task.space.examples``, handed to it for free), asking for batches of 10 until 251 labels. After
-every batch it is scored with :func:`selfteach.tasks.metrics.evaluate` on the same grid and off-grid
-targets and through the same teacher's forward kinematics as our methods, and its run directory
-(``config.yaml``, ``metrics.jsonl``, ``summary.json``) is what :func:`selfteach.analysis.report.load_comparison`
-reads, so its rows join the same label-budget tables.
+module imports them only when a peer runs. A peer is scikit-learn's ``MLPRegressor`` (61 logistic
+hidden units, L-BFGS to convergence, its default L2 penalty) on real inputs (the position scaled to
+the workspace box) and real outputs (each angle scaled to its joint range: the task's ``real`` output
+code), run by the reference loop (:func:`selfteach.analysis.loop.run_reference`): ONE labelled example
+of the reachable grid (``task.space.examples``, handed to it for free), then batches of 10 until 251
+labels, scored after every batch as our methods are, its rows in the same label-budget tables.
 
 The strategies (:data:`PEERS`):
 
@@ -27,13 +24,13 @@ Each also runs as ``<name>_std`` (``PeerSettings.scaling: standard``): inputs in
 targets z-scored on the labelled examples, the usual preprocessing for scikit-learn's MLP, whose
 L-BFGS (scipy's, stopping on a relative fall of the loss) ends far from the optimum on [0, 1] targets.
 
-Each also runs as ``<name>_box`` (``PeerSettings.pool: box``, issue 20): it picks from the whole grid of the
+Each also runs as ``<name>_box`` (``PeerSettings.pool: box``): it picks from the whole grid of the
 box, not only the reachable points; an unreachable pick costs a query and returns no label, as for
 self-teaching. The plain names pick from the reachable grid: an oracle's pool, told in advance which
 targets the arm can reach.
 
-``python -m selfteach.analysis.peers --method skactiveml_gsi --seed 0 --out DIR [task.key=value ...]`` runs one;
-``selfteach-compare --peers`` runs them beside our methods.
+``python -m selfteach.analysis.peers --method skactiveml_gsi --seed 0 --out DIR [task.key=value ...]`` runs one
+(or a Gaussian process of :mod:`selfteach.analysis.gp`); ``selfteach-compare --peers`` runs them beside our methods.
 """
 
 from __future__ import annotations
@@ -42,6 +39,7 @@ import argparse
 import dataclasses
 import math
 import time
+import warnings
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -50,10 +48,9 @@ import torch
 import yaml
 
 from ..config.settings import CodeSettings, TaskSettings
-from ..learner import run_summary
-from ..tasks.metrics import evaluate
-from ..tasks.task import Examples, IKTask
+from ..tasks.task import IKTask
 from .gp import GP_DESCRIPTIONS, GP_PEERS, gp_settings, run_gp
+from .loop import INSTALL_HINT, require_peers, run_reference
 from .pool import Pool
 
 __all__ = [
@@ -64,12 +61,16 @@ __all__ = [
     "PEER_DESCRIPTIONS",
     "INSTALL_HINT",
     "PeerSettings",
+    "PeerReference",
     "require_peers",
     "peer_task_settings",
     "peer_settings",
+    "peer_name",
+    "peer_family",
     "check_peer",
     "run_peer",
     "is_peer",
+    "all_peers",
     "main",
 ]
 
@@ -93,8 +94,7 @@ PEER_DESCRIPTIONS.update(
         for m, d in PEER_DESCRIPTIONS.items()
     }
 )
-PEER_DESCRIPTIONS.update(GP_DESCRIPTIONS)  # the Gaussian process beside the nets (issue 19), run like a peer
-INSTALL_HINT = "pip install -e '.[peers]'"
+PEER_DESCRIPTIONS.update(GP_DESCRIPTIONS)  # the Gaussian processes, run like a peer
 
 
 def _parts(method: str) -> tuple[str, bool, bool]:
@@ -109,6 +109,16 @@ def is_peer(method: str) -> bool:
     """A peer's name: one of :data:`PEERS`, optionally with the :data:`STANDARD` and then the :data:`BOX` suffix,
     or one of :data:`GP_PEERS` (the Gaussian process, selfteach/analysis/gp.py)."""
     return method in GP_PEERS or _parts(method)[0] in PEERS
+
+
+def all_peers() -> tuple[str, ...]:
+    """Every peer's name: each of :data:`PEERS` with either scaling and either pool, then :data:`GP_PEERS`."""
+    return (*(p + std + box for p in PEERS for std in ("", STANDARD) for box in ("", BOX)), *GP_PEERS)
+
+
+def peer_family(method: str) -> dict[str, str]:
+    """How the figures tell a peer apart: its family (``peers``: scikit-activeml, ``gp``) and its pool."""
+    return {"family": "gp" if method in GP_PEERS else "peers", "pool": "box" if method.endswith(BOX) else "reachable"}
 
 
 def peer_settings(method: str, seed: int = 0, **kwargs) -> PeerSettings:
@@ -133,18 +143,6 @@ def peer_name(s: PeerSettings) -> str:
     return s.method + (STANDARD if s.scaling == "standard" else "") + (BOX if s.pool == "box" else "")
 
 
-def require_peers():
-    """(skactiveml, sklearn) imported, or an ImportError that says how to install them."""
-    try:
-        import skactiveml
-        import sklearn
-    except ImportError as err:  # pragma: no cover - exercised where the extra is absent
-        raise ImportError(
-            f"the scikit-activeml peers need scikit-activeml and scikit-learn: {INSTALL_HINT} ({err})"
-        ) from err
-    return skactiveml, sklearn
-
-
 @dataclasses.dataclass
 class PeerSettings:
     """One peer run: the strategy, the regressor and the label budget."""
@@ -163,10 +161,10 @@ class PeerSettings:
     max_iter: int = 10_000  # L-BFGS iterations: to convergence (tol below), not to the cap
     max_fun: int = 100_000
     tol: float = 1.0e-6
-    # box: inputs in [0, 1] over the box, targets the angles in [0, 1] over their joint ranges (as
-    # the issue measured the peers). standard: inputs in [-1, 1], targets z-scored on the labelled
-    # examples (predictions mapped back): scikit-learn's L-BFGS stops on a relative fall of its loss
-    # (scipy's ftol), which on [0, 1] targets comes far from the optimum (docs/REPRODUCTION.md §3).
+    # box: inputs in [0, 1] over the box, targets the angles in [0, 1] over their joint ranges. standard:
+    # inputs in [-1, 1], targets z-scored on the labelled examples (predictions mapped back):
+    # scikit-learn's L-BFGS stops on a relative fall of its loss (scipy's ftol), which on [0, 1] targets
+    # comes far from the optimum (docs/REPRODUCTION.md §3).
     scaling: str = "box"
 
 
@@ -191,43 +189,6 @@ def peer_task_settings(overrides: Sequence[str] = ()) -> TaskSettings:
     return task_settings_from_dict(task)
 
 
-def _scaled_positions(task: IKTask, positions: torch.Tensor) -> np.ndarray:
-    low, high = task.low[task.axes], task.high[task.axes]
-    coords = task.coordinates(positions.to(torch.float64))
-    return ((coords - low) / (high - low)).numpy()
-
-
-class _Scaled:
-    """A fitted MLPRegressor on scaled inputs and targets, predicting the angles scaled to their ranges."""
-
-    def __init__(self, model, a: float = 1.0, b: float = 0.0, mean=0.0, std=1.0) -> None:
-        self.model, self.a, self.b, self.mean, self.std = model, a, b, mean, std
-
-    def predict(self, X: np.ndarray) -> np.ndarray:
-        out = np.asarray(self.model.predict(X * self.a + self.b), dtype=np.float64).reshape(len(X), -1)
-        return out * self.std + self.mean
-
-
-class _Regressor:
-    """The fitted regressor as a torch callable on scaled positions (what metrics.evaluate calls)."""
-
-    def __init__(self, model) -> None:
-        self.model = model
-
-    def __call__(self, inputs: torch.Tensor) -> torch.Tensor:
-        return torch.from_numpy(self.model.predict(inputs.numpy()))
-
-
-def _scores(model, task: IKTask, grid: Examples, grid_x: np.ndarray, offgrid: Examples, offgrid_x: np.ndarray) -> dict:
-    net = _Regressor(model)
-    record = {}
-    for prefix, ex, x in (("grid/", grid, grid_x), ("offgrid/", offgrid, offgrid_x)):
-        scaled = Examples(ex.positions, ex.values, torch.from_numpy(x), ex.targets.to(torch.float64))
-        for k, v in evaluate(net, scaled, task).items():
-            record[prefix + k] = v
-    return record
-
-
 def check_peer(settings: PeerSettings, task_settings: TaskSettings) -> None:
     """A ValueError naming what is wrong with a peer's settings, before anything runs."""
     if settings.method not in PEERS:
@@ -243,43 +204,15 @@ def check_peer(settings: PeerSettings, task_settings: TaskSettings) -> None:
         raise ValueError("a peer regresses real outputs: task.output_code.kind must be 'real'")
 
 
-def _fit(s: PeerSettings, X: np.ndarray, Y: np.ndarray) -> tuple[_Scaled, int]:
-    """scikit-learn's MLPRegressor fitted to the labelled rows ``X``, ``Y``, scaled as ``s.scaling`` says; its
-    L-BFGS iterations."""
-    import warnings
+class _Scaled:
+    """A fitted MLPRegressor on scaled inputs and targets, predicting the angles scaled to their ranges."""
 
-    from sklearn.exceptions import ConvergenceWarning
-    from sklearn.neural_network import MLPRegressor
+    def __init__(self, model, a: float = 1.0, b: float = 0.0, mean=0.0, std=1.0) -> None:
+        self.model, self.a, self.b, self.mean, self.std = model, a, b, mean, std
 
-    model = MLPRegressor(
-        hidden_layer_sizes=(s.hidden,),
-        activation=s.activation,
-        solver="lbfgs",
-        alpha=s.alpha,
-        max_iter=s.max_iter,
-        max_fun=s.max_fun,
-        tol=s.tol,
-        random_state=s.seed,
-    )
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", ConvergenceWarning)
-        if s.scaling == "box":
-            return _Scaled(model.fit(X, Y)), model.n_iter_
-        mean, std = Y.mean(axis=0), Y.std(axis=0)
-        std = np.where(std > 1e-12, std, 1.0)
-        model.fit(2.0 * X - 1.0, (Y - mean) / std)
-        return _Scaled(model, 2.0, -1.0, mean, std), model.n_iter_
-
-
-def _strategy(method: str, rng: np.random.RandomState):
-    """The scikit-activeml query strategy of the peer ``method``."""
-    from skactiveml.pool import GreedySamplingTarget, GreedySamplingX, RandomSampling
-
-    return {
-        "skactiveml_random": lambda: RandomSampling(random_state=rng),
-        "skactiveml_gsx": lambda: GreedySamplingX(random_state=rng),
-        "skactiveml_gsi": lambda: GreedySamplingTarget(method="GSi", random_state=rng),
-    }[method]()
+    def predict(self, X: np.ndarray) -> np.ndarray:
+        out = np.asarray(self.model.predict(X * self.a + self.b), dtype=np.float64).reshape(len(X), -1)
+        return out * self.std + self.mean
 
 
 def _projected(model: _Scaled, axis: np.ndarray, centre: np.ndarray):
@@ -300,111 +233,101 @@ def _projected(model: _Scaled, axis: np.ndarray, centre: np.ndarray):
     return Projected(model, axis, centre)
 
 
-def _query(
-    strategy, method: str, model: _Scaled, X: np.ndarray, Y: np.ndarray, labelled: np.ndarray, batch: int
-) -> np.ndarray:
-    """The ``batch`` unlabelled rows of ``X`` the strategy picks next; a RuntimeError if it repeats one."""
-    n = X.shape[0]
-    y = np.full(n, np.nan)
-    if method == "skactiveml_gsi":  # one target: the predictions' first principal axis (the module's docstring)
-        pred = np.asarray(model.predict(X)).reshape(n, -1)
-        centre = pred.mean(axis=0)
-        _, _, vt = np.linalg.svd(pred - centre, full_matrices=False)
-        y[labelled] = (Y[labelled] - centre) @ vt[0]
-        picks = strategy.query(X, y, _projected(model, vt[0], centre), fit_reg=False, batch_size=batch)
-    else:
-        y[labelled] = 0.0  # only which rows are labelled matters to these strategies
-        picks = strategy.query(X, y, batch_size=batch)
-    picks = np.asarray(picks, dtype=int).reshape(-1)
-    if labelled[picks].any() or len(set(picks.tolist())) != len(picks):
-        raise RuntimeError(f"{method} picked a labelled or repeated example: {picks.tolist()}")
-    return picks
+class PeerReference:
+    """A scikit-activeml strategy with scikit-learn's MLPRegressor, as the reference loop runs it."""
 
+    centred = False  # positions in [0, 1]; the standard scaling maps them to [-1, 1] inside the fit
 
-def _record(s: PeerSettings, step: int, count: int, queries: int, n_iter: int, scores: dict) -> dict:
-    """One step's metrics record, with the learner's keys (``search/…``, ``net/…``, ``train/…``)."""
-    return {
-        "step": step,
-        "train/size": count,
-        "search/queries": queries,
-        "search/labelled": count,
-        "search/unreachable": queries - count,
-        "search/wasted_share": (queries - count) / max(queries, 1),
-        "net/hidden": s.hidden,
-        "net/weight_updates": math.nan,  # not counted by scikit-learn
-        "train/epochs": n_iter,
-        **scores,
-    }
+    def __init__(self, settings: PeerSettings) -> None:
+        self.settings, self.name = settings, peer_name(settings)
+        self.box = settings.pool == "box"
+        self.iterations = 0  # L-BFGS iterations over every fit
+
+    def begin(self, rng: np.random.RandomState) -> None:
+        from skactiveml.pool import GreedySamplingTarget, GreedySamplingX, RandomSampling
+
+        self.strategy = {
+            "skactiveml_random": lambda: RandomSampling(random_state=rng),
+            "skactiveml_gsx": lambda: GreedySamplingX(random_state=rng),
+            "skactiveml_gsi": lambda: GreedySamplingTarget(method="GSi", random_state=rng),
+        }[self.settings.method]()
+
+    def fit(self, X: np.ndarray, Y: np.ndarray) -> tuple[_Scaled, dict]:
+        """scikit-learn's MLPRegressor fitted to the labelled rows, scaled as ``settings.scaling`` says."""
+        from sklearn.exceptions import ConvergenceWarning
+        from sklearn.neural_network import MLPRegressor
+
+        s = self.settings
+        model = MLPRegressor(
+            hidden_layer_sizes=(s.hidden,),
+            activation=s.activation,
+            solver="lbfgs",
+            alpha=s.alpha,
+            max_iter=s.max_iter,
+            max_fun=s.max_fun,
+            tol=s.tol,
+            random_state=s.seed,
+        )
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", ConvergenceWarning)
+            if s.scaling == "box":
+                fitted = _Scaled(model.fit(X, Y))
+            else:
+                mean, std = Y.mean(axis=0), Y.std(axis=0)
+                std = np.where(std > 1e-12, std, 1.0)
+                model.fit(2.0 * X - 1.0, (Y - mean) / std)
+                fitted = _Scaled(model, 2.0, -1.0, mean, std)
+        self.iterations += model.n_iter_
+        return fitted, {"net/hidden": s.hidden, "net/weight_updates": math.nan, "train/epochs": model.n_iter_}
+
+    def pick(self, model: _Scaled, X: np.ndarray, Y: np.ndarray, pool: Pool, batch: int) -> np.ndarray:
+        """The strategy's next ``batch`` among the rows not asked in vain (the labelled ones stay as its D); a
+        RuntimeError if it repeats one."""
+        rows = pool.open_rows()
+        X, Y, labelled = X[rows], Y[rows], pool.labelled[rows]
+        y = np.full(X.shape[0], np.nan)
+        if self.settings.method == "skactiveml_gsi":  # one target: the predictions' first principal axis
+            pred = np.asarray(model.predict(X)).reshape(X.shape[0], -1)
+            centre = pred.mean(axis=0)
+            _, _, vt = np.linalg.svd(pred - centre, full_matrices=False)
+            y[labelled] = (Y[labelled] - centre) @ vt[0]
+            picks = self.strategy.query(X, y, _projected(model, vt[0], centre), fit_reg=False, batch_size=batch)
+        else:
+            y[labelled] = 0.0  # only which rows are labelled matters to these strategies
+            picks = self.strategy.query(X, y, batch_size=batch)
+        picks = np.asarray(picks, dtype=int).reshape(-1)
+        if labelled[picks].any() or len(set(picks.tolist())) != len(picks):
+            raise RuntimeError(f"{self.name} picked a labelled or repeated example: {picks.tolist()}")
+        return rows[picks]
+
+    def summary(self, model) -> dict:
+        return {"hidden_sizes": [self.settings.hidden], "epochs": self.iterations}
 
 
 def run_peer(
     settings: PeerSettings, task_settings: TaskSettings, run_dir: str | Path, task: IKTask | None = None
 ) -> dict:
-    """One peer run into ``run_dir``; returns its summary (as ``summary.json``).
-
-    Label ``seed_examples`` grid points at random, then until ``max_labels``: fit the regressor to the
-    labelled points, score it (grid and off grid), ask the strategy for the next batch.
-    """
+    """One peer run into ``run_dir`` (the reference loop, :func:`selfteach.analysis.loop.run_reference`); its
+    summary (as ``summary.json``)."""
     require_peers()
-    from threadpoolctl import threadpool_limits
-
-    s = settings
-    check_peer(s, task_settings)
+    check_peer(settings, task_settings)
     start = time.perf_counter()
     task = task or IKTask.from_settings(task_settings, dtype=torch.float64)
-    grid, offgrid = task.space.examples, task.offgrid
-    grid_x = _scaled_positions(task, grid.positions)
-    rng = np.random.RandomState(s.seed)
-    pool = Pool(task, s.pool == "box", s.seed_examples, rng)
-    X, Y = _scaled_positions(task, pool.positions), pool.targets  # targets: each angle over its joint range
-    offgrid_x = _scaled_positions(task, offgrid.positions)
-    strategy = _strategy(s.method, rng)
-    history, step, iterations = [], 0, 0
-    with threadpool_limits(limits=1):
-        while True:
-            step += 1
-            model, n_iter = _fit(s, X[pool.labelled], Y[pool.labelled])
-            iterations += n_iter
-            scores = _scores(model, task, grid, grid_x, offgrid, offgrid_x)
-            record = _record(s, step, pool.count, pool.queries, n_iter, scores)
-            left, unasked, reason = pool.budget(s.max_labels, s.max_queries)
-            record["stop_reason"] = reason
-            record["search/budget_left"] = left
-            record["time/wall"] = time.perf_counter() - start
-            history.append(record)
-            if reason is not None:
-                break
-            rows = pool.open_rows()  # what the strategy may pick from (the labelled rows stay as its D)
-            batch = min(s.batch, left, unasked)
-            pool.add(rows[_query(strategy, s.method, model, X[rows], Y[rows], pool.labelled[rows], batch)], step)
-
-    name = peer_name(s)
-    last = history[-1]
-    summary = run_summary(
-        task,
-        last,
-        stop_reason=last["stop_reason"],
-        method=name,
-        steps=step,
-        hidden_sizes=[s.hidden],
-        train_size=last["train/size"],
-        queries=last["search/queries"],
-        labelled=last["search/labelled"],
-        unreachable=last["search/unreachable"],
-        weight_updates=math.nan,
-        epochs=iterations,
-        wall_time=time.perf_counter() - start,
-    )
-    config = {"name": name, "seed": s.seed, "peer": dataclasses.asdict(s), "task": dataclasses.asdict(task_settings)}
-    pool.write_run_files(run_dir, summary, grid, history, config)
-    return summary
+    reference = PeerReference(settings)
+    config = {
+        "name": reference.name,
+        "seed": settings.seed,
+        "peer": dataclasses.asdict(settings),
+        "task": dataclasses.asdict(task_settings),
+    }
+    return run_reference(reference, task, run_dir, config, start)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """``python -m selfteach.analysis.peers``: one peer run; the exit status."""
+    """``python -m selfteach.analysis.peers``: one peer run (or a Gaussian process's); the exit status."""
     p = argparse.ArgumentParser(
         prog="python -m selfteach.analysis.peers",
-        description=f"One scikit-activeml peer run on the rvm1 task's reachable grid ({INSTALL_HINT}).",
+        description=f"One scikit-activeml peer or Gaussian-process run on the rvm1 task's grid ({INSTALL_HINT}).",
     )
     p.add_argument(
         "overrides",
@@ -414,7 +337,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument(
         "--method",
         default="skactiveml_gsi",
-        help=f"one of {list(PEERS)}, each also with '{STANDARD}', or {list(GP_PEERS)}",
+        help=f"one of {list(PEERS)}, each also with '{STANDARD}', then '{BOX}', or {list(GP_PEERS)}",
     )
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--batch", type=int, default=PeerSettings.batch)
@@ -426,16 +349,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         if key in ("stopping.max_labels", "stopping.max_queries"):
             budgets[key.partition(".")[2]] = int(value)
     torch.set_num_threads(1)
-    if args.method in GP_PEERS:  # the Gaussian process (selfteach/analysis/gp.py): random picks, a label budget
-        gp = gp_settings(args.method, args.seed, batch=args.batch, **budgets)
-        summary = run_gp(gp, peer_task_settings(args.overrides), args.out)
-        print(
-            f"{args.method} seed {args.seed}: {summary['labelled']} labels, off-grid {summary['offgrid_position_error_mm']:.1f} mm"
-        )
-        return 0
-    settings = peer_settings(args.method, args.seed, batch=args.batch, **budgets)
-    torch.set_num_threads(1)
-    summary = run_peer(settings, peer_task_settings(args.overrides), args.out)
+    task = peer_task_settings(args.overrides)
+    if args.method in GP_PEERS:
+        summary = run_gp(gp_settings(args.method, args.seed, batch=args.batch, **budgets), task, args.out)
+    else:
+        summary = run_peer(peer_settings(args.method, args.seed, batch=args.batch, **budgets), task, args.out)
     print(
         f"{args.method} seed {args.seed}: {summary['labelled']} labels, off-grid "
         f"{summary['offgrid_position_error_mm']:.1f} mm ({summary['wall_time']:.0f} s)"
