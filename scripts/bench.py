@@ -14,7 +14,7 @@ Rows (each a ratio, since these machines are noisy and shared):
               data (3 real inputs in [-1, 1], z-scored angles, h = 21 and 61, N = 51, 101, 251, the same
               initial weights); ours stopped at the objective value sklearn's fit ends at
   random      rvm1_random to 251 labels against the skactiveml_random_std peer (python -m
-              selfteach.peers), seed 0, each one process, side by side
+              selfteach.analysis.peers), seed 0, each one process, side by side
   adaptation  weight modifications per second (T per second: weights x patterns per epoch) of the
               30-h-24 net, full batch, for every optimizer in selfteach.nets.adaptation.OPTIMIZERS but lm, as % of the bound
   per_pattern the paper's per-pattern SGD (batch_size 1) against full batch at (250, 61), ms per epoch
@@ -537,7 +537,15 @@ def random_vs_peer(out: Path) -> dict:
         "logging.save_model=false",
         f"hydra.run.dir={ours_dir}",
     ]
-    peer_cmd = [sys.executable, "-m", "selfteach.peers", "--method", "skactiveml_random_std", "--out", str(peer_dir)]
+    peer_cmd = [
+        sys.executable,
+        "-m",
+        "selfteach.analysis.peers",
+        "--method",
+        "skactiveml_random_std",
+        "--out",
+        str(peer_dir),
+    ]
     row = {}
     for key, cmd, run_dir in (("ours", ours_cmd, ours_dir), ("peer", peer_cmd, peer_dir)):
         start = time.perf_counter()

@@ -6,9 +6,10 @@ example the two-spirals comparison of docs/TASKS.md:
     python scripts/budget_table.py outputs/spirals_cmp --key offgrid/accuracy --budgets 51 101 201 401
 
 Finished runs (summary.json and config.yaml; found and read as ``selfteach-compare`` finds them,
-:func:`selfteach.analysis.report.load_comparison`) are grouped by their ``name``; a group's row holds, per budget, the key's value at
-the last step whose labelled count (``search/labelled``) was within the budget (selfteach.analysis.report.
-value_at), then the hidden units and labels at the end. A run that never spent a budget leaves it out.
+:func:`selfteach.analysis.runs.load_comparison`) are grouped by their ``name``; a group's row holds, per
+budget, the key's value at the last step whose labelled count (``search/labelled``) was within the budget
+(:func:`selfteach.analysis.tables.value_at`), then the hidden units and labels at the end. A run that
+never spent a budget leaves it out.
 """
 
 from __future__ import annotations
@@ -18,7 +19,8 @@ import math
 import sys
 from pathlib import Path
 
-from selfteach.analysis.report import MethodRun, load_comparison, mean_std, value_at
+from selfteach.analysis.runs import MethodRun, load_comparison
+from selfteach.analysis.tables import mean_std, value_at
 
 
 def runs_by_name(paths: list[str]) -> dict[str, list[MethodRun]]:

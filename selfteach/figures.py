@@ -9,7 +9,10 @@ directory as well as from a live learner:
   selection step that added them, over the reachable and unreachable grid, with the robot's base.
 - :func:`joint_space_figure` (Figure 10): the six pairwise projections of the four joint angles.
 - :func:`comparison_figure`: G and position error against examples labelled and against T, per
-  method, mean and spread over seeds.
+  method, mean and spread over seeds; :func:`learning_curve_figure`: the task's off-grid metric
+  against examples labelled and against teacher queries. Both draw each method in the style
+  :func:`method_styles` gives it: a colour per family, a line style per learner, a marker for the
+  box pool.
 """
 
 from __future__ import annotations
@@ -34,6 +37,11 @@ __all__ = [
     "workspace_figure",
     "joint_space_figure",
     "comparison_figure",
+    "learning_curve_figure",
+    "method_styles",
+    "FAMILY_COLOURS",
+    "LEARNER_LINES",
+    "POOL_MARKERS",
     "curve_on_grid",
     "run_figures",
     "save_figures",
@@ -52,7 +60,7 @@ COMPARISON_AXES = {
     "y": [
         ("grid/G", "generalization G (grid)", False),
         ("grid/position_error_mm", "mean position error on the grid (mm)", True),
-        # drawn where the histories have it (selfteach.analysis.report.add_coverage)
+        # drawn where the histories have it (selfteach.analysis.runs.add_coverage)
         ("train/coverage", "reachable grid within one step of D", False),
     ],
 }
@@ -348,17 +356,78 @@ def _budget_grid(xs: list[np.ndarray], log: bool, points: int = 200) -> np.ndarr
     return np.linspace(lo, max(hi, lo + 1.0), points)
 
 
+# Every method tellable apart: a colour per family (its shades for the methods of one family that share
+# a learner and a pool), a line style per learner, a marker on the line of a method that picks from the
+# box's whole grid (an unreachable pick costs a query).
+FAMILY_COLOURS = {
+    "self-teaching": "Blues",
+    "pool": "Oranges",
+    "peers": "Greens",
+    "gp": "Purples",
+    "passive": "Greys",
+    "other": "Reds",
+}
+LEARNER_LINES = {"single": "-", "ensemble": "--", "sgd": "-."}
+POOL_MARKERS = {"reachable": "", "box": "x"}
+
+
+def method_styles(kinds: Mapping[str, Mapping[str, str]]) -> dict[str, dict]:
+    """Per method, the keyword arguments of its line (``color``, ``linestyle``, ``marker``), from its kind:
+    ``family`` (a key of :data:`FAMILY_COLOURS`), ``learner`` (:data:`LEARNER_LINES`) and ``pool``
+    (:data:`POOL_MARKERS`). Methods of one family with the same learner and pool get shades of its colour
+    from dark to light, in the order given; no two methods get the same style."""
+    from matplotlib import colormaps
+
+    def kind(name: str) -> tuple[str, str, str]:
+        k = kinds[name]
+        family = k.get("family", "other")
+        return (
+            family if family in FAMILY_COLOURS else "other",
+            k.get("learner", "single"),
+            k.get("pool", "reachable"),
+        )
+
+    groups: dict[tuple[str, str, str], list[str]] = {}
+    for name in kinds:
+        groups.setdefault(kind(name), []).append(name)
+    styles = {}
+    for (family, learner, pool), names in groups.items():
+        cmap = colormaps[FAMILY_COLOURS[family]]
+        for i, name in enumerate(names):
+            shade = 0.9 - 0.5 * i / (len(names) - 1) if len(names) > 1 else 0.8
+            styles[name] = {
+                "color": cmap(shade),
+                "linestyle": LEARNER_LINES.get(learner, ":"),
+                "marker": POOL_MARKERS.get(pool, "+"),
+            }
+    return styles
+
+
+def _styles(names: Sequence[str], styles: Mapping[str, dict] | None) -> dict[str, dict]:
+    """The given styles, or a colour of matplotlib's cycle per method where none were given."""
+    if styles is not None:
+        return {m: styles[m] for m in names}
+    return {m: {"color": f"C{i}", "linestyle": "-", "marker": ""} for i, m in enumerate(names)}
+
+
+def _line(style: Mapping) -> dict:
+    """A style as plot()'s arguments: its marker every tenth of the line, so the line stays readable."""
+    return {**style, "markevery": 0.1, "markersize": 6} if style.get("marker") else dict(style)
+
+
 def comparison_figure(
     runs: Mapping[str, Sequence[Sequence[Mapping]]],
     title: str = "",
     thresholds: Mapping[str, Sequence[float]] | None = None,
+    styles: Mapping[str, dict] | None = None,
 ) -> Figure:
     """G and mean position error against examples labelled and against T, for every method.
 
-    ``runs`` maps a method's name to its runs' histories (one per seed). Each curve is the mean over
-    seeds of what a run had reached at that budget, with a band from the lowest to the highest seed;
-    a run that stopped at its target G keeps its last value, one cut off by a budget drops out, and
-    the curve ends where fewer than half the seeds are left.
+    ``runs`` maps a method's name to its runs' histories (one per seed); ``styles`` its line's style
+    (:func:`method_styles`; default: a colour each). Each curve is the mean over seeds of what a run
+    had reached at that budget, with a band from the lowest to the highest seed; a run that stopped at
+    its target G keeps its last value, one cut off by a budget drops out, and the curve ends where fewer
+    than half the seeds are left.
     A method whose label count never changes (passive learning and selection from a labelled pool:
     the whole grid is labelled up front) is a vertical line at that count, from its first to its last
     value, with the last one marked ± its std over seeds. ``thresholds`` (y key -> values) draws
@@ -371,7 +440,7 @@ def comparison_figure(
     ]
     fig = new_figure(13, 4.5 * len(rows_y))
     axes = np.atleast_2d(fig.subplots(len(rows_y), 2))
-    colors = {m: f"C{i}" for i, m in enumerate(runs)}
+    styles = _styles(list(runs), styles)
     for col, (xkey, xlabel, xlog) in enumerate(COMPARISON_AXES["x"]):
         for row, (ykey, ylabel, ylog) in enumerate(rows_y):
             ax = axes[row, col]
@@ -383,19 +452,19 @@ def comparison_figure(
                 ys = [_column(h, ykey) for h in histories]
                 if not all(np.isfinite(x).any() for x in xs):
                     continue  # a budget this method does not count (a scikit-learn peer's T)
-                color = colors[method]
+                style = styles[method]
                 label = f"{method} (n={len(histories)})"
                 if all(np.nanmax(x) == np.nanmin(x) for x in xs):
                     x0 = float(np.mean([x[0] for x in xs]))
                     first = np.array([y[0] for y in ys])
                     last = np.array([y[-1] for y in ys])
-                    ax.plot([x0, x0], [np.nanmean(first), np.nanmean(last)], color=color, lw=2, alpha=0.6)
+                    ax.plot([x0, x0], [np.nanmean(first), np.nanmean(last)], color=style["color"], lw=2, alpha=0.6)
                     ax.errorbar(
                         [x0],
                         [np.nanmean(last)],
                         yerr=[np.nanstd(last)],
                         fmt="s",
-                        color=color,
+                        color=style["color"],
                         ms=7,
                         capsize=4,
                         label=label + ": all labelled up front",
@@ -410,8 +479,8 @@ def comparison_figure(
                     mean = np.where(shown, np.nanmean(np.where(np.isfinite(values), values, np.nan), axis=0), np.nan)
                     lo = np.where(shown, np.nanmin(values, axis=0), np.nan)
                     hi = np.where(shown, np.nanmax(values, axis=0), np.nan)
-                ax.plot(grid, mean, color=color, lw=2, label=label)
-                ax.fill_between(grid, lo, hi, color=color, alpha=0.15, lw=0)
+                ax.plot(grid, mean, lw=2, label=label, **_line(style))
+                ax.fill_between(grid, lo, hi, color=style["color"], alpha=0.12, lw=0)
             for level in (thresholds or {}).get(ykey, ()):
                 ax.axhline(level, color="0.4", ls=":", lw=1)
             if xlog:
@@ -433,6 +502,54 @@ def comparison_figure(
         f"{title + ': ' if title else ''}G and position error against examples labelled and "
         f"against T (line: mean over seeds; band: lowest to highest seed)"
     )
+    return fig
+
+
+def learning_curve_figure(
+    runs: Mapping[str, Sequence[Sequence[Mapping]]],
+    key: str,
+    budgets: Sequence[int],
+    ylabel: str,
+    title: str = "",
+    styles: Mapping[str, dict] | None = None,
+) -> Figure:
+    """``key`` (the task's off-grid metric) against examples labelled and against teacher queries, up to the
+    last of ``budgets`` (grey lines at each), mean and min-max band over seeds per method, log scale;
+    methods that label everything up front as a level line at their final value."""
+    import warnings
+
+    fig = new_figure(12, 4.6)
+    axes = fig.subplots(1, 2)
+    styles = _styles(list(runs), styles)
+    grid = np.arange(1, budgets[-1] + 1)
+    for ax, budget, word in zip(axes, ("search/labelled", "search/queries"), ("examples labelled", "teacher queries")):
+        for method, histories in runs.items():
+            curves = []
+            for history in (h for h in histories if h):
+                spent, value = _column(history, budget), _column(history, key)
+                if spent[0] > budgets[-1]:  # labelled everything up front: its final value, as a line
+                    curves.append(np.full(grid.shape, value[-1]))
+                    continue
+                idx = np.searchsorted(spent, grid, side="right") - 1
+                curve = np.where(idx >= 0, value[np.clip(idx, 0, None)], np.nan)
+                curve[grid > spent[-1]] = np.nan
+                curves.append(curve)
+            if not curves:
+                continue
+            stack = np.vstack(curves)
+            with warnings.catch_warnings():  # all-NaN columns (no seed got that far) stay NaN
+                warnings.simplefilter("ignore", RuntimeWarning)
+                mean, low, high = np.nanmean(stack, 0), np.nanmin(stack, 0), np.nanmax(stack, 0)
+            ax.plot(grid, mean, label=f"{method} ({len(curves)})", **_line(styles[method]))
+            ax.fill_between(grid, low, high, color=styles[method]["color"], alpha=0.12, linewidth=0)
+        ax.set_yscale("log")
+        ax.set_xlabel(word)
+        ax.set_ylabel(ylabel)
+        ax.grid(True, which="both", alpha=0.3)
+        for b in budgets:
+            ax.axvline(b, color="0.8", linewidth=0.8, zorder=0)
+    axes[0].legend(fontsize=8)
+    fig.suptitle(title or "Learning curves: mean and range over seeds")
     return fig
 
 

@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from selfteach.analysis import compare, launch, report
+from selfteach.analysis import compare, launch, methods, report, runs, tables
 from selfteach.cli import CONFIG_DIR, compose_settings
 from selfteach.run.experiment import run_experiment
 
@@ -32,8 +32,11 @@ TINY = [
 
 def test_every_method_has_a_config():
     shipped = {p.stem for p in (CONFIG_DIR / "experiment").glob("*.yaml")}
-    assert set(launch.EXPERIMENTS) <= shipped
-    assert set(BASELINES) <= set(launch.EXPERIMENTS)
+    assert methods.comparison_tasks() == ("rvm1", "planar3", "spirals")
+    for task in methods.comparison_tasks():
+        spec = methods.task_comparison(task)
+        assert set(spec.experiments) <= shipped and set(spec.default) <= set(spec.experiments)
+    assert set(BASELINES) <= set(methods.task_comparison("rvm1").experiments)
 
 
 def _differences(a, b, prefix=""):
@@ -97,7 +100,7 @@ def test_the_shared_learner_differs_from_rvm1_only_in_its_outputs_inputs_and_ada
         "adaptation.weight_decay",
         "name",
         "network.hidden",
-        "network.input_scaling",  # what the net reads and emits (issue 19, METHOD.md §9)
+        "network.input_scaling",  # what the net reads and emits (METHOD.md §9)
         "network.inputs",
         "network.target_scaling",
         "stopping.target_g",
@@ -143,11 +146,11 @@ def test_first_reached_takes_the_first_step_at_the_level():
         {"grid/G": None, "e": 20.0, "search/labelled": 12},
         {"grid/G": 0.8, "e": 30.0, "search/labelled": 20},
     ]
-    assert report.first_reached(history, "grid/G", 0.6) == 9
-    assert report.first_reached(history, "grid/G", 0.7) == 20
-    assert report.first_reached(history, "grid/G", 0.9) is None
-    assert report.first_reached(history, "e", 25.0, below=True) == 12
-    assert report.first_reached(history, "e", 50.0, below=True, budget="grid/G") == 0.6
+    assert tables.first_reached(history, "grid/G", 0.6) == 9
+    assert tables.first_reached(history, "grid/G", 0.7) == 20
+    assert tables.first_reached(history, "grid/G", 0.9) is None
+    assert tables.first_reached(history, "e", 25.0, below=True) == 12
+    assert tables.first_reached(history, "e", 50.0, below=True, budget="grid/G") == 0.6
 
 
 def test_sweep_command_runs_every_method_and_seed(tmp_path):
@@ -182,11 +185,11 @@ def tiny_sweep(tmp_path_factory):
 
 def test_the_report_builds_its_table_from_two_tiny_runs(tiny_sweep):
     sweep, summaries = tiny_sweep
-    comparison = report.load_comparison(sweep)
-    report.add_coverage(comparison)
-    assert list(comparison.runs) == ["rvm1", "rvm1_random"]  # EXPERIMENTS order
+    comparison = runs.load_comparison(sweep)
+    runs.add_coverage(comparison)
+    assert list(comparison.runs) == ["rvm1", "rvm1_random"]  # configs/comparison/rvm1.yaml's order
     assert [len(r) for r in comparison.runs.values()] == [1, 1]
-    table = report.method_table(comparison).splitlines()
+    table = tables.method_table(comparison).splitlines()
     assert len(table) == 4
     for line, name in zip(table[2:], ["rvm1", "rvm1_random"]):
         cells = [c.strip() for c in line.strip("|").split("|")]
@@ -199,6 +202,7 @@ def test_the_report_builds_its_table_from_two_tiny_runs(tiny_sweep):
     path = report.write_report(sweep, figure=True)
     text = path.read_text()
     assert "| `rvm1_random` |" in text and "## Examples labelled to first reach a level" in text
+    assert f"| `rvm1_random` | {methods.description('rvm1_random')} |" in text  # the experiment's own line
     assert (sweep / "comparison.png").read_bytes()[:4] == b"\x89PNG"
     saved = json.loads((sweep / "comparison.json").read_text())
     assert set(saved["labelled_to_reach"]) == {"rvm1", "rvm1_random"}
@@ -206,7 +210,7 @@ def test_the_report_builds_its_table_from_two_tiny_runs(tiny_sweep):
 
 def test_threshold_table_says_not_reached(tiny_sweep):
     sweep, _ = tiny_sweep
-    table = report.threshold_table(report.load_comparison(sweep), g_levels=[0.0, 0.999], error_levels=[1e6])
+    table = tables.threshold_table(runs.load_comparison(sweep), g_levels=[0.0, 0.999], error_levels=[1e6])
     rows = table.splitlines()[2:]
     # G >= 0 holds at the first step (1 example labelled); G >= 0.999 is out of reach in two steps.
     assert [r.split("|")[2].strip() for r in rows] == ["1", "1"]
@@ -237,17 +241,17 @@ def test_value_at_reads_the_value_at_a_label_budget():
         {"search/labelled": 6, "grid/G": 0.3},
         {"search/labelled": 11, "grid/G": 0.5, "stop_reason": None},
     ]
-    assert report.value_at(history, "grid/G", 6) == 0.3
-    assert report.value_at(history, "grid/G", 10) == 0.3
-    assert report.value_at(history, "grid/G", 0) is None  # before its first record
-    assert report.value_at(history, "grid/G", 12) is None  # it never spent that much
+    assert tables.value_at(history, "grid/G", 6) == 0.3
+    assert tables.value_at(history, "grid/G", 10) == 0.3
+    assert tables.value_at(history, "grid/G", 0) is None  # before its first record
+    assert tables.value_at(history, "grid/G", 12) is None  # it never spent that much
     history[-1]["stop_reason"] = "target_g"  # done early: its last value holds
-    assert report.value_at(history, "grid/G", 50) == 0.5
+    assert tables.value_at(history, "grid/G", 50) == 0.5
 
 
 def test_at_budget_table_reads_each_method_at_equal_labels_and_queries(tmp_path):
     def run(method, seed, records):
-        return report.MethodRun(method, seed, tmp_path, {}, records)
+        return runs.MethodRun(method, seed, tmp_path, {}, records)
 
     bred = [
         {"search/labelled": 1, "search/queries": 1, "offgrid/position_error_mm": 300.0},
@@ -262,18 +266,18 @@ def test_at_budget_table_reads_each_method_at_equal_labels_and_queries(tmp_path)
     upfront = [
         {"search/labelled": 934, "search/queries": 1331, "offgrid/position_error_mm": 1.6, "stop_reason": "converged"}
     ]
-    comparison = report.Comparison(
+    comparison = runs.Comparison(
         tmp_path,
         {"bred": [run("bred", 0, bred)], "picked": [run("picked", 0, picked)], "upfront": [run("upfront", 0, upfront)]},
     )
-    rows = report.at_budget_table(comparison, budgets=(11, 51)).splitlines()[2:]
+    rows = tables.at_budget_table(comparison, budgets=(11, 51)).splitlines()[2:]
     cells = {r.split("|")[1].strip(): [c.strip() for c in r.strip("|").split("|")[1:]] for r in rows}
     assert cells["`bred`"] == ["60.0", "9.0", "9.0 at 51"]
     assert cells["`picked`"] == ["40.0", "7.0", "7.0 at 51"]
     assert cells["`upfront`"] == ["–", "–", "1.6 at 934"]  # labelled everything first: no label budget
-    by_query = report.at_budget_table(comparison, budgets=(11, 51), budget="search/queries").splitlines()[2:]
+    by_query = tables.at_budget_table(comparison, budgets=(11, 51), budget="search/queries").splitlines()[2:]
     assert [c.strip() for c in by_query[0].strip("|").split("|")][1:3] == ["300.0", "60.0"]  # 14 queries > 11
-    rows = report.at_budget_rows(comparison, (11, 51), "offgrid/position_error_mm", "search/labelled")
+    rows = tables.at_budget_rows(comparison, (11, 51), "offgrid/position_error_mm", "search/labelled")
     assert rows["bred"] == {"11": [60.0], "51": [9.0]} and rows["upfront"]["51"] == [None]
 
 
@@ -308,15 +312,16 @@ def test_without_peers_the_sweep_runs_only_our_methods(tmp_path):
     """--peers is opt-in: the default methods hold no peer, and a peer's name never reaches Hydra."""
     from selfteach.analysis.peers import is_peer
 
-    assert not any(is_peer(m) for m in launch.EXPERIMENTS)
+    every = methods.task_comparison("rvm1").experiments
+    assert not any(is_peer(m) for m in every)
     assert is_peer("skactiveml_gsi") and is_peer("skactiveml_random_std") and not is_peer("rvm1_igs")
-    cmds = launch.sweep_commands(tmp_path, launch.EXPERIMENTS, [0])
+    cmds = launch.sweep_commands(tmp_path, every, [0])
     assert not any("skactiveml" in c for cmd in cmds for c in cmd)
 
 
 def test_speed_table_gives_t_and_wall_time_to_first_reach_each_error(tmp_path):
     def run(method, seed, records):
-        return report.MethodRun(method, seed, tmp_path, {}, records)
+        return runs.MethodRun(method, seed, tmp_path, {}, records)
 
     def history(errors, t_step, wall_step):
         return [
@@ -324,7 +329,7 @@ def test_speed_table_gives_t_and_wall_time_to_first_reach_each_error(tmp_path):
             for i, e in enumerate(errors)
         ]
 
-    comparison = report.Comparison(
+    comparison = runs.Comparison(
         tmp_path,
         {
             "fast": [
@@ -340,11 +345,11 @@ def test_speed_table_gives_t_and_wall_time_to_first_reach_each_error(tmp_path):
             ],
         },
     )
-    rows = report.speed_rows(comparison, (25.0, 5.0))
+    rows = tables.speed_rows(comparison, (25.0, 5.0))
     assert rows["fast"]["≤ 25 mm"] == ([2e6, 3e6], [2.0, 3.0])  # each seed's first step at or below 25 mm
     assert rows["fast"]["≤ 5 mm"] == ([3e6, None], [3.0, None])
     assert rows["slow"]["≤ 25 mm"] == ([2e7], [20.0]) and rows["slow"]["≤ 5 mm"] == ([None], [None])
-    lines = report.speed_table(comparison, (25.0, 5.0)).splitlines()
+    lines = tables.speed_table(comparison, (25.0, 5.0)).splitlines()
     assert lines[2] == "| `fast` | 2.50e+06 (2 s) | 3.00e+06 (3 s) (1/2) |"
     assert lines[3] == "| `slow` | 2.00e+07 (20 s) | not reached |"
     assert lines[4] == "| `gp` | – | – |"
@@ -474,7 +479,7 @@ def test_a_report_of_methods_without_hidden_units_or_weight_counts(tmp_path):
     text = report.write_report(tmp_path, figure=False, coverage=False).read_text()
     speed = text[text.index("## Convergence speed") :].split("\n\n")[2]
     assert "| `gp_random` | – | – | – | – | – |" in speed  # no T to report: "–", not "not reached"
-    assert report.first_reached(history, "grid/G", 0.5) == 11.0
+    assert tables.first_reached(history, "grid/G", 0.5) == 11.0
 
 
 def test_progress_counts_only_the_comparisons_own_runs(tmp_path):
@@ -515,3 +520,101 @@ def test_an_error_rate_is_reported_to_three_decimals(tmp_path):
     assert "0.457" in row and "0.123" in row
     final = text[text.index("## Final values") :]
     assert "0.123" in next(line for line in final.splitlines() if line.startswith("| `spirals`"))
+
+
+NINE = "rvm1,rvm1_plus,rvm1_reach,rvm1_committee,rvm1_random,rvm1_igs,rvm1_select_only,rvm1_passive,rvm1_sgd"
+SWEEP = ["hydra.sweep.subdir=${name}_seed${seed}", "logging.console=false", "logging.checkpoint=false"]
+SWEEP += ["logging.figures=false"]
+
+
+def test_the_nine_method_set_runs_under_its_budgets_and_the_up_front_rules():
+    """The issue tracker's nine methods, by name: the label budget for seven, their own rules for the two that
+    label the whole grid first (configs/comparison/rvm1.yaml)."""
+    spec = methods.task_comparison("rvm1")
+    names = methods.choose_methods(spec, NINE)
+    assert names == NINE.split(",")
+    head = ["python", "-m", "selfteach", "--multirun"]
+    seeds, where = "seed=0,1,2,3,4", "hydra.sweep.dir=DIR"
+    budget = ["stopping.max_labels=251", "stopping.target_g=1.1", "stopping.max_seconds=900", "stopping.final_fit=true"]
+    assert launch.sweep_commands("DIR", names, range(5), ["x=1"], jobs=1, python="python") == [
+        [*head, "+experiment=rvm1,rvm1_plus,rvm1_reach,rvm1_committee,rvm1_random,rvm1_igs,rvm1_sgd", seeds, where]
+        + [*SWEEP, *budget, "x=1"],
+        [*head, "+experiment=rvm1_select_only", seeds, where, *SWEEP]
+        + ["stopping.max_steps=51", "stopping.target_g=1.1", "stopping.max_seconds=900", "x=1"],
+        [*head, "+experiment=rvm1_passive", seeds, where, *SWEEP, "stopping.max_seconds=900", "x=1"],
+    ]
+
+
+def test_the_default_set_is_small_and_every_method_is_one_flag_away():
+    spec = methods.task_comparison("rvm1")
+    assert methods.choose_methods(spec, None) == list(spec.default)
+    assert {"rvm1", "rvm1_reach", "rvm1_random", "rvm1_random_box", "rvm1_reach_k5"} == set(spec.default)
+    assert methods.choose_methods(spec, "all") == list(spec.experiments) and len(spec.experiments) == 15
+    assert methods.choose_methods(spec, "rvm1_passive,gp_random") == ["rvm1_passive", "gp_random"]
+    with pytest.raises(ValueError, match=r"--methods: unknown \['rvm1_ranodm'\]"):
+        methods.choose_methods(spec, "rvm1,rvm1_ranodm")
+    assert methods.choose_peers(spec, "default") == ["skactiveml_random", "skactiveml_gsi"]
+    assert "gp_alc_box" in methods.choose_peers(spec, "all") and len(methods.choose_peers(spec, "all")) == 16
+    with pytest.raises(ValueError, match="not peers"):
+        methods.choose_peers(spec, "rvm1")
+    # the other tasks run all their methods by default, under their own label budgets
+    for task, last in (("planar3", 101), ("spirals", 401)):
+        spec = methods.task_comparison(task)
+        assert spec.default == spec.experiments and spec.budget()[0] == f"stopping.max_labels={last}"
+        assert not spec.peers and not spec.up_front
+
+
+def test_every_experiment_says_what_it_is_in_its_own_file():
+    for path in sorted((CONFIG_DIR / "experiment").glob("*.yaml")):
+        text = methods.description(path.stem)
+        assert text and f"# description: {text}\n" in path.read_text(), path.name
+    assert methods.description("skactiveml_gsi_std_box").startswith("scikit-activeml GreedySamplingTarget")
+    assert methods.description("not_a_method") == ""
+
+
+@pytest.fixture
+def comparison_copy(tmp_path, monkeypatch):
+    """A copy of configs/ whose comparison files a test may break; the readers' caches emptied around it."""
+    import shutil
+
+    copy = tmp_path / "configs"
+    shutil.copytree(CONFIG_DIR, copy)
+    monkeypatch.setattr(methods, "config_dir", lambda: copy)
+    methods.task_comparison.cache_clear()
+    yield copy / "comparison"
+    methods.task_comparison.cache_clear()
+
+
+@pytest.mark.parametrize(
+    "old, new, match",
+    [
+        ("label_budgets:", "label_budget:", "unknown keys \\['label_budget'\\]"),
+        ("rvm1_igs: {family: pool}", "rvm1_igs: {family: baseline}", r"methods.rvm1_igs.family must be one of"),
+        ("rvm1_igs: {family: pool}", "rvm1_igz: {family: pool}", "no experiment config configs/experiment/rvm1_igz"),
+        ("rvm1_igs: {family: pool}", "rvm1_igs: {family: pool, pol: box}", r"methods.rvm1_igs: unknown keys"),
+        ("default: [rvm1,", "default: [rvm1_igz,", r"default names \['rvm1_igz'\]"),
+        ("peers: [skactiveml_random,", "peers: [skactiveml_rand,", r"peers names \['skactiveml_rand'\]"),
+        ("speed_levels: [25.0,", "speed_levels: [fast,", "speed_levels must be a non-empty list of numbers"),
+    ],
+)
+def test_a_mistake_in_a_comparison_file_names_its_key(comparison_copy, old, new, match):
+    path = comparison_copy / "rvm1.yaml"
+    assert old in path.read_text()
+    path.write_text(path.read_text().replace(old, new, 1))
+    with pytest.raises(ValueError, match=match):
+        methods.task_comparison("rvm1")
+
+
+def test_every_method_of_every_comparison_is_drawn_in_a_style_of_its_own():
+    """A colour per family, a line style per learner, a marker for the box pool; no two methods alike."""
+    from selfteach.figures import method_styles
+
+    names = [*methods.method_order(), *methods.choose_peers(methods.task_comparison("rvm1"), "all")]
+    styles = method_styles({m: methods.method_kind(m) for m in names})
+    looks = {(tuple(s["color"]), s["linestyle"], s["marker"]) for s in styles.values()}
+    assert len(looks) == len(names)
+    blue, orange = styles["rvm1"]["color"], styles["rvm1_random"]["color"]
+    assert blue[2] > blue[0] and orange[0] > orange[2]  # self-teaching blue, pool baselines orange
+    assert styles["rvm1_sgd"]["linestyle"] != styles["rvm1"]["linestyle"]
+    assert styles["rvm1_reach_k5"]["linestyle"] == "--" and styles["rvm1_random_box"]["marker"] == "x"
+    assert styles["rvm1_plus"]["color"] != styles["rvm1_reach"]["color"]

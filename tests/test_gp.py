@@ -27,24 +27,24 @@ def gp_sweep(tmp_path_factory):
 def test_the_gp_row_appears_in_the_label_budget_table(gp_sweep):
     import json
 
-    from selfteach.analysis import launch, report
+    from selfteach.analysis import methods, runs, tables
 
-    comparison = report.load_comparison(gp_sweep)
+    comparison = runs.load_comparison(gp_sweep)
     assert list(comparison.runs) == ["gp_random"]
     history = comparison.runs["gp_random"][0].history
     assert [r["search/labelled"] for r in history] == [1, 11, 21, 31]  # one example, then batches of 10
     summary = json.loads((gp_sweep / "gp_random_seed0" / "summary.json").read_text())
-    table = report.at_budget_table(comparison, budgets=(11, 31)).splitlines()
+    table = tables.at_budget_table(comparison, budgets=(11, 31)).splitlines()
     row = [c.strip() for c in table[2].strip("|").split("|")]
     assert row[0].strip("`") == "gp_random"
     assert float(row[2]) == pytest.approx(summary["offgrid_position_error_mm"], abs=0.05)
-    assert "gp_random" in launch.DESCRIPTIONS
+    assert methods.description("gp_random").startswith("random picks")
 
 
 def test_the_gp_learns_below_an_untrained_bound(gp_sweep):
-    from selfteach.analysis import report
+    from selfteach.analysis import runs
 
-    history = report.load_comparison(gp_sweep).runs["gp_random"][0].history
+    history = runs.load_comparison(gp_sweep).runs["gp_random"][0].history
     untrained = history[0]["offgrid/position_error_mm"]  # one example: the mean pose
     assert untrained > 100.0
     assert history[-1]["offgrid/position_error_mm"] < 0.2 * untrained

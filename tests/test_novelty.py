@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import torch
 
-from selfteach.analysis.report import first_covered
+from selfteach.analysis.runs import first_covered
 from selfteach.build import build_task
 from selfteach.cli import compose_settings
 from selfteach.search.creation import Creation, most_novel

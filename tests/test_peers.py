@@ -62,17 +62,17 @@ def peer_sweep(tmp_path_factory):
 
 
 def test_a_peer_writes_rows_the_label_budget_table_reads(peer_sweep):
-    from selfteach.analysis import report
+    from selfteach.analysis import runs, tables
 
     sweep, summaries = peer_sweep
-    comparison = report.load_comparison(sweep)
+    comparison = runs.load_comparison(sweep)
     assert list(comparison.runs) == ["skactiveml_gsi_std", "skactiveml_random"]
-    for method, runs in comparison.runs.items():
-        history = runs[0].history
+    for method, method_runs in comparison.runs.items():
+        history = method_runs[0].history
         assert [r["search/labelled"] for r in history] == [1, 11, 21, 31]  # one example, then batches of 10
         assert all(r["search/queries"] == r["train/size"] == r["search/labelled"] for r in history)
         assert summaries[method]["labelled"] == 31 and summaries[method]["stop_reason"] == "max_labels"
-    table = report.at_budget_table(comparison, budgets=(11, 31)).splitlines()
+    table = tables.at_budget_table(comparison, budgets=(11, 31)).splitlines()
     assert len(table) == 4
     for line in table[2:]:
         cells = [c.strip() for c in line.strip("|").split("|")]
@@ -82,11 +82,11 @@ def test_a_peer_writes_rows_the_label_budget_table_reads(peer_sweep):
 
 def test_a_peer_learns_below_an_untrained_bound(peer_sweep):
     """After 31 labels the off-grid error is well below that of the regressor fitted to the one seed example."""
-    from selfteach.analysis import report
+    from selfteach.analysis import runs
 
     sweep, _ = peer_sweep
-    for method, runs in report.load_comparison(sweep).runs.items():
-        history = runs[0].history
+    for method, method_runs in runs.load_comparison(sweep).runs.items():
+        history = method_runs[0].history
         untrained = history[0]["offgrid/position_error_mm"]  # one example: about the mean pose
         assert untrained > 100.0
         assert history[-1]["offgrid/position_error_mm"] < 0.5 * untrained, method

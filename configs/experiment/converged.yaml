@@ -1,4 +1,5 @@
 # @package _global_
+# description: the converged learner for any task: L-BFGS to convergence, linear outputs, h0 = 21, eq. 10 selection, genetic creation
 # The converged learner on its own, for any task (README "Add your own task"): L-BFGS to convergence
 # in every phase (float64), linear output units, a small L2 penalty (α = 1e-4, as scikit-learn's
 # MLPRegressor), h0 = 21, growth by ν = 5 when a phase converges above the precision, eq. 10

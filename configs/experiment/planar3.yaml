@@ -1,4 +1,5 @@
 # @package _global_
+# description: self-teaching on the planar three-link arm (genetic creation, criticality selection)
 # The second arm, by config alone: the planar three-link arm of configs/task/planar3.yaml (x, y ->
 # θ1, θ2, θ3 with the end effector along -y) learned by the shared learner of rvm1_real (real-valued
 # output units, L-BFGS to convergence, h0 = 21, weight decay 1e-4), eq. 10 selection and genetic

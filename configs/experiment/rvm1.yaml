@@ -1,4 +1,5 @@
 # @package _global_
+# description: self-teaching (the paper): genetic creation, criticality selection, L-BFGS, thermometer outputs
 # The paper's RV-M1 run (docs/METHOD.md §4): one seed example, a 30-1-24 net, ν = 5, thermometer
 # codes (30 input, 24 output units), eq. 10 selection, genetic creation. Adaptation: L-BFGS run to
 # convergence in every phase; the net grows by ν when a phase converges above the precision

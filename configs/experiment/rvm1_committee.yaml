@@ -1,4 +1,5 @@
 # @package _global_
+# description: rvm1_reach with label-free criticality (a batched committee)
 # Self-teaching with label-free criticality and reachability-aware creation (issue 11): rvm1_plus,
 # plus
 # - 200 random immigrants per round (random grid codes beside the 200 children bred from D), so the

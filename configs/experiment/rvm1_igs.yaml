@@ -1,4 +1,5 @@
 # @package _global_
+# description: iGS greedy sampling from the reachable grid (Wu et al. 2019)
 # Baseline, a modern query strategy: the rvm1 loop and growth, the λ new examples picked from the
 # reachable grid by improved greedy sampling (iGS, Wu, Lin & Huang 2019): far from D in input and in
 # predicted output. It needs no labels to choose, so only the picked examples are labelled.

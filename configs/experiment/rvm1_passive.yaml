@@ -1,4 +1,5 @@
 # @package _global_
+# description: conventional backprop on the whole grid, fixed h = 61, to convergence
 # Baseline, conventional backprop (the paper's Figure 7a): every reachable grid example at once, a
 # fixed 30-61-24-style net (61 hidden units, what the paper's run ends with; one real-valued output
 # unit per angle as every baseline has), no development, L-BFGS until the objective stops falling

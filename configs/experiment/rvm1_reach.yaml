@@ -1,4 +1,5 @@
 # @package _global_
+# description: rvm1_plus with random immigrants and reachability-aware creation
 # rvm1_plus with a free brood and reachability-aware creation (issue 11, item 2), no committee:
 # each round breeds 200 children from D plus 200 random immigrants (random grid codes), skips the
 # children whose 3 nearest labelled positions were more than 30 % unreachable

@@ -1,4 +1,5 @@
 # @package _global_
+# description: the RV-M1 run with the baselines' shared learner: real-valued outputs, centred inputs, L-BFGS to convergence
 # The RV-M1 run with real-valued output units: one linear unit per angle (the angle scaled into
 # [0, 1] over its joint range; 7 levels, as the thermometer's 6 units give, set what "half a level"
 # means for G), L-BFGS to convergence in every phase with a small L2 penalty. The genome stays the

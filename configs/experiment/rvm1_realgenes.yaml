@@ -1,4 +1,5 @@
 # @package _global_
+# description: rvm1_real with real-valued genomes and inputs (breeder-GA mutation, docs/METHOD.md §5.3)
 # rvm1_real with real-valued genomes (docs/METHOD.md §5.3): one real input unit per coordinate, its
 # gene the coordinate scaled into [0, 1] over the box. Creation crosses whole coordinates (two-point
 # crossover on three genes) and mutates by the breeder GA (Mühlenbein & Schlierkamp-Voosen 1993):

@@ -1,4 +1,5 @@
 # @package _global_
+# description: rvm1_real with real-valued genomes, thermometer inputs
 # Real genes, thermometer inputs: rvm1_real's 3 x 10 thermometer input units, but creation breeds one
 # real gene per coordinate (creation.genes: real: whole-coordinate crossover, breeder mutation with
 # μ = 1/3, children clipped at the box's walls and labelled where they lie; the net reads a position

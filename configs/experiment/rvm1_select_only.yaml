@@ -1,4 +1,5 @@
 # @package _global_
+# description: criticality selection from the labelled grid, no creation
 # Baseline: selection without creation (Zhang & Veenker 1991a). The rvm1 loop and growth, the λ most
 # critical examples (eq. 10) picked from a fixed pool, the whole reachable grid. Criticality needs
 # every candidate's label, so the whole grid is labelled before the first step.

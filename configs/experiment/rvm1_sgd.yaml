@@ -1,4 +1,5 @@
 # @package _global_
+# description: self-teaching with the paper's own adaptation, eq. 8 momentum SGD (rvm1 before L-BFGS)
 # The paper's RV-M1 run with the paper's own adaptation, eq. 8 (momentum SGD, full batch), as
 # `rvm1` was until L-BFGS replaced it (docs/REPRODUCTION.md, "Momentum SGD"): one seed example, a
 # 30-1-24 net, ν = 5, growth by the absolute eq. 9 test every Δt epochs.

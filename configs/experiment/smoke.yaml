@@ -1,4 +1,5 @@
 # @package _global_
+# description: a tiny budget for tests and quick checks: a 5 x 5 x 5 grid, three selection steps
 # A tiny budget for tests and quick checks: a 5 x 5 x 5 grid (125 points), three selection steps.
 # Use: selfteach-train +experiment=smoke
 name: smoke

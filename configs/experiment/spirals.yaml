@@ -1,4 +1,5 @@
 # @package _global_
+# description: self-teaching on the two spirals (genetic creation, eq. 11 class-balanced reproductivity)
 # Two spirals (configs/task/spirals.yaml) taught by genetic exploration: one seed example, eq. 10
 # criticality selection, creation with class-balanced reproductivity (eq. 11: parents of the class
 # rarer in D are drawn more often), and the converged learner (experiment `converged`: L-BFGS to

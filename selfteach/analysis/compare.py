@@ -1,11 +1,11 @@
 """``selfteach-compare``: self-teaching against its baselines over several seeds, at equal label budgets.
 
 The paper claims that a network taught by examples it creates itself converges faster and
-generalizes better than conventional learning. :func:`main` runs a comparison sweep
-(:mod:`selfteach.analysis.launch`: the methods, their budgets, the commands) and writes its report
-(:mod:`selfteach.analysis.report`: reading the runs back, the tables, the figures), or with
-``--from`` only rebuilds the report of a sweep that ran. Also ``scripts/compare.py`` and
-``python -m selfteach.compare``.
+generalizes better than conventional learning. :func:`main` runs a comparison sweep (the task's
+methods and budgets from ``configs/comparison/<task>.yaml``, :mod:`selfteach.analysis.methods`; the
+commands, :mod:`selfteach.analysis.launch`) and writes its report (:mod:`selfteach.analysis.report`), or
+with ``--from`` only rebuilds the report of a sweep that ran. Also ``scripts/compare.py`` and
+``python -m selfteach.analysis.compare``.
 """
 
 from __future__ import annotations
@@ -18,7 +18,8 @@ from collections.abc import Sequence
 from datetime import datetime
 from pathlib import Path
 
-from .launch import DEFAULT_PEERS, DEFAULT_SEEDS, QUICK_SEEDS, run_sweep, task_comparison
+from .launch import DEFAULT_SEEDS, QUICK_SEEDS, run_sweep
+from .methods import choose_methods, choose_peers, task_comparison
 from .peers import is_peer
 from .report import write_report
 
@@ -28,15 +29,17 @@ __all__ = ["USAGE", "main"]
 USAGE = """Compare self-teaching with its baselines over seeds at equal label budgets; a Markdown report and figures.
 
 Usage:
-  selfteach-compare                      # every method x 5 seeds, to 251 labels each
+  selfteach-compare                      # the default set (5 methods) x 5 seeds, to 251 labels: about 10 min
+  selfteach-compare --methods all        # every method of the task's comparison (rvm1: 15, about 70 min)
   selfteach-compare --quick              # smoke-sized, 2 seeds, about a minute
   selfteach-compare --from <sweep dir>   # only rebuild report.md / comparison.png
   selfteach-compare --seeds 3 --methods rvm1,rvm1_random stopping.max_labels=101
-  selfteach-compare --peers              # every method and the scikit-activeml peers (pip install -e '.[peers]')
+  selfteach-compare --peers              # and the task's default peers (pip install -e '.[peers]'); --peers all
   selfteach-compare --methods rvm1_reach,skactiveml_random,skactiveml_gsi_std   # peers by name
   selfteach-compare task=spirals         # another task's comparison (rvm1, planar3, spirals), its own metric
   selfteach-compare --sweep-dir DIR --resume   # finish a comparison cut short: only the runs without summary.json
-Extra key=value arguments go to every run (after the budget, so they win); task=<name> picks the comparison.
+The methods, budgets and default set of each task are configs/comparison/<task>.yaml. Extra key=value
+arguments go to every run (after the budget, so they win); task=<name> picks the comparison.
 """
 
 
@@ -50,14 +53,18 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
     p.add_argument("overrides", nargs="*", help="key=value overrides for every run")
     p.add_argument("--seeds", type=int, help=f"seeds 0..N-1 (default {DEFAULT_SEEDS}; --quick {QUICK_SEEDS})")
-    p.add_argument("--methods", help="experiment configs, comma-separated (default: the task's methods)")
+    p.add_argument(
+        "--methods",
+        help="experiment configs or peers, comma-separated; all: every method of the task's comparison "
+        "(default: the task's default set, configs/comparison/<task>.yaml)",
+    )
     p.add_argument(
         "--peers",
         nargs="?",
-        const=",".join(DEFAULT_PEERS),
+        const="default",
         default="",
-        help="also run scikit-activeml peers (selfteach/analysis/peers.py), comma-separated; alone: "
-        f"{','.join(DEFAULT_PEERS)}",
+        help="also run peers (selfteach/analysis/peers.py, gp.py), comma-separated; alone: the task's default "
+        "peers; all: every peer",
     )
     p.add_argument("--quick", action="store_true", help="smoke-sized budgets, for trying the pipeline")
     p.add_argument("--jobs", type=int, default=2, help="runs at once (joblib launcher), default 2")
@@ -81,9 +88,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     sweep_dir = Path(
         args.sweep_dir or f"multirun/compare{'_quick' if args.quick else ''}/{datetime.now():%Y-%m-%d_%H-%M-%S}"
     )
-    names = [m for m in (args.methods or ",".join(spec.experiments)).split(",") if m]
-    peers = list(dict.fromkeys([m for m in names if is_peer(m)] + [m for m in args.peers.split(",") if m]))
-    if peers and not spec.peers:
+    try:
+        names = choose_methods(spec, args.methods)
+        peers = list(dict.fromkeys([m for m in names if is_peer(m)] + choose_peers(spec, args.peers or "")))
+    except ValueError as err:
+        p.error(str(err))
+    if (peers or args.peers) and not spec.peers:
         p.error(f"the peers regress an arm's angles on the rvm1 task; task={spec.task} has none")
     methods = [m for m in names if not is_peer(m)]
     start = time.perf_counter()

@@ -1,10 +1,11 @@
-"""Launching a comparison: the methods, their budgets, and the commands that run them over seeds.
+"""Launching a comparison: the commands that run its methods over seeds, and its progress.
 
 :func:`sweep_command` builds one Hydra multirun of ``selfteach-train`` (as ``python -m selfteach``) over
 the methods (experiment configs) and seeds, :func:`sweep_commands` the whole comparison (the methods
-under the label budget, then each that labels everything up front under its own rules),
-:func:`peer_commands` the scikit-activeml peers' runs, and :func:`run_sweep` runs them all into one
-sweep directory, which :mod:`selfteach.analysis.report` reads back.
+under the label budget, then each that labels everything up front under its own rules; both read from
+the task's ``configs/comparison/<task>.yaml``, :mod:`selfteach.analysis.methods`), :func:`peer_commands`
+the peers' runs, and :func:`run_sweep` runs them all into one sweep directory, which
+:mod:`selfteach.analysis.report` reads back.
 """
 
 from __future__ import annotations
@@ -16,27 +17,18 @@ import sys
 import threading
 import time
 from collections.abc import Sequence
-from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..config.resources import config_dir
-from .peers import PEER_DESCRIPTIONS, is_peer
+from .methods import TaskComparison, task_comparison
+from .peers import is_peer
 
 __all__ = [
-    "EXPERIMENTS",
-    "DESCRIPTIONS",
-    "DEFAULT_PEERS",
     "DEFAULT_SEEDS",
     "QUICK_SEEDS",
-    "LABEL_BUDGETS",
-    "DEFAULT_BUDGET",
-    "UP_FRONT",
     "QUICK_BUDGET",
     "QUICK_UP_FRONT",
     "SWEEP_OVERRIDES",
-    "TaskComparison",
-    "TASK_COMPARISONS",
-    "task_comparison",
     "missing_runs",
     "progress_line",
     "joblib_available",
@@ -50,76 +42,8 @@ __all__ = [
 # How a sweep starts selfteach-train: as a module of the running Python, so it needs no console
 # script on PATH and no checkout (selfteach/__main__.py).
 TRAIN_MODULE = "selfteach"
-
-# The methods a comparison runs, by the name of their experiment config (configs/experiment/<name>.yaml):
-# self-teaching (the paper's rvm1 run), its baselines, our improvement. (The setting `method`, incremental or
-# passive, is one of the things they set: selfteach.learner.METHODS.)
-EXPERIMENTS: tuple[str, ...] = (
-    "rvm1",
-    "rvm1_plus",
-    "rvm1_reach",
-    "rvm1_committee",
-    "rvm1_random",
-    "rvm1_igs",
-    "rvm1_random_box",
-    "rvm1_igs_box",
-    "rvm1_select_only",
-    "rvm1_passive",
-    "rvm1_sgd",
-    "rvm1_reach_k5",
-    "rvm1_committee_k5",
-    "rvm1_random_k5",
-    "rvm1_random_box_k5",
-)
-DESCRIPTIONS = {
-    "rvm1": "self-teaching (the paper): genetic creation, criticality selection, L-BFGS, thermometer outputs",
-    "rvm1_plus": "self-teaching, improved (docs/REPRODUCTION.md §5)",
-    "rvm1_reach": "rvm1_plus with random immigrants and reachability-aware creation",
-    "rvm1_committee": "rvm1_reach with label-free criticality (a batched committee)",
-    "rvm1_random": "random examples from the reachable grid",
-    "rvm1_igs": "iGS greedy sampling from the reachable grid (Wu et al. 2019)",
-    "rvm1_random_box": "random examples from the box's whole grid (unreachable picks cost a query; no oracle)",
-    "rvm1_igs_box": "iGS greedy sampling from the box's whole grid (unreachable picks cost a query; no oracle)",
-    "rvm1_select_only": "criticality selection from the labelled grid, no creation",
-    "rvm1_passive": "conventional backprop on the whole grid, fixed h = 61, to convergence",
-    "rvm1_sgd": "self-teaching with the paper's own adaptation, eq. 8 momentum SGD (rvm1 before L-BFGS)",
-    "rvm1_reach_k5": "rvm1_reach with the ensemble of 5 nets as the network (network.members=5)",
-    "rvm1_committee_k5": "rvm1_committee, its label-free criticality read from the ensemble's 5 members",
-    "rvm1_random_k5": "rvm1_random with the ensemble of 5 nets as the network",
-    "rvm1_random_box_k5": "rvm1_random_box with the ensemble of 5 nets as the network (no oracle)",
-    "planar3": "self-teaching on the planar three-link arm (genetic creation, criticality selection)",
-    "planar3_reach": "planar3 with rvm1_reach's creation (broods, random immigrants, reachability-aware)",
-    "planar3_random": "random examples from the planar arm's reachable grid",
-    "planar3_random_box": "random examples from the planar arm's whole box grid (no oracle)",
-    "spirals": "self-teaching on the two spirals (genetic creation, eq. 11 class-balanced reproductivity)",
-    "spirals_plus": "spirals with broods and random immigrants (docs/TASKS.md)",
-    "spirals_random": "random examples from the spirals' grid (every point is answered)",
-}
-DESCRIPTIONS.update(PEER_DESCRIPTIONS)
-# Opt-in (--peers, or a peer's name in --methods): scikit-activeml's strategies on the reachable grid
-# with scikit-learn's MLPRegressor (selfteach/analysis/peers.py; pip install -e '.[peers]'), in the same tables.
-DEFAULT_PEERS: tuple[str, ...] = ("skactiveml_random", "skactiveml_gsi")
 DEFAULT_SEEDS = 5
-# Label budgets at which the report compares the methods (the issue tracker's peers were measured there).
-LABEL_BUDGETS: tuple[int, ...] = (11, 51, 101, 151, 251)
-# Every method that labels as it goes stops at the same number of labels, never at seconds: the
-# comparison does not depend on the machine's load. No early stop on G. Budgets are hard, and a
-# bred run that a budget stops trains once more on every example it labelled (stopping.final_fit):
-# labels paid for are used, as a user whose labels cost a robot's time would want (issue 20).
-DEFAULT_BUDGET: tuple[str, ...] = (
-    f"stopping.max_labels={LABEL_BUDGETS[-1]}",
-    "stopping.target_g=1.1",
-    "stopping.max_seconds=900",
-    "stopping.final_fit=true",
-)
-# Methods that label the whole grid before they start cannot be stopped at a label budget: passive
-# backprop trains until it converges (its experiment's own rules), criticality selection from the
-# labelled grid until it has trained on as many examples as the others labelled.
-UP_FRONT: dict[str, tuple[str, ...]] = {
-    "rvm1_passive": ("stopping.max_seconds=900",),
-    "rvm1_select_only": ("stopping.max_steps=51", "stopping.target_g=1.1", "stopping.max_seconds=900"),
-}
-# Smoke-sized: a 5 x 5 x 5 grid, a few steps; for trying the pipeline, not for conclusions.
+# Smoke-sized, for every task: a 5 x 5 x 5 grid, a few steps; for trying the pipeline, not for conclusions.
 QUICK_BUDGET: tuple[str, ...] = (
     "task.input_code.units=4",
     "task.offgrid_targets=50",
@@ -139,47 +63,6 @@ QUICK_UP_FRONT: tuple[str, ...] = tuple(o for o in QUICK_BUDGET if not o.startsw
 # own from the records; drawing a run's three took 1-3 s of every run, records unchanged). The caller's
 # overrides come after these: `logging.figures=true` brings the figures back.
 SWEEP_OVERRIDES: tuple[str, ...] = ("logging.console=false", "logging.checkpoint=false", "logging.figures=false")
-
-
-@dataclass(frozen=True)
-class TaskComparison:
-    """What ``selfteach-compare task=<name>`` runs for one task: its methods and budgets (issue 20).
-
-    The report reads the task's own metric from the runs (the summary's ``objective_key``: mm for an
-    arm, the error rate for the spirals, the value error for a task of your own)."""
-
-    task: str
-    experiments: tuple[str, ...]  # configs/experiment/<name>.yaml
-    label_budgets: tuple[int, ...]  # the table's columns; the last is every run's max_labels
-    up_front: dict[str, tuple[str, ...]] = field(default_factory=dict)  # methods that label the grid first
-    speed_levels: tuple[float, ...] = ()  # the objective's levels of the convergence-speed table
-    peers: bool = False  # the scikit-activeml peers and the GP regress this task's angles
-
-    def budget(self) -> tuple[str, ...]:
-        """The budget overrides of its methods that label as they go."""
-        return (f"stopping.max_labels={self.label_budgets[-1]}", *DEFAULT_BUDGET[1:])
-
-
-TASK_COMPARISONS: dict[str, TaskComparison] = {
-    "rvm1": TaskComparison("rvm1", EXPERIMENTS, LABEL_BUDGETS, UP_FRONT, (25.0, 10.0, 5.0, 3.0, 2.0), True),
-    "planar3": TaskComparison(
-        "planar3",
-        ("planar3", "planar3_reach", "planar3_random", "planar3_random_box"),
-        (11, 25, 51, 101),
-        {},
-        (25.0, 10.0, 5.0, 3.0),
-    ),
-    "spirals": TaskComparison(
-        "spirals", ("spirals", "spirals_plus", "spirals_random"), (51, 101, 201, 301, 401), {}, (0.4, 0.3, 0.2, 0.15)
-    ),
-}
-
-
-def task_comparison(task: str) -> TaskComparison:
-    """The comparison of ``task`` (a key of :data:`TASK_COMPARISONS`), or a ValueError naming the ones there are."""
-    if task not in TASK_COMPARISONS:
-        raise ValueError(f"no comparison for task {task!r}; there are: {', '.join(TASK_COMPARISONS)}")
-    return TASK_COMPARISONS[task]
 
 
 def missing_runs(sweep_dir: str | Path, names: Sequence[str], seeds: Sequence[int]) -> dict[str, list[int]]:
@@ -246,7 +129,7 @@ def joblib_available() -> bool:
 
 def sweep_commands(
     sweep_dir: str | Path,
-    methods: Sequence[str] = EXPERIMENTS,
+    methods: Sequence[str],
     seeds: Sequence[int] = range(DEFAULT_SEEDS),
     overrides: Sequence[str] = (),
     jobs: int = 2,
@@ -255,12 +138,13 @@ def sweep_commands(
     spec: TaskComparison | None = None,
 ) -> list[list[str]]:
     """The multiruns of a comparison into one sweep dir: the methods that label as they go under the
-    label budget, then each method of :data:`UP_FRONT` under its own rules. ``overrides`` go last.
+    task's label budget, then each method that labels the grid up front under its own overrides
+    (``spec.up_front``). ``overrides`` go last.
 
     ``quick`` replaces every budget with :data:`QUICK_BUDGET` (:data:`QUICK_UP_FRONT` for the up-front methods,
-    in one multirun). ``spec``: another task's comparison (its budget and up-front methods; default rvm1's).
+    in one multirun). ``spec``: the task's comparison (default rvm1's).
     """
-    spec = spec or TASK_COMPARISONS["rvm1"]
+    spec = spec or task_comparison("rvm1")
     budgeted = [m for m in methods if m not in spec.up_front]
     up_front = [m for m in methods if m in spec.up_front]
     commands = []
@@ -288,8 +172,8 @@ def peer_commands(
 ) -> list[list[str]]:
     """One ``python -m selfteach.analysis.peers`` command per peer and seed, into ``<sweep_dir>/<peer>_seed<seed>``.
 
-    A peer takes the ``task.*`` overrides and ``stopping.max_labels`` (default 251) and ignores the rest;
-    ``quick`` adds :data:`QUICK_BUDGET` first.
+    A peer takes the ``task.*`` overrides, ``stopping.max_labels`` (default 251) and ``stopping.max_queries``
+    and ignores the rest; ``quick`` adds :data:`QUICK_BUDGET` first.
     """
     unknown = [p for p in peers if not is_peer(p)]
     if unknown:
@@ -328,9 +212,9 @@ def run_commands(commands: Sequence[Sequence[str]], jobs: int = 2) -> int:
 
 def sweep_command(
     sweep_dir: str | Path,
-    methods: Sequence[str] = EXPERIMENTS,
+    methods: Sequence[str],
     seeds: Sequence[int] = range(DEFAULT_SEEDS),
-    overrides: Sequence[str] = DEFAULT_BUDGET,
+    overrides: Sequence[str] = (),
     jobs: int = 2,
     python: str = sys.executable,
 ) -> list[str]:
@@ -366,7 +250,7 @@ def sweep_command(
 
 def run_sweep(
     sweep_dir: str | Path,
-    methods: Sequence[str] = EXPERIMENTS,
+    methods: Sequence[str],
     peers: Sequence[str] = (),
     seeds: Sequence[int] = range(DEFAULT_SEEDS),
     overrides: Sequence[str] = (),
@@ -382,7 +266,7 @@ def run_sweep(
     of all, an estimate of the time left) every ``progress_every`` seconds. With ``resume`` only the
     runs without a ``summary.json`` run (:func:`missing_runs`): a comparison cut short is finished."""
     if peers:
-        from .peers import require_peers
+        from .loop import require_peers
 
         require_peers()  # before any run: a missing extra says how to install it
     sweep_dir = Path(sweep_dir).resolve()

@@ -1,0 +1,58 @@
+# The RV-M1 comparison, what `selfteach-compare` runs (task=rvm1, the default): self-teaching against
+# its baselines on the paper's task, at equal numbers of labels and teacher queries. Read by
+# selfteach.analysis.methods (plain YAML: not a Hydra config group). Each method is an experiment,
+# configs/experiment/<name>.yaml, whose `# description:` line the report prints.
+
+# The tables' label budgets; the last is the label budget of every method that labels as it goes.
+label_budgets: [11, 51, 101, 151, 251]
+# What else those methods run under (after stopping.max_labels): no stop on G, a wall-clock cap far
+# above any run, and a final fit on every labelled example a budget left untrained.
+budget: [stopping.target_g=1.1, stopping.max_seconds=900, stopping.final_fit=true]
+# The off-grid position errors (mm) of the convergence-speed table: T to first reach each.
+speed_levels: [25.0, 10.0, 5.0, 3.0, 2.0]
+
+# The default set: about 15 min on 2 cores (5 seeds, 2 jobs), where all 15 methods take about 70.
+# It answers the comparison's main questions: does the paper's self-teaching (rvm1) learn as well as
+# random picks from the reachable grid (rvm1_random, an oracle's pool), does our best self-teaching
+# (rvm1_reach) beat random picks from the box, which pays for unreachable targets as self-teaching
+# does (rvm1_random_box), and what the ensemble of five nets adds (rvm1_reach_k5). A run's wall time
+# (docs/REPRODUCTION.md §3, one run at a time on the shared 2-core machine): rvm1 5 s, rvm1_reach 25,
+# rvm1_random 35, rvm1_random_box 39, rvm1_reach_k5 85; 5 seeds are about 16 min of runs, about 9 min
+# on 2 jobs with the start of each run and the report. Left out, each one flag away: the other pool
+# strategies (iGS), the label-free committee, the up-front references rvm1_passive (88 s a run) and
+# rvm1_select_only (53 s), the paper's momentum SGD (50 s) and the other ensembles (85-96 s).
+# `--methods all` runs every method below, `--methods rvm1,rvm1_passive` any of them by name.
+default: [rvm1, rvm1_reach, rvm1_random, rvm1_random_box, rvm1_reach_k5]
+
+# Every method of the comparison, in the report's order. family: the figures' colour (self-teaching,
+# pool: a baseline that picks from a pool, passive); pool: where a pool baseline picks (reachable, the
+# default, or box: the box's whole grid, an unreachable pick costs a query); learner: the network
+# (single, the default; ensemble: 5 nets; sgd: the paper's momentum SGD); with pool, the line style.
+# up_front: a method that labels the whole grid before its first step cannot stop at a label budget:
+# it runs under these overrides instead of the budget above.
+methods:
+  rvm1: {family: self-teaching}
+  rvm1_plus: {family: self-teaching}
+  rvm1_reach: {family: self-teaching}
+  rvm1_committee: {family: self-teaching}
+  rvm1_sgd: {family: self-teaching, learner: sgd}
+  rvm1_reach_k5: {family: self-teaching, learner: ensemble}
+  rvm1_committee_k5: {family: self-teaching, learner: ensemble}
+  rvm1_random: {family: pool}
+  rvm1_igs: {family: pool}
+  rvm1_random_box: {family: pool, pool: box}
+  rvm1_igs_box: {family: pool, pool: box}
+  rvm1_random_k5: {family: pool, learner: ensemble}
+  rvm1_random_box_k5: {family: pool, pool: box, learner: ensemble}
+  # criticality selection needs every candidate's label: it trains until it has as many examples as
+  # the others labelled
+  rvm1_select_only:
+    family: pool
+    up_front: [stopping.max_steps=51, stopping.target_g=1.1, stopping.max_seconds=900]
+  # passive backprop on the whole grid trains until it converges (its experiment's own rules)
+  rvm1_passive: {family: passive, up_front: [stopping.max_seconds=900]}
+
+# The references beside our methods regress this task's angles: scikit-activeml's strategies with
+# scikit-learn's MLP and the Gaussian processes (selfteach/analysis/peers.py, gp.py; pip install -e
+# '.[peers]'). `--peers` alone runs these; `--peers all` every one; a peer's name in --methods runs it.
+peers: [skactiveml_random, skactiveml_gsi]

@@ -1,0 +1,228 @@
+"""The comparison's methods as configuration: ``configs/comparison/<task>.yaml`` and the experiments' descriptions.
+
+A task's comparison file names its methods (experiment configs, ``configs/experiment/<name>.yaml``) with
+their family, pool and learner (what the figures tell apart), the label budgets, the overrides of the
+methods that label the whole grid up front, the convergence-speed levels, the default set and the
+peers. Each experiment says what it is in a ``# description:`` line under its package header. Both are
+plain YAML and text, read here without Hydra; a mistake in a file is a ValueError naming the file and key.
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import yaml
+
+from ..config.resources import config_dir
+from .peers import PEER_DESCRIPTIONS, all_peers, is_peer, peer_family
+
+__all__ = [
+    "FAMILIES",
+    "POOLS",
+    "LEARNERS",
+    "Method",
+    "TaskComparison",
+    "comparison_tasks",
+    "task_comparison",
+    "comparison_of",
+    "method_order",
+    "description",
+    "method_kind",
+    "choose_methods",
+    "choose_peers",
+]
+
+# What the figures tell apart (selfteach.figures.method_styles): a colour per family, a line style per
+# learner, a marker for the box pool.
+FAMILIES: tuple[str, ...] = ("self-teaching", "pool", "passive", "peers", "gp")
+POOLS: tuple[str, ...] = ("reachable", "box")
+LEARNERS: tuple[str, ...] = ("single", "ensemble", "sgd")
+_METHOD_KEYS = {"family", "pool", "learner", "up_front"}
+_FILE_KEYS = {"label_budgets", "budget", "speed_levels", "default", "methods", "peers"}
+
+
+@dataclass(frozen=True)
+class Method:
+    """One method of a comparison: its experiment's name and how the figures draw it."""
+
+    name: str
+    family: str = "self-teaching"
+    pool: str = "reachable"
+    learner: str = "single"
+    up_front: tuple[str, ...] | None = None  # labels the whole grid first: these overrides, no label budget
+
+
+@dataclass(frozen=True)
+class TaskComparison:
+    """What ``selfteach-compare task=<name>`` runs for one task (``configs/comparison/<task>.yaml``).
+
+    The report reads the task's own metric from the runs (the summary's ``objective_key``: mm for an
+    arm, the error rate for the spirals, the value error for a task of your own)."""
+
+    task: str
+    methods: dict[str, Method]  # every method, in the report's order
+    default: tuple[str, ...]  # what runs without --methods
+    label_budgets: tuple[int, ...]  # the tables' columns; the last is every run's max_labels
+    budget_overrides: tuple[str, ...] = ()  # the rest of the budget of the methods that label as they go
+    speed_levels: tuple[float, ...] = ()  # the objective's levels of the convergence-speed table
+    peers: tuple[str, ...] = ()  # the default peers; none: the peers do not regress this task
+    path: Path | None = field(default=None, compare=False)
+
+    @property
+    def experiments(self) -> tuple[str, ...]:
+        return tuple(self.methods)
+
+    @property
+    def up_front(self) -> dict[str, tuple[str, ...]]:
+        """The methods that label the whole grid up front, with the overrides they run under."""
+        return {m.name: m.up_front for m in self.methods.values() if m.up_front is not None}
+
+    def budget(self) -> tuple[str, ...]:
+        """The budget overrides of its methods that label as they go."""
+        return (f"stopping.max_labels={self.label_budgets[-1]}", *self.budget_overrides)
+
+
+def _comparison_dir() -> Path:
+    return config_dir() / "comparison"
+
+
+def comparison_tasks() -> tuple[str, ...]:
+    """The tasks that have a comparison: the files of ``configs/comparison/``, rvm1 first."""
+    names = sorted(p.stem for p in _comparison_dir().glob("*.yaml"))
+    return tuple(sorted(names, key=lambda n: n != "rvm1"))
+
+
+def _strings(path: Path, key: str, value) -> tuple[str, ...]:
+    if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+        raise ValueError(f"{path}: {key} must be a list of names or overrides, got {value!r}")
+    return tuple(value)
+
+
+def _numbers(path: Path, key: str, value, kind) -> tuple:
+    if not isinstance(value, list) or not value or not all(isinstance(v, (int, float)) for v in value):
+        raise ValueError(f"{path}: {key} must be a non-empty list of numbers, got {value!r}")
+    return tuple(kind(v) for v in value)
+
+
+def _method(path: Path, name: str, entry) -> Method:
+    entry = entry or {}
+    where = f"{path}: methods.{name}"
+    if not isinstance(entry, dict) or set(entry) - _METHOD_KEYS:
+        raise ValueError(
+            f"{where}: unknown keys {sorted(set(entry) - _METHOD_KEYS)}; the keys are {sorted(_METHOD_KEYS)}"
+        )
+    for key, options in (("family", FAMILIES), ("pool", POOLS), ("learner", LEARNERS)):
+        if key in entry and entry[key] not in options:
+            raise ValueError(f"{where}.{key} must be one of {list(options)}, got {entry[key]!r}")
+    if not (config_dir() / "experiment" / f"{name}.yaml").is_file():
+        raise ValueError(f"{where}: no experiment config configs/experiment/{name}.yaml")
+    up_front = entry.get("up_front")
+    return Method(
+        name,
+        entry.get("family", "self-teaching"),
+        entry.get("pool", "reachable"),
+        entry.get("learner", "single"),
+        None if up_front is None else _strings(path, f"methods.{name}.up_front", up_front),
+    )
+
+
+@functools.cache
+def task_comparison(task: str) -> TaskComparison:
+    """The comparison of ``task`` (``configs/comparison/<task>.yaml``), or a ValueError naming the ones there are."""
+    path = _comparison_dir() / f"{task}.yaml"
+    if not path.is_file():
+        raise ValueError(f"no comparison for task {task!r}; there are: {', '.join(comparison_tasks())}")
+    data = yaml.safe_load(path.read_text()) or {}
+    if unknown := set(data) - _FILE_KEYS:
+        raise ValueError(f"{path}: unknown keys {sorted(unknown)}; the keys are {sorted(_FILE_KEYS)}")
+    if not isinstance(data.get("methods"), dict) or not data["methods"]:
+        raise ValueError(f"{path}: methods must map each method's name to its family, pool and learner")
+    methods = {name: _method(path, name, entry) for name, entry in data["methods"].items()}
+    default = _strings(path, "default", data.get("default", list(methods)))
+    if missing := [m for m in default if m not in methods]:
+        raise ValueError(f"{path}: default names {missing}, which are not among its methods")
+    peers = _strings(path, "peers", data.get("peers", []))
+    if not_peers := [p for p in peers if not is_peer(p)]:
+        raise ValueError(f"{path}: peers names {not_peers}, which are not peers")
+    return TaskComparison(
+        task,
+        methods,
+        default,
+        _numbers(path, "label_budgets", data.get("label_budgets"), int),
+        _strings(path, "budget", data.get("budget", [])),
+        _numbers(path, "speed_levels", data.get("speed_levels"), float),
+        peers,
+        path,
+    )
+
+
+def comparison_of(names: Sequence[str]) -> TaskComparison:
+    """The task comparison whose methods these are (the first that holds one of them); rvm1's for peers alone."""
+    for task in comparison_tasks():
+        spec = task_comparison(task)
+        if any(n in spec.methods for n in names):
+            return spec
+    return task_comparison("rvm1")
+
+
+def method_order() -> list[str]:
+    """Every comparison's methods in their files' order (rvm1's first): the order the report lists runs in."""
+    return list(dict.fromkeys(m for task in comparison_tasks() for m in task_comparison(task).methods))
+
+
+@functools.cache
+def description(name: str) -> str:
+    """What a method is, in a line: its experiment's ``# description:`` line, a peer's description, or ""."""
+    if name in PEER_DESCRIPTIONS:
+        return PEER_DESCRIPTIONS[name]
+    path = config_dir() / "experiment" / f"{name}.yaml"
+    if not path.is_file():
+        return ""
+    for line in path.read_text().splitlines():
+        if not line.startswith("#"):
+            break  # the header comments end where the config starts
+        key, _, text = line.lstrip("#").strip().partition(":")
+        if key == "description":
+            return text.strip()
+    return ""
+
+
+def method_kind(name: str) -> dict[str, str]:
+    """How the figures draw ``name``: its family, pool and learner (``family: other`` for a run of no comparison)."""
+    if is_peer(name):
+        return {**peer_family(name), "learner": "single"}
+    for task in comparison_tasks():
+        method = task_comparison(task).methods.get(name)
+        if method is not None:
+            return {"family": method.family, "pool": method.pool, "learner": method.learner}
+    return {"family": "other", "pool": "reachable", "learner": "single"}
+
+
+def choose_methods(spec: TaskComparison, text: str | None) -> list[str]:
+    """The names ``--methods`` asks for: none, the default set; ``all``, every method of the comparison; else
+    the comma-separated names (experiment configs or peers), or a ValueError naming the unknown ones."""
+    if not text:
+        return list(spec.default)
+    names = [m for m in text.split(",") if m]
+    names = [n for m in names for n in (spec.experiments if m == "all" else [m])]
+    unknown = [m for m in names if not is_peer(m) and not (config_dir() / "experiment" / f"{m}.yaml").is_file()]
+    if unknown:
+        raise ValueError(
+            f"--methods: unknown {unknown}; the methods of task={spec.task} are {', '.join(spec.experiments)} "
+            "(any configs/experiment/<name>.yaml, a peer's name, or all)"
+        )
+    return list(dict.fromkeys(names))
+
+
+def choose_peers(spec: TaskComparison, text: str) -> list[str]:
+    """The names ``--peers`` asks for: ``default``, the task's default peers; ``all``, every peer; else the
+    comma-separated names, or a ValueError naming those that are not peers."""
+    if text == "default":
+        return list(spec.peers)
+    names = [n for m in text.split(",") if m for n in (all_peers() if m == "all" else [m])]
+    if unknown := [m for m in names if not is_peer(m)]:
+        raise ValueError(f"--peers: not peers {unknown}; the peers are {', '.join(all_peers())}")
+    return list(dict.fromkeys(names))

@@ -1,0 +1,141 @@
+"""Reading a comparison back: its finished runs grouped by method, their metric, and how far each spread.
+
+:func:`load_comparison` reads the run directories of a sweep (``summary.json``, ``metrics.jsonl``,
+``config.yaml``: the learner's and the references' alike, :mod:`selfteach.run.files`) into a
+:class:`Comparison`; :func:`add_coverage` adds to every record how much of the grid its training set
+covers. The tables (:mod:`selfteach.analysis.tables`) and figures (:mod:`selfteach.figures`) read it.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from .methods import method_order
+from .sweeps import find_runs
+
+__all__ = ["MethodRun", "Comparison", "load_comparison", "objective", "metric_label", "first_covered", "add_coverage"]
+
+
+@dataclass
+class MethodRun:
+    """One finished run of a comparison: its method (the experiment's name), seed, summary and history."""
+
+    method: str
+    seed: int
+    path: Path
+    summary: dict
+    history: list[dict]
+    task: dict = field(default_factory=dict)  # the run's task settings, as in its config.yaml
+
+    def training_set(self) -> dict | None:
+        path = self.path / "training_set.json"
+        return json.loads(path.read_text()) if path.is_file() else None
+
+
+@dataclass
+class Comparison:
+    """The runs of a comparison grouped by method: the comparisons' methods in their files' order, then the rest."""
+
+    root: Path
+    runs: dict[str, list[MethodRun]]
+    incomplete: list[Path] = field(default_factory=list)
+
+    @property
+    def num_runs(self) -> int:
+        return sum(len(r) for r in self.runs.values())
+
+    def histories(self) -> dict[str, list[list[dict]]]:
+        return {m: [r.history for r in runs] for m, runs in self.runs.items()}
+
+
+def _read_history(path: Path) -> list[dict]:
+    if not path.is_file():
+        return []
+    return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
+
+
+def load_comparison(root: str | Path) -> Comparison:
+    """Every finished run under ``root``, grouped by its config's ``name`` and sorted by seed."""
+    runs, incomplete = find_runs(root)
+    grouped: dict[str, list[MethodRun]] = {}
+    for run in runs:
+        method = str(run.config.get("name", run.path.name))
+        nested = yaml.safe_load((run.path / "config.yaml").read_text()) or {}
+        history = _read_history(run.path / "metrics.jsonl")
+        run = MethodRun(method, int(run.config.get("seed", 0)), run.path, run.summary, history, nested.get("task", {}))
+        grouped.setdefault(method, []).append(run)
+    known = method_order()
+    order = [m for m in known if m in grouped] + sorted(m for m in grouped if m not in known)
+    return Comparison(Path(root), {m: sorted(grouped[m], key=lambda r: r.seed) for m in order}, incomplete)
+
+
+def objective(comparison: Comparison) -> str:
+    """The record key of the comparison's metric: the runs' ``objective_key`` (``offgrid_position_error_mm``
+    for an arm, ``offgrid_error_rate`` for the spirals, ``offgrid_value_error`` for a task of your own)."""
+    keys = [r.summary.get("objective_key") for runs in comparison.runs.values() for r in runs]
+    key = next((k for k in keys if k), "offgrid_position_error_mm")
+    return key.replace("_", "/", 1)
+
+
+def metric_label(key: str) -> str:
+    """``offgrid/position_error_mm`` -> ``position error (mm)``: a metric key as a table's title reads it."""
+    name = key.split("/", 1)[-1]
+    unit = " (mm)" if name.endswith("_mm") else ""
+    return name.removesuffix("_mm").replace("_", " ") + unit
+
+
+def first_covered(grid_levels: np.ndarray, train_levels: np.ndarray, train_generation: np.ndarray) -> np.ndarray:
+    """Per grid point, the earliest generation of a training example within one grid step of it.
+
+    One grid step: every integer level differs by at most 1 (Chebyshev distance <= 1). +inf where no
+    training example ever came that close.
+    """
+    grid_levels = np.asarray(grid_levels, dtype=float)
+    axes = grid_levels.shape[-1] if grid_levels.ndim == 2 else 3  # the coded coordinates (2 for the spirals)
+    grid_levels = grid_levels.reshape(-1, axes)
+    train_levels = np.asarray(train_levels, dtype=float).reshape(-1, axes)
+    gen = np.asarray(train_generation, dtype=float).reshape(-1)
+    if train_levels.shape[0] == 0:
+        return np.full(grid_levels.shape[0], np.inf)
+    near = np.abs(grid_levels[:, None, :] - train_levels[None, :, :]).max(axis=2) <= 1.0 + 1e-9
+    return np.where(near, gen[None, :], np.inf).min(axis=1)
+
+
+def add_coverage(comparison: Comparison) -> None:
+    """Add ``train/coverage`` to every history record: the fraction of the reachable grid within one
+    grid step of the training set D that step trained on (D at step s holds the examples of generation < s).
+
+    How fast creation spreads over the work space. The reachable grid is labelled once per distinct
+    task of the comparison (the teacher's IK on the grid, seconds).
+    """
+    import torch
+
+    from ..run.model_io import task_settings_from_dict
+    from ..tasks.task import build_task_of
+
+    tasks: dict[str, tuple[np.ndarray, object, object]] = {}
+    for runs in comparison.runs.values():
+        for run in runs:
+            ts = run.training_set()
+            if not ts or not run.task or not run.history:
+                continue
+            key = json.dumps(
+                {k: v for k, v in run.task.items() if k not in ("offgrid_targets", "offgrid_seed")}, sort_keys=True
+            )
+            if key not in tasks:
+                task = build_task_of(task_settings_from_dict({**run.task, "offgrid_targets": 0}))
+                code = task.input_code
+                grid = task.coordinates(task.space.examples.positions.double())
+                tasks[key] = (code.value_to_level(grid).round().numpy(), code, task.axes)
+            grid_levels, code, axes = tasks[key]
+            positions = torch.tensor(ts["train_positions"], dtype=torch.float64).reshape(-1, 3)
+            train_levels = code.value_to_level(positions[:, axes]).round().numpy()
+            first = first_covered(grid_levels, train_levels, np.asarray(ts["train_generation"]))
+            for record in run.history:
+                record["train/coverage"] = float((first < record["step"]).mean()) if first.size else math.nan

@@ -1,0 +1,291 @@
+"""The comparison's tables: each method's values over seeds (mean ± std) at equal budgets, as Markdown.
+
+Each table has its rows (per method, per column, every seed's value: what ``comparison.json`` keeps)
+and its Markdown form: :func:`at_budget_table` (a metric at equal labels, queries or examples trained
+on), :func:`method_table` (the final values), :func:`threshold_table` (the budget needed to first reach
+a level), :func:`speed_table` (weight modifications T to first reach an error, the paper's measure).
+"""
+
+from __future__ import annotations
+
+import math
+import statistics
+from collections.abc import Callable, Mapping, Sequence
+
+from .runs import Comparison, MethodRun, metric_label, objective
+
+__all__ = [
+    "G_LEVELS",
+    "ERROR_LEVELS_MM",
+    "COVERAGE_LEVEL",
+    "TABLE_COLUMNS",
+    "mean_std",
+    "first_reached",
+    "value_at",
+    "at_budget_rows",
+    "at_budget_table",
+    "method_table",
+    "threshold_rows",
+    "threshold_table",
+    "speed_rows",
+    "speed_table",
+]
+
+G_LEVELS: tuple[float, ...] = (0.5, 0.6, 0.7, 0.8, 0.9)
+ERROR_LEVELS_MM: tuple[float, ...] = (100.0, 50.0, 25.0, 15.0)
+COVERAGE_LEVEL = 0.9  # of the reachable grid within one grid step of D (runs.add_coverage)
+
+
+# ------------------------------------------------------------------------------------ measures
+def mean_std(values: Sequence[float | None]) -> tuple[float, float]:
+    """Mean and sample std of the finite values (std 0 for one value; NaN, NaN for none)."""
+    values = [float(v) for v in values if v is not None and math.isfinite(float(v))]
+    if not values:
+        return math.nan, math.nan
+    return statistics.fmean(values), statistics.stdev(values) if len(values) > 1 else 0.0
+
+
+def first_reached(
+    history: Sequence[Mapping], key: str, level: float, below: bool = False, budget: str = "search/labelled"
+) -> float | None:
+    """The ``budget`` (examples labelled, T, ...) at the first step where ``key`` reached ``level``.
+
+    ``key`` reaches it when it is >= level (G), or <= level with ``below`` (an error); None if no
+    step of the history did.
+    """
+    for record in history:
+        value = record.get(key)
+        if value is None or (isinstance(value, float) and math.isnan(value)):
+            continue
+        if (value <= level) if below else (value >= level):
+            spent = record.get(budget)
+            # a method that does not count this budget (a GP has no weight modifications): no answer
+            return None if spent is None or not math.isfinite(float(spent)) else float(spent)
+    return None
+
+
+def value_at(
+    history: Sequence[Mapping], key: str, budget_value: float, budget: str = "search/labelled"
+) -> float | None:
+    """``key`` at the last step whose ``budget`` was <= ``budget_value``; None if the run never spent that much
+    (its last record is below it, unless it stopped because it reached its target G: then its last
+    value holds) or had not started (its first record is above it)."""
+    best = None
+    for record in history:
+        spent = record.get(budget)
+        if spent is not None and spent <= budget_value:
+            best = record.get(key)
+    if not history or (
+        history[-1].get(budget, -math.inf) < budget_value and history[-1].get("stop_reason") != "target_g"
+    ):
+        return None
+    return None if best is None else float(best)
+
+
+# ------------------------------------------------------------------------------------ cells
+def _fmt(value: float | None, kind: str = "g") -> str:
+    """A number as a cell: ``e`` 1.23e+09, ``int`` 251, ``3`` 0.123, ``g`` 12.3; "–" when not finite."""
+    if value is None or not math.isfinite(value):
+        return "–"
+    return {"e": f"{value:.2e}", "int": f"{value:.0f}", "3": f"{value:.3f}"}.get(kind, f"{value:.1f}")
+
+
+def _cell(values: Sequence[float | None], kind: str = "g") -> str:
+    """Mean ± std over the seeds' finite values; the value alone for one seed."""
+    mean, std = mean_std(values)
+    if not math.isfinite(mean):
+        return "–"
+    if len([v for v in values if v is not None]) == 1:
+        return _fmt(mean, kind)
+    return f"{_fmt(mean, kind)} ± {_fmt(std, kind)}"
+
+
+def _reached_cell(values: Sequence[float | None], kind: str, missing: str = "not reached") -> str:
+    """:func:`_cell` over the seeds that got there, "(k/n)" when only k of n did, ``missing`` when none did."""
+    got = [v for v in values if v is not None]
+    if not got:
+        return missing
+    cell = _cell(got, kind)
+    return cell if len(got) == len(values) else f"{cell} ({len(got)}/{len(values)})"
+
+
+def _markdown(head: Sequence[str], rows: Sequence[Sequence[str]], text_last: bool = False) -> str:
+    """A Markdown table: the first column (and with ``text_last`` the last) left-aligned, the rest numbers."""
+    align = ["---", *["---:"] * (len(head) - 1 - int(text_last)), *["---"] * int(text_last)]
+    return "\n".join(
+        ["| " + " | ".join(head) + " |", "|" + "|".join(align) + "|", *("| " + " | ".join(r) + " |" for r in rows)]
+    )
+
+
+# ------------------------------------------------------------------------------------ tables
+def at_budget_rows(
+    comparison: Comparison, budgets: Sequence[float], key: str, budget: str
+) -> dict[str, dict[str, list[float | None]]]:
+    """Per method and budget, ``key`` of every seed at that budget (None where it never got there)."""
+    return {
+        m: {f"{b:g}": [value_at(r.history, key, b, budget) for r in runs] for b in budgets}
+        for m, runs in comparison.runs.items()
+    }
+
+
+def at_budget_table(
+    comparison: Comparison,
+    budgets: Sequence[float],
+    key: str = "offgrid/position_error_mm",
+    budget: str = "search/labelled",
+    kind: str = "g",
+) -> str:
+    """Markdown: ``key`` (mean ± std over seeds; default the off-grid position error) of each method
+    at the last step within each of ``budgets`` (default: examples labelled; or teacher queries).
+
+    A method that labels the whole grid up front has every budget below its grid size marked "–": it
+    cannot be stopped there; its final value stands in the last column. "(k/n)": only k of n seeds
+    got that far.
+    """
+    word = {"search/labelled": "labels", "search/queries": "queries", "train/size": "trained on"}.get(budget, budget)
+    rows = []
+    for method, values in at_budget_rows(comparison, budgets, key, budget).items():
+        runs = comparison.runs[method]
+        end = _reached_cell([r.history[-1].get(key) if r.history else None for r in runs], kind, "–")
+        spent = [r.history[-1].get(budget) if r.history else None for r in runs]
+        if any(v is not None for v in spent):
+            end += f" at {_cell(spent, 'int')}"
+        rows.append([f"`{method}`", *(_reached_cell(v, kind, "–") for v in values.values()), end])
+    return _markdown(["method", *(f"{b:g} {word}" for b in budgets), "at the end"], rows)
+
+
+# Final-value columns: (header, summary key or a function of a run, format).
+TABLE_COLUMNS: tuple[tuple[str, str | Callable[[MethodRun], float], str], ...] = (
+    ("labelled", "labelled", "int"),
+    ("trained on", "train_size", "int"),
+    ("labelled, never trained on", lambda r: r.summary["labelled"] - r.summary["train_size"], "int"),
+    ("teacher queries", "queries", "int"),
+    ("T", "weight_updates", "e"),
+    ("final h", "hidden", "int"),
+    ("G (grid)", "grid_G", "3"),
+    ("position error, grid (mm)", "grid_position_error_mm", "g"),
+    ("position error, off grid (mm)", "offgrid_position_error_mm", "g"),
+    ("grid covered", lambda r: r.history[-1]["train/coverage"], "3"),  # from the history (add_coverage)
+    ("steps", "steps", "int"),
+    ("wall time (s)", "wall_time", "g"),
+)
+
+
+def _final(run: MethodRun, key) -> float:
+    try:
+        return float(key(run) if callable(key) else run.summary[key])
+    except (KeyError, IndexError, TypeError, ValueError):
+        return math.nan
+
+
+def method_table(comparison: Comparison) -> str:
+    """Markdown: per method, the final values (mean ± std over seeds) and why the runs stopped."""
+    key = objective(comparison)
+    columns = list(TABLE_COLUMNS)
+    if not key.endswith("_mm"):  # another task's metric instead of an arm's position errors
+        columns = [c for c in columns if not (isinstance(c[1], str) and "position_error" in c[1])]
+        columns.append((f"{metric_label(key)}, off grid", key.replace("/", "_", 1), "3"))  # a rate: 3 decimals
+    rows = []
+    for method, runs in comparison.runs.items():
+        reasons: dict[str, int] = {}
+        for r in runs:
+            reasons[str(r.summary.get("stop_reason"))] = reasons.get(str(r.summary.get("stop_reason")), 0) + 1
+        cells = [_cell([_final(r, k) for r in runs], kind) for _, k, kind in columns]
+        rows.append([f"`{method}`", str(len(runs)), *cells, ", ".join(f"{k} {v}" for k, v in sorted(reasons.items()))])
+    return _markdown(["method", "runs", *(c[0] for c in columns), "stopped by"], rows, text_last=True)
+
+
+def threshold_rows(
+    comparison: Comparison,
+    budget: str = "search/labelled",
+    g_levels: Sequence[float] = G_LEVELS,
+    error_levels: Sequence[float] = ERROR_LEVELS_MM,
+    coverage: float | None = COVERAGE_LEVEL,
+) -> dict[str, dict[str, list[float | None]]]:
+    """Per method and level ("G ≥ 0.6", "error ≤ 25 mm", "covered ≥ 0.9" where the histories have
+    ``train/coverage``), the budget each seed needed to first reach it (None: not reached)."""
+    rows: dict[str, dict[str, list[float | None]]] = {}
+    for method, runs in comparison.runs.items():
+        row = {f"G ≥ {g:g}": [first_reached(r.history, "grid/G", g, budget=budget) for r in runs] for g in g_levels}
+        for e in error_levels:
+            row[f"error ≤ {e:g} mm"] = [
+                first_reached(r.history, "grid/position_error_mm", e, below=True, budget=budget) for r in runs
+            ]
+        # The first development stage: until it, the net has its h0 units (the RV-M1 run: one).
+        row["first growth"] = [
+            first_reached(r.history, "net/hidden", r.history[0]["net/hidden"] + 1, budget=budget)
+            if r.history and isinstance(r.history[0].get("net/hidden"), (int, float))  # a GP has no hidden units
+            else None
+            for r in runs
+        ]
+        if coverage is not None and any("train/coverage" in (r.history or [{}])[-1] for r in runs):
+            row[f"covered ≥ {coverage:g}"] = [
+                first_reached(r.history, "train/coverage", coverage, budget=budget) for r in runs
+            ]
+        rows[method] = row
+    return rows
+
+
+def threshold_table(
+    comparison: Comparison,
+    budget: str = "search/labelled",
+    g_levels: Sequence[float] = G_LEVELS,
+    error_levels: Sequence[float] = ERROR_LEVELS_MM,
+) -> str:
+    """Markdown: per method, the ``budget`` needed to first reach each G and grid position-error level.
+
+    A cell is mean ± std over the seeds that reached the level, "(k/n)" when only k of n did, and
+    "not reached" when none did within its run's budget.
+    """
+    rows = threshold_rows(comparison, budget, g_levels, error_levels)
+    levels = list(dict.fromkeys(level for row in rows.values() for level in row))
+    kind = "e" if budget == "net/weight_updates" else "int"
+    cells = [
+        [f"`{m}`", *(_reached_cell(row[lv], kind) if lv in row else "–" for lv in levels)] for m, row in rows.items()
+    ]
+    return _markdown(["method", *levels], cells)
+
+
+def _level_name(level: float, key: str) -> str:
+    return f"≤ {level:g}{' mm' if key.endswith('_mm') else ''}"
+
+
+def speed_rows(
+    comparison: Comparison, levels: Sequence[float], key: str = "offgrid/position_error_mm"
+) -> dict[str, dict[str, tuple[list[float | None], list[float | None]]]]:
+    """Per method and level, (T, wall seconds) of each seed at the first step where ``key`` fell to the level."""
+    return {
+        method: {
+            _level_name(level, key): (
+                [first_reached(r.history, key, level, below=True, budget="net/weight_updates") for r in runs],
+                [first_reached(r.history, key, level, below=True, budget="time/wall") for r in runs],
+            )
+            for level in levels
+        }
+        for method, runs in comparison.runs.items()
+    }
+
+
+def _speed_cell(ts: Sequence[float | None], walls: Sequence[float | None]) -> str:
+    got = [(t, w) for t, w in zip(ts, walls) if t is not None and math.isfinite(t)]
+    if not got:
+        return "not reached"
+    t_mean = statistics.fmean(t for t, _ in got)
+    w_mean = statistics.fmean(w for _, w in got if w is not None)
+    cell = f"{t_mean:.2e} ({w_mean:.0f} s)"
+    return cell if len(got) == len(ts) else f"{cell} ({len(got)}/{len(ts)})"
+
+
+def speed_table(comparison: Comparison, levels: Sequence[float], key: str = "offgrid/position_error_mm") -> str:
+    """Markdown: weight modifications T (wall seconds in brackets) to first reach each off-grid error level.
+
+    Cells are means over the seeds that reached the level ("(k/n)" when only k of n did). T counts one
+    weight modification per weight and training example presented (the paper's measure); the wall
+    time depends on the machine and its load, and is given only beside it. A method that counts no T
+    (the scikit-learn peers and the GP: no weight modifications of ours) has "–" in every cell, not
+    "not reached"."""
+    rows = []
+    for method, row in speed_rows(comparison, levels, key).items():
+        counted = any(r.get("net/weight_updates") is not None for run in comparison.runs[method] for r in run.history)
+        rows.append([f"`{method}`", *(_speed_cell(*row[n]) if counted else "–" for n in row)])
+    return _markdown(["method", *(_level_name(level, key) for level in levels)], rows)
