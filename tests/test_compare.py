@@ -202,7 +202,7 @@ def test_the_report_builds_its_table_from_two_tiny_runs(tiny_sweep):
     path = report.write_report(sweep, figure=True)
     text = path.read_text()
     assert "| `rvm1_random` |" in text and "## Examples labelled to first reach a level" in text
-    assert f"| `rvm1_random` | {methods.description('rvm1_random')} |" in text  # the experiment's own line
+    assert "| `rvm1_random` | random examples from the reachable grid |" in text  # its experiment's own line
     assert (sweep / "comparison.png").read_bytes()[:4] == b"\x89PNG"
     saved = json.loads((sweep / "comparison.json").read_text())
     assert set(saved["labelled_to_reach"]) == {"rvm1", "rvm1_random"}
@@ -528,8 +528,8 @@ SWEEP += ["logging.figures=false"]
 
 
 def test_the_nine_method_set_runs_under_its_budgets_and_the_up_front_rules():
-    """The issue tracker's nine methods, by name: the label budget for seven, their own rules for the two that
-    label the whole grid first (configs/comparison/rvm1.yaml)."""
+    """The nine methods of the benchmarked comparison (docs/BENCHMARKS.md), by name: the label budget for seven,
+    their own rules for the two that label the whole grid first (configs/comparison/rvm1.yaml)."""
     spec = methods.task_comparison("rvm1")
     names = methods.choose_methods(spec, NINE)
     assert names == NINE.split(",")

@@ -6,6 +6,7 @@ Optional: ``pip install -e '.[peers]'``; skipped where scikit-activeml is absent
 import numpy as np
 import pytest
 import torch
+import yaml
 
 from selfteach.search.selection import greedy_sampling
 
@@ -177,3 +178,54 @@ def test_a_box_pool_peer_pays_for_unreachable_picks_and_keeps_its_budgets(tmp_pa
     trained = json.loads((tmp_path / "training_set.json").read_text())
     assert len(trained["train_positions"]) == summary["labelled"]
     assert np.isfinite(np.array(trained["train_angles"])).all()
+
+
+def test_the_reference_loop_fits_scores_records_and_keeps_its_budgets(tmp_path):
+    """The loop that runs every reference, given a plain one (the mean of the labelled angles; the first open
+    rows of the box's grid): it hands over the seed example, fits, scores and records every step, asks for
+    no more than the budgets have left, and writes a run the report reads."""
+    import json
+
+    from selfteach.analysis.loop import run_reference
+    from selfteach.analysis.peers import peer_task_settings
+    from selfteach.tasks.task import IKTask
+
+    class Mean:
+        def __init__(self, y):
+            self.y = y
+
+        def predict(self, X):
+            return np.tile(self.y, (len(X), 1))
+
+    class FirstRows:
+        name, box, centred = "first_rows", True, False
+        settings = type("S", (), {"seed": 0, "seed_examples": 1, "batch": 10, "max_labels": 21, "max_queries": 25})
+
+        def __init__(self):
+            self.calls = []
+
+        def begin(self, rng):
+            self.calls.append("begin")
+
+        def fit(self, X, Y):
+            self.calls.append(len(X))
+            return Mean(Y.mean(axis=0)), {"net/hidden": 0, "fit/rows": len(X)}
+
+        def pick(self, model, X, Y, pool, batch):
+            return np.flatnonzero(~pool.labelled & ~pool.wasted)[:batch]
+
+        def summary(self, model):
+            return {"hidden_sizes": [], "epochs": 0, "first": True}
+
+    task = IKTask.from_settings(peer_task_settings(TINY_TASK), dtype=torch.float64)
+    reference = FirstRows()
+    summary = run_reference(reference, task, tmp_path, {"name": "first_rows", "seed": 0})
+    history = [json.loads(line) for line in (tmp_path / "metrics.jsonl").read_text().splitlines()]
+    assert reference.calls[0] == "begin" and reference.calls[1:] == [r["train/size"] for r in history]
+    assert all(r["fit/rows"] == r["search/labelled"] for r in history)  # the fit's own fields, in its record
+    assert history[0]["search/labelled"] == 1 and history[-1]["stop_reason"] in ("max_labels", "max_queries")
+    assert max(r["search/queries"] for r in history) <= 25 and max(r["search/labelled"] for r in history) <= 21
+    assert all(r["search/unreachable"] == r["search/queries"] - r["search/labelled"] for r in history)
+    assert history[-1]["offgrid/position_error_mm"] > 10  # the mean pose is scored, not the teacher's answer
+    assert summary["first"] and summary["method"] == "first_rows" and summary["unreachable"] > 0
+    assert yaml.safe_load((tmp_path / "config.yaml").read_text()) == {"name": "first_rows", "seed": 0}

@@ -1,8 +1,8 @@
 """The grid a pool-based reference picks from, what it has labelled and asked in vain, and its hard budgets.
 
-Shared by the scikit-activeml peers (:mod:`selfteach.analysis.peers`) and the Gaussian processes
-(:mod:`selfteach.analysis.gp`): the reachable grid (an oracle's pool) or the box's whole grid, where an
-unreachable pick costs a query and brings no label (issue 20).
+The reference loop's pool (:mod:`selfteach.analysis.loop`, which runs the scikit-activeml peers and the
+Gaussian processes): the reachable grid (an oracle's pool) or the box's whole grid, where an unreachable
+pick costs a query and brings no label.
 """
 
 from __future__ import annotations
