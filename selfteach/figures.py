@@ -527,6 +527,8 @@ def learning_curve_figure(
             curves = []
             for history in (h for h in histories if h):
                 spent, value = _column(history, budget), _column(history, key)
+                if not np.isfinite(spent).any():
+                    continue  # a budget this run does not count
                 if spent[0] > budgets[-1]:  # labelled everything up front: its final value, as a line
                     curves.append(np.full(grid.shape, value[-1]))
                     continue

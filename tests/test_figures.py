@@ -14,6 +14,8 @@ from selfteach.figures import (
     figure_to_rgb,
     growth_figure,
     joint_space_figure,
+    learning_curve_figure,
+    method_styles,
     save_figures,
     workspace_figure,
 )
@@ -133,6 +135,32 @@ def test_comparison_figure_writes_a_png_with_every_method(tmp_path):
     labels = [t.get_text() for t in fig.legends[0].get_texts()]
     assert labels == ["self-teaching (n=2)", "random (n=1)", "passive (n=1): all labelled up front"]
     assert fig.axes[2].get_yscale() == "log" and fig.axes[1].get_xscale() == "log"
+
+
+def test_each_method_is_drawn_in_its_style(tmp_path):
+    """A colour per family (shades within it), a line style per learner, a marker for the box pool."""
+    kinds = {
+        "bred": {"family": "self-teaching"},
+        "bred_plus": {"family": "self-teaching"},
+        "bred_k5": {"family": "self-teaching", "learner": "ensemble"},
+        "picked": {"family": "pool"},
+        "picked_box": {"family": "pool", "pool": "box"},
+    }
+    styles = method_styles(kinds)
+    assert styles["bred"]["color"] != styles["bred_plus"]["color"]  # two shades of one family's colour
+    assert [styles[m]["linestyle"] for m in kinds] == ["-", "-", "--", "-", "-"]
+    assert [styles[m]["marker"] for m in kinds] == ["", "", "", "", "x"]
+    runs = {m: [_history(labelled_per_step=3 + i)] for i, m in enumerate(kinds)}
+    for fig in (
+        comparison_figure(runs, "styled", styles=styles),
+        learning_curve_figure(runs, "grid/position_error_mm", [11, 21], "grid error (mm)", "styled", styles),
+    ):
+        lines = {line.get_label().split(" (")[0]: line for line in fig.axes[0].get_lines()}
+        for method, style in styles.items():
+            assert lines[method].get_color() == style["color"] and lines[method].get_linestyle() == style["linestyle"]
+            assert lines[method].get_marker() == style["marker"]
+        (path,) = save_figures({"styled": fig}, tmp_path)
+        assert _is_png(path)
 
 
 def test_curve_on_grid_holds_the_last_value_and_stops_at_the_run_end():
