@@ -17,8 +17,9 @@ speed_levels: [25.0, 10.0, 5.0, 3.0, 2.0]
 # (rvm1_reach) beat random picks from the box, which pays for unreachable targets as self-teaching
 # does (rvm1_random_box), and what the ensemble of five nets adds (rvm1_reach_k5). A run's wall time
 # (docs/REPRODUCTION.md §3, one run at a time on the shared 2-core machine): rvm1 5 s, rvm1_reach 25,
-# rvm1_random 35, rvm1_random_box 39, rvm1_reach_k5 85; 5 seeds are about 16 min of runs, about 9 min
-# on 2 jobs with the start of each run and the report. Left out, each one flag away: the other pool
+# rvm1_random 35, rvm1_random_box 39, rvm1_reach_k5 85; 5 seeds are about 16 min of runs, an estimated
+# 9-10 min on 2 jobs with the start of each run and the report (the nine-method set's 27 min of runs
+# took 15.5 min on 2 jobs, docs/BENCHMARKS.md). Left out, each one flag away: the other pool
 # strategies (iGS), the label-free committee, the up-front references rvm1_passive (88 s a run) and
 # rvm1_select_only (53 s), the paper's momentum SGD (50 s) and the other ensembles (85-96 s).
 # `--methods all` runs every method below, `--methods rvm1,rvm1_passive` any of them by name.
