@@ -1,4 +1,4 @@
-"""The Gaussian process beside the nets (issue 19, selfteach/analysis/gp.py): a row of the comparison's tables.
+"""The Gaussian process beside the nets (selfteach/analysis/gp.py): a row of the comparison's tables.
 
 Optional: ``pip install -e '.[peers]'``; skipped where scikit-learn is absent.
 """
@@ -27,38 +27,39 @@ def gp_sweep(tmp_path_factory):
 def test_the_gp_row_appears_in_the_label_budget_table(gp_sweep):
     import json
 
-    from selfteach.analysis import launch, report
+    from selfteach.analysis import methods, runs, tables
 
-    comparison = report.load_comparison(gp_sweep)
+    comparison = runs.load_comparison(gp_sweep)
     assert list(comparison.runs) == ["gp_random"]
     history = comparison.runs["gp_random"][0].history
     assert [r["search/labelled"] for r in history] == [1, 11, 21, 31]  # one example, then batches of 10
     summary = json.loads((gp_sweep / "gp_random_seed0" / "summary.json").read_text())
-    table = report.at_budget_table(comparison, budgets=(11, 31)).splitlines()
+    table = tables.at_budget_table(comparison, budgets=(11, 31)).splitlines()
     row = [c.strip() for c in table[2].strip("|").split("|")]
     assert row[0].strip("`") == "gp_random"
     assert float(row[2]) == pytest.approx(summary["offgrid_position_error_mm"], abs=0.05)
-    assert "gp_random" in launch.DESCRIPTIONS
+    assert methods.description("gp_random").startswith("random picks")
 
 
 def test_the_gp_learns_below_an_untrained_bound(gp_sweep):
-    from selfteach.analysis import report
+    from selfteach.analysis import runs
 
-    history = report.load_comparison(gp_sweep).runs["gp_random"][0].history
+    history = runs.load_comparison(gp_sweep).runs["gp_random"][0].history
     untrained = history[0]["offgrid/position_error_mm"]  # one example: the mean pose
     assert untrained > 100.0
     assert history[-1]["offgrid/position_error_mm"] < 0.2 * untrained
 
 
 def test_the_gp_reads_the_nets_centred_coordinates_and_its_kernel_is_ard():
-    from selfteach.analysis.gp import GPSettings, box_inputs, make_gp
+    from selfteach.analysis.gp import GPSettings, make_gp
+    from selfteach.analysis.loop import box_inputs
     from selfteach.analysis.peers import peer_task_settings
     from selfteach.nets.scaling import Scaling
     from selfteach.tasks.task import IKTask
 
     task = IKTask.from_settings(peer_task_settings(TINY_TASK), dtype=torch.float64)
     grid = task.space.examples
-    x = box_inputs(task, grid.positions)
+    x = box_inputs(task, grid.positions, centred=True)
     nets = Scaling.of_code(task.input_code, "coordinates", "centred").features(grid.inputs)
     assert np.allclose(x, nets.numpy(), atol=1e-6)  # the same up to the float32 box of the code
     assert x.min() == pytest.approx(-1.0, abs=1e-6) and x.max() == pytest.approx(1.0, abs=1e-6)
@@ -74,7 +75,7 @@ def test_compare_sends_the_gp_to_the_peer_runner(tmp_path):
 
 
 def test_gp_alc_from_the_box_keeps_its_budgets_and_pays_for_unreachable_picks(tmp_path):
-    """gp_alc_box (issue 20): ALC picks from the box's whole grid; an unreachable pick costs a query and brings
+    """gp_alc_box: ALC picks from the box's whole grid; an unreachable pick costs a query and brings
     no label, neither budget is exceeded, and only answered picks enter the training set."""
     import json
 

@@ -6,6 +6,7 @@ Optional: ``pip install -e '.[peers]'``; skipped where scikit-activeml is absent
 import numpy as np
 import pytest
 import torch
+import yaml
 
 from selfteach.search.selection import greedy_sampling
 
@@ -62,17 +63,17 @@ def peer_sweep(tmp_path_factory):
 
 
 def test_a_peer_writes_rows_the_label_budget_table_reads(peer_sweep):
-    from selfteach.analysis import report
+    from selfteach.analysis import runs, tables
 
     sweep, summaries = peer_sweep
-    comparison = report.load_comparison(sweep)
+    comparison = runs.load_comparison(sweep)
     assert list(comparison.runs) == ["skactiveml_gsi_std", "skactiveml_random"]
-    for method, runs in comparison.runs.items():
-        history = runs[0].history
+    for method, method_runs in comparison.runs.items():
+        history = method_runs[0].history
         assert [r["search/labelled"] for r in history] == [1, 11, 21, 31]  # one example, then batches of 10
         assert all(r["search/queries"] == r["train/size"] == r["search/labelled"] for r in history)
         assert summaries[method]["labelled"] == 31 and summaries[method]["stop_reason"] == "max_labels"
-    table = report.at_budget_table(comparison, budgets=(11, 31)).splitlines()
+    table = tables.at_budget_table(comparison, budgets=(11, 31)).splitlines()
     assert len(table) == 4
     for line in table[2:]:
         cells = [c.strip() for c in line.strip("|").split("|")]
@@ -82,11 +83,11 @@ def test_a_peer_writes_rows_the_label_budget_table_reads(peer_sweep):
 
 def test_a_peer_learns_below_an_untrained_bound(peer_sweep):
     """After 31 labels the off-grid error is well below that of the regressor fitted to the one seed example."""
-    from selfteach.analysis import report
+    from selfteach.analysis import runs
 
     sweep, _ = peer_sweep
-    for method, runs in report.load_comparison(sweep).runs.items():
-        history = runs[0].history
+    for method, method_runs in runs.load_comparison(sweep).runs.items():
+        history = method_runs[0].history
         untrained = history[0]["offgrid/position_error_mm"]  # one example: about the mean pose
         assert untrained > 100.0
         assert history[-1]["offgrid/position_error_mm"] < 0.5 * untrained, method
@@ -98,13 +99,14 @@ def test_the_peers_are_scored_like_our_methods(peer_sweep):
     predicts the middle of every joint range does not, and the keys are the learner's."""
     import dataclasses
 
-    from selfteach.analysis.peers import _Regressor, _scaled_positions, _scores, peer_task_settings
+    from selfteach.analysis.loop import Predictor, box_inputs, score
+    from selfteach.analysis.peers import peer_task_settings
     from selfteach.tasks.metrics import metric_names
     from selfteach.tasks.task import IKTask
 
     task = IKTask.from_settings(peer_task_settings(TINY_TASK), dtype=torch.float64)
     grid, off = task.space.examples, task.offgrid
-    grid_x, off_x = _scaled_positions(task, grid.positions), _scaled_positions(task, off.positions)
+    grid_x, off_x = box_inputs(task, grid.positions), box_inputs(task, off.positions)
     table = {}
     for x, y in zip(np.concatenate([grid_x, off_x]), np.concatenate([grid.targets.numpy(), off.targets.numpy()])):
         table[tuple(np.round(x, 9))] = y
@@ -117,6 +119,9 @@ def test_the_peers_are_scored_like_our_methods(peer_sweep):
         def predict(self, X):
             return np.full((len(X), 4), 0.5)
 
+    def _scores(model, task, grid, grid_x, off, off_x):
+        return score(model, task, [("grid/", grid, grid_x), ("offgrid/", off, off_x)])
+
     scores = _scores(Oracle(), task, grid, grid_x, off, off_x)
     assert set(scores) == {f"{where}/{k}" for where in ("grid", "offgrid") for k in metric_names(task)}
     for where in ("grid", "offgrid"):
@@ -127,7 +132,7 @@ def test_the_peers_are_scored_like_our_methods(peer_sweep):
     assert middle["grid/position_error_mm"] > 100 and middle["offgrid/position_error_mm"] > 100
     assert middle["grid/G"] < 0.2
     assert dataclasses.asdict(peer_task_settings(TINY_TASK))["offgrid_targets"] == 20 == len(off)
-    assert isinstance(_Regressor(Oracle())(torch.from_numpy(grid_x[:2])), torch.Tensor)
+    assert isinstance(Predictor(Oracle())(torch.from_numpy(grid_x[:2])), torch.Tensor)
 
 
 def test_compare_sends_peers_to_the_peer_runner(tmp_path):
@@ -173,3 +178,54 @@ def test_a_box_pool_peer_pays_for_unreachable_picks_and_keeps_its_budgets(tmp_pa
     trained = json.loads((tmp_path / "training_set.json").read_text())
     assert len(trained["train_positions"]) == summary["labelled"]
     assert np.isfinite(np.array(trained["train_angles"])).all()
+
+
+def test_the_reference_loop_fits_scores_records_and_keeps_its_budgets(tmp_path):
+    """The loop that runs every reference, given a plain one (the mean of the labelled angles; the first open
+    rows of the box's grid): it hands over the seed example, fits, scores and records every step, asks for
+    no more than the budgets have left, and writes a run the report reads."""
+    import json
+
+    from selfteach.analysis.loop import run_reference
+    from selfteach.analysis.peers import peer_task_settings
+    from selfteach.tasks.task import IKTask
+
+    class Mean:
+        def __init__(self, y):
+            self.y = y
+
+        def predict(self, X):
+            return np.tile(self.y, (len(X), 1))
+
+    class FirstRows:
+        name, box, centred = "first_rows", True, False
+        settings = type("S", (), {"seed": 0, "seed_examples": 1, "batch": 10, "max_labels": 21, "max_queries": 25})
+
+        def __init__(self):
+            self.calls = []
+
+        def begin(self, rng):
+            self.calls.append("begin")
+
+        def fit(self, X, Y):
+            self.calls.append(len(X))
+            return Mean(Y.mean(axis=0)), {"net/hidden": 0, "fit/rows": len(X)}
+
+        def pick(self, model, X, Y, pool, batch):
+            return np.flatnonzero(~pool.labelled & ~pool.wasted)[:batch]
+
+        def summary(self, model):
+            return {"hidden_sizes": [], "epochs": 0, "first": True}
+
+    task = IKTask.from_settings(peer_task_settings(TINY_TASK), dtype=torch.float64)
+    reference = FirstRows()
+    summary = run_reference(reference, task, tmp_path, {"name": "first_rows", "seed": 0})
+    history = [json.loads(line) for line in (tmp_path / "metrics.jsonl").read_text().splitlines()]
+    assert reference.calls[0] == "begin" and reference.calls[1:] == [r["train/size"] for r in history]
+    assert all(r["fit/rows"] == r["search/labelled"] for r in history)  # the fit's own fields, in its record
+    assert history[0]["search/labelled"] == 1 and history[-1]["stop_reason"] in ("max_labels", "max_queries")
+    assert max(r["search/queries"] for r in history) <= 25 and max(r["search/labelled"] for r in history) <= 21
+    assert all(r["search/unreachable"] == r["search/queries"] - r["search/labelled"] for r in history)
+    assert history[-1]["offgrid/position_error_mm"] > 10  # the mean pose is scored, not the teacher's answer
+    assert summary["first"] and summary["method"] == "first_rows" and summary["unreachable"] > 0
+    assert yaml.safe_load((tmp_path / "config.yaml").read_text()) == {"name": "first_rows", "seed": 0}
