@@ -47,9 +47,9 @@ import torch
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from selfteach.config.settings import TaskSettings  # noqa: E402
+from selfteach.config.settings import AdaptationSettings, CreationSettings, TaskSettings  # noqa: E402
 from selfteach.learner import PHASES  # noqa: E402
-from selfteach.nets.adaptation import OPTIMIZERS, Adaptation  # noqa: E402
+from selfteach.nets.adaptation import OPTIMIZERS, make_adaptation  # noqa: E402
 
 # The adaptation rows' optimisers: every one but Levenberg-Marquardt, whose step is its normal equations
 # (N·O·n² multiply-adds: 68 GFLOP at (250, 61) with 24 outputs), which T does not count, so a rate of T
@@ -64,7 +64,7 @@ from selfteach.tasks.task import IKTask  # noqa: E402
 
 FLOP_PER_WEIGHT_UPDATE = 6  # forward 2 (multiply-add), backward 4 (input and weight gradients)
 SIZES = ((50, 6), (250, 61), (934, 61), (600, 200))  # (N patterns, h hidden units) of the 30-h-24 net
-LEARNING_RATES = {"sgd": 0.1, "adam": 0.01}  # others (lbfgs): the Adaptation default
+LEARNING_RATES = {"sgd": 0.1, "adam": 0.01}  # others (lbfgs): the AdaptationSettings default
 
 
 def timed(fn, min_seconds: float, repeats: int = 5) -> float:
@@ -116,14 +116,16 @@ def adaptation(task: IKTask, bound: float, bound64: float, quick: bool) -> list[
             net = GrowingMLP(x.shape[1], y.shape[1], [h], generator=gen, dtype=dtype, output_activation="identity")
             kwargs = {"learning_rate": LEARNING_RATES[name]} if name in LEARNING_RATES else {}
             # precision tiny: never reached, so every call runs exactly max_epochs epochs.
-            adapt = Adaptation(batch_size=0, precision=1e-9, max_epochs=3, generator=gen, optimizer=name, **kwargs)
+            adapt = make_adaptation(
+                AdaptationSettings(batch_size=0, precision=1e-9, max_epochs=3, optimizer=name, **kwargs), gen
+            )
             opt = adapt.make_optimizer(net)
             start = time.perf_counter()
             adapt.train(net, opt, xs, ys)  # warm-up, and a first estimate of an epoch
             per_epoch = (time.perf_counter() - start) / 3
             epochs = max(5, min(5000, int((0.05 if quick else 0.4) / max(per_epoch, 1e-6))))
             start = time.perf_counter()
-            result = adapt.train(net, opt, xs, ys, max_epochs=epochs)
+            result = adapt.train(net, opt, xs, ys, budget=epochs)
             seconds = time.perf_counter() - start
             rate = result.weight_updates / seconds
             bound_here = bound64 if name == "lbfgs" else bound  # L-BFGS runs in float64
@@ -150,12 +152,12 @@ def per_pattern(task: IKTask, full: list[dict], quick: bool) -> dict:
     n, h = 250, 61
     gen = torch.Generator().manual_seed(0)
     net = GrowingMLP(x.shape[1], y.shape[1], [h], generator=gen)
-    adapt = Adaptation(learning_rate=0.1, batch_size=1, precision=1e-9, max_epochs=1, generator=gen)
+    adapt = make_adaptation(AdaptationSettings(learning_rate=0.1, batch_size=1, precision=1e-9, max_epochs=1), gen)
     opt = adapt.make_optimizer(net)
     adapt.train(net, opt, x[:n], y[:n])
     epochs = 1 if quick else 5
     start = time.perf_counter()
-    adapt.train(net, opt, x[:n], y[:n], max_epochs=epochs)
+    adapt.train(net, opt, x[:n], y[:n], budget=epochs)
     ms = (time.perf_counter() - start) / epochs * 1e3
     batch = next(a for a in full if (a["optimizer"], a["N"], a["h"]) == ("sgd", n, h))
     return {
@@ -244,7 +246,7 @@ def creation(task: IKTask, quick: bool) -> list[dict]:
     space = task.space.examples
     train = space.take(torch.randperm(len(space), generator=g)[:250])
     scores = torch.rand(250, generator=g, dtype=torch.float64) + 1e-3  # criticality e_p > 0
-    c = Creation(task)
+    c = Creation(task, CreationSettings())
     try:
         breed_deap = _deap_breed([[int(v) for v in r] for r in train.inputs.tolist()], scores.tolist(), 0, c.mu)
     except ImportError:
@@ -473,7 +475,7 @@ def sklearn_case(task: IKTask, n: int, h: int, seed: int) -> dict:
 def fit_to_target(case: dict, optimizer: str = "lbfgs"):
     """Our L-BFGS (m = 10, like scikit-learn's) or Levenberg-Marquardt (``optimizer="lm"``) from the case's
     net until its objective is at or below the case's target, in inference mode as the learner's phases
-    run: (seconds, LBFGSResult; reason "fitted" once the target is reached)."""
+    run: (seconds, FitResult; reason "fitted" once the target is reached)."""
     flat = FlatMLP(case["net"], case["x"], case["y"], case["weight_decay"])
     target = case["target"]
     start = time.perf_counter()

@@ -4,10 +4,9 @@ from __future__ import annotations
 
 import torch
 
-from .config.ranges import require
-from .config.settings import ExperimentSettings
+from .config.settings import CONVERGED_OPTIMIZERS, ExperimentSettings
 from .learner import SelfTeacher
-from .nets.adaptation import CONVERGED_OPTIMIZERS, Adaptation
+from .nets.adaptation import make_adaptation
 from .nets.development import Development
 from .nets.ensemble import GrowingEnsemble
 from .nets.network import GrowingMLP
@@ -51,16 +50,14 @@ def build_task(settings: ExperimentSettings) -> GridTask:
 def build_learner(
     settings: ExperimentSettings, task: GridTask | None = None, generator: torch.Generator | None = None
 ) -> SelfTeacher:
-    """The learner of ``settings``, on ``task`` (built if not given), drawing from ``generator``."""
-    require("device", settings.device)  # selfteach.config.ranges, as validation checks it
+    """The learner of ``settings`` (validated: ``selfteach.run.validation``), on ``task`` (built if not given),
+    drawing from ``generator``."""
     if generator is None:
         generator = seed_everything(settings.seed, settings.threads)
     task = task or build_task(settings)
     n = settings.network
-    # what the net reads and emits (issue 19): the input code or its coordinates, scaled; targets standardised
+    # what the net reads and emits (METHOD.md §9): the input code or its coordinates, scaled; targets standardised
     scaling = Scaling.of_code(task.input_code, n.inputs, n.input_scaling, n.target_scaling)
-    require("network.members", n.members)
-    require("network.bootstrap", n.bootstrap)
     net_args = dict(
         hidden=list(n.hidden),
         max_hidden=n.max_hidden,
@@ -72,7 +69,7 @@ def build_learner(
         output_activation=n.output_activation,
     )
     sizes = (scaling.num_features(task.num_inputs), task.num_outputs)
-    # K = 1 is the single net, drawn exactly as before; K > 1 draws the members one after the other (issue 19)
+    # K = 1 is the single net; K > 1 draws the members one after the other (METHOD.md §11)
     if n.members == 1:
         network = GrowingMLP(*sizes, **net_args)
     else:  # members 1..K-1 draw from their own stream: the run's stream (and every random pick) is K = 1's
@@ -80,62 +77,14 @@ def build_learner(
         network = GrowingEnsemble.build(n.members, *sizes, member_generator=members, **net_args)
     # Bootstrap counts are a function of the seed and the example's place in D (nets/ensemble.py)
     bootstrap_seed = MEMBER_SEED + settings.seed if n.bootstrap else None
-    a = settings.adaptation
-    adaptation = Adaptation(
-        a.learning_rate,
-        a.momentum,
-        a.batch_size,
-        a.precision,
-        a.max_epochs,
-        generator,
-        a.optimizer,
-        weight_decay=a.weight_decay,
-        rtol=a.rtol,
-        check_every=a.check_every,
-        history_size=a.history_size,
-        stop_at_precision=a.stop_at_precision,
-        atol=a.atol,
-    )
-    d = settings.development
-    development = Development(
-        d.nu,
-        d.interval,
-        d.tolerance,
-        d.enabled,
-        d.layer,
-        d.max_stages_per_step,
-        criterion=d.criterion,
-        min_gain=d.min_gain,
-    )
-    selection = Selection(settings.selection.lam, settings.selection.strategy)
+    adaptation = make_adaptation(settings.adaptation, generator)
+    development = Development(settings.development)
+    selection = Selection(settings.selection)
     c = settings.creation
-    cm, r = c.committee, c.reachability
-    committee = (
-        Committee(cm.size, cm.hidden, cm.bootstrap, cm.weight_decay, cm.max_iter, cm.init_scale, cm.score)
-        if cm.size
-        else None
-    )
-    reachability = (
-        Reachability(r.k, r.radius, r.threshold, r.method, r.l2, r.shadow_angle, r.batch, r.trust, r.margin, r.weight)
-        if r.enabled
-        else None
-    )
+    committee = Committee(c.committee) if c.committee.size else None
+    reachability = Reachability(c.reachability) if c.reachability.enabled else None
     categories = task.categories if getattr(task, "has_categories", False) else None
-    creation = Creation(
-        task,
-        c.mu,
-        c.offspring,
-        c.reproductivity,
-        c.max_rounds,
-        categories=categories,
-        brood=c.brood,
-        reachability=reachability,
-        power=cm.power,
-        novelty=cm.novelty,
-        committee=committee,
-        immigrants=c.immigrants,
-        genes=c.genes,
-    )
+    creation = Creation(task, c, categories=categories, committee=committee, reachability=reachability)
     return SelfTeacher(
         task,
         network,

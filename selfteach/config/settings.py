@@ -2,6 +2,10 @@
 
 The library takes these objects (never a DictConfig); ``selfteach.cli`` registers them with
 Hydra's ConfigStore so that a misspelled key or a wrong type fails when the config is composed.
+Every field carries the rule its values must keep (``selfteach.config.constraints``), which
+``selfteach.run.validation`` asks once before a run starts; the rules between fields are in
+``selfteach.config.rules``. These dataclasses hold the only defaults: the parts of a run are built
+from them and do not check them again.
 Greek names follow the paper: λ is ``selection.lam``, ν is ``development.nu``, μ is ``creation.mu``,
 ε is ``adaptation.learning_rate`` and η is ``adaptation.momentum``.
 """
@@ -10,7 +14,23 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from numbers import Integral, Real
 from typing import Any, Dict, List, Optional
+
+from .constraints import (
+    NONE_IS_OFF,
+    Boolean,
+    Device,
+    Interval,
+    Mapping,
+    Names,
+    Options,
+    OrNone,
+    Sizes,
+    Text,
+    Vector,
+    setting,
+)
 
 __all__ = [
     "CodeSettings",
@@ -26,37 +46,96 @@ __all__ = [
     "StoppingSettings",
     "LoggingSettings",
     "ExperimentSettings",
+    "CODE_KINDS",
+    "MAX_UNITS",
+    "DTYPE_NAMES",
+    "OUTPUT_ACTIVATIONS",
+    "INPUTS",
+    "INPUT_SCALINGS",
+    "TARGET_SCALINGS",
+    "SGD_OPTIMIZERS",
+    "CONVERGED_OPTIMIZERS",
+    "OPTIMIZERS",
+    "HISTORY_SIZE",
+    "CRITERIA",
+    "STRATEGIES",
+    "SCORES",
+    "REACHABILITY_METHODS",
+    "SOURCES",
+    "POOLS",
+    "SCHEDULES",
+    "REPRODUCTIVITIES",
+    "GENES",
+    "METHODS",
 ]
 
 RVM1_HOME = [0.0, 0.6, -1.2, -math.pi / 2 + 0.6, 0.0]
+
+# The options of every choice: the code that implements them reads them from here.
+CODE_KINDS = ("binary", "gray", "thermometer", "real")
+DTYPE_NAMES = ("auto", "float32", "float64")
+OUTPUT_ACTIVATIONS = ("sigmoid", "identity")
+INPUTS = ("code", "coordinates")
+INPUT_SCALINGS = ("none", "centred")
+TARGET_SCALINGS = ("none", "standard", "pooled")
+SGD_OPTIMIZERS = ("sgd", "adam")  # epochs of eq. 8 on autograd
+CONVERGED_OPTIMIZERS = ("lbfgs", "lm")  # full batch, run to convergence on the hand-written pass
+OPTIMIZERS = SGD_OPTIMIZERS + CONVERGED_OPTIMIZERS
+CRITERIA = ("absolute", "relative")
+STRATEGIES = ("criticality", "random", "igs")
+SCORES = ("deviation", "variance")
+REACHABILITY_METHODS = ("knn", "logistic", "shadow")
+SOURCES = ("genetic", "pool")
+POOLS = ("reachable", "box")
+SCHEDULES = ("when_needed", "every_step")
+REPRODUCTIVITIES = ("general", "class_balanced")
+GENES = ("code", "real")
+METHODS = ("incremental", "passive")
+
+# Units per coded dimension; integer codes are further capped by the int64 they are read into (62).
+MAX_UNITS = 1024
+# L-BFGS curvature pairs: adaptation.history_size's default and the committee's fixed history.
+HISTORY_SIZE = 20
+# torch.manual_seed accepts seeds in this range.
+SEED = Interval(Integral, -(2**63), 2**64 - 1)
+
+# The rules that recur.
+COUNT = Interval(Integral, 1, None, closed="left")  # at least one
+NATURAL = Interval(Integral, 0, None, closed="left")  # 0 or more
+POSITIVE = Interval(Real, 0, None, closed="neither")  # > 0
+NONNEGATIVE = Interval(Real, 0, None, closed="left")  # >= 0
+FRACTION = Interval(Real, 0, 1, closed="left")  # [0, 1)
+SWITCH = Boolean()
 
 
 @dataclass
 class CodeSettings:
     """How one kind of value (a coordinate, an angle) maps onto units."""
 
-    kind: str = "thermometer"  # binary | gray | thermometer | real
-    units: int = 10  # units per dimension
-    levels: Optional[int] = None  # grid levels per dimension; None: what the code's units allow
+    kind: str = setting("thermometer", Options(CODE_KINDS))
+    units: int = setting(10, Interval(Integral, 1, MAX_UNITS))  # units per dimension
+    # grid levels per dimension; None: what the code's units allow
+    levels: Optional[int] = setting(None, OrNone(Interval(Integral, 2, None, closed="left")))
 
 
 @dataclass
 class TeacherSettings:
     """The simulated teacher: a URDF whose inverse kinematics labels positions with joint angles."""
 
-    urdf: str = "urdf/rvm1.urdf"  # relative paths are tried against the working dir, then the project
-    end_link: str = "tool0"
-    root_link: str = ""
-    joints: List[str] = field(default_factory=lambda: ["waist", "shoulder", "elbow", "wrist_pitch"])
-    home: List[float] = field(default_factory=lambda: list(RVM1_HOME))
-    tolerance: float = 1e-3  # metres: a target missed by more is unreachable
-    rotation_tolerance: float = 1e-2  # radians: how far the hand may tilt from straight down
-    hand_down: bool = True  # the RV-M1's rule: the tool axis points straight down
+    # relative paths are tried against the working dir, then the project
+    urdf: str = setting("urdf/rvm1.urdf", Text("a path to a URDF file", path=True))
+    end_link: str = setting("tool0", Text("the name of a link of the URDF"))
+    root_link: str = setting("", Text("a link name or '' (the URDF's root)", empty=True))
+    joints: List[str] = setting(rule=Names("joint"), factory=lambda: ["waist", "shoulder", "elbow", "wrist_pitch"])
+    home: List[float] = setting(rule=Vector(), factory=lambda: list(RVM1_HOME))
+    tolerance: float = setting(1e-3, POSITIVE)  # metres: a target missed by more is unreachable
+    rotation_tolerance: float = setting(1e-2, POSITIVE)  # radians: how far the hand may tilt from straight down
+    hand_down: bool = setting(True, SWITCH)  # the RV-M1's rule: the tool axis points straight down
     # A planar arm's rule: the end link's x axis at this angle (radians from +x) in the x-y plane; null: none.
-    end_yaw: Optional[float] = None
-    max_iterations: int = 60
-    step_size: float = 1.0
-    patience: int = 3
+    end_yaw: Optional[float] = setting(None, OrNone(Interval(Real)))
+    max_iterations: int = setting(60, COUNT)
+    step_size: float = setting(1.0, POSITIVE)
+    patience: int = setting(3, COUNT)
 
 
 @dataclass
@@ -68,187 +147,220 @@ class TaskSettings:
 
     name: str = "rvm1"
     # Which task class: a built-in kind (ik: an arm from a URDF; spirals: the two-spirals classifier) or
-    # the import path of your own class, "package.module:Class" (README "Add your own task").
+    # the import path of your own class, "package.module:Class" (README "Add your own task"); the
+    # validator checks it by loading the class.
     kind: str = "ik"
     # The task class's own settings (``make_teacher(params)``); the arm reads ``teacher`` instead.
-    params: Dict[str, Any] = field(default_factory=dict)
+    params: Dict[str, Any] = setting(rule=Mapping("a mapping of the task's own settings"), factory=dict)
     teacher: TeacherSettings = field(default_factory=TeacherSettings)
-    workspace_low: List[float] = field(default_factory=lambda: [0.12, -0.24, 0.0])
-    workspace_high: List[float] = field(default_factory=lambda: [0.36, 0.24, 0.36])
+    workspace_low: List[float] = setting(rule=Vector(3), factory=lambda: [0.12, -0.24, 0.0])
+    workspace_high: List[float] = setting(rule=Vector(3), factory=lambda: [0.36, 0.24, 0.36])
     input_code: CodeSettings = field(default_factory=lambda: CodeSettings("thermometer", 10))
     output_code: CodeSettings = field(default_factory=lambda: CodeSettings("thermometer", 6))
-    offgrid_targets: int = 500  # random reachable off-grid targets for the off-grid errors
-    offgrid_seed: int = 20231
+    offgrid_targets: int = setting(500, NATURAL)  # random reachable off-grid targets for the off-grid errors
+    offgrid_seed: int = setting(20231, SEED)
 
 
 @dataclass
 class NetworkSettings:
     """The growing sigmoid MLP."""
 
-    hidden: List[int] = field(default_factory=lambda: [1])  # h0, one entry per hidden layer
-    max_hidden: int = 200
-    init_scale: float = 0.5
-    new_unit_scale: float = 0.1
-    function_preserving: bool = True  # new units start with zero outgoing weights
+    hidden: List[int] = setting(rule=Sizes(), factory=lambda: [1])  # h0, one entry per hidden layer
+    max_hidden: int = setting(200, OrNone(COUNT))
+    init_scale: float = setting(0.5, NONNEGATIVE)
+    new_unit_scale: float = setting(0.1, NONNEGATIVE)
+    function_preserving: bool = setting(True, SWITCH)  # new units start with zero outgoing weights
     # auto: float64 with adaptation.optimizer=lbfgs or lm (in float32 its line search stalls), else float32
-    dtype: str = "auto"  # auto | float32 | float64
-    output_activation: str = "sigmoid"  # sigmoid (eq. 4) | identity (linear output units)
-    # What the net reads (issue 19, nets/scaling.py), whatever creation breeds: code: the input units (the
-    # paper); coordinates: the input code decoded to its position, one input per coded axis over the box.
-    inputs: str = "code"
-    input_scaling: str = "none"  # none: inputs in [0, 1] | centred: mapped to [-1, 1]
+    dtype: str = setting("auto", Options(DTYPE_NAMES))
+    # sigmoid (eq. 4) | identity (linear output units)
+    output_activation: str = setting("sigmoid", Options(OUTPUT_ACTIVATIONS))
+    # What the net reads (METHOD.md §9, nets/scaling.py), whatever creation breeds: code: the input units
+    # (the paper); coordinates: the input code decoded to its position, one input per coded axis over the box.
+    inputs: str = setting("code", Options(INPUTS))
+    # none: inputs in [0, 1] | centred: mapped to [-1, 1]
+    input_scaling: str = setting("none", Options(INPUT_SCALINGS))
     # none: the coded targets | standard: each output unit z-scored on D | pooled: centred per unit on D,
     # divided by one common spread. Refitted on D every phase, predictions mapped back (linear outputs only).
-    target_scaling: str = "none"
-    # The ensemble as the network (issue 19, nets/ensemble.py): K nets of one shape trained as one batched
-    # model (lbfgs or lm only), predicting their mean; growth widens every member. 1: the single net.
-    members: int = 1
-    bootstrap: bool = False  # members > 1: each member weighs D's examples by its own Poisson(1) counts
+    target_scaling: str = setting("none", Options(TARGET_SCALINGS))
+    # The ensemble as the network (METHOD.md §11, nets/ensemble.py): K nets of one shape trained as one
+    # batched model (lbfgs or lm only), predicting their mean; growth widens every member. 1: the single net.
+    members: int = setting(1, COUNT)
+    # members > 1: each member weighs D's examples by its own Poisson(1) counts
+    bootstrap: bool = setting(False, SWITCH)
 
 
 @dataclass
 class AdaptationSettings:
     """Training on D: backpropagation with momentum (eq. 6, 8), Adam, or L-BFGS run to convergence."""
 
-    optimizer: str = "sgd"  # sgd: eq. 8 | adam: beyond the paper, β1 = η | lbfgs, lm: full batch, to convergence
-    learning_rate: float = 0.1  # ε
-    momentum: float = 0.9  # η
-    batch_size: int = 0  # 1: per pattern as in the paper; 0: full batch; else mini-batches
-    precision: float = 0.1  # done when every output unit of every training example is this close
-    max_epochs: int = 2000  # per selection step (lbfgs, lm: their iterations)
-    weight_decay: float = 0.0  # α: adds α·Σ‖W‖² to eq. 6 summed over D (lbfgs, lm)
-    rtol: float = 1.0e-4  # lbfgs, lm: converged when the objective fell by less than this of itself ...
-    check_every: int = 25  # ... over this many iterations (also how often precision is tested)
-    atol: float = 1.0e-4  # lbfgs, lm: also converged once the root mean square unit error is this small
-    history_size: int = 20  # lbfgs: curvature pairs kept
-    stop_at_precision: bool = True  # end the phase once every unit is within `precision` (the paper)
+    # sgd: eq. 8 | adam: beyond the paper, β1 = η | lbfgs, lm: full batch, to convergence
+    optimizer: str = setting("sgd", Options(OPTIMIZERS))
+    learning_rate: float = setting(0.1, POSITIVE)  # ε
+    momentum: float = setting(0.9, FRACTION)  # η
+    batch_size: int = setting(0, NATURAL)  # 1: per pattern as in the paper; 0: full batch; else mini-batches
+    # done when every output unit of every training example is this close
+    precision: float = setting(0.1, Interval(Real, 0, 1, closed="neither"))
+    max_epochs: int = setting(2000, COUNT)  # per selection step (lbfgs, lm: their iterations)
+    weight_decay: float = setting(0.0, NONNEGATIVE)  # α: adds α·Σ‖W‖² to eq. 6 summed over D (lbfgs, lm)
+    rtol: float = setting(
+        1.0e-4, POSITIVE
+    )  # lbfgs, lm: converged when the objective fell by less than this of itself ...
+    check_every: int = setting(25, COUNT)  # ... over this many iterations (also how often precision is tested)
+    atol: float = setting(
+        1.0e-4, NONNEGATIVE
+    )  # lbfgs, lm: also converged once the root mean square unit error is this small
+    history_size: int = setting(HISTORY_SIZE, COUNT)  # lbfgs: curvature pairs kept
+    stop_at_precision: bool = setting(True, SWITCH)  # end the phase once every unit is within `precision` (the paper)
 
 
 @dataclass
 class DevelopmentSettings:
     """Growth of the hidden layer when training stalls (eq. 9)."""
 
-    enabled: bool = True
-    nu: int = 5  # ν: units added per development stage
-    interval: int = 100  # Δt: epochs between development tests
-    tolerance: float = 1e-6  # grow when ΔE_avg falls below this
-    layer: int = 0  # which hidden layer grows
-    max_stages_per_step: Optional[int] = None  # cap on growths in one adaptation phase; None: no cap
-    criterion: str = "absolute"  # eq. 9 for SGD: absolute (ΔE_avg < tolerance) | relative (ΔE_avg < tolerance·E_avg)
-    min_gain: float = 0.0  # lbfgs: stop growing when the last ν units lowered the converged error by less
+    enabled: bool = setting(True, SWITCH)
+    nu: int = setting(5, COUNT)  # ν: units added per development stage
+    interval: int = setting(100, COUNT)  # Δt: epochs between development tests
+    tolerance: float = setting(1e-6, POSITIVE)  # grow when ΔE_avg falls below this
+    layer: int = setting(0, NATURAL)  # which hidden layer grows
+    # cap on growths in one adaptation phase; None: no cap. New units start with zero outgoing weights and a
+    # slow learner needs many epochs to use them, so a stalled phase can grow again and again before they help.
+    max_stages_per_step: Optional[int] = setting(None, OrNone(COUNT))
+    # eq. 9 for SGD: absolute (ΔE_avg < tolerance) | relative (ΔE_avg < tolerance·E_avg)
+    criterion: str = setting("absolute", Options(CRITERIA))
+    # lbfgs: stop growing when the last ν units lowered the converged error by less than this share of it
+    min_gain: float = setting(0.0, FRACTION)
 
 
 @dataclass
 class SelectionSettings:
     """Moves the λ most critical candidates into the training set (eq. 10)."""
 
-    lam: int = 5  # λ
-    strategy: str = "criticality"  # criticality (eq. 10) | random | igs (greedy sampling, Wu et al. 2019)
+    lam: int = setting(5, COUNT)  # λ
+    # criticality (eq. 10) | random | igs (greedy sampling, Wu et al. 2019)
+    strategy: str = setting("criticality", Options(STRATEGIES))
 
 
 @dataclass
 class CommitteeSettings:
-    """Label-free criticality (issue 11): K networks on bootstraps of D estimate eq. 10 before the teacher."""
+    """Label-free criticality (METHOD.md §5.8): K networks on bootstraps of D estimate eq. 10 before the teacher."""
 
-    size: int = 0  # K networks in the committee; 0: off (every child queried before eq. 10 judges it)
-    bootstrap: bool = True  # each member fits a bootstrap resample of D (False: all of D, only the weights differ)
-    hidden: int = 0  # hidden units per member; 0: the learner's current first hidden layer
-    weight_decay: float = 1.0e-4  # α of the members' L2 penalty
-    max_iter: int = 200  # L-BFGS iterations per creation phase (all members at once)
-    init_scale: float = 0.5  # members' initial weights uniform in [-init_scale, init_scale]
-    score: str = "deviation"  # deviation: members' mean squared distance from the learner's net | variance
+    # K networks in the committee; 0: off (every child queried before eq. 10 judges it)
+    size: int = setting(
+        0,
+        Interval(
+            Integral, 0, None, closed="left", excluded=(1,), why=" (0: off, else >= 2: one network cannot disagree)"
+        ),
+    )
+    # each member fits a bootstrap resample of D (False: all of D, only the weights differ)
+    bootstrap: bool = setting(True, SWITCH)
+    hidden: int = setting(0, NATURAL)  # hidden units per member; 0: the learner's current first hidden layer
+    weight_decay: float = setting(1.0e-4, NONNEGATIVE)  # α of the members' L2 penalty
+    max_iter: int = setting(200, COUNT)  # L-BFGS iterations per creation phase (all members at once)
+    init_scale: float = setting(0.5, POSITIVE)  # members' initial weights uniform in [-init_scale, init_scale]
+    # deviation: members' mean squared distance from the learner's net | variance
+    score: str = setting("deviation", Options(SCORES))
     # Children are picked by farthest-first on (distance to known inputs) x (estimate / max)^power:
     # 0 is novelty alone (rvm1_plus); large values follow the estimate alone.
-    power: float = 1.0
-    novelty: bool = True  # False: the `offspring` children of highest estimate, no distances
+    power: float = setting(1.0, NONNEGATIVE)
+    novelty: bool = setting(True, SWITCH)  # False: the `offspring` children of highest estimate, no distances
 
 
 @dataclass
 class ReachabilitySettings:
-    """Reachability-aware creation (issue 11): skip children that are probably unreachable before asking."""
+    """Reachability-aware creation (METHOD.md §5.8): skip children that are probably unreachable before asking."""
 
-    enabled: bool = False
+    enabled: bool = setting(False, SWITCH)
     # knn: nearest labelled neighbours | logistic: regression on quadratic features of the position |
     # shadow: knn, and skip what lies behind a rejected position seen from the reachable centroid
-    method: str = "knn"
-    l2: float = 1.0e-3  # logistic: L2 penalty on the weights
-    k: int = 3  # nearest labelled neighbours (reachable: D and C; unreachable: the rejected queries)
-    radius: float = 1.0  # only neighbours this close count (workspace box scaled to the unit cube)
-    threshold: float = 0.3  # skip a child whose neighbours (knn) or probability (logistic) say more unreachable
-    shadow_angle: float = 20.0  # shadow: degrees around the ray from the reachable centroid through a rejected position
+    method: str = setting("knn", Options(REACHABILITY_METHODS))
+    l2: float = setting(1.0e-3, NONNEGATIVE)  # logistic: L2 penalty on the weights
+    k: int = setting(3, COUNT)  # nearest labelled neighbours (reachable: D and C; unreachable: the rejected queries)
+    radius: float = setting(1.0, POSITIVE)  # only neighbours this close count (workspace box scaled to the unit cube)
+    # skip a child whose neighbours (knn) or probability (logistic) say more unreachable
+    threshold: float = setting(0.3, FRACTION)
+    # shadow: degrees around the ray from the reachable centroid through a rejected position
+    shadow_angle: float = setting(20.0, Interval(Real, 0, 90, closed="neither"))
     # > 0: a round asks its `offspring` children in sub-batches of this many, each chosen after the
     # teacher's answers to the last; 0: all at once. The rule never leaves fewer children than a
     # (sub-)batch asks for: when it would, the least risky flagged ones are asked after all.
-    batch: int = 0
+    batch: int = setting(0, NATURAL)
     # > 0 (knn, shadow): once something was rejected, a child farther than this from every reachable
     # position (unit cube) is flagged as probably unreachable too; 0: off
-    trust: float = 0.0
+    trust: float = setting(0.0, NONNEGATIVE)
     # > 0 (knn, shadow): once something was rejected, a child whose nearest rejected position is nearer
     # than margin x its nearest reachable one is flagged too; 0: off
-    margin: float = 0.0
+    margin: float = setting(0.0, NONNEGATIVE)
     # > 0: the children asked are picked farthest-first on distance x P(reachable)^weight, P from the
     # logistic rule fitted to the labelled and rejected positions; 0: distance alone
-    weight: float = 0.0
+    weight: float = setting(0.0, NONNEGATIVE)
 
 
 @dataclass
 class CreationSettings:
     """Breeds new candidate inputs from the training set (eq. 11-13, 15)."""
 
-    source: str = "genetic"  # genetic: bred from D; pool: the candidates are a fixed pool, the grid
-    # Which grid a pool-based method (source: pool) picks from (issue 20): reachable, the oracle's pool
+    # genetic: bred from D; pool: the candidates are a fixed pool, the grid
+    source: str = setting("genetic", Options(SOURCES))
+    # Which grid a pool-based method (source: pool) picks from (METHOD.md §10): reachable, the oracle's pool
     # (it is told which targets the arm can reach, so it never wastes a query); box, every point of the
     # box's grid, where an unreachable pick costs a query and returns no label, as for self-teaching.
-    pool: str = "reachable"
-    mu: float = 0.05  # μ: mutation rate per gene
-    offspring: int = 20  # children bred per creation round
-    schedule: str = "when_needed"  # when_needed (the paper: |C| < λ) | every_step
-    reproductivity: str = "general"  # general (eq. 15) | class_balanced (eq. 11/23)
-    max_rounds: int = 20  # rounds per creation phase before giving up on refilling C
+    pool: str = setting("reachable", Options(POOLS))
+    mu: float = setting(0.05, Interval(Real, 0, 1))  # μ: mutation rate per gene
+    offspring: int = setting(
+        20, Interval(Integral, 2, None, closed="left")
+    )  # children per round (crossover breeds pairs)
+    # when_needed (the paper: |C| < λ) | every_step
+    schedule: str = setting("when_needed", Options(SCHEDULES))
+    # general (eq. 15) | class_balanced (eq. 11/23)
+    reproductivity: str = setting("general", Options(REPRODUCTIVITIES))
+    max_rounds: int = setting(20, COUNT)  # rounds per creation phase before giving up on refilling C
     # Beyond the paper (docs/REPRODUCTION.md): breed this many children per round and send only the
     # `offspring` of them farthest from every known input to the teacher; 0: send every child.
-    brood: int = 0
-    # Beyond the paper (issue 11): this many more children per round are random immigrants, the codes
+    brood: int = setting(0, NATURAL)
+    # Beyond the paper (METHOD.md §5.8): this many more children per round are random immigrants, the codes
     # of positions drawn uniformly in the box, so the brood is not confined to D's neighbourhood.
-    immigrants: int = 0
-    # What creation breeds (issue 12): code: the input units themselves (bit strings for a thermometer,
+    immigrants: int = setting(0, NATURAL)
+    # What creation breeds (METHOD.md §5.3): code: the input units themselves (bit strings for a thermometer,
     # binary or Gray input code: crossover and bit flips; real genes for a real input code); real: one
     # real gene per coded coordinate (the position scaled to the box), whole-coordinate crossover and
     # breeder mutation whatever the input code, each child labelled where it lies and fed to the net
     # in the input code (a thermometer codes a position between levels by a fractional unit).
-    genes: str = "code"
-    committee: CommitteeSettings = field(default_factory=CommitteeSettings)
-    reachability: ReachabilitySettings = field(default_factory=ReachabilitySettings)
+    genes: str = setting("code", Options(GENES))
+    # The creation aids: None (programmatic settings only) leaves them unchecked, as off.
+    committee: CommitteeSettings = field(default_factory=CommitteeSettings, metadata={NONE_IS_OFF: True})
+    reachability: ReachabilitySettings = field(default_factory=ReachabilitySettings, metadata={NONE_IS_OFF: True})
 
 
 @dataclass
 class StoppingSettings:
     """When a run ends: whichever rule is met first."""
 
-    target_g: float = 0.9  # generalization G on the reachable grid
-    max_queries: int = 800  # examples sent to the teacher
-    max_labels: int = 1_000_000_000  # examples the teacher labelled (queries less the unreachable ones)
-    max_steps: int = 300  # selection steps
-    max_seconds: float = 285.0  # wall clock
+    # generalization G on the reachable grid
+    target_g: float = setting(0.9, Interval(Real, finite=False, note="G in [0, 1]; above 1 never stops"))
+    max_queries: int = setting(800, COUNT)  # examples sent to the teacher
+    max_labels: int = setting(1_000_000_000, COUNT)  # examples the teacher labelled (queries less the unreachable ones)
+    max_steps: int = setting(300, COUNT)  # selection steps
+    # wall clock
+    max_seconds: float = setting(285.0, Interval(Real, 0, None, closed="neither", finite=False, note=".inf: no limit"))
     # Budgets are hard: creation asks only for what max_queries and max_labels have left. With
     # final_fit, a run of bred examples (source: genetic) that a budget stops moves the labelled
     # candidates still in C into D and adapts once more (one more step, at the same labels), so every
-    # label paid for is trained on (issue 20).
-    final_fit: bool = False
+    # label paid for is trained on (METHOD.md §10).
+    final_fit: bool = setting(False, SWITCH)
 
 
 @dataclass
 class LoggingSettings:
     """What a run writes."""
 
-    tensorboard: bool = True
-    console: bool = True
-    save_model: bool = True
-    checkpoint: bool = True  # a checkpoint after every selection step, for resume
-    figures: bool = True  # the paper's figures 8-10 as PNG in the run dir and in TensorBoard
+    tensorboard: bool = setting(True, SWITCH)
+    console: bool = setting(True, SWITCH)
+    save_model: bool = setting(True, SWITCH)
+    checkpoint: bool = setting(True, SWITCH)  # a checkpoint after every selection step, for resume
+    figures: bool = setting(True, SWITCH)  # the paper's figures 8-10 as PNG in the run dir and in TensorBoard
     # Grid and off-grid metrics every k selection steps (and always at the step a run stops on);
     # the steps between record NaN for them, and stopping.target_g is tested on evaluated steps only.
-    eval_every: int = 1
+    eval_every: int = setting(1, COUNT)
 
 
 @dataclass
@@ -256,12 +368,14 @@ class ExperimentSettings:
     """One run: every part's settings plus seed, device and threads."""
 
     name: str = "selfteach"
-    method: str = "incremental"  # incremental (the self-teaching loop) | passive (all grid examples at once)
-    seed: int = 0
-    device: str = "cpu"
-    threads: int = 1  # torch intra-op threads; tiny nets run faster on one
-    seed_examples: int = 1
-    resume: Optional[str] = None  # a run directory to continue from its last checkpoint
+    # incremental (the self-teaching loop) | passive (all grid examples at once)
+    method: str = setting("incremental", Options(METHODS))
+    seed: int = setting(0, SEED)
+    device: str = setting("cpu", Device())
+    threads: int = setting(1, NATURAL)  # torch intra-op threads; tiny nets run faster on one
+    seed_examples: int = setting(1, COUNT)
+    # a run directory to continue from its last checkpoint (the validator checks that it holds one)
+    resume: Optional[str] = setting(None, OrNone(Text("a run directory or null", path=True)))
     task: TaskSettings = field(default_factory=TaskSettings)
     network: NetworkSettings = field(default_factory=NetworkSettings)
     adaptation: AdaptationSettings = field(default_factory=AdaptationSettings)

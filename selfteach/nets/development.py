@@ -2,11 +2,9 @@
 
 from __future__ import annotations
 
-from ..config.ranges import require
+from ..config.settings import DevelopmentSettings
 
-__all__ = ["Development", "CRITERIA"]
-
-CRITERIA = ("absolute", "relative")
+__all__ = ["Development"]
 
 
 class Development:
@@ -25,39 +23,19 @@ class Development:
     With a converged optimiser (L-BFGS) eq. 9 reads "the phase converged above the precision"
     (docs/METHOD.md §5.1): :meth:`after_convergence` decides then. Growth stops on its own when the
     last ν units lowered the converged error by less than ``min_gain`` of it: more units no longer help.
+
+    Built from its :class:`~selfteach.config.settings.DevelopmentSettings`, which hold the defaults.
     """
 
-    def __init__(
-        self,
-        nu: int = 5,
-        interval: int = 50,
-        tolerance: float = 1e-4,
-        enabled: bool = True,
-        layer: int = 0,
-        max_stages_per_step: int | None = None,
-        criterion: str = "absolute",
-        min_gain: float = 0.0,
-    ) -> None:
-        for key, value in (
-            ("nu", nu),
-            ("interval", interval),
-            ("tolerance", tolerance),
-            ("enabled", enabled),
-            ("max_stages_per_step", max_stages_per_step),
-            ("criterion", criterion),
-            ("min_gain", min_gain),
-        ):
-            require(f"development.{key}", value)  # the ranges of selfteach.config.ranges, as validation checks them
-        self.nu = int(nu)
-        self.interval = int(interval)
-        self.tolerance = float(tolerance)
-        self.enabled = bool(enabled)
-        self.layer = int(layer)
-        # New units start with zero outgoing weights and a slow learner needs many epochs to use them,
-        # so a stalled phase can grow again and again before they help: a cap spreads growth over steps.
-        self.max_stages_per_step = max_stages_per_step
-        self.criterion = criterion
-        self.min_gain = float(min_gain)
+    def __init__(self, settings: DevelopmentSettings) -> None:
+        self.nu = int(settings.nu)
+        self.interval = int(settings.interval)
+        self.tolerance = float(settings.tolerance)
+        self.enabled = bool(settings.enabled)
+        self.layer = int(settings.layer)
+        self.max_stages_per_step = settings.max_stages_per_step
+        self.criterion = settings.criterion
+        self.min_gain = float(settings.min_gain)
         self.reset()
 
     def reset(self) -> None:

@@ -1,4 +1,4 @@
-"""The ensemble as the network: K growing MLPs of one shape, trained as one batched model (issue 19).
+"""The ensemble as the network: K growing MLPs of one shape, trained as one batched model (METHOD.md §11).
 
 ``network.members: K`` makes the learner's network a :class:`GrowingEnsemble`: K
 :class:`~selfteach.nets.network.GrowingMLP` members with the same layer sizes, differing by their

@@ -19,13 +19,9 @@ F and the slope gᵀd, so no gradient is copied). The bookkeeping allocates noth
 made once): between two passes every call counts, because the pass leaves the caches cold
 (docs/BENCHMARKS.md, "Driver").
 
-The stop rules are those of docs/METHOD.md §3, checked inline every ``check_every`` iterations:
-
-- ``check`` (the caller's test at the accepted point: "precision", "fitted", or None),
-- ``converged``: F fell by less than ``rtol`` of itself over the last ``check_every`` iterations,
-- ``no_descent``: the line search found no lower point along a descent direction (or none exists),
-- ``iterations``: ``max_iter`` iterations spent,
-- ``evaluations``: ``max_eval`` evaluations of F spent (a budget, not convergence).
+The stop rules are those of docs/METHOD.md §3 (:class:`selfteach.nets.stopping.StopRules`), asked
+once an iteration; ``no_descent`` here means the line search found no lower point along a descent
+direction (or none exists).
 
 Every stop leaves θ at the accepted point with the pass's buffers (its outputs, ``grad``) holding
 that point's evaluation. Deterministic: the same θ and data give the same iterates.
@@ -35,69 +31,16 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
 
 import numpy as np
 import torch
 from scipy.linalg.blas import dtrsv as _dtrsv  # R^{-1} v (trans=1: R^{-T} v), R upper triangular
 from torch import Tensor
 
-__all__ = ["LBFGS", "LBFGSResult", "StopRules", "STOP_REASONS", "CONVERGED_REASONS"]
+from ..config.settings import HISTORY_SIZE
+from .stopping import FitResult, StopRules
 
-STOP_REASONS = ("precision", "fitted", "converged", "no_descent", "iterations", "evaluations")
-CONVERGED_REASONS = ("fitted", "converged", "no_descent")  # the objective will not fall any further
-
-
-@dataclass
-class LBFGSResult:
-    """How a minimisation ended."""
-
-    reason: str  # one of STOP_REASONS
-    iterations: int
-    evaluations: int
-    loss: float  # F at the accepted θ
-
-    @property
-    def converged(self) -> bool:
-        return self.reason in CONVERGED_REASONS
-
-
-class StopRules:
-    """The stop rules of docs/METHOD.md §3 for a minimisation from F = ``f``, asked once an iteration.
-
-    Every ``check_every`` iterations ``check(iterations, F)`` (the caller's test at the accepted point)
-    and then the relative fall of F over those iterations against ``rtol`` (``converged``); then the
-    budgets, ``max_iter`` iterations and ``max_eval`` evaluations. Shared by every driver (L-BFGS, LM).
-    """
-
-    def __init__(
-        self,
-        f: float,
-        max_iter: int,
-        max_eval: int,
-        check_every: int,
-        rtol: float,
-        check: Callable[[int, float], str | None] | None,
-    ) -> None:
-        self.window_f, self.max_iter, self.max_eval = f, max_iter, max_eval
-        self.check_every, self.rtol, self.check = check_every, rtol, check
-
-    def __call__(self, it: int, f: float, evaluations: int) -> str | None:
-        """The reason to stop after ``it`` iterations at F = ``f``, or None."""
-        if it % self.check_every == 0:
-            if self.check is not None:
-                reason = self.check(it, f)
-                if reason is not None:
-                    return reason
-            if it > 0:
-                if self.window_f - f <= self.rtol * abs(self.window_f):
-                    return "converged"
-                self.window_f = f
-        if it >= self.max_iter:
-            return "iterations"
-        if evaluations >= self.max_eval:
-            return "evaluations"
-        return None
+__all__ = ["LBFGS"]
 
 
 def _cubic_min(x1: float, f1: float, g1: float, x2: float, f2: float, g2: float, lo: float, hi: float) -> float:
@@ -123,7 +66,12 @@ class LBFGS:
     are allocated once here; :meth:`minimize` may be called many times (a fresh history each call).
     """
 
-    def __init__(self, theta: Tensor, grad: Tensor, objective: Callable[[], Tensor | float], history: int = 20) -> None:
+    # Passes over the data an iteration makes beyond its evaluations of F (T counts both): none.
+    passes_per_iteration = 0
+
+    def __init__(
+        self, theta: Tensor, grad: Tensor, objective: Callable[[], Tensor | float], history: int = HISTORY_SIZE
+    ) -> None:
         if theta.dim() != 1 or grad.shape != theta.shape:
             raise ValueError(f"theta and grad must be flat vectors of one size, got {theta.shape} and {grad.shape}")
         if history < 1:
@@ -327,7 +275,7 @@ class LBFGS:
         check_every: int = 25,
         rtol: float = 0.0,
         check: Callable[[int, float], str | None] | None = None,
-    ) -> LBFGSResult:
+    ) -> FitResult:
         """Run from the current ``theta`` with an empty history until a stop rule holds.
 
         ``check(iterations, F)`` is called at the start and every ``check_every`` iterations, at the
@@ -339,7 +287,7 @@ class LBFGS:
         theta, grad, d = self.theta, self.grad, self.d
         f = self._evaluate()
         if not math.isfinite(f):
-            return LBFGSResult("no_descent", 0, self.evaluations, f)
+            return FitResult("no_descent", 0, self.evaluations, f)
         gamma = 1.0
         self._forget()
         stop = StopRules(f, max_iter, max_eval, check_every, rtol, check)
@@ -373,4 +321,4 @@ class LBFGS:
             if ys > 1e-10:  # else the pair is dropped (curvature too small to keep)
                 gamma = self._keep_pair(t, ys)
             f = f_new
-        return LBFGSResult(reason, it, self.evaluations, f)
+        return FitResult(reason, it, self.evaluations, f)

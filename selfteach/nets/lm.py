@@ -20,7 +20,7 @@ The linear algebra takes the cheaper side: with more residuals than weights (N·
 normal matrix JᵀJ and a Cholesky solve; with fewer, the N·O × N·O matrix J D⁻¹ Jᵀ and the
 Woodbury identity (JᵀJ + D)⁻¹ = D⁻¹ − D⁻¹Jᵀ (I + J D⁻¹ Jᵀ)⁻¹ J D⁻¹, which gives the same step.
 
-The stop rules are the L-BFGS driver's (:mod:`selfteach.nets.lbfgs`, docs/METHOD.md §3): the
+The stop rules are the L-BFGS driver's (:mod:`selfteach.nets.stopping`, docs/METHOD.md §3): the
 caller's ``check`` and the relative fall of F over ``check_every`` iterations, ``no_descent`` when
 no member finds a lower point at any damping, and the ``iterations``/``evaluations`` budgets. An
 iteration is one Jacobian and one or more trial evaluations. Every stop leaves θ at the accepted
@@ -36,7 +36,7 @@ import torch
 from torch import Tensor
 
 from .backprop import FlatMLP
-from .lbfgs import LBFGSResult, StopRules
+from .stopping import FitResult, StopRules
 
 __all__ = ["LevenbergMarquardt"]
 
@@ -51,6 +51,10 @@ class LevenbergMarquardt:
     Buffers (the Jacobian, the normal matrices) are sized for the pass's batch once; :meth:`minimize`
     may be called many times (λ starts at ``damping`` each call).
     """
+
+    # Passes over the data an iteration makes beyond its evaluations of F (T counts both): its Jacobian.
+    # The normal equations (N·O·n² multiply-adds) are not weight modifications and are not counted.
+    passes_per_iteration = 1
 
     def __init__(self, flat: FlatMLP, damping: float = 1e-3) -> None:
         if not damping > 0.0:
@@ -155,7 +159,7 @@ class LevenbergMarquardt:
         check_every: int = 5,
         rtol: float = 0.0,
         check: Callable[[int, float], str | None] | None = None,
-    ) -> LBFGSResult:
+    ) -> FitResult:
         """Run from the current θ until a stop rule holds (the rules of :meth:`LBFGS.minimize`)."""
         flat, k, n = self.flat, self.flat.members, self.n
         max_eval = 10 * max(int(max_iter), 1) if max_eval is None else int(max_eval)
@@ -163,7 +167,7 @@ class LevenbergMarquardt:
         f_k = self._evaluate()
         f = float(f_k.sum())
         if not math.isfinite(f):
-            return LBFGSResult("no_descent", 0, self.evaluations, f)
+            return FitResult("no_descent", 0, self.evaluations, f)
         damping = torch.full((k,), self.damping, dtype=flat.dtype)
         growth = torch.full((k,), 2.0, dtype=flat.dtype)
         decay = self.decay
@@ -235,4 +239,4 @@ class LevenbergMarquardt:
                 reason = "no_descent" if bool(stuck.all()) else "evaluations"
                 break
             it += 1
-        return LBFGSResult(reason, it, self.evaluations, f)
+        return FitResult(reason, it, self.evaluations, f)

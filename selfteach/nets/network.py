@@ -8,10 +8,6 @@ from typing import Any
 import torch
 from torch import Tensor, nn
 
-from ..config.ranges import require
-
-OUTPUT_ACTIVATIONS = ("sigmoid", "identity")
-
 
 def _uniform(shape: tuple[int, ...], scale: float, generator: torch.Generator | None, like: Tensor) -> Tensor:
     # Drawn on the generator's own device so that one seed gives one network on any device.
@@ -71,11 +67,8 @@ class GrowingMLP(nn.Module):
             raise ValueError(f"hidden sizes must all be >= 1, got hidden={hidden}")
         if max_hidden is not None and max_hidden < max(hidden):
             raise ValueError(f"max_hidden={max_hidden} is smaller than a hidden size in {hidden}")
-        require("network.init_scale", init_scale)  # the ranges of selfteach.config.ranges, as validation checks them
-        require("network.new_unit_scale", new_unit_scale)
         if not dtype.is_floating_point:
             raise ValueError(f"dtype must be a floating dtype, got {dtype}")
-        require("network.output_activation", output_activation)
 
         self.in_features = int(in_features)
         self.out_features = int(out_features)

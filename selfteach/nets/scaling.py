@@ -1,4 +1,4 @@
-"""What the net reads and emits: its inputs apart from the genome's code, and its targets standardised (issue 19).
+"""What the net reads and emits: its inputs apart from the genome's code, and its targets standardised (METHOD.md §9).
 
 The loop keeps every example's *input code* (the genome creation breeds, eq. 12-13) and its *coded
 targets* (the output code's units, which eq. 10 and the metrics compare). The network need not
@@ -28,15 +28,10 @@ from typing import Any
 import torch
 from torch import Tensor, nn
 
-from ..config.ranges import require
 from .ensemble import GrowingEnsemble, members_of
 from .network import GrowingMLP
 
-__all__ = ["Scaling", "ScaledNetwork", "INPUTS", "INPUT_SCALINGS", "TARGET_SCALINGS"]
-
-INPUTS = ("code", "coordinates")
-INPUT_SCALINGS = ("none", "centred")
-TARGET_SCALINGS = ("none", "standard", "pooled")
+__all__ = ["Scaling", "ScaledNetwork"]
 
 
 class Scaling:
@@ -55,9 +50,6 @@ class Scaling:
         low: Tensor | None = None,
         high: Tensor | None = None,
     ) -> None:
-        require("network.inputs", inputs)
-        require("network.input_scaling", input_scaling)
-        require("network.target_scaling", target_scaling)
         if inputs == "coordinates" and (decode is None or low is None or high is None):
             raise ValueError("network.inputs=coordinates needs the input code's decoder and its box")
         self.inputs = inputs

@@ -1,4 +1,4 @@
-"""Label-free criticality: a committee of K networks trained as one batched model (issue 11).
+"""Label-free criticality: a committee of K networks trained as one batched model (METHOD.md §5.8).
 
 eq. 10 needs a candidate's label y_p, so every bred child costs a teacher query before criticality
 can judge it. A committee of K one-hidden-layer nets, each fitted to a bootstrap of D from its own
@@ -7,9 +7,10 @@ with the learner's network), the learner's error is probably large.
 
 The K nets are one model: the learner's own pass (:class:`selfteach.nets.backprop.FlatMLP` with
 K members: weights of shape (K, out, in), batched matrix products on one flat float64 parameter
-vector) minimised by the learner's own driver (:class:`selfteach.nets.lbfgs.LBFGS`). The objective is
-the sum over members of eq. 6 weighted by the member's bootstrap counts plus α‖W‖², so the members
-do not interact except through the shared line search.
+vector) minimised by the learner's own driver (:class:`selfteach.nets.lbfgs.LBFGS`, with the
+learner's default history of ``HISTORY_SIZE`` curvature pairs). The objective is the sum over
+members of eq. 6 weighted by the member's bootstrap counts plus α‖W‖², so the members do not
+interact except through the shared line search.
 
 With an ensemble as the network (``network.members`` > 1, :mod:`selfteach.nets.ensemble`) the
 committee's nets are not built: the network's own members are the committee and
@@ -22,18 +23,15 @@ from __future__ import annotations
 import torch
 from torch import Tensor
 
-from ..config.ranges import require
+from ..config.settings import HISTORY_SIZE, CommitteeSettings
 from ..nets.backprop import FlatMLP
 from ..nets.lbfgs import LBFGS
 
-__all__ = ["Committee", "SCORES"]
-
-SCORES = ("deviation", "variance")
-HISTORY = 20  # L-BFGS curvature pairs, as the learner's adaptation.history_size
+__all__ = ["Committee"]
 
 
 class Committee:
-    """K networks fitted to bootstraps of D from different initial weights, as one :class:`BatchedMLP`.
+    """K networks fitted to bootstraps of D from different initial weights, as one batched :class:`FlatMLP`.
 
     ``estimate`` scores inputs by how much the members disagree: ``variance`` is the members'
     variance around their mean, ``deviation`` the mean squared distance of the members from a
@@ -41,30 +39,11 @@ class Committee:
     committee's mean and the network), both averaged over the output units like eq. 10.
     """
 
-    def __init__(
-        self,
-        size: int = 8,
-        hidden: int = 0,
-        bootstrap: bool = True,
-        weight_decay: float = 1e-4,
-        max_iter: int = 200,
-        init_scale: float = 0.5,
-        score: str = "deviation",
-    ) -> None:
-        require("creation.committee.size", size)  # selfteach.config.ranges: 0 (off) or >= 2
-        if size == 0:
-            raise ValueError("creation.committee.size: 0 is off; a Committee needs >= 2 networks")
-        for key, value in (
-            ("hidden", hidden),
-            ("max_iter", max_iter),
-            ("weight_decay", weight_decay),
-            ("init_scale", init_scale),
-            ("score", score),
-        ):
-            require(f"creation.committee.{key}", value)  # selfteach.config.ranges, as validation checks them
-        self.size, self.hidden, self.bootstrap = int(size), int(hidden), bool(bootstrap)
-        self.weight_decay, self.max_iter, self.init_scale = float(weight_decay), int(max_iter), float(init_scale)
-        self.score = score
+    def __init__(self, settings: CommitteeSettings) -> None:
+        self.size, self.hidden, self.bootstrap = int(settings.size), int(settings.hidden), bool(settings.bootstrap)
+        self.weight_decay, self.max_iter = float(settings.weight_decay), int(settings.max_iter)
+        self.init_scale = float(settings.init_scale)
+        self.score = settings.score
 
     def fit(
         self, inputs: Tensor, targets: Tensor, generator: torch.Generator, hidden: int, identity_output: bool = True
@@ -91,7 +70,7 @@ class Committee:
         )
         model.initialise(self.init_scale, generator)
         with torch.inference_mode():  # no autograd in the hand-written pass (bit-identical, fewer dispatch keys)
-            LBFGS(model.theta, model.grad, model.loss_and_grad, HISTORY).minimize(
+            LBFGS(model.theta, model.grad, model.loss_and_grad, HISTORY_SIZE).minimize(
                 self.max_iter, 10 * self.max_iter, check_every=self.max_iter
             )
         return model

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import torch
 from torch import Tensor
 
-from ..config.ranges import require
+from ..config.settings import REPRODUCTIVITIES, SCHEDULES, CreationSettings
 from ..tasks.task import Examples, GridTask
 from .genetics import (
     breeder_mutation,
@@ -24,8 +24,6 @@ from .selection import farthest_first
 
 __all__ = ["Creation", "CreationCounts", "SCHEDULES", "REPRODUCTIVITIES", "most_novel", "most_critical_novel"]
 
-SCHEDULES = ("when_needed", "every_step")
-REPRODUCTIVITIES = ("general", "class_balanced")
 # most_critical_novel's distance of a child when nothing is known yet: farther than any two points of the unit
 # cube (at most sqrt(3) apart) and finite, so that its weight still ranks the children (inf x 0 is NaN).
 NO_KNOWN_DISTANCE = 1e12
@@ -102,49 +100,26 @@ class Creation:
     def __init__(
         self,
         task: GridTask,
-        mu: float = 0.05,
-        offspring: int = 20,
-        reproductivity: str = "general",
-        max_rounds: int = 20,
+        settings: CreationSettings,
+        *,
         categories=None,
-        brood: int = 0,
-        reachability: Reachability | None = None,
-        power: float = 1.0,
-        novelty: bool = True,
         committee=None,
-        immigrants: int = 0,
-        genes: str = "code",
+        reachability: Reachability | None = None,
     ) -> None:
-        for key, value in (
-            ("mu", mu),
-            ("offspring", offspring),
-            ("reproductivity", reproductivity),
-            ("max_rounds", max_rounds),
-            ("brood", brood),
-            ("immigrants", immigrants),
-            ("genes", genes),
-        ):
-            require(f"creation.{key}", value)  # selfteach.config.ranges, as validation checks them
-        require("creation.committee.power", power)
-        if reproductivity == "class_balanced" and categories is None:
-            raise ValueError(
-                f"creation.reproductivity 'class_balanced' (eq. 11) needs a task with categories; "
-                f"the task '{getattr(task, 'name', task)}' defines none: use 'general' (eq. 15)"
-            )
         self.task = task
-        self.mu = float(mu)
-        self.offspring = int(offspring)
-        self.reproductivity = reproductivity
-        self.max_rounds = int(max_rounds)
-        self.categories = categories  # callable: Examples -> (N,) long category per example
-        self.brood = int(brood)  # > offspring: novelty pre-selection before the teacher (most_novel)
+        self.mu = float(settings.mu)
+        self.offspring = int(settings.offspring)
+        self.reproductivity = settings.reproductivity
+        self.max_rounds = int(settings.max_rounds)
+        self.categories = categories  # callable: Examples -> (N,) long category per example (class_balanced)
+        self.brood = int(settings.brood)  # > offspring: novelty pre-selection before the teacher (most_novel)
         self.reachability = reachability  # None: every fresh child may be asked
-        self.power = float(power)  # with an estimate: most_critical_novel's weight exponent
-        self.novelty = bool(novelty)  # with an estimate: False ranks by the estimate alone
-        self.immigrants = int(immigrants)  # children per round drawn uniformly in the box, not bred
+        self.power = float(settings.committee.power)  # with an estimate: most_critical_novel's weight exponent
+        self.novelty = bool(settings.committee.novelty)  # with an estimate: False ranks by the estimate alone
+        self.immigrants = int(settings.immigrants)  # children per round drawn uniformly in the box, not bred
         self.committee = committee  # a selfteach.search.committee.Committee: label-free criticality, or None
         # real: genomes are the coded coordinates scaled to [0, 1] (CreationSettings.genes), not input units
-        self.genes = genes
+        self.genes = settings.genes
         self.last_estimates: Tensor | None = None  # estimated criticality of the last round's labelled children
 
     def parent_probabilities(self, train: Examples, scores: Tensor) -> Tensor:

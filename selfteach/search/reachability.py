@@ -1,4 +1,4 @@
-"""Reachability: which children of a creation round are probably out of the teacher's reach (issue 11).
+"""Reachability: which children of a creation round are probably out of the teacher's reach (METHOD.md §5.8).
 
 Only what the teacher said is used: the positions it labelled and the ones it rejected.
 """
@@ -10,11 +10,10 @@ import math
 import torch
 from torch import Tensor
 
-from ..config.ranges import require
+from ..config.settings import ReachabilitySettings
 
-__all__ = ["Reachability", "REACHABILITY_METHODS", "unit_cube"]
+__all__ = ["Reachability", "unit_cube"]
 
-REACHABILITY_METHODS = ("knn", "logistic", "shadow")
 # A length below which a scale or a distance counts as zero (a fixed axis of the box, a child on a rejected
 # position): divisions are clamped to it.
 TINY = 1e-12
@@ -38,7 +37,7 @@ def unit_cube(positions: Tensor, low: Tensor, high: Tensor) -> Tensor:
 
 
 class Reachability:
-    """A rule on the positions the teacher did and did not reach (issue 11, item 2).
+    """A rule on the positions the teacher did and did not reach.
 
     ``knn``: a child is judged probably unreachable when, among its ``k`` nearest labelled positions
     within ``radius`` (in the workspace box scaled to the unit cube), more than ``threshold`` of them
@@ -50,45 +49,21 @@ class Reachability:
     its reachable centroid, a box cut by a shell, has nothing reachable behind an unreachable target
     on that ray). With ``trust`` > 0 (knn, shadow), once something was rejected, a child farther than
     ``trust`` from every reachable position is flagged too, and with ``margin`` > 0 one whose nearest
-    rejected position is nearer than ``margin`` times its nearest reachable one. Every rule uses only what the teacher said: labelled and rejected queries. The rule
-    holds no state: it is rebuilt from D, C and the rejected queries every round.
+    rejected position is nearer than ``margin`` times its nearest reachable one. Every rule uses only
+    what the teacher said: labelled and rejected queries. The rule holds no state: it is rebuilt from
+    D, C and the rejected queries every round.
     """
 
-    def __init__(
-        self,
-        k: int = 3,
-        radius: float = 1.0,
-        threshold: float = 0.3,
-        method: str = "knn",
-        l2: float = 1e-3,
-        shadow_angle: float = 20.0,
-        batch: int = 0,
-        trust: float = 0.0,
-        margin: float = 0.0,
-        weight: float = 0.0,
-    ) -> None:
-        for key, value in (
-            ("method", method),
-            ("l2", l2),
-            ("k", k),
-            ("radius", radius),
-            ("threshold", threshold),
-            ("shadow_angle", shadow_angle),
-            ("batch", batch),
-            ("trust", trust),
-            ("margin", margin),
-            ("weight", weight),
-        ):
-            require(f"creation.reachability.{key}", value)  # selfteach.config.ranges, as validation checks them
-        self.method, self.l2 = method, float(l2)
-        self.k, self.radius, self.threshold = int(k), float(radius), float(threshold)
-        self.shadow_angle = float(shadow_angle)
-        self.batch = int(batch)  # > 0: a round asks in sub-batches of this many, the rule refitted between them
-        self.trust = float(trust)  # > 0 (knn, shadow): flag children farther than this from every reachable position
-        self.weight = float(weight)  # > 0: novelty times P(reachable)^weight of the logistic rule
-        self.margin = float(
-            margin
-        )  # > 0 (knn, shadow): flag children nearer a rejected position than margin x a reachable
+    def __init__(self, settings: ReachabilitySettings) -> None:
+        self.method, self.l2 = settings.method, float(settings.l2)
+        self.k, self.radius, self.threshold = int(settings.k), float(settings.radius), float(settings.threshold)
+        self.shadow_angle = float(settings.shadow_angle)
+        # batch > 0: a round asks in sub-batches of this many, the rule refitted between them; trust > 0 (knn,
+        # shadow): flag children farther than this from every reachable position; margin > 0 (knn, shadow):
+        # flag children nearer a rejected position than margin x a reachable one; weight > 0: novelty times
+        # P(reachable)^weight of the logistic rule
+        self.batch, self.trust = int(settings.batch), float(settings.trust)
+        self.margin, self.weight = float(settings.margin), float(settings.weight)
 
     def risk(self, positions: Tensor, reachable: Tensor, unreachable: Tensor, low: Tensor, high: Tensor) -> Tensor:
         """(N,) float64 in [0, 1]: how unreachable each position looks (it is skipped above ``threshold``).

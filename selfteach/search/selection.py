@@ -5,6 +5,8 @@ from __future__ import annotations
 import torch
 from torch import Tensor
 
+from ..config.settings import SelectionSettings
+
 __all__ = [
     "criticality",
     "select_most_critical",
@@ -12,12 +14,7 @@ __all__ = [
     "greedy_sampling",
     "farthest_first",
     "Selection",
-    "STRATEGIES",
 ]
-
-STRATEGIES = ("criticality", "random", "igs")
-
-from ..config.ranges import require  # noqa: E402  (after STRATEGIES, which tests compare with its rule)
 
 
 @torch.no_grad()
@@ -81,11 +78,9 @@ def farthest_first(score: Tensor, distance_to, k: int) -> Tensor:
 class Selection:
     """Chooses λ candidates of C for D by one strategy: criticality (the paper), random, or iGS."""
 
-    def __init__(self, lam: int = 5, strategy: str = "criticality") -> None:
-        require("selection.lam", lam)  # the ranges of selfteach.config.ranges, as validation checks them
-        require("selection.strategy", strategy)
-        self.lam = int(lam)
-        self.strategy = strategy
+    def __init__(self, settings: SelectionSettings) -> None:
+        self.lam = int(settings.lam)
+        self.strategy = settings.strategy
 
     @property
     def needs_labels(self) -> bool:

@@ -22,6 +22,8 @@ from collections.abc import Sequence
 import torch
 from torch import Tensor
 
+from ..config.settings import CODE_KINDS
+
 __all__ = [
     "ScalarCode",
     "BinaryCode",
@@ -241,9 +243,6 @@ class RealCode(ScalarCode):
         units = self._check_units(units, "valid")
         u = units[:, 0]
         return torch.isfinite(u) & (u >= 0) & (u <= 1)
-
-
-CODE_KINDS = ("binary", "gray", "thermometer", "real")
 
 
 def make_code(kind: str, units: int, levels: int | None = None) -> ScalarCode:

@@ -1,0 +1,196 @@
+"""The rules between settings, each written once: what one setting allows depends on another.
+
+Every rule names the key it reports under and the settings it reads; ``selfteach.run.validation``
+asks it once before a run starts, only when each setting it reads passed its own rule (so a bad value
+is reported once, by its own rule). The parts of a run trust what they are given and check none of
+these again. The checks that open files (the URDF, the run directory to resume) and that build the
+codes stay in ``selfteach.run.validation``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+from .settings import CONVERGED_OPTIMIZERS, ExperimentSettings
+
+__all__ = ["CrossRule", "CROSS_RULES"]
+
+
+@dataclass(frozen=True)
+class CrossRule:
+    """A rule between settings: ``test(settings, task_class)`` says what is wrong under ``key`` (None: nothing).
+
+    ``task_class`` is the class ``task.kind`` names (None when it names none). The rule is asked only
+    when every setting in ``reads`` (dotted keys, or whole sections) passed its own rule."""
+
+    name: str
+    key: str
+    reads: tuple[str, ...]
+    test: Callable[[ExperimentSettings, Any], str | None]
+
+
+def _workspace(s: ExperimentSettings, _task: Any) -> str | None:
+    low, high = s.task.workspace_low, s.task.workspace_high
+    bad = [f"{axis}: {lo:g} > {hi:g}" for axis, lo, hi in zip("xyz", low, high) if lo > hi]
+    if bad:
+        return f"low must be <= high on every axis (equal: a fixed axis, no input), got {', '.join(bad)}"
+    if not any(lo < hi for lo, hi in zip(low, high)):
+        return f"at least one axis must have low < high (an input), got {list(low)}..{list(high)}"
+    return None
+
+
+def _teacher_orientation(s: ExperimentSettings, _task: Any) -> str | None:
+    t = s.task.teacher
+    if t.end_yaw is not None and t.hand_down is True:
+        return (
+            f"hand_down and end_yaw are two orientation rules, set one: got hand_down=true "
+            f"and end_yaw={t.end_yaw} (a planar arm: hand_down: false)"
+        )
+    return None
+
+
+def _max_hidden(s: ExperimentSettings, _task: Any) -> str | None:
+    n = s.network
+    if n.max_hidden is not None and n.max_hidden < max(n.hidden):
+        return f"must be >= every hidden size {list(n.hidden)}, got {n.max_hidden}"
+    return None
+
+
+def _target_scaling(s: ExperimentSettings, _task: Any) -> str | None:
+    n = s.network
+    if n.target_scaling != "none" and n.output_activation != "identity":
+        return (
+            f"standardised targets need linear output units (network.output_activation=identity), "
+            f"got {n.target_scaling!r} with {n.output_activation!r}"
+        )
+    return None
+
+
+def _full_batch(s: ExperimentSettings, _task: Any) -> str | None:
+    a = s.adaptation
+    if a.optimizer in CONVERGED_OPTIMIZERS and a.batch_size != 0:
+        return f"adaptation.optimizer={a.optimizer} is full batch: must be 0, got {a.batch_size}"
+    return None
+
+
+def _ensemble(s: ExperimentSettings, _task: Any) -> str | None:
+    members, optimizer = s.network.members, s.adaptation.optimizer
+    if members > 1 and optimizer not in CONVERGED_OPTIMIZERS:
+        return (
+            f"an ensemble ({members} members) trains as one batched model on the hand-written pass: "
+            f"set adaptation.optimizer=lbfgs or lm (got {optimizer})"
+        )
+    return None
+
+
+def _bootstrap(s: ExperimentSettings, _task: Any) -> str | None:
+    if s.network.bootstrap and s.network.members < 2:
+        return "bootstrap weights differ between ensemble members: needs network.members >= 2"
+    return None
+
+
+def _weight_decay(s: ExperimentSettings, _task: Any) -> str | None:
+    a = s.adaptation
+    if a.weight_decay and a.optimizer not in CONVERGED_OPTIMIZERS:
+        return f"is used by adaptation.optimizer=lbfgs or lm only; got {a.weight_decay} with {a.optimizer}"
+    return None
+
+
+def _layer(s: ExperimentSettings, _task: Any) -> str | None:
+    layer, hidden = s.development.layer, s.network.hidden
+    if layer >= len(hidden):
+        return f"must index a hidden layer in [0, {len(hidden) - 1}], got {layer}"
+    return None
+
+
+def _class_balanced(s: ExperimentSettings, task: Any) -> str | None:
+    if (
+        s.creation.reproductivity == "class_balanced"
+        and task is not None
+        and not getattr(task, "has_categories", False)
+    ):
+        return (
+            f"'class_balanced' (eq. 11) needs a task with categories; the task "
+            f"'{s.task.kind}' ({task.__name__}) defines none: use 'general' (eq. 15)"
+        )
+    return None
+
+
+def _committee_brood(s: ExperimentSettings, _task: Any) -> str | None:
+    c = s.creation
+    if c.committee.size >= 2 and not c.brood > c.offspring:
+        return (
+            f"a committee scores a brood: set creation.brood > creation.offspring "
+            f"(got brood={c.brood}, offspring={c.offspring})"
+        )
+    return None
+
+
+def _real_genes(s: ExperimentSettings, _task: Any) -> str | None:
+    kind = s.task.input_code.kind
+    if s.creation.genes == "real" and kind not in ("thermometer", "real"):
+        return (
+            f"'real' labels children where they lie, between grid levels, which a "
+            f"{kind} input code cannot code (it rounds to a level): use a "
+            f"thermometer or real task.input_code, or genes 'code'"
+        )
+    return None
+
+
+CROSS_RULES: tuple[CrossRule, ...] = (
+    CrossRule(
+        "workspace low <= high", "task.workspace_low/high", ("task.workspace_low", "task.workspace_high"), _workspace
+    ),
+    CrossRule(
+        "one orientation rule",
+        "task.teacher.end_yaw",
+        ("task.teacher.end_yaw", "task.teacher.hand_down"),
+        _teacher_orientation,
+    ),
+    CrossRule("max_hidden >= hidden", "network.max_hidden", ("network.max_hidden", "network.hidden"), _max_hidden),
+    CrossRule(
+        "target scaling needs identity outputs",
+        "network.target_scaling",
+        ("network.target_scaling", "network.output_activation"),
+        _target_scaling,
+    ),
+    CrossRule(
+        "lbfgs and lm are full batch",
+        "adaptation.batch_size",
+        ("adaptation.optimizer", "adaptation.batch_size"),
+        _full_batch,
+    ),
+    CrossRule(
+        "an ensemble needs lbfgs or lm", "network.members", ("network.members", "adaptation.optimizer"), _ensemble
+    ),
+    CrossRule(
+        "bootstrap needs members >= 2", "network.bootstrap", ("network.bootstrap", "network.members"), _bootstrap
+    ),
+    CrossRule(
+        "weight decay only with lbfgs or lm",
+        "adaptation.weight_decay",
+        ("adaptation.weight_decay", "adaptation.optimizer"),
+        _weight_decay,
+    ),
+    CrossRule("layer indexes a hidden layer", "development.layer", ("development.layer", "network.hidden"), _layer),
+    CrossRule(
+        "class_balanced needs categories",
+        "creation.reproductivity",
+        ("creation.reproductivity", "task.kind"),
+        _class_balanced,
+    ),
+    CrossRule(
+        "a committee needs brood > offspring",
+        "creation.committee.size",
+        ("creation.committee.size", "creation.brood", "creation.offspring"),
+        _committee_brood,
+    ),
+    CrossRule(
+        "real genes need a thermometer or real input code",
+        "creation.genes",
+        ("creation.genes", "task.input_code.kind"),
+        _real_genes,
+    ),
+)
