@@ -9,6 +9,7 @@ import torch
 from tiny_settings import tiny
 
 from selfteach.build import build_learner
+from selfteach.config.settings import SelectionSettings
 from selfteach.search.selection import Selection
 
 # (creation.source, selection.strategy, extra changes): every way the loop asks the teacher.
@@ -115,7 +116,7 @@ def test_no_final_fit_for_a_pool():
 
 def test_selection_takes_a_count():
     g = torch.Generator().manual_seed(0)
-    sel = Selection(5, "random")
+    sel = Selection(SelectionSettings(5, "random"))
     x = torch.rand(30, 4, dtype=torch.float64)
     net = torch.nn.Linear(4, 2).double()
     assert len(sel.choose(net, x, x[:, :2], x[:3], x[:3, :2], g, count=2)) == 2

@@ -1,4 +1,4 @@
-"""Issue 11: label-free criticality (a batched committee) and reachability-aware creation."""
+"""Label-free criticality (a batched committee) and reachability-aware creation (METHOD.md §5.8)."""
 
 import math
 
@@ -7,7 +7,7 @@ import torch
 
 from selfteach.build import build_learner
 from selfteach.cli import compose_settings
-from selfteach.config.settings import ExperimentSettings
+from selfteach.config.settings import CommitteeSettings, ExperimentSettings, ReachabilitySettings
 from selfteach.learner import WALL_CLOCK_KEYS
 from selfteach.nets.backprop import FlatMLP
 from selfteach.nets.lbfgs import LBFGS
@@ -101,10 +101,12 @@ def test_the_committee_ranks_criticality_better_than_chance_on_a_fabricated_case
 
     train_x = torch.rand(30, 2, generator=g, dtype=torch.float64) * torch.tensor([0.4, 1.0], dtype=torch.float64)
     cand_x = torch.rand(200, 2, generator=g, dtype=torch.float64)
-    net = Committee(2, bootstrap=False, max_iter=300).fit(train_x, f(train_x), g, hidden=8)  # "the learner"
+    net = Committee(CommitteeSettings(2, bootstrap=False, max_iter=300)).fit(
+        train_x, f(train_x), g, hidden=8
+    )  # "the learner"
     reference = net.predict(cand_x)[0]
     true = ((f(cand_x) - reference) ** 2).mean(dim=1)
-    committee = Committee(size=8, max_iter=300)
+    committee = Committee(CommitteeSettings(size=8, max_iter=300))
     model = committee.fit(train_x, f(train_x), g, hidden=8)
     for score in ("deviation", "variance"):
         committee.score = score
@@ -139,7 +141,9 @@ def test_the_reachability_filter_skips_children_in_a_region_that_was_all_unreach
     reachable = _grid([0.0, 0.0, 0.0], [0.45, 1.0, 1.0])  # x < 0.5 reachable, x > 0.5 not
     unreachable = _grid([0.55, 0.0, 0.0], [1.0, 1.0, 1.0])
     children = torch.tensor([[0.8, 0.5, 0.5], [0.9, 0.1, 0.9], [0.7, 0.9, 0.2]], dtype=torch.float64)
-    skip = Reachability(method=method).probably_unreachable(children, reachable, unreachable, LOW, HIGH)
+    skip = Reachability(ReachabilitySettings(method=method)).probably_unreachable(
+        children, reachable, unreachable, LOW, HIGH
+    )
     assert skip.all()
 
 
@@ -163,10 +167,16 @@ def test_the_reachability_filter_never_drops_a_child_among_reachable_examples(ru
     d_reach, d_rej = torch.cdist(children, reachable), torch.cdist(children, unreachable)
     assert (d_reach.topk(3, dim=1, largest=False).values.max(dim=1).values < d_rej.min(dim=1).values).all()
     assert (2.0 * d_reach.min(dim=1).values < d_rej.min(dim=1).values).all()
-    skip = Reachability(**RULES[rule]).probably_unreachable(children, reachable, unreachable, LOW, HIGH)
+    skip = Reachability(ReachabilitySettings(**RULES[rule])).probably_unreachable(
+        children, reachable, unreachable, LOW, HIGH
+    )
     assert not skip.any()
     # With nothing rejected yet nothing is skipped.
-    assert not Reachability(**RULES[rule]).probably_unreachable(children, reachable, unreachable[:0], LOW, HIGH).any()
+    assert (
+        not Reachability(ReachabilitySettings(**RULES[rule]))
+        .probably_unreachable(children, reachable, unreachable[:0], LOW, HIGH)
+        .any()
+    )
 
 
 def test_the_margin_and_trust_rules_flag_what_the_knn_rule_asks():
@@ -181,13 +191,21 @@ def test_the_margin_and_trust_rules_flag_what_the_knn_rule_asks():
         dtype=torch.float64,
     )  # 0.45 and 0.67: far from both
     near = dict(k=1, radius=0.01)  # no neighbour near enough for the knn part
-    assert not Reachability(**near).probably_unreachable(children, reachable, rejected, LOW, HIGH).any()
-    assert Reachability(margin=2.0, **near).probably_unreachable(children, reachable, rejected, LOW, HIGH).tolist() == [
+    assert (
+        not Reachability(ReachabilitySettings(**near))
+        .probably_unreachable(children, reachable, rejected, LOW, HIGH)
+        .any()
+    )
+    assert Reachability(ReachabilitySettings(margin=2.0, **near)).probably_unreachable(
+        children, reachable, rejected, LOW, HIGH
+    ).tolist() == [
         True,
         False,
         True,
     ]
-    assert Reachability(trust=0.3, **near).probably_unreachable(children, reachable, rejected, LOW, HIGH).tolist() == [
+    assert Reachability(ReachabilitySettings(trust=0.3, **near)).probably_unreachable(
+        children, reachable, rejected, LOW, HIGH
+    ).tolist() == [
         False,
         False,
         True,
@@ -209,7 +227,7 @@ def test_the_shadow_rule_skips_what_lies_behind_a_rejected_target_and_nothing_in
         ],
         dtype=torch.float64,
     )  # the other side: asked
-    rule = Reachability(method="shadow", radius=0.05)  # no neighbour near enough for the knn part
+    rule = Reachability(ReachabilitySettings(method="shadow", radius=0.05))  # no neighbour near enough for the knn part
     assert rule.probably_unreachable(children, reachable, rejected, LOW, HIGH).tolist() == [
         True,
         True,
@@ -218,12 +236,14 @@ def test_the_shadow_rule_skips_what_lies_behind_a_rejected_target_and_nothing_in
         False,
     ]
     assert (
-        not Reachability(method="knn", radius=0.05).probably_unreachable(children, reachable, rejected, LOW, HIGH).any()
+        not Reachability(ReachabilitySettings(method="knn", radius=0.05))
+        .probably_unreachable(children, reachable, rejected, LOW, HIGH)
+        .any()
     )
 
 
 def test_the_rule_never_starves_creation_when_it_flags_every_child():
-    rule = Reachability(threshold=0.3)
+    rule = Reachability(ReachabilitySettings(threshold=0.3))
     risk = torch.tensor([0.9, 0.5, 1.0, 0.4, 0.8], dtype=torch.float64)  # every one above the threshold
     skip = rule.keep_at_least(risk, 2)
     assert skip.tolist() == [True, False, True, False, True]  # the two least risky are asked after all
@@ -241,7 +261,7 @@ def test_a_round_asks_its_offspring_even_when_the_rule_flags_every_child(batch):
     s = compose_settings(["+experiment=rvm1_reach", "task.offgrid_targets=10"])
     learner = build_learner(s)
     creation = learner.creation
-    creation.reachability = _FlagsEverything(batch=batch)
+    creation.reachability = _FlagsEverything(ReachabilitySettings(batch=batch))
     calls = []
     label = learner.task.label
     learner.task.label = lambda positions: calls.append(len(positions)) or label(positions)
@@ -381,8 +401,6 @@ def test_committee_and_reachability_settings_are_validated_with_clear_messages()
     problems = "\n".join(settings_problems(s))
     assert "creation.committee.size: must not be 1 (0: off, else >= 2" in problems
     assert problems.count("creation.committee.size") == 1  # one rule, checked once (selfteach.config.ranges)
-    with pytest.raises(ValueError, match="creation.committee.size: must not be 1"):
-        Committee(size=1)  # the constructor says the same
     assert "creation.committee.score: must be one of deviation, variance" in problems
     assert "creation.reachability.threshold" in problems and "creation.immigrants" in problems
     s = ExperimentSettings()
@@ -391,8 +409,6 @@ def test_committee_and_reachability_settings_are_validated_with_clear_messages()
     problems = "\n".join(settings_problems(s))
     for key in ("method", "batch", "trust", "margin", "weight", "shadow_angle"):
         assert f"creation.reachability.{key}" in problems, key
-    with pytest.raises(ValueError, match="creation.reachability.batch"):
-        Reachability(batch=-1)
     s = ExperimentSettings()
     s.creation.committee.size = 4  # brood 0: nothing to score
     assert any("set creation.brood > creation.offspring" in p for p in settings_problems(s))

@@ -5,7 +5,8 @@ import math
 import pytest
 import torch
 
-from selfteach.nets.adaptation import Adaptation, NoOptimizerState
+from selfteach.config.settings import AdaptationSettings, DevelopmentSettings
+from selfteach.nets.adaptation import NoOptimizerState, make_adaptation
 from selfteach.nets.backprop import FlatMLP
 from selfteach.nets.development import Development
 from selfteach.nets.network import GrowingMLP
@@ -89,12 +90,14 @@ def test_lbfgs_reaches_the_precision_with_far_fewer_evaluations_than_sgd():
     def fresh():
         return GrowingMLP(6, 4, [8], generator=torch.Generator().manual_seed(1), dtype=torch.float64)
 
-    lbfgs = Adaptation(optimizer="lbfgs", precision=0.05, max_epochs=5000)
+    lbfgs = make_adaptation(AdaptationSettings(optimizer="lbfgs", precision=0.05, max_epochs=5000))
     net = fresh()
     res = lbfgs.train(net, lbfgs.make_optimizer(net), x, y)
     assert res.reached and res.max_unit_error <= 0.05
     assert (y - net(x).detach()).abs().max().item() <= 0.05  # the weights were written back into the network
-    sgd = Adaptation(optimizer="sgd", learning_rate=1.0, momentum=0.9, precision=0.05, max_epochs=20000)
+    sgd = make_adaptation(
+        AdaptationSettings(optimizer="sgd", learning_rate=1.0, momentum=0.9, precision=0.05, max_epochs=20000)
+    )
     net2 = fresh()
     res2 = sgd.train(net2, sgd.make_optimizer(net2), x, y)
     assert res2.reached
@@ -106,7 +109,9 @@ def test_lbfgs_stops_when_the_objective_stops_falling():
     x, y = _toy(16)
     y = torch.rand(16, 4, generator=torch.Generator().manual_seed(9), dtype=torch.float64)  # not learnable by h=1
     net = GrowingMLP(6, 4, [1], generator=torch.Generator().manual_seed(1), dtype=torch.float64)
-    ad = Adaptation(optimizer="lbfgs", precision=0.01, max_epochs=5000, rtol=1e-4, stop_at_precision=False)
+    ad = make_adaptation(
+        AdaptationSettings(optimizer="lbfgs", precision=0.01, max_epochs=5000, rtol=1e-4, stop_at_precision=False)
+    )
     res = ad.train(net, ad.make_optimizer(net), x, y)
     assert res.converged and not res.reached
     assert res.iterations < 5000
@@ -124,8 +129,10 @@ def test_growth_fires_when_a_phase_converges_above_the_precision():
         dtype=torch.float64,
         output_activation="identity",
     )
-    ad = Adaptation(optimizer="lbfgs", precision=0.05, max_epochs=20000, stop_at_precision=False, atol=1e-3)
-    dev = Development(nu=5)
+    ad = make_adaptation(
+        AdaptationSettings(optimizer="lbfgs", precision=0.05, max_epochs=20000, stop_at_precision=False, atol=1e-3)
+    )
+    dev = Development(DevelopmentSettings(nu=5))
     res = ad.train(net, ad.make_optimizer(net), x, y, dev)
     assert res.grown, "a 1-unit net cannot fit this set to 0.05: it must grow"
     assert res.reached and res.max_unit_error <= 0.05
@@ -137,13 +144,15 @@ def test_no_growth_when_the_precision_is_reached_or_the_cap_is_one_stage():
     net = GrowingMLP(
         6, 4, [12], generator=torch.Generator().manual_seed(0), dtype=torch.float64, output_activation="identity"
     )
-    ad = Adaptation(optimizer="lbfgs", precision=0.05, max_epochs=20000, stop_at_precision=False, atol=1e-3)
-    res = ad.train(net, ad.make_optimizer(net), x, y, Development(nu=5))
+    ad = make_adaptation(
+        AdaptationSettings(optimizer="lbfgs", precision=0.05, max_epochs=20000, stop_at_precision=False, atol=1e-3)
+    )
+    res = ad.train(net, ad.make_optimizer(net), x, y, Development(DevelopmentSettings(nu=5)))
     assert res.reached and not res.grown and net.hidden_sizes == [12]
     small = GrowingMLP(
         6, 4, [1], generator=torch.Generator().manual_seed(0), dtype=torch.float64, output_activation="identity"
     )
-    res = ad.train(small, ad.make_optimizer(small), x, y, Development(nu=2, max_stages_per_step=1))
+    res = ad.train(small, ad.make_optimizer(small), x, y, Development(DevelopmentSettings(nu=2, max_stages_per_step=1)))
     assert len(res.grown) == 1 and small.hidden_sizes == [3]
 
 
@@ -153,14 +162,16 @@ def test_growth_stops_when_more_units_no_longer_help():
     y[:, 0] = torch.rand(16, generator=torch.Generator().manual_seed(2), dtype=torch.float64)  # noise: the inputs
     x[:, :] = 1.0  # say nothing about y, so no number of units fits it
     net = GrowingMLP(6, 4, [1], max_hidden=200, generator=torch.Generator().manual_seed(0), dtype=torch.float64)
-    ad = Adaptation(optimizer="lbfgs", precision=0.01, max_epochs=20000, stop_at_precision=False)
-    res = ad.train(net, ad.make_optimizer(net), x, y, Development(nu=5, min_gain=0.05))
+    ad = make_adaptation(
+        AdaptationSettings(optimizer="lbfgs", precision=0.01, max_epochs=20000, stop_at_precision=False)
+    )
+    res = ad.train(net, ad.make_optimizer(net), x, y, Development(DevelopmentSettings(nu=5, min_gain=0.05)))
     assert len(res.grown) == 1 and net.hidden_sizes == [6]  # the first stage did not help: no second
 
 
 def test_relative_eq9_fires_on_a_slowly_falling_error_where_the_absolute_test_does_not():
-    absolute = Development(interval=10, tolerance=1e-4)
-    relative = Development(interval=10, tolerance=1e-2, criterion="relative")
+    absolute = Development(DevelopmentSettings(interval=10, tolerance=1e-4))
+    relative = Development(DevelopmentSettings(interval=10, tolerance=1e-2, criterion="relative"))
     fired_abs = fired_rel = False
     error = 100.0
     for _ in range(20):
@@ -168,8 +179,6 @@ def test_relative_eq9_fires_on_a_slowly_falling_error_where_the_absolute_test_do
         fired_abs |= absolute.observe(error, 1, 1)
         fired_rel |= relative.observe(error, 1, 1)
     assert not fired_abs and fired_rel
-    with pytest.raises(ValueError, match="criterion"):
-        Development(criterion="sometimes")
 
 
 class _FixedOutputs(torch.nn.Module):
@@ -239,8 +248,10 @@ def test_lbfgs_stops_once_d_is_fitted_exactly():
         net = GrowingMLP(
             6, 4, [12], generator=torch.Generator().manual_seed(0), dtype=torch.float64, output_activation="identity"
         )
-        ad = Adaptation(
-            optimizer="lbfgs", precision=0.05, max_epochs=3000, stop_at_precision=False, atol=atol, rtol=1e-12
+        ad = make_adaptation(
+            AdaptationSettings(
+                optimizer="lbfgs", precision=0.05, max_epochs=3000, stop_at_precision=False, atol=atol, rtol=1e-12
+            )
         )
         return ad.train(net, ad.make_optimizer(net), x, y)
 

@@ -1,4 +1,4 @@
-"""The ensemble as the network (issue 19, selfteach/nets/ensemble.py): K members trained as one batched model,
+"""The ensemble as the network (METHOD.md §11, selfteach/nets/ensemble.py): K members trained as one batched model,
 grown together, predicting their mean; carried by checkpoints, resume, model.pt and TensorBoard."""
 
 from __future__ import annotations
@@ -11,8 +11,8 @@ import torch
 
 from selfteach import load_model
 from selfteach.build import build_learner
-from selfteach.config.settings import ExperimentSettings
-from selfteach.nets.adaptation import Adaptation
+from selfteach.config.settings import AdaptationSettings, DevelopmentSettings, ExperimentSettings
+from selfteach.nets.adaptation import make_adaptation
 from selfteach.nets.backprop import FlatMLP
 from selfteach.nets.development import Development
 from selfteach.nets.ensemble import GrowingEnsemble, bootstrap_weights, members_of, network_from_state
@@ -133,8 +133,10 @@ def test_the_ensemble_mean_beats_its_worst_member_on_a_fixed_small_problem():
     y = f(x) + 0.05 * torch.randn(40, 2, generator=g, dtype=torch.float64)
     test = 2 * torch.rand(500, 3, generator=g, dtype=torch.float64) - 1
     ens = ensemble(5, hidden=12, seed=2, init_scale=1.0)
-    adaptation = Adaptation(
-        optimizer="lbfgs", precision=1e-3, max_epochs=3000, stop_at_precision=False, weight_decay=1e-3
+    adaptation = make_adaptation(
+        AdaptationSettings(
+            optimizer="lbfgs", precision=1e-3, max_epochs=3000, stop_at_precision=False, weight_decay=1e-3
+        )
     )
     result = adaptation.train(ens, adaptation.make_optimizer(ens), x, y)
     assert result.iterations > 100
@@ -152,8 +154,9 @@ def test_an_lbfgs_phase_grows_every_member_on_convergence():
     g = torch.Generator().manual_seed(0)
     x = torch.rand(30, 3, generator=g, dtype=torch.float64)
     y = torch.sin(4 * x[:, :2])
-    adaptation = Adaptation(optimizer="lbfgs", precision=1e-3, max_epochs=400)
-    result = adaptation.train(ens, adaptation.make_optimizer(ens), x, y, Development(nu=2, max_stages_per_step=2))
+    adaptation = make_adaptation(AdaptationSettings(optimizer="lbfgs", precision=1e-3, max_epochs=400))
+    development = Development(DevelopmentSettings(nu=2, max_stages_per_step=2))
+    result = adaptation.train(ens, adaptation.make_optimizer(ens), x, y, development)
     assert result.grown and ens.hidden_sizes == [1 + 2 * len(result.grown)]
     assert all(m.hidden_sizes == ens.hidden_sizes for m in ens.members)
 
@@ -172,8 +175,6 @@ def test_an_ensemble_needs_lbfgs_and_bootstrap_needs_an_ensemble():
         validate_settings(tiny(2, network__bootstrap=True, **LBFGS))
     with pytest.raises(ConfigError, match="network.members"):
         validate_settings(tiny(2, network__members=0, **LBFGS))
-    with pytest.raises(ValueError, match="adaptation.optimizer=lbfgs"):
-        Adaptation(optimizer="sgd").make_optimizer(ensemble(2))
 
 
 @pytest.mark.parametrize("bootstrap", [False, True])

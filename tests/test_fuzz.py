@@ -18,8 +18,9 @@ from hypothesis import HealthCheck, event, example, given, settings
 from hypothesis import strategies as st
 
 from selfteach.build import build_task
-from selfteach.config.settings import CodeSettings, ExperimentSettings
-from selfteach.nets.adaptation import Adaptation
+from selfteach.config.ranges import field_problems
+from selfteach.config.settings import CodeSettings, CreationSettings, ExperimentSettings
+from selfteach.nets.adaptation import make_adaptation
 from selfteach.nets.development import Development
 from selfteach.nets.network import GrowingMLP
 from selfteach.run.validation import ConfigError, validate_settings
@@ -175,12 +176,15 @@ def test_creation_rounds_give_valid_candidates_or_clear_errors(
     which, mu, offspring, size, scores, odd_score, scrambled, seed
 ):
     task = task_of(*which)
-    creation, err = attempt(Creation, task, mu, offspring)
-    event("creation built" if creation is not None else "rejected")
-    valid = 0.0 <= mu <= 1.0 and offspring >= 2  # creation.mu, creation.offspring (config/ranges.py)
-    assert (creation is not None) is valid, (mu, offspring, err)
-    if creation is None:
+    settings = CreationSettings(mu=mu, offspring=offspring)
+    problems = field_problems(settings, "creation.").problems  # the validator's rules on these fields
+    event("rejected" if problems else "creation built")
+    valid = 0.0 <= mu <= 1.0 and offspring >= 2  # creation.mu, creation.offspring (config/settings.py)
+    assert (not problems) is valid, (mu, offspring, problems)
+    if problems:
+        assert all(p.startswith(("creation.mu: must be", "creation.offspring: must be")) for p in problems), problems
         return
+    creation = Creation(task, settings)
     g = torch.Generator().manual_seed(seed)
     space = task.space.examples
     pick = torch.randperm(len(space), generator=g)[:size]
@@ -377,13 +381,13 @@ def test_validation_names_every_bad_key_or_lets_the_parts_build(changes, broken)
     event(f"valid with {len(changes)} changes")
     assert not broken
     a, d, n, t = s.adaptation, s.development, s.network, s.task
-    Adaptation(**{f.name: getattr(a, f.name) for f in dataclasses.fields(a)})  # every adaptation setting
+    make_adaptation(a)  # every adaptation setting
     # What no constructor checks, the validator must: L-BFGS is full batch; weight decay is L-BFGS's alone.
     assert a.optimizer != "lbfgs" or a.batch_size == 0, (a.optimizer, a.batch_size)
     assert a.optimizer == "lbfgs" or not a.weight_decay, (a.optimizer, a.weight_decay)
-    Development(d.nu, d.interval, d.tolerance, d.enabled, d.layer, d.max_stages_per_step)
-    Selection(s.selection.lam, s.selection.strategy)
-    Creation(None, s.creation.mu, s.creation.offspring, s.creation.reproductivity, s.creation.max_rounds)
+    Development(d)
+    Selection(s.selection)
+    Creation(None, s.creation)
     net = GrowingMLP(3, 2, n.hidden, n.max_hidden, n.init_scale, n.new_unit_scale, n.function_preserving)
     below_cap = n.max_hidden is None or n.hidden[d.layer] < n.max_hidden
     assert net.can_grow(d.layer) is below_cap

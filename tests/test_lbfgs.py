@@ -7,11 +7,13 @@ import numpy as np
 import pytest
 import torch
 
-from selfteach.nets.adaptation import Adaptation
+from selfteach.config.settings import AdaptationSettings, DevelopmentSettings
+from selfteach.nets.adaptation import make_adaptation
 from selfteach.nets.backprop import FlatMLP
 from selfteach.nets.development import Development
-from selfteach.nets.lbfgs import LBFGS, STOP_REASONS
+from selfteach.nets.lbfgs import LBFGS
 from selfteach.nets.network import GrowingMLP
+from selfteach.nets.stopping import FIT_STOP_REASONS
 
 
 class Quadratic:
@@ -113,7 +115,7 @@ def test_every_stop_reason_on_purpose():
     q = Quadratic()
     q.x.copy_(torch.linalg.solve(q.a, q.b))  # at the minimum already: no descent exists
     reasons["no_descent"] = LBFGS(q.x, q.g, q).minimize(1000)
-    assert set(reasons) == set(STOP_REASONS)
+    assert set(reasons) == set(FIT_STOP_REASONS)
     for want, res in reasons.items():
         assert res.reason == want, (want, res)
     assert reasons["iterations"].iterations == 3 and not reasons["iterations"].converged
@@ -156,21 +158,27 @@ def _toy(n=16):
 def test_a_spent_budget_is_no_convergence_and_never_grows_the_net():
     x, y = _toy()
     net = _net()
-    ad = Adaptation(optimizer="lbfgs", precision=0.01, max_epochs=5, stop_at_precision=False, check_every=5, rtol=1e-12)
-    res = ad.train(net, ad.make_optimizer(net), x, y, Development(nu=5))
+    ad = make_adaptation(
+        AdaptationSettings(
+            optimizer="lbfgs", precision=0.01, max_epochs=5, stop_at_precision=False, check_every=5, rtol=1e-12
+        )
+    )
+    res = ad.train(net, ad.make_optimizer(net), x, y, Development(DevelopmentSettings(nu=5)))
     assert res.stop_reason == "iterations" and not res.converged
     assert not res.grown and net.hidden_sizes == [1]
     # the same phase with a budget to converge grows (a 1-unit net cannot fit this set to 0.01)
     net = _net()
-    ad = Adaptation(optimizer="lbfgs", precision=0.01, max_epochs=3000, stop_at_precision=False, rtol=1e-4)
-    res = ad.train(net, ad.make_optimizer(net), x, y, Development(nu=5, max_stages_per_step=1))
+    ad = make_adaptation(
+        AdaptationSettings(optimizer="lbfgs", precision=0.01, max_epochs=3000, stop_at_precision=False, rtol=1e-4)
+    )
+    res = ad.train(net, ad.make_optimizer(net), x, y, Development(DevelopmentSettings(nu=5, max_stages_per_step=1)))
     assert res.grown and net.hidden_sizes == [6]
 
 
 def test_adaptation_reports_why_a_phase_ended():
     x, y = _toy()
     net = _net(h=12)
-    ad = Adaptation(optimizer="lbfgs", precision=0.05, max_epochs=3000, stop_at_precision=True)
+    ad = make_adaptation(AdaptationSettings(optimizer="lbfgs", precision=0.05, max_epochs=3000, stop_at_precision=True))
     res = ad.train(net, ad.make_optimizer(net), x, y)
     assert res.stop_reason == "precision" and res.reached and res.max_unit_error <= 0.05
     assert (y - net(x).detach()).abs().max() <= 0.05  # the accepted weights were written back

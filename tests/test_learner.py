@@ -202,7 +202,7 @@ def _selection_run(seed: int, least: bool) -> dict:
     s.adaptation.optimizer, s.adaptation.learning_rate, s.adaptation.max_epochs = "adam", 0.05, 300
     learner = build_learner(s)
     if least:
-        learner.selection = LeastCritical(learner.selection.lam, learner.selection.strategy)
+        learner.selection = LeastCritical(s.selection)
     records = []
     learner.run(records.append)
     assert len(records) == 6 and records[-1]["train/size"] == 1 + 5 * learner.selection.lam

@@ -3,14 +3,15 @@
 import pytest
 import torch
 
-from selfteach.nets.adaptation import Adaptation, NonFiniteLossError
+from selfteach.config.settings import AdaptationSettings, DevelopmentSettings, SelectionSettings
+from selfteach.nets.adaptation import NonFiniteLossError, make_adaptation
 from selfteach.nets.development import Development
 from selfteach.nets.network import GrowingMLP
 from selfteach.search.selection import Selection, criticality, greedy_sampling, select_most_critical
 
 
 def test_development_follows_eq9_by_hand():
-    dev = Development(nu=5, interval=10, tolerance=0.01)
+    dev = Development(DevelopmentSettings(nu=5, interval=10, tolerance=0.01))
     n, o = 2, 5  # N·O = 10
     assert dev.observe(10.0, n, o) is False  # first test only records E
     assert dev.observe(6.0, n, o) is False  # ΔE = 4, ΔE_sum = 4, ΔE_avg = 0.4
@@ -24,18 +25,9 @@ def test_development_follows_eq9_by_hand():
     assert dev.delta_avg == pytest.approx(0.009375)
     assert dev.due(20) and not dev.due(15) and not dev.due(0)
     # the relative criterion compares ΔE_avg with tolerance x E_avg = 0.01 x 5 / 10 = 0.005 instead: not yet
-    rel = Development(nu=5, interval=10, tolerance=0.01, criterion="relative")
+    rel = Development(DevelopmentSettings(nu=5, interval=10, tolerance=0.01, criterion="relative"))
     assert [rel.observe(e, n, o) for e in (10.0, 6.0, 5.0, 5.0, 5.0, 5.0, 5.0, 5.0)] == [False] * 7 + [False]
     assert rel.observe(5.0, n, o) is True  # ΔE_avg 0.0046875 < 0.005
-
-
-def test_development_validates():
-    with pytest.raises(ValueError, match="nu"):
-        Development(nu=0)
-    with pytest.raises(ValueError, match="interval"):
-        Development(interval=0)
-    with pytest.raises(ValueError, match="tolerance"):
-        Development(tolerance=0.0)
 
 
 def _toy(n=8, seed=0):
@@ -49,14 +41,11 @@ def _toy(n=8, seed=0):
 def test_adaptation_reaches_precision_and_counts_T(optimizer, lr, batch):
     x, y = _toy()
     net = GrowingMLP(6, 4, [8], generator=torch.Generator().manual_seed(1))
-    ad = Adaptation(
-        learning_rate=lr,
-        momentum=0.9,
-        batch_size=batch,
-        precision=0.2,
-        max_epochs=3000,
-        generator=torch.Generator().manual_seed(2),
-        optimizer=optimizer,
+    ad = make_adaptation(
+        AdaptationSettings(
+            learning_rate=lr, momentum=0.9, batch_size=batch, precision=0.2, max_epochs=3000, optimizer=optimizer
+        ),
+        torch.Generator().manual_seed(2),
     )
     opt = ad.make_optimizer(net)
     before = float(((y - net(x).detach()) ** 2).sum())
@@ -71,8 +60,8 @@ def test_adaptation_grows_a_stalled_network_and_keeps_training():
     net = GrowingMLP(6, 4, [1], max_hidden=11, generator=torch.Generator().manual_seed(0))
     with torch.no_grad():
         untrained = float(((y - net(x)) ** 2).sum())
-    ad = Adaptation(learning_rate=1.0, momentum=0.9, precision=0.05, max_epochs=2000)
-    dev = Development(nu=5, interval=50, tolerance=1e-3)
+    ad = make_adaptation(AdaptationSettings(learning_rate=1.0, momentum=0.9, precision=0.05, max_epochs=2000))
+    dev = Development(DevelopmentSettings(nu=5, interval=50, tolerance=1e-3))
     res = ad.train(net, ad.make_optimizer(net), x, y, dev)
     assert [h for _, h in res.grown] == [[6], [11]]
     assert net.hidden_sizes == [11]
@@ -85,25 +74,9 @@ def test_adaptation_stops_on_non_finite_error():
     net = GrowingMLP(6, 4, [4])
     with torch.no_grad():
         net.layers[0].weight[0, 0] = float("nan")
-    ad = Adaptation()
+    ad = make_adaptation(AdaptationSettings())
     with pytest.raises(NonFiniteLossError, match="nan"):
         ad.train(net, ad.make_optimizer(net), x, y)
-
-
-@pytest.mark.parametrize(
-    "kw,key",
-    [
-        ({"learning_rate": 0}, "learning_rate"),
-        ({"momentum": 1.0}, "momentum"),
-        ({"precision": 0}, "precision"),
-        ({"optimizer": "rmsprop"}, "optimizer"),
-        ({"batch_size": -1}, "batch_size"),
-        ({"max_epochs": 0}, "max_epochs"),
-    ],
-)
-def test_adaptation_validates(kw, key):
-    with pytest.raises(ValueError, match=key):
-        Adaptation(**kw)
 
 
 def test_criticality_is_eq10_and_selection_takes_top_lambda():
@@ -124,7 +97,7 @@ def test_criticality_is_eq10_and_selection_takes_top_lambda():
 
 def test_random_and_igs_selection():
     g = torch.Generator().manual_seed(0)
-    sel = Selection(3, "random")
+    sel = Selection(SelectionSettings(3, "random"))
     picked = sel.choose(
         GrowingMLP(2, 1, [1]), torch.rand(10, 2), torch.rand(10, 1), torch.rand(2, 2), torch.rand(2, 1), g
     )
@@ -134,8 +107,4 @@ def test_random_and_igs_selection():
     cand_f = cand_x.clone()
     train_x, train_y = torch.tensor([[0.0]]), torch.tensor([[0.0]])
     assert greedy_sampling(cand_x, cand_f, train_x, train_y, 2).tolist() == [1, 2]
-    with pytest.raises(ValueError, match="strategy"):
-        Selection(3, "best")
-    with pytest.raises(ValueError, match="lam"):
-        Selection(0)
-    assert Selection(2).needs_labels and not Selection(2, "igs").needs_labels
+    assert Selection(SelectionSettings(2)).needs_labels and not Selection(SelectionSettings(2, "igs")).needs_labels

@@ -3,8 +3,9 @@
 import pytest
 import torch
 
+from selfteach.config.settings import AdaptationSettings, DevelopmentSettings
 from selfteach.nets import lm as lm_module
-from selfteach.nets.adaptation import Adaptation, NoOptimizerState
+from selfteach.nets.adaptation import NoOptimizerState, make_adaptation
 from selfteach.nets.backprop import FlatMLP
 from selfteach.nets.development import Development
 from selfteach.nets.ensemble import GrowingEnsemble
@@ -147,9 +148,13 @@ def test_an_lm_phase_fits_where_the_untrained_net_does_not_and_grows_on_converge
         output_activation="identity",
     )
     before = (net(x).detach() - y).abs().max().item()
-    ad = Adaptation(optimizer="lm", precision=0.05, max_epochs=2000, stop_at_precision=False, atol=1e-3, check_every=5)
+    ad = make_adaptation(
+        AdaptationSettings(
+            optimizer="lm", precision=0.05, max_epochs=2000, stop_at_precision=False, atol=1e-3, check_every=5
+        )
+    )
     assert isinstance(ad.make_optimizer(net), NoOptimizerState)
-    res = ad.train(net, ad.make_optimizer(net), x, y, Development(nu=5))
+    res = ad.train(net, ad.make_optimizer(net), x, y, Development(DevelopmentSettings(nu=5)))
     assert before > 0.4
     assert res.grown, "a 1-unit net cannot fit this set to 0.05: it must grow"
     assert res.reached and (net(x).detach() - y).abs().max().item() <= 0.05  # written back into the network
@@ -167,7 +172,11 @@ def test_an_ensemble_phase_trains_every_member():
         for s in range(3)
     ]
     ens = GrowingEnsemble(nets)
-    ad = Adaptation(optimizer="lm", precision=0.05, max_epochs=2000, stop_at_precision=False, atol=1e-4, check_every=5)
+    ad = make_adaptation(
+        AdaptationSettings(
+            optimizer="lm", precision=0.05, max_epochs=2000, stop_at_precision=False, atol=1e-4, check_every=5
+        )
+    )
     res = ad.train(ens, ad.make_optimizer(ens), x, y)
     assert res.converged and res.max_unit_error <= 0.05
     for net in ens.members:

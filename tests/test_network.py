@@ -201,8 +201,6 @@ def test_from_state_does_not_advance_callers_generator():
         (dict(hidden=(3, 0)), "hidden"),
         (dict(hidden=()), "hidden"),
         (dict(hidden=(4,), max_hidden=3), "max_hidden"),
-        (dict(init_scale=-1.0), "init_scale"),
-        (dict(new_unit_scale=-1.0), "new_unit_scale"),
     ],
 )
 def test_bad_constructor_args_raise(kwargs, name):

@@ -1,164 +1,198 @@
-"""One source of truth for the ranges of settings: constructors and the validator say the same thing."""
+"""Settings are checked once: every field's rule, and every rule between fields, breaks alone with one error naming its key."""
+
+from __future__ import annotations
 
 import dataclasses
+import math
+import typing
+from numbers import Integral
 
 import pytest
 
-from selfteach.config import ranges
-from selfteach.config.settings import ExperimentSettings
-from selfteach.learner import METHODS, POOLS, SOURCES
-from selfteach.nets.adaptation import OPTIMIZERS, Adaptation
-from selfteach.nets.development import CRITERIA, Development
-from selfteach.nets.network import OUTPUT_ACTIVATIONS, GrowingMLP
-from selfteach.nets.scaling import INPUT_SCALINGS, INPUTS, TARGET_SCALINGS, Scaling
+from selfteach.config import settings as settings_module
+from selfteach.config.constraints import (
+    RULE,
+    Boolean,
+    Device,
+    Interval,
+    Mapping,
+    Names,
+    Options,
+    OrNone,
+    Sizes,
+    Text,
+    Vector,
+)
+from selfteach.config.ranges import field_problems, field_rules, problem, require
+from selfteach.config.rules import CROSS_RULES
+from selfteach.config.settings import CodeSettings, ExperimentSettings
 from selfteach.run.validation import settings_problems
-from selfteach.search.committee import SCORES, Committee
-from selfteach.search.creation import REPRODUCTIVITIES, SCHEDULES
-from selfteach.search.reachability import REACHABILITY_METHODS, Reachability
-from selfteach.search.selection import STRATEGIES, Selection
+from selfteach.tasks.task import task_class
 
-
-def test_the_options_are_the_ones_the_code_implements():
-    assert ranges.RULES["adaptation.optimizer"].options == OPTIMIZERS
-    assert ranges.RULES["development.criterion"].options == CRITERIA
-    assert ranges.RULES["selection.strategy"].options == STRATEGIES
-    assert ranges.RULES["network.output_activation"].options == OUTPUT_ACTIVATIONS
-    assert ranges.RULES["creation.committee.score"].options == SCORES
-    assert ranges.RULES["creation.reachability.method"].options == REACHABILITY_METHODS
-    assert ranges.RULES["creation.reproductivity"].options == REPRODUCTIVITIES
-    assert ranges.RULES["creation.schedule"].options == SCHEDULES
-    assert ranges.RULES["creation.source"].options == SOURCES
-    assert ranges.RULES["creation.pool"].options == POOLS
-    assert ranges.RULES["method"].options == METHODS
-    assert ranges.RULES["network.inputs"].options == INPUTS
-    assert ranges.RULES["network.input_scaling"].options == INPUT_SCALINGS
-    assert ranges.RULES["network.target_scaling"].options == TARGET_SCALINGS
-
-
-def test_every_rule_names_a_setting_and_accepts_its_default():
-    s = ExperimentSettings()
-    for key in ranges.RULES:
-        *parents, name = key.split(".")
-        owner = ranges.value_of(s, ".".join(parents)) if parents else s
-        assert name in {f.name for f in dataclasses.fields(owner)}, key
-        assert ranges.problem(key, ranges.value_of(s, key)) is None, key
-
-
-def _bad(rule):
-    if rule.kind == "choice":
-        return "nonsense"
-    if rule.kind == "boolean":
-        return "yes"
-    if rule.kind == "device":
-        return "cuda"
-    if rule.low is not None:
-        return rule.low - 1 if rule.kind == "integer" else (rule.low if rule.low_open else rule.low - 0.5)
-    return float("nan")
-
-
-def _task():
-    from selfteach.build import build_task
-    from selfteach.config.settings import CodeSettings
-
-    s = ExperimentSettings()
-    s.task.input_code = CodeSettings("thermometer", 2)
-    s.task.offgrid_targets = 0
-    return build_task(s)
-
-
-def _learner(name, v):
-    from selfteach.build import build_learner
-
-    s = ExperimentSettings()
-    s.task.input_code.units = 2
-    s.task.offgrid_targets = 0
-    learner = build_learner(s)
-    keys = {
-        "seed_examples": "seed_examples",
-        "schedule": "schedule",
-        "source": "source",
-        "method": "method",
-        "pool": "pool",
-        "eval_every": "eval_every",
-    }
-    name = {"creation.schedule": "schedule", "creation.source": "source", "creation.pool": "pool"}.get(name, name)
-    if name.startswith("stopping."):  # read from the StoppingSettings the learner is given
-        setattr(s.stopping, name.partition(".")[2], v)
-    from selfteach.learner import SelfTeacher
-
-    kwargs = {
-        "seed_examples": 1,
-        "schedule": "when_needed",
-        "source": "genetic",
-        "method": "incremental",
-    }
-    if name in keys:
-        kwargs[keys[name]] = v
-    return SelfTeacher(
-        learner.task,
-        learner.network,
-        learner.adaptation,
-        learner.development,
-        learner.selection,
-        learner.creation,
-        s.stopping,
-        learner.generator,
-        **kwargs,
-    )
-
-
-BUILD = {
-    "adaptation": lambda name, v: Adaptation(**{name: v}),
-    "creation": lambda name, v: __import__("selfteach.search.creation", fromlist=["Creation"]).Creation(
-        _task(), **{name: v}
-    ),
-    "creation.committee": lambda name, v: Committee(**{name: v}),
-    "creation.reachability": lambda name, v: Reachability(**{name: v}),
-    "method": lambda name, v: _learner("method", v),
-    "seed_examples": lambda name, v: _learner("seed_examples", v),
-    "stopping": lambda name, v: _learner(f"stopping.{name}", v),
-    "logging": lambda name, v: _learner(name, v),
-    "device": lambda name, v: __import__("selfteach.build", fromlist=["build_learner"]).build_learner(
-        ExperimentSettings(device=v)
-    ),
-    "development": lambda name, v: Development(**{name: v}),
-    "selection": lambda name, v: Selection(**{name: v}),
-    "network": lambda name, v: GrowingMLP(3, 2, [2], **{name: v}),
-    "scaling": lambda name, v: Scaling(**{name: v}),
-    "ensemble": lambda name, v: __import__("selfteach.build", fromlist=["build_learner"]).build_learner(
-        _with(ExperimentSettings(), f"network.{name}", v)
-    ),
+SETTINGS_CLASSES = [getattr(settings_module, name) for name in settings_module.__all__ if name.endswith("Settings")]
+# Fields without a rule of their own, and why.
+FREE = {
+    "name": "a run's name: any text",
+    "task.name": "a task's name: any text",
+    "task.kind": "checked by loading the task class it names (run/validation.py)",
 }
 
 
-def _with(settings: ExperimentSettings, key: str, value):
+def _leaves(cls: type, prefix: str = ""):
+    """(dotted key, field) of every field of ``cls`` that is not a section, recursively."""
+    hints = typing.get_type_hints(cls)
+    for f in dataclasses.fields(cls):
+        if dataclasses.is_dataclass(hints[f.name]):
+            yield from _leaves(hints[f.name], f"{prefix}{f.name}.")
+        else:
+            yield prefix + f.name, f
+
+
+def _put(settings: ExperimentSettings, key: str, value) -> ExperimentSettings:
     *parents, name = key.split(".")
-    setattr(ranges.value_of(settings, ".".join(parents)), name, value)
+    owner = settings
+    for part in parents:
+        owner = getattr(owner, part)
+    setattr(owner, name, value)
     return settings
 
 
-@pytest.mark.parametrize("key", sorted(ranges.RULES))
-def test_a_constructor_and_the_validator_refuse_a_bad_value_with_the_same_message(key):
-    *parents, name = key.split(".")
-    section = ".".join(parents) if parents else name
-    if key in ("creation.schedule", "creation.source", "creation.pool"):
-        section = "learner"
-    if key == "creation.committee.power":  # an argument of Creation (how estimates weigh against novelty)
-        section = "creation"
-    if key in ("network.inputs", "network.input_scaling", "network.target_scaling"):
-        section = "scaling"  # what the net reads and emits: selfteach.nets.scaling.Scaling
-    if key in ("network.members", "network.bootstrap"):
-        section = "ensemble"  # the ensemble as the network: build_learner makes it (selfteach.nets.ensemble)
-    value = _bad(ranges.RULES[key])
-    message = ranges.problem(key, value)
-    assert message is not None and message.startswith(f"{key}: must be")
-    with pytest.raises(ValueError) as info:
-        if section == "learner":
-            _learner(name, value)
-        else:
-            BUILD[section](name, value)
-    assert str(info.value) == message
+def _bad(rule):
+    """A value ``rule`` refuses."""
+    if isinstance(rule, OrNone):
+        return _bad(rule.rule)
+    if isinstance(rule, Interval):
+        if rule.excluded:
+            return rule.excluded[0]
+        if rule.low is not None:
+            if rule.kind is Integral:
+                return rule.low - 1
+            return rule.low if rule.low_open else rule.low - 0.5
+        if rule.high is not None:
+            return rule.high + 1
+        return math.nan
+    bad = {
+        Options: "nonsense",
+        Boolean: "yes",
+        Sizes: [],
+        Names: [],
+        Mapping: "a string",
+        Device: "cuda",
+    }
+    if type(rule) in bad:
+        return bad[type(rule)]
+    if isinstance(rule, Vector):
+        return [0.1] if rule.length else "abc"
+    if isinstance(rule, Text):
+        return 5 if rule.empty else ""
+    raise AssertionError(f"no bad value for {rule!r}")
+
+
+def test_the_defaults_pass_every_rule():
+    assert settings_problems(ExperimentSettings()) == []
+
+
+def test_every_settings_dataclass_carries_rules_on_its_fields():
+    for cls in SETTINGS_CLASSES:
+        assert any(RULE in f.metadata for f in dataclasses.fields(cls)), cls.__name__
+
+
+def test_every_field_has_a_rule_or_says_why_not():
+    keys = {key for key, f in _leaves(ExperimentSettings) if RULE not in f.metadata}
+    assert keys == set(FREE)
+    assert set(field_rules()) == {key for key, _ in _leaves(ExperimentSettings)} - set(FREE)
+
+
+@pytest.mark.parametrize("key", sorted(field_rules()))
+def test_breaking_one_field_rule_gives_one_error_naming_its_key(key):
+    value = _bad(field_rules()[key])
+    problems = settings_problems(_put(ExperimentSettings(), key, value))
+    assert len(problems) == 1, problems
+    assert problems[0].startswith(f"{key}: must "), problems
+    assert repr(value) in problems[0], problems
+    assert problems[0] == problem(key, value)  # the walk and the one-key lookup say the same
+
+
+# One way to break each rule between settings; everything else stays at its default.
+CROSS_CASES = {
+    "workspace low <= high": {"task.workspace_low": [0.4, -0.24, 0.0]},
+    "one orientation rule": {"task.teacher.end_yaw": 0.5},
+    "max_hidden >= hidden": {"network.hidden": [5], "network.max_hidden": 3},
+    "target scaling needs identity outputs": {"network.target_scaling": "standard"},
+    "lbfgs and lm are full batch": {"adaptation.optimizer": "lbfgs", "adaptation.batch_size": 5},
+    "an ensemble needs lbfgs or lm": {"network.members": 2},
+    "bootstrap needs members >= 2": {"network.bootstrap": True},
+    "weight decay only with lbfgs or lm": {"adaptation.weight_decay": 0.1},
+    "layer indexes a hidden layer": {"development.layer": 1},
+    "class_balanced needs categories": {"creation.reproductivity": "class_balanced"},
+    "a committee needs brood > offspring": {"creation.committee.size": 2},
+    "real genes need a thermometer or real input code": {
+        "creation.genes": "real",
+        "task.input_code": CodeSettings("binary", 4),
+    },
+}
+
+
+def test_every_rule_between_settings_has_a_case_and_a_name_of_its_own():
+    names = [rule.name for rule in CROSS_RULES]
+    assert len(set(names)) == len(names)
+    assert set(names) == set(CROSS_CASES)
+
+
+@pytest.mark.parametrize("rule", CROSS_RULES, ids=lambda r: r.name)
+def test_breaking_one_rule_between_settings_gives_one_error_naming_its_key(rule):
     s = ExperimentSettings()
-    owner = ranges.value_of(s, ".".join(parents)) if parents else s
-    setattr(owner, name, value)
-    assert message in settings_problems(s)
+    for key, value in CROSS_CASES[rule.name].items():
+        _put(s, key, value)
+    assert field_problems(s).problems == []  # each value is fine on its own ...
+    problems = settings_problems(s)
+    assert len(problems) == 1 and problems[0].startswith(f"{rule.key}: "), problems  # ... together they are not
+    assert problems[0] == f"{rule.key}: {rule.test(s, task_class(s.task.kind))}"
+
+
+def test_a_rule_between_settings_is_not_asked_when_a_setting_it_reads_is_broken():
+    # development.layer 1 indexes no layer of [1], but network.hidden is broken itself: one error, its own
+    s = _put(_put(ExperimentSettings(), "network.hidden", []), "development.layer", 1)
+    assert [p.split(":")[0] for p in settings_problems(s)] == ["network.hidden"]
+    s = _put(_put(ExperimentSettings(), "adaptation.optimizer", "rmsprop"), "network.members", 3)
+    assert [p.split(":")[0] for p in settings_problems(s)] == ["adaptation.optimizer"]
+
+
+def test_every_problem_is_listed_at_once():
+    s = ExperimentSettings()
+    for key in ("selection.lam", "creation.mu", "task.teacher.patience"):
+        _put(s, key, _bad(field_rules()[key]))
+    _put(s, "development.layer", 2)
+    assert [p.split(":")[0] for p in settings_problems(s)] == [
+        "task.teacher.patience",
+        "selection.lam",
+        "creation.mu",
+        "development.layer",
+    ]
+
+
+def test_an_aid_that_is_off_is_not_checked_and_a_section_that_is_not_one_is_named():
+    s = ExperimentSettings()
+    s.creation.committee = None  # programmatic settings: the committee off
+    assert settings_problems(s) == []
+    s = ExperimentSettings()
+    s.network = "wide"
+    assert settings_problems(s) == ["network: must be a section of NetworkSettings, got 'wide'"]
+
+
+def test_a_teacher_is_checked_only_for_an_arm():
+    s = _put(ExperimentSettings(), "task.teacher.patience", 0)
+    s.task.kind = "spirals"
+    s.task.input_code = CodeSettings("thermometer", 4)
+    s.task.output_code = CodeSettings("real", 1, 2)
+    s.task.workspace_low, s.task.workspace_high = [-1.0, -1.0, 0.0], [1.0, 1.0, 0.0]
+    assert settings_problems(s) == []
+
+
+def test_require_says_what_the_validator_says():
+    with pytest.raises(ValueError) as info:
+        require("selection.lam", 0)
+    assert str(info.value) == "selection.lam: must be an integer >= 1, got 0"
+    assert require("selection.lam", 3) == 3
+    with pytest.raises(KeyError, match="no setting with a rule"):
+        require("selection.lambda", 3)

@@ -11,6 +11,7 @@ import torch
 
 from selfteach.build import build_task
 from selfteach.cli import compose_settings
+from selfteach.config.settings import CreationSettings
 from selfteach.run.experiment import run_experiment
 from selfteach.search.creation import Creation
 from selfteach.tasks.task import Examples
@@ -45,7 +46,7 @@ def test_the_experiment_uses_real_genes_and_breeder_rate():
 
 def test_breeder_mutation_keeps_children_inside_the_box(task):
     assert task.input_code.continuous and task.num_inputs == 3
-    creation = Creation(task, mu=1.0, offspring=20)
+    creation = Creation(task, CreationSettings(mu=1.0, offspring=20))
     g = torch.Generator().manual_seed(0)
     genomes = creation.breed(_corners(task), torch.ones(8, dtype=torch.float64), g, count=4000)
     assert genomes.shape == (4000, 3)
@@ -60,7 +61,7 @@ def test_breeder_mutation_keeps_children_inside_the_box(task):
 
 
 def test_off_grid_children_are_labelled_where_they_lie(task):
-    creation = Creation(task, mu=1.0, offspring=64)
+    creation = Creation(task, CreationSettings(mu=1.0, offspring=64))
     g = torch.Generator().manual_seed(1)
     train = task.space.examples.take(torch.arange(0, len(task.space.examples), 7))
     scores = torch.ones(len(train), dtype=torch.float64)
@@ -107,7 +108,7 @@ def test_real_genes_with_a_thermometer_input_code_breed_coordinates_inside_the_b
     s = compose_settings(THERMO)
     assert (s.creation.genes, s.task.input_code.kind) == ("real", "thermometer")
     task = build_task(s)
-    creation = Creation(task, mu=1.0, offspring=20, genes="real")
+    creation = Creation(task, CreationSettings(mu=1.0, offspring=20, genes="real"))
     genes = torch.tensor([[a, b, c] for a in (0.0, 1.0) for b in (0.0, 1.0) for c in (0.0, 1.0)], dtype=torch.float64)
     positions = creation.genes_to_positions(genes)[0]
     train = Examples(

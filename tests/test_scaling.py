@@ -1,4 +1,4 @@
-"""What the net reads and emits (issue 19, selfteach/nets/scaling.py): coordinates apart from the genome's
+"""What the net reads and emits (METHOD.md §9, selfteach/nets/scaling.py): coordinates apart from the genome's
 code, centred inputs, targets standardised on D; carried by checkpoints, resume and model.pt."""
 
 from __future__ import annotations
@@ -74,7 +74,7 @@ def test_precision_maps_to_the_widest_unit():
     assert Scaling().precision(0.01) == 0.01
 
 
-def test_scaling_settings_are_checked_by_validation_and_constructors():
+def test_scaling_settings_are_checked_by_validation():
     s = ExperimentSettings()
     s.network.target_scaling = "standard"  # sigmoid outputs: no linear map back
     with pytest.raises(ConfigError, match="network.target_scaling"):
@@ -83,10 +83,10 @@ def test_scaling_settings_are_checked_by_validation_and_constructors():
     s.network.inputs = "positions"
     with pytest.raises(ConfigError, match="network.inputs: must be one of"):
         validate_settings(s)
-    with pytest.raises(ValueError, match="network.input_scaling"):
-        Scaling("code", "minmax")
-    with pytest.raises(ValueError, match="needs linear output units"):
-        build_learner(tiny(1, network__target_scaling="standard"))
+    s = ExperimentSettings()
+    s.network.input_scaling = "minmax"
+    with pytest.raises(ConfigError, match="network.input_scaling: must be one of"):
+        validate_settings(s)
 
 
 def test_a_scaled_run_learns_and_its_model_file_predicts_angles_in_the_tasks_units(tmp_path):
