@@ -79,13 +79,14 @@ class Adaptation:
 
     The shared part of the two trainers: ``precision`` is the desired precision in the units the net
     is trained in (the learner sets it each step when the targets are scaled; ``train(...,
-    precision=p)`` gives it for one phase instead), ``max_epochs`` the budget of a phase (SGD, Adam:
-    epochs; L-BFGS, LM: iterations).
+    precision=p)`` gives it for one phase instead), ``budget`` what a phase may spend: epochs (SGD,
+    Adam) or iterations (L-BFGS, LM), ``adaptation.max_epochs`` either way.
     """
 
     def __init__(self, settings: AdaptationSettings) -> None:
         self.settings = settings
         self.precision = float(settings.precision)
+        self.budget = int(settings.max_epochs)
 
     def make_optimizer(self, network: GrowingMLP | GrowingEnsemble) -> torch.optim.Optimizer | NoOptimizerState:
         """What the learner keeps between phases for ``network`` (checkpointed, padded on growth)."""
@@ -104,7 +105,7 @@ class Adaptation:
     ) -> AdaptationResult:
         """One adaptation phase on (inputs, targets); grows ``network`` in place when development says so.
 
-        ``budget``: the phase's epochs (SGD, Adam) or iterations (L-BFGS, LM); None: ``max_epochs``.
+        ``budget``: the phase's epochs (SGD, Adam) or iterations (L-BFGS, LM); None: :attr:`budget`.
         ``example_weights`` (members, N): each member's weight on each example (an ensemble's bootstrap;
         L-BFGS and LM only); None weighs every example 1. ``precision``: None is :attr:`precision`."""
         if inputs.shape[0] == 0:
@@ -115,7 +116,7 @@ class Adaptation:
             inputs,
             targets,
             development,
-            self.settings.max_epochs if budget is None else int(budget),
+            self.budget if budget is None else int(budget),
             example_weights,
             self.precision if precision is None else float(precision),
         )
