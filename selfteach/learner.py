@@ -11,7 +11,7 @@ from dataclasses import asdict
 import torch
 
 from .config.errors import ConfigError
-from .config.settings import StoppingSettings
+from .config.settings import METHODS, POOLS, SOURCES, StoppingSettings
 from .nets.adaptation import Adaptation, AdaptationResult, NonFiniteLossError
 from .nets.development import Development
 from .nets.ensemble import GrowingEnsemble, bootstrap_weights, network_from_state
@@ -38,9 +38,6 @@ __all__ = [
     "WALL_CLOCK_KEYS",
 ]
 
-METHODS = ("incremental", "passive")
-SOURCES = ("genetic", "pool")
-POOLS = ("reachable", "box")
 STOP_REASONS = (
     "target_g",
     "max_queries",

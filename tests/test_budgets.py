@@ -10,7 +10,7 @@ from tiny_settings import tiny
 
 from selfteach.build import build_learner
 from selfteach.config.errors import ConfigError
-from selfteach.config.settings import StoppingSettings
+from selfteach.config.settings import SelectionSettings, StoppingSettings
 from selfteach.learner import Budget
 from selfteach.search.creation import CreationCounts
 from selfteach.search.selection import Selection
@@ -119,7 +119,7 @@ def test_no_final_fit_for_a_pool():
 
 def test_selection_takes_a_count():
     g = torch.Generator().manual_seed(0)
-    sel = Selection(5, "random")
+    sel = Selection(SelectionSettings(5, "random"))
     x = torch.rand(30, 4, dtype=torch.float64)
     net = torch.nn.Linear(4, 2).double()
     assert len(sel.choose(net, x, x[:, :2], x[:3], x[:3, :2], g, count=2)) == 2
