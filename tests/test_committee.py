@@ -289,7 +289,7 @@ def test_rvm1_reach_with_five_offspring_is_not_starved():
             "creation.offspring=5",
             "stopping.max_steps=8",
             "task.offgrid_targets=10",
-            "adaptation.max_epochs=100",
+            "adaptation.max_iterations=100",
         ]
     )
     learner = build_learner(s)
@@ -305,7 +305,7 @@ def _committee_settings(steps: int) -> ExperimentSettings:
             f"stopping.max_steps={steps}",
             "task.offgrid_targets=50",
             "creation.committee.max_iter=60",
-            "adaptation.max_epochs=200",
+            "adaptation.max_iterations=200",
             "creation.schedule=every_step",
         ]
     )  # a creation phase in every step

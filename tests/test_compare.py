@@ -21,7 +21,7 @@ BASELINES = ["rvm1_random", "rvm1_select_only", "rvm1_igs", "rvm1_passive", "rvm
 TINY = [
     "task.input_code.units=4",
     "task.offgrid_targets=20",
-    "adaptation.max_epochs=100",
+    "adaptation.max_iterations=100",
     "stopping.max_steps=2",
     "logging.console=false",
     "logging.checkpoint=false",
@@ -64,7 +64,7 @@ def _differences(a, b, prefix=""):
             "rvm1_passive",
             [
                 "adaptation.atol",
-                "adaptation.max_epochs",
+                "adaptation.max_iterations",
                 "adaptation.rtol",
                 "development.enabled",
                 "method",
@@ -93,7 +93,7 @@ def test_a_baseline_changes_only_what_it_tests(name, changed):
 def test_the_shared_learner_differs_from_rvm1_only_in_its_outputs_inputs_and_adaptation():
     rvm1, real = compose_settings(["+experiment=rvm1"]), compose_settings(["+experiment=rvm1_real"])
     assert _differences(rvm1, real) == [
-        "adaptation.max_epochs",
+        "adaptation.max_iterations",
         "adaptation.precision",
         "adaptation.rtol",
         "adaptation.stop_at_precision",

@@ -90,13 +90,13 @@ def test_lbfgs_reaches_the_precision_with_far_fewer_evaluations_than_sgd():
     def fresh():
         return GrowingMLP(6, 4, [8], generator=torch.Generator().manual_seed(1), dtype=torch.float64)
 
-    lbfgs = make_adaptation(AdaptationSettings(optimizer="lbfgs", precision=0.05, max_epochs=5000))
+    lbfgs = make_adaptation(AdaptationSettings(optimizer="lbfgs", precision=0.05, max_iterations=5000))
     net = fresh()
     res = lbfgs.train(net, lbfgs.make_optimizer(net), x, y)
     assert res.reached and res.max_unit_error <= 0.05
     assert (y - net(x).detach()).abs().max().item() <= 0.05  # the weights were written back into the network
     sgd = make_adaptation(
-        AdaptationSettings(optimizer="sgd", learning_rate=1.0, momentum=0.9, precision=0.05, max_epochs=20000)
+        AdaptationSettings(optimizer="sgd", learning_rate=1.0, momentum=0.9, precision=0.05, max_iterations=20000)
     )
     net2 = fresh()
     res2 = sgd.train(net2, sgd.make_optimizer(net2), x, y)
@@ -110,7 +110,7 @@ def test_lbfgs_stops_when_the_objective_stops_falling():
     y = torch.rand(16, 4, generator=torch.Generator().manual_seed(9), dtype=torch.float64)  # not learnable by h=1
     net = GrowingMLP(6, 4, [1], generator=torch.Generator().manual_seed(1), dtype=torch.float64)
     ad = make_adaptation(
-        AdaptationSettings(optimizer="lbfgs", precision=0.01, max_epochs=5000, rtol=1e-4, stop_at_precision=False)
+        AdaptationSettings(optimizer="lbfgs", precision=0.01, max_iterations=5000, rtol=1e-4, stop_at_precision=False)
     )
     res = ad.train(net, ad.make_optimizer(net), x, y)
     assert res.converged and not res.reached
@@ -130,7 +130,7 @@ def test_growth_fires_when_a_phase_converges_above_the_precision():
         output_activation="identity",
     )
     ad = make_adaptation(
-        AdaptationSettings(optimizer="lbfgs", precision=0.05, max_epochs=20000, stop_at_precision=False, atol=1e-3)
+        AdaptationSettings(optimizer="lbfgs", precision=0.05, max_iterations=20000, stop_at_precision=False, atol=1e-3)
     )
     dev = Development(DevelopmentSettings(nu=5))
     res = ad.train(net, ad.make_optimizer(net), x, y, dev)
@@ -145,7 +145,7 @@ def test_no_growth_when_the_precision_is_reached_or_the_cap_is_one_stage():
         6, 4, [12], generator=torch.Generator().manual_seed(0), dtype=torch.float64, output_activation="identity"
     )
     ad = make_adaptation(
-        AdaptationSettings(optimizer="lbfgs", precision=0.05, max_epochs=20000, stop_at_precision=False, atol=1e-3)
+        AdaptationSettings(optimizer="lbfgs", precision=0.05, max_iterations=20000, stop_at_precision=False, atol=1e-3)
     )
     res = ad.train(net, ad.make_optimizer(net), x, y, Development(DevelopmentSettings(nu=5)))
     assert res.reached and not res.grown and net.hidden_sizes == [12]
@@ -163,7 +163,7 @@ def test_growth_stops_when_more_units_no_longer_help():
     x[:, :] = 1.0  # say nothing about y, so no number of units fits it
     net = GrowingMLP(6, 4, [1], max_hidden=200, generator=torch.Generator().manual_seed(0), dtype=torch.float64)
     ad = make_adaptation(
-        AdaptationSettings(optimizer="lbfgs", precision=0.01, max_epochs=20000, stop_at_precision=False)
+        AdaptationSettings(optimizer="lbfgs", precision=0.01, max_iterations=20000, stop_at_precision=False)
     )
     res = ad.train(net, ad.make_optimizer(net), x, y, Development(DevelopmentSettings(nu=5, min_gain=0.05)))
     assert len(res.grown) == 1 and net.hidden_sizes == [6]  # the first stage did not help: no second
@@ -250,7 +250,7 @@ def test_lbfgs_stops_once_d_is_fitted_exactly():
         )
         ad = make_adaptation(
             AdaptationSettings(
-                optimizer="lbfgs", precision=0.05, max_epochs=3000, stop_at_precision=False, atol=atol, rtol=1e-12
+                optimizer="lbfgs", precision=0.05, max_iterations=3000, stop_at_precision=False, atol=atol, rtol=1e-12
             )
         )
         return ad.train(net, ad.make_optimizer(net), x, y)

@@ -135,7 +135,7 @@ def test_the_ensemble_mean_beats_its_worst_member_on_a_fixed_small_problem():
     ens = ensemble(5, hidden=12, seed=2, init_scale=1.0)
     adaptation = make_adaptation(
         AdaptationSettings(
-            optimizer="lbfgs", precision=1e-3, max_epochs=3000, stop_at_precision=False, weight_decay=1e-3
+            optimizer="lbfgs", precision=1e-3, max_iterations=3000, stop_at_precision=False, weight_decay=1e-3
         )
     )
     result = adaptation.train(ens, adaptation.make_optimizer(ens), x, y)
@@ -154,7 +154,7 @@ def test_an_lbfgs_phase_grows_every_member_on_convergence():
     g = torch.Generator().manual_seed(0)
     x = torch.rand(30, 3, generator=g, dtype=torch.float64)
     y = torch.sin(4 * x[:, :2])
-    adaptation = make_adaptation(AdaptationSettings(optimizer="lbfgs", precision=1e-3, max_epochs=400))
+    adaptation = make_adaptation(AdaptationSettings(optimizer="lbfgs", precision=1e-3, max_iterations=400))
     development = Development(DevelopmentSettings(nu=2, max_stages_per_step=2))
     result = adaptation.train(ens, adaptation.make_optimizer(ens), x, y, development)
     assert result.grown and ens.hidden_sizes == [1 + 2 * len(result.grown)]
@@ -184,7 +184,7 @@ def test_an_ensemble_run_resumed_is_bit_identical_and_its_model_file_predicts_th
         "network__members": 3,
         "network__bootstrap": bootstrap,
         "adaptation__precision": 0.005,
-        "adaptation__max_epochs": 300,
+        "adaptation__max_iterations": 300,
     }
     through = run_experiment(tiny(6, **settings), tmp_path / "through")
     assert through["hidden"] > 1  # it grew, so the members' shapes changed between the halves

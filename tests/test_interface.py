@@ -37,7 +37,7 @@ AIDS = [
     "creation.reachability.method=logistic",
     "creation.reachability.batch=5",
     "creation.reachability.weight=1.0",
-    "adaptation.max_epochs=50",
+    "adaptation.max_iterations=50",
 ]
 
 

@@ -160,7 +160,7 @@ def test_a_spent_budget_is_no_convergence_and_never_grows_the_net():
     net = _net()
     ad = make_adaptation(
         AdaptationSettings(
-            optimizer="lbfgs", precision=0.01, max_epochs=5, stop_at_precision=False, check_every=5, rtol=1e-12
+            optimizer="lbfgs", precision=0.01, max_iterations=5, stop_at_precision=False, check_every=5, rtol=1e-12
         )
     )
     res = ad.train(net, ad.make_optimizer(net), x, y, Development(DevelopmentSettings(nu=5)))
@@ -169,7 +169,7 @@ def test_a_spent_budget_is_no_convergence_and_never_grows_the_net():
     # the same phase with a budget to converge grows (a 1-unit net cannot fit this set to 0.01)
     net = _net()
     ad = make_adaptation(
-        AdaptationSettings(optimizer="lbfgs", precision=0.01, max_epochs=3000, stop_at_precision=False, rtol=1e-4)
+        AdaptationSettings(optimizer="lbfgs", precision=0.01, max_iterations=3000, stop_at_precision=False, rtol=1e-4)
     )
     res = ad.train(net, ad.make_optimizer(net), x, y, Development(DevelopmentSettings(nu=5, max_stages_per_step=1)))
     assert res.grown and net.hidden_sizes == [6]
@@ -178,7 +178,9 @@ def test_a_spent_budget_is_no_convergence_and_never_grows_the_net():
 def test_adaptation_reports_why_a_phase_ended():
     x, y = _toy()
     net = _net(h=12)
-    ad = make_adaptation(AdaptationSettings(optimizer="lbfgs", precision=0.05, max_epochs=3000, stop_at_precision=True))
+    ad = make_adaptation(
+        AdaptationSettings(optimizer="lbfgs", precision=0.05, max_iterations=3000, stop_at_precision=True)
+    )
     res = ad.train(net, ad.make_optimizer(net), x, y)
     assert res.stop_reason == "precision" and res.reached and res.max_unit_error <= 0.05
     assert (y - net(x).detach()).abs().max() <= 0.05  # the accepted weights were written back

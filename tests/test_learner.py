@@ -22,7 +22,7 @@ def small_settings(**stopping) -> ExperimentSettings:
     s = ExperimentSettings()
     s.task.input_code.units = 4
     s.task.offgrid_targets = 50
-    s.adaptation.max_epochs = 500
+    s.adaptation.max_iterations = 500
     s.development.interval = 50
     s.development.tolerance = 1e-4
     s.development.max_stages_per_step = 1
@@ -201,7 +201,7 @@ def _selection_run(seed: int, least: bool) -> dict:
     s.creation.source = "pool"
     s.network.hidden = [10]
     s.development.enabled = False
-    s.adaptation.optimizer, s.adaptation.learning_rate, s.adaptation.max_epochs = "adam", 0.05, 300
+    s.adaptation.optimizer, s.adaptation.learning_rate, s.adaptation.max_iterations = "adam", 0.05, 300
     learner = build_learner(s)
     if least:
         learner.selection = LeastCritical(s.selection)

@@ -43,7 +43,7 @@ def test_adaptation_reaches_precision_and_counts_T(optimizer, lr, batch):
     net = GrowingMLP(6, 4, [8], generator=torch.Generator().manual_seed(1))
     ad = make_adaptation(
         AdaptationSettings(
-            learning_rate=lr, momentum=0.9, batch_size=batch, precision=0.2, max_epochs=3000, optimizer=optimizer
+            learning_rate=lr, momentum=0.9, batch_size=batch, precision=0.2, max_iterations=3000, optimizer=optimizer
         ),
         torch.Generator().manual_seed(2),
     )
@@ -60,7 +60,7 @@ def test_adaptation_grows_a_stalled_network_and_keeps_training():
     net = GrowingMLP(6, 4, [1], max_hidden=11, generator=torch.Generator().manual_seed(0))
     with torch.no_grad():
         untrained = float(((y - net(x)) ** 2).sum())
-    ad = make_adaptation(AdaptationSettings(learning_rate=1.0, momentum=0.9, precision=0.05, max_epochs=2000))
+    ad = make_adaptation(AdaptationSettings(learning_rate=1.0, momentum=0.9, precision=0.05, max_iterations=2000))
     dev = Development(DevelopmentSettings(nu=5, interval=50, tolerance=1e-3))
     res = ad.train(net, ad.make_optimizer(net), x, y, dev)
     assert [h for _, h in res.grown] == [[6], [11]]

@@ -150,7 +150,7 @@ def test_an_lm_phase_fits_where_the_untrained_net_does_not_and_grows_on_converge
     before = (net(x).detach() - y).abs().max().item()
     ad = make_adaptation(
         AdaptationSettings(
-            optimizer="lm", precision=0.05, max_epochs=2000, stop_at_precision=False, atol=1e-3, check_every=5
+            optimizer="lm", precision=0.05, max_iterations=2000, stop_at_precision=False, atol=1e-3, check_every=5
         )
     )
     assert isinstance(ad.make_optimizer(net), NoOptimizerState)
@@ -174,7 +174,7 @@ def test_an_ensemble_phase_trains_every_member():
     ens = GrowingEnsemble(nets)
     ad = make_adaptation(
         AdaptationSettings(
-            optimizer="lm", precision=0.05, max_epochs=2000, stop_at_precision=False, atol=1e-4, check_every=5
+            optimizer="lm", precision=0.05, max_iterations=2000, stop_at_precision=False, atol=1e-4, check_every=5
         )
     )
     res = ad.train(ens, ad.make_optimizer(ens), x, y)

@@ -577,7 +577,7 @@ def _train(*args: str, **popen) -> subprocess.Popen:
 SMOKE = [
     "+experiment=smoke",
     "stopping.max_steps=8",
-    "adaptation.max_epochs=1000",
+    "adaptation.max_iterations=1000",
     "adaptation.precision=0.01",
     "logging.tensorboard=false",
     "logging.figures=false",

@@ -8,4 +8,4 @@ learning_rate: 0.01  # ε
 momentum: 0.9  # η, used as Adam's β1
 batch_size: 0  # 0: full batch; 1: per pattern; else mini-batches
 precision: 0.1  # done when every output unit of every training example is this close
-max_epochs: 2000  # per selection step
+max_iterations: 2000  # epochs per adaptation phase (an SGD iteration is one epoch)

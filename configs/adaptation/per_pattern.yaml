@@ -7,4 +7,4 @@ learning_rate: 0.3  # ε
 momentum: 0.9  # η
 batch_size: 1  # per pattern
 precision: 0.1  # done when every output unit of every training example is this close
-max_epochs: 2000  # per selection step
+max_iterations: 2000  # epochs per adaptation phase (an SGD iteration is one epoch)

@@ -18,7 +18,7 @@ development:
 adaptation:
   # One recorded step per 500 L-BFGS iterations: the resolution of its curves against T. Each step
   # starts a fresh L-BFGS history from the last weights; the run ends when a step converges.
-  max_epochs: 500
+  max_iterations: 500
   rtol: 1.0e-6
   atol: 0.0
 stopping:

@@ -10,7 +10,7 @@
 # grows): rvm1_random, 5 seeds, off-grid 5.1 / 2.5 / 0.9 mm at 51 / 101 / 251 labels against
 # 8.5 / 3.3 / 1.5 reading the 30 thermometer units unscaled with 2,000 iterations (docs/REPRODUCTION.md
 # §4). Every baseline and rvm1_plus inherit this learner. The learner before issue 19:
-# network.inputs=code network.input_scaling=none network.target_scaling=none adaptation.max_epochs=2000.
+# network.inputs=code network.input_scaling=none network.target_scaling=none adaptation.max_iterations=2000.
 # Use: selfteach-train +experiment=rvm1_real
 defaults:
   - /experiment/rvm1
@@ -23,7 +23,7 @@ network:
   input_scaling: centred
   target_scaling: standard
 adaptation:
-  max_epochs: 10000  # L-BFGS iterations per phase
+  max_iterations: 10000  # L-BFGS iterations per phase
 task:
   output_code:
     kind: real

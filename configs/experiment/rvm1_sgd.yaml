@@ -30,7 +30,7 @@ adaptation:
   momentum: 0.9  # η
   batch_size: 0  # full batch: the same rule averaged over D, far faster here than per pattern
   precision: 0.1
-  max_epochs: 2000
+  max_iterations: 2000
 selection:
   lam: 5  # λ
 creation:

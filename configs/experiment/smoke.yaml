@@ -9,7 +9,7 @@ task:
     units: 4
   offgrid_targets: 50
 adaptation:
-  max_epochs: 200
+  max_iterations: 200
 stopping:
   max_steps: 3
   max_seconds: 60

@@ -122,9 +122,9 @@ def adaptation(task: IKTask, bound: float, bound64: float, quick: bool) -> list[
             dtype = torch.float64 if name == "lbfgs" else torch.float32  # network.dtype auto
             net = GrowingMLP(x.shape[1], y.shape[1], [h], generator=gen, dtype=dtype, output_activation="identity")
             kwargs = {"learning_rate": LEARNING_RATES[name]} if name in LEARNING_RATES else {}
-            # precision tiny: never reached, so every call runs exactly max_epochs epochs.
+            # precision tiny: never reached, so every call runs exactly max_iterations epochs.
             adapt = make_adaptation(
-                AdaptationSettings(batch_size=0, precision=1e-9, max_epochs=3, optimizer=name, **kwargs), gen
+                AdaptationSettings(batch_size=0, precision=1e-9, max_iterations=3, optimizer=name, **kwargs), gen
             )
             opt = adapt.make_optimizer(net)
             start = time.perf_counter()
@@ -159,7 +159,7 @@ def per_pattern(task: IKTask, full: list[dict], quick: bool) -> dict:
     n, h = 250, 61
     gen = torch.Generator().manual_seed(0)
     net = GrowingMLP(x.shape[1], y.shape[1], [h], generator=gen)
-    adapt = make_adaptation(AdaptationSettings(learning_rate=0.1, batch_size=1, precision=1e-9, max_epochs=1), gen)
+    adapt = make_adaptation(AdaptationSettings(learning_rate=0.1, batch_size=1, precision=1e-9, max_iterations=1), gen)
     opt = adapt.make_optimizer(net)
     adapt.train(net, opt, x[:n], y[:n])
     epochs = 1 if quick else 5

@@ -132,7 +132,7 @@ def peer_settings(method: str, seed: int = 0, **kwargs) -> PeerSettings:
     return PeerSettings(
         method=base,
         seed=seed,
-        scaling="standard" if standard else "box",
+        scaling="standard" if standard else "unit",
         pool="box" if box else "reachable",
         **kwargs,
     )
@@ -161,11 +161,11 @@ class PeerSettings:
     max_iter: int = 10_000  # L-BFGS iterations: to convergence (tol below), not to the cap
     max_fun: int = 100_000
     tol: float = 1.0e-6
-    # box: inputs in [0, 1] over the box, targets the angles in [0, 1] over their joint ranges. standard:
+    # unit: inputs in [0, 1] over the box, targets the angles in [0, 1] over their joint ranges. standard:
     # inputs in [-1, 1], targets z-scored on the labelled examples (predictions mapped back):
     # scikit-learn's L-BFGS stops on a relative fall of its loss (scipy's ftol), which on [0, 1] targets
     # comes far from the optimum (docs/REPRODUCTION.md §3).
-    scaling: str = "box"
+    scaling: str = "unit"
 
 
 def peer_task_settings(overrides: Sequence[str] = ()) -> TaskSettings:
@@ -193,8 +193,8 @@ def check_peer(settings: PeerSettings, task_settings: TaskSettings) -> None:
     """A ValueError naming what is wrong with a peer's settings, before anything runs."""
     if settings.method not in PEERS:
         raise ValueError(f"unknown peer {settings.method!r}; the peers are {list(PEERS)}")
-    if settings.scaling not in ("box", "standard"):
-        raise ValueError(f"peer scaling must be 'box' or 'standard', got {settings.scaling!r}")
+    if settings.scaling not in ("unit", "standard"):
+        raise ValueError(f"peer scaling must be 'unit' or 'standard', got {settings.scaling!r}")
     if settings.pool not in ("reachable", "box"):
         raise ValueError(f"peer pool must be 'reachable' or 'box', got {settings.pool!r}")
     for key in ("max_labels", "max_queries", "batch", "seed_examples"):
@@ -270,7 +270,7 @@ class PeerReference:
         )
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", ConvergenceWarning)
-            if s.scaling == "box":
+            if s.scaling == "unit":
                 fitted = _Scaled(model.fit(X, Y))
             else:
                 mean, std = Y.mean(axis=0), Y.std(axis=0)

@@ -200,7 +200,7 @@ class AdaptationSettings:
     batch_size: int = setting(0, NATURAL)  # 1: per pattern as in the paper; 0: full batch; else mini-batches
     # done when every output unit of every training example is this close
     precision: float = setting(0.1, Interval(Real, 0, 1, closed="neither"))
-    max_epochs: int = setting(2000, COUNT)  # per selection step (lbfgs, lm: their iterations)
+    max_iterations: int = setting(2000, COUNT)  # per adaptation phase: SGD and Adam epochs, L-BFGS and LM iterations
     weight_decay: float = setting(0.0, NONNEGATIVE)  # α: adds α·Σ‖W‖² to eq. 6 summed over D (lbfgs, lm)
     rtol: float = setting(
         1.0e-4, POSITIVE

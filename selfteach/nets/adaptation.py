@@ -80,13 +80,13 @@ class Adaptation:
     The shared part of the two trainers: ``precision`` is the desired precision in the units the net
     is trained in (the learner sets it each step when the targets are scaled; ``train(...,
     precision=p)`` gives it for one phase instead), ``budget`` what a phase may spend: epochs (SGD,
-    Adam) or iterations (L-BFGS, LM), ``adaptation.max_epochs`` either way.
+    Adam) or iterations (L-BFGS, LM), ``adaptation.max_iterations`` either way.
     """
 
     def __init__(self, settings: AdaptationSettings) -> None:
         self.settings = settings
         self.precision = float(settings.precision)
-        self.budget = int(settings.max_epochs)
+        self.budget = int(settings.max_iterations)
 
     def make_optimizer(self, network: GrowingMLP | GrowingEnsemble) -> torch.optim.Optimizer | NoOptimizerState:
         """What the learner keeps between phases for ``network`` (checkpointed, padded on growth)."""
@@ -234,7 +234,7 @@ class ConvergedAdaptation(Adaptation):
       without weight decay the objective then keeps halving forever), the objective fell by less
       than ``rtol`` of itself over those iterations (``converged``), or the driver found no lower
       point (``no_descent``): all three are convergence, or
-    - the phase's iterations (``adaptation.max_epochs``; ``iterations``) or ten times as many function
+    - the phase's iterations (``adaptation.max_iterations``; ``iterations``) or ten times as many function
       evaluations (``evaluations``) were spent: a budget, not convergence.
 
     Growth follows convergence only (eq. 9 read for a converged optimiser, docs/METHOD.md §5.1):
