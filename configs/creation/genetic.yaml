@@ -11,5 +11,5 @@ reproductivity: general  # general (eq. 15) | class_balanced (eq. 11/23)
 max_rounds: 20  # rounds per creation phase before giving up on refilling C
 brood: 0  # > offspring: breed this many, query only the offspring farthest from known inputs (beyond the paper)
 # code: breed the input units (bits of a thermometer/binary/Gray code); real: one real gene per coordinate
-# (breeder mutation) whatever the input code, children labelled where they lie (issue 12)
+# (breeder mutation) whatever the input code, children labelled where they lie
 genes: code

@@ -1,6 +1,6 @@
 # @package _global_
 # description: rvm1_committee, its label-free criticality read from the ensemble's 5 members
-# rvm1_committee with the ensemble as the network (issue 19, docs/METHOD.md §11): 5 nets of one shape trained
+# rvm1_committee with the ensemble as the network (docs/METHOD.md §11): 5 nets of one shape trained
 # as one batched model, predicting their mean, grown together. The label-free criticality is read
 # from the ensemble's members: no committee nets of its own.
 defaults:

@@ -1,4 +1,4 @@
-"""What the self-teaching loop needs from a task: the ``Task`` protocol (issue 12, item 1).
+"""What the self-teaching loop needs from a task: the ``Task`` protocol.
 
 A task is an input domain with its code, a teacher that labels a batch and says which inputs it could
 not answer, an output code, the metrics that judge a model, optional categories of a labelled example

@@ -1,4 +1,4 @@
-"""The two-spirals problem (Lang & Witbrock 1988) as a self-teaching task with two categories (issue 12).
+"""The two-spirals problem (Lang & Witbrock 1988) as a self-teaching task with two categories.
 
 Two interleaved spirals in the plane, one per class. Lang and Witbrock's 194 training points are
 point i = 0..96 of each spiral: angle φ_i = iπ/16, radius r_i = 6.5 (104 − i)/104, the point
