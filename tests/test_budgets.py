@@ -6,7 +6,7 @@ import math
 
 import pytest
 import torch
-from tiny_settings import tiny
+from helpers import tiny
 
 from selfteach.build import build_learner
 from selfteach.config.errors import ConfigError

@@ -6,16 +6,14 @@ import dataclasses
 import json
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 import yaml
+from helpers import ROOT
 
 from selfteach.analysis import compare, launch, methods, report, runs, tables
 from selfteach.cli import CONFIG_DIR, compose_settings
 from selfteach.run.experiment import run_experiment
-
-ROOT = Path(__file__).resolve().parents[1]
 
 BASELINES = ["rvm1_random", "rvm1_select_only", "rvm1_igs", "rvm1_passive", "rvm1_plus"]
 TINY = [

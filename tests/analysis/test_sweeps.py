@@ -17,13 +17,13 @@ from pathlib import Path
 
 import pytest
 import yaml
+from helpers import ROOT
 from hydra import compose, initialize_config_dir
 from hydra.core.override_parser.overrides_parser import OverridesParser
 
 from selfteach.analysis.sweeps import find_runs, flatten, sweep_table, varying_keys
 from selfteach.cli import CONFIG_DIR, compose_settings, register_configs
 
-ROOT = Path(__file__).resolve().parents[1]
 TRAIN = ROOT / "scripts" / "train.py"
 SUMMARY = ROOT / "scripts" / "sweep_summary.py"
 LAUNCHERS = sorted(p.stem for p in (CONFIG_DIR / "hydra" / "launcher").glob("*.yaml"))

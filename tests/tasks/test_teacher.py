@@ -1,14 +1,14 @@
 """The RV-M1 URDF and the pytorch-kinematics teacher against closed-form kinematics worked out by hand."""
 
 import math
-from pathlib import Path
 
 import pytest
 import torch
+from helpers import ROOT
 
 from selfteach.tasks.teacher import KinematicTeacher, TeacherError, load_serial_chain
 
-URDF = Path(__file__).resolve().parents[1] / "urdf" / "rvm1.urdf"
+URDF = ROOT / "urdf" / "rvm1.urdf"
 JOINTS = ["waist", "shoulder", "elbow", "wrist_pitch"]
 HOME = [0.0, 0.6, -1.2, -math.pi / 2 + 0.6, 0.0]
 BASE, UPPER, FORE, HAND = 0.300, 0.250, 0.160, 0.072

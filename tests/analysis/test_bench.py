@@ -6,11 +6,11 @@ import json
 import math
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 import torch
-from tiny_settings import tiny as shared_tiny
+from helpers import ROOT
+from helpers import tiny as shared_tiny
 
 import selfteach.learner as learner_module
 from selfteach.analysis import bench
@@ -22,7 +22,6 @@ from selfteach.run.experiment import run_experiment
 from selfteach.run.validation import ConfigError, validate_settings
 
 torch.set_num_threads(1)
-ROOT = Path(__file__).resolve().parents[1]
 
 
 def tiny(steps: int = 6) -> ExperimentSettings:

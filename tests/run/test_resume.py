@@ -41,9 +41,8 @@ from selfteach.run.model_io import ModelFileError
 from selfteach.run.validation import ConfigError, validate_settings
 
 torch.set_num_threads(1)
-from tiny_settings import LBFGS, tiny  # noqa: E402
+from helpers import LBFGS, ROOT, tiny  # noqa: E402
 
-ROOT = Path(__file__).resolve().parents[1]
 WALL = WALL_CLOCK_KEYS  # wall-clock fields (time/wall, the phase timers): never equal between two runs
 
 

@@ -23,8 +23,8 @@ from selfteach.run.validation import ConfigError, validate_settings
 from selfteach.search.committee import Committee
 
 torch.set_num_threads(1)
-from tiny_settings import LBFGS as CONVERGED  # noqa: E402
-from tiny_settings import SCALED, tiny  # noqa: E402
+from helpers import LBFGS as CONVERGED  # noqa: E402
+from helpers import SCALED, tiny  # noqa: E402
 
 LBFGS = {**CONVERGED, **SCALED}  # the shared learner on the tiny run
 

@@ -20,7 +20,7 @@ from selfteach.run.validation import ConfigError, validate_settings
 from selfteach.tasks.codes import vector_code
 
 torch.set_num_threads(1)
-from tiny_settings import LBFGS, SCALED, tiny  # noqa: E402
+from helpers import LBFGS, SCALED, tiny  # noqa: E402
 
 
 def records(run_dir: Path) -> list[dict]:

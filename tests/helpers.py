@@ -1,6 +1,13 @@
-"""The tiny run several test files share: a few seconds, on a 5 x 5 x 5 grid (not itself a test module)."""
+"""What several test files share: the repository's root and the tiny run of a few seconds on a 5 x 5 x 5 grid.
+
+Importable from every test folder (pyproject.toml's ``pythonpath``); not itself a test module.
+"""
+
+from pathlib import Path
 
 from selfteach.config.settings import CodeSettings, ExperimentSettings
+
+ROOT = Path(__file__).resolve().parents[1]
 
 # The converged learner on the tiny run: L-BFGS, linear outputs, growth one stage a step (pass as **LBFGS).
 LBFGS = dict(
@@ -10,7 +17,7 @@ LBFGS = dict(
     network__output_activation="identity",
     development__max_stages_per_step=1,
 )
-# What the shared learner reads and emits (issue 19): the decoded position centred, z-scored targets.
+# What the shared learner reads and emits (METHOD.md §9): the decoded position centred, z-scored targets.
 SCALED = dict(network__inputs="coordinates", network__input_scaling="centred", network__target_scaling="standard")
 
 

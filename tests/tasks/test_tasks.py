@@ -1,4 +1,4 @@
-"""Tasks beyond one robot (issue 12): every task config runs, the README's own task runs as written, the
+"""Tasks beyond one robot (METHOD.md §8): every task config runs, the README's own task runs as written, the
 two-spirals teacher and its class-balanced reproductivity (eq. 11), and what a task kind may not be."""
 
 from __future__ import annotations
@@ -14,6 +14,7 @@ from pathlib import Path
 
 import pytest
 import torch
+from helpers import ROOT
 
 from selfteach.build import build_learner, build_task
 from selfteach.cli import CONFIG_DIR, compose_settings
@@ -23,7 +24,6 @@ from selfteach.run.validation import ConfigError, validate_settings
 from selfteach.tasks.spirals import SpiralsTask, spiral_class, spiral_points
 from selfteach.tasks.task import FunctionTeacher, GridTask, task_class
 
-ROOT = Path(__file__).resolve().parents[1]
 TASKS = sorted(p.stem for p in (CONFIG_DIR / "task").glob("*.yaml"))
 SMALL = [
     "task.offgrid_targets=10",
