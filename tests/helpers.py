@@ -1,11 +1,16 @@
-"""What several test files share: the repository's root and the tiny run of a few seconds on a 5 x 5 x 5 grid.
+"""What several test files share: the repository's root, the tiny run of a few seconds on a 5 x 5 x 5 grid,
+and readers of a run directory that leave out the wall-clock fields.
 
 Importable from every test folder (pyproject.toml's ``pythonpath``); not itself a test module.
 """
 
+import json
 from pathlib import Path
 
+import torch
+
 from selfteach.config.settings import CodeSettings, ExperimentSettings
+from selfteach.learner import WALL_CLOCK_KEYS
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -42,3 +47,24 @@ def tiny(steps: int = 6, **changes) -> ExperimentSettings:
             obj = getattr(obj, p)
         setattr(obj, last, value)
     return s
+
+
+# ------------------------------------------------------------------------- a run's files
+def records(run_dir: Path) -> list[dict]:
+    """metrics.jsonl's records without their wall-clock fields (time/wall, the phase timers: never equal twice)."""
+    lines = (Path(run_dir) / "metrics.jsonl").read_text().splitlines()
+    return [{k: v for k, v in json.loads(line).items() if k not in WALL_CLOCK_KEYS} for line in lines]
+
+
+def without_wall(summary: dict) -> dict:
+    """A summary or a step's record without its wall-clock fields."""
+    return {k: v for k, v in summary.items() if k not in WALL_CLOCK_KEYS}
+
+
+def weights(run_dir: Path) -> dict:
+    """The state dict of the network in a run's model.pt."""
+    return torch.load(Path(run_dir) / "model.pt", weights_only=True)["network"]["state_dict"]
+
+
+def same_weights(a: dict, b: dict) -> bool:
+    return a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a)

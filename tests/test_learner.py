@@ -3,18 +3,18 @@
 import json
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 import torch
+from helpers import ROOT, tiny
 
 from selfteach import load_model
-from selfteach.build import build_learner
+from selfteach.build import build_learner, build_task, seed_everything
 from selfteach.config.settings import CodeSettings, ExperimentSettings
+from selfteach.run.checkpoint import load_checkpoint
+from selfteach.run.experiment import run_experiment
 from selfteach.search.selection import Selection, criticality, select_most_critical
 from selfteach.tasks.metrics import evaluate
-
-ROOT = Path(__file__).resolve().parents[1]
 
 
 def small_settings(**stopping) -> ExperimentSettings:
@@ -237,3 +237,36 @@ def test_the_converged_learner_learns_on_a_small_budget():
     assert first["grid/position_error_mm"] > 100
     assert last["grid/position_error_mm"] < 80 and last["grid/G"] > 0.5
     assert learner.network.dtype == torch.float64  # network.dtype auto
+
+
+def test_unreachable_targets_are_counted_never_labelled():
+    s = tiny(4)
+    task = build_task(s)
+    learner = build_learner(s, task, seed_everything(s.seed, 1))
+    learner.run()
+    c = learner.counts
+    assert c.unreachable > 0  # the box holds points the arm cannot reach (43 of 125 on the grid)
+    assert c.queries == c.labelled + c.unreachable
+    assert len(learner.rejected) == c.unreachable
+    for examples in (learner.training_set, learner.candidates):
+        assert torch.isfinite(examples.angles).all()
+        reached = task.teacher.forward(examples.angles.double())
+        assert ((reached - examples.positions.double()).norm(dim=1) <= task.teacher.tolerance + 1e-6).all()
+    from selfteach.search.genetics import rows_in
+
+    assert not rows_in(learner.rejected, learner.training_set.inputs).any()
+    assert not rows_in(learner.rejected, learner.candidates.inputs).any()
+    _, reachable = task.teacher.label(task.input_code.decode(learner.rejected).double())
+    assert not reachable.any()
+
+
+def test_a_candidate_set_that_cannot_be_refilled_ends_the_run_as_exhausted(tmp_path):
+    # Thermometer 1 unit per coordinate: 8 grid points, 4 reachable; the GA runs out in a few steps.
+    s = tiny(50)
+    s.task.input_code = CodeSettings("thermometer", 1)
+    summary = run_experiment(s, tmp_path / "run")
+    assert summary["stop_reason"] == "exhausted"
+    assert summary["steps"] < 50
+    assert summary["train_size"] + summary["candidates"] <= summary["grid_reachable"] == 4
+    assert json.loads((tmp_path / "run" / "summary.json").read_text())["stop_reason"] == "exhausted"
+    assert load_checkpoint(tmp_path / "run").step == summary["steps"]

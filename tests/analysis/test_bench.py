@@ -8,7 +8,6 @@ import subprocess
 import sys
 
 import pytest
-import torch
 from helpers import ROOT
 from helpers import tiny as shared_tiny
 
@@ -20,8 +19,6 @@ from selfteach.config.settings import ExperimentSettings
 from selfteach.learner import PHASES
 from selfteach.run.experiment import run_experiment
 from selfteach.run.validation import ConfigError, validate_settings
-
-torch.set_num_threads(1)
 
 
 def tiny(steps: int = 6) -> ExperimentSettings:

@@ -3,6 +3,8 @@
 Optional: ``pip install -e '.[peers]'``; skipped where scikit-activeml is absent.
 """
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 import torch
@@ -229,3 +231,20 @@ def test_the_reference_loop_fits_scores_records_and_keeps_its_budgets(tmp_path):
     assert history[-1]["offgrid/position_error_mm"] > 10  # the mean pose is scored, not the teacher's answer
     assert summary["first"] and summary["method"] == "first_rows" and summary["unreachable"] > 0
     assert yaml.safe_load((tmp_path / "config.yaml").read_text()) == {"name": "first_rows", "seed": 0}
+
+
+def test_a_peer_writes_its_run_files_atomically(tmp_path, monkeypatch):
+    """The peers' run files go through write_atomically: when the rename fails, no half-written file is left."""
+    pytest.importorskip("skactiveml")
+    import selfteach.run.files as files
+    from selfteach.analysis.peers import peer_settings, peer_task_settings, run_peer
+
+    written = []
+    real = files.write_atomically
+    monkeypatch.setattr(
+        files, "write_atomically", lambda path, data: written.append(Path(path).name) or real(path, data)
+    )
+    task = ["task.input_code.units=4", "task.offgrid_targets=20"]
+    run_peer(peer_settings("skactiveml_random", max_labels=11), peer_task_settings(task), tmp_path / "run")
+    assert written == ["config.yaml", "metrics.jsonl", "training_set.json", "summary.json"]
+    assert sorted(p.name for p in (tmp_path / "run").iterdir()) == sorted(written)

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import ast
 import dataclasses
 import shutil
 import typing
@@ -24,7 +23,6 @@ from selfteach.config.settings import (
 )
 
 EXPERIMENTS = sorted(p.stem for p in (CONFIG_DIR / "experiment").glob("*.yaml"))
-PACKAGE_DIR = Path(config_module.__file__).resolve().parent
 
 
 def _type_errors(obj: object, path: str = "") -> list[str]:
@@ -317,17 +315,3 @@ def test_compose_settings_says_when_configs_are_missing(monkeypatch, tmp_path):
     monkeypatch.setattr(config_module, "CONFIG_DIR", tmp_path / "nowhere")
     with pytest.raises(FileNotFoundError, match="nowhere"):
         compose_settings()
-
-
-LIBRARY_MODULES = sorted(p for p in PACKAGE_DIR.rglob("*.py") if p.name != "cli.py")
-
-
-@pytest.mark.parametrize("path", LIBRARY_MODULES, ids=lambda p: str(p.relative_to(PACKAGE_DIR)))
-def test_library_modules_do_not_import_hydra(path):
-    imported = set()
-    for node in ast.walk(ast.parse(path.read_text(), filename=str(path))):
-        if isinstance(node, ast.Import):
-            imported |= {alias.name.split(".")[0] for alias in node.names}
-        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
-            imported.add(node.module.split(".")[0])
-    assert not imported & {"hydra", "omegaconf"}

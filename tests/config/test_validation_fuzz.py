@@ -31,7 +31,6 @@ from selfteach.tasks.codes import CODE_KINDS, make_code, vector_code
 from selfteach.tasks.task import Examples, resolve_path
 from selfteach.tasks.teacher import KinematicTeacher
 
-torch.set_num_threads(1)
 # SELFTEACH_FUZZ_EXAMPLES=2000 for a deeper search than the suite's quick one.
 EXAMPLES = int(os.environ.get("SELFTEACH_FUZZ_EXAMPLES", "60"))
 FUZZ = settings(max_examples=EXAMPLES, deadline=None, suppress_health_check=[HealthCheck.too_slow])

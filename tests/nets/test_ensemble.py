@@ -3,11 +3,10 @@ grown together, predicting their mean; carried by checkpoints, resume, model.pt 
 
 from __future__ import annotations
 
-import json
-from pathlib import Path
-
 import pytest
 import torch
+from helpers import LBFGS as CONVERGED
+from helpers import SCALED, records, tiny
 
 from selfteach import load_model
 from selfteach.build import build_learner
@@ -22,16 +21,7 @@ from selfteach.run.experiment import run_experiment
 from selfteach.run.validation import ConfigError, validate_settings
 from selfteach.search.committee import Committee
 
-torch.set_num_threads(1)
-from helpers import LBFGS as CONVERGED  # noqa: E402
-from helpers import SCALED, tiny  # noqa: E402
-
 LBFGS = {**CONVERGED, **SCALED}  # the shared learner on the tiny run
-
-
-def records(run_dir: Path) -> list[dict]:
-    lines = (run_dir / "metrics.jsonl").read_text().splitlines()
-    return [{k: v for k, v in json.loads(line).items() if not k.startswith("time")} for line in lines]
 
 
 def ensemble(k: int = 3, hidden: int = 4, seed: int = 0, **kwargs) -> GrowingEnsemble:

@@ -3,11 +3,9 @@ code, centred inputs, targets standardised on D; carried by checkpoints, resume 
 
 from __future__ import annotations
 
-import json
-from pathlib import Path
-
 import pytest
 import torch
+from helpers import LBFGS, SCALED, records, tiny
 
 from selfteach import load_model
 from selfteach.build import build_learner
@@ -18,14 +16,6 @@ from selfteach.run.checkpoint import load_checkpoint
 from selfteach.run.experiment import run_experiment
 from selfteach.run.validation import ConfigError, validate_settings
 from selfteach.tasks.codes import vector_code
-
-torch.set_num_threads(1)
-from helpers import LBFGS, SCALED, tiny  # noqa: E402
-
-
-def records(run_dir: Path) -> list[dict]:
-    lines = (run_dir / "metrics.jsonl").read_text().splitlines()
-    return [{k: v for k, v in json.loads(line).items() if not k.startswith("time")} for line in lines]
 
 
 def test_coordinates_are_the_decoded_position_scaled_to_the_box():
