@@ -49,6 +49,14 @@ def tiny(steps: int = 6, **changes) -> ExperimentSettings:
     return s
 
 
+def toy(n: int = 8, inputs: int = 6, seed: int = 0, dtype: torch.dtype = torch.float64):
+    """A small learnable set for a net alone: ``n`` random bit rows and four targets made of them."""
+    g = torch.Generator().manual_seed(seed)
+    x = (torch.rand(n, inputs, generator=g) > 0.5).to(dtype)
+    y = torch.stack([x[:, 0], 1 - x[:, 1], x[:, 2] * x[:, 3], (x[:, 4] + x[:, 5]) / 2], dim=1)
+    return x, y
+
+
 # ------------------------------------------------------------------------- a run's files
 def records(run_dir: Path) -> list[dict]:
     """metrics.jsonl's records without their wall-clock fields (time/wall, the phase timers: never equal twice)."""
