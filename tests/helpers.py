@@ -1,13 +1,16 @@
 """What several test files share: the repository's root, the tiny run of a few seconds on a 5 x 5 x 5 grid,
-and readers of a run directory that leave out the wall-clock fields.
+a toy set for a net alone, readers of a run directory that leave out the wall-clock fields, and the fuzzing
+rule (a fuzzed input gives a valid result or a clear error).
 
 Importable from every test folder (pyproject.toml's ``pythonpath``); not itself a test module.
 """
 
 import json
+import os
 from pathlib import Path
 
 import torch
+from hypothesis import HealthCheck, settings
 
 from selfteach.config.settings import CodeSettings, ExperimentSettings
 from selfteach.learner import WALL_CLOCK_KEYS
@@ -76,3 +79,24 @@ def weights(run_dir: Path) -> dict:
 
 def same_weights(a: dict, b: dict) -> bool:
     return a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a)
+
+
+# ------------------------------------------------------------------------------- fuzzing
+# SELFTEACH_FUZZ_EXAMPLES=2000 for a deeper search than the suite's quick one.
+EXAMPLES = int(os.environ.get("SELFTEACH_FUZZ_EXAMPLES", "60"))
+FUZZ = settings(max_examples=EXAMPLES, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+
+
+def clear_error(err: BaseException) -> None:
+    """A fuzzed input may fail, but only with a ValueError that says something."""
+    assert isinstance(err, ValueError), f"{type(err).__name__}: {err}"
+    assert len(str(err)) > 10, repr(err)
+
+
+def attempt(fn, *args, **kwargs):
+    """``(result, None)``, or ``(None, error)`` for an error that :func:`clear_error` accepts."""
+    try:
+        return fn(*args, **kwargs), None
+    except Exception as err:  # noqa: BLE001 - the property is about which exceptions occur
+        clear_error(err)
+        return None, err
