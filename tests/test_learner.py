@@ -1,6 +1,8 @@
-"""The self-teaching loop on a small budget: it learns, grows, and writes what a user reads."""
+"""The self-teaching loop on a small budget: it learns, grows, and writes what a user reads; its phase timers
+add up to the wall time; logging.eval_every skips evaluation between the steps it names."""
 
 import json
+import math
 import subprocess
 import sys
 
@@ -8,11 +10,14 @@ import pytest
 import torch
 from helpers import ROOT, tiny
 
+import selfteach.learner as learner_module
 from selfteach import load_model
 from selfteach.build import build_learner, build_task, seed_everything
 from selfteach.config.settings import CodeSettings, ExperimentSettings
+from selfteach.learner import PHASES
 from selfteach.run.checkpoint import load_checkpoint
 from selfteach.run.experiment import run_experiment
+from selfteach.run.validation import ConfigError, validate_settings
 from selfteach.search.selection import Selection, criticality, select_most_critical
 from selfteach.tasks.metrics import evaluate
 
@@ -270,3 +275,66 @@ def test_a_candidate_set_that_cannot_be_refilled_ends_the_run_as_exhausted(tmp_p
     assert summary["train_size"] + summary["candidates"] <= summary["grid_reachable"] == 4
     assert json.loads((tmp_path / "run" / "summary.json").read_text())["stop_reason"] == "exhausted"
     assert load_checkpoint(tmp_path / "run").step == summary["steps"]
+
+
+def test_phase_timers_add_up_to_the_wall_time(tmp_path):
+    s = tiny(6)
+    s.logging.tensorboard = True  # the callback's work (TensorBoard, checkpoints) must be counted too
+    summary = run_experiment(s, tmp_path / "run")
+    total = sum(summary[f"time_{p}"] for p in PHASES)
+    assert all(summary[f"time_{p}"] > 0 for p in PHASES)
+    assert abs(total - summary["wall_time"]) <= 0.05 * summary["wall_time"], (total, summary["wall_time"])
+    records = [json.loads(line) for line in (tmp_path / "run" / "metrics.jsonl").read_text().splitlines()]
+    for p in PHASES:  # cumulative seconds in every record
+        column = [r[f"time/{p}"] for r in records]
+        assert column == sorted(column) and column[-1] <= summary[f"time_{p}"]
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    acc = EventAccumulator(str(tmp_path / "run" / "tb"))
+    acc.Reload()
+    assert [e.step for e in acc.Scalars("time/adaptation")] == [1, 2, 3, 4, 5, 6]
+
+
+def counting(monkeypatch) -> list:
+    calls = []
+    real = learner_module.evaluate
+
+    def evaluate(network, examples, task, prefix=""):
+        calls.append(len(examples))
+        return real(network, examples, task, prefix)
+
+    monkeypatch.setattr(learner_module, "evaluate", evaluate)
+    return calls
+
+
+def test_eval_every_skips_evaluation_between_and_always_evaluates_the_last_step(monkeypatch):
+    s = tiny(7, logging__tensorboard=True)
+    s.logging.eval_every = 3
+    learner = build_learner(s, build_task(s), seed_everything(s.seed, 1))
+    calls = counting(monkeypatch)
+    summary = learner.run()
+    assert summary["stop_reason"] == "max_steps" and summary["steps"] == 7
+    evaluated = [r["step"] for r in learner.history if not math.isnan(r["grid/G"])]
+    assert evaluated == [3, 6, 7]  # every third step, and the step the run stops on
+    assert len(calls) == 2 * 3  # grid and off-grid, on those steps only
+    for r in learner.history:
+        if r["step"] not in evaluated:
+            assert all(math.isnan(r[k]) for k in r if k.startswith(("grid/", "offgrid/")))
+    assert summary["grid_G"] == learner.history[-1]["grid/G"] and summary["evaluated_step"] == 7
+
+
+def test_target_g_is_tested_on_evaluated_steps_only(monkeypatch):
+    s = tiny(7, logging__tensorboard=True)
+    s.logging.eval_every = 2
+    s.stopping.target_g = 0.0  # met by any evaluated network
+    learner = build_learner(s, build_task(s), seed_everything(s.seed, 1))
+    calls = counting(monkeypatch)
+    summary = learner.run()
+    assert (summary["stop_reason"], summary["steps"], len(calls)) == ("target_g", 2, 2)
+
+
+def test_eval_every_must_be_a_positive_integer():
+    s = tiny()
+    s.logging.eval_every = 0
+    with pytest.raises(ConfigError, match="logging.eval_every"):
+        validate_settings(s)

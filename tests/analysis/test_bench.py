@@ -1,4 +1,4 @@
-"""The benchmark (selfteach.analysis.bench and its command), the run's phase timers and logging.eval_every."""
+"""The benchmark (selfteach.analysis.bench and scripts/bench.py, its command): every figure it reports and its sweep."""
 
 from __future__ import annotations
 
@@ -9,20 +9,10 @@ import sys
 
 import pytest
 from helpers import ROOT
-from helpers import tiny as shared_tiny
 
-import selfteach.learner as learner_module
 from selfteach.analysis import bench
-from selfteach.build import build_learner, build_task, seed_everything
 from selfteach.cli import compose_settings
-from selfteach.config.settings import ExperimentSettings
 from selfteach.learner import PHASES
-from selfteach.run.experiment import run_experiment
-from selfteach.run.validation import ConfigError, validate_settings
-
-
-def tiny(steps: int = 6) -> ExperimentSettings:
-    return shared_tiny(steps, logging__tensorboard=True)  # the timers must cover TensorBoard's writes too
 
 
 def positive(value) -> bool:
@@ -112,79 +102,6 @@ def test_bench_sweep_times_four_jobs_at_one_and_two_at_once(tmp_path):
         positive(row[k]) for k in ("seconds_n_jobs_1", "seconds_n_jobs_2", "speedup_2_vs_1")
     )
     assert len(list((tmp_path / "2").glob("*/summary.json"))) == 4
-
-
-def test_phase_timers_add_up_to_the_wall_time(tmp_path):
-    s = tiny(6)
-    s.logging.tensorboard = True  # the callback's work (TensorBoard, checkpoints) must be counted too
-    summary = run_experiment(s, tmp_path / "run")
-    total = sum(summary[f"time_{p}"] for p in PHASES)
-    assert all(summary[f"time_{p}"] > 0 for p in PHASES)
-    assert abs(total - summary["wall_time"]) <= 0.05 * summary["wall_time"], (total, summary["wall_time"])
-    records = [json.loads(line) for line in (tmp_path / "run" / "metrics.jsonl").read_text().splitlines()]
-    for p in PHASES:  # cumulative seconds in every record
-        column = [r[f"time/{p}"] for r in records]
-        assert column == sorted(column) and column[-1] <= summary[f"time_{p}"]
-    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
-
-    acc = EventAccumulator(str(tmp_path / "run" / "tb"))
-    acc.Reload()
-    assert [e.step for e in acc.Scalars("time/adaptation")] == [1, 2, 3, 4, 5, 6]
-
-
-def counting(monkeypatch) -> list:
-    calls = []
-    real = learner_module.evaluate
-
-    def evaluate(network, examples, task, prefix=""):
-        calls.append(len(examples))
-        return real(network, examples, task, prefix)
-
-    monkeypatch.setattr(learner_module, "evaluate", evaluate)
-    return calls
-
-
-def test_eval_every_skips_evaluation_between_and_always_evaluates_the_last_step(monkeypatch):
-    s = tiny(7)
-    s.logging.eval_every = 3
-    learner = build_learner(s, build_task(s), seed_everything(s.seed, 1))
-    calls = counting(monkeypatch)
-    summary = learner.run()
-    assert summary["stop_reason"] == "max_steps" and summary["steps"] == 7
-    evaluated = [r["step"] for r in learner.history if not math.isnan(r["grid/G"])]
-    assert evaluated == [3, 6, 7]  # every third step, and the step the run stops on
-    assert len(calls) == 2 * 3  # grid and off-grid, on those steps only
-    for r in learner.history:
-        if r["step"] not in evaluated:
-            assert all(math.isnan(r[k]) for k in r if k.startswith(("grid/", "offgrid/")))
-    assert summary["grid_G"] == learner.history[-1]["grid/G"] and summary["evaluated_step"] == 7
-
-
-def test_target_g_is_tested_on_evaluated_steps_only(monkeypatch):
-    s = tiny(7)
-    s.logging.eval_every = 2
-    s.stopping.target_g = 0.0  # met by any evaluated network
-    learner = build_learner(s, build_task(s), seed_everything(s.seed, 1))
-    calls = counting(monkeypatch)
-    summary = learner.run()
-    assert (summary["stop_reason"], summary["steps"], len(calls)) == ("target_g", 2, 2)
-
-
-def test_eval_every_must_be_a_positive_integer():
-    s = tiny()
-    s.logging.eval_every = 0
-    with pytest.raises(ConfigError, match="logging.eval_every"):
-        validate_settings(s)
-
-
-def test_the_levenberg_marquardt_probe_reaches_sklearn_s_objective_in_few_iterations(tmp_path):
-    pytest.importorskip("sklearn")
-    out = tmp_path / "lm.json"
-    subprocess.run([sys.executable, str(ROOT / "probes" / "probe_lm.py"), "--quick", "--json", str(out)], check=True)
-    (row,) = json.loads(out.read_text())
-    assert row["lm_reached"] == 1 and row["lbfgs_reached"] == 1
-    # a Gauss-Newton step with the right Jacobian needs tens of iterations where L-BFGS needs a thousand
-    assert 0 < row["lm_iterations"] < row["lbfgs_iterations"] / 10
 
 
 def test_the_bench_imports_without_its_extra_and_says_how_to_install_it(monkeypatch):

@@ -1,7 +1,12 @@
 """Levenberg-Marquardt (adaptation.optimizer=lm): its Jacobian, its minima, its stop reasons, its phases."""
 
+import json
+import subprocess
+import sys
+
 import pytest
 import torch
+from helpers import ROOT
 
 from selfteach.config.settings import AdaptationSettings, DevelopmentSettings
 from selfteach.nets import lm as lm_module
@@ -192,3 +197,13 @@ def test_a_jacobian_too_large_is_refused_with_its_size(monkeypatch):
         LevenbergMarquardt(flat)
     monkeypatch.setattr(lm_module, "MAX_JACOBIAN_BYTES", 36_480)
     LevenbergMarquardt(flat)  # exactly at the limit: allowed
+
+
+def test_the_levenberg_marquardt_probe_reaches_sklearn_s_objective_in_few_iterations(tmp_path):
+    pytest.importorskip("sklearn")
+    out = tmp_path / "lm.json"
+    subprocess.run([sys.executable, str(ROOT / "probes" / "probe_lm.py"), "--quick", "--json", str(out)], check=True)
+    (row,) = json.loads(out.read_text())
+    assert row["lm_reached"] == 1 and row["lbfgs_reached"] == 1
+    # a Gauss-Newton step with the right Jacobian needs tens of iterations where L-BFGS needs a thousand
+    assert 0 < row["lm_iterations"] < row["lbfgs_iterations"] / 10
