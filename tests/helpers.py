@@ -25,6 +25,18 @@ LBFGS = dict(
     network__output_activation="identity",
     development__max_stages_per_step=1,
 )
+# The tiny run as overrides of a composed config: its task (the peers' and the GP's), and two steps of a
+# method on it without the files a comparison does not read.
+TINY_TASK = ["task.input_code.units=4", "task.offgrid_targets=20"]
+TINY_OVERRIDES = [
+    *TINY_TASK,
+    "adaptation.max_iterations=100",
+    "stopping.max_steps=2",
+    "logging.console=false",
+    "logging.checkpoint=false",
+    "logging.figures=false",
+    "logging.tensorboard=false",
+]
 # What the shared learner reads and emits (METHOD.md §9): the decoded position centred, z-scored targets.
 SCALED = dict(network__inputs="coordinates", network__input_scaling="centred", network__target_scaling="standard")
 

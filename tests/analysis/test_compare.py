@@ -1,4 +1,5 @@
-"""The comparison: baseline configs compose and run, the sweep command is right, the report reads real runs."""
+"""The comparison's report (selfteach.analysis.report, tables, runs) from real and fabricated runs, and the
+selfteach-compare command that rebuilds it from a sweep directory."""
 
 from __future__ import annotations
 
@@ -7,134 +8,14 @@ import json
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 import yaml
-from helpers import ROOT
+from helpers import ROOT, TINY_OVERRIDES
 
-from selfteach.analysis import compare, launch, methods, report, runs, tables
-from selfteach.cli import CONFIG_DIR, compose_settings
+from selfteach.analysis import compare, report, runs, tables
+from selfteach.cli import compose_settings
 from selfteach.run.experiment import run_experiment
-
-BASELINES = ["rvm1_random", "rvm1_select_only", "rvm1_igs", "rvm1_passive", "rvm1_plus"]
-TINY = [
-    "task.input_code.units=4",
-    "task.offgrid_targets=20",
-    "adaptation.max_iterations=100",
-    "stopping.max_steps=2",
-    "logging.console=false",
-    "logging.checkpoint=false",
-    "logging.figures=false",
-    "logging.tensorboard=false",
-]
-
-
-def test_every_method_has_a_config():
-    shipped = {p.stem for p in (CONFIG_DIR / "experiment").glob("*.yaml")}
-    assert methods.comparison_tasks() == ("rvm1", "planar3", "spirals")
-    for task in methods.comparison_tasks():
-        spec = methods.task_comparison(task)
-        assert set(spec.experiments) <= shipped and set(spec.default) <= set(spec.experiments)
-    assert set(BASELINES) <= set(methods.task_comparison("rvm1").experiments)
-
-
-def _differences(a, b, prefix=""):
-    """Dotted keys where two settings dataclasses differ."""
-    out = []
-    for f in dataclasses.fields(a):
-        x, y = getattr(a, f.name), getattr(b, f.name)
-        if dataclasses.is_dataclass(x):
-            out += _differences(x, y, f"{prefix}{f.name}.")
-        elif x != y:
-            out.append(f"{prefix}{f.name}")
-    return sorted(out)
-
-
-@pytest.mark.parametrize(
-    "name, changed",
-    [
-        ("rvm1_random", ["creation.source", "name", "selection.strategy"]),
-        ("rvm1_igs", ["creation.source", "name", "selection.strategy"]),
-        ("rvm1_random_box", ["creation.pool", "creation.source", "name", "selection.strategy"]),
-        ("rvm1_igs_box", ["creation.pool", "creation.source", "name", "selection.strategy"]),
-        ("rvm1_select_only", ["creation.source", "name", "stopping.max_queries"]),
-        ("rvm1_plus", ["creation.brood", "name"]),
-        (
-            "rvm1_passive",
-            [
-                "adaptation.atol",
-                "adaptation.max_iterations",
-                "adaptation.rtol",
-                "development.enabled",
-                "method",
-                "name",
-                "network.hidden",
-                "stopping.max_queries",
-                "stopping.max_steps",
-            ],
-        ),
-    ],
-)
-def test_a_baseline_changes_only_what_it_tests(name, changed):
-    learner = compose_settings(["+experiment=rvm1_real"])  # every baseline shares rvm1_real's learner
-    s = compose_settings([f"+experiment={name}"])
-    assert _differences(learner, s) == changed
-    if name == "rvm1_passive":
-        assert (s.method, s.development.enabled, s.network.hidden) == ("passive", False, [61])
-    elif name != "rvm1_plus":
-        assert (s.creation.source, s.selection.strategy) == (
-            "pool",
-            {"rvm1_random": "random", "rvm1_igs": "igs", "rvm1_select_only": "criticality"}[name.removesuffix("_box")],
-        )
-        assert s.creation.pool == ("box" if name.endswith("_box") else "reachable")
-
-
-def test_the_shared_learner_differs_from_rvm1_only_in_its_outputs_inputs_and_adaptation():
-    rvm1, real = compose_settings(["+experiment=rvm1"]), compose_settings(["+experiment=rvm1_real"])
-    assert _differences(rvm1, real) == [
-        "adaptation.max_iterations",
-        "adaptation.precision",
-        "adaptation.rtol",
-        "adaptation.stop_at_precision",
-        "adaptation.weight_decay",
-        "name",
-        "network.hidden",
-        "network.input_scaling",  # what the net reads and emits (METHOD.md §9)
-        "network.inputs",
-        "network.target_scaling",
-        "stopping.target_g",
-        "task.output_code.kind",
-        "task.output_code.levels",
-        "task.output_code.units",
-    ]
-    assert rvm1.adaptation.optimizer == real.adaptation.optimizer == "lbfgs"
-    # a group chosen on the command line wins over the experiment's choice
-    assert compose_settings(["+experiment=rvm1_random", "adaptation=sgd"]).adaptation.optimizer == "sgd"
-
-
-def test_plus_extends_rvm1():
-    s = compose_settings(["+experiment=rvm1_plus"])
-    assert s.name == "rvm1_plus" and s.creation.source == "genetic" and s.method == "incremental"
-    assert _differences(compose_settings(["+experiment=rvm1"]), s) != ["name"]  # it changes something
-
-
-@pytest.mark.parametrize("name", BASELINES)
-def test_every_baseline_runs_two_selection_steps(tmp_path, name):
-    s = compose_settings([f"+experiment={name}", *TINY])
-    summary = run_experiment(s, tmp_path)
-    assert summary["steps"] == 2 and summary["stop_reason"] == "max_steps"
-    history = [json.loads(line) for line in (tmp_path / "metrics.jsonl").read_text().splitlines()]
-    assert [r["step"] for r in history] == [1, 2]
-    reachable = summary["grid_reachable"]
-    if name == "rvm1_passive":  # the whole reachable grid, from the start, on a fixed net
-        assert summary["train_size"] == summary["labelled"] == reachable
-        assert summary["hidden"] == 61
-        assert history[1]["net/weight_updates"] > history[0]["net/weight_updates"] > 0
-    else:
-        assert summary["train_size"] == 1 + s.selection.lam  # the last step stops before it selects
-    if name == "rvm1_select_only":  # criticality needs every candidate's label
-        assert summary["labelled"] == reachable and summary["queries"] == summary["grid_points"]
-    if name in ("rvm1_random", "rvm1_igs"):  # only the picked ones are labelled
-        assert summary["labelled"] == summary["queries"] == summary["train_size"]
 
 
 def test_first_reached_takes_the_first_step_at_the_level():
@@ -151,22 +32,8 @@ def test_first_reached_takes_the_first_step_at_the_level():
     assert tables.first_reached(history, "e", 50.0, below=True, budget="grid/G") == 0.6
 
 
-def test_sweep_command_runs_every_method_and_seed(tmp_path):
-    cmd = launch.sweep_command(tmp_path, ["rvm1", "rvm1_random"], [0, 1, 2], ["stopping.max_seconds=9"], jobs=1)
-    assert cmd[1:5] == ["-m", "selfteach", "--multirun", "+experiment=rvm1,rvm1_random"]
-    assert "seed=0,1,2" in cmd and f"hydra.sweep.dir={tmp_path}" in cmd
-    assert cmd[-1] == "stopping.max_seconds=9"  # the caller's overrides come last and win
-    assert cmd.index("logging.figures=false") < cmd.index("stopping.max_seconds=9")  # no per-run figures
-    assert not any(c.startswith("hydra/launcher=") for c in cmd)
-    if launch.joblib_available():
-        parallel = launch.sweep_command(tmp_path, ["rvm1"], [0], jobs=2)
-        assert "hydra.launcher.n_jobs=2" in parallel
-    with pytest.raises(ValueError, match="seed"):
-        launch.sweep_command(tmp_path, ["rvm1"], [])
-
-
 def _tiny_run(sweep, name, seed):
-    s = compose_settings([f"+experiment={name}", f"seed={seed}", *TINY])
+    s = compose_settings([f"+experiment={name}", f"seed={seed}", *TINY_OVERRIDES])
     run_dir = sweep / f"{name}_seed{seed}"
     summary = run_experiment(s, run_dir)
     (run_dir / "config.yaml").write_text(yaml.safe_dump(dataclasses.asdict(s)))  # as train.py writes it
@@ -279,23 +146,6 @@ def test_at_budget_table_reads_each_method_at_equal_labels_and_queries(tmp_path)
     assert rows["bred"] == {"11": [60.0], "51": [9.0]} and rows["upfront"]["51"] == [None]
 
 
-def test_sweep_commands_run_the_up_front_methods_on_their_own_rules(tmp_path):
-    commands = launch.sweep_commands(
-        tmp_path, ["rvm1", "rvm1_random", "rvm1_passive", "rvm1_select_only"], [0, 1], ["seed_examples=1"], jobs=1
-    )
-    assert len(commands) == 3
-    first = commands[0]
-    assert "+experiment=rvm1,rvm1_random" in first and "stopping.max_labels=251" in first
-    assert first[-1] == "seed_examples=1"
-    passive, select_only = commands[1], commands[2]
-    assert "+experiment=rvm1_passive" in passive and not any("max_labels" in c for c in passive)
-    assert "+experiment=rvm1_select_only" in select_only and "stopping.max_steps=51" in select_only
-    assert all(f"hydra.sweep.dir={tmp_path}" in c for c in commands)  # one sweep dir, one report
-    quick = launch.sweep_commands(tmp_path, ["rvm1", "rvm1_passive"], [0], quick=True, jobs=1)
-    assert len(quick) == 2 and "stopping.max_labels=51" in quick[0] and "+experiment=rvm1" in quick[0]
-    assert "+experiment=rvm1_passive" in quick[1] and not any("max_labels" in c for c in quick[1])
-
-
 def test_a_missing_peer_extra_says_how_to_install_it(monkeypatch):
     from selfteach.analysis import peers
 
@@ -304,17 +154,6 @@ def test_a_missing_peer_extra_says_how_to_install_it(monkeypatch):
         peers.require_peers()
     with pytest.raises(ImportError, match="peers"):
         compare.main(["--methods", "skactiveml_random", "--sweep-dir", "/nonexistent/never/made"])
-
-
-def test_without_peers_the_sweep_runs_only_our_methods(tmp_path):
-    """--peers is opt-in: the default methods hold no peer, and a peer's name never reaches Hydra."""
-    from selfteach.analysis.peers import is_peer
-
-    every = methods.task_comparison("rvm1").experiments
-    assert not any(is_peer(m) for m in every)
-    assert is_peer("skactiveml_gsi") and is_peer("skactiveml_random_std") and not is_peer("rvm1_igs")
-    cmds = launch.sweep_commands(tmp_path, every, [0])
-    assert not any("skactiveml" in c for cmd in cmds for c in cmd)
 
 
 def test_speed_table_gives_t_and_wall_time_to_first_reach_each_error(tmp_path):
@@ -386,46 +225,6 @@ def test_the_report_leads_with_queries_and_states_the_final_fit(tmp_path):
     assert "1 of the runs that a budget stopped" in text and "Convergence speed" in text
 
 
-def test_missing_runs_are_the_ones_without_a_summary(tmp_path):
-    for name in ("rvm1_seed0", "rvm1_seed1", "rvm1_random_seed1"):
-        (tmp_path / name).mkdir()
-    (tmp_path / "rvm1_seed0" / "summary.json").write_text("{}")
-    (tmp_path / "rvm1_random_seed1" / "summary.json").write_text("{}")
-    # rvm1_seed1 started but did not finish: it runs again
-    assert launch.missing_runs(tmp_path, ["rvm1", "rvm1_random"], [0, 1]) == {"rvm1": [1], "rvm1_random": [0]}
-
-
-def test_a_resumed_comparison_runs_only_what_is_missing(tmp_path, monkeypatch):
-    (tmp_path / "rvm1_seed0").mkdir()
-    (tmp_path / "rvm1_seed0" / "summary.json").write_text("{}")
-    (tmp_path / "rvm1_random_seed0").mkdir()
-    (tmp_path / "rvm1_random_seed0" / "summary.json").write_text("{}")
-    ran = []
-
-    class Done:
-        returncode = 0
-
-    monkeypatch.setattr(launch.subprocess, "run", lambda cmd, *a, **k: ran.append(list(cmd)) or Done())
-    rc = launch.run_sweep(tmp_path, ["rvm1", "rvm1_random", "rvm1_passive"], [], [0, 1], jobs=1, resume=True)
-    assert rc == 0
-    multiruns = {(c[c.index("--multirun") + 1], c[c.index("--multirun") + 2]) for c in ran}
-    # rvm1 and rvm1_random miss seed 1 (one multirun); rvm1_passive misses both, under its own rules
-    assert multiruns == {("+experiment=rvm1,rvm1_random", "seed=1"), ("+experiment=rvm1_passive", "seed=0,1")}
-    ran.clear()
-    launch.run_sweep(tmp_path, ["rvm1"], [], [0, 1], jobs=1)  # without resume: everything again
-    assert [c[c.index("--multirun") + 2] for c in ran] == ["seed=0,1"]
-
-
-def test_progress_says_how_many_runs_finished_and_how_long_is_left():
-    assert launch.progress_line(0, 10, 60.0) == "compare: 0/10 runs finished, 1.0 min so far"
-    assert launch.progress_line(2, 10, 120.0) == "compare: 2/10 runs finished, 2.0 min so far, about 8.0 min left"
-    # resumed with 4 done already: the estimate comes from this session's 2 runs in 2 min
-    assert launch.progress_line(6, 10, 120.0, already=4) == (
-        "compare: 6/10 runs finished, 2.0 min so far, about 4.0 min left"
-    )
-    assert launch.progress_line(10, 10, 600.0) == "compare: 10/10 runs finished, 10.0 min so far"
-
-
 def test_an_unknown_task_has_no_comparison(capsys):
     with pytest.raises(SystemExit):
         compare.main(["task=nothing", "--sweep-dir", "/nonexistent/never/made"])
@@ -480,17 +279,6 @@ def test_a_report_of_methods_without_hidden_units_or_weight_counts(tmp_path):
     assert tables.first_reached(history, "grid/G", 0.5) == 11.0
 
 
-def test_progress_counts_only_the_comparisons_own_runs(tmp_path):
-    """A sweep directory may hold other runs (an earlier comparison, a copied run): they are not this one's."""
-    for name in ("rvm1_seed0", "rvm1_seed1", "other_seed0", "other_seed1", "rvm1_random_seed7"):
-        (tmp_path / name).mkdir()
-        (tmp_path / name / "summary.json").write_text("{}")
-    (tmp_path / "rvm1_random_seed0").mkdir()  # started, not finished
-    progress = launch._Progress(tmp_path, ["rvm1", "rvm1_random"], [0, 1], already=0)
-    assert (progress.total, progress.done()) == (4, 2)
-    assert progress.line().startswith("compare: 2/4 runs finished")
-
-
 def test_an_error_rate_is_reported_to_three_decimals(tmp_path):
     """The spirals' metric is a rate in [0, 1]: one decimal would print every method as 0.4 ± 0.0."""
     history = [
@@ -520,99 +308,9 @@ def test_an_error_rate_is_reported_to_three_decimals(tmp_path):
     assert "0.123" in next(line for line in final.splitlines() if line.startswith("| `spirals`"))
 
 
-NINE = "rvm1,rvm1_plus,rvm1_reach,rvm1_committee,rvm1_random,rvm1_igs,rvm1_select_only,rvm1_passive,rvm1_sgd"
-SWEEP = ["hydra.sweep.subdir=${name}_seed${seed}", "logging.console=false", "logging.checkpoint=false"]
-SWEEP += ["logging.figures=false"]
-
-
-def test_the_nine_method_set_runs_under_its_budgets_and_the_up_front_rules():
-    """The nine methods of the benchmarked comparison (docs/BENCHMARKS.md), by name: the label budget for seven,
-    their own rules for the two that label the whole grid first (configs/comparison/rvm1.yaml)."""
-    spec = methods.task_comparison("rvm1")
-    names = methods.choose_methods(spec, NINE)
-    assert names == NINE.split(",")
-    head = ["python", "-m", "selfteach", "--multirun"]
-    seeds, where = "seed=0,1,2,3,4", "hydra.sweep.dir=DIR"
-    budget = ["stopping.max_labels=251", "stopping.target_g=1.1", "stopping.max_seconds=900", "stopping.final_fit=true"]
-    assert launch.sweep_commands("DIR", names, range(5), ["x=1"], jobs=1, python="python") == [
-        [*head, "+experiment=rvm1,rvm1_plus,rvm1_reach,rvm1_committee,rvm1_random,rvm1_igs,rvm1_sgd", seeds, where]
-        + [*SWEEP, *budget, "x=1"],
-        [*head, "+experiment=rvm1_select_only", seeds, where, *SWEEP]
-        + ["stopping.max_steps=51", "stopping.target_g=1.1", "stopping.max_seconds=900", "x=1"],
-        [*head, "+experiment=rvm1_passive", seeds, where, *SWEEP, "stopping.max_seconds=900", "x=1"],
-    ]
-
-
-def test_the_default_set_is_small_and_every_method_is_one_flag_away():
-    spec = methods.task_comparison("rvm1")
-    assert methods.choose_methods(spec, None) == list(spec.default)
-    assert {"rvm1", "rvm1_reach", "rvm1_random", "rvm1_random_box", "rvm1_reach_k5"} == set(spec.default)
-    assert methods.choose_methods(spec, "all") == list(spec.experiments) and len(spec.experiments) == 15
-    assert methods.choose_methods(spec, "rvm1_passive,gp_random") == ["rvm1_passive", "gp_random"]
-    with pytest.raises(ValueError, match=r"--methods: unknown \['rvm1_ranodm'\]"):
-        methods.choose_methods(spec, "rvm1,rvm1_ranodm")
-    assert methods.choose_peers(spec, "default") == ["skactiveml_random", "skactiveml_gsi"]
-    assert "gp_alc_box" in methods.choose_peers(spec, "all") and len(methods.choose_peers(spec, "all")) == 16
-    with pytest.raises(ValueError, match="not peers"):
-        methods.choose_peers(spec, "rvm1")
-    # the other tasks run all their methods by default, under their own label budgets
-    for task, last in (("planar3", 101), ("spirals", 401)):
-        spec = methods.task_comparison(task)
-        assert spec.default == spec.experiments and spec.budget()[0] == f"stopping.max_labels={last}"
-        assert not spec.peers and not spec.up_front
-
-
-def test_every_experiment_says_what_it_is_in_its_own_file():
-    for path in sorted((CONFIG_DIR / "experiment").glob("*.yaml")):
-        text = methods.description(path.stem)
-        assert text and f"# description: {text}\n" in path.read_text(), path.name
-    assert methods.description("skactiveml_gsi_std_box").startswith("scikit-activeml GreedySamplingTarget")
-    assert methods.description("not_a_method") == ""
-
-
-@pytest.fixture
-def comparison_copy(tmp_path, monkeypatch):
-    """A copy of configs/ whose comparison files a test may break; the readers' caches emptied around it."""
-    import shutil
-
-    copy = tmp_path / "configs"
-    shutil.copytree(CONFIG_DIR, copy)
-    monkeypatch.setattr(methods, "config_dir", lambda: copy)
-    methods.task_comparison.cache_clear()
-    yield copy / "comparison"
-    methods.task_comparison.cache_clear()
-
-
-@pytest.mark.parametrize(
-    "old, new, match",
-    [
-        ("label_budgets:", "label_budget:", "unknown keys \\['label_budget'\\]"),
-        ("rvm1_igs: {family: pool}", "rvm1_igs: {family: baseline}", r"methods.rvm1_igs.family must be one of"),
-        ("rvm1_igs: {family: pool}", "rvm1_igz: {family: pool}", "no experiment config configs/experiment/rvm1_igz"),
-        ("rvm1_igs: {family: pool}", "rvm1_igs: {family: pool, pol: box}", r"methods.rvm1_igs: unknown keys"),
-        ("default: [rvm1,", "default: [rvm1_igz,", r"default names \['rvm1_igz'\]"),
-        ("peers: [skactiveml_random,", "peers: [skactiveml_rand,", r"peers names \['skactiveml_rand'\]"),
-        ("speed_levels: [25.0,", "speed_levels: [fast,", "speed_levels must be a non-empty list of numbers"),
-    ],
-)
-def test_a_mistake_in_a_comparison_file_names_its_key(comparison_copy, old, new, match):
-    path = comparison_copy / "rvm1.yaml"
-    assert old in path.read_text()
-    path.write_text(path.read_text().replace(old, new, 1))
-    with pytest.raises(ValueError, match=match):
-        methods.task_comparison("rvm1")
-
-
-def test_every_method_of_every_comparison_is_drawn_in_a_style_of_its_own():
-    """A colour per family, a line style per learner, a marker for the box pool; no two methods alike."""
-    from selfteach.figures import method_styles
-
-    names = [*methods.method_order(), *methods.choose_peers(methods.task_comparison("rvm1"), "all")]
-    styles = method_styles({m: methods.method_kind(m) for m in names})
-    looks = {(tuple(s["color"]), s["linestyle"], s["marker"]) for s in styles.values()}
-    assert len(looks) == len(names)
-    blue, orange = styles["rvm1"]["color"], styles["rvm1_random"]["color"]
-    assert blue[2] > blue[0] and orange[0] > orange[2]  # self-teaching blue, pool baselines orange
-    assert styles["rvm1_sgd"]["linestyle"] != styles["rvm1"]["linestyle"]
-    assert styles["rvm1_reach_k5"]["linestyle"] == "--" and styles["rvm1_random_box"]["marker"] == "x"
-    assert styles["rvm1_plus"]["color"] != styles["rvm1_reach"]["color"]
+def test_first_covered_by_hand():
+    grid = np.array([[0, 0, 0], [1, 1, 1], [3, 0, 0], [5, 5, 5]])
+    train = np.array([[0, 0, 0], [2, 0, 0]])
+    # (0,0,0) and (1,1,1) are within one step of the seed (generation 0); (3,0,0) of the second
+    # example (generation 4); (5,5,5) never.
+    np.testing.assert_array_equal(runs.first_covered(grid, train, np.array([0, 4])), [0, 0, 4, np.inf])

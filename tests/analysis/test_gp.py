@@ -6,11 +6,10 @@ Optional: ``pip install -e '.[peers]'``; skipped where scikit-learn is absent.
 import numpy as np
 import pytest
 import torch
+from helpers import TINY_TASK
 
 pytest.importorskip("sklearn")
 pytest.importorskip("skactiveml")
-
-TINY_TASK = ["task.input_code.units=4", "task.offgrid_targets=20"]
 
 
 @pytest.fixture(scope="module")

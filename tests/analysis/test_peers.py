@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 import torch
 import yaml
+from helpers import TINY_TASK
 
 from selfteach.search.selection import greedy_sampling
 
@@ -39,7 +40,6 @@ def test_our_igs_picks_what_scikit_activemls_gsi_picks(seed, labelled, pool, bat
 
 
 # --------------------------------------------------------------- the peers in the compare harness
-TINY_TASK = ["task.input_code.units=4", "task.offgrid_targets=20"]
 
 
 def test_the_peer_task_is_the_shared_learners_task():
@@ -244,7 +244,6 @@ def test_a_peer_writes_its_run_files_atomically(tmp_path, monkeypatch):
     monkeypatch.setattr(
         files, "write_atomically", lambda path, data: written.append(Path(path).name) or real(path, data)
     )
-    task = ["task.input_code.units=4", "task.offgrid_targets=20"]
-    run_peer(peer_settings("skactiveml_random", max_labels=11), peer_task_settings(task), tmp_path / "run")
+    run_peer(peer_settings("skactiveml_random", max_labels=11), peer_task_settings(TINY_TASK), tmp_path / "run")
     assert written == ["config.yaml", "metrics.jsonl", "training_set.json", "summary.json"]
     assert sorted(p.name for p in (tmp_path / "run").iterdir()) == sorted(written)

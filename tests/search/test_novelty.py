@@ -1,4 +1,4 @@
-"""Novelty pre-selection in creation (creation.brood, rvm1_plus) and the coverage measure of the comparison."""
+"""Novelty pre-selection in creation (creation.brood, rvm1_plus): a brood is bred, its most novel go to the teacher."""
 
 from __future__ import annotations
 
@@ -6,7 +6,6 @@ import numpy as np
 import pytest
 import torch
 
-from selfteach.analysis.runs import first_covered
 from selfteach.build import build_task
 from selfteach.cli import compose_settings
 from selfteach.config.settings import CreationSettings
@@ -71,11 +70,3 @@ def test_the_brood_sends_farther_children_than_plain_creation(task):
 def test_brood_zero_is_the_papers_creation(task):
     made, _ = _one_round(task, brood=0)
     assert made.counts.bred == 4
-
-
-def test_first_covered_by_hand():
-    grid = np.array([[0, 0, 0], [1, 1, 1], [3, 0, 0], [5, 5, 5]])
-    train = np.array([[0, 0, 0], [2, 0, 0]])
-    # (0,0,0) and (1,1,1) are within one step of the seed (generation 0); (3,0,0) of the second
-    # example (generation 4); (5,5,5) never.
-    np.testing.assert_array_equal(first_covered(grid, train, np.array([0, 4])), [0, 0, 4, np.inf])

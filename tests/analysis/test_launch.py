@@ -1,0 +1,129 @@
+"""Launching the comparison: the sweep commands for every method and seed, each method under its own rules, a resumed comparison running only what is missing, and its progress."""
+
+from __future__ import annotations
+
+import pytest
+
+from selfteach.analysis import launch, methods
+
+
+def test_sweep_command_runs_every_method_and_seed(tmp_path):
+    cmd = launch.sweep_command(tmp_path, ["rvm1", "rvm1_random"], [0, 1, 2], ["stopping.max_seconds=9"], jobs=1)
+    assert cmd[1:5] == ["-m", "selfteach", "--multirun", "+experiment=rvm1,rvm1_random"]
+    assert "seed=0,1,2" in cmd and f"hydra.sweep.dir={tmp_path}" in cmd
+    assert cmd[-1] == "stopping.max_seconds=9"  # the caller's overrides come last and win
+    assert cmd.index("logging.figures=false") < cmd.index("stopping.max_seconds=9")  # no per-run figures
+    assert not any(c.startswith("hydra/launcher=") for c in cmd)
+    if launch.joblib_available():
+        parallel = launch.sweep_command(tmp_path, ["rvm1"], [0], jobs=2)
+        assert "hydra.launcher.n_jobs=2" in parallel
+    with pytest.raises(ValueError, match="seed"):
+        launch.sweep_command(tmp_path, ["rvm1"], [])
+
+
+def test_sweep_commands_run_the_up_front_methods_on_their_own_rules(tmp_path):
+    commands = launch.sweep_commands(
+        tmp_path, ["rvm1", "rvm1_random", "rvm1_passive", "rvm1_select_only"], [0, 1], ["seed_examples=1"], jobs=1
+    )
+    assert len(commands) == 3
+    first = commands[0]
+    assert "+experiment=rvm1,rvm1_random" in first and "stopping.max_labels=251" in first
+    assert first[-1] == "seed_examples=1"
+    passive, select_only = commands[1], commands[2]
+    assert "+experiment=rvm1_passive" in passive and not any("max_labels" in c for c in passive)
+    assert "+experiment=rvm1_select_only" in select_only and "stopping.max_steps=51" in select_only
+    assert all(f"hydra.sweep.dir={tmp_path}" in c for c in commands)  # one sweep dir, one report
+    quick = launch.sweep_commands(tmp_path, ["rvm1", "rvm1_passive"], [0], quick=True, jobs=1)
+    assert len(quick) == 2 and "stopping.max_labels=51" in quick[0] and "+experiment=rvm1" in quick[0]
+    assert "+experiment=rvm1_passive" in quick[1] and not any("max_labels" in c for c in quick[1])
+
+
+def test_without_peers_the_sweep_runs_only_our_methods(tmp_path):
+    """--peers is opt-in: the default methods hold no peer, and a peer's name never reaches Hydra."""
+    from selfteach.analysis.peers import is_peer
+
+    every = methods.task_comparison("rvm1").experiments
+    assert not any(is_peer(m) for m in every)
+    assert is_peer("skactiveml_gsi") and is_peer("skactiveml_random_std") and not is_peer("rvm1_igs")
+    cmds = launch.sweep_commands(tmp_path, every, [0])
+    assert not any("skactiveml" in c for cmd in cmds for c in cmd)
+
+
+def test_missing_runs_are_the_ones_without_a_summary(tmp_path):
+    for name in ("rvm1_seed0", "rvm1_seed1", "rvm1_random_seed1"):
+        (tmp_path / name).mkdir()
+    (tmp_path / "rvm1_seed0" / "summary.json").write_text("{}")
+    (tmp_path / "rvm1_random_seed1" / "summary.json").write_text("{}")
+    # rvm1_seed1 started but did not finish: it runs again
+    assert launch.missing_runs(tmp_path, ["rvm1", "rvm1_random"], [0, 1]) == {"rvm1": [1], "rvm1_random": [0]}
+
+
+def test_a_resumed_comparison_runs_only_what_is_missing(tmp_path, monkeypatch):
+    (tmp_path / "rvm1_seed0").mkdir()
+    (tmp_path / "rvm1_seed0" / "summary.json").write_text("{}")
+    (tmp_path / "rvm1_random_seed0").mkdir()
+    (tmp_path / "rvm1_random_seed0" / "summary.json").write_text("{}")
+    ran = []
+
+    class Done:
+        returncode = 0
+
+    monkeypatch.setattr(launch.subprocess, "run", lambda cmd, *a, **k: ran.append(list(cmd)) or Done())
+    rc = launch.run_sweep(tmp_path, ["rvm1", "rvm1_random", "rvm1_passive"], [], [0, 1], jobs=1, resume=True)
+    assert rc == 0
+    multiruns = {(c[c.index("--multirun") + 1], c[c.index("--multirun") + 2]) for c in ran}
+    # rvm1 and rvm1_random miss seed 1 (one multirun); rvm1_passive misses both, under its own rules
+    assert multiruns == {("+experiment=rvm1,rvm1_random", "seed=1"), ("+experiment=rvm1_passive", "seed=0,1")}
+    ran.clear()
+    launch.run_sweep(tmp_path, ["rvm1"], [], [0, 1], jobs=1)  # without resume: everything again
+    assert [c[c.index("--multirun") + 2] for c in ran] == ["seed=0,1"]
+
+
+def test_progress_says_how_many_runs_finished_and_how_long_is_left():
+    assert launch.progress_line(0, 10, 60.0) == "compare: 0/10 runs finished, 1.0 min so far"
+    assert launch.progress_line(2, 10, 120.0) == "compare: 2/10 runs finished, 2.0 min so far, about 8.0 min left"
+    # resumed with 4 done already: the estimate comes from this session's 2 runs in 2 min
+    assert launch.progress_line(6, 10, 120.0, already=4) == (
+        "compare: 6/10 runs finished, 2.0 min so far, about 4.0 min left"
+    )
+    assert launch.progress_line(10, 10, 600.0) == "compare: 10/10 runs finished, 10.0 min so far"
+
+
+def test_progress_counts_only_the_comparisons_own_runs(tmp_path):
+    """A sweep directory may hold other runs (an earlier comparison, a copied run): they are not this one's."""
+    for name in ("rvm1_seed0", "rvm1_seed1", "other_seed0", "other_seed1", "rvm1_random_seed7"):
+        (tmp_path / name).mkdir()
+        (tmp_path / name / "summary.json").write_text("{}")
+    (tmp_path / "rvm1_random_seed0").mkdir()  # started, not finished
+    progress = launch._Progress(tmp_path, ["rvm1", "rvm1_random"], [0, 1], already=0)
+    assert (progress.total, progress.done()) == (4, 2)
+    assert progress.line().startswith("compare: 2/4 runs finished")
+
+
+NINE = "rvm1,rvm1_plus,rvm1_reach,rvm1_committee,rvm1_random,rvm1_igs,rvm1_select_only,rvm1_passive,rvm1_sgd"
+
+
+SWEEP = [
+    "hydra.sweep.subdir=${name}_seed${seed}",
+    "logging.console=false",
+    "logging.checkpoint=false",
+    "logging.figures=false",
+]
+
+
+def test_the_nine_method_set_runs_under_its_budgets_and_the_up_front_rules():
+    """The nine methods of the benchmarked comparison (docs/BENCHMARKS.md), by name: the label budget for seven,
+    their own rules for the two that label the whole grid first (configs/comparison/rvm1.yaml)."""
+    spec = methods.task_comparison("rvm1")
+    names = methods.choose_methods(spec, NINE)
+    assert names == NINE.split(",")
+    head = ["python", "-m", "selfteach", "--multirun"]
+    seeds, where = "seed=0,1,2,3,4", "hydra.sweep.dir=DIR"
+    budget = ["stopping.max_labels=251", "stopping.target_g=1.1", "stopping.max_seconds=900", "stopping.final_fit=true"]
+    assert launch.sweep_commands("DIR", names, range(5), ["x=1"], jobs=1, python="python") == [
+        [*head, "+experiment=rvm1,rvm1_plus,rvm1_reach,rvm1_committee,rvm1_random,rvm1_igs,rvm1_sgd", seeds, where]
+        + [*SWEEP, *budget, "x=1"],
+        [*head, "+experiment=rvm1_select_only", seeds, where, *SWEEP]
+        + ["stopping.max_steps=51", "stopping.target_g=1.1", "stopping.max_seconds=900", "x=1"],
+        [*head, "+experiment=rvm1_passive", seeds, where, *SWEEP, "stopping.max_seconds=900", "x=1"],
+    ]
