@@ -51,3 +51,18 @@ def test_every_cited_method_section_exists():
     assert len(cited) >= 10  # the pattern finds the citations there are
     missing = sorted((f, s) for f, s in cited if s not in sections)
     assert not missing, missing
+
+
+TEST_FILE = re.compile(r"\btests/[\w/]+\.py\b")
+
+
+def test_every_cited_test_file_exists():
+    """A test file the code or the docs name (``tests/nets/test_lm.py``) is where they say: tests move by part."""
+    cited = {
+        (str(p.relative_to(ROOT)), m.group())
+        for p in [*_files(), ROOT / "pyproject.toml", ROOT / "Makefile"]
+        for m in TEST_FILE.finditer(p.read_text())
+    }
+    assert cited  # the pattern finds the citations there are
+    missing = sorted((f, t) for f, t in cited if not (ROOT / t).is_file())
+    assert not missing, missing

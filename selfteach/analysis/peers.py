@@ -18,7 +18,7 @@ The strategies (:data:`PEERS`):
   projection on the first principal axis of the regressor's predictions on the pool, recomputed every
   batch (the one-dimensional target that keeps most of the spread of the outputs). Our own iGS
   (``selection.strategy: igs``, ``rvm1_igs``) measures the four-dimensional distance;
-  ``tests/test_peers.py`` checks that it picks what scikit-activeml's GSi picks on one target.
+  ``tests/analysis/test_peers.py`` checks that it picks what scikit-activeml's GSi picks on one target.
 
 Each also runs as ``<name>_std`` (``PeerSettings.scaling: standard``): inputs in [-1, 1] and the
 targets z-scored on the labelled examples, the usual preprocessing for scikit-learn's MLP, whose
@@ -170,7 +170,7 @@ class PeerSettings:
 
 def peer_task_settings(overrides: Sequence[str] = ()) -> TaskSettings:
     """The task of ``rvm1_real`` (the rvm1 box, grid and teacher; one real output unit per angle, 7
-    levels), as ``configs/`` compose it (``tests/test_peers.py`` checks), with ``task.key=value``
+    levels), as ``configs/`` compose it (``tests/analysis/test_peers.py`` checks), with ``task.key=value``
     overrides; other keys are ignored."""
     task = dataclasses.asdict(TaskSettings(output_code=CodeSettings("real", 1, 7)))
     for item in overrides:

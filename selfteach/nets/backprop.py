@@ -18,8 +18,8 @@ scikit-learn's MLPRegressor has it up to its constant factor 1/(2N):
 
     F(θ) = Σ_k Σ_p c_kp Σ_i (y_pi − f_ki(x_p; θ_k))² + α Σ_k Σ_l ‖W_kl‖²
 
-The members interact only through F being one sum. ``tests/test_converged.py`` and
-``tests/test_committee.py`` check the gradient against autograd's (K = 1, K > 1, after growth).
+The members interact only through F being one sum. ``tests/nets/test_backprop.py`` and
+``tests/search/test_committee.py`` check the gradient against autograd's (K = 1, K > 1, after growth).
 """
 
 from __future__ import annotations

@@ -119,7 +119,7 @@ def run_experiment(settings: ExperimentSettings, run_dir: str | Path) -> dict:
         logger.log_hparams(hparams_of(settings), summary)
     finally:
         logger.close()
-    # What the job really ran with: parallel launchers must not oversubscribe the cores (tests/test_sweeps.py).
+    # What the job really ran with: parallel launchers must not oversubscribe the cores (tests/analysis/test_sweeps.py).
     summary["torch_threads"] = torch.get_num_threads()
     write_run_files(
         run_dir,

@@ -10,7 +10,7 @@ touches a task only through the members below, so this is the checklist for a ne
 coordinates; a new task subclasses it and defines ``make_teacher`` (README "Add your own task").
 Implementations: :class:`selfteach.tasks.task.IKTask` (any arm given by a URDF: ``task=rvm1``,
 ``task=planar3``) and :class:`selfteach.tasks.spirals.SpiralsTask` (the two-spirals classifier,
-``task=spirals``). ``tests/test_interface.py`` checks that each provides every member.
+``task=spirals``). ``tests/tasks/test_interface.py`` checks that each provides every member.
 
 Terms: a *genome* is a row of input units as the genetic operators see it (bits or real genes); a
 *position* is the teacher's input (x, y, z; an axis whose box has low == high is fixed and no input);

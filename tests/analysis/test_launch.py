@@ -1,4 +1,5 @@
-"""Launching the comparison: the sweep commands for every method and seed, each method under its own rules, a resumed comparison running only what is missing, and its progress."""
+"""Launching the comparison (selfteach.analysis.launch): the sweep commands for every method and seed, each method
+under its own rules; a resumed comparison runs only what is missing and says how far it is."""
 
 from __future__ import annotations
 

@@ -1,4 +1,6 @@
-"""The comparison's methods: each is an experiment config that changes only what it tests, and runs; configs/comparison/<task>.yaml names each task's methods, budgets and default set; every method is drawn in a style of its own."""
+"""The comparison's methods (selfteach.analysis.methods): each is an experiment config that changes only what it
+tests, and runs; configs/comparison/<task>.yaml names each task's methods, budgets and default set; every method
+is drawn in a style of its own."""
 
 from __future__ import annotations
 
