@@ -95,17 +95,19 @@ def test_run_of_k_steps_resumed_for_k_more_equals_a_run_of_2k(reference, tmp_pat
     assert load_checkpoint(run).step == 6
 
 
-@pytest.mark.parametrize("optimizer", ["lbfgs", "lm"])
-def test_an_lbfgs_run_resumed_is_bit_identical_to_one_run_through(tmp_path, optimizer):
+# LM's phases on the tiny run cost seconds each from the third step on (its damped systems fill with subnormal
+# numbers, which the CPU computes slowly), so its run is 2 + 1 steps: 6 units at the save, 11 after the resume.
+@pytest.mark.parametrize("optimizer, half, steps", [("lbfgs", 3, 6), ("lm", 2, 3)])
+def test_an_lbfgs_run_resumed_is_bit_identical_to_one_run_through(tmp_path, optimizer, half, steps):
     """L-BFGS and LM keep no optimizer state between phases: weights, D and the RNG are all a resume needs."""
     lbfgs = {**LBFGS, "adaptation__optimizer": optimizer}
-    through = run_experiment(tiny(6, **lbfgs), tmp_path / "through")
-    assert through["hidden"] > 1  # it grew on convergence, so shapes changed between the halves
+    through = run_experiment(tiny(steps, **lbfgs), tmp_path / "through")
     run = tmp_path / "halves"
-    run_experiment(tiny(3, **lbfgs), run)
+    first = run_experiment(tiny(half, **lbfgs), run)
+    assert first["hidden"] > 1  # it grew on convergence: the checkpoint's shapes are not the start's
     assert load_checkpoint(run).learner["optimizer"] == {}
     again = ExperimentSettings(resume=str(run))
-    again.stopping.max_steps = 6
+    again.stopping.max_steps = steps
     summary = run_experiment(again, run)
     assert records(run) == records(tmp_path / "through")
     assert same_weights(weights(run), weights(tmp_path / "through"))
