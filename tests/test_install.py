@@ -13,8 +13,7 @@ import venv
 from pathlib import Path
 
 import pytest
-
-ROOT = Path(__file__).resolve().parents[1]
+from helpers import ROOT
 
 
 def _source_copy(dest: Path) -> Path:
@@ -56,9 +55,10 @@ def test_a_wheel_installed_in_a_fresh_venv_trains_from_another_directory(tmp_pat
     (wheel,) = wheels.glob("selfteach-*.whl")
 
     # A fresh venv that sees the dependencies (torch, hydra, ...) of the running environment through a
-    # .pth line, so the test needs no network; the wheel itself goes in with --no-deps.
+    # .pth line, so the test needs no network; the wheel itself goes in with --no-deps, by the pip that the
+    # same line lets the venv's interpreter import (a pip of its own would cost seconds of ensurepip).
     target = tmp_path / "venv"
-    venv.create(target, with_pip=True)
+    venv.create(target, with_pip=False)
     python = target / ("Scripts/python.exe" if os.name == "nt" else "bin/python")
     site = subprocess.run(
         [str(python), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
