@@ -5,6 +5,8 @@ rule (a fuzzed input gives a valid result or a clear error).
 Importable from every test folder (pyproject.toml's ``pythonpath``); not itself a test module.
 """
 
+import copy
+import functools
 import json
 import os
 from pathlib import Path
@@ -12,6 +14,7 @@ from pathlib import Path
 import torch
 from hypothesis import HealthCheck, settings
 
+from selfteach.cli import compose_settings
 from selfteach.config.settings import CodeSettings, ExperimentSettings
 from selfteach.learner import WALL_CLOCK_KEYS
 
@@ -62,6 +65,17 @@ def tiny(steps: int = 6, **changes) -> ExperimentSettings:
             obj = getattr(obj, p)
         setattr(obj, last, value)
     return s
+
+
+def composed(*overrides: str) -> ExperimentSettings:
+    """``compose_settings(overrides)``, composed once per test process: Hydra takes a good part of a second a
+    composition, and the suite asks for the same experiments many times. A copy each call: callers may change it."""
+    return copy.deepcopy(_composed(overrides))
+
+
+@functools.cache
+def _composed(overrides: tuple[str, ...]) -> ExperimentSettings:
+    return compose_settings(list(overrides))
 
 
 def toy(n: int = 8, inputs: int = 6, seed: int = 0, dtype: torch.dtype = torch.float64):

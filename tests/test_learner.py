@@ -151,6 +151,7 @@ def test_train_script_writes_logs_metrics_and_a_model(tmp_path):
             "+experiment=smoke",
             f"hydra.run.dir={run_dir}",
             "logging.console=true",
+            "logging.figures=false",  # tests/test_figures.py checks a run's figures; here they would cost seconds
             "selection.lam=4",
         ],
         capture_output=True,

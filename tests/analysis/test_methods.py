@@ -8,7 +8,7 @@ import dataclasses
 import json
 
 import pytest
-from helpers import TINY_OVERRIDES
+from helpers import TINY_OVERRIDES, composed
 
 from selfteach.analysis import methods
 from selfteach.cli import CONFIG_DIR, compose_settings
@@ -64,8 +64,8 @@ def _differences(a, b, prefix=""):
     ],
 )
 def test_a_baseline_changes_only_what_it_tests(name, changed):
-    learner = compose_settings(["+experiment=rvm1_real"])  # every baseline shares rvm1_real's learner
-    s = compose_settings([f"+experiment={name}"])
+    learner = composed("+experiment=rvm1_real")  # every baseline shares rvm1_real's learner
+    s = composed(f"+experiment={name}")
     assert _differences(learner, s) == changed
     if name == "rvm1_passive":
         assert (s.method, s.development.enabled, s.network.hidden) == ("passive", False, [61])
@@ -78,7 +78,7 @@ def test_a_baseline_changes_only_what_it_tests(name, changed):
 
 
 def test_the_shared_learner_differs_from_rvm1_only_in_its_outputs_inputs_and_adaptation():
-    rvm1, real = compose_settings(["+experiment=rvm1"]), compose_settings(["+experiment=rvm1_real"])
+    rvm1, real = composed("+experiment=rvm1"), composed("+experiment=rvm1_real")
     assert _differences(rvm1, real) == [
         "adaptation.max_iterations",
         "adaptation.precision",
@@ -101,9 +101,9 @@ def test_the_shared_learner_differs_from_rvm1_only_in_its_outputs_inputs_and_ada
 
 
 def test_plus_extends_rvm1():
-    s = compose_settings(["+experiment=rvm1_plus"])
+    s = composed("+experiment=rvm1_plus")
     assert s.name == "rvm1_plus" and s.creation.source == "genetic" and s.method == "incremental"
-    assert _differences(compose_settings(["+experiment=rvm1"]), s) != ["name"]  # it changes something
+    assert _differences(composed("+experiment=rvm1"), s) != ["name"]  # it changes something
 
 
 @pytest.mark.parametrize("name", BASELINES)

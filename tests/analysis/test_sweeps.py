@@ -48,7 +48,8 @@ def _multirun(sweep_dir: Path, *overrides: str, timeout: float = 300) -> subproc
     """scripts/train.py -m in a scratch working dir, failing the test with its output if it fails."""
     sweep_dir.parent.mkdir(parents=True, exist_ok=True)
     proc = subprocess.run(
-        [sys.executable, str(TRAIN), "-m", *overrides, f"hydra.sweep.dir={sweep_dir}"],
+        # no figures: drawing them would cost each job seconds, and the sweeps read none
+        [sys.executable, str(TRAIN), "-m", *overrides, "logging.figures=false", f"hydra.sweep.dir={sweep_dir}"],
         cwd=sweep_dir.parent,
         capture_output=True,
         text=True,

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import pytest
 import yaml
+from helpers import composed
 from hydra import compose, initialize_config_dir
 from hydra.errors import HydraException
 
@@ -77,12 +78,12 @@ def test_checker_catches_a_wrong_type():
 
 def test_defaults_compose_to_the_settings_defaults():
     # The group files spell out the dataclass defaults; this keeps the two in step.
-    assert compose_settings() == ExperimentSettings()
+    assert composed() == ExperimentSettings()
 
 
 @pytest.mark.parametrize("experiment", EXPERIMENTS)
 def test_every_experiment_composes_to_typed_settings(experiment):
-    settings = compose_settings([f"+experiment={experiment}"])
+    settings = composed(f"+experiment={experiment}")
     assert type(settings) is ExperimentSettings
     assert _type_errors(settings) == []
     assert settings.name == experiment
@@ -124,9 +125,9 @@ def test_an_experiment_is_its_parent_with_its_own_values_on_top(experiment):
         if isinstance(d, dict)
         for k, v in d.items()
     ]
-    base = compose_settings(([f"+experiment=[{parent}]"] if parent else []) + groups)  # parents in order
+    base = composed(*([f"+experiment=[{parent}]"] if parent else []), *groups)  # parents in order
     expected = _merge(dataclasses.asdict(base), own)
-    assert dataclasses.asdict(compose_settings([f"+experiment={experiment}"])) == expected
+    assert dataclasses.asdict(composed(f"+experiment={experiment}")) == expected
 
 
 def test_experiments_extend_rvm1_and_keep_what_they_do_not_set():
@@ -136,10 +137,10 @@ def test_experiments_extend_rvm1_and_keep_what_they_do_not_set():
 
     children = [e for e in EXPERIMENTS if extends_rvm1(e)]
     assert len(children) >= 6
-    rvm1 = compose_settings(["+experiment=rvm1"])
-    plain = compose_settings()
+    rvm1 = composed("+experiment=rvm1")
+    plain = composed()
     for child in children:
-        s = compose_settings([f"+experiment={child}"])
+        s = composed(f"+experiment={child}")
         # rvm1's own choice (development.max_stages_per_step: 1, not the group default) is inherited
         # by every child that does not set it.
         if "max_stages_per_step" not in _experiment_file(child)[1].get("development", {}):

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 import pytest
-from helpers import tiny
+from helpers import composed, tiny
 
 from selfteach.config.settings import CodeSettings, ExperimentSettings
 from selfteach.run.experiment import run_experiment
@@ -13,11 +13,11 @@ from selfteach.run.validation import ConfigError, validate_settings
 
 
 def test_the_defaults_and_every_experiment_are_valid():
-    from selfteach.cli import CONFIG_DIR, compose_settings
+    from selfteach.cli import CONFIG_DIR
 
     validate_settings(ExperimentSettings())
     for path in sorted((CONFIG_DIR / "experiment").glob("*.yaml")):
-        validate_settings(compose_settings([f"+experiment={path.stem}"]))
+        validate_settings(composed(f"+experiment={path.stem}"))
 
 
 BAD = [
