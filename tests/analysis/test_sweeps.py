@@ -48,8 +48,7 @@ def _multirun(sweep_dir: Path, *overrides: str, timeout: float = 300) -> subproc
     """scripts/train.py -m in a scratch working dir, failing the test with its output if it fails."""
     sweep_dir.parent.mkdir(parents=True, exist_ok=True)
     proc = subprocess.run(
-        # no figures: drawing them would cost each job seconds, and the sweeps read none
-        [sys.executable, str(TRAIN), "-m", *overrides, "logging.figures=false", f"hydra.sweep.dir={sweep_dir}"],
+        [sys.executable, str(TRAIN), "-m", *overrides, f"hydra.sweep.dir={sweep_dir}"],
         cwd=sweep_dir.parent,
         capture_output=True,
         text=True,
@@ -150,13 +149,15 @@ def test_search_space_is_a_valid_range_of_real_settings():
     optuna_impl = pytest.importorskip("hydra_plugins.hydra_optuna_sweeper._impl")
     params = _hydra_config(["+experiment=rvm1", "+search=rvm1_optuna"]).hydra.sweeper.params
     parser = OverridesParser.create()
+    ends = []
     for key, spec in params.items():
         override = parser.parse_override(f"{key}={spec}")
         distribution = optuna_impl.create_optuna_distribution_from_override(override)
         assert distribution.low < distribution.high, key
-        # Both ends are values the typed settings accept for that key.
-        for end in (distribution.low, distribution.high):
-            compose_settings([f"{key}={end}"])
+        ends.append((f"{key}={distribution.low}", f"{key}={distribution.high}"))
+    # Both ends are values the typed settings accept for their key (a refusal names the key).
+    for side in zip(*ends):
+        compose_settings(list(side))
     assert "log" in str(params["adaptation.precision"]) and "log" in str(params["adaptation.rtol"])
 
 
