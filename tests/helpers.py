@@ -11,6 +11,7 @@ import json
 import os
 from pathlib import Path
 
+import pytest
 import torch
 from hypothesis import HealthCheck, settings
 
@@ -84,6 +85,14 @@ def toy(n: int = 8, inputs: int = 6, seed: int = 0, dtype: torch.dtype = torch.f
     x = (torch.rand(n, inputs, generator=g) > 0.5).to(dtype)
     y = torch.stack([x[:, 0], 1 - x[:, 1], x[:, 2] * x[:, 3], (x[:, 4] + x[:, 5]) / 2], dim=1)
     return x, y
+
+
+def slow_except(values, *fast):
+    """``parametrize`` values, each marked slow but those in ``fast``: make test-fast runs a few cases of a
+    long table, make test all of them."""
+    return [
+        v if v in fast else pytest.param(*(v if isinstance(v, tuple) else (v,)), marks=pytest.mark.slow) for v in values
+    ]
 
 
 # ------------------------------------------------------------------------- a run's files

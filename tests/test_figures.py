@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+from helpers import slow_except
 
 from selfteach.cli import compose_settings
 from selfteach.figures import (
@@ -177,7 +178,7 @@ def test_figure_to_rgb_is_an_image():
     assert rgb.shape[0] > 300 and rgb.min() < 50 and rgb.max() == 255  # dark lines on white
 
 
-@pytest.mark.parametrize("figures", [True, False])
+@pytest.mark.parametrize("figures", slow_except([True, False], False))
 def test_a_run_writes_its_figures_when_asked(tmp_path, figures):
     settings = compose_settings([*TINY, f"logging.figures={str(figures).lower()}"])
     run_experiment(settings, tmp_path)

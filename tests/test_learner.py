@@ -8,7 +8,7 @@ import sys
 
 import pytest
 import torch
-from helpers import ROOT, tiny
+from helpers import ROOT, slow_except, tiny
 
 import selfteach.learner as learner_module
 from selfteach import load_model
@@ -109,12 +109,15 @@ def test_stopping_rules_are_recorded():
 
 @pytest.mark.parametrize(
     "method,source,strategy",
-    [
-        ("passive", "genetic", "criticality"),
-        ("incremental", "pool", "criticality"),
+    slow_except(
+        [
+            ("passive", "genetic", "criticality"),
+            ("incremental", "pool", "criticality"),
+            ("incremental", "pool", "random"),
+            ("incremental", "pool", "igs"),
+        ],
         ("incremental", "pool", "random"),
-        ("incremental", "pool", "igs"),
-    ],
+    ),
 )
 def test_baseline_modes_run_and_learn(method, source, strategy):
     """Each baseline labels what it should and learns: after 5 steps its off-grid error is below that of the
@@ -142,6 +145,7 @@ def test_baseline_modes_run_and_learn(method, source, strategy):
         assert summary["train_size"] + summary["candidates"] == reachable
 
 
+@pytest.mark.slow
 def test_train_script_writes_logs_metrics_and_a_model(tmp_path):
     run_dir = tmp_path / "run"
     out = subprocess.run(
@@ -217,6 +221,7 @@ def _selection_run(seed: int, least: bool) -> dict:
     return records[-1]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("seed", [0, 1])
 def test_selection_in_the_loop_picks_what_teaches_most(seed):
     # Measured (seeds 0, 1, 2): grid error 0.22-0.32 (most critical) vs 1.15-1.51 (least critical);

@@ -36,6 +36,7 @@ KEYS = {
 }
 
 
+@pytest.mark.slow
 def test_bench_quick_measures_every_ratio_and_its_command_prints_the_table(tmp_path):
     pytest.importorskip("deap")  # the creation reference (pip install -e ".[bench]")
     settings = compose_settings(bench.end_to_end_overrides(True, 60.0))
@@ -104,6 +105,7 @@ def test_bench_sweep_times_four_jobs_at_one_and_two_at_once(tmp_path):
     assert len(list((tmp_path / "2").glob("*/summary.json"))) == 4
 
 
+@pytest.mark.slow
 def test_the_bench_imports_without_its_extra_and_says_how_to_install_it(monkeypatch):
     code = "import sys; sys.modules['deap'] = None; import selfteach.analysis.bench"  # None: an ImportError
     subprocess.run([sys.executable, "-c", code], check=True)

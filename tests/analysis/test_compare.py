@@ -48,6 +48,7 @@ def tiny_sweep(tmp_path_factory):
     return sweep, summaries
 
 
+@pytest.mark.slow
 def test_the_report_builds_its_table_from_two_tiny_runs(tiny_sweep):
     sweep, summaries = tiny_sweep
     comparison = runs.load_comparison(sweep)
@@ -73,6 +74,7 @@ def test_the_report_builds_its_table_from_two_tiny_runs(tiny_sweep):
     assert set(saved["labelled_to_reach"]) == {"rvm1", "rvm1_random"}
 
 
+@pytest.mark.slow
 def test_threshold_table_says_not_reached(tiny_sweep):
     sweep, _ = tiny_sweep
     table = tables.threshold_table(runs.load_comparison(sweep), g_levels=[0.0, 0.999], error_levels=[1e6])
@@ -82,6 +84,7 @@ def test_threshold_table_says_not_reached(tiny_sweep):
     assert all(r.split("|")[3].strip() == "not reached" for r in rows)
 
 
+@pytest.mark.slow
 def test_compare_script_rebuilds_a_report_from_a_sweep_dir(tiny_sweep):
     sweep, _ = tiny_sweep
     (sweep / "report.md").unlink(missing_ok=True)

@@ -8,7 +8,7 @@ import dataclasses
 import json
 
 import pytest
-from helpers import TINY_OVERRIDES, composed
+from helpers import TINY_OVERRIDES, composed, slow_except
 
 from selfteach.analysis import methods
 from selfteach.cli import CONFIG_DIR, compose_settings
@@ -106,7 +106,7 @@ def test_plus_extends_rvm1():
     assert _differences(composed("+experiment=rvm1"), s) != ["name"]  # it changes something
 
 
-@pytest.mark.parametrize("name", BASELINES)
+@pytest.mark.parametrize("name", slow_except(BASELINES, "rvm1_random"))
 def test_every_baseline_runs_two_selection_steps(tmp_path, name):
     s = compose_settings([f"+experiment={name}", *TINY_OVERRIDES])
     summary = run_experiment(s, tmp_path)

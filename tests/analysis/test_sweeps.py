@@ -243,6 +243,7 @@ def test_varying_keys_counts_a_key_missing_in_one_run(tmp_path):
     assert varying_keys(runs) == ["x"]  # y is 1 in both: 1.0 and 1 are one value
 
 
+@pytest.mark.slow
 def test_sweep_summary_command(fake_sweep, tmp_path):
     out = tmp_path / "table.csv"
     proc = subprocess.run(

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 import yaml
-from helpers import composed
+from helpers import composed, slow_except
 from hydra import compose, initialize_config_dir
 from hydra.errors import HydraException
 
@@ -24,6 +24,8 @@ from selfteach.config.settings import (
 )
 
 EXPERIMENTS = sorted(p.stem for p in (CONFIG_DIR / "experiment").glob("*.yaml"))
+# make test-fast composes these: the main job, a child of it, a child of a child, the test budget, another task
+REPRESENTATIVE = ("rvm1", "rvm1_real", "rvm1_random", "smoke", "spirals")
 
 
 def _type_errors(obj: object, path: str = "") -> list[str]:
@@ -81,7 +83,7 @@ def test_defaults_compose_to_the_settings_defaults():
     assert composed() == ExperimentSettings()
 
 
-@pytest.mark.parametrize("experiment", EXPERIMENTS)
+@pytest.mark.parametrize("experiment", slow_except(EXPERIMENTS, *REPRESENTATIVE))
 def test_every_experiment_composes_to_typed_settings(experiment):
     settings = composed(f"+experiment={experiment}")
     assert type(settings) is ExperimentSettings
@@ -113,7 +115,7 @@ def _experiment_file(name: str, configs: Path = CONFIG_DIR) -> tuple[str | None,
     return ",".join(d.removeprefix("/experiment/") for d in parents) or None, data
 
 
-@pytest.mark.parametrize("experiment", EXPERIMENTS)
+@pytest.mark.parametrize("experiment", slow_except(EXPERIMENTS, *REPRESENTATIVE))
 def test_an_experiment_is_its_parent_with_its_own_values_on_top(experiment):
     # Composition, not the values: the file's keys land at the top level (@package _global_), win over
     # the experiment it extends (`_self_` after it) and over the group defaults, and change nothing else.

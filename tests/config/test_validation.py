@@ -12,6 +12,7 @@ from selfteach.run.experiment import run_experiment
 from selfteach.run.validation import ConfigError, validate_settings
 
 
+@pytest.mark.slow
 def test_the_defaults_and_every_experiment_are_valid():
     from selfteach.cli import CONFIG_DIR
 

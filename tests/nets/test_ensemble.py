@@ -6,7 +6,7 @@ from __future__ import annotations
 import pytest
 import torch
 from helpers import LBFGS as CONVERGED
-from helpers import SCALED, records, tiny
+from helpers import SCALED, records, slow_except, tiny
 
 from selfteach import load_model
 from selfteach.build import build_learner
@@ -167,7 +167,7 @@ def test_an_ensemble_needs_lbfgs_and_bootstrap_needs_an_ensemble():
         validate_settings(tiny(2, network__members=0, **LBFGS))
 
 
-@pytest.mark.parametrize("bootstrap", [False, True])
+@pytest.mark.parametrize("bootstrap", slow_except([False, True], False))
 def test_an_ensemble_run_resumed_is_bit_identical_and_its_model_file_predicts_the_mean(tmp_path, bootstrap):
     settings = {
         **LBFGS,

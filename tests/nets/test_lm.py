@@ -199,6 +199,7 @@ def test_a_jacobian_too_large_is_refused_with_its_size(monkeypatch):
     LevenbergMarquardt(flat)  # exactly at the limit: allowed
 
 
+@pytest.mark.slow
 def test_the_levenberg_marquardt_probe_reaches_sklearn_s_objective_in_few_iterations(tmp_path):
     pytest.importorskip("sklearn")
     out = tmp_path / "lm.json"

@@ -11,7 +11,7 @@ import os
 
 import pytest
 import torch
-from helpers import LBFGS, records, same_weights, tiny, weights, without_wall
+from helpers import LBFGS, records, same_weights, slow_except, tiny, weights, without_wall
 
 from selfteach.build import build_learner, build_task, seed_everything
 from selfteach.config.settings import ExperimentSettings
@@ -26,7 +26,7 @@ from selfteach.run.experiment import run_experiment
 from selfteach.run.validation import ConfigError
 
 
-@pytest.mark.parametrize("optimizer, lr", [("sgd", 0.1), ("adam", 0.01)])
+@pytest.mark.parametrize("optimizer, lr", slow_except([("sgd", 0.1), ("adam", 0.01)], ("sgd", 0.1)))
 def test_a_restored_learner_continues_exactly(optimizer, lr, tmp_path):
     # Growth every 10 epochs, so the network and the optimizer state change shape before the save.
     s = tiny(
@@ -97,7 +97,7 @@ def test_run_of_k_steps_resumed_for_k_more_equals_a_run_of_2k(reference, tmp_pat
 
 # LM's phases on the tiny run cost seconds each from the third step on (its damped systems fill with subnormal
 # numbers, which the CPU computes slowly), so its run is 2 + 1 steps: 6 units at the save, 11 after the resume.
-@pytest.mark.parametrize("optimizer, half, steps", [("lbfgs", 3, 6), ("lm", 2, 3)])
+@pytest.mark.parametrize("optimizer, half, steps", slow_except([("lbfgs", 3, 6), ("lm", 2, 3)], ("lbfgs", 3, 6)))
 def test_an_lbfgs_run_resumed_is_bit_identical_to_one_run_through(tmp_path, optimizer, half, steps):
     """L-BFGS and LM keep no optimizer state between phases: weights, D and the RNG are all a resume needs."""
     lbfgs = {**LBFGS, "adaptation__optimizer": optimizer}

@@ -77,6 +77,7 @@ def test_off_grid_children_are_labelled_where_they_lie(task):
     assert (reached - examples.positions.double()).norm(dim=1).max() <= task.teacher.tolerance
 
 
+@pytest.mark.slow
 def test_a_real_genome_run_runs_two_steps(tmp_path):
     s = compose_settings(
         [

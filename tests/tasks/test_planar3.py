@@ -101,6 +101,7 @@ def test_a_planar_work_space_is_drawn_from_above_alone(task):
     assert len(panels) == 1 and panels[0].get_title() == "work space (the arm's plane)"
 
 
+@pytest.mark.slow
 def test_planar3_experiment_runs_two_steps(tmp_path):
     s = compose_settings(
         [

@@ -56,6 +56,7 @@ def _readme_examples() -> dict[str, str]:
     return {m.group(1): m.group(2) for m in re.finditer(r"<!-- example: (\S+) -->\n```\w*\n(.*?)```", text, re.S)}
 
 
+@pytest.mark.slow
 def test_the_readme_example_task_runs_as_written(tmp_path):
     blocks = _readme_examples()
     assert {"my_tasks.py", "my_configs/task/dome.yaml", "command"} <= set(blocks)
@@ -189,6 +190,7 @@ def test_class_balanced_reproductivity_of_the_spirals_gives_eq11_probabilities()
     assert torch.allclose(creation.parent_probabilities(train, e), e / e.sum())
 
 
+@pytest.mark.slow
 def test_spirals_experiment_runs_and_its_model_loads(tmp_path):
     s = compose_settings(
         [
