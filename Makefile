@@ -16,6 +16,7 @@ TORCH ?= torch==2.13.0
 TORCH_INDEX ?=
 TORCH_INDEX_ARG := $(if $(strip $(TORCH_INDEX)),--index-url $(TORCH_INDEX))
 ARGS ?=
+JOBS ?= 2
 
 .PHONY: install test test-fast lint format train bench clean
 
@@ -31,8 +32,11 @@ $(VENV)/.installed-cluster: $(VENV)/.installed
 
 install: $(VENV)/.installed
 
+# pytest in JOBS processes (pytest-xdist), a test file to a process at a time (its module fixtures made once),
+# the files with slow tests handed out first (tests/conftest.py).
+XDIST = -n $(JOBS) --dist loadfile --no-loadscope-reorder
 test: $(VENV)/.installed-cluster lint
-	$(PY) -m pytest -q $(ARGS)
+	$(PY) -m pytest -q $(XDIST) $(ARGS)
 
 # ruff (configured in pyproject.toml): the lint rules and the formatter's check; `make format` applies both.
 lint: $(VENV)/.installed
@@ -44,7 +48,7 @@ format: $(VENV)/.installed
 	$(VENV)/bin/ruff format .
 
 test-fast: install
-	$(PY) -m pytest -q -m "not slow" $(ARGS)
+	$(PY) -m pytest -q $(XDIST) -m "not slow" $(ARGS)
 
 train: install
 	$(VENV)/bin/selfteach-train +experiment=rvm1 $(ARGS)

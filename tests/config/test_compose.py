@@ -132,6 +132,7 @@ def test_an_experiment_is_its_parent_with_its_own_values_on_top(experiment):
     assert dataclasses.asdict(composed(f"+experiment={experiment}")) == expected
 
 
+@pytest.mark.slow
 def test_experiments_extend_rvm1_and_keep_what_they_do_not_set():
     def extends_rvm1(e):
         parents = (_experiment_file(e)[0] or "").split(",")
