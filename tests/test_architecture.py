@@ -216,3 +216,27 @@ def test_the_file_write_finder_sees_plain_writes(tmp_path):
         "savefig",
         "replace",
     ]
+
+
+def _calls(path: Path) -> set[str]:
+    """The called names of a module (``sys.path.insert``, ``importlib.util.spec_from_file_location``)."""
+    return {ast.unparse(n.func) for n in ast.walk(ast.parse(path.read_text())) if isinstance(n, ast.Call)}
+
+
+def test_the_scripts_are_commands_that_nothing_imports():
+    """The library and the probes reach each other by import alone: none edits sys.path, and nothing loads a
+    module by its file path (scripts/ are thin commands over the package; what they share lives in it)."""
+    probes = sorted((ROOT / "probes").glob("*.py"))
+    edits = sorted(
+        str(p.relative_to(ROOT))
+        for p in [*LIBRARY_FILES, *probes]
+        if _calls(p) & {"sys.path.insert", "sys.path.append", "sys.path.extend"}
+    )
+    assert not edits, edits
+    by_path = sorted(
+        str(p.relative_to(ROOT))
+        for p in [*LIBRARY_FILES, *probes, *sorted((ROOT / "tests").rglob("*.py")), *(ROOT / "scripts").glob("*.py")]
+        if any(c.endswith("spec_from_file_location") for c in _calls(p))
+    )
+    assert not by_path, by_path
+    assert probes and "sys.path.insert" in _calls(ROOT / "tests" / "tasks" / "test_tasks.py")  # the finder sees one
