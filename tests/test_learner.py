@@ -1,20 +1,25 @@
-"""The self-teaching loop on a small budget: it learns, grows, and writes what a user reads."""
+"""The self-teaching loop on a small budget: it learns, grows, and writes what a user reads; its phase timers
+add up to the wall time; logging.eval_every skips evaluation between the steps it names."""
 
 import json
+import math
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 import torch
+from helpers import ROOT, slow_except, tiny
 
+import selfteach.learner as learner_module
 from selfteach import load_model
-from selfteach.build import build_learner
+from selfteach.build import build_learner, build_task, seed_everything
 from selfteach.config.settings import CodeSettings, ExperimentSettings
+from selfteach.learner import PHASES
+from selfteach.run.checkpoint import load_checkpoint
+from selfteach.run.experiment import run_experiment
+from selfteach.run.validation import ConfigError, validate_settings
 from selfteach.search.selection import Selection, criticality, select_most_critical
 from selfteach.tasks.metrics import evaluate
-
-ROOT = Path(__file__).resolve().parents[1]
 
 
 def small_settings(**stopping) -> ExperimentSettings:
@@ -104,12 +109,15 @@ def test_stopping_rules_are_recorded():
 
 @pytest.mark.parametrize(
     "method,source,strategy",
-    [
-        ("passive", "genetic", "criticality"),
-        ("incremental", "pool", "criticality"),
+    slow_except(
+        [
+            ("passive", "genetic", "criticality"),
+            ("incremental", "pool", "criticality"),
+            ("incremental", "pool", "random"),
+            ("incremental", "pool", "igs"),
+        ],
         ("incremental", "pool", "random"),
-        ("incremental", "pool", "igs"),
-    ],
+    ),
 )
 def test_baseline_modes_run_and_learn(method, source, strategy):
     """Each baseline labels what it should and learns: after 5 steps its off-grid error is below that of the
@@ -137,6 +145,7 @@ def test_baseline_modes_run_and_learn(method, source, strategy):
         assert summary["train_size"] + summary["candidates"] == reachable
 
 
+@pytest.mark.slow
 def test_train_script_writes_logs_metrics_and_a_model(tmp_path):
     run_dir = tmp_path / "run"
     out = subprocess.run(
@@ -146,6 +155,7 @@ def test_train_script_writes_logs_metrics_and_a_model(tmp_path):
             "+experiment=smoke",
             f"hydra.run.dir={run_dir}",
             "logging.console=true",
+            "logging.figures=false",  # tests/test_figures.py checks a run's figures; here they would cost seconds
             "selection.lam=4",
         ],
         capture_output=True,
@@ -211,6 +221,7 @@ def _selection_run(seed: int, least: bool) -> dict:
     return records[-1]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("seed", [0, 1])
 def test_selection_in_the_loop_picks_what_teaches_most(seed):
     # Measured (seeds 0, 1, 2): grid error 0.22-0.32 (most critical) vs 1.15-1.51 (least critical);
@@ -237,3 +248,99 @@ def test_the_converged_learner_learns_on_a_small_budget():
     assert first["grid/position_error_mm"] > 100
     assert last["grid/position_error_mm"] < 80 and last["grid/G"] > 0.5
     assert learner.network.dtype == torch.float64  # network.dtype auto
+
+
+def test_unreachable_targets_are_counted_never_labelled():
+    s = tiny(4)
+    task = build_task(s)
+    learner = build_learner(s, task, seed_everything(s.seed, 1))
+    learner.run()
+    c = learner.counts
+    assert c.unreachable > 0  # the box holds points the arm cannot reach (43 of 125 on the grid)
+    assert c.queries == c.labelled + c.unreachable
+    assert len(learner.rejected) == c.unreachable
+    for examples in (learner.training_set, learner.candidates):
+        assert torch.isfinite(examples.angles).all()
+        reached = task.teacher.forward(examples.angles.double())
+        assert ((reached - examples.positions.double()).norm(dim=1) <= task.teacher.tolerance + 1e-6).all()
+    from selfteach.search.genetics import rows_in
+
+    assert not rows_in(learner.rejected, learner.training_set.inputs).any()
+    assert not rows_in(learner.rejected, learner.candidates.inputs).any()
+    _, reachable = task.teacher.label(task.input_code.decode(learner.rejected).double())
+    assert not reachable.any()
+
+
+def test_a_candidate_set_that_cannot_be_refilled_ends_the_run_as_exhausted(tmp_path):
+    # Thermometer 1 unit per coordinate: 8 grid points, 4 reachable; the GA runs out in a few steps.
+    s = tiny(50)
+    s.task.input_code = CodeSettings("thermometer", 1)
+    summary = run_experiment(s, tmp_path / "run")
+    assert summary["stop_reason"] == "exhausted"
+    assert summary["steps"] < 50
+    assert summary["train_size"] + summary["candidates"] <= summary["grid_reachable"] == 4
+    assert json.loads((tmp_path / "run" / "summary.json").read_text())["stop_reason"] == "exhausted"
+    assert load_checkpoint(tmp_path / "run").step == summary["steps"]
+
+
+def test_phase_timers_add_up_to_the_wall_time(tmp_path):
+    s = tiny(6)
+    s.logging.tensorboard = True  # the callback's work (TensorBoard, checkpoints) must be counted too
+    summary = run_experiment(s, tmp_path / "run")
+    total = sum(summary[f"time_{p}"] for p in PHASES)
+    assert all(summary[f"time_{p}"] > 0 for p in PHASES)
+    assert abs(total - summary["wall_time"]) <= 0.05 * summary["wall_time"], (total, summary["wall_time"])
+    records = [json.loads(line) for line in (tmp_path / "run" / "metrics.jsonl").read_text().splitlines()]
+    for p in PHASES:  # cumulative seconds in every record
+        column = [r[f"time/{p}"] for r in records]
+        assert column == sorted(column) and column[-1] <= summary[f"time_{p}"]
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    acc = EventAccumulator(str(tmp_path / "run" / "tb"))
+    acc.Reload()
+    assert [e.step for e in acc.Scalars("time/adaptation")] == [1, 2, 3, 4, 5, 6]
+
+
+def counting(monkeypatch) -> list:
+    calls = []
+    real = learner_module.evaluate
+
+    def evaluate(network, examples, task, prefix=""):
+        calls.append(len(examples))
+        return real(network, examples, task, prefix)
+
+    monkeypatch.setattr(learner_module, "evaluate", evaluate)
+    return calls
+
+
+def test_eval_every_skips_evaluation_between_and_always_evaluates_the_last_step(monkeypatch):
+    s = tiny(7, logging__tensorboard=True)
+    s.logging.eval_every = 3
+    learner = build_learner(s, build_task(s), seed_everything(s.seed, 1))
+    calls = counting(monkeypatch)
+    summary = learner.run()
+    assert summary["stop_reason"] == "max_steps" and summary["steps"] == 7
+    evaluated = [r["step"] for r in learner.history if not math.isnan(r["grid/G"])]
+    assert evaluated == [3, 6, 7]  # every third step, and the step the run stops on
+    assert len(calls) == 2 * 3  # grid and off-grid, on those steps only
+    for r in learner.history:
+        if r["step"] not in evaluated:
+            assert all(math.isnan(r[k]) for k in r if k.startswith(("grid/", "offgrid/")))
+    assert summary["grid_G"] == learner.history[-1]["grid/G"] and summary["evaluated_step"] == 7
+
+
+def test_target_g_is_tested_on_evaluated_steps_only(monkeypatch):
+    s = tiny(7, logging__tensorboard=True)
+    s.logging.eval_every = 2
+    s.stopping.target_g = 0.0  # met by any evaluated network
+    learner = build_learner(s, build_task(s), seed_everything(s.seed, 1))
+    calls = counting(monkeypatch)
+    summary = learner.run()
+    assert (summary["stop_reason"], summary["steps"], len(calls)) == ("target_g", 2, 2)
+
+
+def test_eval_every_must_be_a_positive_integer():
+    s = tiny()
+    s.logging.eval_every = 0
+    with pytest.raises(ConfigError, match="logging.eval_every"):
+        validate_settings(s)

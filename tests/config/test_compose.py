@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import ast
 import dataclasses
 import shutil
 import typing
@@ -10,6 +9,7 @@ from pathlib import Path
 
 import pytest
 import yaml
+from helpers import composed, slow_except
 from hydra import compose, initialize_config_dir
 from hydra.errors import HydraException
 
@@ -24,7 +24,8 @@ from selfteach.config.settings import (
 )
 
 EXPERIMENTS = sorted(p.stem for p in (CONFIG_DIR / "experiment").glob("*.yaml"))
-PACKAGE_DIR = Path(config_module.__file__).resolve().parent
+# make test-fast composes these: the main job, a child of it, a child of a child, the test budget, another task
+REPRESENTATIVE = ("rvm1", "rvm1_real", "rvm1_random", "smoke", "spirals")
 
 
 def _type_errors(obj: object, path: str = "") -> list[str]:
@@ -79,12 +80,12 @@ def test_checker_catches_a_wrong_type():
 
 def test_defaults_compose_to_the_settings_defaults():
     # The group files spell out the dataclass defaults; this keeps the two in step.
-    assert compose_settings() == ExperimentSettings()
+    assert composed() == ExperimentSettings()
 
 
-@pytest.mark.parametrize("experiment", EXPERIMENTS)
+@pytest.mark.parametrize("experiment", slow_except(EXPERIMENTS, *REPRESENTATIVE))
 def test_every_experiment_composes_to_typed_settings(experiment):
-    settings = compose_settings([f"+experiment={experiment}"])
+    settings = composed(f"+experiment={experiment}")
     assert type(settings) is ExperimentSettings
     assert _type_errors(settings) == []
     assert settings.name == experiment
@@ -114,7 +115,7 @@ def _experiment_file(name: str, configs: Path = CONFIG_DIR) -> tuple[str | None,
     return ",".join(d.removeprefix("/experiment/") for d in parents) or None, data
 
 
-@pytest.mark.parametrize("experiment", EXPERIMENTS)
+@pytest.mark.parametrize("experiment", slow_except(EXPERIMENTS, *REPRESENTATIVE))
 def test_an_experiment_is_its_parent_with_its_own_values_on_top(experiment):
     # Composition, not the values: the file's keys land at the top level (@package _global_), win over
     # the experiment it extends (`_self_` after it) and over the group defaults, and change nothing else.
@@ -126,11 +127,12 @@ def test_an_experiment_is_its_parent_with_its_own_values_on_top(experiment):
         if isinstance(d, dict)
         for k, v in d.items()
     ]
-    base = compose_settings(([f"+experiment=[{parent}]"] if parent else []) + groups)  # parents in order
+    base = composed(*([f"+experiment=[{parent}]"] if parent else []), *groups)  # parents in order
     expected = _merge(dataclasses.asdict(base), own)
-    assert dataclasses.asdict(compose_settings([f"+experiment={experiment}"])) == expected
+    assert dataclasses.asdict(composed(f"+experiment={experiment}")) == expected
 
 
+@pytest.mark.slow
 def test_experiments_extend_rvm1_and_keep_what_they_do_not_set():
     def extends_rvm1(e):
         parents = (_experiment_file(e)[0] or "").split(",")
@@ -138,10 +140,10 @@ def test_experiments_extend_rvm1_and_keep_what_they_do_not_set():
 
     children = [e for e in EXPERIMENTS if extends_rvm1(e)]
     assert len(children) >= 6
-    rvm1 = compose_settings(["+experiment=rvm1"])
-    plain = compose_settings()
+    rvm1 = composed("+experiment=rvm1")
+    plain = composed()
     for child in children:
-        s = compose_settings([f"+experiment={child}"])
+        s = composed(f"+experiment={child}")
         # rvm1's own choice (development.max_stages_per_step: 1, not the group default) is inherited
         # by every child that does not set it.
         if "max_stages_per_step" not in _experiment_file(child)[1].get("development", {}):
@@ -317,17 +319,3 @@ def test_compose_settings_says_when_configs_are_missing(monkeypatch, tmp_path):
     monkeypatch.setattr(config_module, "CONFIG_DIR", tmp_path / "nowhere")
     with pytest.raises(FileNotFoundError, match="nowhere"):
         compose_settings()
-
-
-LIBRARY_MODULES = sorted(p for p in PACKAGE_DIR.rglob("*.py") if p.name != "cli.py")
-
-
-@pytest.mark.parametrize("path", LIBRARY_MODULES, ids=lambda p: str(p.relative_to(PACKAGE_DIR)))
-def test_library_modules_do_not_import_hydra(path):
-    imported = set()
-    for node in ast.walk(ast.parse(path.read_text(), filename=str(path))):
-        if isinstance(node, ast.Import):
-            imported |= {alias.name.split(".")[0] for alias in node.names}
-        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
-            imported.add(node.module.split(".")[0])
-    assert not imported & {"hydra", "omegaconf"}

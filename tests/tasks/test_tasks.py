@@ -1,4 +1,4 @@
-"""Tasks beyond one robot (issue 12): every task config runs, the README's own task runs as written, the
+"""Tasks beyond one robot (METHOD.md §8): every task config runs, the README's own task runs as written, the
 two-spirals teacher and its class-balanced reproductivity (eq. 11), and what a task kind may not be."""
 
 from __future__ import annotations
@@ -14,6 +14,7 @@ from pathlib import Path
 
 import pytest
 import torch
+from helpers import ROOT
 
 from selfteach.build import build_learner, build_task
 from selfteach.cli import CONFIG_DIR, compose_settings
@@ -23,7 +24,6 @@ from selfteach.run.validation import ConfigError, validate_settings
 from selfteach.tasks.spirals import SpiralsTask, spiral_class, spiral_points
 from selfteach.tasks.task import FunctionTeacher, GridTask, task_class
 
-ROOT = Path(__file__).resolve().parents[1]
 TASKS = sorted(p.stem for p in (CONFIG_DIR / "task").glob("*.yaml"))
 SMALL = [
     "task.offgrid_targets=10",
@@ -56,6 +56,7 @@ def _readme_examples() -> dict[str, str]:
     return {m.group(1): m.group(2) for m in re.finditer(r"<!-- example: (\S+) -->\n```\w*\n(.*?)```", text, re.S)}
 
 
+@pytest.mark.slow
 def test_the_readme_example_task_runs_as_written(tmp_path):
     blocks = _readme_examples()
     assert {"my_tasks.py", "my_configs/task/dome.yaml", "command"} <= set(blocks)
@@ -189,6 +190,7 @@ def test_class_balanced_reproductivity_of_the_spirals_gives_eq11_probabilities()
     assert torch.allclose(creation.parent_probabilities(train, e), e / e.sum())
 
 
+@pytest.mark.slow
 def test_spirals_experiment_runs_and_its_model_loads(tmp_path):
     s = compose_settings(
         [

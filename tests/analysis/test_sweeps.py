@@ -17,13 +17,13 @@ from pathlib import Path
 
 import pytest
 import yaml
+from helpers import ROOT
 from hydra import compose, initialize_config_dir
 from hydra.core.override_parser.overrides_parser import OverridesParser
 
 from selfteach.analysis.sweeps import find_runs, flatten, sweep_table, varying_keys
 from selfteach.cli import CONFIG_DIR, compose_settings, register_configs
 
-ROOT = Path(__file__).resolve().parents[1]
 TRAIN = ROOT / "scripts" / "train.py"
 SUMMARY = ROOT / "scripts" / "sweep_summary.py"
 LAUNCHERS = sorted(p.stem for p in (CONFIG_DIR / "hydra" / "launcher").glob("*.yaml"))
@@ -149,13 +149,15 @@ def test_search_space_is_a_valid_range_of_real_settings():
     optuna_impl = pytest.importorskip("hydra_plugins.hydra_optuna_sweeper._impl")
     params = _hydra_config(["+experiment=rvm1", "+search=rvm1_optuna"]).hydra.sweeper.params
     parser = OverridesParser.create()
+    ends = []
     for key, spec in params.items():
         override = parser.parse_override(f"{key}={spec}")
         distribution = optuna_impl.create_optuna_distribution_from_override(override)
         assert distribution.low < distribution.high, key
-        # Both ends are values the typed settings accept for that key.
-        for end in (distribution.low, distribution.high):
-            compose_settings([f"{key}={end}"])
+        ends.append((f"{key}={distribution.low}", f"{key}={distribution.high}"))
+    # Both ends are values the typed settings accept for their key (a refusal names the key).
+    for side in zip(*ends):
+        compose_settings(list(side))
     assert "log" in str(params["adaptation.precision"]) and "log" in str(params["adaptation.rtol"])
 
 
@@ -241,6 +243,7 @@ def test_varying_keys_counts_a_key_missing_in_one_run(tmp_path):
     assert varying_keys(runs) == ["x"]  # y is 1 in both: 1.0 and 1 are one value
 
 
+@pytest.mark.slow
 def test_sweep_summary_command(fake_sweep, tmp_path):
     out = tmp_path / "table.csv"
     proc = subprocess.run(
