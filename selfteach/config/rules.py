@@ -33,7 +33,10 @@ class CrossRule:
 
 def _workspace(s: ExperimentSettings, _task: Any) -> str | None:
     low, high = s.task.workspace_low, s.task.workspace_high
-    bad = [f"{axis}: {lo:g} > {hi:g}" for axis, lo, hi in zip("xyz", low, high) if lo > hi]
+    if len(low) != len(high) or not len(low):
+        return f"need one low and one high per coordinate, got {len(low)} lows and {len(high)} highs"
+    names = ("x", "y", "z") if len(low) == 3 else [f"x{i + 1}" for i in range(len(low))]
+    bad = [f"{axis}: {lo:g} > {hi:g}" for axis, lo, hi in zip(names, low, high) if lo > hi]
     if bad:
         return f"low must be <= high on every axis (equal: a fixed axis, no input), got {', '.join(bad)}"
     if not any(lo < hi for lo, hi in zip(low, high)):

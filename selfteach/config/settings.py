@@ -142,8 +142,8 @@ class TeacherSettings:
 class TaskSettings:
     """The task: a workspace box, its codes and its teacher.
 
-    An axis whose low equals its high is fixed and no input (a planar arm's z): the input code covers
-    the other axes."""
+    The box has any number of coordinates. An axis whose low equals its high is fixed and no input (a
+    planar arm's z): the input code covers the other axes."""
 
     name: str = "rvm1"
     # Which task class: a built-in kind (ik: an arm from a URDF; spirals: the two-spirals classifier) or
@@ -153,8 +153,12 @@ class TaskSettings:
     # The task class's own settings (``make_teacher(params)``); the arm reads ``teacher`` instead.
     params: Dict[str, Any] = setting(rule=Mapping("a mapping of the task's own settings"), factory=dict)
     teacher: TeacherSettings = field(default_factory=TeacherSettings)
-    workspace_low: List[float] = setting(rule=Vector(3), factory=lambda: [0.12, -0.24, 0.0])
-    workspace_high: List[float] = setting(rule=Vector(3), factory=lambda: [0.36, 0.24, 0.36])
+    # one low and one high per coordinate of a position (an arm's x, y, z; any number of them)
+    workspace_low: List[float] = setting(rule=Vector(), factory=lambda: [0.12, -0.24, 0.0])
+    workspace_high: List[float] = setting(rule=Vector(), factory=lambda: [0.36, 0.24, 0.36])
+    # false: no grid of all inputs (a box of many coordinates); G and the grid/ metrics are read on the
+    # reference set of offgrid_targets examples, which the seed examples are drawn from too
+    grid: bool = setting(True, SWITCH)
     input_code: CodeSettings = field(default_factory=lambda: CodeSettings("thermometer", 10))
     output_code: CodeSettings = field(default_factory=lambda: CodeSettings("thermometer", 6))
     offgrid_targets: int = setting(500, NATURAL)  # random reachable off-grid targets for the off-grid errors

@@ -96,14 +96,15 @@ class TrainedModel:
         return ((p >= self.workspace_low - 1e-9) & (p <= self.workspace_high + 1e-9)).all(dim=1)
 
     def _check(self, positions, finite: bool = True) -> Tensor:
+        d = len(self.task.workspace_low)  # the coordinates of a position: 3 for an arm
         try:
             p = torch.as_tensor(positions)
         except (TypeError, ValueError, RuntimeError) as err:  # str, None, ragged lists, object arrays
             raise ValueError(
-                f"positions must be an (N, 3) array of numbers in metres, got {type(positions).__name__}: {err}"
+                f"positions must be an (N, {d}) array of numbers in metres, got {type(positions).__name__}: {err}"
             ) from None
-        if p.ndim != 2 or p.shape[1] != 3:
-            raise ValueError(f"positions must have shape (N, 3) in metres, got {tuple(p.shape)}")
+        if p.ndim != 2 or p.shape[1] != d:
+            raise ValueError(f"positions must have shape (N, {d}) in metres, got {tuple(p.shape)}")
         if p.dtype == torch.bool or p.is_complex():
             raise ValueError(f"positions must be real numbers in metres, got dtype {p.dtype}")
         if not p.is_floating_point():
@@ -118,7 +119,7 @@ class TrainedModel:
 
     @torch.no_grad()
     def predict(self, positions: Tensor, outside: str = "raise") -> Tensor:
-        """Joint angles (N, len(joints)), radians, for flange positions (N, 3), metres.
+        """Joint angles (N, len(joints)), radians, for flange positions (N, D), metres (an arm: D = 3).
 
         A position outside the workspace box raises ValueError naming the rows (``outside='raise'``),
         or, with ``outside='nan'``, gets NaN angles in its row (so do rows holding NaN or infinities:

@@ -63,7 +63,7 @@ def _codes(s: ExperimentSettings, unchecked: set[str]) -> Problems:
             continue
         levels, problems = _code(key, code)
         yield from problems
-        if key == "task.input_code" and levels is not None:
+        if key == "task.input_code" and levels is not None and t.grid is not False:
             box = ("task.workspace_low", "task.workspace_high")
             dims = (
                 3

@@ -34,7 +34,7 @@ __all__ = [
 ]
 
 # most_critical_novel's distance of a child when nothing is known yet: farther than any two points of the unit
-# cube (at most sqrt(3) apart) and finite, so that its weight still ranks the children (inf x 0 is NaN).
+# cube (at most sqrt(D) apart) and finite, so that its weight still ranks the children (inf x 0 is NaN).
 NO_KNOWN_DISTANCE = 1e12
 
 
@@ -177,23 +177,32 @@ class Creation:
         return children.to(train.inputs.dtype) if bits else children
 
     def random_genomes(self, count: int, generator: torch.Generator) -> Tensor:
-        """``count`` random immigrants: the genomes of grid points drawn uniformly (with replacement)."""
+        """``count`` random immigrants: the genomes of grid points drawn uniformly (with replacement).
+
+        Without a grid to list (``task.gridded`` False) each coordinate's level is drawn on its own:
+        the same uniform draw over the grid points, without listing them."""
         code = self.task.input_code
-        levels = code.grid_levels()
-        pick = torch.randint(levels.shape[0], (int(count),), generator=generator)
-        coordinates = code.level_to_value(levels[pick].to(torch.float64))
+        if getattr(self.task, "gridded", True):
+            levels = code.grid_levels()
+            pick = torch.randint(levels.shape[0], (int(count),), generator=generator)
+            chosen = levels[pick]
+        else:
+            chosen = torch.stack(
+                [torch.randint(int(n), (int(count),), generator=generator) for n in code.levels.tolist()], dim=1
+            )
+        coordinates = code.level_to_value(chosen.to(torch.float64))
         if self.genes == "real":
             return self.positions_to_genes(self.task.positions_of(coordinates))
-        return self.task.encode_positions(coordinates.to(self.task.dtype))
+        return self.task.encode_positions(self.task.positions_of(coordinates).to(self.task.dtype))
 
     def positions_to_genes(self, positions: Tensor) -> Tensor:
-        """Real genes (N, coded axes) in [0, 1] of positions (N, 3): each coded coordinate scaled to the box."""
+        """Real genes (N, coded axes) in [0, 1] of positions (N, D): each coded coordinate scaled to the box."""
         axes = self.task.axes
         low, high = self.task.low[axes], self.task.high[axes]
         return ((positions[:, axes].to(torch.float64) - low) / (high - low)).clamp(0.0, 1.0)
 
     def genes_to_positions(self, genomes: Tensor) -> tuple[Tensor, Tensor]:
-        """Positions (N, 3) of genomes (N, genes) and which genomes are valid: input codes, or real genes."""
+        """Positions (N, D) of genomes (N, genes) and which genomes are valid: input codes, or real genes."""
         if self.genes != "real":
             return self.task.genomes_to_positions(genomes)
         axes = self.task.axes

@@ -25,7 +25,7 @@ class Examples:
     read it from D.
     """
 
-    positions: Tensor  # (N, 3): the teacher's inputs (an arm's flange targets, metres)
+    positions: Tensor  # (N, D): the teacher's inputs (an arm's flange targets, metres)
     values: Tensor  # (N, A): the teacher's answers (an arm's joint angles, radians; the spirals' class)
     inputs: Tensor  # (N, input units)
     targets: Tensor  # (N, output units): the values in the output code
@@ -78,15 +78,18 @@ class Examples:
 
 @dataclass
 class ExampleSpace:
-    """Every possible input of the task's grid with the teacher's labels (the paper's "all possible examples")."""
+    """Every possible input of the task's grid with the teacher's labels (the paper's "all possible examples").
 
-    levels: Tensor  # (G, coded axes) integer grid levels of every grid point
+    A task without a grid (``GridTask(grid=False)``) has its reference set here: ``levels`` None,
+    every point answered."""
+
+    levels: Tensor | None  # (G, coded axes) integer grid levels of every grid point; None: no grid
     reachable: Tensor  # (G,) bool
     examples: Examples  # the reachable grid points, labelled
 
     @property
     def num_points(self) -> int:
-        return self.levels.shape[0]
+        return self.reachable.shape[0]
 
     @property
     def num_reachable(self) -> int:

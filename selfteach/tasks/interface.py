@@ -3,17 +3,19 @@
 A task is an input domain with its code, a teacher that labels a batch and says which inputs it could
 not answer, an output code, the metrics that judge a model, optional categories of a labelled example
 (eq. 11), and two reference sets (the grid of all possible inputs, and examples off it) on which the
-metrics judge it. The loop (``selfteach.learner``, ``selfteach.search.creation``, ``selfteach.tasks.metrics``)
-touches a task only through the members below, so this is the checklist for a new one.
+metrics judge it. A task of many coordinates may have no grid (``gridded`` False): its reference
+set is then ``space`` too, and G is read on it. The loop (``selfteach.learner``,
+``selfteach.search.creation``, ``selfteach.tasks.metrics``) touches a task only through the members below, so this is the checklist for a new one.
 
-:class:`selfteach.tasks.task.GridTask` implements all of them for any teacher on a box of up to three
-coordinates; a new task subclasses it and defines ``make_teacher`` (README "Add your own task").
+:class:`selfteach.tasks.task.GridTask` implements all of them for any teacher on a box of any number
+of coordinates; a new task subclasses it and defines ``make_teacher`` (README "Add your own task").
 Implementations: :class:`selfteach.tasks.task.IKTask` (any arm given by a URDF: ``task=rvm1``,
 ``task=planar3``) and :class:`selfteach.tasks.spirals.SpiralsTask` (the two-spirals classifier,
 ``task=spirals``). ``tests/test_interface.py`` checks that each provides every member.
 
 Terms: a *genome* is a row of input units as the genetic operators see it (bits or real genes); a
-*position* is the teacher's input (x, y, z; an axis whose box has low == high is fixed and no input);
+*position* is the teacher's input, a point of D coordinates (an arm's x, y, z; an axis whose box has
+low == high is fixed and no input);
 the *values* are the teacher's answer (``Examples.values``: joint angles for an arm, the class for a
 classifier), coded by ``output_code``; ``decode_angles`` and the teacher's ``angle_low``/``angle_high``
 keep the arm's word for them.
@@ -49,7 +51,7 @@ class Teacher(Protocol):
     def angle_high(self) -> Tensor: ...  # (A,) upper bound
 
     def label(self, positions: Tensor) -> tuple[Tensor, Tensor]:
-        """Values (N, A) for positions (N, 3) float64, and the (N,) mask of those it could answer."""
+        """Values (N, A) for positions (N, D) float64, and the (N,) mask of those it could answer."""
         ...
 
 
@@ -64,7 +66,8 @@ class Task(Protocol):
     teacher: Teacher
     space: ExampleSpace  # every grid input, which the teacher can answer, and those labelled (G's set)
     offgrid: Examples  # labelled reference inputs off the grid (the off-grid errors)
-    low: Tensor  # (3,) the input box, float64: creation's novelty measure scales by it
+    gridded: bool  # False: no grid; ``space`` holds the reference set, and G is read on it
+    low: Tensor  # (D,) the input box, float64: creation's novelty measure scales by it
     high: Tensor
     axes: list[int]  # the coded axes of the box (low < high): the coordinates the input code covers
     metric_names: tuple[str, ...]  # the keys ``metrics`` returns; "G" and "error" among them
@@ -78,19 +81,19 @@ class Task(Protocol):
     def num_outputs(self) -> int: ...  # output units
 
     def label(self, positions: Tensor) -> tuple[Examples, Tensor]:
-        """Ask the teacher about positions (N, 3): the answered ones as Examples, and the (N,) answered mask."""
+        """Ask the teacher about positions (N, D): the answered ones as Examples, and the (N,) answered mask."""
         ...
 
     def genomes_to_positions(self, genomes: Tensor) -> tuple[Tensor, Tensor]:
-        """Positions (N, 3) of genomes (N, num_inputs), and which genomes are valid codes (N,)."""
+        """Positions (N, D) of genomes (N, num_inputs), and which genomes are valid codes (N,)."""
         ...
 
     def encode_positions(self, positions: Tensor) -> Tensor:
-        """Input units (N, num_inputs) of positions (N, 3): the canonical genome of each."""
+        """Input units (N, num_inputs) of positions (N, D): the canonical genome of each."""
         ...
 
     def positions_of(self, coordinates: Tensor) -> Tensor:
-        """Positions (N, 3) of coded coordinates (N, len(axes)), a fixed axis at its value (real genes)."""
+        """Positions (N, D) of coded coordinates (N, len(axes)), a fixed axis at its value (real genes)."""
         ...
 
     def decode_angles(self, outputs: Tensor) -> Tensor:
@@ -98,7 +101,7 @@ class Task(Protocol):
         ...
 
     def grid_positions(self) -> Tensor:
-        """Positions (G, 3) of every grid input, in the order of ``space.levels`` (the work-space figure)."""
+        """Positions (G, D) of every grid input, in the order of ``space.levels`` (without a grid: the reference set's)."""
         ...
 
     def metrics(self, outputs: Tensor, examples: Examples) -> dict[str, float]:

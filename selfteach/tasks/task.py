@@ -26,6 +26,7 @@ __all__ = [
     "FunctionTeacher",
     "resolve_path",
     "coded_axes",
+    "axis_names",
     "input_code_of",
     "TASK_KINDS",
     "register_task",
@@ -34,6 +35,11 @@ __all__ = [
 ]
 
 AXES = ("x", "y", "z")
+
+
+def axis_names(dims: int) -> tuple[str, ...]:
+    """The names of a box's coordinates: x, y, z for three (an arm's position), else x1 .. xD."""
+    return AXES if dims == 3 else tuple(f"x{i + 1}" for i in range(dims))
 
 
 def coded_axes(low: Sequence[float], high: Sequence[float]) -> list[int]:
@@ -51,7 +57,7 @@ def input_code_of(s: TaskSettings) -> VectorCode:
         [s.workspace_low[i] for i in axes],
         [s.workspace_high[i] for i in axes],
         levels=s.input_code.levels,
-        names=[AXES[i] for i in axes],
+        names=[axis_names(len(s.workspace_low))[i] for i in axes],
     )
 
 
@@ -71,7 +77,7 @@ def resolve_path(path: str | Path) -> Path:
 
 
 class FunctionTeacher:
-    """A teacher given by a function: positions (N, 3) float64 -> values (N, A), NaN where it cannot answer.
+    """A teacher given by a function: positions (N, D) float64 -> values (N, A), NaN where it cannot answer.
 
     The simplest teacher of a new task (README "Add your own task"): ``fn`` labels a batch at once; a row
     with any NaN counts as a query the teacher could not answer (an unreachable target for an arm).
@@ -121,12 +127,19 @@ class FunctionTeacher:
 
 
 class GridTask:
-    """A task on a box of up to three coordinates: a teacher, its codes, the grid of all inputs, a reference set.
+    """A task on a box of D coordinates: a teacher, its codes, the grid of all inputs (optional), a reference set.
 
-    What every task of the loop shares (``selfteach.tasks.interface.Task``). Positions are always (x, y, z);
-    the input code covers the box's coded axes (those with low < high; a fixed axis's coordinate is
-    ``low`` of the box in every position and no input, see ``coded_axes``). The teacher's answers are
-    called *angles* for the arm they were first written for: any labelled values, coded by ``output_code``.
+    What every task of the loop shares (``selfteach.tasks.interface.Task``). Positions are points (N, D)
+    of the box, D its number of coordinates (an arm's (x, y, z): D = 3); the input code covers the box's
+    coded axes (those with low < high; a fixed axis's coordinate is ``low`` of the box in every position
+    and no input, see ``coded_axes``). The teacher's answers are called *angles* for the arm they were
+    first written for: any labelled values, coded by ``output_code``.
+
+    With ``grid`` (the default) the teacher labels every grid point of the input code up front
+    (``space``: G's set, the pool of the pool methods). Without one (``grid=False``: a box of many
+    coordinates, where no grid can be listed) the reference set takes the grid's place: ``space``
+    holds its examples, all answered, so G and every ``grid/`` metric are read on it, and the seed
+    examples are drawn from it, as they are drawn from the grid that G is read on otherwise.
 
     A new task subclasses this and defines ``make_teacher`` (README "Add your own task"); it may
     override ``metrics`` (what judges a model), ``categories`` (eq. 11's classes of a labelled example)
@@ -153,19 +166,30 @@ class GridTask:
         workspace_low: Sequence[float] | None = None,
         workspace_high: Sequence[float] | None = None,
         params: Mapping[str, Any] | None = None,
+        grid: bool = True,
     ) -> None:
         if workspace_low is None and workspace_high is None:
             workspace_low, workspace_high = input_code.low.tolist(), input_code.high.tolist()
-        if workspace_low is None or workspace_high is None or len(workspace_low) != 3 or len(workspace_high) != 3:
+        if (
+            workspace_low is None
+            or workspace_high is None
+            or len(workspace_low) != len(workspace_high)
+            or not len(workspace_low)
+        ):
             raise ValueError(
-                f"the workspace box needs 3 lows and 3 highs (x, y, z), got {workspace_low} and {workspace_high}"
+                f"the workspace box needs one low and one high per coordinate, got {workspace_low} and {workspace_high}"
             )
         self.axes = coded_axes(workspace_low, workspace_high)
+        names = axis_names(len(workspace_low))
         if input_code.dims != len(self.axes):
             raise ValueError(
                 f"the input code must code the {len(self.axes)} coordinates "
-                f"{[AXES[i] for i in self.axes]} of the box {list(workspace_low)}..{list(workspace_high)}"
+                f"{[names[i] for i in self.axes]} of the box {list(workspace_low)}..{list(workspace_high)}"
                 f" whose low < high, it codes {input_code.dims}"
+            )
+        if not grid and offgrid_targets < 1:
+            raise ValueError(
+                f"a task without a grid reads G on its reference set: offgrid_targets must be >= 1, got {offgrid_targets}"
             )
         if output_code.dims != len(teacher.joints):
             raise ValueError(
@@ -183,8 +207,15 @@ class GridTask:
         self.low = torch.tensor([float(v) for v in workspace_low], dtype=torch.float64)
         self.high = torch.tensor([float(v) for v in workspace_high], dtype=torch.float64)
         self.offgrid_seed = offgrid_seed
-        self.space = self._build_space()
-        self.offgrid = self.reference_set(offgrid_targets, offgrid_seed)
+        self.gridded = bool(grid)
+        if self.gridded:
+            self.space = self._build_space()
+            self.offgrid = self.reference_set(offgrid_targets, offgrid_seed)
+        else:
+            self.offgrid = self.reference_set(offgrid_targets, offgrid_seed)
+            if len(self.offgrid) == 0:
+                raise ValueError(f"the task '{name}' has no grid and its reference set came back empty")
+            self.space = ExampleSpace(None, torch.ones(len(self.offgrid), dtype=torch.bool), self.offgrid)
 
     # ------------------------------------------------------------------ what a new task defines
     @classmethod
@@ -220,6 +251,7 @@ class GridTask:
             workspace_low=list(s.workspace_low),
             workspace_high=list(s.workspace_high),
             params=s.params,
+            grid=s.grid,
         )
 
     def metrics(self, outputs: Tensor, examples: Examples) -> dict[str, float]:
@@ -250,25 +282,33 @@ class GridTask:
     def num_outputs(self) -> int:
         return self.output_code.units
 
+    @property
+    def dims(self) -> int:
+        """D, the coordinates of a position (the box's, fixed axes included)."""
+        return self.low.numel()
+
     def label(self, positions: Tensor) -> tuple[Examples, Tensor]:
-        """Ask the teacher for positions (N, 3): the reachable ones as Examples, and the reachable mask."""
+        """Ask the teacher for positions (N, D): the reachable ones as Examples, and the reachable mask."""
         angles, reachable = self.teacher.label(positions.to(torch.float64))
         pos = positions[reachable].to(self.dtype)
         ang = angles[reachable].to(self.dtype)
         return Examples(pos, ang, self.encode_positions(pos), self.encode_angles(ang)), reachable
 
     def coordinates(self, positions: Tensor) -> Tensor:
-        """The coded coordinates (N, coded axes) of positions (N, 3)."""
+        """The coded coordinates (N, coded axes) of positions (N, D)."""
         return positions[:, self.axes]
 
     def positions_of(self, coordinates: Tensor) -> Tensor:
-        """Positions (N, 3) of coded coordinates (N, coded axes): the fixed axes at the box's low."""
-        out = self.low.to(coordinates.dtype).expand(coordinates.shape[0], 3).clone()
+        """Positions (N, D) of coded coordinates (N, coded axes): the fixed axes at the box's low."""
+        out = self.low.to(coordinates.dtype).expand(coordinates.shape[0], self.dims).clone()
         out[:, self.axes] = coordinates
         return out
 
     def grid_positions(self) -> Tensor:
-        """Positions (G, 3), float64, of every grid point, in the order of ``space.levels``."""
+        """Positions (G, D), float64, of every grid point, in the order of ``space.levels``; without a
+        grid those of the reference set, which takes its place."""
+        if not self.gridded:
+            return self.space.examples.positions.to(torch.float64)
         return self.positions_of(self.input_code.level_to_value(self.space.levels.to(torch.float64)))
 
     def encode_positions(self, positions: Tensor) -> Tensor:
@@ -300,8 +340,8 @@ class GridTask:
         for _ in range(50):
             if have >= n:
                 break
-            draw = torch.rand(max(2 * (n - have), 16), 3, generator=g, dtype=torch.float64) * (high - low) + low
-            ex, _ = self.label(draw)
+            draw = torch.rand(max(2 * (n - have), 16), self.dims, generator=g, dtype=torch.float64)
+            ex, _ = self.label(draw * (high - low) + low)
             parts.append(ex)
             have += len(ex)
         if n and have == 0:
@@ -355,7 +395,11 @@ class IKTask(GridTask):
 
 
 # ------------------------------------------------------------------------------- which class a kind names
-TASK_KINDS: dict[str, str] = {"ik": "selfteach.tasks.task:IKTask", "spirals": "selfteach.tasks.spirals:SpiralsTask"}
+TASK_KINDS: dict[str, str] = {
+    "ik": "selfteach.tasks.task:IKTask",
+    "spirals": "selfteach.tasks.spirals:SpiralsTask",
+    "ball": "selfteach.tasks.ball:BallTask",
+}
 
 
 def register_task(kind: str, cls: type | str) -> None:

@@ -1,0 +1,63 @@
+"""A smooth function on a ball of D coordinates: a task of any number of inputs with a closed-form teacher.
+
+The teacher answers a point x of the box only inside the ball |x| <= ``radius`` (a reachability rule
+as an arm's work space is one; outside it the query is unanswered, as an unreachable target is) with
+two values, both smooth and both known in closed form:
+
+    wave = mean_i sin(π x_i / 2)            in [-1, 1]
+    bowl = |x|² / radius²                   in [0, 1]
+
+The box's coordinates are ``task.workspace_low/high``, as many as they list (``task=ball5``: five
+in [-1, 1]). With five or more coordinates no grid of all inputs can be listed at useful resolution
+(32 levels each: 32⁵ = 33 million points), so ``task.grid: false`` reads G on the reference set.
+It is the small task on which the D-dimensional paths of the loop are tested (``tests/test_dims.py``).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from typing import Any
+
+import torch
+from torch import Tensor
+
+from .task import FunctionTeacher, GridTask
+
+__all__ = ["BallTask", "ball_values", "PARAMS"]
+
+# task.params of this task and their defaults.
+PARAMS = {"radius": 1.2}
+
+
+def ball_values(points: Tensor, radius: float) -> Tensor:
+    """(N, 2) float64: wave and bowl of points (N, D), NaN in the rows outside the ball |x| <= radius."""
+    x = points.to(torch.float64)
+    wave = torch.sin(x * (math.pi / 2.0)).mean(dim=1)
+    bowl = (x**2).sum(dim=1) / radius**2
+    values = torch.stack([wave, bowl], dim=1)
+    return torch.where((bowl <= 1.0).unsqueeze(1), values, torch.full_like(values, math.nan))
+
+
+class BallTask(GridTask):
+    """A smooth function of D inputs on a ball: ``task.kind: ball``."""
+
+    @staticmethod
+    def params_problems(params: Mapping[str, Any]) -> list[tuple[str, str]]:
+        """(key, what is wrong) of ``task.params``: validation names them before anything runs."""
+        out = []
+        unknown = sorted(set(params) - set(PARAMS))
+        if unknown:
+            out.append((unknown[0], f"is not a setting of the ball task (known: {', '.join(PARAMS)})"))
+        v = params.get("radius", PARAMS["radius"])
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
+            out.append(("radius", f"must be a number > 0, got {v!r}"))
+        return out
+
+    @classmethod
+    def make_teacher(cls, params: Mapping[str, Any]) -> FunctionTeacher:
+        problems = cls.params_problems(params)
+        if problems:
+            raise ValueError("; ".join(f"task.params.{k}: {t}" for k, t in problems))
+        radius = float({**PARAMS, **params}["radius"])
+        return FunctionTeacher(lambda x: ball_values(x, radius), ["wave", "bowl"], [-1.0, 0.0], [1.0, 1.0])
