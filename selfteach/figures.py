@@ -35,6 +35,8 @@ __all__ = [
     "GENERATION_CMAP",
     "growth_figure",
     "workspace_figure",
+    "projection_figure",
+    "axis_pairs",
     "joint_space_figure",
     "comparison_figure",
     "learning_curve_figure",
@@ -555,12 +557,58 @@ def learning_curve_figure(
     return fig
 
 
+def axis_pairs(dims: int) -> list[tuple[int, int]]:
+    """The pairs of axes a box of ``dims`` coordinates is drawn on: (1, 2), (3, 4), ...; an odd last axis
+    paired with the first, so that every axis is drawn once and no figure holds D(D-1)/2 panels."""
+    pairs = [(i, i + 1) for i in range(0, dims - 1, 2)]
+    return pairs + ([(dims - 1, 0)] if dims % 2 and dims > 1 else [])
+
+
+def projection_figure(
+    train_positions, train_generation, reference_positions, low, high, names: Sequence[str], title: str = ""
+) -> Figure:
+    """A box of more than three coordinates: the training points projected onto pairs of axes
+    (:func:`axis_pairs`), shaded by the selection step that added them, over the reference set's points
+    (what the teacher answered: grey dots), within the box's limits."""
+    dims = len(names)
+    pos = np.asarray(train_positions, dtype=float).reshape(-1, dims)
+    gen = np.asarray(train_generation, dtype=float).reshape(-1)
+    ref = np.asarray(reference_positions, dtype=float).reshape(-1, dims)
+    if pos.shape[0] != gen.shape[0]:
+        raise ValueError(f"{pos.shape[0]} training positions but {gen.shape[0]} generations")
+    low, high = np.asarray(low, dtype=float).reshape(-1), np.asarray(high, dtype=float).reshape(-1)
+    pairs = axis_pairs(dims)
+    fig = new_figure(4.2 * len(pairs) + 1.2, 4.6)
+    axes = np.atleast_1d(fig.subplots(1, len(pairs)))
+    norm = Normalize(vmin=0, vmax=max(float(gen.max()) if gen.size else 1.0, 1.0))
+    sc = None
+    for ax, (i, j) in zip(axes, pairs):
+        ax.scatter(ref[:, i], ref[:, j], s=8, c="0.75", marker="o", zorder=1, label="reference set (answered)")
+        sc = _generation_scatter(ax, pos[:, i], pos[:, j], gen, norm)
+        ax.set_xlabel(names[i])
+        ax.set_ylabel(names[j])
+        pad_i, pad_j = 0.03 * (high[i] - low[i]), 0.03 * (high[j] - low[j])
+        ax.set_xlim(low[i] - pad_i, high[i] + pad_i)
+        ax.set_ylim(low[j] - pad_j, high[j] + pad_j)
+        ax.set_title(f"{names[i]} against {names[j]}")
+    axes[0].legend(loc="upper left", fontsize=8, framealpha=0.9)
+    cbar = fig.colorbar(sc, ax=list(axes), shrink=0.85, pad=0.01)
+    cbar.set_label("selection step s that added the example")
+    fig.suptitle(
+        f"{title + ': ' if title else ''}{pos.shape[0]} training examples in a box of {dims} coordinates, "
+        f"projected onto pairs of axes"
+    )
+    return fig
+
+
 # ------------------------------------------------------------------------------------ one run's set
 def run_figures(
     history: Sequence[Mapping], train_positions, train_generation, train_angles, task, title: str = "", network=None
 ) -> dict[str, Figure]:
     """The figures of one run: Figure 8 (``fig8_growth``) for every task; for an arm also Figures 9
-    and 10 (``fig9_workspace``, ``fig10_joint_space``); and what the task draws of its own
+    and 10 (``fig9_workspace``, ``fig10_joint_space``); for a box of more than three coordinates,
+    instead of Figure 9, the training points on pairs of axes (``fig9_projections``,
+    :func:`projection_figure`); and what the task draws of its own
     (``task.figures(network, train_positions, train_generation, title)``, e.g. the spirals' class maps).
 
     ``task`` is the run's task (:class:`~selfteach.tasks.task.GridTask`: its grid, reachability, values and,
@@ -570,17 +618,31 @@ def run_figures(
 
     out = {"fig8_growth": growth_figure(history, title)}
     chain = getattr(task.teacher, "chain", None)
-    if chain is not None:  # an arm: its work space with the arm drawn, and its joint space
-        space = task.space
-        grid = task.grid_positions()
-        try:
-            frames = chain.forward_kinematics(task.teacher.home.unsqueeze(0), end_only=False)
-            arm = torch.stack([t.get_matrix()[0, :3, 3] for t in frames.values()]).numpy()
-        except Exception:  # a chain that cannot list its links: the figure draws the base alone
-            arm = None
-        out["fig9_workspace"] = workspace_figure(
-            train_positions, train_generation, grid.numpy(), space.reachable.numpy(), arm, title
+    dims = int(task.low.numel())
+    if dims > 3:  # no work space of three coordinates to draw: the box's pairs of axes instead of Figure 9
+        from .tasks.task import axis_names
+
+        out["fig9_projections"] = projection_figure(
+            train_positions,
+            train_generation,
+            task.grid_positions().numpy(),
+            task.low.numpy(),
+            task.high.numpy(),
+            axis_names(dims),
+            title,
         )
+    if chain is not None:  # an arm: its work space with the arm drawn (three coordinates), and its joint space
+        space = task.space
+        if dims <= 3:
+            grid = task.grid_positions()
+            try:
+                frames = chain.forward_kinematics(task.teacher.home.unsqueeze(0), end_only=False)
+                arm = torch.stack([t.get_matrix()[0, :3, 3] for t in frames.values()]).numpy()
+            except Exception:  # a chain that cannot list its links: the figure draws the base alone
+                arm = None
+            out["fig9_workspace"] = workspace_figure(
+                train_positions, train_generation, grid.numpy(), space.reachable.numpy(), arm, title
+            )
         out["fig10_joint_space"] = joint_space_figure(
             train_angles,
             train_generation,

@@ -180,3 +180,16 @@ def test_a_five_coordinate_run_resumed_from_its_checkpoint_file_is_bit_identical
     assert {k: v for k, v in summary.items() if k not in WALL_CLOCK_KEYS} == {
         k: v for k, v in through.items() if k not in WALL_CLOCK_KEYS
     }
+
+
+def test_a_box_of_five_coordinates_is_drawn_on_pairs_of_axes(task):
+    from selfteach.figures import axis_pairs, run_figures
+
+    assert axis_pairs(5) == [(0, 1), (2, 3), (4, 0)] and axis_pairs(6) == [(0, 1), (2, 3), (4, 5)]
+    learner = build_learner(_settings("stopping.max_steps=1", "adaptation.max_iterations=50"), task)
+    learner.run()
+    d = learner.training_set
+    figures = run_figures(learner.history, d.positions, d.generation, d.values, task, "ball5")
+    assert set(figures) == {"fig8_growth", "fig9_projections"}
+    panels = [ax for ax in figures["fig9_projections"].axes if ax.get_xlabel()]
+    assert [(ax.get_xlabel(), ax.get_ylabel()) for ax in panels] == [("x1", "x2"), ("x3", "x4"), ("x5", "x1")]
