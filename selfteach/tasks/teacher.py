@@ -11,7 +11,7 @@ import pytorch_kinematics as pk
 import torch
 from torch import Tensor
 
-__all__ = ["KinematicTeacher", "TeacherError", "load_serial_chain"]
+__all__ = ["KinematicTeacher", "TeacherError", "load_serial_chain", "rotation_angle"]
 
 
 class TeacherError(ValueError):
@@ -61,6 +61,12 @@ def _yaw_rotation(yaw: float, n: int, dtype: torch.dtype) -> Tensor:
     c, s = math.cos(yaw), math.sin(yaw)
     rot = torch.tensor([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]], dtype=dtype)
     return rot.expand(n, 3, 3)
+
+
+def rotation_angle(a: Tensor, b: Tensor) -> Tensor:
+    """(N,) the angle, radians, of the rotation that takes rotations ``a`` (N, 3, 3) to ``b``: acos((tr(aᵀb) − 1)/2)."""
+    trace = (a.transpose(-1, -2) @ b).diagonal(dim1=-2, dim2=-1).sum(-1)
+    return torch.acos(((trace - 1.0) / 2.0).clamp(-1.0, 1.0))
 
 
 class KinematicTeacher:
@@ -157,6 +163,7 @@ class KinematicTeacher:
             orientation_weight=1.0 if self.hand_down or self.end_yaw is not None else 0.0,
         )
         self._path = self._end_path()
+        self._pose_ik: pk.PseudoInverseIK | None = None  # solve_poses' solver, built when first asked
 
     def _end_path(self) -> list[tuple[Tensor, Tensor, Tensor | None, int, bool]] | None:
         """What the end link's position needs, cached once: per frame from the end link back to the root,
@@ -251,6 +258,47 @@ class KinematicTeacher:
             return self._end_position(self._full_config(angles)).to(out_dtype)
         m = self.chain.forward_kinematics(self._full_config(angles)).get_matrix()
         return m[:, :3, 3].to(out_dtype)
+
+    def forward_pose(self, angles: Tensor) -> Tensor:
+        """Flange poses (N, 4, 4), metres, for angles (N, len(joints)) of the labelled joints, radians."""
+        angles = torch.as_tensor(angles)
+        return self.chain.forward_kinematics(self._full_config(angles)).get_matrix()
+
+    def solve_poses(self, goals: Tensor) -> tuple[Tensor, Tensor]:
+        """Joint angles (N, len(joints)) and a reachable flag (N,) for full flange poses ``goals`` (N, 4, 4).
+
+        The whole pose is the goal (position and orientation, weighted alike), solved from home by the
+        damped pseudo-inverse with each step clamped to the joint limits (a six-joint arm's limits leave
+        one branch: ``urdf/ur5.urdf``). Reachable: within ``tolerance`` metres of the position and
+        ``rotation_tolerance`` radians of the orientation (:func:`rotation_angle`) by forward kinematics,
+        and within the limits; the other rows hold NaN angles.
+        """
+        goals = torch.as_tensor(goals).to(self.dtype)
+        if goals.ndim != 3 or goals.shape[1:] != (4, 4):
+            raise ValueError(f"goals must have shape (N, 4, 4), got {tuple(goals.shape)}")
+        if self._pose_ik is None:
+            self._pose_ik = pk.PseudoInverseIK(
+                self.chain,
+                retry_configs=self.home.unsqueeze(0),
+                max_iterations=self.max_iterations,
+                pos_tolerance=self.tolerance * 1e-3,
+                rot_tolerance=self.rotation_tolerance * 1e-3,
+                lr=self.step_size,
+                early_stopping_any_converged=True,
+                early_stopping_no_improvement="any",
+                early_stopping_no_improvement_patience=self.patience,
+                orientation_weight=1.0,
+                clamp_to_limits=True,
+            )
+        with torch.inference_mode():
+            q = self._pose_ik.solve(pk.Transform3d(matrix=goals, dtype=self.dtype)).solutions[:, 0]
+            m = self.chain.forward_kinematics(q).get_matrix()
+            reachable = (m[:, :3, 3] - goals[:, :3, 3]).norm(dim=1) <= self.tolerance
+            reachable &= rotation_angle(m[:, :3, :3], goals[:, :3, :3]) <= self.rotation_tolerance
+            reachable &= ((q >= self.low - 1e-9) & (q <= self.high + 1e-9)).all(dim=1) & torch.isfinite(q).all(dim=1)
+            angles = q[:, self.index].clone()
+            angles[~reachable] = float("nan")
+        return angles.clone(), reachable.clone()
 
     def label(self, positions: Tensor) -> tuple[Tensor, Tensor]:
         """Joint angles (N, len(joints)), radians, and a reachable flag (N,) for positions (N, 3), metres.
