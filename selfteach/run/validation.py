@@ -150,7 +150,7 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
         more += _codes(s, unchecked)
         if is_arm:
             more += _teacher(s.task.teacher, unchecked)
-        elif task_cls is not None and hasattr(task_cls, "params_problems") and "task.params" not in unchecked:
+        if task_cls is not None and hasattr(task_cls, "params_problems") and "task.params" not in unchecked:
             more += [(f"task.params.{key}", text) for key, text in task_cls.params_problems(dict(s.task.params))]
     problems += [f"{key}: {text}" for key, text in more]
     unchecked |= {key for key, _ in more}

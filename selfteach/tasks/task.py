@@ -399,6 +399,7 @@ TASK_KINDS: dict[str, str] = {
     "ik": "selfteach.tasks.task:IKTask",
     "spirals": "selfteach.tasks.spirals:SpiralsTask",
     "ball": "selfteach.tasks.ball:BallTask",
+    "pose": "selfteach.tasks.pose:PoseTask",
 }
 
 

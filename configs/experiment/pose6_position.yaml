@@ -1,0 +1,32 @@
+# @package _global_
+# description: self-teaching on the UR5's position (3 inputs, the orientation held at the nominal one)
+# The control of pose6 for the effect of dimension (configs/task/pose6_position.yaml): the creation of rvm1_reach
+# (broods of 200, the 20 most novel asked, 200 random immigrants a round, the reachability rule) with
+# real genes (one per coordinate, the breeder GA's mutation, μ = 1/3: each of the 3 genes with
+# probability 1/n) and the logistic rule (as pose6, so that the two differ only in their inputs),
+# the converged learner of rvm1_real (L-BFGS, the decoded coordinates centred in, z-scored targets).
+# Budget: 5,000 queries, 30 minutes. Use: selfteach-train +experiment=pose6_position
+defaults:
+  - /experiment/rvm1_reach
+  - override /task: pose6_position
+  - _self_
+
+name: pose6_position
+task:
+  input_code:  # one real unit per coordinate: real genes breed where they lie (1,001 levels: the immigrants')
+    kind: real
+    units: 1
+    levels: 1001
+  output_code:  # one real unit per joint; G asks every decoded angle within half a level (0.5°)
+    kind: real
+    units: 1
+    levels: 361
+creation:
+  genes: real
+  mu: 0.3333333333333333
+  reachability:
+    method: logistic
+stopping:
+  target_g: 1.1  # no stop on G: the budget decides
+  max_queries: 5000
+  max_seconds: 1800.0
