@@ -1,0 +1,77 @@
+"""The UR5's pose tasks (selfteach/tasks/pose.py): rotation vectors, the pose metrics against closed-form cases,
+the teacher's answers, and budgets that a pose6 run never exceeds."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+import torch
+
+from selfteach.build import build_learner, build_task
+from selfteach.cli import compose_settings
+from selfteach.tasks.pose import rotation_matrix
+from selfteach.tasks.teacher import rotation_angle
+
+SMALL = ["task.offgrid_targets=20", "logging.console=false", "logging.tensorboard=false", "logging.figures=false"]
+
+
+@pytest.fixture(scope="module")
+def pose6():
+    return build_task(compose_settings(["+experiment=pose6", *SMALL]))
+
+
+def test_a_rotation_vector_is_the_rotation_about_its_axis_by_its_length():
+    r = torch.tensor([[0.0, 0.0, math.pi / 2], [0.3, -0.2, 0.1], [0.0, 0.0, 0.0]], dtype=torch.float64)
+    m = rotation_matrix(r)
+    assert torch.allclose(m[0], torch.tensor([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]).double(), atol=1e-12)
+    assert torch.allclose(m[2], torch.eye(3, dtype=torch.float64))
+    assert rotation_angle(torch.eye(3, dtype=torch.float64).expand(3, 3, 3), m).tolist() == pytest.approx(
+        [math.pi / 2, float(r[1].norm()), 0.0], abs=1e-9
+    )
+    assert torch.allclose(m[1] @ r[1], r[1])  # the axis stays put
+
+
+def test_the_pose_metrics_read_a_known_rotation_as_its_angle(pose6):
+    """Angles that reach the nominal pose at a position, judged against that position asked with a rotation of
+    20° about some axis: position error 0, orientation error 20° (mean and median)."""
+    teacher = pose6.teacher
+    nominal = torch.tensor([[-0.45, 0.1, 0.25, 0.0, 0.0, 0.0]], dtype=torch.float64)
+    angles, reached = teacher.label(nominal)
+    assert reached.tolist() == [True]
+    axis = torch.tensor([0.6, 0.0, 0.8], dtype=torch.float64)
+    tilted = nominal.clone()
+    tilted[0, 3:] = axis * math.radians(20.0)
+    position, orientation = teacher.pose_errors(angles, tilted)
+    assert float(position[0]) < 1e-3 and math.degrees(float(orientation[0])) == pytest.approx(20.0, abs=0.06)
+    examples = pose6.label(nominal)[0].take(torch.tensor([0, 0]))  # twice: a mean and a median of two
+    examples.positions = tilted.to(examples.positions.dtype).repeat(2, 1)
+    out = pose6.metrics(pose6.encode_angles(angles.repeat(2, 1)), examples)
+    assert out["orientation_error_deg"] == pytest.approx(20.0, abs=0.06) and out["position_error_mm"] < 1.0
+    assert out["orientation_error_median_deg"] == pytest.approx(out["orientation_error_deg"])
+
+
+def test_the_teacher_answers_within_its_tolerances_and_not_beyond_the_ball_of_rotations(pose6):
+    g = torch.Generator().manual_seed(2)
+    points = pose6.low + (pose6.high - pose6.low) * torch.rand(60, 6, generator=g, dtype=torch.float64)
+    angles, reached = pose6.teacher.label(points)
+    beyond = points[:, 3:].norm(dim=1) > math.radians(30.0)
+    assert beyond.any() and not bool(reached[beyond].any())
+    assert reached.any()
+    position, orientation = pose6.teacher.pose_errors(angles[reached], points[reached])
+    assert float(position.max()) <= 1e-3 and float(orientation.max()) <= math.radians(1.0)
+    assert bool(torch.isnan(angles[~reached]).all())
+    assert pose6.dims == 6 and not pose6.gridded and pose6.num_inputs == 6
+
+
+@pytest.mark.parametrize("experiment", ["pose6", "pose6_position"])
+def test_a_pose_run_never_exceeds_its_budgets(experiment):
+    s = compose_settings([f"+experiment={experiment}", *SMALL, "stopping.max_queries=45", "stopping.max_labels=30"])
+    learner = build_learner(s)
+    learner.run()
+    c = learner.counts
+    assert learner.stop_reason in ("max_queries", "max_labels")
+    assert c.queries <= 45 and c.labelled <= 30  # a round asks no more than the fewer of the queries and labels left
+    assert c.queries == c.labelled + c.unreachable
+    for r in learner.history:
+        assert r["search/queries"] <= 45
