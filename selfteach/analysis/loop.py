@@ -56,7 +56,7 @@ def require_peers(*modules: str) -> list:
 
 
 def box_inputs(task: IKTask, positions: torch.Tensor, centred: bool = False) -> np.ndarray:
-    """The coded coordinates of positions (N, 3) scaled to the box: in [0, 1], or with ``centred`` in [-1, 1]
+    """The coded coordinates of positions (N, D) scaled to the box: in [0, 1], or with ``centred`` in [-1, 1]
     (the nets' centred coordinates, ``network.input_scaling=centred``)."""
     low, high = task.low[task.axes], task.high[task.axes]
     unit = ((task.coordinates(positions.to(torch.float64)) - low) / (high - low)).numpy()

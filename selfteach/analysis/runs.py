@@ -123,8 +123,8 @@ def add_coverage(comparison: Comparison) -> None:
     for runs in comparison.runs.values():
         for run in runs:
             ts = run.training_set()
-            if not ts or not run.task or not run.history:
-                continue
+            if not ts or not run.task or not run.history or run.task.get("grid") is False:
+                continue  # coverage is of the grid's points: a task without a grid has none
             key = json.dumps(
                 {k: v for k, v in run.task.items() if k not in ("offgrid_targets", "offgrid_seed")}, sort_keys=True
             )
@@ -134,7 +134,8 @@ def add_coverage(comparison: Comparison) -> None:
                 grid = task.coordinates(task.space.examples.positions.double())
                 tasks[key] = (code.value_to_level(grid).round().numpy(), code, task.axes)
             grid_levels, code, axes = tasks[key]
-            positions = torch.tensor(ts["train_positions"], dtype=torch.float64).reshape(-1, 3)
+            dims = len(run.task.get("workspace_low", (0.0,) * 3))
+            positions = torch.tensor(ts["train_positions"], dtype=torch.float64).reshape(-1, dims)
             train_levels = code.value_to_level(positions[:, axes]).round().numpy()
             first = first_covered(grid_levels, train_levels, np.asarray(ts["train_generation"]))
             for record in run.history:
