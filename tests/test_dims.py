@@ -193,3 +193,12 @@ def test_a_box_of_five_coordinates_is_drawn_on_pairs_of_axes(task):
     assert set(figures) == {"fig8_growth", "fig9_projections"}
     panels = [ax for ax in figures["fig9_projections"].axes if ax.get_xlabel()]
     assert [(ax.get_xlabel(), ax.get_ylabel()) for ax in panels] == [("x1", "x2"), ("x3", "x4"), ("x5", "x1")]
+
+
+def test_the_new_tasks_provide_every_member_of_the_interface(task):
+    from selfteach.tasks.interface import Task, missing_members
+
+    pose = build_task(compose_settings(["+experiment=pose6_position", "task.offgrid_targets=5"]))
+    for t in (task, pose):
+        assert missing_members(t) == [] and isinstance(t, Task), type(t).__name__
+    assert pose.dims == 3 and pose.teacher.label(torch.zeros(1, 3, dtype=torch.float64))[0].shape == (1, 6)
