@@ -142,6 +142,16 @@ def _real_genes(s: ExperimentSettings, _task: Any) -> str | None:
     return None
 
 
+def _no_grid(s: ExperimentSettings, _task: Any) -> str | None:
+    if s.task.grid is False and (s.creation.source == "pool" or s.method == "passive"):
+        what = "passive training takes" if s.method == "passive" else "creation.source=pool picks from"
+        return (
+            f"without a grid {what} the reference set, which G and the off-grid metrics are read on: "
+            f"set task.grid: true, or creation.source: genetic with method: incremental"
+        )
+    return None
+
+
 CROSS_RULES: tuple[CrossRule, ...] = (
     CrossRule(
         "workspace low <= high", "task.workspace_low/high", ("task.workspace_low", "task.workspace_high"), _workspace
@@ -189,6 +199,12 @@ CROSS_RULES: tuple[CrossRule, ...] = (
         "creation.committee.size",
         ("creation.committee.size", "creation.brood", "creation.offspring"),
         _committee_brood,
+    ),
+    CrossRule(
+        "a pool or passive training needs a grid",
+        "task.grid",
+        ("task.grid", "creation.source", "method"),
+        _no_grid,
     ),
     CrossRule(
         "real genes need a thermometer or real input code",
