@@ -70,6 +70,12 @@ def test_a_run_reads_its_grid_metrics_on_the_reference_set(tmp_path):
     assert summary["grid_points"] == summary["grid_reachable"] == 60
     assert summary["grid_G"] == summary["offgrid_G"] and summary["grid_value_error"] == summary["offgrid_value_error"]
     assert summary["queries"] > 1
+    from selfteach import load_model
+
+    model = load_model(tmp_path / "run")  # the model file answers points of five coordinates, and only those
+    assert model.predict(torch.zeros(4, 5)).shape == (4, 2)
+    with pytest.raises(ValueError, match=r"shape \(N, 5\), one column per coordinate"):
+        model.predict(torch.zeros(4, 3))
 
 
 @pytest.mark.parametrize("genes", ["code", "real"])

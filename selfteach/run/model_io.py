@@ -104,7 +104,8 @@ class TrainedModel:
                 f"positions must be an (N, {d}) array of numbers in metres, got {type(positions).__name__}: {err}"
             ) from None
         if p.ndim != 2 or p.shape[1] != d:
-            raise ValueError(f"positions must have shape (N, {d}) in metres, got {tuple(p.shape)}")
+            unit = " in metres" if d == 3 else ", one column per coordinate of the task's box"
+            raise ValueError(f"positions must have shape (N, {d}){unit}, got {tuple(p.shape)}")
         if p.dtype == torch.bool or p.is_complex():
             raise ValueError(f"positions must be real numbers in metres, got dtype {p.dtype}")
         if not p.is_floating_point():
