@@ -146,8 +146,9 @@ class TaskSettings:
     planar arm's z): the input code covers the other axes."""
 
     name: str = "rvm1"
-    # Which task class: a built-in kind (ik: an arm from a URDF; spirals: the two-spirals classifier) or
-    # the import path of your own class, "package.module:Class" (README "Add your own task"); the
+    # Which task class: a built-in kind (ik: an arm from a URDF; spirals: the two-spirals classifier;
+    # ball: a smooth function on a ball of any dimension; pose: a six-joint arm's flange pose) or the
+    # import path of your own class, "package.module:Class" (README "Add your own task"); the
     # validator checks it by loading the class.
     kind: str = "ik"
     # The task class's own settings (``make_teacher(params)``); the arm reads ``teacher`` instead.
