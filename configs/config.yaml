@@ -21,6 +21,14 @@ seed: 0
 device: cpu
 threads: 1  # torch intra-op threads; tiny nets run faster on one
 seed_examples: 1  # examples in D before the first selection step (the RV-M1 run: one)
+# Where lessons come from (docs/METHOD.md §12): teacher (the IK teacher labels each goal) | movement (the
+# arm moves by the net's own answer plus exploration noise; the example is where the hand went, no IK)
+lessons: teacher
+exploration:  # how the arm moves (lessons: movement)
+  noise: 0.05  # radians: Gaussian noise on each predicted joint angle
+  policy: prediction  # prediction: the net's answer + noise | random: uniform in the joint limits (motor babbling)
+  goals: bred  # bred by creation | uniform: at random in the box
+  weighting: none  # none | direction_efficiency: goal babbling's w_dir x w_eff
 resume: null  # a run directory to continue from its last checkpoint
 
 hydra:

@@ -13,6 +13,7 @@ from .nets.network import GrowingMLP
 from .nets.scaling import Scaling
 from .search.committee import Committee
 from .search.creation import Creation
+from .search.lessons import make_lessons
 from .search.reachability import Reachability
 from .search.selection import Selection
 from .tasks.task import GridTask, build_task_of
@@ -84,7 +85,16 @@ def build_learner(
     committee = Committee(c.committee) if c.committee.size else None
     reachability = Reachability(c.reachability) if c.reachability.enabled else None
     categories = task.categories if getattr(task, "has_categories", False) else None
-    creation = Creation(task, c, categories=categories, committee=committee, reachability=reachability)
+    lessons = make_lessons(settings.lessons, task, settings.exploration)
+    creation = Creation(
+        task,
+        c,
+        categories=categories,
+        committee=committee,
+        reachability=reachability,
+        lessons=lessons,
+        goals=settings.exploration.goals,
+    )
     return SelfTeacher(
         task,
         network,
@@ -102,4 +112,6 @@ def build_learner(
         eval_every=settings.logging.eval_every,
         scaling=scaling,
         bootstrap_seed=bootstrap_seed,
+        lessons=settings.lessons,
+        coverage_mm=settings.logging.coverage_mm,
     )

@@ -44,16 +44,17 @@ STOP_REASONS = (
     "max_labels",
     "max_steps",
     "max_seconds",
+    "max_movements",
     "converged",
     "exhausted",
     "interrupted",
     "non_finite",
 )
 # The stopping rules of StoppingSettings: a run they stopped may be resumed with a larger budget.
-BUDGETS = ("target_g", "max_queries", "max_labels", "max_steps", "max_seconds")
+BUDGETS = ("target_g", "max_queries", "max_labels", "max_steps", "max_seconds", "max_movements")
 # The budgets after which stopping.final_fit trains once more on every labelled example (target_g met
 # needs no more training).
-FINAL_FIT_AFTER = ("max_queries", "max_labels", "max_steps", "max_seconds")
+FINAL_FIT_AFTER = ("max_queries", "max_labels", "max_steps", "max_seconds", "max_movements")
 # Where a run's wall time goes: seconds per phase, kept by the learner (``SelfTeacher.timers``, a PhaseTimers)
 # and recorded as ``time/<phase>`` in every step's record and ``time_<phase>`` in the summary. creation
 # holds the teacher's labelling and selection too; logging is the step callback (metrics, TensorBoard,
@@ -129,20 +130,32 @@ class Budget:
     :meth:`left` queries, so neither is ever exceeded. The counts are the learner's (``CreationCounts``).
     """
 
-    def __init__(self, stopping: StoppingSettings) -> None:
+    def __init__(self, stopping: StoppingSettings, lessons: str = "teacher") -> None:
         self.stopping = stopping
+        self.lessons = lessons
+
+    def movements(self, counts: CreationCounts) -> int:
+        """Lessons so far: the arm's movements, or (lessons=teacher) the teacher's queries, each one."""
+        return counts.queries if self.lessons == "teacher" else counts.movements
 
     def left(self, counts: CreationCounts) -> int:
-        """Teacher queries the budgets still allow: the fewer of the queries and the labels left."""
+        """Lessons the budgets still allow: the fewest of the queries, the labels and the movements left."""
         s = self.stopping
-        return max(0, min(s.max_queries - counts.queries, s.max_labels - counts.labelled))
+        return max(
+            0,
+            min(
+                s.max_queries - counts.queries, s.max_labels - counts.labelled, s.max_movements - self.movements(counts)
+            ),
+        )
 
     def spent(self, counts: CreationCounts) -> str | None:
-        """The teacher's budget that is used up ('max_queries' before 'max_labels'), or None."""
+        """The lessons' budget that is used up ('max_queries', then 'max_labels', then 'max_movements'), or None."""
         if counts.queries >= self.stopping.max_queries:
             return "max_queries"
         if counts.labelled >= self.stopping.max_labels:
             return "max_labels"
+        if self.movements(counts) >= self.stopping.max_movements:
+            return "max_movements"
         return None
 
     def stop_reason(self, g: float, counts: CreationCounts, step: int, seconds: float) -> str | None:
@@ -183,6 +196,7 @@ class Budget:
         for key, spent, budget in (
             ("max_queries", counts.queries, s.max_queries),
             ("max_labels", counts.labelled, s.max_labels),
+            ("max_movements", self.movements(counts), s.max_movements),
         ):
             if spent <= budget:
                 continue
@@ -252,6 +266,8 @@ class SelfTeacher:
         pool: str = "reachable",
         scaling: Scaling | None = None,
         bootstrap_seed: int | None = None,
+        lessons: str = "teacher",
+        coverage_mm: float | None = None,
     ) -> None:
         if seed_examples > task.space.num_reachable:
             raise ValueError(
@@ -263,7 +279,11 @@ class SelfTeacher:
         self.development = development
         self.selection = selection
         self.creation = creation
-        self.budget = Budget(stopping)
+        self.budget = Budget(stopping, lessons)
+        # teacher: the IK teacher labels goals | movement: the arm's own movements (creation.lessons moves it)
+        self.lessons = lessons
+        # with a value: evaluated records also hold offgrid/coverage, the share of reference targets reached within it
+        self.coverage_mm = coverage_mm
         self.generator = generator
         self.schedule = schedule
         self.source = source
@@ -295,6 +315,11 @@ class SelfTeacher:
     def _init_sets(self, seed_examples: int) -> None:
         space = self.task.space.examples
         self.rejected = space.inputs[:0]
+        # (len(D),) and (len(C),) each example's weight in adaptation; None: all 1 (every mode but goal babbling)
+        self.weights = self.candidate_weights = None
+        if self.lessons != "teacher":
+            self._seed_by_moving(seed_examples)
+            return
         if self.method == "passive":
             self.training_set = space
             self._count_the_grid_asked()
@@ -311,6 +336,33 @@ class SelfTeacher:
             elif self.pool == "box":
                 # The unreachable grid points join the pool unlabelled (NaN): picking one costs a query.
                 self.candidates = Examples.cat([self.candidates, self._unreachable_grid()])
+
+    def _seed_by_moving(self, seed_examples: int) -> None:
+        """D's seed examples as movements: the home posture, then ``seed_examples - 1`` movements from it by
+        the exploration policy (METHOD.md §12); those that land outside the box are wasted lessons."""
+        lessons = self.creation.lessons
+        home = self.task.home_angles.to(torch.float64).unsqueeze(0)
+        counts = CreationCounts()
+        examples, _ = lessons.move(home, counts)
+        if not len(examples):
+            raise ConfigError(
+                [f"task.teacher.home: the home posture puts the hand outside the workspace box ({self.task.name})"],
+                "movements start from the home posture",
+            )
+        lessons.start(examples)
+        parts = [examples]
+        if seed_examples > 1:  # from the home posture by the exploration noise (the untrained net answers nothing)
+            goals = examples.positions.expand(seed_examples - 1, 3)
+            more, _ = lessons.ask(goals, counts, None, self.generator, around=examples.angles[0])
+            parts.append(more)
+            if lessons.weighting != "none":
+                seed_weights = torch.cat([torch.ones(1, dtype=torch.float64), lessons.last_weights])
+        self.training_set = Examples.cat(parts)
+        self.candidates = self.training_set.empty()
+        self.counts.add(counts)
+        if lessons.weighting != "none":
+            self.weights = seed_weights if seed_examples > 1 else torch.ones(1, dtype=torch.float64)
+            self.candidate_weights = torch.ones(0, dtype=torch.float64)
 
     def _labels_the_grid_up_front(self) -> str | None:
         """What of this run labels the whole grid before its first step, or None."""
@@ -370,6 +422,10 @@ class SelfTeacher:
         weights = None
         if self.bootstrap_seed is not None:
             weights = bootstrap_weights(self.bootstrap_seed, self.model.members, len(self.training_set))
+        elif self.weights is not None:  # goal babbling's movement weights, scaled to mean 1 (α keeps its meaning)
+            mean = float(self.weights.mean())
+            scaled = self.weights / mean if mean > 0 else torch.ones_like(self.weights)
+            weights = scaled.to(inputs.dtype).expand(self.model.members, -1).contiguous()
         result = self.adaptation.train(
             self.network,
             self.optimizer,
@@ -453,12 +509,15 @@ class SelfTeacher:
                 reachable=torch.cat([train.inputs, self.candidates.inputs]),
                 unreachable=self.rejected,
                 limit=self.budget.left(self.counts),
+                model=self.model,
             )
             if made.estimates is not None and len(made.examples):
                 estimated.append(made.estimates)
                 true.append(criticality(self.model, made.examples.inputs, made.examples.targets))
             self.counts.add(made.counts)
             self.candidates = Examples.cat([self.candidates, made.examples.of_generation(self.step)])
+            if self.candidate_weights is not None and made.weights is not None:
+                self.candidate_weights = torch.cat([self.candidate_weights, made.weights.to(torch.float64)])
             self.rejected = torch.cat([self.rejected, made.rejected])
             rounds += 1
         return spearman(torch.cat(estimated), torch.cat(true)) if estimated else math.nan
@@ -493,6 +552,9 @@ class SelfTeacher:
         selected = self.candidates.take(chosen).of_generation(self.step)
         self.training_set = Examples.cat([self.training_set, selected])
         self.candidates = self.candidates.take(keep.nonzero().flatten())
+        if self.weights is not None:
+            self.weights = torch.cat([self.weights, self.candidate_weights[chosen]])
+            self.candidate_weights = self.candidate_weights[keep]
         return int((~keep).sum())
 
     def _final_fit(self) -> bool:
@@ -505,6 +567,9 @@ class SelfTeacher:
         self.final_fitted = True
         self.training_set = Examples.cat([self.training_set, self.candidates])
         self.candidates = self.candidates.empty()
+        if self.weights is not None:
+            self.weights = torch.cat([self.weights, self.candidate_weights])
+            self.candidate_weights = self.candidate_weights[:0]
         return True
 
     # ------------------------------------------------------------------------------- the run
@@ -557,6 +622,10 @@ class SelfTeacher:
         for prefix, examples in (("grid/", self.task.space.examples), ("offgrid/", self.task.offgrid)):
             for k, v in evaluate(self.model, examples, self.task).items():
                 record[prefix + k] = v
+        if self.coverage_mm is not None:  # the share of reference targets the net puts the hand within coverage_mm of
+            with torch.no_grad():
+                errors = self.task.reach_errors_mm(self.model(self.task.offgrid.inputs), self.task.offgrid)
+            record["offgrid/coverage"] = float((errors <= self.coverage_mm).to(torch.float64).mean())
         if self.model.members > 1:  # how far the members are apart off the grid: the ensemble's own doubt
             with torch.no_grad():
                 members = self.model.member_outputs(self.task.offgrid.inputs)
@@ -592,6 +661,10 @@ class SelfTeacher:
             # queries the teacher could not answer, of all queries so far (the seed examples included)
             "search/wasted_share": self.counts.unreachable / max(self.counts.queries, 1),
         }
+        if self.lessons != "teacher":  # lessons so far (the seed movements included) and the wasted ones
+            record["search/movements"] = self.budget.movements(self.counts)
+        if self.coverage_mm is not None:
+            record["offgrid/coverage"] = math.nan
         if self.creation.committee is not None:  # set by the creation phase; NaN on steps without one
             record["search/criticality_rank_corr"] = math.nan
         if self.model.members > 1:  # an ensemble (METHOD.md §11): K, and the members' spread on evaluated steps
@@ -609,7 +682,7 @@ class SelfTeacher:
     def summary(self) -> dict:
         # The last evaluated step (the step a run stops on is evaluated, but a roll-back may land on a skipped one).
         last = next((r for r in reversed(self.history) if self._evaluated(r)), {})
-        return run_summary(
+        summary = run_summary(
             self.task,
             last,
             stop_reason=self.stop_reason,
@@ -630,6 +703,12 @@ class SelfTeacher:
             timers=self.timers.seconds,
             message=self.message,
         )
+        if self.lessons != "teacher":
+            summary["lessons"] = self.lessons
+            summary["movements"] = self.budget.movements(self.counts)
+        if self.coverage_mm is not None:
+            summary["offgrid_coverage"] = last.get("offgrid/coverage", math.nan)
+        return summary
 
     # ------------------------------------------------------------------------- checkpoints
     def state_dict(self) -> dict:
@@ -652,6 +731,17 @@ class SelfTeacher:
             "final_fitted": self.final_fitted,
             "generator": self.generator.get_state(),
             "scaling": self.scaling.state(),
+            **self._lesson_state(),
+        }
+
+    def _lesson_state(self) -> dict:
+        """What the movement lessons carry between steps (nothing with the teacher)."""
+        if self.lessons == "teacher":
+            return {}
+        return {
+            "lessons": self.creation.lessons.state(),
+            "weights": self.weights,
+            "candidate_weights": self.candidate_weights,
         }
 
     def load_state_dict(self, state: dict) -> None:
@@ -680,3 +770,6 @@ class SelfTeacher:
         self.message = state["message"]
         self.final_fitted = bool(state["final_fitted"])
         self.generator.set_state(state["generator"])
+        if self.lessons != "teacher":
+            self.creation.lessons.load_state(state["lessons"])
+            self.weights, self.candidate_weights = state["weights"], state["candidate_weights"]

@@ -10,3 +10,5 @@ figures: true  # the paper's figures 8-10 as PNG in the run dir and in TensorBoa
 # Grid and off-grid metrics every k selection steps, and always at the step the run stops on; the
 # steps between record NaN for them, and stopping.target_g is tested on evaluated steps only.
 eval_every: 1
+# mm: evaluated records also hold offgrid/coverage, the share of reference targets reached within it (an arm)
+coverage_mm: null

@@ -7,3 +7,4 @@ max_queries: 800  # examples sent to the teacher
 max_labels: 1000000000  # examples the teacher labelled (queries less the unreachable)
 max_steps: 300  # selection steps s
 max_seconds: 285.0  # wall clock
+max_movements: 1000000000  # lessons: movements of the arm, or (lessons: teacher) teacher queries

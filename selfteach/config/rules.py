@@ -139,6 +139,54 @@ def _real_genes(s: ExperimentSettings, _task: Any) -> str | None:
     return None
 
 
+def _movements(s: ExperimentSettings, task: Any) -> str | None:
+    if s.lessons == "teacher":
+        return None
+    if task is not None and not callable(getattr(task, "move", None)):
+        return (
+            f"'{s.lessons}' moves the arm: the task must say how a movement is made (an arm, task.kind=ik); "
+            f"the task '{s.task.kind}' ({task.__name__}) cannot move"
+        )
+    if s.method != "incremental" or s.creation.source != "genetic":
+        return (
+            f"'{s.lessons}' makes its examples by moving, goal by goal: needs method=incremental and "
+            f"creation.source=genetic (got method={s.method}, creation.source={s.creation.source})"
+        )
+    if s.creation.reachability.enabled:
+        return f"'{s.lessons}' has no teacher whose rejections creation.reachability learns from: disable it"
+    return None
+
+
+def _exploration(s: ExperimentSettings, _task: Any) -> str | None:
+    e = s.exploration
+    if s.lessons == "teacher" and (e.policy, e.goals, e.weighting) != ("prediction", "bred", "none"):
+        return (
+            f"the exploration settings shape movements: they need lessons=movement (got lessons=teacher with "
+            f"policy={e.policy}, goals={e.goals}, weighting={e.weighting})"
+        )
+    return None
+
+
+def _uniform_goals(s: ExperimentSettings, _task: Any) -> str | None:
+    if s.exploration.goals == "uniform" and s.creation.genes != "real" and s.task.input_code.kind != "real":
+        return (
+            "'uniform' draws goals anywhere in the box, which needs real genes: set creation.genes=real or "
+            f"task.input_code.kind=real (got genes={s.creation.genes}, input code {s.task.input_code.kind})"
+        )
+    return None
+
+
+def _weighting(s: ExperimentSettings, _task: Any) -> str | None:
+    if s.exploration.weighting != "none" and s.adaptation.optimizer not in CONVERGED_OPTIMIZERS:
+        return (
+            f"'{s.exploration.weighting}' weighs examples in adaptation, which L-BFGS and LM do: set "
+            f"adaptation.optimizer=lbfgs or lm (got {s.adaptation.optimizer})"
+        )
+    if s.exploration.weighting != "none" and s.network.bootstrap:
+        return "movement weights and an ensemble's bootstrap weights are two weightings: use one"
+    return None
+
+
 CROSS_RULES: tuple[CrossRule, ...] = (
     CrossRule(
         "workspace low <= high", "task.workspace_low/high", ("task.workspace_low", "task.workspace_high"), _workspace
@@ -192,5 +240,29 @@ CROSS_RULES: tuple[CrossRule, ...] = (
         "creation.genes",
         ("creation.genes", "task.input_code.kind"),
         _real_genes,
+    ),
+    CrossRule(
+        "movements need an arm and the genetic loop",
+        "lessons",
+        ("lessons", "task.kind", "method", "creation.source", "creation.reachability"),
+        _movements,
+    ),
+    CrossRule(
+        "exploration needs movements",
+        "exploration",
+        ("lessons", "exploration"),
+        _exploration,
+    ),
+    CrossRule(
+        "uniform goals need real genes",
+        "exploration.goals",
+        ("exploration.goals", "creation.genes", "task.input_code.kind"),
+        _uniform_goals,
+    ),
+    CrossRule(
+        "movement weights need lbfgs or lm",
+        "exploration.weighting",
+        ("exploration.weighting", "adaptation.optimizer", "network.bootstrap"),
+        _weighting,
     ),
 )

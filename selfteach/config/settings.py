@@ -45,6 +45,7 @@ __all__ = [
     "CreationSettings",
     "StoppingSettings",
     "LoggingSettings",
+    "ExplorationSettings",
     "ExperimentSettings",
     "CODE_KINDS",
     "MAX_UNITS",
@@ -67,6 +68,10 @@ __all__ = [
     "REPRODUCTIVITIES",
     "GENES",
     "METHODS",
+    "LESSONS",
+    "POLICIES",
+    "GOALS",
+    "WEIGHTINGS",
 ]
 
 RVM1_HOME = [0.0, 0.6, -1.2, -math.pi / 2 + 0.6, 0.0]
@@ -91,6 +96,17 @@ SCHEDULES = ("when_needed", "every_step")
 REPRODUCTIVITIES = ("general", "class_balanced")
 GENES = ("code", "real")
 METHODS = ("incremental", "passive")
+# Where lessons come from (METHOD.md §12; Zhang 1993 §5's learning types): teacher: the IK teacher labels a
+# goal (type 4) | movement: the arm moves by the learner's own answer and the example is where the hand went
+# (type 6, no IK)
+LESSONS = ("teacher", "movement")
+# How a movement picks its angles: prediction: the learner's answer for the goal plus exploration noise |
+# random: uniform within the joint limits, whatever the goal (motor babbling)
+POLICIES = ("prediction", "random")
+# Where the goals come from: bred by creation (eq. 11-13) | uniform: drawn at random in the box
+GOALS = ("bred", "uniform")
+# How adaptation weighs a movement: none | direction_efficiency: goal babbling's w_dir x w_eff (Rolf et al. 2010)
+WEIGHTINGS = ("none", "direction_efficiency")
 
 # Units per coded dimension; integer codes are further capped by the int64 they are read into (62).
 MAX_UNITS = 1024
@@ -342,6 +358,8 @@ class StoppingSettings:
     max_steps: int = setting(300, COUNT)  # selection steps
     # wall clock
     max_seconds: float = setting(285.0, Interval(Real, 0, None, closed="neither", finite=False, note=".inf: no limit"))
+    # lessons: a teacher query or a movement of the arm, each one (lessons=teacher: the queries)
+    max_movements: int = setting(1_000_000_000, COUNT)
     # Budgets are hard: creation asks only for what max_queries and max_labels have left. With
     # final_fit, a run of bred examples (source: genetic) that a budget stops moves the labelled
     # candidates still in C into D and adapts once more (one more step, at the same labels), so every
@@ -361,6 +379,20 @@ class LoggingSettings:
     # Grid and off-grid metrics every k selection steps (and always at the step a run stops on);
     # the steps between record NaN for them, and stopping.target_g is tested on evaluated steps only.
     eval_every: int = setting(1, COUNT)
+    # mm: evaluated records also hold offgrid/coverage, the share of reference targets the net's answer puts
+    # the hand within this distance of (an arm); null: not measured
+    coverage_mm: Optional[float] = setting(None, OrNone(POSITIVE))
+
+
+@dataclass
+class ExplorationSettings:
+    """How the arm moves when it teaches itself (``lessons: movement``, METHOD.md §12)."""
+
+    # radians: the standard deviation of the Gaussian noise added to each predicted joint angle
+    noise: float = setting(0.05, NONNEGATIVE)
+    policy: str = setting("prediction", Options(POLICIES))
+    goals: str = setting("bred", Options(GOALS))
+    weighting: str = setting("none", Options(WEIGHTINGS))
 
 
 @dataclass
@@ -374,6 +406,9 @@ class ExperimentSettings:
     device: str = setting("cpu", Device())
     threads: int = setting(1, NATURAL)  # torch intra-op threads; tiny nets run faster on one
     seed_examples: int = setting(1, COUNT)
+    # where lessons come from: teacher (the IK teacher, type 4) | movement (the arm's own movements, type 6)
+    lessons: str = setting("teacher", Options(LESSONS))
+    exploration: ExplorationSettings = field(default_factory=ExplorationSettings)
     # a run directory to continue from its last checkpoint (the validator checks that it holds one)
     resume: Optional[str] = setting(None, OrNone(Text("a run directory or null", path=True)))
     task: TaskSettings = field(default_factory=TaskSettings)

@@ -20,6 +20,7 @@ from .genetics import (
     two_point_crossover,
     unique_rows,
 )
+from .lessons import TeacherLessons
 from .reachability import Reachability, unit_cube
 from .selection import farthest_first
 
@@ -50,6 +51,7 @@ class CreationCounts:
     labelled: int = 0  # queried and labelled: they joined C
     skipped: int = 0  # not queried: judged probably unreachable by creation.reachability
     limited: int = 0  # rounds that asked fewer than creation.offspring because a budget had less left
+    movements: int = 0  # movements of the arm (lessons=movement; each also one of the queries)
 
     def add(self, other: CreationCounts) -> None:
         for k in self.__dataclass_fields__:
@@ -65,6 +67,7 @@ class CreationRound:
     rejected: Tensor  # input codes of the unanswered queries
     counts: CreationCounts
     estimates: Tensor | None = None  # (len(examples),) the label-free estimate of each labelled child
+    weights: Tensor | None = None  # (len(examples),) each movement's weight in adaptation (goal babbling)
 
 
 def most_novel(candidates: Tensor, known: Tensor, k: int, low: Tensor, high: Tensor) -> Tensor:
@@ -125,8 +128,13 @@ class Creation:
         categories=None,
         committee=None,
         reachability: Reachability | None = None,
+        lessons=None,
+        goals: str = "bred",
     ) -> None:
         self.task = task
+        # Who answers a goal (selfteach.search.lessons): the teacher by default, or the arm's own movement
+        self.lessons = TeacherLessons(task) if lessons is None else lessons
+        self.goals = goals  # bred (eq. 11-13) | uniform: drawn at random in the box
         self.mu = float(settings.mu)
         self.offspring = int(settings.offspring)
         self.reproductivity = settings.reproductivity
@@ -186,6 +194,11 @@ class Creation:
             return self.positions_to_genes(self.task.positions_of(coordinates))
         return self.task.encode_positions(coordinates.to(self.task.dtype))
 
+    def uniform_genomes(self, count: int, generator: torch.Generator) -> Tensor:
+        """``count`` real genomes uniform in [0, 1]: positions uniform in the box (real genes or a real input code)."""
+        width = len(self.task.axes) if self.genes == "real" else self.task.input_code.units
+        return torch.rand(int(count), width, generator=generator, dtype=torch.float64)
+
     def positions_to_genes(self, positions: Tensor) -> Tensor:
         """Real genes (N, coded axes) in [0, 1] of positions (N, 3): each coded coordinate scaled to the box."""
         axes = self.task.axes
@@ -211,6 +224,7 @@ class Creation:
         reachable: Tensor | None = None,
         unreachable: Tensor | None = None,
         limit: int | None = None,
+        model=None,
     ) -> CreationRound:
         """One creation round: the new labelled candidates, the newly rejected inputs, counts, estimates.
 
@@ -223,6 +237,7 @@ class Creation:
         children to ask among the brood, and its scores of those labelled come back with them; ``reachable``/``unreachable`` (input codes of labelled and rejected
         queries) feed the reachability rule when there is one. ``limit`` caps the round's queries (what
         the run's budgets have left; ``counts.limited`` says it cut the round below ``offspring``).
+        ``model`` is the learner's net, which movement lessons move the arm by.
         """
         counts = CreationCounts()
         positions, inputs = self.fresh_children(train, scores, known, generator, counts)
@@ -230,7 +245,7 @@ class Creation:
         told = self._answers_so_far(positions, known, reachable, unreachable, rule_on)
         estimates = estimate(inputs) if estimate is not None and positions.shape[0] else None
         batch = self.reachability.batch if rule_on and self.reachability.batch else 0
-        parts, rejected_parts, estimate_parts, skipped = [], [], [], 0
+        parts, rejected_parts, estimate_parts, weight_parts, skipped = [], [], [], [], 0
         asked = 0
         wanted = self.offspring if limit is None else min(self.offspring, max(0, int(limit)))
         counts.limited = int(wanted < self.offspring)
@@ -248,11 +263,15 @@ class Creation:
             if keep.numel() == 0:
                 break
             ask_pos = cand_pos[keep]
-            examples, reachable_mask = self.ask(ask_pos, counts)
+            examples, reachable_mask = self.ask(ask_pos, counts, model, generator)
             parts.append(examples)
+            weights = getattr(self.lessons, "last_weights", None)
+            if weights is not None:
+                weight_parts.append(weights)
             if label_free is not None:
                 estimate_parts.append(label_free[keep][reachable_mask])
-            rejected_parts.append(cand_inp[keep][~reachable_mask])
+            if self.lessons.rejects_goals:
+                rejected_parts.append(cand_inp[keep][~reachable_mask])
             asked += ask_pos.shape[0]
             if not batch:
                 break
@@ -266,7 +285,9 @@ class Creation:
         if not parts:
             return CreationRound(train.empty(), inputs[:0], counts)
         labelled = torch.cat(estimate_parts) if estimate_parts else None
-        return CreationRound(Examples.cat(parts), torch.cat(rejected_parts), counts, labelled)
+        rejected = torch.cat(rejected_parts) if rejected_parts else inputs[:0]
+        weights = torch.cat(weight_parts) if weight_parts else None
+        return CreationRound(Examples.cat(parts), rejected, counts, labelled, weights)
 
     # ------------------------------------------------------------------ the steps of a round
     def fresh_children(
@@ -274,7 +295,10 @@ class Creation:
     ) -> tuple[Tensor, Tensor]:
         """(positions, inputs) of a brood's valid children not yet known (in D, C or rejected) nor twice in it:
         ``max(offspring, brood)`` bred from D and the random immigrants. Counts bred, invalid, duplicates."""
-        genomes = self.breed(train, scores, generator, max(self.offspring, self.brood))
+        if self.goals == "uniform":  # goals at random in the box, no parents (real genes: the box scaled to [0, 1])
+            genomes = self.uniform_genomes(max(self.offspring, self.brood), generator)
+        else:
+            genomes = self.breed(train, scores, generator, max(self.offspring, self.brood))
         if self.immigrants:
             genomes = torch.cat([genomes, self.random_genomes(self.immigrants, generator).to(genomes.dtype)])
         counts.bred = genomes.shape[0]
@@ -339,13 +363,12 @@ class Creation:
             return most_critical_novel(positions, told.known, weights, take, low, high, power)
         return torch.sort(weights, descending=True, stable=True).indices[:take]
 
-    def ask(self, positions: Tensor, counts: CreationCounts) -> tuple[Examples, Tensor]:
-        """The teacher labels ``positions``: (the labelled examples, which positions it reached). Counts the queries."""
-        examples, reached = self.task.label(positions)
-        counts.queries += positions.shape[0]
-        counts.unreachable += int((~reached).sum())
-        counts.labelled += len(examples)
-        return examples, reached
+    def ask(
+        self, positions: Tensor, counts: CreationCounts, model=None, generator: torch.Generator | None = None
+    ) -> tuple[Examples, Tensor]:
+        """The lessons for goals ``positions`` (the teacher's labels, or the arm's movements by ``model``): the
+        examples and which goals gave one. Counts the lessons."""
+        return self.lessons.ask(positions, counts, model, generator)
 
 
 @dataclass

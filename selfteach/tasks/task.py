@@ -340,6 +340,47 @@ class IKTask(GridTask):
             patience=t.patience,
         )
 
+    # ------------------------------------------------------------------------- movements
+    @property
+    def home_angles(self) -> Tensor:
+        """The home posture's angles (labelled joints,), radians: where movements start."""
+        return self.teacher.home[self.teacher.index]
+
+    @property
+    def joint_low(self) -> Tensor:
+        """Lower limits (labelled joints,) of the joints a movement sets, radians."""
+        return self.teacher.angle_low
+
+    @property
+    def joint_high(self) -> Tensor:
+        """Upper limits (labelled joints,) of the joints a movement sets, radians."""
+        return self.teacher.angle_high
+
+    def move(self, angles: Tensor) -> tuple[Examples, Tensor]:
+        """Move the arm to ``angles`` (N, labelled joints) and see where the hand went: forward kinematics only.
+
+        How the task bounds a movement: the free joints are clamped to their limits and the closing
+        joint is set by the orientation rule (``KinematicTeacher.complete``: the RV-M1's hand down fixes
+        the wrist pitch, a planar arm's end yaw its last joint); a movement whose closing joint would
+        pass its limit, or whose hand lands outside the workspace box, teaches nothing (a wasted
+        movement). Returns the kept movements as Examples (the reached position, the angles that
+        reached it) and the (N,) kept mask.
+        """
+        completed, holds = self.teacher.complete(angles.to(torch.float64))
+        reached = self.teacher.forward(completed)
+        eps = 1e-9
+        inside = ((reached >= self.low - eps) & (reached <= self.high + eps)).all(dim=1)
+        kept = holds & inside
+        # a fixed axis (a planar arm's z) holds the box's value exactly, as every position of the task does
+        pos = self.positions_of(self.coordinates(reached[kept])).to(self.dtype)
+        ang = completed[kept].to(self.dtype)
+        return Examples(pos, ang, self.encode_positions(pos), self.encode_angles(ang)), kept
+
+    def reach_errors_mm(self, outputs: Tensor, examples: Examples) -> Tensor:
+        """(N,) distance, mm, from each example's position to where the decoded ``outputs`` put the hand."""
+        reached = self.teacher.forward(self.decode_angles(outputs).to(torch.float64))
+        return (reached - examples.positions.to(torch.float64)).norm(dim=1) * 1000.0
+
     def metrics(self, outputs: Tensor, examples: Examples) -> dict[str, float]:
         """G, mean joint-angle error (degrees), mean flange position error (mm) and the unit error.
 

@@ -157,6 +157,7 @@ class KinematicTeacher:
             orientation_weight=1.0 if self.hand_down or self.end_yaw is not None else 0.0,
         )
         self._path = self._end_path()
+        self._closing: tuple[int, Tensor, float] | None = None  # the movement rule, found on first use
 
     def _end_path(self) -> list[tuple[Tensor, Tensor, Tensor | None, int, bool]] | None:
         """What the end link's position needs, cached once: per frame from the end link back to the root,
@@ -251,6 +252,66 @@ class KinematicTeacher:
             return self._end_position(self._full_config(angles)).to(out_dtype)
         m = self.chain.forward_kinematics(self._full_config(angles)).get_matrix()
         return m[:, :3, 3].to(out_dtype)
+
+    # ------------------------------------------------------------------------- movements
+    def _closing_rule(self) -> tuple[int, Tensor, float] | None:
+        """How the orientation rule closes a movement: (column of the closing joint among the labelled ones,
+        signs (labelled joints,) of the joints it sums, the sum it keeps); None without an orientation rule.
+
+        The closing joint is the last labelled one; the joints it sums are the labelled joints whose axes
+        are parallel to its own (the RV-M1's shoulder, elbow and wrist pitch about one horizontal axis:
+        θ2 + θ3 + θ4 = −90°, METHOD.md 5.7; the planar arm's three joints about z: θ1 + θ2 + θ3 = end yaw).
+        Turning those joints together turns the end link about that one axis, so their signed sum is
+        its orientation; the sum is read at the home posture, which must meet the rule.
+        """
+        if not (self.hand_down or self.end_yaw is not None):
+            return None
+        if self._closing is not None:
+            return self._closing
+        home = self.home.unsqueeze(0)
+        axes = self.chain.jacobian(home)[0, 3:, :][:, self.index]  # (3, labelled): world axes of the joints
+        last = self.num_angles - 1
+        signs = axes.T @ axes[:, last]
+        signs = torch.where(signs.abs() > 1 - 1e-9, signs.sign(), torch.zeros_like(signs))
+        total = float((signs * home[0, self.index]).sum())
+        self._closing = (last, signs, total)
+        if not bool(self.meets_orientation(home).all()):
+            self._closing = None
+            raise TeacherError(
+                f"movements close the orientation rule from the home posture, which does not meet it: home "
+                f"{self.home.tolist()} (hand_down={self.hand_down}, end_yaw={self.end_yaw})"
+            )
+        return self._closing
+
+    def meets_orientation(self, q: Tensor) -> Tensor:
+        """(N,) bool: full joint vectors ``q`` (N, all joints) that hold the hand as the orientation rule says."""
+        m = self.chain.forward_kinematics(q.to(self.dtype)).get_matrix()
+        ok = torch.ones(q.shape[0], dtype=torch.bool)
+        if self.hand_down:
+            ok &= torch.acos((-m[:, 2, 2]).clamp(-1.0, 1.0)) <= self.rotation_tolerance
+        elif self.end_yaw is not None:
+            want = torch.tensor([math.cos(self.end_yaw), math.sin(self.end_yaw), 0.0], dtype=self.dtype)
+            ok &= torch.acos((m[:, :3, 0] @ want).clamp(-1.0, 1.0)) <= self.rotation_tolerance
+        return ok
+
+    def complete(self, angles: Tensor) -> tuple[Tensor, Tensor]:
+        """A movement's joint angles: ``angles`` (N, labelled joints) with the free joints clamped to their limits
+        and the closing joint set by the orientation rule (:meth:`_closing_rule`); and (N,) whether the
+        closing joint then lies within its own limits (else the arm cannot hold the hand so: no movement).
+        Without an orientation rule every joint is clamped and every movement holds."""
+        angles = torch.as_tensor(angles).to(self.dtype)
+        low, high = self.angle_low, self.angle_high
+        out = torch.minimum(torch.maximum(angles, low), high)
+        rule = self._closing_rule()
+        if rule is None:
+            return out, torch.ones(out.shape[0], dtype=torch.bool)
+        last, signs, total = rule
+        others = signs.clone()
+        others[last] = 0.0
+        out[:, last] = (total - out @ others) / signs[last]
+        eps = 1e-9
+        holds = (out[:, last] >= low[last] - eps) & (out[:, last] <= high[last] + eps)
+        return out, holds & torch.isfinite(out).all(dim=1)
 
     def label(self, positions: Tensor) -> tuple[Tensor, Tensor]:
         """Joint angles (N, len(joints)), radians, and a reachable flag (N,) for positions (N, 3), metres.

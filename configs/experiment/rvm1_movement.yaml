@@ -1,0 +1,22 @@
+# @package _global_
+# description: the arm teaches itself (no IK teacher): bred goals, the net's own answer plus noise, the movement's own example
+# Type 6 of Zhang's learning types (docs/METHOD.md §12): creation breeds goals as rvm1_realgenes does
+# (a brood of 200, the 20 farthest from every known position moved towards), the arm moves by the
+# net's answer for each goal plus Gaussian noise of 0.3 rad per joint, the wrist pitch set by the
+# hand-down rule, and the example is where the hand went with the angles that took it there
+# (forward kinematics only). A movement that leaves the box is a wasted lesson. Criticality (eq. 10)
+# picks the λ movements that join D. Runs end at stopping.max_movements.
+# Use: selfteach-train +experiment=rvm1_movement stopping.max_movements=251
+defaults:
+  - /experiment/rvm1_realgenes
+  - _self_
+
+name: rvm1_movement
+lessons: movement
+exploration:
+  noise: 0.3
+creation:
+  brood: 200
+stopping:
+  max_movements: 251
+  final_fit: true

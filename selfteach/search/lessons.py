@@ -1,0 +1,161 @@
+"""Where a creation round's lessons come from: the IK teacher's labels, or the arm's own movements (METHOD.md §12).
+
+Zhang (1993, §5) places self-teaching as type 4 of six learning types: the learner picks the input x
+and the environment answers y. :class:`TeacherLessons` is that type, the pytorch-kinematics IK
+teacher labelling each goal. :class:`MovementLessons` is type 6, where nothing answers: the arm
+moves by the learner's own answer for the goal (plus exploration noise), and the example is the
+movement's own, the position the hand reached and the angles that reached it, by forward kinematics
+alone. The task says how a movement is completed and bounded (``IKTask.move``).
+
+A lesson is one teacher query or one movement; both count in ``CreationCounts.queries`` (and
+movements also in ``CreationCounts.movements``), so the query budget and ``stopping.max_movements``
+bound them alike.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import torch
+from torch import Tensor
+
+from ..config.settings import ExplorationSettings
+from ..tasks.task import Examples
+
+if TYPE_CHECKING:
+    from .creation import CreationCounts
+
+__all__ = ["TeacherLessons", "MovementLessons", "make_lessons", "direction_efficiency_weights"]
+
+
+class TeacherLessons:
+    """Type 4: the task's teacher labels each goal; a goal it cannot reach is rejected and never asked again."""
+
+    rejects_goals = True
+
+    def __init__(self, task) -> None:
+        self.task = task
+
+    def ask(
+        self, goals: Tensor, counts: CreationCounts, model=None, generator: torch.Generator | None = None
+    ) -> tuple[Examples, Tensor]:
+        """The labelled goals and the (N,) mask of those the teacher answered; counts the queries."""
+        examples, reached = self.task.label(goals)
+        counts.queries += goals.shape[0]
+        counts.unreachable += int((~reached).sum())
+        counts.labelled += len(examples)
+        return examples, reached
+
+
+class MovementLessons:
+    """Type 6: the arm moves towards each goal by the learner's answer and learns where the hand went.
+
+    ``exploration.policy``: ``prediction`` moves by the decoded output of ``model`` for the goal plus
+    Gaussian noise of ``exploration.noise`` radians per joint; ``random`` draws the joint angles
+    uniformly within their limits (motor babbling: the goal is ignored). A movement whose hand lands
+    outside the box, or whose closing joint would pass its limit, is wasted: counted as a lesson
+    (``queries``, ``movements``) and as ``unreachable``, no example. Goals are never rejected: a
+    wasted movement says the learner's answer was poor, not that the goal is out of reach.
+    """
+
+    rejects_goals = False
+
+    def __init__(self, task, settings: ExplorationSettings) -> None:
+        self.task = task
+        self.noise = float(settings.noise)
+        self.policy = settings.policy
+        self.weighting = settings.weighting
+        # goal babbling: (goal, reached position, angles) of the last kept movement, which the next one's
+        # weight compares with; the home posture's movement before the first
+        self.last: tuple[Tensor, Tensor, Tensor] | None = None
+        self.last_weights: Tensor | None = None  # the weights of the kept movements of the last ask; None: unweighted
+
+    def start(self, home: Examples) -> None:
+        """The sequence of movements begins at ``home`` (one example: the home posture's movement)."""
+        position = home.positions[0].to(torch.float64)
+        self.last = (position, position, home.angles[0].to(torch.float64))
+
+    def state(self) -> dict:
+        return {"last": self.last}
+
+    def load_state(self, state: dict) -> None:
+        self.last = state["last"]
+
+    def angles_for(self, goals: Tensor, model, generator: torch.Generator, around: Tensor | None = None) -> Tensor:
+        """The joint angles (N, joints), float64, the arm is sent to for ``goals`` (N, 3); ``around`` (joints,)
+        replaces the learner's answer (the seed movements from the home posture, before any training)."""
+        low = self.task.joint_low.to(torch.float64)
+        high = self.task.joint_high.to(torch.float64)
+        n = goals.shape[0]
+        if self.policy == "random":
+            return low + torch.rand(n, low.shape[0], generator=generator, dtype=torch.float64) * (high - low)
+        if around is not None:
+            angles = around.to(torch.float64).expand(n, -1).clone()
+        else:
+            with torch.no_grad():
+                angles = self.task.decode_angles(model(self.task.encode_positions(goals))).to(torch.float64)
+        if self.noise:
+            angles = angles + self.noise * torch.randn(n, low.shape[0], generator=generator, dtype=torch.float64)
+        return angles
+
+    def move(self, angles: Tensor, counts: CreationCounts) -> tuple[Examples, Tensor]:
+        """Execute movements to ``angles`` (N, joints): the kept ones as Examples and the (N,) kept mask; counts them."""
+        examples, kept = self.task.move(angles)
+        n = angles.shape[0]
+        counts.queries += n
+        counts.movements += n
+        counts.unreachable += int((~kept).sum())
+        counts.labelled += len(examples)
+        return examples, kept
+
+    def ask(
+        self,
+        goals: Tensor,
+        counts: CreationCounts,
+        model=None,
+        generator: torch.Generator | None = None,
+        around: Tensor | None = None,
+    ) -> tuple[Examples, Tensor]:
+        """One movement per goal (N, 3), in order: the kept movements' examples and the (N,) kept mask. With
+        goal babbling's weighting, ``last_weights`` then holds the kept movements' w_dir · w_eff."""
+        examples, kept = self.move(self.angles_for(goals, model, generator, around), counts)
+        self.last_weights = None
+        if self.weighting != "none":
+            aimed = goals[kept].to(torch.float64)
+            self.last_weights = direction_efficiency_weights(aimed, examples.positions, examples.angles, self.last)
+            if len(examples):
+                self.last = (aimed[-1], examples.positions[-1].to(torch.float64), examples.angles[-1].to(torch.float64))
+        return examples, kept
+
+
+def make_lessons(lessons: str, task, exploration: ExplorationSettings):
+    """The lessons of ``lessons`` (``teacher`` or ``movement``) on ``task``."""
+    if lessons == "movement":
+        return MovementLessons(task, exploration)
+    return TeacherLessons(task)
+
+
+def direction_efficiency_weights(
+    goals: Tensor, reached: Tensor, angles: Tensor, start: tuple[Tensor, Tensor, Tensor], eps: float = 1e-12
+) -> Tensor:
+    """Goal babbling's weight w_dir · w_eff of each movement in a sequence (Rolf, Steil & Gienger 2010).
+
+    Movement t went for goal x*_t, reached x_t with angles q_t; the one before it is t-1, and the first
+    follows ``start`` = (goal, reached position, angles) of the movement before the sequence (the home
+    posture). w_dir = (1 + cos∠(x*_t - x*_{t-1}, x_t - x_{t-1})) / 2: whether the hand moved the way the
+    goals did; w_eff = ‖x_t - x_{t-1}‖ / ‖q_t - q_{t-1}‖: how far the hand moved per radian, so the
+    redundant, wasteful ways of reaching a position weigh less. A movement that moved neither goal
+    nor hand has cos 0 (w_dir 1/2); one that did not turn a joint has w_eff 0.
+    """
+    if goals.shape[0] == 0:
+        return torch.zeros(0, dtype=torch.float64)
+    goals, reached, angles = (t.to(torch.float64) for t in (goals, reached, angles))
+    prev_goals = torch.cat([start[0].to(torch.float64).reshape(1, -1), goals[:-1]])
+    prev_reached = torch.cat([start[1].to(torch.float64).reshape(1, -1), reached[:-1]])
+    prev_angles = torch.cat([start[2].to(torch.float64).reshape(1, -1), angles[:-1]])
+    dg, dx, dq = goals - prev_goals, reached - prev_reached, angles - prev_angles
+    ng, nx, nq = dg.norm(dim=1), dx.norm(dim=1), dq.norm(dim=1)
+    cos = (dg * dx).sum(dim=1) / (ng * nx).clamp_min(eps)
+    w_dir = 0.5 * (1.0 + cos)
+    w_eff = torch.where(nq > eps, nx / nq.clamp_min(eps), torch.zeros_like(nq))
+    return w_dir * w_eff

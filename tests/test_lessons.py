@@ -1,0 +1,207 @@
+"""Lessons from the arm's own movements (METHOD.md §12): examples on the arm, no IK call, budgets in movements,
+goal babbling's weights, resume."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import pytest
+import torch
+
+from selfteach.build import build_learner, build_task, seed_everything
+from selfteach.cli import compose_settings
+from selfteach.config.settings import CodeSettings, ExperimentSettings
+from selfteach.learner import WALL_CLOCK_KEYS
+from selfteach.run.experiment import run_experiment
+from selfteach.run.validation import ConfigError, validate_settings
+from selfteach.search.lessons import direction_efficiency_weights
+
+torch.set_num_threads(1)
+
+from tiny_settings import LBFGS, SCALED, tiny  # noqa: E402
+
+
+def tiny_movement(steps: int = 4, **changes) -> ExperimentSettings:
+    """The tiny RV-M1 run moving by its own answers: real inputs on a 5-level grid, real outputs, L-BFGS."""
+    s = tiny(steps, **LBFGS, **SCALED, lessons="movement", exploration__noise=0.3, creation__genes="real")
+    s.task.input_code = CodeSettings("real", 1, 5)
+    s.task.output_code = CodeSettings("real", 1, 7)
+    s.adaptation.max_iterations = 200
+    for key, value in changes.items():
+        obj = s
+        *parents, last = key.split("__")
+        for p in parents:
+            obj = getattr(obj, p)
+        setattr(obj, last, value)
+    return s
+
+
+def forbid_ik(monkeypatch, task) -> None:
+    """Any call of the teacher's IK (``label`` or its solver) fails the test."""
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("the IK teacher was asked")
+
+    monkeypatch.setattr(task.teacher, "label", refuse)
+    monkeypatch.setattr(task.teacher, "_label", refuse)
+    monkeypatch.setattr(task.teacher._ik, "solve", refuse)
+
+
+def run_steps(s: ExperimentSettings, task=None, steps: int | None = None):
+    learner = build_learner(s, task or build_task(s), seed_everything(s.seed, 1))
+    for _ in range(steps or s.stopping.max_steps):
+        if learner.stop_reason is not None:
+            break
+        learner.run_step()
+    return learner
+
+
+# ------------------------------------------------------------------------- a movement's example
+def test_a_movement_example_lies_on_the_arm_with_the_hand_down(monkeypatch):
+    s = tiny_movement(4)
+    task = build_task(s)
+    forbid_ik(monkeypatch, task)
+    learner = run_steps(s, task)
+    for examples in (learner.training_set, learner.candidates):
+        angles = examples.angles.to(torch.float64)
+        assert torch.allclose(task.teacher.forward(angles), examples.positions.to(torch.float64), atol=1e-12)
+        # θ2 + θ3 + θ4 = -90°: the hand points down (METHOD.md 5.7), and every joint within its limits
+        assert torch.allclose(
+            angles[:, 1:].sum(dim=1), torch.full((len(examples),), -math.pi / 2, dtype=torch.float64), atol=1e-12
+        )
+        assert bool(task.teacher.meets_orientation(task.teacher._full_config(angles)).all())
+        assert bool(((angles >= task.joint_low - 1e-9) & (angles <= task.joint_high + 1e-9)).all())
+        inside = (examples.positions >= task.low - 1e-9) & (examples.positions <= task.high + 1e-9)
+        assert bool(inside.all())
+    assert len(learner.training_set) > 10  # it moved and learned from it
+    assert learner.counts.unreachable > 0  # some hands left the box: wasted movements, no example
+
+
+def test_a_planar_movement_matches_the_closed_form_arm():
+    """planar3: links 0.30, 0.25, 0.10 m; the end yaw rule sets θ3 = -π/2 - θ1 - θ2."""
+    s = compose_settings(["task=planar3", "task.offgrid_targets=5"])
+    task = build_task(s)
+    angles = torch.tensor(
+        [[0.9, -1.6, 0.0], [0.3, -0.5, 2.0], [-0.2, -1.0, 0.0], [2.5, -2.5, 0.0]], dtype=torch.float64
+    )
+    examples, kept = task.move(angles)
+    t1, t2 = angles[:, 0], angles[:, 1]
+    t3 = -math.pi / 2 - t1 - t2
+    x = 0.30 * torch.cos(t1) + 0.25 * torch.cos(t1 + t2) + 0.10 * torch.cos(t1 + t2 + t3)
+    y = 0.30 * torch.sin(t1) + 0.25 * torch.sin(t1 + t2) + 0.10 * torch.sin(t1 + t2 + t3)
+    inside = (x >= 0.0) & (x <= 0.5) & (y >= -0.35) & (y <= 0.35)
+    assert kept.tolist() == inside.tolist() and kept.any() and not kept.all()
+    closed = torch.stack([x, y, torch.zeros_like(x)], dim=1)[kept]
+    assert torch.allclose(examples.positions.to(torch.float64), closed, atol=1e-12)
+    assert torch.allclose(examples.angles[:, 2].to(torch.float64), t3[kept], atol=1e-12)
+
+
+def test_motor_babbling_draws_angles_within_the_limits_and_ignores_the_goal(monkeypatch):
+    s = tiny_movement(3, exploration__policy="random")
+    task = build_task(s)
+    forbid_ik(monkeypatch, task)
+    learner = run_steps(s, task)
+    assert learner.counts.unreachable > learner.counts.labelled  # most random postures leave the box
+    angles = learner.training_set.angles.to(torch.float64)
+    assert torch.allclose(task.teacher.forward(angles), learner.training_set.positions.to(torch.float64), atol=1e-12)
+
+
+# ------------------------------------------------------------------------------- no IK, budgets
+@pytest.mark.parametrize(
+    "changes", [{}, {"exploration__goals": "uniform"}, {"exploration__weighting": "direction_efficiency"}]
+)
+def test_no_ik_call_in_a_movement_run(monkeypatch, changes):
+    s = tiny_movement(3, **changes)
+    task = build_task(s)
+    forbid_ik(monkeypatch, task)
+    learner = run_steps(s, task)
+    assert learner.counts.movements == learner.counts.queries > 20
+
+
+def test_the_forbidden_ik_bites_in_a_teacher_run(monkeypatch):
+    s = tiny(2)
+    task = build_task(s)
+    forbid_ik(monkeypatch, task)
+    with pytest.raises(AssertionError, match="IK teacher"):
+        run_steps(s, task)
+
+
+@pytest.mark.parametrize("budget", [1, 7, 23, 41])
+def test_a_movement_budget_is_never_exceeded(budget):
+    s = tiny_movement(30, stopping__max_movements=budget, stopping__final_fit=True)
+    learner = build_learner(s, build_task(s), seed_everything(s.seed, 1))
+    records = []
+    while learner.stop_reason is None:
+        records.append(learner.run_step())
+        assert learner.counts.movements <= budget
+    assert learner.stop_reason == "max_movements"
+    assert records[-1]["search/movements"] == learner.counts.movements == budget
+    assert learner.summary()["movements"] == budget
+
+
+# ------------------------------------------------------------------------- goal babbling's weights
+def test_direction_efficiency_weights_of_fabricated_movements():
+    start = (torch.zeros(3), torch.zeros(3), torch.zeros(2))
+    goals = torch.tensor([[1.0, 0, 0], [1, 1, 0], [1, 2, 0], [1, 2, 0]])
+    reached = torch.tensor([[0.5, 0, 0], [0.5, 0, 0.4], [0.5, -0.3, 0.4], [0.5, -0.3, 0.4]])
+    angles = torch.tensor([[0.25, 0], [0.25, 0.2], [0.25, 0.5], [0.25, 0.5]])
+    w = direction_efficiency_weights(goals, reached, angles, start)
+    # along the goals' way, 0.5 m for 0.25 rad | across it, 0.4 for 0.2 | against it | nothing moved
+    assert torch.allclose(w, torch.tensor([2.0, 1.0, 0.0, 0.0], dtype=torch.float64))
+
+
+def test_goal_babbling_weights_reach_adaptation():
+    s = tiny_movement(3, exploration__weighting="direction_efficiency")
+    learner = run_steps(s)
+    assert learner.weights.shape == (len(learner.training_set),)
+    assert learner.candidate_weights.shape == (len(learner.candidates),)
+    assert float(learner.weights.std()) > 0  # the weights differ between movements
+    plain = run_steps(tiny_movement(3))
+    assert learner.history[-1]["offgrid/position_error_mm"] != plain.history[-1]["offgrid/position_error_mm"]
+
+
+# ------------------------------------------------------------------------------------ the rules
+def test_the_rules_of_the_lessons():
+    s = tiny_movement(1, exploration__weighting="direction_efficiency", adaptation__optimizer="sgd")
+    with pytest.raises(ConfigError, match="exploration.weighting"):
+        validate_settings(s)
+    s = tiny(1, exploration__policy="random")
+    with pytest.raises(ConfigError, match="exploration: .*need lessons=movement"):
+        validate_settings(s)
+    s = tiny_movement(1, creation__source="pool")
+    with pytest.raises(ConfigError, match="lessons: .*creation.source=genetic"):
+        validate_settings(s)
+    s = compose_settings(["task=spirals", "lessons=movement"])
+    with pytest.raises(ConfigError, match="lessons: .*cannot move"):
+        validate_settings(s)
+    s = tiny_movement(1, exploration__goals="uniform", creation__genes="code")
+    s.task.input_code = CodeSettings("thermometer", 4)
+    with pytest.raises(ConfigError, match="exploration.goals"):
+        validate_settings(s)
+    validate_settings(tiny_movement(1))
+
+
+# ------------------------------------------------------------------------------------------ resume
+def metrics(run: Path) -> list[dict]:
+    lines = (run / "metrics.jsonl").read_text().splitlines()
+    return [{k: v for k, v in json.loads(line).items() if k not in WALL_CLOCK_KEYS} for line in lines]
+
+
+@pytest.mark.parametrize("weighting", ["none", "direction_efficiency"])
+def test_a_movement_run_resumed_is_bit_identical_to_one_run_through(tmp_path, weighting):
+    through = run_experiment(tiny_movement(6, exploration__weighting=weighting), tmp_path / "through")
+    run = tmp_path / "halves"
+    run_experiment(tiny_movement(3, exploration__weighting=weighting), run)
+    again = ExperimentSettings(resume=str(run))
+    again.stopping.max_steps = 6
+    summary = run_experiment(again, run)
+    assert metrics(run) == metrics(tmp_path / "through")
+    assert {k: v for k, v in summary.items() if k not in WALL_CLOCK_KEYS} == {
+        k: v for k, v in through.items() if k not in WALL_CLOCK_KEYS
+    }
+    assert summary["movements"] > 30
+    a = torch.load(run / "model.pt", weights_only=True)["network"]["state_dict"]
+    b = torch.load(tmp_path / "through" / "model.pt", weights_only=True)["network"]["state_dict"]
+    assert a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a)
