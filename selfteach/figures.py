@@ -365,6 +365,7 @@ FAMILY_COLOURS = {
     "peers": "Greens",
     "gp": "Purples",
     "passive": "Greys",
+    "movement": "RdPu",  # lessons from the arm's own movements, no teacher (METHOD.md §12)
     "other": "Reds",
 }
 LEARNER_LINES = {"single": "-", "ensemble": "--", "sgd": "-."}

@@ -11,7 +11,7 @@ budget: [stopping.target_g=1.1, stopping.max_seconds=900, stopping.final_fit=tru
 # The off-grid position errors (mm) of the convergence-speed table: T to first reach each.
 speed_levels: [25.0, 10.0, 5.0, 3.0, 2.0]
 
-# The default set: about 15 min on 2 cores (5 seeds, 2 jobs), where all 15 methods take about 70.
+# The default set: about 15 min on 2 cores (5 seeds, 2 jobs), where the 15 methods with a teacher take about 70.
 # It answers the comparison's main questions: does the paper's self-teaching (rvm1) learn as well as
 # random picks from the reachable grid (rvm1_random, an oracle's pool), does our best self-teaching
 # (rvm1_reach) beat random picks from the box, which pays for unreachable targets as self-teaching
@@ -52,6 +52,12 @@ methods:
     up_front: [stopping.max_steps=51, stopping.target_g=1.1, stopping.max_seconds=900]
   # passive backprop on the whole grid trains until it converges (its experiment's own rules)
   rvm1_passive: {family: passive, up_front: [stopping.max_seconds=900]}
+  # no teacher (docs/METHOD.md §12): the lessons are the arm's own movements, a query is a movement
+  # and the per-query table compares them at equal movements (a wasted movement costs a query)
+  rvm1_movement: {family: movement}
+  rvm1_random_goals: {family: movement}
+  rvm1_goal_babbling: {family: movement}
+  rvm1_motor_babbling: {family: movement}
 
 # The references beside our methods regress this task's angles: scikit-activeml's strategies with
 # scikit-learn's MLP and the Gaussian processes (selfteach/analysis/peers.py, gp.py; pip install -e

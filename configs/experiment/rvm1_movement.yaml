@@ -5,7 +5,7 @@
 # net's answer for each goal plus Gaussian noise of 0.3 rad per joint, the wrist pitch set by the
 # hand-down rule, and the example is where the hand went with the angles that took it there
 # (forward kinematics only). A movement that leaves the box is a wasted lesson. Criticality (eq. 10)
-# picks the λ movements that join D. Runs end at stopping.max_movements.
+# picks the λ movements that join D. Runs end at a budget: stopping.max_movements (or max_labels).
 # Use: selfteach-train +experiment=rvm1_movement stopping.max_movements=251
 defaults:
   - /experiment/rvm1_realgenes
@@ -18,5 +18,4 @@ exploration:
 creation:
   brood: 200
 stopping:
-  max_movements: 251
   final_fit: true

@@ -37,7 +37,7 @@ __all__ = [
 
 # What the figures tell apart (selfteach.figures.method_styles): a colour per family, a line style per
 # learner, a marker for the box pool.
-FAMILIES: tuple[str, ...] = ("self-teaching", "pool", "passive", "peers", "gp")
+FAMILIES: tuple[str, ...] = ("self-teaching", "pool", "passive", "peers", "gp", "movement")
 POOLS: tuple[str, ...] = ("reachable", "box")
 LEARNERS: tuple[str, ...] = ("single", "ensemble", "sgd")
 _METHOD_KEYS = {"family", "pool", "learner", "up_front"}

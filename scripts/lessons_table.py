@@ -1,0 +1,71 @@
+"""The table of docs/TASKS.md "Learning without a teacher": reaching error and coverage at equal lessons.
+
+Each method runs once per seed and budget M (a movement or a teacher query is one lesson), one run at a
+time, and the table gives the mean over seeds of the off-grid position error (mm) and of the share of
+reference targets reached within 5 mm, after the final fit on every lesson.
+
+Usage: python scripts/lessons_table.py --seeds 0 1 2 --budgets 51 101 251 501 --out /tmp/lessons
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+METHODS = {  # row: the experiment and its overrides
+    "movement (bred goals, own answers, no IK)": ["+experiment=rvm1_movement"],
+    "the IK teacher, same creation and learner": ["+experiment=rvm1_movement", "lessons=teacher"],
+    "the IK teacher, random box targets": ["+experiment=rvm1_random_box"],
+    "goals at random in the box, no creation": ["+experiment=rvm1_random_goals"],
+    "goal babbling's w_dir x w_eff, random goals": ["+experiment=rvm1_goal_babbling"],
+    "motor babbling": ["+experiment=rvm1_motor_babbling"],
+}
+COMMON = ["stopping.target_g=1.1", "stopping.max_seconds=900", "stopping.final_fit=true", "stopping.max_queries=100000"]
+QUIET = ["logging.figures=false", "logging.tensorboard=false", "logging.checkpoint=false", "logging.console=false"]
+
+
+def run(args: list[str], out: Path) -> dict:
+    if not (out / "summary.json").is_file():
+        cmd = [
+            sys.executable,
+            "-m",
+            "selfteach",
+            *args,
+            *COMMON,
+            *QUIET,
+            "logging.coverage_mm=5",
+            f"hydra.run.dir={out}",
+        ]
+        subprocess.run(cmd, check=True, capture_output=True)
+    return json.loads((out / "summary.json").read_text())
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
+    parser.add_argument("--budgets", type=int, nargs="+", default=[51, 101, 251, 501])
+    parser.add_argument("--out", type=Path, default=Path("outputs/lessons"))
+    a = parser.parse_args()
+    rows = {name: {m: [] for m in a.budgets} for name in METHODS}
+    for seed in a.seeds:
+        for name, args in METHODS.items():
+            for m in a.budgets:
+                out = (
+                    a.out
+                    / f"{args[0].split('=')[1]}{'_' + args[1].split('=')[1] if len(args) > 1 else ''}/m{m}_s{seed}"
+                )
+                s = run([*args, f"seed={seed}", f"stopping.max_movements={m}"], out)
+                rows[name][m].append((s["offgrid_position_error_mm"], s["offgrid_coverage"], s["wasted_share"]))
+    print(f"mm / share within 5 mm, mean of seeds {a.seeds}\n")
+    print("| lessons from | " + " | ".join(f"M = {m}" for m in a.budgets) + " |")
+    print("|---|" + "---:|" * len(a.budgets))
+    for name, cells in rows.items():
+        text = [f"{sum(v[0] for v in c) / len(c):.1f} / {sum(v[1] for v in c) / len(c):.2f}" for c in cells.values()]
+        print(f"| {name} | " + " | ".join(text) + " |")
+
+
+if __name__ == "__main__":
+    main()
