@@ -22,13 +22,17 @@ device: cpu
 threads: 1  # torch intra-op threads; tiny nets run faster on one
 seed_examples: 1  # examples in D before the first selection step (the RV-M1 run: one)
 # Where lessons come from (docs/METHOD.md §12): teacher (the IK teacher labels each goal) | movement (the
-# arm moves by the net's own answer plus exploration noise; the example is where the hand went, no IK)
+# arm moves by the net's own answer plus exploration noise; the example is where the hand went, no IK) |
+# critic (only the distance from goal to hand is told; the learner searches the angles, no IK)
 lessons: teacher
 exploration:  # how the arm moves (lessons: movement)
   noise: 0.05  # radians: Gaussian noise on each predicted joint angle
   policy: prediction  # prediction: the net's answer + noise | random: uniform in the joint limits (motor babbling)
   goals: bred  # bred by creation | uniform: at random in the box
   weighting: none  # none | direction_efficiency: goal babbling's w_dir x w_eff
+  population: 4  # lessons: critic: trials per generation of the search in joint space for one goal ...
+  trials: 200  # ... the most trials (movements) before the goal is given up ...
+  tolerance: 1.0e-3  # ... and how close (metres) the hand must come to keep the goal with its best angles
 resume: null  # a run directory to continue from its last checkpoint
 
 hydra:

@@ -468,6 +468,8 @@ class SelfTeacher:
             reason = None  # one more step adapts on every labelled example, then the budget stops the run
         record["train/added"] = len(self.training_set) - record["train/size"]
         record["search/budget_left"] = self.budget.left(self.counts)
+        if self.lessons != "teacher":  # what the step's creation spent too, as budget_left says
+            record["search/movements"] = self.budget.movements(self.counts)
         if self.creation.committee is not None:
             record["search/criticality_rank_corr"] = rank_corr if reason is None else math.nan
         self.stop_reason = reason

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+from functools import partial
 from pathlib import Path
 
 import pytest
@@ -98,6 +99,35 @@ def test_a_planar_movement_matches_the_closed_form_arm():
     assert torch.allclose(examples.angles[:, 2].to(torch.float64), t3[kept], atol=1e-12)
 
 
+def tiny_critic(steps: int = 3, **changes) -> ExperimentSettings:
+    """The tiny run told only distances: a search of at most 40 movements per goal, kept within 5 mm."""
+    critic = dict(
+        lessons="critic",
+        exploration__noise=0.1,
+        exploration__population=4,
+        exploration__trials=40,
+        exploration__tolerance=5e-3,
+        creation__offspring=4,
+    )
+    return tiny_movement(steps, **{**critic, **changes})
+
+
+def test_a_critic_lesson_keeps_the_goal_with_angles_that_reach_it(monkeypatch):
+    s = tiny_critic(3)
+    task = build_task(s)
+    forbid_ik(monkeypatch, task)
+    learner = run_steps(s, task)
+    examples = learner.training_set.take(torch.arange(1, len(learner.training_set)))  # past the home posture
+    assert len(examples) >= 2
+    reached = task.teacher.forward(examples.angles.to(torch.float64))
+    assert float((reached - examples.positions.to(torch.float64)).norm(dim=1).max()) <= 5e-3
+    angles = examples.angles.to(torch.float64)
+    assert torch.allclose(angles[:, 1:].sum(dim=1), torch.full((len(examples),), -math.pi / 2, dtype=torch.float64))
+    c = learner.counts
+    assert c.movements > c.queries >= c.labelled  # several movements per goal; some goals given up
+    assert c.unreachable == c.queries - c.labelled
+
+
 def test_motor_babbling_draws_angles_within_the_limits_and_ignores_the_goal(monkeypatch):
     s = tiny_movement(3, exploration__policy="random")
     task = build_task(s)
@@ -118,6 +148,11 @@ def test_no_ik_call_in_a_movement_run(monkeypatch, changes):
     forbid_ik(monkeypatch, task)
     learner = run_steps(s, task)
     assert learner.counts.movements == learner.counts.queries > 20
+    critic = tiny_critic(2, **changes) if "exploration__weighting" not in changes else None
+    if critic is not None:
+        task = build_task(critic)
+        forbid_ik(monkeypatch, task)
+        assert run_steps(critic, task).counts.movements > 20
 
 
 def test_the_forbidden_ik_bites_in_a_teacher_run(monkeypatch):
@@ -129,8 +164,9 @@ def test_the_forbidden_ik_bites_in_a_teacher_run(monkeypatch):
 
 
 @pytest.mark.parametrize("budget", [1, 7, 23, 41])
-def test_a_movement_budget_is_never_exceeded(budget):
-    s = tiny_movement(30, stopping__max_movements=budget, stopping__final_fit=True)
+@pytest.mark.parametrize("make", [tiny_movement, tiny_critic])
+def test_a_movement_budget_is_never_exceeded(budget, make):
+    s = make(30, stopping__max_movements=budget, stopping__final_fit=True)
     learner = build_learner(s, build_task(s), seed_everything(s.seed, 1))
     records = []
     while learner.stop_reason is None:
@@ -164,6 +200,10 @@ def test_goal_babbling_weights_reach_adaptation():
 
 # ------------------------------------------------------------------------------------ the rules
 def test_the_rules_of_the_lessons():
+    with pytest.raises(ConfigError, match="exploration: .*needs lessons=movement, not critic"):
+        validate_settings(tiny_critic(1, exploration__weighting="direction_efficiency"))
+    with pytest.raises(ConfigError, match="population <= trials"):
+        validate_settings(tiny_critic(1, exploration__population=50))
     s = tiny_movement(1, exploration__weighting="direction_efficiency", adaptation__optimizer="sgd")
     with pytest.raises(ConfigError, match="exploration.weighting"):
         validate_settings(s)
@@ -189,11 +229,13 @@ def metrics(run: Path) -> list[dict]:
     return [{k: v for k, v in json.loads(line).items() if k not in WALL_CLOCK_KEYS} for line in lines]
 
 
-@pytest.mark.parametrize("weighting", ["none", "direction_efficiency"])
-def test_a_movement_run_resumed_is_bit_identical_to_one_run_through(tmp_path, weighting):
-    through = run_experiment(tiny_movement(6, exploration__weighting=weighting), tmp_path / "through")
+@pytest.mark.parametrize(
+    "make", [tiny_movement, partial(tiny_movement, exploration__weighting="direction_efficiency"), tiny_critic]
+)
+def test_a_movement_run_resumed_is_bit_identical_to_one_run_through(tmp_path, make):
+    through = run_experiment(make(6), tmp_path / "through")
     run = tmp_path / "halves"
-    run_experiment(tiny_movement(3, exploration__weighting=weighting), run)
+    run_experiment(make(3), run)
     again = ExperimentSettings(resume=str(run))
     again.stopping.max_steps = 6
     summary = run_experiment(again, run)
@@ -201,7 +243,7 @@ def test_a_movement_run_resumed_is_bit_identical_to_one_run_through(tmp_path, we
     assert {k: v for k, v in summary.items() if k not in WALL_CLOCK_KEYS} == {
         k: v for k, v in through.items() if k not in WALL_CLOCK_KEYS
     }
-    assert summary["movements"] > 30
+    assert summary["movements"] > 30 and summary["lessons"] in ("movement", "critic")
     a = torch.load(run / "model.pt", weights_only=True)["network"]["state_dict"]
     b = torch.load(tmp_path / "through" / "model.pt", weights_only=True)["network"]["state_dict"]
     assert a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a)

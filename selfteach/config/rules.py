@@ -164,6 +164,10 @@ def _exploration(s: ExperimentSettings, _task: Any) -> str | None:
             f"the exploration settings shape movements: they need lessons=movement (got lessons=teacher with "
             f"policy={e.policy}, goals={e.goals}, weighting={e.weighting})"
         )
+    if s.lessons == "critic" and e.weighting != "none":
+        return f"weighting={e.weighting} weighs a sequence of movements: it needs lessons=movement, not critic"
+    if e.population > e.trials:
+        return f"a critic's search needs population <= trials, got population={e.population}, trials={e.trials}"
     return None
 
 

@@ -98,8 +98,9 @@ GENES = ("code", "real")
 METHODS = ("incremental", "passive")
 # Where lessons come from (METHOD.md §12; Zhang 1993 §5's learning types): teacher: the IK teacher labels a
 # goal (type 4) | movement: the arm moves by the learner's own answer and the example is where the hand went
-# (type 6, no IK)
-LESSONS = ("teacher", "movement")
+# (type 6, no IK) | critic: only the distance from goal to hand is told, and the learner searches the angles
+# (type 5, no IK)
+LESSONS = ("teacher", "movement", "critic")
 # How a movement picks its angles: prediction: the learner's answer for the goal plus exploration noise |
 # random: uniform within the joint limits, whatever the goal (motor babbling)
 POLICIES = ("prediction", "random")
@@ -393,6 +394,11 @@ class ExplorationSettings:
     policy: str = setting("prediction", Options(POLICIES))
     goals: str = setting("bred", Options(GOALS))
     weighting: str = setting("none", Options(WEIGHTINGS))
+    # lessons=critic: the genetic search in joint space for one goal, each trial one movement: the trials of a
+    # generation, the most trials before the goal is given up, and how close (metres) the hand must come
+    population: int = setting(4, Interval(Integral, 2, None, closed="left"))
+    trials: int = setting(200, Interval(Integral, 2, None, closed="left"))
+    tolerance: float = setting(1e-3, POSITIVE)
 
 
 @dataclass

@@ -263,7 +263,9 @@ class Creation:
             if keep.numel() == 0:
                 break
             ask_pos = cand_pos[keep]
-            examples, reachable_mask = self.ask(ask_pos, counts, model, generator)
+            # the movements a budget leaves this round (a critic's search spends several per goal)
+            left = None if limit is None else int(limit) - counts.movements
+            examples, reachable_mask = self.ask(ask_pos, counts, model, generator, left)
             parts.append(examples)
             weights = getattr(self.lessons, "last_weights", None)
             if weights is not None:
@@ -364,11 +366,16 @@ class Creation:
         return torch.sort(weights, descending=True, stable=True).indices[:take]
 
     def ask(
-        self, positions: Tensor, counts: CreationCounts, model=None, generator: torch.Generator | None = None
+        self,
+        positions: Tensor,
+        counts: CreationCounts,
+        model=None,
+        generator: torch.Generator | None = None,
+        limit: int | None = None,
     ) -> tuple[Examples, Tensor]:
-        """The lessons for goals ``positions`` (the teacher's labels, or the arm's movements by ``model``): the
-        examples and which goals gave one. Counts the lessons."""
-        return self.lessons.ask(positions, counts, model, generator)
+        """The lessons for goals ``positions`` (the teacher's labels, the arm's movements by ``model``, a critic's
+        searches of at most ``limit`` movements): the examples and which goals gave one. Counts the lessons."""
+        return self.lessons.ask(positions, counts, model, generator, limit=limit)
 
 
 @dataclass

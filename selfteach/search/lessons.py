@@ -25,7 +25,7 @@ from ..tasks.task import Examples
 if TYPE_CHECKING:
     from .creation import CreationCounts
 
-__all__ = ["TeacherLessons", "MovementLessons", "make_lessons", "direction_efficiency_weights"]
+__all__ = ["TeacherLessons", "MovementLessons", "CriticLessons", "make_lessons", "direction_efficiency_weights"]
 
 
 class TeacherLessons:
@@ -37,7 +37,12 @@ class TeacherLessons:
         self.task = task
 
     def ask(
-        self, goals: Tensor, counts: CreationCounts, model=None, generator: torch.Generator | None = None
+        self,
+        goals: Tensor,
+        counts: CreationCounts,
+        model=None,
+        generator: torch.Generator | None = None,
+        limit: int | None = None,
     ) -> tuple[Examples, Tensor]:
         """The labelled goals and the (N,) mask of those the teacher answered; counts the queries."""
         examples, reached = self.task.label(goals)
@@ -115,6 +120,7 @@ class MovementLessons:
         model=None,
         generator: torch.Generator | None = None,
         around: Tensor | None = None,
+        limit: int | None = None,
     ) -> tuple[Examples, Tensor]:
         """One movement per goal (N, 3), in order: the kept movements' examples and the (N,) kept mask. With
         goal babbling's weighting, ``last_weights`` then holds the kept movements' w_dir · w_eff."""
@@ -128,10 +134,108 @@ class MovementLessons:
         return examples, kept
 
 
+class CriticLessons(MovementLessons):
+    """Type 5: for a goal the environment tells only how far the hand ended from it; the learner searches the angles.
+
+    A genetic search in joint space per goal (METHOD.md §12), each trial one movement: the first
+    generation is the net's answer for the goal and ``population - 1`` copies of it with Gaussian
+    noise of ``exploration.noise`` radians; each next generation breeds from the better half by
+    uniform crossover of joints and Gaussian mutation, whose spread grows by 1.5 after a generation
+    that improved on the best distance and shrinks by 0.6 after one that did not. The goal is kept with the best angles once the critic's
+    distance is within ``exploration.tolerance`` (its example: the goal, those angles), or given up
+    after ``exploration.trials`` movements (counted as ``unreachable``). Only the distance is read:
+    the hand's position never reaches the learner. A posture the arm cannot hold (the closing joint
+    past its limit) is a trial that moved nothing and is told infinitely far.
+    """
+
+    def __init__(self, task, settings: ExplorationSettings) -> None:
+        super().__init__(task, settings)
+        self.population = int(settings.population)
+        self.trials = int(settings.trials)
+        self.tolerance = float(settings.tolerance)
+
+    def critic(self, goal: Tensor, angles: Tensor) -> tuple[Tensor, Tensor]:
+        """The critic's distances (P,), metres, from ``goal`` (3,) to the hand for trials ``angles`` (P, joints),
+        and the completed angles (P, joints): the only answer of the environment."""
+        completed, reached, holds = self.task.reach(angles)
+        distance = (reached - goal.to(torch.float64)).norm(dim=1)
+        return torch.where(holds, distance, torch.full_like(distance, float("inf"))), completed
+
+    def search(self, goal: Tensor, start: Tensor, generator: torch.Generator, limit: int) -> tuple[Tensor, float, int]:
+        """The best angles for ``goal`` from the net's answer ``start`` (joints,): (angles, distance, trials spent),
+        at most ``min(trials, limit)`` trials; it stops at the first generation within the tolerance."""
+        budget = min(self.trials, int(limit))
+        joints = start.shape[0]
+        sigma = self.noise
+        size = min(self.population, budget)
+        pop = start.expand(size, joints).clone()
+        pop[1:] += sigma * torch.randn(size - 1, joints, generator=generator, dtype=torch.float64)
+        dist, pop = self.critic(goal, pop)
+        spent = size
+        while spent < budget and float(dist.min()) > self.tolerance:
+            order = torch.argsort(dist, stable=True)
+            parents = pop[order[: max(2, pop.shape[0] // 2)]]
+            size = min(self.population, budget - spent)
+            a = torch.randint(parents.shape[0], (size,), generator=generator)
+            b = torch.randint(parents.shape[0], (size,), generator=generator)
+            mask = torch.rand(size, joints, generator=generator, dtype=torch.float64) < 0.5
+            children = torch.where(mask, parents[a], parents[b])
+            children += sigma * torch.randn(size, joints, generator=generator, dtype=torch.float64)
+            child_dist, children = self.critic(goal, children)
+            spent += size
+            # the spread follows success (Rechenberg's rule): wider after a better posture, narrower after none
+            sigma *= 1.5 if float(child_dist.min()) < float(dist.min()) else 0.6
+            keep = torch.argsort(torch.cat([dist, child_dist]), stable=True)[: self.population]
+            both = torch.cat([pop, children])
+            pop, dist = both[keep], torch.cat([dist, child_dist])[keep]
+        best = int(torch.argmin(dist))
+        return pop[best], float(dist[best]), spent
+
+    def ask(
+        self,
+        goals: Tensor,
+        counts: CreationCounts,
+        model=None,
+        generator: torch.Generator | None = None,
+        around: Tensor | None = None,
+        limit: int | None = None,
+    ) -> tuple[Examples, Tensor]:
+        """A search per goal (N, 3), in order, while ``limit`` movements are left: the kept goals with their best
+        angles and the (N,) kept mask. Counts a query per goal searched and a movement per trial."""
+        starts = self.angles_for(goals, model, generator, around) if self.policy == "prediction" else None
+        left = int(1 << 62) if limit is None else int(limit)
+        kept = torch.zeros(goals.shape[0], dtype=torch.bool)
+        angles = []
+        for i in range(goals.shape[0]):
+            if left <= 0:
+                break
+            start = starts[i] if starts is not None else self.angles_for(goals[i : i + 1], model, generator)[0]
+            best, distance, spent = self.search(goals[i].to(torch.float64), start, generator, left)
+            left -= spent
+            counts.queries += 1
+            counts.movements += spent
+            if distance <= self.tolerance:
+                kept[i] = True
+                angles.append(best)
+            else:
+                counts.unreachable += 1
+        counts.labelled += int(kept.sum())
+        self.last_weights = None
+        pos = goals[kept].to(self.task.dtype)
+        ang = (
+            torch.stack(angles).to(self.task.dtype)
+            if angles
+            else torch.zeros(0, self.task.joint_low.shape[0], dtype=self.task.dtype)
+        )
+        return Examples(pos, ang, self.task.encode_positions(pos), self.task.encode_angles(ang)), kept
+
+
 def make_lessons(lessons: str, task, exploration: ExplorationSettings):
-    """The lessons of ``lessons`` (``teacher`` or ``movement``) on ``task``."""
+    """The lessons of ``lessons`` (``teacher``, ``movement`` or ``critic``) on ``task``."""
     if lessons == "movement":
         return MovementLessons(task, exploration)
+    if lessons == "critic":
+        return CriticLessons(task, exploration)
     return TeacherLessons(task)
 
 

@@ -366,8 +366,7 @@ class IKTask(GridTask):
         movement). Returns the kept movements as Examples (the reached position, the angles that
         reached it) and the (N,) kept mask.
         """
-        completed, holds = self.teacher.complete(angles.to(torch.float64))
-        reached = self.teacher.forward(completed)
+        completed, reached, holds = self.reach(angles)
         eps = 1e-9
         inside = ((reached >= self.low - eps) & (reached <= self.high + eps)).all(dim=1)
         kept = holds & inside
@@ -375,6 +374,12 @@ class IKTask(GridTask):
         pos = self.positions_of(self.coordinates(reached[kept])).to(self.dtype)
         ang = completed[kept].to(self.dtype)
         return Examples(pos, ang, self.encode_positions(pos), self.encode_angles(ang)), kept
+
+    def reach(self, angles: Tensor) -> tuple[Tensor, Tensor, Tensor]:
+        """Where movements to ``angles`` (N, labelled joints) put the hand: the completed angles (N, joints), the
+        reached positions (N, 3), both float64, and (N,) whether the arm can hold them (``KinematicTeacher.complete``)."""
+        completed, holds = self.teacher.complete(angles.to(torch.float64))
+        return completed, self.teacher.forward(completed), holds
 
     def reach_errors_mm(self, outputs: Tensor, examples: Examples) -> Tensor:
         """(N,) distance, mm, from each example's position to where the decoded ``outputs`` put the hand."""
