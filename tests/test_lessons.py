@@ -213,7 +213,11 @@ def test_the_rules_of_the_lessons():
     s = tiny_movement(1, creation__source="pool")
     with pytest.raises(ConfigError, match="lessons: .*creation.source=genetic"):
         validate_settings(s)
-    s = compose_settings(["task=spirals", "lessons=movement"])
+    s = tiny_movement(1, creation__genes="code")
+    s.task.input_code = CodeSettings("thermometer", 4)
+    with pytest.raises(ConfigError, match="lessons: .*bit genes"):
+        validate_settings(s)
+    s = compose_settings(["task=spirals", "lessons=movement", "creation.genes=real"])
     with pytest.raises(ConfigError, match="lessons: .*cannot move"):
         validate_settings(s)
     s = tiny_movement(1, exploration__goals="uniform", creation__genes="code")

@@ -154,6 +154,12 @@ def _movements(s: ExperimentSettings, task: Any) -> str | None:
         )
     if s.creation.reachability.enabled:
         return f"'{s.lessons}' has no teacher whose rejections creation.reachability learns from: disable it"
+    if s.creation.genes != "real" and s.task.input_code.kind != "real":
+        return (
+            f"'{s.lessons}' learns where the hand went, between the grid's levels, which bit genes cannot breed "
+            f"from: set creation.genes=real or task.input_code.kind=real (got genes={s.creation.genes}, input "
+            f"code {s.task.input_code.kind})"
+        )
     return None
 
 
@@ -248,7 +254,15 @@ CROSS_RULES: tuple[CrossRule, ...] = (
     CrossRule(
         "movements need an arm and the genetic loop",
         "lessons",
-        ("lessons", "task.kind", "method", "creation.source", "creation.reachability"),
+        (
+            "lessons",
+            "task.kind",
+            "method",
+            "creation.source",
+            "creation.reachability",
+            "creation.genes",
+            "task.input_code",
+        ),
         _movements,
     ),
     CrossRule(
