@@ -59,12 +59,18 @@ def main() -> None:
                 )
                 s = run([*args, f"seed={seed}", f"stopping.max_movements={m}"], out)
                 rows[name][m].append((s["offgrid_position_error_mm"], s["offgrid_coverage"], s["wasted_share"]))
-    print(f"mm / share within 5 mm, mean of seeds {a.seeds}\n")
+    print(f"mm (mean ± sd) / share of targets within 5 mm, seeds {a.seeds}\n")
     print("| lessons from | " + " | ".join(f"M = {m}" for m in a.budgets) + " |")
     print("|---|" + "---:|" * len(a.budgets))
     for name, cells in rows.items():
-        text = [f"{sum(v[0] for v in c) / len(c):.1f} / {sum(v[1] for v in c) / len(c):.2f}" for c in cells.values()]
-        print(f"| {name} | " + " | ".join(text) + " |")
+        print(f"| {name} | " + " | ".join(cell(c) for c in cells.values()) + " |")
+
+
+def cell(runs: list[tuple[float, float, float]]) -> str:
+    mm = [r[0] for r in runs]
+    mean = sum(mm) / len(mm)
+    sd = (sum((v - mean) ** 2 for v in mm) / max(len(mm) - 1, 1)) ** 0.5
+    return f"{mean:.1f} ± {sd:.1f} / {sum(r[1] for r in runs) / len(runs):.2f}"
 
 
 if __name__ == "__main__":
