@@ -26,7 +26,7 @@ seed_examples: 1  # examples in D before the first selection step (the RV-M1 run
 # critic (only the distance from goal to hand is told; the learner searches the angles, no IK)
 lessons: teacher
 exploration:  # how the arm moves (lessons: movement)
-  noise: 0.05  # radians: Gaussian noise on each predicted joint angle
+  noise: 0.3  # radians: Gaussian noise on each predicted joint angle
   policy: prediction  # prediction: the net's answer + noise | random: uniform in the joint limits (motor babbling)
   goals: bred  # bred by creation | uniform: at random in the box
   weighting: none  # none | direction_efficiency: goal babbling's w_dir x w_eff

@@ -389,8 +389,9 @@ class LoggingSettings:
 class ExplorationSettings:
     """How the arm moves when it teaches itself (``lessons: movement``, METHOD.md §12)."""
 
-    # radians: the standard deviation of the Gaussian noise added to each predicted joint angle
-    noise: float = setting(0.05, NONNEGATIVE)
+    # radians: the standard deviation of the Gaussian noise added to each predicted joint angle (RV-M1, seed 0,
+    # rvm1_movement: 83 / 32 / 12 mm at 51 movements with 0.05 / 0.15 / 0.3; 2.5 and 3.2 mm at 251 with 0.3 and 0.6)
+    noise: float = setting(0.3, NONNEGATIVE)
     policy: str = setting("prediction", Options(POLICIES))
     goals: str = setting("bred", Options(GOALS))
     weighting: str = setting("none", Options(WEIGHTINGS))
