@@ -1,1 +1,1 @@
-"""How examples are made and chosen: genetic operators, selection, creation, reachability, the committee."""
+"""How examples are made and chosen: genetic operators, selection, creation, reachability, the committee, the lessons."""

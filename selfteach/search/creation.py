@@ -9,6 +9,7 @@ from torch import Tensor
 
 from ..config.settings import REPRODUCTIVITIES, SCHEDULES, CreationSettings
 from ..tasks.task import Examples, GridTask
+from .counts import CreationCounts
 from .estimate import Estimate
 from .genetics import (
     breeder_mutation,
@@ -37,25 +38,6 @@ __all__ = [
 # most_critical_novel's distance of a child when nothing is known yet: farther than any two points of the unit
 # cube (at most sqrt(3) apart) and finite, so that its weight still ranks the children (inf x 0 is NaN).
 NO_KNOWN_DISTANCE = 1e12
-
-
-@dataclass
-class CreationCounts:
-    """What creation rounds made and threw away."""
-
-    bred: int = 0  # offspring produced by crossover and mutation
-    invalid: int = 0  # bit strings that decode to no valid input
-    duplicates: int = 0  # already in D, in C, already rejected, or twice in one brood
-    queries: int = 0  # offspring sent to the teacher
-    unreachable: int = 0  # queried, but the teacher could not reach or solve them
-    labelled: int = 0  # queried and labelled: they joined C
-    skipped: int = 0  # not queried: judged probably unreachable by creation.reachability
-    limited: int = 0  # rounds that asked fewer than creation.offspring because a budget had less left
-    movements: int = 0  # movements of the arm (lessons=movement; each also one of the queries)
-
-    def add(self, other: CreationCounts) -> None:
-        for k in self.__dataclass_fields__:
-            setattr(self, k, getattr(self, k) + getattr(other, k))
 
 
 @dataclass

@@ -14,16 +14,12 @@ bound them alike.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import torch
 from torch import Tensor
 
 from ..config.settings import ExplorationSettings
 from ..tasks.task import Examples
-
-if TYPE_CHECKING:
-    from .creation import CreationCounts
+from .counts import CreationCounts
 
 __all__ = ["TeacherLessons", "MovementLessons", "CriticLessons", "make_lessons", "direction_efficiency_weights"]
 
