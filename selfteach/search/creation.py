@@ -9,6 +9,7 @@ from torch import Tensor
 
 from ..config.settings import REPRODUCTIVITIES, SCHEDULES, CreationSettings
 from ..tasks.task import Examples, GridTask
+from .counts import CreationCounts
 from .estimate import Estimate
 from .genetics import (
     breeder_mutation,
@@ -20,6 +21,7 @@ from .genetics import (
     two_point_crossover,
     unique_rows,
 )
+from .lessons import TeacherLessons
 from .reachability import Reachability, unit_cube
 from .selection import farthest_first
 
@@ -34,26 +36,8 @@ __all__ = [
 ]
 
 # most_critical_novel's distance of a child when nothing is known yet: farther than any two points of the unit
-# cube (at most sqrt(3) apart) and finite, so that its weight still ranks the children (inf x 0 is NaN).
+# cube (at most sqrt(D) apart) and finite, so that its weight still ranks the children (inf x 0 is NaN).
 NO_KNOWN_DISTANCE = 1e12
-
-
-@dataclass
-class CreationCounts:
-    """What creation rounds made and threw away."""
-
-    bred: int = 0  # offspring produced by crossover and mutation
-    invalid: int = 0  # bit strings that decode to no valid input
-    duplicates: int = 0  # already in D, in C, already rejected, or twice in one brood
-    queries: int = 0  # offspring sent to the teacher
-    unreachable: int = 0  # queried, but the teacher could not reach or solve them
-    labelled: int = 0  # queried and labelled: they joined C
-    skipped: int = 0  # not queried: judged probably unreachable by creation.reachability
-    limited: int = 0  # rounds that asked fewer than creation.offspring because a budget had less left
-
-    def add(self, other: CreationCounts) -> None:
-        for k in self.__dataclass_fields__:
-            setattr(self, k, getattr(self, k) + getattr(other, k))
 
 
 @dataclass
@@ -65,6 +49,7 @@ class CreationRound:
     rejected: Tensor  # input codes of the unanswered queries
     counts: CreationCounts
     estimates: Tensor | None = None  # (len(examples),) the label-free estimate of each labelled child
+    weights: Tensor | None = None  # (len(examples),) each movement's weight in adaptation (goal babbling)
 
 
 def most_novel(candidates: Tensor, known: Tensor, k: int, low: Tensor, high: Tensor) -> Tensor:
@@ -125,8 +110,13 @@ class Creation:
         categories=None,
         committee=None,
         reachability: Reachability | None = None,
+        lessons=None,
+        goals: str = "bred",
     ) -> None:
         self.task = task
+        # Who answers a goal (selfteach.search.lessons): the teacher by default, or the arm's own movement
+        self.lessons = TeacherLessons(task) if lessons is None else lessons
+        self.goals = goals  # bred (eq. 11-13) | uniform: drawn at random in the box
         self.mu = float(settings.mu)
         self.offspring = int(settings.offspring)
         self.reproductivity = settings.reproductivity
@@ -177,23 +167,37 @@ class Creation:
         return children.to(train.inputs.dtype) if bits else children
 
     def random_genomes(self, count: int, generator: torch.Generator) -> Tensor:
-        """``count`` random immigrants: the genomes of grid points drawn uniformly (with replacement)."""
+        """``count`` random immigrants: the genomes of grid points drawn uniformly (with replacement).
+
+        Without a grid to list (``task.gridded`` False) each coordinate's level is drawn on its own:
+        the same uniform draw over the grid points, without listing them."""
         code = self.task.input_code
-        levels = code.grid_levels()
-        pick = torch.randint(levels.shape[0], (int(count),), generator=generator)
-        coordinates = code.level_to_value(levels[pick].to(torch.float64))
+        if getattr(self.task, "gridded", True):
+            levels = code.grid_levels()
+            pick = torch.randint(levels.shape[0], (int(count),), generator=generator)
+            chosen = levels[pick]
+        else:
+            chosen = torch.stack(
+                [torch.randint(int(n), (int(count),), generator=generator) for n in code.levels.tolist()], dim=1
+            )
+        coordinates = code.level_to_value(chosen.to(torch.float64))
         if self.genes == "real":
             return self.positions_to_genes(self.task.positions_of(coordinates))
-        return self.task.encode_positions(coordinates.to(self.task.dtype))
+        return self.task.encode_positions(self.task.positions_of(coordinates).to(self.task.dtype))
+
+    def uniform_genomes(self, count: int, generator: torch.Generator) -> Tensor:
+        """``count`` real genomes uniform in [0, 1]: positions uniform in the box (real genes or a real input code)."""
+        width = len(self.task.axes) if self.genes == "real" else self.task.input_code.units
+        return torch.rand(int(count), width, generator=generator, dtype=torch.float64)
 
     def positions_to_genes(self, positions: Tensor) -> Tensor:
-        """Real genes (N, coded axes) in [0, 1] of positions (N, 3): each coded coordinate scaled to the box."""
+        """Real genes (N, coded axes) in [0, 1] of positions (N, D): each coded coordinate scaled to the box."""
         axes = self.task.axes
         low, high = self.task.low[axes], self.task.high[axes]
         return ((positions[:, axes].to(torch.float64) - low) / (high - low)).clamp(0.0, 1.0)
 
     def genes_to_positions(self, genomes: Tensor) -> tuple[Tensor, Tensor]:
-        """Positions (N, 3) of genomes (N, genes) and which genomes are valid: input codes, or real genes."""
+        """Positions (N, D) of genomes (N, genes) and which genomes are valid: input codes, or real genes."""
         if self.genes != "real":
             return self.task.genomes_to_positions(genomes)
         axes = self.task.axes
@@ -211,6 +215,7 @@ class Creation:
         reachable: Tensor | None = None,
         unreachable: Tensor | None = None,
         limit: int | None = None,
+        model=None,
     ) -> CreationRound:
         """One creation round: the new labelled candidates, the newly rejected inputs, counts, estimates.
 
@@ -223,6 +228,7 @@ class Creation:
         children to ask among the brood, and its scores of those labelled come back with them; ``reachable``/``unreachable`` (input codes of labelled and rejected
         queries) feed the reachability rule when there is one. ``limit`` caps the round's queries (what
         the run's budgets have left; ``counts.limited`` says it cut the round below ``offspring``).
+        ``model`` is the learner's net, which movement lessons move the arm by.
         """
         counts = CreationCounts()
         positions, inputs = self.fresh_children(train, scores, known, generator, counts)
@@ -230,7 +236,7 @@ class Creation:
         told = self._answers_so_far(positions, known, reachable, unreachable, rule_on)
         estimates = estimate(inputs) if estimate is not None and positions.shape[0] else None
         batch = self.reachability.batch if rule_on and self.reachability.batch else 0
-        parts, rejected_parts, estimate_parts, skipped = [], [], [], 0
+        parts, rejected_parts, estimate_parts, weight_parts, skipped = [], [], [], [], 0
         asked = 0
         wanted = self.offspring if limit is None else min(self.offspring, max(0, int(limit)))
         counts.limited = int(wanted < self.offspring)
@@ -248,11 +254,17 @@ class Creation:
             if keep.numel() == 0:
                 break
             ask_pos = cand_pos[keep]
-            examples, reachable_mask = self.ask(ask_pos, counts)
+            # the movements a budget leaves this round (a critic's search spends several per goal)
+            left = None if limit is None else int(limit) - counts.movements
+            examples, reachable_mask = self.ask(ask_pos, counts, model, generator, left)
             parts.append(examples)
+            weights = getattr(self.lessons, "last_weights", None)
+            if weights is not None:
+                weight_parts.append(weights)
             if label_free is not None:
                 estimate_parts.append(label_free[keep][reachable_mask])
-            rejected_parts.append(cand_inp[keep][~reachable_mask])
+            if self.lessons.rejects_goals:
+                rejected_parts.append(cand_inp[keep][~reachable_mask])
             asked += ask_pos.shape[0]
             if not batch:
                 break
@@ -266,7 +278,9 @@ class Creation:
         if not parts:
             return CreationRound(train.empty(), inputs[:0], counts)
         labelled = torch.cat(estimate_parts) if estimate_parts else None
-        return CreationRound(Examples.cat(parts), torch.cat(rejected_parts), counts, labelled)
+        rejected = torch.cat(rejected_parts) if rejected_parts else inputs[:0]
+        weights = torch.cat(weight_parts) if weight_parts else None
+        return CreationRound(Examples.cat(parts), rejected, counts, labelled, weights)
 
     # ------------------------------------------------------------------ the steps of a round
     def fresh_children(
@@ -274,7 +288,10 @@ class Creation:
     ) -> tuple[Tensor, Tensor]:
         """(positions, inputs) of a brood's valid children not yet known (in D, C or rejected) nor twice in it:
         ``max(offspring, brood)`` bred from D and the random immigrants. Counts bred, invalid, duplicates."""
-        genomes = self.breed(train, scores, generator, max(self.offspring, self.brood))
+        if self.goals == "uniform":  # goals at random in the box, no parents (real genes: the box scaled to [0, 1])
+            genomes = self.uniform_genomes(max(self.offspring, self.brood), generator)
+        else:
+            genomes = self.breed(train, scores, generator, max(self.offspring, self.brood))
         if self.immigrants:
             genomes = torch.cat([genomes, self.random_genomes(self.immigrants, generator).to(genomes.dtype)])
         counts.bred = genomes.shape[0]
@@ -339,13 +356,17 @@ class Creation:
             return most_critical_novel(positions, told.known, weights, take, low, high, power)
         return torch.sort(weights, descending=True, stable=True).indices[:take]
 
-    def ask(self, positions: Tensor, counts: CreationCounts) -> tuple[Examples, Tensor]:
-        """The teacher labels ``positions``: (the labelled examples, which positions it reached). Counts the queries."""
-        examples, reached = self.task.label(positions)
-        counts.queries += positions.shape[0]
-        counts.unreachable += int((~reached).sum())
-        counts.labelled += len(examples)
-        return examples, reached
+    def ask(
+        self,
+        positions: Tensor,
+        counts: CreationCounts,
+        model=None,
+        generator: torch.Generator | None = None,
+        limit: int | None = None,
+    ) -> tuple[Examples, Tensor]:
+        """The lessons for goals ``positions`` (the teacher's labels, the arm's movements by ``model``, a critic's
+        searches of at most ``limit`` movements): the examples and which goals gave one. Counts the lessons."""
+        return self.lessons.ask(positions, counts, model, generator, limit=limit)
 
 
 @dataclass

@@ -44,7 +44,7 @@ BAD = [
     ("task__workspace_low", [0.36, 0.24, 0.36], "at least one axis must have low < high"),
     ("task__teacher__end_yaw", 0.5, "task.teacher.end_yaw: hand_down and end_yaw are two orientation rules"),
     ("task__teacher__end_yaw", math.inf, "task.teacher.end_yaw: must be a finite number"),
-    ("task__workspace_high", [0.36, 0.24], "task.workspace_high: must have 3 values"),
+    ("task__workspace_high", [0.36, 0.24], "task.workspace_low/high: need one low and one high per coordinate"),
     ("task__input_code", CodeSettings("thermometer", 0), "task.input_code.units: must be an integer in [1, 1024]"),
     ("task__input_code", CodeSettings("binary", 63), "task.input_code.units"),
     ("task__input_code", CodeSettings("binary", 10), "grid points; at most 1,000,000"),
