@@ -621,15 +621,13 @@ def run_figures(
     chain = getattr(task.teacher, "chain", None)
     dims = int(task.low.numel())
     if dims > 3:  # no work space of three coordinates to draw: the box's pairs of axes instead of Figure 9
-        from .tasks.task import axis_names
-
         out["fig9_projections"] = projection_figure(
             train_positions,
             train_generation,
             task.grid_positions().numpy(),
             task.low.numpy(),
             task.high.numpy(),
-            axis_names(dims),
+            task.axis_names,
             title,
         )
     if chain is not None:  # an arm: its work space with the arm drawn (three coordinates), and its joint space

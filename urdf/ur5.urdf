@@ -14,7 +14,7 @@
 
   Each joint i turns about the z axis of DH frame i-1; its <origin> is the fixed part Tz(d)Tx(a)Rx(α) of
   joint i-1 (identity for the first), and tool0 is DH frame 6 (the flange). The base frame is DH frame 0
-  (not rotated by π about z as Universal Robots' own URDF is): tests/test_ur5.py checks this file's
+  (not rotated by π about z as Universal Robots' own URDF is): tests/tasks/test_ur5.py checks this file's
   forward kinematics against the DH product.
 
   Joint limits leave one inverse-kinematics branch of the eight a UR5 pose has: the elbow bent one way
@@ -23,7 +23,7 @@
   which removes the shoulder's twin (the arm turned about and reaching back over the top, which the
   elbow and wrist signs alone leave: 22 of 300 random poses came back on it); the shoulder pan within
   ±90°, wrist_1 and wrist_3 within ±180°. Home: [0, -π/2, π/2, -π/2, -π/2, 0], the upper arm upright,
-  the forearm level along -x and the tool pointing down. Measured by tests/test_ur5.py: 91.0 % of
+  the forearm level along -x and the tool pointing down. Measured by tests/tasks/test_ur5.py: 91.0 % of
   1,000 random configurations within these limits come back from the teacher's full-pose IK (from
   home) as the same angles, 0.3 % as other angles, the rest not solved from home.
 -->

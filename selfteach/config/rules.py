@@ -180,15 +180,6 @@ def _exploration(s: ExperimentSettings, _task: Any) -> str | None:
     return None
 
 
-def _uniform_goals(s: ExperimentSettings, _task: Any) -> str | None:
-    if s.exploration.goals == "uniform" and s.creation.genes != "real" and s.task.input_code.kind != "real":
-        return (
-            "'uniform' draws goals anywhere in the box, which needs real genes: set creation.genes=real or "
-            f"task.input_code.kind=real (got genes={s.creation.genes}, input code {s.task.input_code.kind})"
-        )
-    return None
-
-
 def _weighting(s: ExperimentSettings, _task: Any) -> str | None:
     if s.exploration.weighting != "none" and s.adaptation.optimizer not in CONVERGED_OPTIMIZERS:
         return (
@@ -289,12 +280,6 @@ CROSS_RULES: tuple[CrossRule, ...] = (
         "exploration",
         ("lessons", "exploration"),
         _exploration,
-    ),
-    CrossRule(
-        "uniform goals need real genes",
-        "exploration.goals",
-        ("exploration.goals", "creation.genes", "task.input_code.kind"),
-        _uniform_goals,
     ),
     CrossRule(
         "movement weights need lbfgs or lm",

@@ -10,7 +10,7 @@ two values, both smooth and both known in closed form:
 The box's coordinates are ``task.workspace_low/high``, as many as they list (``task=ball5``: five
 in [-1, 1]). With five or more coordinates no grid of all inputs can be listed at useful resolution
 (32 levels each: 32⁵ = 33 million points), so ``task.grid: false`` reads G on the reference set.
-It is the small task on which the D-dimensional paths of the loop are tested (``tests/test_dims.py``).
+It is the small task on which the D-dimensional paths of the loop are tested (``tests/tasks/test_dims.py``).
 """
 
 from __future__ import annotations

@@ -287,6 +287,11 @@ class GridTask:
         """D, the coordinates of a position (the box's, fixed axes included)."""
         return self.low.numel()
 
+    @property
+    def axis_names(self) -> tuple[str, ...]:
+        """The names of the box's coordinates (:func:`axis_names`), as the figures label them."""
+        return axis_names(self.dims)
+
     def label(self, positions: Tensor) -> tuple[Examples, Tensor]:
         """Ask the teacher for positions (N, D): the reachable ones as Examples, and the reachable mask."""
         angles, reachable = self.teacher.label(positions.to(torch.float64))

@@ -116,6 +116,14 @@ def test_breaking_one_field_rule_gives_one_error_naming_its_key(key):
 # One way to break each rule between settings; everything else stays at its default.
 CROSS_CASES = {
     "workspace low <= high": {"task.workspace_low": [0.4, -0.24, 0.0]},
+    "a pool or passive training needs a grid": {"task.grid": False, "creation.source": "pool"},
+    "movements need an arm and the genetic loop": {"lessons": "movement"},
+    "exploration needs movements": {"exploration.policy": "random"},
+    "movement weights need lbfgs or lm": {
+        "lessons": "movement",
+        "creation.genes": "real",
+        "exploration.weighting": "direction_efficiency",
+    },
     "one orientation rule": {"task.teacher.end_yaw": 0.5},
     "max_hidden >= hidden": {"network.hidden": [5], "network.max_hidden": 3},
     "target scaling needs identity outputs": {"network.target_scaling": "standard"},
