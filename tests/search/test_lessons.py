@@ -219,7 +219,7 @@ def test_the_rules_of_the_lessons():
         validate_settings(s)
     s = tiny_movement(1, exploration__goals="uniform", creation__genes="code")
     s.task.input_code = CodeSettings("thermometer", 4)
-    with pytest.raises(ConfigError, match="exploration.goals"):
+    with pytest.raises(ConfigError, match="lessons: .*bit genes"):  # uniform goals need real genes too
         validate_settings(s)
     validate_settings(tiny_movement(1))
 
