@@ -22,7 +22,7 @@ from typing import Any
 import torch
 from torch import Tensor
 
-from .task import FunctionTeacher, GridTask
+from .task import FunctionTeacher, GridTask, unknown_params
 
 __all__ = ["BallTask", "ball_values", "PARAMS"]
 
@@ -45,10 +45,7 @@ class BallTask(GridTask):
     @staticmethod
     def params_problems(params: Mapping[str, Any]) -> list[tuple[str, str]]:
         """(key, what is wrong) of ``task.params``: validation names them before anything runs."""
-        out = []
-        unknown = sorted(set(params) - set(PARAMS))
-        if unknown:
-            out.append((unknown[0], f"is not a setting of the ball task (known: {', '.join(PARAMS)})"))
+        out = unknown_params(params, PARAMS, "ball")
         v = params.get("radius", PARAMS["radius"])
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
             out.append(("radius", f"must be a number > 0, got {v!r}"))

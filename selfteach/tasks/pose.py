@@ -29,7 +29,7 @@ from torch import Tensor
 
 from ..config.settings import TaskSettings
 from .metrics import grid_scores
-from .task import Examples, IKTask
+from .task import Examples, IKTask, unknown_params
 from .teacher import KinematicTeacher, rotation_angle
 
 __all__ = ["PoseTask", "PoseTeacher", "rotation_matrix", "PARAMS"]
@@ -127,10 +127,7 @@ class PoseTask(IKTask):
     @staticmethod
     def params_problems(params: Mapping[str, Any]) -> list[tuple[str, str]]:
         """(key, what is wrong) of ``task.params``: validation names them before anything runs."""
-        out = []
-        unknown = sorted(set(params) - set(PARAMS))
-        if unknown:
-            out.append((unknown[0], f"is not a setting of the pose task (known: {', '.join(PARAMS)})"))
+        out = unknown_params(params, PARAMS, "pose")
         v = params.get("max_rotation_deg", PARAMS["max_rotation_deg"])
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0 < v <= 180:
             out.append(("max_rotation_deg", f"must be a number in (0, 180], got {v!r}"))

@@ -26,7 +26,7 @@ import torch
 from torch import Tensor
 
 from .metrics import grid_scores
-from .task import Examples, FunctionTeacher, GridTask
+from .task import Examples, FunctionTeacher, GridTask, unknown_params
 
 __all__ = ["SpiralsTask", "spiral_points", "spiral_class", "spirals_figure", "PARAMS"]
 
@@ -77,10 +77,7 @@ class SpiralsTask(GridTask):
     @staticmethod
     def params_problems(params: Mapping[str, Any]) -> list[tuple[str, str]]:
         """(key, what is wrong) of ``task.params``: validation names them before anything runs."""
-        out = []
-        unknown = sorted(set(params) - set(PARAMS))
-        if unknown:
-            out.append((unknown[0], f"is not a setting of the spirals task (known: {', '.join(PARAMS)})"))
+        out = unknown_params(params, PARAMS, "spirals")
         for key in ("radius", "turns"):
             v = params.get(key, PARAMS[key])
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:

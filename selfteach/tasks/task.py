@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -27,6 +27,7 @@ __all__ = [
     "resolve_path",
     "coded_axes",
     "axis_names",
+    "unknown_params",
     "input_code_of",
     "TASK_KINDS",
     "register_task",
@@ -35,6 +36,16 @@ __all__ = [
 ]
 
 AXES = ("x", "y", "z")
+
+
+def unknown_params(params: Mapping[str, Any], known: Iterable[str], task: str) -> list[tuple[str, str]]:
+    """(key, what is wrong) for the first key of ``task.params`` that ``task`` has no setting of: the start
+    of every task's ``params_problems``."""
+    known = list(known)
+    unknown = sorted(set(params) - set(known))
+    if unknown:
+        return [(unknown[0], f"is not a setting of the {task} task (known: {', '.join(known)})")]
+    return []
 
 
 def axis_names(dims: int) -> tuple[str, ...]:

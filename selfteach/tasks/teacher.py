@@ -149,8 +149,17 @@ class KinematicTeacher:
         self.step_size = float(step_size)
         # Unreachable targets never converge; stopping them once they stall keeps a batch fast.
         self.patience = int(patience)
-        # Solve well below the acceptance tolerance so labels are accurate; the FK check decides.
-        self._ik = pk.PseudoInverseIK(
+        self._ik = self._solver(orientation_weight=1.0 if self.hand_down or self.end_yaw is not None else 0.0)
+        self._path = self._end_path()
+        self._pose_ik: pk.PseudoInverseIK | None = None  # solve_poses' solver, built when first asked
+        self._closing: tuple[int, Tensor, float] | None = None  # the movement rule, found on first use
+
+    def _solver(self, orientation_weight: float, clamp_to_limits: bool = False) -> pk.PseudoInverseIK:
+        """pytorch-kinematics' damped pseudo-inverse from home, with this teacher's iterations, step and patience.
+
+        It solves well below the acceptance tolerances so that labels are accurate; the forward-kinematics
+        check decides what is reachable."""
+        return pk.PseudoInverseIK(
             self.chain,
             retry_configs=self.home.unsqueeze(0),
             max_iterations=self.max_iterations,
@@ -160,11 +169,9 @@ class KinematicTeacher:
             early_stopping_any_converged=True,
             early_stopping_no_improvement="any",
             early_stopping_no_improvement_patience=self.patience,
-            orientation_weight=1.0 if self.hand_down or self.end_yaw is not None else 0.0,
+            orientation_weight=orientation_weight,
+            clamp_to_limits=clamp_to_limits,
         )
-        self._path = self._end_path()
-        self._pose_ik: pk.PseudoInverseIK | None = None  # solve_poses' solver, built when first asked
-        self._closing: tuple[int, Tensor, float] | None = None  # the movement rule, found on first use
 
     def _end_path(self) -> list[tuple[Tensor, Tensor, Tensor | None, int, bool]] | None:
         """What the end link's position needs, cached once: per frame from the end link back to the root,
@@ -278,19 +285,7 @@ class KinematicTeacher:
         if goals.ndim != 3 or goals.shape[1:] != (4, 4):
             raise ValueError(f"goals must have shape (N, 4, 4), got {tuple(goals.shape)}")
         if self._pose_ik is None:
-            self._pose_ik = pk.PseudoInverseIK(
-                self.chain,
-                retry_configs=self.home.unsqueeze(0),
-                max_iterations=self.max_iterations,
-                pos_tolerance=self.tolerance * 1e-3,
-                rot_tolerance=self.rotation_tolerance * 1e-3,
-                lr=self.step_size,
-                early_stopping_any_converged=True,
-                early_stopping_no_improvement="any",
-                early_stopping_no_improvement_patience=self.patience,
-                orientation_weight=1.0,
-                clamp_to_limits=True,
-            )
+            self._pose_ik = self._solver(orientation_weight=1.0, clamp_to_limits=True)
         with torch.inference_mode():
             q = self._pose_ik.solve(pk.Transform3d(matrix=goals, dtype=self.dtype)).solutions[:, 0]
             m = self.chain.forward_kinematics(q).get_matrix()
