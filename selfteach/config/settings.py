@@ -232,6 +232,9 @@ class AdaptationSettings:
         1.0e-4, NONNEGATIVE
     )  # lbfgs, lm: also converged once the root mean square unit error is this small
     history_size: int = setting(HISTORY_SIZE, COUNT)  # lbfgs: curvature pairs kept
+    # lbfgs, an ensemble: every member its own history, line search and stop over one batched pass
+    # (false: one driver over all members' weights, one shared line search)
+    member_histories: bool = setting(True, SWITCH)
     stop_at_precision: bool = setting(True, SWITCH)  # end the phase once every unit is within `precision` (the paper)
 
 

@@ -22,6 +22,7 @@ from .development import Development
 from .ensemble import GrowingEnsemble
 from .lbfgs import LBFGS
 from .lm import LevenbergMarquardt
+from .members import MemberLBFGS
 from .network import GrowingMLP
 
 __all__ = [
@@ -264,10 +265,28 @@ class ConvergedAdaptation(Adaptation):
         """Nothing: every phase starts a fresh driver, warm-started from the weights alone."""
         return NoOptimizerState()
 
-    def driver(self, flat: FlatMLP) -> LBFGS | LevenbergMarquardt:
-        """The minimiser of one sub-phase over ``flat``'s θ."""
+    def _finite(self, loss: float) -> None:
+        if not math.isfinite(loss):
+            raise NonFiniteLossError(
+                f"the training error became {loss} in an {self.settings.optimizer} phase (weight decay "
+                f"α={self.weight_decay}); the weights are unusable"
+            )
+
+    def _stop(self, worst: float, rms: float, precision: float) -> str | None:
+        """The caller's stop test at an accepted point, from its largest and root mean square unit error."""
+        if worst <= precision and self.stop_at_precision:
+            return "precision"
+        if rms <= self.atol:
+            return "fitted"
+        return None
+
+    def driver(self, flat: FlatMLP) -> LBFGS | MemberLBFGS | LevenbergMarquardt:
+        """The minimiser of one sub-phase over ``flat``'s θ: an ensemble's members each their own L-BFGS
+        unless ``member_histories`` is off."""
         if self.settings.optimizer == "lm":
             return LevenbergMarquardt(flat)
+        if flat.members > 1 and self.settings.member_histories:
+            return MemberLBFGS(flat, self.history_size)
         return LBFGS(flat.theta, flat.grad, flat.loss_and_grad, self.history_size)
 
     def _phase(
@@ -290,27 +309,20 @@ class ConvergedAdaptation(Adaptation):
         while True:  # one sub-phase per network size
             flat = FlatMLP(network, inputs, targets, self.weight_decay, example_weights=example_weights)
             driver = self.driver(flat)
-            worst = math.nan
 
             def check(_iteration: int, loss: float, flat: FlatMLP = flat) -> str | None:
-                nonlocal worst
-                if not math.isfinite(loss):
-                    raise NonFiniteLossError(
-                        f"the training error became {loss} in an L-BFGS phase (weight decay "
-                        f"α={self.weight_decay}); the weights are unusable"
-                    )
-                worst, rms = flat.unit_errors()
-                if worst <= precision and self.stop_at_precision:
-                    return "precision"
-                if rms <= self.atol:
-                    return "fitted"
-                return None
+                self._finite(loss)
+                return self._stop(*flat.unit_errors(), precision)
+
+            def member_check(member: int, _iteration: int, loss: float, flat: FlatMLP = flat) -> str | None:
+                self._finite(loss)
+                return self._stop(*flat.member_unit_errors(member), precision)
 
             remaining = max(budget - iterations, 0)
+            rule = member_check if isinstance(driver, MemberLBFGS) else check
             with torch.inference_mode():  # the pass needs no autograd: the dispatcher skips its keys (bit-identical)
-                run = driver.minimize(remaining, 10 * remaining, self.check_every, self.rtol, check)
-            if not math.isfinite(run.loss):
-                check(run.iterations, run.loss)
+                run = driver.minimize(remaining, 10 * remaining, self.check_every, self.rtol, rule)
+            self._finite(run.loss)
             iterations += run.iterations
             worst = flat.unit_errors()[0]
             flat.write_back()

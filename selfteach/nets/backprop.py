@@ -193,6 +193,18 @@ class FlatMLP:
         draw = torch.rand(self.theta.shape, generator=generator, dtype=torch.float64)
         self.theta.copy_(((2.0 * draw - 1.0) * scale).to(self.dtype))
 
+    def member_index(self) -> Tensor:
+        """(K, n_k): member k's entries of θ in this layout (every weight block, then every bias block),
+        its weights first: row k lists member k's own parameter vector."""
+        k, offset, weight_index, bias_index = self.members, 0, [], []
+        for o, i in self.shapes:
+            weight_index.append(torch.arange(offset, offset + k * o * i).view(k, o * i))
+            offset += k * o * i
+        for o, _ in self.shapes:
+            bias_index.append(torch.arange(offset, offset + k * o).view(k, o))
+            offset += k * o
+        return torch.cat(weight_index + bias_index, dim=1)
+
     @property
     def num_weights(self) -> int:
         """Weights and biases of every member: the length of θ."""
@@ -257,6 +269,15 @@ class FlatMLP:
             return float(r.abs().max()), math.sqrt(float(torch.dot(r, r)) / r.numel())
         r = self.residual
         return float(r.abs().max()), math.sqrt(float(torch.dot(self.flat_residual, self.flat_residual)) / r.numel())
+
+    @torch.no_grad()
+    def member_unit_errors(self, member: int) -> tuple[float, float]:
+        """:meth:`unit_errors` of one member's units alone (of the last evaluation)."""
+        r = self.residual[member]
+        if self.seen is not None:
+            r = r[self.seen[member]]
+        r = r.reshape(-1)
+        return float(r.abs().max()), math.sqrt(float(torch.dot(r, r)) / r.numel())
 
     @torch.no_grad()
     def objective(self) -> tuple[float, float, float]:

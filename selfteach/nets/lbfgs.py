@@ -30,7 +30,7 @@ that point's evaluation. Deterministic: the same θ and data give the same itera
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Generator
 
 import numpy as np
 import torch
@@ -113,9 +113,10 @@ class LBFGS:
         return [(self.oldest + i) % self.m for i in range(self.k)]
 
     # ------------------------------------------------------------------ pieces
-    def _evaluate(self) -> float:
+    def _evaluated(self):
+        """F at the current θ: yields to whoever evaluates it (``grad`` filled) and is sent F."""
         self.evaluations += 1
-        return float(self.objective())
+        return float((yield))
 
     def _set_point(self, t: float) -> None:
         torch.add(self.x0, self.d, alpha=t, out=self.theta)
@@ -177,17 +178,18 @@ class LBFGS:
         self.s_idx = self._s_rows[self.oldest][: self.k]
         self.y_idx = self._y_rows[self.oldest][: self.k]
 
-    def _line_search(self, f: float, gtd: float, t: float, max_eval: int) -> tuple[float, float, float, bool]:
+    def _line_search(self, f: float, gtd: float, t: float, max_eval: int):
         """Strong-Wolfe search along d from x0 (F = f, slope gtd < 0), first trial step t.
 
-        Returns (accepted t, F there, the slope gᵀd there, found); θ, ``grad`` and the pass hold the
+        A generator of :meth:`steps` (``yield from``): it yields at every point it needs evaluated and
+        returns (accepted t, F there, the slope gᵀd there, found); θ, ``grad`` and the pass hold the
         accepted point.
         ``found`` is False when no point lower than x0 was found (t = 0: θ is x0 again).
         """
         c1, c2, tol = 1e-4, 0.9, 1e-9
         budget = max_eval - self.evaluations
         self._set_point(t)
-        f_new = self._evaluate()
+        f_new = yield from self._evaluated()
         gtd_new = float(self.grad.dot(self.d))
         last_t = t
         t_prev, f_prev, gtd_prev = 0.0, f, gtd
@@ -210,7 +212,7 @@ class LBFGS:
             t = t_next
             t = lo if not math.isfinite(t) else t
             self._set_point(t)
-            f_new = self._evaluate()
+            f_new = yield from self._evaluated()
             gtd_new = float(self.grad.dot(self.d))
             last_t = t
             trials += 1
@@ -239,7 +241,7 @@ class LBFGS:
                 else:
                     insufficient = False
                 self._set_point(t)
-                f_new = self._evaluate()
+                f_new = yield from self._evaluated()
                 gtd_new = float(self.grad.dot(self.d))
                 last_t = t
                 trials += 1
@@ -259,11 +261,11 @@ class LBFGS:
             t, f_new = bracket[0], bracket_f[0]
         if not (math.isfinite(f_new) and f_new < f) or t == 0.0:
             self.theta.copy_(self.x0)  # nothing lower: back to x0, evaluated again so that the pass holds it
-            self._evaluate()
+            yield from self._evaluated()
             return 0.0, f, gtd, False
         if t != last_t:  # the pass holds another trial: evaluate the accepted point again
             self._set_point(t)
-            f_new = self._evaluate()
+            f_new = yield from self._evaluated()
             gtd_new = float(self.grad.dot(self.d))
         return t, f_new, gtd_new, True
 
@@ -276,7 +278,29 @@ class LBFGS:
         rtol: float = 0.0,
         check: Callable[[int, float], str | None] | None = None,
     ) -> FitResult:
-        """Run from the current ``theta`` with an empty history until a stop rule holds.
+        """Run from the current ``theta`` with an empty history until a stop rule holds (:meth:`steps`,
+        every point evaluated by ``objective``)."""
+        run = self.steps(max_iter, max_eval, check_every, rtol, check)
+        try:
+            next(run)
+            while True:
+                run.send(self.objective())
+        except StopIteration as stop:
+            return stop.value
+
+    def steps(
+        self,
+        max_iter: int,
+        max_eval: int | None = None,
+        check_every: int = 25,
+        rtol: float = 0.0,
+        check: Callable[[int, float], str | None] | None = None,
+    ) -> Generator[None, Tensor | float, FitResult]:
+        """:meth:`minimize` as a generator: it yields each time ``theta`` holds a point to evaluate, is sent
+        F there (with ∇F written into ``grad``), and returns the :class:`FitResult`.
+
+        This is how K members run K drivers over one batched pass (:mod:`selfteach.nets.members`): each
+        driver keeps its own history, line search and stop, and one pass evaluates every member's point.
 
         ``check(iterations, F)`` is called at the start and every ``check_every`` iterations, at the
         accepted point (the pass's buffers hold it); a string it returns is the stop reason. Then
@@ -285,7 +309,7 @@ class LBFGS:
         max_eval = 10 * max(int(max_iter), 1) if max_eval is None else int(max_eval)
         self.evaluations = 0
         theta, grad, d = self.theta, self.grad, self.d
-        f = self._evaluate()
+        f = yield from self._evaluated()
         if not math.isfinite(f):
             return FitResult("no_descent", 0, self.evaluations, f)
         gamma = 1.0
@@ -312,7 +336,7 @@ class LBFGS:
             t0 = min(1.0, 1.0 / float(grad.abs().sum())) if not self.k else 1.0
             self.x0.copy_(theta)
             self.g0.copy_(grad)
-            t, f_new, gtd_new, found = self._line_search(f, gtd, t0, max_eval)
+            t, f_new, gtd_new, found = yield from self._line_search(f, gtd, t0, max_eval)
             if not found:
                 reason = "no_descent" if self.evaluations < max_eval else "evaluations"
                 break

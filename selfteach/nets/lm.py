@@ -62,16 +62,7 @@ class LevenbergMarquardt:
         self.flat = flat
         self.damping = float(damping)
         k, dtype = flat.members, flat.dtype
-        # member k's entries of θ, in FlatMLP's layout (every weight block, then every bias block)
-        offset, weight_index, bias_index = 0, [], []
-        for o, i in flat.shapes:
-            block = torch.arange(offset, offset + k * o * i).view(k, o * i)
-            weight_index.append(block)
-            offset += k * o * i
-        for o, _ in flat.shapes:
-            bias_index.append(torch.arange(offset, offset + k * o).view(k, o))
-            offset += k * o
-        self.index = torch.cat(weight_index + bias_index, dim=1)  # (K, n_k)
+        self.index = flat.member_index()  # (K, n_k): member k's entries of θ
         self.n = n = self.index.shape[1]
         self.num_weight_entries = sum(o * i for o, i in flat.shapes)  # per member
         self.decay = torch.zeros(n, dtype=dtype)
