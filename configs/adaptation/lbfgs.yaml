@@ -16,4 +16,4 @@ rtol: 1.0e-4  # converged: the objective fell by less than rtol of itself ...
 check_every: 25  # ... over this many iterations
 atol: 1.0e-4  # or once the root mean square unit error is this small (D fitted exactly)
 history_size: 20
-member_histories: true  # an ensemble: each member its own L-BFGS (history, line search, stop), one batched pass
+member_histories: false  # true: an ensemble's members each their own L-BFGS over one batched pass (slower here)

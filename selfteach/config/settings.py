@@ -233,8 +233,8 @@ class AdaptationSettings:
     )  # lbfgs, lm: also converged once the root mean square unit error is this small
     history_size: int = setting(HISTORY_SIZE, COUNT)  # lbfgs: curvature pairs kept
     # lbfgs, an ensemble: every member its own history, line search and stop over one batched pass
-    # (false: one driver over all members' weights, one shared line search)
-    member_histories: bool = setting(True, SWITCH)
+    # (false: one driver over all members' weights, one shared line search; faster, docs/BENCHMARKS.md)
+    member_histories: bool = setting(False, SWITCH)
     stop_at_precision: bool = setting(True, SWITCH)  # end the phase once every unit is within `precision` (the paper)
 
 

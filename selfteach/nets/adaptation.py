@@ -246,10 +246,12 @@ class ConvergedAdaptation(Adaptation):
     epoch, and for LM also each step's Jacobian as one pass over D (the driver's
     ``passes_per_iteration``).
 
-    An ensemble (:class:`GrowingEnsemble`) is one model of K members here: the objective is the
-    sum of theirs, precision and ``atol`` are judged on every member's units (every member within
-    the precision puts their mean within it too; with bootstrap weights, on the examples each member
-    trains on), growth widens every member, and T counts every member's weights.
+    An ensemble (:class:`GrowingEnsemble`) is K members in one batched pass: the objective is the
+    sum of theirs; with ``member_histories`` each member runs its own L-BFGS
+    (:class:`~selfteach.nets.members.MemberLBFGS`) and is judged on its own units, else one driver
+    minimises the sum and precision and ``atol`` are judged on every member's units together (every
+    member within the precision puts their mean within it too; with bootstrap weights, on the
+    examples each member trains on). Growth widens every member, and T counts every member's weights.
     """
 
     def __init__(self, settings: AdaptationSettings) -> None:
@@ -281,8 +283,8 @@ class ConvergedAdaptation(Adaptation):
         return None
 
     def driver(self, flat: FlatMLP) -> LBFGS | MemberLBFGS | LevenbergMarquardt:
-        """The minimiser of one sub-phase over ``flat``'s θ: an ensemble's members each their own L-BFGS
-        unless ``member_histories`` is off."""
+        """The minimiser of one sub-phase over ``flat``'s θ (with ``member_histories`` an ensemble's
+        members each their own L-BFGS)."""
         if self.settings.optimizer == "lm":
             return LevenbergMarquardt(flat)
         if flat.members > 1 and self.settings.member_histories:

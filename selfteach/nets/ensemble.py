@@ -10,10 +10,11 @@ asks of a network it answers for the ensemble:
   see the mean; :meth:`member_outputs` gives each member's (K, N, O).
 - ``grow`` widens every member's ``Linear`` layers in place together, each member's new units drawn
   from the generator in turn (function preserving as for one net: zero outgoing weights).
-- Adaptation trains the K members as one model: :class:`~selfteach.nets.backprop.FlatMLP` with a
-  leading member axis on one flat θ, minimised by the one L-BFGS driver. The objective is the sum of
-  the members' own objectives (each member fits D; they interact only through the shared line
-  search), so an ensemble of K = 1 would be the single net.
+- Adaptation evaluates the K members in one batched pass (:class:`~selfteach.nets.backprop.FlatMLP`
+  with a leading member axis on one flat θ). The objective is the sum of the members' own (each member
+  fits D); by default one L-BFGS minimises the sum, with ``adaptation.member_histories: true`` each
+  member runs its own over that pass (:mod:`selfteach.nets.members`). An ensemble of K = 1
+  would be the single net.
 - ``state``/``from_state`` carry every member; :func:`network_from_state` reads either kind.
 
 Members disagree where D says little (Krogh & Vedelsby 1994: the ensemble's error is the members'

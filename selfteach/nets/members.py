@@ -11,7 +11,10 @@ still-running member asked for. A member that has stopped sits at its accepted p
 computes it (its arithmetic is the batched product's, not a call of its own).
 
 Each member's iterates are those of a single-net fit of that member (up to the rounding of the
-batched products): ``tests/nets/test_members.py`` checks it against K separate fits.
+batched products): ``tests/nets/test_members.py`` checks it against K separate fits. It is not the
+default (``adaptation.member_histories: false``): each member's driver adds its own bookkeeping to
+every pass, and the slowest member sets the number of passes, so at equal labels it measured slower
+than one shared driver (docs/BENCHMARKS.md, "Ensemble").
 """
 
 from __future__ import annotations

@@ -2,13 +2,15 @@
 
 import pytest
 import torch
+from helpers import LBFGS, records, tiny
 
-from selfteach.config.settings import AdaptationSettings
+from selfteach.config.settings import AdaptationSettings, ExperimentSettings
 from selfteach.nets.adaptation import make_adaptation
 from selfteach.nets.backprop import FlatMLP
 from selfteach.nets.ensemble import GrowingEnsemble
 from selfteach.nets.lbfgs import LBFGS as Driver
 from selfteach.nets.members import MemberLBFGS, combined_reason
+from selfteach.run.experiment import run_experiment
 
 
 def _data(n=40, seed=0):
@@ -133,3 +135,15 @@ def test_an_ensemble_phase_with_member_histories_fits_d_as_one_shared_driver_doe
     own, shared = _phase(True), _phase(False)
     assert own.error < 0.02 * start and shared.error < 0.02 * start
     assert own.iterations > 0 and own.stop_reason in ("iterations", "converged", "fitted", "no_descent")
+
+
+def test_an_ensemble_run_with_member_histories_resumed_is_bit_identical(tmp_path):
+    settings = {**LBFGS, "network__members": 3, "adaptation__member_histories": True, "adaptation__max_iterations": 200}
+    through = tmp_path / "through"
+    run_experiment(tiny(4, **settings), through)
+    run = tmp_path / "halves"
+    run_experiment(tiny(2, **settings), run)
+    again = ExperimentSettings(resume=str(run))
+    again.stopping.max_steps = 4
+    run_experiment(again, run)
+    assert records(run) == records(through)
