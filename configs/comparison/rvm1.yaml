@@ -30,7 +30,8 @@ default: [rvm1, rvm1_reach, rvm1_random, rvm1_random_box, rvm1_reach_k5]
 # default, or box: the box's whole grid, an unreachable pick costs a query); learner: the network
 # (single, the default; ensemble: 5 nets; sgd: the paper's momentum SGD); with pool, the line style.
 # up_front: a method that labels the whole grid before its first step cannot stop at a label budget:
-# it runs under these overrides instead of the budget above.
+# it runs under these overrides instead of the budget above. quick: overrides that replace those of
+# the same keys in --quick's budget.
 methods:
   rvm1: {family: self-teaching}
   rvm1_plus: {family: self-teaching}
@@ -54,10 +55,11 @@ methods:
   rvm1_passive: {family: passive, up_front: [stopping.max_seconds=900]}
   # no teacher (docs/METHOD.md §12): the lessons are the arm's own movements, a query is a movement
   # and the per-query table compares them at equal movements (a wasted movement costs a query)
-  rvm1_movement: {family: movement}
-  rvm1_random_goals: {family: movement}
-  rvm1_goal_babbling: {family: movement}
-  rvm1_motor_babbling: {family: movement}
+  # quick: a real input code has one unit a coordinate, not the quick budget's 4
+  rvm1_movement: {family: movement, quick: [task.input_code.units=1]}
+  rvm1_random_goals: {family: movement, quick: [task.input_code.units=1]}
+  rvm1_goal_babbling: {family: movement, quick: [task.input_code.units=1]}
+  rvm1_motor_babbling: {family: movement, quick: [task.input_code.units=1]}
 
 # The references beside our methods regress this task's angles: scikit-activeml's strategies with
 # scikit-learn's MLP and the Gaussian processes (selfteach/analysis/peers.py, gp.py; pip install -e

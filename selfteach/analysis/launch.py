@@ -28,6 +28,7 @@ __all__ = [
     "QUICK_SEEDS",
     "QUICK_BUDGET",
     "QUICK_UP_FRONT",
+    "quick_budget",
     "SWEEP_OVERRIDES",
     "missing_runs",
     "progress_line",
@@ -127,6 +128,13 @@ def joblib_available() -> bool:
     return importlib.util.find_spec("hydra_plugins.hydra_joblib_launcher") is not None
 
 
+def quick_budget(own: Sequence[str] = ()) -> tuple[str, ...]:
+    """:data:`QUICK_BUDGET` with a method's own quick overrides (``quick:`` in its comparison entry) in place
+    of those of the same keys: a method on a real input code cannot take the quick budget's 4 input units."""
+    keys = {o.split("=", 1)[0] for o in own}
+    return (*(o for o in QUICK_BUDGET if o.split("=", 1)[0] not in keys), *own)
+
+
 def sweep_commands(
     sweep_dir: str | Path,
     methods: Sequence[str],
@@ -142,15 +150,21 @@ def sweep_commands(
     (``spec.up_front``). ``overrides`` go last.
 
     ``quick`` replaces every budget with :data:`QUICK_BUDGET` (:data:`QUICK_UP_FRONT` for the up-front methods,
-    in one multirun). ``spec``: the task's comparison (default rvm1's).
+    in one multirun), a method's own ``quick`` overrides in place of the same keys (one multirun per set). ``spec``: the task's comparison (default rvm1's).
     """
     spec = spec or task_comparison("rvm1")
     budgeted = [m for m in methods if m not in spec.up_front]
     up_front = [m for m in methods if m in spec.up_front]
     commands = []
-    if budgeted:
-        budget = QUICK_BUDGET if quick else spec.budget()
-        commands.append(sweep_command(sweep_dir, budgeted, seeds, [*budget, *overrides], jobs, python))
+    if budgeted and quick:
+        groups: dict[tuple[str, ...], list[str]] = {}
+        for m in budgeted:
+            own = spec.methods[m].quick if m in spec.methods else ()
+            groups.setdefault(quick_budget(own), []).append(m)
+        for budget, names in groups.items():
+            commands.append(sweep_command(sweep_dir, names, seeds, [*budget, *overrides], jobs, python))
+    elif budgeted:
+        commands.append(sweep_command(sweep_dir, budgeted, seeds, [*spec.budget(), *overrides], jobs, python))
     if quick and up_front:
         commands.append(sweep_command(sweep_dir, up_front, seeds, [*QUICK_UP_FRONT, *overrides], jobs, python))
     elif up_front:

@@ -40,7 +40,7 @@ __all__ = [
 FAMILIES: tuple[str, ...] = ("self-teaching", "pool", "passive", "peers", "gp", "movement")
 POOLS: tuple[str, ...] = ("reachable", "box")
 LEARNERS: tuple[str, ...] = ("single", "ensemble", "sgd")
-_METHOD_KEYS = {"family", "pool", "learner", "up_front"}
+_METHOD_KEYS = {"family", "pool", "learner", "up_front", "quick"}
 _FILE_KEYS = {"label_budgets", "budget", "speed_levels", "default", "methods", "peers"}
 
 
@@ -53,6 +53,7 @@ class Method:
     pool: str = "reachable"
     learner: str = "single"
     up_front: tuple[str, ...] | None = None  # labels the whole grid first: these overrides, no label budget
+    quick: tuple[str, ...] = ()  # under --quick these replace the quick budget's overrides of the same keys
 
 
 @dataclass(frozen=True)
@@ -126,6 +127,7 @@ def _method(path: Path, name: str, entry) -> Method:
         entry.get("pool", "reachable"),
         entry.get("learner", "single"),
         None if up_front is None else _strings(path, f"methods.{name}.up_front", up_front),
+        _strings(path, f"methods.{name}.quick", entry.get("quick", [])),
     )
 
 

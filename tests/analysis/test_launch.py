@@ -39,6 +39,21 @@ def test_sweep_commands_run_the_up_front_methods_on_their_own_rules(tmp_path):
     assert "+experiment=rvm1_passive" in quick[1] and not any("max_labels" in c for c in quick[1])
 
 
+def test_a_method_on_a_real_code_runs_quick_with_its_own_input_units(tmp_path):
+    """A method's own quick overrides replace the quick budget's of the same key, in a multirun of their own;
+    the rest keep the quick budget unchanged."""
+    assert launch.quick_budget() == launch.QUICK_BUDGET
+    own = launch.quick_budget(["task.input_code.units=1"])
+    assert "task.input_code.units=1" in own and "task.input_code.units=4" not in own
+    assert len(own) == len(launch.QUICK_BUDGET)
+    quick = launch.sweep_commands(tmp_path, ["rvm1", "rvm1_movement", "rvm1_random"], [0], quick=True, jobs=1)
+    assert len(quick) == 2
+    binary, real = quick
+    assert "+experiment=rvm1,rvm1_random" in binary and "task.input_code.units=4" in binary
+    assert "+experiment=rvm1_movement" in real and "task.input_code.units=1" in real
+    assert "task.input_code.units=4" not in real and "stopping.max_labels=51" in real
+
+
 def test_without_peers_the_sweep_runs_only_our_methods(tmp_path):
     """--peers is opt-in: the default methods hold no peer, and a peer's name never reaches Hydra."""
     from selfteach.analysis.peers import is_peer
