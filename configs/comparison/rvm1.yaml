@@ -56,6 +56,8 @@ methods:
   # no teacher (docs/METHOD.md §12): the lessons are the arm's own movements, a query is a movement
   # and the per-query table compares them at equal movements (a wasted movement costs a query)
   # quick: a real input code has one unit a coordinate, not the quick budget's 4
+  # the IK teacher with the movement methods' creation and learner (real genes, the converged net)
+  rvm1_realgenes: {family: self-teaching, quick: [task.input_code.units=1]}
   rvm1_movement: {family: movement, quick: [task.input_code.units=1]}
   rvm1_random_goals: {family: movement, quick: [task.input_code.units=1]}
   rvm1_goal_babbling: {family: movement, quick: [task.input_code.units=1]}
