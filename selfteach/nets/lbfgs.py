@@ -93,16 +93,8 @@ class LBFGS:
         # with the history stay torch's (MKL's), whose summation order the iterates depend on.
         self._grad_np, self._g0_np, self._d_np = grad.detach().numpy(), self.g0.numpy(), self.d.numpy()
         self._slots_np = self.slots.numpy()
-        # While k < m pairs are kept they are slots 0 .. k-1 (rows 0 .. 2k-1): the products run over
-        # those rows only (each row's dot product, and each sum over rows, is the same with the empty
-        # rows left out, since those rows and their coefficients are zero). Views for every k, made once.
-        self._pairs_k = [self.pairs[: 2 * k] for k in range(m + 1)]
-        self._pairs_t_k = [self.pairs_t[:, : 2 * k] for k in range(m + 1)]
-        self._proj_k = [self.proj[: 2 * k] for k in range(m + 1)]
-        self._coef_k = [self.coef[: 2 * k] for k in range(m + 1)]
-        # [s; y] [S; Y]^T over the slots in use: only its y row is needed (y . [S; Y])
-        self._cross_k = [torch.empty(2, 2 * k, dtype=dtype) for k in range(m + 1)]
-        self._cross_rows = [c.numpy()[1] for c in self._cross_k]
+        self.cross = torch.empty(2, 2 * m, dtype=dtype)  # [s; y] [S; Y]^T
+        self.cross_row = self.cross.numpy()[1]  # y . [S; Y]: the only row the history needs
         # In chronological order (0 = oldest of the k pairs kept): R[i, j] = s_i . y_j for i <= j
         # (upper triangular, Fortran order for BLAS trsv; its strict lower triangle is never read) and
         # YY[i, j] = y_i . y_j.
@@ -154,7 +146,7 @@ class LBFGS:
         if k == 0:
             np.multiply(self._grad_np, -gamma, out=self._d_np)
             return
-        torch.mv(self._pairs_k[k], self.grad, out=self._proj_k[k])  # [S; Y]^T g, by slot
+        torch.mv(self.pairs, self.grad, out=self.proj)  # [S; Y]^T g, by slot
         p, s_idx, y_idx = self.proj_np, self.s_idx, self.y_idx
         r_mat = self._r_views[k]
         r = _dtrsv(r_mat, p[s_idx], overwrite_x=1)  # R^{-1} S^T g
@@ -163,11 +155,13 @@ class LBFGS:
         inner *= gamma
         inner += self._diag_views[k] * r  # D r + γ (YY r − Y^T g)
         c = self.coef_np
+        if k < self.m:  # the empty slots' rows of pairs are zero; so are their coefficients
+            c.fill(0.0)
         c[s_idx] = _dtrsv(r_mat, inner, trans=1, overwrite_x=1)  # R^{-T} (...)
         r *= -gamma
         c[y_idx] = r
         # H g = γ g + S top − γ Y r; d = −H g
-        torch.addmv(self.grad, self._pairs_t_k[k], self._coef_k[k], beta=-gamma, alpha=-1.0, out=self.d)
+        torch.addmv(self.grad, self.pairs_t, self.coef, beta=-gamma, alpha=-1.0, out=self.d)
 
     def _keep_pair(self, t: float, ys: float) -> float:
         """Store s = t d, y = g_new − g_old (overwriting the oldest pair when m are kept); returns γ."""
@@ -183,9 +177,8 @@ class LBFGS:
         s_new, y_new = self._slots_np[slot]
         np.multiply(self._d_np, t, out=s_new)
         np.subtract(self._grad_np, self._g0_np, out=y_new)
-        cross = self._cross_k[k + 1]
-        torch.mm(self.slots[slot], self._pairs_t_k[k + 1], out=cross)  # the new pair against every slot in use
-        q = self._cross_rows[k + 1]
+        torch.mm(self.slots[slot], self.pairs_t, out=self.cross)  # the new pair against every slot
+        q = self.cross_row
         if k:
             y_y_new = q[self._y_rows[self.oldest][:k]]  # y_i . y_new
             self._r_cols[k][...] = q[self._s_rows[self.oldest][:k]]  # s_i . y_new
@@ -195,7 +188,7 @@ class LBFGS:
         yy_new = self.yy[k, k] = q[2 * slot + 1]
         self.k = k + 1
         self._index()
-        return ys / float(yy_new)
+        return ys / yy_new  # a numpy scalar of the history's dtype, as γ has always been
 
     def _index(self) -> None:
         """The rows of the kept s_i and y_i in ``pairs``, oldest first."""
