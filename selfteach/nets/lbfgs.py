@@ -302,7 +302,7 @@ class LBFGS:
         """
         max_eval = 10 * max(int(max_iter), 1) if max_eval is None else int(max_eval)
         self.evaluations = 0
-        theta, grad, d = self.theta, self.grad, self.d
+        theta, grad = self.theta, self.grad
         f = self._evaluate()
         if not math.isfinite(f):
             return FitResult("no_descent", 0, self.evaluations, f)

@@ -131,19 +131,19 @@ def test_a_history_forgotten_midway_refills_as_the_reference_s(dtype):
     """A restart from steepest descent (γ kept, stale rows in R, YY and the coefficients) stays bit-identical."""
     out = []
     for cls in (Reference, LBFGS):
-        drv = None
+        held = []
 
-        def check(i, _f):
+        def check(i, _f, held=held):
             if i in (9, 23, 31):  # mid-fill, just after a wrap, and again
-                drv._forget()
+                held[0]._forget()
 
         g = torch.Generator().manual_seed(5)
         x = torch.rand(24, 6, generator=g, dtype=torch.float64).to(dtype)
         y = torch.rand(24, 4, generator=g, dtype=torch.float64).to(dtype)
         flat = FlatMLP.batched([6, 8, 4], 1, x, y, weight_decay=1e-4, dtype=dtype)
         flat.initialise(0.5, torch.Generator().manual_seed(6))
-        drv = cls(flat.theta, flat.grad, flat.loss_and_grad, 6)
-        res = drv.minimize(60, check_every=1, check=check)
+        held.append(cls(flat.theta, flat.grad, flat.loss_and_grad, 6))
+        res = held[0].minimize(60, check_every=1, check=check)
         out.append((res, flat.theta.clone()))
     (ref, ref_theta), (res, theta) = out
     assert ref.iterations == 60
