@@ -88,16 +88,10 @@ class LBFGS:
         self.proj = torch.zeros(2 * m, dtype=dtype)  # [S; Y] g
         self.coef = torch.zeros(2 * m, dtype=dtype)  # the direction's coefficients on [S; Y]
         self.proj_np, self.coef_np = self.proj.numpy(), self.coef.numpy()
-        # Elementwise work goes through numpy views of the same memory: a numpy call costs a fraction of
-        # a torch call's dispatch and rounds the same (IEEE operations, one per element); the products
-        # with the history stay torch's (MKL's), whose summation order the iterates depend on.
-        self._grad_np, self._g0_np, self._d_np = grad.detach().numpy(), self.g0.numpy(), self.d.numpy()
-        self._slots_np = self.slots.numpy()
         self.cross = torch.empty(2, 2 * m, dtype=dtype)  # [s; y] [S; Y]^T
         self.cross_row = self.cross.numpy()[1]  # y . [S; Y]: the only row the history needs
         # In chronological order (0 = oldest of the k pairs kept): R[i, j] = s_i . y_j for i <= j
-        # (upper triangular, Fortran order for BLAS trsv; its strict lower triangle is never read) and
-        # YY[i, j] = y_i . y_j.
+        # (upper triangular, Fortran order for BLAS trsv) and YY[i, j] = y_i . y_j.
         self.r_mat = np.zeros((m, m), order="F")
         self.yy = np.zeros((m, m))
         # The kept pairs are slots oldest, oldest + 1, ... (mod m): for every oldest slot and count k
@@ -108,10 +102,6 @@ class LBFGS:
         self._r_views = [self.r_mat[:k, :k] for k in range(m + 1)]
         self._yy_views = [self.yy[:k, :k] for k in range(m + 1)]
         self._diag_views = [np.diagonal(v) for v in self._r_views]
-        self._r_cols = [self.r_mat[:k, k] for k in range(m)]  # the new pair's column of R, its row of YY
-        self._yy_cols = [self.yy[:k, k] for k in range(m)]
-        self._yy_rows = [self.yy[k, :k] for k in range(m)]
-        self._shifts = ((self.r_mat[:-1, :-1], self.r_mat[1:, 1:]), (self.yy[:-1, :-1], self.yy[1:, 1:]))
         self.oldest = 0  # the slot of the oldest kept pair
         self.k = 0  # how many pairs are kept
         self._index()
@@ -127,12 +117,8 @@ class LBFGS:
         self.evaluations += 1
         return float(self.objective())
 
-    def _slope(self) -> float:
-        """gᵀd at the point the pass holds."""
-        return self.grad.dot(self.d).item()
-
     def _set_point(self, t: float) -> None:
-        torch.add(self.x0, self.d, alpha=t, out=self.theta)  # one fused multiply-add an element: torch's
+        torch.add(self.x0, self.d, alpha=t, out=self.theta)
 
     def _forget(self) -> None:
         """An empty history (steepest descent next)."""
@@ -144,51 +130,47 @@ class LBFGS:
         """d = −H g by the compact representation of the kept pairs (Byrd, Nocedal & Schnabel 1994, eq. 3.13)."""
         k = self.k
         if k == 0:
-            np.multiply(self._grad_np, -gamma, out=self._d_np)
+            torch.mul(self.grad, -gamma, out=self.d)
             return
         torch.mv(self.pairs, self.grad, out=self.proj)  # [S; Y]^T g, by slot
         p, s_idx, y_idx = self.proj_np, self.s_idx, self.y_idx
         r_mat = self._r_views[k]
-        r = _dtrsv(r_mat, p[s_idx], overwrite_x=1)  # R^{-1} S^T g
-        inner = self._yy_views[k] @ r
-        inner -= p[y_idx]
-        inner *= gamma
-        inner += self._diag_views[k] * r  # D r + γ (YY r − Y^T g)
+        r = _dtrsv(r_mat, p[s_idx])  # R^{-1} S^T g
+        inner = self._diag_views[k] * r + gamma * (self._yy_views[k] @ r - p[y_idx])
         c = self.coef_np
         if k < self.m:  # the empty slots' rows of pairs are zero; so are their coefficients
-            c.fill(0.0)
-        c[s_idx] = _dtrsv(r_mat, inner, trans=1, overwrite_x=1)  # R^{-T} (...)
-        r *= -gamma
-        c[y_idx] = r
+            c[:] = 0.0
+        c[s_idx] = _dtrsv(r_mat, inner, trans=1)  # R^{-T} (...)
+        c[y_idx] = -gamma * r
         # H g = γ g + S top − γ Y r; d = −H g
         torch.addmv(self.grad, self.pairs_t, self.coef, beta=-gamma, alpha=-1.0, out=self.d)
 
     def _keep_pair(self, t: float, ys: float) -> float:
         """Store s = t d, y = g_new − g_old (overwriting the oldest pair when m are kept); returns γ."""
-        m, k = self.m, self.k
+        m, k, r_mat, yy = self.m, self.k, self.r_mat, self.yy
         if k == m:  # drop the oldest: its slot takes the new pair
             slot = self.oldest
             self.oldest = (slot + 1) % m
             k -= 1
-            for dst, src in self._shifts:  # numpy copies overlapping blocks through a buffer
-                dst[...] = src
+            r_mat[:-1, :-1] = r_mat[1:, 1:]  # numpy copies overlapping blocks through a buffer
+            yy[:-1, :-1] = yy[1:, 1:]
         else:
             slot = k
-        s_new, y_new = self._slots_np[slot]
-        np.multiply(self._d_np, t, out=s_new)
-        np.subtract(self._grad_np, self._g0_np, out=y_new)
-        torch.mm(self.slots[slot], self.pairs_t, out=self.cross)  # the new pair against every slot
+        new = self.slots[slot]
+        torch.mul(self.d, t, out=new[0])
+        torch.sub(self.grad, self.g0, out=new[1])
+        torch.mm(new, self.pairs_t, out=self.cross)  # the new pair against every slot
         q = self.cross_row
-        if k:
-            y_y_new = q[self._y_rows[self.oldest][:k]]  # y_i . y_new
-            self._r_cols[k][...] = q[self._s_rows[self.oldest][:k]]  # s_i . y_new
-            self._yy_cols[k][...] = y_y_new
-            self._yy_rows[k][...] = y_y_new
-        self.r_mat[k, k] = ys
-        yy_new = self.yy[k, k] = q[2 * slot + 1]
+        y_y_new = q[self.y_idx[-k:]] if k else q[:0]  # y_i . y_new
+        r_mat[:k, k] = q[self.s_idx[-k:]] if k else q[:0]  # s_i . y_new
+        r_mat[k, :k] = 0.0
+        r_mat[k, k] = ys
+        yy[:k, k] = y_y_new
+        yy[k, :k] = y_y_new
+        yy_new = yy[k, k] = q[2 * slot + 1]
         self.k = k + 1
         self._index()
-        return ys / yy_new  # a numpy scalar of the history's dtype, as γ has always been
+        return ys / yy_new
 
     def _index(self) -> None:
         """The rows of the kept s_i and y_i in ``pairs``, oldest first."""
@@ -206,7 +188,7 @@ class LBFGS:
         budget = max_eval - self.evaluations
         self._set_point(t)
         f_new = self._evaluate()
-        gtd_new = self._slope()
+        gtd_new = float(self.grad.dot(self.d))
         last_t = t
         t_prev, f_prev, gtd_prev = 0.0, f, gtd
         done = False
@@ -229,7 +211,7 @@ class LBFGS:
             t = lo if not math.isfinite(t) else t
             self._set_point(t)
             f_new = self._evaluate()
-            gtd_new = self._slope()
+            gtd_new = float(self.grad.dot(self.d))
             last_t = t
             trials += 1
         if bracket is None:  # budget spent while still extrapolating
@@ -258,7 +240,7 @@ class LBFGS:
                     insufficient = False
                 self._set_point(t)
                 f_new = self._evaluate()
-                gtd_new = self._slope()
+                gtd_new = float(self.grad.dot(self.d))
                 last_t = t
                 trials += 1
                 if not math.isfinite(f_new) or f_new > f + c1 * t * gtd or f_new >= bracket_f[low]:
@@ -282,7 +264,7 @@ class LBFGS:
         if t != last_t:  # the pass holds another trial: evaluate the accepted point again
             self._set_point(t)
             f_new = self._evaluate()
-            gtd_new = self._slope()
+            gtd_new = float(self.grad.dot(self.d))
         return t, f_new, gtd_new, True
 
     # ------------------------------------------------------------------ driver
@@ -302,7 +284,7 @@ class LBFGS:
         """
         max_eval = 10 * max(int(max_iter), 1) if max_eval is None else int(max_eval)
         self.evaluations = 0
-        theta, grad = self.theta, self.grad
+        theta, grad, d = self.theta, self.grad, self.d
         f = self._evaluate()
         if not math.isfinite(f):
             return FitResult("no_descent", 0, self.evaluations, f)
@@ -315,7 +297,7 @@ class LBFGS:
             if reason is not None:
                 break
             self._direction(gamma)
-            gtd = self._slope()
+            gtd = float(grad.dot(d))
             if not gtd < 0.0:  # not a descent direction: restart from steepest descent
                 if not self.k:
                     reason = "no_descent"
@@ -323,7 +305,7 @@ class LBFGS:
                 gamma = 1.0
                 self._forget()
                 self._direction(gamma)
-                gtd = self._slope()
+                gtd = float(grad.dot(d))
                 if not gtd < 0.0:
                     reason = "no_descent"
                     break

@@ -1,90 +1,123 @@
-"""The L-BFGS driver's bookkeeping (selfteach.nets.lbfgs) computes the reference arithmetic bit for bit.
+"""The L-BFGS driver (selfteach.nets.lbfgs) computes the iterates of a frozen reference bit for bit.
 
-``Reference`` is a frozen copy of a plain version of the bookkeeping (torch calls, products over the
-whole history, fancy indexing, fresh arrays): the same line search and loop drive both, so any change
-to how the direction, the kept pairs and the slopes are computed that alters one rounding shows here
-as a θ that is not exactly equal.
+``Reference`` is a frozen copy of the driver as first written (compact directions over a (2m, n)
+history, plain torch calls, products over the whole history, the strong-Wolfe search): any change
+to the driver's bookkeeping, its line search or its loop that alters one rounding, one trial or one
+stop shows here as a θ, an F or a FitResult that is not exactly equal.
 """
+
+import math
+from collections.abc import Callable
 
 import numpy as np
 import pytest
 import torch
-from scipy.linalg.blas import dtrsv
+from scipy.linalg.blas import dtrsv as _dtrsv
+from torch import Tensor
 
 from selfteach.nets.backprop import FlatMLP
 from selfteach.nets.lbfgs import LBFGS
+from selfteach.nets.stopping import FitResult, StopRules
 
 
-class Reference(LBFGS):
-    """The driver's bookkeeping as plain calls: the arithmetic the optimised methods must reproduce."""
+def _cubic_min(x1: float, f1: float, g1: float, x2: float, f2: float, g2: float, lo: float, hi: float) -> float:
+    """The minimiser of the cubic through (x1, f1, g1) and (x2, f2, g2), clipped to [lo, hi]."""
+    d1 = g1 + g2 - 3.0 * (f1 - f2) / (x1 - x2)
+    d2_square = d1 * d1 - g1 * g2
+    if d2_square >= 0.0:
+        d2 = math.sqrt(d2_square)
+        if x1 <= x2:
+            t = x2 - (x2 - x1) * ((g2 + d2 - d1) / (g2 - g1 + 2.0 * d2))
+        else:
+            t = x1 - (x1 - x2) * ((g1 + d2 - d1) / (g1 - g2 + 2.0 * d2))
+        if math.isfinite(t):
+            return min(max(t, lo), hi)
+    return 0.5 * (lo + hi)
 
-    def __init__(self, theta, grad, objective, history):
-        chrono = [(start + np.arange(history)) % history for start in range(history)]
-        self.ref_s_rows = [2 * c for c in chrono]
-        self.ref_y_rows = [2 * c + 1 for c in chrono]
-        super().__init__(theta, grad, objective, history)
-        m, n, dtype = self.m, theta.numel(), theta.dtype
-        self.slots = torch.zeros(m, 2, n, dtype=dtype)
+
+class Reference:
+    """The driver as it was written first, frozen: plain torch calls, products over the whole history."""
+
+    def __init__(self, theta: Tensor, grad: Tensor, objective: Callable[[], Tensor | float], history: int) -> None:
+        self.theta, self.grad, self.objective = theta, grad, objective
+        self.m = m = int(history)
+        n, dtype = theta.numel(), theta.dtype
+        self.slots = torch.zeros(m, 2, n, dtype=dtype)  # slot j: s_j, y_j (rows 2j, 2j + 1 of pairs)
         self.pairs = self.slots.view(2 * m, n)
         self.pairs_t = self.pairs.t()
-        self.proj = torch.zeros(2 * m, dtype=dtype)
-        self.coef = torch.zeros(2 * m, dtype=dtype)
+        self.x0 = torch.empty(n, dtype=dtype)  # the last accepted point
+        self.g0 = torch.empty(n, dtype=dtype)  # its gradient
+        self.d = torch.empty(n, dtype=dtype)  # the search direction
+        self.proj = torch.zeros(2 * m, dtype=dtype)  # [S; Y] g
+        self.coef = torch.zeros(2 * m, dtype=dtype)  # the direction's coefficients on [S; Y]
         self.proj_np, self.coef_np = self.proj.numpy(), self.coef.numpy()
-        self.cross = torch.empty(2, 2 * m, dtype=dtype)
-        self.cross_row = self.cross.numpy()[1]
+        self.cross = torch.empty(2, 2 * m, dtype=dtype)  # [s; y] [S; Y]^T
+        self.cross_row = self.cross.numpy()[1]  # y . [S; Y]: the only row the history needs
+        # In chronological order (0 = oldest of the k pairs kept): R[i, j] = s_i . y_j for i <= j
+        # (upper triangular, Fortran order for BLAS trsv) and YY[i, j] = y_i . y_j.
         self.r_mat = np.zeros((m, m), order="F")
         self.yy = np.zeros((m, m))
-        self.oldest = self.k = 0
+        # The kept pairs are slots oldest, oldest + 1, ... (mod m): for every oldest slot and count k
+        # the rows of their s_i and y_i in ``pairs``, and the views of R and YY for k pairs, made once.
+        chrono = [(start + np.arange(m)) % m for start in range(m)]
+        self._s_rows = [2 * c for c in chrono]
+        self._y_rows = [2 * c + 1 for c in chrono]
+        self._r_views = [self.r_mat[:k, :k] for k in range(m + 1)]
+        self._yy_views = [self.yy[:k, :k] for k in range(m + 1)]
+        self._diag_views = [np.diagonal(v) for v in self._r_views]
+        self.oldest = 0  # the slot of the oldest kept pair
+        self.k = 0  # how many pairs are kept
         self._index()
+        self.evaluations = 0
 
-    def _slope(self):
-        return float(self.grad.dot(self.d))
+    # ------------------------------------------------------------------ pieces
+    def _evaluate(self) -> float:
+        self.evaluations += 1
+        return float(self.objective())
 
-    def _set_point(self, t):
+    def _set_point(self, t: float) -> None:
         torch.add(self.x0, self.d, alpha=t, out=self.theta)
 
-    def _forget(self):
+    def _forget(self) -> None:
         self.oldest = self.k = 0
         self._index()
         self.slots.zero_()
 
-    def _index(self):
-        self.s_idx = self.ref_s_rows[self.oldest][: self.k]
-        self.y_idx = self.ref_y_rows[self.oldest][: self.k]
-
-    def _direction(self, gamma):
+    def _direction(self, gamma: float) -> None:
         k = self.k
         if k == 0:
             torch.mul(self.grad, -gamma, out=self.d)
             return
-        torch.mv(self.pairs, self.grad, out=self.proj)
+        torch.mv(self.pairs, self.grad, out=self.proj)  # [S; Y]^T g, by slot
         p, s_idx, y_idx = self.proj_np, self.s_idx, self.y_idx
-        r_mat = self.r_mat[:k, :k]
-        r = dtrsv(r_mat, p[s_idx])
-        inner = np.diagonal(r_mat) * r + gamma * (self.yy[:k, :k] @ r - p[y_idx])
+        r_mat = self._r_views[k]
+        r = _dtrsv(r_mat, p[s_idx])  # R^{-1} S^T g
+        inner = self._diag_views[k] * r + gamma * (self._yy_views[k] @ r - p[y_idx])
         c = self.coef_np
-        c[:] = 0.0
-        c[s_idx] = dtrsv(r_mat, inner, trans=1)
+        if k < self.m:  # the empty slots' rows of pairs are zero; so are their coefficients
+            c[:] = 0.0
+        c[s_idx] = _dtrsv(r_mat, inner, trans=1)  # R^{-T} (...)
         c[y_idx] = -gamma * r
+        # H g = γ g + S top − γ Y r; d = −H g
         torch.addmv(self.grad, self.pairs_t, self.coef, beta=-gamma, alpha=-1.0, out=self.d)
 
-    def _keep_pair(self, t, ys):
+    def _keep_pair(self, t: float, ys: float) -> float:
         m, k, r_mat, yy = self.m, self.k, self.r_mat, self.yy
-        if k == m:
+        if k == m:  # drop the oldest: its slot takes the new pair
             slot = self.oldest
             self.oldest = (slot + 1) % m
             k -= 1
-            r_mat[:-1, :-1] = r_mat[1:, 1:].copy()
-            yy[:-1, :-1] = yy[1:, 1:].copy()
+            r_mat[:-1, :-1] = r_mat[1:, 1:]  # numpy copies overlapping blocks through a buffer
+            yy[:-1, :-1] = yy[1:, 1:]
         else:
             slot = k
         new = self.slots[slot]
         torch.mul(self.d, t, out=new[0])
         torch.sub(self.grad, self.g0, out=new[1])
-        torch.mm(new, self.pairs_t, out=self.cross)
+        torch.mm(new, self.pairs_t, out=self.cross)  # the new pair against every slot
         q = self.cross_row
-        y_y_new = q[self.y_idx[-k:]] if k else q[:0]
-        r_mat[:k, k] = q[self.s_idx[-k:]] if k else q[:0]
+        y_y_new = q[self.y_idx[-k:]] if k else q[:0]  # y_i . y_new
+        r_mat[:k, k] = q[self.s_idx[-k:]] if k else q[:0]  # s_i . y_new
         r_mat[k, :k] = 0.0
         r_mat[k, k] = ys
         yy[:k, k] = y_y_new
@@ -93,6 +126,144 @@ class Reference(LBFGS):
         self.k = k + 1
         self._index()
         return ys / yy_new
+
+    def _index(self) -> None:
+        self.s_idx = self._s_rows[self.oldest][: self.k]
+        self.y_idx = self._y_rows[self.oldest][: self.k]
+
+    def _line_search(self, f: float, gtd: float, t: float, max_eval: int) -> tuple[float, float, float, bool]:
+        c1, c2, tol = 1e-4, 0.9, 1e-9
+        budget = max_eval - self.evaluations
+        self._set_point(t)
+        f_new = self._evaluate()
+        gtd_new = float(self.grad.dot(self.d))
+        last_t = t
+        t_prev, f_prev, gtd_prev = 0.0, f, gtd
+        done = False
+        trials = 1
+        bracket = bracket_f = bracket_g = None
+        while trials < budget:
+            if not math.isfinite(f_new) or f_new > f + c1 * t * gtd or (trials > 2 and f_new >= f_prev):
+                bracket, bracket_f, bracket_g = [t_prev, t], [f_prev, f_new], [gtd_prev, gtd_new]
+                break
+            if abs(gtd_new) <= -c2 * gtd:
+                bracket, bracket_f, bracket_g, done = [t], [f_new], [gtd_new], True
+                break
+            if gtd_new >= 0:
+                bracket, bracket_f, bracket_g = [t_prev, t], [f_prev, f_new], [gtd_prev, gtd_new]
+                break
+            lo, hi = t + 0.01 * (t - t_prev), t * 10.0
+            t_next = _cubic_min(t_prev, f_prev, gtd_prev, t, f_new, gtd_new, lo, hi)
+            t_prev, f_prev, gtd_prev = t, f_new, gtd_new
+            t = t_next
+            t = lo if not math.isfinite(t) else t
+            self._set_point(t)
+            f_new = self._evaluate()
+            gtd_new = float(self.grad.dot(self.d))
+            last_t = t
+            trials += 1
+        if bracket is None:  # budget spent while still extrapolating
+            bracket, bracket_f, bracket_g = [t_prev, t], [f_prev, f_new], [gtd_prev, gtd_new]
+        if not done:
+            d_norm = float(self.d.abs().max())
+            insufficient = False
+            low, high = (0, 1) if bracket_f[0] <= bracket_f[1] else (1, 0)
+            while trials < budget:
+                if abs(bracket[1] - bracket[0]) * d_norm < tol:
+                    break
+                bmin, bmax = min(bracket), max(bracket)
+                f0, f1 = bracket_f
+                if not math.isfinite(f0) or not math.isfinite(f1):
+                    t = 0.5 * (bmin + bmax)
+                else:
+                    t = _cubic_min(bracket[0], f0, bracket_g[0], bracket[1], f1, bracket_g[1], bmin, bmax)
+                eps = 0.1 * (bmax - bmin)
+                if min(bmax - t, t - bmin) < eps:
+                    if insufficient or t >= bmax or t <= bmin:
+                        t = bmax - eps if abs(t - bmax) < abs(t - bmin) else bmin + eps
+                        insufficient = False
+                    else:
+                        insufficient = True
+                else:
+                    insufficient = False
+                self._set_point(t)
+                f_new = self._evaluate()
+                gtd_new = float(self.grad.dot(self.d))
+                last_t = t
+                trials += 1
+                if not math.isfinite(f_new) or f_new > f + c1 * t * gtd or f_new >= bracket_f[low]:
+                    bracket[high], bracket_f[high], bracket_g[high] = t, f_new, gtd_new
+                    low, high = (0, 1) if bracket_f[0] <= bracket_f[1] else (1, 0)
+                else:
+                    if abs(gtd_new) <= -c2 * gtd:
+                        done = True
+                    elif gtd_new * (bracket[high] - bracket[low]) >= 0:
+                        bracket[high], bracket_f[high], bracket_g[high] = bracket[low], bracket_f[low], bracket_g[low]
+                    bracket[low], bracket_f[low], bracket_g[low] = t, f_new, gtd_new
+                    if done:
+                        break
+            t, f_new = bracket[low], bracket_f[low]
+        else:
+            t, f_new = bracket[0], bracket_f[0]
+        if not (math.isfinite(f_new) and f_new < f) or t == 0.0:
+            self.theta.copy_(self.x0)  # nothing lower: back to x0, evaluated again so that the pass holds it
+            self._evaluate()
+            return 0.0, f, gtd, False
+        if t != last_t:  # the pass holds another trial: evaluate the accepted point again
+            self._set_point(t)
+            f_new = self._evaluate()
+            gtd_new = float(self.grad.dot(self.d))
+        return t, f_new, gtd_new, True
+
+    # ------------------------------------------------------------------ driver
+    def minimize(
+        self,
+        max_iter: int,
+        max_eval: int | None = None,
+        check_every: int = 25,
+        rtol: float = 0.0,
+        check: Callable[[int, float], str | None] | None = None,
+    ) -> FitResult:
+        max_eval = 10 * max(int(max_iter), 1) if max_eval is None else int(max_eval)
+        self.evaluations = 0
+        theta, grad, d = self.theta, self.grad, self.d
+        f = self._evaluate()
+        if not math.isfinite(f):
+            return FitResult("no_descent", 0, self.evaluations, f)
+        gamma = 1.0
+        self._forget()
+        stop = StopRules(f, max_iter, max_eval, check_every, rtol, check)
+        it = 0
+        while True:
+            reason = stop(it, f, self.evaluations)
+            if reason is not None:
+                break
+            self._direction(gamma)
+            gtd = float(grad.dot(d))
+            if not gtd < 0.0:  # not a descent direction: restart from steepest descent
+                if not self.k:
+                    reason = "no_descent"
+                    break
+                gamma = 1.0
+                self._forget()
+                self._direction(gamma)
+                gtd = float(grad.dot(d))
+                if not gtd < 0.0:
+                    reason = "no_descent"
+                    break
+            t0 = min(1.0, 1.0 / float(grad.abs().sum())) if not self.k else 1.0
+            self.x0.copy_(theta)
+            self.g0.copy_(grad)
+            t, f_new, gtd_new, found = self._line_search(f, gtd, t0, max_eval)
+            if not found:
+                reason = "no_descent" if self.evaluations < max_eval else "evaluations"
+                break
+            it += 1
+            ys = t * (gtd_new - gtd)  # s . y
+            if ys > 1e-10:  # else the pair is dropped (curvature too small to keep)
+                gamma = self._keep_pair(t, ys)
+            f = f_new
+        return FitResult(reason, it, self.evaluations, f)
 
 
 def _fit(driver_class, sizes, members, n, history, iterations, dtype, seed):
@@ -110,20 +281,20 @@ def _fit(driver_class, sizes, members, n, history, iterations, dtype, seed):
 @pytest.mark.parametrize(
     "sizes,members,n,history,iterations,dtype",
     [
-        ([30, 9, 24], 1, 40, 20, 150, torch.float64),  # the task's shape: the history fills, then wraps
+        ([30, 61, 24], 1, 100, 20, 60, torch.float64),  # the benchmark's net: the history fills, then wraps
+        ([30, 9, 24], 1, 40, 20, 150, torch.float64),
         ([30, 9, 24], 1, 40, 20, 12, torch.float64),  # a fit shorter than the history: fill only
         ([6, 5, 4], 3, 16, 3, 80, torch.float64),  # a committee, a short history wrapping many times
         ([6, 7, 4], 1, 16, 5, 60, torch.float32),  # float32 buffers
     ],
 )
-def test_the_iterates_are_the_reference_arithmetic_s_bit_for_bit(sizes, members, n, history, iterations, dtype):
+def test_the_driver_s_iterates_are_the_frozen_reference_s_bit_for_bit(sizes, members, n, history, iterations, dtype):
     ref, ref_losses, ref_theta, _ = _fit(Reference, sizes, members, n, history, iterations, dtype, seed=3)
-    res, losses, theta, drv = _fit(LBFGS, sizes, members, n, history, iterations, dtype, seed=3)
+    res, losses, theta, _ = _fit(LBFGS, sizes, members, n, history, iterations, dtype, seed=3)
     assert ref.iterations > min(history, iterations) // 2  # the fit moved through the history
     assert res == ref
     assert losses == ref_losses  # F at every iteration, exactly
     assert torch.equal(theta, ref_theta)
-    assert drv.order == [(drv.oldest + i) % drv.m for i in range(drv.k)]
 
 
 @pytest.mark.parametrize("dtype", [torch.float64, torch.float32])
