@@ -90,28 +90,18 @@ class LBFGS:
         self.proj_np, self.coef_np = self.proj.numpy(), self.coef.numpy()
         self.cross = torch.empty(2, 2 * m, dtype=dtype)  # [s; y] [S; Y]^T
         self.cross_row = self.cross.numpy()[1]  # y . [S; Y]: the only row the history needs
-        self._q_s, self._q_y = self.cross_row[0::2], self.cross_row[1::2]  # y . s_j, y . y_j by slot j
-        self._slot_rows = [(self.slots[j], self.slots[j, 0], self.slots[j, 1]) for j in range(m)]
-        # The inner products by slot, written once when a pair arrives (its column of SY, its row and
-        # column of YY) and never moved: SY[i, j] = s_i . y_j (read where i is older than j, and on the
-        # diagonal, which holds s . y as the line search measured it), YY[i, j] = y_i . y_j. R and YY in
-        # chronological order are gathered from them in one take each per direction.
-        self.sy = np.zeros((m, m))
-        self.yy_slots = np.zeros((m, m))
-        self._sy_flat, self._yy_flat = self.sy.reshape(-1), self.yy_slots.reshape(-1)
-        self._sy_cols = [self.sy[:, j] for j in range(m)]
-        self._yy_cols = [self.yy_slots[:, j] for j in range(m)]
-        self._yy_rows = [self.yy_slots[j] for j in range(m)]
-
-        # The kept pairs are slots oldest, oldest + 1, ... (mod m); fewer than m are kept only from
-        # slot 0 on. For every (oldest, k) that occurs, made once: the flat indices that gather Rᵀ
-        # (C order, so R is its Fortran-order transpose, as BLAS trsv takes it) and YY, and the rows of
-        # the kept s_i and y_i in ``pairs``.
-        def plan(oldest: int, k: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-            c = (oldest + np.arange(k)) % m
-            return c[None, :] * m + c[:, None], c[:, None] * m + c[None, :], 2 * c, 2 * c + 1
-
-        self._plans = [[plan(0, k) for k in range(m + 1)]] + [[None] * m + [plan(o, m)] for o in range(1, m)]
+        # In chronological order (0 = oldest of the k pairs kept): R[i, j] = s_i . y_j for i <= j
+        # (upper triangular, Fortran order for BLAS trsv) and YY[i, j] = y_i . y_j.
+        self.r_mat = np.zeros((m, m), order="F")
+        self.yy = np.zeros((m, m))
+        # The kept pairs are slots oldest, oldest + 1, ... (mod m): for every oldest slot and count k
+        # the rows of their s_i and y_i in ``pairs``, and the views of R and YY for k pairs, made once.
+        chrono = [(start + np.arange(m)) % m for start in range(m)]
+        self._s_rows = [2 * c for c in chrono]
+        self._y_rows = [2 * c + 1 for c in chrono]
+        self._r_views = [self.r_mat[:k, :k] for k in range(m + 1)]
+        self._yy_views = [self.yy[:k, :k] for k in range(m + 1)]
+        self._diag_views = [np.diagonal(v) for v in self._r_views]
         self.oldest = 0  # the slot of the oldest kept pair
         self.k = 0  # how many pairs are kept
         self._index()
@@ -143,12 +133,10 @@ class LBFGS:
             torch.mul(self.grad, -gamma, out=self.d)
             return
         torch.mv(self.pairs, self.grad, out=self.proj)  # [S; Y]^T g, by slot
-        r_idx, yy_idx, s_idx, y_idx = self._plan
-        p = self.proj_np
-        r_t = self._sy_flat.take(r_idx)
-        r_mat = r_t.T
+        p, s_idx, y_idx = self.proj_np, self.s_idx, self.y_idx
+        r_mat = self._r_views[k]
         r = _dtrsv(r_mat, p[s_idx])  # R^{-1} S^T g
-        inner = r_t.diagonal() * r + gamma * (self._yy_flat.take(yy_idx) @ r - p[y_idx])
+        inner = self._diag_views[k] * r + gamma * (self._yy_views[k] @ r - p[y_idx])
         c = self.coef_np
         if k < self.m:  # the empty slots' rows of pairs are zero; so are their coefficients
             c[:] = 0.0
@@ -159,30 +147,35 @@ class LBFGS:
 
     def _keep_pair(self, t: float, ys: float) -> float:
         """Store s = t d, y = g_new − g_old (overwriting the oldest pair when m are kept); returns γ."""
-        m, k = self.m, self.k
+        m, k, r_mat, yy = self.m, self.k, self.r_mat, self.yy
         if k == m:  # drop the oldest: its slot takes the new pair
             slot = self.oldest
             self.oldest = (slot + 1) % m
             k -= 1
+            r_mat[:-1, :-1] = r_mat[1:, 1:]  # numpy copies overlapping blocks through a buffer
+            yy[:-1, :-1] = yy[1:, 1:]
         else:
             slot = k
-        new, s_row, y_row = self._slot_rows[slot]
-        torch.mul(self.d, t, out=s_row)
-        torch.sub(self.grad, self.g0, out=y_row)
+        new = self.slots[slot]
+        torch.mul(self.d, t, out=new[0])
+        torch.sub(self.grad, self.g0, out=new[1])
         torch.mm(new, self.pairs_t, out=self.cross)  # the new pair against every slot
-        q_y = self._q_y
-        self._sy_cols[slot][...] = self._q_s  # s_i . y_new
-        self._yy_cols[slot][...] = q_y  # y_i . y_new
-        self._yy_rows[slot][...] = q_y
-        self.sy[slot, slot] = ys
+        q = self.cross_row
+        y_y_new = q[self.y_idx[-k:]] if k else q[:0]  # y_i . y_new
+        r_mat[:k, k] = q[self.s_idx[-k:]] if k else q[:0]  # s_i . y_new
+        r_mat[k, :k] = 0.0
+        r_mat[k, k] = ys
+        yy[:k, k] = y_y_new
+        yy[k, :k] = y_y_new
+        yy_new = yy[k, k] = q[2 * slot + 1]
         self.k = k + 1
         self._index()
-        return float(ys / q_y[slot])  # rounded in the history's dtype, then a Python float: cheaper arithmetic
+        return ys / yy_new
 
     def _index(self) -> None:
-        """The gathering plan of the kept pairs, oldest first (see ``_plans``)."""
-        self._plan = self._plans[self.oldest][self.k]
-        self.s_idx, self.y_idx = self._plan[2], self._plan[3]
+        """The rows of the kept s_i and y_i in ``pairs``, oldest first."""
+        self.s_idx = self._s_rows[self.oldest][: self.k]
+        self.y_idx = self._y_rows[self.oldest][: self.k]
 
     def _line_search(self, f: float, gtd: float, t: float, max_eval: int) -> tuple[float, float, float, bool]:
         """Strong-Wolfe search along d from x0 (F = f, slope gtd < 0), first trial step t.
