@@ -1,9 +1,10 @@
 """The L-BFGS driver (selfteach.nets.lbfgs) computes the iterates of a frozen reference bit for bit.
 
-``Reference`` is a frozen copy of the driver as first written (compact directions over a (2m, n)
-history, plain torch calls, products over the whole history, the strong-Wolfe search): any change
-to the driver's bookkeeping, its line search or its loop that alters one rounding, one trial or one
-stop shows here as a θ, an F or a FitResult that is not exactly equal.
+``Reference`` is a frozen copy of the driver in its plainest form (compact directions over a
+(2m, n) history by plain torch calls, products over the whole history, the strong-Wolfe search, the
+loop): a faster bookkeeping, or the driver reshaped (one driver per member over a batched pass), must
+keep every rounding, trial and stop, and any that does not shows here as a θ, an F or a FitResult
+that is not exactly equal.
 """
 
 import math
@@ -36,7 +37,7 @@ def _cubic_min(x1: float, f1: float, g1: float, x2: float, f2: float, g2: float,
 
 
 class Reference:
-    """The driver as it was written first, frozen: plain torch calls, products over the whole history."""
+    """The driver's arithmetic, frozen: the iterates every faster or reshaped driver must reproduce."""
 
     def __init__(self, theta: Tensor, grad: Tensor, objective: Callable[[], Tensor | float], history: int) -> None:
         self.theta, self.grad, self.objective = theta, grad, objective
