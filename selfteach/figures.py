@@ -12,7 +12,8 @@ directory as well as from a live learner:
   method, mean and spread over seeds; :func:`learning_curve_figure`: the task's off-grid metric
   against examples labelled and against teacher queries. Both draw each method in the style
   :func:`method_styles` gives it: a colour per family, a line style per learner, a marker for the
-  box pool.
+  box pool. :func:`error_time_figure`: the off-grid metric against the run's wall seconds (speed
+  at equal accuracy), a panel per group of methods.
 """
 
 from __future__ import annotations
@@ -40,6 +41,7 @@ __all__ = [
     "joint_space_figure",
     "comparison_figure",
     "learning_curve_figure",
+    "error_time_figure",
     "method_styles",
     "FAMILY_COLOURS",
     "LEARNER_LINES",
@@ -555,6 +557,48 @@ def learning_curve_figure(
             ax.axvline(b, color="0.8", linewidth=0.8, zorder=0)
     axes[0].legend(fontsize=8)
     fig.suptitle(title or "Learning curves: mean and range over seeds")
+    return fig
+
+
+def error_time_figure(
+    panels: Mapping[str, Mapping[str, Sequence[Sequence[Mapping]]]],
+    key: str,
+    ylabel: str,
+    levels: Mapping[str, float] | None = None,
+    title: str = "",
+    styles: Mapping[str, dict] | None = None,
+) -> Figure:
+    """``key`` against the run's wall seconds (``time/wall``), log-log, a panel per entry of ``panels``.
+
+    ``panels`` maps a panel's title to its methods' runs (method -> one history per seed); every run is
+    its own line, its method's style (:func:`method_styles`; default: a colour each), since seeds end at
+    different seconds; ``levels`` (panel title -> value) draws the accuracy the panel compares at as a
+    dotted line. Steps without the metric (not evaluated) are left out of the line.
+    """
+    if not panels:
+        raise ValueError("error_time_figure needs at least one panel")
+    names = list(dict.fromkeys(m for runs in panels.values() for m in runs))
+    styles = _styles(names, styles)
+    fig = new_figure(6.2 * len(panels), 4.6)
+    axes = np.atleast_1d(fig.subplots(1, len(panels)))
+    for ax, (panel, runs) in zip(axes, panels.items()):
+        for method, histories in runs.items():
+            for i, history in enumerate(h for h in histories if h):
+                seconds, value = _column(history, "time/wall"), _column(history, key)
+                keep = np.isfinite(seconds) & np.isfinite(value)
+                label = f"{method} ({len(histories)})" if i == 0 else None
+                ax.plot(seconds[keep], value[keep], label=label, **_line(styles[method]))
+        if levels and panel in levels:
+            ax.axhline(levels[panel], color="0.4", linestyle=":", linewidth=1)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("wall time of the run (s)")
+        ax.set_ylabel(ylabel)
+        ax.set_title(panel, fontsize=10)
+        ax.grid(True, which="both", alpha=0.3)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=8)
+    fig.suptitle(title or "Error against seconds: speed at equal accuracy")
     return fig
 
 

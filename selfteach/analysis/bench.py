@@ -16,6 +16,12 @@ Rows (each a ratio, since these machines are noisy and shared):
               initial weights); ours stopped at the objective value sklearn's fit ends at
   random      rvm1_random to 251 labels against the skactiveml_random_std peer (python -m
               selfteach.analysis.peers), seed 0, each one process, side by side
+  time_to_accuracy
+              speed at equal accuracy, from the runs' records (:func:`time_to_error`): the wall time and
+              labels at which rvm1_random's off-grid error first falls to the skactiveml_random_std peer's
+              error at 251 labels, against the peer's time to 251 labels; rvm1_random_k5's and gp_random's
+              to 1.0 mm off-grid. Seed 0, one process each, one after the other, under the comparison's
+              budget (configs/comparison/rvm1.yaml). planar3's comparison has no peer, so no planar3 pair
   adaptation  weight modifications per second (T per second: weights x patterns per epoch) of the
               30-h-24 net, full batch, for every optimizer in selfteach.nets.adaptation.OPTIMIZERS but lm, as % of the bound
   per_pattern the paper's per-pattern SGD (batch_size 1) against full batch at (250, 61), ms per epoch
@@ -35,6 +41,7 @@ exact path depends on the CPU's floating point, so the claim is the band, not on
 
 from __future__ import annotations
 
+import dataclasses
 import importlib.util
 import json
 import math
@@ -542,37 +549,191 @@ def versus_sklearn(task: IKTask, quick: bool) -> list[dict]:
     return rows
 
 
-def random_vs_peer(out: Path) -> dict:
-    """rvm1_random to 251 labels against the skactiveml_random_std peer, seed 0, one process each, side by side."""
-    env = {**os.environ, "PYTHONPATH": str(PACKAGE_PARENT)}
-    ours_dir, peer_dir = out / "ours", out / "peer"
-    ours_cmd = [
+def our_command(experiment: str, run_dir: Path, overrides: Sequence[str] = (), seed: int = 0) -> list[str]:
+    """One ``selfteach-train`` run of ``experiment`` into ``run_dir`` as a command line: console, TensorBoard,
+    figures and the saved model off (no record changes)."""
+    return [
         sys.executable,
         "-m",
         "selfteach",
-        "+experiment=rvm1_random",
-        "stopping.max_labels=251",
+        f"+experiment={experiment}",
+        *overrides,
+        f"seed={seed}",
         "logging.console=false",
         "logging.tensorboard=false",
         "logging.figures=false",
         "logging.save_model=false",
-        f"hydra.run.dir={ours_dir}",
+        f"hydra.run.dir={run_dir}",
     ]
-    peer = ["-m", "selfteach.analysis.peers", "--method", "skactiveml_random_std", "--out", str(peer_dir)]
-    peer_cmd = [sys.executable, *peer]
+
+
+def peer_command(method: str, run_dir: Path, seed: int = 0) -> list[str]:
+    """One reference run (a scikit-activeml peer or a GP, ``python -m selfteach.analysis.peers``) as a command line."""
+    return [
+        sys.executable,
+        "-m",
+        "selfteach.analysis.peers",
+        "--method",
+        method,
+        "--seed",
+        str(seed),
+        "--out",
+        str(run_dir),
+    ]
+
+
+def launch(cmd: Sequence[str], run_dir: Path) -> tuple[float, dict, list[dict]]:
+    """Run ``cmd`` (a run into ``run_dir``) as a subprocess of this checkout: its process seconds, summary and records."""
+    env = {**os.environ, "PYTHONPATH": str(PACKAGE_PARENT)}
+    start = time.perf_counter()
+    done = subprocess.run(list(cmd), capture_output=True, text=True, cwd=PACKAGE_PARENT, env=env)
+    if done.returncode != 0:
+        raise RuntimeError(f"{' '.join(cmd)} failed:\n{done.stderr[-2000:]}")
+    seconds = time.perf_counter() - start
+    summary = json.loads((run_dir / "summary.json").read_text())
+    history = [json.loads(line) for line in (run_dir / "metrics.jsonl").read_text().splitlines() if line.strip()]
+    return seconds, summary, history
+
+
+def random_vs_peer(out: Path) -> dict:
+    """rvm1_random to 251 labels against the skactiveml_random_std peer, seed 0, one process each, side by side."""
+    ours_dir, peer_dir = out / "ours", out / "peer"
+    ours_cmd = our_command("rvm1_random", ours_dir, ["stopping.max_labels=251"])
+    peer_cmd = peer_command("skactiveml_random_std", peer_dir)
     row = {}
     for key, cmd, run_dir in (("ours", ours_cmd, ours_dir), ("peer", peer_cmd, peer_dir)):
-        start = time.perf_counter()
-        done = subprocess.run(cmd, capture_output=True, text=True, cwd=PACKAGE_PARENT, env=env)
-        if done.returncode != 0:
-            raise RuntimeError(f"{' '.join(cmd)} failed:\n{done.stderr[-2000:]}")
-        row[f"{key}_process_s"] = time.perf_counter() - start
-        summary = json.loads((run_dir / "summary.json").read_text())
+        row[f"{key}_process_s"], summary, _ = launch(cmd, run_dir)
         row[f"{key}_wall_s"] = summary["wall_time"]
         row[f"{key}_labels"] = summary.get("labelled")
         row[f"{key}_offgrid_mm"] = summary.get("offgrid_position_error_mm")
     row["ours_vs_peer"] = row["ours_wall_s"] / row["peer_wall_s"]
     return row
+
+
+# --------------------------------------------------------------------- time to accuracy
+OFFGRID_KEY = "offgrid/position_error_mm"
+# What the time-to-accuracy figure keeps of a record (the JSON stays small, the figure redraws from it).
+CURVE_KEYS = ("step", "search/labelled", "time/wall", OFFGRID_KEY)
+
+
+def _finite(value) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+
+def time_to_error(history: Sequence[dict], level: float, key: str = OFFGRID_KEY) -> tuple[float, int] | None:
+    """(wall seconds, labels) at the first record whose ``key`` is at or below ``level``; None if none was.
+
+    The seconds are the record's ``time/wall``: the run's cumulative wall time, learning, creation, the
+    teacher and the evaluation all in it, for our learner (closed after the step's creation, which can
+    only make ours later) and the references' loop (:func:`selfteach.analysis.loop.run_reference`, closed
+    after the fit and its scores) alike. Records not evaluated (NaN, ``logging.eval_every``) are passed over.
+    """
+    for record in history:
+        value = record.get(key)
+        if _finite(value) and value <= level:
+            wall, labels = record.get("time/wall"), record.get("search/labelled")
+            if not _finite(wall) or not _finite(labels):
+                raise ValueError(f"a record of {key} = {value} has no time/wall and search/labelled: {sorted(record)}")
+            return float(wall), int(labels)
+    return None
+
+
+def time_to_labels(history: Sequence[dict], labels: int, key: str = OFFGRID_KEY) -> tuple[float, int, float] | None:
+    """(wall seconds, labels, ``key``) at the first evaluated record with at least ``labels`` examples labelled;
+    None if the run never labelled that many."""
+    for record in history:
+        value, count = record.get(key), record.get("search/labelled")
+        if _finite(count) and count >= labels and _finite(value):
+            return float(record["time/wall"]), int(count), float(value)
+    return None
+
+
+def accuracy_pair(
+    ours: Sequence[dict],
+    reference: Sequence[dict],
+    level: float | None = None,
+    labels: int = 251,
+    key: str = OFFGRID_KEY,
+) -> dict:
+    """Our run's time to an accuracy against the reference's, from the two runs' records.
+
+    ``level`` None: the level is the reference's ``key`` at ``labels`` labels, and the reference's time is
+    its time to ``labels`` labels; else both times are each run's to ``level``. ``ratio`` is ours over the
+    reference's; a run that never reached the level has None for its seconds, labels and the ratio.
+    """
+    if level is None:
+        at = time_to_labels(reference, labels, key)
+        if at is None:
+            raise ValueError(f"the reference run never labelled {labels} examples (its last record: {reference[-1:]})")
+        ref_s, ref_labels, level = at
+    else:
+        ref_s, ref_labels = time_to_error(reference, level, key) or (None, None)
+    ours_s, ours_labels = time_to_error(ours, level, key) or (None, None)
+    last = next((r for r in reversed(ours) if _finite(r.get(key))), {})
+    return {
+        "level": level,
+        "ours_s": ours_s,
+        "ours_labels": ours_labels,
+        "reference_s": ref_s,
+        "reference_labels": ref_labels,
+        "ratio": ours_s / ref_s if ours_s is not None and ref_s else None,
+        "ours_final": last.get(key),
+        "ours_final_labels": last.get("search/labelled"),
+        "ours_total_s": ours[-1]["time/wall"] if ours else None,
+    }
+
+
+@dataclasses.dataclass(frozen=True)
+class AccuracyPair:
+    """One time-to-accuracy comparison: our experiment, the reference run against it, and the level."""
+
+    ours: str  # configs/experiment/<ours>.yaml, run under the comparison's budget
+    reference: str  # a peer or GP method of python -m selfteach.analysis.peers
+    level: float | None = None  # off-grid mm; None: the reference's error at ``labels``
+    labels: int = 251
+
+
+TIME_TO_ACCURACY = (
+    AccuracyPair("rvm1_random", "skactiveml_random_std"),
+    AccuracyPair("rvm1_random_k5", "gp_random", level=1.0),
+)
+
+
+def time_to_accuracy(out: Path, seed: int = 0, pairs: Sequence[AccuracyPair] = TIME_TO_ACCURACY) -> list[dict]:
+    """Every pair run (ours, then its reference, one process each, one after the other) into ``out``: a row each
+    (:func:`accuracy_pair`), with both runs' curves (:data:`CURVE_KEYS`) for the figure."""
+    from .methods import task_comparison
+
+    budget = task_comparison("rvm1").budget()  # max_labels 251, no stop on G, final fit: the comparison's runs
+    rows = []
+    for pair in pairs:
+        ours_dir, ref_dir = out / f"{pair.ours}_seed{seed}", out / f"{pair.reference}_seed{seed}"
+        ours_process_s, _, ours = launch(our_command(pair.ours, ours_dir, budget, seed), ours_dir)
+        ref_process_s, _, reference = launch(peer_command(pair.reference, ref_dir, seed), ref_dir)
+        row = {"ours_method": pair.ours, "reference_method": pair.reference, "seed": seed, "labels": pair.labels}
+        row.update(accuracy_pair(ours, reference, pair.level, pair.labels))
+        row["level_from_reference"] = pair.level is None
+        row["ours_process_s"], row["reference_process_s"] = ours_process_s, ref_process_s
+        row["curves"] = {
+            name: [{k: r[k] for k in CURVE_KEYS if k in r} for r in history]
+            for name, history in ((pair.ours, ours), (pair.reference, reference))
+        }
+        rows.append(row)
+    return rows
+
+
+def time_to_accuracy_figure(rows: Sequence[dict]):
+    """The time-to-accuracy rows' off-grid error against seconds, a panel a pair (:func:`selfteach.figures.error_time_figure`)."""
+    from .. import figures
+
+    panels = {
+        f"{r['ours_method']} against {r['reference_method']}, seed {r['seed']}": {
+            m: [c] for m, c in r["curves"].items()
+        }
+        for r in rows
+    }
+    levels = {title: r["level"] for title, r in zip(panels, rows)}
+    return figures.error_time_figure(panels, OFFGRID_KEY, "off-grid position error (mm)", levels)
 
 
 def sweep(quick: bool, out: Path) -> dict:
@@ -611,6 +772,30 @@ def sweep(quick: bool, out: Path) -> dict:
 
 
 # ---------------------------------------------------------------------------------- output
+def time_to_accuracy_lines(rows: Sequence[dict]) -> list[str]:
+    """The table's lines of the time-to-accuracy rows (:func:`time_to_accuracy`)."""
+    lines = []
+    for a in rows:
+        if a["level_from_reference"]:
+            what = f"{a['reference_method']}'s error at {a['labels']} labels, {a['level']:.2f} mm off-grid"
+            theirs = f"{a['reference_method']} to {a['reference_labels']} labels: {a['reference_s']:.1f} s"
+        else:
+            what = f"{a['level']:g} mm off-grid"
+            theirs = (
+                f"{a['reference_method']}: {a['reference_s']:.1f} s ({a['reference_labels']} labels)"
+                if a["reference_s"] is not None
+                else f"{a['reference_method']}: not reached"
+            )
+        ours = (
+            f"{a['ours_s']:.1f} s ({a['ours_labels']} labels)"
+            if a["ours_s"] is not None
+            else f"not reached: {a['ours_final']:.2f} mm at {a['ours_final_labels']} labels"
+        )
+        ratio = f"{a['ratio']:.2f}x the time" if a["ratio"] is not None else "-"
+        lines.append(f"| {a['ours_method']} to {what}, seed {a['seed']} | {ours} | {theirs} | {ratio} |")
+    return lines
+
+
 def table(r: dict) -> str:
     lines = [
         f"machine: {r['machine']}",
@@ -618,20 +803,22 @@ def table(r: dict) -> str:
         "| figure | measured | reference (same run) | ratio |",
         "|---|---|---|---|",
     ]
-    gm = r["gemm"]
-    lines.append(
-        f"| sgemm {gm['large_n']}^3, 1 thread | {gm['large_flops'] / 1e9:.1f} GFLOP/s | bound "
-        f"{gm['bound_weight_updates_per_s']:.3g} weight mods/s (/6 FLOP) | - |"
-    )
-    lines.append(
-        f"| sgemm (250x30)@(30x61) | {gm['small_flops'] / 1e9:.2f} GFLOP/s | large sgemm | {gm['small_vs_large']:.1%} |"
-    )
-    if "large_flops_float64" in gm:
+    gm = r.get("gemm")
+    if gm:
+        lines.append(
+            f"| sgemm {gm['large_n']}^3, 1 thread | {gm['large_flops'] / 1e9:.1f} GFLOP/s | bound "
+            f"{gm['bound_weight_updates_per_s']:.3g} weight mods/s (/6 FLOP) | - |"
+        )
+        lines.append(
+            f"| sgemm (250x30)@(30x61) | {gm['small_flops'] / 1e9:.2f} GFLOP/s | large sgemm | "
+            f"{gm['small_vs_large']:.1%} |"
+        )
+    if gm and "large_flops_float64" in gm:
         lines.append(
             f"| dgemm {gm['large_n']}^3, 1 thread | {gm['large_flops_float64'] / 1e9:.1f} GFLOP/s | bound "
             f"{gm['bound_weight_updates_per_s_float64']:.3g} weight mods/s (/6 FLOP) | - |"
         )
-    for a in r["adaptation"]:
+    for a in r.get("adaptation", []):
         lines.append(
             f"| adaptation {a['optimizer']} (N, h) = ({a['N']}, {a['h']}) | {a['weight_updates_per_s']:.3g} "
             f"weight mods/s ({a['ms_per_epoch']:.3f} ms/epoch) | {a.get('bound_dtype', 'float32')} GEMM bound | "
@@ -663,6 +850,7 @@ def table(r: dict) -> str:
             f"({rd['ours_offgrid_mm']:.1f} mm off-grid) | skactiveml_random_std {rd['peer_wall_s']:.1f} s "
             f"({rd['peer_offgrid_mm']:.1f} mm) | {rd['ours_vs_peer']:.2f}x |"
         )
+    lines += time_to_accuracy_lines(r.get("time_to_accuracy", []))
     pp = r.get("per_pattern")
     if pp:
         lines.append(
@@ -671,43 +859,49 @@ def table(r: dict) -> str:
             f"full batch {pp['full_batch_ms_per_epoch']:.3f} ms/epoch | full batch "
             f"{pp['full_batch_vs_per_pattern']:.0f}x as fast |"
         )
-    v = r["evaluation"]
-    lines.append(
-        f"| evaluation of a step ({v['grid']} grid + {v['offgrid']} off-grid, h = 61) | "
-        f"{v['ms_per_step']:.2f} ms "
-        f"(cached FK) | chain FK: {v['chain_ms_per_step']:.2f} ms | {v['chain_vs_cached']:.1f}x |"
-    )
-    t = r["teacher"]
-    lines.append(
-        f"| teacher, {t['targets']} targets in one batch | {t['batch_labels_per_s']:,.0f} labels/s | "
-        f"one at a time ({t['singles_timed']} timed): {t['single_labels_per_s']:,.0f} labels/s | "
-        f"{t['batch_vs_single']:.1f}x |"
-    )
-    for c in r["creation"]:
+    v = r.get("evaluation")
+    if v:
+        lines.append(
+            f"| evaluation of a step ({v['grid']} grid + {v['offgrid']} off-grid, h = 61) | "
+            f"{v['ms_per_step']:.2f} ms "
+            f"(cached FK) | chain FK: {v['chain_ms_per_step']:.2f} ms | {v['chain_vs_cached']:.1f}x |"
+        )
+    t = r.get("teacher")
+    if t:
+        lines.append(
+            f"| teacher, {t['targets']} targets in one batch | {t['batch_labels_per_s']:,.0f} labels/s | "
+            f"one at a time ({t['singles_timed']} timed): {t['single_labels_per_s']:,.0f} labels/s | "
+            f"{t['batch_vs_single']:.1f}x |"
+        )
+    for c in r.get("creation", []):
         lines.append(
             f"| creation, {c['children']:,} children from {c['parents']} parents | "
             f"{c['offspring_per_s']:,.0f} offspring/s | DEAP loop {c['deap_offspring_per_s']:,.0f}/s | "
             f"{c['vs_deap']:.0f}x |"
         )
-    e = r["end_to_end"]
-    lines.append(
-        f"| {e['experiment']} end to end: {e['steps']} steps ({e['stop_reason']}), T = "
-        f"{e['weight_updates']:.3g} | {e['wall_time']:.1f} s wall | paper's T 1.16e10 | "
-        f"T = {e['weight_updates_vs_paper']:.3g}x the paper's |"
-    )
-    for p in PHASES:
-        lines.append(f"| - {p} | {e[p + '_seconds']:.2f} s | wall | {e[p + '_fraction']:.1%} |")
-    lines.append(
-        f"| - phase timers summed | {sum(e[p + '_seconds'] for p in PHASES):.2f} s | wall | "
-        f"{e['timers_sum_vs_wall']:.1%} |"
-    )
-    lines.append(f"| - evaluation per step | {e['evaluation_ms_per_step']:.2f} ms | - | - |")
+    e = r.get("end_to_end")
+    if e:
+        lines.append(
+            f"| {e['experiment']} end to end: {e['steps']} steps ({e['stop_reason']}), T = "
+            f"{e['weight_updates']:.3g} | {e['wall_time']:.1f} s wall | paper's T 1.16e10 | "
+            f"T = {e['weight_updates_vs_paper']:.3g}x the paper's |"
+        )
+        for p in PHASES:
+            lines.append(f"| - {p} | {e[p + '_seconds']:.2f} s | wall | {e[p + '_fraction']:.1%} |")
+        lines.append(
+            f"| - phase timers summed | {sum(e[p + '_seconds'] for p in PHASES):.2f} s | wall | "
+            f"{e['timers_sum_vs_wall']:.1%} |"
+        )
+        lines.append(f"| - evaluation per step | {e['evaluation_ms_per_step']:.2f} ms | - | - |")
     if "sweep" in r:
         s = r["sweep"]
         lines.append(
             f"| sweep of {s['jobs']} smoke jobs, n_jobs 2 | {s['seconds_n_jobs_2']:.1f} s | n_jobs 1: "
             f"{s['seconds_n_jobs_1']:.1f} s | {s['speedup_2_vs_1']:.2f}x |"
         )
+    if "scaling" not in r:
+        return "\n".join(lines)
+    steps = r["scaling"]
     lines += [
         "",
         "seconds per selection step against |D| and h (a sample of the run's steps):",
@@ -715,7 +909,6 @@ def table(r: dict) -> str:
         "| step | \\|D\\| | h | epochs | s/step | adaptation s |",
         "|---|---|---|---|---|---|",
     ]
-    steps = r["scaling"]
     pick = sorted({round(i * (len(steps) - 1) / 7) for i in range(8)}) if steps else []
     for i in pick:
         s = steps[i]
@@ -746,42 +939,89 @@ def machine() -> str:
     return f"{cpu}, {os.cpu_count()} cores, load average {load:.2f}, torch {torch.__version__}, 1 intra-op thread"
 
 
+# The table's rows, in its order: ``measure(rows=...)`` (``scripts/bench.py --rows``) runs only those named.
+ROWS = (
+    "gemm",
+    "adaptation",
+    "driver",
+    "sklearn",
+    "per_pattern",
+    "evaluation",
+    "teacher",
+    "creation",
+    "end_to_end",
+    "sweep",
+    "random",
+    "time_to_accuracy",
+)
+
+
 def measure(
     quick: bool,
     work_dir: Path,
-    end_to_end_settings: ExperimentSettings,
+    end_to_end_settings: ExperimentSettings | None,
     *,
     with_sweep: bool = True,
     with_sklearn: bool = True,
     command: str = "",
+    rows: Sequence[str] | None = None,
 ) -> dict:
     """Every row of the table, in one process on one intra-op thread: the figures :func:`table` prints.
 
-    ``work_dir`` receives the runs (end to end, the sweep, the random row); ``end_to_end_settings`` is the
-    end-to-end row's run (:func:`end_to_end_overrides`). ``with_sklearn`` needs the ``peers`` extra,
-    ``with_sweep`` the joblib launcher; the random row runs only in the full table with scikit-learn.
+    ``work_dir`` receives the runs (end to end, the sweep, the random and time-to-accuracy rows);
+    ``end_to_end_settings`` is the end-to-end row's run (:func:`end_to_end_overrides`). ``with_sklearn``
+    needs the ``peers`` extra, ``with_sweep`` the joblib launcher; the random and time-to-accuracy rows run
+    only in the full table with scikit-learn. ``rows`` (names of :data:`ROWS`) runs only those, whatever the
+    flags say, and the gemm row too where a row is measured against its bound.
     """
+    if rows is not None:
+        if unknown := [name for name in rows if name not in ROWS]:
+            raise ValueError(f"unknown bench rows {unknown}; the rows are {', '.join(ROWS)}")
+        wanted = set(rows)
+        if wanted & {"adaptation", "driver", "per_pattern"}:
+            wanted.add("gemm")  # their bound
+        if "per_pattern" in wanted:
+            wanted.add("adaptation")  # its full-batch reference
+    else:
+        wanted = set(ROWS) - {"sklearn", "sweep", "random", "time_to_accuracy"}
+        wanted |= {"sweep"} if with_sweep else set()
+        wanted |= {"sklearn"} if with_sklearn else set()
+        wanted |= {"random", "time_to_accuracy"} if with_sklearn and not quick else set()
+        if "sgd" not in OPTIMIZERS:
+            wanted.discard("per_pattern")
+    if "end_to_end" in wanted and end_to_end_settings is None:
+        raise ValueError("the end_to_end row needs its run's settings (end_to_end_overrides)")
     torch.set_num_threads(1)
-    task = IKTask.from_settings(TaskSettings())
+    needs_task = {"adaptation", "driver", "sklearn", "per_pattern", "evaluation", "teacher", "creation"}
+    task = IKTask.from_settings(TaskSettings()) if wanted & needs_task else None
     r: dict = {"quick": quick, "machine": machine(), "command": command}
-    r["gemm"] = gemm(quick)
-    gm = r["gemm"]
-    r["adaptation"] = adaptation(
-        task, gm["bound_weight_updates_per_s"], gm["bound_weight_updates_per_s_float64"], quick
-    )
-    r["driver"] = driver(task, gm["large_flops_float64"], quick)
-    if with_sklearn:
+    if "gemm" in wanted:
+        r["gemm"] = gemm(quick)
+    if "adaptation" in wanted:
+        gm = r["gemm"]
+        r["adaptation"] = adaptation(
+            task, gm["bound_weight_updates_per_s"], gm["bound_weight_updates_per_s_float64"], quick
+        )
+    if "driver" in wanted:
+        r["driver"] = driver(task, r["gemm"]["large_flops_float64"], quick)
+    if "sklearn" in wanted:
         r["sklearn"] = versus_sklearn(task, quick)
-    if "sgd" in OPTIMIZERS:
+    if "per_pattern" in wanted:
         r["per_pattern"] = per_pattern(task, r["adaptation"], quick)
-    r["evaluation"] = evaluation(task, quick)
-    r["teacher"] = teacher(task, quick)
-    r["creation"] = creation(task, quick)
-    r["end_to_end"], r["scaling"] = end_to_end(end_to_end_settings, work_dir / "run")
-    if with_sweep:
+    if "evaluation" in wanted:
+        r["evaluation"] = evaluation(task, quick)
+    if "teacher" in wanted:
+        r["teacher"] = teacher(task, quick)
+    if "creation" in wanted:
+        r["creation"] = creation(task, quick)
+    if "end_to_end" in wanted:
+        r["end_to_end"], r["scaling"] = end_to_end(end_to_end_settings, work_dir / "run")
+    if "sweep" in wanted:
         r["sweep"] = sweep(quick, work_dir / "sweep")
-    if not quick and with_sklearn:
+    if "random" in wanted:
         r["random"] = random_vs_peer(work_dir / "random")
+    if "time_to_accuracy" in wanted:
+        r["time_to_accuracy"] = time_to_accuracy(work_dir / "time_to_accuracy")
     return r
 
 

@@ -79,10 +79,21 @@ def _figures(comparison: Comparison, root: Path, title: str) -> list[str]:
         "learning_curves.png": figures.learning_curve_figure(
             runs, key, budgets, f"off-grid {metric_label(key)}", title, styles
         ),
+        # speed at equal accuracy: the seconds each run took to each error (the machine's and its load's)
+        "error_seconds.png": figures.error_time_figure(
+            {"every run of the comparison": runs}, key, f"off-grid {metric_label(key)}", title=title, styles=styles
+        ),
     }
     for name, fig in drawn.items():
         write_atomically(root / name, figures.figure_png(fig))
-    return ["![comparison](comparison.png)", "", "![learning curves](learning_curves.png)", ""]
+    return [
+        "![comparison](comparison.png)",
+        "",
+        "![learning curves](learning_curves.png)",
+        "",
+        "![error against seconds](error_seconds.png)",
+        "",
+    ]
 
 
 def _saved(comparison: Comparison, command: str | None, sweep_seconds: float | None) -> dict:

@@ -70,6 +70,7 @@ def test_the_report_builds_its_table_from_two_tiny_runs(tiny_sweep):
     assert "| `rvm1_random` |" in text and "## Examples labelled to first reach a level" in text
     assert "| `rvm1_random` | random examples from the reachable grid |" in text  # its experiment's own line
     assert (sweep / "comparison.png").read_bytes()[:4] == b"\x89PNG"
+    assert (sweep / "error_seconds.png").read_bytes()[:4] == b"\x89PNG" and "error_seconds.png" in text
     saved = json.loads((sweep / "comparison.json").read_text())
     assert set(saved["labelled_to_reach"]) == {"rvm1", "rvm1_random"}
 
