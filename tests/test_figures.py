@@ -12,6 +12,7 @@ from selfteach.cli import compose_settings
 from selfteach.figures import (
     comparison_figure,
     curve_on_grid,
+    error_time_figure,
     figure_to_rgb,
     growth_figure,
     joint_space_figure,
@@ -136,6 +137,25 @@ def test_comparison_figure_writes_a_png_with_every_method(tmp_path):
     labels = [t.get_text() for t in fig.legends[0].get_texts()]
     assert labels == ["self-teaching (n=2)", "random (n=1)", "passive (n=1): all labelled up front"]
     assert fig.axes[2].get_yscale() == "log" and fig.axes[1].get_xscale() == "log"
+
+
+def test_error_time_figure_draws_every_run_against_its_seconds(tmp_path):
+    timed = [{**r, "time/wall": 1.5 * r["step"]} for r in _history()]
+    timed[2]["grid/position_error_mm"] = math.nan  # a step not evaluated: left out of the line
+    other = [{**r, "time/wall": 0.2 * r["step"]} for r in _history(steps=4)]
+    panels = {"ours against the peer": {"ours": [timed, timed[:3]], "peer": [other]}, "second pair": {"ours": [other]}}
+    fig = error_time_figure(panels, "grid/position_error_mm", "grid error (mm)", {"second pair": 2.0})
+    (path,) = save_figures({"seconds": fig}, tmp_path)
+    assert _is_png(path)
+    first, second = fig.axes[:2]
+    assert first.get_title() == "ours against the peer" and first.get_xscale() == first.get_yscale() == "log"
+    lines = first.get_lines()
+    assert [line.get_label() for line in lines] == ["ours (2)", "_child1", "peer (1)"]
+    assert list(lines[0].get_xdata()) == [1.5, 3.0, 6.0, 7.5, 9.0]  # step 3 (4.5 s) has no error
+    assert list(lines[0].get_ydata()) == [300.0, 150.0, 75.0, 60.0, 50.0]
+    assert [list(line.get_ydata()) for line in second.get_lines()] == [[300.0, 150.0, 100.0, 75.0], [2.0, 2.0]]
+    with pytest.raises(ValueError, match="at least one panel"):
+        error_time_figure({}, "grid/position_error_mm", "grid error (mm)")
 
 
 def test_each_method_is_drawn_in_its_style(tmp_path):

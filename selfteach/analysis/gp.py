@@ -150,8 +150,8 @@ def run_gp(settings: GPSettings, task_settings: TaskSettings, run_dir: str | Pat
     reference = GPReference(settings)
     if task_settings.output_code.kind != "real":
         raise ValueError("the GP regresses real outputs: task.output_code.kind must be 'real'")
-    start = time.perf_counter()
     task = task or IKTask.from_settings(task_settings, dtype=torch.float64)
+    start = time.perf_counter()  # the run's clock starts with learning, after the task is built, as ours does
     config = {
         "name": settings.method,
         "seed": settings.seed,

@@ -311,8 +311,8 @@ def run_peer(
     summary (as ``summary.json``)."""
     require_peers()
     check_peer(settings, task_settings)
-    start = time.perf_counter()
     task = task or IKTask.from_settings(task_settings, dtype=torch.float64)
+    start = time.perf_counter()  # the run's clock starts with learning, after the task is built, as ours does
     reference = PeerReference(settings)
     config = {
         "name": reference.name,
