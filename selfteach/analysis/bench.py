@@ -633,7 +633,7 @@ def time_to_error(history: Sequence[dict], level: float, key: str = OFFGRID_KEY)
         if _finite(value) and value <= level:
             wall, labels = record.get("time/wall"), record.get("search/labelled")
             if not _finite(wall) or not _finite(labels):
-                raise ValueError(f"a record of {key} = {value} has no time/wall and search/labelled: {sorted(record)}")
+                raise ValueError(f"a record of {key} = {value} has no time/wall or search/labelled: {sorted(record)}")
             return float(wall), int(labels)
     return None
 
