@@ -108,6 +108,7 @@ def build_learner(
         schedule=c.schedule,
         source=c.source,
         pool=c.pool,
+        pool_samples=c.pool_samples,
         method=settings.method,
         eval_every=settings.logging.eval_every,
         scaling=scaling,

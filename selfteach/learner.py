@@ -264,6 +264,7 @@ class SelfTeacher:
         method: str = "incremental",
         eval_every: int = 1,
         pool: str = "reachable",
+        pool_samples: int = 1000,
         scaling: Scaling | None = None,
         bootstrap_seed: int | None = None,
         lessons: str = "teacher",
@@ -288,6 +289,7 @@ class SelfTeacher:
         self.schedule = schedule
         self.source = source
         self.pool = pool
+        self.pool_samples = int(pool_samples)  # without a grid: the box's random samples drawn at a time
         self.method = method
         self.eval_every = int(eval_every)
         # What the net reads and emits (METHOD.md §9): ``model`` is the net as the loop sees it (input code
@@ -329,7 +331,9 @@ class SelfTeacher:
         self.training_set = space.take(order[:seed_examples])
         self.counts.queries = self.counts.labelled = seed_examples
         self.candidates = space.empty()
-        if self.source == "pool":
+        if self.source == "pool" and not self.task.gridded:
+            self._top_up_pool(0)  # random samples of the box: it has no grid to list
+        elif self.source == "pool":
             self.candidates = space.take(order[seed_examples:].sort().values)
             if self.selection.needs_labels:  # eq. 10 needs every candidate's label before selection
                 self._count_the_grid_asked()
@@ -379,10 +383,28 @@ class SelfTeacher:
         self.counts.labelled = space.num_reachable
         self.counts.unreachable = space.num_points - space.num_reachable
 
-    def _unreachable_grid(self) -> Examples:
-        """The grid points the teacher cannot answer, as Examples with NaN values and targets."""
+    @property
+    def _asks_when_picked(self) -> bool:
+        """Whether the pool's candidates are asked only when picked: a gridless task's box samples."""
+        return self.source == "pool" and self.pool == "box" and not self.task.gridded
+
+    def _top_up_pool(self, count: int) -> None:
+        """A gridless task's pool (``creation.pool_samples``): while it holds fewer than ``count`` candidates (at
+        the start: none), ``pool_samples`` more random points of the box, drawn from the run's generator. The
+        box pool's join unasked (NaN, a query when picked); the oracle's are asked now, free, and only the
+        answered ones join (it knows what the arm can reach)."""
+        while len(self.candidates) < max(1, count):
+            positions = self.creation.random_positions(self.pool_samples, self.generator)
+            if self.pool == "box":
+                drawn = self._unlabelled(positions)
+            else:
+                drawn, _ = self.task.label(positions)
+            self.candidates = Examples.cat([self.candidates, drawn])
+
+    def _unlabelled(self, positions: torch.Tensor) -> Examples:
+        """Positions (N, D) as Examples with NaN values and targets: candidates the teacher has not answered."""
         like = self.task.space.examples
-        positions = self.task.grid_positions()[~self.task.space.reachable].to(like.positions.dtype)
+        positions = positions.to(like.positions.dtype)
         n = positions.shape[0]
         return Examples(
             positions,
@@ -390,6 +412,10 @@ class SelfTeacher:
             self.task.encode_positions(positions).to(like.inputs.dtype),
             torch.full((n, like.targets.shape[1]), math.nan, dtype=like.targets.dtype),
         )
+
+    def _unreachable_grid(self) -> Examples:
+        """The grid points the teacher cannot answer, as Examples with NaN values and targets."""
+        return self._unlabelled(self.task.grid_positions()[~self.task.space.reachable])
 
     @property
     def wall_time(self) -> float:
@@ -526,10 +552,12 @@ class SelfTeacher:
 
     def _select(self) -> int:
         """Move the chosen candidates into D; the number of candidates taken out of C (asked, for a pool)."""
-        if len(self.candidates) == 0:
-            return 0
         pays = self.source == "pool" and not self.selection.needs_labels  # only what is picked is asked
         count = min(self.selection.lam, self.budget.left(self.counts)) if pays else self.selection.lam
+        if count and self.source == "pool" and not self.task.gridded:
+            self._top_up_pool(count)
+        if len(self.candidates) == 0:
+            return 0
         if count == 0:
             return 0
         chosen = self.selection.choose(
@@ -543,15 +571,19 @@ class SelfTeacher:
         )
         keep = torch.ones(len(self.candidates), dtype=torch.bool)
         keep[chosen] = False
+        asked = None  # a gridless box pool's picks, as the teacher answered them
         if pays:
-            answered = torch.isfinite(self.candidates.targets[chosen]).all(dim=1)  # NaN: off the box pool's reach
+            if self._asks_when_picked:
+                asked, answered = self.task.label(self.candidates.positions[chosen])
+            else:
+                answered = torch.isfinite(self.candidates.targets[chosen]).all(dim=1)  # NaN: off the box pool's reach
             self.counts.queries += len(chosen)
             self.counts.labelled += int(answered.sum())
             self.counts.unreachable += int((~answered).sum())
             rejected = self.candidates.inputs[chosen[~answered]].to(self.rejected.dtype)
             self.rejected = torch.cat([self.rejected, rejected])
             chosen = chosen[answered]
-        selected = self.candidates.take(chosen).of_generation(self.step)
+        selected = (self.candidates.take(chosen) if asked is None else asked).of_generation(self.step)
         self.training_set = Examples.cat([self.training_set, selected])
         self.candidates = self.candidates.take(keep.nonzero().flatten())
         if self.weights is not None:

@@ -141,15 +141,16 @@ def sweep_commands(
     task's label budget, then each method that labels the grid up front under its own overrides
     (``spec.up_front``). ``overrides`` go last.
 
-    ``quick`` replaces every budget with :data:`QUICK_BUDGET` (:data:`QUICK_UP_FRONT` for the up-front methods,
-    in one multirun). ``spec``: the task's comparison (default rvm1's).
+    ``quick`` replaces every budget with the task's quick budget (``spec.quick``, default :data:`QUICK_BUDGET`;
+    :data:`QUICK_UP_FRONT` for the up-front methods, in one multirun). ``spec``: the task's comparison (default
+    rvm1's).
     """
     spec = spec or task_comparison("rvm1")
     budgeted = [m for m in methods if m not in spec.up_front]
     up_front = [m for m in methods if m in spec.up_front]
     commands = []
     if budgeted:
-        budget = QUICK_BUDGET if quick else spec.budget()
+        budget = (QUICK_BUDGET if spec.quick is None else spec.quick) if quick else spec.budget()
         commands.append(sweep_command(sweep_dir, budgeted, seeds, [*budget, *overrides], jobs, python))
     if quick and up_front:
         commands.append(sweep_command(sweep_dir, up_front, seeds, [*QUICK_UP_FRONT, *overrides], jobs, python))

@@ -41,7 +41,7 @@ FAMILIES: tuple[str, ...] = ("self-teaching", "pool", "passive", "peers", "gp", 
 POOLS: tuple[str, ...] = ("reachable", "box")
 LEARNERS: tuple[str, ...] = ("single", "ensemble", "sgd")
 _METHOD_KEYS = {"family", "pool", "learner", "up_front"}
-_FILE_KEYS = {"label_budgets", "budget", "speed_levels", "default", "methods", "peers"}
+_FILE_KEYS = {"label_budgets", "budget", "speed_levels", "default", "methods", "peers", "quick", "reach"}
 
 
 @dataclass(frozen=True)
@@ -69,6 +69,10 @@ class TaskComparison:
     budget_overrides: tuple[str, ...] = ()  # the rest of the budget of the methods that label as they go
     speed_levels: tuple[float, ...] = ()  # the objective's levels of the convergence-speed table
     peers: tuple[str, ...] = ()  # the default peers; none: the peers do not regress this task
+    # --quick's budget of this task (None: selfteach.analysis.launch.QUICK_BUDGET, a 5 x 5 x 5 grid)
+    quick: tuple[str, ...] | None = None
+    # the method whose final error, doubled, is the level of the queries-to-reach table (None: no table)
+    reach: str | None = None
     path: Path | None = field(default=None, compare=False)
 
     @property
@@ -145,6 +149,10 @@ def task_comparison(task: str) -> TaskComparison:
     if missing := [m for m in default if m not in methods]:
         raise ValueError(f"{path}: default names {missing}, which are not among its methods")
     peers = _strings(path, "peers", data.get("peers", []))
+    quick = _strings(path, "quick", data["quick"]) if "quick" in data else None
+    reach = data.get("reach")
+    if reach is not None and (not isinstance(reach, str) or reach not in methods):
+        raise ValueError(f"{path}: reach names {reach!r}, which is not among its methods")
     if not_peers := [p for p in peers if not is_peer(p)]:
         raise ValueError(f"{path}: peers names {not_peers}, which are not peers")
     return TaskComparison(
@@ -155,6 +163,8 @@ def task_comparison(task: str) -> TaskComparison:
         _strings(path, "budget", data.get("budget", [])),
         _numbers(path, "speed_levels", data.get("speed_levels"), float),
         peers,
+        quick,
+        reach,
         path,
     )
 

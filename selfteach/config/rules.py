@@ -192,11 +192,16 @@ def _weighting(s: ExperimentSettings, _task: Any) -> str | None:
 
 
 def _no_grid(s: ExperimentSettings, _task: Any) -> str | None:
-    if s.task.grid is False and (s.creation.source == "pool" or s.method == "passive"):
-        what = "passive training takes" if s.method == "passive" else "creation.source=pool picks from"
+    # Without a grid a pool is random samples of the box (creation.pool_samples): random or greedy picks
+    # ask only what they pick, but eq. 10 and passive training would label the whole pool up front, and
+    # there is no whole to label.
+    up_front = s.creation.source == "pool" and s.selection.strategy == "criticality"
+    if s.task.grid is False and (up_front or s.method == "passive"):
+        what = "passive training labels" if s.method == "passive" else "selection by eq. 10 from a pool labels"
         return (
-            f"without a grid {what} the reference set, which G and the off-grid metrics are read on: "
-            f"set task.grid: true, or creation.source: genetic with method: incremental"
+            f"without a grid {what} every input before its first step, and a box that cannot be listed has no "
+            f"'every': set task.grid: true, or selection.strategy: random or igs (a pool of random samples of "
+            f"the box), or creation.source: genetic with method: incremental"
         )
     return None
 
@@ -250,9 +255,9 @@ CROSS_RULES: tuple[CrossRule, ...] = (
         _committee_brood,
     ),
     CrossRule(
-        "a pool or passive training needs a grid",
+        "labelling every input up front needs a grid",
         "task.grid",
-        ("task.grid", "creation.source", "method"),
+        ("task.grid", "creation.source", "selection.strategy", "method"),
         _no_grid,
     ),
     CrossRule(

@@ -327,6 +327,11 @@ class CreationSettings:
     # (it is told which targets the arm can reach, so it never wastes a query); box, every point of the
     # box's grid, where an unreachable pick costs a query and returns no label, as for self-teaching.
     pool: str = setting("reachable", Options(POOLS))
+    # A task without a grid (task.grid: false) has no grid to list: its pool is random samples of the box
+    # drawn from the run's generator, this many at a time, topped up when fewer than λ are left. box: each
+    # sample is asked when picked (a query; wasted where unreachable); reachable, the oracle: the samples
+    # are asked as they are drawn, free, and only the answered ones join the pool.
+    pool_samples: int = setting(1000, COUNT)
     mu: float = setting(0.05, Interval(Real, 0, 1))  # μ: mutation rate per gene
     offspring: int = setting(
         20, Interval(Integral, 2, None, closed="left")

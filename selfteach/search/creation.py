@@ -167,7 +167,15 @@ class Creation:
         return children.to(train.inputs.dtype) if bits else children
 
     def random_genomes(self, count: int, generator: torch.Generator) -> Tensor:
-        """``count`` random immigrants: the genomes of grid points drawn uniformly (with replacement).
+        """``count`` random immigrants: the genomes of grid points drawn uniformly (with replacement)."""
+        positions = self.random_positions(count, generator)
+        if self.genes == "real":
+            return self.positions_to_genes(positions)
+        return self.task.encode_positions(positions.to(self.task.dtype))
+
+    def random_positions(self, count: int, generator: torch.Generator) -> Tensor:
+        """Positions (count, D), float64, of grid points drawn uniformly (with replacement): the immigrants', and
+        a gridless task's box pool (``creation.pool: box`` samples the box, it cannot list it).
 
         Without a grid to list (``task.gridded`` False) each coordinate's level is drawn on its own:
         the same uniform draw over the grid points, without listing them."""
@@ -180,10 +188,7 @@ class Creation:
             chosen = torch.stack(
                 [torch.randint(int(n), (int(count),), generator=generator) for n in code.levels.tolist()], dim=1
             )
-        coordinates = code.level_to_value(chosen.to(torch.float64))
-        if self.genes == "real":
-            return self.positions_to_genes(self.task.positions_of(coordinates))
-        return self.task.encode_positions(self.task.positions_of(coordinates).to(self.task.dtype))
+        return self.task.positions_of(code.level_to_value(chosen.to(torch.float64)))
 
     def uniform_genomes(self, count: int, generator: torch.Generator) -> Tensor:
         """``count`` real genomes uniform in [0, 1]: positions uniform in the box (real genes or a real input code)."""

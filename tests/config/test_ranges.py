@@ -116,7 +116,7 @@ def test_breaking_one_field_rule_gives_one_error_naming_its_key(key):
 # One way to break each rule between settings; everything else stays at its default.
 CROSS_CASES = {
     "workspace low <= high": {"task.workspace_low": [0.4, -0.24, 0.0]},
-    "a pool or passive training needs a grid": {"task.grid": False, "creation.source": "pool"},
+    "labelling every input up front needs a grid": {"task.grid": False, "creation.source": "pool"},
     "movements need an arm and the genetic loop": {"lessons": "movement"},
     "exploration needs movements": {"exploration.policy": "random"},
     "movement weights need lbfgs or lm": {

@@ -59,10 +59,13 @@ def test_a_five_coordinate_task_without_a_grid_reads_g_on_its_reference_set(task
     assert settings_problems(s) == []
     s.task.workspace_low = [*s.task.workspace_low, 0.0]
     assert any(p.startswith("task.workspace_low/high: need one low and one high") for p in settings_problems(s))
-    # a pool without a grid would be the reference set itself: refused, named by the setting
+    # without a grid, what labels every input up front (eq. 10 from a pool, passive training) is refused,
+    # named by the setting; a pool of random or greedy picks samples the box
     for change in ("creation.source=pool", "method=passive"):
         problems = settings_problems(_settings(change))
         assert len(problems) == 1 and problems[0].startswith("task.grid: without a grid"), problems
+    for strategy in ("random", "igs"):
+        assert settings_problems(_settings("creation.source=pool", f"selection.strategy={strategy}")) == []
 
 
 def test_a_run_reads_its_grid_metrics_on_the_reference_set(tmp_path):

@@ -1,0 +1,34 @@
+# The comparison on the six-joint UR5's pose (6 inputs: position and a rotation vector within 30°, task=pose6): self-teaching against random picks on a box that cannot be listed
+# (task.grid: false: a pool is random samples of the box, creation.pool_samples), at equal teacher
+# queries and labels. Read by selfteach.analysis.methods; each method is configs/experiment/<name>.yaml.
+# Its twin is pose6_position, its control of 3 inputs: the same methods, budgets and learner.
+
+# The tables' budgets; the last is every run's label budget, and the query budget below is the same, so
+# every run stops at its queries (a label costs at least one query).
+label_budgets: [51, 101, 251, 501, 1001, 2501, 5001]
+budget: [stopping.max_queries=5001, stopping.target_g=1.1, stopping.max_seconds=7200, stopping.final_fit=true]
+# The reference set's position errors (mm) of the convergence-speed table.
+speed_levels: [100.0, 50.0, 25.0, 10.0]
+# --quick: a few steps of each method (the real input code has one unit per coordinate, so the default
+# quick budget's 4 units per coordinate would not fit it).
+quick:
+  - task.offgrid_targets=50
+  - adaptation.max_iterations=200
+  - stopping.max_steps=8
+  - stopping.max_seconds=60
+  - stopping.target_g=1.1
+  - stopping.max_queries=41
+  - stopping.final_fit=true
+# The queries each method needs to reach twice this method's final error, and their ratio to its own.
+reach: pose6_random_box
+# The default set: self-teaching, random picks from the box and from the reachable poses (the oracle),
+# and the ensemble of five.
+default: [pose6, pose6_random_box, pose6_random, pose6_k5]
+# family: the figures' colour; pool: box, random samples of the box (an unreachable pick costs a query),
+# or reachable, the oracle's (only the answered samples); learner: single or ensemble.
+methods:
+  pose6: {family: self-teaching}
+  pose6_committee: {family: self-teaching}
+  pose6_k5: {family: self-teaching, learner: ensemble}
+  pose6_random_box: {family: pool, pool: box}
+  pose6_random: {family: pool}
