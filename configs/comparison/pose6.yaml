@@ -14,10 +14,10 @@ speed_levels: [100.0, 50.0, 25.0, 10.0]
 quick:
   - task.offgrid_targets=50
   - adaptation.max_iterations=200
-  - stopping.max_steps=8
+  - stopping.max_steps=10
   - stopping.max_seconds=60
   - stopping.target_g=1.1
-  - stopping.max_queries=41
+  - stopping.max_queries=51
   - stopping.final_fit=true
 # The queries each method needs to reach twice this method's final error, and their ratio to its own.
 reach: pose6_random_box

@@ -8,6 +8,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from pathlib import Path
 
@@ -23,6 +24,8 @@ QUERIES = """The fair comparison for self-teaching, which has to find the work s
 the targets the teacher could not reach (no label comes back). Methods that pick from the reachable
 grid are told in advance which targets the arm can reach (an oracle's pool) and never waste a query;
 the `_box` methods pick from the box's whole grid, as a user who does not know the work space would."""
+REACH = """The queries each method needs to reach twice the final error of `{reference}` (its mean over seeds), and
+their ratio to its own: below 1, fewer. A task of three inputs and its twin of six give the effect of dimension."""
 SPEED = """The paper's other claim, measured as the paper measures time (T); the wall time beside it depends on
 the machine and its load."""
 
@@ -38,8 +41,19 @@ def _sections(comparison: Comparison) -> list[tuple[str, str, str]]:
     def at(budget: str, what: str = key, form: str = kind) -> str:
         return tables.at_budget_table(comparison, budgets, key=what, budget=budget, kind=form)
 
+    reach = []
+    if spec.reach in comparison.runs:
+        rows = tables.reach_rows(comparison, spec.reach, key=key)
+        reach = [
+            (
+                f"Teacher queries to reach twice `{spec.reach}`'s final {label}",
+                REACH.format(reference=spec.reach),
+                tables.reach_table(rows, "mm" if arm else ""),
+            )
+        ]
     return [
         (f"Off-grid {label} at equal numbers of teacher queries", QUERIES, at("search/queries")),
+        *reach,
         (f"Off-grid {label} at equal numbers of examples labelled", "", at("search/labelled")),
         ("Final values (mean ± std over seeds)", "", tables.method_table(comparison)),
         (
@@ -99,6 +113,11 @@ def _saved(comparison: Comparison, command: str | None, sweep_seconds: float | N
         "offgrid_error_at_labels": tables.at_budget_rows(comparison, spec.label_budgets, key, "search/labelled"),
         "offgrid_error_at_queries": tables.at_budget_rows(comparison, spec.label_budgets, key, "search/queries"),
         "T_to_reach_offgrid": tables.speed_rows(comparison, spec.speed_levels, key),
+        **(
+            {"queries_to_reach": dataclasses.asdict(tables.reach_rows(comparison, spec.reach, key=key))}
+            if spec.reach in comparison.runs
+            else {}
+        ),
         "sweep_seconds": sweep_seconds,
         "command": command,
     }

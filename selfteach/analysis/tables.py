@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 import statistics
 from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
 
 from .runs import Comparison, MethodRun, metric_label, objective
 
@@ -29,6 +30,9 @@ __all__ = [
     "threshold_table",
     "speed_rows",
     "speed_table",
+    "Reach",
+    "reach_rows",
+    "reach_table",
 ]
 
 G_LEVELS: tuple[float, ...] = (0.5, 0.6, 0.7, 0.8, 0.9)
@@ -289,3 +293,58 @@ def speed_table(comparison: Comparison, levels: Sequence[float], key: str = "off
         counted = any(r.get("net/weight_updates") is not None for run in comparison.runs[method] for r in run.history)
         rows.append([f"`{method}`", *(_speed_cell(*row[n]) if counted else "–" for n in row)])
     return _markdown(["method", *(_level_name(level, key) for level in levels)], rows)
+
+
+# ------------------------------------------------------------------------- queries to reach a level
+@dataclass(frozen=True)
+class Reach:
+    """The queries each method needed to reach one error level, and their ratio to a reference method's."""
+
+    level: float  # the error level: ``factor`` x the reference's final error (mean over its seeds)
+    reference: str
+    queries: dict[str, list[float | None]]  # per method, each seed's queries to first reach the level (None: never)
+
+    def mean(self, method: str) -> float:
+        """The mean queries of the seeds of ``method`` that reached the level (NaN: none did)."""
+        return mean_std(self.queries[method])[0]
+
+    def ratio(self, method: str) -> float:
+        """Mean queries of ``method`` / mean queries of the reference to the level (NaN if either never got there);
+        below 1: it needed fewer."""
+        return self.mean(method) / self.mean(self.reference)
+
+
+def reach_rows(
+    comparison: Comparison,
+    reference: str,
+    factor: float = 2.0,
+    key: str | None = None,
+    budget: str = "search/queries",
+) -> Reach:
+    """The queries (``budget``) each method of ``comparison`` needs to first reach ``factor`` x the final error
+    ``key`` (default the comparison's objective) of ``reference``, its mean over seeds: the level is one the
+    reference itself reaches, so every ratio is read at an error both can get to.
+
+    The effect of dimension compares ``Reach.ratio`` of self-teaching against random picks from the box
+    (the reference) on a task of three inputs and on its twin of six."""
+    key = key or objective(comparison)
+    if reference not in comparison.runs:
+        raise ValueError(f"reach: no runs of the reference {reference!r}; the methods are {sorted(comparison.runs)}")
+    finals = [r.history[-1].get(key) for r in comparison.runs[reference] if r.history]
+    level = factor * mean_std(finals)[0]
+    queries = {
+        m: [first_reached(r.history, key, level, below=True, budget=budget) for r in runs]
+        for m, runs in comparison.runs.items()
+    }
+    return Reach(level, reference, queries)
+
+
+def reach_table(reach: Reach, unit: str = "mm") -> str:
+    """Markdown: per method, the queries to first reach ``reach.level`` (mean ± std over the seeds that did,
+    "(k/n)") and the ratio of its mean to the reference's."""
+    rows = []
+    for method, values in reach.queries.items():
+        ratio = reach.ratio(method)
+        rows.append([f"`{method}`", _reached_cell(values, "int"), _fmt(ratio, "3") if math.isfinite(ratio) else "–"])
+    head = ["method", f"queries to ≤ {reach.level:.1f} {unit}".rstrip(), f"÷ `{reach.reference}`"]
+    return _markdown(head, rows)
