@@ -23,7 +23,8 @@ __all__ = ["write_report"]
 QUERIES = """The fair comparison for self-teaching, which has to find the work space by asking: queries include
 the targets the teacher could not reach (no label comes back). Methods that pick from the reachable
 grid are told in advance which targets the arm can reach (an oracle's pool) and never waste a query;
-the `_box` methods pick from the box's whole grid, as a user who does not know the work space would."""
+the `_box` methods pick from the box's whole grid (or, on a box that cannot be listed, from random
+samples of it), as a user who does not know the work space would."""
 REACH = """The queries each method needs to reach twice the final error of `{reference}` (its mean over seeds), and
 their ratio to its own: below 1, fewer. A task of three inputs and its twin of six give the effect of dimension."""
 SPEED = """The paper's other claim, measured as the paper measures time (T); the wall time beside it depends on

@@ -7,7 +7,9 @@ import math
 
 import pytest
 import torch
+from helpers import slow_except
 
+from selfteach.analysis.methods import task_comparison
 from selfteach.build import build_learner, build_task
 from selfteach.cli import compose_settings
 from selfteach.tasks.pose import rotation_matrix
@@ -64,7 +66,14 @@ def test_the_teacher_answers_within_its_tolerances_and_not_beyond_the_ball_of_ro
     assert pose6.dims == 6 and not pose6.gridded and pose6.num_inputs == 6
 
 
-@pytest.mark.parametrize("experiment", ["pose6", "pose6_position"])
+@pytest.mark.parametrize(
+    "experiment",
+    slow_except(
+        ["pose6", "pose6_position", "pose6_random_box", "pose6_random", "pose6_position_random_box"],
+        "pose6",
+        "pose6_position",
+    ),
+)
 def test_a_pose_run_never_exceeds_its_budgets(experiment):
     s = compose_settings([f"+experiment={experiment}", *SMALL, "stopping.max_queries=45", "stopping.max_labels=30"])
     learner = build_learner(s)
@@ -75,3 +84,24 @@ def test_a_pose_run_never_exceeds_its_budgets(experiment):
     assert c.queries == c.labelled + c.unreachable
     for r in learner.history:
         assert r["search/queries"] <= 45
+
+
+@pytest.mark.parametrize("method", slow_except(task_comparison("pose6").default, "pose6_random_box"))
+def test_a_quick_pose6_comparison_run_asks_no_more_than_its_budget_and_counts_its_waste(pose6, method):
+    """Each default method of ``selfteach-compare task=pose6 --quick``, under that quick budget: its queries never
+    exceed the budget, and every query is a label or a wasted (unreachable) one; random picks from the box waste
+    some, the oracle's none."""
+    spec = task_comparison("pose6")
+    s = compose_settings([f"+experiment={method}", *SMALL, *spec.quick])
+    budget = s.stopping.max_queries
+    learner = build_learner(s, pose6)
+    records = []
+    learner.run(records.append)
+    c = learner.counts
+    assert c.queries <= budget and max(r["search/queries"] for r in records) <= budget
+    assert c.queries == c.labelled + c.unreachable and records[-1]["search/unreachable"] == c.unreachable
+    assert learner.rejected.shape[0] == c.unreachable
+    if method.endswith("_random_box"):
+        assert c.unreachable > 0  # about 70 % of the pose box is out of reach
+    if method.endswith("_random"):
+        assert c.unreachable == 0
