@@ -6,7 +6,9 @@
 # The tables' budgets; the last is every run's label budget, and the query budget below is the same, so
 # every run stops at its queries (a label costs at least one query).
 label_budgets: [51, 101, 251, 501, 1001, 2501, 5001]
-budget: [stopping.max_queries=5001, stopping.target_g=1.1, stopping.max_seconds=7200, stopping.final_fit=true]
+# The output code (the experiments' own) is said for the GP, which otherwise takes rvm1_real's.
+budget: [stopping.max_queries=5001, stopping.target_g=1.1, stopping.max_seconds=7200, stopping.final_fit=true,
+  task.output_code.levels=361]
 # The reference set's position errors (mm) of the convergence-speed table.
 speed_levels: [100.0, 50.0, 25.0, 10.0]
 # --quick: a few steps of each method (the real input code has one unit per coordinate, so the default
@@ -19,6 +21,7 @@ quick:
   - stopping.target_g=1.1
   - stopping.max_queries=51
   - stopping.final_fit=true
+  - task.output_code.levels=361
 # The queries each method needs to reach twice this method's final error, and their ratio to its own.
 reach: pose6_position_random_box
 # The default set: self-teaching, random picks from the box and from the reachable poses (the oracle),
@@ -26,6 +29,9 @@ reach: pose6_position_random_box
 default: [pose6_position, pose6_position_random_box, pose6_position_random, pose6_position_k5]
 # family: the figures' colour; pool: box, random samples of the box (an unreachable pick costs a query),
 # or reachable, the oracle's (only the answered samples); learner: single or ensemble.
+# The Gaussian process (selfteach/analysis/gp.py) beside them, from the box's random samples and the
+# oracle's (the pool: 1,000 of them, GPSettings.pool_samples): `--peers` runs these.
+peers: [gp_random_box, gp_random]
 methods:
   pose6_position: {family: self-teaching}
   pose6_position_committee: {family: self-teaching}

@@ -94,7 +94,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except ValueError as err:
         p.error(str(err))
     if (peers or args.peers) and not spec.peers:
-        p.error(f"the peers regress an arm's angles on the rvm1 task; task={spec.task} has none")
+        p.error(f"task={spec.task}'s comparison names no peers (configs/comparison/{spec.task}.yaml: peers)")
     methods = [m for m in names if not is_peer(m)]
     start = time.perf_counter()
     rc = run_sweep(sweep_dir, methods, peers, seeds, overrides, args.jobs, args.quick, spec, args.resume, args.progress)

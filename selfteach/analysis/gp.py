@@ -25,7 +25,7 @@ import numpy as np
 import torch
 
 from ..config.settings import TaskSettings
-from ..tasks.task import IKTask
+from ..tasks.task import IKTask, build_task_of
 from .loop import require_peers, run_reference
 from .pool import Pool
 
@@ -63,6 +63,8 @@ class GPSettings:
     # Also start the marginal likelihood's optimiser from the last fit's kernel and keep the better of
     # the two optima: from the default start alone, 2 of 5 seeds fell to length scales of 0.01 (190 mm).
     warm_start: bool = True
+    # A task without a grid (task.grid: false): the pool's random samples of the box (analysis.pool.Pool)
+    pool_samples: int = 1000
 
 
 def gp_settings(method: str, seed: int = 0, **kwargs) -> GPSettings:
@@ -151,7 +153,7 @@ def run_gp(settings: GPSettings, task_settings: TaskSettings, run_dir: str | Pat
     if task_settings.output_code.kind != "real":
         raise ValueError("the GP regresses real outputs: task.output_code.kind must be 'real'")
     start = time.perf_counter()
-    task = task or IKTask.from_settings(task_settings, dtype=torch.float64)
+    task = task or build_task_of(task_settings, dtype=torch.float64)  # an arm's task of any kind (ik, pose)
     config = {
         "name": settings.method,
         "seed": settings.seed,

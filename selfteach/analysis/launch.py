@@ -170,16 +170,22 @@ def peer_commands(
     overrides: Sequence[str] = (),
     quick: bool = False,
     python: str = sys.executable,
+    spec: TaskComparison | None = None,
 ) -> list[list[str]]:
     """One ``python -m selfteach.analysis.peers`` command per peer and seed, into ``<sweep_dir>/<peer>_seed<seed>``.
 
     A peer takes the ``task.*`` overrides, ``stopping.max_labels`` (default 251) and ``stopping.max_queries``
-    and ignores the rest; ``quick`` adds :data:`QUICK_BUDGET` first.
+    and ignores the rest; ``quick`` adds the task's quick budget (:data:`QUICK_BUDGET` by default) first.
+    ``spec``: the task's comparison, whose budget the peers run under; a task other than rvm1 is handed to
+    them as ``task=<name>``.
     """
     unknown = [p for p in peers if not is_peer(p)]
     if unknown:
         raise ValueError(f"not peers: {unknown}")
-    extra = [*(QUICK_BUDGET if quick else ()), *overrides]
+    quick_budget = QUICK_BUDGET if spec is None or spec.quick is None else spec.quick
+    named = [f"task={spec.task}"] if spec is not None and spec.task != "rvm1" else []
+    budget = quick_budget if quick else spec.budget() if spec is not None else ()
+    extra = [*named, *budget, *overrides]
     return [
         [
             python,
@@ -281,7 +287,10 @@ def run_sweep(
     for group_seeds, group in by_seeds.items():
         commands += sweep_commands(sweep_dir, group, group_seeds, overrides, jobs, quick=quick, spec=spec)
     peer_cmds = [
-        cmd for peer in peers if peer in todo for cmd in peer_commands(sweep_dir, [peer], todo[peer], overrides, quick)
+        cmd
+        for peer in peers
+        if peer in todo
+        for cmd in peer_commands(sweep_dir, [peer], todo[peer], overrides, quick, spec=spec)
     ]
     total = (len(methods) + len(peers)) * len(seeds)
     left = sum(len(v) for v in todo.values())

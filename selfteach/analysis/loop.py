@@ -96,6 +96,7 @@ class LoopSettings(Protocol):
     batch: int  # labels per query
     max_labels: int
     max_queries: int  # examples sent to the teacher (only the box pool wastes some)
+    # (optional, default 1000) a task without a grid: the pool's random samples of the box (Pool)
 
 
 class Reference(Protocol):
@@ -136,7 +137,7 @@ def run_reference(
         ("offgrid/", offgrid, box_inputs(task, offgrid.positions, reference.centred)),
     ]
     rng = np.random.RandomState(s.seed)
-    pool = Pool(task, reference.box, s.seed_examples, rng)
+    pool = Pool(task, reference.box, s.seed_examples, rng, getattr(s, "pool_samples", 1000))
     X, Y = box_inputs(task, pool.positions, reference.centred), pool.targets  # each angle over its joint range
     reference.begin(rng)
     history, step = [], 0

@@ -48,7 +48,8 @@ import torch
 import yaml
 
 from ..config.settings import CodeSettings, TaskSettings
-from ..tasks.task import IKTask
+from ..config.resources import config_dir
+from ..tasks.task import IKTask, build_task_of
 from .gp import GP_DESCRIPTIONS, GP_PEERS, gp_settings, run_gp
 from .loop import INSTALL_HINT, require_peers, run_reference
 from .pool import Pool
@@ -168,13 +169,29 @@ class PeerSettings:
     scaling: str = "unit"
 
 
+def _merged(base: dict, more: dict) -> dict:
+    """``base`` with ``more``'s keys over it, nested dicts merged key by key."""
+    out = dict(base)
+    for k, v in more.items():
+        out[k] = _merged(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else v
+    return out
+
+
 def peer_task_settings(overrides: Sequence[str] = ()) -> TaskSettings:
     """The task of ``rvm1_real`` (the rvm1 box, grid and teacher; one real output unit per angle, 7
     levels), as ``configs/`` compose it (``tests/analysis/test_peers.py`` checks), with ``task.key=value``
-    overrides; other keys are ignored."""
+    overrides; other keys are ignored. ``task=<name>`` starts from ``configs/task/<name>.yaml`` instead (its
+    output code one real unit per angle, 7 levels, unless an override says otherwise)."""
     task = dataclasses.asdict(TaskSettings(output_code=CodeSettings("real", 1, 7)))
     for item in overrides:
         key, _, value = item.partition("=")
+        if key == "task":  # another task's file, read as the task group's entry (its defaults are TaskSettings')
+            path = config_dir() / "task" / f"{value}.yaml"
+            if not path.is_file():
+                raise KeyError(f"task={value}: no configs/task/{value}.yaml")
+            named = {k: v for k, v in (yaml.safe_load(path.read_text()) or {}).items() if k != "defaults"}
+            task = {**_merged(dataclasses.asdict(TaskSettings()), named), "output_code": task["output_code"]}
+            continue
         if not key.startswith("task."):
             continue
         *path, last = key[len("task.") :].split(".")
@@ -312,7 +329,7 @@ def run_peer(
     require_peers()
     check_peer(settings, task_settings)
     start = time.perf_counter()
-    task = task or IKTask.from_settings(task_settings, dtype=torch.float64)
+    task = task or build_task_of(task_settings, dtype=torch.float64)
     reference = PeerReference(settings)
     config = {
         "name": reference.name,
