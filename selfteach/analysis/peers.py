@@ -47,8 +47,8 @@ import numpy as np
 import torch
 import yaml
 
-from ..config.settings import CodeSettings, TaskSettings
 from ..config.resources import config_dir
+from ..config.settings import CodeSettings, TaskSettings
 from ..tasks.task import IKTask, build_task_of
 from .gp import GP_DESCRIPTIONS, GP_PEERS, gp_settings, run_gp
 from .loop import INSTALL_HINT, require_peers, run_reference
