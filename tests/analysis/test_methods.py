@@ -19,7 +19,8 @@ BASELINES = ["rvm1_random", "rvm1_select_only", "rvm1_igs", "rvm1_passive", "rvm
 
 def test_every_method_has_a_config():
     shipped = {p.stem for p in (CONFIG_DIR / "experiment").glob("*.yaml")}
-    assert methods.comparison_tasks() == ("rvm1", "planar3", "spirals")
+    assert {"rvm1", "planar3", "spirals", "pose6", "pose6_position"} <= set(methods.comparison_tasks())
+    assert methods.comparison_tasks()[0] == "rvm1"
     for task in methods.comparison_tasks():
         spec = methods.task_comparison(task)
         assert set(spec.experiments) <= shipped and set(spec.default) <= set(spec.experiments)
@@ -75,6 +76,29 @@ def test_a_baseline_changes_only_what_it_tests(name, changed):
             {"rvm1_random": "random", "rvm1_igs": "igs", "rvm1_select_only": "criticality"}[name.removesuffix("_box")],
         )
         assert s.creation.pool == ("box" if name.endswith("_box") else "reachable")
+
+
+@pytest.mark.parametrize("task", ["pose6", "pose6_position"])
+def test_the_pose_methods_change_only_what_they_test(task):
+    """Each pose method is its task's self-teaching run with one thing changed: the pool (random samples of the
+    box, or the oracle's reachable ones, picked at random), the ensemble, or the committee; the comparison's
+    quick budget and its reach reference fit its methods."""
+    base = composed(f"+experiment={task}")
+    pool = ["creation.pool", "creation.source", "name", "selection.strategy"]
+    changes = {
+        f"{task}_random_box": pool,
+        f"{task}_random": ["creation.source", "name", "selection.strategy"],  # pool: reachable, the default
+        f"{task}_k5": ["name", "network.members"],
+        f"{task}_committee": ["creation.committee.size", "name"],
+    }
+    for name, changed in changes.items():
+        s = composed(f"+experiment={name}")
+        assert _differences(base, s) == changed, name
+        assert s.task.grid is False
+    spec = methods.task_comparison(task)
+    assert set(spec.experiments) == {task, *changes} and spec.reach == f"{task}_random_box"
+    assert spec.methods[f"{task}_random_box"].pool == "box" and spec.peers == ("gp_random_box", "gp_random")
+    assert not any(o.startswith("task.input_code") for o in spec.quick)  # the real input code keeps its unit
 
 
 def test_the_shared_learner_differs_from_rvm1_only_in_its_outputs_inputs_and_adaptation():
