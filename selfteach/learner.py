@@ -241,7 +241,8 @@ class SelfTeacher:
     stalls), measure, stop if a rule says so, breed candidates into C when fewer than λ remain (or every
     step), and move the λ most critical candidates into D. ``method='passive'`` trains instead on every
     reachable grid example at once (conventional backprop); ``source='pool'`` takes candidates from the
-    whole reachable grid instead of breeding them (selection from a fixed pool).
+    whole reachable grid instead of breeding them (selection from a fixed pool), or on a task without a
+    grid from random samples of the box (``pool_samples`` at a time).
 
     The sets: ``training_set`` is D, ``candidates`` C (both ``Examples``, each example with its
     generation), ``rejected`` the inputs the teacher could not answer. The settings are checked where
