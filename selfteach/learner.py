@@ -393,13 +393,15 @@ class SelfTeacher:
         """A gridless task's pool (``creation.pool_samples``): while it holds fewer than ``count`` candidates (at
         the start: none), ``pool_samples`` more random points of the box, drawn from the run's generator. The
         box pool's join unasked (NaN, a query when picked); the oracle's are asked now, free, and only the
-        answered ones join (it knows what the arm can reach)."""
+        answered ones join (it knows what the arm can reach); a draw the teacher answers none of ends it."""
         while len(self.candidates) < max(1, count):
             positions = self.creation.random_positions(self.pool_samples, self.generator)
             if self.pool == "box":
                 drawn = self._unlabelled(positions)
             else:
                 drawn, _ = self.task.label(positions)
+            if not len(drawn):
+                break  # nothing of the box answered: the run ends exhausted, not in an endless draw
             self.candidates = Examples.cat([self.candidates, drawn])
 
     def _unlabelled(self, positions: torch.Tensor) -> Examples:

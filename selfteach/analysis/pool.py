@@ -63,9 +63,12 @@ class Pool:
             parts, answered = [], 0
             while answered < samples:
                 got, _ = self.task.label(self._random_positions(samples, rng))
+                if not len(got):
+                    break  # a draw with nothing answered: the pool is what was found
                 parts.append(got)
                 answered += len(got)
-            answers = Examples.cat(parts).take(torch.arange(samples))
+            samples = min(samples, answered)
+            answers = Examples.cat([seeds.empty(), *parts]).take(torch.arange(samples))
             drawn = answers.positions
         first, n = len(seeds), len(seeds) + samples
         self.positions = torch.cat([seeds.positions.to(torch.float64), drawn.to(torch.float64)])
