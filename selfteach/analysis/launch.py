@@ -128,11 +128,12 @@ def joblib_available() -> bool:
     return importlib.util.find_spec("hydra_plugins.hydra_joblib_launcher") is not None
 
 
-def quick_budget(own: Sequence[str] = ()) -> tuple[str, ...]:
-    """:data:`QUICK_BUDGET` with a method's own quick overrides (``quick:`` in its comparison entry) in place
-    of those of the same keys: a method on a real input code cannot take the quick budget's 4 input units."""
+def quick_budget(own: Sequence[str] = (), base: Sequence[str] = QUICK_BUDGET) -> tuple[str, ...]:
+    """A quick budget (``base``: :data:`QUICK_BUDGET`, or a comparison's own ``quick:``) with a method's own
+    quick overrides (``quick:`` in its entry) in place of those of the same keys: a method on a real input
+    code cannot take the quick budget's 4 input units."""
     keys = {o.split("=", 1)[0] for o in own}
-    return (*(o for o in QUICK_BUDGET if o.split("=", 1)[0] not in keys), *own)
+    return (*(o for o in base if o.split("=", 1)[0] not in keys), *own)
 
 
 def sweep_commands(
@@ -149,18 +150,20 @@ def sweep_commands(
     task's label budget, then each method that labels the grid up front under its own overrides
     (``spec.up_front``). ``overrides`` go last.
 
-    ``quick`` replaces every budget with :data:`QUICK_BUDGET` (:data:`QUICK_UP_FRONT` for the up-front methods,
-    in one multirun), a method's own ``quick`` overrides in place of the same keys (one multirun per set). ``spec``: the task's comparison (default rvm1's).
+    ``quick`` replaces every budget with the task's quick budget (``spec.quick``, default :data:`QUICK_BUDGET`;
+    :data:`QUICK_UP_FRONT` for the up-front methods, in one multirun), a method's own ``quick`` overrides in
+    place of the same keys (one multirun per set). ``spec``: the task's comparison (default rvm1's).
     """
     spec = spec or task_comparison("rvm1")
     budgeted = [m for m in methods if m not in spec.up_front]
     up_front = [m for m in methods if m in spec.up_front]
     commands = []
     if budgeted and quick:
+        base = QUICK_BUDGET if spec.quick is None else spec.quick
         groups: dict[tuple[str, ...], list[str]] = {}
         for m in budgeted:
             own = spec.methods[m].quick if m in spec.methods else ()
-            groups.setdefault(quick_budget(own), []).append(m)
+            groups.setdefault(quick_budget(own, base), []).append(m)
         for budget, names in groups.items():
             commands.append(sweep_command(sweep_dir, names, seeds, [*budget, *overrides], jobs, python))
     elif budgeted:
@@ -183,16 +186,22 @@ def peer_commands(
     overrides: Sequence[str] = (),
     quick: bool = False,
     python: str = sys.executable,
+    spec: TaskComparison | None = None,
 ) -> list[list[str]]:
     """One ``python -m selfteach.analysis.peers`` command per peer and seed, into ``<sweep_dir>/<peer>_seed<seed>``.
 
     A peer takes the ``task.*`` overrides, ``stopping.max_labels`` (default 251) and ``stopping.max_queries``
-    and ignores the rest; ``quick`` adds :data:`QUICK_BUDGET` first.
+    and ignores the rest; ``quick`` adds the task's quick budget (:data:`QUICK_BUDGET` by default) first.
+    ``spec``: the task's comparison, whose budget the peers run under; a task other than rvm1 is handed to
+    them as ``task=<name>``.
     """
     unknown = [p for p in peers if not is_peer(p)]
     if unknown:
         raise ValueError(f"not peers: {unknown}")
-    extra = [*(QUICK_BUDGET if quick else ()), *overrides]
+    quick_budget = QUICK_BUDGET if spec is None or spec.quick is None else spec.quick
+    named = [f"task={spec.task}"] if spec is not None and spec.task != "rvm1" else []
+    budget = quick_budget if quick else spec.budget() if spec is not None else ()
+    extra = [*named, *budget, *overrides]
     return [
         [
             python,
@@ -294,7 +303,10 @@ def run_sweep(
     for group_seeds, group in by_seeds.items():
         commands += sweep_commands(sweep_dir, group, group_seeds, overrides, jobs, quick=quick, spec=spec)
     peer_cmds = [
-        cmd for peer in peers if peer in todo for cmd in peer_commands(sweep_dir, [peer], todo[peer], overrides, quick)
+        cmd
+        for peer in peers
+        if peer in todo
+        for cmd in peer_commands(sweep_dir, [peer], todo[peer], overrides, quick, spec=spec)
     ]
     total = (len(methods) + len(peers)) * len(seeds)
     left = sum(len(v) for v in todo.values())
