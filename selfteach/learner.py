@@ -403,18 +403,30 @@ class SelfTeacher:
             raise RuntimeError(f"the run has stopped ({self.stop_reason}); no further steps")
         self.step += 1
         with self.timers.phase("adaptation"):
-            result = self._adapt()
+            result = self._adapt(self.adaptation.step_budget)
         with self.timers.phase("evaluation"):
             record = self._record(result, evaluate=self.step % self.eval_every == 0)
             reason = self._should_stop(record, result)
+        if reason is not None and self._cut_short(result) and not self._final_fit_follows(reason):
+            # the run stops here, so this net is the one read (summary, model): fit it fully
+            with self.timers.phase("adaptation"):
+                result = self._adapt(self.adaptation.budget, result)
+            with self.timers.phase("evaluation"):
+                record = self._record(result, evaluate=self.step % self.eval_every == 0)
+                reason = self._should_stop(record, result)
         with self.timers.phase("creation"):
             self._create_and_select(record, reason)
         self._close(record)
         self.history.append(record)
         return record
 
-    def _adapt(self) -> AdaptationResult:
-        """Adaptation (eq. 6-8) on D; development (eq. 9) grows the net when training stalls (incremental only)."""
+    def _cut_short(self, result: AdaptationResult) -> bool:
+        """Whether this step's phase ended at ``adaptation.step_iterations``, short of its full budget."""
+        return self.adaptation.step_budget < self.adaptation.budget and not (result.reached or result.converged)
+
+    def _adapt(self, budget: int, earlier: AdaptationResult | None = None) -> AdaptationResult:
+        """Adaptation (eq. 6-8) on D for at most ``budget`` iterations; development (eq. 9) grows the net when
+        training stalls (incremental only). ``earlier``: this step's phase so far, which the result goes on from."""
         inputs, targets = self.training_set.inputs, self.training_set.targets
         if not self.scaling.identity:  # the net's own inputs and targets (METHOD.md §9)
             self.model.refit_targets(targets)
@@ -433,10 +445,16 @@ class SelfTeacher:
             targets,
             self.development if self.method == "incremental" else None,
             example_weights=weights,
+            budget=budget,
             precision=self.scaling.precision(self.adaptation.precision),  # a coded unit's, in the net's units
         )
         self.epochs += result.epochs
         self.weight_updates += result.weight_updates
+        if earlier is not None:  # one step, one phase: its counts and growths are the sum of both
+            result.epochs += earlier.epochs
+            result.weight_updates += earlier.weight_updates
+            result.iterations += earlier.iterations
+            result.grown = earlier.grown + result.grown
         return result
 
     def _should_stop(self, record: dict, result: AdaptationResult) -> str | None:
@@ -559,12 +577,20 @@ class SelfTeacher:
             self.candidate_weights = self.candidate_weights[keep]
         return int((~keep).sum())
 
+    def _final_fit_follows(self, reason: str | None) -> bool:
+        """Whether a run stopped for ``reason`` goes on for one more step of stopping.final_fit."""
+        return self.budget.final_fit_after(reason) and self._final_fit_left()
+
+    def _final_fit_left(self) -> bool:
+        """Whether stopping.final_fit has labelled candidates to move into D (it moves them once)."""
+        return not self.final_fitted and self.source == "genetic" and bool(len(self.candidates))
+
     def _final_fit(self) -> bool:
         """stopping.final_fit: move the labelled candidates still in C into D, once; True if any moved.
 
         Only bred candidates are labelled (a pool's are not, or were all labelled up front); they keep
         the generation they were bred in."""
-        if self.final_fitted or self.source != "genetic" or not len(self.candidates):
+        if not self._final_fit_left():
             return False
         self.final_fitted = True
         self.training_set = Examples.cat([self.training_set, self.candidates])

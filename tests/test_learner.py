@@ -301,6 +301,28 @@ def test_phase_timers_add_up_to_the_wall_time(tmp_path):
     assert [e.step for e in acc.Scalars("time/adaptation")] == [1, 2, 3, 4, 5, 6]
 
 
+def test_step_iterations_caps_the_phases_between_steps_and_fits_the_last_step_fully():
+    s = small_settings(max_steps=5)
+    s.adaptation.optimizer, s.adaptation.stop_at_precision = "lbfgs", False
+    s.network.output_activation = "identity"
+    s.adaptation.precision, s.adaptation.step_iterations = 0.01, 5
+    learner = build_learner(s)
+    budgets, real = [], learner.adaptation.train
+
+    def train(*args, budget=None, **kwargs):
+        budgets.append((learner.step, budget))
+        return real(*args, budget=budget, **kwargs)
+
+    learner.adaptation.train = train
+    summary = learner.run()
+    assert summary["stop_reason"] == "max_steps"
+    # steps 1-5 each a 5-iteration phase (none converges or reaches 0.01 so soon); the last goes on for 500
+    assert budgets == [(1, 5), (2, 5), (3, 5), (4, 5), (5, 5), (5, 500)]
+    last = learner.history[-1]
+    assert last["grid/G"] == evaluate(learner.model, learner.task.space.examples, learner.task)["G"]  # the fitted net
+    assert last["net/weight_updates"] == summary["weight_updates"] == learner.weight_updates
+
+
 def counting(monkeypatch) -> list:
     calls = []
     real = learner_module.evaluate

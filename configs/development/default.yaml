@@ -9,3 +9,4 @@ interval: 100  # Δt: epochs between development tests
 tolerance: 1.0e-6  # grow when ΔE_avg falls below this
 layer: 0  # which hidden layer grows
 max_stages_per_step: null  # cap on growths in one adaptation phase; null: no cap
+after_budget: false  # lbfgs, lm: a phase that spent its iterations above the precision grows too

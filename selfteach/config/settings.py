@@ -223,6 +223,9 @@ class AdaptationSettings:
     # done when every output unit of every training example is this close
     precision: float = setting(0.1, Interval(Real, 0, 1, closed="neither"))
     max_iterations: int = setting(2000, COUNT)  # per adaptation phase: SGD and Adam epochs, L-BFGS and LM iterations
+    # the cap of a phase whose net only serves the next creation and selection; the step a run stops on (whose
+    # net is read) trains on for max_iterations more. None: every phase may spend max_iterations
+    step_iterations: Optional[int] = setting(None, OrNone(COUNT))
     weight_decay: float = setting(0.0, NONNEGATIVE)  # α: adds α·Σ‖W‖² to eq. 6 summed over D (lbfgs, lm)
     rtol: float = setting(
         1.0e-4, POSITIVE
@@ -251,6 +254,9 @@ class DevelopmentSettings:
     criterion: str = setting("absolute", Options(CRITERIA))
     # lbfgs: stop growing when the last ν units lowered the converged error by less than this share of it
     min_gain: float = setting(0.0, FRACTION)
+    # lbfgs, lm: a phase that spent its iterations (adaptation.max_iterations) with a unit still above the
+    # precision grows by ν too, as a converged one does (a slow tail is a stalled net); false: only convergence grows
+    after_budget: bool = setting(False, SWITCH)
 
 
 @dataclass

@@ -23,6 +23,7 @@ from .ensemble import GrowingEnsemble
 from .lbfgs import LBFGS
 from .lm import LevenbergMarquardt
 from .network import GrowingMLP
+from .stopping import BUDGET_REASONS
 
 __all__ = [
     "Adaptation",
@@ -87,6 +88,8 @@ class Adaptation:
         self.settings = settings
         self.precision = float(settings.precision)
         self.budget = int(settings.max_iterations)
+        # a phase between selection steps (adaptation.step_iterations); the step a run stops on gets ``budget``
+        self.step_budget = self.budget if settings.step_iterations is None else int(settings.step_iterations)
 
     def make_optimizer(self, network: GrowingMLP | GrowingEnsemble) -> torch.optim.Optimizer | NoOptimizerState:
         """What the learner keeps between phases for ``network`` (checkpointed, padded on growth)."""
@@ -322,13 +325,18 @@ class ConvergedAdaptation(Adaptation):
             result.reached = worst <= precision
             result.converged = run.converged
             result.stop_reason = run.reason
-            if not run.converged or result.reached or development is None:
+            # a spent budget grows only with development.after_budget, and then ends the phase: no iterations are
+            # left to train the new units (the next phase trains them)
+            spent = run.reason in BUDGET_REASONS and development is not None and development.after_budget
+            if not (run.converged or spent) or result.reached or development is None:
                 break
             if not development.after_convergence(run.loss, network, len(result.grown)):
                 break
             if network.grow(development.nu, development.layer) == 0:
                 break
             result.grown.append((iterations, network.hidden_sizes))
+            if spent:
+                break
         with torch.no_grad():
             out = network(inputs)
             result.error = float(((targets - out) ** 2).sum())

@@ -36,6 +36,7 @@ class Development:
         self.max_stages_per_step = settings.max_stages_per_step
         self.criterion = settings.criterion
         self.min_gain = float(settings.min_gain)
+        self.after_budget = bool(settings.after_budget)
         self.reset()
 
     def reset(self) -> None:

@@ -16,10 +16,11 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 
-__all__ = ["FitResult", "StopRules", "FIT_STOP_REASONS", "CONVERGED_REASONS"]
+__all__ = ["FitResult", "StopRules", "FIT_STOP_REASONS", "CONVERGED_REASONS", "BUDGET_REASONS"]
 
 FIT_STOP_REASONS = ("precision", "fitted", "converged", "no_descent", "iterations", "evaluations")
 CONVERGED_REASONS = ("fitted", "converged", "no_descent")  # the objective will not fall any further
+BUDGET_REASONS = ("iterations", "evaluations")  # a budget spent: not convergence
 
 
 @dataclass

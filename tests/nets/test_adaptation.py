@@ -85,6 +85,24 @@ def test_no_growth_when_the_precision_is_reached_or_the_cap_is_one_stage():
     assert len(res.grown) == 1 and small.hidden_sizes == [3]
 
 
+def test_a_spent_budget_grows_the_net_only_with_after_budget():
+    x, y = toy(16)
+
+    def run(after_budget):
+        net = GrowingMLP(
+            6, 4, [1], generator=torch.Generator().manual_seed(0), dtype=torch.float64, output_activation="identity"
+        )
+        ad = make_adaptation(AdaptationSettings(optimizer="lbfgs", precision=0.05, max_iterations=30, rtol=1e-9))
+        dev = Development(DevelopmentSettings(nu=5, after_budget=after_budget))
+        return net, ad.train(net, ad.make_optimizer(net), x, y, dev)
+
+    net, res = run(False)
+    assert (res.stop_reason, res.iterations, res.grown, net.hidden_sizes) == ("iterations", 30, [], [1])
+    net, res = run(True)  # a 1-unit net is far from 0.05 after 30 iterations: the spent budget grows it, once
+    assert (res.stop_reason, res.iterations, net.hidden_sizes) == ("iterations", 30, [6])
+    assert res.grown == [(30, [6])] and not res.reached
+
+
 def test_growth_stops_when_more_units_no_longer_help():
     x, y = toy(16)
     y = torch.rand(16, 4, generator=torch.Generator().manual_seed(9), dtype=torch.float64) * 0.01 + 0.5
