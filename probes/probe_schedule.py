@@ -50,7 +50,7 @@ def main(argv: list[str] | None = None) -> dict:
         for i, seed in enumerate(args.seeds):
             order = [("old", []), ("new", args.set)]
             for name, overrides in order[::-1] if i % 2 else order:
-                rows[name].append(run(seed, Path(tmp) / f"{name}{seed}", overrides))
+                rows[name].append(run(seed, Path(tmp) / f"{name}{i}_seed{seed}", overrides))
     for name in ("old", "new"):
         print(f"\n## {name}: +experiment=rvm1 {' '.join(args.set) if name == 'new' else ''}\n")
         print(headline_table(rows[name]))
