@@ -22,10 +22,14 @@
   wrist singularity θ5 = 0), and the upper arm between upright and level in front (θ2 in [-90°, 0°]),
   which removes the shoulder's twin (the arm turned about and reaching back over the top, which the
   elbow and wrist signs alone leave: 22 of 300 random poses came back on it); the shoulder pan within
-  ±90°, wrist_1 and wrist_3 within ±180°. Home: [0, -π/2, π/2, -π/2, -π/2, 0], the upper arm upright,
-  the forearm level along -x and the tool pointing down. Measured by tests/tasks/test_ur5.py: 91.0 % of
-  1,000 random configurations within these limits come back from the teacher's full-pose IK (from
-  home) as the same angles, 0.3 % as other angles, the rest not solved from home.
+  ±90°, wrist_3 within ±180°, and wrist_1 within [-270°, 90°], centred on home's -90°: with the tool
+  near pointing down θ2 + θ3 + θ4 stays near -90°, so wrist_1 within ±180° put its wrap-around inside
+  the workspace (labels 98 mm apart at +3.04 and -2.81 rad: one wrist, two angles). Home: [0, -π/2,
+  π/2, -π/2, -π/2, 0], the upper arm upright, the forearm level along -x and the tool pointing down.
+  Measured by tests/tasks/test_ur5.py: 96.3 % of 1,000 random configurations within these limits come
+  back from the teacher's full-pose IK (from home) as the same angles, 0.8 % as other angles that
+  reach the pose too (the elbow folded within 0.3 rad of its limit, near its singularity), 2.9 % not
+  solved from home (with wrist_1 within ±180°: 88.8 %, 0.9 %, 10.3 %).
 -->
 <robot name="ur5">
   <link name="base_link"/>
@@ -58,7 +62,7 @@
     <child link="wrist_1_link"/>
     <origin xyz="-0.39225 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-3.141592653589793" upper="3.141592653589793" effort="150" velocity="3.15"/>
+    <limit lower="-4.71238898038469" upper="1.5707963267948966" effort="150" velocity="3.15"/>
   </joint>
   <link name="wrist_1_link"/>
   <joint name="wrist_2" type="revolute">

@@ -68,15 +68,19 @@ def test_a_known_rotation_gives_its_angle():
 
 
 def test_within_the_limits_the_teachers_pose_ik_gives_back_the_angles(teacher):
-    """Random configurations -> forward kinematics -> the teacher's IK from home: the same angles (measured: 91 %
-    of 1,000; 0.3 % other angles that reach the pose too; the rest not solved from home)."""
+    """Random configurations -> forward kinematics -> the teacher's IK from home: the same angles (measured: 96 %
+    of 1,000; 0.8 % other angles that reach the pose too, all with the elbow folded near its limit, where
+    many angles reach nearly one pose; the rest not solved from home)."""
     q = _random_configurations(teacher, 300)
     angles, reached = teacher.solve_poses(teacher.forward_pose(q))
     same = reached & ((angles - q).abs().max(dim=1).values < 1e-3)
     other = reached & ~same
     print(f"round trip: {float(same.double().mean()):.3f} the same angles, {int(other.sum())} of 300 other ones")
-    assert float(same.double().mean()) > 0.85
-    assert int(other.sum()) <= 3  # one branch: almost every pose solved comes back as the angles it came from
+    assert float(same.double().mean()) > 0.93
+    # one branch: almost every pose solved comes back as the angles it came from; the few that do not are
+    # the folded elbow's near-singular poses, not another branch
+    assert int(other.sum()) <= 6
+    assert bool((q[other, 2] > teacher.high[2] - 0.3).all())
     # what it calls reached does reach the pose: within 1 mm and 0.01 rad
     m = teacher.forward_pose(torch.where(reached[:, None], angles, q))
     goal = teacher.forward_pose(q)
