@@ -21,6 +21,7 @@ METHODS = {  # row: the experiment and its overrides
     "the IK teacher, random box targets": ["+experiment=rvm1_random_box"],
     "goals at random in the box, no creation": ["+experiment=rvm1_random_goals"],
     "goal babbling's w_dir x w_eff, random goals": ["+experiment=rvm1_goal_babbling"],
+    "goal babbling as published: paths from home, w_dir x w_eff": ["+experiment=rvm1_goal_babbling_paths"],
     "motor babbling": ["+experiment=rvm1_motor_babbling"],
 }
 COMMON = ["stopping.target_g=1.1", "stopping.max_seconds=900", "stopping.final_fit=true", "stopping.max_queries=100000"]
@@ -48,10 +49,16 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     parser.add_argument("--budgets", type=int, nargs="+", default=[51, 101, 251, 501])
     parser.add_argument("--out", type=Path, default=Path("outputs/lessons"))
+    parser.add_argument("--only", nargs="+", metavar="EXPERIMENT", help="only the rows of these experiments")
     a = parser.parse_args()
-    rows = {name: {m: [] for m in a.budgets} for name in METHODS}
+    methods = {n: args for n, args in METHODS.items() if not a.only or args[0].split("=")[1] in a.only}
+    if not methods:
+        parser.error(
+            f"--only names none of the rows' experiments: {sorted({v[0].split('=')[1] for v in METHODS.values()})}"
+        )
+    rows = {name: {m: [] for m in a.budgets} for name in methods}
     for seed in a.seeds:
-        for name, args in METHODS.items():
+        for name, args in methods.items():
             for m in a.budgets:
                 out = (
                     a.out

@@ -61,6 +61,7 @@ methods:
   rvm1_movement: {family: movement, quick: [task.input_code.units=1]}
   rvm1_random_goals: {family: movement, quick: [task.input_code.units=1]}
   rvm1_goal_babbling: {family: movement, quick: [task.input_code.units=1]}
+  rvm1_goal_babbling_paths: {family: movement, quick: [task.input_code.units=1]}
   rvm1_motor_babbling: {family: movement, quick: [task.input_code.units=1]}
 
 # The references beside our methods regress this task's angles: scikit-activeml's strategies with

@@ -104,8 +104,10 @@ LESSONS = ("teacher", "movement", "critic")
 # How a movement picks its angles: prediction: the learner's answer for the goal plus exploration noise |
 # random: uniform within the joint limits, whatever the goal (motor babbling)
 POLICIES = ("prediction", "random")
-# Where the goals come from: bred by creation (eq. 11-13) | uniform: drawn at random in the box
-GOALS = ("bred", "uniform")
+# Where the goals come from: bred by creation (eq. 11-13) | uniform: drawn at random in the box | paths:
+# along straight paths from the home posture's position to targets drawn in the box, at times back home
+# (goal babbling's paths, Rolf, Steil & Gienger 2010)
+GOALS = ("bred", "uniform", "paths")
 # How adaptation weighs a movement: none | direction_efficiency: goal babbling's w_dir x w_eff (Rolf et al. 2010)
 WEIGHTINGS = ("none", "direction_efficiency")
 
@@ -403,6 +405,10 @@ class ExplorationSettings:
     policy: str = setting("prediction", Options(POLICIES))
     goals: str = setting("bred", Options(GOALS))
     weighting: str = setting("none", Options(WEIGHTINGS))
+    # goals=paths: the goals a path takes from one target to the next, and the chance that a path's next
+    # target is the home posture's position instead of a new one drawn in the box
+    path_steps: int = setting(10, COUNT)
+    home_return: float = setting(0.1, FRACTION)
     # lessons=critic: the genetic search in joint space for one goal, each trial one movement: the trials of a
     # generation, the most trials before the goal is given up, and how close (metres) the hand must come
     population: int = setting(4, Interval(Integral, 2, None, closed="left"))

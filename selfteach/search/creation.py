@@ -116,7 +116,7 @@ class Creation:
         self.task = task
         # Who answers a goal (selfteach.search.lessons): the teacher by default, or the arm's own movement
         self.lessons = TeacherLessons(task) if lessons is None else lessons
-        self.goals = goals  # bred (eq. 11-13) | uniform: drawn at random in the box
+        self.goals = goals  # bred (eq. 11-13) | uniform: drawn at random in the box | paths: goal babbling's
         self.mu = float(settings.mu)
         self.offspring = int(settings.offspring)
         self.reproductivity = settings.reproductivity
@@ -290,6 +290,8 @@ class Creation:
         ``max(offspring, brood)`` bred from D and the random immigrants. Counts bred, invalid, duplicates."""
         if self.goals == "uniform":  # goals at random in the box, no parents (real genes: the box scaled to [0, 1])
             genomes = self.uniform_genomes(max(self.offspring, self.brood), generator)
+        elif self.goals == "paths":  # the next goals along goal babbling's paths (movement lessons)
+            genomes = self.positions_to_genes(self.lessons.path_goals(max(self.offspring, self.brood), generator))
         else:
             genomes = self.breed(train, scores, generator, max(self.offspring, self.brood))
         if self.immigrants:

@@ -70,17 +70,25 @@ class MovementLessons:
         # weight compares with; the home posture's movement before the first
         self.last: tuple[Tensor, Tensor, Tensor] | None = None
         self.last_weights: Tensor | None = None  # the weights of the kept movements of the last ask; None: unweighted
+        self.paths = GoalPaths(task.low, task.high, settings.path_steps, settings.home_return)
 
     def start(self, home: Examples) -> None:
         """The sequence of movements begins at ``home`` (one example: the home posture's movement)."""
         position = home.positions[0].to(torch.float64)
         self.last = (position, position, home.angles[0].to(torch.float64))
+        self.paths.start(position)
 
     def state(self) -> dict:
-        return {"last": self.last}
+        return {"last": self.last, "paths": self.paths.state()}
 
     def load_state(self, state: dict) -> None:
         self.last = state["last"]
+        if "paths" in state:  # a run whose goals were never on paths saved none
+            self.paths.load_state(state["paths"])
+
+    def path_goals(self, count: int, generator: torch.Generator) -> Tensor:
+        """The next ``count`` goals (count, D) along goal babbling's paths (``exploration.goals: paths``)."""
+        return self.paths.next(count, generator)
 
     def angles_for(self, goals: Tensor, model, generator: torch.Generator, around: Tensor | None = None) -> Tensor:
         """The joint angles (N, joints), float64, the arm is sent to for ``goals`` (N, 3); ``around`` (joints,)
@@ -224,6 +232,54 @@ class CriticLessons(MovementLessons):
             else torch.zeros(0, self.task.joint_low.shape[0], dtype=self.task.dtype)
         )
         return Examples(pos, ang, self.task.encode_positions(pos), self.task.encode_angles(ang)), kept
+
+
+class GoalPaths:
+    """Goals along straight paths, as goal babbling moves (Rolf, Steil & Gienger 2010): from the home
+    posture's position to a target drawn uniformly in the box, in ``steps`` equal steps, then on to the
+    next target; a path's next target is the home position again with probability ``home_return``.
+
+    Consecutive goals are close, so a movement's direction can be compared with its goals' (w_dir) and
+    the learner's answers change smoothly along a path; the returns home keep the sequence near the one
+    posture every path started from. The state (where the current path is) is part of the checkpoint.
+    """
+
+    def __init__(self, low: Tensor, high: Tensor, steps: int, home_return: float) -> None:
+        self.low, self.high = low.to(torch.float64), high.to(torch.float64)
+        self.steps, self.home_return = int(steps), float(home_return)
+        self.home: Tensor | None = None
+        self.point: Tensor | None = None  # the last goal given
+        self.target: Tensor | None = None
+        self.left = 0  # steps left to the target
+
+    def start(self, home: Tensor) -> None:
+        self.home = home.to(torch.float64).clone()
+        self.point, self.target, self.left = self.home.clone(), None, 0
+
+    def state(self) -> dict:
+        return {"home": self.home, "point": self.point, "target": self.target, "left": self.left}
+
+    def load_state(self, state: dict) -> None:
+        self.home, self.point, self.target, self.left = state["home"], state["point"], state["target"], state["left"]
+
+    def next(self, count: int, generator: torch.Generator) -> Tensor:
+        """The next ``count`` goals (count, D), each one step along the current path."""
+        if self.point is None:
+            raise RuntimeError("goal paths start from the home posture: call start() first")
+        out = torch.empty(int(count), self.low.shape[0], dtype=torch.float64)
+        for i in range(int(count)):
+            if self.left == 0:
+                back = float(torch.rand((), generator=generator, dtype=torch.float64)) < self.home_return
+                if back and not torch.equal(self.point, self.home):
+                    self.target = self.home.clone()
+                else:
+                    draw = torch.rand(self.low.shape[0], generator=generator, dtype=torch.float64)
+                    self.target = self.low + draw * (self.high - self.low)
+                self.left = self.steps
+            self.point = self.point + (self.target - self.point) / self.left
+            self.left -= 1
+            out[i] = self.point
+        return out
 
 
 def make_lessons(lessons: str, task, exploration: ExplorationSettings):

@@ -18,7 +18,7 @@ from selfteach.config.settings import CodeSettings, ExperimentSettings
 from selfteach.learner import WALL_CLOCK_KEYS
 from selfteach.run.experiment import run_experiment
 from selfteach.run.validation import ConfigError, validate_settings
-from selfteach.search.lessons import direction_efficiency_weights
+from selfteach.search.lessons import GoalPaths, direction_efficiency_weights
 
 
 def tiny_movement(steps: int = 4, **changes) -> ExperimentSettings:
@@ -195,6 +195,63 @@ def test_goal_babbling_weights_reach_adaptation():
     assert learner.history[-1]["offgrid/position_error_mm"] != plain.history[-1]["offgrid/position_error_mm"]
 
 
+# ------------------------------------------------------------------------- goal babbling's paths
+def tiny_paths(steps: int = 4, **changes) -> ExperimentSettings:
+    """Published goal babbling on the tiny arm: goals along paths from home, weighted movements."""
+    base = {
+        "exploration__goals": "paths",
+        "exploration__weighting": "direction_efficiency",
+        "creation__brood": 0,
+        "creation__offspring": 5,
+        "selection__strategy": "random",
+    }
+    return tiny_movement(steps, **{**base, **changes})
+
+
+def test_goal_paths_walk_straight_lines_in_equal_steps_between_targets_in_the_box():
+    low, high = torch.tensor([0.0, -1.0, 2.0]), torch.tensor([1.0, 1.0, 3.0])
+    paths = GoalPaths(low, high, steps=4, home_return=0.0)
+    home = torch.tensor([0.5, 0.0, 2.5])
+    paths.start(home)
+    goals = paths.next(12, torch.Generator().manual_seed(0))
+    assert ((goals >= low) & (goals <= high)).all()
+    starts = torch.cat([home.unsqueeze(0).double(), goals[3:-1:4]])  # each path starts where the last ended
+    for p in range(3):
+        step = goals[4 * p : 4 * p + 4] - torch.cat([starts[p : p + 1], goals[4 * p : 4 * p + 3]])
+        assert torch.allclose(step, step[0].expand_as(step), atol=1e-12)  # one direction, equal steps
+    assert not torch.allclose(goals[3], goals[7])  # a new target each path
+
+
+def test_goal_paths_return_home_and_resume_from_their_state():
+    low, high = torch.zeros(2), torch.ones(2)
+    home = torch.tensor([0.2, 0.3])
+    always = GoalPaths(low, high, steps=3, home_return=1.0)
+    always.start(home)
+    goals = always.next(12, torch.Generator().manual_seed(1))
+    # out to a target, back home, out again: every second path ends at home
+    assert torch.allclose(goals[5], home.double()) and torch.allclose(goals[11], home.double())
+    assert not torch.allclose(goals[2], home.double())
+    one = GoalPaths(low, high, steps=3, home_return=0.5)
+    one.start(home)
+    g = torch.Generator().manual_seed(2)
+    first = one.next(5, g)
+    saved, gstate = one.state(), g.get_state()
+    rest = one.next(7, g)
+    again = GoalPaths(low, high, steps=3, home_return=0.5)
+    again.load_state(saved)
+    g.set_state(gstate)
+    assert torch.equal(again.next(7, g), rest) and first.shape == (5, 2)
+
+
+def test_a_goal_babbling_run_moves_along_its_paths_without_the_teacher(monkeypatch):
+    s = tiny_paths(3, exploration__path_steps=5)
+    task = build_task(s)
+    forbid_ik(monkeypatch, task)
+    learner = run_steps(s, task)
+    assert learner.counts.movements > 5 and float(learner.weights.std()) > 0
+    assert learner.creation.lessons.paths.left in range(5)
+
+
 # ------------------------------------------------------------------------------------ the rules
 def test_the_rules_of_the_lessons():
     with pytest.raises(ConfigError, match="exploration: .*needs lessons=movement, not critic"):
@@ -231,7 +288,13 @@ def metrics(run: Path) -> list[dict]:
 
 
 @pytest.mark.parametrize(
-    "make", [tiny_movement, partial(tiny_movement, exploration__weighting="direction_efficiency"), tiny_critic]
+    "make",
+    [
+        tiny_movement,
+        partial(tiny_movement, exploration__weighting="direction_efficiency"),
+        tiny_critic,
+        partial(tiny_paths, exploration__path_steps=4),  # the checkpoint holds where the current path is
+    ],
 )
 def test_a_movement_run_resumed_is_bit_identical_to_one_run_through(tmp_path, make):
     through = run_experiment(make(6), tmp_path / "through")
