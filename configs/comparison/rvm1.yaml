@@ -6,8 +6,9 @@
 # The tables' label budgets; the last is the label budget of every method that labels as it goes.
 label_budgets: [11, 51, 101, 151, 251]
 # What else those methods run under (after stopping.max_labels): no stop on G, a wall-clock cap far
-# above any run, and a final fit on every labelled example a budget left untrained.
-budget: [stopping.target_g=1.1, stopping.max_seconds=900, stopping.final_fit=true]
+# above any run, a final fit on every labelled example a budget left untrained, and every phase to
+# convergence (the tables read every step's net: rvm1's own cheap phases would bias its early columns).
+budget: [stopping.target_g=1.1, stopping.max_seconds=900, stopping.final_fit=true, adaptation.step_iterations=null]
 # The off-grid position errors (mm) of the convergence-speed table: T to first reach each.
 speed_levels: [25.0, 10.0, 5.0, 3.0, 2.0]
 

@@ -28,6 +28,11 @@ adaptation:
   precision: 0.1
   stop_at_precision: true  # the paper: a phase ends once every unit is within the precision ...
   rtol: 1.0e-3  # ... or once the objective falls by less than 0.1 % over 25 iterations
+  # The phases between selection steps only serve the next creation, selection and growth: 200
+  # iterations each; the step the run stops on trains on to max_iterations and is evaluated again
+  # (docs/METHOD.md §3). Seeds 0-9: the same labels and off-grid error within the seed spread, T 0.70x
+  # the paper's (median of seeds 0-4; 1.61x with every phase to 2,000), adaptation 0.37x the time.
+  step_iterations: 200
 development:
   nu: 5  # ν
   # One development stage per selection step: the paper's staircase of h = 1, 6, 11, ...

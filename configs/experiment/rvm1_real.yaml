@@ -24,6 +24,7 @@ network:
   target_scaling: standard
 adaptation:
   max_iterations: 10000  # L-BFGS iterations per phase
+  step_iterations: null  # every phase to convergence: the methods built on this one read every step's net
 task:
   output_code:
     kind: real

@@ -49,6 +49,7 @@ QUICK_BUDGET: tuple[str, ...] = (
     "task.input_code.units=4",
     "task.offgrid_targets=50",
     "adaptation.max_iterations=200",
+    "adaptation.step_iterations=null",  # the comparison's budget: every phase to convergence
     "stopping.max_steps=12",
     "stopping.max_seconds=20",
     "stopping.target_g=1.1",
