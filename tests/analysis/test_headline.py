@@ -1,12 +1,13 @@
 """The README's headline (make train, seed 0) lies in the band that seeds 0-4 span, on any CPU.
 
 One seed's exact path depends on the CPU's floating point: BLAS rounds differently on another
-processor and the growth decisions amplify the last digits (seed 0 gave h = 31, |D| = 486,
-T = 1.86e10, 8.8 mm on an Intel Xeon and h = 36, 446, 1.95e10, 9.1 mm on an AMD EPYC). So the test
-holds the run to the band, not to one machine's digits. Seeds 0-4 on the Intel Xeon
-(``python scripts/bench.py --headline 0 1 2 3 4``): h 26-41, |D| 401-606, T 0.86-2.82e10,
-off-grid 8.8-12.9 mm, every run stopped at G >= 0.9. Each bound below lies about half the measured
-range beyond it (h on the staircase of nu = 5 units), so another CPU's seeds fit as well.
+processor and the growth decisions amplify the last digits (with every phase to 2,000 iterations seed
+0 gave h = 31, |D| = 486, T = 1.86e10, 8.8 mm on an Intel Xeon and h = 36, 446, 1.95e10, 9.1 mm on an
+AMD EPYC). So the test holds the run to the band, not to one machine's digits. Seeds 0-4 on the Intel
+Xeon with make train's schedule (``python scripts/bench.py --headline 0 1 2 3 4``): h 16-21, |D|
+376-631, T 0.25-0.91e10, off-grid 7.4-16.2 mm, every run stopped at G >= 0.9. Each bound below lies
+about half the measured range beyond it (h on the staircase of nu = 5 units), so another CPU's seeds
+fit as well.
 """
 
 from __future__ import annotations
@@ -17,10 +18,10 @@ from selfteach.analysis import bench
 
 # figure: (low, high), both inclusive
 BAND = {
-    "hidden": (16, 51),
-    "train_size": (300, 700),
-    "weight_updates": (4e9, 4e10),
-    "offgrid_mm": (6.0, 15.0),
+    "hidden": (11, 26),
+    "train_size": (250, 760),
+    "weight_updates": (1e9, 1.5e10),
+    "offgrid_mm": (3.0, 20.0),
     "grid_G": (0.9, 1.0),  # the rvm1 budget's target_g
 }
 
@@ -31,11 +32,11 @@ def outside(row: dict, band: dict = BAND) -> list[str]:
 
 
 def test_outside_names_every_figure_off_its_band():
-    row = {"hidden": 31, "train_size": 486, "weight_updates": 1.86e10, "offgrid_mm": 8.8, "grid_G": 0.93}
+    row = {"hidden": 16, "train_size": 376, "weight_updates": 2.5e9, "offgrid_mm": 10.9, "grid_G": 0.91}
     assert outside(row) == []
-    assert outside({**row, "hidden": 61, "offgrid_mm": 20.0}) == [
-        "hidden = 61 outside [16, 51]",
-        "offgrid_mm = 20 outside [6, 15]",
+    assert outside({**row, "hidden": 61, "offgrid_mm": 25.0}) == [
+        "hidden = 61 outside [11, 26]",
+        "offgrid_mm = 25 outside [3, 20]",
     ]
 
 
