@@ -5,6 +5,7 @@ time, and the table gives the mean over seeds of the off-grid position error (mm
 reference targets reached within 5 mm, after the final fit on every lesson.
 
 Usage: python scripts/lessons_table.py --seeds 0 1 2 --budgets 51 101 251 501 --out /tmp/lessons
+       python scripts/lessons_table.py --arm planar3_free --budgets 101 251 501 1001 --jobs 2 --out /tmp/free
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ import argparse
 import json
 import subprocess
 import sys
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 METHODS = {  # row: the experiment and its overrides
@@ -23,6 +25,14 @@ METHODS = {  # row: the experiment and its overrides
     "goal babbling's w_dir x w_eff, random goals": ["+experiment=rvm1_goal_babbling"],
     "motor babbling": ["+experiment=rvm1_motor_babbling"],
 }
+FREE = {  # the redundant planar arm (task=planar3_free): three joints for (x, y), the end yaw free
+    "movement (bred goals, own answers, no IK)": ["+experiment=planar3_free_movement"],
+    "the IK teacher, random box targets": ["+experiment=planar3_free_random_box"],
+    "goals at random in the box, no creation": ["+experiment=planar3_free_random_goals"],
+    "goal babbling's w_dir x w_eff, random goals": ["+experiment=planar3_free_goal_babbling"],
+    "motor babbling": ["+experiment=planar3_free_motor_babbling"],
+}
+ARMS = {"rvm1": METHODS, "planar3_free": FREE}
 COMMON = ["stopping.target_g=1.1", "stopping.max_seconds=900", "stopping.final_fit=true", "stopping.max_queries=100000"]
 QUIET = ["logging.figures=false", "logging.tensorboard=false", "logging.checkpoint=false", "logging.console=false"]
 
@@ -48,22 +58,33 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     parser.add_argument("--budgets", type=int, nargs="+", default=[51, 101, 251, 501])
     parser.add_argument("--out", type=Path, default=Path("outputs/lessons"))
+    parser.add_argument(
+        "--arm", choices=sorted(ARMS), default="rvm1", help="whose rows: the RV-M1's or the redundant arm's"
+    )
+    parser.add_argument("--jobs", type=int, default=1, help="runs at a time (each is one process)")
     a = parser.parse_args()
-    rows = {name: {m: [] for m in a.budgets} for name in METHODS}
-    for seed in a.seeds:
-        for name, args in METHODS.items():
-            for m in a.budgets:
+    methods = ARMS[a.arm]
+    rows = {name: {m: [] for m in a.budgets} for name in methods}
+    cells = []
+    for m in sorted(a.budgets, reverse=True):  # the largest budget first: the slowest runs
+        for seed in a.seeds:
+            for name, args in methods.items():
                 out = (
                     a.out
                     / f"{args[0].split('=')[1]}{'_' + args[1].split('=')[1] if len(args) > 1 else ''}/m{m}_s{seed}"
                 )
-                s = run([*args, f"seed={seed}", f"stopping.max_movements={m}"], out)
-                rows[name][m].append((s["offgrid_position_error_mm"], s["offgrid_coverage"], s["wasted_share"]))
+                cells.append((name, m, [*args, f"seed={seed}", f"stopping.max_movements={m}"], out))
+    with ThreadPoolExecutor(max(1, a.jobs)) as pool:
+        summaries = list(pool.map(lambda c: run(c[2], c[3]), cells))
+    for (name, m, _, _), s in zip(cells, summaries):
+        rows[name][m].append((s["offgrid_position_error_mm"], s["offgrid_coverage"], s["wasted_share"]))
     print(f"mm (mean ± sd) / share of targets within 5 mm, seeds {a.seeds}\n")
-    print("| lessons from | " + " | ".join(f"M = {m}" for m in a.budgets) + " |")
-    print("|---|" + "---:|" * len(a.budgets))
+    last = max(a.budgets)
+    print("| lessons from | " + " | ".join(f"M = {m}" for m in a.budgets) + f" | wasted at {last} |")
+    print("|---|" + "---:|" * (len(a.budgets) + 1))
     for name, cells in rows.items():
-        print(f"| {name} | " + " | ".join(cell(c) for c in cells.values()) + " |")
+        wasted = sum(r[2] for r in cells[last]) / len(cells[last])
+        print(f"| {name} | " + " | ".join(cell(c) for c in cells.values()) + f" | {wasted:.0%} |")
 
 
 def cell(runs: list[tuple[float, float, float]]) -> str:
