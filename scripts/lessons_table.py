@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
@@ -76,8 +77,11 @@ def main() -> None:
                 cells.append((name, m, [*args, f"seed={seed}", f"stopping.max_movements={m}"], out))
     with ThreadPoolExecutor(max(1, a.jobs)) as pool:
         summaries = list(pool.map(lambda c: run(c[2], c[3]), cells))
-    for (name, m, _, _), s in zip(cells, summaries):
+    yaws = {name: [] for name in methods}
+    for (name, m, _, out), s in zip(cells, summaries):
         rows[name][m].append((s["offgrid_position_error_mm"], s["offgrid_coverage"], s["wasted_share"]))
+        if m == max(a.budgets) and a.arm == "planar3_free":
+            yaws[name].append(yaw_disagreement(out))
     print(f"mm (mean ± sd) / share of targets within 5 mm, seeds {a.seeds}\n")
     last = max(a.budgets)
     print("| lessons from | " + " | ".join(f"M = {m}" for m in a.budgets) + f" | wasted at {last} |")
@@ -85,6 +89,26 @@ def main() -> None:
     for name, cells in rows.items():
         wasted = sum(r[2] for r in cells[last]) / len(cells[last])
         print(f"| {name} | " + " | ".join(cell(c) for c in cells.values()) + f" | {wasted:.0%} |")
+    if a.arm == "planar3_free":
+        print(
+            f"\nend yaw disagreement of D's examples within 20 mm of each other at M = {last}, degrees, median per seed:"
+        )
+        for name, values in yaws.items():
+            print(f"  {name}: " + ", ".join(f"{v:.1f}" for v in values))
+
+
+def yaw_disagreement(run_dir: Path, radius: float = 0.02) -> float:
+    """The median difference, degrees, of the end yaw θ1 + θ2 + θ3 between examples of D within ``radius`` metres
+    of each other: how far a redundant arm's lessons disagree on the posture of one position (0: one branch)."""
+    import torch
+
+    d = json.loads((run_dir / "training_set.json").read_text())
+    p = torch.tensor(d["train_positions"], dtype=torch.float64)
+    yaw = torch.tensor(d["train_angles"], dtype=torch.float64).sum(dim=1)
+    near = torch.cdist(p, p) < radius
+    near.fill_diagonal_(False)
+    diff = (yaw[:, None] - yaw[None, :]).abs()[near]
+    return float(diff.median()) * 180.0 / math.pi if diff.numel() else float("nan")
 
 
 def cell(runs: list[tuple[float, float, float]]) -> str:

@@ -3,11 +3,12 @@
 # rvm1_movement on task=planar3_free (docs/TASKS.md "Learning without a teacher"): creation breeds goals
 # in the flat box, the arm moves by the net's answer for each goal plus 0.1 rad of noise per joint
 # (every joint clamped to its limits, no orientation rule), and the example is where the hand went with
-# the angles that took it there. The learner of every planar3_free row: rvm1_real's with h fixed at 21
-# and α = 0.01. Examples of a redundant arm disagree in the end yaw, so a phase never fits them within
-# the precision and growth ran to the cap of 200 units, each new unit fitting the disagreement (seed 0,
-# 501 movements: 298 mm); with h = 21 and α = 1e-4 random goals gave 92 mm at 251 movements, with
-# α = 0.01 and 0.1 rad of noise 12.6 mm (0.3 rad: 89 mm; α = 0.1: 15.5 mm).
+# the angles that took it there. The learner of every planar3_free row: rvm1_real's (h0 = 21, growth)
+# with α = 0.01. Examples of a redundant arm disagree on the end yaw, so a phase never fits them within
+# the precision and the net grows to the cap of 200 units; with α = 1e-4 each new unit fits the
+# disagreement (seed 0, 501 movements: 298 mm), with α = 0.01 the fit stays smooth (seeds 0, 1,
+# 1001 movements: 6.0 and 6.1 mm; h fixed at 21: 10.8 and 29.1 mm). 0.1 rad of noise: with h = 21,
+# random goals, 251 movements, 12.6 mm against 89 mm with 0.3 rad.
 # Use: selfteach-train +experiment=planar3_free_movement stopping.max_movements=1001
 defaults:
   - /experiment/rvm1_movement
@@ -22,8 +23,6 @@ task:
     levels: 11
 exploration:
   noise: 0.1
-development:
-  enabled: false  # h stays at h0 = 21
 adaptation:
   weight_decay: 0.01
 creation:

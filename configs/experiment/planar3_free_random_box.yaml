@@ -1,6 +1,6 @@
 # @package _global_
 # description: the redundant planar arm: the IK teacher's answers for random targets of a fine grid of the box
-# planar3_random_box on task=planar3_free, with the learner of planar3_free_movement (h = 21, α = 0.01): random
+# planar3_random_box on task=planar3_free, with the learner of planar3_free_movement (α = 0.01): random
 # picks from the box's grid, labelled by the teacher (position-only IK from home), an unreachable pick a
 # wasted query. The grid is 51 x 51 (50 thermometer units a coordinate, 10 mm by 14 mm) so that a
 # thousand picks do not exhaust it; the net reads the coordinates, not the units.
@@ -15,7 +15,5 @@ task:
   input_code:
     kind: thermometer
     units: 50
-development:
-  enabled: false
 adaptation:
   weight_decay: 0.01
