@@ -81,7 +81,7 @@ def main() -> None:
     for (name, m, _, out), s in zip(cells, summaries):
         rows[name][m].append((s["offgrid_position_error_mm"], s["offgrid_coverage"], s["wasted_share"]))
         if m == max(a.budgets) and a.arm == "planar3_free":
-            yaws[name].append(yaw_disagreement(out))
+            yaws[name].append((yaw_disagreement(out), averaging_miss(out)))
     print(f"mm (mean ± sd) / share of targets within 5 mm, seeds {a.seeds}\n")
     last = max(a.budgets)
     print("| lessons from | " + " | ".join(f"M = {m}" for m in a.budgets) + f" | wasted at {last} |")
@@ -91,10 +91,11 @@ def main() -> None:
         print(f"| {name} | " + " | ".join(cell(c) for c in cells.values()) + f" | {wasted:.0%} |")
     if a.arm == "planar3_free":
         print(
-            f"\nend yaw disagreement of D's examples within 20 mm of each other at M = {last}, degrees, median per seed:"
+            f"\nat M = {last}, per seed: the median end-yaw disagreement (degrees) of D's examples within 20 mm of each"
+            " other / the median miss (mm) of the mean posture of D's examples within 30 mm of a reference target:"
         )
         for name, values in yaws.items():
-            print(f"  {name}: " + ", ".join(f"{v:.1f}" for v in values))
+            print(f"  {name}: " + ", ".join(f"{y:.1f}° / {mm:.1f} mm" for y, mm in values))
 
 
 def yaw_disagreement(run_dir: Path, radius: float = 0.02) -> float:
@@ -109,6 +110,25 @@ def yaw_disagreement(run_dir: Path, radius: float = 0.02) -> float:
     near.fill_diagonal_(False)
     diff = (yaw[:, None] - yaw[None, :]).abs()[near]
     return float(diff.median()) * 180.0 / math.pi if diff.numel() else float("nan")
+
+
+def averaging_miss(run_dir: Path, radius: float = 0.03) -> float:
+    """The median distance, mm, from a reference target to where the mean posture of D's examples within
+    ``radius`` metres of it puts the hand (targets with at least 3 such examples): what a net that averages
+    its lessons' postures would reach."""
+    import torch
+
+    from selfteach.run.model_io import load_model
+
+    task = load_model(run_dir).build_task()
+    d = json.loads((run_dir / "training_set.json").read_text())
+    p = torch.tensor(d["train_positions"], dtype=torch.float64)
+    angles = torch.tensor(d["train_angles"], dtype=torch.float64)
+    targets = task.offgrid.positions.to(torch.float64)
+    near = torch.cdist(targets, p) < radius
+    enough = near.sum(dim=1) >= 3
+    mean = (near[enough].to(torch.float64) @ angles) / near[enough].sum(dim=1, keepdim=True)
+    return float((task.teacher.forward(mean) - targets[enough]).norm(dim=1).median()) * 1000.0
 
 
 def cell(runs: list[tuple[float, float, float]]) -> str:
