@@ -6,9 +6,10 @@
 # the angles that took it there. The learner of every planar3_free row: rvm1_real's (h0 = 21, growth)
 # with α = 0.01. Examples of a redundant arm disagree on the end yaw, so a phase never fits them within
 # the precision and the net grows to the cap of 200 units; with α = 1e-4 each new unit fits the
-# disagreement (seed 0, 501 movements: 298 mm), with α = 0.01 the fit stays smooth (seeds 0, 1,
-# 1001 movements: 6.0 and 6.1 mm; h fixed at 21: 10.8 and 29.1 mm). 0.1 rad of noise: with h = 21,
-# random goals, 251 movements, 12.6 mm against 89 mm with 0.3 rad.
+# disagreement (seed 0, 501 movements, 0.3 rad of noise: 298 mm); with α = 0.01 and 0.1 rad the fit
+# stays smooth (seeds 0, 1, 1001 movements: 6.0 and 6.1 mm; h fixed at 21: 10.8 and 29.1 mm). The
+# noise (h fixed at 21, α = 0.01, random goals): seed 0, 251 movements, 12.6 mm with 0.1 rad and 15.4
+# with 0.2; seeds 0, 1, 1001 movements, 7.5 and 4.7 mm with 0.1 rad, 10.5 and 4.0 with 0.05.
 # Use: selfteach-train +experiment=planar3_free_movement stopping.max_movements=1001
 defaults:
   - /experiment/rvm1_movement
