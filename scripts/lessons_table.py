@@ -5,14 +5,17 @@ time, and the table gives the mean over seeds of the off-grid position error (mm
 reference targets reached within 5 mm, after the final fit on every lesson.
 
 Usage: python scripts/lessons_table.py --seeds 0 1 2 --budgets 51 101 251 501 --out /tmp/lessons
+       python scripts/lessons_table.py --arm planar3_free --budgets 101 251 501 1001 --jobs 2 --out /tmp/free
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import math
 import subprocess
 import sys
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 METHODS = {  # row: the experiment and its overrides
@@ -24,6 +27,14 @@ METHODS = {  # row: the experiment and its overrides
     "goal babbling as published: paths from home, w_dir x w_eff": ["+experiment=rvm1_goal_babbling_paths"],
     "motor babbling": ["+experiment=rvm1_motor_babbling"],
 }
+FREE = {  # the redundant planar arm (task=planar3_free): three joints for (x, y), the end yaw free
+    "movement (bred goals, own answers, no IK)": ["+experiment=planar3_free_movement"],
+    "the IK teacher, random box targets": ["+experiment=planar3_free_random_box"],
+    "goals at random in the box, no creation": ["+experiment=planar3_free_random_goals"],
+    "goal babbling's w_dir x w_eff, random goals": ["+experiment=planar3_free_goal_babbling"],
+    "motor babbling": ["+experiment=planar3_free_motor_babbling"],
+}
+ARMS = {"rvm1": METHODS, "planar3_free": FREE}
 COMMON = ["stopping.target_g=1.1", "stopping.max_seconds=900", "stopping.final_fit=true", "stopping.max_queries=100000"]
 QUIET = ["logging.figures=false", "logging.tensorboard=false", "logging.checkpoint=false", "logging.console=false"]
 
@@ -49,28 +60,82 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     parser.add_argument("--budgets", type=int, nargs="+", default=[51, 101, 251, 501])
     parser.add_argument("--out", type=Path, default=Path("outputs/lessons"))
+    parser.add_argument(
+        "--arm", choices=sorted(ARMS), default="rvm1", help="whose rows: the RV-M1's or the redundant arm's"
+    )
     parser.add_argument("--only", nargs="+", metavar="EXPERIMENT", help="only the rows of these experiments")
+    parser.add_argument("--jobs", type=int, default=1, help="runs at a time (each is one process)")
     a = parser.parse_args()
-    methods = {n: args for n, args in METHODS.items() if not a.only or args[0].split("=")[1] in a.only}
+    every = ARMS[a.arm]
+    methods = {n: args for n, args in every.items() if not a.only or args[0].split("=")[1] in a.only}
     if not methods:
         parser.error(
-            f"--only names none of the rows' experiments: {sorted({v[0].split('=')[1] for v in METHODS.values()})}"
+            f"--only names none of the rows' experiments: {sorted(v[0].split('=')[1] for v in every.values())}"
         )
     rows = {name: {m: [] for m in a.budgets} for name in methods}
-    for seed in a.seeds:
-        for name, args in methods.items():
-            for m in a.budgets:
+    cells = []
+    for m in sorted(a.budgets, reverse=True):  # the largest budget first: the slowest runs
+        for seed in a.seeds:
+            for name, args in methods.items():
                 out = (
                     a.out
                     / f"{args[0].split('=')[1]}{'_' + args[1].split('=')[1] if len(args) > 1 else ''}/m{m}_s{seed}"
                 )
-                s = run([*args, f"seed={seed}", f"stopping.max_movements={m}"], out)
-                rows[name][m].append((s["offgrid_position_error_mm"], s["offgrid_coverage"], s["wasted_share"]))
+                cells.append((name, m, [*args, f"seed={seed}", f"stopping.max_movements={m}"], out))
+    with ThreadPoolExecutor(max(1, a.jobs)) as pool:
+        summaries = list(pool.map(lambda c: run(c[2], c[3]), cells))
+    yaws = {name: [] for name in methods}
+    for (name, m, _, out), s in zip(cells, summaries):
+        rows[name][m].append((s["offgrid_position_error_mm"], s["offgrid_coverage"], s["wasted_share"]))
+        if m == max(a.budgets) and a.arm == "planar3_free":
+            yaws[name].append((yaw_disagreement(out), averaging_miss(out)))
     print(f"mm (mean ± sd) / share of targets within 5 mm, seeds {a.seeds}\n")
-    print("| lessons from | " + " | ".join(f"M = {m}" for m in a.budgets) + " |")
-    print("|---|" + "---:|" * len(a.budgets))
+    last = max(a.budgets)
+    print("| lessons from | " + " | ".join(f"M = {m}" for m in a.budgets) + f" | wasted at {last} |")
+    print("|---|" + "---:|" * (len(a.budgets) + 1))
     for name, cells in rows.items():
-        print(f"| {name} | " + " | ".join(cell(c) for c in cells.values()) + " |")
+        wasted = sum(r[2] for r in cells[last]) / len(cells[last])
+        print(f"| {name} | " + " | ".join(cell(c) for c in cells.values()) + f" | {wasted:.0%} |")
+    if a.arm == "planar3_free":
+        print(
+            f"\nat M = {last}, per seed: the median end-yaw disagreement (degrees) of D's examples within 20 mm of each"
+            " other / the median miss (mm) of the mean posture of D's examples within 30 mm of a reference target:"
+        )
+        for name, values in yaws.items():
+            print(f"  {name}: " + ", ".join(f"{y:.1f}° / {mm:.1f} mm" for y, mm in values))
+
+
+def yaw_disagreement(run_dir: Path, radius: float = 0.02) -> float:
+    """The median difference, degrees, of the end yaw θ1 + θ2 + θ3 between examples of D within ``radius`` metres
+    of each other: how far a redundant arm's lessons disagree on the posture of one position (0: one branch)."""
+    import torch
+
+    d = json.loads((run_dir / "training_set.json").read_text())
+    p = torch.tensor(d["train_positions"], dtype=torch.float64)
+    yaw = torch.tensor(d["train_angles"], dtype=torch.float64).sum(dim=1)
+    near = torch.cdist(p, p) < radius
+    near.fill_diagonal_(False)
+    diff = (yaw[:, None] - yaw[None, :]).abs()[near]
+    return float(diff.median()) * 180.0 / math.pi if diff.numel() else float("nan")
+
+
+def averaging_miss(run_dir: Path, radius: float = 0.03) -> float:
+    """The median distance, mm, from a reference target to where the mean posture of D's examples within
+    ``radius`` metres of it puts the hand (targets with at least 3 such examples): what a net that averages
+    its lessons' postures would reach."""
+    import torch
+
+    from selfteach.run.model_io import load_model
+
+    task = load_model(run_dir).build_task()
+    d = json.loads((run_dir / "training_set.json").read_text())
+    p = torch.tensor(d["train_positions"], dtype=torch.float64)
+    angles = torch.tensor(d["train_angles"], dtype=torch.float64)
+    targets = task.offgrid.positions.to(torch.float64)
+    near = torch.cdist(targets, p) < radius
+    enough = near.sum(dim=1) >= 3
+    mean = (near[enough].to(torch.float64) @ angles) / near[enough].sum(dim=1, keepdim=True)
+    return float((task.teacher.forward(mean) - targets[enough]).norm(dim=1).median()) * 1000.0
 
 
 def cell(runs: list[tuple[float, float, float]]) -> str:
