@@ -78,16 +78,6 @@ def _full_batch(s: ExperimentSettings, _task: Any) -> str | None:
     return None
 
 
-def _step_iterations(s: ExperimentSettings, _task: Any) -> str | None:
-    a = s.adaptation
-    if a.step_iterations is not None and a.step_iterations > a.max_iterations:
-        return (
-            f"caps the phases between selection steps below adaptation.max_iterations: must be <= "
-            f"{a.max_iterations}, got {a.step_iterations}"
-        )
-    return None
-
-
 def _ensemble(s: ExperimentSettings, _task: Any) -> str | None:
     members, optimizer = s.network.members, s.adaptation.optimizer
     if members > 1 and optimizer not in CONVERGED_OPTIMIZERS:
@@ -238,12 +228,6 @@ CROSS_RULES: tuple[CrossRule, ...] = (
         "adaptation.batch_size",
         ("adaptation.optimizer", "adaptation.batch_size"),
         _full_batch,
-    ),
-    CrossRule(
-        "step_iterations <= max_iterations",
-        "adaptation.step_iterations",
-        ("adaptation.step_iterations", "adaptation.max_iterations"),
-        _step_iterations,
     ),
     CrossRule(
         "an ensemble needs lbfgs or lm", "network.members", ("network.members", "adaptation.optimizer"), _ensemble

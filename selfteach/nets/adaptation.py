@@ -90,7 +90,10 @@ class Adaptation:
         self.precision = float(settings.precision)
         self.budget = int(settings.max_iterations)
         # a phase between selection steps (adaptation.step_iterations); the step a run stops on gets ``budget``
-        self.step_budget = self.budget if settings.step_iterations is None else int(settings.step_iterations)
+        # (a cap above max_iterations is max_iterations: lowering max_iterations needs no second change)
+        self.step_budget = (
+            self.budget if settings.step_iterations is None else min(int(settings.step_iterations), self.budget)
+        )
 
     def make_optimizer(self, network: GrowingMLP | GrowingEnsemble) -> torch.optim.Optimizer | NoOptimizerState:
         """What the learner keeps between phases for ``network`` (checkpointed, padded on growth)."""

@@ -135,7 +135,13 @@ def test_the_nine_method_set_runs_under_its_budgets_and_the_up_front_rules():
     assert names == NINE.split(",")
     head = ["python", "-m", "selfteach", "--multirun"]
     seeds, where = "seed=0,1,2,3,4", "hydra.sweep.dir=DIR"
-    budget = ["stopping.max_labels=251", "stopping.target_g=1.1", "stopping.max_seconds=900", "stopping.final_fit=true"]
+    budget = [
+        "stopping.max_labels=251",
+        "stopping.target_g=1.1",
+        "stopping.max_seconds=900",
+        "stopping.final_fit=true",
+        "adaptation.step_iterations=null",
+    ]
     assert launch.sweep_commands("DIR", names, range(5), ["x=1"], jobs=1, python="python") == [
         [*head, "+experiment=rvm1,rvm1_plus,rvm1_reach,rvm1_committee,rvm1_random,rvm1_igs,rvm1_sgd", seeds, where]
         + [*SWEEP, *budget, "x=1"],

@@ -107,6 +107,7 @@ def test_the_shared_learner_differs_from_rvm1_only_in_its_outputs_inputs_and_ada
         "adaptation.max_iterations",
         "adaptation.precision",
         "adaptation.rtol",
+        "adaptation.step_iterations",
         "adaptation.stop_at_precision",
         "adaptation.weight_decay",
         "name",

@@ -128,7 +128,6 @@ CROSS_CASES = {
     "max_hidden >= hidden": {"network.hidden": [5], "network.max_hidden": 3},
     "target scaling needs identity outputs": {"network.target_scaling": "standard"},
     "lbfgs and lm are full batch": {"adaptation.optimizer": "lbfgs", "adaptation.batch_size": 5},
-    "step_iterations <= max_iterations": {"adaptation.max_iterations": 100, "adaptation.step_iterations": 200},
     "an ensemble needs lbfgs or lm": {"network.members": 2},
     "bootstrap needs members >= 2": {"network.bootstrap": True},
     "weight decay only with lbfgs or lm": {"adaptation.weight_decay": 0.1},
