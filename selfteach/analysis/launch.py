@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import importlib.util
 import shlex
+import signal
 import subprocess
 import sys
 import threading
@@ -221,16 +222,57 @@ def peer_commands(
     ]
 
 
+class _Children:
+    """The subprocesses a comparison starts, ended with it: a SIGTERM to the comparison terminates (and reaps)
+    the runs it started before it exits. Ctrl-C reaches them through the terminal's process group; a kill of
+    the comparison alone would leave a multirun going on in the sweep dir, writing over what it holds."""
+
+    def __init__(self) -> None:
+        self.running: set[subprocess.Popen] = set()
+        self.lock = threading.Lock()
+        self.previous = None
+
+    def run(self, cmd: Sequence[str]) -> int:
+        print(" ".join(shlex.quote(c) for c in cmd), flush=True)
+        proc = subprocess.Popen(list(cmd))
+        with self.lock:
+            self.running.add(proc)
+        try:
+            return proc.wait()
+        finally:
+            with self.lock:
+                self.running.discard(proc)
+
+    def _stop(self, signum, _frame) -> None:
+        with self.lock:
+            procs = list(self.running)
+        for proc in procs:
+            proc.terminate()
+        for proc in procs:
+            try:
+                proc.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                proc.wait()
+        raise SystemExit(128 + signum)
+
+    def __enter__(self) -> _Children:
+        if threading.current_thread() is threading.main_thread():  # signals reach the main thread only
+            self.previous = signal.signal(signal.SIGTERM, self._stop)
+        return self
+
+    def __exit__(self, *exc) -> None:
+        if self.previous is not None:
+            signal.signal(signal.SIGTERM, self.previous)
+
+
 def run_commands(commands: Sequence[Sequence[str]], jobs: int = 2) -> int:
-    """Run ``commands`` as subprocesses, ``jobs`` at a time; the first non-zero exit status, or 0."""
+    """Run ``commands`` as subprocesses, ``jobs`` at a time; the first non-zero exit status, or 0. A SIGTERM
+    ends the subprocesses with it."""
     from concurrent.futures import ThreadPoolExecutor
 
-    def one(cmd):
-        print(" ".join(shlex.quote(c) for c in cmd), flush=True)
-        return subprocess.run(list(cmd)).returncode
-
-    with ThreadPoolExecutor(max(1, int(jobs))) as pool:
-        codes = list(pool.map(one, commands))
+    with _Children() as children, ThreadPoolExecutor(max(1, int(jobs))) as pool:
+        codes = list(pool.map(children.run, commands))
     return next((c for c in codes if c), 0)
 
 
@@ -316,9 +358,9 @@ def run_sweep(
     rc = 0
     sweep_dir.mkdir(parents=True, exist_ok=True)
     with _Progress(sweep_dir, [*methods, *peers], seeds, total - left, progress_every):
-        for cmd in commands:  # the methods under the label budget, then each that labels everything up front
-            print(" ".join(shlex.quote(c) for c in cmd), flush=True)
-            rc = subprocess.run(cmd).returncode or rc
+        with _Children() as children:
+            for cmd in commands:  # the methods under the label budget, then each that labels everything up front
+                rc = children.run(cmd) or rc
         if peer_cmds:
             rc = run_commands(peer_cmds, jobs) or rc
     return rc

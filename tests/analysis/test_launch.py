@@ -3,7 +3,14 @@ under its own rules; a resumed comparison runs only what is missing and says how
 
 from __future__ import annotations
 
+import os
+import signal
+import subprocess
+import sys
+import time
+
 import pytest
+from helpers import ROOT
 
 from selfteach.analysis import launch, methods
 
@@ -81,10 +88,14 @@ def test_a_resumed_comparison_runs_only_what_is_missing(tmp_path, monkeypatch):
     (tmp_path / "rvm1_random_seed0" / "summary.json").write_text("{}")
     ran = []
 
-    class Done:
-        returncode = 0
+    class Done:  # a run that finished at once
+        def __init__(self, cmd, *args, **kwargs):
+            ran.append(list(cmd))
 
-    monkeypatch.setattr(launch.subprocess, "run", lambda cmd, *a, **k: ran.append(list(cmd)) or Done())
+        def wait(self, timeout=None):
+            return 0
+
+    monkeypatch.setattr(launch.subprocess, "Popen", Done)
     rc = launch.run_sweep(tmp_path, ["rvm1", "rvm1_random", "rvm1_passive"], [], [0, 1], jobs=1, resume=True)
     assert rc == 0
     multiruns = {(c[c.index("--multirun") + 1], c[c.index("--multirun") + 2]) for c in ran}
@@ -149,3 +160,23 @@ def test_the_nine_method_set_runs_under_its_budgets_and_the_up_front_rules():
         + ["stopping.max_steps=51", "stopping.target_g=1.1", "stopping.max_seconds=900", "x=1"],
         [*head, "+experiment=rvm1_passive", seeds, where, *SWEEP, "stopping.max_seconds=900", "x=1"],
     ]
+
+
+def test_a_comparison_terminated_ends_the_runs_it_started(tmp_path):
+    """A SIGTERM to the process running the commands terminates and reaps its subprocesses before it exits."""
+    pidfile = tmp_path / "run.pid"
+    run = f"import os, time; open({str(pidfile)!r}, 'w').write(str(os.getpid())); time.sleep(60)"
+    script = (
+        "import sys; from selfteach.analysis.launch import run_commands; "
+        f"sys.exit(run_commands([[sys.executable, '-c', {run!r}]], jobs=1))"
+    )
+    parent = subprocess.Popen([sys.executable, "-c", script], env={**os.environ, "PYTHONPATH": str(ROOT)})
+    deadline = time.monotonic() + 60
+    while not (pidfile.exists() and pidfile.read_text()):
+        assert time.monotonic() < deadline and parent.poll() is None, "the run never started"
+        time.sleep(0.05)
+    child = int(pidfile.read_text())
+    parent.send_signal(signal.SIGTERM)
+    assert parent.wait(timeout=8) == 128 + signal.SIGTERM  # terminated at once, not killed after 10 s
+    with pytest.raises(ProcessLookupError):  # terminated and reaped: no such process
+        os.kill(child, 0)
