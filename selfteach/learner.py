@@ -431,17 +431,18 @@ class SelfTeacher:
         if self.stop_reason is not None:
             raise RuntimeError(f"the run has stopped ({self.stop_reason}); no further steps")
         self.step += 1
+        full = self._full_fit_due()
         with self.timers.phase("adaptation"):
-            result = self._adapt(self.adaptation.step_budget)
+            result = self._adapt(self.adaptation.budget if full else self.adaptation.step_budget, grows=full)
         with self.timers.phase("evaluation"):
-            record = self._record(result, evaluate=self.step % self.eval_every == 0)
+            record = self._record(result, evaluate=self._evaluates(full), full=full)
             reason = self._should_stop(record, result)
-        if reason is not None and self._cut_short(result) and not self._final_fit_follows(reason):
+        if reason is not None and self._cut_short(result, full) and not self._final_fit_follows(reason):
             # the run stops here, so this net is the one read (summary, model): fit it fully
             with self.timers.phase("adaptation"):
-                result = self._adapt(self.adaptation.budget, result)
+                result = self._adapt(self.adaptation.budget, result, grows=True)
             with self.timers.phase("evaluation"):
-                record = self._record(result, evaluate=self.step % self.eval_every == 0)
+                record = self._record(result, evaluate=self._evaluates(True), full=True)
                 reason = self._should_stop(record, result)
         with self.timers.phase("creation"):
             self._create_and_select(record, reason)
@@ -449,13 +450,36 @@ class SelfTeacher:
         self.history.append(record)
         return record
 
-    def _cut_short(self, result: AdaptationResult) -> bool:
-        """Whether this step's phase ended at ``adaptation.step_iterations``, short of its full budget."""
+    def _cut_short(self, result: AdaptationResult, full: bool) -> bool:
+        """Whether this step's phase ended at ``adaptation.step_iterations``, short of its full budget; with full
+        fits (``adaptation.full_fit_every``) whether it was not one (its net was not asked to grow either)."""
+        if self.adaptation.full_fit_every is not None:
+            return not full
         return self.adaptation.step_budget < self.adaptation.budget and not (result.reached or result.converged)
 
-    def _adapt(self, budget: int, earlier: AdaptationResult | None = None) -> AdaptationResult:
+    def _full_fit_due(self) -> bool:
+        """Whether this step is a full fit of ``adaptation.full_fit_every``: the examples labelled have reached a
+        multiple of it since the last full fit (read from the records, so a resumed run decides as the original)."""
+        every = self.adaptation.full_fit_every
+        if every is None:
+            return False
+        last = next((r for r in reversed(self.history) if r.get("train/full_fit")), None)
+        return self.counts.labelled // every > (0 if last is None else last["search/labelled"] // every)
+
+    def _steps_since_full_fit(self) -> int:
+        """The selection steps a full fit stands for: this one and the capped ones since the last full fit."""
+        last = next((r["step"] for r in reversed(self.history) if r.get("train/full_fit")), 0)
+        return self.step - last
+
+    def _evaluates(self, full: bool) -> bool:
+        """Whether this step's net is measured: logging.eval_every's steps; with full fits, only those."""
+        return self.step % self.eval_every == 0 and (full or self.adaptation.full_fit_every is None)
+
+    def _adapt(self, budget: int, earlier: AdaptationResult | None = None, grows: bool = False) -> AdaptationResult:
         """Adaptation (eq. 6-8) on D for at most ``budget`` iterations; development (eq. 9) grows the net when
-        training stalls (incremental only). ``earlier``: this step's phase so far, which the result goes on from."""
+        training stalls (incremental only). ``earlier``: this step's phase so far, which the result goes on from.
+        ``grows``: this is a full fit. With ``adaptation.full_fit_every`` only full fits are asked to grow (a
+        capped phase's error is not a converged one), each for up to as many stages as the steps it stands for."""
         inputs, targets = self.training_set.inputs, self.training_set.targets
         if not self.scaling.identity:  # the net's own inputs and targets (METHOD.md §9)
             self.model.refit_targets(targets)
@@ -467,15 +491,18 @@ class SelfTeacher:
             mean = float(self.weights.mean())
             scaled = self.weights / mean if mean > 0 else torch.ones_like(self.weights)
             weights = scaled.to(inputs.dtype).expand(self.model.members, -1).contiguous()
+        scheduled = self.adaptation.full_fit_every is not None
+        grows_here = self.method == "incremental" and (grows or not scheduled)
         result = self.adaptation.train(
             self.network,
             self.optimizer,
             inputs,
             targets,
-            self.development if self.method == "incremental" else None,
+            self.development if grows_here else None,
             example_weights=weights,
             budget=budget,
             precision=self.scaling.precision(self.adaptation.precision),  # a coded unit's, in the net's units
+            steps=self._steps_since_full_fit() if scheduled else 1,
         )
         self.epochs += result.epochs
         self.weight_updates += result.weight_updates
@@ -694,7 +721,7 @@ class SelfTeacher:
                 members = self.model.member_outputs(self.task.offgrid.inputs)
                 record["offgrid/member_spread"] = float(members.var(dim=0, unbiased=False).mean().sqrt())
 
-    def _record(self, result: AdaptationResult, evaluate: bool = True) -> dict:
+    def _record(self, result: AdaptationResult, evaluate: bool = True, full: bool = False) -> dict:
         error, worst = result.error, result.max_unit_error
         if not self.scaling.identity:  # adaptation saw the net's units: the errors in coded units
             with torch.no_grad():
@@ -726,6 +753,8 @@ class SelfTeacher:
         }
         if self.lessons != "teacher":  # lessons so far (the seed movements included) and the wasted ones
             record["search/movements"] = self.budget.movements(self.counts)
+        if self.adaptation.full_fit_every is not None:  # 1: this step's phase ran to max_iterations and could grow
+            record["train/full_fit"] = float(full)
         if self.coverage_mm is not None:
             record["offgrid/coverage"] = math.nan
         if self.creation.committee is not None:  # set by the creation phase; NaN on steps without one

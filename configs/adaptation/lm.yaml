@@ -14,6 +14,7 @@ precision: 0.1  # growth: a phase that converged with a unit farther than this g
 stop_at_precision: false  # train every phase to convergence, not only until the precision is met
 max_iterations: 2000  # LM iterations per adaptation phase
 step_iterations: null  # a cap for the phases whose net only serves the next step; null: max_iterations
+full_fit_every: null  # with step_iterations: a full fit (max_iterations, growth) each time this many more labels came in
 weight_decay: 0.0  # α
 rtol: 1.0e-4  # converged: the objective fell by less than rtol of itself ...
 check_every: 5  # ... over this many iterations (an LM iteration does far more than an L-BFGS one)

@@ -620,17 +620,24 @@ def _finite(value) -> bool:
     return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
 
 
+def _read(record: dict) -> bool:
+    """Whether a record's net is a result: with full fits (``train/full_fit`` in the record, adaptation.full_fit_every)
+    only a full fit's is; a capped phase's net is not converged (and not evaluated), and would read as a result."""
+    return record.get("train/full_fit", 1.0) == 1.0
+
+
 def time_to_error(history: Sequence[dict], level: float, key: str = OFFGRID_KEY) -> tuple[float, int] | None:
     """(wall seconds, labels) at the first record whose ``key`` is at or below ``level``; None if none was.
 
     The seconds are the record's ``time/wall``: the run's cumulative wall time, learning, creation, the
     teacher and the evaluation all in it, for our learner (closed after the step's creation, which can
     only make ours later) and the references' loop (:func:`selfteach.analysis.loop.run_reference`, closed
-    after the fit and its scores) alike. Records not evaluated (NaN, ``logging.eval_every``) are passed over.
+    after the fit and its scores) alike. Records not evaluated (NaN, ``logging.eval_every``) and, with full fits,
+    the capped steps' records (:func:`_read`) are passed over.
     """
     for record in history:
         value = record.get(key)
-        if _finite(value) and value <= level:
+        if _finite(value) and value <= level and _read(record):
             wall, labels = record.get("time/wall"), record.get("search/labelled")
             if not _finite(wall) or not _finite(labels):
                 raise ValueError(f"a record of {key} = {value} has no time/wall or search/labelled: {sorted(record)}")
@@ -639,11 +646,11 @@ def time_to_error(history: Sequence[dict], level: float, key: str = OFFGRID_KEY)
 
 
 def time_to_labels(history: Sequence[dict], labels: int, key: str = OFFGRID_KEY) -> tuple[float, int, float] | None:
-    """(wall seconds, labels, ``key``) at the first evaluated record with at least ``labels`` examples labelled;
-    None if the run never labelled that many."""
+    """(wall seconds, labels, ``key``) at the first evaluated record (a full fit's, :func:`_read`) with at least
+    ``labels`` examples labelled; None if the run never labelled that many."""
     for record in history:
         value, count = record.get(key), record.get("search/labelled")
-        if _finite(count) and count >= labels and _finite(value):
+        if _finite(count) and count >= labels and _finite(value) and _read(record):
             return float(record["time/wall"]), int(count), float(value)
     return None
 
@@ -669,7 +676,7 @@ def accuracy_pair(
     else:
         ref_s, ref_labels = time_to_error(reference, level, key) or (None, None)
     ours_s, ours_labels = time_to_error(ours, level, key) or (None, None)
-    last = next((r for r in reversed(ours) if _finite(r.get(key))), {})
+    last = next((r for r in reversed(ours) if _finite(r.get(key)) and _read(r)), {})
     return {
         "level": level,
         "ours_s": ours_s,
@@ -691,11 +698,23 @@ class AccuracyPair:
     reference: str  # a peer or GP method of python -m selfteach.analysis.peers
     level: float | None = None  # off-grid mm; None: the reference's error at ``labels``
     labels: int = 251
+    overrides: tuple[str, ...] = ()  # ours, after the comparison's budget (which keeps every phase to convergence)
 
+    @property
+    def name(self) -> str:
+        """Our run as the table names it: the experiment and its overrides."""
+        return " ".join((self.ours, *self.overrides))
+
+
+# Full fits where results are read (adaptation.full_fit_every) and capped phases between them: the converged
+# learner's schedule for a run whose tables read a net every 25 labels (docs/BENCHMARKS.md "Time to accuracy").
+FULL_FITS = ("adaptation.step_iterations=200", "adaptation.full_fit_every=25")
 
 TIME_TO_ACCURACY = (
     AccuracyPair("rvm1_random", "skactiveml_random_std"),
+    AccuracyPair("rvm1_random", "skactiveml_random_std", overrides=FULL_FITS),
     AccuracyPair("rvm1_random_k5", "gp_random", level=1.0),
+    AccuracyPair("rvm1_random_k5", "gp_random", level=1.0, overrides=FULL_FITS),
 )
 
 
@@ -706,17 +725,17 @@ def time_to_accuracy(out: Path, seed: int = 0, pairs: Sequence[AccuracyPair] = T
 
     budget = task_comparison("rvm1").budget()  # max_labels 251, no stop on G, final fit: the comparison's runs
     rows = []
-    for pair in pairs:
-        ours_dir, ref_dir = out / f"{pair.ours}_seed{seed}", out / f"{pair.reference}_seed{seed}"
-        ours_process_s, _, ours = launch(our_command(pair.ours, ours_dir, budget, seed), ours_dir)
+    for i, pair in enumerate(pairs):
+        ours_dir, ref_dir = out / f"{i}_{pair.ours}_seed{seed}", out / f"{i}_{pair.reference}_seed{seed}"
+        ours_process_s, _, ours = launch(our_command(pair.ours, ours_dir, [*budget, *pair.overrides], seed), ours_dir)
         ref_process_s, _, reference = launch(peer_command(pair.reference, ref_dir, seed), ref_dir)
-        row = {"ours_method": pair.ours, "reference_method": pair.reference, "seed": seed, "labels": pair.labels}
+        row = {"ours_method": pair.name, "reference_method": pair.reference, "seed": seed, "labels": pair.labels}
         row.update(accuracy_pair(ours, reference, pair.level, pair.labels))
         row["level_from_reference"] = pair.level is None
         row["ours_process_s"], row["reference_process_s"] = ours_process_s, ref_process_s
         row["curves"] = {
-            name: [{k: r[k] for k in CURVE_KEYS if k in r} for r in history]
-            for name, history in ((pair.ours, ours), (pair.reference, reference))
+            name: [{k: r[k] for k in CURVE_KEYS if k in r} for r in history if _read(r)]
+            for name, history in ((pair.name, ours), (pair.reference, reference))
         }
         rows.append(row)
     return rows

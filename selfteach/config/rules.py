@@ -101,6 +101,20 @@ def _weight_decay(s: ExperimentSettings, _task: Any) -> str | None:
     return None
 
 
+def _full_fits(s: ExperimentSettings, _task: Any) -> str | None:
+    a = s.adaptation
+    if a.full_fit_every is None:
+        return None
+    if a.optimizer not in CONVERGED_OPTIMIZERS:
+        return f"full fits grow the net at convergence: set adaptation.optimizer=lbfgs or lm (got {a.optimizer})"
+    if a.step_iterations is None:
+        return (
+            f"full fits every {a.full_fit_every} labels need capped phases between them: set "
+            f"adaptation.step_iterations (without it every phase is a full fit)"
+        )
+    return None
+
+
 def _layer(s: ExperimentSettings, _task: Any) -> str | None:
     layer, hidden = s.development.layer, s.network.hidden
     if layer >= len(hidden):
@@ -240,6 +254,12 @@ CROSS_RULES: tuple[CrossRule, ...] = (
         "adaptation.weight_decay",
         ("adaptation.weight_decay", "adaptation.optimizer"),
         _weight_decay,
+    ),
+    CrossRule(
+        "full fits need capped phases and lbfgs or lm",
+        "adaptation.full_fit_every",
+        ("adaptation.full_fit_every", "adaptation.step_iterations", "adaptation.optimizer"),
+        _full_fits,
     ),
     CrossRule("layer indexes a hidden layer", "development.layer", ("development.layer", "network.hidden"), _layer),
     CrossRule(

@@ -228,6 +228,10 @@ class AdaptationSettings:
     # the cap of a phase whose net only serves the next creation and selection; the step a run stops on (whose
     # net is read) trains on for max_iterations more. None: every phase may spend max_iterations
     step_iterations: Optional[int] = setting(None, OrNone(COUNT))
+    # with step_iterations: the step whose examples labelled (search/labelled) first reach each multiple of this
+    # runs its phase to max_iterations and asks the growth rule for every step since the last such step; only these
+    # steps (and the one a run stops on) are evaluated, so every metric reads a converged net. None: off
+    full_fit_every: Optional[int] = setting(None, OrNone(COUNT))
     weight_decay: float = setting(0.0, NONNEGATIVE)  # α: adds α·Σ‖W‖² to eq. 6 summed over D (lbfgs, lm)
     rtol: float = setting(
         1.0e-4, POSITIVE

@@ -94,6 +94,8 @@ class Adaptation:
         self.step_budget = (
             self.budget if settings.step_iterations is None else min(int(settings.step_iterations), self.budget)
         )
+        # labels between the full fits that the learner reads (adaptation.full_fit_every); None: off
+        self.full_fit_every = None if settings.full_fit_every is None else int(settings.full_fit_every)
 
     def make_optimizer(self, network: GrowingMLP | GrowingEnsemble) -> torch.optim.Optimizer | NoOptimizerState:
         """What the learner keeps between phases for ``network`` (checkpointed, padded on growth)."""
@@ -109,12 +111,15 @@ class Adaptation:
         budget: int | None = None,
         example_weights: Tensor | None = None,
         precision: float | None = None,
+        steps: int = 1,
     ) -> AdaptationResult:
         """One adaptation phase on (inputs, targets); grows ``network`` in place when development says so.
 
         ``budget``: the phase's epochs (SGD, Adam) or iterations (L-BFGS, LM); None: :attr:`budget`.
         ``example_weights`` (members, N): each member's weight on each example (an ensemble's bootstrap;
-        L-BFGS and LM only); None weighs every example 1. ``precision``: None is :attr:`precision`."""
+        L-BFGS and LM only); None weighs every example 1. ``precision``: None is :attr:`precision`.
+        ``steps``: the selection steps this phase stands for (a full fit after capped phases that did not
+        grow): it may take ``development.max_stages_per_step`` stages for each."""
         if inputs.shape[0] == 0:
             raise ValueError("adaptation needs at least one training example")
         return self._phase(
@@ -126,9 +131,10 @@ class Adaptation:
             self.budget if budget is None else int(budget),
             example_weights,
             self.precision if precision is None else float(precision),
+            int(steps),
         )
 
-    def _phase(self, network, optimizer, inputs, targets, development, budget, example_weights, precision):
+    def _phase(self, network, optimizer, inputs, targets, development, budget, example_weights, precision, steps):
         raise NotImplementedError
 
 
@@ -165,6 +171,7 @@ class SGDAdaptation(Adaptation):
         budget: int,
         example_weights: Tensor | None,
         precision: float,
+        steps: int = 1,
     ) -> AdaptationResult:
         if example_weights is not None:
             raise ValueError(f"example weights need adaptation.optimizer=lbfgs or lm, got {self.settings.optimizer}")
@@ -202,7 +209,10 @@ class SGDAdaptation(Adaptation):
                 development is not None
                 and development.due(epoch)
                 and network.can_grow(development.layer)
-                and (development.max_stages_per_step is None or len(result.grown) < development.max_stages_per_step)
+                and (
+                    development.max_stages_per_step is None
+                    or len(result.grown) < development.max_stages_per_step * steps
+                )
             ):
                 if development.observe(error, n, targets.shape[1]):
                     if network.grow(development.nu, development.layer, optimizer):
@@ -307,6 +317,7 @@ class ConvergedAdaptation(Adaptation):
         budget: int,
         example_weights: Tensor | None,
         precision: float,
+        steps: int = 1,
     ) -> AdaptationResult:
         result = AdaptationResult()
         if development is not None:
@@ -347,7 +358,7 @@ class ConvergedAdaptation(Adaptation):
             spent = run.reason in BUDGET_REASONS and development is not None and development.after_budget
             if not (run.converged or spent) or result.reached or development is None:
                 break
-            if not development.after_convergence(run.loss, network, len(result.grown)):
+            if not development.after_convergence(run.loss, network, len(result.grown), steps):
                 break
             if network.grow(development.nu, development.layer) == 0:
                 break

@@ -65,16 +65,17 @@ class Development:
             return self.delta_avg < self.tolerance * error / (num_examples * num_outputs)
         return self.delta_avg < self.tolerance
 
-    def after_convergence(self, error: float, network, stages: int) -> bool:
+    def after_convergence(self, error: float, network, stages: int, steps: int = 1) -> bool:
         """A phase converged with the precision not reached at ``error``; True if ν units should be added.
 
-        ``stages``: development stages already taken in this phase. No growth when development is
-        off, the layer is at ``max_hidden``, the per-step cap is spent, or the previous growth of this
-        phase lowered the converged error by less than ``min_gain`` of it.
+        ``stages``: development stages already taken in this phase; ``steps``: the selection steps the
+        phase stands for (a full fit after capped phases that were not asked). No growth when development
+        is off, the layer is at ``max_hidden``, the per-step cap (times ``steps``) is spent, or the previous
+        growth of this phase lowered the converged error by less than ``min_gain`` of it.
         """
         if not self.enabled or not network.can_grow(self.layer):
             return False
-        if self.max_stages_per_step is not None and stages >= self.max_stages_per_step:
+        if self.max_stages_per_step is not None and stages >= self.max_stages_per_step * steps:
             return False
         if (
             stages > 0

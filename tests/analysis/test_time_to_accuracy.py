@@ -81,7 +81,7 @@ def test_the_row_runs_ours_then_its_reference_under_the_comparisons_budget(monke
 
     def fake_launch(cmd, run_dir: Path):
         launched.append(cmd)
-        return 1.0, {}, runs[run_dir.name.removesuffix("_seed0")]
+        return 1.0, {}, runs[run_dir.name.split("_", 1)[1].removesuffix("_seed0")]  # <pair>_<method>_seed0
 
     monkeypatch.setattr(bench, "launch", fake_launch)
     pair = bench.AccuracyPair("rvm1_random", "skactiveml_random_std", labels=31)
@@ -121,3 +121,45 @@ def test_measure_runs_only_the_rows_asked_for(tmp_path):
     r = bench.measure(True, tmp_path, None, rows=["teacher"])
     assert set(r) == {"quick", "machine", "command", "teacher"}
     assert "| teacher, 100 targets in one batch |" in bench.table(r)
+
+
+# ours with full fits every 10 labels (adaptation.full_fit_every): the capped steps between them are flagged 0 and
+# not evaluated, but a capped record that did hold an error must not be read as a result either
+FULL = [
+    {**r, "train/full_fit": f}
+    for r, f in zip(
+        history([(1.0, 1, 30.0), (2.0, 6, 0.9), (4.0, 11, 1.4), (4.5, 16, 0.8), (7.0, 21, 0.6)]), (0, 0, 1, 0, 1)
+    )
+]
+
+
+def test_time_to_error_reads_only_full_fits_when_the_records_flag_them():
+    assert bench.time_to_error(FULL, 1.5) == (4.0, 11)  # the capped step 2 at 0.9 mm is passed over
+    assert bench.time_to_error(FULL, 1.0) == (7.0, 21)  # and so is the capped step 4 at 0.8
+    assert bench.time_to_error(FULL, 50.0) == (4.0, 11)
+    assert bench.time_to_labels(FULL, 12) == (7.0, 21, 0.6)  # 16 labels: capped, the next full fit is read
+    row = bench.accuracy_pair(FULL, PEER, level=1.0)
+    assert (row["ours_s"], row["ours_labels"], row["ours_final"]) == (7.0, 21, 0.6)
+    capped_last = [
+        *FULL,
+        {**FULL[-1], "step": 6, "time/wall": 8.0, "search/labelled": 26, KEY: 0.1, "train/full_fit": 0},
+    ]
+    assert bench.accuracy_pair(capped_last, PEER, level=1.0)["ours_final"] == 0.6  # the last full fit's error
+
+
+def test_a_pairs_overrides_follow_the_comparisons_budget_and_name_its_row(monkeypatch, tmp_path):
+    launched = []
+
+    def fake_launch(cmd, run_dir: Path):
+        launched.append(cmd)
+        return 1.0, {}, FULL if "+experiment=rvm1_random" in cmd else PEER
+
+    monkeypatch.setattr(bench, "launch", fake_launch)
+    pair = bench.AccuracyPair("rvm1_random", "skactiveml_random_std", level=1.0, overrides=bench.FULL_FITS)
+    (row,) = bench.time_to_accuracy(tmp_path, pairs=[pair])
+    ours_cmd = launched[0]
+    budget = ours_cmd.index("adaptation.step_iterations=null")  # the comparison's: every phase to convergence
+    assert all(ours_cmd.index(o) > budget for o in bench.FULL_FITS)  # ours come after it, so they hold
+    assert row["ours_method"] == "rvm1_random adaptation.step_iterations=200 adaptation.full_fit_every=25"
+    assert (row["ours_s"], row["ours_labels"]) == (7.0, 21)
+    assert [r["step"] for r in row["curves"][row["ours_method"]]] == [3, 5]  # the figure draws the full fits only

@@ -132,6 +132,7 @@ CROSS_CASES = {
     "bootstrap needs members >= 2": {"network.bootstrap": True},
     "weight decay only with lbfgs or lm": {"adaptation.weight_decay": 0.1},
     "layer indexes a hidden layer": {"development.layer": 1},
+    "full fits need capped phases and lbfgs or lm": {"adaptation.full_fit_every": 25},
     "class_balanced needs categories": {"creation.reproductivity": "class_balanced"},
     "a committee needs brood > offspring": {"creation.committee.size": 2},
     "real genes need a thermometer or real input code": {
