@@ -708,7 +708,8 @@ class AccuracyPair:
 
 # Full fits where results are read (adaptation.full_fit_every) and capped phases between them: the converged
 # learner's schedule for a run whose tables read a net every 25 labels (docs/BENCHMARKS.md "Time to accuracy").
-FULL_FITS = ("adaptation.step_iterations=200", "adaptation.full_fit_every=25")
+# A full fit that spends max_iterations grows too (the ensemble's often do: without it, it hardly grows).
+FULL_FITS = ("adaptation.step_iterations=50", "adaptation.full_fit_every=25", "development.after_budget=true")
 
 TIME_TO_ACCURACY = (
     AccuracyPair("rvm1_random", "skactiveml_random_std"),

@@ -160,6 +160,6 @@ def test_a_pairs_overrides_follow_the_comparisons_budget_and_name_its_row(monkey
     ours_cmd = launched[0]
     budget = ours_cmd.index("adaptation.step_iterations=null")  # the comparison's: every phase to convergence
     assert all(ours_cmd.index(o) > budget for o in bench.FULL_FITS)  # ours come after it, so they hold
-    assert row["ours_method"] == "rvm1_random adaptation.step_iterations=200 adaptation.full_fit_every=25"
+    assert row["ours_method"] == " ".join(("rvm1_random", *bench.FULL_FITS))
     assert (row["ours_s"], row["ours_labels"]) == (7.0, 21)
     assert [r["step"] for r in row["curves"][row["ours_method"]]] == [3, 5]  # the figure draws the full fits only
