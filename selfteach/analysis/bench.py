@@ -20,8 +20,10 @@ Rows (each a ratio, since these machines are noisy and shared):
               speed at equal accuracy, from the runs' records (:func:`time_to_error`): the wall time and
               labels at which rvm1_random's off-grid error first falls to the skactiveml_random_std peer's
               error at 251 labels, against the peer's time to 251 labels; rvm1_random_k5's and gp_random's
-              to 1.0 mm off-grid. Seed 0, one process each, one after the other, under the comparison's
-              budget (configs/comparison/rvm1.yaml). planar3's comparison has no peer, so no planar3 pair
+              to 1.0 mm off-grid. Each pair twice: every phase to convergence (the comparison's schedule), and
+              with full fits every 25 labels (FULL_FITS), each beside its own reference run. Seed 0, one
+              process each, one after the other, under the comparison's budget (configs/comparison/rvm1.yaml).
+              planar3's comparison has no peer, so no planar3 pair
   adaptation  weight modifications per second (T per second: weights x patterns per epoch) of the
               30-h-24 net, full batch, for every optimizer in selfteach.nets.adaptation.OPTIMIZERS but lm, as % of the bound
   per_pattern the paper's per-pattern SGD (batch_size 1) against full batch at (250, 61), ms per epoch
