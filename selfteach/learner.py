@@ -753,7 +753,7 @@ class SelfTeacher:
         }
         if self.lessons != "teacher":  # lessons so far (the seed movements included) and the wasted ones
             record["search/movements"] = self.budget.movements(self.counts)
-        if self.adaptation.full_fit_every is not None:  # 1: this step's phase ran to max_iterations and could grow
+        if self.adaptation.full_fit_every is not None:  # 1: a full fit, whose phase may spend max_iterations and grow
             record["train/full_fit"] = float(full)
         if self.coverage_mm is not None:
             record["offgrid/coverage"] = math.nan
