@@ -42,7 +42,7 @@ def test_outside_names_every_figure_off_its_band():
 
 @pytest.mark.slow
 def test_make_train_lands_in_the_band_of_seeds_0_to_4(tmp_path):
-    (row,) = bench.headline([0], tmp_path)  # selfteach-train +experiment=rvm1 seed=0, about 20 s
+    (row,) = bench.headline([0], tmp_path)  # selfteach-train +experiment=rvm1 seed=0, about 10 s
     assert row["stop_reason"] == "target_g", row
     assert outside(row) == [], row
     assert row["labelled"] >= row["train_size"]  # every example trained on was labelled
