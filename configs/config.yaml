@@ -30,9 +30,14 @@ exploration:  # how the arm moves (lessons: movement)
   policy: prediction  # prediction: the net's answer + noise | random: uniform in the joint limits (motor babbling)
   goals: bred  # bred by creation | uniform: at random in the box
   weighting: none  # none | direction_efficiency: goal babbling's w_dir x w_eff
-  population: 4  # lessons: critic: trials per generation of the search in joint space for one goal ...
-  trials: 200  # ... the most trials (movements) before the goal is given up ...
+  # lessons: critic, the search for one goal's angles (each trial one movement, only its distance told):
+  search: directed  # directed: probes shaped by the net's Jacobian locate the hand, a step to the goal | genetic
+  trials: 200  # the most trials (movements) before the goal is given up ...
   tolerance: 1.0e-3  # ... and how close (metres) the hand must come to keep the goal with its best angles
+  population: 4  # genetic: trials per generation
+  probe: 0.02  # directed: the largest probe, metres in task space
+  patience: 2  # directed: rounds that may fail to shrink the best distance by a tenth before the genetic search
+  neighbours: 0  # the examples of D nearest the goal whose angles also start the search
 resume: null  # a run directory to continue from its last checkpoint
 
 hydra:

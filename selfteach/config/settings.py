@@ -72,6 +72,7 @@ __all__ = [
     "POLICIES",
     "GOALS",
     "WEIGHTINGS",
+    "SEARCHES",
 ]
 
 RVM1_HOME = [0.0, 0.6, -1.2, -math.pi / 2 + 0.6, 0.0]
@@ -110,6 +111,10 @@ POLICIES = ("prediction", "random")
 GOALS = ("bred", "uniform", "paths")
 # How adaptation weighs a movement: none | direction_efficiency: goal babbling's w_dir x w_eff (Rolf et al. 2010)
 WEIGHTINGS = ("none", "direction_efficiency")
+# How a critic's search (lessons=critic) picks its trials: genetic: generations bred in joint space from the
+# better half | directed: task-space probes shaped by the net's Jacobian d(angles)/d(goal), whose distances
+# locate the hand (trilateration), then a step by the Jacobian to the goal (METHOD.md §12)
+SEARCHES = ("genetic", "directed")
 
 # Units per coded dimension; integer codes are further capped by the int64 they are read into (62).
 MAX_UNITS = 1024
@@ -420,11 +425,20 @@ class ExplorationSettings:
     # target is the home posture's position instead of a new one drawn in the box
     path_steps: int = setting(10, COUNT)
     home_return: float = setting(0.1, FRACTION)
-    # lessons=critic: the genetic search in joint space for one goal, each trial one movement: the trials of a
-    # generation, the most trials before the goal is given up, and how close (metres) the hand must come
-    population: int = setting(4, Interval(Integral, 2, None, closed="left"))
+    # lessons=critic: the search for one goal's angles, each trial one movement; the most trials before the goal
+    # is given up, and how close (metres) the hand must come
+    search: str = setting("directed", Options(SEARCHES))
     trials: int = setting(200, Interval(Integral, 2, None, closed="left"))
     tolerance: float = setting(1e-3, POSITIVE)
+    # search=genetic: the trials of a generation
+    population: int = setting(4, Interval(Integral, 2, None, closed="left"))
+    # search=directed: the largest probe (metres in task space, by the net's Jacobian), and the rounds in a row
+    # that may fail to shrink the best distance by a tenth before the rest of the trials go to the genetic search
+    probe: float = setting(0.02, POSITIVE)
+    patience: int = setting(2, COUNT)
+    # the examples of D nearest the goal whose angles also start the search (directed: each shifted by the
+    # net's Jacobian times the goal's offset from its position); 0: the net's answer alone
+    neighbours: int = setting(0, NATURAL)
 
 
 @dataclass

@@ -261,7 +261,7 @@ class Creation:
             ask_pos = cand_pos[keep]
             # the movements a budget leaves this round (a critic's search spends several per goal)
             left = None if limit is None else int(limit) - counts.movements
-            examples, reachable_mask = self.ask(ask_pos, counts, model, generator, left)
+            examples, reachable_mask = self.ask(ask_pos, counts, model, generator, left, train)
             parts.append(examples)
             weights = getattr(self.lessons, "last_weights", None)
             if weights is not None:
@@ -370,10 +370,12 @@ class Creation:
         model=None,
         generator: torch.Generator | None = None,
         limit: int | None = None,
+        train: Examples | None = None,
     ) -> tuple[Examples, Tensor]:
         """The lessons for goals ``positions`` (the teacher's labels, the arm's movements by ``model``, a critic's
-        searches of at most ``limit`` movements): the examples and which goals gave one. Counts the lessons."""
-        return self.lessons.ask(positions, counts, model, generator, limit=limit)
+        searches of at most ``limit`` movements, started also from D = ``train``'s nearest examples): the
+        examples and which goals gave one. Counts the lessons."""
+        return self.lessons.ask(positions, counts, model, generator, limit=limit, examples=train)
 
 
 @dataclass

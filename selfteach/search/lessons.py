@@ -14,6 +14,8 @@ bound them alike.
 
 from __future__ import annotations
 
+import math
+
 import torch
 from torch import Tensor
 
@@ -39,6 +41,7 @@ class TeacherLessons:
         model=None,
         generator: torch.Generator | None = None,
         limit: int | None = None,
+        examples: Examples | None = None,
     ) -> tuple[Examples, Tensor]:
         """The labelled goals and the (N,) mask of those the teacher answered; counts the queries."""
         examples, reached = self.task.label(goals)
@@ -125,6 +128,7 @@ class MovementLessons:
         generator: torch.Generator | None = None,
         around: Tensor | None = None,
         limit: int | None = None,
+        examples: Examples | None = None,
     ) -> tuple[Examples, Tensor]:
         """One movement per goal (N, 3), in order: the kept movements' examples and the (N,) kept mask. With
         goal babbling's weighting, ``last_weights`` then holds the kept movements' w_dir · w_eff."""
@@ -141,22 +145,42 @@ class MovementLessons:
 class CriticLessons(MovementLessons):
     """Type 5: for a goal the environment tells only how far the hand ended from it; the learner searches the angles.
 
-    A genetic search in joint space per goal (METHOD.md §12), each trial one movement: the first
-    generation is the net's answer for the goal and ``population - 1`` copies of it with Gaussian
-    noise of ``exploration.noise`` radians; each next generation breeds from the better half by
-    uniform crossover of joints and Gaussian mutation, whose spread grows by 1.5 after a generation
-    that improved on the best distance and shrinks by 0.6 after one that did not. The goal is kept with the best angles once the critic's
-    distance is within ``exploration.tolerance`` (its example: the goal, those angles), or given up
-    after ``exploration.trials`` movements (counted as ``unreachable``). Only the distance is read:
-    the hand's position never reaches the learner. A posture the arm cannot hold (the closing joint
-    past its limit) is a trial that moved nothing and is told infinitely far.
+    Each trial is one movement, of which only the distance from the goal is read: the hand's position never
+    reaches the learner. A posture the arm cannot hold (the closing joint past its limit) is a trial that
+    moved nothing and is told infinitely far. The goal is kept with the best angles once the distance is
+    within ``exploration.tolerance`` (its example: the goal, those angles), or given up after
+    ``exploration.trials`` movements (counted as ``unreachable``). ``exploration.search`` (METHOD.md §12):
+
+    - ``directed``: the net's Jacobian N = d(angles)/d(goal) at the goal (central differences of its
+      answer, 1 mm) maps task-space steps to joint space, so a trial q + N·u moves the hand by about u.
+      A round probes q_best + N·(s e_k) along a random orthonormal basis e_k of the task space, with s the
+      best distance d (at most ``exploration.probe``); since d_k² = |r - s e_k|² for the hand's offset r
+      from the goal, r·e_k = (d² + s² - d_k²) / 2s (trilateration), and the round's last trial is
+      q_best + N·r. A round costs (task dimensions + 1) movements; after ``exploration.patience``
+      rounds in a row that did not shrink the best distance by a tenth (a Jacobian the net has not yet
+      learned), the rest of the trials go to the genetic search from the best angles.
+    - ``genetic``: the first generation is the net's answer for the goal (plus ``exploration.noise``)
+      and ``population - 1`` copies of it with Gaussian noise of ``exploration.noise`` radians; each next
+      generation breeds from the better half by uniform crossover of joints and Gaussian mutation,
+      whose spread grows by 1.5 after a generation that improved on the best distance and shrinks by
+      0.6 after one that did not.
+
+    ``exploration.neighbours`` > 0 also starts from the angles of the examples of D nearest the goal
+    (their positions are goals the critic accepted): the genetic search puts them in its first
+    generation; the directed search moves to each shifted by N·(goal - its position) and starts from
+    the best of those and the net's answer.
     """
 
     def __init__(self, task, settings: ExplorationSettings) -> None:
         super().__init__(task, settings)
+        self.kind = settings.search
         self.population = int(settings.population)
         self.trials = int(settings.trials)
         self.tolerance = float(settings.tolerance)
+        self.probe = float(settings.probe)
+        self.patience = int(settings.patience)
+        self.neighbours = int(settings.neighbours)
+        self.axes = torch.nonzero(task.high > task.low).flatten()  # the coded axes: a planar arm's z is fixed
 
     def critic(self, goal: Tensor, angles: Tensor) -> tuple[Tensor, Tensor]:
         """The critic's distances (P,), metres, from ``goal`` (3,) to the hand for trials ``angles`` (P, joints),
@@ -165,15 +189,140 @@ class CriticLessons(MovementLessons):
         distance = (reached - goal.to(torch.float64)).norm(dim=1)
         return torch.where(holds, distance, torch.full_like(distance, float("inf"))), completed
 
-    def search(self, goal: Tensor, start: Tensor, generator: torch.Generator, limit: int) -> tuple[Tensor, float, int]:
-        """The best angles for ``goal`` from the net's answer ``start`` (joints,): (angles, distance, trials spent),
-        at most ``min(trials, limit)`` trials; it stops at the first generation within the tolerance."""
+    def answers(self, goals: Tensor, model) -> Tensor:
+        """The net's decoded answers (N, joints), float64, for ``goals`` (N, 3), without exploration noise."""
+        with torch.no_grad():
+            return self.task.decode_angles(model(self.task.encode_positions(goals))).to(torch.float64)
+
+    def jacobians(self, goals: Tensor, model, step: float = 1e-3) -> Tensor:
+        """The net's d(angles)/d(goal) (N, joints, coded axes) at ``goals`` (N, 3): central differences of its
+        answer ``step`` metres either side along each coded axis, one-sided at the box's walls."""
+        low, high = self.task.low.to(torch.float64), self.task.high.to(torch.float64)
+        g = goals.to(torch.float64)
+        n, a, dims = g.shape[0], self.axes.numel(), g.shape[1]
+        shift = torch.zeros(a, dims, dtype=torch.float64)
+        shift[torch.arange(a), self.axes] = step
+        plus = torch.minimum(g[:, None, :] + shift, high)
+        minus = torch.maximum(g[:, None, :] - shift, low)
+        answers = self.answers(torch.cat([plus, minus], dim=1).reshape(-1, dims).to(goals.dtype), model)
+        answers = answers.reshape(n, 2 * a, -1)
+        width = (plus - minus)[:, torch.arange(a), self.axes]  # (N, a)
+        return ((answers[:, :a] - answers[:, a:]) / width[:, :, None]).transpose(1, 2)
+
+    def search(
+        self,
+        goal: Tensor,
+        starts: Tensor,
+        generator: torch.Generator,
+        limit: int,
+        jacobian: Tensor | None = None,
+    ) -> tuple[Tensor, float, int]:
+        """The best angles for ``goal`` from ``starts`` (S, joints; the first the net's answer): (angles, distance,
+        trials spent), at most ``min(trials, limit)`` trials. With a ``jacobian`` (joints, coded axes) the
+        directed search, else the genetic one; either stops as soon as a trial is within the tolerance."""
         budget = min(self.trials, int(limit))
-        joints = start.shape[0]
+        if jacobian is None:
+            return self.genetic(goal, starts, generator, budget)
+        best, distance, spent = self.directed(goal, starts, jacobian, generator, budget)
+        if distance <= self.tolerance or spent >= budget:
+            return best, distance, spent
+        more, more_distance, more_spent = self.genetic(goal, best.unsqueeze(0), generator, budget - spent)
+        if more_distance < distance:
+            best, distance = more, more_distance
+        return best, distance, spent + more_spent
+
+    def directed(
+        self, goal: Tensor, starts: Tensor, jacobian: Tensor, generator: torch.Generator, budget: int
+    ) -> tuple[Tensor, float, int]:
+        """The directed search (see the class): (best angles, distance, trials spent), at most ``budget`` trials;
+        it ends early within the tolerance or after ``patience`` rounds without progress."""
+        dist, done = self.critic(goal, starts[:budget])
+        spent = dist.shape[0]
+        first = int(torch.argmin(dist))
+        origin = starts[first]  # trials are origin + N·u, u in task-space coordinates
+        a = jacobian.shape[1]
+        best_u, best_d, best_q = torch.zeros(a, dtype=torch.float64), float(dist[first]), done[first]
+        failures = 0
+        while spent < budget and best_d > self.tolerance and failures < self.patience and math.isfinite(best_d):
+            before, from_u = best_d, best_u
+            s = min(max(best_d, self.tolerance), self.probe)
+            basis = torch.linalg.qr(torch.randn(a, a, generator=generator, dtype=torch.float64))[0]
+            k = min(a, budget - spent)
+            probes = from_u + s * basis.T[:k]
+            dist, done = self.critic(goal, origin + probes @ jacobian.T)
+            spent += k
+            i = int(torch.argmin(dist))
+            if float(dist[i]) < best_d:
+                best_u, best_d, best_q = probes[i], float(dist[i]), done[i]
+            if k == a and spent < budget and bool(torch.isfinite(dist).all()):
+                offset = basis @ ((before**2 + s**2 - dist**2) / (2 * s))  # the hand's offset from the goal, r
+                # |r| is the best distance itself: a longer estimate is the Jacobian's error, not the hand's
+                offset = offset * min(1.0, 2.0 * before / max(float(offset.norm()), 1e-300))
+                step = from_u + offset
+                dist, done = self.critic(goal, (origin + step @ jacobian.T).unsqueeze(0))
+                spent += 1
+                if float(dist[0]) < best_d:
+                    best_u, best_d, best_q = step, float(dist[0]), done[0]
+            failures = failures + 1 if best_d > 0.9 * before else 0
+        while spent < budget and best_d > self.tolerance and math.isfinite(best_d):
+            before = best_d
+            best_q, best_d, spent = self.newton(goal, best_q, best_d, spent, budget)
+            if best_d > 0.9 * before:
+                break
+        return best_q, best_d, spent
+
+    def newton(
+        self, goal: Tensor, centre: Tensor, distance: float, spent: int, budget: int
+    ) -> tuple[Tensor, float, int]:
+        """One round of the net-free fallback: a quadratic model of the squared distance over the joints a
+        movement sets (the closing joint follows the orientation rule), by central differences around
+        ``centre`` (2n + n(n-1)/2 trials for n joints), and its Newton step (one more). Newton's step does not
+        depend on the coordinates, so it needs no Jacobian; its differences are as wide as the step a lever
+        of 0.25 m per radian would take. Returns (best angles, distance, trials spent so far)."""
+        completed, _ = self.task.teacher.complete(centre.unsqueeze(0))
+        eye = torch.eye(centre.shape[0], dtype=torch.float64)
+        moved = self.task.teacher.complete(completed + 1e-3 * eye)[0]
+        free = torch.nonzero((moved - completed).abs().amax(dim=1) > 1e-9).flatten()  # joints that move the arm
+        n = free.numel()
+        h = min(0.2, max(4.0 * min(distance, self.probe), 0.25 * self.tolerance))
+        units = eye[free] * h  # (n, joints)
+        pairs = [(i, j) for i in range(n) for j in range(i + 1, n)]
+        need = 2 * n + len(pairs)
+        if n == 0 or budget - spent < need + 1:
+            return centre, distance, spent
+        trials = torch.cat([units, -units] + ([torch.stack([units[i] + units[j] for i, j in pairs])] if pairs else []))
+        dist, done = self.critic(goal, completed + trials)
+        spent += need
+        best = int(torch.argmin(dist))
+        best_q, best_d = (done[best], float(dist[best])) if float(dist[best]) < distance else (centre, distance)
+        if not bool(torch.isfinite(dist).all()):
+            return best_q, best_d, spent
+        f0, f = distance**2, dist**2
+        grad = (f[:n] - f[n : 2 * n]) / (2 * h)
+        hess = torch.diag((f[:n] + f[n : 2 * n] - 2 * f0) / h**2)
+        for k, (i, j) in enumerate(pairs):
+            hess[i, j] = hess[j, i] = (f[2 * n + k] - f[i] - f[j] + f0) / h**2
+        values, vectors = torch.linalg.eigh(hess)
+        values = values.clamp_min(1e-3 * max(float(values.max()), 1e-12))
+        step = -vectors @ ((vectors.T @ grad) / values)
+        if float(step.norm()) > 4 * h:  # a trust region: the model was fitted within h
+            step = step * (4 * h / float(step.norm()))
+        dist, done = self.critic(goal, completed + step @ eye[free])
+        spent += 1
+        if float(dist[0]) < best_d:
+            best_q, best_d = done[0], float(dist[0])
+        return best_q, best_d, spent
+
+    def genetic(self, goal: Tensor, starts: Tensor, generator: torch.Generator, budget: int) -> tuple[Tensor, float, int]:
+        """The genetic search (see the class) from ``starts`` (S, joints): (best angles, distance, trials spent),
+        at most ``budget`` trials; it stops at the first generation within the tolerance."""
+        joints = starts.shape[1]
         sigma = self.noise
         size = min(self.population, budget)
-        pop = start.expand(size, joints).clone()
+        seeded = min(starts.shape[0], size)
+        pop = starts[0].expand(size, joints).clone()
         pop[1:] += sigma * torch.randn(size - 1, joints, generator=generator, dtype=torch.float64)
+        pop[1:seeded] = starts[1:seeded]
         dist, pop = self.critic(goal, pop)
         spent = size
         while spent < budget and float(dist.min()) > self.tolerance:
@@ -195,6 +344,16 @@ class CriticLessons(MovementLessons):
         best = int(torch.argmin(dist))
         return pop[best], float(dist[best]), spent
 
+    def nearest(self, goal: Tensor, examples: Examples | None) -> tuple[Tensor, Tensor]:
+        """The positions (k, 3) and angles (k, joints), float64, of the ``neighbours`` examples of D nearest ``goal``."""
+        if examples is None or not self.neighbours or not len(examples):
+            empty = torch.zeros(0, self.task.joint_low.shape[0], dtype=torch.float64)
+            return torch.zeros(0, goal.shape[0], dtype=torch.float64), empty
+        positions = examples.positions.to(torch.float64)
+        k = min(self.neighbours, positions.shape[0])
+        order = torch.argsort((positions - goal.to(torch.float64)).norm(dim=1), stable=True)[:k]
+        return positions[order], examples.angles[order].to(torch.float64)
+
     def ask(
         self,
         goals: Tensor,
@@ -203,18 +362,31 @@ class CriticLessons(MovementLessons):
         generator: torch.Generator | None = None,
         around: Tensor | None = None,
         limit: int | None = None,
+        examples: Examples | None = None,
     ) -> tuple[Examples, Tensor]:
         """A search per goal (N, 3), in order, while ``limit`` movements are left: the kept goals with their best
-        angles and the (N,) kept mask. Counts a query per goal searched and a movement per trial."""
-        starts = self.angles_for(goals, model, generator, around) if self.policy == "prediction" else None
+        angles and the (N,) kept mask. Counts a query per goal searched and a movement per trial. ``examples``
+        (D) lends its nearest examples' angles as starts (``exploration.neighbours``)."""
+        directed = self.kind == "directed" and model is not None and self.policy == "prediction"
+        if directed:
+            starts, jacobians = self.answers(goals, model), self.jacobians(goals, model)
+        else:
+            starts = self.angles_for(goals, model, generator, around) if self.policy == "prediction" else None
         left = int(1 << 62) if limit is None else int(limit)
         kept = torch.zeros(goals.shape[0], dtype=torch.bool)
         angles = []
         for i in range(goals.shape[0]):
             if left <= 0:
                 break
+            goal = goals[i].to(torch.float64)
             start = starts[i] if starts is not None else self.angles_for(goals[i : i + 1], model, generator)[0]
-            best, distance, spent = self.search(goals[i].to(torch.float64), start, generator, left)
+            near_positions, near_angles = self.nearest(goal, examples)
+            if directed:
+                near_angles = near_angles + (goal - near_positions)[:, self.axes] @ jacobians[i].T
+            candidates = torch.cat([start.unsqueeze(0), near_angles])
+            best, distance, spent = self.search(
+                goal, candidates, generator, left, jacobians[i] if directed else None
+            )
             left -= spent
             counts.queries += 1
             counts.movements += spent
