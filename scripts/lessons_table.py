@@ -2,7 +2,9 @@
 
 Each method runs once per seed and budget M (a movement or a teacher query is one lesson), one run at a
 time, and the table gives the mean over seeds of the off-grid position error (mm) and of the share of
-reference targets reached within 5 mm, after the final fit on every lesson.
+reference targets reached within 5 mm, after the final fit on every lesson; beside them the share of
+wasted lessons and the movements spent per example learned (a critic searches each goal's angles
+by several movements; a goal it gives up is a wasted lesson).
 
 Usage: python scripts/lessons_table.py --seeds 0 1 2 --budgets 51 101 251 501 --out /tmp/lessons
        python scripts/lessons_table.py --arm planar3_free --budgets 101 251 501 1001 --jobs 2 --out /tmp/free
@@ -26,6 +28,7 @@ METHODS = {  # row: the experiment and its overrides
     "goal babbling's w_dir x w_eff, random goals": ["+experiment=rvm1_goal_babbling"],
     "goal babbling as published: paths from home, w_dir x w_eff": ["+experiment=rvm1_goal_babbling_paths"],
     "motor babbling": ["+experiment=rvm1_motor_babbling"],
+    "critic (told only the distance, directed search)": ["+experiment=rvm1_critic"],
 }
 FREE = {  # the redundant planar arm (task=planar3_free): three joints for (x, y), the end yaw free
     "movement (bred goals, own answers, no IK)": ["+experiment=planar3_free_movement"],
@@ -86,16 +89,22 @@ def main() -> None:
         summaries = list(pool.map(lambda c: run(c[2], c[3]), cells))
     yaws = {name: [] for name in methods}
     for (name, m, _, out), s in zip(cells, summaries):
-        rows[name][m].append((s["offgrid_position_error_mm"], s["offgrid_coverage"], s["wasted_share"]))
+        # a lesson past the seed: one movement (movement modes), one query, or one critic's search (its movements)
+        learned = max(s["labelled"] - 1, 1)
+        rows[name][m].append(
+            (s["offgrid_position_error_mm"], s["offgrid_coverage"], s["wasted_share"], s["movements"] / learned)
+        )
         if m == max(a.budgets) and a.arm == "planar3_free":
             yaws[name].append((yaw_disagreement(out), averaging_miss(out)))
     print(f"mm (mean ± sd) / share of targets within 5 mm, seeds {a.seeds}\n")
     last = max(a.budgets)
-    print("| lessons from | " + " | ".join(f"M = {m}" for m in a.budgets) + f" | wasted at {last} |")
-    print("|---|" + "---:|" * (len(a.budgets) + 1))
+    head = f" | wasted at {last} | movements per learned example at {last} |"
+    print("| lessons from | " + " | ".join(f"M = {m}" for m in a.budgets) + head)
+    print("|---|" + "---:|" * (len(a.budgets) + 2))
     for name, cells in rows.items():
         wasted = sum(r[2] for r in cells[last]) / len(cells[last])
-        print(f"| {name} | " + " | ".join(cell(c) for c in cells.values()) + f" | {wasted:.0%} |")
+        per = sum(r[3] for r in cells[last]) / len(cells[last])
+        print(f"| {name} | " + " | ".join(cell(c) for c in cells.values()) + f" | {wasted:.0%} | {per:.1f} |")
     if a.arm == "planar3_free":
         print(
             f"\nat M = {last}, per seed: the median end-yaw disagreement (degrees) of D's examples within 20 mm of each"
