@@ -42,6 +42,11 @@ COMMON = ["stopping.target_g=1.1", "stopping.max_seconds=900", "stopping.final_f
 QUIET = ["logging.figures=false", "logging.tensorboard=false", "logging.checkpoint=false", "logging.console=false"]
 
 
+def row_name(args: list[str]) -> str:
+    """A row's name and folder: its experiment, then its override's value (rvm1_movement_teacher)."""
+    return args[0].split("=")[1] + ("_" + args[1].split("=")[1] if len(args) > 1 else "")
+
+
 def run(args: list[str], out: Path) -> dict:
     if not (out / "summary.json").is_file():
         cmd = [
@@ -66,24 +71,21 @@ def main() -> None:
     parser.add_argument(
         "--arm", choices=sorted(ARMS), default="rvm1", help="whose rows: the RV-M1's or the redundant arm's"
     )
-    parser.add_argument("--only", nargs="+", metavar="EXPERIMENT", help="only the rows of these experiments")
+    parser.add_argument(
+        "--only", nargs="+", metavar="ROW", help="only these rows: the experiment, then the value of its override"
+    )
     parser.add_argument("--jobs", type=int, default=1, help="runs at a time (each is one process)")
     a = parser.parse_args()
     every = ARMS[a.arm]
-    methods = {n: args for n, args in every.items() if not a.only or args[0].split("=")[1] in a.only}
+    methods = {n: args for n, args in every.items() if not a.only or row_name(args) in a.only}
     if not methods:
-        parser.error(
-            f"--only names none of the rows' experiments: {sorted(v[0].split('=')[1] for v in every.values())}"
-        )
+        parser.error(f"--only names none of the rows: {sorted(row_name(v) for v in every.values())}")
     rows = {name: {m: [] for m in a.budgets} for name in methods}
     cells = []
     for m in sorted(a.budgets, reverse=True):  # the largest budget first: the slowest runs
         for seed in a.seeds:
             for name, args in methods.items():
-                out = (
-                    a.out
-                    / f"{args[0].split('=')[1]}{'_' + args[1].split('=')[1] if len(args) > 1 else ''}/m{m}_s{seed}"
-                )
+                out = a.out / row_name(args) / f"m{m}_s{seed}"
                 cells.append((name, m, [*args, f"seed={seed}", f"stopping.max_movements={m}"], out))
     with ThreadPoolExecutor(max(1, a.jobs)) as pool:
         summaries = list(pool.map(lambda c: run(c[2], c[3]), cells))

@@ -156,9 +156,14 @@ class CriticLessons(MovementLessons):
       A round probes q_best + N·(s e_k) along a random orthonormal basis e_k of the task space, with s the
       best distance d (at most ``exploration.probe``); since d_k² = |r - s e_k|² for the hand's offset r
       from the goal, r·e_k = (d² + s² - d_k²) / 2s (trilateration), and the round's last trial is
-      q_best + N·r. A round costs (task dimensions + 1) movements; after ``exploration.patience``
+      q_best + N·r. A round costs (task dimensions + 1) movements. After ``exploration.patience``
       rounds in a row that did not shrink the best distance by a tenth (a Jacobian the net has not yet
-      learned), the rest of the trials go to the genetic search from the best angles.
+      learned), Newton rounds follow, which need no Jacobian: a quadratic model of the squared distance
+      over the joints by central differences, and its minimum (:meth:`newton`); the goal is given up
+      when a Newton round too fails to shrink the distance by a tenth. A goal farther than
+      ``exploration.stride`` from every known position is approached along a straight path from the
+      nearest one, in steps of at most the stride: each step's goal is searched from the last step's
+      angles shifted by N·(the step), and each one reached is a lesson of its own.
     - ``genetic``: the first generation is the net's answer for the goal (plus ``exploration.noise``)
       and ``population - 1`` copies of it with Gaussian noise of ``exploration.noise`` radians; each next
       generation breeds from the better half by uniform crossover of joints and Gaussian mutation,
@@ -180,6 +185,7 @@ class CriticLessons(MovementLessons):
         self.probe = float(settings.probe)
         self.patience = int(settings.patience)
         self.neighbours = int(settings.neighbours)
+        self.stride = float(settings.stride)
         self.axes = torch.nonzero(task.high > task.low).flatten()  # the coded axes: a planar arm's z is fixed
 
     def critic(self, goal: Tensor, angles: Tensor) -> tuple[Tensor, Tensor]:
@@ -219,23 +225,19 @@ class CriticLessons(MovementLessons):
     ) -> tuple[Tensor, float, int]:
         """The best angles for ``goal`` from ``starts`` (S, joints; the first the net's answer): (angles, distance,
         trials spent), at most ``min(trials, limit)`` trials. With a ``jacobian`` (joints, coded axes) the
-        directed search, else the genetic one; either stops as soon as a trial is within the tolerance."""
+        directed search, else the genetic one; either stops as soon as a trial is within the tolerance, and the
+        directed one also once its rounds stop making progress (a goal out of reach, or a Jacobian too wrong)."""
         budget = min(self.trials, int(limit))
         if jacobian is None:
             return self.genetic(goal, starts, generator, budget)
-        best, distance, spent = self.directed(goal, starts, jacobian, generator, budget)
-        if distance <= self.tolerance or spent >= budget:
-            return best, distance, spent
-        more, more_distance, more_spent = self.genetic(goal, best.unsqueeze(0), generator, budget - spent)
-        if more_distance < distance:
-            best, distance = more, more_distance
-        return best, distance, spent + more_spent
+        return self.directed(goal, starts, jacobian, generator, budget)
 
     def directed(
         self, goal: Tensor, starts: Tensor, jacobian: Tensor, generator: torch.Generator, budget: int
     ) -> tuple[Tensor, float, int]:
         """The directed search (see the class): (best angles, distance, trials spent), at most ``budget`` trials;
-        it ends early within the tolerance or after ``patience`` rounds without progress."""
+        it ends early within the tolerance, or once neither its trilateration nor its Newton rounds shrink
+        the best distance by a tenth."""
         dist, done = self.critic(goal, starts[:budget])
         spent = dist.shape[0]
         first = int(torch.argmin(dist))
@@ -284,7 +286,7 @@ class CriticLessons(MovementLessons):
         moved = self.task.teacher.complete(completed + 1e-3 * eye)[0]
         free = torch.nonzero((moved - completed).abs().amax(dim=1) > 1e-9).flatten()  # joints that move the arm
         n = free.numel()
-        h = min(0.2, max(4.0 * min(distance, self.probe), 0.25 * self.tolerance))
+        h = min(0.2, max(4.0 * distance, 0.25 * self.tolerance))
         units = eye[free] * h  # (n, joints)
         pairs = [(i, j) for i in range(n) for j in range(i + 1, n)]
         need = 2 * n + len(pairs)
@@ -374,36 +376,100 @@ class CriticLessons(MovementLessons):
             starts = self.angles_for(goals, model, generator, around) if self.policy == "prediction" else None
         left = int(1 << 62) if limit is None else int(limit)
         kept = torch.zeros(goals.shape[0], dtype=torch.bool)
-        angles = []
+        positions, angles = [], []
+        known = examples.positions.to(torch.float64) if examples is not None else None
+        known_angles = examples.angles.to(torch.float64) if examples is not None else None
         for i in range(goals.shape[0]):
             if left <= 0:
                 break
             goal = goals[i].to(torch.float64)
+            path = self.path(goal, known, known_angles) if directed and self.stride else None
+            if path is not None:  # a far goal: steps from the nearest known position, each a lesson
+                before = len(positions)
+                reached, spent = self.walk(goal, path, model, generator, left, counts, positions, angles)
+                left -= spent
+                kept[i] = reached
+                if len(positions) > before:
+                    known = torch.cat([known, torch.stack(positions[before:])])
+                    known_angles = torch.cat([known_angles, torch.stack(angles[before:])])
+                continue
             start = starts[i] if starts is not None else self.angles_for(goals[i : i + 1], model, generator)[0]
             near_positions, near_angles = self.nearest(goal, examples)
             if directed:
                 near_angles = near_angles + (goal - near_positions)[:, self.axes] @ jacobians[i].T
             candidates = torch.cat([start.unsqueeze(0), near_angles])
-            best, distance, spent = self.search(
-                goal, candidates, generator, left, jacobians[i] if directed else None
-            )
+            best, distance, spent = self.search(goal, candidates, generator, left, jacobians[i] if directed else None)
             left -= spent
             counts.queries += 1
             counts.movements += spent
             if distance <= self.tolerance:
                 kept[i] = True
+                positions.append(goal)
                 angles.append(best)
+                if known is not None:
+                    known = torch.cat([known, goal.unsqueeze(0)])
+                    known_angles = torch.cat([known_angles, best.unsqueeze(0)])
             else:
                 counts.unreachable += 1
-        counts.labelled += int(kept.sum())
+        counts.labelled += len(positions)
         self.last_weights = None
-        pos = goals[kept].to(self.task.dtype)
-        ang = (
-            torch.stack(angles).to(self.task.dtype)
-            if angles
-            else torch.zeros(0, self.task.joint_low.shape[0], dtype=self.task.dtype)
-        )
+        dims, joints = goals.shape[1], self.task.joint_low.shape[0]
+        pos = torch.stack(positions).to(self.task.dtype) if positions else torch.zeros(0, dims, dtype=self.task.dtype)
+        ang = torch.stack(angles).to(self.task.dtype) if angles else torch.zeros(0, joints, dtype=self.task.dtype)
         return Examples(pos, ang, self.task.encode_positions(pos), self.task.encode_angles(ang)), kept
+
+    def path(self, goal: Tensor, known: Tensor | None, known_angles: Tensor | None) -> tuple[Tensor, Tensor] | None:
+        """For a goal farther than the stride from every known position: (the nearest known position (3,), its
+        angles (joints,)); else None."""
+        if known is None or not known.shape[0]:
+            return None
+        far = (known - goal).norm(dim=1)
+        nearest = int(torch.argmin(far))
+        if float(far[nearest]) <= self.stride:
+            return None
+        return known[nearest], known_angles[nearest]
+
+    def walk(
+        self,
+        goal: Tensor,
+        path: tuple[Tensor, Tensor],
+        model,
+        generator: torch.Generator,
+        limit: int,
+        counts: CreationCounts,
+        positions: list[Tensor],
+        angles: list[Tensor],
+    ) -> tuple[bool, int]:
+        """Approach ``goal`` (3,) from the known (position, angles) ``path`` in equal steps of at most the stride,
+        each step's goal searched from the last one's angles shifted by the net's Jacobian times the step, while
+        ``limit`` movements last; each step reached joins ``positions``/``angles``, the first missed ends the
+        walk. Returns (whether the goal itself was reached, movements spent); counts each step as a query."""
+        origin, previous = path
+        steps = math.ceil(float((goal - origin).norm()) / self.stride)
+        waypoints = origin + (goal - origin) * (torch.arange(1, steps + 1, dtype=torch.float64) / steps)[:, None]
+        jacobians = self.jacobians(waypoints, model)
+        spent, here = 0, origin
+        correction = torch.zeros_like(jacobians[0])
+        for k in range(steps):
+            if spent >= limit:
+                return False, spent
+            jacobian = jacobians[k] + correction
+            start = previous + (waypoints[k] - here)[self.axes] @ jacobian.T
+            best, distance, used = self.search(waypoints[k], start.unsqueeze(0), generator, limit - spent, jacobian)
+            spent += used
+            counts.queries += 1
+            counts.movements += used
+            if distance > self.tolerance:
+                counts.unreachable += 1
+                return False, spent
+            positions.append(waypoints[k])
+            angles.append(best)
+            # Broyden's secant update: along the path the step just taken says how the angles truly change
+            step = (waypoints[k] - here)[self.axes]
+            miss = (best - previous) - step @ jacobian.T
+            correction = jacobian + torch.outer(miss, step) / float(step @ step) - jacobians[min(k + 1, steps - 1)]
+            here, previous = waypoints[k], best
+        return True, spent
 
 
 class GoalPaths:

@@ -1,0 +1,111 @@
+"""A critic's search for one goal's angles on the closed-form planar arm (METHOD.md §12): the directed search
+reaches the tolerance in a few movements where the genetic search does not, and the net's Jacobian is right."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+import torch
+from test_lessons import run_steps, tiny_critic
+
+from selfteach.build import build_task
+from selfteach.cli import compose_settings
+from selfteach.config.settings import ExplorationSettings
+from selfteach.search.lessons import CriticLessons
+
+L1, L2 = 0.30, 0.25  # planar3's first two links; the third is held at yaw -π/2 by θ3, 0.10 m straight down
+
+
+@pytest.fixture(scope="module")
+def planar():
+    return build_task(compose_settings(["task=planar3", "task.offgrid_targets=5"]))
+
+
+def inverse_jacobian(angles: torch.Tensor, error: float = 0.0) -> torch.Tensor:
+    """d(θ1, θ2, θ3)/d(x, y) of planar3 at ``angles`` (3,), closed form; ``error`` rotates and stretches it, as
+    a net's imperfect Jacobian would be."""
+    t1, t12 = angles[0], angles[0] + angles[1]
+    fk = torch.tensor(
+        [
+            [-L1 * math.sin(t1) - L2 * math.sin(t12), -L2 * math.sin(t12)],
+            [L1 * math.cos(t1) + L2 * math.cos(t12), L2 * math.cos(t12)],
+        ],
+        dtype=torch.float64,
+    )
+    n = torch.linalg.inv(fk)
+    turn = torch.tensor(
+        [[math.cos(error), -math.sin(error)], [math.sin(error), math.cos(error)]], dtype=torch.float64
+    )
+    n = (1.0 + error) * n @ turn
+    return torch.cat([n, -(n[0] + n[1]).unsqueeze(0)])  # θ3 closes the yaw (the arm overwrites it anyway)
+
+
+def critic_search(task, search: str, trials: int) -> CriticLessons:
+    return CriticLessons(
+        task, ExplorationSettings(search=search, noise=0.1, population=4, trials=trials, tolerance=1e-3)
+    )
+
+
+@pytest.mark.parametrize("error", [0.0, 0.2])
+def test_the_directed_search_reaches_a_goal_20_mm_off_within_ten_movements(planar, error):
+    target = torch.tensor([0.9, -1.6, 0.0], dtype=torch.float64)
+    completed, reached, _ = planar.reach(target.unsqueeze(0))
+    goal = reached[0]
+    start = completed[0] + torch.tensor([0.05, -0.04, 0.0], dtype=torch.float64)
+    lessons = critic_search(planar, "directed", 10)
+    off, _ = lessons.critic(goal, start.unsqueeze(0))
+    assert 0.015 < float(off[0]) < 0.03  # the start is about 20 mm off
+    angles, distance, spent = lessons.search(
+        goal, start.unsqueeze(0), torch.Generator().manual_seed(0), 10, inverse_jacobian(completed[0], error)
+    )
+    assert distance <= 1e-3 and spent <= 10  # two rounds of 3 movements (2 probes, a step) and the start
+    assert float((planar.reach(angles.unsqueeze(0))[1][0] - goal).norm()) == pytest.approx(distance, abs=1e-12)
+    # the genetic search from the same start, with the same ten movements, does not get there
+    genetic = critic_search(planar, "genetic", 10)
+    for seed in range(5):
+        _, far, used = genetic.search(goal, start.unsqueeze(0), torch.Generator().manual_seed(seed), 10)
+        assert far > 1e-3 and used == 10
+
+
+def test_without_a_jacobian_the_directed_search_falls_back_to_newton_steps(planar):
+    """A net that knows nothing yet (a Jacobian of zeros): the quadratic model of the squared distance over the
+    joints still finds the goal, in rounds of 2n + n(n-1)/2 + 1 = 6 movements for planar3's two free joints."""
+    target = torch.tensor([0.9, -1.6, 0.0], dtype=torch.float64)
+    completed, reached, _ = planar.reach(target.unsqueeze(0))
+    start = completed[0] + torch.tensor([0.05, -0.04, 0.0], dtype=torch.float64)
+    lessons = critic_search(planar, "directed", 40)
+    _, distance, spent = lessons.search(
+        reached[0], start.unsqueeze(0), torch.Generator().manual_seed(0), 40, torch.zeros(3, 2, dtype=torch.float64)
+    )
+    assert distance <= 1e-3 and spent <= 1 + 2 * 2 + 4 * 6  # the start, the failed rounds, at most 4 Newton rounds
+
+
+def test_the_nets_jacobian_is_its_answers_derivative_through_the_codes_and_scaling():
+    s = tiny_critic(3)
+    task = build_task(s)
+    learner = run_steps(s, task)
+    lessons, model = learner.creation.lessons, learner.model  # the net as the loop sees it: codes in and out
+    low, high = task.low.to(torch.float64), task.high.to(torch.float64)
+    # goals the net has learned (its answers lie within the joints' ranges, which the output code clamps), off the walls
+    known = learner.training_set.positions.to(torch.float64)
+    goals = known[((known > low + 2e-3) & (known < high - 2e-3)).all(dim=1)][:3]
+    # off the grid's levels, where the input code snaps a value to its level (autograd would see a step there;
+    # the differences are 1 mm wide and do not)
+    goals = goals + 3.7e-4
+    assert goals.shape[0] == 3
+    jacobians = lessons.jacobians(goals, model)
+    for goal, jacobian in zip(goals, jacobians):
+        g = goal.clone().requires_grad_(True)
+        angles = task.decode_angles(model(task.encode_positions(g.unsqueeze(0))))[0]
+        rows = [torch.autograd.grad(angles[j], g, retain_graph=True)[0] for j in range(angles.shape[0])]
+        exact = torch.stack(rows).to(torch.float64)[:, lessons.axes]
+        assert float(exact.abs().max()) > 0.1  # a net that has learned something: its answer moves with the goal
+        assert torch.allclose(jacobian, exact, rtol=1e-2, atol=1e-3 * float(exact.abs().max()))
+    # at the box's wall the code clamps the goal: the difference is one-sided, into the box
+    wall = goals[:1].clone()
+    wall[0, 1] = high[1]
+    inside = wall.clone()
+    inside[0, 1] -= 1e-3
+    step = lessons.answers(wall, model) - lessons.answers(inside, model)
+    assert torch.allclose(lessons.jacobians(wall, model)[0][:, 1], step[0] / 1e-3, rtol=1e-9)
