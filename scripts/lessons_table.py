@@ -28,7 +28,8 @@ METHODS = {  # row: the experiment and its overrides
     "goal babbling's w_dir x w_eff, random goals": ["+experiment=rvm1_goal_babbling"],
     "goal babbling as published: paths from home, w_dir x w_eff": ["+experiment=rvm1_goal_babbling_paths"],
     "motor babbling": ["+experiment=rvm1_motor_babbling"],
-    "critic (told only the distance, directed search)": ["+experiment=rvm1_critic"],
+    "critic (told only the distance, directed search, 2 mm)": ["+experiment=rvm1_critic"],
+    "critic, 1 mm": ["+experiment=rvm1_critic", "exploration.tolerance=1e-3"],
 }
 FREE = {  # the redundant planar arm (task=planar3_free): three joints for (x, y), the end yaw free
     "movement (bred goals, own answers, no IK)": ["+experiment=planar3_free_movement"],

@@ -19,6 +19,6 @@ exploration:
   noise: 0.1
   population: 4
   trials: 40
-  tolerance: 1.0e-3
+  tolerance: 2.0e-3
 creation:
   offspring: 5

@@ -439,9 +439,6 @@ class ExplorationSettings:
     # the examples of D nearest the goal whose angles also start the search (directed: each shifted by the
     # net's Jacobian times the goal's offset from its position); 0: the net's answer alone
     neighbours: int = setting(0, NATURAL)
-    # search=directed: a goal farther than this (metres) from every known position is approached in steps of at
-    # most this from the nearest one, each step's goal a lesson; 0: every goal searched where it lies
-    stride: float = setting(0.0, NONNEGATIVE)
 
 
 @dataclass

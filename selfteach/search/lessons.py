@@ -160,10 +160,7 @@ class CriticLessons(MovementLessons):
       rounds in a row that did not shrink the best distance by a tenth (a Jacobian the net has not yet
       learned), Newton rounds follow, which need no Jacobian: a quadratic model of the squared distance
       over the joints by central differences, and its minimum (:meth:`newton`); the goal is given up
-      when a Newton round too fails to shrink the distance by a tenth. A goal farther than
-      ``exploration.stride`` from every known position is approached along a straight path from the
-      nearest one, in steps of at most the stride: each step's goal is searched from the last step's
-      angles shifted by N·(the step), and each one reached is a lesson of its own.
+      when a Newton round too fails to shrink the distance by a tenth.
     - ``genetic``: the first generation is the net's answer for the goal (plus ``exploration.noise``)
       and ``population - 1`` copies of it with Gaussian noise of ``exploration.noise`` radians; each next
       generation breeds from the better half by uniform crossover of joints and Gaussian mutation,
@@ -185,7 +182,6 @@ class CriticLessons(MovementLessons):
         self.probe = float(settings.probe)
         self.patience = int(settings.patience)
         self.neighbours = int(settings.neighbours)
-        self.stride = float(settings.stride)
         self.axes = torch.nonzero(task.high > task.low).flatten()  # the coded axes: a planar arm's z is fixed
 
     def critic(self, goal: Tensor, angles: Tensor) -> tuple[Tensor, Tensor]:
@@ -377,22 +373,10 @@ class CriticLessons(MovementLessons):
         left = int(1 << 62) if limit is None else int(limit)
         kept = torch.zeros(goals.shape[0], dtype=torch.bool)
         positions, angles = [], []
-        known = examples.positions.to(torch.float64) if examples is not None else None
-        known_angles = examples.angles.to(torch.float64) if examples is not None else None
         for i in range(goals.shape[0]):
             if left <= 0:
                 break
             goal = goals[i].to(torch.float64)
-            path = self.path(goal, known, known_angles) if directed and self.stride else None
-            if path is not None:  # a far goal: steps from the nearest known position, each a lesson
-                before = len(positions)
-                reached, spent = self.walk(goal, path, model, generator, left, counts, positions, angles)
-                left -= spent
-                kept[i] = reached
-                if len(positions) > before:
-                    known = torch.cat([known, torch.stack(positions[before:])])
-                    known_angles = torch.cat([known_angles, torch.stack(angles[before:])])
-                continue
             start = starts[i] if starts is not None else self.angles_for(goals[i : i + 1], model, generator)[0]
             near_positions, near_angles = self.nearest(goal, examples)
             if directed:
@@ -406,9 +390,6 @@ class CriticLessons(MovementLessons):
                 kept[i] = True
                 positions.append(goal)
                 angles.append(best)
-                if known is not None:
-                    known = torch.cat([known, goal.unsqueeze(0)])
-                    known_angles = torch.cat([known_angles, best.unsqueeze(0)])
             else:
                 counts.unreachable += 1
         counts.labelled += len(positions)
@@ -417,59 +398,6 @@ class CriticLessons(MovementLessons):
         pos = torch.stack(positions).to(self.task.dtype) if positions else torch.zeros(0, dims, dtype=self.task.dtype)
         ang = torch.stack(angles).to(self.task.dtype) if angles else torch.zeros(0, joints, dtype=self.task.dtype)
         return Examples(pos, ang, self.task.encode_positions(pos), self.task.encode_angles(ang)), kept
-
-    def path(self, goal: Tensor, known: Tensor | None, known_angles: Tensor | None) -> tuple[Tensor, Tensor] | None:
-        """For a goal farther than the stride from every known position: (the nearest known position (3,), its
-        angles (joints,)); else None."""
-        if known is None or not known.shape[0]:
-            return None
-        far = (known - goal).norm(dim=1)
-        nearest = int(torch.argmin(far))
-        if float(far[nearest]) <= self.stride:
-            return None
-        return known[nearest], known_angles[nearest]
-
-    def walk(
-        self,
-        goal: Tensor,
-        path: tuple[Tensor, Tensor],
-        model,
-        generator: torch.Generator,
-        limit: int,
-        counts: CreationCounts,
-        positions: list[Tensor],
-        angles: list[Tensor],
-    ) -> tuple[bool, int]:
-        """Approach ``goal`` (3,) from the known (position, angles) ``path`` in equal steps of at most the stride,
-        each step's goal searched from the last one's angles shifted by the net's Jacobian times the step, while
-        ``limit`` movements last; each step reached joins ``positions``/``angles``, the first missed ends the
-        walk. Returns (whether the goal itself was reached, movements spent); counts each step as a query."""
-        origin, previous = path
-        steps = math.ceil(float((goal - origin).norm()) / self.stride)
-        waypoints = origin + (goal - origin) * (torch.arange(1, steps + 1, dtype=torch.float64) / steps)[:, None]
-        jacobians = self.jacobians(waypoints, model)
-        spent, here = 0, origin
-        correction = torch.zeros_like(jacobians[0])
-        for k in range(steps):
-            if spent >= limit:
-                return False, spent
-            jacobian = jacobians[k] + correction
-            start = previous + (waypoints[k] - here)[self.axes] @ jacobian.T
-            best, distance, used = self.search(waypoints[k], start.unsqueeze(0), generator, limit - spent, jacobian)
-            spent += used
-            counts.queries += 1
-            counts.movements += used
-            if distance > self.tolerance:
-                counts.unreachable += 1
-                return False, spent
-            positions.append(waypoints[k])
-            angles.append(best)
-            # Broyden's secant update: along the path the step just taken says how the angles truly change
-            step = (waypoints[k] - here)[self.axes]
-            miss = (best - previous) - step @ jacobian.T
-            correction = jacobian + torch.outer(miss, step) / float(step @ step) - jacobians[min(k + 1, steps - 1)]
-            here, previous = waypoints[k], best
-        return True, spent
 
 
 class GoalPaths:
