@@ -173,6 +173,11 @@ def _exploration(s: ExperimentSettings, _task: Any) -> str | None:
             f"the exploration settings shape movements: they need lessons=movement (got lessons=teacher with "
             f"policy={e.policy}, goals={e.goals}, weighting={e.weighting})"
         )
+    if s.lessons != "critic" and (e.search, e.neighbours) != ("directed", 0):
+        return (
+            f"search and neighbours shape a critic's search for a goal's angles: they need lessons=critic (got "
+            f"lessons={s.lessons}, search={e.search}, neighbours={e.neighbours})"
+        )
     if s.lessons == "critic" and e.weighting != "none":
         return f"weighting={e.weighting} weighs a sequence of movements: it needs lessons=movement, not critic"
     if e.population > e.trials:

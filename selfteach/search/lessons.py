@@ -311,7 +311,9 @@ class CriticLessons(MovementLessons):
             best_q, best_d = done[0], float(dist[0])
         return best_q, best_d, spent
 
-    def genetic(self, goal: Tensor, starts: Tensor, generator: torch.Generator, budget: int) -> tuple[Tensor, float, int]:
+    def genetic(
+        self, goal: Tensor, starts: Tensor, generator: torch.Generator, budget: int
+    ) -> tuple[Tensor, float, int]:
         """The genetic search (see the class) from ``starts`` (S, joints): (best angles, distance, trials spent),
         at most ``budget`` trials; it stops at the first generation within the tolerance."""
         joints = starts.shape[1]

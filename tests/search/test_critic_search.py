@@ -34,9 +34,7 @@ def inverse_jacobian(angles: torch.Tensor, error: float = 0.0) -> torch.Tensor:
         dtype=torch.float64,
     )
     n = torch.linalg.inv(fk)
-    turn = torch.tensor(
-        [[math.cos(error), -math.sin(error)], [math.sin(error), math.cos(error)]], dtype=torch.float64
-    )
+    turn = torch.tensor([[math.cos(error), -math.sin(error)], [math.sin(error), math.cos(error)]], dtype=torch.float64)
     n = (1.0 + error) * n @ turn
     return torch.cat([n, -(n[0] + n[1]).unsqueeze(0)])  # θ3 closes the yaw (the arm overwrites it anyway)
 

@@ -145,11 +145,12 @@ def test_no_ik_call_in_a_movement_run(monkeypatch, changes):
     forbid_ik(monkeypatch, task)
     learner = run_steps(s, task)
     assert learner.counts.movements == learner.counts.queries > 20
-    critic = tiny_critic(2, **changes) if "exploration__weighting" not in changes else None
-    if critic is not None:
-        task = build_task(critic)
-        forbid_ik(monkeypatch, task)
-        assert run_steps(critic, task).counts.movements > 20
+    if "exploration__weighting" not in changes:
+        for search in ("directed", "genetic"):
+            critic = tiny_critic(2, exploration__search=search, **changes)
+            task = build_task(critic)
+            forbid_ik(monkeypatch, task)
+            assert run_steps(critic, task).counts.movements > 20
 
 
 def test_the_forbidden_ik_bites_in_a_teacher_run(monkeypatch):
@@ -161,7 +162,9 @@ def test_the_forbidden_ik_bites_in_a_teacher_run(monkeypatch):
 
 
 @pytest.mark.parametrize("budget", [1, 7, 23, 41])
-@pytest.mark.parametrize("make", [tiny_movement, tiny_critic])
+@pytest.mark.parametrize(
+    "make", [tiny_movement, tiny_critic, partial(tiny_critic, exploration__search="genetic", exploration__neighbours=2)]
+)
 def test_a_movement_budget_is_never_exceeded(budget, make):
     s = make(30, stopping__max_movements=budget, stopping__final_fit=True)
     learner = build_learner(s, build_task(s), seed_everything(s.seed, 1))
@@ -258,6 +261,10 @@ def test_the_rules_of_the_lessons():
         validate_settings(tiny_critic(1, exploration__weighting="direction_efficiency"))
     with pytest.raises(ConfigError, match="population <= trials"):
         validate_settings(tiny_critic(1, exploration__population=50))
+    for change in ({"exploration__search": "genetic"}, {"exploration__neighbours": 2}):
+        with pytest.raises(ConfigError, match="exploration: .*they need lessons=critic"):
+            validate_settings(tiny_movement(1, **change))
+    validate_settings(tiny_critic(1, exploration__search="genetic", exploration__neighbours=2))
     s = tiny_movement(1, exploration__weighting="direction_efficiency", adaptation__optimizer="sgd")
     with pytest.raises(ConfigError, match="exploration.weighting"):
         validate_settings(s)
@@ -293,6 +300,7 @@ def metrics(run: Path) -> list[dict]:
         tiny_movement,
         partial(tiny_movement, exploration__weighting="direction_efficiency"),
         tiny_critic,
+        partial(tiny_critic, exploration__search="genetic", exploration__neighbours=2),
         partial(tiny_paths, exploration__path_steps=4),  # the checkpoint holds where the current path is
     ],
 )
