@@ -155,8 +155,11 @@ def _movements(s: ExperimentSettings, task: Any) -> str | None:
             f"'{s.lessons}' makes its examples by moving, goal by goal: needs method=incremental and "
             f"creation.source=genetic (got method={s.method}, creation.source={s.creation.source})"
         )
-    if s.creation.reachability.enabled:
-        return f"'{s.lessons}' has no teacher whose rejections creation.reachability learns from: disable it"
+    if s.creation.reachability.enabled and s.lessons != "critic":
+        return (
+            f"'{s.lessons}' rejects no goal, so creation.reachability has nothing to learn from (a critic's "
+            f"given-up goals are its rejections): disable it"
+        )
     if s.creation.genes != "real" and s.task.input_code.kind != "real":
         return (
             f"'{s.lessons}' learns where the hand went, between the grid's levels, which bit genes cannot breed "

@@ -173,6 +173,9 @@ class CriticLessons(MovementLessons):
     the best of those and the net's answer.
     """
 
+    # a goal given up is rejected: never bred again, and what creation.reachability learns from
+    rejects_goals = True
+
     def __init__(self, task, settings: ExplorationSettings) -> None:
         super().__init__(task, settings)
         self.kind = settings.search
