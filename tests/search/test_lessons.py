@@ -123,6 +123,11 @@ def test_a_critic_lesson_keeps_the_goal_with_angles_that_reach_it(monkeypatch):
     c = learner.counts
     assert c.movements > c.queries >= c.labelled  # several movements per goal; some goals given up
     assert c.unreachable == c.queries - c.labelled
+    # a goal given up (here: not reached within 4 movements) is rejected, so creation never breeds it again
+    hasty = run_steps(tiny_critic(4, exploration__trials=4))
+    assert hasty.rejected.shape[0] == hasty.counts.unreachable > 0
+    known = torch.cat([hasty.training_set.inputs, hasty.candidates.inputs])
+    assert not (hasty.rejected[:, None, :] == known[None]).all(dim=2).any()
 
 
 def test_motor_babbling_draws_angles_within_the_limits_and_ignores_the_goal(monkeypatch):
