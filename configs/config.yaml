@@ -34,6 +34,7 @@ exploration:  # how the arm moves (lessons: movement)
   search: directed  # directed: probes shaped by the net's Jacobian locate the hand, a step to the goal | genetic
   trials: 200  # the most trials (movements) before the goal is given up ...
   tolerance: 1.0e-3  # ... and how close (metres) the hand must come to keep the goal with its best angles
+  give_up: reject  # a goal given up: reject (never bred again) | retry (may be bred and searched again)
   population: 4  # genetic: trials per generation
   probe: 0.02  # directed: the largest probe, metres in task space
   patience: 2  # directed: rounds that may fail to shrink the best distance by a tenth before the genetic search

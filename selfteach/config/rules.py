@@ -155,10 +155,10 @@ def _movements(s: ExperimentSettings, task: Any) -> str | None:
             f"'{s.lessons}' makes its examples by moving, goal by goal: needs method=incremental and "
             f"creation.source=genetic (got method={s.method}, creation.source={s.creation.source})"
         )
-    if s.creation.reachability.enabled and s.lessons != "critic":
+    if s.creation.reachability.enabled and (s.lessons != "critic" or s.exploration.give_up != "reject"):
         return (
             f"'{s.lessons}' rejects no goal, so creation.reachability has nothing to learn from (a critic's "
-            f"given-up goals are its rejections): disable it"
+            f"given-up goals are its rejections, with exploration.give_up=reject): disable it"
         )
     if s.creation.genes != "real" and s.task.input_code.kind != "real":
         return (
@@ -176,10 +176,10 @@ def _exploration(s: ExperimentSettings, _task: Any) -> str | None:
             f"the exploration settings shape movements: they need lessons=movement (got lessons=teacher with "
             f"policy={e.policy}, goals={e.goals}, weighting={e.weighting})"
         )
-    if s.lessons != "critic" and (e.search, e.neighbours) != ("directed", 0):
+    if s.lessons != "critic" and (e.search, e.neighbours, e.give_up) != ("directed", 0, "reject"):
         return (
-            f"search and neighbours shape a critic's search for a goal's angles: they need lessons=critic (got "
-            f"lessons={s.lessons}, search={e.search}, neighbours={e.neighbours})"
+            f"search, neighbours and give_up shape a critic's search for a goal's angles: they need lessons=critic "
+            f"(got lessons={s.lessons}, search={e.search}, neighbours={e.neighbours}, give_up={e.give_up})"
         )
     if s.lessons == "critic" and e.weighting != "none":
         return f"weighting={e.weighting} weighs a sequence of movements: it needs lessons=movement, not critic"
@@ -285,6 +285,7 @@ CROSS_RULES: tuple[CrossRule, ...] = (
             "creation.reachability",
             "creation.genes",
             "task.input_code",
+            "exploration.give_up",
         ),
         _movements,
     ),

@@ -73,6 +73,7 @@ __all__ = [
     "GOALS",
     "WEIGHTINGS",
     "SEARCHES",
+    "GIVE_UPS",
 ]
 
 RVM1_HOME = [0.0, 0.6, -1.2, -math.pi / 2 + 0.6, 0.0]
@@ -115,6 +116,9 @@ WEIGHTINGS = ("none", "direction_efficiency")
 # better half | directed: task-space probes shaped by the net's Jacobian d(angles)/d(goal), whose distances
 # locate the hand (trilateration), then a step by the Jacobian to the goal (METHOD.md §12)
 SEARCHES = ("genetic", "directed")
+# What a goal a critic gave up becomes: reject: never bred again (and creation.reachability's rejection) |
+# retry: it may be bred and searched again
+GIVE_UPS = ("reject", "retry")
 
 # Units per coded dimension; integer codes are further capped by the int64 they are read into (62).
 MAX_UNITS = 1024
@@ -430,6 +434,7 @@ class ExplorationSettings:
     search: str = setting("directed", Options(SEARCHES))
     trials: int = setting(200, Interval(Integral, 2, None, closed="left"))
     tolerance: float = setting(1e-3, POSITIVE)
+    give_up: str = setting("reject", Options(GIVE_UPS))
     # search=genetic: the trials of a generation
     population: int = setting(4, Interval(Integral, 2, None, closed="left"))
     # search=directed: the largest probe (metres in task space, by the net's Jacobian), and the rounds in a row

@@ -167,17 +167,19 @@ class CriticLessons(MovementLessons):
       whose spread grows by 1.5 after a generation that improved on the best distance and shrinks by
       0.6 after one that did not.
 
+    A goal given up is rejected (``exploration.give_up: reject``): creation never breeds it again, as it
+    never asks the IK teacher again for a goal the teacher could not reach; with ``retry`` it may be.
+
     ``exploration.neighbours`` > 0 also starts from the angles of the examples of D nearest the goal
     (their positions are goals the critic accepted): the genetic search puts them in its first
     generation; the directed search moves to each shifted by N·(goal - its position) and starts from
     the best of those and the net's answer.
     """
 
-    # a goal given up is rejected: never bred again, and what creation.reachability learns from
-    rejects_goals = True
-
     def __init__(self, task, settings: ExplorationSettings) -> None:
         super().__init__(task, settings)
+        # exploration.give_up=reject: a goal given up is never bred again, and creation.reachability learns from it
+        self.rejects_goals = settings.give_up == "reject"
         self.kind = settings.search
         self.population = int(settings.population)
         self.trials = int(settings.trials)

@@ -128,6 +128,8 @@ def test_a_critic_lesson_keeps_the_goal_with_angles_that_reach_it(monkeypatch):
     assert hasty.rejected.shape[0] == hasty.counts.unreachable > 0
     known = torch.cat([hasty.training_set.inputs, hasty.candidates.inputs])
     assert not (hasty.rejected[:, None, :] == known[None]).all(dim=2).any()
+    again = run_steps(tiny_critic(4, exploration__trials=4, exploration__give_up="retry"))
+    assert again.rejected.shape[0] == 0 < again.counts.unreachable
 
 
 def test_motor_babbling_draws_angles_within_the_limits_and_ignores_the_goal(monkeypatch):
@@ -266,10 +268,20 @@ def test_the_rules_of_the_lessons():
         validate_settings(tiny_critic(1, exploration__weighting="direction_efficiency"))
     with pytest.raises(ConfigError, match="population <= trials"):
         validate_settings(tiny_critic(1, exploration__population=50))
-    for change in ({"exploration__search": "genetic"}, {"exploration__neighbours": 2}):
+    for change in (
+        {"exploration__search": "genetic"},
+        {"exploration__neighbours": 2},
+        {"exploration__give_up": "retry"},
+    ):
         with pytest.raises(ConfigError, match="exploration: .*they need lessons=critic"):
             validate_settings(tiny_movement(1, **change))
     validate_settings(tiny_critic(1, exploration__search="genetic", exploration__neighbours=2))
+    reach = tiny_critic(1, exploration__give_up="retry")
+    reach.creation.reachability.enabled = True
+    with pytest.raises(ConfigError, match="lessons: .*exploration.give_up=reject"):
+        validate_settings(reach)
+    reach.exploration.give_up = "reject"
+    validate_settings(reach)  # a critic's given-up goals are what the rule learns from
     s = tiny_movement(1, exploration__weighting="direction_efficiency", adaptation__optimizer="sgd")
     with pytest.raises(ConfigError, match="exploration.weighting"):
         validate_settings(s)
