@@ -30,6 +30,13 @@ METHODS = {  # row: the experiment and its overrides
     "motor babbling": ["+experiment=rvm1_motor_babbling"],
     "critic (told only the distance, directed search, 2 mm)": ["+experiment=rvm1_critic"],
     "critic, 1 mm": ["+experiment=rvm1_critic", "exploration.tolerance=1e-3"],
+    "critic, the genetic search in joint space (1 mm, 200 trials)": [
+        "+experiment=rvm1_critic",
+        "exploration.search=genetic",
+        "exploration.trials=200",
+        "exploration.tolerance=1e-3",
+        "exploration.give_up=retry",
+    ],
 }
 FREE = {  # the redundant planar arm (task=planar3_free): three joints for (x, y), the end yaw free
     "movement (bred goals, own answers, no IK)": ["+experiment=planar3_free_movement"],
