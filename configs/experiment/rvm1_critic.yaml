@@ -6,8 +6,8 @@
 # goal. The directed search probes along the net's own Jacobian, locates the hand by trilateration and
 # steps to the goal (Newton rounds on the squared distance where the Jacobian is still wrong); the goal
 # is kept once within 2 mm, or given up (and never bred again) after 40 movements or when the search
-# stops making progress. Seeds 0-2: 4.7 movements per learned goal at 1001 movements, 17 ± 7 mm there
-# (rvm1_movement 1.1), 1.4-1.9 mm at 4001 (rvm1_movement 1.4 at 501). The genetic search in joint space
+# stops making progress. Seeds 0-4: 4.8 movements per learned goal at 1001 movements, 19 ± 6 mm there
+# (rvm1_movement 1.1); seeds 0-2: 1.4-1.9 mm at 4001 (rvm1_movement 1.3 at 501). The genetic search in joint space
 # it replaces (4 trials a generation from the net's answer, 1 mm, 200 trials): exploration.search=genetic
 # exploration.tolerance=1e-3 exploration.trials=200 exploration.give_up=retry, about 160 movements per
 # learned goal and 117 ± 8 mm at 1001. docs/TASKS.md "Learning without a teacher".
