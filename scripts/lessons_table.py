@@ -2,7 +2,9 @@
 
 Each method runs once per seed and budget M (a movement or a teacher query is one lesson), one run at a
 time, and the table gives the mean over seeds of the off-grid position error (mm) and of the share of
-reference targets reached within 5 mm, after the final fit on every lesson.
+reference targets reached within 5 mm, after the final fit on every lesson; beside them the share of
+wasted lessons and the movements spent per example learned (a critic searches each goal's angles
+by several movements; a goal it gives up is a wasted lesson).
 
 Usage: python scripts/lessons_table.py --seeds 0 1 2 --budgets 51 101 251 501 --out /tmp/lessons
        python scripts/lessons_table.py --arm planar3_free --budgets 101 251 501 1001 --jobs 2 --out /tmp/free
@@ -26,6 +28,15 @@ METHODS = {  # row: the experiment and its overrides
     "goal babbling's w_dir x w_eff, random goals": ["+experiment=rvm1_goal_babbling"],
     "goal babbling as published: paths from home, w_dir x w_eff": ["+experiment=rvm1_goal_babbling_paths"],
     "motor babbling": ["+experiment=rvm1_motor_babbling"],
+    "critic (told only the distance, directed search, 2 mm)": ["+experiment=rvm1_critic"],
+    "critic, 1 mm": ["+experiment=rvm1_critic", "exploration.tolerance=1e-3"],
+    "critic, the genetic search in joint space (1 mm, 200 trials)": [
+        "+experiment=rvm1_critic",
+        "exploration.search=genetic",
+        "exploration.trials=200",
+        "exploration.tolerance=1e-3",
+        "exploration.give_up=retry",
+    ],
 }
 FREE = {  # the redundant planar arm (task=planar3_free): three joints for (x, y), the end yaw free
     "movement (bred goals, own answers, no IK)": ["+experiment=planar3_free_movement"],
@@ -37,6 +48,11 @@ FREE = {  # the redundant planar arm (task=planar3_free): three joints for (x, y
 ARMS = {"rvm1": METHODS, "planar3_free": FREE}
 COMMON = ["stopping.target_g=1.1", "stopping.max_seconds=900", "stopping.final_fit=true", "stopping.max_queries=100000"]
 QUIET = ["logging.figures=false", "logging.tensorboard=false", "logging.checkpoint=false", "logging.console=false"]
+
+
+def row_name(args: list[str]) -> str:
+    """A row's name and folder: its experiment, then its override's value (rvm1_movement_teacher)."""
+    return args[0].split("=")[1] + ("_" + args[1].split("=")[1] if len(args) > 1 else "")
 
 
 def run(args: list[str], out: Path) -> dict:
@@ -63,39 +79,42 @@ def main() -> None:
     parser.add_argument(
         "--arm", choices=sorted(ARMS), default="rvm1", help="whose rows: the RV-M1's or the redundant arm's"
     )
-    parser.add_argument("--only", nargs="+", metavar="EXPERIMENT", help="only the rows of these experiments")
+    parser.add_argument(
+        "--only", nargs="+", metavar="ROW", help="only these rows: the experiment, then the value of its override"
+    )
     parser.add_argument("--jobs", type=int, default=1, help="runs at a time (each is one process)")
     a = parser.parse_args()
     every = ARMS[a.arm]
-    methods = {n: args for n, args in every.items() if not a.only or args[0].split("=")[1] in a.only}
+    methods = {n: args for n, args in every.items() if not a.only or row_name(args) in a.only}
     if not methods:
-        parser.error(
-            f"--only names none of the rows' experiments: {sorted(v[0].split('=')[1] for v in every.values())}"
-        )
+        parser.error(f"--only names none of the rows: {sorted(row_name(v) for v in every.values())}")
     rows = {name: {m: [] for m in a.budgets} for name in methods}
     cells = []
     for m in sorted(a.budgets, reverse=True):  # the largest budget first: the slowest runs
         for seed in a.seeds:
             for name, args in methods.items():
-                out = (
-                    a.out
-                    / f"{args[0].split('=')[1]}{'_' + args[1].split('=')[1] if len(args) > 1 else ''}/m{m}_s{seed}"
-                )
+                out = a.out / row_name(args) / f"m{m}_s{seed}"
                 cells.append((name, m, [*args, f"seed={seed}", f"stopping.max_movements={m}"], out))
     with ThreadPoolExecutor(max(1, a.jobs)) as pool:
         summaries = list(pool.map(lambda c: run(c[2], c[3]), cells))
     yaws = {name: [] for name in methods}
     for (name, m, _, out), s in zip(cells, summaries):
-        rows[name][m].append((s["offgrid_position_error_mm"], s["offgrid_coverage"], s["wasted_share"]))
+        # a lesson past the seed: one movement (movement modes), one query, or one critic's search (its movements)
+        learned = max(s["labelled"] - 1, 1)
+        rows[name][m].append(
+            (s["offgrid_position_error_mm"], s["offgrid_coverage"], s["wasted_share"], s["movements"] / learned)
+        )
         if m == max(a.budgets) and a.arm == "planar3_free":
             yaws[name].append((yaw_disagreement(out), averaging_miss(out)))
     print(f"mm (mean ± sd) / share of targets within 5 mm, seeds {a.seeds}\n")
     last = max(a.budgets)
-    print("| lessons from | " + " | ".join(f"M = {m}" for m in a.budgets) + f" | wasted at {last} |")
-    print("|---|" + "---:|" * (len(a.budgets) + 1))
+    head = f" | wasted at {last} | movements per learned example at {last} |"
+    print("| lessons from | " + " | ".join(f"M = {m}" for m in a.budgets) + head)
+    print("|---|" + "---:|" * (len(a.budgets) + 2))
     for name, cells in rows.items():
         wasted = sum(r[2] for r in cells[last]) / len(cells[last])
-        print(f"| {name} | " + " | ".join(cell(c) for c in cells.values()) + f" | {wasted:.0%} |")
+        per = sum(r[3] for r in cells[last]) / len(cells[last])
+        print(f"| {name} | " + " | ".join(cell(c) for c in cells.values()) + f" | {wasted:.0%} | {per:.1f} |")
     if a.arm == "planar3_free":
         print(
             f"\nat M = {last}, per seed: the median end-yaw disagreement (degrees) of D's examples within 20 mm of each"

@@ -123,6 +123,13 @@ def test_a_critic_lesson_keeps_the_goal_with_angles_that_reach_it(monkeypatch):
     c = learner.counts
     assert c.movements > c.queries >= c.labelled  # several movements per goal; some goals given up
     assert c.unreachable == c.queries - c.labelled
+    # a goal given up (here: not reached within 4 movements) is rejected, so creation never breeds it again
+    hasty = run_steps(tiny_critic(4, exploration__trials=4))
+    assert hasty.rejected.shape[0] == hasty.counts.unreachable > 0
+    known = torch.cat([hasty.training_set.inputs, hasty.candidates.inputs])
+    assert not (hasty.rejected[:, None, :] == known[None]).all(dim=2).any()
+    again = run_steps(tiny_critic(4, exploration__trials=4, exploration__give_up="retry"))
+    assert again.rejected.shape[0] == 0 < again.counts.unreachable
 
 
 def test_motor_babbling_draws_angles_within_the_limits_and_ignores_the_goal(monkeypatch):
@@ -145,11 +152,12 @@ def test_no_ik_call_in_a_movement_run(monkeypatch, changes):
     forbid_ik(monkeypatch, task)
     learner = run_steps(s, task)
     assert learner.counts.movements == learner.counts.queries > 20
-    critic = tiny_critic(2, **changes) if "exploration__weighting" not in changes else None
-    if critic is not None:
-        task = build_task(critic)
-        forbid_ik(monkeypatch, task)
-        assert run_steps(critic, task).counts.movements > 20
+    if "exploration__weighting" not in changes:
+        for search in ("directed", "genetic"):
+            critic = tiny_critic(2, exploration__search=search, **changes)
+            task = build_task(critic)
+            forbid_ik(monkeypatch, task)
+            assert run_steps(critic, task).counts.movements > 20
 
 
 def test_the_forbidden_ik_bites_in_a_teacher_run(monkeypatch):
@@ -161,7 +169,9 @@ def test_the_forbidden_ik_bites_in_a_teacher_run(monkeypatch):
 
 
 @pytest.mark.parametrize("budget", [1, 7, 23, 41])
-@pytest.mark.parametrize("make", [tiny_movement, tiny_critic])
+@pytest.mark.parametrize(
+    "make", [tiny_movement, tiny_critic, partial(tiny_critic, exploration__search="genetic", exploration__neighbours=2)]
+)
 def test_a_movement_budget_is_never_exceeded(budget, make):
     s = make(30, stopping__max_movements=budget, stopping__final_fit=True)
     learner = build_learner(s, build_task(s), seed_everything(s.seed, 1))
@@ -258,6 +268,20 @@ def test_the_rules_of_the_lessons():
         validate_settings(tiny_critic(1, exploration__weighting="direction_efficiency"))
     with pytest.raises(ConfigError, match="population <= trials"):
         validate_settings(tiny_critic(1, exploration__population=50))
+    for change in (
+        {"exploration__search": "genetic"},
+        {"exploration__neighbours": 2},
+        {"exploration__give_up": "retry"},
+    ):
+        with pytest.raises(ConfigError, match="exploration: .*they need lessons=critic"):
+            validate_settings(tiny_movement(1, **change))
+    validate_settings(tiny_critic(1, exploration__search="genetic", exploration__neighbours=2))
+    reach = tiny_critic(1, exploration__give_up="retry")
+    reach.creation.reachability.enabled = True
+    with pytest.raises(ConfigError, match="lessons: .*exploration.give_up=reject"):
+        validate_settings(reach)
+    reach.exploration.give_up = "reject"
+    validate_settings(reach)  # a critic's given-up goals are what the rule learns from
     s = tiny_movement(1, exploration__weighting="direction_efficiency", adaptation__optimizer="sgd")
     with pytest.raises(ConfigError, match="exploration.weighting"):
         validate_settings(s)
@@ -293,6 +317,7 @@ def metrics(run: Path) -> list[dict]:
         tiny_movement,
         partial(tiny_movement, exploration__weighting="direction_efficiency"),
         tiny_critic,
+        partial(tiny_critic, exploration__search="genetic", exploration__neighbours=2),
         partial(tiny_paths, exploration__path_steps=4),  # the checkpoint holds where the current path is
     ],
 )
