@@ -8,12 +8,15 @@ read on the task's reference poses (every one reachable: drawn uniformly in the 
 on as many uniform samples of the box, labelled by the teacher. Printed per threshold: the share of the
 reachable reference poses the rule would skip (never asked, whatever novelty says) and, of the box's
 samples it would let through, the share the teacher rejects (what an unbiased pick among them would
-waste).
+waste). First, the share of the box's samples the teacher answers: of the poses, of those inside the
+ball of rotation vectors, and of their positions alone (the orientation held at the nominal one, as
+pose6_position asks).
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 from pathlib import Path
 
 import torch
@@ -39,7 +42,14 @@ def main() -> None:
         args.samples, len(task.low), generator=draws, dtype=torch.float64
     )
     _, answered = task.label(box.to(task.dtype))
-    print(f"box samples: {args.samples}, answered by the teacher {float(answered.to(torch.float64).mean()):.3f}")
+    in_ball = box[:, 3:].norm(dim=1) <= math.radians(float(s.task.params["max_rotation_deg"]))
+    position_task = build_task(compose_settings(["+experiment=pose6_position", "logging.console=false"]))
+    _, positions_answered = position_task.label(box[:, :3].to(position_task.dtype))
+    share = lambda mask: float(mask.to(torch.float64).mean())  # noqa: E731
+    print(
+        f"box samples: {args.samples}; answered: {share(answered):.3f} of the poses, {share(in_ball):.3f} in the "
+        f"ball, {share(answered[in_ball]):.3f} of those; {share(positions_answered):.3f} of the positions"
+    )
     for run in args.runs:
         state = torch.load(run / "checkpoint.pt", weights_only=False)
         learner = state["learner"] if "learner" in state else state

@@ -26,6 +26,12 @@ creation:
   mu: 0.16666666666666666
   reachability:
     method: logistic
+    # The rule's classes are weighted to equal mass, so its P(unreachable) is high wherever a rejection is
+    # near: at 0.3 it skipped 84 % of the reachable reference poses by 501 queries (seed 0), and novelty
+    # packed D against the walls of what was left (the net's error followed the distance to D). At 0.5
+    # D covers the reference poses as random reachable poses do at equal size.
+    threshold: 0.5
+    batch: 5  # the rule refitted after every 5 queries: fewer wasted in the first rounds
 stopping:
   target_g: 1.1  # no stop on G: the budget decides
   max_queries: 5000
