@@ -1,11 +1,13 @@
 # @package _global_
 # description: self-teaching on the UR5's pose (6 inputs: position and a rotation vector within 30°)
 # Self-teaching on a six-joint arm's full pose (configs/task/pose6.yaml): the creation of rvm1_reach
-# (broods of 200, the 20 most novel asked, 200 random immigrants a round, the reachability rule) with
-# real genes (one per coordinate, the breeder GA's mutation, μ = 1/6: each of the 6 genes with
-# probability 1/n) and the logistic rule (a quadric boundary: the 30° ball of rotation vectors is one),
-# the converged learner of rvm1_real (L-BFGS, the decoded coordinates centred in, z-scored targets).
-# Budget: 5,000 queries, 30 minutes. Use: selfteach-train +experiment=pose6
+# (broods of 200, the 20 most novel asked, random immigrants, the reachability rule) with real genes
+# (one per coordinate, the breeder GA's mutation, μ = 1/6: each of the 6 genes with probability 1/n)
+# and the logistic rule (a quadric boundary: the 30° ball of rotation vectors is one), the converged
+# learner of rvm1_real (L-BFGS, the decoded coordinates centred in, z-scored targets, λ = 5, every
+# phase to convergence). Budget: 5,000 queries, 30 minutes: on this schedule 1,001 queries take some
+# 5 minutes and 5,000 far more than 30; pose6_5000 is the schedule that fits them.
+# Use: selfteach-train +experiment=pose6
 defaults:
   - /experiment/rvm1_reach
   - override /task: pose6
@@ -24,6 +26,10 @@ task:
 creation:
   genes: real
   mu: 0.16666666666666666
+  # 1,000 random immigrants a round (rvm1_reach: 200): novelty picks among more uniform candidates, and D
+  # lies nearer the reference poses than random reachable poses do at equal size (seed 0, 1,001
+  # queries: 4.0 mm against 5.2 with 200), for more queries wasted (23 % against 15 %)
+  immigrants: 1000
   reachability:
     method: logistic
     # The rule's classes are weighted to equal mass, so its P(unreachable) is high wherever a rejection is

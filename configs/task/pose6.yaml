@@ -3,9 +3,9 @@
 # rotation vector (r_x, r_y, r_z) of the orientation about the nominal one (home's: the tool straight
 # down), R = exp([r]x) R_nominal; outputs the 6 joint angles. A rotation vector longer than
 # params.max_rotation_deg (30°) is not asked. The teacher solves the whole pose from home (within 1 mm
-# and 1°). Measured (400 random points of the box, seed 0): 27.8 % answered (48 % lie in the 30° ball,
-# 58 % of those reached). No grid: G and the grid/ metrics are read on the 500 reference poses, drawn
-# uniformly in the box and answered.
+# and 1°). Measured (2,000 random points of the box, probes/probe_pose_rule.py): 28.2 % answered
+# (49.8 % lie in the 30° ball, 56.7 % of those reached). No grid: G and the grid/ metrics are read on
+# the 500 reference poses, drawn uniformly in the box and answered.
 defaults:
   - base_task
 

@@ -1,8 +1,9 @@
 # Task: the control of pose6 for the effect of dimension (selfteach/tasks/pose.py): the same UR5 and box of
 # positions, the orientation held at the nominal one (home's: the tool straight down), 3 inputs
 # (x, y, z) -> the 6 joint angles. The teacher solves the whole pose from home (within 1 mm and 1°).
-# Measured (400 random points of the box, seed 0): 58 % answered. No grid (as pose6, so that the two
-# differ only in the inputs): G and the grid/ metrics are read on the 500 reference positions.
+# Measured (2,000 random points of the box, probes/probe_pose_rule.py): 54.3 % answered. No grid (as
+# pose6, so that the two differ only in the inputs): G and the grid/ metrics are read on the 500
+# reference positions.
 defaults:
   - base_task
 
