@@ -1,7 +1,8 @@
 # @package _global_
 # description: self-teaching on the UR5's position (3 inputs, the orientation held at the nominal one)
-# The control of pose6 for the effect of dimension (configs/task/pose6_position.yaml): the creation of rvm1_reach
-# (broods of 200, the 20 most novel asked, 200 random immigrants a round, the reachability rule) with
+# The control of pose6 for the effect of dimension (configs/task/pose6_position.yaml): pose6's creation
+# (rvm1_reach's broods of 200, the 20 most novel asked, 1,000 random immigrants a round, the reachability
+# rule at the threshold 0.5, refitted every 5 queries) with
 # real genes (one per coordinate, the breeder GA's mutation, μ = 1/3: each of the 3 genes with
 # probability 1/n) and the logistic rule (as pose6, so that the two differ only in their inputs),
 # the converged learner of rvm1_real (L-BFGS, the decoded coordinates centred in, z-scored targets).
@@ -24,8 +25,11 @@ task:
 creation:
   genes: real
   mu: 0.3333333333333333
+  immigrants: 1000  # as pose6, so that the two differ only in their inputs
   reachability:
     method: logistic
+    threshold: 0.5
+    batch: 5
 stopping:
   target_g: 1.1  # no stop on G: the budget decides
   max_queries: 5000
