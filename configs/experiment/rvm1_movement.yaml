@@ -6,6 +6,10 @@
 # hand-down rule, and the example is where the hand went with the angles that took it there
 # (forward kinematics only). A movement that leaves the box is a wasted lesson. Criticality (eq. 10)
 # picks the λ movements that join D. Runs end at a budget: stopping.max_movements (or max_labels).
+# Criticality on a movement's example is the net's error at the reached position, its competence there
+# (the miss |goal - reached| is the noise's, ~0.1 m). Immigrants, smaller broods, 5 goals a round and a
+# uniform brood were measured against these defaults and goal babbling (docs/TASKS.md "Learning without
+# a teacher"): none is below goal babbling from 101 movements on, none closer at every budget.
 # Use: selfteach-train +experiment=rvm1_movement stopping.max_movements=251
 defaults:
   - /experiment/rvm1_realgenes
