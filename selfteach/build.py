@@ -94,6 +94,7 @@ def build_learner(
         reachability=reachability,
         lessons=lessons,
         goals=settings.exploration.goals,
+        frontier_step=settings.exploration.frontier_step,
     )
     return SelfTeacher(
         task,

@@ -13,7 +13,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-from .settings import CONVERGED_OPTIMIZERS, ExperimentSettings
+from .settings import CONVERGED_OPTIMIZERS, ExperimentSettings, ExplorationSettings
 
 __all__ = ["CrossRule", "CROSS_RULES"]
 
@@ -190,15 +190,27 @@ def _exploration(s: ExperimentSettings, _task: Any) -> str | None:
             f"the exploration settings shape movements: they need lessons=movement (got lessons=teacher with "
             f"policy={e.policy}, goals={e.goals}, weighting={e.weighting})"
         )
-    if s.lessons != "critic" and (e.search, e.neighbours, e.give_up) != ("directed", 0, "reject"):
+    critic = (e.search, e.neighbours, e.give_up, e.newton, e.stop_at)
+    if s.lessons != "critic" and critic != ("directed", 0, "reject", "stalled", "round"):
         return (
-            f"search, neighbours and give_up shape a critic's search for a goal's angles: they need lessons=critic "
-            f"(got lessons={s.lessons}, search={e.search}, neighbours={e.neighbours}, give_up={e.give_up})"
+            f"search, neighbours, give_up, newton and stop_at shape a critic's search for a goal's angles: they "
+            f"need lessons=critic (got lessons={s.lessons}, search={e.search}, neighbours={e.neighbours}, "
+            f"give_up={e.give_up}, newton={e.newton}, stop_at={e.stop_at})"
         )
     if s.lessons == "critic" and e.weighting != "none":
         return f"weighting={e.weighting} weighs a sequence of movements: it needs lessons=movement, not critic"
     if e.population > e.trials:
         return f"a critic's search needs population <= trials, got population={e.population}, trials={e.trials}"
+    return None
+
+
+def _frontier_step(s: ExperimentSettings, _task: Any) -> str | None:
+    e = s.exploration
+    if e.goals != "frontier" and e.frontier_step != ExplorationSettings.frontier_step:
+        return (
+            f"frontier_step bounds how far a frontier goal lies from D: it needs exploration.goals=frontier "
+            f"(got goals={e.goals}, frontier_step={e.frontier_step:g})"
+        )
     return None
 
 
@@ -314,6 +326,12 @@ CROSS_RULES: tuple[CrossRule, ...] = (
         "exploration",
         ("lessons", "exploration"),
         _exploration,
+    ),
+    CrossRule(
+        "a frontier step needs frontier goals",
+        "exploration.frontier_step",
+        ("exploration.frontier_step", "exploration.goals"),
+        _frontier_step,
     ),
     CrossRule(
         "movement weights need lbfgs or lm",

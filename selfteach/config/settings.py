@@ -74,6 +74,8 @@ __all__ = [
     "WEIGHTINGS",
     "SEARCHES",
     "GIVE_UPS",
+    "NEWTONS",
+    "STOP_ATS",
 ]
 
 RVM1_HOME = [0.0, 0.6, -1.2, -math.pi / 2 + 0.6, 0.0]
@@ -108,8 +110,9 @@ LESSONS = ("teacher", "movement", "critic")
 POLICIES = ("prediction", "random")
 # Where the goals come from: bred by creation (eq. 11-13) | uniform: drawn at random in the box | paths:
 # along straight paths from the home posture's position to targets drawn in the box, at times back home
-# (goal babbling's paths, Rolf, Steil & Gienger 2010)
-GOALS = ("bred", "uniform", "paths")
+# (goal babbling's paths, Rolf, Steil & Gienger 2010) | frontier: at most exploration.frontier_step from the
+# nearest example of D towards a point drawn in the box (an RRT's extension, LaValle 1998)
+GOALS = ("bred", "uniform", "paths", "frontier")
 # How adaptation weighs a movement: none | direction_efficiency: goal babbling's w_dir x w_eff (Rolf et al. 2010)
 WEIGHTINGS = ("none", "direction_efficiency")
 # How a critic's search (lessons=critic) picks its trials: genetic: generations bred in joint space from the
@@ -119,6 +122,13 @@ SEARCHES = ("genetic", "directed")
 # What a goal a critic gave up becomes: reject: never bred again (and creation.reachability's rejection) |
 # retry: it may be bred and searched again
 GIVE_UPS = ("reject", "retry")
+# When the directed search turns to its Newton rounds: stalled: after `patience` trilateration rounds in a row
+# without a tenth's progress | unmoved: also at once after a round none of whose probes changed the distance by
+# a tenth of the probe (the net has no Jacobian there yet, as early in a run: its probes move nothing)
+NEWTONS = ("stalled", "unmoved")
+# When the directed search checks the tolerance: round: after a round's trials (its probes, then its step; a
+# Newton round's differences, then its step) | trial: after every trial, ending at the first within it
+STOP_ATS = ("round", "trial")
 
 # Units per coded dimension; integer codes are further capped by the int64 they are read into (62).
 MAX_UNITS = 1024
@@ -433,6 +443,9 @@ class ExplorationSettings:
     # target is the home posture's position instead of a new one drawn in the box
     path_steps: int = setting(10, COUNT)
     home_return: float = setting(0.1, FRACTION)
+    # goals=frontier: the longest step (metres in task space) from D's nearest example to a goal, so that
+    # every goal lies where the net's answer is still close (its first movement misses by a few mm)
+    frontier_step: float = setting(0.03, POSITIVE)
     # lessons=critic: the search for one goal's angles, each trial one movement; the most trials before the goal
     # is given up, and how close (metres) the hand must come
     search: str = setting("directed", Options(SEARCHES))
@@ -445,6 +458,8 @@ class ExplorationSettings:
     # that may fail to shrink the best distance by a tenth before the rest of the trials go to the genetic search
     probe: float = setting(0.02, POSITIVE)
     patience: int = setting(2, COUNT)
+    newton: str = setting("stalled", Options(NEWTONS))
+    stop_at: str = setting("round", Options(STOP_ATS))
     # the examples of D nearest the goal whose angles also start the search (directed: each shifted by the
     # net's Jacobian times the goal's offset from its position); 0: the net's answer alone
     neighbours: int = setting(0, NATURAL)

@@ -33,6 +33,7 @@ __all__ = [
     "REPRODUCTIVITIES",
     "most_novel",
     "most_critical_novel",
+    "frontier_goals",
 ]
 
 # most_critical_novel's distance of a child when nothing is known yet: farther than any two points of the unit
@@ -93,6 +94,21 @@ def most_critical_novel(
     return farthest_first(score, lambda i: (cand - cand[i]).norm(dim=1) * weight, k)
 
 
+def frontier_goals(targets: Tensor, known: Tensor, step: float) -> Tensor:
+    """Goals (N, D) each at most ``step`` metres from its nearest ``known`` position (K, D) towards ``targets`` (N, D).
+
+    An RRT's extension (LaValle 1998): a target drawn uniformly in the box pulls the known position nearest
+    to it by one bounded step, so the known set grows into the box's emptiest regions (their Voronoi cells
+    are the largest) at a rate the step sets. A target within ``step`` of a known position is its own goal.
+    """
+    targets = targets.to(torch.float64)
+    known = known.to(torch.float64)
+    nearest = known[torch.cdist(targets, known).argmin(dim=1)]
+    offset = targets - nearest
+    length = offset.norm(dim=1, keepdim=True)
+    return nearest + offset * (float(step) / length.clamp_min(1e-300)).clamp(max=1.0)
+
+
 class Creation:
     """Breeds offspring from D (eq. 11-13, 15): parents by reproductivity, two-point crossover, mutation.
 
@@ -112,11 +128,15 @@ class Creation:
         reachability: Reachability | None = None,
         lessons=None,
         goals: str = "bred",
+        frontier_step: float = 0.03,
     ) -> None:
         self.task = task
         # Who answers a goal (selfteach.search.lessons): the teacher by default, or the arm's own movement
         self.lessons = TeacherLessons(task) if lessons is None else lessons
-        self.goals = goals  # bred (eq. 11-13) | uniform: drawn at random in the box | paths: goal babbling's
+        # bred (eq. 11-13) | uniform: drawn at random in the box | paths: goal babbling's | frontier: a bounded
+        # step beyond D (frontier_goals), frontier_step metres at most
+        self.goals = goals
+        self.frontier_step = float(frontier_step)
         self.mu = float(settings.mu)
         self.offspring = int(settings.offspring)
         self.reproductivity = settings.reproductivity
@@ -297,6 +317,10 @@ class Creation:
             genomes = self.uniform_genomes(max(self.offspring, self.brood), generator)
         elif self.goals == "paths":  # the next goals along goal babbling's paths (movement lessons)
             genomes = self.positions_to_genes(self.lessons.path_goals(max(self.offspring, self.brood), generator))
+        elif self.goals == "frontier":  # a bounded step from D's nearest example towards points drawn in the box
+            targets, _ = self.genes_to_positions(self.uniform_genomes(max(self.offspring, self.brood), generator))
+            goals = frontier_goals(targets.to(torch.float64), train.positions, self.frontier_step)
+            genomes = self.positions_to_genes(goals)
         else:
             genomes = self.breed(train, scores, generator, max(self.offspring, self.brood))
         if self.immigrants:

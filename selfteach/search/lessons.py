@@ -186,6 +186,8 @@ class CriticLessons(MovementLessons):
         self.tolerance = float(settings.tolerance)
         self.probe = float(settings.probe)
         self.patience = int(settings.patience)
+        self.newton_after = settings.newton  # stalled | unmoved: see NEWTONS
+        self.stop_at = settings.stop_at  # round | trial: when the tolerance is checked (directed search)
         self.neighbours = int(settings.neighbours)
         self.axes = torch.nonzero(task.high > task.low).flatten()  # the coded axes: a planar arm's z is fixed
 
@@ -253,7 +255,12 @@ class CriticLessons(MovementLessons):
             k = min(a, budget - spent)
             probes = from_u + s * basis.T[:k]
             dist, done = self.critic(goal, origin + probes @ jacobian.T)
+            hit = self.first_within(dist)
+            if hit is not None:  # the trials after it are never made
+                return done[hit], float(dist[hit]), spent + hit + 1
             spent += k
+            # no probe changed the distance by a tenth of the probe: the net's Jacobian moves nothing here yet
+            unmoved = not bool(((dist - before).abs() > 0.1 * s).any())
             i = int(torch.argmin(dist))
             if float(dist[i]) < best_d:
                 best_u, best_d, best_q = probes[i], float(dist[i]), done[i]
@@ -267,12 +274,21 @@ class CriticLessons(MovementLessons):
                 if float(dist[0]) < best_d:
                     best_u, best_d, best_q = step, float(dist[0]), done[0]
             failures = failures + 1 if best_d > 0.9 * before else 0
+            if unmoved and self.newton_after == "unmoved":
+                break
         while spent < budget and best_d > self.tolerance and math.isfinite(best_d):
             before = best_d
             best_q, best_d, spent = self.newton(goal, best_q, best_d, spent, budget)
             if best_d > 0.9 * before:
                 break
         return best_q, best_d, spent
+
+    def first_within(self, dist: Tensor) -> int | None:
+        """With ``exploration.stop_at: trial``, the first of a batch of trials (moved in order) within the tolerance."""
+        if self.stop_at != "trial":
+            return None
+        within = torch.nonzero(dist <= self.tolerance).flatten()
+        return int(within[0]) if within.numel() else None
 
     def newton(
         self, goal: Tensor, centre: Tensor, distance: float, spent: int, budget: int
@@ -295,6 +311,9 @@ class CriticLessons(MovementLessons):
             return centre, distance, spent
         trials = torch.cat([units, -units] + ([torch.stack([units[i] + units[j] for i, j in pairs])] if pairs else []))
         dist, done = self.critic(goal, completed + trials)
+        hit = self.first_within(dist)
+        if hit is not None:
+            return done[hit], float(dist[hit]), spent + hit + 1
         spent += need
         best = int(torch.argmin(dist))
         best_q, best_d = (done[best], float(dist[best])) if float(dist[best]) < distance else (centre, distance)

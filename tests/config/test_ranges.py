@@ -119,6 +119,7 @@ CROSS_CASES = {
     "labelling every input up front needs a grid": {"task.grid": False, "creation.source": "pool"},
     "movements need an arm and the genetic loop": {"lessons": "movement"},
     "exploration needs movements": {"exploration.policy": "random"},
+    "a frontier step needs frontier goals": {"exploration.frontier_step": 0.05},
     "movement weights need lbfgs or lm": {
         "lessons": "movement",
         "creation.genes": "real",

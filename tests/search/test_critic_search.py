@@ -107,3 +107,61 @@ def test_the_nets_jacobian_is_its_answers_derivative_through_the_codes_and_scali
     inside[0, 1] -= 1e-3
     step = lessons.answers(wall, model) - lessons.answers(inside, model)
     assert torch.allclose(lessons.jacobians(wall, model)[0][:, 1], step[0] / 1e-3, rtol=1e-9)
+
+
+def test_a_round_whose_probes_move_nothing_turns_to_newton_at_once(planar):
+    """newton=unmoved: a Jacobian of zeros moves nothing, so after one round (2 probes, a step) Newton's rounds
+    begin, one round (3 movements) sooner than after patience=2 stalled rounds, and from the same posture."""
+    target = torch.tensor([0.9, -1.6, 0.0], dtype=torch.float64)
+    completed, reached, _ = planar.reach(target.unsqueeze(0))
+    start = completed[0] + torch.tensor([0.05, -0.04, 0.0], dtype=torch.float64)
+    found = {}
+    for newton in ("stalled", "unmoved"):
+        lessons = CriticLessons(planar, ExplorationSettings(trials=40, tolerance=1e-3, newton=newton))
+        for name, jacobian in (("none", torch.zeros(3, 2, dtype=torch.float64)), ("exact", inverse_jacobian(start))):
+            found[newton, name] = lessons.search(
+                reached[0], start.unsqueeze(0), torch.Generator().manual_seed(0), 40, jacobian
+            )
+    (q_stalled, d_stalled, n_stalled), (q_unmoved, d_unmoved, n_unmoved) = (
+        found["stalled", "none"],
+        found["unmoved", "none"],
+    )
+    assert d_unmoved <= 1e-3 and n_unmoved == n_stalled - 3
+    assert torch.equal(q_unmoved, q_stalled) and d_unmoved == d_stalled
+    # where the Jacobian moves the hand, nothing changes
+    assert found["unmoved", "exact"][2] == found["stalled", "exact"][2]
+    assert torch.equal(found["unmoved", "exact"][0], found["stalled", "exact"][0])
+
+
+def test_stopping_at_the_first_trial_within_the_tolerance_makes_no_trial_after_it(planar, monkeypatch):
+    """stop_at=trial: the search ends at the first movement within the tolerance, a probe included (moved in
+    order), where stop_at=round moves the rest of the round first; otherwise the two are the same search."""
+    moved = []  # the distances of every trial simulated, in order
+    critic = CriticLessons.critic
+
+    def recording(self, goal, angles):
+        dist, done = critic(self, goal, angles)
+        moved.extend(dist.tolist())
+        return dist, done
+
+    monkeypatch.setattr(CriticLessons, "critic", recording)
+    spent = {"round": [], "trial": []}
+    draw = torch.Generator().manual_seed(1)
+    targets = torch.tensor([0.9, -1.6, 0.0], dtype=torch.float64) + 0.1 * torch.randn(12, 3, generator=draw)
+    completed, reached, _ = planar.reach(targets)
+    starts = completed + 0.01 * torch.randn(12, 3, generator=draw, dtype=torch.float64)
+    for stop_at in spent:
+        lessons = CriticLessons(planar, ExplorationSettings(trials=40, tolerance=3e-3, stop_at=stop_at))
+        for i, start in enumerate(starts):
+            moved.clear()
+            _, distance, n = lessons.search(
+                reached[i], start.unsqueeze(0), torch.Generator().manual_seed(i), 40, inverse_jacobian(start, 0.3)
+            )
+            assert distance <= 3e-3
+            if stop_at == "round":
+                assert n == len(moved)
+            else:  # a batch of probes is simulated at once; what follows the first within the tolerance is not counted
+                assert all(d > 3e-3 for d in moved[: n - 1]) and moved[n - 1] == distance
+            spent[stop_at].append(n)
+    assert all(t <= r for t, r in zip(spent["trial"], spent["round"])), spent
+    assert sum(spent["trial"]) < sum(spent["round"])

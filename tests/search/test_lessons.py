@@ -144,7 +144,13 @@ def test_motor_babbling_draws_angles_within_the_limits_and_ignores_the_goal(monk
 
 # ------------------------------------------------------------------------------- no IK, budgets
 @pytest.mark.parametrize(
-    "changes", [{}, {"exploration__goals": "uniform"}, {"exploration__weighting": "direction_efficiency"}]
+    "changes",
+    [
+        {},
+        {"exploration__goals": "uniform"},
+        {"exploration__goals": "frontier"},
+        {"exploration__weighting": "direction_efficiency"},
+    ],
 )
 def test_no_ik_call_in_a_movement_run(monkeypatch, changes):
     s = tiny_movement(3, **changes)
@@ -170,7 +176,13 @@ def test_the_forbidden_ik_bites_in_a_teacher_run(monkeypatch):
 
 @pytest.mark.parametrize("budget", [1, 7, 23, 41])
 @pytest.mark.parametrize(
-    "make", [tiny_movement, tiny_critic, partial(tiny_critic, exploration__search="genetic", exploration__neighbours=2)]
+    "make",
+    [
+        tiny_movement,
+        tiny_critic,
+        partial(tiny_critic, exploration__search="genetic", exploration__neighbours=2),
+        partial(tiny_critic, exploration__goals="frontier", exploration__frontier_step=0.02),
+    ],
 )
 def test_a_movement_budget_is_never_exceeded(budget, make):
     s = make(30, stopping__max_movements=budget, stopping__final_fit=True)
@@ -282,6 +294,9 @@ def test_the_rules_of_the_lessons():
         validate_settings(reach)
     reach.exploration.give_up = "reject"
     validate_settings(reach)  # a critic's given-up goals are what the rule learns from
+    with pytest.raises(ConfigError, match="exploration.frontier_step: .*needs exploration.goals=frontier"):
+        validate_settings(tiny_critic(1, exploration__frontier_step=0.05))
+    validate_settings(tiny_critic(1, exploration__frontier_step=0.05, exploration__goals="frontier"))
     s = tiny_movement(1, exploration__weighting="direction_efficiency", adaptation__optimizer="sgd")
     with pytest.raises(ConfigError, match="exploration.weighting"):
         validate_settings(s)
@@ -318,6 +333,7 @@ def metrics(run: Path) -> list[dict]:
         partial(tiny_movement, exploration__weighting="direction_efficiency"),
         tiny_critic,
         partial(tiny_critic, exploration__search="genetic", exploration__neighbours=2),
+        partial(tiny_critic, exploration__goals="frontier", exploration__frontier_step=0.02, creation__brood=0),
         partial(tiny_paths, exploration__path_steps=4),  # the checkpoint holds where the current path is
     ],
 )

@@ -1,0 +1,51 @@
+"""Frontier goals (exploration.goals=frontier): a bounded step from D's nearest example towards a point in the box."""
+
+from __future__ import annotations
+
+import torch
+from test_lessons import forbid_ik, run_steps, tiny_critic
+
+from selfteach.build import build_task
+from selfteach.search.creation import frontier_goals
+from selfteach.search.lessons import CriticLessons
+
+
+def test_a_frontier_goal_is_one_bounded_step_from_the_nearest_known_position():
+    known = torch.tensor([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]])
+    targets = torch.tensor([[0.1, 0.0, 0.0], [0.0, 0.5, 0.0], [1.0, 0.3, 0.4], [0.7, 0.0, 0.0]])
+    goals = frontier_goals(targets, known, 0.2)
+    expected = torch.tensor(
+        [
+            [0.1, 0.0, 0.0],  # within the step of the origin: the target itself
+            [0.0, 0.2, 0.0],  # from the origin, its nearest
+            [1.0, 0.12, 0.16],  # from (1, 0, 0), 0.2 along (0, 0.3, 0.4) / 0.5
+            [0.8, 0.0, 0.0],  # nearer (1, 0, 0) than the origin: from there
+        ],
+        dtype=torch.float64,
+    )
+    assert torch.allclose(goals, expected, atol=1e-12)
+
+
+def test_a_critic_searches_only_goals_within_the_step_of_d_and_never_asks_the_ik(monkeypatch):
+    step = 0.02
+    s = tiny_critic(6, exploration__goals="frontier", exploration__frontier_step=step, creation__brood=0)
+    task = build_task(s)
+    forbid_ik(monkeypatch, task)
+    asked = []  # (goals, D's positions) of every creation round's search
+    ask = CriticLessons.ask
+
+    def recording(self, goals, counts, model=None, generator=None, around=None, limit=None, examples=None):
+        if examples is not None:
+            asked.append((goals.to(torch.float64), examples.positions.to(torch.float64)))
+        return ask(self, goals, counts, model, generator, around=around, limit=limit, examples=examples)
+
+    monkeypatch.setattr(CriticLessons, "ask", recording)
+    learner = run_steps(s, task)
+    assert len(asked) >= 5 and learner.counts.labelled > 5
+    to_d = torch.cat([torch.cdist(goals, d).min(dim=1).values for goals, d in asked])
+    assert float(to_d.max()) <= step + 1e-9
+    assert float(to_d.median()) > 0.9 * step  # the box is far larger than the step: most goals go the whole step
+    # D grows out of the home posture's corner: later goals lie farther from home
+    home = asked[0][1][0]
+    first, last = (float((asked[i][0] - home).norm(dim=1).max()) for i in (0, -1))
+    assert last > first + step
