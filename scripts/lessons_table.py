@@ -20,6 +20,13 @@ import sys
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
+# rvm1_critic's goals bred as rvm1_movement's (the 5 farthest of a brood of 200), its Newton rounds only after stalls
+BRED = [
+    "exploration.goals=bred",
+    "creation.brood=200",
+    "creation.reachability.enabled=false",
+    "exploration.newton=stalled",
+]
 METHODS = {  # row: the experiment and its overrides
     "movement (bred goals, own answers, no IK)": ["+experiment=rvm1_movement"],
     "the IK teacher, same creation and learner": ["+experiment=rvm1_movement", "lessons=teacher"],
@@ -28,14 +35,16 @@ METHODS = {  # row: the experiment and its overrides
     "goal babbling's w_dir x w_eff, random goals": ["+experiment=rvm1_goal_babbling"],
     "goal babbling as published: paths from home, w_dir x w_eff": ["+experiment=rvm1_goal_babbling_paths"],
     "motor babbling": ["+experiment=rvm1_motor_babbling"],
-    "critic (told only the distance, directed search, 2 mm)": ["+experiment=rvm1_critic"],
-    "critic, 1 mm": ["+experiment=rvm1_critic", "exploration.tolerance=1e-3"],
-    "critic, the genetic search in joint space (1 mm, 200 trials)": [
+    "critic (told only the distance, frontier goals, directed search, 2 mm)": ["+experiment=rvm1_critic"],
+    "critic, bred goals": ["+experiment=rvm1_critic", *BRED],
+    "critic, bred goals, 1 mm": ["+experiment=rvm1_critic", "exploration.tolerance=1e-3", *BRED],
+    "critic, bred goals, the genetic search in joint space (1 mm, 200 trials)": [
         "+experiment=rvm1_critic",
         "exploration.search=genetic",
         "exploration.trials=200",
         "exploration.tolerance=1e-3",
         "exploration.give_up=retry",
+        *BRED,
     ],
 }
 FREE = {  # the redundant planar arm (task=planar3_free): three joints for (x, y), the end yaw free

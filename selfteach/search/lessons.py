@@ -160,7 +160,11 @@ class CriticLessons(MovementLessons):
       rounds in a row that did not shrink the best distance by a tenth (a Jacobian the net has not yet
       learned), Newton rounds follow, which need no Jacobian: a quadratic model of the squared distance
       over the joints by central differences, and its minimum (:meth:`newton`); the goal is given up
-      when a Newton round too fails to shrink the distance by a tenth.
+      when a Newton round too fails to shrink the distance by a tenth. With ``exploration.newton: unmoved``
+      a round none of whose probes changed the distance by a tenth of the probe (a net with no Jacobian
+      there yet, as at the start of a run) turns to the Newton rounds at once. With
+      ``exploration.stop_at: trial`` the search ends at the first trial within the tolerance, a probe's
+      included (a round's trials are moved in order), instead of after the round.
     - ``genetic``: the first generation is the net's answer for the goal (plus ``exploration.noise``)
       and ``population - 1`` copies of it with Gaussian noise of ``exploration.noise`` radians; each next
       generation breeds from the better half by uniform crossover of joints and Gaussian mutation,
