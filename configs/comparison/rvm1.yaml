@@ -32,28 +32,31 @@ default: [rvm1, rvm1_reach, rvm1_random, rvm1_random_box, rvm1_reach_k5]
 # (single, the default; ensemble: 5 nets; sgd: the paper's momentum SGD); with pool, the line style.
 # up_front: a method that labels the whole grid before its first step cannot stop at a label budget:
 # it runs under these overrides instead of the budget above. quick: overrides that replace those of
-# the same keys in --quick's budget.
+# the same keys in --quick's budget. seconds: a run's rough wall time under this budget, one run on a
+# core of the 2-core development machine; the comparison starts the longest first (only the order and
+# the split of a method's seeds over the cores depend on it, never a run's records).
 methods:
-  rvm1: {family: self-teaching}
-  rvm1_plus: {family: self-teaching}
-  rvm1_reach: {family: self-teaching}
-  rvm1_committee: {family: self-teaching}
-  rvm1_sgd: {family: self-teaching, learner: sgd}
-  rvm1_reach_k5: {family: self-teaching, learner: ensemble}
-  rvm1_committee_k5: {family: self-teaching, learner: ensemble}
-  rvm1_random: {family: pool}
-  rvm1_igs: {family: pool}
-  rvm1_random_box: {family: pool, pool: box}
-  rvm1_igs_box: {family: pool, pool: box}
-  rvm1_random_k5: {family: pool, learner: ensemble}
-  rvm1_random_box_k5: {family: pool, pool: box, learner: ensemble}
+  rvm1: {family: self-teaching, seconds: 5}
+  rvm1_plus: {family: self-teaching, seconds: 17}
+  rvm1_reach: {family: self-teaching, seconds: 25}
+  rvm1_committee: {family: self-teaching, seconds: 45}
+  rvm1_sgd: {family: self-teaching, learner: sgd, seconds: 51}
+  rvm1_reach_k5: {family: self-teaching, learner: ensemble, seconds: 85}
+  rvm1_committee_k5: {family: self-teaching, learner: ensemble, seconds: 90}
+  rvm1_random: {family: pool, seconds: 30}
+  rvm1_igs: {family: pool, seconds: 40}
+  rvm1_random_box: {family: pool, pool: box, seconds: 39}
+  rvm1_igs_box: {family: pool, pool: box, seconds: 45}
+  rvm1_random_k5: {family: pool, learner: ensemble, seconds: 90}
+  rvm1_random_box_k5: {family: pool, pool: box, learner: ensemble, seconds: 96}
   # criticality selection needs every candidate's label: it trains until it has as many examples as
   # the others labelled
   rvm1_select_only:
     family: pool
     up_front: [stopping.max_steps=51, stopping.target_g=1.1, stopping.max_seconds=900]
+    seconds: 44
   # passive backprop on the whole grid trains until it converges (its experiment's own rules)
-  rvm1_passive: {family: passive, up_front: [stopping.max_seconds=900]}
+  rvm1_passive: {family: passive, up_front: [stopping.max_seconds=900], seconds: 75}
   # no teacher (docs/METHOD.md §12): the lessons are the arm's own movements, a query is a movement
   # and the per-query table compares them at equal movements (a wasted movement costs a query)
   # quick: a real input code has one unit a coordinate, not the quick budget's 4

@@ -1,18 +1,20 @@
 """Launching a comparison: the commands that run its methods over seeds, and its progress.
 
 :func:`sweep_command` builds one Hydra multirun of ``selfteach-train`` (as ``python -m selfteach``) over
-the methods (experiment configs) and seeds, :func:`sweep_commands` the whole comparison (the methods
-under the label budget, then each that labels everything up front under its own rules; both read from
-the task's ``configs/comparison/<task>.yaml``, :mod:`selfteach.analysis.methods`), :func:`peer_commands`
-the peers' runs, and :func:`run_sweep` runs them all into one sweep directory, which
-:mod:`selfteach.analysis.report` reads back.
+the methods (experiment configs) and seeds, :func:`sweep_commands` the whole comparison (one multirun per
+method, longest first: the methods under the label budget, each that labels everything up front under
+its own rules; both read from the task's ``configs/comparison/<task>.yaml``,
+:mod:`selfteach.analysis.methods`), :func:`peer_commands` the peers' runs, and :func:`run_sweep` runs
+them all, ``jobs`` at a time, into one sweep directory, which :mod:`selfteach.analysis.report` reads back.
 """
 
 from __future__ import annotations
 
 import importlib.util
+import math
 import shlex
 import signal
+import statistics
 import subprocess
 import sys
 import threading
@@ -35,6 +37,8 @@ __all__ = [
     "progress_line",
     "joblib_available",
     "sweep_command",
+    "split_seeds",
+    "sweep_jobs",
     "sweep_commands",
     "peer_commands",
     "run_commands",
@@ -138,6 +142,86 @@ def quick_budget(own: Sequence[str] = (), base: Sequence[str] = QUICK_BUDGET) ->
     return (*(o for o in base if o.split("=", 1)[0] not in keys), *own)
 
 
+def _override_sets(
+    methods: Sequence[str], overrides: Sequence[str], quick: bool, spec: TaskComparison
+) -> list[tuple[list[str], list[str]]]:
+    """The comparison's methods grouped by the overrides they run under: the methods that label as they go
+    under the task's label budget (under ``quick``, one set per method's own quick overrides), then each
+    method that labels the grid up front under its own rules. ``overrides`` go last in every set."""
+    budgeted = [m for m in methods if m not in spec.up_front]
+    up_front = [m for m in methods if m in spec.up_front]
+    sets: list[tuple[list[str], list[str]]] = []
+    if budgeted and quick:
+        base = QUICK_BUDGET if spec.quick is None else spec.quick
+        groups: dict[tuple[str, ...], list[str]] = {}
+        for m in budgeted:
+            own = spec.methods[m].quick if m in spec.methods else ()
+            groups.setdefault(quick_budget(own, base), []).append(m)
+        sets += [(names, [*budget, *overrides]) for budget, names in groups.items()]
+    elif budgeted:
+        sets.append((budgeted, [*spec.budget(), *overrides]))
+    if quick and up_front:
+        sets.append((up_front, [*QUICK_UP_FRONT, *overrides]))
+    elif up_front:
+        sets += [([m], [*spec.up_front[m], *overrides]) for m in up_front]
+    if not sets:
+        raise ValueError("a comparison needs at least one method")
+    return sets
+
+
+def split_seeds(seeds: Sequence[int], parts: int) -> list[list[int]]:
+    """``seeds`` in ``parts`` runs of consecutive seeds, as equal as they go (the longer first)."""
+    seeds = [int(s) for s in seeds]
+    parts = max(1, min(int(parts), len(seeds)))
+    size, extra = divmod(len(seeds), parts)
+    out, start = [], 0
+    for i in range(parts):
+        end = start + size + (i < extra)
+        out.append(seeds[start:end])
+        start = end
+    return out
+
+
+def sweep_jobs(
+    sweep_dir: str | Path,
+    methods: Sequence[str],
+    seeds: Sequence[int] = range(DEFAULT_SEEDS),
+    overrides: Sequence[str] = (),
+    jobs: int = 2,
+    quick: bool = False,
+    python: str = sys.executable,
+    spec: TaskComparison | None = None,
+) -> list[tuple[float, list[str]]]:
+    """The multiruns of a comparison into one sweep dir, each with its estimated seconds, longest first.
+
+    One multirun per method under its overrides (:func:`_override_sets`), on Hydra's basic launcher: its
+    seeds run one after another in one process, so torch is imported once per multirun, not once per
+    run. :func:`run_sweep` runs ``jobs`` multiruns at once, each next one as a slot frees, so the two
+    slots stay busy to the end and the longest runs do not come last, alone. A run's estimate is its
+    method's ``seconds`` (``configs/comparison/<task>.yaml``; the median of those given for a method
+    without one, 1 s where none is given). With ``jobs`` > 1 a method whose seeds would take more than
+    a ``2 x jobs``-th of the whole is split over several multiruns of consecutive seeds, so that even a
+    comparison of one method keeps every slot busy.
+    """
+    spec = spec or task_comparison("rvm1")
+    seeds = [int(s) for s in seeds]
+    if not seeds:
+        raise ValueError("a comparison needs at least one seed")
+    sets = _override_sets(methods, overrides, quick, spec)
+    known = [t for m in methods if (t := spec.seconds(m)) is not None]
+    fallback = statistics.median(known) if known else 1.0
+    estimate = {m: spec.seconds(m) or fallback for m in methods}
+    share = sum(estimate[m] for m in methods) * len(seeds) / (2 * max(1, int(jobs)))
+    multiruns = []
+    for names, set_overrides in sets:
+        for m in names:
+            parts = 1 if jobs <= 1 else math.ceil(len(seeds) / max(1, int(share // estimate[m])))
+            for group in split_seeds(seeds, parts):
+                cmd = sweep_command(sweep_dir, [m], group, set_overrides, jobs=1, python=python)
+                multiruns.append((estimate[m] * len(group), cmd))
+    return sorted(multiruns, key=lambda job: -job[0])  # stable: equal estimates keep the methods' order
+
+
 def sweep_commands(
     sweep_dir: str | Path,
     methods: Sequence[str],
@@ -148,37 +232,16 @@ def sweep_commands(
     python: str = sys.executable,
     spec: TaskComparison | None = None,
 ) -> list[list[str]]:
-    """The multiruns of a comparison into one sweep dir: the methods that label as they go under the
-    task's label budget, then each method that labels the grid up front under its own overrides
-    (``spec.up_front``). ``overrides`` go last.
+    """The multiruns of a comparison into one sweep dir, in the order :func:`run_sweep` starts them
+    (:func:`sweep_jobs`: one per method, or per run of its seeds, longest first).
 
+    Each method runs under its overrides: the task's label budget for the methods that label as they
+    go, its own (``spec.up_front``) for a method that labels the grid up front. ``overrides`` go last.
     ``quick`` replaces every budget with the task's quick budget (``spec.quick``, default :data:`QUICK_BUDGET`;
-    :data:`QUICK_UP_FRONT` for the up-front methods, in one multirun), a method's own ``quick`` overrides in
-    place of the same keys (one multirun per set). ``spec``: the task's comparison (default rvm1's).
+    :data:`QUICK_UP_FRONT` for the up-front methods), a method's own ``quick`` overrides in place of the
+    same keys. ``spec``: the task's comparison (default rvm1's).
     """
-    spec = spec or task_comparison("rvm1")
-    budgeted = [m for m in methods if m not in spec.up_front]
-    up_front = [m for m in methods if m in spec.up_front]
-    commands = []
-    if budgeted and quick:
-        base = QUICK_BUDGET if spec.quick is None else spec.quick
-        groups: dict[tuple[str, ...], list[str]] = {}
-        for m in budgeted:
-            own = spec.methods[m].quick if m in spec.methods else ()
-            groups.setdefault(quick_budget(own, base), []).append(m)
-        for budget, names in groups.items():
-            commands.append(sweep_command(sweep_dir, names, seeds, [*budget, *overrides], jobs, python))
-    elif budgeted:
-        commands.append(sweep_command(sweep_dir, budgeted, seeds, [*spec.budget(), *overrides], jobs, python))
-    if quick and up_front:
-        commands.append(sweep_command(sweep_dir, up_front, seeds, [*QUICK_UP_FRONT, *overrides], jobs, python))
-    elif up_front:
-        for method in up_front:
-            rules = spec.up_front[method]
-            commands.append(sweep_command(sweep_dir, [method], seeds, [*rules, *overrides], jobs, python))
-    if not commands:
-        raise ValueError("a comparison needs at least one method")
-    return commands
+    return [cmd for _, cmd in sweep_jobs(sweep_dir, methods, seeds, overrides, jobs, quick, python, spec)]
 
 
 def peer_commands(
@@ -326,11 +389,12 @@ def run_sweep(
     resume: bool = False,
     progress_every: float = 60.0,
 ) -> int:
-    """Run a comparison into ``sweep_dir``: the methods (:func:`sweep_commands`, one multirun after
-    another), then the peers (:func:`peer_commands`, ``jobs`` at a time). Every command runs even
-    when one fails; the exit status is the last failure's, or 0. It prints its progress (runs finished
-    of all, an estimate of the time left) every ``progress_every`` seconds. With ``resume`` only the
-    runs without a ``summary.json`` run (:func:`missing_runs`): a comparison cut short is finished."""
+    """Run a comparison into ``sweep_dir``: the methods' multiruns (:func:`sweep_jobs`, longest first), then
+    the peers (:func:`peer_commands`; their runs are short beside the learner's), ``jobs`` at a time, each
+    next command as a slot frees. Every command runs even when one fails; the exit status is the first
+    failure's, or 0. It prints its progress (runs finished of all, an estimate of the time left) every
+    ``progress_every`` seconds. With ``resume`` only the runs without a ``summary.json`` run
+    (:func:`missing_runs`): a comparison cut short is finished."""
     if peers:
         from .loop import require_peers
 
@@ -338,14 +402,15 @@ def run_sweep(
     sweep_dir = Path(sweep_dir).resolve()
     seeds = [int(s) for s in seeds]
     todo = missing_runs(sweep_dir, [*methods, *peers], seeds) if resume else {m: seeds for m in [*methods, *peers]}
-    commands = []
+    multiruns: list[tuple[float, list[str]]] = []
     by_seeds: dict[tuple[int, ...], list[str]] = {}
     for method in methods:  # one set of multiruns per set of missing seeds
         if method in todo:
             by_seeds.setdefault(tuple(todo[method]), []).append(method)
     for group_seeds, group in by_seeds.items():
-        commands += sweep_commands(sweep_dir, group, group_seeds, overrides, jobs, quick=quick, spec=spec)
-    peer_cmds = [
+        multiruns += sweep_jobs(sweep_dir, group, group_seeds, overrides, jobs, quick=quick, spec=spec)
+    commands = [cmd for _, cmd in sorted(multiruns, key=lambda job: -job[0])]
+    commands += [
         cmd
         for peer in peers
         if peer in todo
@@ -358,9 +423,6 @@ def run_sweep(
     rc = 0
     sweep_dir.mkdir(parents=True, exist_ok=True)
     with _Progress(sweep_dir, [*methods, *peers], seeds, total - left, progress_every):
-        with _Children() as children:
-            for cmd in commands:  # the methods under the label budget, then each that labels everything up front
-                rc = children.run(cmd) or rc
-        if peer_cmds:
-            rc = run_commands(peer_cmds, jobs) or rc
+        if commands:
+            rc = run_commands(commands, jobs)
     return rc

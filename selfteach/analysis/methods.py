@@ -40,7 +40,7 @@ __all__ = [
 FAMILIES: tuple[str, ...] = ("self-teaching", "pool", "passive", "peers", "gp", "movement")
 POOLS: tuple[str, ...] = ("reachable", "box")
 LEARNERS: tuple[str, ...] = ("single", "ensemble", "sgd")
-_METHOD_KEYS = {"family", "pool", "learner", "up_front", "quick"}
+_METHOD_KEYS = {"family", "pool", "learner", "up_front", "quick", "seconds"}
 _FILE_KEYS = {"label_budgets", "budget", "speed_levels", "default", "methods", "peers", "quick", "reach"}
 
 
@@ -54,6 +54,8 @@ class Method:
     learner: str = "single"
     up_front: tuple[str, ...] | None = None  # labels the whole grid first: these overrides, no label budget
     quick: tuple[str, ...] = ()  # under --quick these replace the quick budget's overrides of the same keys
+    # a run's typical wall time under the comparison's budget: the launcher starts the longest runs first
+    seconds: float | None = None
 
 
 @dataclass(frozen=True)
@@ -79,6 +81,11 @@ class TaskComparison:
     @property
     def experiments(self) -> tuple[str, ...]:
         return tuple(self.methods)
+
+    def seconds(self, name: str) -> float | None:
+        """A run's typical wall time of method ``name`` (its ``seconds``), or None where the file gives none."""
+        method = self.methods.get(name)
+        return None if method is None else method.seconds
 
     @property
     def up_front(self) -> dict[str, tuple[str, ...]]:
@@ -125,6 +132,9 @@ def _method(path: Path, name: str, entry) -> Method:
     if not (config_dir() / "experiment" / f"{name}.yaml").is_file():
         raise ValueError(f"{where}: no experiment config configs/experiment/{name}.yaml")
     up_front = entry.get("up_front")
+    seconds = entry.get("seconds")
+    if seconds is not None and (isinstance(seconds, bool) or not isinstance(seconds, (int, float)) or seconds <= 0):
+        raise ValueError(f"{where}.seconds must be a positive number (a run's wall time), got {seconds!r}")
     return Method(
         name,
         entry.get("family", "self-teaching"),
@@ -132,6 +142,7 @@ def _method(path: Path, name: str, entry) -> Method:
         entry.get("learner", "single"),
         None if up_front is None else _strings(path, f"methods.{name}.up_front", up_front),
         _strings(path, f"methods.{name}.quick", entry.get("quick", [])),
+        None if seconds is None else float(seconds),
     )
 
 

@@ -181,6 +181,8 @@ class SGDAdaptation(Adaptation):
             development.reset()
         batch = n if self.batch_size == 0 else min(self.batch_size, n)
         full_batch = batch == n
+        weights = network.num_weights  # counted again when the net grows
+        step, clear = _optimizer_step(optimizer)
         for epoch in range(budget + 1):
             if full_batch:
                 out = network(inputs)
@@ -217,24 +219,74 @@ class SGDAdaptation(Adaptation):
                 if development.observe(error, n, targets.shape[1]):
                     if network.grow(development.nu, development.layer, optimizer):
                         result.grown.append((epoch, network.hidden_sizes))
+                        weights = network.num_weights
                         if full_batch:  # the old graph holds the replaced Parameters
                             loss = ((targets - network(inputs)) ** 2).sum(dim=1).mean()
                     development.reset()
                     development.observe(error, n, targets.shape[1])
             if full_batch:
-                optimizer.zero_grad(set_to_none=True)
+                clear()
                 loss.backward()
-                optimizer.step()
+                step()
             else:
                 order = torch.randperm(n, generator=self.generator)
                 for start in range(0, n, batch):
                     idx = order[start : start + batch]
-                    optimizer.zero_grad(set_to_none=True)
+                    clear()
                     ((targets[idx] - network(inputs[idx])) ** 2).sum(dim=1).mean().backward()
-                    optimizer.step()
+                    step()
             result.epochs += 1
-            result.weight_updates += n * network.num_weights
+            result.weight_updates += n * weights
         return result
+
+
+def _optimizer_step(optimizer: torch.optim.Optimizer):
+    """The optimizer's step and its ``zero_grad(set_to_none=True)``, as two functions of no arguments.
+
+    For momentum SGD on the CPU (the paper's eq. 8, what ``torch.optim.SGD`` runs there: its single-tensor
+    path without weight decay, dampening or Nesterov) they are the same tensor operations in the same
+    order, without torch's per-call machinery around them (argument checks, the profiler's and dynamo's
+    wrappers), which cost a full-batch epoch of a small net more than its arithmetic. The momentum
+    buffers stay in ``optimizer.state``, where growth pads them and the checkpoint keeps them. Any other
+    optimizer runs its own step."""
+    plain = isinstance(optimizer, torch.optim.SGD) and all(
+        group["weight_decay"] == 0
+        and group["dampening"] == 0
+        and not group["nesterov"]
+        and not group["maximize"]
+        and not group.get("foreach")
+        and not group.get("fused")
+        and not group.get("differentiable")
+        and all(p.device.type == "cpu" for p in group["params"])
+        for group in optimizer.param_groups
+    )
+    if not plain:
+        return optimizer.step, lambda: optimizer.zero_grad(set_to_none=True)
+    groups, state = optimizer.param_groups, optimizer.state
+
+    def step() -> None:
+        with torch.no_grad():
+            for group in groups:
+                lr, momentum = group["lr"], group["momentum"]
+                for p in group["params"]:
+                    grad = p.grad
+                    if grad is None:
+                        continue
+                    if momentum != 0:
+                        buf = state[p].get("momentum_buffer")
+                        if buf is None:
+                            buf = state[p]["momentum_buffer"] = grad.detach().clone()
+                        else:
+                            buf.mul_(momentum).add_(grad, alpha=1)
+                        grad = buf
+                    p.add_(grad, alpha=-lr)
+
+    def clear() -> None:
+        for group in groups:
+            for p in group["params"]:
+                p.grad = None
+
+    return step, clear
 
 
 class ConvergedAdaptation(Adaptation):

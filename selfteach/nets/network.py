@@ -92,9 +92,10 @@ class GrowingMLP(nn.Module):
     def forward(self, x: Tensor) -> Tensor:
         """Map inputs ``(N, in_features)`` to outputs ``(N, out_features)`` (in (0, 1) for sigmoid outputs)."""
         x = x.to(self.dtype)
-        for linear in self.layers[:-1]:
+        *hidden, output = self.layers  # not layers[:-1]: slicing builds a new ModuleList every pass
+        for linear in hidden:
             x = torch.sigmoid(linear(x))
-        x = self.layers[-1](x)
+        x = output(x)
         return x if self.output_activation == "identity" else torch.sigmoid(x)
 
     @property

@@ -29,35 +29,77 @@ def test_sweep_command_runs_every_method_and_seed(tmp_path):
         launch.sweep_command(tmp_path, ["rvm1"], [])
 
 
+def _experiment(cmd):
+    return cmd[cmd.index("--multirun") + 1].removeprefix("+experiment=")
+
+
+def _seeds(cmd):
+    return cmd[cmd.index("--multirun") + 2]
+
+
 def test_sweep_commands_run_the_up_front_methods_on_their_own_rules(tmp_path):
     commands = launch.sweep_commands(
         tmp_path, ["rvm1", "rvm1_random", "rvm1_passive", "rvm1_select_only"], [0, 1], ["seed_examples=1"], jobs=1
     )
-    assert len(commands) == 3
-    first = commands[0]
-    assert "+experiment=rvm1,rvm1_random" in first and "stopping.max_labels=251" in first
-    assert first[-1] == "seed_examples=1"
-    passive, select_only = commands[1], commands[2]
-    assert "+experiment=rvm1_passive" in passive and not any("max_labels" in c for c in passive)
-    assert "+experiment=rvm1_select_only" in select_only and "stopping.max_steps=51" in select_only
+    by = {_experiment(c): c for c in commands}
+    assert len(commands) == 4 and set(by) == {"rvm1", "rvm1_random", "rvm1_passive", "rvm1_select_only"}
+    for name in ("rvm1", "rvm1_random"):
+        assert "stopping.max_labels=251" in by[name] and by[name][-1] == "seed_examples=1"
+    passive, select_only = by["rvm1_passive"], by["rvm1_select_only"]
+    assert not any("max_labels" in c for c in passive) and passive[-1] == "seed_examples=1"
+    assert "stopping.max_steps=51" in select_only and not any("max_labels" in c for c in select_only)
     assert all(f"hydra.sweep.dir={tmp_path}" in c for c in commands)  # one sweep dir, one report
+    assert not any(c.startswith("hydra/launcher=") for cmd in commands for c in cmd)  # each on the basic launcher
     quick = launch.sweep_commands(tmp_path, ["rvm1", "rvm1_passive"], [0], quick=True, jobs=1)
-    assert len(quick) == 2 and "stopping.max_labels=51" in quick[0] and "+experiment=rvm1" in quick[0]
-    assert "+experiment=rvm1_passive" in quick[1] and not any("max_labels" in c for c in quick[1])
+    by = {_experiment(c): c for c in quick}
+    assert len(quick) == 2 and "stopping.max_labels=51" in by["rvm1"]
+    assert not any("max_labels" in c for c in by["rvm1_passive"])
+
+
+def test_the_longest_runs_start_first_and_a_long_method_is_split_over_the_slots(tmp_path):
+    """Multiruns start in the order of their estimated seconds (the methods' ``seconds``), so the slots stay busy
+    to the end; a method that would take more than a 2 x jobs-th of the whole runs in several multiruns."""
+    spec = methods.task_comparison("rvm1")
+    names = ["rvm1", "rvm1_passive", "rvm1_random"]
+    assert spec.seconds("rvm1") < spec.seconds("rvm1_random") < spec.seconds("rvm1_passive")
+    jobs = launch.sweep_jobs(tmp_path, names, range(5), jobs=2)
+    estimates = [e for e, _ in jobs]
+    assert estimates == sorted(estimates, reverse=True)
+    assert _experiment(jobs[-1][1]) == "rvm1"  # the shortest last
+    ran = {}
+    for estimate, cmd in jobs:
+        seeds = [int(s) for s in _seeds(cmd).removeprefix("seed=").split(",")]
+        ran.setdefault(_experiment(cmd), []).extend(seeds)
+        assert estimate == pytest.approx(spec.seconds(_experiment(cmd)) * len(seeds))
+    assert {m: sorted(s) for m, s in ran.items()} == {m: [0, 1, 2, 3, 4] for m in names}  # every run, once
+    share = sum(spec.seconds(m) for m in names) * 5 / 4
+    assert all(e <= max(share, spec.seconds(_experiment(c))) for e, c in jobs)
+    assert len([c for _, c in jobs if _experiment(c) == "rvm1_passive"]) >= 2
+    alone = launch.sweep_jobs(tmp_path, ["rvm1_passive"], range(5), jobs=2)  # one method still fills both slots
+    assert [_seeds(c) for _, c in alone] == ["seed=0", "seed=1", "seed=2", "seed=3", "seed=4"]
+    one_slot = launch.sweep_jobs(tmp_path, ["rvm1_passive"], range(5), jobs=1)
+    assert [_seeds(c) for _, c in one_slot] == ["seed=0,1,2,3,4"]  # nothing to fill: one process
+
+
+def test_seeds_split_into_runs_of_consecutive_seeds():
+    assert launch.split_seeds([0, 1, 2, 3, 4], 2) == [[0, 1, 2], [3, 4]]
+    assert launch.split_seeds([0, 1, 2, 3, 4], 1) == [[0, 1, 2, 3, 4]]
+    assert launch.split_seeds([5, 6], 9) == [[5], [6]]
 
 
 def test_a_method_on_a_real_code_runs_quick_with_its_own_input_units(tmp_path):
-    """A method's own quick overrides replace the quick budget's of the same key, in a multirun of their own;
-    the rest keep the quick budget unchanged."""
+    """A method's own quick overrides replace the quick budget's of the same key; the rest keep the quick budget
+    unchanged."""
     assert launch.quick_budget() == launch.QUICK_BUDGET
     own = launch.quick_budget(["task.input_code.units=1"])
     assert "task.input_code.units=1" in own and "task.input_code.units=4" not in own
     assert len(own) == len(launch.QUICK_BUDGET)
     quick = launch.sweep_commands(tmp_path, ["rvm1", "rvm1_movement", "rvm1_random"], [0], quick=True, jobs=1)
-    assert len(quick) == 2
-    binary, real = quick
-    assert "+experiment=rvm1,rvm1_random" in binary and "task.input_code.units=4" in binary
-    assert "+experiment=rvm1_movement" in real and "task.input_code.units=1" in real
+    by = {_experiment(c): c for c in quick}
+    assert len(quick) == 3
+    assert "task.input_code.units=4" in by["rvm1"] and "task.input_code.units=4" in by["rvm1_random"]
+    real = by["rvm1_movement"]
+    assert "task.input_code.units=1" in real
     assert "task.input_code.units=4" not in real and "stopping.max_labels=51" in real
 
 
@@ -98,9 +140,9 @@ def test_a_resumed_comparison_runs_only_what_is_missing(tmp_path, monkeypatch):
     monkeypatch.setattr(launch.subprocess, "Popen", Done)
     rc = launch.run_sweep(tmp_path, ["rvm1", "rvm1_random", "rvm1_passive"], [], [0, 1], jobs=1, resume=True)
     assert rc == 0
-    multiruns = {(c[c.index("--multirun") + 1], c[c.index("--multirun") + 2]) for c in ran}
-    # rvm1 and rvm1_random miss seed 1 (one multirun); rvm1_passive misses both, under its own rules
-    assert multiruns == {("+experiment=rvm1,rvm1_random", "seed=1"), ("+experiment=rvm1_passive", "seed=0,1")}
+    multiruns = {(_experiment(c), _seeds(c)) for c in ran}
+    # rvm1 and rvm1_random miss seed 1; rvm1_passive misses both, under its own rules
+    assert multiruns == {("rvm1", "seed=1"), ("rvm1_random", "seed=1"), ("rvm1_passive", "seed=0,1")}
     ran.clear()
     launch.run_sweep(tmp_path, ["rvm1"], [], [0, 1], jobs=1)  # without resume: everything again
     assert [c[c.index("--multirun") + 2] for c in ran] == ["seed=0,1"]
@@ -140,10 +182,12 @@ SWEEP = [
 
 def test_the_nine_method_set_runs_under_its_budgets_and_the_up_front_rules():
     """The nine methods of the benchmarked comparison (docs/BENCHMARKS.md), by name: the label budget for seven,
-    their own rules for the two that label the whole grid first (configs/comparison/rvm1.yaml)."""
+    their own rules for the two that label the whole grid first (configs/comparison/rvm1.yaml); one multirun a
+    method, the longest first."""
     spec = methods.task_comparison("rvm1")
     names = methods.choose_methods(spec, NINE)
     assert names == NINE.split(",")
+    assert all(spec.seconds(m) for m in names)  # every one has its estimate
     head = ["python", "-m", "selfteach", "--multirun"]
     seeds, where = "seed=0,1,2,3,4", "hydra.sweep.dir=DIR"
     budget = [
@@ -153,12 +197,13 @@ def test_the_nine_method_set_runs_under_its_budgets_and_the_up_front_rules():
         "stopping.final_fit=true",
         "adaptation.step_iterations=null",
     ]
-    assert launch.sweep_commands("DIR", names, range(5), ["x=1"], jobs=1, python="python") == [
-        [*head, "+experiment=rvm1,rvm1_plus,rvm1_reach,rvm1_committee,rvm1_random,rvm1_igs,rvm1_sgd", seeds, where]
-        + [*SWEEP, *budget, "x=1"],
-        [*head, "+experiment=rvm1_select_only", seeds, where, *SWEEP]
-        + ["stopping.max_steps=51", "stopping.target_g=1.1", "stopping.max_seconds=900", "x=1"],
-        [*head, "+experiment=rvm1_passive", seeds, where, *SWEEP, "stopping.max_seconds=900", "x=1"],
+    rules = {
+        "rvm1_select_only": ["stopping.max_steps=51", "stopping.target_g=1.1", "stopping.max_seconds=900"],
+        "rvm1_passive": ["stopping.max_seconds=900"],
+    }
+    order = sorted(names, key=lambda m: -spec.seconds(m))
+    assert launch.sweep_commands("DIR", names, range(5), ["x=1"], jobs=2, python="python") == [
+        [*head, f"+experiment={m}", seeds, where, *SWEEP, *rules.get(m, budget), "x=1"] for m in order
     ]
 
 
