@@ -200,8 +200,11 @@ def sweep_jobs(
     slots stay busy to the end and the longest runs do not come last, alone. A run's estimate is its
     method's ``seconds`` (``configs/comparison/<task>.yaml``; the median of those given for a method
     without one, 1 s where none is given). With ``jobs`` > 1 a method whose seeds would take more than
-    a ``2 x jobs``-th of the whole is split over several multiruns of consecutive seeds, so that even a
-    comparison of one method keeps every slot busy.
+    a ``4 x jobs``-th of the whole is split over several multiruns of consecutive seeds: the slots then
+    end within a short multirun of each other, and even a comparison of one method keeps every slot
+    busy. (Replayed on the run times of two nine-method comparisons, a 4 x jobs-th ended closest to the
+    lower bound of 2, 3, 4, 6, 8 x jobs-ths and one multirun a run, with 4 s to start a multirun:
+    probes/probe_sweep_time.py.)
     """
     spec = spec or task_comparison("rvm1")
     seeds = [int(s) for s in seeds]
@@ -211,7 +214,7 @@ def sweep_jobs(
     known = [t for m in methods if (t := spec.seconds(m)) is not None]
     fallback = statistics.median(known) if known else 1.0
     estimate = {m: spec.seconds(m) or fallback for m in methods}
-    share = sum(estimate[m] for m in methods) * len(seeds) / (2 * max(1, int(jobs)))
+    share = sum(estimate[m] for m in methods) * len(seeds) / (4 * max(1, int(jobs)))
     multiruns = []
     for names, set_overrides in sets:
         for m in names:
@@ -292,13 +295,16 @@ class _Children:
 
     def __init__(self) -> None:
         self.running: set[subprocess.Popen] = set()
-        self.lock = threading.Lock()
+        self.lock = threading.RLock()  # the SIGTERM handler takes it in the main thread
         self.previous = None
+        self.stopped: int | None = None  # the exit status once terminated: the commands not started never start
 
     def run(self, cmd: Sequence[str]) -> int:
-        print(" ".join(shlex.quote(c) for c in cmd), flush=True)
-        proc = subprocess.Popen(list(cmd))
         with self.lock:
+            if self.stopped is not None:
+                return self.stopped
+            print(" ".join(shlex.quote(c) for c in cmd), flush=True)
+            proc = subprocess.Popen(list(cmd))
             self.running.add(proc)
         try:
             return proc.wait()
@@ -308,6 +314,7 @@ class _Children:
 
     def _stop(self, signum, _frame) -> None:
         with self.lock:
+            self.stopped = 128 + signum
             procs = list(self.running)
         for proc in procs:
             proc.terminate()

@@ -58,7 +58,7 @@ def test_sweep_commands_run_the_up_front_methods_on_their_own_rules(tmp_path):
 
 def test_the_longest_runs_start_first_and_a_long_method_is_split_over_the_slots(tmp_path):
     """Multiruns start in the order of their estimated seconds (the methods' ``seconds``), so the slots stay busy
-    to the end; a method that would take more than a 2 x jobs-th of the whole runs in several multiruns."""
+    to the end; a method that would take more than a 4 x jobs-th of the whole runs in several multiruns."""
     spec = methods.task_comparison("rvm1")
     names = ["rvm1", "rvm1_passive", "rvm1_random"]
     assert spec.seconds("rvm1") < spec.seconds("rvm1_random") < spec.seconds("rvm1_passive")
@@ -72,7 +72,7 @@ def test_the_longest_runs_start_first_and_a_long_method_is_split_over_the_slots(
         ran.setdefault(_experiment(cmd), []).extend(seeds)
         assert estimate == pytest.approx(spec.seconds(_experiment(cmd)) * len(seeds))
     assert {m: sorted(s) for m, s in ran.items()} == {m: [0, 1, 2, 3, 4] for m in names}  # every run, once
-    share = sum(spec.seconds(m) for m in names) * 5 / 4
+    share = sum(spec.seconds(m) for m in names) * 5 / 8  # a 4 x jobs-th of the whole
     assert all(e <= max(share, spec.seconds(_experiment(c))) for e, c in jobs)
     assert len([c for _, c in jobs if _experiment(c) == "rvm1_passive"]) >= 2
     alone = launch.sweep_jobs(tmp_path, ["rvm1_passive"], range(5), jobs=2)  # one method still fills both slots
@@ -182,8 +182,8 @@ SWEEP = [
 
 def test_the_nine_method_set_runs_under_its_budgets_and_the_up_front_rules():
     """The nine methods of the benchmarked comparison (docs/BENCHMARKS.md), by name: the label budget for seven,
-    their own rules for the two that label the whole grid first (configs/comparison/rvm1.yaml); one multirun a
-    method, the longest first."""
+    their own rules for the two that label the whole grid first (configs/comparison/rvm1.yaml); on one slot one
+    multirun a method, the longest first."""
     spec = methods.task_comparison("rvm1")
     names = methods.choose_methods(spec, NINE)
     assert names == NINE.split(",")
@@ -201,19 +201,28 @@ def test_the_nine_method_set_runs_under_its_budgets_and_the_up_front_rules():
         "rvm1_select_only": ["stopping.max_steps=51", "stopping.target_g=1.1", "stopping.max_seconds=900"],
         "rvm1_passive": ["stopping.max_seconds=900"],
     }
-    order = sorted(names, key=lambda m: -spec.seconds(m))
-    assert launch.sweep_commands("DIR", names, range(5), ["x=1"], jobs=2, python="python") == [
-        [*head, f"+experiment={m}", seeds, where, *SWEEP, *rules.get(m, budget), "x=1"] for m in order
+    assert launch.sweep_commands("DIR", names, range(5), ["x=1"], jobs=1, python="python") == [
+        [*head, f"+experiment={m}", seeds, where, *SWEEP, *rules.get(m, budget), "x=1"]
+        for m in sorted(names, key=lambda m: -spec.seconds(m))
     ]
+    ran = []
+    for estimate, cmd in launch.sweep_jobs("DIR", names, range(5), ["x=1"], jobs=2, python="python"):
+        method, group = _experiment(cmd), _seeds(cmd).removeprefix("seed=").split(",")
+        assert cmd == [*head, f"+experiment={method}", _seeds(cmd), where, *SWEEP, *rules.get(method, budget), "x=1"]
+        assert estimate == spec.seconds(method) * len(group)
+        ran += [(method, int(s)) for s in group]
+    assert sorted(ran) == sorted((m, s) for m in names for s in range(5))  # every run once, on two slots
 
 
 def test_a_comparison_terminated_ends_the_runs_it_started(tmp_path):
-    """A SIGTERM to the process running the commands terminates and reaps its subprocesses before it exits."""
-    pidfile = tmp_path / "run.pid"
+    """A SIGTERM to the process running the commands terminates and reaps its subprocesses before it exits, and
+    the commands still waiting for a slot never start."""
+    pidfile, later = tmp_path / "run.pid", tmp_path / "later"
     run = f"import os, time; open({str(pidfile)!r}, 'w').write(str(os.getpid())); time.sleep(60)"
+    queued = f"open({str(later)!r}, 'w').write('started')"
     script = (
         "import sys; from selfteach.analysis.launch import run_commands; "
-        f"sys.exit(run_commands([[sys.executable, '-c', {run!r}]], jobs=1))"
+        f"sys.exit(run_commands([[sys.executable, '-c', {run!r}], [sys.executable, '-c', {queued!r}]], jobs=1))"
     )
     parent = subprocess.Popen([sys.executable, "-c", script], env={**os.environ, "PYTHONPATH": str(ROOT)})
     deadline = time.monotonic() + 60
@@ -225,3 +234,4 @@ def test_a_comparison_terminated_ends_the_runs_it_started(tmp_path):
     assert parent.wait(timeout=8) == 128 + signal.SIGTERM  # terminated at once, not killed after 10 s
     with pytest.raises(ProcessLookupError):  # terminated and reaped: no such process
         os.kill(child, 0)
+    assert not later.exists()  # the queued command did not start
