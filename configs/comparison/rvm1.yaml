@@ -40,7 +40,7 @@ methods:
   rvm1_plus: {family: self-teaching, seconds: 17}
   rvm1_reach: {family: self-teaching, seconds: 25}
   rvm1_committee: {family: self-teaching, seconds: 45}
-  rvm1_sgd: {family: self-teaching, learner: sgd, seconds: 51}
+  rvm1_sgd: {family: self-teaching, learner: sgd, seconds: 39}
   rvm1_reach_k5: {family: self-teaching, learner: ensemble, seconds: 85}
   rvm1_committee_k5: {family: self-teaching, learner: ensemble, seconds: 90}
   rvm1_random: {family: pool, seconds: 30}
