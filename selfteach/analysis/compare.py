@@ -67,7 +67,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         "peers; all: every peer",
     )
     p.add_argument("--quick", action="store_true", help="smoke-sized budgets, for trying the pipeline")
-    p.add_argument("--jobs", type=int, default=2, help="runs at once (one multirun a slot, the longest first), default 2")
+    p.add_argument(
+        "--jobs", type=int, default=2, help="runs at once (one multirun a slot, the longest first), default 2"
+    )
     p.add_argument("--sweep-dir", help="where the runs go (default multirun/compare/<time>)")
     p.add_argument("--from", dest="source", help="an existing sweep dir: only rebuild its report")
     p.add_argument("--resume", action="store_true", help="with --sweep-dir: run only the runs that did not finish")
