@@ -3,7 +3,7 @@
 # Self-teaching on a six-joint arm's full pose (configs/task/pose6.yaml): the creation of rvm1_reach
 # (broods of 200, the 20 most novel asked, random immigrants, the reachability rule) with real genes
 # (one per coordinate, the breeder GA's mutation, μ = 1/6: each of the 6 genes with probability 1/n)
-# and the logistic rule (a quadric boundary: the 30° ball of rotation vectors is one), the converged
+# and the logistic rule (calibrated, on monomials up to degree 4), the converged
 # learner of rvm1_real (L-BFGS, the decoded coordinates centred in, z-scored targets, λ = 5, every
 # phase to convergence). Budget: 5,000 queries, 30 minutes: on this schedule 1,001 queries take some
 # 5 minutes and 5,000 far more than 30; pose6_5000 is the schedule that fits them.
@@ -32,11 +32,15 @@ creation:
   immigrants: 1000
   reachability:
     method: logistic
-    # The rule's classes are weighted to equal mass, so its P(unreachable) is high wherever a rejection is
-    # near: at 0.3 it skipped 84 % of the reachable reference poses by 501 queries (seed 0), and novelty
-    # packed D against the walls of what was left (the net's error followed the distance to D). At 0.5
-    # D covers the reference poses as random reachable poses do at equal size.
-    threshold: 0.5
+    # The rule on the monomials up to degree 4 (210 features: a quadric misjudges 14 % of uniform box
+    # samples even from 4,000 of them, degree 4 6 %), every answer weighted the same, so that P(unreachable)
+    # is calibrated and the threshold means what it says: a child is asked where at most 7.5 % of such
+    # queries were rejected. Classes weighted to equal mass inflate P(unreachable) near every rejection
+    # (at 0.3 that rule skipped 84 % of the reachable reference poses; at 0.5 it wasted 20-25 % of
+    # 1,001 queries, novelty asking just inside its line). probes/probe_pose_waste.py measures each choice.
+    degree: 4
+    balanced: false
+    threshold: 0.075
     batch: 5  # the rule refitted after every 5 queries: fewer wasted in the first rounds
 stopping:
   target_g: 1.1  # no stop on G: the budget decides

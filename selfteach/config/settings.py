@@ -92,6 +92,7 @@ CRITERIA = ("absolute", "relative")
 STRATEGIES = ("criticality", "random", "igs")
 SCORES = ("deviation", "variance")
 REACHABILITY_METHODS = ("knn", "logistic", "shadow")
+MAX_REACHABILITY_DEGREE = 4  # the logistic rule's monomials: 210 features in 6 inputs at degree 4
 SOURCES = ("genetic", "pool")
 POOLS = ("reachable", "box")
 SCHEDULES = ("when_needed", "every_step")
@@ -316,10 +317,15 @@ class ReachabilitySettings:
     """Reachability-aware creation (METHOD.md §5.8): skip children that are probably unreachable before asking."""
 
     enabled: bool = setting(False, SWITCH)
-    # knn: nearest labelled neighbours | logistic: regression on quadratic features of the position |
+    # knn: nearest labelled neighbours | logistic: regression on the position's monomials up to `degree` |
     # shadow: knn, and skip what lies behind a rejected position seen from the reachable centroid
     method: str = setting("knn", Options(REACHABILITY_METHODS))
     l2: float = setting(1.0e-3, NONNEGATIVE)  # logistic: L2 penalty on the weights
+    # logistic: the features are the position's monomials up to this degree (2: a quadric boundary)
+    degree: int = setting(2, Interval(Integral, 1, MAX_REACHABILITY_DEGREE))
+    # logistic: True weighs the two classes to equal mass; False weighs every answer the same, so that
+    # P(unreachable) is the share of such queries the teacher rejected (threshold and weight mean what they say)
+    balanced: bool = setting(True, SWITCH)
     k: int = setting(3, COUNT)  # nearest labelled neighbours (reachable: D and C; unreachable: the rejected queries)
     radius: float = setting(1.0, POSITIVE)  # only neighbours this close count (workspace box scaled to the unit cube)
     # skip a child whose neighbours (knn) or probability (logistic) say more unreachable
@@ -330,10 +336,10 @@ class ReachabilitySettings:
     # teacher's answers to the last; 0: all at once. The rule never leaves fewer children than a
     # (sub-)batch asks for: when it would, the least risky flagged ones are asked after all.
     batch: int = setting(0, NATURAL)
-    # > 0 (knn, shadow): once something was rejected, a child farther than this from every reachable
+    # > 0: once something was rejected, a child farther than this from every reachable
     # position (unit cube) is flagged as probably unreachable too; 0: off
     trust: float = setting(0.0, NONNEGATIVE)
-    # > 0 (knn, shadow): once something was rejected, a child whose nearest rejected position is nearer
+    # > 0: once something was rejected, a child whose nearest rejected position is nearer
     # than margin x its nearest reachable one is flagged too; 0: off
     margin: float = setting(0.0, NONNEGATIVE)
     # > 0: the children asked are picked farthest-first on distance x P(reachable)^weight, P from the

@@ -6,6 +6,7 @@ Only what the teacher said is used: the positions it labelled and the ones it re
 from __future__ import annotations
 
 import math
+from itertools import combinations_with_replacement
 
 import torch
 from torch import Tensor
@@ -42,12 +43,14 @@ class Reachability:
     ``knn``: a child is judged probably unreachable when, among its ``k`` nearest labelled positions
     within ``radius`` (in the workspace box scaled to the unit cube), more than ``threshold`` of them
     were rejected by the teacher. A child with no labelled neighbour that close is asked: nothing is
-    known. ``logistic``: a logistic regression on the position's quadratic features. ``shadow``: the
+    known. ``logistic``: a logistic regression on the position's monomials up to ``degree`` (2: a
+    quadric), the classes weighted to equal mass or (``balanced`` off) every answer the same, which
+    makes P(unreachable) the share of such queries the teacher rejects. ``shadow``: the
     knn rule, and besides it a child in the shadow of a rejected position is skipped: seen from the
     centroid of the reachable positions, it lies within ``shadow_angle`` degrees of the ray through a
     rejected position and no nearer to the centroid than it (a work space that is star-shaped about
     its reachable centroid, a box cut by a shell, has nothing reachable behind an unreachable target
-    on that ray). With ``trust`` > 0 (knn, shadow), once something was rejected, a child farther than
+    on that ray). With ``trust`` > 0 (any rule), once something was rejected, a child farther than
     ``trust`` from every reachable position is flagged too, and with ``margin`` > 0 one whose nearest
     rejected position is nearer than ``margin`` times its nearest reachable one. Every rule uses only
     what the teacher said: labelled and rejected queries. The rule holds no state: it is rebuilt from
@@ -56,10 +59,11 @@ class Reachability:
 
     def __init__(self, settings: ReachabilitySettings) -> None:
         self.method, self.l2 = settings.method, float(settings.l2)
+        self.degree, self.balanced = int(settings.degree), bool(settings.balanced)
         self.k, self.radius, self.threshold = int(settings.k), float(settings.radius), float(settings.threshold)
         self.shadow_angle = float(settings.shadow_angle)
-        # batch > 0: a round asks in sub-batches of this many, the rule refitted between them; trust > 0 (knn,
-        # shadow): flag children farther than this from every reachable position; margin > 0 (knn, shadow):
+        # batch > 0: a round asks in sub-batches of this many, the rule refitted between them; trust > 0:
+        # flag children farther than this from every reachable position; margin > 0:
         # flag children nearer a rejected position than margin x a reachable one; weight > 0: novelty times
         # P(reachable)^weight of the logistic rule
         self.batch, self.trust = int(settings.batch), float(settings.trust)
@@ -74,18 +78,19 @@ class Reachability:
         n = positions.shape[0]
         if n == 0 or unreachable.shape[0] == 0:
             return torch.zeros(n, dtype=torch.float64)
-        if self.method == "logistic":
-            if reachable.shape[0] == 0:
-                return torch.zeros(n, dtype=torch.float64)
-            return self.unreachable_probability(positions, reachable, unreachable, low, high)
+        if self.method == "logistic" and reachable.shape[0] == 0:
+            return torch.zeros(n, dtype=torch.float64)
         ref = torch.cat([unit_cube(reachable, low, high), unit_cube(unreachable, low, high)])
-        bad = torch.cat([torch.zeros(reachable.shape[0]), torch.ones(unreachable.shape[0])]).to(torch.float64)
         cand = unit_cube(positions, low, high)
         dist = torch.cdist(cand, ref)
-        k = min(self.k, ref.shape[0])
-        near, idx = dist.topk(k, dim=1, largest=False)
-        inside = (near <= self.radius).to(torch.float64)
-        share = (bad[idx] * inside).sum(dim=1) / inside.sum(dim=1).clamp_min(1.0)
+        if self.method == "logistic":
+            share = self.unreachable_probability(positions, reachable, unreachable, low, high)
+        else:
+            bad = torch.cat([torch.zeros(reachable.shape[0]), torch.ones(unreachable.shape[0])]).to(torch.float64)
+            k = min(self.k, ref.shape[0])
+            near, idx = dist.topk(k, dim=1, largest=False)
+            inside = (near <= self.radius).to(torch.float64)
+            share = (bad[idx] * inside).sum(dim=1) / inside.sum(dim=1).clamp_min(1.0)
         if self.method == "shadow" and reachable.shape[0]:
             share = torch.where(
                 self.in_shadow(cand, unit_cube(reachable, low, high), unit_cube(unreachable, low, high)),
@@ -135,22 +140,31 @@ class Reachability:
             skip[flagged[order]] = False
         return skip
 
-    @staticmethod
-    def _features(unit: Tensor) -> Tensor:
-        """1, the coordinates and their products of degree two: a quadric boundary (a shell) is linear in them."""
+    def _features(self, unit: Tensor) -> Tensor:
+        """1 and the coordinates' monomials up to ``degree``: at degree two a quadric boundary (a shell) is
+        linear in them."""
         x = unit * 2.0 - 1.0
-        i, j = torch.triu_indices(x.shape[1], x.shape[1])
-        return torch.cat([torch.ones(x.shape[0], 1, dtype=x.dtype), x, x[:, i] * x[:, j]], dim=1)
+        columns = [torch.ones(x.shape[0], 1, dtype=x.dtype), x]
+        if self.degree >= 2:
+            i, j = torch.triu_indices(x.shape[1], x.shape[1])
+            columns.append(x[:, i] * x[:, j])  # degree two in the order the quadric rule always had
+        for d in range(3, self.degree + 1):
+            terms = torch.tensor(list(combinations_with_replacement(range(x.shape[1]), d)), dtype=torch.long)
+            columns.append(x[:, terms].prod(dim=2))
+        return torch.cat(columns, dim=1)
 
     def unreachable_probability(
         self, positions: Tensor, reachable: Tensor, unreachable: Tensor, low: Tensor, high: Tensor
     ) -> Tensor:
-        """P(unreachable) of every position by L2-regularised logistic regression on quadratic features,
-        fitted (deterministically, Newton's method) to the labelled and rejected positions, classes
-        weighted to equal mass."""
+        """P(unreachable) of every position by L2-regularised logistic regression on the monomials up to
+        ``degree``, fitted (deterministically, Newton's method) to the labelled and rejected positions,
+        the classes weighted to equal mass (``balanced``) or every answer the same."""
         feats = self._features(torch.cat([unit_cube(reachable, low, high), unit_cube(unreachable, low, high)]))
         y = torch.cat([torch.zeros(reachable.shape[0]), torch.ones(unreachable.shape[0])]).to(torch.float64)
-        w = torch.where(y > 0, 0.5 / unreachable.shape[0], 0.5 / reachable.shape[0]).to(torch.float64)
+        if self.balanced:
+            w = torch.where(y > 0, 0.5 / unreachable.shape[0], 0.5 / reachable.shape[0]).to(torch.float64)
+        else:
+            w = torch.full_like(y, 1.0 / y.shape[0])
         beta = torch.zeros(feats.shape[1], dtype=torch.float64)
         reg = self.l2 * torch.eye(feats.shape[1], dtype=torch.float64)
         reg[0, 0] = 0.0  # no penalty on the intercept

@@ -43,6 +43,8 @@ RULES = {
     "knn_margin": {"margin": 2.0},
     "knn_trust": {"trust": 0.3},
     "shadow_margin_trust": {"method": "shadow", "margin": 2.0, "trust": 0.3},
+    "logistic_quartic_calibrated": {"method": "logistic", "degree": 4, "balanced": False},
+    "logistic_margin_trust": {"method": "logistic", "margin": 2.0, "trust": 0.3},
 }
 
 
@@ -179,3 +181,56 @@ def test_rvm1_reach_with_five_offspring_is_not_starved():
     learner = build_learner(s)
     learner.run()
     assert learner.stop_reason == "max_steps", learner.stop_reason
+
+
+def _shell(points):
+    """Reachable: within the 6-D shell 0.6 <= |x - centre| <= 0.8 about the unit cube's centre (about half of it)."""
+    r = (points - 0.5).norm(dim=1)
+    return (r >= 0.6) & (r <= 0.8)
+
+
+def test_the_quartic_rule_learns_a_six_dimensional_shell_that_a_quadric_cannot():
+    # A shell's two walls are one quartic, (r^2 - a^2)(b^2 - r^2) >= 0: no quadric separates it.
+    g = torch.Generator().manual_seed(0)
+    seen, held = (
+        torch.rand(1500, 6, generator=g, dtype=torch.float64),
+        torch.rand(2000, 6, generator=g, dtype=torch.float64),
+    )
+    ok, truth = _shell(seen), _shell(held)
+    assert 0.3 < float(truth.double().mean()) < 0.7
+    low, high = torch.zeros(6), torch.ones(6)
+
+    def misjudged(**kw):
+        # a light penalty: the shell's quartic is small on the cube (at most 0.02), its weights large
+        rule = Reachability(ReachabilitySettings(method="logistic", threshold=0.5, l2=1e-6, **kw))
+        return float((rule.probably_unreachable(held, seen[ok], seen[~ok], low, high) == truth).double().mean())
+
+    assert misjudged(degree=4, balanced=False) < 0.1
+    assert misjudged(degree=2) > 0.4  # no better than a constant guess (the smaller class's share)
+
+
+def test_the_unweighted_rule_is_calibrated_to_the_share_the_teacher_rejected():
+    # A teacher that rejects one query in eight wherever it is asked. Fitted with every answer weighted
+    # the same (the intercept free), P(unreachable) averages to the rejected share of the answers; with
+    # the classes weighted to equal mass it says one half, and a threshold of 0.5 means nothing.
+    g = torch.Generator().manual_seed(1)
+    seen = torch.rand(400, 6, generator=g, dtype=torch.float64)
+    ok = torch.rand(400, generator=g) >= 0.125
+    low, high = torch.zeros(6), torch.ones(6)
+    share = float((~ok).double().mean())
+    calibrated = Reachability(ReachabilitySettings(method="logistic", degree=1, balanced=False))
+    assert float(calibrated.unreachable_probability(seen, seen[ok], seen[~ok], low, high).mean()) == pytest.approx(
+        share, abs=1e-6
+    )
+    balanced = Reachability(ReachabilitySettings(method="logistic", degree=1, balanced=True))
+    assert float(balanced.unreachable_probability(seen, seen[ok], seen[~ok], low, high).mean()) > 0.4
+
+
+def test_the_margin_and_trust_rules_flag_what_the_logistic_rule_asks():
+    reachable = _grid([0.0, 0.0, 0.0], [0.45, 1.0, 1.0])  # spacing 0.15 in x, 1/3 in y and z
+    rejected = _grid([0.55, 0.0, 0.0], [1.0, 1.0, 1.0])
+    children = torch.tensor([[0.15, 1 / 3, 1 / 3], [0.2, 0.5, 0.5]], dtype=torch.float64)  # 0 and 0.25 from D
+    plain = Reachability(ReachabilitySettings(method="logistic"))
+    assert not plain.probably_unreachable(children, reachable, rejected, LOW, HIGH).any()
+    trusting = Reachability(ReachabilitySettings(method="logistic", trust=0.1))
+    assert trusting.probably_unreachable(children, reachable, rejected, LOW, HIGH).tolist() == [False, True]
