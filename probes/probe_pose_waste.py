@@ -8,7 +8,8 @@ same (no net, so no criticality), the rule sees the labelled and rejected querie
 per seed: the wasted share of the queries by window (the first 20, 20-100, 100-500, from 500 on, all;
 the answers within a round of 20 counted together) and,
 at 250 / 500 / 1,000 queries, the mean distance (unit cube) from each reference pose to its nearest
-labelled pose (the coverage the net learns from; random reachable poses for comparison, the oracle's
+labelled pose and its 90th percentile, and the share of them in the outer shell of rotation vectors (above
+25°; the coverage the net learns from; random reachable poses for comparison, the oracle's
 data at the same number of queries) and the rule's errors on held-out poses: the share of the
 reachable reference poses it skips and the share of uniform box samples it lets through that the
 teacher rejects. The reference poses (every one reachable) are used here for the evaluation only.
@@ -17,6 +18,7 @@ teacher rejects. The reference poses (every one reachable) are used here for the
 from __future__ import annotations
 
 import argparse
+import math
 import time
 
 import torch
@@ -27,6 +29,8 @@ from selfteach.search.creation import Creation
 from selfteach.search.reachability import Reachability, unit_cube
 
 CHECKS = (250, 500, 1000)
+# the outer shell of the ball of rotation vectors (pose6: within 30°), where 44 % of the reference poses lie
+SHELL = math.radians(25.0)
 WINDOWS = ((0, 20), (20, 100), (100, 500), (500, 10**9), (0, 10**9))
 
 
@@ -95,14 +99,16 @@ def main() -> None:
         )
         for c, (reach, rej) in checks.items():
             n = c  # the oracle's data at equal queries
-            near = torch.cdist(ref_unit, unit_cube(reach, low, high)).min(dim=1).values.mean()
-            near_o = torch.cdist(ref_unit, unit_cube(oracle[:n], low, high)).min(dim=1).values.mean()
+            near = torch.cdist(ref_unit, unit_cube(reach, low, high)).min(dim=1).values
+            near_o = torch.cdist(ref_unit, unit_cube(oracle[:n], low, high)).min(dim=1).values
+            shell = float((reach[:, 3:].norm(dim=1) > SHELL).double().mean()) if reach.shape[1] == 6 else math.nan
             risk_ref = rule.risk(reference, reach, rej, low, high)
             risk_box = rule.risk(box, reach, rej, low, high)
             passed = risk_box <= rule.threshold
             print(
                 f"  {c} queries: {reach.shape[0]} labelled, {rej.shape[0]} rejected; nearest distance "
-                f"{float(near):.3f} (oracle {float(near_o):.3f}); skips {float((risk_ref > rule.threshold).double().mean()):.3f} "
+                f"{float(near.mean()):.3f}, 90th percentile {float(near.quantile(0.9)):.3f} (oracle "
+                f"{float(near_o.mean()):.3f}, {float(near_o.quantile(0.9)):.3f}), {shell:.2f} in the rotation shell; skips {float((risk_ref > rule.threshold).double().mean()):.3f} "
                 f"of the reference poses; of the box passed ({float(passed.double().mean()):.3f}) "
                 f"{float((~box_answered[passed]).double().mean()):.3f} unreachable"
             )

@@ -32,15 +32,21 @@ creation:
   immigrants: 1000
   reachability:
     method: logistic
-    # The rule on the monomials up to degree 4 (210 features: a quadric misjudges 14 % of uniform box
-    # samples even from 4,000 of them, degree 4 6 %), every answer weighted the same, so that P(unreachable)
-    # is calibrated and the threshold means what it says: a child is asked where at most 7.5 % of such
-    # queries were rejected. Classes weighted to equal mass inflate P(unreachable) near every rejection
-    # (at 0.3 that rule skipped 84 % of the reachable reference poses; at 0.5 it wasted 20-25 % of
-    # 1,001 queries, novelty asking just inside its line). probes/probe_pose_waste.py measures each choice.
+    # The rule on the monomials up to degree 4 (210 features; on uniform box samples a quadric misjudges
+    # 14 % even from 4,000 of them, degree 4 6 %), every answer weighted the same, so that P(unreachable)
+    # is calibrated and the threshold means what it says; a light penalty, so that it is sharp where the
+    # answers are (the 30° ball's wall: the outer shell of rotation vectors holds 44 % of the reference
+    # poses), and novelty weighted by P(reachable)^2, so that of two children as novel the safer is asked.
+    # Classes weighted to equal mass inflate P(unreachable) near every rejection (at 0.3 that rule
+    # skipped 84 % of the reachable reference poses; at 0.5 it wasted 20-25 % of 1,001 queries, novelty
+    # asking just inside its line). Stricter (l2 1e-3, the threshold 0.075, no weight) wastes 8-9 %
+    # but keeps D out of the shell, and the net's error rises. Measured: probes/probe_pose_waste.py,
+    # docs/TASKS.md ("The reachability rule").
     degree: 4
     balanced: false
-    threshold: 0.075
+    l2: 1.0e-5
+    threshold: 0.1
+    weight: 2
     batch: 5  # the rule refitted after every 5 queries: fewer wasted in the first rounds
 stopping:
   target_g: 1.1  # no stop on G: the budget decides

@@ -2,7 +2,8 @@
 # description: self-teaching on the UR5's position (3 inputs, the orientation held at the nominal one)
 # The control of pose6 for the effect of dimension (configs/task/pose6_position.yaml): pose6's creation
 # (rvm1_reach's broods of 200, the 20 most novel asked, 1,000 random immigrants a round, the reachability
-# rule at the threshold 0.5, refitted every 5 queries) with
+# rule, calibrated on monomials up to degree 4, at the threshold 0.1, novelty weighted by P(reachable)^2,
+# refitted every 5 queries) with
 # real genes (one per coordinate, the breeder GA's mutation, μ = 1/3: each of the 3 genes with
 # probability 1/n) and the logistic rule (as pose6, so that the two differ only in their inputs),
 # the converged learner of rvm1_real (L-BFGS, the decoded coordinates centred in, z-scored targets).
@@ -26,9 +27,13 @@ creation:
   genes: real
   mu: 0.3333333333333333
   immigrants: 1000  # as pose6, so that the two differ only in their inputs
-  reachability:
+  reachability:  # as pose6: the calibrated rule on monomials up to degree 4, novelty x P(reachable)^2
     method: logistic
-    threshold: 0.5
+    degree: 4
+    balanced: false
+    l2: 1.0e-5
+    threshold: 0.1
+    weight: 2
     batch: 5
 stopping:
   target_g: 1.1  # no stop on G: the budget decides
