@@ -80,12 +80,14 @@ class Reachability:
             return torch.zeros(n, dtype=torch.float64)
         if self.method == "logistic" and reachable.shape[0] == 0:
             return torch.zeros(n, dtype=torch.float64)
+        if self.method == "logistic":
+            share = self.unreachable_probability(positions, reachable, unreachable, low, high)
+            if not (self.margin or self.trust):
+                return share  # the distances below serve only the knn share, margin and trust
         ref = torch.cat([unit_cube(reachable, low, high), unit_cube(unreachable, low, high)])
         cand = unit_cube(positions, low, high)
         dist = torch.cdist(cand, ref)
-        if self.method == "logistic":
-            share = self.unreachable_probability(positions, reachable, unreachable, low, high)
-        else:
+        if self.method != "logistic":
             bad = torch.cat([torch.zeros(reachable.shape[0]), torch.ones(unreachable.shape[0])]).to(torch.float64)
             k = min(self.k, ref.shape[0])
             near, idx = dist.topk(k, dim=1, largest=False)
