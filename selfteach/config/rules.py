@@ -204,6 +204,21 @@ def _exploration(s: ExperimentSettings, _task: Any) -> str | None:
     return None
 
 
+def _estimates(s: ExperimentSettings, _task: Any) -> str | None:
+    e = s.exploration
+    if e.estimates != "none" and (s.lessons != "critic" or e.search != "directed"):
+        return (
+            f"estimates={e.estimates} learns the hands a critic's directed search located by trilateration: it "
+            f"needs lessons=critic and exploration.search=directed (got lessons={s.lessons}, search={e.search})"
+        )
+    if e.estimates == "none" and e.estimate_tolerance != ExplorationSettings.estimate_tolerance:
+        return (
+            f"estimate_tolerance bounds the located hands a critic learns: it needs exploration.estimates=checked "
+            f"(got estimates=none, estimate_tolerance={e.estimate_tolerance:g})"
+        )
+    return None
+
+
 def _frontier_step(s: ExperimentSettings, _task: Any) -> str | None:
     e = s.exploration
     if e.goals != "frontier" and e.frontier_step != ExplorationSettings.frontier_step:
@@ -326,6 +341,12 @@ CROSS_RULES: tuple[CrossRule, ...] = (
         "exploration",
         ("lessons", "exploration"),
         _exploration,
+    ),
+    CrossRule(
+        "located hands need the directed critic",
+        "exploration.estimates",
+        ("exploration.estimates", "exploration.estimate_tolerance", "lessons", "exploration.search"),
+        _estimates,
     ),
     CrossRule(
         "a frontier step needs frontier goals",

@@ -76,6 +76,7 @@ __all__ = [
     "GIVE_UPS",
     "NEWTONS",
     "STOP_ATS",
+    "ESTIMATES",
 ]
 
 RVM1_HOME = [0.0, 0.6, -1.2, -math.pi / 2 + 0.6, 0.0]
@@ -130,6 +131,10 @@ NEWTONS = ("stalled", "unmoved")
 # When the directed search checks the tolerance: round: after a round's trials (its probes, then its step; a
 # Newton round's differences, then its step) | trial: after every trial, ending at the first within it
 STOP_ATS = ("round", "trial")
+# What the directed search learns besides its goals: none | checked: also its trials' hands where its
+# trilateration located them (the estimate by the distances and the net's Jacobian), when the round's
+# spare equation and the step's miss bound the estimate's error within exploration.estimate_tolerance
+ESTIMATES = ("none", "checked")
 
 # Units per coded dimension; integer codes are further capped by the int64 they are read into (62).
 MAX_UNITS = 1024
@@ -466,6 +471,11 @@ class ExplorationSettings:
     patience: int = setting(2, COUNT)
     newton: str = setting("stalled", Options(NEWTONS))
     stop_at: str = setting("round", Options(STOP_ATS))
+    # search=directed: also learn the trials' estimated hand positions (METHOD.md §12), those whose error bound
+    # (metres: the spare equation's residual and the step's miss, scaled to the trial's distance from the
+    # located hand) is within estimate_tolerance
+    estimates: str = setting("none", Options(ESTIMATES))
+    estimate_tolerance: float = setting(2e-3, POSITIVE)
     # the examples of D nearest the goal whose angles also start the search (directed: each shifted by the
     # net's Jacobian times the goal's offset from its position); 0: the net's answer alone
     neighbours: int = setting(0, NATURAL)

@@ -194,6 +194,11 @@ class CriticLessons(MovementLessons):
         self.stop_at = settings.stop_at  # round | trial: when the tolerance is checked (directed search)
         self.neighbours = int(settings.neighbours)
         self.axes = torch.nonzero(task.high > task.low).flatten()  # the coded axes: a planar arm's z is fixed
+        self.estimates = settings.estimates  # none | checked: also learn the trials' located hands (see located)
+        self.estimate_tolerance = float(settings.estimate_tolerance)
+        # the last directed search's located trials: trial index -> (position, angles, error bound), the last
+        # round's location of a trial replacing an earlier one
+        self.located: dict[int, tuple[Tensor, Tensor, float]] = {}
 
     def critic(self, goal: Tensor, angles: Tensor) -> tuple[Tensor, Tensor]:
         """The critic's distances (P,), metres, from ``goal`` (3,) to the hand for trials ``angles`` (P, joints),
@@ -251,9 +256,11 @@ class CriticLessons(MovementLessons):
         origin = starts[first]  # trials are origin + N·u, u in task-space coordinates
         a = jacobian.shape[1]
         best_u, best_d, best_q = torch.zeros(a, dtype=torch.float64), float(dist[first]), done[first]
+        best_i = first  # the best trial's index in the order the trials were made
+        self.located = {}
         failures = 0
         while spent < budget and best_d > self.tolerance and failures < self.patience and math.isfinite(best_d):
-            before, from_u = best_d, best_u
+            before, from_u, from_q, from_i = best_d, best_u, best_q, best_i
             s = min(max(best_d, self.tolerance), self.probe)
             basis = torch.linalg.qr(torch.randn(a, a, generator=generator, dtype=torch.float64))[0]
             k = min(a, budget - spent)
@@ -262,30 +269,78 @@ class CriticLessons(MovementLessons):
             hit = self.first_within(dist)
             if hit is not None:  # the trials after it are never made
                 return done[hit], float(dist[hit]), spent + hit + 1
+            probe_d, probe_q, probe_i = dist, done, spent
             spent += k
             # no probe changed the distance by a tenth of the probe: the net's Jacobian moves nothing here yet
             unmoved = not bool(((dist - before).abs() > 0.1 * s).any())
             i = int(torch.argmin(dist))
             if float(dist[i]) < best_d:
-                best_u, best_d, best_q = probes[i], float(dist[i]), done[i]
+                best_u, best_d, best_q, best_i = probes[i], float(dist[i]), done[i], probe_i + i
             if k == a and spent < budget and bool(torch.isfinite(dist).all()):
-                offset = basis @ ((before**2 + s**2 - dist**2) / (2 * s))  # the hand's offset from the goal, r
+                located = basis @ ((before**2 + s**2 - dist**2) / (2 * s))  # the hand's offset from the goal, r
                 # |r| is the best distance itself: a longer estimate is the Jacobian's error, not the hand's
-                offset = offset * min(1.0, 2.0 * before / max(float(offset.norm()), 1e-300))
+                offset = located * min(1.0, 2.0 * before / max(float(located.norm()), 1e-300))
                 step = from_u + offset
                 dist, done = self.critic(goal, (origin + step @ jacobian.T).unsqueeze(0))
+                if self.estimates != "none":
+                    self.locate(goal, located, before, s, basis, float(dist[0]), (from_i, from_q), probe_i, probe_q)
                 spent += 1
                 if float(dist[0]) < best_d:
-                    best_u, best_d, best_q = step, float(dist[0]), done[0]
+                    best_u, best_d, best_q, best_i = step, float(dist[0]), done[0], spent - 1
             failures = failures + 1 if best_d > 0.9 * before else 0
             if unmoved and self.newton_after == "unmoved":
                 break
+        self.located.pop(best_i, None)  # the best trial's example is the goal's own, if it is kept
         while spent < budget and best_d > self.tolerance and math.isfinite(best_d):
             before = best_d
             best_q, best_d, spent = self.newton(goal, best_q, best_d, spent, budget)
             if best_d > 0.9 * before:
                 break
         return best_q, best_d, spent
+
+    def locate(
+        self,
+        goal: Tensor,
+        located: Tensor,
+        distance: float,
+        s: float,
+        basis: Tensor,
+        miss: float,
+        base: tuple[int, Tensor],
+        first_probe: int,
+        probe_angles: Tensor,
+    ) -> None:
+        """Record where a trilateration round located its trials' hands (``exploration.estimates``), with a bound.
+
+        The round's base trial (index and angles ``base``, at ``distance`` from the goal) has its hand at
+        goal - r̂, r̂ = ``located`` in the coded axes; probe k, moved by the net's Jacobian N·(s e_k) from it,
+        at goal - r̂ + s e_k (e_k the columns of ``basis``). Both rest on the net's Jacobian: if the real hand
+        moves by A·u for a task-space step u (A = I for an exact Jacobian), r̂ ≈ Aᵀr and probe k's hand is
+        at goal - r + s A e_k, so the estimates are off by about |A - I| times (distance + s). Two numbers
+        measure |A - I| without the hand: the spare equation, | |r̂| - distance | (4 distances for 3
+        unknowns, so |r̂| should equal the distance), and the step's ``miss``, the distance after the step
+        by r̂ (|r - A r̂|). Each over the distance is a relative error of the Jacobian; the bound of a
+        trial's estimate is the larger of the two times its distance from the base's located hand plus the
+        distance (the base's own: the distance). A trial is recorded when the bound is within
+        ``exploration.estimate_tolerance``; a later round's record of the same trial replaces it."""
+        check = abs(float(located.norm()) - distance)
+        relative = max(check, miss) / max(distance, 1e-300)
+        hand = goal.to(torch.float64).clone()
+        hand[self.axes] -= located
+        # the base, then each probe: (trial index, angles, estimated hand, how far it lies from the base's hand)
+        trials = [(base[0], base[1], hand, 0.0)]
+        for k in range(probe_angles.shape[0]):
+            position = hand.clone()
+            position[self.axes] += s * basis[:, k]
+            trials.append((first_probe + k, probe_angles[k], position, s))
+        low, high = self.task.low.to(torch.float64), self.task.high.to(torch.float64)
+        for index, angles, position, apart in trials:
+            bound = relative * (distance + apart)
+            inside = bool(((position >= low) & (position <= high)).all())
+            if bound <= self.estimate_tolerance and inside:
+                self.located[index] = (position, angles, bound)
+            else:
+                self.located.pop(index, None)  # a later, untrusted location voids an earlier one
 
     def first_within(self, dist: Tensor) -> int | None:
         """With ``exploration.stop_at: trial``, the first of a batch of trials (moved in order) within the tolerance."""
@@ -422,6 +477,10 @@ class CriticLessons(MovementLessons):
                 angles.append(best)
             else:
                 counts.unreachable += 1
+            if directed and self.estimates != "none":  # the searched trials' located hands, in the order made
+                for index in sorted(self.located):
+                    positions.append(self.located[index][0])
+                    angles.append(self.located[index][1])
         counts.labelled += len(positions)
         self.last_weights = None
         dims, joints = goals.shape[1], self.task.joint_low.shape[0]

@@ -120,6 +120,7 @@ CROSS_CASES = {
     "movements need an arm and the genetic loop": {"lessons": "movement"},
     "exploration needs movements": {"exploration.policy": "random"},
     "a frontier step needs frontier goals": {"exploration.frontier_step": 0.05},
+    "located hands need the directed critic": {"exploration.estimates": "checked"},
     "movement weights need lbfgs or lm": {
         "lessons": "movement",
         "creation.genes": "real",

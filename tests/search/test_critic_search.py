@@ -165,3 +165,75 @@ def test_stopping_at_the_first_trial_within_the_tolerance_makes_no_trial_after_i
             spent[stop_at].append(n)
     assert all(t <= r for t, r in zip(spent["trial"], spent["round"])), spent
     assert sum(spent["trial"]) < sum(spent["round"])
+
+
+# a linear "arm" on planar3's box: the hand at CENTRE + P·(θ1, θ2, θ3), so a Jacobian N moves it by exactly P·N·u
+P = torch.tensor([[0.3, 0.1, 0.0], [-0.05, 0.25, 0.0]], dtype=torch.float64)  # metres per radian; θ3 moves nothing
+CENTRE = torch.tensor([0.25, 0.0, 0.0], dtype=torch.float64)
+
+
+def linear_hands(angles: torch.Tensor) -> torch.Tensor:
+    hands = CENTRE.expand(angles.shape[0], 3).clone()
+    hands[:, :2] += angles @ P.T
+    return hands
+
+
+def linear_critic(goal: torch.Tensor, angles: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    return (linear_hands(angles) - goal).norm(dim=1), angles
+
+
+def jacobian_moving_by(a: torch.Tensor) -> torch.Tensor:
+    """The N (3 joints, 2 axes) with P·N = ``a``: a task-space step u moves the linear arm's hand by a·u."""
+    return torch.cat([torch.linalg.solve(P[:, :2], a.to(torch.float64)), torch.zeros(1, 2, dtype=torch.float64)])
+
+
+def located_errors(planar, a: torch.Tensor, tolerance: float, goals: int = 10) -> list[tuple[float, float]]:
+    """(true error, bound) of every hand the directed search located on the linear arm, for ``goals`` goals
+    12-30 mm off the start, with the arm moved by a·u for a task-space step u."""
+    lessons = CriticLessons(
+        planar, ExplorationSettings(trials=40, tolerance=1e-3, estimates="checked", estimate_tolerance=tolerance)
+    )
+    lessons.critic = linear_critic
+    found = []
+    for i in range(goals):
+        draw = torch.Generator().manual_seed(i)
+        start = 0.1 * torch.randn(3, generator=draw, dtype=torch.float64)
+        goal = linear_hands(start.unsqueeze(0))[0] + torch.tensor([0.012, -0.009, 0.0], dtype=torch.float64) * (
+            1 + i / 5
+        )
+        lessons.search(goal, start.unsqueeze(0), draw, 40, jacobian_moving_by(a))
+        for position, angles, bound in lessons.located.values():
+            found.append((float((position - linear_hands(angles.unsqueeze(0))[0]).norm()), bound))
+    return found
+
+
+def test_with_an_exact_jacobian_the_located_hands_are_the_true_ones(planar):
+    """A hand moved exactly by the Jacobian (a = I): trilateration locates the start and both probes exactly, the
+    spare equation and the step's miss are zero, and the step lands on the goal (kept: not a located trial)."""
+    found = located_errors(planar, torch.eye(2), tolerance=2e-3)
+    assert len(found) == 10 * 3  # per goal: the start and 2 probes
+    assert max(error for error, _ in found) < 1e-12 and max(bound for _, bound in found) < 1e-12
+
+
+def test_a_stretched_jacobian_shows_in_the_bound_and_only_trusted_hands_are_kept(planar):
+    """A Jacobian 20 % short (the hand moves 1.2 u): the spare equation and the step's miss see it, so each
+    located hand's bound is its error's scale (within 1.5×) and a trial whose bound exceeds the tolerance is
+    not kept."""
+    stretch = 1.2 * torch.eye(2)
+    every = located_errors(planar, stretch, tolerance=1.0)
+    assert max(error for error, _ in every) > 5e-3  # the far trials are off by several mm
+    assert all(error <= 1.5 * bound for error, bound in every)
+    kept = located_errors(planar, stretch, tolerance=2e-3)
+    assert 0 < len(kept) < len(every)
+    assert all(bound <= 2e-3 and error <= 3e-3 for error, bound in kept)
+
+
+def test_the_check_cannot_see_a_jacobian_rotated_about_the_goal(planar):
+    """The critic's distances do not change if the hand and its steps turn about the goal, so a Jacobian that
+    only rotates (the hand moves R·u) passes the check (bound 0) while its located hands are off by about
+    the angle times their distance from the goal: the limit of any estimate from one goal's distances."""
+    angle = 0.1
+    turn = torch.tensor([[math.cos(angle), -math.sin(angle)], [math.sin(angle), math.cos(angle)]], dtype=torch.float64)
+    found = located_errors(planar, turn, tolerance=2e-3)
+    assert len(found) == 10 * 3 and max(bound for _, bound in found) < 1e-12
+    assert max(error for error, _ in found) > 1e-3

@@ -19,6 +19,7 @@ from selfteach.learner import WALL_CLOCK_KEYS
 from selfteach.run.experiment import run_experiment
 from selfteach.run.validation import ConfigError, validate_settings
 from selfteach.search.lessons import GoalPaths, direction_efficiency_weights
+from selfteach.tasks.task import Examples
 
 
 def tiny_movement(steps: int = 4, **changes) -> ExperimentSettings:
@@ -132,6 +133,27 @@ def test_a_critic_lesson_keeps_the_goal_with_angles_that_reach_it(monkeypatch):
     assert again.rejected.shape[0] == 0 < again.counts.unreachable
 
 
+def test_a_critic_also_learns_the_hands_it_located_without_the_ik(monkeypatch):
+    """exploration.estimates=checked: besides each kept goal, D and C hold trials whose hands the directed search
+    located from the distances alone; the test (never the learner) checks them by forward kinematics."""
+    # the tiny net's Jacobian is rough, so its located hands are trusted within 10 mm (its goals within 5 mm)
+    s = tiny_critic(5, exploration__estimates="checked", exploration__estimate_tolerance=1e-2)
+    task = build_task(s)
+    forbid_ik(monkeypatch, task)
+    learner = run_steps(s, task)
+    c = learner.counts
+    goals = c.queries - c.unreachable  # the goals kept (the home posture's movement is one)
+    assert c.labelled >= goals + 5  # the located hands joined C
+    examples = Examples.cat([learner.training_set, learner.candidates])
+    assert len(examples) == c.labelled
+    angles = examples.angles.to(torch.float64)
+    miss = (task.teacher.forward(angles) - examples.positions.to(torch.float64)).norm(dim=1)
+    assert float(miss.median()) <= 5e-3 and float(miss.max()) <= 2e-2
+    assert torch.allclose(angles[:, 1:].sum(dim=1), torch.full((len(examples),), -math.pi / 2, dtype=torch.float64))
+    inside = (examples.positions >= task.low - 1e-9) & (examples.positions <= task.high + 1e-9)
+    assert bool(inside.all())
+
+
 def test_motor_babbling_draws_angles_within_the_limits_and_ignores_the_goal(monkeypatch):
     s = tiny_movement(3, exploration__policy="random")
     task = build_task(s)
@@ -182,6 +204,7 @@ def test_the_forbidden_ik_bites_in_a_teacher_run(monkeypatch):
         tiny_critic,
         partial(tiny_critic, exploration__search="genetic", exploration__neighbours=2),
         partial(tiny_critic, exploration__goals="frontier", exploration__frontier_step=0.02),
+        partial(tiny_critic, exploration__estimates="checked", exploration__estimate_tolerance=1e-2),
     ],
 )
 def test_a_movement_budget_is_never_exceeded(budget, make):
@@ -334,6 +357,7 @@ def metrics(run: Path) -> list[dict]:
         tiny_critic,
         partial(tiny_critic, exploration__search="genetic", exploration__neighbours=2),
         partial(tiny_critic, exploration__goals="frontier", exploration__frontier_step=0.02, creation__brood=0),
+        partial(tiny_critic, exploration__estimates="checked", exploration__estimate_tolerance=1e-2),
         partial(tiny_paths, exploration__path_steps=4),  # the checkpoint holds where the current path is
     ],
 )
