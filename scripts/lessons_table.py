@@ -36,6 +36,10 @@ METHODS = {  # row: the experiment and its overrides
     "goal babbling as published: paths from home, w_dir x w_eff": ["+experiment=rvm1_goal_babbling_paths"],
     "motor babbling": ["+experiment=rvm1_motor_babbling"],
     "critic (told only the distance, frontier goals, directed search, 2 mm)": ["+experiment=rvm1_critic"],
+    "critic, also the trials' hands located by trilateration (2 mm bound)": [
+        "+experiment=rvm1_critic",
+        "exploration.estimates=checked",
+    ],
     "critic, bred goals": ["+experiment=rvm1_critic", *BRED],
     "critic, bred goals, 1 mm": ["+experiment=rvm1_critic", "exploration.tolerance=1e-3", *BRED],
     "critic, bred goals, the genetic search in joint space (1 mm, 200 trials)": [

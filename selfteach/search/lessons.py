@@ -164,7 +164,11 @@ class CriticLessons(MovementLessons):
       a round none of whose probes changed the distance by a tenth of the probe (a net with no Jacobian
       there yet, as at the start of a run) turns to the Newton rounds at once. With
       ``exploration.stop_at: trial`` the search ends at the first trial within the tolerance, a probe's
-      included (a round's trials are moved in order), instead of after the round.
+      included (a round's trials are moved in order), instead of after the round. With
+      ``exploration.estimates: checked`` the trials whose hands a round located (:meth:`locate`: its base
+      at goal - r, its probes s e_k from there by the net's Jacobian) also become examples, (estimated
+      position, completed angles), where a bound from the distances alone is within
+      ``exploration.estimate_tolerance``; the search itself is unchanged.
     - ``genetic``: the first generation is the net's answer for the goal (plus ``exploration.noise``)
       and ``population - 1`` copies of it with Gaussian noise of ``exploration.noise`` radians; each next
       generation breeds from the better half by uniform crossover of joints and Gaussian mutation,
@@ -269,7 +273,7 @@ class CriticLessons(MovementLessons):
             hit = self.first_within(dist)
             if hit is not None:  # the trials after it are never made
                 return done[hit], float(dist[hit]), spent + hit + 1
-            probe_d, probe_q, probe_i = dist, done, spent
+            probe_q, probe_i = done, spent  # the probes: their completed angles and the first one's index
             spent += k
             # no probe changed the distance by a tenth of the probe: the net's Jacobian moves nothing here yet
             unmoved = not bool(((dist - before).abs() > 0.1 * s).any())
@@ -449,7 +453,9 @@ class CriticLessons(MovementLessons):
     ) -> tuple[Examples, Tensor]:
         """A search per goal (N, 3), in order, while ``limit`` movements are left: the kept goals with their best
         angles and the (N,) kept mask. Counts a query per goal searched and a movement per trial. ``examples``
-        (D) lends its nearest examples' angles as starts (``exploration.neighbours``)."""
+        (D) lends its nearest examples' angles as starts (``exploration.neighbours``). With
+        ``exploration.estimates: checked`` each search's located trials follow its goal's example, in the
+        order they were made, given up or not (they count as labelled, not as queries)."""
         directed = self.kind == "directed" and model is not None and self.policy == "prediction"
         if directed:
             starts, jacobians = self.answers(goals, model), self.jacobians(goals, model)
