@@ -471,9 +471,10 @@ class ExplorationSettings:
     patience: int = setting(2, COUNT)
     newton: str = setting("stalled", Options(NEWTONS))
     stop_at: str = setting("round", Options(STOP_ATS))
-    # search=directed: also learn the trials' estimated hand positions (METHOD.md §12), those whose error bound
-    # (metres: the spare equation's residual and the step's miss, scaled to the trial's distance from the
-    # located hand) is within estimate_tolerance
+    # search=directed: also learn the trials' located hands (METHOD.md §12), those whose bound is within
+    # estimate_tolerance metres: the larger of the round's spare-equation residual and its step's miss, over
+    # the round's best distance, times the trial's distance from the located hand plus that distance (RV-M1,
+    # 2 mm: kept estimates 0.6 mm off, median; not adopted by rvm1_critic, docs/TASKS.md "The critic")
     estimates: str = setting("none", Options(ESTIMATES))
     estimate_tolerance: float = setting(2e-3, POSITIVE)
     # the examples of D nearest the goal whose angles also start the search (directed: each shifted by the
