@@ -13,7 +13,8 @@
 # rvm1_movement's (exploration.goals=bred creation.brood=200 creation.reachability.enabled=false
 # exploration.newton=stalled) stay near D: 18.8 ± 6.3 mm at 1001, 9.0 ± 1.2 at 1503, 2.7 ± 0.3 at 3003.
 # Learning also the trials' hands its trilateration located (exploration.estimates=checked, 2 mm bound):
-# 1.8-2.8x the examples per movement, 6.4 ± 1.9 mm at 1001 and 2.7 ± 1.2 at 1503 (seeds 0-4), not adopted.
+# 1.8-2.8x the examples per movement, 6.4 ± 1.9 mm at 1001, 2.7 ± 1.2 at 1503, 1.6 ± 0.3 at 2003 (seeds 0-4):
+# not adopted.
 # docs/TASKS.md "Learning without a teacher", "The critic".
 # Use: selfteach-train +experiment=rvm1_critic stopping.max_movements=1001
 defaults:
