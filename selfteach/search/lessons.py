@@ -294,7 +294,7 @@ class CriticLessons(MovementLessons):
             failures = failures + 1 if best_d > 0.9 * before else 0
             if unmoved and self.newton_after == "unmoved":
                 break
-        self.located.pop(best_i, None)  # the best trial's example is the goal's own, if it is kept
+        self.located.pop(best_i, None)  # the trilateration's best trial: the goal's own example if it is kept
         while spent < budget and best_d > self.tolerance and math.isfinite(best_d):
             before = best_d
             best_q, best_d, spent = self.newton(goal, best_q, best_d, spent, budget)
@@ -321,12 +321,14 @@ class CriticLessons(MovementLessons):
         at goal - r̂ + s e_k (e_k the columns of ``basis``). Both rest on the net's Jacobian: if the real hand
         moves by A·u for a task-space step u (A = I for an exact Jacobian), r̂ ≈ Aᵀr and probe k's hand is
         at goal - r + s A e_k, so the estimates are off by about |A - I| times (distance + s). Two numbers
-        measure |A - I| without the hand: the spare equation, | |r̂| - distance | (4 distances for 3
+        measure |A - I| without the hand: the spare equation, | |r̂| - distance | (D + 1 distances for D
         unknowns, so |r̂| should equal the distance), and the step's ``miss``, the distance after the step
         by r̂ (|r - A r̂|). Each over the distance is a relative error of the Jacobian; the bound of a
         trial's estimate is the larger of the two times its distance from the base's located hand plus the
         distance (the base's own: the distance). A trial is recorded when the bound is within
-        ``exploration.estimate_tolerance``; a later round's record of the same trial replaces it."""
+        ``exploration.estimate_tolerance`` and it lies in the box; a later round's record of the same trial
+        replaces it. Neither number sees an A that only turns steps about the goal (the distances do not
+        change), so that part of the net's Jacobian error stays in the estimates."""
         check = abs(float(located.norm()) - distance)
         relative = max(check, miss) / max(distance, 1e-300)
         hand = goal.to(torch.float64).clone()
