@@ -216,7 +216,7 @@ def test_with_an_exact_jacobian_the_located_hands_are_the_true_ones(planar):
 
 
 def test_a_stretched_jacobian_shows_in_the_bound_and_only_trusted_hands_are_kept(planar):
-    """A Jacobian 20 % short (the hand moves 1.2 u): the spare equation and the step's miss see it, so each
+    """A Jacobian 20 % too long (the hand moves 1.2 u): the spare equation and the step's miss see it, so each
     located hand's bound is its error's scale (within 1.5×) and a trial whose bound exceeds the tolerance is
     not kept."""
     stretch = 1.2 * torch.eye(2)
