@@ -156,6 +156,17 @@ def _real_genes(s: ExperimentSettings, _task: Any) -> str | None:
     return None
 
 
+def _start_region(s: ExperimentSettings, _task: Any) -> str | None:
+    c = s.creation
+    if c.start < 1.0 and (c.genes != "real" or c.widen == 0):
+        return (
+            f"a start region shrinks real genes and widens to the whole box at creation.widen known inputs: "
+            f"set creation.genes=real and creation.widen > 0, or creation.start=1 (got genes={c.genes}, "
+            f"widen={c.widen})"
+        )
+    return None
+
+
 def _movements(s: ExperimentSettings, task: Any) -> str | None:
     if s.lessons == "teacher":
         return None
@@ -305,6 +316,12 @@ CROSS_RULES: tuple[CrossRule, ...] = (
         "creation.genes",
         ("creation.genes", "task.input_code.kind"),
         _real_genes,
+    ),
+    CrossRule(
+        "a start region needs real genes and a widening",
+        "creation.start",
+        ("creation.start", "creation.genes", "creation.widen"),
+        _start_region,
     ),
     CrossRule(
         "movements need an arm and the genetic loop",

@@ -393,6 +393,13 @@ class CreationSettings:
     # breeder mutation whatever the input code, each child labelled where it lies and fed to the net
     # in the input code (a thermometer codes a position between levels by a fractional unit).
     genes: str = setting("code", Options(GENES))
+    # Beyond the paper (METHOD.md §5.8): the brood (children and immigrants) starts in the box shrunk to this
+    # share of each coordinate's range about the centroid of the labelled inputs, and widens linearly with
+    # the inputs known (labelled and rejected) to the whole box at `widen` of them; 1: the whole box always.
+    # Real genes only: the most novel candidates of the whole box are its corners, asked before the
+    # reachability rule has seen a rejection.
+    start: float = setting(1.0, Interval(Real, 0, 1, closed="right"))
+    widen: int = setting(0, NATURAL)  # known inputs at which the start region is the whole box
     # The creation aids: None (programmatic settings only) leaves them unchecked, as off.
     committee: CommitteeSettings = field(default_factory=CommitteeSettings, metadata={NONE_IS_OFF: True})
     reachability: ReachabilitySettings = field(default_factory=ReachabilitySettings, metadata={NONE_IS_OFF: True})

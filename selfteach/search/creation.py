@@ -39,6 +39,8 @@ __all__ = [
 # most_critical_novel's distance of a child when nothing is known yet: farther than any two points of the unit
 # cube (at most sqrt(D) apart) and finite, so that its weight still ranks the children (inf x 0 is NaN).
 NO_KNOWN_DISTANCE = 1e12
+# A child this far (a gene's range is 1) outside the start region still counts as inside: rounding.
+REGION_SLACK = 1e-12
 
 
 @dataclass
@@ -150,6 +152,9 @@ class Creation:
         self.committee = committee  # a selfteach.search.committee.Committee: label-free criticality, or None
         # real: genomes are the coded coordinates scaled to [0, 1] (CreationSettings.genes), not input units
         self.genes = settings.genes
+        # the start region (real genes): the brood in the box shrunk to `start` about the labelled inputs'
+        # centroid, widening with the known inputs to the whole box at `widen` of them
+        self.start, self.widen = float(settings.start), int(settings.widen)
 
     def parent_probabilities(self, train: Examples, scores: Tensor) -> Tensor:
         if self.reproductivity == "class_balanced":
@@ -256,7 +261,7 @@ class Creation:
         ``model`` is the learner's net, which movement lessons move the arm by.
         """
         counts = CreationCounts()
-        positions, inputs = self.fresh_children(train, scores, known, generator, counts)
+        positions, inputs = self.fresh_children(train, scores, known, generator, counts, reachable)
         rule_on = self.reachability is not None and unreachable is not None
         told = self._answers_so_far(positions, known, reachable, unreachable, rule_on)
         estimates = estimate(inputs) if estimate is not None and positions.shape[0] else None
@@ -308,11 +313,34 @@ class Creation:
         return CreationRound(Examples.cat(parts), rejected, counts, labelled, weights)
 
     # ------------------------------------------------------------------ the steps of a round
+    def start_region(self, train: Examples, known: Tensor, reachable: Tensor | None = None) -> tuple[Tensor, float] | None:
+        """The start region's centre (real genes, in [0, 1]) and share, or None where it is the whole box.
+
+        The share grows linearly from ``start`` with the known inputs (labelled and rejected) to 1 at ``widen``;
+        the centre is the centroid of the labelled inputs (``reachable``, else D). The region is the box shrunk
+        by the share about the centre, [c (1 - share), c + share (1 - c)]: at share 1, the whole box.
+        """
+        if self.start >= 1.0 or self.widen <= 0 or known.shape[0] >= self.widen:
+            return None
+        share = self.start + (1.0 - self.start) * known.shape[0] / self.widen
+        labelled = train.positions
+        if reachable is not None and reachable.shape[0]:
+            labelled = self.task.genomes_to_positions(reachable)[0]
+        return self.positions_to_genes(labelled).mean(dim=0), share
+
     def fresh_children(
-        self, train: Examples, scores: Tensor, known: Tensor, generator: torch.Generator, counts: CreationCounts
+        self,
+        train: Examples,
+        scores: Tensor,
+        known: Tensor,
+        generator: torch.Generator,
+        counts: CreationCounts,
+        reachable: Tensor | None = None,
     ) -> tuple[Tensor, Tensor]:
         """(positions, inputs) of a brood's valid children not yet known (in D, C or rejected) nor twice in it:
-        ``max(offspring, brood)`` bred from D and the random immigrants. Counts bred, invalid, duplicates."""
+        ``max(offspring, brood)`` bred from D and the random immigrants, within the start region where there is
+        one (:meth:`start_region`: the immigrants drawn in it, the children outside it dropped before they are
+        counted). Counts bred, invalid, duplicates."""
         if self.goals == "uniform":  # goals at random in the box, no parents (real genes: the box scaled to [0, 1])
             genomes = self.uniform_genomes(max(self.offspring, self.brood), generator)
         elif self.goals == "paths":  # the next goals along goal babbling's paths (movement lessons)
@@ -323,8 +351,16 @@ class Creation:
             genomes = self.positions_to_genes(goals)
         else:
             genomes = self.breed(train, scores, generator, max(self.offspring, self.brood))
+        region = self.start_region(train, known, reachable)
+        if region is not None:
+            centre, share = region
+            low, high = centre * (1.0 - share), centre + share * (1.0 - centre)
+            genomes = genomes[((genomes >= low - REGION_SLACK) & (genomes <= high + REGION_SLACK)).all(dim=1)]
         if self.immigrants:
-            genomes = torch.cat([genomes, self.random_genomes(self.immigrants, generator).to(genomes.dtype)])
+            immigrants = self.random_genomes(self.immigrants, generator)
+            if region is not None:  # the box's random genomes shrunk into the region
+                immigrants = centre + share * (immigrants - centre)
+            genomes = torch.cat([genomes, immigrants.to(genomes.dtype)])
         counts.bred = genomes.shape[0]
         positions, valid = self.genes_to_positions(genomes)
         counts.invalid = int((~valid).sum())

@@ -136,6 +136,7 @@ CROSS_CASES = {
     "full fits need capped phases and lbfgs or lm": {"adaptation.full_fit_every": 25},
     "class_balanced needs categories": {"creation.reproductivity": "class_balanced"},
     "a committee needs brood > offspring": {"creation.committee.size": 2},
+    "a start region needs real genes and a widening": {"creation.start": 0.5, "creation.widen": 300},
     "real genes need a thermometer or real input code": {
         "creation.genes": "real",
         "task.input_code": CodeSettings("binary", 4),
