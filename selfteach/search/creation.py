@@ -313,7 +313,9 @@ class Creation:
         return CreationRound(Examples.cat(parts), rejected, counts, labelled, weights)
 
     # ------------------------------------------------------------------ the steps of a round
-    def start_region(self, train: Examples, known: Tensor, reachable: Tensor | None = None) -> tuple[Tensor, float] | None:
+    def start_region(
+        self, train: Examples, known: Tensor, reachable: Tensor | None = None
+    ) -> tuple[Tensor, float] | None:
         """The start region's centre (real genes, in [0, 1]) and share, or None where it is the whole box.
 
         The share grows linearly from ``start`` with the known inputs (labelled and rejected) to 1 at ``widen``;
