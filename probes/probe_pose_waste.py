@@ -1,6 +1,6 @@
 """What a pose6 reachability rule wastes, on creation alone (docs/TASKS.md, "UR5"): no learner in the loop.
 
-    python probes/probe_pose_waste.py [--queries 1001] [--seeds 0,1] [OVERRIDE ...]
+    python probes/probe_pose_waste.py [--queries 1001] [--seeds 0,1] [--goals uniform] [OVERRIDE ...]
 
 pose6's creation (``+experiment=pose6`` and the overrides, e.g. ``creation.reachability.method=knn``)
 runs its rounds on its own: every labelled child joins the parents at once, every parent weighs the
@@ -8,7 +8,8 @@ same (no net, so no criticality), the rule sees the labelled and rejected querie
 per seed: the wasted share of the queries by window (the first 20, 20-100, 100-500, from 500 on, all;
 the answers within a round of 20 counted together) and,
 at 250 / 500 / 1,000 queries, the mean distance (unit cube) from each reference pose to its nearest
-labelled pose and its 90th percentile, and the share of them in the outer shell of rotation vectors (above
+labelled pose and its 90th percentile, the share of the rejected poses beyond the 30° ball of rotation
+vectors (the rest the arm cannot reach), and the share of the labelled poses in the outer shell of rotation vectors (above
 25°; the coverage the net learns from; random reachable poses for comparison, the oracle's
 data at the same number of queries) and the rule's errors on held-out poses: the share of the
 reachable reference poses it skips and the share of uniform box samples it lets through that the
@@ -31,6 +32,7 @@ from selfteach.search.reachability import Reachability, unit_cube
 CHECKS = (250, 500, 1000)
 # the outer shell of the ball of rotation vectors (pose6: within 30°), where 44 % of the reference poses lie
 SHELL = math.radians(25.0)
+BALL = math.radians(30.0)  # pose6's ball of rotation vectors (task.params.max_rotation_deg)
 WINDOWS = ((0, 20), (20, 100), (100, 500), (500, 10**9), (0, 10**9))
 
 
@@ -39,6 +41,9 @@ def main() -> None:
     parser.add_argument("--queries", type=int, default=1001)
     parser.add_argument("--seeds", default="0,1", help="comma-separated")
     parser.add_argument("--samples", type=int, default=2000)
+    parser.add_argument(
+        "--goals", default="bred", help="bred (pose6's) | uniform: the brood drawn in the box, no parents"
+    )
     parser.add_argument("overrides", nargs="*")
     args = parser.parse_args()
     s = compose_settings(["+experiment=pose6", "logging.console=false", *args.overrides])
@@ -58,7 +63,7 @@ def main() -> None:
     for seed in [int(v) for v in args.seeds.split(",")]:
         generator = torch.Generator().manual_seed(seed)
         started = time.perf_counter()
-        creation = Creation(task, s.creation, reachability=rule)
+        creation = Creation(task, s.creation, reachability=rule, goals=args.goals)
         # the seed example: the first of random box samples the teacher answers
         while True:
             first = creation.random_positions(20, generator)
@@ -102,13 +107,15 @@ def main() -> None:
             near = torch.cdist(ref_unit, unit_cube(reach, low, high)).min(dim=1).values
             near_o = torch.cdist(ref_unit, unit_cube(oracle[:n], low, high)).min(dim=1).values
             shell = float((reach[:, 3:].norm(dim=1) > SHELL).double().mean()) if reach.shape[1] == 6 else math.nan
+            # the rejected poses whose rotation vector lies beyond the ball (pose6: 30°), not the arm's reach
+            beyond = float((rej[:, 3:].norm(dim=1) > BALL).double().mean()) if rej.shape[0] else math.nan
             risk_ref = rule.risk(reference, reach, rej, low, high)
             risk_box = rule.risk(box, reach, rej, low, high)
             passed = risk_box <= rule.threshold
             print(
                 f"  {c} queries: {reach.shape[0]} labelled, {rej.shape[0]} rejected; nearest distance "
                 f"{float(near.mean()):.3f}, 90th percentile {float(near.quantile(0.9)):.3f} (oracle "
-                f"{float(near_o.mean()):.3f}, {float(near_o.quantile(0.9)):.3f}), {shell:.2f} in the rotation shell; skips {float((risk_ref > rule.threshold).double().mean()):.3f} "
+                f"{float(near_o.mean()):.3f}, {float(near_o.quantile(0.9)):.3f}), {shell:.2f} in the rotation shell, {beyond:.2f} of the rejected beyond the ball; skips {float((risk_ref > rule.threshold).double().mean()):.3f} "
                 f"of the reference poses; of the box passed ({float(passed.double().mean()):.3f}) "
                 f"{float((~box_answered[passed]).double().mean()):.3f} unreachable"
             )
