@@ -1,6 +1,6 @@
 """What a pose6 reachability rule wastes, on creation alone (docs/TASKS.md, "UR5"): no learner in the loop.
 
-    python probes/probe_pose_waste.py [--queries 1001] [--seeds 0,1] [--goals uniform] [OVERRIDE ...]
+    python probes/probe_pose_waste.py [--queries 1001] [--seeds 0,1] [--goals uniform] [--experiment pose6_position] [OVERRIDE ...]
 
 pose6's creation (``+experiment=pose6`` and the overrides, e.g. ``creation.reachability.method=knn``)
 runs its rounds on its own: every labelled child joins the parents at once, every parent weighs the
@@ -41,12 +41,13 @@ def main() -> None:
     parser.add_argument("--queries", type=int, default=1001)
     parser.add_argument("--seeds", default="0,1", help="comma-separated")
     parser.add_argument("--samples", type=int, default=2000)
+    parser.add_argument("--experiment", default="pose6", help="pose6 | pose6_position (3 inputs: no rotation shell)")
     parser.add_argument(
         "--goals", default="bred", help="bred (pose6's) | uniform: the brood drawn in the box, no parents"
     )
     parser.add_argument("overrides", nargs="*")
     args = parser.parse_args()
-    s = compose_settings(["+experiment=pose6", "logging.console=false", *args.overrides])
+    s = compose_settings([f"+experiment={args.experiment}", "logging.console=false", *args.overrides])
     seed_everything(0, s.threads)
     task = build_task(s)
     low, high = task.low, task.high
@@ -59,7 +60,9 @@ def main() -> None:
     more = low + (high - low) * torch.rand(4 * args.queries, len(low), generator=draws, dtype=torch.float64)
     oracle = more[task.label(more.to(task.dtype))[1]]
     rule = Reachability(s.creation.reachability)
-    print(f"overrides: {' '.join(args.overrides) or '(pose6)'}; box answered {float(box_answered.double().mean()):.3f}")
+    print(
+        f"{args.experiment}, overrides: {' '.join(args.overrides) or '(none)'}; box answered {float(box_answered.double().mean()):.3f}"
+    )
     for seed in [int(v) for v in args.seeds.split(",")]:
         generator = torch.Generator().manual_seed(seed)
         started = time.perf_counter()
@@ -108,7 +111,11 @@ def main() -> None:
             near_o = torch.cdist(ref_unit, unit_cube(oracle[:n], low, high)).min(dim=1).values
             shell = float((reach[:, 3:].norm(dim=1) > SHELL).double().mean()) if reach.shape[1] == 6 else math.nan
             # the rejected poses whose rotation vector lies beyond the ball (pose6: 30°), not the arm's reach
-            beyond = float((rej[:, 3:].norm(dim=1) > BALL).double().mean()) if rej.shape[0] else math.nan
+            beyond = (
+                float((rej[:, 3:].norm(dim=1) > BALL).double().mean())
+                if rej.shape[0] and rej.shape[1] == 6
+                else math.nan
+            )
             risk_ref = rule.risk(reference, reach, rej, low, high)
             risk_box = rule.risk(box, reach, rej, low, high)
             passed = risk_box <= rule.threshold
