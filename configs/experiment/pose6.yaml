@@ -48,6 +48,9 @@ creation:
     threshold: 0.1
     weight: 2
     batch: 5  # the rule refitted after every 5 queries: fewer wasted in the first rounds
+  # No start region (creation.start: 1): started at 0.3 of the box, widened by 600 queries, it wastes
+  # 9.9-11.5 % of 1,001 queries instead of 13.8-16.2 %, but the error at 501 queries is 1.44x (docs/TASKS.md,
+  # "Where the first candidates come from")
 stopping:
   target_g: 1.1  # no stop on G: the budget decides
   max_queries: 5000
