@@ -48,9 +48,14 @@ creation:
     threshold: 0.1
     weight: 2
     batch: 5  # the rule refitted after every 5 queries: fewer wasted in the first rounds
-  # No start region (creation.start: 1): started at 0.3 of the box, widened by 600 queries, it wastes
-  # 9.9-11.5 % of 1,001 queries instead of 13.8-16.2 %, but the error at 501 queries is 1.44x (docs/TASKS.md,
-  # "Where the first candidates come from")
+  # A start region: the brood starts in half of each coordinate's range about the labelled poses' centroid
+  # and widens to the whole box by 300 queries, so the first rounds' most novel candidates are not the
+  # box's corners. Seeds 0-4, 1,001 queries: 11.0-13.8 % wasted (the whole box from the start: 13.8-16.2 %),
+  # 14.6 ± 0.7 mm at 251 queries (19.2 ± 3.9), 3.8 ± 0.5 at 1,001 (4.0 ± 0.3). Widened by 600 queries from
+  # 0.3 it wastes 9.9-11.5 % but keeps D out of the shell: 10.5 ± 2.6 mm at 501 queries (docs/TASKS.md,
+  # "Where the first candidates come from").
+  start: 0.5
+  widen: 300
 stopping:
   target_g: 1.1  # no stop on G: the budget decides
   max_queries: 5000
