@@ -27,6 +27,7 @@ BRED = [
     "creation.reachability.enabled=false",
     "exploration.newton=stalled",
 ]
+FRONTIER = "exploration.goals=frontier"
 METHODS = {  # row: the experiment and its overrides
     "movement (bred goals, own answers, no IK)": ["+experiment=rvm1_movement"],
     "the IK teacher, same creation and learner": ["+experiment=rvm1_movement", "lessons=teacher"],
@@ -35,6 +36,18 @@ METHODS = {  # row: the experiment and its overrides
     "goal babbling's w_dir x w_eff, random goals": ["+experiment=rvm1_goal_babbling"],
     "goal babbling as published: paths from home, w_dir x w_eff": ["+experiment=rvm1_goal_babbling_paths"],
     "motor babbling": ["+experiment=rvm1_motor_babbling"],
+    # rvm1_movement's goals at D's frontier (an RRT's 30 mm step), the 20 most novel of 200, with 0.3 / 0.15 / 0.1 rad
+    "movement, frontier goals": ["+experiment=rvm1_movement", "exploration.goals=frontier"],
+    "movement, frontier goals, 0.15 rad": ["+experiment=rvm1_movement", "exploration.noise=0.15", FRONTIER],
+    "movement, frontier goals, 0.1 rad": ["+experiment=rvm1_movement", "exploration.noise=0.1", FRONTIER],
+    "movement, frontier goals, 0.2 rad": ["+experiment=rvm1_movement", "exploration.noise=0.2", FRONTIER],
+    "movement, frontier goals, 60 mm steps, 0.15 rad": [
+        "+experiment=rvm1_movement",
+        "exploration.frontier_step=0.06",
+        FRONTIER,
+        "exploration.noise=0.15",
+    ],
+    "movement, frontier goals, no novelty pick (20 a round)": ["+experiment=rvm1_movement", "creation.brood=0", FRONTIER],
     "critic (told only the distance, frontier goals, directed search, 2 mm)": ["+experiment=rvm1_critic"],
     "critic, bred goals": ["+experiment=rvm1_critic", *BRED],
     "critic, bred goals, 1 mm": ["+experiment=rvm1_critic", "exploration.tolerance=1e-3", *BRED],
@@ -54,7 +67,14 @@ FREE = {  # the redundant planar arm (task=planar3_free): three joints for (x, y
     "goal babbling's w_dir x w_eff, random goals": ["+experiment=planar3_free_goal_babbling"],
     "motor babbling": ["+experiment=planar3_free_motor_babbling"],
 }
-ARMS = {"rvm1": METHODS, "planar3_free": FREE}
+FIXED = {  # the planar arm with its end yaw fixed (task=planar3): one posture per position, planar3_free's learner
+    "movement (bred goals, own answers, no IK)": ["+experiment=planar3_movement"],
+    "the IK teacher, random box targets": ["+experiment=planar3_movement_random_box"],
+    "goals at random in the box, no creation": ["+experiment=planar3_random_goals"],
+    "goal babbling's w_dir x w_eff, random goals": ["+experiment=planar3_goal_babbling"],
+    "motor babbling": ["+experiment=planar3_motor_babbling"],
+}
+ARMS = {"rvm1": METHODS, "planar3_free": FREE, "planar3": FIXED}
 COMMON = ["stopping.target_g=1.1", "stopping.max_seconds=900", "stopping.final_fit=true", "stopping.max_queries=100000"]
 QUIET = ["logging.figures=false", "logging.tensorboard=false", "logging.checkpoint=false", "logging.console=false"]
 
