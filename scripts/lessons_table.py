@@ -47,7 +47,7 @@ METHODS = {  # row: the experiment and its overrides
         FRONTIER,
         "exploration.noise=0.15",
     ],
-    "movement, frontier goals, no novelty pick (20 a round)": ["+experiment=rvm1_movement", "creation.brood=0", FRONTIER],
+    "movement, frontier goals, 20 a round as drawn": ["+experiment=rvm1_movement", "creation.brood=0", FRONTIER],
     "critic (told only the distance, frontier goals, directed search, 2 mm)": ["+experiment=rvm1_critic"],
     "critic, bred goals": ["+experiment=rvm1_critic", *BRED],
     "critic, bred goals, 1 mm": ["+experiment=rvm1_critic", "exploration.tolerance=1e-3", *BRED],
