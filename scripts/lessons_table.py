@@ -128,10 +128,12 @@ def main() -> None:
         summaries = list(pool.map(lambda c: run(c[2], c[3]), cells))
     yaws = {name: [] for name in methods}
     for (name, m, _, out), s in zip(cells, summaries):
-        # a lesson past the seed: one movement (movement modes), one query, or one critic's search (its movements)
+        # a lesson past the seed: one movement (movement modes), one query (the teacher: no movements in its summary),
+        # or one critic's search (its movements)
         learned = max(s["labelled"] - 1, 1)
+        spent = s.get("movements", s["queries"])
         rows[name][m].append(
-            (s["offgrid_position_error_mm"], s["offgrid_coverage"], s["wasted_share"], s["movements"] / learned)
+            (s["offgrid_position_error_mm"], s["offgrid_coverage"], s["wasted_share"], spent / learned)
         )
         if m == max(a.budgets) and a.arm == "planar3_free":
             yaws[name].append((yaw_disagreement(out), averaging_miss(out)))
