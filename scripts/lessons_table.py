@@ -27,7 +27,6 @@ BRED = [
     "creation.reachability.enabled=false",
     "exploration.newton=stalled",
 ]
-FRONTIER = "exploration.goals=frontier"
 METHODS = {  # row: the experiment and its overrides
     "movement (bred goals, own answers, no IK)": ["+experiment=rvm1_movement"],
     "the IK teacher, same creation and learner": ["+experiment=rvm1_movement", "lessons=teacher"],
@@ -36,18 +35,18 @@ METHODS = {  # row: the experiment and its overrides
     "goal babbling's w_dir x w_eff, random goals": ["+experiment=rvm1_goal_babbling"],
     "goal babbling as published: paths from home, w_dir x w_eff": ["+experiment=rvm1_goal_babbling_paths"],
     "motor babbling": ["+experiment=rvm1_motor_babbling"],
-    # rvm1_movement's goals at D's frontier (an RRT's 30 mm step), the 20 most novel of 200, with 0.3 / 0.15 / 0.1 rad
-    "movement, frontier goals": ["+experiment=rvm1_movement", "exploration.goals=frontier"],
-    "movement, frontier goals, 0.15 rad": ["+experiment=rvm1_movement", "exploration.noise=0.15", FRONTIER],
-    "movement, frontier goals, 0.1 rad": ["+experiment=rvm1_movement", "exploration.noise=0.1", FRONTIER],
-    "movement, frontier goals, 0.2 rad": ["+experiment=rvm1_movement", "exploration.noise=0.2", FRONTIER],
-    "movement, frontier goals, 60 mm steps, 0.15 rad": [
-        "+experiment=rvm1_movement",
-        "exploration.frontier_step=0.06",
-        FRONTIER,
-        "exploration.noise=0.15",
+    # rvm1_movement with goals at D's frontier (an RRT's step, 30 mm) and 0.15 rad, and with one of them changed
+    "movement, frontier goals, 0.15 rad": ["+experiment=rvm1_movement_frontier"],
+    "movement, frontier goals, 0.3 rad": ["+experiment=rvm1_movement_frontier", "exploration.noise=0.3"],
+    "movement, frontier goals, 0.2 rad": ["+experiment=rvm1_movement_frontier", "exploration.noise=0.2"],
+    "movement, frontier goals, 0.1 rad": ["+experiment=rvm1_movement_frontier", "exploration.noise=0.1"],
+    "movement, frontier goals, 60 mm steps": ["+experiment=rvm1_movement_frontier", "exploration.frontier_step=0.06"],
+    "movement, frontier goals, 120 mm steps": ["+experiment=rvm1_movement_frontier", "exploration.frontier_step=0.12"],
+    "movement, frontier goals, 0.3 rad, 20 a round as drawn": [
+        "+experiment=rvm1_movement_frontier",
+        "creation.brood=0",
+        "exploration.noise=0.3",
     ],
-    "movement, frontier goals, 20 a round as drawn": ["+experiment=rvm1_movement", "creation.brood=0", FRONTIER],
     "critic (told only the distance, frontier goals, directed search, 2 mm)": ["+experiment=rvm1_critic"],
     "critic, bred goals": ["+experiment=rvm1_critic", *BRED],
     "critic, bred goals, 1 mm": ["+experiment=rvm1_critic", "exploration.tolerance=1e-3", *BRED],
