@@ -43,6 +43,10 @@ METHODS = {  # row: the experiment and its overrides
     "movement, frontier goals, 60 mm steps": ["+experiment=rvm1_movement_frontier", "exploration.frontier_step=0.06"],
     "movement, frontier goals, 120 mm steps": ["+experiment=rvm1_movement_frontier", "exploration.frontier_step=0.12"],
     "movement, frontier goals, 240 mm steps": ["+experiment=rvm1_movement_frontier_far"],
+    "movement, frontier goals, 240 mm steps, 0.1 rad": [
+        "+experiment=rvm1_movement_frontier_far",
+        "exploration.noise=0.1",
+    ],
     "movement, frontier goals, 240 mm steps, 5 a round": [
         "+experiment=rvm1_movement_frontier_far",
         "creation.offspring=5",
