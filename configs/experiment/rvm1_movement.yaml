@@ -7,9 +7,11 @@
 # (forward kinematics only). A movement that leaves the box is a wasted lesson. Criticality (eq. 10)
 # picks the λ movements that join D. Runs end at a budget: stopping.max_movements (or max_labels).
 # Criticality on a movement's example is the net's error at the reached position, its competence there
-# (the miss |goal - reached| is the noise's, ~0.1 m). Immigrants, smaller broods, 5 goals a round and a
-# uniform brood were measured against these defaults and goal babbling (docs/TASKS.md "Learning without
-# a teacher"): none is below goal babbling from 101 movements on, none closer at every budget.
+# (the miss |goal - reached| is the noise's, ~0.1 m). Immigrants, smaller broods, 5 goals a round, a
+# uniform brood and goals at D's frontier with less noise (rvm1_movement_frontier, _far) were measured
+# against these defaults and goal babbling (docs/TASKS.md "Learning without a teacher"): none is below
+# goal babbling at every budget from 51 to 501 (240 mm frontier steps with 0.15 rad: below it at
+# 51-251, 1.4 against 1.1 mm at 501).
 # Use: selfteach-train +experiment=rvm1_movement stopping.max_movements=251
 defaults:
   - /experiment/rvm1_realgenes
