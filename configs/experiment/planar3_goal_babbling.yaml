@@ -1,11 +1,12 @@
 # @package _global_
 # description: the planar arm (end yaw fixed): goal babbling's w_dir x w_eff weights on random goals from home
-# planar3_free_goal_babbling on task=planar3: planar3_random_goals from the home posture, each movement
-# weighted by w_dir x w_eff against the one before it.
+# rvm1_goal_babbling on task=planar3: planar3_random_goals from the home posture, each movement weighted
+# by w_dir x w_eff against the one before it.
 # Use: selfteach-train +experiment=planar3_goal_babbling stopping.max_movements=501
 defaults:
-  - /experiment/planar3_free_goal_babbling
-  - override /task: planar3
+  - /experiment/planar3_random_goals
   - _self_
 
 name: planar3_goal_babbling
+exploration:
+  weighting: direction_efficiency

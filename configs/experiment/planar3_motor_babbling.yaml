@@ -1,12 +1,13 @@
 # @package _global_
 # description: the planar arm (end yaw fixed): random motor babbling, θ1 and θ2 uniform in their limits
-# planar3_free_motor_babbling on task=planar3: the arm moves to θ1, θ2 uniform within their limits, θ3
-# set by the end-yaw rule, kept when the hand lands in the box. One posture per position here, so the
-# net does not average branches; random postures spend most movements outside the box.
+# rvm1_motor_babbling on task=planar3: the arm moves to θ1, θ2 uniform within their limits, θ3 set by
+# the end-yaw rule, kept when the hand lands in the box. With one posture per position the net does
+# not average branches (as on task=planar3_free); random postures spend most movements outside the box.
 # Use: selfteach-train +experiment=planar3_motor_babbling stopping.max_movements=501
 defaults:
-  - /experiment/planar3_free_motor_babbling
-  - override /task: planar3
+  - /experiment/planar3_random_goals
   - _self_
 
 name: planar3_motor_babbling
+exploration:
+  policy: random
