@@ -8,6 +8,7 @@ by several movements; a goal it gives up is a wasted lesson).
 
 Usage: python scripts/lessons_table.py --seeds 0 1 2 --budgets 51 101 251 501 --out /tmp/lessons
        python scripts/lessons_table.py --arm planar3_free --budgets 101 251 501 1001 --jobs 2 --out /tmp/free
+       python scripts/lessons_table.py --arm planar3 --seeds 0 1 2 3 4 --budgets 101 251 501 --out /tmp/fixed
 """
 
 from __future__ import annotations
@@ -123,7 +124,10 @@ def main() -> None:
     parser.add_argument("--budgets", type=int, nargs="+", default=[51, 101, 251, 501])
     parser.add_argument("--out", type=Path, default=Path("outputs/lessons"))
     parser.add_argument(
-        "--arm", choices=sorted(ARMS), default="rvm1", help="whose rows: the RV-M1's or the redundant arm's"
+        "--arm",
+        choices=sorted(ARMS),
+        default="rvm1",
+        help="whose rows: the RV-M1's, the planar arm's with its end yaw fixed, or the redundant arm's",
     )
     parser.add_argument(
         "--only", nargs="+", metavar="ROW", help="only these rows: the experiment, then the value of its override"
