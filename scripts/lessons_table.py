@@ -8,6 +8,7 @@ by several movements; a goal it gives up is a wasted lesson).
 
 Usage: python scripts/lessons_table.py --seeds 0 1 2 --budgets 51 101 251 501 --out /tmp/lessons
        python scripts/lessons_table.py --arm planar3_free --budgets 101 251 501 1001 --jobs 2 --out /tmp/free
+       python scripts/lessons_table.py --arm planar3 --seeds 0 1 2 3 4 --budgets 101 251 501 --out /tmp/fixed
 """
 
 from __future__ import annotations
@@ -35,6 +36,36 @@ METHODS = {  # row: the experiment and its overrides
     "goal babbling's w_dir x w_eff, random goals": ["+experiment=rvm1_goal_babbling"],
     "goal babbling as published: paths from home, w_dir x w_eff": ["+experiment=rvm1_goal_babbling_paths"],
     "motor babbling": ["+experiment=rvm1_motor_babbling"],
+    # rvm1_movement with goals at D's frontier (an RRT's step, 30 mm) and 0.15 rad, and with one of them changed
+    "movement, frontier goals, 0.15 rad": ["+experiment=rvm1_movement_frontier"],
+    "movement, frontier goals, 0.3 rad": ["+experiment=rvm1_movement_frontier", "exploration.noise=0.3"],
+    "movement, frontier goals, 0.2 rad": ["+experiment=rvm1_movement_frontier", "exploration.noise=0.2"],
+    "movement, frontier goals, 0.1 rad": ["+experiment=rvm1_movement_frontier", "exploration.noise=0.1"],
+    "movement, frontier goals, 60 mm steps": ["+experiment=rvm1_movement_frontier", "exploration.frontier_step=0.06"],
+    "movement, frontier goals, 120 mm steps": ["+experiment=rvm1_movement_frontier", "exploration.frontier_step=0.12"],
+    "movement, frontier goals, 240 mm steps": ["+experiment=rvm1_movement_frontier_far"],
+    "movement, frontier goals, 240 mm steps, 0.1 rad": [
+        "+experiment=rvm1_movement_frontier_far",
+        "exploration.noise=0.1",
+    ],
+    "movement, frontier goals, 240 mm steps, 5 a round": [
+        "+experiment=rvm1_movement_frontier_far",
+        "creation.offspring=5",
+    ],
+    "movement, frontier goals, 240 mm steps, 20 a round as drawn": [
+        "+experiment=rvm1_movement_frontier_far",
+        "creation.brood=0",
+    ],
+    "movement, frontier goals, 120 mm steps, 5 a round": [
+        "+experiment=rvm1_movement_frontier",
+        "creation.offspring=5",
+        "exploration.frontier_step=0.12",
+    ],
+    "movement, frontier goals, 0.3 rad, 20 a round as drawn": [
+        "+experiment=rvm1_movement_frontier",
+        "creation.brood=0",
+        "exploration.noise=0.3",
+    ],
     "critic (told only the distance, frontier goals, directed search, 2 mm)": ["+experiment=rvm1_critic"],
     "critic, also the trials' hands located by trilateration (2 mm bound)": [
         "+experiment=rvm1_critic",
@@ -58,7 +89,14 @@ FREE = {  # the redundant planar arm (task=planar3_free): three joints for (x, y
     "goal babbling's w_dir x w_eff, random goals": ["+experiment=planar3_free_goal_babbling"],
     "motor babbling": ["+experiment=planar3_free_motor_babbling"],
 }
-ARMS = {"rvm1": METHODS, "planar3_free": FREE}
+FIXED = {  # the planar arm with its end yaw fixed (task=planar3): one posture per position, planar3_free's learner
+    "movement (bred goals, own answers, no IK)": ["+experiment=planar3_movement"],
+    "the IK teacher, random box targets": ["+experiment=planar3_movement_random_box"],
+    "goals at random in the box, no creation": ["+experiment=planar3_random_goals"],
+    "goal babbling's w_dir x w_eff, random goals": ["+experiment=planar3_goal_babbling"],
+    "motor babbling": ["+experiment=planar3_motor_babbling"],
+}
+ARMS = {"rvm1": METHODS, "planar3_free": FREE, "planar3": FIXED}
 COMMON = ["stopping.target_g=1.1", "stopping.max_seconds=900", "stopping.final_fit=true", "stopping.max_queries=100000"]
 QUIET = ["logging.figures=false", "logging.tensorboard=false", "logging.checkpoint=false", "logging.console=false"]
 
@@ -90,7 +128,10 @@ def main() -> None:
     parser.add_argument("--budgets", type=int, nargs="+", default=[51, 101, 251, 501])
     parser.add_argument("--out", type=Path, default=Path("outputs/lessons"))
     parser.add_argument(
-        "--arm", choices=sorted(ARMS), default="rvm1", help="whose rows: the RV-M1's or the redundant arm's"
+        "--arm",
+        choices=sorted(ARMS),
+        default="rvm1",
+        help="whose rows: the RV-M1's, the planar arm's with its end yaw fixed, or the redundant arm's",
     )
     parser.add_argument(
         "--only", nargs="+", metavar="ROW", help="only these rows: the experiment, then the value of its override"
@@ -112,10 +153,12 @@ def main() -> None:
         summaries = list(pool.map(lambda c: run(c[2], c[3]), cells))
     yaws = {name: [] for name in methods}
     for (name, m, _, out), s in zip(cells, summaries):
-        # a lesson past the seed: one movement (movement modes), one query, or one critic's search (its movements)
+        # a lesson past the seed: one movement (movement modes), one query (the teacher: no movements in its summary),
+        # or one critic's search (its movements)
         learned = max(s["labelled"] - 1, 1)
+        spent = s.get("movements", s["queries"])
         rows[name][m].append(
-            (s["offgrid_position_error_mm"], s["offgrid_coverage"], s["wasted_share"], s["movements"] / learned)
+            (s["offgrid_position_error_mm"], s["offgrid_coverage"], s["wasted_share"], spent / learned)
         )
         if m == max(a.budgets) and a.arm == "planar3_free":
             yaws[name].append((yaw_disagreement(out), averaging_miss(out)))
