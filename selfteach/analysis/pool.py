@@ -17,7 +17,7 @@ import torch
 import yaml
 
 from ..run.files import write_run_files
-from ..tasks.task import Examples, GridTask
+from ..tasks.task import Examples, GridTask, redraw_outside
 
 __all__ = ["Pool"]
 
@@ -89,7 +89,11 @@ class Pool:
     def _random_positions(self, count: int, rng: np.random.RandomState) -> torch.Tensor:
         """Positions (count, D) drawn uniformly in the box's coded coordinates."""
         low, high = self.task.low[self.task.axes].numpy(), self.task.high[self.task.axes].numpy()
-        return self.task.positions_of(torch.from_numpy(low + rng.random_sample((count, len(low))) * (high - low)))
+
+        def draw(n: int) -> torch.Tensor:
+            return self.task.positions_of(torch.from_numpy(low + rng.random_sample((n, len(low))) * (high - low)))
+
+        return redraw_outside(self.task, draw(count), draw)
 
     @property
     def count(self) -> int:

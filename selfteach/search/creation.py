@@ -8,7 +8,7 @@ import torch
 from torch import Tensor
 
 from ..config.settings import REPRODUCTIVITIES, SCHEDULES, CreationSettings
-from ..tasks.task import Examples, GridTask
+from ..tasks.task import Examples, GridTask, redraw_outside
 from .counts import CreationCounts
 from .estimate import Estimate
 from .genetics import (
@@ -205,15 +205,19 @@ class Creation:
         Without a grid to list (``task.gridded`` False) each coordinate's level is drawn on its own:
         the same uniform draw over the grid points, without listing them."""
         code = self.task.input_code
-        if getattr(self.task, "gridded", True):
-            levels = code.grid_levels()
-            pick = torch.randint(levels.shape[0], (int(count),), generator=generator)
-            chosen = levels[pick]
-        else:
-            chosen = torch.stack(
-                [torch.randint(int(n), (int(count),), generator=generator) for n in code.levels.tolist()], dim=1
-            )
-        return self.task.positions_of(code.level_to_value(chosen.to(torch.float64)))
+
+        def draw(n: int) -> Tensor:
+            if getattr(self.task, "gridded", True):
+                levels = code.grid_levels()
+                chosen = levels[torch.randint(levels.shape[0], (n,), generator=generator)]
+            else:
+                chosen = torch.stack(
+                    [torch.randint(int(k), (n,), generator=generator) for k in code.levels.tolist()], dim=1
+                )
+            return self.task.positions_of(code.level_to_value(chosen.to(torch.float64)))
+
+        positions = draw(int(count))
+        return redraw_outside(self.task, positions, draw)
 
     def uniform_genomes(self, count: int, generator: torch.Generator) -> Tensor:
         """``count`` real genomes uniform in [0, 1]: positions uniform in the box (real genes or a real input code)."""
@@ -365,6 +369,7 @@ class Creation:
             genomes = torch.cat([genomes, immigrants.to(genomes.dtype)])
         counts.bred = genomes.shape[0]
         positions, valid = self.genes_to_positions(genomes)
+        valid = valid & self.task.inside(positions)  # a child outside the task's domain is no question of it
         counts.invalid = int((~valid).sum())
         positions = positions[valid]
         inputs = self.task.encode_positions(positions)

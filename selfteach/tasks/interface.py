@@ -96,6 +96,11 @@ class Task(Protocol):
         """Positions (N, D) of coded coordinates (N, len(axes)), a fixed axis at its value (real genes)."""
         ...
 
+    def inside(self, positions: Tensor) -> Tensor:
+        """(N,) bool: which positions (N, D) lie in the task's stated input domain (the box, or a part of it
+        the task names, as pose6's ball of rotation vectors). Creation and the box pools draw only there."""
+        ...
+
     def decode_angles(self, outputs: Tensor) -> Tensor:
         """Answers (N, A) read from output units (N, num_outputs)."""
         ...

@@ -7,8 +7,9 @@ asked of the arm:
   nominal one, that of the arm's home pose (the UR5's: the tool pointing straight down);
 - six (``task=pose6``): the position and a rotation vector (r_x, r_y, r_z) of the orientation's
   deviation from the nominal one, R = exp([r]×) R_nominal (in the base frame); a rotation vector
-  longer than ``task.params.max_rotation_deg`` is not asked (a ball of rotation vectors inside the
-  box, as the ball task's; such a query is unanswered, as an unreachable target is).
+  longer than ``task.params.max_rotation_deg`` lies outside the task's domain (a ball of rotation
+  vectors inside the box, :meth:`PoseTask.inside`): creation and the box pools never propose it, and
+  the teacher leaves it unanswered, as an unreachable target.
 
 The teacher solves the whole pose (``KinematicTeacher.solve_poses``: pytorch-kinematics' damped
 pseudo-inverse from home, steps clamped to the joint limits) and accepts it within
@@ -141,6 +142,13 @@ class PoseTask(IKTask):
         arm = super().teacher_of(s)
         degrees = float({**PARAMS, **s.params}["max_rotation_deg"])
         return PoseTeacher(arm, len(s.workspace_low), math.radians(degrees))
+
+    def inside(self, positions: Tensor) -> Tensor:
+        """(N,) bool: with six coordinates, the rotation vectors within ``task.params.max_rotation_deg``; with
+        three, every position (the orientation is the nominal one)."""
+        if self.teacher.dims != 6:
+            return super().inside(positions)
+        return positions[:, 3:].to(torch.float64).norm(dim=1) <= self.teacher.max_rotation
 
     def metrics(self, outputs: Tensor, examples: Examples) -> dict[str, float]:
         """G, the joint-angle error (degrees), the mean and median position (mm) and orientation (degrees)

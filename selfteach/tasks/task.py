@@ -24,6 +24,7 @@ __all__ = [
     "GridTask",
     "IKTask",
     "FunctionTeacher",
+    "redraw_outside",
     "resolve_path",
     "coded_axes",
     "axis_names",
@@ -85,6 +86,19 @@ def resolve_path(path: str | Path) -> Path:
         return package_data(*path.parts)
     except FileNotFoundError:
         return path
+
+
+def redraw_outside(task, positions: Tensor, draw, tries: int = 1000) -> Tensor:
+    """``positions`` (N, D) with those outside ``task.inside`` (the task's stated domain) drawn again by
+    ``draw(n)`` until inside: uniform in the domain. A task whose domain is its whole box draws nothing more."""
+    outside = ~task.inside(positions)
+    for _ in range(tries):
+        if not bool(outside.any()):
+            return positions
+        positions = positions.clone()
+        positions[outside] = draw(int(outside.sum())).to(positions.dtype)
+        outside = ~task.inside(positions)
+    raise ValueError(f"no point of the task's domain found in {tries} draws of its box: is the domain empty?")
 
 
 class FunctionTeacher:
@@ -319,6 +333,13 @@ class GridTask:
         out = self.low.to(coordinates.dtype).expand(coordinates.shape[0], self.dims).clone()
         out[:, self.axes] = coordinates
         return out
+
+    def inside(self, positions: Tensor) -> Tensor:
+        """(N,) bool: which positions (N, D) lie in the task's stated input domain; the whole box here. A task
+        whose domain is a part of its box (``PoseTask``: a ball of rotation vectors) says which part, and
+        creation and the box pools then draw and propose only there: a point outside is no question of the
+        task, not a query the teacher could not answer."""
+        return torch.ones(positions.shape[0], dtype=torch.bool)
 
     def grid_positions(self) -> Tensor:
         """Positions (G, D), float64, of every grid point, in the order of ``space.levels``; without a

@@ -5,13 +5,16 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 import torch
 from helpers import slow_except
 
 from selfteach.analysis.methods import task_comparison
+from selfteach.analysis.pool import Pool
 from selfteach.build import build_learner, build_task
 from selfteach.cli import compose_settings
+from selfteach.search.counts import CreationCounts
 from selfteach.tasks.pose import rotation_matrix
 from selfteach.tasks.teacher import rotation_angle
 
@@ -106,3 +109,35 @@ def test_a_quick_pose6_comparison_run_asks_no_more_than_its_budget_and_counts_it
         assert c.unreachable > 0  # about 70 % of the pose box is out of reach
     if method.endswith("_random"):
         assert c.unreachable == 0
+
+
+def test_pose6s_domain_is_the_ball_of_rotations_and_nothing_proposes_beyond_it(pose6):
+    """pose6's stated domain is the box's positions and the 30° ball of rotation vectors: ``inside`` says so, and
+    creation's immigrants and children, the box pool's samples and the comparison's pool all lie in it (half the
+    box's cube of rotation vectors does not), while pose6_position's domain is its whole box."""
+    g = torch.Generator().manual_seed(4)
+    cube = pose6.low + (pose6.high - pose6.low) * torch.rand(400, 6, generator=g, dtype=torch.float64)
+    inside = pose6.inside(cube)
+    assert inside.tolist() == (cube[:, 3:].norm(dim=1) <= math.radians(30.0)).tolist()
+    assert 0.3 < float(inside.double().mean()) < 0.7
+    learner = build_learner(compose_settings(["+experiment=pose6", *SMALL]), pose6)
+    drawn = learner.creation.random_positions(500, torch.Generator().manual_seed(0))
+    assert bool(pose6.inside(drawn).all()) and float(drawn[:, 3:].norm(dim=1).max()) > math.radians(25.0)
+    train = learner.training_set
+    # the whole box from the start (no start region), so that half the immigrants' cube lies outside the ball
+    whole = build_learner(
+        compose_settings(["+experiment=pose6", *SMALL, "creation.start=1.0", "creation.widen=0"]), pose6
+    )
+    counts = CreationCounts()
+    positions, _ = whole.creation.fresh_children(train, torch.ones(len(train)), train.inputs, whole.generator, counts)
+    # the immigrants are drawn in the ball; the bred children beyond it are dropped unasked, counted as invalid
+    assert counts.invalid > 0 and positions.shape[0] > 0.5 * counts.bred
+    assert positions.shape[0] > 0 and bool(pose6.inside(positions).all())
+    position_task = build_task(compose_settings(["+experiment=pose6_position", *SMALL]))
+    assert bool(position_task.inside(position_task.low.expand(3, 3)).all())
+
+
+def test_the_comparisons_box_pool_samples_pose6s_domain(pose6):
+    """The pool of the box that ``selfteach-compare``'s peers and the GP draw from: its samples lie in the ball."""
+    pool = Pool(pose6, True, 2, np.random.RandomState(0), samples=300)
+    assert pool.positions.shape == (302, 6) and bool(pose6.inside(pool.positions).all())
