@@ -222,6 +222,11 @@ def _estimates(s: ExperimentSettings, _task: Any) -> str | None:
             f"estimates={e.estimates} learns the hands a critic's directed search located by trilateration: it "
             f"needs lessons=critic and exploration.search=directed (got lessons={s.lessons}, search={e.search})"
         )
+    return None
+
+
+def _estimate_tolerance(s: ExperimentSettings, _task: Any) -> str | None:
+    e = s.exploration
     if e.estimates == "none" and e.estimate_tolerance != ExplorationSettings.estimate_tolerance:
         return (
             f"estimate_tolerance bounds the located hands a critic learns: it needs exploration.estimates=checked "
@@ -362,8 +367,14 @@ CROSS_RULES: tuple[CrossRule, ...] = (
     CrossRule(
         "located hands need the directed critic",
         "exploration.estimates",
-        ("exploration.estimates", "exploration.estimate_tolerance", "lessons", "exploration.search"),
+        ("exploration.estimates", "lessons", "exploration.search"),
         _estimates,
+    ),
+    CrossRule(
+        "an estimate tolerance needs located hands",
+        "exploration.estimate_tolerance",
+        ("exploration.estimate_tolerance", "exploration.estimates"),
+        _estimate_tolerance,
     ),
     CrossRule(
         "a frontier step needs frontier goals",

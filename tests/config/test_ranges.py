@@ -121,6 +121,7 @@ CROSS_CASES = {
     "exploration needs movements": {"exploration.policy": "random"},
     "a frontier step needs frontier goals": {"exploration.frontier_step": 0.05},
     "located hands need the directed critic": {"exploration.estimates": "checked"},
+    "an estimate tolerance needs located hands": {"exploration.estimate_tolerance": 1.0},
     "movement weights need lbfgs or lm": {
         "lessons": "movement",
         "creation.genes": "real",

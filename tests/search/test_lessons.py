@@ -323,7 +323,9 @@ def test_the_rules_of_the_lessons():
     # located hands come from the directed search's trilateration, and their tolerance needs them on
     with pytest.raises(ConfigError, match="exploration.estimates: .*needs lessons=critic and exploration.search"):
         validate_settings(tiny_critic(1, exploration__estimates="checked", exploration__search="genetic"))
-    with pytest.raises(ConfigError, match="exploration.estimates: estimate_tolerance .*needs exploration.estimates"):
+    with pytest.raises(
+        ConfigError, match="exploration.estimate_tolerance: estimate_tolerance .*needs exploration.estimates"
+    ):
         validate_settings(tiny_critic(1, exploration__estimate_tolerance=3e-3))
     validate_settings(tiny_critic(1, exploration__estimates="checked", exploration__estimate_tolerance=3e-3))
     s = tiny_movement(1, exploration__weighting="direction_efficiency", adaptation__optimizer="sgd")
