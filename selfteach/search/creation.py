@@ -199,11 +199,13 @@ class Creation:
         return self.task.encode_positions(positions.to(self.task.dtype))
 
     def random_positions(self, count: int, generator: torch.Generator) -> Tensor:
-        """Positions (count, D), float64, of grid points drawn uniformly (with replacement): the immigrants', and
-        a gridless task's box pool (``creation.pool: box`` samples the box, it cannot list it).
+        """Positions (count, D), float64, of grid points drawn uniformly (with replacement) in the task's domain:
+        the immigrants', and a gridless task's box pool (``creation.pool: box`` samples the box, it cannot list it).
 
         Without a grid to list (``task.gridded`` False) each coordinate's level is drawn on its own:
-        the same uniform draw over the grid points, without listing them."""
+        the same uniform draw over the grid points, without listing them. A draw outside the task's
+        domain (``task.inside``, e.g. pose6's 30° ball of rotation vectors) is drawn again, so the
+        positions are uniform over the grid points inside it."""
         code = self.task.input_code
 
         def draw(n: int) -> Tensor:
