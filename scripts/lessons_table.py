@@ -44,6 +44,16 @@ METHODS = {  # row: the experiment and its overrides
     "movement, frontier goals, 60 mm steps": ["+experiment=rvm1_movement_frontier", "exploration.frontier_step=0.06"],
     "movement, frontier goals, 120 mm steps": ["+experiment=rvm1_movement_frontier", "exploration.frontier_step=0.12"],
     "movement, frontier goals, 240 mm steps": ["+experiment=rvm1_movement_frontier_far"],
+    "movement, frontier goals, 240 mm steps shrinking to 30 mm by 200 examples": [
+        "+experiment=rvm1_movement_frontier_far",
+        "exploration.frontier_shrink=200",
+        "exploration.frontier_end=0.03",
+    ],
+    "movement, frontier goals, 240 mm steps shrinking to 30 mm by 400 examples": [
+        "+experiment=rvm1_movement_frontier_far",
+        "exploration.frontier_shrink=400",
+        "exploration.frontier_end=0.03",
+    ],
     "movement, frontier goals, 240 mm steps, 0.1 rad": [
         "+experiment=rvm1_movement_frontier_far",
         "exploration.noise=0.1",

@@ -95,6 +95,8 @@ def build_learner(
         lessons=lessons,
         goals=settings.exploration.goals,
         frontier_step=settings.exploration.frontier_step,
+        frontier_end=settings.exploration.frontier_end,
+        frontier_shrink=settings.exploration.frontier_shrink,
     )
     return SelfTeacher(
         task,

@@ -245,6 +245,26 @@ def _frontier_step(s: ExperimentSettings, _task: Any) -> str | None:
     return None
 
 
+def _frontier_end(s: ExperimentSettings, _task: Any) -> str | None:
+    e = s.exploration
+    if e.frontier_end is not None and (e.goals != "frontier" or e.frontier_shrink == 0):
+        return (
+            f"frontier_end is where a shrinking frontier step ends: it needs exploration.goals=frontier and "
+            f"exploration.frontier_shrink > 0 (got goals={e.goals}, frontier_shrink={e.frontier_shrink})"
+        )
+    return None
+
+
+def _frontier_shrink(s: ExperimentSettings, _task: Any) -> str | None:
+    e = s.exploration
+    if e.frontier_shrink and e.frontier_end is None:
+        return (
+            f"frontier_shrink is the examples at which the frontier step reaches exploration.frontier_end: set "
+            f"exploration.frontier_end (got frontier_shrink={e.frontier_shrink}, frontier_end=null)"
+        )
+    return None
+
+
 def _weighting(s: ExperimentSettings, _task: Any) -> str | None:
     if s.exploration.weighting != "none" and s.adaptation.optimizer not in CONVERGED_OPTIMIZERS:
         return (
@@ -381,6 +401,18 @@ CROSS_RULES: tuple[CrossRule, ...] = (
         "exploration.frontier_step",
         ("exploration.frontier_step", "exploration.goals"),
         _frontier_step,
+    ),
+    CrossRule(
+        "a frontier end needs frontier goals and a shrinking",
+        "exploration.frontier_end",
+        ("exploration.frontier_end", "exploration.goals", "exploration.frontier_shrink"),
+        _frontier_end,
+    ),
+    CrossRule(
+        "a frontier shrinking needs its end",
+        "exploration.frontier_shrink",
+        ("exploration.frontier_shrink", "exploration.frontier_end"),
+        _frontier_shrink,
     ),
     CrossRule(
         "movement weights need lbfgs or lm",

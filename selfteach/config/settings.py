@@ -464,6 +464,11 @@ class ExplorationSettings:
     # goals=frontier: the longest step (metres in task space) from D's nearest example to a goal, so that
     # every goal lies where the net's answer is still close (its first movement misses by a few mm)
     frontier_step: float = setting(0.03, POSITIVE)
+    # goals=frontier: a step that shrinks as D grows, linearly from frontier_step with D empty to frontier_end
+    # metres at frontier_shrink examples (and frontier_end beyond): far goals spread D over the box early,
+    # near ones waste fewer movements once it is covered; null: the step stays frontier_step
+    frontier_end: Optional[float] = setting(None, OrNone(POSITIVE))
+    frontier_shrink: int = setting(0, NATURAL)
     # lessons=critic: the search for one goal's angles, each trial one movement; the most trials before the goal
     # is given up, and how close (metres) the hand must come
     search: str = setting("directed", Options(SEARCHES))

@@ -131,6 +131,8 @@ class Creation:
         lessons=None,
         goals: str = "bred",
         frontier_step: float = 0.03,
+        frontier_end: float | None = None,
+        frontier_shrink: int = 0,
     ) -> None:
         self.task = task
         # Who answers a goal (selfteach.search.lessons): the teacher by default, or the arm's own movement
@@ -139,6 +141,9 @@ class Creation:
         # step beyond D (frontier_goals), frontier_step metres at most
         self.goals = goals
         self.frontier_step = float(frontier_step)
+        # a shrinking step: linearly from frontier_step with D empty to frontier_end at frontier_shrink examples
+        self.frontier_end = None if frontier_end is None else float(frontier_end)
+        self.frontier_shrink = int(frontier_shrink)
         self.mu = float(settings.mu)
         self.offspring = int(settings.offspring)
         self.reproductivity = settings.reproductivity
@@ -155,6 +160,13 @@ class Creation:
         # the start region (real genes): the brood in the box shrunk to `start` about the labelled inputs'
         # centroid, widening with the known inputs to the whole box at `widen` of them
         self.start, self.widen = float(settings.start), int(settings.widen)
+
+    def step_at(self, examples: int) -> float:
+        """The frontier step (metres) with ``examples`` in D: ``frontier_step``, or the shrinking step's value."""
+        if self.frontier_end is None or not self.frontier_shrink:
+            return self.frontier_step
+        share = min(1.0, examples / self.frontier_shrink)
+        return self.frontier_step + (self.frontier_end - self.frontier_step) * share
 
     def parent_probabilities(self, train: Examples, scores: Tensor) -> Tensor:
         if self.reproductivity == "class_balanced":
@@ -353,7 +365,7 @@ class Creation:
             genomes = self.positions_to_genes(self.lessons.path_goals(max(self.offspring, self.brood), generator))
         elif self.goals == "frontier":  # a bounded step from D's nearest example towards points drawn in the box
             targets, _ = self.genes_to_positions(self.uniform_genomes(max(self.offspring, self.brood), generator))
-            goals = frontier_goals(targets.to(torch.float64), train.positions, self.frontier_step)
+            goals = frontier_goals(targets.to(torch.float64), train.positions, self.step_at(len(train)))
             genomes = self.positions_to_genes(goals)
         else:
             genomes = self.breed(train, scores, generator, max(self.offspring, self.brood))

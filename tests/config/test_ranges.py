@@ -120,6 +120,8 @@ CROSS_CASES = {
     "movements need an arm and the genetic loop": {"lessons": "movement"},
     "exploration needs movements": {"exploration.policy": "random"},
     "a frontier step needs frontier goals": {"exploration.frontier_step": 0.05},
+    "a frontier end needs frontier goals and a shrinking": {"exploration.frontier_end": 0.03},
+    "a frontier shrinking needs its end": {"exploration.frontier_shrink": 100},
     "located hands need the directed critic": {"exploration.estimates": "checked"},
     "an estimate tolerance needs located hands": {"exploration.estimate_tolerance": 1.0},
     "movement weights need lbfgs or lm": {

@@ -6,7 +6,8 @@ import torch
 from test_lessons import forbid_ik, run_steps, tiny_critic
 
 from selfteach.build import build_task
-from selfteach.search.creation import frontier_goals
+from selfteach.config.settings import CreationSettings
+from selfteach.search.creation import Creation, frontier_goals
 from selfteach.search.lessons import CriticLessons
 
 
@@ -49,3 +50,43 @@ def test_a_critic_searches_only_goals_within_the_step_of_d_and_never_asks_the_ik
     home = asked[0][1][0]
     first, last = (float((asked[i][0] - home).norm(dim=1).max()) for i in (0, -1))
     assert last > first + step
+
+
+def test_a_shrinking_step_goes_linearly_from_the_first_step_to_its_end_and_stays_there():
+    task = build_task(tiny_critic(1))
+    creation = Creation(
+        task, CreationSettings(), goals="frontier", frontier_step=0.2, frontier_end=0.02, frontier_shrink=10
+    )
+    assert [round(creation.step_at(n), 12) for n in (0, 5, 10, 40)] == [0.2, 0.11, 0.02, 0.02]
+    assert Creation(task, CreationSettings(), goals="frontier", frontier_step=0.2).step_at(40) == 0.2
+
+
+def test_with_a_shrinking_step_every_goal_lies_within_the_step_of_its_round(monkeypatch):
+    start, end, shrink = 0.06, 0.01, 4
+    s = tiny_critic(
+        8,
+        exploration__goals="frontier",
+        exploration__frontier_step=start,
+        exploration__frontier_end=end,
+        exploration__frontier_shrink=shrink,
+        creation__brood=0,
+    )
+    task = build_task(s)
+    forbid_ik(monkeypatch, task)
+    asked = []  # (goals, D's positions) of every creation round's search
+    ask = CriticLessons.ask
+
+    def recording(self, goals, counts, model=None, generator=None, around=None, limit=None, examples=None):
+        if examples is not None:
+            asked.append((goals.to(torch.float64), examples.positions.to(torch.float64)))
+        return ask(self, goals, counts, model, generator, around=around, limit=limit, examples=examples)
+
+    monkeypatch.setattr(CriticLessons, "ask", recording)
+    run_steps(s, task)
+    late = [(goals, d) for goals, d in asked if d.shape[0] >= shrink]
+    assert len(late) >= 2 and len(asked) > len(late)  # rounds both while the step shrinks and after
+    for goals, d in asked:
+        step = start + (end - start) * min(1.0, d.shape[0] / shrink)
+        assert float(torch.cdist(goals, d).min(dim=1).values.max()) <= step + 1e-9
+    early = torch.cat([torch.cdist(goals, d).min(dim=1).values for goals, d in asked if d.shape[0] < shrink / 2])
+    assert float(early.max()) > 2 * end  # the early goals went farther than the end's step allows
