@@ -95,6 +95,18 @@ METHODS = {  # row: the experiment and its overrides
 FREE = {  # the redundant planar arm (task=planar3_free): three joints for (x, y), the end yaw free
     "movement (bred goals, own answers, no IK)": ["+experiment=planar3_free_movement"],
     "the IK teacher, random box targets": ["+experiment=planar3_free_random_box"],
+    "movement, frontier goals, 430 mm steps (the box's half-diagonal)": [
+        "+experiment=planar3_free_movement",
+        "exploration.goals=frontier",
+        "exploration.frontier_step=0.43",
+    ],
+    "movement, frontier goals, 430 mm steps shrinking to 30 mm by 400 examples": [
+        "+experiment=planar3_free_movement",
+        "exploration.frontier_shrink=400",
+        "exploration.goals=frontier",
+        "exploration.frontier_step=0.43",
+        "exploration.frontier_end=0.03",
+    ],
     "goals at random in the box, no creation": ["+experiment=planar3_free_random_goals"],
     "goal babbling's w_dir x w_eff, random goals": ["+experiment=planar3_free_goal_babbling"],
     "motor babbling": ["+experiment=planar3_free_motor_babbling"],
