@@ -54,6 +54,18 @@ METHODS = {  # row: the experiment and its overrides
         "exploration.frontier_shrink=400",
         "exploration.frontier_end=0.03",
     ],
+    "movement, frontier goals, 240 mm steps, 0.15 rad shrinking to 0.05 by 400 examples": [
+        "+experiment=rvm1_movement_frontier_far",
+        "exploration.noise_shrink=400",
+        "exploration.noise_end=0.05",
+    ],
+    "movement, frontier goals, 240 mm steps shrinking to 30 mm by 200 examples, 0.15 rad to 0.05 by 400": [
+        "+experiment=rvm1_movement_frontier_far",
+        "exploration.noise_end=0.05",
+        "exploration.noise_shrink=400",
+        "exploration.frontier_shrink=200",
+        "exploration.frontier_end=0.03",
+    ],
     "movement, frontier goals, 240 mm steps, 0.1 rad": [
         "+experiment=rvm1_movement_frontier_far",
         "exploration.noise=0.1",

@@ -265,6 +265,27 @@ def _frontier_shrink(s: ExperimentSettings, _task: Any) -> str | None:
     return None
 
 
+def _noise_end(s: ExperimentSettings, _task: Any) -> str | None:
+    e = s.exploration
+    if e.noise_end is not None and (s.lessons != "movement" or e.policy != "prediction" or e.noise_shrink == 0):
+        return (
+            f"noise_end is where a movement's shrinking noise ends: it needs lessons=movement, "
+            f"exploration.policy=prediction and exploration.noise_shrink > 0 (got lessons={s.lessons}, "
+            f"policy={e.policy}, noise_shrink={e.noise_shrink})"
+        )
+    return None
+
+
+def _noise_shrink(s: ExperimentSettings, _task: Any) -> str | None:
+    e = s.exploration
+    if e.noise_shrink and e.noise_end is None:
+        return (
+            f"noise_shrink is the examples at which a movement's noise reaches exploration.noise_end: set "
+            f"exploration.noise_end (got noise_shrink={e.noise_shrink}, noise_end=null)"
+        )
+    return None
+
+
 def _weighting(s: ExperimentSettings, _task: Any) -> str | None:
     if s.exploration.weighting != "none" and s.adaptation.optimizer not in CONVERGED_OPTIMIZERS:
         return (
@@ -413,6 +434,18 @@ CROSS_RULES: tuple[CrossRule, ...] = (
         "exploration.frontier_shrink",
         ("exploration.frontier_shrink", "exploration.frontier_end"),
         _frontier_shrink,
+    ),
+    CrossRule(
+        "a noise end needs movements and a shrinking",
+        "exploration.noise_end",
+        ("exploration.noise_end", "lessons", "exploration.policy", "exploration.noise_shrink"),
+        _noise_end,
+    ),
+    CrossRule(
+        "a noise shrinking needs its end",
+        "exploration.noise_shrink",
+        ("exploration.noise_shrink", "exploration.noise_end"),
+        _noise_shrink,
     ),
     CrossRule(
         "movement weights need lbfgs or lm",

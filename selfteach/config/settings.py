@@ -454,6 +454,10 @@ class ExplorationSettings:
     # radians: the standard deviation of the Gaussian noise added to each predicted joint angle (RV-M1, seed 0,
     # rvm1_movement: 83 / 32 / 12 mm at 51 movements with 0.05 / 0.15 / 0.3; 2.5 and 3.2 mm at 251 with 0.3 and 0.6)
     noise: float = setting(0.3, NONNEGATIVE)
+    # lessons=movement: a noise that shrinks as D grows, linearly from noise with D empty to noise_end radians at
+    # noise_shrink examples (and noise_end beyond); null: the noise stays exploration.noise
+    noise_end: Optional[float] = setting(None, OrNone(NONNEGATIVE))
+    noise_shrink: int = setting(0, NATURAL)
     policy: str = setting("prediction", Options(POLICIES))
     goals: str = setting("bred", Options(GOALS))
     weighting: str = setting("none", Options(WEIGHTINGS))

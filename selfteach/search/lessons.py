@@ -67,6 +67,9 @@ class MovementLessons:
     def __init__(self, task, settings: ExplorationSettings) -> None:
         self.task = task
         self.noise = float(settings.noise)
+        # a noise that shrinks as D grows: linearly to noise_end radians at noise_shrink examples
+        self.noise_end = None if settings.noise_end is None else float(settings.noise_end)
+        self.noise_shrink = int(settings.noise_shrink)
         self.policy = settings.policy
         self.weighting = settings.weighting
         # goal babbling: (goal, reached position, angles) of the last kept movement, which the next one's
@@ -93,9 +96,23 @@ class MovementLessons:
         """The next ``count`` goals (count, D) along goal babbling's paths (``exploration.goals: paths``)."""
         return self.paths.next(count, generator)
 
-    def angles_for(self, goals: Tensor, model, generator: torch.Generator, around: Tensor | None = None) -> Tensor:
+    def noise_at(self, examples: int) -> float:
+        """The movement's noise (radians) with ``examples`` in D: ``exploration.noise``, or the shrinking noise's."""
+        if self.noise_end is None or not self.noise_shrink:
+            return self.noise
+        return self.noise + (self.noise_end - self.noise) * min(1.0, examples / self.noise_shrink)
+
+    def angles_for(
+        self,
+        goals: Tensor,
+        model,
+        generator: torch.Generator,
+        around: Tensor | None = None,
+        noise: float | None = None,
+    ) -> Tensor:
         """The joint angles (N, joints), float64, the arm is sent to for ``goals`` (N, 3); ``around`` (joints,)
-        replaces the learner's answer (the seed movements from the home posture, before any training)."""
+        replaces the learner's answer (the seed movements from the home posture, before any training);
+        ``noise`` replaces ``exploration.noise``."""
         low = self.task.joint_low.to(torch.float64)
         high = self.task.joint_high.to(torch.float64)
         n = goals.shape[0]
@@ -106,8 +123,9 @@ class MovementLessons:
         else:
             with torch.no_grad():
                 angles = self.task.decode_angles(model(self.task.encode_positions(goals))).to(torch.float64)
-        if self.noise:
-            angles = angles + self.noise * torch.randn(n, low.shape[0], generator=generator, dtype=torch.float64)
+        noise = self.noise if noise is None else noise
+        if noise:
+            angles = angles + noise * torch.randn(n, low.shape[0], generator=generator, dtype=torch.float64)
         return angles
 
     def move(self, angles: Tensor, counts: CreationCounts) -> tuple[Examples, Tensor]:
@@ -132,7 +150,8 @@ class MovementLessons:
     ) -> tuple[Examples, Tensor]:
         """One movement per goal (N, 3), in order: the kept movements' examples and the (N,) kept mask. With
         goal babbling's weighting, ``last_weights`` then holds the kept movements' w_dir · w_eff."""
-        examples, kept = self.move(self.angles_for(goals, model, generator, around), counts)
+        noise = self.noise_at(len(examples) if examples is not None else 0)
+        examples, kept = self.move(self.angles_for(goals, model, generator, around, noise), counts)
         self.last_weights = None
         if self.weighting != "none":
             aimed = goals[kept].to(torch.float64)

@@ -122,6 +122,8 @@ CROSS_CASES = {
     "a frontier step needs frontier goals": {"exploration.frontier_step": 0.05},
     "a frontier end needs frontier goals and a shrinking": {"exploration.frontier_end": 0.03},
     "a frontier shrinking needs its end": {"exploration.frontier_shrink": 100},
+    "a noise end needs movements and a shrinking": {"exploration.noise_end": 0.1},
+    "a noise shrinking needs its end": {"exploration.noise_shrink": 100},
     "located hands need the directed critic": {"exploration.estimates": "checked"},
     "an estimate tolerance needs located hands": {"exploration.estimate_tolerance": 1.0},
     "movement weights need lbfgs or lm": {
