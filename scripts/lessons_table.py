@@ -56,15 +56,15 @@ METHODS = {  # row: the experiment and its overrides
     ],
     "movement, frontier goals, 240 mm steps, 0.15 rad shrinking to 0.05 by 400 examples": [
         "+experiment=rvm1_movement_frontier_far",
-        "exploration.noise_shrink=400",
         "exploration.noise_end=0.05",
+        "exploration.noise_shrink=400",
     ],
     "movement, frontier goals, 240 mm steps shrinking to 30 mm by 200 examples, 0.15 rad to 0.05 by 400": [
         "+experiment=rvm1_movement_frontier_far",
+        "exploration.frontier_end=0.03",
+        "exploration.frontier_shrink=200",
         "exploration.noise_end=0.05",
         "exploration.noise_shrink=400",
-        "exploration.frontier_shrink=200",
-        "exploration.frontier_end=0.03",
     ],
     "movement, frontier goals, 240 mm steps, 0.1 rad": [
         "+experiment=rvm1_movement_frontier_far",
@@ -173,6 +173,8 @@ def main() -> None:
     parser.add_argument("--jobs", type=int, default=1, help="runs at a time (each is one process)")
     a = parser.parse_args()
     every = ARMS[a.arm]
+    names = [row_name(args) for args in every.values()]
+    assert len(set(names)) == len(names), f"two rows share a name (and a folder): {names}"
     methods = {n: args for n, args in every.items() if not a.only or row_name(args) in a.only}
     if not methods:
         parser.error(f"--only names none of the rows: {sorted(row_name(v) for v in every.values())}")
