@@ -121,8 +121,8 @@ FREE = {  # the redundant planar arm (task=planar3_free): three joints for (x, y
     ],
     "movement, frontier goals, 430 mm steps shrinking to 30 mm and 0.1 rad to 0.03 by 400 examples": [
         "+experiment=planar3_free_movement",
-        "exploration.noise_end=0.03",
         "exploration.goals=frontier",
+        "exploration.noise_end=0.03",
         "exploration.frontier_step=0.43",
         "exploration.frontier_shrink=400",
         "exploration.frontier_end=0.03",
@@ -130,8 +130,8 @@ FREE = {  # the redundant planar arm (task=planar3_free): three joints for (x, y
     ],
     "movement, 0.1 rad shrinking to 0.03 by 400 examples": [
         "+experiment=planar3_free_movement",
-        "exploration.noise_shrink=400",
         "exploration.noise_end=0.03",
+        "exploration.noise_shrink=400",
     ],
     "goals at random in the box, no creation": ["+experiment=planar3_free_random_goals"],
     "goal babbling's w_dir x w_eff, random goals": ["+experiment=planar3_free_goal_babbling"],
