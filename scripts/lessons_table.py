@@ -121,9 +121,9 @@ FREE = {  # the redundant planar arm (task=planar3_free): three joints for (x, y
     ],
     "movement, frontier goals, 430 mm steps shrinking to 30 mm and 0.1 rad to 0.03 by 400 examples": [
         "+experiment=planar3_free_movement",
+        "exploration.frontier_step=0.43",
         "exploration.goals=frontier",
         "exploration.noise_end=0.03",
-        "exploration.frontier_step=0.43",
         "exploration.frontier_shrink=400",
         "exploration.frontier_end=0.03",
         "exploration.noise_shrink=400",
