@@ -54,6 +54,9 @@ METHODS = {  # row: the experiment and its overrides
         "exploration.frontier_shrink=400",
         "exploration.frontier_end=0.03",
     ],
+    "movement, frontier goals and noise shrinking as D grows (240 to 30 mm by 200 examples, 0.15 to 0.05 rad by 400)": [
+        "+experiment=rvm1_movement_shrink"
+    ],
     "movement, frontier goals, 240 mm steps, 0.15 rad shrinking to 0.05 by 400 examples": [
         "+experiment=rvm1_movement_frontier_far",
         "exploration.noise_end=0.05",
