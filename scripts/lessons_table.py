@@ -110,6 +110,9 @@ METHODS = {  # row: the experiment and its overrides
 FREE = {  # the redundant planar arm (task=planar3_free): three joints for (x, y), the end yaw free
     "movement (bred goals, own answers, no IK)": ["+experiment=planar3_free_movement"],
     "the IK teacher, random box targets": ["+experiment=planar3_free_random_box"],
+    "movement, frontier goals whose step shrinks as D grows (430 to 30 mm by 400 examples)": [
+        "+experiment=planar3_free_movement_shrink"
+    ],
     "movement, frontier goals, 430 mm steps (the box's half-diagonal)": [
         "+experiment=planar3_free_movement",
         "exploration.goals=frontier",
