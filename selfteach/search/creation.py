@@ -23,6 +23,7 @@ from .genetics import (
 )
 from .lessons import TeacherLessons
 from .reachability import Reachability, unit_cube
+from .schedule import shrinking
 from .selection import farthest_first
 
 __all__ = [
@@ -163,10 +164,7 @@ class Creation:
 
     def step_at(self, examples: int) -> float:
         """The frontier step (metres) with ``examples`` in D: ``frontier_step``, or the shrinking step's value."""
-        if self.frontier_end is None or not self.frontier_shrink:
-            return self.frontier_step
-        share = min(1.0, examples / self.frontier_shrink)
-        return self.frontier_step + (self.frontier_end - self.frontier_step) * share
+        return shrinking(self.frontier_step, self.frontier_end, self.frontier_shrink, examples)
 
     def parent_probabilities(self, train: Examples, scores: Tensor) -> Tensor:
         if self.reproductivity == "class_balanced":

@@ -22,6 +22,7 @@ from torch import Tensor
 from ..config.settings import ExplorationSettings
 from ..tasks.task import Examples
 from .counts import CreationCounts
+from .schedule import shrinking
 
 __all__ = ["TeacherLessons", "MovementLessons", "CriticLessons", "make_lessons", "direction_efficiency_weights"]
 
@@ -98,9 +99,7 @@ class MovementLessons:
 
     def noise_at(self, examples: int) -> float:
         """The movement's noise (radians) with ``examples`` in D: ``exploration.noise``, or the shrinking noise's."""
-        if self.noise_end is None or not self.noise_shrink:
-            return self.noise
-        return self.noise + (self.noise_end - self.noise) * min(1.0, examples / self.noise_shrink)
+        return shrinking(self.noise, self.noise_end, self.noise_shrink, examples)
 
     def angles_for(
         self,
