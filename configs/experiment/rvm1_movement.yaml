@@ -10,8 +10,8 @@
 # (the miss |goal - reached| is the noise's, ~0.1 m). Immigrants, smaller broods, 5 goals a round, a
 # uniform brood and goals at D's frontier with less noise (rvm1_movement_frontier, _far) were measured
 # against these defaults and goal babbling (docs/TASKS.md "Learning without a teacher"): none is below
-# goal babbling at every budget from 51 to 501 (240 mm frontier steps with 0.15 rad: below it at
-# 51-251, 1.4 against 1.1 mm at 501).
+# goal babbling at every budget from 51 to 501. Goals and noise that shrink as D grows
+# (rvm1_movement_shrink) are below it from 51 to 501 movements and level at 1,001 (seeds 0-4).
 # Use: selfteach-train +experiment=rvm1_movement stopping.max_movements=251
 defaults:
   - /experiment/rvm1_realgenes
