@@ -63,6 +63,7 @@ methods:
   # the IK teacher with the movement methods' creation and learner (real genes, the converged net)
   rvm1_realgenes: {family: self-teaching, quick: [task.input_code.units=1]}
   rvm1_movement: {family: movement, quick: [task.input_code.units=1]}
+  rvm1_movement_shrink: {family: movement, quick: [task.input_code.units=1]}
   rvm1_random_goals: {family: movement, quick: [task.input_code.units=1]}
   rvm1_goal_babbling: {family: movement, quick: [task.input_code.units=1]}
   rvm1_goal_babbling_paths: {family: movement, quick: [task.input_code.units=1]}
