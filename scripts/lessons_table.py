@@ -44,6 +44,31 @@ METHODS = {  # row: the experiment and its overrides
     "movement, frontier goals, 60 mm steps": ["+experiment=rvm1_movement_frontier", "exploration.frontier_step=0.06"],
     "movement, frontier goals, 120 mm steps": ["+experiment=rvm1_movement_frontier", "exploration.frontier_step=0.12"],
     "movement, frontier goals, 240 mm steps": ["+experiment=rvm1_movement_frontier_far"],
+    "movement, frontier goals, 240 mm steps shrinking to 30 mm by 200 examples": [
+        "+experiment=rvm1_movement_frontier_far",
+        "exploration.frontier_shrink=200",
+        "exploration.frontier_end=0.03",
+    ],
+    "movement, frontier goals, 240 mm steps shrinking to 30 mm by 400 examples": [
+        "+experiment=rvm1_movement_frontier_far",
+        "exploration.frontier_shrink=400",
+        "exploration.frontier_end=0.03",
+    ],
+    "movement, frontier goals and noise shrinking as D grows (240 to 30 mm by 200 examples, 0.15 to 0.05 rad by 400)": [
+        "+experiment=rvm1_movement_shrink"
+    ],
+    "movement, frontier goals, 240 mm steps, 0.15 rad shrinking to 0.05 by 400 examples": [
+        "+experiment=rvm1_movement_frontier_far",
+        "exploration.noise_end=0.05",
+        "exploration.noise_shrink=400",
+    ],
+    "movement, frontier goals, 240 mm steps shrinking to 30 mm by 200 examples, 0.15 rad to 0.05 by 400": [
+        "+experiment=rvm1_movement_frontier_far",
+        "exploration.frontier_end=0.03",
+        "exploration.frontier_shrink=200",
+        "exploration.noise_end=0.05",
+        "exploration.noise_shrink=400",
+    ],
     "movement, frontier goals, 240 mm steps, 0.1 rad": [
         "+experiment=rvm1_movement_frontier_far",
         "exploration.noise=0.1",
@@ -85,6 +110,35 @@ METHODS = {  # row: the experiment and its overrides
 FREE = {  # the redundant planar arm (task=planar3_free): three joints for (x, y), the end yaw free
     "movement (bred goals, own answers, no IK)": ["+experiment=planar3_free_movement"],
     "the IK teacher, random box targets": ["+experiment=planar3_free_random_box"],
+    "movement, frontier goals whose step shrinks as D grows (430 to 30 mm by 400 examples)": [
+        "+experiment=planar3_free_movement_shrink"
+    ],
+    "movement, frontier goals, 430 mm steps (the box's half-diagonal)": [
+        "+experiment=planar3_free_movement",
+        "exploration.goals=frontier",
+        "exploration.frontier_step=0.43",
+    ],
+    "movement, frontier goals, 430 mm steps shrinking to 30 mm by 400 examples": [
+        "+experiment=planar3_free_movement",
+        "exploration.frontier_shrink=400",
+        "exploration.goals=frontier",
+        "exploration.frontier_step=0.43",
+        "exploration.frontier_end=0.03",
+    ],
+    "movement, frontier goals, 430 mm steps shrinking to 30 mm and 0.1 rad to 0.03 by 400 examples": [
+        "+experiment=planar3_free_movement",
+        "exploration.frontier_step=0.43",
+        "exploration.goals=frontier",
+        "exploration.noise_end=0.03",
+        "exploration.frontier_shrink=400",
+        "exploration.frontier_end=0.03",
+        "exploration.noise_shrink=400",
+    ],
+    "movement, 0.1 rad shrinking to 0.03 by 400 examples": [
+        "+experiment=planar3_free_movement",
+        "exploration.noise_end=0.03",
+        "exploration.noise_shrink=400",
+    ],
     "goals at random in the box, no creation": ["+experiment=planar3_free_random_goals"],
     "goal babbling's w_dir x w_eff, random goals": ["+experiment=planar3_free_goal_babbling"],
     "motor babbling": ["+experiment=planar3_free_motor_babbling"],
@@ -139,6 +193,8 @@ def main() -> None:
     parser.add_argument("--jobs", type=int, default=1, help="runs at a time (each is one process)")
     a = parser.parse_args()
     every = ARMS[a.arm]
+    names = [row_name(args) for args in every.values()]
+    assert len(set(names)) == len(names), f"two rows share a name (and a folder): {names}"
     methods = {n: args for n, args in every.items() if not a.only or row_name(args) in a.only}
     if not methods:
         parser.error(f"--only names none of the rows: {sorted(row_name(v) for v in every.values())}")

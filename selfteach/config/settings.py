@@ -454,6 +454,10 @@ class ExplorationSettings:
     # radians: the standard deviation of the Gaussian noise added to each predicted joint angle (RV-M1, seed 0,
     # rvm1_movement: 83 / 32 / 12 mm at 51 movements with 0.05 / 0.15 / 0.3; 2.5 and 3.2 mm at 251 with 0.3 and 0.6)
     noise: float = setting(0.3, NONNEGATIVE)
+    # lessons=movement: a noise that shrinks as D grows, linearly from noise with D empty to noise_end radians at
+    # noise_shrink examples (and noise_end beyond); null: the noise stays exploration.noise
+    noise_end: Optional[float] = setting(None, OrNone(NONNEGATIVE))
+    noise_shrink: int = setting(0, NATURAL)
     policy: str = setting("prediction", Options(POLICIES))
     goals: str = setting("bred", Options(GOALS))
     weighting: str = setting("none", Options(WEIGHTINGS))
@@ -464,6 +468,11 @@ class ExplorationSettings:
     # goals=frontier: the longest step (metres in task space) from D's nearest example to a goal, so that
     # every goal lies where the net's answer is still close (its first movement misses by a few mm)
     frontier_step: float = setting(0.03, POSITIVE)
+    # goals=frontier: a step that shrinks as D grows, linearly from frontier_step with D empty to frontier_end
+    # metres at frontier_shrink examples (and frontier_end beyond): far goals spread D over the box early,
+    # near ones waste fewer movements once it is covered; null: the step stays frontier_step
+    frontier_end: Optional[float] = setting(None, OrNone(POSITIVE))
+    frontier_shrink: int = setting(0, NATURAL)
     # lessons=critic: the search for one goal's angles, each trial one movement; the most trials before the goal
     # is given up, and how close (metres) the hand must come
     search: str = setting("directed", Options(SEARCHES))
