@@ -155,7 +155,7 @@ def test_the_default_set_is_small_and_every_method_is_one_flag_away():
     spec = methods.task_comparison("rvm1")
     assert methods.choose_methods(spec, None) == list(spec.default)
     assert {"rvm1", "rvm1_reach", "rvm1_random", "rvm1_random_box", "rvm1_reach_k5"} == set(spec.default)
-    assert methods.choose_methods(spec, "all") == list(spec.experiments) and len(spec.experiments) == 21
+    assert methods.choose_methods(spec, "all") == list(spec.experiments) and len(spec.experiments) == 22
     assert methods.choose_methods(spec, "rvm1_passive,gp_random") == ["rvm1_passive", "gp_random"]
     with pytest.raises(ValueError, match=r"--methods: unknown \['rvm1_ranodm'\]"):
         methods.choose_methods(spec, "rvm1,rvm1_ranodm")
