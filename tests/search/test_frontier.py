@@ -11,6 +11,20 @@ from selfteach.search.creation import Creation, frontier_goals
 from selfteach.search.lessons import CriticLessons
 
 
+def record_searches(monkeypatch) -> list:
+    """A list that fills with (goals, D's positions) of every creation round's critic search."""
+    asked = []
+    ask = CriticLessons.ask
+
+    def recording(self, goals, counts, model=None, generator=None, around=None, limit=None, examples=None):
+        if examples is not None:
+            asked.append((goals.to(torch.float64), examples.positions.to(torch.float64)))
+        return ask(self, goals, counts, model, generator, around=around, limit=limit, examples=examples)
+
+    monkeypatch.setattr(CriticLessons, "ask", recording)
+    return asked
+
+
 def test_a_frontier_goal_is_one_bounded_step_from_the_nearest_known_position():
     known = torch.tensor([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]])
     targets = torch.tensor([[0.1, 0.0, 0.0], [0.0, 0.5, 0.0], [1.0, 0.3, 0.4], [0.7, 0.0, 0.0]])
@@ -32,15 +46,7 @@ def test_a_critic_searches_only_goals_within_the_step_of_d_and_never_asks_the_ik
     s = tiny_critic(6, exploration__goals="frontier", exploration__frontier_step=step, creation__brood=0)
     task = build_task(s)
     forbid_ik(monkeypatch, task)
-    asked = []  # (goals, D's positions) of every creation round's search
-    ask = CriticLessons.ask
-
-    def recording(self, goals, counts, model=None, generator=None, around=None, limit=None, examples=None):
-        if examples is not None:
-            asked.append((goals.to(torch.float64), examples.positions.to(torch.float64)))
-        return ask(self, goals, counts, model, generator, around=around, limit=limit, examples=examples)
-
-    monkeypatch.setattr(CriticLessons, "ask", recording)
+    asked = record_searches(monkeypatch)
     learner = run_steps(s, task)
     assert len(asked) >= 5 and learner.counts.labelled > 5
     to_d = torch.cat([torch.cdist(goals, d).min(dim=1).values for goals, d in asked])
@@ -73,15 +79,7 @@ def test_with_a_shrinking_step_every_goal_lies_within_the_step_of_its_round(monk
     )
     task = build_task(s)
     forbid_ik(monkeypatch, task)
-    asked = []  # (goals, D's positions) of every creation round's search
-    ask = CriticLessons.ask
-
-    def recording(self, goals, counts, model=None, generator=None, around=None, limit=None, examples=None):
-        if examples is not None:
-            asked.append((goals.to(torch.float64), examples.positions.to(torch.float64)))
-        return ask(self, goals, counts, model, generator, around=around, limit=limit, examples=examples)
-
-    monkeypatch.setattr(CriticLessons, "ask", recording)
+    asked = record_searches(monkeypatch)
     run_steps(s, task)
     late = [(goals, d) for goals, d in asked if d.shape[0] >= shrink]
     assert len(late) >= 2 and len(asked) > len(late)  # rounds both while the step shrinks and after
