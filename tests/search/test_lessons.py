@@ -367,6 +367,15 @@ def metrics(run: Path) -> list[dict]:
         partial(tiny_critic, exploration__goals="frontier", exploration__frontier_step=0.02, creation__brood=0),
         partial(tiny_critic, exploration__estimates="checked", exploration__estimate_tolerance=1e-2),
         partial(tiny_paths, exploration__path_steps=4),  # the checkpoint holds where the current path is
+        partial(  # the shrinking step and noise are read off |D|: nothing to checkpoint
+            tiny_movement,
+            exploration__goals="frontier",
+            exploration__frontier_step=0.2,
+            exploration__frontier_end=0.02,
+            exploration__frontier_shrink=20,
+            exploration__noise_end=0.05,
+            exploration__noise_shrink=20,
+        ),
     ],
 )
 def test_a_movement_run_resumed_is_bit_identical_to_one_run_through(tmp_path, make):
