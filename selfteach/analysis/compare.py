@@ -30,7 +30,7 @@ USAGE = """Compare self-teaching with its baselines over seeds at equal label bu
 
 Usage:
   selfteach-compare                      # the default set (5 methods) x 5 seeds, to 251 labels: about 10 min
-  selfteach-compare --methods all        # every method of the task's comparison (rvm1: 15, about 70 min)
+  selfteach-compare --methods all        # every method of the task's comparison (rvm1: 22; its 15 with a teacher about 70 min)
   selfteach-compare --quick              # smoke-sized, 2 seeds, about a minute
   selfteach-compare --from <sweep dir>   # only rebuild report.md / comparison.png
   selfteach-compare --seeds 3 --methods rvm1,rvm1_random stopping.max_labels=101
