@@ -82,7 +82,9 @@ def main() -> int:
             continue
         start = time.perf_counter()
         results[name] = fingerprint(name, args.steps)
-        print(f"{name}: {time.perf_counter() - start:.1f} s", "refused" if "refused" in results[name] else "", flush=True)
+        print(
+            f"{name}: {time.perf_counter() - start:.1f} s", "refused" if "refused" in results[name] else "", flush=True
+        )
     Path(args.out).write_text(json.dumps(results, indent=1, sort_keys=True))
     if args.compare:
         before = json.loads(Path(args.compare).read_text())

@@ -11,14 +11,18 @@ from .nets.development import Development
 from .nets.ensemble import GrowingEnsemble
 from .nets.network import GrowingMLP
 from .nets.scaling import Scaling
+from .run.budget import Budget
+from .run.records import Coverage, Recorder
 from .search.committee import Committee
 from .search.creation import Creation
-from .search.lessons import make_lessons
+from .search.lessons import GoalPaths, LessonSource, make_lessons
 from .search.reachability import Reachability
 from .search.selection import Selection
+from .search.sources import BoxSamples, Breeding, CandidateSource, GridPool, Passive
+from .tasks.capabilities import Categorized, Covering
 from .tasks.task import GridTask, build_task_of
 
-__all__ = ["seed_everything", "build_task", "build_learner", "DTYPES", "network_dtype"]
+__all__ = ["seed_everything", "build_task", "build_learner", "candidate_source", "DTYPES", "network_dtype"]
 
 
 def seed_everything(seed: int, threads: int | None = 1) -> torch.Generator:
@@ -81,22 +85,34 @@ def build_learner(
     adaptation = make_adaptation(settings.adaptation, generator)
     development = Development(settings.development)
     selection = Selection(settings.selection)
-    c = settings.creation
-    committee = Committee(c.committee) if c.committee.size else None
-    reachability = Reachability(c.reachability) if c.reachability.enabled else None
-    categories = task.categories if getattr(task, "has_categories", False) else None
-    lessons = make_lessons(settings.lessons, task, settings.exploration)
+    c, e = settings.creation, settings.exploration
+    lessons = make_lessons(settings.lessons, task, e)
     creation = Creation(
         task,
         c,
-        categories=categories,
-        committee=committee,
-        reachability=reachability,
+        categories=task.categories if isinstance(task, Categorized) else None,
+        committee=Committee(c.committee) if c.committee.size else None,
+        reachability=Reachability(c.reachability) if c.reachability.enabled else None,
         lessons=lessons,
-        goals=settings.exploration.goals,
-        frontier_step=settings.exploration.frontier_step,
-        frontier_end=settings.exploration.frontier_end,
-        frontier_shrink=settings.exploration.frontier_shrink,
+        goals=e.goals,
+        paths=GoalPaths(task.low, task.high, e.path_steps, e.home_return) if e.goals == "paths" else None,
+        frontier_step=e.frontier_step,
+        frontier_end=e.frontier_end,
+        frontier_shrink=e.frontier_shrink,
+    )
+    coverage = None
+    if settings.logging.coverage_mm is not None:
+        if not isinstance(task, Covering):  # validation refuses it by name first
+            raise TypeError(f"logging.coverage_mm: the task {type(task).__name__} does not measure coverage")
+        coverage = Coverage(task, settings.logging.coverage_mm)
+    recorder = Recorder(
+        task,
+        settings.method,
+        moves=lessons.moves,
+        lessons=settings.lessons,
+        scheduled=adaptation.full_fit_every is not None,
+        coverage=coverage,
+        committee=creation.committee is not None,
     )
     return SelfTeacher(
         task,
@@ -104,18 +120,28 @@ def build_learner(
         adaptation,
         development,
         selection,
-        creation,
-        settings.stopping,
+        candidate_source(settings, task, creation, lessons, selection),
+        lessons,
+        Budget(settings.stopping, moves=lessons.moves),
         generator,
+        recorder,
+        creation=creation,
         seed_examples=settings.seed_examples,
-        schedule=c.schedule,
-        source=c.source,
-        pool=c.pool,
-        pool_samples=c.pool_samples,
-        method=settings.method,
         eval_every=settings.logging.eval_every,
         scaling=scaling,
         bootstrap_seed=bootstrap_seed,
-        lessons=settings.lessons,
-        coverage_mm=settings.logging.coverage_mm,
     )
+
+
+def candidate_source(
+    settings: ExperimentSettings, task: GridTask, creation: Creation, lessons: LessonSource, selection: Selection
+) -> CandidateSource:
+    """The candidate source of ``settings``: passive training, the genetic creation, the grid's pool or the box's samples."""
+    c = settings.creation
+    if settings.method == "passive":
+        return Passive(task)
+    if c.source == "genetic":
+        return Breeding(task, creation, lessons, every_step=c.schedule == "every_step")
+    if task.gridded:
+        return GridPool(task, lessons, c.pool, needs_labels=selection.needs_labels)
+    return BoxSamples(task, lessons, c.pool, c.pool_samples, creation.random_positions)

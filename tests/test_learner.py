@@ -10,7 +10,7 @@ import pytest
 import torch
 from helpers import ROOT, slow_except, tiny
 
-import selfteach.learner as learner_module
+import selfteach.run.records as records_module
 from selfteach import load_model
 from selfteach.build import build_learner, build_task, seed_everything
 from selfteach.config.settings import CodeSettings, ExperimentSettings
@@ -325,13 +325,13 @@ def test_step_iterations_caps_the_phases_between_steps_and_fits_the_last_step_fu
 
 def counting(monkeypatch) -> list:
     calls = []
-    real = learner_module.evaluate
+    real = records_module.evaluate
 
     def evaluate(network, examples, task, prefix=""):
         calls.append(len(examples))
         return real(network, examples, task, prefix)
 
-    monkeypatch.setattr(learner_module, "evaluate", evaluate)
+    monkeypatch.setattr(records_module, "evaluate", evaluate)
     return calls
 
 

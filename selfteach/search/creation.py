@@ -21,7 +21,7 @@ from .genetics import (
     two_point_crossover,
     unique_rows,
 )
-from .lessons import TeacherLessons
+from .lessons import GoalPaths, LessonSource, TeacherLessons
 from .reachability import Reachability, unit_cube
 from .schedule import shrinking
 from .selection import farthest_first
@@ -53,7 +53,6 @@ class CreationRound:
     rejected: Tensor  # input codes of the unanswered queries
     counts: CreationCounts
     estimates: Tensor | None = None  # (len(examples),) the label-free estimate of each labelled child
-    weights: Tensor | None = None  # (len(examples),) each movement's weight in adaptation (goal babbling)
 
 
 def most_novel(candidates: Tensor, known: Tensor, k: int, low: Tensor, high: Tensor) -> Tensor:
@@ -129,18 +128,22 @@ class Creation:
         categories=None,
         committee=None,
         reachability: Reachability | None = None,
-        lessons=None,
+        lessons: LessonSource | None = None,
         goals: str = "bred",
+        paths: GoalPaths | None = None,
         frontier_step: float = 0.03,
         frontier_end: float | None = None,
         frontier_shrink: int = 0,
     ) -> None:
         self.task = task
         # Who answers a goal (selfteach.search.lessons): the teacher by default, or the arm's own movement
-        self.lessons = TeacherLessons(task) if lessons is None else lessons
+        self.lessons: LessonSource = TeacherLessons(task) if lessons is None else lessons
         # bred (eq. 11-13) | uniform: drawn at random in the box | paths: goal babbling's | frontier: a bounded
         # step beyond D (frontier_goals), frontier_step metres at most
         self.goals = goals
+        if goals == "paths" and paths is None:
+            raise ValueError("goals='paths' takes the GoalPaths it walks (paths=...)")
+        self.paths = paths  # goals=paths: goal babbling's paths, from D's first example (the home posture's movement)
         self.frontier_step = float(frontier_step)
         # a shrinking step: linearly from frontier_step with D empty to frontier_end at frontier_shrink examples
         self.frontier_end = None if frontier_end is None else float(frontier_end)
@@ -282,7 +285,7 @@ class Creation:
         told = self._answers_so_far(positions, known, reachable, unreachable, rule_on)
         estimates = estimate(inputs) if estimate is not None and positions.shape[0] else None
         batch = self.reachability.batch if rule_on and self.reachability.batch else 0
-        parts, rejected_parts, estimate_parts, weight_parts, skipped = [], [], [], [], 0
+        parts, rejected_parts, estimate_parts, skipped = [], [], [], 0
         asked = 0
         wanted = self.offspring if limit is None else min(self.offspring, max(0, int(limit)))
         counts.limited = int(wanted < self.offspring)
@@ -302,11 +305,9 @@ class Creation:
             ask_pos = cand_pos[keep]
             # the movements a budget leaves this round (a critic's search spends several per goal)
             left = None if limit is None else int(limit) - counts.movements
-            examples, reachable_mask = self.ask(ask_pos, counts, model, generator, left, train)
-            parts.append(examples)
-            weights = getattr(self.lessons, "last_weights", None)
-            if weights is not None:
-                weight_parts.append(weights)
+            lessons = self.lessons.ask(ask_pos, counts, model=model, generator=generator, limit=left, known=train)
+            reachable_mask = lessons.answered
+            parts.append(lessons.examples)
             if label_free is not None:
                 estimate_parts.append(label_free[keep][reachable_mask])
             if self.lessons.rejects_goals:
@@ -325,8 +326,7 @@ class Creation:
             return CreationRound(train.empty(), inputs[:0], counts)
         labelled = torch.cat(estimate_parts) if estimate_parts else None
         rejected = torch.cat(rejected_parts) if rejected_parts else inputs[:0]
-        weights = torch.cat(weight_parts) if weight_parts else None
-        return CreationRound(Examples.cat(parts), rejected, counts, labelled, weights)
+        return CreationRound(Examples.cat(parts), rejected, counts, labelled)
 
     # ------------------------------------------------------------------ the steps of a round
     def start_region(
@@ -362,7 +362,11 @@ class Creation:
         if self.goals == "uniform":  # goals at random in the box, no parents (real genes: the box scaled to [0, 1])
             genomes = self.uniform_genomes(max(self.offspring, self.brood), generator)
         elif self.goals == "paths":  # the next goals along goal babbling's paths (movement lessons)
-            genomes = self.positions_to_genes(self.lessons.path_goals(max(self.offspring, self.brood), generator))
+            paths = self.paths
+            assert paths is not None  # the constructor takes them with goals=paths
+            if paths.home is None:  # the paths start where D's first example, the home posture's movement, is
+                paths.start(train.positions[0])
+            genomes = self.positions_to_genes(paths.next(max(self.offspring, self.brood), generator))
         elif self.goals == "frontier":  # a bounded step from D's nearest example towards points drawn in the box
             targets, _ = self.genes_to_positions(self.uniform_genomes(max(self.offspring, self.brood), generator))
             goals = frontier_goals(targets.to(torch.float64), train.positions, self.step_at(len(train)))
@@ -442,19 +446,13 @@ class Creation:
             return most_critical_novel(positions, told.known, weights, take, low, high, power)
         return torch.sort(weights, descending=True, stable=True).indices[:take]
 
-    def ask(
-        self,
-        positions: Tensor,
-        counts: CreationCounts,
-        model=None,
-        generator: torch.Generator | None = None,
-        limit: int | None = None,
-        train: Examples | None = None,
-    ) -> tuple[Examples, Tensor]:
-        """The lessons for goals ``positions`` (the teacher's labels, the arm's movements by ``model``, a critic's
-        searches of at most ``limit`` movements, started also from D = ``train``'s nearest examples): the
-        examples and which goals gave one. Counts the lessons."""
-        return self.lessons.ask(positions, counts, model, generator, limit=limit, examples=train)
+    def state(self) -> dict:
+        """What creation carries between steps: where goal babbling's paths are (nothing otherwise)."""
+        return {} if self.paths is None else {"paths": self.paths.state()}
+
+    def load_state(self, state: dict) -> None:
+        if self.paths is not None and "paths" in state:
+            self.paths.load_state(state["paths"])
 
 
 @dataclass

@@ -15,101 +15,160 @@ bound them alike.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
 
 import torch
 from torch import Tensor
 
 from ..config.settings import ExplorationSettings
+from ..tasks.capabilities import Movable, Searchable
+from ..tasks.interface import Task
 from ..tasks.task import Examples
 from .counts import CreationCounts
 from .schedule import shrinking
 
-__all__ = ["TeacherLessons", "MovementLessons", "CriticLessons", "make_lessons", "direction_efficiency_weights"]
+__all__ = [
+    "Lessons",
+    "LessonSource",
+    "TeacherLessons",
+    "MovementLessons",
+    "CriticLessons",
+    "Motion",
+    "GoalPaths",
+    "make_lessons",
+    "direction_efficiency_weights",
+]
+
+
+@dataclass
+class Lessons:
+    """What one ``ask`` gave: the examples (each with its weight) and the (N,) mask of the goals that gave one.
+
+    A critic's search may add examples that answer no goal of its own (its located trials), so
+    ``len(examples)`` can exceed ``answered.sum()``."""
+
+    examples: Examples
+    answered: Tensor
+
+
+@runtime_checkable
+class LessonSource(Protocol):
+    """Who answers the learner's goals: one lesson source per run (``lessons`` in the settings).
+
+    - ``ask`` answers a batch of goals (N, D) in order, counts what it spent in ``counts`` and returns
+      :class:`Lessons`; ``limit`` caps the lessons it may spend, ``model`` is the net as the loop sees it
+      (codes in and out), ``known`` is D (whose nearest examples a search may start from).
+    - ``seed`` makes D's first ``count`` examples (drawn from ``generator``): the teacher's are random
+      answered grid examples, a movement source's the home posture and movements from it.
+    - ``rejects_goals``: a goal that gave nothing is never bred again (the teacher's unreachable targets).
+    - ``moves``: each lesson is a movement of the arm, counted by ``stopping.max_movements``.
+    - ``weighs``: its examples carry weights that adaptation reads (``Examples.weight``).
+    - ``state``/``load_state``: what it carries between steps, for a checkpoint.
+    """
+
+    name: str
+    rejects_goals: bool
+    moves: bool
+    weighs: bool  # its examples carry weights that adaptation reads (goal babbling's)
+
+    def ask(
+        self,
+        goals: Tensor,
+        counts: CreationCounts,
+        *,
+        model=None,
+        generator: torch.Generator | None = None,
+        limit: int | None = None,
+        known: Examples | None = None,
+    ) -> Lessons: ...
+
+    def seed(self, count: int, counts: CreationCounts, generator: torch.Generator) -> Examples: ...
+
+    def state(self) -> dict: ...
+
+    def load_state(self, state: dict) -> None: ...
 
 
 class TeacherLessons:
     """Type 4: the task's teacher labels each goal; a goal it cannot reach is rejected and never asked again."""
 
+    name = "teacher"
     rejects_goals = True
+    moves = False
+    weighs = False
 
-    def __init__(self, task) -> None:
+    def __init__(self, task: Task) -> None:
         self.task = task
 
     def ask(
         self,
         goals: Tensor,
         counts: CreationCounts,
+        *,
         model=None,
         generator: torch.Generator | None = None,
         limit: int | None = None,
-        examples: Examples | None = None,
-    ) -> tuple[Examples, Tensor]:
+        known: Examples | None = None,
+    ) -> Lessons:
         """The labelled goals and the (N,) mask of those the teacher answered; counts the queries."""
         examples, reached = self.task.label(goals)
         counts.queries += goals.shape[0]
         counts.unreachable += int((~reached).sum())
         counts.labelled += len(examples)
-        return examples, reached
+        return Lessons(examples, reached)
+
+    def seed(self, count: int, counts: CreationCounts, generator: torch.Generator) -> Examples:
+        """``count`` answered grid examples drawn at random (the reference set's, without a grid), each a query."""
+        space = self.task.space.examples
+        order = torch.randperm(len(space), generator=generator)
+        counts.queries += count
+        counts.labelled += count
+        return space.take(order[:count])
+
+    def state(self) -> dict:
+        return {}
+
+    def load_state(self, state: dict) -> None:
+        pass
 
 
-class MovementLessons:
-    """Type 6: the arm moves towards each goal by the learner's answer and learns where the hand went.
+class Motion:
+    """How a movement source moves the arm (METHOD.md §12): the angles it sends for a goal, and the movement.
 
-    ``exploration.policy``: ``prediction`` moves by the decoded output of ``model`` for the goal plus
-    Gaussian noise of ``exploration.noise`` radians per joint; ``random`` draws the joint angles
-    uniformly within their limits (motor babbling: the goal is ignored). A movement whose hand lands
-    outside the box, or whose closing joint would pass its limit, is wasted: counted as a lesson
-    (``queries``, ``movements``) and as ``unreachable``, no example. Goals are never rejected: a
-    wasted movement says the learner's answer was poor, not that the goal is out of reach.
+    ``exploration.policy``: ``prediction`` moves by the decoded output of the model for the goal plus
+    Gaussian noise of ``exploration.noise`` radians per joint (``noise_end``/``noise_shrink``: a noise that
+    shrinks linearly as D grows); ``random`` draws the joint angles uniformly within their limits (motor
+    babbling: the goal is ignored). A movement whose hand lands outside the task's domain, or whose
+    closing joint would pass its limit, is wasted: counted as a lesson (``queries``, ``movements``) and
+    as ``unreachable``, no example.
     """
 
-    rejects_goals = False
-
-    def __init__(self, task, settings: ExplorationSettings) -> None:
+    def __init__(self, task: Movable, settings: ExplorationSettings) -> None:
         self.task = task
         self.noise = float(settings.noise)
-        # a noise that shrinks as D grows: linearly to noise_end radians at noise_shrink examples
         self.noise_end = None if settings.noise_end is None else float(settings.noise_end)
         self.noise_shrink = int(settings.noise_shrink)
         self.policy = settings.policy
-        self.weighting = settings.weighting
-        # goal babbling: (goal, reached position, angles) of the last kept movement, which the next one's
-        # weight compares with; the home posture's movement before the first
-        self.last: tuple[Tensor, Tensor, Tensor] | None = None
-        self.last_weights: Tensor | None = None  # the weights of the kept movements of the last ask; None: unweighted
-        self.paths = GoalPaths(task.low, task.high, settings.path_steps, settings.home_return)
-
-    def start(self, home: Examples) -> None:
-        """The sequence of movements begins at ``home`` (one example: the home posture's movement)."""
-        position = home.positions[0].to(torch.float64)
-        self.last = (position, position, home.angles[0].to(torch.float64))
-        self.paths.start(position)
-
-    def state(self) -> dict:
-        return {"last": self.last, "paths": self.paths.state()}
-
-    def load_state(self, state: dict) -> None:
-        self.last = state["last"]
-        if "paths" in state:  # a run whose goals were never on paths saved none
-            self.paths.load_state(state["paths"])
-
-    def path_goals(self, count: int, generator: torch.Generator) -> Tensor:
-        """The next ``count`` goals (count, D) along goal babbling's paths (``exploration.goals: paths``)."""
-        return self.paths.next(count, generator)
 
     def noise_at(self, examples: int) -> float:
         """The movement's noise (radians) with ``examples`` in D: ``exploration.noise``, or the shrinking noise's."""
         return shrinking(self.noise, self.noise_end, self.noise_shrink, examples)
 
+    def answers(self, goals: Tensor, model) -> Tensor:
+        """The model's decoded answers (N, joints), float64, for ``goals`` (N, D), without exploration noise."""
+        with torch.no_grad():
+            return self.task.decode_angles(model(self.task.encode_positions(goals))).to(torch.float64)
+
     def angles_for(
         self,
         goals: Tensor,
         model,
-        generator: torch.Generator,
+        generator: torch.Generator | None,
         around: Tensor | None = None,
         noise: float | None = None,
     ) -> Tensor:
-        """The joint angles (N, joints), float64, the arm is sent to for ``goals`` (N, 3); ``around`` (joints,)
+        """The joint angles (N, joints), float64, the arm is sent to for ``goals`` (N, D); ``around`` (joints,)
         replaces the learner's answer (the seed movements from the home posture, before any training);
         ``noise`` replaces ``exploration.noise``."""
         low = self.task.joint_low.to(torch.float64)
@@ -120,8 +179,7 @@ class MovementLessons:
         if around is not None:
             angles = around.to(torch.float64).expand(n, -1).clone()
         else:
-            with torch.no_grad():
-                angles = self.task.decode_angles(model(self.task.encode_positions(goals))).to(torch.float64)
+            angles = self.answers(goals, model)
         noise = self.noise if noise is None else noise
         if noise:
             angles = angles + noise * torch.randn(n, low.shape[0], generator=generator, dtype=torch.float64)
@@ -137,30 +195,86 @@ class MovementLessons:
         counts.labelled += len(examples)
         return examples, kept
 
+    def home(self, counts: CreationCounts) -> Examples:
+        """The home posture's movement (one example); ValueError where its hand lies outside the task's domain."""
+        examples, _ = self.move(self.task.home_angles.to(torch.float64).unsqueeze(0), counts)
+        if not len(examples):
+            raise ValueError(
+                "task.teacher.home: the home posture puts the hand outside the workspace box; movements start from it"
+            )
+        return examples
+
+
+class MovementLessons:
+    """Type 6: the arm moves towards each goal by the learner's answer and learns where the hand went.
+
+    The example is the movement's own, the position the hand reached and the angles that reached it, by
+    forward kinematics alone (:class:`Motion`). Goals are never rejected: a wasted movement says the
+    learner's answer was poor, not that the goal is out of reach. With ``exploration.weighting:
+    direction_efficiency`` each kept movement's example carries goal babbling's weight w_dir · w_eff
+    (:func:`direction_efficiency_weights`), against the movement kept before it.
+    """
+
+    name = "movement"
+    rejects_goals = False
+    moves = True
+
+    def __init__(self, task: Movable, settings: ExplorationSettings) -> None:
+        self.task = task
+        self.motion = Motion(task, settings)
+        self.weighting = settings.weighting
+        self.weighs = settings.weighting != "none"
+        # goal babbling: (goal, reached position, angles) of the last kept movement, which the next one's
+        # weight compares with; the home posture's movement before the first
+        self.last: tuple[Tensor, Tensor, Tensor] | None = None
+
+    def state(self) -> dict:
+        return {"last": self.last}
+
+    def load_state(self, state: dict) -> None:
+        self.last = state.get("last")
+
+    def seed(self, count: int, counts: CreationCounts, generator: torch.Generator) -> Examples:
+        """The home posture's movement, then ``count - 1`` movements from it by the exploration noise (the
+        untrained net answers nothing): D's seed examples; those that land outside the box are wasted."""
+        home = self.motion.home(counts)
+        position = home.positions[0].to(torch.float64)
+        self.last = (position, position, home.angles[0].to(torch.float64))
+        if count <= 1:
+            return home
+        goals = home.positions.expand(count - 1, home.positions.shape[1])
+        noise = self.motion.noise_at(0)
+        more = self._moved(
+            goals, self.motion.angles_for(goals, None, generator, around=home.angles[0], noise=noise), counts
+        )
+        return Examples.cat([home, more.examples])
+
     def ask(
         self,
         goals: Tensor,
         counts: CreationCounts,
+        *,
         model=None,
         generator: torch.Generator | None = None,
-        around: Tensor | None = None,
         limit: int | None = None,
-        examples: Examples | None = None,
-    ) -> tuple[Examples, Tensor]:
-        """One movement per goal (N, 3), in order: the kept movements' examples and the (N,) kept mask. With
-        goal babbling's weighting, ``last_weights`` then holds the kept movements' w_dir · w_eff."""
-        noise = self.noise_at(len(examples) if examples is not None else 0)
-        examples, kept = self.move(self.angles_for(goals, model, generator, around, noise), counts)
-        self.last_weights = None
-        if self.weighting != "none":
+        known: Examples | None = None,
+    ) -> Lessons:
+        """One movement per goal (N, D), in order: the kept movements' examples and the (N,) kept mask."""
+        noise = self.motion.noise_at(len(known) if known is not None else 0)
+        return self._moved(goals, self.motion.angles_for(goals, model, generator, noise=noise), counts)
+
+    def _moved(self, goals: Tensor, angles: Tensor, counts: CreationCounts) -> Lessons:
+        examples, kept = self.motion.move(angles, counts)
+        if self.weighting != "none" and self.last is not None:
             aimed = goals[kept].to(torch.float64)
-            self.last_weights = direction_efficiency_weights(aimed, examples.positions, examples.angles, self.last)
+            weights = direction_efficiency_weights(aimed, examples.positions, examples.angles, self.last)
+            examples = examples.weighted(weights)
             if len(examples):
                 self.last = (aimed[-1], examples.positions[-1].to(torch.float64), examples.angles[-1].to(torch.float64))
-        return examples, kept
+        return Lessons(examples, kept)
 
 
-class CriticLessons(MovementLessons):
+class CriticLessons:
     """Type 5: for a goal the environment tells only how far the hand ended from it; the learner searches the angles.
 
     Each trial is one movement, of which only the distance from the goal is read: the hand's position never
@@ -202,8 +316,13 @@ class CriticLessons(MovementLessons):
     the best of those and the net's answer.
     """
 
-    def __init__(self, task, settings: ExplorationSettings) -> None:
-        super().__init__(task, settings)
+    name = "critic"
+    moves = True
+    weighs = False
+
+    def __init__(self, task: Searchable, settings: ExplorationSettings) -> None:
+        self.task = task
+        self.motion = Motion(task, settings)  # how a trial moves the arm, and the net's answers with noise
         # exploration.give_up=reject: a goal given up is never bred again, and creation.reachability learns from it
         self.rejects_goals = settings.give_up == "reject"
         self.kind = settings.search
@@ -424,7 +543,7 @@ class CriticLessons(MovementLessons):
         """The genetic search (see the class) from ``starts`` (S, joints): (best angles, distance, trials spent),
         at most ``budget`` trials; it stops at the first generation within the tolerance."""
         joints = starts.shape[1]
-        sigma = self.noise
+        sigma = self.motion.noise
         size = min(self.population, budget)
         seeded = min(starts.shape[0], size)
         pop = starts[0].expand(size, joints).clone()
@@ -461,26 +580,56 @@ class CriticLessons(MovementLessons):
         order = torch.argsort((positions - goal.to(torch.float64)).norm(dim=1), stable=True)[:k]
         return positions[order], examples.angles[order].to(torch.float64)
 
+    def state(self) -> dict:
+        return {}
+
+    def load_state(self, state: dict) -> None:
+        pass
+
+    def seed(self, count: int, counts: CreationCounts, generator: torch.Generator) -> Examples:
+        """The home posture's movement, then ``count - 1`` searches for its position started from the home
+        posture with the exploration noise (the untrained net answers nothing)."""
+        home = self.motion.home(counts)
+        if count <= 1:
+            return home
+        goals = home.positions.expand(count - 1, home.positions.shape[1])
+        more = self._search_all(goals, counts, None, generator, None, None, around=home.angles[0])
+        return Examples.cat([home, more.examples])
+
     def ask(
         self,
         goals: Tensor,
         counts: CreationCounts,
+        *,
         model=None,
         generator: torch.Generator | None = None,
-        around: Tensor | None = None,
         limit: int | None = None,
-        examples: Examples | None = None,
-    ) -> tuple[Examples, Tensor]:
+        known: Examples | None = None,
+    ) -> Lessons:
         """A search per goal (N, 3), in order, while ``limit`` movements are left: the kept goals with their best
         angles and the (N,) kept mask. Counts a query per goal searched and a movement per trial. ``examples``
         (D) lends its nearest examples' angles as starts (``exploration.neighbours``). With
         ``exploration.estimates: checked`` each search's located trials follow its goal's example, in the
         order they were made, given up or not (they count as labelled, not as queries)."""
-        directed = self.kind == "directed" and model is not None and self.policy == "prediction"
+        return self._search_all(goals, counts, model, generator, limit, known)
+
+    def _search_all(
+        self,
+        goals: Tensor,
+        counts: CreationCounts,
+        model,
+        generator: torch.Generator | None,
+        limit: int | None,
+        examples: Examples | None,
+        around: Tensor | None = None,
+    ) -> Lessons:
+        directed = self.kind == "directed" and model is not None and self.motion.policy == "prediction"
         if directed:
             starts, jacobians = self.answers(goals, model), self.jacobians(goals, model)
         else:
-            starts = self.angles_for(goals, model, generator, around) if self.policy == "prediction" else None
+            starts = (
+                self.motion.angles_for(goals, model, generator, around) if self.motion.policy == "prediction" else None
+            )
         left = int(1 << 62) if limit is None else int(limit)
         kept = torch.zeros(goals.shape[0], dtype=torch.bool)
         positions, angles = [], []
@@ -488,7 +637,7 @@ class CriticLessons(MovementLessons):
             if left <= 0:
                 break
             goal = goals[i].to(torch.float64)
-            start = starts[i] if starts is not None else self.angles_for(goals[i : i + 1], model, generator)[0]
+            start = starts[i] if starts is not None else self.motion.angles_for(goals[i : i + 1], model, generator)[0]
             near_positions, near_angles = self.nearest(goal, examples)
             if directed:
                 near_angles = near_angles + (goal - near_positions)[:, self.axes] @ jacobians[i].T
@@ -508,11 +657,10 @@ class CriticLessons(MovementLessons):
                     positions.append(self.located[index][0])
                     angles.append(self.located[index][1])
         counts.labelled += len(positions)
-        self.last_weights = None
         dims, joints = goals.shape[1], self.task.joint_low.shape[0]
         pos = torch.stack(positions).to(self.task.dtype) if positions else torch.zeros(0, dims, dtype=self.task.dtype)
         ang = torch.stack(angles).to(self.task.dtype) if angles else torch.zeros(0, joints, dtype=self.task.dtype)
-        return Examples(pos, ang, self.task.encode_positions(pos), self.task.encode_angles(ang)), kept
+        return Lessons(Examples(pos, ang, self.task.encode_positions(pos), self.task.encode_angles(ang)), kept)
 
 
 class GoalPaths:
@@ -563,13 +711,20 @@ class GoalPaths:
         return out
 
 
-def make_lessons(lessons: str, task, exploration: ExplorationSettings):
-    """The lessons of ``lessons`` (``teacher``, ``movement`` or ``critic``) on ``task``."""
+def make_lessons(lessons: str, task: Task, exploration: ExplorationSettings) -> LessonSource:
+    """The lessons of ``lessons`` (``teacher``, ``movement`` or ``critic``) on ``task``; a movement source needs a
+    task that moves (:class:`~selfteach.tasks.interface.Movable`: validation refuses the others by name)."""
+    if lessons == "teacher":
+        return TeacherLessons(task)
+    if not isinstance(task, Movable):
+        raise TypeError(f"lessons={lessons} moves the arm; the task {type(task).__name__} cannot move")
     if lessons == "movement":
         return MovementLessons(task, exploration)
-    if lessons == "critic":
-        return CriticLessons(task, exploration)
-    return TeacherLessons(task)
+    if not isinstance(task, Searchable):
+        raise TypeError(
+            f"lessons=critic searches by the hand's position; the task {type(task).__name__} cannot be searched"
+        )
+    return CriticLessons(task, exploration)
 
 
 def direction_efficiency_weights(

@@ -10,7 +10,7 @@ from torch import Tensor
 
 __all__ = ["Examples", "ExampleSpace", "EXAMPLE_FIELDS"]
 
-EXAMPLE_FIELDS = ("positions", "values", "inputs", "targets", "generation")
+EXAMPLE_FIELDS = ("positions", "values", "inputs", "targets", "generation", "weight")
 
 
 @dataclass
@@ -22,18 +22,22 @@ class Examples:
     readable as ``angles``), a classifier's class. ``generation`` is the step s an example joined the
     learner's sets (METHOD.md §2): 0 for the seed examples, a pool and the grid, s for a child bred in
     step s (in C) or a candidate selected into D in step s; the run's figures and training_set.json
-    read it from D.
+    read it from D. ``weight`` is the example's weight in adaptation where its lesson source weighs its
+    lessons (goal babbling's w_dir · w_eff, :mod:`selfteach.search.lessons`); 1 otherwise.
     """
 
     positions: Tensor  # (N, D): the teacher's inputs (an arm's flange targets, metres)
     values: Tensor  # (N, A): the teacher's answers (an arm's joint angles, radians; the spirals' class)
     inputs: Tensor  # (N, input units)
     targets: Tensor  # (N, output units): the values in the output code
-    generation: Tensor | None = None  # (N,) long; None: every example of generation 0
+    generation: Tensor = None  # type: ignore[assignment]  # (N,) long; None given: every example of generation 0
+    weight: Tensor = None  # type: ignore[assignment]  # (N,) float64; None given: every example weighs 1
 
     def __post_init__(self) -> None:
         if self.generation is None:
             self.generation = torch.zeros(self.positions.shape[0], dtype=torch.long)
+        if self.weight is None:
+            self.weight = torch.ones(self.positions.shape[0], dtype=torch.float64)
 
     @property
     def angles(self) -> Tensor:
@@ -58,6 +62,13 @@ class Examples:
             self.inputs,
             self.targets,
             torch.full((len(self),), int(step), dtype=torch.long),
+            self.weight,
+        )
+
+    def weighted(self, weight: Tensor) -> Examples:
+        """These examples with weights ``weight`` (N,)."""
+        return Examples(
+            self.positions, self.values, self.inputs, self.targets, self.generation, weight.to(torch.float64)
         )
 
     @staticmethod
@@ -70,8 +81,9 @@ class Examples:
 
     @staticmethod
     def from_dict(data: Mapping[str, Tensor]) -> Examples:
-        """The batch :meth:`as_dict` gave; ValueError unless it holds exactly ``EXAMPLE_FIELDS``."""
-        if set(data) != set(EXAMPLE_FIELDS):
+        """The batch :meth:`as_dict` gave; ValueError unless it holds exactly ``EXAMPLE_FIELDS`` (a batch saved
+        before examples carried weights, without ``weight``, weighs 1 each)."""
+        if set(data) - {"weight"} != set(EXAMPLE_FIELDS) - {"weight"} or not set(data) <= set(EXAMPLE_FIELDS):
             raise ValueError(f"Examples are {', '.join(EXAMPLE_FIELDS)}; got {', '.join(sorted(data))}")
         return Examples(**data)
 

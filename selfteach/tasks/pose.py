@@ -29,11 +29,12 @@ import torch
 from torch import Tensor
 
 from ..config.settings import TaskSettings
+from .capabilities import Covering, Movable
 from .metrics import grid_scores
-from .task import Examples, IKTask, unknown_params
+from .task import ArmTask, Examples, unknown_params
 from .teacher import KinematicTeacher, rotation_angle
 
-__all__ = ["PoseTask", "PoseTeacher", "rotation_matrix", "PARAMS"]
+__all__ = ["PoseTask", "PoseTeacher", "rotation_matrix", "rotation_vector", "PARAMS"]
 
 # task.params of this task and their defaults.
 PARAMS = {"max_rotation_deg": 30.0}
@@ -49,6 +50,18 @@ def rotation_matrix(rotvec: Tensor) -> Tensor:
     kx = kx - kx.transpose(1, 2)
     s, c = torch.sin(angle)[:, :, None], torch.cos(angle)[:, :, None]
     return torch.eye(3, dtype=r.dtype) + s * kx + (1 - c) * (kx @ kx)
+
+
+def rotation_vector(rotation: Tensor) -> Tensor:
+    """(N, 3) rotation vectors r of rotations (N, 3, 3), radians: the inverse of :func:`rotation_matrix` for
+    angles below π (a half turn's axis is ill-defined: its rows come out inaccurate)."""
+    m = rotation.to(torch.float64)
+    cos = ((m.diagonal(dim1=1, dim2=2).sum(dim=1) - 1.0) / 2.0).clamp(-1.0, 1.0)
+    angle = torch.acos(cos)
+    twice_sin_axis = torch.stack([m[:, 2, 1] - m[:, 1, 2], m[:, 0, 2] - m[:, 2, 0], m[:, 1, 0] - m[:, 0, 1]], dim=1)
+    sin = torch.sin(angle)
+    scale = torch.where(sin > 1e-8, angle / (2.0 * sin.clamp_min(1e-300)), 0.5 + angle**2 / 12.0)
+    return twice_sin_axis * scale.unsqueeze(1)
 
 
 class PoseTeacher:
@@ -104,6 +117,14 @@ class PoseTeacher:
             angles[asked], reached[asked] = got.to(torch.float64), ok
         return angles, reached
 
+    def points_of(self, angles: Tensor) -> Tensor:
+        """(N, dims) points of the poses that joint angles (N, 6) put the flange in: the position, and with six
+        coordinates the rotation vector of the orientation's deviation from the nominal one."""
+        pose = self.arm.forward_pose(angles.to(torch.float64)).to(torch.float64)
+        if self.dims == 3:
+            return pose[:, :3, 3]
+        return torch.cat([pose[:, :3, 3], rotation_vector(pose[:, :3, :3] @ self.nominal.T)], dim=1)
+
     def pose_errors(self, angles: Tensor, points: Tensor) -> tuple[Tensor, Tensor]:
         """(N,) position error (metres) and (N,) orientation error (radians) of angles against the asked poses."""
         reached = self.arm.forward_pose(angles.to(torch.float64)).to(torch.float64)
@@ -111,8 +132,13 @@ class PoseTeacher:
         return (reached[:, :3, 3] - goal[:, :3, 3]).norm(dim=1), rotation_angle(reached[:, :3, :3], goal[:, :3, :3])
 
 
-class PoseTask(IKTask):
-    """A six-joint arm's flange pose (3 coordinates: position; 6: position and orientation) to its angles."""
+class PoseTask(ArmTask, Movable, Covering):
+    """A six-joint arm's flange pose (3 coordinates: position; 6: position and orientation) to its angles.
+
+    It moves (:class:`Movable`): a movement's example is the pose its angles put the flange in, by forward
+    kinematics alone (with three coordinates the orientation is not the nominal one, so validation refuses
+    movements there); it measures coverage by the position error (:class:`Covering`). A critic cannot search
+    it: its trials' distances would mix metres and radians."""
 
     metric_names = (
         "G",
@@ -149,6 +175,30 @@ class PoseTask(IKTask):
         if self.teacher.dims != 6:
             return super().inside(positions)
         return positions[:, 3:].to(torch.float64).norm(dim=1) <= self.teacher.max_rotation
+
+    @property
+    def home_angles(self) -> Tensor:
+        """The home posture's angles (6,), radians: where movements start."""
+        arm = self.teacher.arm
+        return arm.home[arm.index]
+
+    def move(self, angles: Tensor) -> tuple[Examples, Tensor]:
+        """Move the arm to ``angles`` (N, 6), clamped to the joint limits, and read the flange's pose: the kept
+        movements (those whose pose lies in the task's domain: the box and, with six coordinates, the ball of
+        rotation vectors) as Examples and the (N,) kept mask. Forward kinematics only: no IK is solved."""
+        completed, holds = self.teacher.arm.complete(angles.to(torch.float64))
+        points = self.teacher.points_of(completed)
+        eps = 1e-9
+        inside = ((points >= self.low - eps) & (points <= self.high + eps)).all(dim=1) & self.inside(points)
+        kept = holds & inside & torch.isfinite(points).all(dim=1)
+        pos = points[kept].to(self.dtype)
+        ang = completed[kept].to(self.dtype)
+        return Examples(pos, ang, self.encode_positions(pos), self.encode_angles(ang)), kept
+
+    def reach_errors_mm(self, outputs: Tensor, examples: Examples) -> Tensor:
+        """(N,) distance, mm, from each example's position to where the decoded ``outputs`` put the flange."""
+        position, _ = self.teacher.pose_errors(self.decode_angles(outputs), examples.positions)
+        return position * 1000.0
 
     def metrics(self, outputs: Tensor, examples: Examples) -> dict[str, float]:
         """G, the joint-angle error (degrees), the mean and median position (mm) and orientation (degrees)

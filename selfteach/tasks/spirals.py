@@ -25,6 +25,7 @@ from typing import Any
 import torch
 from torch import Tensor
 
+from .capabilities import Categorized
 from .metrics import grid_scores
 from .task import Examples, FunctionTeacher, GridTask, unknown_params
 
@@ -66,7 +67,7 @@ def spiral_class(
     return classes[torch.cat(nearest)] if nearest else classes[:0]
 
 
-class SpiralsTask(GridTask):
+class SpiralsTask(GridTask, Categorized):
     """Two spirals: points (x, y) in a box to their class, 0 or 1; ``task.kind: spirals``."""
 
     metric_names = ("G", "accuracy", "error_rate", "error")

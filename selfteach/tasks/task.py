@@ -12,6 +12,7 @@ from torch import Tensor
 
 from ..config.resources import package_data
 from ..config.settings import TaskSettings
+from .capabilities import Covering, Searchable
 from .codes import VectorCode, vector_code
 from .examples import EXAMPLE_FIELDS, Examples, ExampleSpace
 from .metrics import grid_scores
@@ -22,6 +23,7 @@ __all__ = [
     "ExampleSpace",
     "EXAMPLE_FIELDS",
     "GridTask",
+    "ArmTask",
     "IKTask",
     "FunctionTeacher",
     "redraw_outside",
@@ -387,13 +389,10 @@ class GridTask:
         return cat.take(torch.arange(min(n, len(cat))))
 
 
-class IKTask(GridTask):
-    """Inverse kinematics of an arm: positions in a workspace box to joint angles, both coded as units.
-
-    Any arm given by a URDF, chosen by config alone (``task=rvm1``, ``task=planar3``); its teacher is
-    :class:`~selfteach.tasks.teacher.KinematicTeacher` (pytorch-kinematics). Its metrics add the mean joint-angle
-    error (degrees) and the mean position error (mm) that the decoded angles lead to.
-    """
+class ArmTask(GridTask):
+    """An arm given by a URDF (``task.teacher``): its teacher is built from the arm's settings, and its joint
+    limits and home posture are known. What it offers beyond that is in its capabilities
+    (:mod:`selfteach.tasks.capabilities`): :class:`IKTask` moves and is searched by a critic, the pose moves."""
 
     metric_names = ("G", "angle_error_deg", "position_error_mm", "error")
     objective = "position_error_mm"
@@ -417,7 +416,7 @@ class IKTask(GridTask):
             patience=t.patience,
         )
 
-    # ------------------------------------------------------------------------- movements
+    # ------------------------------------------------------------------------- the arm
     @property
     def home_angles(self) -> Tensor:
         """The home posture's angles (labelled joints,), radians: where movements start."""
@@ -433,6 +432,17 @@ class IKTask(GridTask):
         """Upper limits (labelled joints,) of the joints a movement sets, radians."""
         return self.teacher.angle_high
 
+
+class IKTask(ArmTask, Searchable, Covering):
+    """Inverse kinematics of an arm: positions in a workspace box to joint angles, both coded as units.
+
+    Any arm given by a URDF, chosen by config alone (``task=rvm1``, ``task=planar3``); its teacher is
+    :class:`~selfteach.tasks.teacher.KinematicTeacher` (pytorch-kinematics). Its metrics add the mean joint-angle
+    error (degrees) and the mean position error (mm) that the decoded angles lead to. It moves
+    (:class:`Movable`), a critic can search it (:class:`Searchable`) and it measures coverage (:class:`Covering`).
+    """
+
+    # ------------------------------------------------------------------------- movements
     def move(self, angles: Tensor) -> tuple[Examples, Tensor]:
         """Move the arm to ``angles`` (N, labelled joints) and see where the hand went: forward kinematics only.
 

@@ -16,10 +16,10 @@ def record_searches(monkeypatch) -> list:
     asked = []
     ask = CriticLessons.ask
 
-    def recording(self, goals, counts, model=None, generator=None, around=None, limit=None, examples=None):
-        if examples is not None:
-            asked.append((goals.to(torch.float64), examples.positions.to(torch.float64)))
-        return ask(self, goals, counts, model, generator, around=around, limit=limit, examples=examples)
+    def recording(self, goals, counts, *, model=None, generator=None, limit=None, known=None):
+        if known is not None:
+            asked.append((goals.to(torch.float64), known.positions.to(torch.float64)))
+        return ask(self, goals, counts, model=model, generator=generator, limit=limit, known=known)
 
     monkeypatch.setattr(CriticLessons, "ask", recording)
     return asked

@@ -233,9 +233,9 @@ def test_direction_efficiency_weights_of_fabricated_movements():
 def test_goal_babbling_weights_reach_adaptation():
     s = tiny_movement(3, exploration__weighting="direction_efficiency")
     learner = run_steps(s)
-    assert learner.weights.shape == (len(learner.training_set),)
-    assert learner.candidate_weights.shape == (len(learner.candidates),)
-    assert float(learner.weights.std()) > 0  # the weights differ between movements
+    assert learner.training_set.weight.shape == (len(learner.training_set),)
+    assert learner.candidates.weight.shape == (len(learner.candidates),)
+    assert float(learner.training_set.weight.std()) > 0  # the weights differ between movements
     plain = run_steps(tiny_movement(3))
     assert learner.history[-1]["offgrid/position_error_mm"] != plain.history[-1]["offgrid/position_error_mm"]
 
@@ -293,8 +293,8 @@ def test_a_goal_babbling_run_moves_along_its_paths_without_the_teacher(monkeypat
     task = build_task(s)
     forbid_ik(monkeypatch, task)
     learner = run_steps(s, task)
-    assert learner.counts.movements > 5 and float(learner.weights.std()) > 0
-    assert learner.creation.lessons.paths.left in range(5)
+    assert learner.counts.movements > 5 and float(learner.training_set.weight.std()) > 0
+    assert learner.creation.paths.left in range(5)
 
 
 # ------------------------------------------------------------------------------------ the rules

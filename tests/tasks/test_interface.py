@@ -6,6 +6,7 @@ import pytest
 
 from selfteach.build import build_learner, build_task, seed_everything
 from selfteach.cli import compose_settings
+from selfteach.tasks.capabilities import CAPABILITIES
 from selfteach.tasks.interface import Task, Teacher, missing_members
 
 
@@ -16,8 +17,8 @@ def _protocol_members(proto: type) -> set[str]:
 class _Only:
     """``obj`` seen through ``proto``: any member the protocol does not list raises, naming it."""
 
-    def __init__(self, obj, proto: type, wrap: dict | None = None) -> None:
-        self._obj, self._members, self._wrap = obj, _protocol_members(proto), wrap or {}
+    def __init__(self, obj, proto: type, wrap: dict | None = None, more: set[str] | None = None) -> None:
+        self._obj, self._members, self._wrap = obj, _protocol_members(proto) | (more or set()), wrap or {}
         self.used: set[str] = set()
 
     def __getattr__(self, name: str):
@@ -25,6 +26,18 @@ class _Only:
             raise AttributeError(f"the loop used {name!r}, which {type(self._obj).__name__}'s protocol does not list")
         self.used.add(name)
         return self._wrap.get(name) or getattr(self._obj, name)
+
+
+def _only_task(task, wrap: dict) -> _Only:
+    """``task`` seen through the Task protocol and the capabilities it has (and nothing else): the view is
+    registered as each capability's type, and lists its members too."""
+    capabilities = [c for c in CAPABILITIES if isinstance(task, c)]
+    view = type("OnlyTask", (_Only,), {})
+    more: set[str] = set()
+    for capability in capabilities:
+        capability.register(view)
+        more |= set().union(*(_protocol_members(c) for c in capability.__mro__ if c in CAPABILITIES))
+    return view(task, Task, wrap=wrap, more=more)
 
 
 # Creation's aids on, so that every part of the loop that touches the task runs: a brood, immigrants, the
@@ -60,7 +73,7 @@ def test_the_loop_uses_only_what_the_task_protocol_lists(experiment, extra):
     assert missing_members(task) == []
     assert isinstance(task, Task) and isinstance(task.teacher, Teacher)
     teacher = _Only(task.teacher, Teacher)
-    seen = _Only(task, Task, wrap={"teacher": teacher})
+    seen = _only_task(task, {"teacher": teacher})
     learner = build_learner(settings, seen, seed_everything(settings.seed, 1))
     learner.run()
     assert learner.step == 3 and learner.counts.queries > 0

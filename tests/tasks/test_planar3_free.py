@@ -90,7 +90,7 @@ def test_a_free_movement_example_lies_on_the_arm(task, policy, monkeypatch):
     g = torch.Generator().manual_seed(3)
     goals = task.positions_of(torch.rand(200, 2, generator=g, dtype=torch.float64) * 0.3 + 0.05)
     counts = CreationCounts()
-    examples, kept = lessons.ask(goals, counts, generator=g, around=task.home_angles)
+    examples, kept = lessons.motion.move(lessons.motion.angles_for(goals, None, g, around=task.home_angles), counts)
     assert counts.movements == counts.queries == 200 and counts.unreachable == int((~kept).sum()) > 0
     assert len(examples) == int(kept.sum()) > 50
     angles = examples.angles.to(torch.float64)
