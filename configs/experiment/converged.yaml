@@ -1,6 +1,6 @@
 # @package _global_
 # description: the converged learner for any task: L-BFGS to convergence, linear outputs, h0 = 21, eq. 10 selection, genetic creation
-# The converged learner on its own, for any task (README "Add your own task"): L-BFGS to convergence
+# The converged learner on its own, for any task (docs/TASKS.md "Add your own task"): L-BFGS to convergence
 # in every phase (float64), linear output units, a small L2 penalty (α = 1e-4, as scikit-learn's
 # MLPRegressor), h0 = 21, growth by ν = 5 when a phase converges above the precision, eq. 10
 # selection of λ = 5 and genetic creation from one seed example. It sets no task: choose one
@@ -14,9 +14,8 @@ defaults:
 name: converged
 seed_examples: 1
 network:
-  # With L2 and L-BFGS a larger net interpolates between sparse examples more smoothly: rvm1_random
-  # at 51 labels, mean of 5 seeds, off-grid 7.7 mm from h0 = 21 against 10.6 mm from h0 = 1 (where
-  # the net stays at 6 units: it already fits D within the precision).
+  # h0 = 21: with L2 and L-BFGS a larger net interpolates between sparse examples more smoothly
+  # (docs/REPRODUCTION.md §1).
   hidden: [21]
   output_activation: identity
 adaptation:
@@ -32,8 +31,8 @@ selection:
 creation:
   mu: 0.05  # μ
 stopping:
-  # This learner counts 90 % of the grid within half an output level (G >= 0.9) after some 40
-  # random labels on the RV-M1, long before its error stops falling: runs end at a budget.
+  # No stop on G: this learner counts 90 % of the grid within half an output level long before its
+  # error stops falling, so runs end at a budget.
   target_g: 1.1
   max_queries: 800
   max_seconds: 285.0

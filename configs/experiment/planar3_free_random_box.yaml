@@ -6,7 +6,7 @@
 # thousand picks do not exhaust it; the net reads the coordinates, not the units.
 # Use: selfteach-train +experiment=planar3_free_random_box stopping.max_movements=1001
 defaults:
-  - /experiment/planar3_random_box
+  - /experiment/planar3
   - override /task: planar3_free
   - _self_
 
@@ -15,5 +15,10 @@ task:
   input_code:
     kind: thermometer
     units: 50
+creation:
+  source: pool  # as planar3_random_box
+  pool: box
+selection:
+  strategy: random
 adaptation:
   weight_decay: 0.01

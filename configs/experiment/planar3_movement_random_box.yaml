@@ -5,10 +5,16 @@
 # planar3_random_box keeps planar3's own learner and 11 x 11 grid, which a few hundred picks exhaust.
 # Use: selfteach-train +experiment=planar3_movement_random_box stopping.max_movements=501
 defaults:
-  - /experiment/planar3_free_random_box
-  - override /task: planar3
+  - /experiment/planar3
   - _self_
 
 name: planar3_movement_random_box
-adaptation:
-  weight_decay: 1.0e-4
+task:
+  input_code:  # as planar3_free_random_box: a 51 x 51 grid
+    kind: thermometer
+    units: 50
+creation:
+  source: pool
+  pool: box
+selection:
+  strategy: random

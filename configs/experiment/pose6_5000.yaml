@@ -5,12 +5,9 @@
 # - the phases between steps capped at 500 L-BFGS iterations (adaptation.step_iterations; the step a
 #   run stops on trains on for max_iterations more), so a step costs at most 500 passes over D;
 # - a capped phase above the precision grows the net as a converged one does (development.after_budget):
-#   capped phases seldom converge, and without it the net stayed at 21-41 units up to 2,700 labels.
-# Seed 0: 5,000 queries in 757 s (a shared core, niced; adaptation 521 s, creation 230 s), 4.2 mm and
-# 0.44° mean, 2.1 % wasted (with the cube as the domain 3.7 mm, 0.38°, 4.6 %, 586 s; with pose6's earlier
-# quadric rule 6.0-6.1 mm, 0.63-0.74°, 9.4-10.6 %). The records before the last step are of capped nets,
-# so the comparison runs pose6 itself. What each choice costs and gives: docs/TASKS.md ("A 5,000-query
-# run"). Use: selfteach-train +experiment=pose6_5000
+#   capped phases seldom converge, and a net that never grows stays small.
+# The records before the last step are of capped nets, so the comparison runs pose6 itself. What each
+# choice costs and gives: docs/REPRODUCTION.md §8. Use: selfteach-train +experiment=pose6_5000
 defaults:
   - /experiment/pose6
   - _self_

@@ -13,9 +13,8 @@ name: rvm1
 seed_examples: 1
 network:
   hidden: [1]  # h0 = 1
-  # Linear output units. With sigmoid ones (eq. 4) L-BFGS drives output units into saturation on the
-  # 0/1 thermometer targets, where their gradient vanishes: measured, seed 0, G = 0.61 and 81 mm
-  # off-grid after 800 queries with h at the cap of 200, against G = 0.91 and 14 mm here.
+  # Linear output units: with sigmoid ones (eq. 4) L-BFGS drives output units into saturation on the
+  # 0/1 thermometer targets, where their gradient vanishes (docs/REPRODUCTION.md §1).
   output_activation: identity
 task:
   input_code:  # 30 input units: 10 per coordinate
@@ -27,11 +26,10 @@ task:
 adaptation:
   precision: 0.1
   stop_at_precision: true  # the paper: a phase ends once every unit is within the precision ...
-  rtol: 1.0e-3  # ... or once the objective falls by less than 0.1 % over 25 iterations
+  rtol: 1.0e-3  # ... or once the objective falls by less than a thousandth over 25 iterations
   # The phases between selection steps only serve the next creation, selection and growth: 200
   # iterations each; the step the run stops on trains on to max_iterations and is evaluated again
-  # (docs/METHOD.md §3). Seeds 0-9: the same labels and off-grid error within the seed spread, T 0.70x
-  # the paper's (median of seeds 0-4; 1.61x with every phase to 2,000), adaptation 0.37x the time.
+  # (docs/METHOD.md §3; what it saves: docs/REPRODUCTION.md §2).
   step_iterations: 200
 development:
   nu: 5  # ν

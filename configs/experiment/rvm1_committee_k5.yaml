@@ -4,9 +4,12 @@
 # as one batched model, predicting their mean, grown together. The label-free criticality is read
 # from the ensemble's members: no committee nets of its own.
 defaults:
-  - /experiment/rvm1_committee
+  - /experiment/rvm1_reach
   - _self_
 
 name: rvm1_committee_k5
+creation:
+  committee:
+    size: 8  # as rvm1_committee
 network:
   members: 5

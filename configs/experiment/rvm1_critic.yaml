@@ -8,14 +8,9 @@
 # goal: the directed search probes along the net's own Jacobian, locates the hand by trilateration and
 # steps to the goal; Newton rounds on the squared distance take over where the net's Jacobian moves
 # nothing yet (at once) or stalls. The goal is kept once within 2 mm, or given up (and never asked
-# again) after 40 movements or when the search stops making progress. Seeds 0-2: 5.7 ± 0.7 mm at 1001
-# movements, 2.4 ± 0.1 at 1503, 1.2 ± 0.1 at 3003 (rvm1_movement: 1.3 at 501). Goals bred as
-# rvm1_movement's (exploration.goals=bred creation.brood=200 creation.reachability.enabled=false
-# exploration.newton=stalled) stay near D: 18.8 ± 6.3 mm at 1001, 9.0 ± 1.2 at 1503, 2.7 ± 0.3 at 3003.
-# Learning also the trials' hands its trilateration located (exploration.estimates=checked, 2 mm bound):
-# 1.8-2.8x the examples per movement, 6.4 ± 1.9 mm at 1001, 2.7 ± 1.2 at 1503, 1.6 ± 0.3 at 2003 (seeds 0-4):
-# not adopted.
-# docs/TASKS.md "Learning without a teacher", "The critic".
+# again) after 40 movements or when the search stops making progress. Bred goals instead:
+# exploration.goals=bred creation.brood=200 creation.reachability.enabled=false exploration.newton=stalled;
+# the trials' located hands learned too: exploration.estimates=checked. Results: docs/REPRODUCTION.md §9.
 # Use: selfteach-train +experiment=rvm1_critic stopping.max_movements=1001
 defaults:
   - /experiment/rvm1_movement

@@ -3,7 +3,7 @@
 # Baseline, conventional backprop (the paper's Figure 7a): every reachable grid example at once, a
 # fixed 30-61-24-style net (61 hidden units, what the paper's run ends with; one real-valued output
 # unit per angle as every baseline has), no development, L-BFGS until the objective stops falling
-# (stop reason `converged`). The reference every label budget is measured against.
+# (stop reason `converged`). The reference every label budget is compared with.
 # Use: selfteach-train +experiment=rvm1_passive
 defaults:
   - /experiment/rvm1_real

@@ -4,9 +4,11 @@
 # as one batched model, predicting their mean, grown together:
 # random examples from the box's whole grid (unreachable picks cost a query).
 defaults:
-  - /experiment/rvm1_random_box
+  - /experiment/rvm1_random
   - _self_
 
 name: rvm1_random_box_k5
+creation:
+  pool: box  # as rvm1_random_box
 network:
   members: 5

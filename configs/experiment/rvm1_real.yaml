@@ -6,10 +6,8 @@
 # thermometer bits, so creation flips bits (eq. 13's bit mutation); real genes with breeder mutation
 # are rvm1_realgenes. The net reads the position those bits decode to, centred in [-1, 1] over the box,
 # and fits the angles z-scored on D (METHOD.md §9), and each phase may run 10,000 L-BFGS
-# iterations (most phases ran into 2,000 without converging, and a phase that does not converge never
-# grows): rvm1_random, 5 seeds, off-grid 5.1 / 2.5 / 0.9 mm at 51 / 101 / 251 labels against
-# 8.5 / 3.3 / 1.5 reading the 30 thermometer units unscaled with 2,000 iterations (docs/REPRODUCTION.md
-# §4). Every baseline and rvm1_plus inherit this learner. The paper's reading of the units instead:
+# iterations (a phase that does not converge never grows; why this learner: docs/REPRODUCTION.md §1).
+# Every baseline and rvm1_plus inherit this learner. The paper's reading of the units instead:
 # network.inputs=code network.input_scaling=none network.target_scaling=none adaptation.max_iterations=2000.
 # Use: selfteach-train +experiment=rvm1_real
 defaults:

@@ -5,7 +5,7 @@
 # μ = 1/3, children clipped at the box's walls and labelled where they lie; the net reads a position
 # between levels as a fractional thermometer unit). Beside rvm1_real (bit genes, thermometer inputs)
 # and rvm1_realgenes (real genes, real inputs) it separates the genes' effect from the input code's
-# (docs/TASKS.md).
+# (docs/REPRODUCTION.md §6).
 # Use: selfteach-train +experiment=rvm1_realgenes_thermo
 defaults:
   - /experiment/rvm1_real

@@ -1,7 +1,7 @@
 # @package _global_
 # description: self-teaching with the paper's own adaptation, eq. 8 momentum SGD (rvm1 before L-BFGS)
 # The paper's RV-M1 run with the paper's own adaptation, eq. 8 (momentum SGD, full batch), as
-# `rvm1` was until L-BFGS replaced it (docs/REPRODUCTION.md, "Momentum SGD"): one seed example, a
+# `rvm1` was until L-BFGS replaced it (docs/REPRODUCTION.md §7): one seed example, a
 # 30-1-24 net, ν = 5, growth by the absolute eq. 9 test every Δt epochs.
 # Written out even where equal to the defaults, to document the run.
 # Use: selfteach-train +experiment=rvm1_sgd
@@ -22,7 +22,7 @@ development:
   tolerance: 1.0e-6
   # At most one development stage per selection step: new units start with zero outgoing weights,
   # so a slow momentum-SGD learner would otherwise grow again and again within one stalled phase
-  # (measured: 6 -> 186 units in five steps); one per step gives the paper's gradual staircase.
+  # (docs/REPRODUCTION.md §7); one per step gives the paper's gradual staircase.
   max_stages_per_step: 1
 adaptation:
   optimizer: sgd  # eq. 8

@@ -15,9 +15,8 @@ defaults:
 
 name: spirals
 network:
-  # Measured, random picks, seed 0, 401 labels, reference accuracy: h0 = 4 growing at precision 0.5
-  # (only on a misclassified example) stayed at 4 units, 0.705; h = 12: 0.822; h = 20 fixed: 0.848.
-  # A net that classifies D right does not grow, however poorly it generalizes.
+  # h0 = 12, the config's choice: a net that classifies D right does not grow, however poorly it
+  # generalizes (docs/REPRODUCTION.md §4).
   hidden: [12]
   max_hidden: 60
 adaptation:

@@ -1,5 +1,5 @@
 # @package _global_
-# description: spirals with broods and random immigrants (docs/TASKS.md)
+# description: spirals with broods and random immigrants (docs/REPRODUCTION.md §4)
 # Two spirals with the creation of rvm1_reach: each round breeds 200 children and adds 200 random
 # immigrants (grid points drawn uniformly in the box), and only the 20 farthest from every known input
 # go to the teacher (novelty); eq. 10 still picks the λ that join D. No reachability rule: the spirals'
