@@ -1,4 +1,4 @@
-"""Probes of the shared learner at 51 random labels (docs/REPRODUCTION.md §4, "The learner at 51 labels").
+"""Probes of the shared learner at 51 random labels (docs/REPRODUCTION.md §1).
 
     python probes/probe_learner_51.py --seeds 0 1 2 3 4 --outputs joint data zscore --start warm fresh
 

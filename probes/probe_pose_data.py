@@ -1,4 +1,4 @@
-"""Which data or which training path: pose6's training sets refitted by one learner (docs/TASKS.md, "UR5").
+"""Which data or which training path: pose6's training sets refitted by one learner (docs/REPRODUCTION.md §8).
 
     python probes/probe_pose_data.py RUN_DIR [RUN_DIR ...] --sizes 181 426 909 --hidden 200
 

@@ -1,4 +1,4 @@
-"""What a pose6 run's reachability rule keeps it from asking (docs/TASKS.md, "UR5").
+"""What a pose6 run's reachability rule keeps it from asking (docs/REPRODUCTION.md §8).
 
     python probes/probe_pose_rule.py RUN_DIR [RUN_DIR ...] [--thresholds 0.3 0.5 0.7 0.9]
 

@@ -1,4 +1,4 @@
-"""What a pose6 reachability rule wastes, on creation alone (docs/TASKS.md, "UR5"): no learner in the loop.
+"""What a pose6 reachability rule wastes, on creation alone (docs/REPRODUCTION.md §8): no learner in the loop.
 
     python probes/probe_pose_waste.py [--queries 1001] [--seeds 0,1] [--goals uniform] [--experiment pose6_position] [OVERRIDE ...]
 

@@ -1,7 +1,7 @@
 """A metric of finished runs at equal label budgets, mean ± std over seeds, as a Markdown table.
 
 Any task: give the run directories (or folders holding them) and the record key to read, for
-example the two-spirals comparison of docs/TASKS.md:
+example the two-spirals comparison of docs/REPRODUCTION.md §4:
 
     python scripts/budget_table.py outputs/spirals_cmp --key offgrid/accuracy --budgets 51 101 201 401
 

@@ -1,4 +1,4 @@
-"""The table of docs/TASKS.md "Learning without a teacher": reaching error and coverage at equal lessons.
+"""The tables of docs/REPRODUCTION.md §9 (learning without a teacher): reaching error and coverage at equal lessons.
 
 Each method runs once per seed and budget M (a movement or a teacher query is one lesson), one run at a
 time, and the table gives the mean over seeds of the off-grid position error (mm) and of the share of
