@@ -14,7 +14,8 @@ from ..nets.ensemble import GrowingEnsemble, network_from_state
 from ..nets.network import GrowingMLP
 from ..nets.scaling import ScaledNetwork, Scaling
 from ..tasks.codes import VectorCode, vector_code
-from ..tasks.task import GridTask, build_task_of, coded_axes, input_code_of
+from ..tasks.domain import Domain
+from ..tasks.task import GridTask, build_task_of, coded_axes, input_code_of, task_class
 from .checkpoint import LOAD_ERRORS, format_problem, load_error_reason
 from .files import write_atomically
 
@@ -47,7 +48,8 @@ def task_settings_from_dict(d: dict) -> TaskSettings:
 
 
 class TrainedModel:
-    """A trained network that knows its task: workspace box, joint limits, codes and URDF."""
+    """A trained network that knows its task: its domain (workspace box, and the part of it the task states),
+    joint limits, codes and URDF."""
 
     def __init__(
         self,
@@ -65,6 +67,11 @@ class TrainedModel:
         self.angle_high = torch.tensor(angle_high)
         self.summary = summary or {}
         self.input_code: VectorCode = input_code_of(task)
+        # where the task asks its questions, from its settings alone (no teacher, no grid): a pose task's
+        # ball of rotations within its box, as the task's own ``inside`` states it (a task class that is
+        # no GridTask and defines no ``domain_of``: its box)
+        domain_of = getattr(task_class(getattr(task, "kind", "ik")), "domain_of", GridTask.domain_of)
+        self.domain: Domain = domain_of(task)
         # the trained net and what it reads and emits (nets/scaling.py; None: the input code, the coded targets)
         self.core = network.eval()
         self.scaling = Scaling.from_state(scaling, self.input_code)
@@ -88,26 +95,25 @@ class TrainedModel:
         return torch.tensor(self.task.workspace_high)
 
     def inside(self, positions: Tensor) -> Tensor:
-        """Per row: whether the position lies within the workspace box the network was trained on.
-
-        A row holding NaN or an infinity is not inside.
+        """Per row: whether the position lies in the task's domain: within the workspace box the network was
+        trained on and in the part of it the task states (a pose task: rotation vectors no longer than its
+        ``max_rotation_deg``). A row holding NaN or an infinity is not inside.
         """
-        p = self._check(positions, finite=False).to(torch.float32)
-        return ((p >= self.workspace_low - 1e-9) & (p <= self.workspace_high + 1e-9)).all(dim=1)
+        return self.domain.inside(self._check(positions, finite=False))
 
     def _check(self, positions, finite: bool = True) -> Tensor:
-        d = len(self.task.workspace_low)  # the coordinates of a position: 3 for an arm
+        d = self.domain.dims  # the coordinates of a position: 3 for an arm, 6 for a pose
+        layout = self.domain.layout()
         try:
             p = torch.as_tensor(positions)
         except (TypeError, ValueError, RuntimeError) as err:  # str, None, ragged lists, object arrays
             raise ValueError(
-                f"positions must be an (N, {d}) array of numbers in metres, got {type(positions).__name__}: {err}"
+                f"positions must be an (N, {d}) array of numbers, {layout}, got {type(positions).__name__}: {err}"
             ) from None
         if p.ndim != 2 or p.shape[1] != d:
-            unit = " in metres" if d == 3 else ", one column per coordinate of the task's box"
-            raise ValueError(f"positions must have shape (N, {d}){unit}, got {tuple(p.shape)}")
+            raise ValueError(f"positions must have shape (N, {d}), one column each of {layout}, got {tuple(p.shape)}")
         if p.dtype == torch.bool or p.is_complex():
-            raise ValueError(f"positions must be real numbers in metres, got dtype {p.dtype}")
+            raise ValueError(f"positions must be real numbers, {layout}, got dtype {p.dtype}")
         if not p.is_floating_point():
             p = p.to(torch.float32)
         if finite and not torch.isfinite(p).all():
@@ -118,27 +124,42 @@ class TrainedModel:
             )
         return p
 
+    def why_outside(self, positions: Tensor, limit: int = 5) -> list[str]:
+        """For the first ``limit`` rows outside the domain: ``row i: <coordinate> = <value> is above the box's
+        <high>`` and the like, in the coordinates' units (metres; a rotation in degrees)."""
+        p = self._check(positions, finite=False)
+        rows = (~self.domain.inside(p)).nonzero().flatten()[:limit].tolist()
+        return [f"row {i}: {self.domain.why_outside(p[i])}" for i in rows]
+
     @torch.no_grad()
     def predict(self, positions: Tensor, outside: str = "raise") -> Tensor:
-        """Joint angles (N, len(joints)), radians, for flange positions (N, D), metres (an arm: D = 3).
+        """Joint angles (N, len(joints)), radians, for positions (N, D) in the task's domain: an arm's flange
+        position x, y, z in metres (D = 3); a pose (``task=pose6``) that position, then the rotation vector
+        r_x, r_y, r_z in radians about the nominal orientation (D = 6).
 
-        A position outside the workspace box raises ValueError naming the rows (``outside='raise'``),
-        or, with ``outside='nan'``, gets NaN angles in its row (so do rows holding NaN or infinities:
-        ``inside(positions)`` is the per-row flag); ``outside='clamp'`` answers for the nearest point
-        of the box. Wrong shapes, non-numbers and (except with 'nan') non-finite values raise ValueError.
+        A position outside the domain (the workspace box; a pose's rotation vector longer than the task's
+        ``max_rotation_deg``) raises ValueError naming the rows and what is out, in metres and degrees
+        (``outside='raise'``), or, with ``outside='nan'``, gets NaN angles in its row (so do rows holding
+        NaN or infinities: ``inside(positions)`` is the per-row flag); ``outside='clamp'`` answers for the
+        nearest point of the box, a rotation vector longer than the ball's radius shortened to it. Wrong
+        shapes, non-numbers and (except with 'nan') non-finite values raise ValueError.
         """
         if outside not in ("raise", "nan", "clamp"):
             raise ValueError(f"outside must be 'raise', 'nan' or 'clamp', got '{outside}'")
         p = self._check(positions, finite=outside != "nan")
-        inside = self.inside(p)
+        inside = self.domain.inside(p)
         if outside == "nan":
             p = torch.where(inside[:, None], p, self.workspace_low.to(p.dtype))  # answered, then set to NaN
         if outside == "raise" and not inside.all():
-            rows = (~inside).nonzero().flatten()[:5].tolist()
+            n = int((~inside).sum())
             raise ValueError(
-                f"positions outside the workspace box {self.task.workspace_low}..{self.task.workspace_high} "
-                f"(rows {rows} ...); pass outside='nan' or 'clamp' to answer anyway"
+                f"{n} position{'s' if n != 1 else ''} outside the task's domain ({self.domain.describe()}): "
+                + "; ".join(self.why_outside(p))
+                + (" ..." if n > 5 else "")
+                + "; pass outside='nan' or 'clamp' to answer anyway"
             )
+        if outside == "clamp":
+            p = self.domain.clamp(p)
         units = self.input_code.encode(p[:, self.axes].to(torch.float32))
         angles = self.output_code.decode(self.network(units)).to(p.dtype)
         if outside == "nan":

@@ -29,14 +29,17 @@ import torch
 from torch import Tensor
 
 from ..config.settings import TaskSettings
+from .domain import Ball, Domain, plain_coordinates
 from .metrics import grid_scores
-from .task import Examples, IKTask, unknown_params
+from .task import Examples, IKTask, axis_names, unknown_params
 from .teacher import KinematicTeacher, rotation_angle
 
 __all__ = ["PoseTask", "PoseTeacher", "rotation_matrix", "PARAMS"]
 
 # task.params of this task and their defaults.
 PARAMS = {"max_rotation_deg": 30.0}
+# The names of a pose's coordinates: the flange position, then the rotation vector.
+POSE_AXES = ("x", "y", "z", "r_x", "r_y", "r_z")
 
 
 def rotation_matrix(rotvec: Tensor) -> Tensor:
@@ -148,7 +151,23 @@ class PoseTask(IKTask):
         three, every position (the orientation is the nominal one)."""
         if self.teacher.dims != 6:
             return super().inside(positions)
-        return positions[:, 3:].to(torch.float64).norm(dim=1) <= self.teacher.max_rotation
+        return Ball((3, 4, 5), self.teacher.max_rotation).holds(positions)
+
+    @classmethod
+    def domain_of(cls, s: TaskSettings) -> Domain:
+        """The box, x, y, z in metres and r_x, r_y, r_z in radians, and with six coordinates the ball of
+        rotation vectors no longer than ``task.params.max_rotation_deg`` (what ``inside`` states)."""
+        dims = len(s.workspace_low)
+        names = POSE_AXES if dims in (3, 6) else axis_names(dims)
+        coordinates = plain_coordinates(names[:3], "m") + plain_coordinates(names[3:dims], "rad")
+        degrees = float({**PARAMS, **s.params}["max_rotation_deg"])
+        balls = (Ball((3, 4, 5), math.radians(degrees)),) if dims == 6 else ()
+        return Domain(s.workspace_low, s.workspace_high, coordinates, balls)
+
+    @property
+    def axis_names(self) -> tuple[str, ...]:
+        """x, y, z and with six coordinates r_x, r_y, r_z (the rotation vector), as the figures label them."""
+        return POSE_AXES[: self.dims] if self.dims in (3, 6) else super().axis_names
 
     def metrics(self, outputs: Tensor, examples: Examples) -> dict[str, float]:
         """G, the joint-angle error (degrees), the mean and median position (mm) and orientation (degrees)

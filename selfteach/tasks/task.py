@@ -13,6 +13,7 @@ from torch import Tensor
 from ..config.resources import package_data
 from ..config.settings import TaskSettings
 from .codes import VectorCode, vector_code
+from .domain import Domain, plain_coordinates
 from .examples import EXAMPLE_FIELDS, Examples, ExampleSpace
 from .metrics import grid_scores
 from .teacher import KinematicTeacher
@@ -338,8 +339,15 @@ class GridTask:
         """(N,) bool: which positions (N, D) lie in the task's stated input domain; the whole box here. A task
         whose domain is a part of its box (``PoseTask``: a ball of rotation vectors) says which part, and
         creation and the box pools then draw and propose only there: a point outside is no question of the
-        task, not a query the teacher could not answer."""
+        task, not a query the teacher could not answer. Such a task says the same in ``domain_of``."""
         return torch.ones(positions.shape[0], dtype=torch.bool)
+
+    @classmethod
+    def domain_of(cls, s: TaskSettings) -> Domain:
+        """The task's input domain from its settings alone, as a trained model checks it: the box
+        ``s.workspace_low``..``high``, its coordinates named as :func:`axis_names` names them, plain numbers.
+        A task whose ``inside`` is a part of its box (``PoseTask``) adds that part here."""
+        return Domain(s.workspace_low, s.workspace_high, plain_coordinates(axis_names(len(s.workspace_low))))
 
     def grid_positions(self) -> Tensor:
         """Positions (G, D), float64, of every grid point, in the order of ``space.levels``; without a
@@ -416,6 +424,11 @@ class IKTask(GridTask):
             step_size=t.step_size,
             patience=t.patience,
         )
+
+    @classmethod
+    def domain_of(cls, s: TaskSettings) -> Domain:
+        """The box, its coordinates in metres (an arm's flange position)."""
+        return Domain(s.workspace_low, s.workspace_high, plain_coordinates(axis_names(len(s.workspace_low)), "m"))
 
     # ------------------------------------------------------------------------- movements
     @property
