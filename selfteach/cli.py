@@ -19,9 +19,14 @@ import hydra
 from hydra import compose, initialize_config_dir
 from hydra.core.config_store import ConfigStore
 from hydra.core.hydra_config import HydraConfig
+from hydra.core.override_parser.overrides_parser import OverridesParser
+from hydra.errors import OverrideParseException
 from hydra.types import RunMode
 from omegaconf import DictConfig, OmegaConf, open_dict
+from omegaconf.errors import ConfigKeyError
 
+from selfteach.config.errors import ConfigError
+from selfteach.config.keys import key_problem
 from selfteach.config.resources import config_dir
 from selfteach.config.settings import (
     AdaptationSettings,
@@ -35,7 +40,15 @@ from selfteach.config.settings import (
     TaskSettings,
 )
 
-__all__ = ["CONFIG_DIR", "GROUP_SCHEMAS", "register_configs", "to_settings", "compose_settings", "train"]
+__all__ = [
+    "CONFIG_DIR",
+    "GROUP_SCHEMAS",
+    "register_configs",
+    "to_settings",
+    "override_problems",
+    "compose_settings",
+    "train",
+]
 
 # The packaged configs/ folder (selfteach.config.resources): the same in a checkout and in an installed wheel.
 CONFIG_DIR: Path = config_dir()
@@ -80,11 +93,45 @@ def to_settings(cfg: DictConfig | dict[str, Any]) -> ExperimentSettings:
         plain = OmegaConf.to_container(cfg, resolve=True)
     else:
         plain = {k: v for k, v in cfg.items() if k != "hydra"}
-    typed = OmegaConf.merge(OmegaConf.structured(ExperimentSettings), plain)
+    try:
+        typed = OmegaConf.merge(OmegaConf.structured(ExperimentSettings), plain)
+    except ConfigKeyError as err:  # a config file's key the schema does not know: its nearest known key
+        raise ConfigError([key_problem(err.full_key) or str(err)], "unknown settings") from None
     settings = OmegaConf.to_object(typed)
     if not isinstance(settings, ExperimentSettings):
         raise TypeError(f"config converted to {type(settings).__name__}, not ExperimentSettings")
     return settings
+
+
+def _config_groups() -> set[str]:
+    """The config groups of configs/ (``task``, ``experiment``, ``search``, ...): a key naming one selects an option."""
+    return {p.name for p in CONFIG_DIR.iterdir() if p.is_dir()} if CONFIG_DIR.is_dir() else set()
+
+
+def override_problems(overrides: Sequence[str]) -> list[str]:
+    """One line for each override that names no setting, with the nearest known key:
+    ``stoping.max_queries: no such setting; did you mean stopping.max_queries?`` (with or without ``+``).
+
+    Hydra's own keys (``hydra.*``, ``hydra/launcher=...``) and config group selections (``task=pose6``,
+    ``+experiment=rvm1``) pass; so does an override Hydra cannot parse, which Hydra then names itself.
+    """
+    try:
+        parsed = OverridesParser.create().parse_overrides(list(overrides))
+    except OverrideParseException:
+        return []
+    groups = _config_groups()
+    problems = []
+    for override in parsed:
+        key = override.key_or_group
+        group = key.split("/")[0]
+        if group == "hydra" or key.startswith("hydra."):
+            continue
+        if group in groups and ("/" in key or "." not in key or override.package is not None):
+            continue  # a group's option: Hydra names a missing one itself
+        problem = key_problem(key, extra=tuple(sorted(groups)))
+        if problem is not None:
+            problems.append(problem)
+    return problems
 
 
 def compose_settings(overrides: Sequence[str] = (), config_name: str = "config") -> ExperimentSettings:
@@ -97,6 +144,9 @@ def compose_settings(overrides: Sequence[str] = (), config_name: str = "config")
             f"config directory {CONFIG_DIR} not found; selfteach reads the configs/ folder it ships "
             "as package data (reinstall the package)"
         )
+    problems = override_problems(overrides)
+    if problems:
+        raise ConfigError(problems, "unknown settings")
     register_configs()
     with initialize_config_dir(config_dir=str(CONFIG_DIR), version_base="1.3"):
         cfg = compose(config_name=config_name, overrides=list(overrides))
@@ -112,7 +162,10 @@ def _train_job(cfg: DictConfig) -> float:
     from selfteach.run.logger import headline
     from selfteach.run.validation import ConfigError
 
-    settings = to_settings(cfg)  # typed: a misspelled key or a bad type fails here, before any work
+    try:
+        settings = to_settings(cfg)  # typed: a misspelled key or a bad type fails here, before any work
+    except ConfigError as err:
+        raise SystemExit("error: " + "\n".join(err.problems)) from None
     # resume=<run dir> goes on in that directory, with the settings saved there (README "Resuming and faults").
     run_dir = settings.resume or HydraConfig.get().runtime.output_dir
     if not settings.resume:
@@ -138,6 +191,21 @@ def _train_job(cfg: DictConfig) -> float:
     return float(summary["objective"])
 
 
+def _refuse_unknown_keys(argv: Sequence[str]) -> None:
+    """Exit with one line per override that names no setting (and its nearest key) before Hydra composes:
+    Hydra's own error for ``stoping.max_queries=5`` would advise ``+stoping.max_queries=5``, which the schema
+    then refuses with a traceback. The command line is read as Hydra reads it (its argument parser)."""
+    from hydra._internal.utils import get_args_parser  # hydra.main's own parser: flags, then the overrides
+
+    try:
+        args, _ = get_args_parser().parse_known_args(list(argv))
+    except SystemExit:  # --version, or flags Hydra itself will refuse: its message, not ours
+        return
+    problems = override_problems(args.overrides or [])
+    if problems:
+        raise SystemExit("error: " + "\n".join(problems))
+
+
 def train() -> None:
     """``selfteach-train +experiment=rvm1 [key=value ...]`` (also ``python -m selfteach``, scripts/train.py).
 
@@ -147,5 +215,6 @@ def train() -> None:
     objective (mean off-grid position error in mm, lower is better) to Hydra's sweepers; the command
     itself returns nothing, so that a console script does not turn the objective into an exit status.
     """
+    _refuse_unknown_keys(sys.argv[1:])
     register_configs()
     hydra.main(version_base="1.3", config_path=str(CONFIG_DIR), config_name="config")(_train_job)()

@@ -94,6 +94,7 @@ def run_experiment(settings: ExperimentSettings, run_dir: str | Path) -> dict:
         summary = learner.run(checkpoints.after_step(learner, logger.log))
         if checkpoints.roll_back(learner):  # stopped mid-step: back to the last completed one
             summary = learner.summary()
+            logger.rewind(learner.history)  # a step logged but not kept (Ctrl-C before its checkpoint) is gone
         summary["checkpoint_step"] = checkpoints.step if log.checkpoint else None
         summary["objective"] = summary.get(objective_key(task), math.nan)
         summary["objective_key"] = objective_key(task)

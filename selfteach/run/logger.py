@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from .files import METRICS_FILE, metrics_text
+from .files import METRICS_FILE, metrics_text, write_metrics
 
 __all__ = ["RunLogger", "progress_line", "headline"]
 
@@ -72,6 +72,14 @@ class RunLogger:
             self._writer.flush()
         if self.console:
             print(progress_line(record), flush=True)
+
+    def rewind(self, records: list[dict]) -> None:
+        """metrics.jsonl holds ``records`` alone from now on: a run rolled back to its last checkpoint drops the
+        record of the step that broke off after it was logged (a Ctrl-C in the logging or the checkpoint).
+        TensorBoard keeps its points: a resume purges them (``purge_step``)."""
+        self._jsonl.close()
+        write_metrics(self.run_dir / METRICS_FILE, records)
+        self._jsonl = open(self.run_dir / METRICS_FILE, "a")
 
     def log_image(self, tag: str, image, step: int) -> None:
         """An (H, W, 3) uint8 array or tensor, for figures."""
