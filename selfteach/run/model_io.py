@@ -213,8 +213,17 @@ def load_model(path: str | Path) -> TrainedModel:
     if problem is not None:
         raise ModelFileError(f"'{path}' {problem}")
     try:
-        network = network_from_state(payload["network"])
         task = task_settings_from_dict(payload["task"])
+    except (KeyError, TypeError, ValueError, AttributeError) as err:
+        raise ModelFileError(f"'{path}' holds a damaged selfteach model: {type(err).__name__}: {err}") from None
+    try:
+        task_class(task.kind)  # its domain (TrainedModel.domain) is the task class's to say
+    except ValueError as err:
+        raise ModelFileError(
+            f"'{path}': the model's task class cannot be loaded, and with it the task's domain: {err}"
+        ) from None
+    try:
+        network = network_from_state(payload["network"])
         model = TrainedModel(
             network,
             task,

@@ -78,6 +78,14 @@ def test_load_model_names_a_missing_or_foreign_file(tmp_path, make, message):
     assert str(path) in str(info.value)
 
 
+def test_load_model_names_a_task_class_it_cannot_import(reference, tmp_path):
+    payload = torch.load(reference / "model.pt", weights_only=True)
+    payload["task"]["kind"] = "no_such_module:Task"
+    torch.save(payload, tmp_path / "model.pt")
+    with pytest.raises(ModelFileError, match="task class cannot be loaded.*cannot import module 'no_such_module'"):
+        load_model(tmp_path)
+
+
 def test_load_model_names_a_truncated_file(reference, tmp_path):
     data = (reference / "model.pt").read_bytes()
     (tmp_path / "model.pt").write_bytes(data[: len(data) // 2])
