@@ -111,7 +111,9 @@ class TrainedModel:
                 f"positions must be an (N, {d}) array of numbers, {layout}, got {type(positions).__name__}: {err}"
             ) from None
         if p.ndim != 2 or p.shape[1] != d:
-            raise ValueError(f"positions must have shape (N, {d}), one column each of {layout}, got {tuple(p.shape)}")
+            raise ValueError(
+                f"positions must have shape (N, {d}), one column per coordinate of the task's box ({layout}), got {tuple(p.shape)}"
+            )
         if p.dtype == torch.bool or p.is_complex():
             raise ValueError(f"positions must be real numbers, {layout}, got dtype {p.dtype}")
         if not p.is_floating_point():

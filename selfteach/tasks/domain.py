@@ -83,14 +83,14 @@ class Domain:
         return len(self.coordinates)
 
     def layout(self) -> str:
-        """The columns a position holds, with their units: ``x, y, z (metres), r_x, r_y, r_z (radians)``."""
+        """The columns a position holds, with their units: ``x, y, z in metres, r_x, r_y, r_z in radians``."""
         parts: list[tuple[list[str], str]] = []
         for c in self.coordinates:
             if parts and parts[-1][1] == c.given_in:
                 parts[-1][0].append(c.name)
             else:
                 parts.append(([c.name], c.given_in))
-        return ", ".join(", ".join(names) + (f" ({unit})" if unit else "") for names, unit in parts)
+        return ", ".join(", ".join(names) + (f" in {unit}" if unit else "") for names, unit in parts)
 
     def in_box(self, positions: Tensor) -> Tensor:
         """(N,) bool, compared in float32 (a box written as 0.36 holds the float32 0.36 a user passes)."""

@@ -23,16 +23,19 @@ def model(reference):
 @pytest.mark.parametrize(
     "positions, message",
     [
-        (torch.tensor([0.25, 0.05, 0.15]), "must have shape (N, 3), one column each of x, y, z (metres), got (3,)"),
+        (
+            torch.tensor([0.25, 0.05, 0.15]),
+            "must have shape (N, 3), one column per coordinate of the task's box (x, y, z in metres), got (3,)",
+        ),
         (torch.rand(2, 2), "got (2, 2)"),
         (torch.rand(1, 2, 3), "got (1, 2, 3)"),
         (torch.tensor([[math.nan, 0.0, 0.1]]), "NaN or infinite values (rows [0]"),
         (torch.tensor([[0.2, 0.0, 0.1], [0.2, math.inf, 0.1]]), "NaN or infinite values (rows [1]"),
         (torch.tensor([[0.25, 0.05, 0.15], [1.0, 0.0, 0.1]]), "row 1: x = 1 m is above the box's 0.36 m"),
-        ([[0.25, 0.05, 0.15], [1.0]], "array of numbers, x, y, z (metres)"),
-        ("abc", "array of numbers, x, y, z (metres), got str"),
+        ([[0.25, 0.05, 0.15], [1.0]], "array of numbers, x, y, z in metres"),
+        ("abc", "array of numbers, x, y, z in metres, got str"),
         (None, "got NoneType"),
-        (torch.tensor([[True, False, True]]), "real numbers, x, y, z (metres), got dtype torch.bool"),
+        (torch.tensor([[True, False, True]]), "real numbers, x, y, z in metres, got dtype torch.bool"),
         (torch.tensor([[0.25 + 1j, 0.05, 0.15]]), "complex64"),
     ],
 )
@@ -148,5 +151,8 @@ def test_a_pose_model_names_each_coordinate_out_of_its_box_in_its_unit(pose6):
         model.predict([[0.3, 0.0, 0.25, 0.0, 0.0, math.radians(-40.0)]])
     message = str(info.value)
     assert "row 0: x = 0.3 m is above the box's 0 m, r_z = -40° is below the box's -30°" in message
-    with pytest.raises(ValueError, match=r"shape \(N, 6\), one column each of x, y, z \(metres\), r_x, r_y, r_z"):
+    with pytest.raises(
+        ValueError,
+        match=r"shape \(N, 6\), one column per coordinate of the task's box \(x, y, z in metres, r_x, r_y, r_z",
+    ):
         model.predict([[0.3, 0.0, 0.25]])
