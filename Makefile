@@ -39,9 +39,11 @@ test: $(VENV)/.installed-cluster lint
 	$(PY) -m pytest -q $(XDIST) $(ARGS)
 
 # ruff (configured in pyproject.toml): the lint rules and the formatter's check; `make format` applies both.
+# Then mypy (configured in pyproject.toml) type-checks selfteach/.
 lint: $(VENV)/.installed
 	$(VENV)/bin/ruff check .
 	$(VENV)/bin/ruff format --check .
+	$(VENV)/bin/mypy
 
 format: $(VENV)/.installed
 	$(VENV)/bin/ruff check --fix .
