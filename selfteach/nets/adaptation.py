@@ -24,7 +24,7 @@ from .lbfgs import LBFGS
 from .lm import LevenbergMarquardt
 from .members import MemberLBFGS
 from .network import GrowingMLP
-from .stopping import BUDGET_REASONS
+from .stopping import BUDGET_REASONS, FitResult
 
 __all__ = [
     "Adaptation",
@@ -155,7 +155,7 @@ class SGDAdaptation(Adaptation):
         self.batch_size = int(settings.batch_size)
         self.generator = generator
 
-    def make_optimizer(self, network: GrowingMLP) -> torch.optim.Optimizer:
+    def make_optimizer(self, network: GrowingMLP | GrowingEnsemble) -> torch.optim.Optimizer:
         """SGD with momentum is eq. 8; Adam (β1 = η) is offered beyond the paper: it fits far faster."""
         if self.settings.optimizer == "adam":
             return torch.optim.Adam(network.parameters(), lr=self.learning_rate, betas=(self.momentum, 0.999))
@@ -390,9 +390,12 @@ class ConvergedAdaptation(Adaptation):
                 return self._stop(*flat.member_unit_errors(member), precision)
 
             remaining = max(budget - iterations, 0)
-            rule = member_check if isinstance(driver, MemberLBFGS) else check
             with torch.inference_mode():  # the pass needs no autograd: the dispatcher skips its keys (bit-identical)
-                run = driver.minimize(remaining, 10 * remaining, self.check_every, self.rtol, rule)
+                run: FitResult
+                if isinstance(driver, MemberLBFGS):  # each member its own stop rule
+                    run = driver.minimize(remaining, 10 * remaining, self.check_every, self.rtol, member_check)
+                else:
+                    run = driver.minimize(remaining, 10 * remaining, self.check_every, self.rtol, check)
             self._finite(run.loss)
             iterations += run.iterations
             worst = flat.unit_errors()[0]

@@ -25,12 +25,15 @@ measures: with K > 1 it is read from the members, with no second set of nets.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any, cast
 
 import torch
 from torch import Tensor, nn
 
 from .network import GrowingMLP
+
+if TYPE_CHECKING:
+    from .network import ModuleListOf
 
 __all__ = ["GrowingEnsemble", "members_of", "network_from_state", "bootstrap_weights"]
 
@@ -38,8 +41,8 @@ __all__ = ["GrowingEnsemble", "members_of", "network_from_state", "bootstrap_wei
 class GrowingEnsemble(nn.Module):
     """K >= 2 :class:`GrowingMLP` of one shape whose prediction is their mean; grows all of them together.
 
-    ``GrowingEnsemble.build(k, *args, generator=g, member_generator=m, **kwargs)`` makes K members with
-    the arguments of :class:`GrowingMLP`: member 0 draws from ``g`` exactly as the single net of a
+    ``GrowingEnsemble.build(k, in_features, out_features, generator=g, member_generator=m, **kwargs)``
+    makes K members with the arguments of :class:`GrowingMLP`: member 0 draws from ``g`` exactly as the single net of a
     run would (so the run's own random stream, and with it every random pick, is the same for any K),
     members 1..K-1 from ``m``, one after the other, at construction and on every growth. ``m`` is part
     of the ensemble's state."""
@@ -59,7 +62,7 @@ class GrowingEnsemble(nn.Module):
                 first.output_activation,
             ):
                 raise ValueError(f"ensemble member {i} differs in shape, dtype or output activation from member 0")
-        self.members = nn.ModuleList(members)
+        self.members = cast("ModuleListOf[GrowingMLP]", nn.ModuleList(members))
         self.member_generator = member_generator
         for m in members[1:]:
             m.generator = member_generator
@@ -68,13 +71,14 @@ class GrowingEnsemble(nn.Module):
     def build(
         cls,
         k: int,
-        *args,
+        in_features: int,
+        out_features: int,
         generator: torch.Generator | None = None,
         member_generator: torch.Generator | None = None,
-        **kwargs,
+        **kwargs: Any,
     ) -> GrowingEnsemble:
-        first = GrowingMLP(*args, generator=generator, **kwargs)
-        rest = [GrowingMLP(*args, generator=member_generator, **kwargs) for _ in range(int(k) - 1)]
+        first = GrowingMLP(in_features, out_features, generator=generator, **kwargs)
+        rest = [GrowingMLP(in_features, out_features, generator=member_generator, **kwargs) for _ in range(int(k) - 1)]
         return cls([first, *rest], member_generator)
 
     # -------------------------------------------------------------- what GrowingMLP answers
@@ -148,7 +152,7 @@ class GrowingEnsemble(nn.Module):
         return cls(members, member_generator)
 
 
-def members_of(network: nn.Module) -> list[GrowingMLP]:
+def members_of(network: GrowingMLP | GrowingEnsemble) -> list[GrowingMLP]:
     """The single nets a network is made of: an ensemble's members, or the network itself."""
     return list(network.members) if isinstance(network, GrowingEnsemble) else [network]
 

@@ -195,7 +195,10 @@ class LBFGS:
         t_prev, f_prev, gtd_prev = 0.0, f, gtd
         done = False
         trials = 1
-        bracket = bracket_f = bracket_g = None
+        # the bracketing points' steps, F and slopes: set together, two points or (done) the accepted one
+        bracket: list[float] | None = None
+        bracket_f: list[float] | None = None
+        bracket_g: list[float] | None = None
         while trials < budget:
             if not math.isfinite(f_new) or f_new > f + c1 * t * gtd or (trials > 2 and f_new >= f_prev):
                 bracket, bracket_f, bracket_g = [t_prev, t], [f_prev, f_new], [gtd_prev, gtd_new]
@@ -216,7 +219,7 @@ class LBFGS:
             gtd_new = float(self.grad.dot(self.d))
             last_t = t
             trials += 1
-        if bracket is None:  # budget spent while still extrapolating
+        if bracket is None or bracket_f is None or bracket_g is None:  # budget spent while still extrapolating
             bracket, bracket_f, bracket_g = [t_prev, t], [f_prev, f_new], [gtd_prev, gtd_new]
         if not done:
             d_norm = float(self.d.abs().max())

@@ -184,7 +184,7 @@ class LevenbergMarquardt:
             step = torch.zeros(k, n, dtype=flat.dtype)
             while True:
                 d = decay + damping.unsqueeze(1) * diag  # (K, n) > 0
-                if self.dual:
+                if self.eye_rows is not None:  # the dual form (self.dual), whose identity is made once
                     d_inv = 1.0 / d
                     gd = g * d_inv
                     inner = torch.baddbmm(

@@ -117,7 +117,7 @@ class MemberLBFGS:
         for k, driver in enumerate(self.drivers):
             member_check = None if check is None else (lambda it, f, k=k: check(k, it, f))
             runs.append(driver.steps(max_iter, max_eval, check_every, rtol, member_check))
-        results: list[FitResult | None] = [None] * self.members
+        results: dict[int, FitResult] = {}  # member k's, when its driver has stopped
         for run in runs:
             next(run)  # a driver's first act is to ask for its starting point's F
         active = list(range(self.members))
@@ -131,7 +131,7 @@ class MemberLBFGS:
                 except StopIteration as stop:
                     results[k] = stop.value
             active = running
-        return MemberFit(results, self.evaluations)
+        return MemberFit([results[k] for k in range(self.members)], self.evaluations)
 
 
 def _never() -> float:

@@ -2,11 +2,29 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-from typing import Any
+from collections.abc import Iterator, Sequence
+from typing import TYPE_CHECKING, Any, Generic, TypeVar, cast, overload
 
 import torch
 from torch import Tensor, nn
+
+M = TypeVar("M", bound=nn.Module)
+
+if TYPE_CHECKING:
+
+    class ModuleListOf(nn.ModuleList, Generic[M]):
+        """For the type checker only: an ``nn.ModuleList`` whose items are all ``M`` (torch types them as
+        ``Module``). At run time the list is a plain ``nn.ModuleList``; ``cast`` one to this type."""
+
+        def __iter__(self) -> Iterator[M]: ...
+
+        @overload
+        def __getitem__(self, idx: slice) -> ModuleListOf[M]: ...
+
+        @overload
+        def __getitem__(self, idx: int) -> M: ...
+
+        def __getitem__(self, idx: int | slice) -> M | ModuleListOf[M]: ...
 
 
 def _uniform(shape: tuple[int, ...], scale: float, generator: torch.Generator | None, like: Tensor) -> Tensor:
@@ -81,8 +99,9 @@ class GrowingMLP(nn.Module):
         self.generator = generator
 
         sizes = [self.in_features, *hidden, self.out_features]
-        self.layers = nn.ModuleList(
-            nn.Linear(fan_in, fan_out, dtype=dtype) for fan_in, fan_out in zip(sizes[:-1], sizes[1:])
+        self.layers = cast(
+            "ModuleListOf[nn.Linear]",
+            nn.ModuleList(nn.Linear(fan_in, fan_out, dtype=dtype) for fan_in, fan_out in zip(sizes[:-1], sizes[1:])),
         )
         with torch.no_grad():
             for linear in self.layers:

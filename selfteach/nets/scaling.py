@@ -23,6 +23,7 @@ adaptation trains on the scaled problem.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 import torch
@@ -46,7 +47,7 @@ class Scaling:
         inputs: str = "code",
         input_scaling: str = "none",
         target_scaling: str = "none",
-        decode=None,
+        decode: Callable[[Tensor], Tensor] | None = None,
         low: Tensor | None = None,
         high: Tensor | None = None,
     ) -> None:
@@ -85,24 +86,38 @@ class Scaling:
         return self.target_scaling != "none"
 
     # ------------------------------------------------------------------------------ inputs
+    def _coordinates(self) -> tuple[Callable[[Tensor], Tensor], Tensor, Tensor]:
+        """The decoder and the coded axes' box (low, high) that ``inputs='coordinates'`` needs (the constructor
+        checks they are there)."""
+        if self.decode is None or self.low is None or self.high is None:
+            raise ValueError("network.inputs=coordinates needs the input code's decoder and its box")
+        return self.decode, self.low, self.high
+
     def num_features(self, units: int) -> int:
         """How many inputs the net has for an input code of ``units`` units."""
-        return units if self.inputs == "code" else int(self.low.numel())
+        return units if self.inputs == "code" else int(self._coordinates()[1].numel())
 
     def features(self, units: Tensor) -> Tensor:
         """What the net reads for input units (N, units): the units, or the decoded coordinates, scaled."""
         if self.inputs == "code":
             x = units
         else:
-            coords = self.decode(units).to(torch.float64)
-            x = ((coords - self.low) / (self.high - self.low)).to(units.dtype)
+            decode, low, high = self._coordinates()
+            coords = decode(units).to(torch.float64)
+            x = ((coords - low) / (high - low)).to(units.dtype)
         if self.input_scaling == "centred":
             x = 2.0 * x - 1.0
         return x
 
     # ----------------------------------------------------------------------------- targets
+    @property
+    def scale(self) -> tuple[Tensor, Tensor] | None:
+        """The target scale (mean, std) fitted on D; None before the first fit."""
+        return None if self.mean is None or self.std is None else (self.mean, self.std)
+
     def fit_targets(self, targets: Tensor) -> tuple[Tensor, Tensor] | None:
-        """Refit the target scale on D's coded targets; returns the previous (mean, std), or None."""
+        """Refit the target scale on D's coded targets; returns the previous (mean, std), or None (no target
+        scaling, or the first fit)."""
         if not self.scales_targets:
             return None
         t = targets.to(torch.float64)
@@ -111,20 +126,24 @@ class Scaling:
         if self.target_scaling == "pooled":
             std = std.pow(2).mean().sqrt().expand_as(mean).clone()
         std = torch.where(std > 1e-12, std, torch.ones_like(std))  # a constant unit (or one example): no scale
-        previous = (self.mean, self.std)
+        previous = self.scale
         self.mean, self.std = mean, std
         return previous
 
     def scale_targets(self, targets: Tensor) -> Tensor:
-        if not self.scales_targets or self.mean is None:
+        scale = self.scale
+        if not self.scales_targets or scale is None:
             return targets
-        return ((targets.to(torch.float64) - self.mean) / self.std).to(targets.dtype)
+        mean, std = scale
+        return ((targets.to(torch.float64) - mean) / std).to(targets.dtype)
 
     def unscale(self, outputs: Tensor) -> Tensor:
         """Coded targets of the net's outputs (N, outputs) (as they are before the first fit)."""
-        if not self.scales_targets or self.mean is None:
+        scale = self.scale
+        if not self.scales_targets or scale is None:
             return outputs
-        return (outputs.to(torch.float64) * self.std + self.mean).to(outputs.dtype)
+        mean, std = scale
+        return (outputs.to(torch.float64) * std + mean).to(outputs.dtype)
 
     def precision(self, precision: float) -> float:
         """``adaptation.precision`` (a coded unit's tolerance) in the net's target units.
@@ -205,12 +224,10 @@ class ScaledNetwork(nn.Module):
         s0·out + m0; in the new one (m1, s1) the layer W' = W s0/s1, b' = (s0 b + m0 − m1)/s1 gives the
         same. Before the first fit (m0, s0) = (0, 1): the net's raw outputs were the targets' scale."""
         previous = self.scaling.fit_targets(targets)
-        if previous is None:
+        current = self.scaling.scale
+        if previous is None or current is None:  # no target scaling, or the first fit
             return
-        m0, s0 = previous
-        if m0 is None:
-            return
-        m1, s1 = self.scaling.mean, self.scaling.std
+        (m0, s0), (m1, s1) = previous, current
         for net in members_of(self.core):  # every member's output layer (the mean is re-expressed with them)
             last = net.layers[-1]
             ratio = (s0 / s1).to(last.weight.dtype)
