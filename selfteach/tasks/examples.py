@@ -13,7 +13,7 @@ __all__ = ["Examples", "ExampleSpace", "EXAMPLE_FIELDS"]
 EXAMPLE_FIELDS = ("positions", "values", "inputs", "targets", "generation")
 
 
-@dataclass
+@dataclass(init=False)
 class Examples:
     """A batch of labelled examples: the teacher's inputs (positions) and answers (values), their unit codes,
     and the selection step each example was made or chosen in.
@@ -29,11 +29,13 @@ class Examples:
     values: Tensor  # (N, A): the teacher's answers (an arm's joint angles, radians; the spirals' class)
     inputs: Tensor  # (N, input units)
     targets: Tensor  # (N, output units): the values in the output code
-    generation: Tensor | None = None  # (N,) long; None: every example of generation 0
+    generation: Tensor  # (N,) long; not given: every example of generation 0
 
-    def __post_init__(self) -> None:
-        if self.generation is None:
-            self.generation = torch.zeros(self.positions.shape[0], dtype=torch.long)
+    def __init__(
+        self, positions: Tensor, values: Tensor, inputs: Tensor, targets: Tensor, generation: Tensor | None = None
+    ) -> None:
+        self.positions, self.values, self.inputs, self.targets = positions, values, inputs, targets
+        self.generation = torch.zeros(positions.shape[0], dtype=torch.long) if generation is None else generation
 
     @property
     def angles(self) -> Tensor:

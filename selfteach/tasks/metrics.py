@@ -7,6 +7,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import torch
 from torch import Tensor
@@ -38,8 +39,9 @@ def metric_names(task) -> tuple[str, ...]:
 
 
 @torch.no_grad()
-def evaluate(network: torch.nn.Module, examples: Examples, task, prefix: str = "") -> dict[str, float]:
-    """The task's metrics of ``network`` on ``examples``, each key prefixed by ``prefix``.
+def evaluate(network: Callable[[Tensor], Tensor], examples: Examples, task, prefix: str = "") -> dict[str, float]:
+    """The task's metrics of ``network`` (a net, or any map from inputs to outputs) on ``examples``, each key
+    prefixed by ``prefix``.
 
     Every task reports G, the fraction of examples whose every decoded value lies within half an
     output level of the teacher's (docs/METHOD.md §5.5; the same question for every output code: for
