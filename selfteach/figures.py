@@ -322,6 +322,8 @@ def joint_space_figure(
         ax.grid(alpha=0.3)
     for ax in axes[len(pairs) :]:
         ax.set_visible(False)
+    if sc is None:  # (pairs is not empty: checked above)
+        raise ValueError("joint_space_figure needs at least two joints")
     cbar = fig.colorbar(sc, ax=list(axes[: len(pairs)]), shrink=0.85, pad=0.01)
     cbar.set_label("selection step s that added the example")
     what = "grey: the labels of every reachable grid point" if back is not None else ""
@@ -637,6 +639,8 @@ def projection_figure(
         ax.set_ylim(low[j] - pad_j, high[j] + pad_j)
         ax.set_title(f"{names[i]} against {names[j]}")
     axes[0].legend(loc="upper left", fontsize=8, framealpha=0.9)
+    if sc is None:
+        raise ValueError(f"projection_figure needs at least two coordinates, got {dims}")
     cbar = fig.colorbar(sc, ax=list(axes), shrink=0.85, pad=0.01)
     cbar.set_label("selection step s that added the example")
     fig.suptitle(

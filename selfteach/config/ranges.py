@@ -48,7 +48,8 @@ def field_problems(settings: Any, prefix: str = "", skip: Collection[str] = ()) 
 
 
 def _walk(obj: Any, prefix: str, skip: frozenset[str], check: FieldCheck) -> None:
-    sections = _sections(type(obj))
+    kind: type = type(obj)  # as ``type``: mypy takes ``type[Any]`` for unhashable, which the cache refuses
+    sections = _sections(kind)
     for f in dataclasses.fields(obj):
         key, value = prefix + f.name, getattr(obj, f.name)
         if f.name in sections:

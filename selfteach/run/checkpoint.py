@@ -230,7 +230,8 @@ def settings_from_dict(data: dict, cls: type = ExperimentSettings) -> Any:
     kwargs = {}
     for name, value in data.items():
         hint = hints[name]
-        kwargs[name] = settings_from_dict(value, hint) if dataclasses.is_dataclass(hint) else value
+        section = isinstance(hint, type) and dataclasses.is_dataclass(hint)  # a class: a hint is never an instance
+        kwargs[name] = settings_from_dict(value, hint) if section else value
     return cls(**kwargs)
 
 
