@@ -54,8 +54,9 @@ import subprocess
 import sys
 import time
 import warnings
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import Any, TypeGuard
 
 import torch
 
@@ -130,7 +131,7 @@ def adaptation(task: IKTask, bound: float, bound64: float, quick: bool) -> list[
             gen = torch.Generator().manual_seed(0)
             dtype = torch.float64 if name == "lbfgs" else torch.float32  # network.dtype auto
             net = GrowingMLP(x.shape[1], y.shape[1], [h], generator=gen, dtype=dtype, output_activation="identity")
-            kwargs = {"learning_rate": LEARNING_RATES[name]} if name in LEARNING_RATES else {}
+            kwargs: dict[str, Any] = {"learning_rate": LEARNING_RATES[name]} if name in LEARNING_RATES else {}
             # precision tiny: never reached, so every call runs exactly max_iterations epochs.
             adapt = make_adaptation(
                 AdaptationSettings(batch_size=0, precision=1e-9, max_iterations=3, optimizer=name, **kwargs), gen
@@ -240,7 +241,7 @@ def require_deap():
     return base, creator, tools
 
 
-def _deap_breed(parents: list, fitness: list, count: int, mu: float) -> list:
+def _deap_breed(parents: list, fitness: list, count: int, mu: float) -> Callable[[], list]:
     base, creator, tools = require_deap()
 
     if not hasattr(creator, "BenchFitness"):
@@ -254,7 +255,7 @@ def _deap_breed(parents: list, fitness: list, count: int, mu: float) -> list:
 
     def breed() -> list:
         chosen = tools.selRoulette(population, count + count % 2)
-        children = []
+        children: list = []
         for i in range(0, len(chosen), 2):
             a, b = creator.BenchIndividual(chosen[i]), creator.BenchIndividual(chosen[i + 1])
             tools.cxTwoPoint(a, b)
@@ -413,7 +414,7 @@ def driver(task: IKTask, flops64: float, quick: bool) -> dict:
         opt.step(flat.loss_and_grad)
         return time.perf_counter() - start, flat.evaluations
 
-    rows = {"N": n, "h": h, "history": 20, "iterations": iters, "repeats": repeats}
+    rows: dict[str, float] = {"N": n, "h": h, "history": 20, "iterations": iters, "repeats": repeats}
     samples: dict[str, list[float]] = {"pass": [], "ours": [], "scipy": [], "torch": []}
     with torch.inference_mode():
         flat = fresh()
@@ -507,6 +508,7 @@ def fit_to_target(case: dict, optimizer: str = "lbfgs"):
     target = case["target"]
     start = time.perf_counter()
     with torch.inference_mode():
+        driver: LBFGS | LevenbergMarquardt
         if optimizer == "lm":
             driver = LevenbergMarquardt(flat)
         else:
@@ -602,7 +604,7 @@ def random_vs_peer(out: Path) -> dict:
     ours_dir, peer_dir = out / "ours", out / "peer"
     ours_cmd = our_command("rvm1_random", ours_dir, ["stopping.max_labels=251"])
     peer_cmd = peer_command("skactiveml_random_std", peer_dir)
-    row = {}
+    row: dict[str, Any] = {}
     for key, cmd, run_dir in (("ours", ours_cmd, ours_dir), ("peer", peer_cmd, peer_dir)):
         row[f"{key}_process_s"], summary, _ = launch(cmd, run_dir)
         row[f"{key}_wall_s"] = summary["wall_time"]
@@ -618,7 +620,7 @@ OFFGRID_KEY = "offgrid/position_error_mm"
 CURVE_KEYS = ("step", "search/labelled", "time/wall", OFFGRID_KEY)
 
 
-def _finite(value) -> bool:
+def _finite(value: object) -> TypeGuard[float]:
     return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
 
 
@@ -670,6 +672,8 @@ def accuracy_pair(
     its time to ``labels`` labels; else both times are each run's to ``level``. ``ratio`` is ours over the
     reference's; a run that never reached the level has None for its seconds, labels and the ratio.
     """
+    ref_s: float | None
+    ref_labels: int | None
     if level is None:
         at = time_to_labels(reference, labels, key)
         if at is None:
@@ -678,7 +682,7 @@ def accuracy_pair(
     else:
         ref_s, ref_labels = time_to_error(reference, level, key) or (None, None)
     ours_s, ours_labels = time_to_error(ours, level, key) or (None, None)
-    last = next((r for r in reversed(ours) if _finite(r.get(key)) and _read(r)), {})
+    last: dict = next((r for r in reversed(ours) if _finite(r.get(key)) and _read(r)), {})
     return {
         "level": level,
         "ours_s": ours_s,
@@ -760,7 +764,7 @@ def time_to_accuracy_figure(rows: Sequence[dict]):
 
 def sweep(quick: bool, out: Path) -> dict:
     jobs = 4
-    row = {"jobs": jobs}
+    row: dict[str, float] = {"jobs": jobs}
     if importlib.util.find_spec("hydra_plugins.hydra_joblib_launcher") is None:
         raise ImportError(f"the sweep row runs the joblib launcher: {BENCH_HINT}")
     base = [
@@ -1015,28 +1019,29 @@ def measure(
         raise ValueError("the end_to_end row needs its run's settings (end_to_end_overrides)")
     torch.set_num_threads(1)
     needs_task = {"adaptation", "driver", "sklearn", "per_pattern", "evaluation", "teacher", "creation"}
+    # rvm1's task, for the rows that run on it (isinstance below: IKTask.from_settings is typed as GridTask's)
     task = IKTask.from_settings(TaskSettings()) if wanted & needs_task else None
     r: dict = {"quick": quick, "machine": machine(), "command": command}
     if "gemm" in wanted:
         r["gemm"] = gemm(quick)
-    if "adaptation" in wanted:
+    if "adaptation" in wanted and isinstance(task, IKTask):
         gm = r["gemm"]
         r["adaptation"] = adaptation(
             task, gm["bound_weight_updates_per_s"], gm["bound_weight_updates_per_s_float64"], quick
         )
-    if "driver" in wanted:
+    if "driver" in wanted and isinstance(task, IKTask):
         r["driver"] = driver(task, r["gemm"]["large_flops_float64"], quick)
-    if "sklearn" in wanted:
+    if "sklearn" in wanted and isinstance(task, IKTask):
         r["sklearn"] = versus_sklearn(task, quick)
-    if "per_pattern" in wanted:
+    if "per_pattern" in wanted and isinstance(task, IKTask):
         r["per_pattern"] = per_pattern(task, r["adaptation"], quick)
-    if "evaluation" in wanted:
+    if "evaluation" in wanted and isinstance(task, IKTask):
         r["evaluation"] = evaluation(task, quick)
-    if "teacher" in wanted:
+    if "teacher" in wanted and isinstance(task, IKTask):
         r["teacher"] = teacher(task, quick)
-    if "creation" in wanted:
+    if "creation" in wanted and isinstance(task, IKTask):
         r["creation"] = creation(task, quick)
-    if "end_to_end" in wanted:
+    if "end_to_end" in wanted and end_to_end_settings is not None:
         r["end_to_end"], r["scaling"] = end_to_end(end_to_end_settings, work_dir / "run")
     if "sweep" in wanted:
         r["sweep"] = sweep(quick, work_dir / "sweep")

@@ -103,9 +103,12 @@ class Reference(Protocol):
     """What the loop is given: a run name, its settings, the pool and inputs it reads, a fit and a pick."""
 
     name: str
-    settings: LoopSettings
     box: bool  # picks from the box's whole grid (an unreachable pick costs a query), else the reachable grid
     centred: bool  # reads the positions in [-1, 1] (else [0, 1]): box_inputs
+
+    @property
+    def settings(self) -> LoopSettings:
+        """Its settings (read-only here: a reference's own settings class has more)."""
 
     def begin(self, rng: np.random.RandomState) -> None:
         """Called once with the run's generator, after the pool drew its seed examples from it."""

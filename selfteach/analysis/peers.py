@@ -194,9 +194,9 @@ def peer_task_settings(overrides: Sequence[str] = ()) -> TaskSettings:
             continue
         if not key.startswith("task."):
             continue
-        *path, last = key[len("task.") :].split(".")
+        *parents, last = key[len("task.") :].split(".")
         node = task
-        for part in path:
+        for part in parents:
             node = node[part]
         if last not in node:
             raise KeyError(f"{key}: not a task setting")

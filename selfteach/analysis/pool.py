@@ -48,7 +48,7 @@ class Pool:
         seeds = np.flatnonzero(self.answered)  # the seed examples are handed over labelled, as for our methods
         self.labelled[seeds[rng.choice(len(seeds), size=min(seed_examples, len(seeds)), replace=False)]] = True
         self.wasted = np.zeros(n, dtype=bool)  # asked, and the teacher could not answer
-        self.order = list(np.flatnonzero(self.labelled))
+        self.order: list[int] = np.flatnonzero(self.labelled).tolist()
         self.generation = [0] * len(self.order)
 
     def _sample_the_box(self, box: bool, seed_examples: int, rng: np.random.RandomState, samples: int) -> None:

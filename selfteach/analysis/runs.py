@@ -68,8 +68,9 @@ def load_comparison(root: str | Path) -> Comparison:
         method = str(run.config.get("name", run.path.name))
         nested = yaml.safe_load((run.path / "config.yaml").read_text()) or {}
         history = _read_history(run.path / "metrics.jsonl")
-        run = MethodRun(method, int(run.config.get("seed", 0)), run.path, run.summary, history, nested.get("task", {}))
-        grouped.setdefault(method, []).append(run)
+        grouped.setdefault(method, []).append(
+            MethodRun(method, int(run.config.get("seed", 0)), run.path, run.summary, history, nested.get("task", {}))
+        )
     known = method_order()
     order = [m for m in known if m in grouped] + sorted(m for m in grouped if m not in known)
     return Comparison(Path(root), {m: sorted(grouped[m], key=lambda r: r.seed) for m in order}, incomplete)
@@ -117,9 +118,10 @@ def add_coverage(comparison: Comparison) -> None:
     import torch
 
     from ..run.model_io import task_settings_from_dict
+    from ..tasks.codes import VectorCode
     from ..tasks.task import build_task_of
 
-    tasks: dict[str, tuple[np.ndarray, object, object]] = {}
+    tasks: dict[str, tuple[np.ndarray, VectorCode, list[int]]] = {}
     for runs in comparison.runs.values():
         for run in runs:
             ts = run.training_set()
