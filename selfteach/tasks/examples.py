@@ -13,7 +13,7 @@ __all__ = ["Examples", "ExampleSpace", "EXAMPLE_FIELDS"]
 EXAMPLE_FIELDS = ("positions", "values", "inputs", "targets", "generation", "weight")
 
 
-@dataclass
+@dataclass(init=False)
 class Examples:
     """A batch of labelled examples: the teacher's inputs (positions) and answers (values), their unit codes,
     and the selection step each example was made or chosen in.
@@ -30,14 +30,22 @@ class Examples:
     values: Tensor  # (N, A): the teacher's answers (an arm's joint angles, radians; the spirals' class)
     inputs: Tensor  # (N, input units)
     targets: Tensor  # (N, output units): the values in the output code
-    generation: Tensor = None  # type: ignore[assignment]  # (N,) long; None given: every example of generation 0
-    weight: Tensor = None  # type: ignore[assignment]  # (N,) float64; None given: every example weighs 1
+    generation: Tensor  # (N,) long; not given: every example of generation 0
+    weight: Tensor  # (N,) float64; not given: every example weighs 1
 
-    def __post_init__(self) -> None:
-        if self.generation is None:
-            self.generation = torch.zeros(self.positions.shape[0], dtype=torch.long)
-        if self.weight is None:
-            self.weight = torch.ones(self.positions.shape[0], dtype=torch.float64)
+    def __init__(
+        self,
+        positions: Tensor,
+        values: Tensor,
+        inputs: Tensor,
+        targets: Tensor,
+        generation: Tensor | None = None,
+        weight: Tensor | None = None,
+    ) -> None:
+        self.positions, self.values, self.inputs, self.targets = positions, values, inputs, targets
+        n = positions.shape[0]
+        self.generation = torch.zeros(n, dtype=torch.long) if generation is None else generation
+        self.weight = torch.ones(n, dtype=torch.float64) if weight is None else weight
 
     @property
     def angles(self) -> Tensor:
