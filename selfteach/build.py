@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import torch
 
 from .config.settings import CONVERGED_OPTIMIZERS, ExperimentSettings
@@ -63,7 +65,7 @@ def build_learner(
     n = settings.network
     # what the net reads and emits (METHOD.md §9): the input code or its coordinates, scaled; targets standardised
     scaling = Scaling.of_code(task.input_code, n.inputs, n.input_scaling, n.target_scaling)
-    net_args = dict(
+    net_args: dict[str, Any] = dict(
         hidden=list(n.hidden),
         max_hidden=n.max_hidden,
         init_scale=n.init_scale,
@@ -75,6 +77,7 @@ def build_learner(
     )
     sizes = (scaling.num_features(task.num_inputs), task.num_outputs)
     # K = 1 is the single net; K > 1 draws the members one after the other (METHOD.md §11)
+    network: GrowingMLP | GrowingEnsemble
     if n.members == 1:
         network = GrowingMLP(*sizes, **net_args)
     else:  # members 1..K-1 draw from their own stream: the run's stream (and every random pick) is K = 1's

@@ -96,7 +96,7 @@ def to_settings(cfg: DictConfig | dict[str, Any]) -> ExperimentSettings:
     try:
         typed = OmegaConf.merge(OmegaConf.structured(ExperimentSettings), plain)
     except ConfigKeyError as err:  # a config file's key the schema does not know: its nearest known key
-        raise ConfigError([key_problem(err.full_key) or str(err)], "unknown settings") from None
+        raise ConfigError([key_problem(err.full_key or "") or str(err)], "unknown settings") from None
     settings = OmegaConf.to_object(typed)
     if not isinstance(settings, ExperimentSettings):
         raise TypeError(f"config converted to {type(settings).__name__}, not ExperimentSettings")

@@ -21,7 +21,7 @@ def _walk(schema: type, prefix: str, leaves: list[str], nodes: list[str], open_:
         kind = hints[f.name]
         args = [a for a in typing.get_args(kind) if a is not type(None)]
         inner = args[0] if typing.get_origin(kind) is typing.Union and len(args) == 1 else kind
-        if dataclasses.is_dataclass(inner):
+        if isinstance(inner, type) and dataclasses.is_dataclass(inner):
             nodes.append(key)
             _walk(inner, f"{key}.", leaves, nodes, open_)
         else:
@@ -68,9 +68,9 @@ def key_problem(key: str, schema: type = ExperimentSettings, extra: tuple[str, .
             near = sections
     if near:
         return f"{key}: no such setting; did you mean {near[0]}?"
-    sections = ", ".join(k for k in nodes if "." not in k)
+    listed = ", ".join(k for k in nodes if "." not in k)
     return (
-        f"{key}: no such setting (the settings' sections: {sections}; top-level: "
+        f"{key}: no such setting (the settings' sections: {listed}; top-level: "
         + ", ".join(k for k in leaves if "." not in k)
         + ")"
     )

@@ -123,17 +123,38 @@ def run_summary(
 class Loop(Protocol):
     """What a record and a summary read of the loop (``selfteach.learner.SelfTeacher``)."""
 
-    step: int
-    epochs: int
-    weight_updates: float
-    history: list[dict]
-    stop_reason: str | None
-    message: str | None
-    timers: PhaseTimers
-    model: Any
-    network: Any
-    scaling: Any
-    budget: Any
+    @property
+    def step(self) -> int: ...
+
+    @property
+    def epochs(self) -> int: ...
+
+    @property
+    def weight_updates(self) -> float: ...
+
+    @property
+    def history(self) -> list[dict]: ...
+
+    @property
+    def stop_reason(self) -> str | None: ...
+
+    @property
+    def message(self) -> str | None: ...
+
+    @property
+    def timers(self) -> PhaseTimers: ...
+
+    @property
+    def model(self) -> Any: ...
+
+    @property
+    def network(self) -> Any: ...
+
+    @property
+    def scaling(self) -> Any: ...
+
+    @property
+    def budget(self) -> Any: ...
 
     @property
     def training_set(self) -> Examples: ...
@@ -250,7 +271,7 @@ class Recorder:
     def summary(self, loop: Loop) -> dict:
         """The run's summary: its counts, and the metrics of its last evaluated record."""
         # The last evaluated step (the step a run stops on is evaluated, but a roll-back may land on a skipped one).
-        last = next((r for r in reversed(loop.history) if evaluated(r)), {})
+        last: dict = next((r for r in reversed(loop.history) if evaluated(r)), {})
         c = loop.counts
         summary = run_summary(
             self.task,

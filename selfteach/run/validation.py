@@ -19,7 +19,7 @@ from ..config.ranges import FieldCheck, field_problems
 from ..config.rules import CROSS_RULES
 from ..config.settings import MAX_UNITS, CodeSettings, ExperimentSettings, TaskSettings, TeacherSettings
 from ..tasks.codes import make_code
-from ..tasks.task import IKTask, resolve_path, task_class
+from ..tasks.task import ArmTask, resolve_path, task_class
 from .files import CHECKPOINT_FILE
 
 __all__ = ["ConfigError", "validate_settings", "settings_problems", "MAX_GRID_POINTS", "MAX_UNITS"]
@@ -136,7 +136,7 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
         except ValueError as err:
             kind = s.task.kind
             kind_problem = str(err).removeprefix("task.kind ").removeprefix(f"'{kind}': ")
-    is_arm = task_cls is not None and issubclass(task_cls, IKTask)
+    is_arm = task_cls is not None and issubclass(task_cls, ArmTask)
     # Only an arm has a teacher of its own (a task class reads task.params instead).
     check: FieldCheck = field_problems(s, skip=() if is_arm else ("task.teacher",))
     problems, unchecked = list(check.problems), set(check.unchecked)

@@ -284,7 +284,8 @@ class Creation:
         rule_on = self.reachability is not None and unreachable is not None
         told = self._answers_so_far(positions, known, reachable, unreachable, rule_on)
         estimates = estimate(inputs) if estimate is not None and positions.shape[0] else None
-        batch = self.reachability.batch if rule_on and self.reachability.batch else 0
+        rule = self.reachability if rule_on else None
+        batch = rule.batch if rule is not None and rule.batch else 0
         parts, rejected_parts, estimate_parts, skipped = [], [], [], 0
         asked = 0
         wanted = self.offspring if limit is None else min(self.offspring, max(0, int(limit)))
@@ -317,10 +318,10 @@ class Creation:
                 break
             # The answers join what the next sub-batch knows; the asked leave the brood.
             told = told.with_answers(ask_pos, reachable_mask)
-            left = torch.ones(positions.shape[0], dtype=torch.bool)
-            left[(~skip).nonzero().flatten()[keep]] = False
-            positions, inputs = positions[left], inputs[left]
-            estimates = estimates[left] if estimates is not None else None
+            remaining = torch.ones(positions.shape[0], dtype=torch.bool)
+            remaining[(~skip).nonzero().flatten()[keep]] = False
+            positions, inputs = positions[remaining], inputs[remaining]
+            estimates = estimates[remaining] if estimates is not None else None
         counts.skipped = skipped
         if not parts:
             return CreationRound(train.empty(), inputs[:0], counts)
@@ -402,7 +403,7 @@ class Creation:
             return self.task.genomes_to_positions(x)[0] if x.shape[0] else positions[:0]
 
         reach = to_positions(reachable if reachable is not None else known[:0]) if rule_on else positions[:0]
-        rejected = to_positions(unreachable) if rule_on else positions[:0]
+        rejected = to_positions(unreachable) if rule_on and unreachable is not None else positions[:0]
         return _Answers(reach, rejected, to_positions(known))
 
     def skip_unreachable(
@@ -412,8 +413,8 @@ class Creation:
         rejected something. It never starves the round: at least ``take`` are kept where the round chooses
         among the children (sub-batches, a brood, an estimate), else at least one."""
         skip = torch.zeros(positions.shape[0], dtype=torch.bool)
-        if rule_on and told.rejected.shape[0]:
-            rule = self.reachability
+        rule = self.reachability
+        if rule_on and rule is not None and told.rejected.shape[0]:
             risk = rule.risk(positions, told.reach, told.rejected, self.task.low, self.task.high)
             chooses = batch or self.brood > self.offspring or estimates is not None
             skip = rule.keep_at_least(risk, take if chooses else 1)
@@ -432,7 +433,14 @@ class Creation:
         low, high = self.task.low, self.task.high  # the task's box (a fixed axis included)
         weights, power = estimates, self.power
         rule = self.reachability
-        if rule_on and rule.weight and told.rejected.shape[0] and told.reach.shape[0] and positions.shape[0]:
+        if (
+            rule_on
+            and rule is not None
+            and rule.weight
+            and told.rejected.shape[0]
+            and told.reach.shape[0]
+            and positions.shape[0]
+        ):
             # Novelty weighted by P(reachable)^weight of the logistic rule: far, but not where the
             # teacher's rejections say the work space ends.
             reach_weight = 1.0 - rule.unreachable_probability(positions, told.reach, told.rejected, low, high)

@@ -67,10 +67,17 @@ class LessonSource(Protocol):
     - ``state``/``load_state``: what it carries between steps, for a checkpoint.
     """
 
-    name: str
-    rejects_goals: bool
-    moves: bool
-    weighs: bool  # its examples carry weights that adaptation reads (goal babbling's)
+    @property
+    def name(self) -> str: ...
+
+    @property
+    def rejects_goals(self) -> bool: ...
+
+    @property
+    def moves(self) -> bool: ...
+
+    @property
+    def weighs(self) -> bool: ...  # its examples carry weights that adaptation reads (goal babbling's)
 
     def ask(
         self,
@@ -372,7 +379,7 @@ class CriticLessons:
         self,
         goal: Tensor,
         starts: Tensor,
-        generator: torch.Generator,
+        generator: torch.Generator | None,
         limit: int,
         jacobian: Tensor | None = None,
     ) -> tuple[Tensor, float, int]:
@@ -386,7 +393,7 @@ class CriticLessons:
         return self.directed(goal, starts, jacobian, generator, budget)
 
     def directed(
-        self, goal: Tensor, starts: Tensor, jacobian: Tensor, generator: torch.Generator, budget: int
+        self, goal: Tensor, starts: Tensor, jacobian: Tensor, generator: torch.Generator | None, budget: int
     ) -> tuple[Tensor, float, int]:
         """The directed search (see the class): (best angles, distance, trials spent), at most ``budget`` trials;
         it ends early within the tolerance, or once neither its trilateration nor its Newton rounds shrink
@@ -500,9 +507,9 @@ class CriticLessons:
         ``centre`` (2n + n(n-1)/2 trials for n joints), and its Newton step (one more). Newton's step does not
         depend on the coordinates, so it needs no Jacobian; its differences are as wide as the step a lever
         of 0.25 m per radian would take. Returns (best angles, distance, trials spent so far)."""
-        completed, _ = self.task.teacher.complete(centre.unsqueeze(0))
+        completed, _ = self.task.complete(centre.unsqueeze(0))
         eye = torch.eye(centre.shape[0], dtype=torch.float64)
-        moved = self.task.teacher.complete(completed + 1e-3 * eye)[0]
+        moved = self.task.complete(completed + 1e-3 * eye)[0]
         free = torch.nonzero((moved - completed).abs().amax(dim=1) > 1e-9).flatten()  # joints that move the arm
         n = free.numel()
         h = min(0.2, max(4.0 * distance, 0.25 * self.tolerance))
@@ -538,7 +545,7 @@ class CriticLessons:
         return best_q, best_d, spent
 
     def genetic(
-        self, goal: Tensor, starts: Tensor, generator: torch.Generator, budget: int
+        self, goal: Tensor, starts: Tensor, generator: torch.Generator | None, budget: int
     ) -> tuple[Tensor, float, int]:
         """The genetic search (see the class) from ``starts`` (S, joints): (best angles, distance, trials spent),
         at most ``budget`` trials; it stops at the first generation within the tolerance."""
@@ -624,6 +631,7 @@ class CriticLessons:
         around: Tensor | None = None,
     ) -> Lessons:
         directed = self.kind == "directed" and model is not None and self.motion.policy == "prediction"
+        starts: Tensor | None
         if directed:
             starts, jacobians = self.answers(goals, model), self.jacobians(goals, model)
         else:
@@ -693,21 +701,23 @@ class GoalPaths:
 
     def next(self, count: int, generator: torch.Generator) -> Tensor:
         """The next ``count`` goals (count, D), each one step along the current path."""
-        if self.point is None:
+        home, point, target = self.home, self.point, self.target
+        if home is None or point is None:
             raise RuntimeError("goal paths start from the home posture: call start() first")
         out = torch.empty(int(count), self.low.shape[0], dtype=torch.float64)
         for i in range(int(count)):
-            if self.left == 0:
+            if self.left == 0 or target is None:
                 back = float(torch.rand((), generator=generator, dtype=torch.float64)) < self.home_return
-                if back and not torch.equal(self.point, self.home):
-                    self.target = self.home.clone()
+                if back and not torch.equal(point, home):
+                    target = home.clone()
                 else:
                     draw = torch.rand(self.low.shape[0], generator=generator, dtype=torch.float64)
-                    self.target = self.low + draw * (self.high - self.low)
+                    target = self.low + draw * (self.high - self.low)
                 self.left = self.steps
-            self.point = self.point + (self.target - self.point) / self.left
+            point = point + (target - point) / self.left
             self.left -= 1
-            out[i] = self.point
+            out[i] = point
+        self.point, self.target = point, target
         return out
 
 

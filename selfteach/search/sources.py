@@ -70,11 +70,20 @@ class CandidateSource(Protocol):
     ``up_front``: what of it labels the whole grid before the first step (None: nothing).
     """
 
-    name: str
-    selects: bool
-    labelled: bool
-    pays_when_picked: bool
-    up_front: str | None
+    @property
+    def name(self) -> str: ...
+
+    @property
+    def selects(self) -> bool: ...
+
+    @property
+    def labelled(self) -> bool: ...
+
+    @property
+    def pays_when_picked(self) -> bool: ...
+
+    @property
+    def up_front(self) -> str | None: ...
 
     def start(self, seed_examples: int, generator: torch.Generator) -> Sets: ...
 

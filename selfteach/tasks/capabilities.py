@@ -71,6 +71,11 @@ class Searchable(Movable):
     high: Tensor
 
     @abstractmethod
+    def complete(self, angles: Tensor) -> tuple[Tensor, Tensor]:
+        """A movement's angles (N, joints), float64: ``angles`` within the limits and the orientation rule
+        applied, and (N,) whether the arm can hold them."""
+
+    @abstractmethod
     def reach(self, angles: Tensor) -> tuple[Tensor, Tensor, Tensor]:
         """The completed angles (N, joints), the reached positions (N, D), both float64, and (N,) whether the
         arm can hold them."""

@@ -143,7 +143,7 @@ class PoseTask(ArmTask, Movable, Covering):
     movements there); it measures coverage by the position error (:class:`Covering`). A critic cannot search
     it: its trials' distances would mix metres and radians."""
 
-    metric_names = (
+    metric_names: tuple[str, ...] = (
         "G",
         "angle_error_deg",
         "position_error_mm",
@@ -168,7 +168,7 @@ class PoseTask(ArmTask, Movable, Covering):
         problems = cls.params_problems(dict(s.params))
         if problems:
             raise ValueError("; ".join(f"task.params.{k}: {t}" for k, t in problems))
-        arm = super().teacher_of(s)
+        arm = cls.arm_of(s)
         degrees = float({**PARAMS, **s.params}["max_rotation_deg"])
         return PoseTeacher(arm, len(s.workspace_low), math.radians(degrees))
 

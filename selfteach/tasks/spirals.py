@@ -61,9 +61,9 @@ def spiral_class(
     ``curve``: the curves' points and classes (``spiral_points(curve_points, radius, turns)``), when
     already at hand. Distances go in chunks of rows, so a large reference grid needs no N × 2·curve_points
     matrix at once."""
-    curve, classes = curve if curve is not None else spiral_points(curve_points, radius, turns)
+    points_of_curve, classes = curve if curve is not None else spiral_points(curve_points, radius, turns)
     xy = points[:, :2].to(torch.float64)
-    nearest = [torch.cdist(part, curve).argmin(dim=1) for part in xy.split(4096)]
+    nearest = [torch.cdist(part, points_of_curve).argmin(dim=1) for part in xy.split(4096)]
     return classes[torch.cat(nearest)] if nearest else classes[:0]
 
 

@@ -356,7 +356,9 @@ class GridTask:
         grid those of the reference set, which takes its place."""
         if not self.gridded:
             return self.space.examples.positions.to(torch.float64)
-        return self.positions_of(self.input_code.level_to_value(self.space.levels.to(torch.float64)))
+        levels = self.space.levels
+        assert levels is not None  # a gridded task lists its grid's levels
+        return self.positions_of(self.input_code.level_to_value(levels.to(torch.float64)))
 
     def encode_positions(self, positions: Tensor) -> Tensor:
         return self.input_code.encode(self.coordinates(positions).to(self.dtype)).to(self.dtype)
@@ -402,11 +404,16 @@ class ArmTask(GridTask):
     limits and home posture are known. What it offers beyond that is in its capabilities
     (:mod:`selfteach.tasks.capabilities`): :class:`IKTask` moves and is searched by a critic, the pose moves."""
 
-    metric_names = ("G", "angle_error_deg", "position_error_mm", "error")
+    metric_names: tuple[str, ...] = ("G", "angle_error_deg", "position_error_mm", "error")
     objective = "position_error_mm"
 
     @classmethod
-    def teacher_of(cls, s: TaskSettings) -> KinematicTeacher:
+    def teacher_of(cls, s: TaskSettings) -> Any:
+        """The arm's teacher: the arm of ``s.teacher`` (:meth:`arm_of`); the pose wraps it."""
+        return cls.arm_of(s)
+
+    @classmethod
+    def arm_of(cls, s: TaskSettings) -> KinematicTeacher:
         """The arm of ``s.teacher``: its URDF, chain, joints, home and orientation rule."""
         t = s.teacher
         return KinematicTeacher.from_urdf(
@@ -475,6 +482,10 @@ class IKTask(ArmTask, Searchable, Covering):
         ang = completed[kept].to(self.dtype)
         return Examples(pos, ang, self.encode_positions(pos), self.encode_angles(ang)), kept
 
+    def complete(self, angles: Tensor) -> tuple[Tensor, Tensor]:
+        """A movement's angles (N, joints) by the teacher's rule (``KinematicTeacher.complete``) and whether they hold."""
+        return self.teacher.complete(angles.to(torch.float64))
+
     def reach(self, angles: Tensor) -> tuple[Tensor, Tensor, Tensor]:
         """Where movements to ``angles`` (N, labelled joints) put the hand: the completed angles (N, joints), the
         reached positions (N, 3), both float64, and (N,) whether the arm can hold them (``KinematicTeacher.complete``)."""
@@ -542,7 +553,7 @@ def task_class(kind: str) -> type:
             f"task.kind '{kind}': cannot import module '{module_name}' ({err}); is it on the Python "
             f"path (run from its folder, or PYTHONPATH)?"
         ) from None
-    cls = module
+    cls: Any = module
     for part in attr.split("."):
         cls = getattr(cls, part, None)
         if cls is None:
@@ -555,6 +566,7 @@ def task_class(kind: str) -> type:
     return cls
 
 
-def build_task_of(s: TaskSettings, dtype: torch.dtype = torch.float32):
+def build_task_of(s: TaskSettings, dtype: torch.dtype = torch.float32) -> GridTask:
     """The task of settings ``s``: ``task_class(s.kind).from_settings(s, dtype)``."""
-    return task_class(getattr(s, "kind", "ik")).from_settings(s, dtype=dtype)
+    cls: Any = task_class(getattr(s, "kind", "ik"))
+    return cls.from_settings(s, dtype=dtype)

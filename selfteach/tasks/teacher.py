@@ -30,7 +30,7 @@ def load_serial_chain(path: str | Path, end_link: str, root_link: str = "") -> p
         raise TeacherError(f"malformed URDF '{path}': {err}") from None
     if root.tag != "robot":
         raise TeacherError(f"malformed URDF '{path}': the root element is <{root.tag}>, expected <robot>")
-    links = [el.get("name") for el in root.findall("link")]
+    links = [str(el.get("name")) for el in root.findall("link")]
     if not links:
         raise TeacherError(f"malformed URDF '{path}': it defines no <link>")
     for name, what in ((end_link, "end link"), (root_link, "root link")):
@@ -211,6 +211,7 @@ class KinematicTeacher:
         Rodrigues' formula; no 4x4 matrix of any intermediate frame is formed."""
         p = torch.zeros(q.shape[0], 3, dtype=q.dtype)
         origin = True  # p is still the end link's origin: rotations leave it there
+        assert self._path is not None  # only called where the chain's path was made
         for rotation, translation, axis, j, moves in self._path:
             if axis is not None and not origin:
                 theta = q[:, j : j + 1]
