@@ -11,14 +11,14 @@ from __future__ import annotations
 
 import dataclasses
 import typing
-from collections.abc import Collection
+from collections.abc import Collection, Mapping
 from functools import cache
 from typing import Any
 
 from .constraints import NONE_IS_OFF, RULE, Rule
 from .settings import ExperimentSettings
 
-__all__ = ["FieldCheck", "field_problems", "field_rules", "rule_of", "problem", "value_of"]
+__all__ = ["FieldCheck", "field_problems", "params_problems", "field_rules", "rule_of", "problem", "value_of"]
 
 
 @dataclasses.dataclass
@@ -66,6 +66,22 @@ def _walk(obj: Any, prefix: str, skip: frozenset[str], check: FieldCheck) -> Non
         if text is not None:
             check.problems.append(f"{key}: {text}")
             check.unchecked.add(key)
+
+
+def params_problems(schema: type, params: Mapping[str, Any], prefix: str, owner: str) -> FieldCheck:
+    """Ask the rules of a mapping's settings, declared as the fields of the dataclass ``schema`` (a task's
+    ``Params``: its ``task.params``; their keys begin with ``prefix``, and ``owner`` says whose they are).
+
+    Each key the schema does not declare is named; the others are asked their field's rule by
+    :func:`field_problems`, as every other setting is, the schema's defaults standing in for those not given."""
+    known = [f.name for f in dataclasses.fields(schema)]
+    unknown = sorted(str(key) for key in params if key not in known)
+    check = field_problems(schema(**{key: value for key, value in params.items() if key in known}), prefix)
+    check.problems[:0] = [
+        f"{prefix}{key}: is not a setting of the {owner} (known: {', '.join(known)})" for key in unknown
+    ]
+    check.unchecked |= {prefix + key for key in unknown}
+    return check
 
 
 @cache

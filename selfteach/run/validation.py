@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from ..config.errors import ConfigError
-from ..config.ranges import FieldCheck, field_problems
+from ..config.ranges import FieldCheck, field_problems, params_problems
 from ..config.rules import CROSS_RULES
 from ..config.settings import MAX_UNITS, CodeSettings, ExperimentSettings, TaskSettings, TeacherSettings
 from ..tasks.codes import make_code
@@ -150,10 +150,13 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
         more += _codes(s, unchecked)
         if is_arm:
             more += _teacher(s.task.teacher, unchecked)
-        if task_cls is not None and hasattr(task_cls, "params_problems") and "task.params" not in unchecked:
-            more += [(f"task.params.{key}", text) for key, text in task_cls.params_problems(dict(s.task.params))]
     problems += [f"{key}: {text}" for key, text in more]
     unchecked |= {key for key, _ in more}
+    schema = getattr(task_cls, "Params", None)  # the task class's own settings: its task.params
+    if schema is not None and not _reads_unchecked(("task.params",), unchecked):
+        params = params_problems(schema, s.task.params, "task.params.", f"{s.task.kind} task")
+        problems += params.problems
+        unchecked |= params.unchecked
     for rule in CROSS_RULES:
         if not _reads_unchecked(rule.reads, unchecked):
             text = rule.test(s, task_cls)

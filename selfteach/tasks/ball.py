@@ -17,17 +17,24 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from dataclasses import dataclass
+from numbers import Real
 from typing import Any
 
 import torch
 from torch import Tensor
 
-from .task import FunctionTeacher, GridTask, unknown_params
+from ..config.constraints import Interval, setting
+from .task import FunctionTeacher, GridTask
 
-__all__ = ["BallTask", "ball_values", "PARAMS"]
+__all__ = ["BallTask", "BallParams", "ball_values"]
 
-# task.params of this task and their defaults.
-PARAMS = {"radius": 1.2}
+
+@dataclass
+class BallParams:
+    """``task.params`` of the ball task."""
+
+    radius: float = setting(1.2, Interval(Real, 0, None, closed="neither"))  # of the ball the teacher answers in
 
 
 def ball_values(points: Tensor, radius: float) -> Tensor:
@@ -42,19 +49,9 @@ def ball_values(points: Tensor, radius: float) -> Tensor:
 class BallTask(GridTask):
     """A smooth function of D inputs on a ball: ``task.kind: ball``."""
 
-    @staticmethod
-    def params_problems(params: Mapping[str, Any]) -> list[tuple[str, str]]:
-        """(key, what is wrong) of ``task.params``: validation names them before anything runs."""
-        out = unknown_params(params, PARAMS, "ball")
-        v = params.get("radius", PARAMS["radius"])
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
-            out.append(("radius", f"must be a number > 0, got {v!r}"))
-        return out
+    Params = BallParams
 
     @classmethod
     def make_teacher(cls, params: Mapping[str, Any]) -> FunctionTeacher:
-        problems = cls.params_problems(params)
-        if problems:
-            raise ValueError("; ".join(f"task.params.{k}: {t}" for k, t in problems))
-        radius = float({**PARAMS, **params}["radius"])
+        radius = float(BallParams(**params).radius)
         return FunctionTeacher(lambda x: ball_values(x, radius), ["wave", "bowl"], [-1.0, 0.0], [1.0, 1.0])

@@ -22,21 +22,27 @@ and the unit error; the reference set is random answered points drawn uniformly 
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
-from typing import Any
+from dataclasses import dataclass
+from numbers import Real
 
 import torch
 from torch import Tensor
 
+from ..config.constraints import Interval, setting
 from ..config.settings import TaskSettings
 from .metrics import grid_scores
-from .task import Examples, IKTask, unknown_params
+from .task import Examples, IKTask
 from .teacher import KinematicTeacher, rotation_angle
 
-__all__ = ["PoseTask", "PoseTeacher", "rotation_matrix", "PARAMS"]
+__all__ = ["PoseTask", "PoseParams", "PoseTeacher", "rotation_matrix"]
 
-# task.params of this task and their defaults.
-PARAMS = {"max_rotation_deg": 30.0}
+
+@dataclass
+class PoseParams:
+    """``task.params`` of the pose task."""
+
+    # degrees: the radius of the ball of rotation vectors that is the task's domain (six coordinates)
+    max_rotation_deg: float = setting(30.0, Interval(Real, 0, 180, closed="right"))
 
 
 def rotation_matrix(rotvec: Tensor) -> Tensor:
@@ -124,23 +130,12 @@ class PoseTask(IKTask):
         "error",
     )
     objective = "position_error_mm"
-
-    @staticmethod
-    def params_problems(params: Mapping[str, Any]) -> list[tuple[str, str]]:
-        """(key, what is wrong) of ``task.params``: validation names them before anything runs."""
-        out = unknown_params(params, PARAMS, "pose")
-        v = params.get("max_rotation_deg", PARAMS["max_rotation_deg"])
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0 < v <= 180:
-            out.append(("max_rotation_deg", f"must be a number in (0, 180], got {v!r}"))
-        return out
+    Params = PoseParams
 
     @classmethod
     def teacher_of(cls, s: TaskSettings) -> PoseTeacher:
-        problems = cls.params_problems(dict(s.params))
-        if problems:
-            raise ValueError("; ".join(f"task.params.{k}: {t}" for k, t in problems))
         arm = super().teacher_of(s)
-        degrees = float({**PARAMS, **s.params}["max_rotation_deg"])
+        degrees = float(PoseParams(**s.params).max_rotation_deg)
         return PoseTeacher(arm, len(s.workspace_low), math.radians(degrees))
 
     def inside(self, positions: Tensor) -> Tensor:

@@ -20,18 +20,28 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from dataclasses import dataclass
+from numbers import Integral, Real
 from typing import Any
 
 import torch
 from torch import Tensor
 
+from ..config.constraints import Interval, setting
 from .metrics import grid_scores
-from .task import Examples, FunctionTeacher, GridTask, unknown_params
+from .task import Examples, FunctionTeacher, GridTask
 
-__all__ = ["SpiralsTask", "spiral_points", "spiral_class", "spirals_figure", "PARAMS"]
+__all__ = ["SpiralsTask", "SpiralsParams", "spiral_points", "spiral_class", "spirals_figure"]
 
-# task.params of this task and their defaults.
-PARAMS = {"radius": 6.5, "turns": 3.0, "curve_points": 2000, "reference_levels": 100}
+
+@dataclass
+class SpiralsParams:
+    """``task.params`` of the two-spirals task."""
+
+    radius: float = setting(6.5, Interval(Real, 0, None, closed="neither"))  # of the spirals' outer ends
+    turns: float = setting(3.0, Interval(Real, 0, None, closed="neither"))  # of each spiral
+    curve_points: int = setting(2000, Interval(Integral, 2, None))  # per spiral curve the teacher measures to
+    reference_levels: int = setting(100, Interval(Integral, 1, None))  # cells per axis of the reference grid
 
 
 def spiral_points(n: int = 97, radius: float = 6.5, turns: float = 3.0) -> tuple[Tensor, Tensor]:
@@ -73,28 +83,12 @@ class SpiralsTask(GridTask):
     objective = "error_rate"  # summary ``offgrid_error_rate``: 1 − accuracy on the dense reference grid
     has_categories = True
     num_categories = 2
-
-    @staticmethod
-    def params_problems(params: Mapping[str, Any]) -> list[tuple[str, str]]:
-        """(key, what is wrong) of ``task.params``: validation names them before anything runs."""
-        out = unknown_params(params, PARAMS, "spirals")
-        for key in ("radius", "turns"):
-            v = params.get(key, PARAMS[key])
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
-                out.append((key, f"must be a number > 0, got {v!r}"))
-        for key, low in (("curve_points", 2), ("reference_levels", 1)):
-            v = params.get(key, PARAMS[key])
-            if isinstance(v, bool) or not isinstance(v, int) or v < low:
-                out.append((key, f"must be an integer >= {low}, got {v!r}"))
-        return out
+    Params = SpiralsParams
 
     @classmethod
     def make_teacher(cls, params: Mapping[str, Any]) -> FunctionTeacher:
-        problems = cls.params_problems(params)
-        if problems:
-            raise ValueError("; ".join(f"task.params.{k}: {t}" for k, t in problems))
-        p = {**PARAMS, **params}
-        curve = spiral_points(int(p["curve_points"]), float(p["radius"]), float(p["turns"]))  # once per teacher
+        p = SpiralsParams(**params)
+        curve = spiral_points(int(p.curve_points), float(p.radius), float(p.turns))  # once per teacher
 
         def label(positions: Tensor) -> Tensor:
             return spiral_class(positions, curve=curve).to(torch.float64).unsqueeze(1)
@@ -115,7 +109,7 @@ class SpiralsTask(GridTask):
 
     def reference_set(self, n: int, seed: int) -> Examples:
         """A dense grid: the centres of ``reference_levels``² equal cells of the box (``n`` is not used)."""
-        k = int({**PARAMS, **self.params}["reference_levels"])
+        k = int(SpiralsParams(**self.params).reference_levels)
         axes = [torch.linspace(float(self.low[a]), float(self.high[a]), k + 1, dtype=torch.float64) for a in self.axes]
         centres = [(e[1:] + e[:-1]) / 2 for e in axes]
         mesh = torch.stack(torch.meshgrid(*centres, indexing="ij"), dim=-1).reshape(-1, len(self.axes))
@@ -164,14 +158,8 @@ def spirals_figure(task: SpiralsTask, network, train_positions, train_generation
         ax.set_title(name, fontsize=10)
     pos = np.asarray(train_positions, dtype=float).reshape(-1, 3)
     gen = np.asarray(train_generation, dtype=float).reshape(-1)
-    cls = (
-        spiral_class(
-            torch.as_tensor(pos),
-            **{key: task.params.get(key, PARAMS[key]) for key in ("radius", "turns", "curve_points")},
-        ).numpy()
-        if len(pos)
-        else np.zeros(0)
-    )
+    p = SpiralsParams(**task.params)
+    cls = spiral_class(torch.as_tensor(pos), p.radius, p.turns, p.curve_points).numpy() if len(pos) else np.zeros(0)
     a = axes[2]
     if k * k == len(truth) and k:
         a.imshow(truth.reshape(k, k).T, origin="lower", extent=extent, cmap="coolwarm", vmin=0, vmax=1, alpha=0.15)

@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
 import torch
 from torch import Tensor
@@ -28,7 +28,6 @@ __all__ = [
     "resolve_path",
     "coded_axes",
     "axis_names",
-    "unknown_params",
     "input_code_of",
     "TASK_KINDS",
     "register_task",
@@ -37,16 +36,6 @@ __all__ = [
 ]
 
 AXES = ("x", "y", "z")
-
-
-def unknown_params(params: Mapping[str, Any], known: Iterable[str], task: str) -> list[tuple[str, str]]:
-    """(key, what is wrong) for the first key of ``task.params`` that ``task`` has no setting of: the start
-    of every task's ``params_problems``."""
-    known = list(known)
-    unknown = sorted(set(params) - set(known))
-    if unknown:
-        return [(unknown[0], f"is not a setting of the {task} task (known: {', '.join(known)})")]
-    return []
 
 
 def axis_names(dims: int) -> tuple[str, ...]:
@@ -178,6 +167,10 @@ class GridTask:
     #: Does ``categories`` give every labelled example a class (eq. 11 class-balanced reproductivity)?
     has_categories: bool = False
     num_categories: int | None = None
+    #: The settings of ``task.params``: a dataclass whose fields carry their defaults and rules
+    #: (``selfteach.config.constraints.setting``), which validation asks as it asks every other setting
+    #: (``selfteach.config.ranges.params_problems``); None: the task declares none, and its params pass as given.
+    Params: ClassVar[type | None] = None
 
     def __init__(
         self,
@@ -245,7 +238,8 @@ class GridTask:
     # ------------------------------------------------------------------ what a new task defines
     @classmethod
     def make_teacher(cls, params: Mapping[str, Any]):
-        """The teacher of this task from ``task.params`` (a :class:`FunctionTeacher` is the usual one)."""
+        """The teacher of this task from ``task.params`` (a :class:`FunctionTeacher` is the usual one), which
+        validation has checked against ``Params`` (read them as ``Params(**params)``: the defaults fill in)."""
         raise NotImplementedError(f"{cls.__name__} must define make_teacher(params) (README 'Add your own task')")
 
     @classmethod

@@ -27,7 +27,7 @@ from selfteach.config.ranges import field_problems, field_rules, problem
 from selfteach.config.rules import CROSS_RULES
 from selfteach.config.settings import CodeSettings, ExperimentSettings
 from selfteach.run.validation import settings_problems
-from selfteach.tasks.task import task_class
+from selfteach.tasks.task import TASK_KINDS, task_class
 
 SETTINGS_CLASSES = [getattr(settings_module, name) for name in settings_module.__all__ if name.endswith("Settings")]
 # Fields without a rule of their own, and why.
@@ -203,4 +203,39 @@ def test_a_teacher_is_checked_only_for_an_arm():
     s.task.input_code = CodeSettings("thermometer", 4)
     s.task.output_code = CodeSettings("real", 1, 2)
     s.task.workspace_low, s.task.workspace_high = [-1.0, -1.0, 0.0], [1.0, 1.0, 0.0]
+    assert settings_problems(s) == []
+
+
+# Every task class that declares its task.params: the kinds whose class has a ``Params`` dataclass.
+PARAM_KINDS = [kind for kind in sorted(TASK_KINDS) if task_class(kind).Params is not None]
+
+
+def test_the_built_in_tasks_declare_their_params():
+    assert PARAM_KINDS == ["ball", "pose", "spirals"]
+
+
+@pytest.mark.parametrize(
+    "kind, key",
+    [(kind, f.name) for kind in PARAM_KINDS for f in dataclasses.fields(task_class(kind).Params)],
+)
+def test_breaking_one_task_param_gives_one_error_naming_its_key(kind, key):
+    s = ExperimentSettings()
+    s.task.kind = kind
+    assert settings_problems(s) == []  # the defaults of every param pass
+    rule = {f.name: f.metadata[RULE] for f in dataclasses.fields(task_class(kind).Params)}[key]
+    value = _bad(rule)
+    s.task.params = {key: value}
+    assert settings_problems(s) == [f"task.params.{key}: {rule.check(value)}"]
+    assert repr(value) in settings_problems(s)[0]
+
+
+def test_a_param_a_task_does_not_declare_is_named_with_those_it_does():
+    s = ExperimentSettings()
+    s.task.kind = "ball"
+    s.task.params = {"colour": "red", "radius": 2.0, "size": 3}
+    assert settings_problems(s) == [
+        "task.params.colour: is not a setting of the ball task (known: radius)",
+        "task.params.size: is not a setting of the ball task (known: radius)",
+    ]
+    s.task.kind = "ik"  # an arm declares no params: they pass as given
     assert settings_problems(s) == []

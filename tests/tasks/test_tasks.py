@@ -244,7 +244,7 @@ def test_bad_spirals_params_and_class_balanced_without_categories_are_named():
     with pytest.raises(ConfigError) as err:
         validate_settings(s)
     text = str(err.value)
-    assert "task.params.turns: must be a number > 0" in text and "task.params.colour: is not a setting" in text
+    assert "task.params.turns: must be a finite number > 0" in text and "task.params.colour: is not a setting" in text
     s = compose_settings(["+experiment=rvm1", "creation.reproductivity=class_balanced"])
     with pytest.raises(
         ConfigError,
