@@ -16,7 +16,7 @@ from typing import Any
 
 from ..config.errors import ConfigError
 from ..config.ranges import FieldCheck, field_problems, params_problems
-from ..config.rules import CROSS_RULES
+from ..config.rules import cross_problems, reads_unchecked
 from ..config.settings import MAX_UNITS, CodeSettings, ExperimentSettings, TaskSettings, TeacherSettings
 from ..tasks.codes import make_code
 from ..tasks.task import IKTask, resolve_path, task_class
@@ -28,11 +28,6 @@ __all__ = ["ConfigError", "validate_settings", "settings_problems", "MAX_GRID_PO
 MAX_GRID_POINTS = 1_000_000
 
 Problems = Iterator[tuple[str, str]]  # (key, what is wrong)
-
-
-def _reads_unchecked(reads: tuple[str, ...], unchecked: set[str]) -> bool:
-    """Whether a setting in ``reads`` (or a section above or below it) is one the field rules could not vouch for."""
-    return any(r == u or r.startswith(u + ".") or u.startswith(r + ".") for r in reads for u in unchecked)
 
 
 # ------------------------------------------------------------------ checks beyond the settings
@@ -59,7 +54,7 @@ def _code(key: str, code: CodeSettings) -> tuple[int | None, list[tuple[str, str
 def _codes(s: ExperimentSettings, unchecked: set[str]) -> Problems:
     t = s.task
     for key, code in (("task.input_code", t.input_code), ("task.output_code", t.output_code)):
-        if _reads_unchecked((key,), unchecked):
+        if reads_unchecked((key,), unchecked):
             continue
         levels, problems = _code(key, code)
         yield from problems
@@ -67,7 +62,7 @@ def _codes(s: ExperimentSettings, unchecked: set[str]) -> Problems:
             box = ("task.workspace_low", "task.workspace_high")
             dims = (
                 3
-                if _reads_unchecked(box, unchecked)
+                if reads_unchecked(box, unchecked)
                 else max(1, sum(lo < hi for lo, hi in zip(t.workspace_low, t.workspace_high)))
             )
             if levels**dims > MAX_GRID_POINTS:
@@ -80,7 +75,7 @@ def _codes(s: ExperimentSettings, unchecked: set[str]) -> Problems:
 
 def _teacher(t: TeacherSettings, unchecked: set[str]) -> Problems:
     """Open the teacher's URDF: link, joints and home must fit the chain."""
-    if _reads_unchecked(("task.teacher.urdf", "task.teacher.end_link", "task.teacher.root_link"), unchecked):
+    if reads_unchecked(("task.teacher.urdf", "task.teacher.end_link", "task.teacher.root_link"), unchecked):
         return
     path = resolve_path(t.urdf)
     if not path.is_file():
@@ -102,14 +97,14 @@ def _teacher(t: TeacherSettings, unchecked: set[str]) -> Problems:
         yield key, text
         return
     names = list(chain.get_joint_parameter_names(exclude_fixed=True))
-    if not _reads_unchecked(("task.teacher.joints",), unchecked):
+    if not reads_unchecked(("task.teacher.joints",), unchecked):
         unknown = [j for j in t.joints if j not in names]
         if unknown:
             yield (
                 "task.teacher.joints",
                 f"{unknown} are not joints of the chain '{path.name}' to '{t.end_link}'; its joints are {names}",
             )
-    if not _reads_unchecked(("task.teacher.home",), unchecked):
+    if not reads_unchecked(("task.teacher.home",), unchecked):
         home = [float(h) for h in t.home]
         if len(home) != len(names):
             yield (
@@ -153,16 +148,11 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
     problems += [f"{key}: {text}" for key, text in more]
     unchecked |= {key for key, _ in more}
     schema = getattr(task_cls, "Params", None)  # the task class's own settings: its task.params
-    if schema is not None and not _reads_unchecked(("task.params",), unchecked):
+    if schema is not None and not reads_unchecked(("task.params",), unchecked):
         params = params_problems(schema, s.task.params, "task.params.", f"{s.task.kind} task")
         problems += params.problems
         unchecked |= params.unchecked
-    for rule in CROSS_RULES:
-        if not _reads_unchecked(rule.reads, unchecked):
-            text = rule.test(s, task_cls)
-            if text is not None:
-                problems.append(f"{rule.key}: {text}")
-    return problems
+    return problems + cross_problems(s, task_cls, unchecked)
 
 
 def validate_settings(settings: ExperimentSettings) -> None:

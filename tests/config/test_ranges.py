@@ -113,12 +113,25 @@ def test_breaking_one_field_rule_gives_one_error_naming_its_key(key):
     assert problems[0] == problem(key, value)  # the walk and the one-key lookup say the same
 
 
-# One way to break each rule between settings; everything else stays at its default.
+# One way to break each rule between settings (each row of the table); everything else stays at its default.
+MOVING = {"lessons": "movement", "creation.genes": "real"}  # movements that pass the rows of `lessons`
 CROSS_CASES = {
     "workspace low <= high": {"task.workspace_low": [0.4, -0.24, 0.0]},
-    "labelling every input up front needs a grid": {"task.grid": False, "creation.source": "pool"},
-    "movements need an arm and the genetic loop": {"lessons": "movement"},
+    "passive training needs a grid": {"task.grid": False, "method": "passive"},
+    "eq. 10 from a pool needs a grid": {"task.grid": False, "creation.source": "pool"},
+    "movements need an arm": {"lessons": "movement", "task.kind": "spirals"},
+    "movements need the genetic loop": {"lessons": "movement", "method": "passive"},
+    "movements reject no goal to learn reachability from": {**MOVING, "creation.reachability.enabled": True},
+    "movements need real genes or a real input code": {"lessons": "movement"},
     "exploration needs movements": {"exploration.policy": "random"},
+    "a critic's search needs the critic": {"exploration.neighbours": 2},
+    "a critic weighs no movements": {
+        **MOVING,
+        "lessons": "critic",
+        "exploration.weighting": "direction_efficiency",
+        "adaptation.optimizer": "lbfgs",
+    },
+    "a critic's generation fits its trials": {"exploration.population": 300},
     "a frontier step needs frontier goals": {"exploration.frontier_step": 0.05},
     "a frontier end needs frontier goals and a shrinking": {"exploration.frontier_end": 0.03},
     "a frontier shrinking needs its end": {"exploration.frontier_shrink": 100},
@@ -126,10 +139,13 @@ CROSS_CASES = {
     "a noise shrinking needs its end": {"exploration.noise_shrink": 100},
     "located hands need the directed critic": {"exploration.estimates": "checked"},
     "an estimate tolerance needs located hands": {"exploration.estimate_tolerance": 1.0},
-    "movement weights need lbfgs or lm": {
-        "lessons": "movement",
-        "creation.genes": "real",
+    "movement weights need lbfgs or lm": {**MOVING, "exploration.weighting": "direction_efficiency"},
+    "movement weights are not bootstrap weights": {
+        **MOVING,
         "exploration.weighting": "direction_efficiency",
+        "adaptation.optimizer": "lbfgs",
+        "network.members": 2,
+        "network.bootstrap": True,
     },
     "one orientation rule": {"task.teacher.end_yaw": 0.5},
     "max_hidden >= hidden": {"network.hidden": [5], "network.max_hidden": 3},
@@ -139,7 +155,8 @@ CROSS_CASES = {
     "bootstrap needs members >= 2": {"network.bootstrap": True},
     "weight decay only with lbfgs or lm": {"adaptation.weight_decay": 0.1},
     "layer indexes a hidden layer": {"development.layer": 1},
-    "full fits need capped phases and lbfgs or lm": {"adaptation.full_fit_every": 25},
+    "full fits need lbfgs or lm": {"adaptation.full_fit_every": 25},
+    "full fits need capped phases": {"adaptation.full_fit_every": 25, "adaptation.optimizer": "lbfgs"},
     "class_balanced needs categories": {"creation.reproductivity": "class_balanced"},
     "a committee needs brood > offspring": {"creation.committee.size": 2},
     "a start region needs real genes and a widening": {"creation.start": 0.5, "creation.widen": 300},
@@ -159,12 +176,28 @@ def test_every_rule_between_settings_has_a_case_and_a_name_of_its_own():
 @pytest.mark.parametrize("rule", CROSS_RULES, ids=lambda r: r.name)
 def test_breaking_one_rule_between_settings_gives_one_error_naming_its_key(rule):
     s = ExperimentSettings()
+    task = task_class(s.task.kind)
+    assert not rule.fails(s, task)  # the defaults go together ...
     for key, value in CROSS_CASES[rule.name].items():
         _put(s, key, value)
-    assert field_problems(s).problems == []  # each value is fine on its own ...
+    task = task_class(s.task.kind)
+    assert field_problems(s).problems == []  # ... each value is fine on its own ...
+    assert rule.fails(s, task)
     problems = settings_problems(s)
     assert len(problems) == 1 and problems[0].startswith(f"{rule.key}: "), problems  # ... together they are not
-    assert problems[0] == f"{rule.key}: {rule.test(s, task_class(s.task.kind))}"
+    assert problems[0] == f"{rule.key}: {rule.text(s, task)}"
+
+
+def test_of_the_rows_under_one_key_the_first_that_fails_is_named():
+    # movements on a task that cannot move, by passive training: both rows of `lessons` fail; one is named
+    s = ExperimentSettings()
+    for key, value in {"lessons": "movement", "task.kind": "spirals", "method": "passive"}.items():
+        _put(s, key, value)
+    rows = [rule for rule in CROSS_RULES if rule.key == "lessons" and rule.fails(s, task_class("spirals"))]
+    assert [rule.name for rule in rows][:2] == ["movements need an arm", "movements need the genetic loop"]
+    assert [p for p in settings_problems(s) if p.startswith("lessons:")] == [
+        f"lessons: {rows[0].text(s, task_class('spirals'))}"
+    ]
 
 
 def test_a_rule_between_settings_is_not_asked_when_a_setting_it_reads_is_broken():
