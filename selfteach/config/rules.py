@@ -16,7 +16,7 @@ from collections.abc import Callable, Collection
 from dataclasses import dataclass
 from typing import Any
 
-from .settings import CONVERGED_OPTIMIZERS, ExperimentSettings, ExplorationSettings
+from .settings import CONVERGED_OPTIMIZERS, ExperimentSettings
 
 __all__ = ["CrossRule", "CROSS_RULES", "cross_problems", "reads_unchecked", "workspace_problem"]
 
@@ -87,6 +87,17 @@ def workspace_problem(low: Any, high: Any) -> str | None:
     return None
 
 
+def differs(section: Any, names: Collection[str]) -> bool:
+    """Whether a field of ``section`` (a settings dataclass) in ``names`` differs from the default its class declares."""
+    declared = {f.name: f for f in dataclasses.fields(section)}
+
+    def default(name: str) -> Any:
+        f = declared[name]
+        return f.default_factory() if f.default is dataclasses.MISSING else f.default
+
+    return any(getattr(section, name) != default(name) for name in names)
+
+
 def _converged(s: ExperimentSettings) -> bool:
     return s.adaptation.optimizer in CONVERGED_OPTIMIZERS
 
@@ -101,7 +112,8 @@ _NO_GRID = (
     "with method: incremental"
 )
 
-_CRITIC = ("search", "neighbours", "give_up", "newton", "stop_at")
+_MOVEMENT = ("policy", "goals", "weighting")  # the exploration settings of movements
+_CRITIC = ("search", "neighbours", "give_up", "newton", "stop_at")  # those of a critic's search
 
 CROSS_RULES: tuple[CrossRule, ...] = (
     problem_rule(
@@ -276,11 +288,8 @@ CROSS_RULES: tuple[CrossRule, ...] = (
     CrossRule(
         "exploration needs movements",
         "exploration",
-        ("lessons", "exploration.policy", "exploration.goals", "exploration.weighting"),
-        lambda s, t: (
-            s.lessons == "teacher"
-            and (s.exploration.policy, s.exploration.goals, s.exploration.weighting) != ("prediction", "bred", "none")
-        ),
+        ("lessons", *(f"exploration.{name}" for name in _MOVEMENT)),
+        lambda s, t: s.lessons == "teacher" and differs(s.exploration, _MOVEMENT),
         "the exploration settings shape movements: they need lessons=movement (got lessons=teacher with "
         "policy={exploration.policy}, goals={exploration.goals}, weighting={exploration.weighting})",
     ),
@@ -288,10 +297,7 @@ CROSS_RULES: tuple[CrossRule, ...] = (
         "a critic's search needs the critic",
         "exploration",
         ("lessons", *(f"exploration.{name}" for name in _CRITIC)),
-        lambda s, t: (
-            s.lessons != "critic"
-            and tuple(getattr(s.exploration, name) for name in _CRITIC) != ("directed", 0, "reject", "stalled", "round")
-        ),
+        lambda s, t: s.lessons != "critic" and differs(s.exploration, _CRITIC),
         "search, neighbours, give_up, newton and stop_at shape a critic's search for a goal's angles: they "
         "need lessons=critic (got lessons={lessons}, search={exploration.search}, neighbours="
         "{exploration.neighbours}, give_up={exploration.give_up}, newton={exploration.newton}, "
@@ -326,10 +332,7 @@ CROSS_RULES: tuple[CrossRule, ...] = (
         "an estimate tolerance needs located hands",
         "exploration.estimate_tolerance",
         ("exploration.estimate_tolerance", "exploration.estimates"),
-        lambda s, t: (
-            s.exploration.estimates == "none"
-            and s.exploration.estimate_tolerance != ExplorationSettings.estimate_tolerance
-        ),
+        lambda s, t: s.exploration.estimates == "none" and differs(s.exploration, ("estimate_tolerance",)),
         "estimate_tolerance bounds the located hands a critic learns: it needs exploration.estimates=checked "
         "(got estimates=none, estimate_tolerance={exploration.estimate_tolerance:g})",
     ),
@@ -337,9 +340,7 @@ CROSS_RULES: tuple[CrossRule, ...] = (
         "a frontier step needs frontier goals",
         "exploration.frontier_step",
         ("exploration.frontier_step", "exploration.goals"),
-        lambda s, t: (
-            s.exploration.goals != "frontier" and s.exploration.frontier_step != ExplorationSettings.frontier_step
-        ),
+        lambda s, t: s.exploration.goals != "frontier" and differs(s.exploration, ("frontier_step",)),
         "frontier_step bounds how far a frontier goal lies from D: it needs exploration.goals=frontier "
         "(got goals={exploration.goals}, frontier_step={exploration.frontier_step:g})",
     ),

@@ -272,3 +272,15 @@ def test_a_param_a_task_does_not_declare_is_named_with_those_it_does():
     ]
     s.task.kind = "ik"  # an arm declares no params: they pass as given
     assert settings_problems(s) == []
+
+
+@pytest.mark.parametrize("name, value", [("policy", "random"), ("neighbours", 2), ("frontier_step", 0.05)])
+def test_a_rule_reads_a_default_from_its_dataclass_field(monkeypatch, name, value):
+    # "changed from its default" is the field's declared default, not a copy of it in the rules
+    s = _put(ExperimentSettings(), f"exploration.{name}", value)
+    assert [p.split(":")[0] for p in settings_problems(s)] == [
+        "exploration.frontier_step" if name == "frontier_step" else "exploration"
+    ]
+    declared = {f.name: f for f in dataclasses.fields(settings_module.ExplorationSettings)}[name]
+    monkeypatch.setattr(declared, "default", value)
+    assert settings_problems(s) == []
