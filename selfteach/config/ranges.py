@@ -18,7 +18,16 @@ from typing import Any
 from .constraints import NONE_IS_OFF, RULE, Rule
 from .settings import ExperimentSettings
 
-__all__ = ["FieldCheck", "field_problems", "params_problems", "field_rules", "rule_of", "problem", "value_of"]
+__all__ = [
+    "FieldCheck",
+    "field_problems",
+    "params_problems",
+    "argument_problems",
+    "field_rules",
+    "rule_of",
+    "problem",
+    "value_of",
+]
 
 
 @dataclasses.dataclass
@@ -82,6 +91,15 @@ def params_problems(schema: type, params: Mapping[str, Any], prefix: str, owner:
     ]
     check.unchecked |= {prefix + key for key in unknown}
     return check
+
+
+def argument_problems(cls: type, values: Mapping[str, Any]) -> list[str]:
+    """``name: what is wrong`` for each of ``values`` that the rule of the field of that name of ``cls`` (a
+    settings dataclass) refuses: the settings' own rules asked of a part's arguments, for a caller who builds
+    the part without settings (``KinematicTeacher``, ``GridTask``)."""
+    rules = {f.name: f.metadata.get(RULE) for f in dataclasses.fields(cls)}
+    texts = {name: rules[name].check(value) for name, value in values.items() if rules[name] is not None}
+    return [f"{name}: {text}" for name, text in texts.items() if text is not None]
 
 
 @cache

@@ -5,8 +5,10 @@ under which they do not go together and what is wrong then; :func:`cross_problem
 that reads the table, asks every row once before a run starts (``selfteach.run.validation``), only
 when each setting it reads passed its own rule (so a bad value is reported once, by its own rule), and
 reports under each key the first of its rows that fails. The parts of a run trust what they are given
-and check none of these again. The checks that open files (the URDF, the run directory to resume) and
-that build the codes stay in ``selfteach.run.validation``.
+and check none of these again; a part that guards a caller who builds it without settings asks the
+same function a row asks (``workspace_problem``: ``GridTask``; ``orientation_problem``:
+``KinematicTeacher``), never a copy of it. The checks that open files (the URDF, the run directory to
+resume) and that build the codes stay in ``selfteach.run.validation``.
 """
 
 from __future__ import annotations
@@ -18,7 +20,15 @@ from typing import Any
 
 from .settings import CONVERGED_OPTIMIZERS, ExperimentSettings
 
-__all__ = ["CrossRule", "CROSS_RULES", "cross_problems", "reads_unchecked", "workspace_problem"]
+__all__ = [
+    "CrossRule",
+    "CROSS_RULES",
+    "cross_problems",
+    "reads_unchecked",
+    "differs",
+    "workspace_problem",
+    "orientation_problem",
+]
 
 Condition = Callable[[ExperimentSettings, Any], bool]
 Message = Callable[[ExperimentSettings, Any], "str | None"]
@@ -87,6 +97,16 @@ def workspace_problem(low: Any, high: Any) -> str | None:
     return None
 
 
+def orientation_problem(hand_down: Any, end_yaw: float | None) -> str | None:
+    """What is wrong with an arm's orientation rule of ``hand_down`` and ``end_yaw`` (None: nothing)."""
+    if end_yaw is not None and hand_down:
+        return (
+            f"hand_down and end_yaw are two orientation rules, set one: got hand_down=true "
+            f"and end_yaw={end_yaw} (a planar arm: hand_down: false)"
+        )
+    return None
+
+
 def differs(section: Any, names: Collection[str]) -> bool:
     """Whether a field of ``section`` (a settings dataclass) in ``names`` differs from the default its class declares."""
     declared = {f.name: f for f in dataclasses.fields(section)}
@@ -122,13 +142,11 @@ CROSS_RULES: tuple[CrossRule, ...] = (
         ("task.workspace_low", "task.workspace_high"),
         lambda s, t: workspace_problem(s.task.workspace_low, s.task.workspace_high),
     ),
-    CrossRule(
+    problem_rule(
         "one orientation rule",
         "task.teacher.end_yaw",
         ("task.teacher.end_yaw", "task.teacher.hand_down"),
-        lambda s, t: s.task.teacher.end_yaw is not None and s.task.teacher.hand_down is True,
-        "hand_down and end_yaw are two orientation rules, set one: got hand_down=true "
-        "and end_yaw={task.teacher.end_yaw} (a planar arm: hand_down: false)",
+        lambda s, t: orientation_problem(s.task.teacher.hand_down, s.task.teacher.end_yaw),
     ),
     CrossRule(
         "max_hidden >= hidden",
@@ -230,6 +248,14 @@ CROSS_RULES: tuple[CrossRule, ...] = (
         ("task.grid", "creation.source", "selection.strategy"),
         lambda s, t: s.task.grid is False and s.creation.source == "pool" and s.selection.strategy == "criticality",
         "without a grid selection by eq. 10 from a pool labels" + _NO_GRID,
+    ),
+    CrossRule(
+        "a task without a grid needs a reference set",
+        "task.offgrid_targets",
+        ("task.grid", "task.offgrid_targets"),
+        lambda s, t: s.task.grid is False and s.task.offgrid_targets < 1,
+        "a task without a grid reads G on its reference set: must be >= 1 with task.grid: false, "
+        "got {task.offgrid_targets}",
     ),
     CrossRule(
         "real genes need a thermometer or real input code",

@@ -5,7 +5,10 @@
 ``task.kind`` names, the codes it builds, the run directory to resume, the URDF: the file must exist
 and parse, the end link must be in it, the joints must be the chain's and the home must fit them),
 then every rule between settings (``selfteach.config.rules``), and raises one ``ConfigError`` listing
-every problem with its allowed range. The parts of a run check none of this again.
+every problem with its allowed range. The parts of a run check none of this again; those that guard a
+caller without settings (``KinematicTeacher``, ``GridTask``) ask the same functions (the field rules by
+``ranges.argument_problems``, ``teacher.chain_problems``, the rows' ``workspace_problem`` and
+``orientation_problem``).
 """
 
 from __future__ import annotations
@@ -81,7 +84,7 @@ def _teacher(t: TeacherSettings, unchecked: set[str]) -> Problems:
     if not path.is_file():
         yield "task.teacher.urdf", f"file not found: '{t.urdf}' (tried the working directory and the project root)"
         return
-    from ..tasks.teacher import TeacherError, load_serial_chain  # pytorch_kinematics: only when there is a file
+    from ..tasks.teacher import TeacherError, chain_problems, load_serial_chain  # pytorch_kinematics: only then
 
     try:
         chain = load_serial_chain(path, t.end_link, t.root_link)
@@ -96,30 +99,10 @@ def _teacher(t: TeacherSettings, unchecked: set[str]) -> Problems:
         )
         yield key, text
         return
-    names = list(chain.get_joint_parameter_names(exclude_fixed=True))
-    if not reads_unchecked(("task.teacher.joints",), unchecked):
-        unknown = [j for j in t.joints if j not in names]
-        if unknown:
-            yield (
-                "task.teacher.joints",
-                f"{unknown} are not joints of the chain '{path.name}' to '{t.end_link}'; its joints are {names}",
-            )
-    if not reads_unchecked(("task.teacher.home",), unchecked):
-        home = [float(h) for h in t.home]
-        if len(home) != len(names):
-            yield (
-                "task.teacher.home",
-                f"must have one angle per joint of the chain ({len(names)}: {names}), got {len(home)}",
-            )
-        else:
-            low, high = (list(map(float, v)) for v in chain.get_joint_limits())
-            beyond = [
-                f"{n}={h:g} not in [{lo:g}, {hi:g}]"
-                for n, h, lo, hi in zip(names, home, low, high)
-                if not lo <= h <= hi
-            ]
-            if beyond:
-                yield "task.teacher.home", f"puts joints beyond their limits (radians): {', '.join(beyond)}"
+    joints = None if reads_unchecked(("task.teacher.joints",), unchecked) else list(t.joints)
+    home = None if reads_unchecked(("task.teacher.home",), unchecked) else list(t.home)
+    for name, text in chain_problems(chain, joints, home, f"the chain '{path.name}' to '{t.end_link}'"):
+        yield f"task.teacher.{name}", text
 
 
 def settings_problems(s: ExperimentSettings) -> list[str]:

@@ -10,7 +10,9 @@ from typing import Any, ClassVar
 import torch
 from torch import Tensor
 
+from ..config.ranges import argument_problems
 from ..config.resources import package_data
+from ..config.rules import workspace_problem
 from ..config.settings import TaskSettings
 from .codes import VectorCode, vector_code
 from .examples import EXAMPLE_FIELDS, Examples, ExampleSpace
@@ -188,15 +190,18 @@ class GridTask:
     ) -> None:
         if workspace_low is None and workspace_high is None:
             workspace_low, workspace_high = input_code.low.tolist(), input_code.high.tolist()
-        if (
-            workspace_low is None
-            or workspace_high is None
-            or len(workspace_low) != len(workspace_high)
-            or not len(workspace_low)
-        ):
+        if workspace_low is None or workspace_high is None:
             raise ValueError(
-                f"the workspace box needs one low and one high per coordinate, got {workspace_low} and {workspace_high}"
+                f"give both workspace_low and workspace_high, or neither (the input code's box), got "
+                f"{workspace_low} and {workspace_high}"
             )
+        # the rules validation asks of task.workspace_low/high and task.offgrid_targets, for a caller without settings
+        problems = argument_problems(TaskSettings, {"offgrid_targets": offgrid_targets})
+        box = workspace_problem(workspace_low, workspace_high)
+        if box is not None:
+            problems.insert(0, f"workspace_low/high: {box}")
+        if problems:
+            raise ValueError("; ".join(problems))
         self.axes = coded_axes(workspace_low, workspace_high)
         names = axis_names(len(workspace_low))
         if input_code.dims != len(self.axes):
@@ -205,17 +210,11 @@ class GridTask:
                 f"{[names[i] for i in self.axes]} of the box {list(workspace_low)}..{list(workspace_high)}"
                 f" whose low < high, it codes {input_code.dims}"
             )
-        if not grid and offgrid_targets < 1:
-            raise ValueError(
-                f"a task without a grid reads G on its reference set: offgrid_targets must be >= 1, got {offgrid_targets}"
-            )
         if output_code.dims != len(teacher.joints):
             raise ValueError(
                 f"the output code codes {output_code.dims} values; the teacher labels "
                 f"{len(teacher.joints)} values {teacher.joints}"
             )
-        if offgrid_targets < 0:
-            raise ValueError(f"offgrid_targets must be >= 0, got {offgrid_targets}")
         self.name = name
         self.teacher = teacher
         self.input_code = input_code
@@ -232,7 +231,10 @@ class GridTask:
         else:
             self.offgrid = self.reference_set(offgrid_targets, offgrid_seed)
             if len(self.offgrid) == 0:
-                raise ValueError(f"the task '{name}' has no grid and its reference set came back empty")
+                raise ValueError(
+                    f"the task '{name}' has no grid and its reference set of offgrid_targets={offgrid_targets} "
+                    f"came back empty: G is read on it"
+                )
             self.space = ExampleSpace(None, torch.ones(len(self.offgrid), dtype=torch.bool), self.offgrid)
 
     # ------------------------------------------------------------------ what a new task defines

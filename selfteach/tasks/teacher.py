@@ -11,7 +11,11 @@ import pytorch_kinematics as pk
 import torch
 from torch import Tensor
 
-__all__ = ["KinematicTeacher", "TeacherError", "load_serial_chain", "rotation_angle"]
+from ..config.ranges import argument_problems
+from ..config.rules import orientation_problem
+from ..config.settings import TeacherSettings
+
+__all__ = ["KinematicTeacher", "TeacherError", "load_serial_chain", "chain_problems", "rotation_angle"]
 
 
 class TeacherError(ValueError):
@@ -41,6 +45,32 @@ def load_serial_chain(path: str | Path, end_link: str, root_link: str = "") -> p
     except Exception as err:  # the parser's own errors say little about which file failed
         raise TeacherError(f"could not build a kinematic chain from URDF '{path}' to '{end_link}': {err}") from err
     return chain
+
+
+def chain_problems(
+    chain: pk.SerialChain, joints: Sequence[str] | None, home: Sequence[float] | None, name: str = "the chain"
+) -> list[tuple[str, str]]:
+    """(``joints`` or ``home``, what is wrong) where the labelled joints or the home posture do not fit ``chain``
+    (``name`` says which chain): validation's check of ``task.teacher`` and the teacher's own. None: not asked."""
+    names = list(chain.get_joint_parameter_names(exclude_fixed=True))
+    out: list[tuple[str, str]] = []
+    unknown = [j for j in joints or () if j not in names]
+    if unknown:
+        out.append(("joints", f"{unknown} are not joints of {name}; its joints are {names}"))
+    if home is not None:
+        home = [float(h) for h in home]
+        if len(home) != len(names):
+            out.append(("home", f"must have one angle per joint of the chain ({len(names)}: {names}), got {len(home)}"))
+        else:
+            low, high = (list(map(float, v)) for v in chain.get_joint_limits())
+            beyond = [
+                f"{n}={h:g} not in [{lo:g}, {hi:g}]"
+                for n, h, lo, hi in zip(names, home, low, high)
+                if not lo <= h <= hi
+            ]
+            if beyond:
+                out.append(("home", f"puts joints beyond their limits (radians): {', '.join(beyond)}"))
+    return out
 
 
 def _hand_down_rotation(azimuth: Tensor) -> Tensor:
@@ -78,6 +108,10 @@ class KinematicTeacher:
     the plane instead (``end_yaw``: its x axis at that angle from +x, METHOD.md §7). Every answer is checked by forward
     kinematics: a target missed by more than ``tolerance`` metres, or one that needs a joint beyond its
     limit, is unreachable and gets no label.
+
+    Its arguments are asked the rules of the settings they come from (``TeacherSettings``' fields, the
+    orientation rule, :func:`chain_problems`): the checks that validation makes, made once more by the same
+    functions for a caller who builds a teacher without settings.
     """
 
     def __init__(
@@ -97,50 +131,33 @@ class KinematicTeacher:
         self.chain = chain.to(dtype=dtype)
         self.dtype = dtype
         self.joint_names = list(self.chain.get_joint_parameter_names(exclude_fixed=True))
-        if joints is None:
-            joints = self.joint_names
-        unknown = [j for j in joints if j not in self.joint_names]
-        if unknown:
-            raise TeacherError(f"joints {unknown} are not in the chain; its joints are {self.joint_names}")
-        if len(set(joints)) != len(joints):
-            raise TeacherError(f"joints {list(joints)} name a joint twice")
-        self.joints = list(joints)
-        self.index = torch.tensor([self.joint_names.index(j) for j in self.joints])
         low, high = self.chain.get_joint_limits()
         self.low = torch.as_tensor(low, dtype=dtype)
         self.high = torch.as_tensor(high, dtype=dtype)
-        if home is None:
-            home = ((self.low + self.high) / 2).tolist()
-        home_t = torch.as_tensor(list(home), dtype=dtype)
-        if home_t.shape != (len(self.joint_names),):
-            raise TeacherError(
-                f"home has {home_t.numel()} values; the chain has {len(self.joint_names)} joints {self.joint_names}"
-            )
-        if not torch.isfinite(home_t).all():
-            raise TeacherError(f"home {home_t.tolist()} must be finite")
-        outside = (home_t < self.low) | (home_t > self.high)
-        if outside.any():
-            names = [self.joint_names[i] for i in outside.nonzero().flatten().tolist()]
-            raise TeacherError(f"home puts joints {names} beyond their limits")
-        for name, value in (
-            ("tolerance", tolerance),
-            ("rotation_tolerance", rotation_tolerance),
-            ("step_size", step_size),
-        ):
-            if not (value > 0 and math.isfinite(value)):
-                raise TeacherError(f"{name} must be a positive number, got {value}")
-        if end_yaw is not None and not math.isfinite(end_yaw):
-            raise TeacherError(f"end_yaw must be a finite angle in radians or None, got {end_yaw}")
-        if end_yaw is not None and hand_down:
-            raise TeacherError(
-                "hand_down and end_yaw are two orientation rules: set one of them "
-                "(hand_down=False with end_yaw, or end_yaw=None)"
-            )
-        if max_iterations < 1:
-            raise TeacherError(f"max_iterations must be >= 1, got {max_iterations}")
-        if patience < 1:
-            raise TeacherError(f"patience must be >= 1, got {patience}")
-        self.home = home_t
+        joints = self.joint_names if joints is None else list(joints)
+        home = ((self.low + self.high) / 2).tolist() if home is None else list(home)
+        arguments = {
+            "joints": joints,
+            "home": home,
+            "tolerance": tolerance,
+            "rotation_tolerance": rotation_tolerance,
+            "end_yaw": end_yaw,
+            "max_iterations": max_iterations,
+            "step_size": step_size,
+            "patience": patience,
+        }
+        problems = argument_problems(TeacherSettings, arguments)
+        broken = {p.split(":")[0] for p in problems}  # asked no further, as validation asks no further
+        fit = chain_problems(self.chain, None if "joints" in broken else joints, None if "home" in broken else home)
+        problems += [f"{name}: {text}" for name, text in fit]
+        orientation = None if "end_yaw" in broken else orientation_problem(hand_down, end_yaw)
+        if orientation is not None:
+            problems.append(f"end_yaw: {orientation}")
+        if problems:
+            raise TeacherError("; ".join(problems))
+        self.joints = joints
+        self.index = torch.tensor([self.joint_names.index(j) for j in self.joints])
+        self.home = torch.as_tensor([float(h) for h in home], dtype=dtype)
         self.tolerance = float(tolerance)
         self.rotation_tolerance = float(rotation_tolerance)
         self.hand_down = bool(hand_down)

@@ -119,6 +119,7 @@ CROSS_CASES = {
     "workspace low <= high": {"task.workspace_low": [0.4, -0.24, 0.0]},
     "passive training needs a grid": {"task.grid": False, "method": "passive"},
     "eq. 10 from a pool needs a grid": {"task.grid": False, "creation.source": "pool"},
+    "a task without a grid needs a reference set": {"task.grid": False, "task.offgrid_targets": 0},
     "movements need an arm": {"lessons": "movement", "task.kind": "spirals"},
     "movements need the genetic loop": {"lessons": "movement", "method": "passive"},
     "movements reject no goal to learn reachability from": {**MOVING, "creation.reachability.enabled": True},

@@ -18,9 +18,11 @@ from helpers import ROOT
 
 from selfteach.build import build_learner, build_task
 from selfteach.cli import CONFIG_DIR, compose_settings
+from selfteach.config.settings import ExperimentSettings
 from selfteach.run.experiment import run_experiment
 from selfteach.run.model_io import load_model
-from selfteach.run.validation import ConfigError, validate_settings
+from selfteach.run.validation import ConfigError, settings_problems, validate_settings
+from selfteach.tasks.codes import vector_code
 from selfteach.tasks.spirals import SpiralsTask, spiral_class, spiral_points
 from selfteach.tasks.task import FunctionTeacher, GridTask, task_class
 
@@ -288,3 +290,21 @@ def test_examples_carry_their_generation_through_take_cat_and_a_state():
     del state["generation"]
     with pytest.raises(ValueError, match="generation"):
         Examples.from_dict(state)  # a state without generations is not silently of generation 0
+
+
+@pytest.mark.parametrize(
+    "low, high",
+    [([0.0, 2.0, 0.0], [1.0, 1.0, 0.0]), ([0.0, 0.0], [1.0, 1.0, 1.0]), ([0.5, 0.5, 0.0], [0.5, 0.5, 0.0])],
+)
+def test_a_task_built_without_settings_is_told_what_validation_says(low, high):
+    # GridTask asks the rule validation asks of task.workspace_low/high (one function, not a copy of it)
+    s = ExperimentSettings()
+    s.task.workspace_low, s.task.workspace_high = low, high
+    (problem,) = settings_problems(s)
+    teacher = FunctionTeacher(lambda p: p[:, :1], ["v"], [0.0], [1.0])
+    code = vector_code("thermometer", 4, [0.0], [1.0])
+    with pytest.raises(ValueError) as err:
+        GridTask(teacher, code, code, workspace_low=low, workspace_high=high)
+    assert problem == f"task.{err.value}"
+    with pytest.raises(ValueError, match="offgrid_targets: must be an integer >= 0, got -1"):
+        GridTask(teacher, code, code, offgrid_targets=-1)

@@ -113,13 +113,13 @@ def test_bad_inputs_name_what_is_wrong(teacher, tmp_path):
     broken.write_text("<robot name='x'><link name='a'></robot>")
     with pytest.raises(TeacherError, match="malformed URDF.*broken.urdf"):
         KinematicTeacher.from_urdf(broken, "a")
-    with pytest.raises(TeacherError, match="joints \\['wrist_yaw'\\]"):
+    with pytest.raises(TeacherError, match=r"joints: \['wrist_yaw'\] are not joints of the chain"):
         KinematicTeacher.from_urdf(URDF, "tool0", joints=["waist", "wrist_yaw"])
-    with pytest.raises(TeacherError, match="home has 3 values"):
+    with pytest.raises(TeacherError, match=r"home: must have one angle per joint of the chain \(5"):
         KinematicTeacher.from_urdf(URDF, "tool0", home=[0, 0, 0])
-    with pytest.raises(TeacherError, match="home puts joints \\['elbow'\\]"):
+    with pytest.raises(TeacherError, match=r"home: puts joints beyond their limits \(radians\): elbow="):
         KinematicTeacher.from_urdf(URDF, "tool0", home=[0, 0.6, 0.5, 0, 0])
-    with pytest.raises(TeacherError, match="tolerance must be a positive"):
+    with pytest.raises(TeacherError, match="tolerance: must be a finite number > 0, got 0.0"):
         KinematicTeacher.from_urdf(URDF, "tool0", tolerance=0.0)
     with pytest.raises(ValueError, match="shape \\(N, 3\\)"):
         teacher.label(torch.zeros(4, 2))
@@ -127,6 +127,33 @@ def test_bad_inputs_name_what_is_wrong(teacher, tmp_path):
         teacher.label(torch.tensor([[0.2, 0.0, float("nan")]]))
     with pytest.raises(ValueError, match="shape \\(N, 4\\)"):
         teacher.forward(torch.zeros(3, 5))
+
+
+@pytest.mark.parametrize(
+    "key, value",
+    [
+        ("home", [0.0, 0.6, 0.5, 0.0, 0.0]),
+        ("home", [0.0, 0.6]),
+        ("joints", ["waist", "wrist_yaw"]),
+        ("joints", ["waist", "waist"]),
+        ("patience", 0),
+        ("step_size", math.inf),
+        ("end_yaw", 0.5),  # with hand_down: two orientation rules
+    ],
+)
+def test_a_teacher_built_without_settings_is_told_what_validation_says(key, value):
+    # The constructor asks the functions validation asks (the field rules, the chain's fit, the
+    # orientation rule): the same text, under the argument's name instead of the setting's key.
+    from helpers import tiny
+
+    from selfteach.run.validation import settings_problems
+
+    s = tiny()
+    setattr(s.task.teacher, key, value)
+    (problem,) = settings_problems(s)
+    with pytest.raises(TeacherError) as err:
+        KinematicTeacher.from_urdf(URDF, "tool0", **{"joints": JOINTS, "home": HOME, key: value})
+    assert problem.replace(" 'rvm1.urdf' to 'tool0'", "") == f"task.teacher.{err.value}"  # validation names the file
 
 
 def test_cached_forward_equals_the_chain_for_every_joint(teacher):
