@@ -97,8 +97,8 @@ def argument_problems(cls: type, values: Mapping[str, Any]) -> list[str]:
     """``name: what is wrong`` for each of ``values`` that the rule of the field of that name of ``cls`` (a
     settings dataclass) refuses: the settings' own rules asked of a part's arguments, for a caller who builds
     the part without settings (``KinematicTeacher``, ``GridTask``)."""
-    rules = {f.name: f.metadata.get(RULE) for f in dataclasses.fields(cls)}
-    texts = {name: rules[name].check(value) for name, value in values.items() if rules[name] is not None}
+    rules: dict[str, Rule] = {f.name: f.metadata[RULE] for f in dataclasses.fields(cls) if RULE in f.metadata}
+    texts = {name: rules[name].check(value) for name, value in values.items() if name in rules}
     return [f"{name}: {text}" for name, text in texts.items() if text is not None]
 
 

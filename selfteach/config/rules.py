@@ -113,7 +113,9 @@ def differs(section: Any, names: Collection[str]) -> bool:
 
     def default(name: str) -> Any:
         f = declared[name]
-        return f.default_factory() if f.default is dataclasses.MISSING else f.default
+        if f.default is dataclasses.MISSING and f.default_factory is not dataclasses.MISSING:
+            return f.default_factory()
+        return f.default
 
     return any(getattr(section, name) != default(name) for name in names)
 
