@@ -5,7 +5,10 @@
 ``task.kind`` names, the codes it builds, the run directory to resume, the URDF: the file must exist
 and parse, the end link must be in it, the joints must be the chain's and the home must fit them),
 then every rule between settings (``selfteach.config.rules``), and raises one ``ConfigError`` listing
-every problem with its allowed range. The parts of a run check none of this again.
+every problem with its allowed range. The parts of a run check none of this again; those that guard a
+caller without settings (``KinematicTeacher``, ``GridTask``) ask the same functions (the field rules by
+``ranges.argument_problems``, ``teacher.chain_problems``, the rows' ``workspace_problem`` and
+``orientation_problem``).
 """
 
 from __future__ import annotations
@@ -15,8 +18,8 @@ from pathlib import Path
 from typing import Any
 
 from ..config.errors import ConfigError
-from ..config.ranges import FieldCheck, field_problems
-from ..config.rules import CROSS_RULES
+from ..config.ranges import FieldCheck, field_problems, params_problems
+from ..config.rules import cross_problems, reads_unchecked
 from ..config.settings import MAX_UNITS, CodeSettings, ExperimentSettings, TaskSettings, TeacherSettings
 from ..tasks.codes import make_code
 from ..tasks.task import ArmTask, resolve_path, task_class
@@ -28,11 +31,6 @@ __all__ = ["ConfigError", "validate_settings", "settings_problems", "MAX_GRID_PO
 MAX_GRID_POINTS = 1_000_000
 
 Problems = Iterator[tuple[str, str]]  # (key, what is wrong)
-
-
-def _reads_unchecked(reads: tuple[str, ...], unchecked: set[str]) -> bool:
-    """Whether a setting in ``reads`` (or a section above or below it) is one the field rules could not vouch for."""
-    return any(r == u or r.startswith(u + ".") or u.startswith(r + ".") for r in reads for u in unchecked)
 
 
 # ------------------------------------------------------------------ checks beyond the settings
@@ -59,7 +57,7 @@ def _code(key: str, code: CodeSettings) -> tuple[int | None, list[tuple[str, str
 def _codes(s: ExperimentSettings, unchecked: set[str]) -> Problems:
     t = s.task
     for key, code in (("task.input_code", t.input_code), ("task.output_code", t.output_code)):
-        if _reads_unchecked((key,), unchecked):
+        if reads_unchecked((key,), unchecked):
             continue
         levels, problems = _code(key, code)
         yield from problems
@@ -67,7 +65,7 @@ def _codes(s: ExperimentSettings, unchecked: set[str]) -> Problems:
             box = ("task.workspace_low", "task.workspace_high")
             dims = (
                 3
-                if _reads_unchecked(box, unchecked)
+                if reads_unchecked(box, unchecked)
                 else max(1, sum(lo < hi for lo, hi in zip(t.workspace_low, t.workspace_high)))
             )
             if levels**dims > MAX_GRID_POINTS:
@@ -80,13 +78,13 @@ def _codes(s: ExperimentSettings, unchecked: set[str]) -> Problems:
 
 def _teacher(t: TeacherSettings, unchecked: set[str]) -> Problems:
     """Open the teacher's URDF: link, joints and home must fit the chain."""
-    if _reads_unchecked(("task.teacher.urdf", "task.teacher.end_link", "task.teacher.root_link"), unchecked):
+    if reads_unchecked(("task.teacher.urdf", "task.teacher.end_link", "task.teacher.root_link"), unchecked):
         return
     path = resolve_path(t.urdf)
     if not path.is_file():
         yield "task.teacher.urdf", f"file not found: '{t.urdf}' (tried the working directory and the project root)"
         return
-    from ..tasks.teacher import TeacherError, load_serial_chain  # pytorch_kinematics: only when there is a file
+    from ..tasks.teacher import TeacherError, chain_problems, load_serial_chain  # pytorch_kinematics: only then
 
     try:
         chain = load_serial_chain(path, t.end_link, t.root_link)
@@ -101,30 +99,10 @@ def _teacher(t: TeacherSettings, unchecked: set[str]) -> Problems:
         )
         yield key, text
         return
-    names = list(chain.get_joint_parameter_names(exclude_fixed=True))
-    if not _reads_unchecked(("task.teacher.joints",), unchecked):
-        unknown = [j for j in t.joints if j not in names]
-        if unknown:
-            yield (
-                "task.teacher.joints",
-                f"{unknown} are not joints of the chain '{path.name}' to '{t.end_link}'; its joints are {names}",
-            )
-    if not _reads_unchecked(("task.teacher.home",), unchecked):
-        home = [float(h) for h in t.home]
-        if len(home) != len(names):
-            yield (
-                "task.teacher.home",
-                f"must have one angle per joint of the chain ({len(names)}: {names}), got {len(home)}",
-            )
-        else:
-            low, high = (list(map(float, v)) for v in chain.get_joint_limits())
-            beyond = [
-                f"{n}={h:g} not in [{lo:g}, {hi:g}]"
-                for n, h, lo, hi in zip(names, home, low, high)
-                if not lo <= h <= hi
-            ]
-            if beyond:
-                yield "task.teacher.home", f"puts joints beyond their limits (radians): {', '.join(beyond)}"
+    joints = None if reads_unchecked(("task.teacher.joints",), unchecked) else list(t.joints)
+    home = None if reads_unchecked(("task.teacher.home",), unchecked) else list(t.home)
+    for name, text in chain_problems(chain, joints, home, f"the chain '{path.name}' to '{t.end_link}'"):
+        yield f"task.teacher.{name}", text
 
 
 def settings_problems(s: ExperimentSettings) -> list[str]:
@@ -150,16 +128,14 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
         more += _codes(s, unchecked)
         if is_arm:
             more += _teacher(s.task.teacher, unchecked)
-        if task_cls is not None and hasattr(task_cls, "params_problems") and "task.params" not in unchecked:
-            more += [(f"task.params.{key}", text) for key, text in task_cls.params_problems(dict(s.task.params))]
     problems += [f"{key}: {text}" for key, text in more]
     unchecked |= {key for key, _ in more}
-    for rule in CROSS_RULES:
-        if not _reads_unchecked(rule.reads, unchecked):
-            text = rule.test(s, task_cls)
-            if text is not None:
-                problems.append(f"{rule.key}: {text}")
-    return problems
+    schema = getattr(task_cls, "Params", None)  # the task class's own settings: its task.params
+    if schema is not None and not reads_unchecked(("task.params",), unchecked):
+        params = params_problems(schema, s.task.params, "task.params.", f"{s.task.kind} task")
+        problems += params.problems
+        unchecked |= params.unchecked
+    return problems + cross_problems(s, task_cls, unchecked)
 
 
 def validate_settings(settings: ExperimentSettings) -> None:

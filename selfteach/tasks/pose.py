@@ -22,25 +22,32 @@ and the unit error; the reference set is random answered points drawn uniformly 
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
-from typing import Any
+from dataclasses import dataclass
+from numbers import Real
 
 import torch
 from torch import Tensor
 
+from ..config.constraints import Interval, setting
 from ..config.settings import TaskSettings
 from .capabilities import Covering, Movable
 from .domain import Ball, Domain, plain_coordinates
 from .metrics import grid_scores
-from .task import ArmTask, Examples, axis_names, unknown_params
+from .task import ArmTask, Examples, axis_names
 from .teacher import KinematicTeacher, rotation_angle
 
-__all__ = ["PoseTask", "PoseTeacher", "rotation_matrix", "rotation_vector", "PARAMS"]
+__all__ = ["PoseTask", "PoseParams", "PoseTeacher", "rotation_matrix", "rotation_vector"]
 
-# task.params of this task and their defaults.
-PARAMS = {"max_rotation_deg": 30.0}
 # The names of a pose's coordinates: the flange position, then the rotation vector.
 POSE_AXES = ("x", "y", "z", "r_x", "r_y", "r_z")
+
+
+@dataclass
+class PoseParams:
+    """``task.params`` of the pose task."""
+
+    # degrees: the radius of the ball of rotation vectors that is the task's domain (six coordinates)
+    max_rotation_deg: float = setting(30.0, Interval(Real, 0, 180, closed="right"))
 
 
 def rotation_matrix(rotvec: Tensor) -> Tensor:
@@ -153,23 +160,12 @@ class PoseTask(ArmTask, Movable, Covering):
         "error",
     )
     objective = "position_error_mm"
-
-    @staticmethod
-    def params_problems(params: Mapping[str, Any]) -> list[tuple[str, str]]:
-        """(key, what is wrong) of ``task.params``: validation names them before anything runs."""
-        out = unknown_params(params, PARAMS, "pose")
-        v = params.get("max_rotation_deg", PARAMS["max_rotation_deg"])
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0 < v <= 180:
-            out.append(("max_rotation_deg", f"must be a number in (0, 180], got {v!r}"))
-        return out
+    Params = PoseParams
 
     @classmethod
     def teacher_of(cls, s: TaskSettings) -> PoseTeacher:
-        problems = cls.params_problems(dict(s.params))
-        if problems:
-            raise ValueError("; ".join(f"task.params.{k}: {t}" for k, t in problems))
         arm = cls.arm_of(s)
-        degrees = float({**PARAMS, **s.params}["max_rotation_deg"])
+        degrees = float(PoseParams(**s.params).max_rotation_deg)
         return PoseTeacher(arm, len(s.workspace_low), math.radians(degrees))
 
     def inside(self, positions: Tensor) -> Tensor:
@@ -186,7 +182,7 @@ class PoseTask(ArmTask, Movable, Covering):
         dims = len(s.workspace_low)
         names = POSE_AXES if dims in (3, 6) else axis_names(dims)
         coordinates = plain_coordinates(names[:3], "m") + plain_coordinates(names[3:dims], "rad")
-        degrees = float({**PARAMS, **s.params}["max_rotation_deg"])
+        degrees = float(PoseParams(**s.params).max_rotation_deg)
         balls = (Ball((3, 4, 5), math.radians(degrees)),) if dims == 6 else ()
         return Domain(s.workspace_low, s.workspace_high, coordinates, balls)
 

@@ -27,7 +27,7 @@ from selfteach.config.ranges import field_problems, field_rules, problem
 from selfteach.config.rules import CROSS_RULES
 from selfteach.config.settings import CodeSettings, ExperimentSettings
 from selfteach.run.validation import settings_problems
-from selfteach.tasks.task import task_class
+from selfteach.tasks.task import TASK_KINDS, task_class
 
 SETTINGS_CLASSES = [getattr(settings_module, name) for name in settings_module.__all__ if name.endswith("Settings")]
 # Fields without a rule of their own, and why.
@@ -113,12 +113,26 @@ def test_breaking_one_field_rule_gives_one_error_naming_its_key(key):
     assert problems[0] == problem(key, value)  # the walk and the one-key lookup say the same
 
 
-# One way to break each rule between settings; everything else stays at its default.
+# One way to break each rule between settings (each row of the table); everything else stays at its default.
+MOVING = {"lessons": "movement", "creation.genes": "real"}  # movements that pass the rows of `lessons`
 CROSS_CASES = {
     "workspace low <= high": {"task.workspace_low": [0.4, -0.24, 0.0]},
-    "labelling every input up front needs a grid": {"task.grid": False, "creation.source": "pool"},
-    "movements need an arm and the genetic loop": {"lessons": "movement"},
+    "passive training needs a grid": {"task.grid": False, "method": "passive"},
+    "eq. 10 from a pool needs a grid": {"task.grid": False, "creation.source": "pool"},
+    "a task without a grid needs a reference set": {"task.grid": False, "task.offgrid_targets": 0},
+    "movements need an arm": {"lessons": "movement", "task.kind": "spirals"},
+    "movements need the genetic loop": {"lessons": "movement", "method": "passive"},
+    "movements reject no goal to learn reachability from": {**MOVING, "creation.reachability.enabled": True},
+    "movements need real genes or a real input code": {"lessons": "movement"},
     "exploration needs movements": {"exploration.policy": "random"},
+    "a critic's search needs the critic": {"exploration.neighbours": 2},
+    "a critic weighs no movements": {
+        **MOVING,
+        "lessons": "critic",
+        "exploration.weighting": "direction_efficiency",
+        "adaptation.optimizer": "lbfgs",
+    },
+    "a critic's generation fits its trials": {"exploration.population": 300},
     "a frontier step needs frontier goals": {"exploration.frontier_step": 0.05},
     "a frontier end needs frontier goals and a shrinking": {"exploration.frontier_end": 0.03},
     "a frontier shrinking needs its end": {"exploration.frontier_shrink": 100},
@@ -126,10 +140,13 @@ CROSS_CASES = {
     "a noise shrinking needs its end": {"exploration.noise_shrink": 100},
     "located hands need the directed critic": {"exploration.estimates": "checked"},
     "an estimate tolerance needs located hands": {"exploration.estimate_tolerance": 1.0},
-    "movement weights need lbfgs or lm": {
-        "lessons": "movement",
-        "creation.genes": "real",
+    "movement weights need lbfgs or lm": {**MOVING, "exploration.weighting": "direction_efficiency"},
+    "movement weights are not bootstrap weights": {
+        **MOVING,
         "exploration.weighting": "direction_efficiency",
+        "adaptation.optimizer": "lbfgs",
+        "network.members": 2,
+        "network.bootstrap": True,
     },
     "one orientation rule": {"task.teacher.end_yaw": 0.5},
     "max_hidden >= hidden": {"network.hidden": [5], "network.max_hidden": 3},
@@ -139,7 +156,8 @@ CROSS_CASES = {
     "bootstrap needs members >= 2": {"network.bootstrap": True},
     "weight decay only with lbfgs or lm": {"adaptation.weight_decay": 0.1},
     "layer indexes a hidden layer": {"development.layer": 1},
-    "full fits need capped phases and lbfgs or lm": {"adaptation.full_fit_every": 25},
+    "full fits need lbfgs or lm": {"adaptation.full_fit_every": 25},
+    "full fits need capped phases": {"adaptation.full_fit_every": 25, "adaptation.optimizer": "lbfgs"},
     "class_balanced needs categories": {"creation.reproductivity": "class_balanced"},
     "a committee needs brood > offspring": {"creation.committee.size": 2},
     "a start region needs real genes and a widening": {"creation.start": 0.5, "creation.widen": 300},
@@ -159,12 +177,28 @@ def test_every_rule_between_settings_has_a_case_and_a_name_of_its_own():
 @pytest.mark.parametrize("rule", CROSS_RULES, ids=lambda r: r.name)
 def test_breaking_one_rule_between_settings_gives_one_error_naming_its_key(rule):
     s = ExperimentSettings()
+    task = task_class(s.task.kind)
+    assert not rule.fails(s, task)  # the defaults go together ...
     for key, value in CROSS_CASES[rule.name].items():
         _put(s, key, value)
-    assert field_problems(s).problems == []  # each value is fine on its own ...
+    task = task_class(s.task.kind)
+    assert field_problems(s).problems == []  # ... each value is fine on its own ...
+    assert rule.fails(s, task)
     problems = settings_problems(s)
     assert len(problems) == 1 and problems[0].startswith(f"{rule.key}: "), problems  # ... together they are not
-    assert problems[0] == f"{rule.key}: {rule.test(s, task_class(s.task.kind))}"
+    assert problems[0] == f"{rule.key}: {rule.text(s, task)}"
+
+
+def test_of_the_rows_under_one_key_the_first_that_fails_is_named():
+    # movements on a task that cannot move, by passive training: both rows of `lessons` fail; one is named
+    s = ExperimentSettings()
+    for key, value in {"lessons": "movement", "task.kind": "spirals", "method": "passive"}.items():
+        _put(s, key, value)
+    rows = [rule for rule in CROSS_RULES if rule.key == "lessons" and rule.fails(s, task_class("spirals"))]
+    assert [rule.name for rule in rows][:2] == ["movements need an arm", "movements need the genetic loop"]
+    assert [p for p in settings_problems(s) if p.startswith("lessons:")] == [
+        f"lessons: {rows[0].text(s, task_class('spirals'))}"
+    ]
 
 
 def test_a_rule_between_settings_is_not_asked_when_a_setting_it_reads_is_broken():
@@ -203,4 +237,51 @@ def test_a_teacher_is_checked_only_for_an_arm():
     s.task.input_code = CodeSettings("thermometer", 4)
     s.task.output_code = CodeSettings("real", 1, 2)
     s.task.workspace_low, s.task.workspace_high = [-1.0, -1.0, 0.0], [1.0, 1.0, 0.0]
+    assert settings_problems(s) == []
+
+
+# Every task class that declares its task.params: the kinds whose class has a ``Params`` dataclass.
+PARAM_KINDS = [kind for kind in sorted(TASK_KINDS) if task_class(kind).Params is not None]
+
+
+def test_the_built_in_tasks_declare_their_params():
+    assert PARAM_KINDS == ["ball", "pose", "spirals"]
+
+
+@pytest.mark.parametrize(
+    "kind, key",
+    [(kind, f.name) for kind in PARAM_KINDS for f in dataclasses.fields(task_class(kind).Params)],
+)
+def test_breaking_one_task_param_gives_one_error_naming_its_key(kind, key):
+    s = ExperimentSettings()
+    s.task.kind = kind
+    assert settings_problems(s) == []  # the defaults of every param pass
+    rule = {f.name: f.metadata[RULE] for f in dataclasses.fields(task_class(kind).Params)}[key]
+    value = _bad(rule)
+    s.task.params = {key: value}
+    assert settings_problems(s) == [f"task.params.{key}: {rule.check(value)}"]
+    assert repr(value) in settings_problems(s)[0]
+
+
+def test_a_param_a_task_does_not_declare_is_named_with_those_it_does():
+    s = ExperimentSettings()
+    s.task.kind = "ball"
+    s.task.params = {"colour": "red", "radius": 2.0, "size": 3}
+    assert settings_problems(s) == [
+        "task.params.colour: is not a setting of the ball task (known: radius)",
+        "task.params.size: is not a setting of the ball task (known: radius)",
+    ]
+    s.task.kind = "ik"  # an arm declares no params: they pass as given
+    assert settings_problems(s) == []
+
+
+@pytest.mark.parametrize("name, value", [("policy", "random"), ("neighbours", 2), ("frontier_step", 0.05)])
+def test_a_rule_reads_a_default_from_its_dataclass_field(monkeypatch, name, value):
+    # "changed from its default" is the field's declared default, not a copy of it in the rules
+    s = _put(ExperimentSettings(), f"exploration.{name}", value)
+    assert [p.split(":")[0] for p in settings_problems(s)] == [
+        "exploration.frontier_step" if name == "frontier_step" else "exploration"
+    ]
+    declared = {f.name: f for f in dataclasses.fields(settings_module.ExplorationSettings)}[name]
+    monkeypatch.setattr(declared, "default", value)
     assert settings_problems(s) == []
