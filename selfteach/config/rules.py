@@ -18,6 +18,7 @@ from collections.abc import Callable, Collection
 from dataclasses import dataclass
 from typing import Any
 
+from ..tasks.capabilities import Categorized, Covering, Movable, Searchable, capabilities_of
 from .settings import CONVERGED_OPTIMIZERS, ExperimentSettings
 
 __all__ = [
@@ -220,9 +221,7 @@ CROSS_RULES: tuple[CrossRule, ...] = (
         "class_balanced needs categories",
         "creation.reproductivity",
         ("creation.reproductivity", "task.kind"),
-        lambda s, t: (
-            s.creation.reproductivity == "class_balanced" and t is not None and not getattr(t, "has_categories", False)
-        ),
+        lambda s, t: s.creation.reproductivity == "class_balanced" and t is not None and not issubclass(t, Categorized),
         "'class_balanced' (eq. 11) needs a task with categories; the task '{task.kind}' ({task_class.__name__}) "
         "defines none: use 'general' (eq. 15)",
     ),
@@ -280,9 +279,38 @@ CROSS_RULES: tuple[CrossRule, ...] = (
         "movements need an arm",
         "lessons",
         ("lessons", "task.kind"),
-        lambda s, t: _moves(s) and t is not None and not callable(getattr(t, "move", None)),
-        "'{lessons}' moves the arm: the task must say how a movement is made (an arm, task.kind=ik); "
-        "the task '{task.kind}' ({task_class.__name__}) cannot move",
+        lambda s, t: _moves(s) and t is not None and not issubclass(t, Movable),
+        "'{lessons}' moves the arm: the task must offer movements (selfteach.tasks.capabilities.Movable: an arm, "
+        "task.kind=ik or pose); the task '{task.kind}' ({task_class.__name__}) cannot move",
+    ),
+    CrossRule(
+        "the task's own word on its movements",
+        "lessons",
+        ("lessons", "task"),
+        lambda s, t: _moves(s) and t is not None and issubclass(t, Movable) and t.movement_problem(s.task) is not None,
+        lambda s, t: f"'{s.lessons}' moves the arm, and the task '{s.task.kind}' refuses: {t.movement_problem(s.task)}",
+    ),
+    CrossRule(
+        "a critic needs a task it can search",
+        "lessons",
+        ("lessons", "task.kind"),
+        lambda s, t: (
+            s.lessons == "critic" and t is not None and issubclass(t, Movable) and not issubclass(t, Searchable)
+        ),
+        "'critic' searches by the distance from the hand's position to the goal: the task '{task.kind}' "
+        "({task_class.__name__}) moves, but its coordinates are no position alone (a pose: a distance would mix "
+        "metres and radians); use lessons=movement or teacher",
+    ),
+    CrossRule(
+        "coverage needs a task that measures it",
+        "logging.coverage_mm",
+        ("logging.coverage_mm", "task.kind"),
+        lambda s, t: s.logging.coverage_mm is not None and t is not None and not issubclass(t, Covering),
+        lambda s, t: (
+            f"the share of targets reached within coverage_mm needs a task that measures how far a model's answer "
+            f"puts the hand (selfteach.tasks.capabilities.Covering); the task '{s.task.kind}' ({t.__name__}) offers "
+            f"{', '.join(capabilities_of(t)) or 'no capability'}: unset logging.coverage_mm"
+        ),
     ),
     CrossRule(
         "movements need the genetic loop",

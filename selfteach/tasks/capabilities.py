@@ -20,6 +20,7 @@ and covering; the spirals are categorized; the ball offers none.
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from typing import Any
 
 import torch
 from torch import Tensor
@@ -33,6 +34,12 @@ class Movable(ABC):
     """An arm that moves: its home posture, joint limits and the movement to given angles."""
 
     dtype: torch.dtype
+
+    @classmethod
+    def movement_problem(cls, settings: Any) -> str | None:
+        """What of the task's settings (``TaskSettings``) keeps its movements from teaching it, or None; validation
+        names it before anything runs."""
+        return None
 
     @property
     @abstractmethod

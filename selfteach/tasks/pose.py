@@ -191,6 +191,16 @@ class PoseTask(ArmTask, Movable, Covering):
         """x, y, z and with six coordinates r_x, r_y, r_z (the rotation vector), as the figures label them."""
         return POSE_AXES[: self.dims] if self.dims in (3, 6) else super().axis_names
 
+    @classmethod
+    def movement_problem(cls, settings: TaskSettings) -> str | None:
+        """With three coordinates the task holds the orientation at the nominal one, which a movement leaves free."""
+        if len(settings.workspace_low) == 3:
+            return (
+                "a pose of three coordinates holds the hand at the nominal orientation, and a movement's orientation "
+                "is free: its lessons would teach other poses; give the task six coordinates (task=pose6)"
+            )
+        return None
+
     @property
     def home_angles(self) -> Tensor:
         """The home posture's angles (6,), radians: where movements start."""
