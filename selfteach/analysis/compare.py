@@ -19,11 +19,11 @@ from datetime import datetime
 from pathlib import Path
 
 from .launch import DEFAULT_SEEDS, QUICK_SEEDS, run_sweep
-from .methods import choose_methods, choose_peers, task_comparison
+from .methods import choose_methods, choose_peers, comparison_tasks, task_comparison
 from .peers import is_peer
 from .report import write_report
 
-__all__ = ["USAGE", "main"]
+__all__ = ["USAGE", "usage", "main"]
 
 
 USAGE = """Compare self-teaching with its baselines over seeds at equal label budgets; a Markdown report and figures.
@@ -36,11 +36,16 @@ Usage:
   selfteach-compare --seeds 3 --methods rvm1,rvm1_random stopping.max_labels=101
   selfteach-compare --peers              # and the task's default peers (pip install -e '.[peers]'); --peers all
   selfteach-compare --methods rvm1_reach,skactiveml_random,skactiveml_gsi_std   # peers by name
-  selfteach-compare task=spirals         # another task's comparison (rvm1, planar3, spirals), its own metric
+  selfteach-compare task=spirals         # another task's comparison ({tasks}), its own metric
   selfteach-compare --sweep-dir DIR --resume   # finish a comparison cut short: only the runs without summary.json
 The methods, budgets and default set of each task are configs/comparison/<task>.yaml. Extra key=value
 arguments go to every run (after the budget, so they win); task=<name> picks the comparison.
 """
+
+
+def usage() -> str:
+    """:data:`USAGE` with the tasks that have a comparison: the files of ``configs/comparison/``, read now."""
+    return USAGE.replace("{tasks}", ", ".join(comparison_tasks()))
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -48,7 +53,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     p = argparse.ArgumentParser(
         prog="selfteach-compare",
         description=USAGE.splitlines()[0],
-        epilog=USAGE,
+        epilog=usage(),
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("overrides", nargs="*", help="key=value overrides for every run")

@@ -318,3 +318,13 @@ def test_first_covered_by_hand():
     # (0,0,0) and (1,1,1) are within one step of the seed (generation 0); (3,0,0) of the second
     # example (generation 4); (5,5,5) never.
     np.testing.assert_array_equal(runs.first_covered(grid, train, np.array([0, 4])), [0, 0, 4, np.inf])
+
+
+def test_help_lists_every_task_that_has_a_comparison(capsys):
+    """--help names the tasks of configs/comparison/ as it finds them (pose6 and pose6_position among them)."""
+    with pytest.raises(SystemExit):
+        compare.main(["--help"])
+    line = next(x for x in capsys.readouterr().out.splitlines() if "task=spirals" in x)
+    listed = line[line.index("(") + 1 : line.index(")")].split(", ")
+    assert sorted(listed) == sorted(p.stem for p in (ROOT / "configs" / "comparison").glob("*.yaml"))
+    assert {"pose6", "pose6_position"} <= set(listed)
