@@ -16,7 +16,7 @@ from .. import figures
 from ..run.files import write_atomically
 from . import tables
 from .methods import comparison_of, description, method_kind
-from .runs import Comparison, add_coverage, load_comparison, metric_label, objective
+from .runs import Comparison, add_coverage, load_comparison, metric_kind, metric_label, objective, task_metrics
 
 __all__ = ["write_report"]
 
@@ -36,8 +36,10 @@ def _sections(comparison: Comparison) -> list[tuple[str, str, str]]:
     key = objective(comparison)
     spec = comparison_of(list(comparison.runs))
     budgets, label, arm = spec.label_budgets, metric_label(key), key.endswith("_mm")
-    kind = "g" if arm else "3"  # millimetres to 0.1; an error rate or a value error to 0.001
+    kind = metric_kind(key)  # millimetres to 0.1; an error rate or a value error to 0.001
     errors = tables.ERROR_LEVELS_MM if arm else ()
+    # G, the paper's measure, where the task has a grid to read it on (task_metrics)
+    g_levels = tables.G_LEVELS if "G" in task_metrics(comparison).names else ()
 
     def at(budget: str, what: str = key, form: str = kind) -> str:
         return tables.at_budget_table(comparison, budgets, key=what, budget=budget, kind=form)
@@ -60,7 +62,7 @@ def _sections(comparison: Comparison) -> list[tuple[str, str, str]]:
         (
             "Examples labelled to first reach a level (mean ± std over the seeds that reached it)",
             "",
-            tables.threshold_table(comparison, "search/labelled", error_levels=errors),
+            tables.threshold_table(comparison, "search/labelled", g_levels=g_levels, error_levels=errors),
         ),
         (
             f"Convergence speed: weight modifications T (wall time) to first reach an off-grid {label}",
@@ -72,11 +74,15 @@ def _sections(comparison: Comparison) -> list[tuple[str, str, str]]:
             "For the methods that label the whole grid first, this is the budget that compares.",
             at("train/size"),
         ),
-        ("G (grid) at equal numbers of examples labelled", "", at("search/labelled", "grid/G", "3")),
+        *(
+            [("G (grid) at equal numbers of examples labelled", "", at("search/labelled", "grid/G", "3"))]
+            if g_levels
+            else []
+        ),
         (
             "Weight modifications T to first reach a level",
             "",
-            tables.threshold_table(comparison, "net/weight_updates", error_levels=errors),
+            tables.threshold_table(comparison, "net/weight_updates", g_levels=g_levels, error_levels=errors),
         ),
     ]
 

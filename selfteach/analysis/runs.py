@@ -19,7 +19,18 @@ import yaml
 from .methods import method_order
 from .sweeps import find_runs
 
-__all__ = ["MethodRun", "Comparison", "load_comparison", "objective", "metric_label", "first_covered", "add_coverage"]
+__all__ = [
+    "MethodRun",
+    "Comparison",
+    "load_comparison",
+    "objective",
+    "TaskMetrics",
+    "task_metrics",
+    "metric_label",
+    "metric_kind",
+    "first_covered",
+    "add_coverage",
+]
 
 
 @dataclass
@@ -83,11 +94,50 @@ def objective(comparison: Comparison) -> str:
     return key.replace("_", "/", 1)
 
 
+@dataclass(frozen=True)
+class TaskMetrics:
+    """What the runs' task measures: its metrics (its class's ``metric_names`` less the unit error, which no
+    summary keeps) and whether it has a grid (``task.grid``: G, the paper's measure, is read on the grid)."""
+
+    names: tuple[str, ...]
+    grid: bool
+
+
+def task_metrics(comparison: Comparison) -> TaskMetrics:
+    """The metrics of the comparison's task, read from its runs: the class of their ``task.kind`` names them
+    (``metric_names``: a pose task's orientation errors, the spirals' accuracy); a run without its task's
+    settings (a peer's, a hand-made one) falls back to G and the objective. A task without a grid (``task.grid:
+    false``) has no G: its G would be read on random poses, every decoded value within half an output level,
+    which no run gets near (a pose's G reads 0.000)."""
+    from ..tasks.task import task_class
+
+    key = objective(comparison).split("/", 1)[-1]
+    settings = [r.task for runs in comparison.runs.values() for r in runs if r.task.get("kind")]
+    grid = all(t.get("grid", True) is not False for t in settings)
+    names: tuple[str, ...] = ("G", key)
+    if settings:
+        names = tuple(task_class(str(settings[0]["kind"])).metric_names)
+    names = tuple(n for n in dict.fromkeys(names) if n != "error" and (grid or n != "G"))
+    return TaskMetrics(names, grid)
+
+
+_UNITS = {"_mm": "mm", "_deg": "°"}
+
+
 def metric_label(key: str) -> str:
-    """``offgrid/position_error_mm`` -> ``position error (mm)``: a metric key as a table's title reads it."""
+    """``offgrid/position_error_mm`` -> ``position error (mm)``, ``orientation_error_deg`` -> ``orientation
+    error (°)``: a metric key as a table's title reads it."""
     name = key.split("/", 1)[-1]
-    unit = " (mm)" if name.endswith("_mm") else ""
-    return name.removesuffix("_mm").replace("_", " ") + unit
+    for suffix, unit in _UNITS.items():
+        if name.endswith(suffix):
+            return f"{name.removesuffix(suffix).replace('_', ' ')} ({unit})"
+    return name.replace("_", " ")
+
+
+def metric_kind(key: str) -> str:
+    """How a table prints the metric: millimetres to 0.1 (``g``), degrees to 0.01 (``2``), a rate or a value
+    error to 0.001 (``3``)."""
+    return "g" if key.endswith("_mm") else "2" if key.endswith("_deg") else "3"
 
 
 def first_covered(grid_levels: np.ndarray, train_levels: np.ndarray, train_generation: np.ndarray) -> np.ndarray:

@@ -13,13 +13,14 @@ import statistics
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
-from .runs import Comparison, MethodRun, metric_label, objective
+from .runs import Comparison, MethodRun, metric_kind, metric_label, objective, task_metrics
 
 __all__ = [
     "G_LEVELS",
     "ERROR_LEVELS_MM",
     "COVERAGE_LEVEL",
     "TABLE_COLUMNS",
+    "final_columns",
     "mean_std",
     "first_reached",
     "value_at",
@@ -88,10 +89,11 @@ def value_at(
 
 # ------------------------------------------------------------------------------------ cells
 def _fmt(value: float | None, kind: str = "g") -> str:
-    """A number as a cell: ``e`` 1.23e+09, ``int`` 251, ``3`` 0.123, ``g`` 12.3; "–" when not finite."""
+    """A number as a cell: ``e`` 1.23e+09, ``int`` 251, ``3`` 0.123, ``2`` 0.12, ``g`` 12.3; "–" when not finite."""
     if value is None or not math.isfinite(value):
         return "–"
-    return {"e": f"{value:.2e}", "int": f"{value:.0f}", "3": f"{value:.3f}"}.get(kind, f"{value:.1f}")
+    forms = {"e": f"{value:.2e}", "int": f"{value:.0f}", "3": f"{value:.3f}", "2": f"{value:.2f}"}
+    return forms.get(kind, f"{value:.1f}")
 
 
 def _cell(values: Sequence[float | None], kind: str = "g") -> str:
@@ -158,21 +160,19 @@ def at_budget_table(
     return _markdown(["method", *(f"{b:g} {word}" for b in budgets), "at the end"], rows)
 
 
-# Final-value columns: (header, summary key or a function of a run, format).
-TABLE_COLUMNS: tuple[tuple[str, str | Callable[[MethodRun], float], str], ...] = (
+# Final-value columns: (header, summary key or a function of a run, format). The counters every run has;
+# the task's own metrics come between them and the rest (:func:`final_columns`).
+Column = tuple[str, str | Callable[[MethodRun], float], str]
+TABLE_COLUMNS: tuple[Column, ...] = (
     ("labelled", "labelled", "int"),
     ("trained on", "train_size", "int"),
     ("labelled, never trained on", lambda r: r.summary["labelled"] - r.summary["train_size"], "int"),
     ("teacher queries", "queries", "int"),
     ("T", "weight_updates", "e"),
     ("final h", "hidden", "int"),
-    ("G (grid)", "grid_G", "3"),
-    ("position error, grid (mm)", "grid_position_error_mm", "g"),
-    ("position error, off grid (mm)", "offgrid_position_error_mm", "g"),
-    ("grid covered", lambda r: r.history[-1]["train/coverage"], "3"),  # from the history (add_coverage)
-    ("steps", "steps", "int"),
-    ("wall time (s)", "wall_time", "g"),
 )
+COVERED: Column = ("grid covered", lambda r: r.history[-1]["train/coverage"], "3")  # from the history (add_coverage)
+AFTER_COLUMNS: tuple[Column, ...] = (("steps", "steps", "int"), ("wall time (s)", "wall_time", "g"))
 
 
 def _final(run: MethodRun, key) -> float:
@@ -182,13 +182,26 @@ def _final(run: MethodRun, key) -> float:
         return math.nan
 
 
-def method_table(comparison: Comparison) -> str:
-    """Markdown: per method, the final values (mean ± std over seeds) and why the runs stopped."""
-    key = objective(comparison)
+def final_columns(comparison: Comparison) -> list[Column]:
+    """The final-values table's columns: the counters, then the task's metrics (:func:`~selfteach.analysis.runs.
+    task_metrics`: G on the grid where the task has one, the objective on the grid, every metric off the grid),
+    how much of the grid D covers (where the task has a grid), the steps and the wall time."""
+    metrics, key = task_metrics(comparison), objective(comparison).split("/", 1)[-1]
     columns = list(TABLE_COLUMNS)
-    if not key.endswith("_mm"):  # another task's metric instead of an arm's position errors
-        columns = [c for c in columns if not (isinstance(c[1], str) and "position_error" in c[1])]
-        columns.append((f"{metric_label(key)}, off grid", key.replace("/", "_", 1), "3"))  # a rate: 3 decimals
+    if "G" in metrics.names:
+        columns.append(("G (grid)", "grid_G", "3"))
+    if metrics.grid:
+        columns.append((f"{metric_label(key)}, grid", f"grid_{key}", metric_kind(key)))
+    columns += [(f"{metric_label(n)}, off grid", f"offgrid_{n}", metric_kind(n)) for n in metrics.names if n != "G"]
+    if metrics.grid:
+        columns.append(COVERED)
+    return [*columns, *AFTER_COLUMNS]
+
+
+def method_table(comparison: Comparison, columns: Sequence[Column] | None = None) -> str:
+    """Markdown: per method, the final values (mean ± std over seeds; ``columns``, default :func:`final_columns`)
+    and why the runs stopped."""
+    columns = final_columns(comparison) if columns is None else list(columns)
     rows = []
     for method, runs in comparison.runs.items():
         reasons: dict[str, int] = {}

@@ -57,14 +57,22 @@ def test_the_report_builds_its_table_from_two_tiny_runs(tiny_sweep):
     assert [len(r) for r in comparison.runs.values()] == [1, 1]
     table = tables.method_table(comparison).splitlines()
     assert len(table) == 4
+    head = [c.strip() for c in table[0].strip("|").split("|")]
     for line, name in zip(table[2:], ["rvm1", "rvm1_random"]):
-        cells = [c.strip() for c in line.strip("|").split("|")]
+        cells = dict(zip(head, (c.strip() for c in line.strip("|").split("|"))))
         s = summaries[name]
-        assert cells[0] == f"`{name}`" and cells[1] == "1"
-        assert cells[2:5] == [str(s["labelled"]), str(s["train_size"]), str(s["labelled"] - s["train_size"])]
-        assert cells[8] == f"{s['grid_G']:.3f}"
-        assert cells[-1] == "max_steps 1"
-        assert 0 < float(cells[11]) <= 1  # grid covered: within one grid step of D
+        assert cells["method"] == f"`{name}`" and cells["runs"] == "1"
+        assert [cells["labelled"], cells["trained on"], cells["labelled, never trained on"]] == [
+            str(s["labelled"]),
+            str(s["train_size"]),
+            str(s["labelled"] - s["train_size"]),
+        ]
+        assert cells["G (grid)"] == f"{s['grid_G']:.3f}"
+        # the arm's metrics (IKTask.metric_names): the angle error too, in degrees
+        assert cells["angle error (°), off grid"] == f"{s['offgrid_angle_error_deg']:.2f}"
+        assert cells["position error (mm), off grid"] == f"{s['offgrid_position_error_mm']:.1f}"
+        assert cells["stopped by"] == "max_steps 1"
+        assert 0 < float(cells["grid covered"]) <= 1  # grid covered: within one grid step of D
     path = report.write_report(sweep, figure=True)
     text = path.read_text()
     assert "| `rvm1_random` |" in text and "## Examples labelled to first reach a level" in text
@@ -328,3 +336,34 @@ def test_help_lists_every_task_that_has_a_comparison(capsys):
     listed = line[line.index("(") + 1 : line.index(")")].split(", ")
     assert sorted(listed) == sorted(p.stem for p in (ROOT / "configs" / "comparison").glob("*.yaml"))
     assert {"pose6", "pose6_position"} <= set(listed)
+
+
+def test_a_pose_report_shows_the_tasks_metrics_and_no_g(tmp_path):
+    """A pose task's report takes its columns from PoseTask.metric_names: the orientation errors in degrees;
+    it has no grid, so no G column, no G levels and no G table (its G would read 0.000)."""
+    history = [
+        {"step": i + 1, "search/labelled": n, "search/queries": n, "train/size": n, "net/hidden": 2, "grid/G": 0.0}
+        | {"net/weight_updates": 1e6 * (i + 1), "time/wall": 1.0 + i, "offgrid/position_error_mm": e}
+        | {"grid/position_error_mm": e, "offgrid/orientation_error_deg": d}
+        for i, (n, e, d) in enumerate([(51, 40.0, 3.0), (101, 9.0, 0.4321)])
+    ]
+    history[-1]["stop_reason"] = "max_queries"
+    summary = {"stop_reason": "max_queries", "objective_key": "offgrid_position_error_mm", "grid_G": 0.0}
+    summary |= {"offgrid_position_error_mm": 9.0, "offgrid_orientation_error_deg": 0.4321}
+    summary |= {"offgrid_orientation_error_median_deg": 0.25, "offgrid_angle_error_deg": 1.5}
+    for seed in (0, 1):
+        run_dir = tmp_path / f"pose6_seed{seed}"
+        run_dir.mkdir()
+        config = {"name": "pose6", "seed": seed, "task": {"kind": "pose", "grid": False, "name": "pose6"}}
+        (run_dir / "config.yaml").write_text(yaml.safe_dump(config))
+        (run_dir / "summary.json").write_text(json.dumps(summary))
+        (run_dir / "metrics.jsonl").write_text("".join(json.dumps(r) + "\n" for r in history))
+    text = report.write_report(tmp_path, figure=False, coverage=False).read_text()
+    final = text[text.index("## Final values") :].split("\n\n")[1].splitlines()
+    head = [c.strip() for c in final[0].strip("|").split("|")]
+    cells = dict(zip(head, (c.strip() for c in final[2].strip("|").split("|"))))
+    assert cells["orientation error (°), off grid"] == "0.43 ± 0.00"
+    assert cells["orientation error median (°), off grid"] == "0.25 ± 0.00"
+    assert cells["position error median (mm), off grid"] == "–"  # a metric of the task the summary lacks
+    assert not any("G" in h for h in head) and "grid covered" not in head
+    assert "G (grid) at equal" not in text and "G ≥" not in text
