@@ -219,8 +219,11 @@ def sweep_jobs(
     for names, set_overrides in sets:
         for m in names:
             parts = 1 if jobs <= 1 else math.ceil(len(seeds) / max(1, int(share // estimate[m])))
+            # a method of the comparison's own: its experiment, under its name and overrides (before the budget)
+            method = spec.methods.get(m)
+            config, own = (m, ()) if method is None else (method.config, method.arguments())
             for group in split_seeds(seeds, parts):
-                cmd = sweep_command(sweep_dir, [m], group, set_overrides, jobs=1, python=python)
+                cmd = sweep_command(sweep_dir, [config], group, [*own, *set_overrides], jobs=1, python=python)
                 multiruns.append((estimate[m] * len(group), cmd))
     return sorted(multiruns, key=lambda job: -job[0])  # stable: equal estimates keep the methods' order
 

@@ -9,6 +9,7 @@ plain YAML and text, read here without Hydra; a mistake in a file is a ValueErro
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -28,6 +29,9 @@ __all__ = [
     "comparison_tasks",
     "task_comparison",
     "comparison_of",
+    "budget_run",
+    "budget_runs",
+    "split_budget_run",
     "method_order",
     "description",
     "method_kind",
@@ -40,8 +44,26 @@ __all__ = [
 FAMILIES: tuple[str, ...] = ("self-teaching", "pool", "passive", "peers", "gp", "movement")
 POOLS: tuple[str, ...] = ("reachable", "box")
 LEARNERS: tuple[str, ...] = ("single", "ensemble", "sgd")
-_METHOD_KEYS = {"family", "pool", "learner", "up_front", "quick", "seconds"}
-_FILE_KEYS = {"label_budgets", "budget", "speed_levels", "default", "methods", "peers", "quick", "reach"}
+_METHOD_KEYS = {"family", "pool", "learner", "up_front", "quick", "seconds", "experiment", "overrides", "description"}
+_FILE_KEYS = {
+    "label_budgets",
+    "budget_key",
+    "runs_per_budget",
+    "columns",
+    "budget",
+    "speed_levels",
+    "default",
+    "methods",
+    "peers",
+    "quick",
+    "reach",
+}
+# What the budget keys count, as the tables' headings name it.
+BUDGET_WORDS = {
+    "stopping.max_labels": "labels",
+    "stopping.max_queries": "queries",
+    "stopping.max_movements": "movements",
+}
 
 
 @dataclass(frozen=True)
@@ -56,6 +78,20 @@ class Method:
     quick: tuple[str, ...] = ()  # under --quick these replace the quick budget's overrides of the same keys
     # a run's typical wall time under the comparison's budget: the launcher starts the longest runs first
     seconds: float | None = None
+    # the experiment it runs (None: the one of its name) and the overrides it runs it under: a method of its
+    # own that no experiment file holds (rvm1_movement with lessons=teacher: rvm1_movement_teacher)
+    experiment: str | None = None
+    overrides: tuple[str, ...] = ()
+    text: str | None = None  # what it is, in a line (None: its experiment's ``# description:`` line)
+
+    @property
+    def config(self) -> str:
+        """The experiment config it runs, ``configs/experiment/<config>.yaml``."""
+        return self.experiment or self.name
+
+    def arguments(self) -> tuple[str, ...]:
+        """What its runs add to their experiment's: its name where it is not the experiment's, its overrides."""
+        return (*((f"name={self.name}",) if self.config != self.name else ()), *self.overrides)
 
 
 @dataclass(frozen=True)
@@ -77,6 +113,13 @@ class TaskComparison:
     # the method whose final error, doubled, is the level of the queries-to-reach table (None: no table)
     reach: str | None = None
     path: Path | None = field(default=None, compare=False)
+    # what a budget counts: the stopping key the budgets set (labels, queries or movements)
+    budget_key: str = "stopping.max_labels"
+    # each budget a run of its own, stopped there (and its final fit made there), not read off the last
+    # budget's run: ``<method>_m<budget>`` (budget_run); the lessons tables
+    runs_per_budget: bool = False
+    # the final-values table's columns beyond the task's metrics (selfteach.analysis.lessons.COLUMNS)
+    columns: tuple[str, ...] = ()
 
     @property
     def experiments(self) -> tuple[str, ...]:
@@ -93,8 +136,68 @@ class TaskComparison:
         return {m.name: m.up_front for m in self.methods.values() if m.up_front is not None}
 
     def budget(self) -> tuple[str, ...]:
-        """The budget overrides of its methods that label as they go."""
-        return (f"stopping.max_labels={self.label_budgets[-1]}", *self.budget_overrides)
+        """The budget overrides of its methods that label as they go: the last budget (where each budget is a
+        run of its own, each run's method carries its budget: :func:`budget_runs`) and the rest."""
+        last = () if self.runs_per_budget else (f"{self.budget_key}={self.label_budgets[-1]}",)
+        return (*last, *self.budget_overrides)
+
+    @property
+    def budget_word(self) -> str:
+        """What its budgets count, as a heading says it: labels, queries, movements."""
+        return BUDGET_WORDS.get(self.budget_key, self.budget_key)
+
+    def describe(self, name: str) -> str:
+        """What method ``name`` is, in a line: its own ``description``, else its experiment's (:func:`description`)."""
+        method = self.methods.get(name)
+        if method is not None and method.text:
+            return method.text
+        return description(method.config if method is not None else name)
+
+    def quick_budgets(self) -> tuple[int, ...]:
+        """The budgets of ``--quick`` where each budget is a run of its own: the budget key's value in ``quick``."""
+        values = [o.partition("=")[2] for o in self.quick or () if o.partition("=")[0] == self.budget_key]
+        if not values:
+            raise ValueError(f"{self.path}: quick must set {self.budget_key} (each budget is a run of its own)")
+        return (int(values[-1]),)
+
+
+_BUDGET_RUN = "_m"
+
+
+def budget_run(method: str, budget: int) -> str:
+    """The name of ``method``'s run stopped at ``budget`` in a comparison whose budgets are runs of their own
+    (``rvm1_movement_m501``): its runs' ``name`` and folders (``rvm1_movement_m501_seed0``)."""
+    return f"{method}{_BUDGET_RUN}{int(budget)}"
+
+
+def budget_runs(spec: TaskComparison, methods: Sequence[str], budgets: Sequence[int]) -> TaskComparison:
+    """``spec`` with each of ``methods`` (of a comparison whose budgets are runs of their own) as one method per
+    budget (:func:`budget_run`), each running its method under ``budget_key=<budget>``, its estimated seconds
+    scaled by its budget: what the launcher runs."""
+    last = max(spec.label_budgets)
+    units = {}
+    for name in methods:
+        method = spec.methods.get(name, Method(name))
+        for b in sorted({int(b) for b in budgets}, reverse=True):
+            seconds = None if method.seconds is None else method.seconds * b / last
+            units[budget_run(name, b)] = dataclasses.replace(
+                method,
+                name=budget_run(name, b),
+                experiment=method.config,
+                overrides=(*method.overrides, f"{spec.budget_key}={b}"),
+                seconds=seconds,
+            )
+    return dataclasses.replace(spec, methods=units, default=tuple(units))
+
+
+def _split(name: str, methods) -> tuple[str, int] | None:
+    method, sep, budget = name.rpartition(_BUDGET_RUN)
+    return (method, int(budget)) if sep and budget.isdigit() and method in methods else None
+
+
+def split_budget_run(spec: TaskComparison, name: str) -> tuple[str, int] | None:
+    """(method, budget) of a :func:`budget_run` name of ``spec``'s methods, or None."""
+    return _split(name, spec.methods)
 
 
 def _comparison_dir() -> Path:
@@ -129,8 +232,12 @@ def _method(path: Path, name: str, entry) -> Method:
     for key, options in (("family", FAMILIES), ("pool", POOLS), ("learner", LEARNERS)):
         if key in entry and entry[key] not in options:
             raise ValueError(f"{where}.{key} must be one of {list(options)}, got {entry[key]!r}")
-    if not (config_dir() / "experiment" / f"{name}.yaml").is_file():
-        raise ValueError(f"{where}: no experiment config configs/experiment/{name}.yaml")
+    experiment = entry.get("experiment", name)
+    if not isinstance(experiment, str) or not (config_dir() / "experiment" / f"{experiment}.yaml").is_file():
+        raise ValueError(f"{where}: no experiment config configs/experiment/{experiment}.yaml")
+    text = entry.get("description")
+    if text is not None and not isinstance(text, str):
+        raise ValueError(f"{where}.description must be a line of text, got {text!r}")
     up_front = entry.get("up_front")
     seconds = entry.get("seconds")
     if seconds is not None and (isinstance(seconds, bool) or not isinstance(seconds, (int, float)) or seconds <= 0):
@@ -143,6 +250,9 @@ def _method(path: Path, name: str, entry) -> Method:
         None if up_front is None else _strings(path, f"methods.{name}.up_front", up_front),
         _strings(path, f"methods.{name}.quick", entry.get("quick", [])),
         None if seconds is None else float(seconds),
+        None if experiment == name else experiment,
+        _strings(path, f"methods.{name}.overrides", entry.get("overrides", [])),
+        text,
     )
 
 
@@ -168,7 +278,20 @@ def task_comparison(task: str) -> TaskComparison:
         raise ValueError(f"{path}: reach names {reach!r}, which is not among its methods")
     if not_peers := [p for p in peers if not is_peer(p)]:
         raise ValueError(f"{path}: peers names {not_peers}, which are not peers")
-    return TaskComparison(
+    budget_key = data.get("budget_key", "stopping.max_labels")
+    if budget_key not in BUDGET_WORDS:
+        raise ValueError(f"{path}: budget_key must be one of {sorted(BUDGET_WORDS)}, got {budget_key!r}")
+    per_budget = data.get("runs_per_budget", False)
+    if not isinstance(per_budget, bool):
+        raise ValueError(f"{path}: runs_per_budget must be true or false, got {per_budget!r}")
+    from .lessons import COLUMNS
+
+    columns = _strings(path, "columns", data.get("columns", []))
+    if unknown := [c for c in columns if c not in COLUMNS]:
+        raise ValueError(f"{path}: columns names {unknown}; the columns are {sorted(COLUMNS)}")
+    if per_budget and (clash := [m for m in methods if _split(m, methods)]):
+        raise ValueError(f"{path}: the methods {clash} read as another's run at a budget (<method>_m<budget>)")
+    spec = TaskComparison(
         task,
         methods,
         default,
@@ -179,7 +302,13 @@ def task_comparison(task: str) -> TaskComparison:
         quick,
         reach,
         path,
+        budget_key,
+        per_budget,
+        columns,
     )
+    if per_budget:
+        spec.quick_budgets()  # --quick must say its budget
+    return spec
 
 
 def comparison_of(names: Sequence[str]) -> TaskComparison:
@@ -231,7 +360,11 @@ def choose_methods(spec: TaskComparison, text: str | None) -> list[str]:
         return list(spec.default)
     names = [m for m in text.split(",") if m]
     names = [n for m in names for n in (spec.experiments if m == "all" else [m])]
-    unknown = [m for m in names if not is_peer(m) and not (config_dir() / "experiment" / f"{m}.yaml").is_file()]
+    unknown = [
+        m
+        for m in names
+        if m not in spec.methods and not is_peer(m) and not (config_dir() / "experiment" / f"{m}.yaml").is_file()
+    ]
     if unknown:
         raise ValueError(
             f"--methods: unknown {unknown}; the methods of task={spec.task} are {', '.join(spec.experiments)} "

@@ -15,7 +15,8 @@ from pathlib import Path
 from .. import figures
 from ..run.files import write_atomically
 from . import tables
-from .methods import comparison_of, description, method_kind
+from .lessons import COLUMNS
+from .methods import TaskComparison, comparison_of, method_kind, split_budget_run, task_comparison
 from .runs import Comparison, add_coverage, load_comparison, metric_kind, metric_label, objective, task_metrics
 
 __all__ = ["write_report"]
@@ -31,10 +32,33 @@ SPEED = """The paper's other claim, measured as the paper measures time (T); the
 the machine and its load."""
 
 
-def _sections(comparison: Comparison) -> list[tuple[str, str, str]]:
+BUDGET_RUNS = """Each budget is a run of its own, stopped there and fitted there on every lesson (`{key}`); after
+the `/`, the share of the reference targets it reached within {mm} mm. The tables below read the runs of the
+last budget."""
+
+
+def _per_budget(comparison: Comparison, spec: TaskComparison) -> tuple[Comparison, dict]:
+    """A comparison whose budgets are runs of their own, split: the runs of each method's last budget as a
+    comparison of their own (what the other tables read), and per method and budget its runs."""
+    per: dict[str, dict[int, list]] = {}
+    for name, runs in comparison.runs.items():
+        method, budget = split_budget_run(spec, name) or (name, -1)
+        for run in runs:
+            run.method = method
+        per.setdefault(method, {})[budget] = runs
+    last = {m: at[max(at)] for m, at in per.items()}
+    return Comparison(comparison.root, last, comparison.incomplete), per
+
+
+def _columns(comparison: Comparison, spec: TaskComparison) -> list:
+    return [*tables.final_columns(comparison), *(COLUMNS[c] for c in spec.columns)]
+
+
+def _sections(
+    comparison: Comparison, spec: TaskComparison, per_budget: dict | None = None
+) -> list[tuple[str, str, str]]:
     """(heading, text, table) of every table of the report, in its order."""
     key = objective(comparison)
-    spec = comparison_of(list(comparison.runs))
     budgets, label, arm = spec.label_budgets, metric_label(key), key.endswith("_mm")
     kind = metric_kind(key)  # millimetres to 0.1; an error rate or a value error to 0.001
     errors = tables.ERROR_LEVELS_MM if arm else ()
@@ -54,11 +78,24 @@ def _sections(comparison: Comparison) -> list[tuple[str, str, str]]:
                 tables.reach_table(rows, "mm" if arm else ""),
             )
         ]
+    first = []
+    if per_budget is not None:
+        mm = next((r.setting("logging.coverage_mm") for runs in comparison.runs.values() for r in runs), None)
+        first = [
+            (
+                f"Off-grid {label} (mean ± std over seeds) at equal numbers of {spec.budget_word}",
+                BUDGET_RUNS.format(key=spec.budget_key, mm=f"{mm:g}" if isinstance(mm, (int, float)) else mm),
+                tables.budget_table(
+                    per_budget, key.replace("/", "_", 1), kind, spec.budget_word, [COLUMNS[c] for c in spec.columns]
+                ),
+            )
+        ]
     return [
+        *first,
         (f"Off-grid {label} at equal numbers of teacher queries", QUERIES, at("search/queries")),
         *reach,
         (f"Off-grid {label} at equal numbers of examples labelled", "", at("search/labelled")),
-        ("Final values (mean ± std over seeds)", "", tables.method_table(comparison)),
+        ("Final values (mean ± std over seeds)", "", tables.method_table(comparison, _columns(comparison, spec))),
         (
             "Examples labelled to first reach a level (mean ± std over the seeds that reached it)",
             "",
@@ -87,14 +124,14 @@ def _sections(comparison: Comparison) -> list[tuple[str, str, str]]:
     ]
 
 
-def _figures(comparison: Comparison, root: Path, title: str) -> list[str]:
+def _figures(comparison: Comparison, root: Path, title: str, spec: TaskComparison) -> list[str]:
     """Draw comparison.png and learning_curves.png into ``root``; their Markdown lines."""
     key, runs = objective(comparison), comparison.histories()
     styles = figures.method_styles({m: method_kind(m) for m in runs})
     marks = {"grid/G": tables.G_LEVELS[1:4:2]}
     if key.endswith("_mm"):
         marks["grid/position_error_mm"] = tables.ERROR_LEVELS_MM[1:3]
-    budgets = comparison_of(list(runs)).label_budgets
+    budgets = spec.label_budgets
     drawn = {
         "comparison.png": figures.comparison_figure(runs, title, marks, styles),
         "learning_curves.png": figures.learning_curve_figure(
@@ -117,10 +154,25 @@ def _figures(comparison: Comparison, root: Path, title: str) -> list[str]:
     ]
 
 
-def _saved(comparison: Comparison, command: str | None, sweep_seconds: float | None) -> dict:
-    """What comparison.json keeps: every run's summary and every table's rows, per seed."""
-    key, spec = objective(comparison), comparison_of(list(comparison.runs))
+def _saved(
+    comparison: Comparison,
+    command: str | None,
+    sweep_seconds: float | None,
+    spec: TaskComparison,
+    per_budget: dict | None = None,
+) -> dict:
+    """What comparison.json keeps: the comparison's task and budgets, every run's summary and every table's
+    rows, per seed."""
+    key = objective(comparison)
+    columns = [COLUMNS[c] for c in spec.columns]
     return {
+        "task": spec.task,
+        "label_budgets": list(spec.label_budgets),
+        **(
+            {"at_budgets": tables.budget_rows(per_budget, key.replace("/", "_", 1), columns)}
+            if per_budget is not None
+            else {}
+        ),
         "runs": {
             m: [{"seed": r.seed, "path": str(r.path), "summary": r.summary} for r in runs]
             for m, runs in comparison.runs.items()
@@ -136,6 +188,10 @@ def _saved(comparison: Comparison, command: str | None, sweep_seconds: float | N
             if spec.reach in comparison.runs
             else {}
         ),
+        "final_columns": {
+            m: {head: [tables.final_value(r, f) for r in runs] for head, f, _ in columns}
+            for m, runs in comparison.runs.items()
+        },
         "sweep_seconds": sweep_seconds,
         "command": command,
     }
@@ -148,6 +204,7 @@ def write_report(
     sweep_seconds: float | None = None,
     figure: bool = True,
     coverage: bool = True,
+    spec: TaskComparison | None = None,
 ) -> Path:
     """Write ``report.md``, ``comparison.json`` and (``figure``) the figures into the sweep dir ``root``.
 
@@ -159,9 +216,17 @@ def write_report(
     if not comparison.runs:
         raise FileNotFoundError(f"no finished run (summary.json + config.yaml) under {root}")
     saved = root / "comparison.json"
-    if saved.is_file() and command is None and sweep_seconds is None:  # a rebuild keeps how the sweep was made
-        old = json.loads(saved.read_text())
+    old = json.loads(saved.read_text()) if saved.is_file() else {}
+    if command is None and sweep_seconds is None:  # a rebuild keeps how the sweep was made
         command, sweep_seconds = old.get("command"), old.get("sweep_seconds")
+    if spec is None and old.get("task"):  # the comparison it was, with the budgets it ran
+        spec = task_comparison(old["task"])
+        if old.get("label_budgets"):
+            spec = dataclasses.replace(spec, label_budgets=tuple(old["label_budgets"]))
+    spec = spec or comparison_of(list(comparison.runs))
+    per_budget, total = None, comparison.num_runs
+    if spec.runs_per_budget:
+        comparison, per_budget = _per_budget(comparison, spec)
     if coverage:
         add_coverage(comparison)
     seeds = sorted({r.seed for runs in comparison.runs.values() for r in runs})
@@ -171,7 +236,7 @@ def write_report(
     if command:
         parts += ["Made by:", "", "```bash", command, "```", ""]
     parts += [
-        f"{comparison.num_runs} runs in `{root}`: seeds {seeds}{timing}.",
+        f"{total} runs in `{root}`: seeds {seeds}{timing}.",
         "",
         "Budgets are hard (no run labels or asks more than it was allowed). "
         f"{len(fitted)} of the runs that a budget stopped with labelled examples still untrained made a final "
@@ -179,16 +244,18 @@ def write_report(
         "",
         "| method | what it is |",
         "|---|---|",
-        *(f"| `{m}` | {description(m)} |" for m in comparison.runs),
+        *(f"| `{m}` | {spec.describe(m)} |" for m in comparison.runs),
     ]
-    for heading, text, table in _sections(comparison):
+    for heading, text, table in _sections(comparison, spec, per_budget):
         parts += ["", f"## {heading}", "", *([text, ""] if text else []), table]
     parts.append("")
     if comparison.incomplete:
         parts += [f"Left out, no summary.json: {', '.join(str(p) for p in comparison.incomplete)}", ""]
     if figure:
-        parts += _figures(comparison, root, title)
-    write_atomically(saved, json.dumps(_saved(comparison, command, sweep_seconds), indent=1, default=str))
+        parts += _figures(comparison, root, title, spec)
+    write_atomically(
+        saved, json.dumps(_saved(comparison, command, sweep_seconds, spec, per_budget), indent=1, default=str)
+    )
     path = root / "report.md"
     write_atomically(path, "\n".join(parts))
     return path

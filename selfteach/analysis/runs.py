@@ -43,6 +43,16 @@ class MethodRun:
     summary: dict
     history: list[dict]
     task: dict = field(default_factory=dict)  # the run's task settings, as in its config.yaml
+    settings: dict = field(default_factory=dict)  # the run's whole config.yaml
+
+    def setting(self, key: str, default=None):
+        """A dotted setting of the run (``stopping.max_movements``), or ``default`` where its config lacks it."""
+        value = self.settings
+        for part in key.split("."):
+            if not isinstance(value, dict) or part not in value:
+                return default
+            value = value[part]
+        return value
 
     def training_set(self) -> dict | None:
         path = self.path / "training_set.json"
@@ -79,7 +89,8 @@ def load_comparison(root: str | Path) -> Comparison:
         method = str(run.config.get("name", run.path.name))
         nested = yaml.safe_load((run.path / "config.yaml").read_text()) or {}
         history = _read_history(run.path / "metrics.jsonl")
-        run = MethodRun(method, int(run.config.get("seed", 0)), run.path, run.summary, history, nested.get("task", {}))
+        seed = int(run.config.get("seed", 0))
+        run = MethodRun(method, seed, run.path, run.summary, history, nested.get("task", {}), nested)
         grouped.setdefault(method, []).append(run)
     known = method_order()
     order = [m for m in known if m in grouped] + sorted(m for m in grouped if m not in known)

@@ -21,9 +21,12 @@ __all__ = [
     "COVERAGE_LEVEL",
     "TABLE_COLUMNS",
     "final_columns",
+    "final_value",
     "mean_std",
     "first_reached",
     "value_at",
+    "budget_rows",
+    "budget_table",
     "at_budget_rows",
     "at_budget_table",
     "method_table",
@@ -89,10 +92,11 @@ def value_at(
 
 # ------------------------------------------------------------------------------------ cells
 def _fmt(value: float | None, kind: str = "g") -> str:
-    """A number as a cell: ``e`` 1.23e+09, ``int`` 251, ``3`` 0.123, ``2`` 0.12, ``g`` 12.3; "–" when not finite."""
+    """A number as a cell: ``e`` 1.23e+09, ``int`` 251, ``3`` 0.123, ``2`` 0.12, ``%`` 12%, ``g`` 12.3; "–" when
+    not finite."""
     if value is None or not math.isfinite(value):
         return "–"
-    forms = {"e": f"{value:.2e}", "int": f"{value:.0f}", "3": f"{value:.3f}", "2": f"{value:.2f}"}
+    forms = {"e": f"{value:.2e}", "int": f"{value:.0f}", "3": f"{value:.3f}", "2": f"{value:.2f}", "%": f"{value:.0%}"}
     return forms.get(kind, f"{value:.1f}")
 
 
@@ -124,6 +128,52 @@ def _markdown(head: Sequence[str], rows: Sequence[Sequence[str]], text_last: boo
 
 
 # ------------------------------------------------------------------------------------ tables
+def budget_rows(
+    runs: Mapping[str, Mapping[int, Sequence[MethodRun]]], key: str, columns: Sequence[Column] = ()
+) -> dict[str, dict[str, dict[str, list[float]]]]:
+    """Per method and budget (each budget a run of its own), every seed's final ``key`` (a summary key),
+    its share of the reference targets reached (``offgrid_coverage``, where it was measured) and ``columns``."""
+    return {
+        m: {
+            f"{b}": {
+                "seeds": [float(r.seed) for r in at],
+                key: [final_value(r, key) for r in at],
+                "offgrid_coverage": [final_value(r, "offgrid_coverage") for r in at],
+                **{head: [final_value(r, f) for r in at] for head, f, _ in columns},
+            }
+            for b, at in sorted(budgets.items())
+        }
+        for m, budgets in runs.items()
+    }
+
+
+def budget_table(
+    runs: Mapping[str, Mapping[int, Sequence[MethodRun]]],
+    key: str,
+    kind: str = "g",
+    word: str = "labels",
+    columns: Sequence[Column] = (),
+) -> str:
+    """Markdown: per method, its runs' final ``key`` (a summary key; mean ± std over seeds) at each budget, each
+    budget a run of its own that stopped there, with ``/`` the mean share of the reference targets it reached
+    where its runs measured it (``logging.coverage_mm``); then ``columns`` at the last budget."""
+    budgets = sorted({b for at in runs.values() for b in at})
+    last = budgets[-1] if budgets else None
+    rows = []
+    for method, at in runs.items():
+        cells = []
+        for b in budgets:
+            values = [final_value(r, key) for r in at.get(b, [])]
+            cell = _reached_cell([v if math.isfinite(v) else None for v in values], kind, "–") if values else "–"
+            shares = [final_value(r, "offgrid_coverage") for r in at.get(b, [])]
+            if any(math.isfinite(v) for v in shares):
+                cell += f" / {mean_std(shares)[0]:.2f}"
+            cells.append(cell)
+        cells += [_cell([final_value(r, f) for r in at.get(last, [])], form) for _, f, form in columns]
+        rows.append([f"`{method}`", *cells])
+    return _markdown(["method", *(f"{b} {word}" for b in budgets), *(f"{h} at {last}" for h, *_ in columns)], rows)
+
+
 def at_budget_rows(
     comparison: Comparison, budgets: Sequence[float], key: str, budget: str
 ) -> dict[str, dict[str, list[float | None]]]:
@@ -175,7 +225,7 @@ COVERED: Column = ("grid covered", lambda r: r.history[-1]["train/coverage"], "3
 AFTER_COLUMNS: tuple[Column, ...] = (("steps", "steps", "int"), ("wall time (s)", "wall_time", "g"))
 
 
-def _final(run: MethodRun, key) -> float:
+def final_value(run: MethodRun, key) -> float:
     try:
         return float(key(run) if callable(key) else run.summary[key])
     except (KeyError, IndexError, TypeError, ValueError):
@@ -207,7 +257,7 @@ def method_table(comparison: Comparison, columns: Sequence[Column] | None = None
         reasons: dict[str, int] = {}
         for r in runs:
             reasons[str(r.summary.get("stop_reason"))] = reasons.get(str(r.summary.get("stop_reason")), 0) + 1
-        cells = [_cell([_final(r, k) for r in runs], kind) for _, k, kind in columns]
+        cells = [_cell([final_value(r, k) for r in runs], kind) for _, k, kind in columns]
         rows.append([f"`{method}`", str(len(runs)), *cells, ", ".join(f"{k} {v}" for k, v in sorted(reasons.items()))])
     return _markdown(["method", "runs", *(c[0] for c in columns), "stopped by"], rows, text_last=True)
 

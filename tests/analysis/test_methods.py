@@ -19,11 +19,11 @@ BASELINES = ["rvm1_random", "rvm1_select_only", "rvm1_igs", "rvm1_passive", "rvm
 
 def test_every_method_has_a_config():
     shipped = {p.stem for p in (CONFIG_DIR / "experiment").glob("*.yaml")}
-    assert {"rvm1", "planar3", "spirals", "pose6", "pose6_position"} <= set(methods.comparison_tasks())
+    assert {"rvm1", "planar3", "spirals", "pose6", "pose6_position", "rvm1_lessons"} <= set(methods.comparison_tasks())
     assert methods.comparison_tasks()[0] == "rvm1"
     for task in methods.comparison_tasks():
         spec = methods.task_comparison(task)
-        assert set(spec.experiments) <= shipped and set(spec.default) <= set(spec.experiments)
+        assert {m.config for m in spec.methods.values()} <= shipped and set(spec.default) <= set(spec.experiments)
     assert set(BASELINES) <= set(methods.task_comparison("rvm1").experiments)
 
 

@@ -1,0 +1,69 @@
+"""The lessons tables' own columns: what a comparison of learning without a teacher reads off its runs.
+
+A comparison file names them (``columns:`` in ``configs/comparison/<task>.yaml``, e.g. ``rvm1_lessons``) and
+the report adds them to its tables (:mod:`selfteach.analysis.report`): the share of lessons wasted, the
+movements spent per example learned (a critic searches each goal's angles by several movements), and on a
+redundant arm how far its lessons disagree on the posture of one position and what a net that averaged
+their postures would reach. Each is a function of a finished run (:class:`~selfteach.analysis.runs.MethodRun`).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Callable
+from pathlib import Path
+
+__all__ = ["COLUMNS", "movements_per_example", "yaw_disagreement", "averaging_miss"]
+
+
+def movements_per_example(summary: dict) -> float:
+    """The lessons spent per example learned past the seed: a movement (movement modes), a query (the teacher,
+    whose summary has no movements) or a critic's search (its movements)."""
+    return summary.get("movements", summary["queries"]) / max(summary["labelled"] - 1, 1)
+
+
+def yaw_disagreement(run_dir: str | Path, radius: float = 0.02) -> float:
+    """The median difference, degrees, of the end yaw θ1 + θ2 + θ3 between examples of D within ``radius`` metres
+    of each other: how far a redundant arm's lessons disagree on the posture of one position (0: one branch)."""
+    import torch
+
+    d = json.loads((Path(run_dir) / "training_set.json").read_text())
+    p = torch.tensor(d["train_positions"], dtype=torch.float64)
+    yaw = torch.tensor(d["train_angles"], dtype=torch.float64).sum(dim=1)
+    near = torch.cdist(p, p) < radius
+    near.fill_diagonal_(False)
+    diff = (yaw[:, None] - yaw[None, :]).abs()[near]
+    return float(diff.median()) * 180.0 / math.pi if diff.numel() else float("nan")
+
+
+def averaging_miss(run_dir: str | Path, radius: float = 0.03) -> float:
+    """The median distance, mm, from a reference target to where the mean posture of D's examples within
+    ``radius`` metres of it puts the hand (targets with at least 3 such examples): what a net that averages
+    its lessons' postures would reach."""
+    import torch
+
+    from ..run.model_io import load_model
+
+    task = load_model(Path(run_dir)).build_task()
+    d = json.loads((Path(run_dir) / "training_set.json").read_text())
+    p = torch.tensor(d["train_positions"], dtype=torch.float64)
+    angles = torch.tensor(d["train_angles"], dtype=torch.float64)
+    targets = task.offgrid.positions.to(torch.float64)
+    near = torch.cdist(targets, p) < radius
+    enough = near.sum(dim=1) >= 3
+    mean = (near[enough].to(torch.float64) @ angles) / near[enough].sum(dim=1, keepdim=True)
+    return float((task.teacher.forward(mean) - targets[enough]).norm(dim=1).median()) * 1000.0
+
+
+# name in a comparison file -> (header, a function of a finished run, format: selfteach.analysis.tables._fmt)
+COLUMNS: dict[str, tuple[str, Callable, str]] = {
+    "wasted_share": ("wasted", lambda r: r.summary["wasted_share"], "%"),
+    "movements_per_example": ("movements per learned example", lambda r: movements_per_example(r.summary), "g"),
+    "posture_disagreement": (
+        "end-yaw disagreement within 20 mm (°)",
+        lambda r: yaw_disagreement(r.path),
+        "g",
+    ),
+    "averaging_miss": ("miss of the mean posture within 30 mm (mm)", lambda r: averaging_miss(r.path), "g"),
+}

@@ -1,0 +1,165 @@
+"""The lessons tables as comparisons (configs/comparison/*_lessons.yaml): each budget of movements a run of its
+own, each row an experiment under its overrides, run by selfteach-compare into the runs scripts/lessons_table.py
+made by hand, with the table's own columns (selfteach.analysis.lessons)."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import pytest
+from helpers import ROOT, records, without_wall
+
+from selfteach.analysis import compare, launch, lessons, methods
+from selfteach.cli import compose_settings
+from selfteach.run.experiment import run_experiment
+
+LESSONS = ("rvm1_lessons", "planar3_free_lessons", "planar3_lessons")
+# What scripts/lessons_table.py ran every row under (its COMMON, QUIET and coverage), before it was a comparison.
+LESSONS_TABLE = [
+    "stopping.target_g=1.1",
+    "stopping.max_seconds=900",
+    "stopping.final_fit=true",
+    "stopping.max_queries=100000",
+    "logging.figures=false",
+    "logging.tensorboard=false",
+    "logging.checkpoint=false",
+    "logging.console=false",
+    "logging.coverage_mm=5",
+]
+
+
+def _same(value):
+    """A record as exact text (NaN equal to NaN)."""
+    if isinstance(value, float):
+        return "nan" if math.isnan(value) else repr(value)
+    if isinstance(value, dict):
+        return {k: _same(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_same(v) for v in value]
+    return value
+
+
+def test_the_lessons_comparisons_run_each_budget_of_movements_as_a_run_of_its_own(tmp_path):
+    for task in LESSONS:
+        spec = methods.task_comparison(task)
+        assert spec.runs_per_budget and spec.budget_key == "stopping.max_movements" and spec.budget_word == "movements"
+        assert not any(o.startswith("stopping.max_movements=") for o in spec.budget())  # each run carries its own
+    spec = methods.task_comparison("rvm1_lessons")
+    assert len(spec.methods) == 29 and spec.columns == ("wasted_share", "movements_per_example")
+    teacher = spec.methods["rvm1_movement_teacher"]
+    assert (teacher.config, teacher.overrides) == ("rvm1_movement", ("lessons=teacher",))
+    units = methods.budget_runs(spec, ["rvm1_movement_teacher", "rvm1_critic"], (51, 501))
+    assert list(units.methods) == [f"{m}_m{b}" for m in ("rvm1_movement_teacher", "rvm1_critic") for b in (501, 51)]
+    assert methods.split_budget_run(spec, "rvm1_movement_teacher_m501") == ("rvm1_movement_teacher", 501)
+    commands = launch.sweep_commands(tmp_path, list(units.methods), [0, 1], ["seed_examples=1"], jobs=1, spec=units)
+    assert len(commands) == 4  # a multirun per method and budget
+    cmd = commands[[i for i, c in enumerate(commands) if "name=rvm1_movement_teacher_m51" in c][0]]
+    assert cmd[cmd.index("--multirun") + 1] == "+experiment=rvm1_movement" and "seed=0,1" in cmd
+    # its name, its override, its budget, then the comparison's budget and the caller's overrides (which win)
+    tail = cmd[cmd.index("name=rvm1_movement_teacher_m51") :]
+    assert tail[:3] == ["name=rvm1_movement_teacher_m51", "lessons=teacher", "stopping.max_movements=51"]
+    assert tail[3:-1] == list(spec.budget()) and tail[-1] == "seed_examples=1"
+    critic = next(c for c in commands if "name=rvm1_critic_m501" in c)
+    assert "+experiment=rvm1_critic" in critic and "stopping.max_movements=501" in critic
+
+
+def test_a_method_that_reads_as_another_run_at_a_budget_is_refused(tmp_path, monkeypatch):
+    import shutil
+
+    copy = tmp_path / "configs"
+    shutil.copytree(ROOT / "configs", copy)
+    path = copy / "comparison" / "planar3_lessons.yaml"
+    path.write_text(path.read_text() + "  planar3_movement_m5: {experiment: planar3_movement}\n")
+    monkeypatch.setattr(methods, "config_dir", lambda: copy)
+    methods.task_comparison.cache_clear()
+    try:
+        with pytest.raises(ValueError, match=r"planar3_movement_m5'\] read as another's run at a budget"):
+            methods.task_comparison("planar3_lessons")
+    finally:
+        methods.task_comparison.cache_clear()
+
+
+def test_the_posture_columns_by_hand(tmp_path):
+    # three examples: two within 20 mm of each other whose end yaws differ by 0.1 rad, one far away
+    angles = [[0.1, 0.2, 0.3], [0.1, 0.2, 0.4], [1.0, 1.0, 1.0]]
+    positions = [[0.10, 0.20, 0.0], [0.11, 0.20, 0.0], [0.5, 0.5, 0.0]]
+    (tmp_path / "training_set.json").write_text(json.dumps({"train_positions": positions, "train_angles": angles}))
+    assert lessons.yaw_disagreement(tmp_path) == pytest.approx(0.1 * 180 / math.pi)
+    assert math.isnan(lessons.yaw_disagreement(tmp_path, radius=0.005))  # no two examples that near
+    summary = {"labelled": 11, "queries": 30, "movements": 40}
+    assert lessons.movements_per_example(summary) == 4.0  # the lessons past the seed
+    assert lessons.movements_per_example({"labelled": 11, "queries": 30}) == 3.0  # a teacher: its queries
+
+
+@pytest.mark.slow
+def test_selfteach_compare_makes_the_lessons_table_from_the_runs_lessons_table_made(tmp_path):
+    """A row of the redundant arm's table (an experiment under overrides of its own) at 6 and 11 movements: each cell's run has the records of the run that scripts/lessons_table.py started with the same overrides,
+    and the report's first table has its columns: error / coverage per budget, waste, movements per example and
+    the posture's two."""
+    sweep = tmp_path / "sweep"
+    args = ["task=planar3_free_lessons", "--methods", "planar3_free_movement_frontier"]
+    rc = compare.main([*args, "--seeds", "0,", "--budgets", "6,11", "--jobs", "1", "--sweep-dir", str(sweep)])
+    assert rc == 0
+    done = sorted(p.parent.name for p in sweep.glob("*/summary.json"))
+    assert done == [f"{m}_m{b}_seed0" for m in ("planar3_free_movement_frontier",) for b in (11, 6)]
+    # lessons_table's command for the row "movement, frontier goals, 430 mm steps", M = 11, seed 0
+    row = ["+experiment=planar3_free_movement", "exploration.goals=frontier", "exploration.frontier_step=0.43"]
+    by_hand = tmp_path / "by_hand"
+    summary = run_experiment(compose_settings([*row, "seed=0", "stopping.max_movements=11", *LESSONS_TABLE]), by_hand)
+    ran = sweep / "planar3_free_movement_frontier_m11_seed0"
+    assert _same(records(ran)) == _same(records(by_hand)) and len(records(ran)) > 2
+    assert _same(without_wall(json.loads((ran / "summary.json").read_text()))) == _same(without_wall(summary))
+    assert (ran / "training_set.json").read_text() == (by_hand / "training_set.json").read_text()
+    text = (sweep / "report.md").read_text()
+    table = text[text.index("at equal numbers of movements") :].split("\n\n")[2].splitlines()
+    head = [c.strip() for c in table[0].strip("|").split("|")]
+    assert head[:3] == ["method", "6 movements", "11 movements"]
+    assert head[3:] == [
+        "wasted at 11",
+        "movements per learned example at 11",
+        "end-yaw disagreement within 20 mm (°) at 11",
+        "miss of the mean posture within 30 mm (mm) at 11",
+    ]
+    cells = dict(zip(head, (c.strip() for c in table[2].strip("|").split("|"))))
+    assert cells["method"] == "`planar3_free_movement_frontier`"
+    error, share = cells["11 movements"].split(" / ")
+    assert float(error) == pytest.approx(summary["offgrid_position_error_mm"], abs=0.05)
+    assert float(share) == pytest.approx(summary["offgrid_coverage"], abs=0.005)
+    assert cells["wasted at 11"] == f"{summary['wasted_share']:.0%}"
+    assert float(cells["end-yaw disagreement within 20 mm (°) at 11"]) == pytest.approx(
+        lessons.yaw_disagreement(by_hand), abs=0.05
+    )
+    saved = json.loads((sweep / "comparison.json").read_text())
+    assert saved["task"] == "planar3_free_lessons" and set(saved["at_budgets"]) == {"planar3_free_movement_frontier"}
+    assert "| `planar3_free_movement_frontier` | movement, frontier goals, 430 mm steps" in text
+    # rebuilt from the sweep dir alone, the report is the same comparison's
+    (sweep / "report.md").unlink()
+    assert compare.main(["--from", str(sweep)]) == 0
+    assert "11 movements" in (sweep / "report.md").read_text()
+
+
+def test_lessons_table_is_an_alias_of_selfteach_compare():
+    """scripts/lessons_table.py, which the docs' commands name, hands its options to selfteach-compare."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("lessons_table", ROOT / "scripts" / "lessons_table.py")
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    argv = ["--arm", "planar3", "--seeds", "0", "--budgets", "101", "251", "--only", "planar3_movement", "--out", "D"]
+    assert script.arguments(argv) == [
+        "task=planar3_lessons",
+        "--seeds",
+        "0,",  # the seed 0, not a count of none
+        "--jobs",
+        "1",
+        "--sweep-dir",
+        "D",
+        "--resume",
+        "--budgets",
+        "101,251",
+        "--methods",
+        "planar3_movement",
+    ]
+    assert compare._seeds("0,") == [0] and compare._seeds("3") == [0, 1, 2] and compare._seeds("5,6,7") == [5, 6, 7]
+    assert script.arguments(["--seeds", "5", "6"])[:3] == ["task=rvm1_lessons", "--seeds", "5,6"]
