@@ -19,7 +19,7 @@ from collections.abc import Sequence
 from datetime import datetime
 from pathlib import Path
 
-from .launch import DEFAULT_SEEDS, QUICK_SEEDS, run_sweep
+from .launch import DEFAULT_SEEDS, QUICK_SEEDS, launcher_config, launchers, run_sweep
 from .methods import budget_runs, choose_methods, choose_peers, comparison_tasks, task_comparison
 from .peers import is_peer
 from .report import write_report
@@ -40,6 +40,8 @@ Usage:
   selfteach-compare task=spirals         # another task's comparison ({tasks}), its own metric
   selfteach-compare --sweep-dir DIR --resume   # finish a comparison cut short: only the runs without summary.json
   selfteach-compare task=rvm1_lessons --seeds 0,1,2 --budgets 51,101   # learning without a teacher, at equal movements
+  selfteach-compare --launcher ray       # on Ray (pip install -e '.[cluster]'); hydra.launcher.* overrides go with it
+  selfteach-compare --launcher slurm hydra.launcher.partition=cpu   # on Slurm, via submitit
 The methods, budgets and default set of each task are configs/comparison/<task>.yaml. Extra key=value
 arguments go to every run (after the budget, so they win); task=<name> picks the comparison.
 """
@@ -107,7 +109,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
     p.add_argument("--quick", action="store_true", help="smoke-sized budgets, for trying the pipeline")
     p.add_argument(
-        "--jobs", type=int, default=2, help="runs at once (one multirun a slot, the longest first), default 2"
+        "--jobs",
+        type=int,
+        help="multiruns at once (the longest first), default 2; with --launcher 1 (the launcher runs each one's jobs)",
+    )
+    p.add_argument(
+        "--launcher",
+        help=f"run on a Hydra launcher of the sweeps (configs/hydra/launcher/: {', '.join(launchers())}; ray, slurm "
+        "for short); hydra/launcher=<name> as an override does the same",
     )
     p.add_argument("--sweep-dir", help="where the runs go (default multirun/compare/<time>)")
     p.add_argument("--from", dest="source", help="an existing sweep dir: only rebuild its report")
@@ -125,6 +134,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.resume and not args.sweep_dir:
         p.error("--resume needs --sweep-dir (the comparison to finish)")
     overrides = [o for o in args.overrides if not o.startswith("task=")]  # the comparison's task, not a run's
+    named = [o.partition("=")[2] for o in overrides if o.startswith("hydra/launcher=")]
+    overrides = [o for o in overrides if not o.startswith("hydra/launcher=")]  # the launcher goes once, last
+    try:
+        launcher = launcher_config(args.launcher or named[-1]) if args.launcher or named else None
+    except ValueError as err:
+        p.error(str(err))
+    jobs = args.jobs if args.jobs is not None else 1 if launcher else 2
     try:
         spec = task_comparison(tasks[-1] if tasks else "rvm1")
     except ValueError as err:
@@ -149,7 +165,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         runs = list(run_spec.methods)
     start = time.perf_counter()
     rc = run_sweep(
-        sweep_dir, runs, peers, seeds, overrides, args.jobs, args.quick, run_spec, args.resume, args.progress
+        sweep_dir, runs, peers, seeds, overrides, jobs, args.quick, run_spec, args.resume, args.progress, launcher
     )
     seconds = time.perf_counter() - start
     if rc != 0:

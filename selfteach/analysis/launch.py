@@ -36,6 +36,9 @@ __all__ = [
     "missing_runs",
     "progress_line",
     "joblib_available",
+    "LAUNCHER_ALIASES",
+    "launchers",
+    "launcher_config",
     "sweep_command",
     "split_seeds",
     "sweep_jobs",
@@ -134,6 +137,25 @@ def joblib_available() -> bool:
     return importlib.util.find_spec("hydra_plugins.hydra_joblib_launcher") is not None
 
 
+# Short names of the shipped launchers (configs/hydra/launcher/): ``--launcher ray`` is ray_cpu.
+LAUNCHER_ALIASES = {"ray": "ray_cpu", "slurm": "slurm_cpu", "joblib": "local_parallel"}
+
+
+def launchers() -> tuple[str, ...]:
+    """The Hydra launchers a comparison may run on: the files of ``configs/hydra/launcher/`` (the sweeps')."""
+    return tuple(sorted(p.stem for p in (config_dir() / "hydra" / "launcher").glob("*.yaml")))
+
+
+def launcher_config(name: str) -> str:
+    """The launcher config of ``--launcher name`` (a file of ``configs/hydra/launcher/`` or its short name), or a
+    ValueError naming the ones there are."""
+    config = LAUNCHER_ALIASES.get(name, name)
+    if config not in launchers():
+        known = ", ".join([*launchers(), *(f"{a} ({c})" for a, c in LAUNCHER_ALIASES.items())])
+        raise ValueError(f"--launcher: no launcher {name!r}; there are {known} (configs/hydra/launcher/)")
+    return config
+
+
 def quick_budget(own: Sequence[str] = (), base: Sequence[str] = QUICK_BUDGET) -> tuple[str, ...]:
     """A quick budget (``base``: :data:`QUICK_BUDGET`, or a comparison's own ``quick:``) with a method's own
     quick overrides (``quick:`` in its entry) in place of those of the same keys: a method on a real input
@@ -191,6 +213,7 @@ def sweep_jobs(
     quick: bool = False,
     python: str = sys.executable,
     spec: TaskComparison | None = None,
+    launcher: str | None = None,
 ) -> list[tuple[float, list[str]]]:
     """The multiruns of a comparison into one sweep dir, each with its estimated seconds, longest first.
 
@@ -205,6 +228,10 @@ def sweep_jobs(
     busy. (Replayed on the run times of two nine-method comparisons, a 4 x jobs-th ended closest to the
     lower bound of 2, 3, 4, 6, 8 x jobs-ths and one multirun a run, with 4 s to start a multirun:
     probes/probe_sweep_time.py.)
+
+    With a Hydra ``launcher`` (``configs/hydra/launcher/<launcher>.yaml``: Ray, Slurm) the launcher runs each
+    multirun's jobs at once, on its own workers: the methods of one set of overrides share one multirun over
+    every seed (a method under overrides of its own has one of its own), none is split.
     """
     spec = spec or task_comparison("rvm1")
     seeds = [int(s) for s in seeds]
@@ -216,6 +243,16 @@ def sweep_jobs(
     estimate = {m: spec.seconds(m) or fallback for m in methods}
     share = sum(estimate[m] for m in methods) * len(seeds) / (4 * max(1, int(jobs)))
     multiruns = []
+    if launcher is not None:
+        for names, set_overrides in sets:
+            shared = [m for m in names if not (m in spec.methods and spec.methods[m].arguments())]
+            groups = [(shared, ())] if shared else []
+            groups += [([m], spec.methods[m].arguments()) for m in names if m not in shared]
+            for group, own in groups:
+                configs = [spec.methods[m].config if m in spec.methods else m for m in group]
+                cmd = sweep_command(sweep_dir, configs, seeds, [*own, *set_overrides], python=python, launcher=launcher)
+                multiruns.append((sum(estimate[m] for m in group) * len(seeds), cmd))
+        return sorted(multiruns, key=lambda job: -job[0])
     for names, set_overrides in sets:
         for m in names:
             parts = 1 if jobs <= 1 else math.ceil(len(seeds) / max(1, int(share // estimate[m])))
@@ -237,6 +274,7 @@ def sweep_commands(
     quick: bool = False,
     python: str = sys.executable,
     spec: TaskComparison | None = None,
+    launcher: str | None = None,
 ) -> list[list[str]]:
     """The multiruns of a comparison into one sweep dir, in the order :func:`run_sweep` starts them
     (:func:`sweep_jobs`: one per method, or per run of its seeds, longest first).
@@ -247,7 +285,7 @@ def sweep_commands(
     :data:`QUICK_UP_FRONT` for the up-front methods), a method's own ``quick`` overrides in place of the
     same keys. ``spec``: the task's comparison (default rvm1's).
     """
-    return [cmd for _, cmd in sweep_jobs(sweep_dir, methods, seeds, overrides, jobs, quick, python, spec)]
+    return [cmd for _, cmd in sweep_jobs(sweep_dir, methods, seeds, overrides, jobs, quick, python, spec, launcher)]
 
 
 def peer_commands(
@@ -258,6 +296,7 @@ def peer_commands(
     quick: bool = False,
     python: str = sys.executable,
     spec: TaskComparison | None = None,
+    launcher: str | None = None,
 ) -> list[list[str]]:
     """One ``python -m selfteach.analysis.peers`` command per peer and seed, into ``<sweep_dir>/<peer>_seed<seed>``.
 
@@ -356,11 +395,13 @@ def sweep_command(
     overrides: Sequence[str] = (),
     jobs: int = 2,
     python: str = sys.executable,
+    launcher: str | None = None,
 ) -> list[str]:
     """The ``python -m selfteach --multirun`` command line of a comparison: every method x every seed.
 
-    With ``jobs`` > 1 and hydra-joblib-launcher installed, ``jobs`` runs go at once (one process and
-    one torch thread each, ``configs/hydra/launcher/local_parallel.yaml``); otherwise Hydra's basic
+    With a ``launcher`` (a config of ``configs/hydra/launcher/``: ``ray_cpu``, ``slurm_cpu``) that launcher
+    runs them. Otherwise, with ``jobs`` > 1 and hydra-joblib-launcher installed, ``jobs`` runs go at once (one
+    process and one torch thread each, ``configs/hydra/launcher/local_parallel.yaml``); else Hydra's basic
     launcher runs them one after another.
     """
     if not methods:
@@ -379,7 +420,9 @@ def sweep_command(
         *SWEEP_OVERRIDES,
         *overrides,
     ]
-    if jobs > 1 and joblib_available():
+    if launcher is not None:
+        cmd.append(f"hydra/launcher={launcher_config(launcher)}")
+    elif jobs > 1 and joblib_available():
         launcher = (
             "local_parallel" if (config_dir() / "hydra" / "launcher" / "local_parallel.yaml").is_file() else "joblib"
         )
@@ -398,13 +441,15 @@ def run_sweep(
     spec: TaskComparison | None = None,
     resume: bool = False,
     progress_every: float = 60.0,
+    launcher: str | None = None,
 ) -> int:
     """Run a comparison into ``sweep_dir``: the methods' multiruns (:func:`sweep_jobs`, longest first), then
     the peers (:func:`peer_commands`; their runs are short beside the learner's), ``jobs`` at a time, each
     next command as a slot frees. Every command runs even when one fails; the exit status is the first
     failure's, or 0. It prints its progress (runs finished of all, an estimate of the time left) every
     ``progress_every`` seconds. With ``resume`` only the runs without a ``summary.json`` run
-    (:func:`missing_runs`): a comparison cut short is finished."""
+    (:func:`missing_runs`): a comparison cut short is finished. With a Hydra ``launcher`` (Ray, Slurm: a config of
+    ``configs/hydra/launcher/``) each multirun runs its jobs on it (:func:`sweep_jobs`)."""
     if peers:
         from .loop import require_peers
 
@@ -418,7 +463,9 @@ def run_sweep(
         if method in todo:
             by_seeds.setdefault(tuple(todo[method]), []).append(method)
     for group_seeds, group in by_seeds.items():
-        multiruns += sweep_jobs(sweep_dir, group, group_seeds, overrides, jobs, quick=quick, spec=spec)
+        multiruns += sweep_jobs(
+            sweep_dir, group, group_seeds, overrides, jobs, quick=quick, spec=spec, launcher=launcher
+        )
     commands = [cmd for _, cmd in sorted(multiruns, key=lambda job: -job[0])]
     commands += [
         cmd

@@ -235,3 +235,72 @@ def test_a_comparison_terminated_ends_the_runs_it_started(tmp_path):
     with pytest.raises(ProcessLookupError):  # terminated and reaped: no such process
         os.kill(child, 0)
     assert not later.exists()  # the queued command did not start
+
+
+def test_on_a_launcher_the_methods_of_one_budget_share_a_multirun_over_every_seed(tmp_path):
+    """--launcher: the launcher runs a multirun's jobs at once, so the methods under one set of overrides go in
+    one multirun (none split by seeds) and the launcher's config is named in it; a method under overrides of its
+    own, or under its own rules, has one of its own."""
+    spec = methods.task_comparison("rvm1")
+    commands = launch.sweep_commands(
+        tmp_path, ["rvm1", "rvm1_random", "rvm1_passive"], range(8), ["x.y=1"], jobs=4, spec=spec, launcher="ray"
+    )
+    assert [(_experiment(c), _seeds(c)) for c in commands] == [  # the longest first: 75 s a run against 5 + 30
+        ("rvm1_passive", "seed=0,1,2,3,4,5,6,7"),
+        ("rvm1,rvm1_random", "seed=0,1,2,3,4,5,6,7"),
+    ]
+    assert all(c[-1] == "hydra/launcher=ray_cpu" and "x.y=1" in c for c in commands)
+    assert not any("hydra.launcher.n_jobs" in a for c in commands for a in c)  # not joblib's
+    units = methods.budget_runs(methods.task_comparison("planar3_lessons"), ["planar3_movement"], (11, 21))
+    lessons = launch.sweep_commands(tmp_path, list(units.methods), [0, 1], jobs=1, spec=units, launcher="slurm_cpu")
+    assert len(lessons) == 2 and all("hydra/launcher=slurm_cpu" in c and "seed=0,1" in c for c in lessons)
+    with pytest.raises(ValueError, match="no launcher 'rya'.*ray_cpu"):
+        launch.sweep_commands(tmp_path, ["rvm1"], [0], spec=spec, launcher="rya")
+
+
+def test_compare_names_its_launcher_once(monkeypatch, tmp_path):
+    """hydra/launcher=<name> among the overrides is --launcher: it goes to each multirun once, not to each run."""
+    from selfteach.analysis import compare
+
+    seen = {}
+
+    def sweep(sweep_dir, methods, peers, seeds, overrides, jobs, quick, spec, resume, progress, launcher):
+        seen.update(overrides=overrides, jobs=jobs, launcher=launcher)
+        return 1
+
+    monkeypatch.setattr(compare, "run_sweep", sweep)
+    monkeypatch.setattr(compare, "write_report", lambda *a, **k: tmp_path / "report.md")
+    compare.main(["--methods", "rvm1", "hydra/launcher=ray", "hydra.launcher.ray.init.num_cpus=2"])
+    assert seen == {"overrides": ["hydra.launcher.ray.init.num_cpus=2"], "jobs": 1, "launcher": "ray_cpu"}
+    compare.main(["--methods", "rvm1", "--launcher", "slurm", "--jobs", "3"])
+    assert (seen["launcher"], seen["jobs"]) == ("slurm_cpu", 3)
+    compare.main(["--methods", "rvm1"])
+    assert (seen["launcher"], seen["jobs"]) == (None, 2)
+
+
+@pytest.mark.slow
+def test_a_tiny_comparison_runs_on_a_local_ray(tmp_path):
+    """Two methods x one seed, smoke-sized, on the sweeps' Ray launcher (a local Ray of 2 CPUs): both runs finish
+    in the sweep dir, the report reads them, and a run's records are those of the same run without Ray."""
+    pytest.importorskip(
+        "hydra_plugins.hydra_ray_launcher", reason="hydra-ray-launcher is not installed (pip install -e '.[cluster]')"
+    )
+    from helpers import records
+
+    from selfteach.analysis import compare
+    from selfteach.cli import compose_settings
+    from selfteach.run.experiment import run_experiment
+
+    sweep = tmp_path / "sweep"
+    argv = ["--quick", "--methods", "rvm1,rvm1_random", "--seeds", "1", "--launcher", "ray", "--sweep-dir", str(sweep)]
+    assert compare.main([*argv, "hydra.launcher.ray.init.num_cpus=2"]) == 0
+    assert sorted(p.parent.name for p in sweep.glob("*/summary.json")) == ["rvm1_random_seed0", "rvm1_seed0"]
+    assert (sweep / "multirun.yaml").is_file()  # one multirun ran both
+    assert "hydra_ray_launcher" in (sweep / "multirun.yaml").read_text()
+    text = (sweep / "report.md").read_text()
+    assert "| `rvm1` |" in text and "| `rvm1_random` |" in text
+    by_hand = tmp_path / "by_hand"
+    run_experiment(
+        compose_settings(["+experiment=rvm1", "seed=0", *launch.SWEEP_OVERRIDES, *launch.QUICK_BUDGET]), by_hand
+    )
+    assert records(sweep / "rvm1_seed0") == records(by_hand) and len(records(by_hand)) > 1
