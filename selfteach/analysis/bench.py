@@ -1,7 +1,9 @@
 """The benchmark table: every figure beside its reference, measured in the same process (docs/BENCHMARKS.md).
 
 ``python scripts/bench.py`` (``make bench``) is the command; :func:`measure` runs every row and
-:func:`table` prints them. Each row is a function of its own, for tests and probes:
+:func:`table` prints them. Each row is a function of its own, for tests and probes, and the rows are data
+read by those two: :data:`BENCH_ROWS` (what each measures, what it needs, when the table has it) and
+:data:`LINES` (how each prints, in the table's order).
 
 Rows (each a ratio, since these machines are noisy and shared):
   gemm        single-thread GEMM, float32 and float64 (the pass's dtype), small (250x30 @ 30x61) and large;
@@ -54,8 +56,9 @@ import subprocess
 import sys
 import time
 import warnings
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import Any
 
 import torch
 
@@ -597,11 +600,13 @@ def launch(cmd: Sequence[str], run_dir: Path) -> tuple[float, dict, list[dict]]:
     return seconds, summary, history
 
 
-def random_vs_peer(out: Path) -> dict:
-    """rvm1_random to 251 labels against the skactiveml_random_std peer, seed 0, one process each, side by side."""
+def random_vs_peer(out: Path, pair: AccuracyPair | None = None) -> dict:
+    """Our run against a peer's, seed 0, one process each, side by side (``pair``, default :data:`RANDOM_PAIR`:
+    rvm1_random to 251 labels against the skactiveml_random_std peer)."""
+    pair = pair or RANDOM_PAIR
     ours_dir, peer_dir = out / "ours", out / "peer"
-    ours_cmd = our_command("rvm1_random", ours_dir, ["stopping.max_labels=251"])
-    peer_cmd = peer_command("skactiveml_random_std", peer_dir)
+    ours_cmd = our_command(pair.ours, ours_dir, list(pair.overrides))
+    peer_cmd = peer_command(pair.reference, peer_dir)
     row = {}
     for key, cmd, run_dir in (("ours", ours_cmd, ours_dir), ("peer", peer_cmd, peer_dir)):
         row[f"{key}_process_s"], summary, _ = launch(cmd, run_dir)
@@ -713,6 +718,8 @@ class AccuracyPair:
 # A full fit that spends max_iterations grows too (the ensemble's often do: without it, it hardly grows).
 FULL_FITS = ("adaptation.step_iterations=50", "adaptation.full_fit_every=25", "development.after_budget=true")
 
+# The random row's runs: rvm1_random to 251 labels (its experiment's own budget otherwise) against the peer.
+RANDOM_PAIR = AccuracyPair("rvm1_random", "skactiveml_random_std", overrides=("stopping.max_labels=251",))
 TIME_TO_ACCURACY = (
     AccuracyPair("rvm1_random", "skactiveml_random_std"),
     AccuracyPair("rvm1_random", "skactiveml_random_std", overrides=FULL_FITS),
@@ -818,113 +825,119 @@ def time_to_accuracy_lines(rows: Sequence[dict]) -> list[str]:
     return lines
 
 
-def table(r: dict) -> str:
+def gemm_lines(gm: dict) -> list[str]:
     lines = [
-        f"machine: {r['machine']}",
-        "",
-        "| figure | measured | reference (same run) | ratio |",
-        "|---|---|---|---|",
+        f"| sgemm {gm['large_n']}^3, 1 thread | {gm['large_flops'] / 1e9:.1f} GFLOP/s | bound "
+        f"{gm['bound_weight_updates_per_s']:.3g} weight mods/s (/6 FLOP) | - |",
+        f"| sgemm (250x30)@(30x61) | {gm['small_flops'] / 1e9:.2f} GFLOP/s | large sgemm | {gm['small_vs_large']:.1%} |",
     ]
-    gm = r.get("gemm")
-    if gm:
-        lines.append(
-            f"| sgemm {gm['large_n']}^3, 1 thread | {gm['large_flops'] / 1e9:.1f} GFLOP/s | bound "
-            f"{gm['bound_weight_updates_per_s']:.3g} weight mods/s (/6 FLOP) | - |"
-        )
-        lines.append(
-            f"| sgemm (250x30)@(30x61) | {gm['small_flops'] / 1e9:.2f} GFLOP/s | large sgemm | "
-            f"{gm['small_vs_large']:.1%} |"
-        )
-    if gm and "large_flops_float64" in gm:
+    if "large_flops_float64" in gm:
         lines.append(
             f"| dgemm {gm['large_n']}^3, 1 thread | {gm['large_flops_float64'] / 1e9:.1f} GFLOP/s | bound "
             f"{gm['bound_weight_updates_per_s_float64']:.3g} weight mods/s (/6 FLOP) | - |"
         )
-    for a in r.get("adaptation", []):
-        lines.append(
-            f"| adaptation {a['optimizer']} (N, h) = ({a['N']}, {a['h']}) | {a['weight_updates_per_s']:.3g} "
-            f"weight mods/s ({a['ms_per_epoch']:.3f} ms/epoch) | {a.get('bound_dtype', 'float32')} GEMM bound | "
-            f"{a['percent_of_bound']:.2f} % |"
-        )
-    dr = r.get("driver")
-    if dr:
-        for k, label in (
-            ("pass", "the pass alone (FlatMLP.loss_and_grad)"),
-            ("ours", "our L-BFGS (selfteach.nets.lbfgs)"),
-            ("scipy", "scipy L-BFGS-B, same pass"),
-            ("torch", "torch.optim.LBFGS, same pass"),
-        ):
-            lines.append(
-                f"| one evaluation at ({dr['N']}, {dr['h']}), {label}, m = {dr['history']} | {dr[k + '_ms']:.3f} ms | "
-                f"float64 FLOP time {dr['bound_ms']:.3f} ms ({dr['flop'] / 1e6:.2f} MFLOP) | "
-                f"{dr[k + '_percent_of_bound']:.1f} % of the bound |"
-            )
-    for c in r.get("sklearn", []):
-        lines.append(
-            f"| fit to sklearn's final objective, N = {c['N']}, h = {c['h']} (median of {c['seeds']} seeds; "
-            f"reached {c['reached']}/{c['seeds']}) | ours {c['ours_s']:.3f} s ({c['ours_iterations']:.0f} it) | "
-            f"MLPRegressor lbfgs {c['sklearn_s']:.3f} s ({c['sklearn_iterations']:.0f} it) | {c['ratio']:.2f}x |"
-        )
-    rd = r.get("random")
-    if rd:
-        lines.append(
-            f"| rvm1_random to {rd['ours_labels']} labels, seed 0 | {rd['ours_wall_s']:.1f} s wall "
-            f"({rd['ours_offgrid_mm']:.1f} mm off-grid) | skactiveml_random_std {rd['peer_wall_s']:.1f} s "
-            f"({rd['peer_offgrid_mm']:.1f} mm) | {rd['ours_vs_peer']:.2f}x |"
-        )
-    lines += time_to_accuracy_lines(r.get("time_to_accuracy", []))
-    pp = r.get("per_pattern")
-    if pp:
-        lines.append(
-            f"| adaptation sgd per pattern (batch_size 1) at ({pp['N']}, {pp['h']}) | "
-            f"{pp['ms_per_epoch']:.1f} ms/epoch | "
-            f"full batch {pp['full_batch_ms_per_epoch']:.3f} ms/epoch | full batch "
-            f"{pp['full_batch_vs_per_pattern']:.0f}x as fast |"
-        )
-    v = r.get("evaluation")
-    if v:
-        lines.append(
-            f"| evaluation of a step ({v['grid']} grid + {v['offgrid']} off-grid, h = 61) | "
-            f"{v['ms_per_step']:.2f} ms "
-            f"(cached FK) | chain FK: {v['chain_ms_per_step']:.2f} ms | {v['chain_vs_cached']:.1f}x |"
-        )
-    t = r.get("teacher")
-    if t:
-        lines.append(
-            f"| teacher, {t['targets']} targets in one batch | {t['batch_labels_per_s']:,.0f} labels/s | "
-            f"one at a time ({t['singles_timed']} timed): {t['single_labels_per_s']:,.0f} labels/s | "
-            f"{t['batch_vs_single']:.1f}x |"
-        )
-    for c in r.get("creation", []):
-        lines.append(
-            f"| creation, {c['children']:,} children from {c['parents']} parents | "
-            f"{c['offspring_per_s']:,.0f} offspring/s | DEAP loop {c['deap_offspring_per_s']:,.0f}/s | "
-            f"{c['vs_deap']:.0f}x |"
-        )
-    e = r.get("end_to_end")
-    if e:
-        lines.append(
-            f"| {e['experiment']} end to end: {e['steps']} steps ({e['stop_reason']}), T = "
-            f"{e['weight_updates']:.3g} | {e['wall_time']:.1f} s wall | paper's T 1.16e10 | "
-            f"T = {e['weight_updates_vs_paper']:.3g}x the paper's |"
-        )
-        for p in PHASES:
-            lines.append(f"| - {p} | {e[p + '_seconds']:.2f} s | wall | {e[p + '_fraction']:.1%} |")
-        lines.append(
-            f"| - phase timers summed | {sum(e[p + '_seconds'] for p in PHASES):.2f} s | wall | "
-            f"{e['timers_sum_vs_wall']:.1%} |"
-        )
-        lines.append(f"| - evaluation per step | {e['evaluation_ms_per_step']:.2f} ms | - | - |")
-    if "sweep" in r:
-        s = r["sweep"]
-        lines.append(
-            f"| sweep of {s['jobs']} smoke jobs, n_jobs 2 | {s['seconds_n_jobs_2']:.1f} s | n_jobs 1: "
-            f"{s['seconds_n_jobs_1']:.1f} s | {s['speedup_2_vs_1']:.2f}x |"
-        )
-    if "scaling" not in r:
-        return "\n".join(lines)
-    steps = r["scaling"]
-    lines += [
+    return lines
+
+
+def adaptation_lines(rows: Sequence[dict]) -> list[str]:
+    return [
+        f"| adaptation {a['optimizer']} (N, h) = ({a['N']}, {a['h']}) | {a['weight_updates_per_s']:.3g} "
+        f"weight mods/s ({a['ms_per_epoch']:.3f} ms/epoch) | {a.get('bound_dtype', 'float32')} GEMM bound | "
+        f"{a['percent_of_bound']:.2f} % |"
+        for a in rows
+    ]
+
+
+DRIVERS = (
+    ("pass", "the pass alone (FlatMLP.loss_and_grad)"),
+    ("ours", "our L-BFGS (selfteach.nets.lbfgs)"),
+    ("scipy", "scipy L-BFGS-B, same pass"),
+    ("torch", "torch.optim.LBFGS, same pass"),
+)
+
+
+def driver_lines(dr: dict) -> list[str]:
+    return [
+        f"| one evaluation at ({dr['N']}, {dr['h']}), {label}, m = {dr['history']} | {dr[k + '_ms']:.3f} ms | "
+        f"float64 FLOP time {dr['bound_ms']:.3f} ms ({dr['flop'] / 1e6:.2f} MFLOP) | "
+        f"{dr[k + '_percent_of_bound']:.1f} % of the bound |"
+        for k, label in DRIVERS
+    ]
+
+
+def sklearn_lines(rows: Sequence[dict]) -> list[str]:
+    return [
+        f"| fit to sklearn's final objective, N = {c['N']}, h = {c['h']} (median of {c['seeds']} seeds; "
+        f"reached {c['reached']}/{c['seeds']}) | ours {c['ours_s']:.3f} s ({c['ours_iterations']:.0f} it) | "
+        f"MLPRegressor lbfgs {c['sklearn_s']:.3f} s ({c['sklearn_iterations']:.0f} it) | {c['ratio']:.2f}x |"
+        for c in rows
+    ]
+
+
+def random_lines(rd: dict) -> list[str]:
+    ours, peer = RANDOM_PAIR.ours, RANDOM_PAIR.reference
+    return [
+        f"| {ours} to {rd['ours_labels']} labels, seed 0 | {rd['ours_wall_s']:.1f} s wall "
+        f"({rd['ours_offgrid_mm']:.1f} mm off-grid) | {peer} {rd['peer_wall_s']:.1f} s "
+        f"({rd['peer_offgrid_mm']:.1f} mm) | {rd['ours_vs_peer']:.2f}x |"
+    ]
+
+
+def per_pattern_lines(pp: dict) -> list[str]:
+    return [
+        f"| adaptation sgd per pattern (batch_size 1) at ({pp['N']}, {pp['h']}) | {pp['ms_per_epoch']:.1f} ms/epoch | "
+        f"full batch {pp['full_batch_ms_per_epoch']:.3f} ms/epoch | full batch "
+        f"{pp['full_batch_vs_per_pattern']:.0f}x as fast |"
+    ]
+
+
+def evaluation_lines(v: dict) -> list[str]:
+    return [
+        f"| evaluation of a step ({v['grid']} grid + {v['offgrid']} off-grid, h = 61) | {v['ms_per_step']:.2f} ms "
+        f"(cached FK) | chain FK: {v['chain_ms_per_step']:.2f} ms | {v['chain_vs_cached']:.1f}x |"
+    ]
+
+
+def teacher_lines(t: dict) -> list[str]:
+    return [
+        f"| teacher, {t['targets']} targets in one batch | {t['batch_labels_per_s']:,.0f} labels/s | "
+        f"one at a time ({t['singles_timed']} timed): {t['single_labels_per_s']:,.0f} labels/s | "
+        f"{t['batch_vs_single']:.1f}x |"
+    ]
+
+
+def creation_lines(rows: Sequence[dict]) -> list[str]:
+    return [
+        f"| creation, {c['children']:,} children from {c['parents']} parents | {c['offspring_per_s']:,.0f} offspring/s "
+        f"| DEAP loop {c['deap_offspring_per_s']:,.0f}/s | {c['vs_deap']:.0f}x |"
+        for c in rows
+    ]
+
+
+def end_to_end_lines(e: dict) -> list[str]:
+    lines = [
+        f"| {e['experiment']} end to end: {e['steps']} steps ({e['stop_reason']}), T = "
+        f"{e['weight_updates']:.3g} | {e['wall_time']:.1f} s wall | paper's T 1.16e10 | "
+        f"T = {e['weight_updates_vs_paper']:.3g}x the paper's |"
+    ]
+    lines += [f"| - {p} | {e[p + '_seconds']:.2f} s | wall | {e[p + '_fraction']:.1%} |" for p in PHASES]
+    lines.append(
+        f"| - phase timers summed | {sum(e[p + '_seconds'] for p in PHASES):.2f} s | wall | "
+        f"{e['timers_sum_vs_wall']:.1%} |"
+    )
+    lines.append(f"| - evaluation per step | {e['evaluation_ms_per_step']:.2f} ms | - | - |")
+    return lines
+
+
+def sweep_lines(s: dict) -> list[str]:
+    return [
+        f"| sweep of {s['jobs']} smoke jobs, n_jobs 2 | {s['seconds_n_jobs_2']:.1f} s | n_jobs 1: "
+        f"{s['seconds_n_jobs_1']:.1f} s | {s['speedup_2_vs_1']:.2f}x |"
+    ]
+
+
+def scaling_lines(steps: Sequence[dict]) -> list[str]:
+    lines = [
         "",
         "seconds per selection step against |D| and h (a sample of the run's steps):",
         "",
@@ -938,7 +951,7 @@ def table(r: dict) -> str:
             f"| {s['step']} | {s['train_size']} | {s['hidden']} | {s['epochs']} | {s['seconds']:.3f} | "
             f"{s['adaptation_seconds']:.3f} |"
         )
-    return "\n".join(lines)
+    return lines
 
 
 def machine() -> str:
@@ -961,21 +974,132 @@ def machine() -> str:
     return f"{cpu}, {os.cpu_count()} cores, load average {load:.2f}, torch {torch.__version__}, 1 intra-op thread"
 
 
-# The table's rows, in its order: ``measure(rows=...)`` (``scripts/bench.py --rows``) runs only those named.
-ROWS = (
-    "gemm",
-    "adaptation",
-    "driver",
-    "sklearn",
-    "per_pattern",
-    "evaluation",
-    "teacher",
-    "creation",
-    "end_to_end",
-    "sweep",
-    "random",
-    "time_to_accuracy",
+# ------------------------------------------------------------------------------------ the rows
+@dataclasses.dataclass
+class Bench:
+    """What a row's measurement reads: the run's options, the RV-M1 task (where a row needs it) and the results
+    of the rows measured before it (``results``: the gemm row's bound for the adaptation rows)."""
+
+    quick: bool
+    work_dir: Path
+    end_to_end_settings: ExperimentSettings | None
+    task: IKTask | None
+    results: dict
+
+
+@dataclasses.dataclass(frozen=True)
+class Row:
+    """One row of the benchmark: what it measures, what it needs, when the table has it, how it prints.
+
+    ``measure`` returns the results it adds (its ``name``, and for end_to_end also ``scaling``); ``lines`` of
+    each result key (:data:`LINES`) print it. ``needs``: rows whose results it reads, measured with it even
+    where ``--rows`` does not name them. ``when``: in the default table always; ``sweep`` with the sweep (the
+    joblib launcher); ``sklearn`` with scikit-learn; ``full`` with scikit-learn and not quick; ``sgd`` where
+    the per-pattern SGD optimizer exists."""
+
+    name: str
+    measure: Callable[[Bench], dict]
+    needs: tuple[str, ...] = ()
+    task: bool = False  # measured on the RV-M1 task (IKTask of the default TaskSettings)
+    when: str = "always"
+
+
+def _adaptation(b: Bench) -> dict:
+    gm = b.results["gemm"]
+    bounds = gm["bound_weight_updates_per_s"], gm["bound_weight_updates_per_s_float64"]
+    return {"adaptation": adaptation(b.task, *bounds, b.quick)}
+
+
+def _end_to_end(b: Bench) -> dict:
+    if b.end_to_end_settings is None:
+        raise ValueError("the end_to_end row needs its run's settings (end_to_end_overrides)")
+    row, steps = end_to_end(b.end_to_end_settings, b.work_dir / "run")
+    return {"end_to_end": row, "scaling": steps}
+
+
+# The rows, in the order they are measured (the runs of other processes last): ``measure(rows=...)``
+# (``scripts/bench.py --rows``) runs only those named, with what they need.
+BENCH_ROWS: tuple[Row, ...] = (
+    Row("gemm", lambda b: {"gemm": gemm(b.quick)}),
+    Row("adaptation", _adaptation, needs=("gemm",), task=True),
+    Row(
+        "driver",
+        lambda b: {"driver": driver(b.task, b.results["gemm"]["large_flops_float64"], b.quick)},
+        ("gemm",),
+        True,
+    ),
+    Row("sklearn", lambda b: {"sklearn": versus_sklearn(b.task, b.quick)}, task=True, when="sklearn"),
+    Row(
+        "per_pattern",
+        lambda b: {"per_pattern": per_pattern(b.task, b.results["adaptation"], b.quick)},
+        needs=("gemm", "adaptation"),
+        task=True,
+        when="sgd",
+    ),
+    Row("evaluation", lambda b: {"evaluation": evaluation(b.task, b.quick)}, task=True),
+    Row("teacher", lambda b: {"teacher": teacher(b.task, b.quick)}, task=True),
+    Row("creation", lambda b: {"creation": creation(b.task, b.quick)}, task=True),
+    Row("end_to_end", _end_to_end),
+    Row("sweep", lambda b: {"sweep": sweep(b.quick, b.work_dir / "sweep")}, when="sweep"),
+    Row("random", lambda b: {"random": random_vs_peer(b.work_dir / "random")}, when="full"),
+    Row(
+        "time_to_accuracy",
+        lambda b: {"time_to_accuracy": time_to_accuracy(b.work_dir / "time_to_accuracy")},
+        when="full",
+    ),
 )
+ROWS = tuple(row.name for row in BENCH_ROWS)
+# The table's lines, in its order: a result key and how it prints (its lines where the results hold it).
+LINES: tuple[tuple[str, Callable[[Any], list[str]]], ...] = (
+    ("gemm", gemm_lines),
+    ("adaptation", adaptation_lines),
+    ("driver", driver_lines),
+    ("sklearn", sklearn_lines),
+    ("random", random_lines),
+    ("time_to_accuracy", time_to_accuracy_lines),
+    ("per_pattern", per_pattern_lines),
+    ("evaluation", evaluation_lines),
+    ("teacher", teacher_lines),
+    ("creation", creation_lines),
+    ("end_to_end", end_to_end_lines),
+    ("sweep", sweep_lines),
+    ("scaling", scaling_lines),  # the table's second part, printed even where the run had no steps
+)
+
+
+def table(r: dict) -> str:
+    """The benchmark table of :func:`measure`'s results (or an earlier run's --json file): :data:`LINES` in order."""
+    lines = [
+        f"machine: {r['machine']}",
+        "",
+        "| figure | measured | reference (same run) | ratio |",
+        "|---|---|---|---|",
+    ]
+    for key, lines_of in LINES:
+        value = r.get(key)
+        if value or (key == "scaling" and key in r):
+            lines += lines_of(value)
+    return "\n".join(lines)
+
+
+def chosen_rows(
+    quick: bool, rows: Sequence[str] | None = None, with_sweep: bool = True, with_sklearn: bool = True
+) -> list[Row]:
+    """The rows :func:`measure` runs, in :data:`BENCH_ROWS`' order: those named in ``rows`` and what they need,
+    or (``rows`` None) those whose ``when`` the options let in."""
+    if rows is not None:
+        if unknown := [name for name in rows if name not in ROWS]:
+            raise ValueError(f"unknown bench rows {unknown}; the rows are {', '.join(ROWS)}")
+        wanted = set(rows) | {need for row in BENCH_ROWS if row.name in rows for need in row.needs}
+        return [row for row in BENCH_ROWS if row.name in wanted]
+    allowed = {
+        "always": True,
+        "sweep": with_sweep,
+        "sklearn": with_sklearn,
+        "full": with_sklearn and not quick,
+        "sgd": "sgd" in OPTIMIZERS,
+    }
+    return [row for row in BENCH_ROWS if allowed[row.when]]
 
 
 def measure(
@@ -988,62 +1112,24 @@ def measure(
     command: str = "",
     rows: Sequence[str] | None = None,
 ) -> dict:
-    """Every row of the table, in one process on one intra-op thread: the figures :func:`table` prints.
+    """Every row of the table (:data:`BENCH_ROWS`, :func:`chosen_rows`), in one process on one intra-op thread:
+    the figures :func:`table` prints.
 
     ``work_dir`` receives the runs (end to end, the sweep, the random and time-to-accuracy rows);
     ``end_to_end_settings`` is the end-to-end row's run (:func:`end_to_end_overrides`). ``with_sklearn``
     needs the ``peers`` extra, ``with_sweep`` the joblib launcher; the random and time-to-accuracy rows run
     only in the full table with scikit-learn. ``rows`` (names of :data:`ROWS`) runs only those, whatever the
-    flags say, and the gemm row too where a row is measured against its bound.
+    flags say, and the rows they read (the gemm row where a row is measured against its bound).
     """
-    if rows is not None:
-        if unknown := [name for name in rows if name not in ROWS]:
-            raise ValueError(f"unknown bench rows {unknown}; the rows are {', '.join(ROWS)}")
-        wanted = set(rows)
-        if wanted & {"adaptation", "driver", "per_pattern"}:
-            wanted.add("gemm")  # their bound
-        if "per_pattern" in wanted:
-            wanted.add("adaptation")  # its full-batch reference
-    else:
-        wanted = set(ROWS) - {"sklearn", "sweep", "random", "time_to_accuracy"}
-        wanted |= {"sweep"} if with_sweep else set()
-        wanted |= {"sklearn"} if with_sklearn else set()
-        wanted |= {"random", "time_to_accuracy"} if with_sklearn and not quick else set()
-        if "sgd" not in OPTIMIZERS:
-            wanted.discard("per_pattern")
-    if "end_to_end" in wanted and end_to_end_settings is None:
+    chosen = chosen_rows(quick, rows, with_sweep, with_sklearn)
+    if any(row.name == "end_to_end" for row in chosen) and end_to_end_settings is None:
         raise ValueError("the end_to_end row needs its run's settings (end_to_end_overrides)")
     torch.set_num_threads(1)
-    needs_task = {"adaptation", "driver", "sklearn", "per_pattern", "evaluation", "teacher", "creation"}
-    task = IKTask.from_settings(TaskSettings()) if wanted & needs_task else None
+    task = IKTask.from_settings(TaskSettings()) if any(row.task for row in chosen) else None
     r: dict = {"quick": quick, "machine": machine(), "command": command}
-    if "gemm" in wanted:
-        r["gemm"] = gemm(quick)
-    if "adaptation" in wanted:
-        gm = r["gemm"]
-        r["adaptation"] = adaptation(
-            task, gm["bound_weight_updates_per_s"], gm["bound_weight_updates_per_s_float64"], quick
-        )
-    if "driver" in wanted:
-        r["driver"] = driver(task, r["gemm"]["large_flops_float64"], quick)
-    if "sklearn" in wanted:
-        r["sklearn"] = versus_sklearn(task, quick)
-    if "per_pattern" in wanted:
-        r["per_pattern"] = per_pattern(task, r["adaptation"], quick)
-    if "evaluation" in wanted:
-        r["evaluation"] = evaluation(task, quick)
-    if "teacher" in wanted:
-        r["teacher"] = teacher(task, quick)
-    if "creation" in wanted:
-        r["creation"] = creation(task, quick)
-    if "end_to_end" in wanted:
-        r["end_to_end"], r["scaling"] = end_to_end(end_to_end_settings, work_dir / "run")
-    if "sweep" in wanted:
-        r["sweep"] = sweep(quick, work_dir / "sweep")
-    if "random" in wanted:
-        r["random"] = random_vs_peer(work_dir / "random")
-    if "time_to_accuracy" in wanted:
-        r["time_to_accuracy"] = time_to_accuracy(work_dir / "time_to_accuracy")
+    bench = Bench(quick, work_dir, end_to_end_settings, task, r)
+    for row in chosen:
+        r.update(row.measure(bench))
     return r
 
 

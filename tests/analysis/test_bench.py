@@ -112,3 +112,24 @@ def test_the_bench_imports_without_its_extra_and_says_how_to_install_it(monkeypa
     monkeypatch.setitem(sys.modules, "deap", None)
     with pytest.raises(ImportError, match=r"pip install -e '\.\[bench\]'"):
         bench.require_deap()
+
+
+def test_the_rows_are_data_read_by_one_function(tmp_path, monkeypatch):
+    """measure runs the rows of BENCH_ROWS (what each needs first, the task only where one asks), table prints
+    LINES in order: a row added to the data is measured and printed with no other change."""
+    assert bench.ROWS == tuple(row.name for row in bench.BENCH_ROWS)
+    assert set(bench.ROWS) <= {key for key, _ in bench.LINES} and len(bench.LINES) == len(bench.ROWS) + 1  # scaling
+    assert [r.name for r in bench.chosen_rows(False, ["per_pattern"])] == ["gemm", "adaptation", "per_pattern"]
+    assert "random" not in [r.name for r in bench.chosen_rows(True)]  # the full table's only
+    assert "random" in [r.name for r in bench.chosen_rows(False)] and bench.RANDOM_PAIR.ours == "rvm1_random"
+    with pytest.raises(ValueError, match=r"unknown bench rows \['gemmm'\]"):
+        bench.chosen_rows(True, ["gemmm"])
+    seen = []
+    toy = bench.Row("toy", lambda b: seen.append(b.results["first"]) or {"toy": {"n": len(seen)}}, needs=("first",))
+    first = bench.Row("first", lambda b: {"first": 7})
+    monkeypatch.setattr(bench, "BENCH_ROWS", (first, toy))
+    monkeypatch.setattr(bench, "ROWS", ("first", "toy"))
+    monkeypatch.setattr(bench, "LINES", (("toy", lambda t: [f"| toy | {t['n']} | - | - |"]),))
+    r = bench.measure(True, tmp_path, None, rows=["toy"])
+    assert seen == [7] and r["toy"] == {"n": 1} and "first" in r
+    assert bench.table(r).splitlines()[-1] == "| toy | 1 | - | - |"
