@@ -46,6 +46,8 @@ def _per_budget(comparison: Comparison, spec: TaskComparison) -> tuple[Compariso
         for run in runs:
             run.method = method
         per.setdefault(method, {})[budget] = runs
+    order = [m for m in spec.methods if m in per] + [m for m in per if m not in spec.methods]  # the file's
+    per = {m: dict(sorted(per[m].items())) for m in order}
     last = {m: at[max(at)] for m, at in per.items()}
     return Comparison(comparison.root, last, comparison.incomplete), per
 

@@ -163,3 +163,42 @@ def test_lessons_table_is_an_alias_of_selfteach_compare():
     ]
     assert compare._seeds("0,") == [0] and compare._seeds("3") == [0, 1, 2] and compare._seeds("5,6,7") == [5, 6, 7]
     assert script.arguments(["--seeds", "5", "6"])[:3] == ["task=rvm1_lessons", "--seeds", "5,6"]
+
+
+def test_the_lessons_table_from_runs_by_hand(tmp_path):
+    """Runs of two rows at 11 and 21 movements: the table lists them in the file's order (not the folders'), each
+    budget's cell its own runs' final error / coverage, the waste and movements per example at the last."""
+    from selfteach.analysis import report
+
+    for method, errors in (("planar3_goal_babbling", (30.0, 20.0)), ("planar3_movement", (12.0, 6.0))):
+        for budget, error in zip((11, 21), errors):
+            for seed in (0, 1):
+                run_dir = tmp_path / f"{method}_m{budget}_seed{seed}"
+                run_dir.mkdir()
+                config = f"name: {method}_m{budget}\nseed: {seed}\nlogging: {{coverage_mm: 5.0}}\n"
+                (run_dir / "config.yaml").write_text(config)
+                summary = {"stop_reason": "max_movements", "offgrid_position_error_mm": error + seed, "queries": 30}
+                summary |= {
+                    "offgrid_coverage": 0.25 * (1 + seed),
+                    "wasted_share": 0.1,
+                    "labelled": 11,
+                    "movements": budget,
+                }
+                (run_dir / "summary.json").write_text(json.dumps(summary))
+                record = {
+                    "step": 1,
+                    "search/labelled": 11,
+                    "search/queries": budget,
+                    "offgrid/position_error_mm": error,
+                }
+                (run_dir / "metrics.jsonl").write_text(json.dumps(record) + "\n")
+    spec = methods.task_comparison("planar3_lessons")
+    text = report.write_report(tmp_path, figure=False, coverage=False, spec=spec).read_text()
+    assert "8 runs in" in text
+    table = text[text.index("at equal numbers of movements") :].split("\n\n")[2].splitlines()
+    assert table[0] == "| method | 11 movements | 21 movements | wasted at 21 | movements per learned example at 21 |"
+    assert table[2] == "| `planar3_movement` | 12.5 ± 0.7 / 0.38 | 6.5 ± 0.7 / 0.38 | 10% ± 0% | 2.1 ± 0.0 |"
+    assert table[3].startswith("| `planar3_goal_babbling` | 30.5 ± 0.7 / 0.38 | 20.5 ± 0.7 / 0.38 |")
+    assert "| `planar3_movement` | movement (bred goals, own answers, no IK) |" in text
+    saved = json.loads((tmp_path / "comparison.json").read_text())
+    assert saved["at_budgets"]["planar3_movement"]["11"]["offgrid_position_error_mm"] == [12.0, 13.0]
