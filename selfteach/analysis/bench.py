@@ -58,7 +58,7 @@ import time
 import warnings
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import torch
 
@@ -986,6 +986,13 @@ class Bench:
     task: IKTask | None
     results: dict
 
+    @property
+    def arm(self) -> IKTask:
+        """The RV-M1 task of a row that asked for it (``Row.task``)."""
+        if self.task is None:
+            raise ValueError("this row measures on the RV-M1 task: its Row needs task=True")
+        return self.task
+
 
 @dataclasses.dataclass(frozen=True)
 class Row:
@@ -1007,7 +1014,7 @@ class Row:
 def _adaptation(b: Bench) -> dict:
     gm = b.results["gemm"]
     bounds = gm["bound_weight_updates_per_s"], gm["bound_weight_updates_per_s_float64"]
-    return {"adaptation": adaptation(b.task, *bounds, b.quick)}
+    return {"adaptation": adaptation(b.arm, *bounds, b.quick)}
 
 
 def _end_to_end(b: Bench) -> dict:
@@ -1024,21 +1031,21 @@ BENCH_ROWS: tuple[Row, ...] = (
     Row("adaptation", _adaptation, needs=("gemm",), task=True),
     Row(
         "driver",
-        lambda b: {"driver": driver(b.task, b.results["gemm"]["large_flops_float64"], b.quick)},
+        lambda b: {"driver": driver(b.arm, b.results["gemm"]["large_flops_float64"], b.quick)},
         ("gemm",),
         True,
     ),
-    Row("sklearn", lambda b: {"sklearn": versus_sklearn(b.task, b.quick)}, task=True, when="sklearn"),
+    Row("sklearn", lambda b: {"sklearn": versus_sklearn(b.arm, b.quick)}, task=True, when="sklearn"),
     Row(
         "per_pattern",
-        lambda b: {"per_pattern": per_pattern(b.task, b.results["adaptation"], b.quick)},
+        lambda b: {"per_pattern": per_pattern(b.arm, b.results["adaptation"], b.quick)},
         needs=("gemm", "adaptation"),
         task=True,
         when="sgd",
     ),
-    Row("evaluation", lambda b: {"evaluation": evaluation(b.task, b.quick)}, task=True),
-    Row("teacher", lambda b: {"teacher": teacher(b.task, b.quick)}, task=True),
-    Row("creation", lambda b: {"creation": creation(b.task, b.quick)}, task=True),
+    Row("evaluation", lambda b: {"evaluation": evaluation(b.arm, b.quick)}, task=True),
+    Row("teacher", lambda b: {"teacher": teacher(b.arm, b.quick)}, task=True),
+    Row("creation", lambda b: {"creation": creation(b.arm, b.quick)}, task=True),
     Row("end_to_end", _end_to_end),
     Row("sweep", lambda b: {"sweep": sweep(b.quick, b.work_dir / "sweep")}, when="sweep"),
     Row("random", lambda b: {"random": random_vs_peer(b.work_dir / "random")}, when="full"),
@@ -1125,7 +1132,7 @@ def measure(
     if any(row.name == "end_to_end" for row in chosen) and end_to_end_settings is None:
         raise ValueError("the end_to_end row needs its run's settings (end_to_end_overrides)")
     torch.set_num_threads(1)
-    task = IKTask.from_settings(TaskSettings()) if any(row.task for row in chosen) else None
+    task = cast(IKTask, IKTask.from_settings(TaskSettings())) if any(row.task for row in chosen) else None
     r: dict = {"quick": quick, "machine": machine(), "command": command}
     bench = Bench(quick, work_dir, end_to_end_settings, task, r)
     for row in chosen:

@@ -246,12 +246,14 @@ def sweep_jobs(
     if launcher is not None:
         for names, set_overrides in sets:
             shared = [m for m in names if not (m in spec.methods and spec.methods[m].arguments())]
-            groups = [(shared, ())] if shared else []
-            groups += [([m], spec.methods[m].arguments()) for m in names if m not in shared]
-            for group, own in groups:
-                configs = [spec.methods[m].config if m in spec.methods else m for m in group]
-                cmd = sweep_command(sweep_dir, configs, seeds, [*own, *set_overrides], python=python, launcher=launcher)
-                multiruns.append((sum(estimate[m] for m in group) * len(seeds), cmd))
+            together: list[tuple[list[str], tuple[str, ...]]] = [(shared, ())] if shared else []
+            together += [([m], spec.methods[m].arguments()) for m in names if m not in shared]
+            for members, args in together:
+                configs = [spec.methods[m].config if m in spec.methods else m for m in members]
+                cmd = sweep_command(
+                    sweep_dir, configs, seeds, [*args, *set_overrides], python=python, launcher=launcher
+                )
+                multiruns.append((sum(estimate[m] for m in members) * len(seeds), cmd))
         return sorted(multiruns, key=lambda job: -job[0])
     for names, set_overrides in sets:
         for m in names:

@@ -287,8 +287,8 @@ def task_comparison(task: str) -> TaskComparison:
     from .lessons import COLUMNS
 
     columns = _strings(path, "columns", data.get("columns", []))
-    if unknown := [c for c in columns if c not in COLUMNS]:
-        raise ValueError(f"{path}: columns names {unknown}; the columns are {sorted(COLUMNS)}")
+    if bad_columns := [c for c in columns if c not in COLUMNS]:
+        raise ValueError(f"{path}: columns names {bad_columns}; the columns are {sorted(COLUMNS)}")
     if per_budget and (clash := [m for m in methods if _split(m, methods)]):
         raise ValueError(f"{path}: the methods {clash} read as another's run at a budget (<method>_m<budget>)")
     spec = TaskComparison(

@@ -127,7 +127,10 @@ def task_metrics(comparison: Comparison) -> TaskMetrics:
     grid = all(t.get("grid", True) is not False for t in settings)
     names: tuple[str, ...] = ("G", key)
     if settings:
-        names = tuple(task_class(str(settings[0]["kind"])).metric_names)
+        try:
+            names = tuple(getattr(task_class(str(settings[0]["kind"])), "metric_names", names))
+        except ValueError:  # a task class of the user's that does not import here: G and the objective
+            pass
     names = tuple(n for n in dict.fromkeys(names) if n != "error" and (grid or n != "G"))
     return TaskMetrics(names, grid)
 

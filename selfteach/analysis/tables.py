@@ -158,7 +158,7 @@ def budget_table(
     budget a run of its own that stopped there, with ``/`` the mean share of the reference targets it reached
     where its runs measured it (``logging.coverage_mm``); then ``columns`` at the last budget."""
     budgets = sorted({b for at in runs.values() for b in at})
-    last = budgets[-1] if budgets else None
+    last = budgets[-1] if budgets else -1
     rows = []
     for method, at in runs.items():
         cells = []
