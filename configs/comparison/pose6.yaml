@@ -9,6 +9,8 @@ label_budgets: [51, 101, 251, 501, 1001, 2501, 5001]
 # The output code (the experiments' own) is said for the GP, which otherwise takes rvm1_real's.
 budget: [stopping.max_queries=5001, stopping.target_g=1.1, stopping.max_seconds=7200, stopping.final_fit=true,
   task.output_code.levels=361]
+# The task's other metric the report gives at equal queries too (PoseTask.metric_names).
+metrics: [orientation_error_deg]
 # The reference set's position errors (mm) of the convergence-speed table.
 speed_levels: [100.0, 50.0, 25.0, 10.0]
 # --quick: a few steps of each method (the real input code has one unit per coordinate, so the default

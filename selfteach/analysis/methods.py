@@ -50,6 +50,7 @@ _FILE_KEYS = {
     "budget_key",
     "runs_per_budget",
     "columns",
+    "metrics",
     "budget",
     "speed_levels",
     "default",
@@ -120,6 +121,8 @@ class TaskComparison:
     runs_per_budget: bool = False
     # the final-values table's columns beyond the task's metrics (selfteach.analysis.lessons.COLUMNS)
     columns: tuple[str, ...] = ()
+    # the task's other metrics (besides its objective) the report gives at equal teacher queries too
+    metrics: tuple[str, ...] = ()
 
     @property
     def experiments(self) -> tuple[str, ...]:
@@ -289,6 +292,7 @@ def task_comparison(task: str) -> TaskComparison:
     columns = _strings(path, "columns", data.get("columns", []))
     if bad_columns := [c for c in columns if c not in COLUMNS]:
         raise ValueError(f"{path}: columns names {bad_columns}; the columns are {sorted(COLUMNS)}")
+    metrics = _strings(path, "metrics", data.get("metrics", []))
     if per_budget and (clash := [m for m in methods if _split(m, methods)]):
         raise ValueError(f"{path}: the methods {clash} read as another's run at a budget (<method>_m<budget>)")
     spec = TaskComparison(
@@ -305,6 +309,7 @@ def task_comparison(task: str) -> TaskComparison:
         budget_key,
         per_budget,
         columns,
+        metrics,
     )
     if per_budget:
         spec.quick_budgets()  # --quick must say its budget

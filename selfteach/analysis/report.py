@@ -92,9 +92,18 @@ def _sections(
                 ),
             )
         ]
+    others = [
+        (
+            f"Off-grid {metric_label(m)} at equal numbers of teacher queries",
+            "",
+            at("search/queries", f"offgrid/{m}", metric_kind(m)),
+        )
+        for m in spec.metrics
+    ]
     return [
         *first,
         (f"Off-grid {label} at equal numbers of teacher queries", QUERIES, at("search/queries")),
+        *others,
         *reach,
         (f"Off-grid {label} at equal numbers of examples labelled", "", at("search/labelled")),
         ("Final values (mean ± std over seeds)", "", tables.method_table(comparison, _columns(comparison, spec))),

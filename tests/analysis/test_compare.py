@@ -367,3 +367,8 @@ def test_a_pose_report_shows_the_tasks_metrics_and_no_g(tmp_path):
     assert cells["position error median (mm), off grid"] == "–"  # a metric of the task the summary lacks
     assert not any("G" in h for h in head) and "grid covered" not in head
     assert "G (grid) at equal" not in text and "G ≥" not in text
+    # and at equal queries, as the comparison file asks (configs/comparison/pose6.yaml: metrics)
+    at = text[text.index("## Off-grid orientation error (°) at equal numbers of teacher queries") :]
+    assert next(x for x in at.splitlines() if x.startswith("| `pose6`")).startswith(
+        "| `pose6` | 3.00 ± 0.00 | 0.43 ± 0.00 |"
+    )
