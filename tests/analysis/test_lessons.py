@@ -64,17 +64,36 @@ def test_the_lessons_comparisons_run_each_budget_of_movements_as_a_run_of_its_ow
     assert "+experiment=rvm1_critic" in critic and "stopping.max_movements=501" in critic
 
 
-def test_a_method_that_reads_as_another_run_at_a_budget_is_refused(tmp_path, monkeypatch):
+@pytest.mark.parametrize(
+    "old, new, match",
+    [
+        (
+            "methods:\n",
+            "methods:\n  planar3_movement_m5: {experiment: planar3_movement}\n",
+            r"_m5'\] read as another's",
+        ),
+        ("columns: [wasted_share,", "columns: [wasted,", r"columns names \['wasted'\]; the columns are"),
+        ("budget_key: stopping.max_movements", "budget_key: stopping.max_moves", "budget_key must be one of"),
+        ("runs_per_budget: true", "runs_per_budget: yes please", "runs_per_budget must be true or false"),
+        ("stopping.max_movements=21, ", "", r"quick must set stopping.max_movements"),
+        ("    experiment: planar3_movement\n", "    experiment: planar3_movment\n", "no experiment config"),
+        ('description: "goals at random', "description: [goals at random", r"description must be a line"),
+    ],
+)
+def test_a_mistake_in_a_lessons_file_names_its_key(tmp_path, monkeypatch, old, new, match):
     import shutil
 
     copy = tmp_path / "configs"
     shutil.copytree(ROOT / "configs", copy)
     path = copy / "comparison" / "planar3_lessons.yaml"
-    path.write_text(path.read_text() + "  planar3_movement_m5: {experiment: planar3_movement}\n")
+    if "experiment: planar3_movement\n" in old:  # planar3_lessons has no method under overrides: give it one
+        path.write_text(path.read_text() + "  planar3_teacher:\n    experiment: planar3_movement\n")
+    assert old in path.read_text()
+    path.write_text(path.read_text().replace(old, new, 1).replace('[goals at random in the box, no creation"', "[a]"))
     monkeypatch.setattr(methods, "config_dir", lambda: copy)
     methods.task_comparison.cache_clear()
     try:
-        with pytest.raises(ValueError, match=r"planar3_movement_m5'\] read as another's run at a budget"):
+        with pytest.raises(ValueError, match=match):
             methods.task_comparison("planar3_lessons")
     finally:
         methods.task_comparison.cache_clear()
