@@ -19,7 +19,18 @@ import yaml
 from .methods import method_order
 from .sweeps import find_runs
 
-__all__ = ["MethodRun", "Comparison", "load_comparison", "objective", "metric_label", "first_covered", "add_coverage"]
+__all__ = [
+    "MethodRun",
+    "Comparison",
+    "load_comparison",
+    "objective",
+    "TaskMetrics",
+    "task_metrics",
+    "metric_label",
+    "metric_kind",
+    "first_covered",
+    "add_coverage",
+]
 
 
 @dataclass
@@ -32,6 +43,16 @@ class MethodRun:
     summary: dict
     history: list[dict]
     task: dict = field(default_factory=dict)  # the run's task settings, as in its config.yaml
+    settings: dict = field(default_factory=dict)  # the run's whole config.yaml
+
+    def setting(self, key: str, default=None):
+        """A dotted setting of the run (``stopping.max_movements``), or ``default`` where its config lacks it."""
+        value = self.settings
+        for part in key.split("."):
+            if not isinstance(value, dict) or part not in value:
+                return default
+            value = value[part]
+        return value
 
     def training_set(self) -> dict | None:
         path = self.path / "training_set.json"
@@ -68,8 +89,9 @@ def load_comparison(root: str | Path) -> Comparison:
         method = str(run.config.get("name", run.path.name))
         nested = yaml.safe_load((run.path / "config.yaml").read_text()) or {}
         history = _read_history(run.path / "metrics.jsonl")
+        seed = int(run.config.get("seed", 0))
         grouped.setdefault(method, []).append(
-            MethodRun(method, int(run.config.get("seed", 0)), run.path, run.summary, history, nested.get("task", {}))
+            MethodRun(method, seed, run.path, run.summary, history, nested.get("task", {}), nested)
         )
     known = method_order()
     order = [m for m in known if m in grouped] + sorted(m for m in grouped if m not in known)
@@ -84,11 +106,53 @@ def objective(comparison: Comparison) -> str:
     return key.replace("_", "/", 1)
 
 
+@dataclass(frozen=True)
+class TaskMetrics:
+    """What the runs' task measures: its metrics (its class's ``metric_names`` less the unit error, which no
+    summary keeps) and whether it has a grid (``task.grid``: G, the paper's measure, is read on the grid)."""
+
+    names: tuple[str, ...]
+    grid: bool
+
+
+def task_metrics(comparison: Comparison) -> TaskMetrics:
+    """The metrics of the comparison's task, read from its runs: the class of their ``task.kind`` names them
+    (``metric_names``: a pose task's orientation errors, the spirals' accuracy); a run without its task's
+    settings (a peer's, a hand-made one) falls back to G and the objective. A task without a grid (``task.grid:
+    false``) has no G: its G would be read on random poses, every decoded value within half an output level,
+    which no run gets near (a pose's G reads 0.000)."""
+    from ..tasks.task import task_class
+
+    key = objective(comparison).split("/", 1)[-1]
+    settings = [r.task for runs in comparison.runs.values() for r in runs if r.task.get("kind")]
+    grid = all(t.get("grid", True) is not False for t in settings)
+    names: tuple[str, ...] = ("G", key)
+    if settings:
+        try:
+            names = tuple(getattr(task_class(str(settings[0]["kind"])), "metric_names", names))
+        except ValueError:  # a task class of the user's that does not import here: G and the objective
+            pass
+    names = tuple(n for n in dict.fromkeys(names) if n != "error" and (grid or n != "G"))
+    return TaskMetrics(names, grid)
+
+
+_UNITS = {"_mm": "mm", "_deg": "°"}
+
+
 def metric_label(key: str) -> str:
-    """``offgrid/position_error_mm`` -> ``position error (mm)``: a metric key as a table's title reads it."""
+    """``offgrid/position_error_mm`` -> ``position error (mm)``, ``orientation_error_deg`` -> ``orientation
+    error (°)``: a metric key as a table's title reads it."""
     name = key.split("/", 1)[-1]
-    unit = " (mm)" if name.endswith("_mm") else ""
-    return name.removesuffix("_mm").replace("_", " ") + unit
+    for suffix, unit in _UNITS.items():
+        if name.endswith(suffix):
+            return f"{name.removesuffix(suffix).replace('_', ' ')} ({unit})"
+    return name.replace("_", " ")
+
+
+def metric_kind(key: str) -> str:
+    """How a table prints the metric: millimetres to 0.1 (``g``), degrees to 0.01 (``2``), a rate or a value
+    error to 0.001 (``3``)."""
+    return "g" if key.endswith("_mm") else "2" if key.endswith("_deg") else "3"
 
 
 def first_covered(grid_levels: np.ndarray, train_levels: np.ndarray, train_generation: np.ndarray) -> np.ndarray:
