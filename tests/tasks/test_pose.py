@@ -15,7 +15,7 @@ from selfteach.analysis.pool import Pool
 from selfteach.build import build_learner, build_task
 from selfteach.cli import compose_settings
 from selfteach.search.counts import CreationCounts
-from selfteach.tasks.pose import rotation_matrix
+from selfteach.tasks.pose import rotation_matrix, rotation_vector
 from selfteach.tasks.teacher import rotation_angle
 
 SMALL = ["task.offgrid_targets=20", "logging.console=false", "logging.tensorboard=false", "logging.figures=false"]
@@ -141,3 +141,49 @@ def test_the_comparisons_box_pool_samples_pose6s_domain(pose6):
     """The pool of the box that ``selfteach-compare``'s peers and the GP draw from: its samples lie in the ball."""
     pool = Pool(pose6, True, 2, np.random.RandomState(0), samples=300)
     assert pool.positions.shape == (302, 6) and bool(pose6.inside(pool.positions).all())
+
+
+def test_a_rotation_vector_is_read_back_from_its_rotation():
+    g = torch.Generator().manual_seed(0)
+    axes = torch.randn(200, 3, generator=g, dtype=torch.float64)
+    r = axes / axes.norm(dim=1, keepdim=True) * torch.rand(200, 1, generator=g, dtype=torch.float64) * 3.0
+    r = torch.cat([r, 1e-7 * axes[:5]])  # and rotations too small for the sine's division
+    assert torch.allclose(rotation_vector(rotation_matrix(r)), r, atol=1e-10)
+
+
+def test_a_pose6_movement_teaches_the_pose_its_angles_reach_without_the_ik_solver(pose6, monkeypatch):
+    """lessons=movement on the pose: each example is the flange pose its angles put it in, by forward kinematics
+    alone (the solver is forbidden); a movement whose rotation leaves the 30° ball is wasted."""
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("the IK solver was asked")
+
+    monkeypatch.setattr(pose6.teacher.arm, "solve_poses", refuse)
+    monkeypatch.setattr(pose6.teacher, "label", refuse)
+    g = torch.Generator().manual_seed(1)
+    angles = pose6.home_angles.to(torch.float64) + 0.4 * torch.randn(300, 6, generator=g, dtype=torch.float64)
+    examples, kept = pose6.move(angles)
+    assert 30 < int(kept.sum()) < 300  # some leave the ball or the box
+    position, orientation = pose6.teacher.pose_errors(examples.angles, examples.positions)
+    assert float(position.max()) < 1e-5 and float(orientation.max()) < 1e-5  # each example's pose is its angles'
+    assert bool(pose6.inside(examples.positions).all())
+    completed, _ = pose6.teacher.arm.complete(angles)  # within the joint limits
+    dropped = pose6.teacher.points_of(completed[~kept])
+    assert not bool((pose6.inside(dropped) & ((dropped >= pose6.low) & (dropped <= pose6.high)).all(dim=1)).any())
+
+
+def test_a_pose6_run_learns_from_its_movements_without_the_ik_solver(monkeypatch):
+    settings = compose_settings(
+        ["+experiment=pose6", "lessons=movement", "creation.reachability.enabled=false", "stopping.max_steps=4", *SMALL]
+    )
+    task = build_task(settings)
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("the IK solver was asked")
+
+    monkeypatch.setattr(task.teacher.arm, "solve_poses", refuse)
+    learner = build_learner(settings, task)
+    learner.run()
+    assert learner.step == 4 and learner.counts.movements == learner.counts.queries > len(learner.training_set) > 4
+    position, _ = task.teacher.pose_errors(learner.training_set.angles, learner.training_set.positions)
+    assert float(position.max()) < 1e-5
