@@ -13,7 +13,6 @@ table is the report's first (``<out>/report.md``). The options map onto selfteac
 
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
@@ -21,27 +20,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from selfteach.analysis.compare import main as compare  # noqa: E402
-
-
-def arguments(argv: list[str] | None = None) -> list[str]:
-    """selfteach-compare's arguments for lessons_table's."""
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
-    p.add_argument("--budgets", type=int, nargs="+", help="default: the comparison's (label_budgets)")
-    p.add_argument("--out", type=Path, default=Path("outputs/lessons"))
-    p.add_argument("--arm", choices=["rvm1", "planar3_free", "planar3"], default="rvm1")
-    p.add_argument("--only", nargs="+", metavar="ROW", help="only these rows (the comparison's method names)")
-    p.add_argument("--jobs", type=int, default=1, help="runs at a time")
-    a = p.parse_args(argv)
-    seeds = ",".join(str(s) for s in a.seeds) + ("," if len(a.seeds) == 1 else "")  # a list, not a count
-    out = [f"task={a.arm}_lessons", "--seeds", seeds, "--jobs", str(a.jobs)]
-    out += ["--sweep-dir", str(a.out), "--resume"]
-    if a.budgets:
-        out += ["--budgets", ",".join(str(b) for b in a.budgets)]
-    if a.only:
-        out += ["--methods", ",".join(a.only)]
-    return out
-
+from selfteach.analysis.lessons import lessons_table_arguments  # noqa: E402
 
 if __name__ == "__main__":
-    sys.exit(compare(arguments()))
+    sys.exit(compare(lessons_table_arguments()))

@@ -8,13 +8,13 @@ import torch
 
 from .config.settings import CONVERGED_OPTIMIZERS, ExperimentSettings
 from .learner import SelfTeacher
+from .loop.budget import Budget
+from .loop.records import Coverage, Recorder
 from .nets.adaptation import make_adaptation
 from .nets.development import Development
 from .nets.ensemble import GrowingEnsemble
 from .nets.network import GrowingMLP
 from .nets.scaling import Scaling
-from .run.budget import Budget
-from .run.records import Coverage, Recorder
 from .search.committee import Committee
 from .search.creation import Creation
 from .search.lessons import GoalPaths, LessonSource, make_lessons

@@ -15,15 +15,15 @@ from collections.abc import Callable
 import torch
 
 from .config.settings import METHODS, POOLS, SOURCES
+from .loop.budget import BUDGETS, FINAL_FIT_AFTER, STOP_REASONS, Budget
+from .loop.full_fits import FullFits
+from .loop.records import PHASES, WALL_CLOCK_KEYS, PhaseTimers, Recorder, evaluated, run_summary
+from .loop.state import learner_state, load_learner_state
 from .nets.adaptation import Adaptation, AdaptationResult, NonFiniteLossError
 from .nets.development import Development
 from .nets.ensemble import GrowingEnsemble, bootstrap_weights
 from .nets.network import GrowingMLP
 from .nets.scaling import ScaledNetwork, Scaling
-from .run.budget import BUDGETS, FINAL_FIT_AFTER, STOP_REASONS, Budget
-from .run.full_fits import FullFits
-from .run.learner_state import learner_state, load_learner_state
-from .run.records import PHASES, WALL_CLOCK_KEYS, PhaseTimers, Recorder, evaluated, run_summary
 from .search.counts import CreationCounts
 from .search.creation import Creation
 from .search.lessons import LessonSource

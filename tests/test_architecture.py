@@ -52,6 +52,7 @@ LAYERS = {
     "tasks": 1,
     "nets": 2,
     "search": 3,
+    "loop": 4,
     "learner": 4,
     "build": 4,
     "run": 5,

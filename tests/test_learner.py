@@ -10,7 +10,7 @@ import pytest
 import torch
 from helpers import ROOT, slow_except, tiny
 
-import selfteach.run.records as records_module
+import selfteach.loop.records as records_module
 from selfteach import load_model
 from selfteach.build import build_learner, build_task, seed_everything
 from selfteach.config.settings import CodeSettings, ExperimentSettings

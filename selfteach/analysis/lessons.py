@@ -9,12 +9,13 @@ their postures would reach. Each is a function of a finished run (:class:`~selft
 
 from __future__ import annotations
 
+import argparse
 import json
 import math
 from collections.abc import Callable
 from pathlib import Path
 
-__all__ = ["COLUMNS", "movements_per_example", "yaw_disagreement", "averaging_miss"]
+__all__ = ["COLUMNS", "movements_per_example", "yaw_disagreement", "averaging_miss", "lessons_table_arguments"]
 
 
 def movements_per_example(summary: dict) -> float:
@@ -67,3 +68,23 @@ COLUMNS: dict[str, tuple[str, Callable, str]] = {
     ),
     "averaging_miss": ("miss of the mean posture within 30 mm (mm)", lambda r: averaging_miss(r.path), "g"),
 }
+
+
+def lessons_table_arguments(argv: list[str] | None = None) -> list[str]:
+    """selfteach-compare's arguments for scripts/lessons_table.py's (the alias the docs' commands name)."""
+    p = argparse.ArgumentParser(description="the lessons tables, as comparisons of selfteach-compare")
+    p.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
+    p.add_argument("--budgets", type=int, nargs="+", help="default: the comparison's (label_budgets)")
+    p.add_argument("--out", type=Path, default=Path("outputs/lessons"))
+    p.add_argument("--arm", choices=["rvm1", "planar3_free", "planar3"], default="rvm1")
+    p.add_argument("--only", nargs="+", metavar="ROW", help="only these rows (the comparison's method names)")
+    p.add_argument("--jobs", type=int, default=1, help="runs at a time")
+    a = p.parse_args(argv)
+    seeds = ",".join(str(s) for s in a.seeds) + ("," if len(a.seeds) == 1 else "")  # a list, not a count
+    out = [f"task={a.arm}_lessons", "--seeds", seeds, "--jobs", str(a.jobs)]
+    out += ["--sweep-dir", str(a.out), "--resume"]
+    if a.budgets:
+        out += ["--budgets", ",".join(str(b) for b in a.budgets)]
+    if a.only:
+        out += ["--methods", ",".join(a.only)]
+    return out

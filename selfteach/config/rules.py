@@ -14,11 +14,10 @@ resume) and that build the codes stay in ``selfteach.run.validation``.
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Callable, Collection
+from collections.abc import Callable, Collection, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from ..tasks.capabilities import Categorized, Covering, Movable, Searchable, capabilities_of
 from .settings import CONVERGED_OPTIMIZERS, ExperimentSettings
 
 __all__ = [
@@ -70,13 +69,17 @@ def reads_unchecked(reads: Collection[str], unchecked: Collection[str]) -> bool:
     return any(r == u or r.startswith(u + ".") or u.startswith(r + ".") for r in reads for u in unchecked)
 
 
-def cross_problems(s: ExperimentSettings, task: Any, unchecked: Collection[str] = ()) -> list[str]:
+def cross_problems(
+    s: ExperimentSettings, task: Any, unchecked: Collection[str] = (), rules: Sequence[CrossRule] | None = None
+) -> list[str]:
     """``key: what is wrong`` for every key of the table with a failing row (its first), in the table's order.
 
-    ``task`` is the class ``task.kind`` names (None: none); rows that read a key in ``unchecked`` are skipped."""
+    ``task`` is the class ``task.kind`` names (None: none); rows that read a key in ``unchecked`` are skipped.
+    ``rules``: the table (default :data:`CROSS_RULES`; validation reads ``selfteach.tasks.rules.RULES``, which
+    puts the rows that ask a task's capabilities before these)."""
     problems: list[str] = []
     failed: set[str] = set()
-    for rule in CROSS_RULES:
+    for rule in CROSS_RULES if rules is None else rules:
         if rule.key in failed or reads_unchecked(rule.reads, unchecked):
             continue
         if rule.fails(s, task):
@@ -218,14 +221,6 @@ CROSS_RULES: tuple[CrossRule, ...] = (
         lambda s, t: f"must index a hidden layer in [0, {len(s.network.hidden) - 1}], got {s.development.layer}",
     ),
     CrossRule(
-        "class_balanced needs categories",
-        "creation.reproductivity",
-        ("creation.reproductivity", "task.kind"),
-        lambda s, t: s.creation.reproductivity == "class_balanced" and t is not None and not issubclass(t, Categorized),
-        "'class_balanced' (eq. 11) needs a task with categories; the task '{task.kind}' ({task_class.__name__}) "
-        "defines none: use 'general' (eq. 15)",
-    ),
-    CrossRule(
         "a committee needs brood > offspring",
         "creation.committee.size",
         ("creation.committee.size", "creation.brood", "creation.offspring"),
@@ -274,43 +269,6 @@ CROSS_RULES: tuple[CrossRule, ...] = (
         "a start region shrinks real genes and widens to the whole box at creation.widen known inputs: set "
         "creation.genes=real and creation.widen > 0, or creation.start=1 (got genes={creation.genes}, "
         "widen={creation.widen})",
-    ),
-    CrossRule(
-        "movements need an arm",
-        "lessons",
-        ("lessons", "task.kind"),
-        lambda s, t: _moves(s) and t is not None and not issubclass(t, Movable),
-        "'{lessons}' moves the arm: the task must offer movements (selfteach.tasks.capabilities.Movable: an arm, "
-        "task.kind=ik or pose); the task '{task.kind}' ({task_class.__name__}) cannot move",
-    ),
-    CrossRule(
-        "the task's own word on its movements",
-        "lessons",
-        ("lessons", "task"),
-        lambda s, t: _moves(s) and t is not None and issubclass(t, Movable) and t.movement_problem(s.task) is not None,
-        lambda s, t: f"'{s.lessons}' moves the arm, and the task '{s.task.kind}' refuses: {t.movement_problem(s.task)}",
-    ),
-    CrossRule(
-        "a critic needs a task it can search",
-        "lessons",
-        ("lessons", "task.kind"),
-        lambda s, t: (
-            s.lessons == "critic" and t is not None and issubclass(t, Movable) and not issubclass(t, Searchable)
-        ),
-        "'critic' searches by the distance from the hand's position to the goal: the task '{task.kind}' "
-        "({task_class.__name__}) moves, but its coordinates are no position alone (a pose: a distance would mix "
-        "metres and radians); use lessons=movement or teacher",
-    ),
-    CrossRule(
-        "coverage needs a task that measures it",
-        "logging.coverage_mm",
-        ("logging.coverage_mm", "task.kind"),
-        lambda s, t: s.logging.coverage_mm is not None and t is not None and not issubclass(t, Covering),
-        lambda s, t: (
-            f"the share of targets reached within coverage_mm needs a task that measures how far a model's answer "
-            f"puts the hand (selfteach.tasks.capabilities.Covering); the task '{s.task.kind}' ({t.__name__}) offers "
-            f"{', '.join(capabilities_of(t)) or 'no capability'}: unset logging.coverage_mm"
-        ),
     ),
     CrossRule(
         "movements need the genetic loop",

@@ -22,6 +22,7 @@ from ..config.ranges import FieldCheck, field_problems, params_problems
 from ..config.rules import cross_problems, reads_unchecked
 from ..config.settings import MAX_UNITS, CodeSettings, ExperimentSettings, TaskSettings, TeacherSettings
 from ..tasks.codes import make_code
+from ..tasks.rules import RULES
 from ..tasks.task import ArmTask, resolve_path, task_class
 from .files import CHECKPOINT_FILE
 
@@ -135,7 +136,7 @@ def settings_problems(s: ExperimentSettings) -> list[str]:
         params = params_problems(schema, s.task.params, "task.params.", f"{s.task.kind} task")
         problems += params.problems
         unchecked |= params.unchecked
-    return problems + cross_problems(s, task_cls, unchecked)
+    return problems + cross_problems(s, task_cls, unchecked, RULES)
 
 
 def validate_settings(settings: ExperimentSettings) -> None:

@@ -23,7 +23,6 @@ from typing import Any, Protocol
 import torch
 from torch import Tensor
 
-from ..run.budget import Budget
 from ..tasks.examples import Examples
 from ..tasks.interface import Task
 from ..tasks.metrics import spearman
@@ -48,6 +47,14 @@ class Sets:
     counts: CreationCounts
 
 
+class Spending(Protocol):
+    """What a candidate source asks of the run's budget (``selfteach.loop.budget.Budget``)."""
+
+    def spent(self, counts: CreationCounts) -> str | None: ...
+
+    def left(self, counts: CreationCounts) -> int: ...
+
+
 @dataclass
 class Step:
     """What a candidate source reads of the step it fills C in: the net as the loop sees it, the run's
@@ -58,7 +65,7 @@ class Step:
     step: int
     lam: int
     count: int
-    budget: Budget
+    budget: Spending
 
 
 class CandidateSource(Protocol):

@@ -160,13 +160,8 @@ def test_selfteach_compare_makes_the_lessons_table_from_the_runs_lessons_table_m
 
 def test_lessons_table_is_an_alias_of_selfteach_compare():
     """scripts/lessons_table.py, which the docs' commands name, hands its options to selfteach-compare."""
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location("lessons_table", ROOT / "scripts" / "lessons_table.py")
-    script = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(script)
     argv = ["--arm", "planar3", "--seeds", "0", "--budgets", "101", "251", "--only", "planar3_movement", "--out", "D"]
-    assert script.arguments(argv) == [
+    assert lessons.lessons_table_arguments(argv) == [
         "task=planar3_lessons",
         "--seeds",
         "0,",  # the seed 0, not a count of none
@@ -181,7 +176,7 @@ def test_lessons_table_is_an_alias_of_selfteach_compare():
         "planar3_movement",
     ]
     assert compare._seeds("0,") == [0] and compare._seeds("3") == [0, 1, 2] and compare._seeds("5,6,7") == [5, 6, 7]
-    assert script.arguments(["--seeds", "5", "6"])[:3] == ["task=rvm1_lessons", "--seeds", "5,6"]
+    assert lessons.lessons_table_arguments(["--seeds", "5", "6"])[:3] == ["task=rvm1_lessons", "--seeds", "5,6"]
 
 
 def test_the_lessons_table_from_runs_by_hand(tmp_path):

@@ -24,9 +24,9 @@ from selfteach.config.constraints import (
     Vector,
 )
 from selfteach.config.ranges import field_problems, field_rules, problem
-from selfteach.config.rules import CROSS_RULES
 from selfteach.config.settings import CodeSettings, ExperimentSettings
 from selfteach.run.validation import settings_problems
+from selfteach.tasks.rules import RULES as CROSS_RULES
 from selfteach.tasks.task import TASK_KINDS, task_class
 
 SETTINGS_CLASSES = [getattr(settings_module, name) for name in settings_module.__all__ if name.endswith("Settings")]
@@ -121,6 +121,9 @@ CROSS_CASES = {
     "eq. 10 from a pool needs a grid": {"task.grid": False, "creation.source": "pool"},
     "a task without a grid needs a reference set": {"task.grid": False, "task.offgrid_targets": 0},
     "movements need an arm": {"lessons": "movement", "task.kind": "spirals"},
+    "the task's own word on its movements": {"lessons": "movement", "task.kind": "pose", "creation.genes": "real"},
+    "a critic needs a task it can search": {"lessons": "critic", "task.kind": "pose", "creation.genes": "real"},
+    "coverage needs a task that measures it": {"logging.coverage_mm": 5.0, "task.kind": "spirals"},
     "movements need the genetic loop": {"lessons": "movement", "method": "passive"},
     "movements reject no goal to learn reachability from": {**MOVING, "creation.reachability.enabled": True},
     "movements need real genes or a real input code": {"lessons": "movement"},

@@ -1,10 +1,12 @@
-"""A learner's state as a checkpoint holds it: everything needed to continue a run exactly."""
+"""A learner's state as a checkpoint holds it: everything needed to continue a run exactly.
+
+``learner`` is a ``selfteach.learner.SelfTeacher`` (which calls these from its ``state_dict``/``load_state_dict``)."""
 
 from __future__ import annotations
 
 import time
 from dataclasses import asdict
-from typing import TYPE_CHECKING
+from typing import Any
 
 from ..nets.ensemble import network_from_state
 from ..nets.scaling import ScaledNetwork
@@ -13,13 +15,10 @@ from ..search.sources import Sets
 from ..tasks.examples import Examples
 from .records import PhaseTimers
 
-if TYPE_CHECKING:
-    from ..learner import SelfTeacher
-
 __all__ = ["learner_state", "load_learner_state"]
 
 
-def learner_state(learner: SelfTeacher) -> dict:
+def learner_state(learner: Any) -> dict:
     """Everything needed to continue this run exactly: weights, optimizer, D, C, counters, RNG, the parts' state."""
     return {
         "network": learner.network.state(),
@@ -45,7 +44,7 @@ def learner_state(learner: SelfTeacher) -> dict:
     }
 
 
-def load_learner_state(learner: SelfTeacher, state: dict) -> None:
+def load_learner_state(learner: Any, state: dict) -> None:
     """Continue from ``state_dict()``. ``learner.network``, ``learner.model`` and ``learner.optimizer`` become new objects:
     re-read them after this call, never keep the old ones."""
     # The rebuilt network grows from the learner's generator, as the original did.

@@ -1,4 +1,4 @@
-"""A run's records and summaries: what each selection step measured (metrics.jsonl, TensorBoard) and the
+"""A run's records and summaries (the run machinery, ``selfteach.run``, writes them to files): what each selection step measured (metrics.jsonl, TensorBoard) and the
 run's summary (summary.json). The loop (``selfteach.learner``) hands them its state; nothing here changes it."""
 
 from __future__ import annotations
