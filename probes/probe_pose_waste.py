@@ -26,6 +26,7 @@ import torch
 
 from selfteach.build import build_task, seed_everything
 from selfteach.cli import compose_settings
+from selfteach.config.settings import ExplorationSettings
 from selfteach.search.creation import Creation
 from selfteach.search.reachability import Reachability, unit_cube
 
@@ -66,7 +67,9 @@ def main() -> None:
     for seed in [int(v) for v in args.seeds.split(",")]:
         generator = torch.Generator().manual_seed(seed)
         started = time.perf_counter()
-        creation = Creation(task, s.creation, reachability=rule, goals=args.goals)
+        creation = Creation(
+            task, s.creation, reachability=rule, goals=ExplorationSettings(goals=args.goals).goal_settings()
+        )
         # the seed example: the first of random box samples the teacher answers
         while True:
             first = creation.random_positions(20, generator)

@@ -17,7 +17,7 @@ from .nets.network import GrowingMLP
 from .nets.scaling import Scaling
 from .search.committee import Committee
 from .search.creation import Creation
-from .search.lessons import GoalPaths, LessonSource, make_lessons
+from .search.lessons import LessonSource, make_lessons
 from .search.reachability import Reachability
 from .search.selection import Selection
 from .search.sources import BoxSamples, Breeding, CandidateSource, GridPool, Passive
@@ -97,11 +97,7 @@ def build_learner(
         committee=Committee(c.committee) if c.committee.size else None,
         reachability=Reachability(c.reachability) if c.reachability.enabled else None,
         lessons=lessons,
-        goals=e.goals,
-        paths=GoalPaths(task.low, task.high, e.path_steps, e.home_return) if e.goals == "paths" else None,
-        frontier_step=e.frontier_step,
-        frontier_end=e.frontier_end,
-        frontier_shrink=e.frontier_shrink,
+        goals=e.goal_settings(),
     )
     coverage = None
     if settings.logging.coverage_mm is not None:

@@ -13,7 +13,7 @@ Greek names follow the paper: λ is ``selection.lam``, ν is ``development.nu``,
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from numbers import Integral, Real
 from typing import Any, Dict, List, Optional
 
@@ -449,10 +449,13 @@ class LoggingSettings:
 
 @dataclass
 class ExplorationSettings:
-    """How the arm moves when it teaches itself (``lessons: movement``, METHOD.md §12)."""
+    """How the arm moves when it teaches itself (``lessons: movement`` or ``critic``, METHOD.md §12).
 
-    # radians: the standard deviation of the Gaussian noise added to each predicted joint angle (RV-M1, seed 0,
-    # rvm1_movement: 83 / 32 / 12 mm at 51 movements with 0.05 / 0.15 / 0.3; 2.5 and 3.2 mm at 251 with 0.3 and 0.6)
+    One section of the config for three consumers, each of which receives only its own fields: how a
+    movement is made (:meth:`motion`: the lesson sources' ``Motion``), where goals come from
+    (:meth:`goal_settings`: creation) and how a critic searches (:meth:`critic`: ``CriticLessons``)."""
+
+    # radians: the standard deviation of the Gaussian noise added to each predicted joint angle
     noise: float = setting(0.3, NONNEGATIVE)
     # lessons=movement: a noise that shrinks as D grows, linearly from noise with D empty to noise_end radians at
     # noise_shrink examples (and noise_end beyond); null: the noise stays exploration.noise
@@ -490,12 +493,69 @@ class ExplorationSettings:
     # search=directed: also learn the trials' located hands (METHOD.md §12), those whose bound is within
     # estimate_tolerance metres: the larger of the round's spare-equation residual and its step's miss, over
     # the round's best distance, times the trial's distance from the located hand plus that distance (RV-M1,
-    # 2 mm: kept estimates 0.6 mm off, median; not adopted by rvm1_critic, docs/TASKS.md "The critic")
+    # docs/REPRODUCTION.md §9)
     estimates: str = setting("none", Options(ESTIMATES))
     estimate_tolerance: float = setting(2e-3, POSITIVE)
     # the examples of D nearest the goal whose angles also start the search (directed: each shifted by the
     # net's Jacobian times the goal's offset from its position); 0: the net's answer alone
     neighbours: int = setting(0, NATURAL)
+
+    def motion(self) -> MotionSettings:
+        """The fields of how a movement is made."""
+        return MotionSettings(**_fields_of(self, MotionSettings))
+
+    def goal_settings(self) -> GoalSettings:
+        """The fields of where creation's goals come from."""
+        return GoalSettings(**_fields_of(self, GoalSettings))
+
+    def critic(self) -> CriticSettings:
+        """The fields of a critic's search."""
+        return CriticSettings(**_fields_of(self, CriticSettings))
+
+
+def _fields_of(section: Any, view: type) -> dict[str, Any]:
+    return {f.name: getattr(section, f.name) for f in fields(view)}
+
+
+@dataclass(frozen=True)
+class MotionSettings:
+    """How a movement is made (``exploration.*``): the lesson sources' ``Motion``."""
+
+    noise: float
+    noise_end: Optional[float]
+    noise_shrink: int
+    policy: str
+    weighting: str
+
+
+@dataclass(frozen=True)
+class GoalSettings:
+    """Where creation's goals come from (``exploration.*``)."""
+
+    goals: str
+    path_steps: int
+    home_return: float
+    frontier_step: float
+    frontier_end: Optional[float]
+    frontier_shrink: int
+
+
+@dataclass(frozen=True)
+class CriticSettings:
+    """How a critic searches a goal's angles (``exploration.*``)."""
+
+    search: str
+    trials: int
+    tolerance: float
+    give_up: str
+    population: int
+    probe: float
+    patience: int
+    newton: str
+    stop_at: str
+    estimates: str
+    estimate_tolerance: float
+    neighbours: int
 
 
 @dataclass

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import torch
 from torch import Tensor
 
-from ..config.settings import REPRODUCTIVITIES, SCHEDULES, CreationSettings
+from ..config.settings import REPRODUCTIVITIES, SCHEDULES, CreationSettings, ExplorationSettings, GoalSettings
 from ..tasks.task import Examples, GridTask, redraw_outside
 from .counts import CreationCounts
 from .estimate import Estimate
@@ -129,25 +129,21 @@ class Creation:
         committee=None,
         reachability: Reachability | None = None,
         lessons: LessonSource | None = None,
-        goals: str = "bred",
-        paths: GoalPaths | None = None,
-        frontier_step: float = 0.03,
-        frontier_end: float | None = None,
-        frontier_shrink: int = 0,
+        goals: GoalSettings | None = None,
     ) -> None:
         self.task = task
         # Who answers a goal (selfteach.search.lessons): the teacher by default, or the arm's own movement
         self.lessons: LessonSource = TeacherLessons(task) if lessons is None else lessons
         # bred (eq. 11-13) | uniform: drawn at random in the box | paths: goal babbling's | frontier: a bounded
         # step beyond D (frontier_goals), frontier_step metres at most
-        self.goals = goals
-        if goals == "paths" and paths is None:
-            raise ValueError("goals='paths' takes the GoalPaths it walks (paths=...)")
-        self.paths = paths  # goals=paths: goal babbling's paths, from D's first example (the home posture's movement)
-        self.frontier_step = float(frontier_step)
+        g = ExplorationSettings().goal_settings() if goals is None else goals
+        self.goals = g.goals
+        # goals=paths: goal babbling's paths, from D's first example (the home posture's movement)
+        self.paths = GoalPaths(task.low, task.high, g.path_steps, g.home_return) if g.goals == "paths" else None
+        self.frontier_step = float(g.frontier_step)
         # a shrinking step: linearly from frontier_step with D empty to frontier_end at frontier_shrink examples
-        self.frontier_end = None if frontier_end is None else float(frontier_end)
-        self.frontier_shrink = int(frontier_shrink)
+        self.frontier_end = None if g.frontier_end is None else float(g.frontier_end)
+        self.frontier_shrink = int(g.frontier_shrink)
         self.mu = float(settings.mu)
         self.offspring = int(settings.offspring)
         self.reproductivity = settings.reproductivity

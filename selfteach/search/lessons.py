@@ -21,7 +21,7 @@ from typing import Protocol, runtime_checkable
 import torch
 from torch import Tensor
 
-from ..config.settings import ExplorationSettings
+from ..config.settings import CriticSettings, ExplorationSettings, MotionSettings
 from ..tasks.capabilities import Movable, Searchable
 from ..tasks.interface import Task
 from ..tasks.task import Examples
@@ -151,7 +151,7 @@ class Motion:
     as ``unreachable``, no example.
     """
 
-    def __init__(self, task: Movable, settings: ExplorationSettings) -> None:
+    def __init__(self, task: Movable, settings: MotionSettings) -> None:
         self.task = task
         self.noise = float(settings.noise)
         self.noise_end = None if settings.noise_end is None else float(settings.noise_end)
@@ -226,7 +226,7 @@ class MovementLessons:
     rejects_goals = False
     moves = True
 
-    def __init__(self, task: Movable, settings: ExplorationSettings) -> None:
+    def __init__(self, task: Movable, settings: MotionSettings) -> None:
         self.task = task
         self.motion = Motion(task, settings)
         self.weighting = settings.weighting
@@ -327,9 +327,9 @@ class CriticLessons:
     moves = True
     weighs = False
 
-    def __init__(self, task: Searchable, settings: ExplorationSettings) -> None:
+    def __init__(self, task: Searchable, motion: MotionSettings, settings: CriticSettings) -> None:
         self.task = task
-        self.motion = Motion(task, settings)  # how a trial moves the arm, and the net's answers with noise
+        self.motion = Motion(task, motion)  # how a trial moves the arm, and the net's answers with noise
         # exploration.give_up=reject: a goal given up is never bred again, and creation.reachability learns from it
         self.rejects_goals = settings.give_up == "reject"
         self.kind = settings.search
@@ -729,12 +729,12 @@ def make_lessons(lessons: str, task: Task, exploration: ExplorationSettings) -> 
     if not isinstance(task, Movable):
         raise TypeError(f"lessons={lessons} moves the arm; the task {type(task).__name__} cannot move")
     if lessons == "movement":
-        return MovementLessons(task, exploration)
+        return MovementLessons(task, exploration.motion())
     if not isinstance(task, Searchable):
         raise TypeError(
             f"lessons=critic searches by the hand's position; the task {type(task).__name__} cannot be searched"
         )
-    return CriticLessons(task, exploration)
+    return CriticLessons(task, exploration.motion(), exploration.critic())
 
 
 def direction_efficiency_weights(

@@ -22,6 +22,11 @@ def planar():
     return build_task(compose_settings(["task=planar3", "task.offgrid_targets=5"]))
 
 
+def critic_of(task, exploration: ExplorationSettings) -> CriticLessons:
+    """The critic of ``exploration``'s motion and search settings on ``task``."""
+    return CriticLessons(task, exploration.motion(), exploration.critic())
+
+
 def inverse_jacobian(angles: torch.Tensor, error: float = 0.0) -> torch.Tensor:
     """d(θ1, θ2, θ3)/d(x, y) of planar3 at ``angles`` (3,), closed form; ``error`` rotates and stretches it, as
     a net's imperfect Jacobian would be."""
@@ -40,9 +45,7 @@ def inverse_jacobian(angles: torch.Tensor, error: float = 0.0) -> torch.Tensor:
 
 
 def critic_search(task, search: str, trials: int) -> CriticLessons:
-    return CriticLessons(
-        task, ExplorationSettings(search=search, noise=0.1, population=4, trials=trials, tolerance=1e-3)
-    )
+    return critic_of(task, ExplorationSettings(search=search, noise=0.1, population=4, trials=trials, tolerance=1e-3))
 
 
 @pytest.mark.parametrize("error", [0.0, 0.2])
@@ -117,7 +120,7 @@ def test_a_round_whose_probes_move_nothing_turns_to_newton_at_once(planar):
     start = completed[0] + torch.tensor([0.05, -0.04, 0.0], dtype=torch.float64)
     found = {}
     for newton in ("stalled", "unmoved"):
-        lessons = CriticLessons(planar, ExplorationSettings(trials=40, tolerance=1e-3, newton=newton))
+        lessons = critic_of(planar, ExplorationSettings(trials=40, tolerance=1e-3, newton=newton))
         for name, jacobian in (("none", torch.zeros(3, 2, dtype=torch.float64)), ("exact", inverse_jacobian(start))):
             found[newton, name] = lessons.search(
                 reached[0], start.unsqueeze(0), torch.Generator().manual_seed(0), 40, jacobian
@@ -151,7 +154,7 @@ def test_stopping_at_the_first_trial_within_the_tolerance_makes_no_trial_after_i
     completed, reached, _ = planar.reach(targets)
     starts = completed + 0.01 * torch.randn(12, 3, generator=draw, dtype=torch.float64)
     for stop_at in spent:
-        lessons = CriticLessons(planar, ExplorationSettings(trials=40, tolerance=3e-3, stop_at=stop_at))
+        lessons = critic_of(planar, ExplorationSettings(trials=40, tolerance=3e-3, stop_at=stop_at))
         for i, start in enumerate(starts):
             moved.clear()
             _, distance, n = lessons.search(
@@ -190,7 +193,7 @@ def jacobian_moving_by(a: torch.Tensor) -> torch.Tensor:
 def located_errors(planar, a: torch.Tensor, tolerance: float, goals: int = 10) -> list[tuple[float, float]]:
     """(true error, bound) of every hand the directed search located on the linear arm, for ``goals`` goals
     12-30 mm off the start, with the arm moved by a·u for a task-space step u."""
-    lessons = CriticLessons(
+    lessons = critic_of(
         planar, ExplorationSettings(trials=40, tolerance=1e-3, estimates="checked", estimate_tolerance=tolerance)
     )
     lessons.critic = linear_critic

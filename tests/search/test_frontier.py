@@ -6,7 +6,7 @@ import torch
 from test_lessons import forbid_ik, run_steps, tiny_critic
 
 from selfteach.build import build_task
-from selfteach.config.settings import CreationSettings
+from selfteach.config.settings import CreationSettings, ExplorationSettings
 from selfteach.search.creation import Creation, frontier_goals
 from selfteach.search.lessons import CriticLessons
 
@@ -61,10 +61,15 @@ def test_a_critic_searches_only_goals_within_the_step_of_d_and_never_asks_the_ik
 def test_a_shrinking_step_goes_linearly_from_the_first_step_to_its_end_and_stays_there():
     task = build_task(tiny_critic(1))
     creation = Creation(
-        task, CreationSettings(), goals="frontier", frontier_step=0.2, frontier_end=0.02, frontier_shrink=10
+        task,
+        CreationSettings(),
+        goals=ExplorationSettings(
+            goals="frontier", frontier_step=0.2, frontier_end=0.02, frontier_shrink=10
+        ).goal_settings(),
     )
     assert [round(creation.step_at(n), 12) for n in (0, 5, 10, 40)] == [0.2, 0.11, 0.02, 0.02]
-    assert Creation(task, CreationSettings(), goals="frontier", frontier_step=0.2).step_at(40) == 0.2
+    goals = ExplorationSettings(goals="frontier", frontier_step=0.2).goal_settings()
+    assert Creation(task, CreationSettings(), goals=goals).step_at(40) == 0.2
 
 
 def test_with_a_shrinking_step_every_goal_lies_within_the_step_of_its_round(monkeypatch):

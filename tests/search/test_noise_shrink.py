@@ -13,16 +13,16 @@ from selfteach.tasks.task import Examples
 
 def test_the_noise_goes_linearly_from_its_start_to_its_end_and_stays_there():
     s = tiny_movement(1, exploration__noise=0.3, exploration__noise_end=0.1, exploration__noise_shrink=10)
-    lessons = MovementLessons(build_task(s), s.exploration)
+    lessons = MovementLessons(build_task(s), s.exploration.motion())
     assert [round(lessons.motion.noise_at(n), 12) for n in (0, 5, 10, 40)] == [0.3, 0.2, 0.1, 0.1]
     s.exploration.noise_end, s.exploration.noise_shrink = None, 0
-    assert MovementLessons(build_task(s), s.exploration).motion.noise_at(40) == 0.3
+    assert MovementLessons(build_task(s), s.exploration.motion()).motion.noise_at(40) == 0.3
 
 
 def test_a_movement_spreads_the_answer_by_the_noise_of_ds_size(monkeypatch):
     s = tiny_movement(1, exploration__noise=0.3, exploration__noise_end=0.05, exploration__noise_shrink=100)
     task = build_task(s)
-    lessons = MovementLessons(task, s.exploration)
+    lessons = MovementLessons(task, s.exploration.motion())
     sent = []
     monkeypatch.setattr(
         lessons.motion,

@@ -86,7 +86,7 @@ def test_a_free_movement_example_lies_on_the_arm(task, policy, monkeypatch):
         raise AssertionError("the IK teacher was asked")
 
     monkeypatch.setattr(task.teacher, "label", refuse)
-    lessons = MovementLessons(task, ExplorationSettings(noise=0.3, policy=policy))
+    lessons = MovementLessons(task, ExplorationSettings(noise=0.3, policy=policy).motion())
     g = torch.Generator().manual_seed(3)
     goals = task.positions_of(torch.rand(200, 2, generator=g, dtype=torch.float64) * 0.3 + 0.05)
     counts = CreationCounts()
