@@ -222,8 +222,7 @@ class SelfTeacher:
         selects nothing ends the run, and the final fit may give it one more step."""
         rank_corr = float("nan")
         if reason is None and self.source.selects:
-            left = self.budget.left(self.counts)
-            count = min(self.selection.lam, left) if self.source.pays_when_picked else self.selection.lam
+            count = self.source.picks(self.selection.lam, self.budget.left(self.counts))
             step = Step(self.model, self.generator, self.step, self.selection.lam, count, self.budget)
             rank_corr = self.source.fill(self.sets, step)
             if self._select(count) == 0:

@@ -94,6 +94,10 @@ class CandidateSource(Protocol):
 
     def start(self, seed_examples: int, generator: torch.Generator) -> Sets: ...
 
+    def picks(self, lam: int, left: int) -> int:
+        """How many candidates the coming selection takes: λ, or (a pick costs a query) no more than ``left``."""
+        return min(lam, left) if self.pays_when_picked else lam
+
     def fill(self, sets: Sets, step: Step) -> float: ...
 
     def picked(self, sets: Sets, chosen: Tensor) -> Examples: ...
@@ -132,6 +136,9 @@ class Breeding:
 
     def __init__(self, task: Task, creation: Creation, lessons: LessonSource, every_step: bool = False) -> None:
         self.task, self.creation, self.lessons, self.every_step = task, creation, lessons, every_step
+
+    def picks(self, lam: int, left: int) -> int:
+        return lam  # C's children were asked (and counted) when they were bred
 
     def start(self, seed_examples: int, generator: torch.Generator) -> Sets:
         counts = CreationCounts()
@@ -187,6 +194,9 @@ class _Pool:
     def __init__(self, task: Task, lessons: LessonSource, kind: str, needs_labels: bool) -> None:
         self.task, self.lessons, self.kind = task, lessons, kind
         self.pays_when_picked = not needs_labels
+
+    def picks(self, lam: int, left: int) -> int:
+        return min(lam, left) if self.pays_when_picked else lam
 
     def answer(self, sets: Sets, chosen: Tensor) -> tuple[Examples | None, Tensor]:
         """The teacher's answers to the picks (None: they are C's own rows) and the (len(chosen),) answered mask."""
@@ -284,6 +294,9 @@ class Passive:
 
     def __init__(self, task: Task) -> None:
         self.task = task
+
+    def picks(self, lam: int, left: int) -> int:
+        return 0  # D is fixed
 
     def start(self, seed_examples: int, generator: torch.Generator) -> Sets:
         counts = CreationCounts()
