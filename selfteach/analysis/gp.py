@@ -25,7 +25,7 @@ import numpy as np
 import torch
 
 from ..config.settings import TaskSettings
-from ..tasks.task import ArmTask, build_task_of
+from ..tasks.task import GridTask, build_task_of
 from .loop import require_peers, run_reference
 from .pool import Pool
 
@@ -146,16 +146,15 @@ class GPReference:
         return {"hidden_sizes": [], "epochs": 0, "kernel": str(model.kernel_)}
 
 
-def run_gp(settings: GPSettings, task_settings: TaskSettings, run_dir: str | Path, task: ArmTask | None = None) -> dict:
+def run_gp(
+    settings: GPSettings, task_settings: TaskSettings, run_dir: str | Path, task: GridTask | None = None
+) -> dict:
     """One run of a GP method (:data:`GP_PEERS`) into ``run_dir``; returns its summary (as ``summary.json``)."""
     require_peers("sklearn")
     reference = GPReference(settings)
     if task_settings.output_code.kind != "real":
         raise ValueError("the GP regresses real outputs: task.output_code.kind must be 'real'")
-    built = task or build_task_of(task_settings, dtype=torch.float64)  # an arm's task of any kind (ik, pose)
-    if not isinstance(built, ArmTask):
-        raise ValueError(f"task.kind={task_settings.kind}: the peers learn an arm's joint angles; this task is no arm")
-    task = built
+    task = task or build_task_of(task_settings, dtype=torch.float64)  # a task of any kind (ik, pose, ball, ...)
     start = time.perf_counter()  # the run's clock starts with learning, after the task is built, as ours does
     config = {
         "name": settings.method,

@@ -28,7 +28,7 @@ import torch
 
 from ..learner import run_summary
 from ..tasks.metrics import evaluate
-from ..tasks.task import ArmTask, Examples
+from ..tasks.task import Examples, GridTask
 from .pool import Pool
 
 __all__ = [
@@ -55,7 +55,7 @@ def require_peers(*modules: str) -> list:
         raise ImportError(f"the comparison's references need {' and '.join(modules)}: {INSTALL_HINT} ({err})") from err
 
 
-def box_inputs(task: ArmTask, positions: torch.Tensor, centred: bool = False) -> np.ndarray:
+def box_inputs(task: GridTask, positions: torch.Tensor, centred: bool = False) -> np.ndarray:
     """The coded coordinates of positions (N, D) scaled to the box: in [0, 1], or with ``centred`` in [-1, 1]
     (the nets' centred coordinates, ``network.input_scaling=centred``)."""
     low, high = task.low[task.axes], task.high[task.axes]
@@ -74,7 +74,7 @@ class Predictor:
         return torch.from_numpy(out.reshape(inputs.shape[0], -1))
 
 
-def score(model, task: ArmTask, sets: Sequence[tuple[str, Examples, np.ndarray]]) -> dict:
+def score(model, task: GridTask, sets: Sequence[tuple[str, Examples, np.ndarray]]) -> dict:
     """The task's metrics of a fitted ``model`` on each ``(prefix, examples, inputs)``, keys prefixed: the
     examples' inputs replaced by the reference's own (``inputs``, the scaled positions)."""
     net = Predictor(model)
@@ -124,7 +124,7 @@ class Reference(Protocol):
 
 
 def run_reference(
-    reference: Reference, task: ArmTask, run_dir: str | Path, config: dict, start: float | None = None
+    reference: Reference, task: GridTask, run_dir: str | Path, config: dict, start: float | None = None
 ) -> dict:
     """Run ``reference`` on ``task`` into ``run_dir`` (``config``, plain data, as its config.yaml); its summary.
 

@@ -49,7 +49,7 @@ import yaml
 
 from ..config.resources import config_dir
 from ..config.settings import CodeSettings, TaskSettings
-from ..tasks.task import ArmTask, build_task_of
+from ..tasks.task import GridTask, build_task_of
 from .gp import GP_DESCRIPTIONS, GP_PEERS, gp_settings, run_gp
 from .loop import INSTALL_HINT, require_peers, run_reference
 from .pool import Pool
@@ -322,16 +322,13 @@ class PeerReference:
 
 
 def run_peer(
-    settings: PeerSettings, task_settings: TaskSettings, run_dir: str | Path, task: ArmTask | None = None
+    settings: PeerSettings, task_settings: TaskSettings, run_dir: str | Path, task: GridTask | None = None
 ) -> dict:
     """One peer run into ``run_dir`` (the reference loop, :func:`selfteach.analysis.loop.run_reference`); its
     summary (as ``summary.json``)."""
     require_peers()
     check_peer(settings, task_settings)
-    built = task or build_task_of(task_settings, dtype=torch.float64)  # an arm's task of any kind (ik, pose)
-    if not isinstance(built, ArmTask):
-        raise ValueError(f"task.kind={task_settings.kind}: the peers learn an arm's joint angles; this task is no arm")
-    task = built
+    task = task or build_task_of(task_settings, dtype=torch.float64)  # a task of any kind (ik, pose, ball, ...)
     start = time.perf_counter()  # the run's clock starts with learning, after the task is built, as ours does
     reference = PeerReference(settings)
     config = {
