@@ -8,13 +8,14 @@ happen: any other exception (an AttributeError three steps in) fails its cell.
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import re
 
 import pytest
 from helpers import composed
 
-from selfteach.build import build_learner, build_task, seed_everything
+from selfteach.build import build_learner, build_task, network_dtype, seed_everything
 from selfteach.config.errors import ConfigError
 from selfteach.run.experiment import run_experiment
 from selfteach.run.validation import validate_settings
@@ -60,6 +61,17 @@ CELLS = list(itertools.product(TASKS, LESSONS, SOURCES, COVERAGE))
 NAMED = re.compile(r"^[a-z_]+(\.[a-z_0-9]+)*(: |=)\S")
 
 
+_TASKS: dict[str, object] = {}
+
+
+def task_of(settings):
+    """The task of ``settings``, built once per task settings and dtype (a pose's reference set takes IK solves)."""
+    key = repr((dataclasses.asdict(settings.task), network_dtype(settings)))
+    if key not in _TASKS:
+        _TASKS[key] = build_task(settings)
+    return _TASKS[key]
+
+
 def settings_of(task: str, lessons: str, source: str, coverage: str):
     return composed(*TASKS[task], *LESSONS[lessons], *SOURCES[source], *COVERAGE[coverage], *SMALL)
 
@@ -70,7 +82,7 @@ def test_every_cell_runs_three_steps_or_is_refused_by_name(task, lessons, source
     try:
         validate_settings(settings)
         # what a budget cannot keep is known once the task's grid is (a method that labels it up front)
-        learner = build_learner(settings, build_task(settings), seed_everything(settings.seed, 1))
+        learner = build_learner(settings, task_of(settings), seed_everything(settings.seed, 1))
     except ConfigError as err:
         assert err.problems and all(NAMED.match(p) for p in err.problems), err.problems
         run_dir = tmp_path / "run"
@@ -100,7 +112,7 @@ def test_the_matrix_holds_what_each_capability_promises():
         return []
 
     for task in TASKS:
-        cls = type(build_task(settings_of(task, "teacher", "genetic", "off")))
+        cls = type(task_of(settings_of(task, "teacher", "genetic", "off")))
         assert refused(task, "teacher", "genetic", "off") == []  # every task runs the paper's loop
         coverage = refused(task, "teacher", "genetic", "on")
         assert (coverage == []) == issubclass(cls, Covering), coverage
