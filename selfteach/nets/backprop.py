@@ -7,7 +7,9 @@ this instead. The learner's network is K = 1; the committee (and an ensemble) is
 one shape trained as one model: the same batched matrix products with a leading member axis.
 
 The weights of every layer of every member live in one flat vector θ (all weight blocks W_l of
-shape (K, out, in) first, then all bias blocks b_l of shape (K, out)), the gradient in one flat
+shape (K, out, in) first, then the skip readouts R_l (K, O, h_l) of a net grown in depth
+(:meth:`GrowingMLP.insert`: the output reads those hidden layers too), then all bias blocks b_l of
+shape (K, out)), the gradient in one flat
 buffer of the same layout, and a pass is a fixed sequence of ``out=`` products into activations
 allocated once: no allocation, no float(), no per-parameter Python loop per evaluation. The
 hidden units are sigmoid (eq. 4), the outputs sigmoid or identity.
@@ -16,7 +18,7 @@ The objective is eq. 6 summed over the training set, each member's examples weig
 (bootstrap counts; 1 without), plus an optional L2 penalty on the weights (not the biases), as
 scikit-learn's MLPRegressor has it up to its constant factor 1/(2N):
 
-    F(θ) = Σ_k Σ_p c_kp Σ_i (y_pi − f_ki(x_p; θ_k))² + α Σ_k Σ_l ‖W_kl‖²
+    F(θ) = Σ_k Σ_p c_kp Σ_i (y_pi − f_ki(x_p; θ_k))² + α Σ_k (Σ_l ‖W_kl‖² + Σ_l ‖R_kl‖²)
 
 The members interact only through F being one sum. ``tests/nets/test_backprop.py`` and
 ``tests/search/test_committee.py`` check the gradient against autograd's (K = 1, K > 1, after growth).
@@ -57,9 +59,11 @@ class FlatMLP:
         example_weights: Tensor | None = None,
         identity_output: bool | None = None,
         dtype: torch.dtype | None = None,
+        skip_layers: Sequence[int] = (),
     ) -> None:
         if network is not None:
             sizes = [network.in_features, *network.hidden_sizes, network.out_features]
+            skip_layers = members_of(network)[0].skip_layers
             identity_output = network.output_activation == "identity"
             dtype = network.dtype
             members = len(members_of(network))
@@ -75,12 +79,19 @@ class FlatMLP:
         self.weight_decay = float(weight_decay)
         self.identity_output = True if identity_output is None else bool(identity_output)
         self.shapes = [(o, i) for i, o in zip(self.sizes[:-1], self.sizes[1:])]  # (out, in) per layer
-        self.num_weight_entries = k * sum(o * i for o, i in self.shapes)
+        # the hidden layers (0 = the first) the output layer reads besides the top one, and their readouts' shapes
+        self.skip_layers = [int(layer) for layer in skip_layers]
+        if any(not 0 <= layer < len(self.sizes) - 3 for layer in self.skip_layers):
+            raise ValueError(f"skip_layers {self.skip_layers} must be hidden layers below the top of {self.sizes}")
+        self.skip_shapes = [(self.sizes[-1], self.sizes[layer + 1]) for layer in self.skip_layers]
+        self.member_weight_entries = sum(o * i for o, i in self.shapes + self.skip_shapes)  # the decayed part
+        self.num_weight_entries = k * self.member_weight_entries
         size = self.num_weight_entries + k * sum(o for o, _ in self.shapes)
         self.theta = torch.zeros(size, dtype=dtype)
         self.grad = torch.zeros(size, dtype=dtype)
         self.weights, self.biases = self._views(self.theta)
         self.grad_weights, self.grad_biases = self._views(self.grad)
+        self.skips, self.grad_skips = self._skip_views(self.theta), self._skip_views(self.grad)
         self.weights_t = [w.transpose(1, 2) for w in self.weights]
         self.bias_rows = [b.unsqueeze(1) for b in self.biases]  # (K, 1, out): broadcast over examples
         self.theta_weights = self.theta[: self.num_weight_entries]
@@ -92,6 +103,8 @@ class FlatMLP:
                     for lin, w, b in zip(net.layers, self.weights, self.biases):
                         w[k].copy_(lin.weight)
                         b[k].copy_(lin.bias)
+                    for r, weight in zip(self.skips, net.skips):
+                        r[k].copy_(weight)
         self.evaluations = 0
 
     @classmethod
@@ -105,8 +118,10 @@ class FlatMLP:
         example_weights: Tensor | None = None,
         identity_output: bool = True,
         dtype: torch.dtype = torch.float64,
+        skip_layers: Sequence[int] = (),
     ) -> FlatMLP:
-        """K = ``members`` nets of layer sizes ``sizes`` ([in, hidden..., out]); θ starts at zero."""
+        """K = ``members`` nets of layer sizes ``sizes`` ([in, hidden..., out]) whose output also reads
+        the hidden layers ``skip_layers``; θ starts at zero."""
         return cls(
             None,
             inputs,
@@ -117,17 +132,28 @@ class FlatMLP:
             example_weights=example_weights,
             identity_output=identity_output,
             dtype=dtype,
+            skip_layers=skip_layers,
         )
 
     def _views(self, flat: Tensor) -> tuple[list[Tensor], list[Tensor]]:
+        """The chain's weight blocks (K, out, in) and bias blocks (K, out) of a vector in θ's layout."""
         k, weights, biases, offset = self.members, [], [], 0
         for o, i in self.shapes:
             weights.append(flat[offset : offset + k * o * i].view(k, o, i))
             offset += k * o * i
+        offset = self.num_weight_entries  # the skip readouts lie between the chain's weights and the biases
         for o, _ in self.shapes:
             biases.append(flat[offset : offset + k * o].view(k, o))
             offset += k * o
         return weights, biases
+
+    def _skip_views(self, flat: Tensor) -> list[Tensor]:
+        """The skip readouts' blocks (K, O, h_l) of a vector in θ's layout (none for a plain MLP)."""
+        k, skips, offset = self.members, [], self.members * sum(o * i for o, i in self.shapes)
+        for o, i in self.skip_shapes:
+            skips.append(flat[offset : offset + k * o * i].view(k, o, i))
+            offset += k * o * i
+        return skips
 
     def set_data(self, inputs: Tensor, targets: Tensor, example_weights: Tensor | None = None) -> None:
         """(Re)size the buffers for a training set; ``example_weights`` (K, N) per member, None: all 1."""
@@ -172,6 +198,7 @@ class FlatMLP:
         two_d = self.members == 1
         view = (lambda t: t[0]) if two_d else (lambda t: t)
         self._addmm = torch.addmm if two_d else torch.baddbmm
+        self._addmm_ = torch.Tensor.addmm_ if two_d else torch.Tensor.baddbmm_  # in place: out += a @ b
         self._mm = torch.mm if two_d else torch.bmm
         self._rows = 0 if two_d else 1  # the example axis
         self._acts = [view(a) for a in self.acts]
@@ -186,6 +213,12 @@ class FlatMLP:
         self._bias_rows = [b[0] for b in self.biases] if two_d else self.bias_rows
         self._grad_weights = [view(w) for w in self.grad_weights]
         self._grad_biases = [view(b) for b in self.grad_biases]
+        self._skips = [view(r) for r in self.skips]
+        self._skips_t = [r.transpose(-1, -2) for r in self._skips]
+        self._grad_skips = [view(r) for r in self.grad_skips]
+        self._skip_acts = [self._acts[layer + 1] for layer in self.skip_layers]
+        # per hidden layer: the skip readouts (index into the skip lists) that feed the output from it
+        self._skip_of = {layer: j for j, layer in enumerate(self.skip_layers)}
         self._example_weights = None if self.example_weights is None else view(self.example_weights)
 
     def initialise(self, scale: float, generator: torch.Generator | None) -> None:
@@ -197,7 +230,7 @@ class FlatMLP:
         """(K, n_k): member k's entries of θ in this layout (every weight block, then every bias block),
         its weights first: row k lists member k's own parameter vector."""
         k, offset, weight_index, bias_index = self.members, 0, [], []
-        for o, i in self.shapes:
+        for o, i in self.shapes + self.skip_shapes:
             weight_index.append(torch.arange(offset, offset + k * o * i).view(k, o * i))
             offset += k * o * i
         for o, _ in self.shapes:
@@ -225,8 +258,11 @@ class FlatMLP:
             if layer < last:
                 torch.sigmoid(out, out=out)
                 torch.addcmul(out, out, out, value=-1.0, out=self._slopes[layer])
-            elif not self.identity_output:
-                torch.sigmoid(out, out=out)
+            else:
+                for a, r_t in zip(self._skip_acts, self._skips_t):  # the skip readouts (none in a plain MLP)
+                    self._addmm_(out, a, r_t)
+                if not self.identity_output:
+                    torch.sigmoid(out, out=out)
         return self.acts[-1]
 
     def loss_and_grad(self) -> Tensor:
@@ -246,6 +282,9 @@ class FlatMLP:
             torch.addcmul(out, out, out, value=-1.0, out=self._output_slope)
             d.mul_(self._output_slope)
         mm, rows = self._mm, self._rows
+        d_out = self._deltas[last]
+        for a, g in zip(self._skip_acts, self._grad_skips):
+            mm(self._deltas_t[last], a, out=g)
         for layer in range(last, -1, -1):
             d = self._deltas[layer]
             mm(self._deltas_t[layer], self._acts[layer], out=self._grad_weights[layer])
@@ -253,6 +292,9 @@ class FlatMLP:
             if layer > 0:
                 prev = self._deltas[layer - 1]
                 mm(d, self._weights[layer], out=prev)
+                j = self._skip_of.get(layer - 1)
+                if j is not None:  # hidden layer layer-1 feeds the output through its skip readout too
+                    self._addmm_(prev, d_out, self._skips[j])
                 prev.mul_(self._slopes[layer - 1])
         if self.weight_decay:
             self.grad_weights_flat.add_(self.theta_weights, alpha=2.0 * self.weight_decay)
@@ -298,11 +340,14 @@ class FlatMLP:
         a = inputs.to(self.dtype)
         if self.members > 1:
             a = a.unsqueeze(0).expand(self.members, -1, -1)
-        last = len(self.shapes) - 1
+        last, hidden = len(self.shapes) - 1, []
         for layer in range(last + 1):
-            a = self._addmm(self._bias_rows[layer], a, self._weights_t[layer])
-            if layer < last or not self.identity_output:
-                a = torch.sigmoid(a)
+            out = self._addmm(self._bias_rows[layer], a, self._weights_t[layer])
+            if layer == last:
+                for j, skip in enumerate(self.skip_layers):
+                    out = self._addmm(out, hidden[skip], self._skips_t[j])
+            a = torch.sigmoid(out) if layer < last or not self.identity_output else out
+            hidden.append(a)
         return a if self.members > 1 else a.unsqueeze(0)
 
     def write_back(self, network: GrowingMLP | GrowingEnsemble | None = None) -> None:
@@ -317,3 +362,5 @@ class FlatMLP:
                 for lin, w, b in zip(net.layers, self.weights, self.biases):
                     lin.weight.copy_(w[k])
                     lin.bias.copy_(b[k])
+                for weight, r in zip(net.skips, self.skips):
+                    weight.copy_(r[k])

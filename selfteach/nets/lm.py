@@ -64,7 +64,7 @@ class LevenbergMarquardt:
         k, dtype = flat.members, flat.dtype
         self.index = flat.member_index()  # (K, n_k): member k's entries of θ
         self.n = n = self.index.shape[1]
-        self.num_weight_entries = sum(o * i for o, i in flat.shapes)  # per member
+        self.num_weight_entries = flat.member_weight_entries  # per member (skip readouts included)
         self.decay = torch.zeros(n, dtype=dtype)
         self.decay[: self.num_weight_entries] = flat.weight_decay
         self.theta_k = torch.empty(k, n, dtype=dtype)  # member-major copy of θ
@@ -103,7 +103,7 @@ class LevenbergMarquardt:
             torch.mul(flat.residual, flat.example_weights, out=flat.weighted)
         f = (flat.weighted * flat.residual).sum(dim=(1, 2))
         if flat.weight_decay:
-            weights = torch.cat([w.reshape(flat.members, -1) for w in flat.weights], dim=1)
+            weights = torch.cat([w.reshape(flat.members, -1) for w in flat.weights + flat.skips], dim=1)
             f += flat.weight_decay * (weights * weights).sum(dim=1)
         return f
 
@@ -118,8 +118,19 @@ class LevenbergMarquardt:
             out = flat.acts[-1]
             delta = delta * (out - out * out).unsqueeze(1)
         w_off = sum(o * i for o, i in flat.shapes)
-        b_off = w_off + sum(o for o, _ in flat.shapes)
+        b_off = flat.member_weight_entries + sum(o for o, _ in flat.shapes)
         w_end = w_off
+        out_delta = delta.permute(0, 2, 1, 3)  # (K, N, O, O): the output pre-activations'
+        skip_start = w_off
+        for layer, (o, i) in zip(flat.skip_layers, flat.skip_shapes):  # the skip readouts: out_delta ⊗ a_l
+            torch.mul(
+                out_delta.unsqueeze(-1),
+                flat.acts[layer + 1].view(k, n_ex, 1, 1, i),
+                out=self.jac[..., skip_start : skip_start + o * i].view(k, n_ex, n_out, o, i),
+            )
+            skip_start += o * i
+        skip_of = {layer: j for j, layer in enumerate(flat.skip_layers)}
+        output_delta = delta
         for layer in range(last, -1, -1):
             o, i = flat.shapes[layer]
             w_start, b_start = w_end - o * i, b_off - o
@@ -131,7 +142,10 @@ class LevenbergMarquardt:
             )
             self.jac[..., b_start:b_off].copy_(d)
             if layer > 0:
-                delta = torch.matmul(delta, flat.weights[layer].unsqueeze(1)) * flat.slopes[layer - 1].unsqueeze(1)
+                delta = torch.matmul(delta, flat.weights[layer].unsqueeze(1))
+                if layer - 1 in skip_of:  # hidden layer layer-1 feeds the output through its skip readout too
+                    delta = delta + torch.matmul(output_delta, flat.skips[skip_of[layer - 1]].unsqueeze(1))
+                delta = delta * flat.slopes[layer - 1].unsqueeze(1)
             w_end, b_off = w_start, b_start
         if self.root_weights is not None:
             self.jac.mul_(self.root_weights)

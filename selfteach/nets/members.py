@@ -81,7 +81,7 @@ class MemberLBFGS:
         self.scatter[self.gather] = torch.arange(self.gather.numel())
         self.theta = flat.theta[self.gather].view(self.members, self.n)
         self.grad = torch.zeros_like(self.theta)
-        self.num_weight_entries = sum(o * i for o, i in flat.shapes)  # per member: the decayed part of a row
+        self.num_weight_entries = flat.member_weight_entries  # per member: the decayed part of a row
         self.drivers = [LBFGS(self.theta[k], self.grad[k], _never, history) for k in range(self.members)]
         self.evaluations = 0
 

@@ -1,4 +1,5 @@
-"""The learner's network: a multilayer perceptron with sigmoid hidden units that can grow its hidden layers."""
+"""The learner's network: a multilayer perceptron with sigmoid hidden units that can grow its hidden layers
+in width (``grow``) and in depth (``insert``), both function preserving."""
 
 from __future__ import annotations
 
@@ -26,6 +27,20 @@ class GrowingMLP(nn.Module):
     ``function_preserving`` the new units start with zero outgoing weights, so the network computes
     exactly the same function right after growing and training carries on where it was.
 
+    ``insert`` grows in depth: a new top hidden layer between the last hidden layer and the output.
+    With sigmoid units no layer can be inserted as an exact identity (Net2Net's deeper operator is
+    exact only for piecewise-linear units; a near-identity sigmoid layer tanh(a·x)/a-style needs output
+    weights of order 1/a to be accurate, which the weight decay and the line search would not survive).
+    So the insertion is exact by a *skip readout*: the output layer keeps reading the old top layer
+    through its old weights (which become a skip block ``skips[j]``, a linear map from that hidden
+    layer to the output pre-activations), and reads the new layer through zero weights:
+
+        out = W_o a_top + Σ_{l ∈ skip_layers} R_l a_l + b_o,    a_top = σ(W a_{top−1} + b) (the new layer)
+
+    so right after ``insert`` the outputs are the old ones exactly (the new layer's incoming weights
+    are random, its outgoing zero, as a widened layer's new units are). A net with no skip layers
+    (every net that never inserted one) is the plain MLP, computed exactly as before.
+
     Args:
         in_features: number of input units (>= 1).
         out_features: number of output units (>= 1).
@@ -40,6 +55,8 @@ class GrowingMLP(nn.Module):
         dtype: floating dtype of the parameters.
         output_activation: ``"sigmoid"`` (eq. 4 on the output layer too: outputs in (0, 1)) or
             ``"identity"`` (linear output units, as regression MLPs have them; hidden units stay sigmoid).
+        skip_layers: hidden layers below the top whose activations the output layer reads too (the skip
+            readouts an ``insert`` leaves); their weights start at zero. Empty: the plain MLP.
     """
 
     def __init__(
@@ -54,9 +71,11 @@ class GrowingMLP(nn.Module):
         generator: torch.Generator | None = None,
         dtype: torch.dtype = torch.float32,
         output_activation: str = "sigmoid",
+        skip_layers: Sequence[int] = (),
     ) -> None:
         super().__init__()
         hidden = [int(h) for h in hidden]
+        skip_layers = [int(layer) for layer in skip_layers]
         if in_features < 1:
             raise ValueError(f"in_features must be >= 1, got {in_features}")
         if out_features < 1:
@@ -69,6 +88,11 @@ class GrowingMLP(nn.Module):
             raise ValueError(f"max_hidden={max_hidden} is smaller than a hidden size in {hidden}")
         if not dtype.is_floating_point:
             raise ValueError(f"dtype must be a floating dtype, got {dtype}")
+        if skip_layers != sorted(set(skip_layers)) or any(not 0 <= layer < len(hidden) - 1 for layer in skip_layers):
+            raise ValueError(
+                f"skip_layers must be distinct hidden layers below the top, in increasing order, in "
+                f"[0, {len(hidden) - 1}), got {skip_layers}"
+            )
 
         self.in_features = int(in_features)
         self.out_features = int(out_features)
@@ -88,14 +112,28 @@ class GrowingMLP(nn.Module):
             for linear in self.layers:
                 linear.weight.copy_(_uniform(tuple(linear.weight.shape), init_scale, generator, linear.weight))
                 linear.bias.copy_(_uniform(tuple(linear.bias.shape), init_scale, generator, linear.bias))
+        # the skip readouts (O, h_l), one per skip layer; none for a plain MLP (no state_dict entries then)
+        self.skip_layers = skip_layers
+        self.skips = nn.ParameterList(
+            nn.Parameter(torch.zeros(self.out_features, hidden[layer], dtype=dtype)) for layer in skip_layers
+        )
 
     def forward(self, x: Tensor) -> Tensor:
         """Map inputs ``(N, in_features)`` to outputs ``(N, out_features)`` (in (0, 1) for sigmoid outputs)."""
         x = x.to(self.dtype)
         *hidden, output = self.layers  # not layers[:-1]: slicing builds a new ModuleList every pass
-        for linear in hidden:
-            x = torch.sigmoid(linear(x))
-        x = output(x)
+        if self.skip_layers:
+            acts = []
+            for linear in hidden:
+                x = torch.sigmoid(linear(x))
+                acts.append(x)
+            x = output(x)
+            for layer, weight in zip(self.skip_layers, self.skips):
+                x = x + acts[layer] @ weight.T
+        else:
+            for linear in hidden:
+                x = torch.sigmoid(linear(x))
+            x = output(x)
         return x if self.output_activation == "identity" else torch.sigmoid(x)
 
     @property
@@ -107,6 +145,11 @@ class GrowingMLP(nn.Module):
     def num_weights(self) -> int:
         """All weights and biases; the per-presentation factor of T (weight modifications)."""
         return sum(p.numel() for p in self.parameters())
+
+    @property
+    def depth(self) -> int:
+        """The number of hidden layers."""
+        return len(self.layers) - 1
 
     def _check_layer(self, layer: int) -> None:
         if not 0 <= layer < len(self.layers) - 1:
@@ -154,12 +197,21 @@ class GrowingMLP(nn.Module):
             else:
                 extra_out = _uniform((w_out.shape[0], room), scale, g, w_out)
             new_w_out = torch.cat([w_out, extra_out], dim=1)
+            if layer in self.skip_layers:  # the skip readout of this layer: the same rule as its outgoing weights
+                j = self.skip_layers.index(layer)
+                r = self.skips[j]
+                extra_skip = torch.zeros((r.shape[0], room), dtype=r.dtype, device=r.device)
+                if not self.function_preserving:
+                    extra_skip = _uniform((r.shape[0], room), scale, g, r)
+                new_skip = torch.cat([r, extra_skip], dim=1)
 
         replacements = [
             (into, "weight", new_w_in, (slice(0, old_size), slice(None))),
             (into, "bias", new_b_in, (slice(0, old_size),)),
             (out_of, "weight", new_w_out, (slice(None), slice(0, old_size))),
         ]
+        if layer in self.skip_layers:
+            replacements.append((self.skips, str(j), new_skip, (slice(None), slice(0, old_size))))
         for module, name, value, old_block in replacements:
             old = getattr(module, name)
             new = nn.Parameter(value, requires_grad=old.requires_grad)
@@ -169,6 +221,42 @@ class GrowingMLP(nn.Module):
         into.out_features = new_size
         out_of.in_features = new_size
         return room
+
+    def insert(self, units: int) -> int:
+        """Insert a new top hidden layer of ``units`` units below the output; return ``units``.
+
+        Function preserving (always): the old output weights become the skip readout of the old top
+        layer, unchanged, and the output layer reads the new layer through zero weights (random ones
+        without ``function_preserving``), its bias kept; the new layer's incoming weights and biases are
+        uniform in ``[-new_unit_scale, new_unit_scale]`` from the generator. The old ``Linear`` modules
+        stay the same objects; the output layer is a new ``Linear`` (an optimizer that holds the old one
+        is not retargeted: insertion is for the converged optimisers, which keep no state).
+        """
+        units = int(units)
+        if units < 1:
+            raise ValueError(f"units must be >= 1, got units={units}")
+        if self.max_hidden is not None and units > self.max_hidden:
+            raise ValueError(f"a new layer of {units} units exceeds max_hidden={self.max_hidden}")
+        top = self.depth - 1
+        old_out = self.layers[-1]
+        width = old_out.in_features
+        g, scale = self.generator, self.new_unit_scale
+        hidden = nn.Linear(width, units, dtype=self.dtype)
+        output = nn.Linear(units, self.out_features, dtype=self.dtype)
+        with torch.no_grad():
+            hidden.weight.copy_(_uniform((units, width), scale, g, hidden.weight))
+            hidden.bias.copy_(_uniform((units,), scale, g, hidden.bias))
+            if self.function_preserving:
+                output.weight.zero_()
+            else:
+                output.weight.copy_(_uniform(tuple(output.weight.shape), scale, g, output.weight))
+            output.bias.copy_(old_out.bias)
+            skip = nn.Parameter(old_out.weight.detach().clone(), requires_grad=old_out.weight.requires_grad)
+        self.layers[-1] = hidden
+        self.layers.append(output)
+        self.skip_layers = [*self.skip_layers, top]
+        self.skips.append(skip)
+        return units
 
     def state(self) -> dict[str, Any]:
         """Checkpoint: constructor arguments, current hidden sizes and a copy of the weights.
@@ -186,6 +274,7 @@ class GrowingMLP(nn.Module):
             "function_preserving": self.function_preserving,
             "dtype": self.dtype,
             "output_activation": self.output_activation,
+            **({"skip_layers": list(self.skip_layers)} if self.skip_layers else {}),
             "state_dict": {k: v.detach().clone() for k, v in self.state_dict().items()},
         }
 
@@ -205,6 +294,7 @@ class GrowingMLP(nn.Module):
             generator=torch.Generator().manual_seed(0),
             dtype=state["dtype"],
             output_activation=state.get("output_activation", "sigmoid"),
+            skip_layers=state.get("skip_layers", ()),
         )
         net.load_state_dict(state["state_dict"])
         net.generator = generator
