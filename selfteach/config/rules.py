@@ -122,6 +122,23 @@ def _layer(s: ExperimentSettings, _task: Any) -> str | None:
     return None
 
 
+def _depth(s: ExperimentSettings, _task: Any) -> str | None:
+    d, n = s.development, s.network
+    if d.max_layers is None:
+        return (
+            None if d.deepen_at is None else "deepen_at is read only with growth in depth: set development.max_layers"
+        )
+    if d.max_layers < len(n.hidden):
+        return f"max_layers={d.max_layers} is below the {len(n.hidden)} hidden layers network.hidden starts with"
+    if s.adaptation.optimizer not in CONVERGED_OPTIMIZERS:
+        return f"growth in depth is for adaptation.optimizer=lbfgs or lm (it keeps no optimizer state), got {s.adaptation.optimizer}"
+    if d.deepen_at is None and n.max_hidden is None:
+        return "growth in depth inserts a layer at development.deepen_at units (else network.max_hidden): set one"
+    if d.layer != 0:
+        return f"with growth in depth the top layer widens: development.layer is unused, leave it at 0 (got {d.layer})"
+    return None
+
+
 def _class_balanced(s: ExperimentSettings, task: Any) -> str | None:
     if (
         s.creation.reproductivity == "class_balanced"
@@ -354,6 +371,18 @@ CROSS_RULES: tuple[CrossRule, ...] = (
         _full_fits,
     ),
     CrossRule("layer indexes a hidden layer", "development.layer", ("development.layer", "network.hidden"), _layer),
+    CrossRule(
+        "growth in depth",
+        "development.max_layers",
+        (
+            "development.max_layers",
+            "development.deepen_at",
+            "development.layer",
+            "network.hidden",
+            "adaptation.optimizer",
+        ),
+        _depth,
+    ),
     CrossRule(
         "class_balanced needs categories",
         "creation.reproductivity",

@@ -210,14 +210,14 @@ class SGDAdaptation(Adaptation):
             if (
                 development is not None
                 and development.due(epoch)
-                and network.can_grow(development.layer)
+                and development.can_grow(network)
                 and (
                     development.max_stages_per_step is None
                     or len(result.grown) < development.max_stages_per_step * steps
                 )
             ):
                 if development.observe(error, n, targets.shape[1]):
-                    if network.grow(development.nu, development.layer, optimizer):
+                    if development.grow(network, optimizer):
                         result.grown.append((epoch, network.hidden_sizes))
                         weights = network.num_weights
                         if full_batch:  # the old graph holds the replaced Parameters
@@ -412,7 +412,7 @@ class ConvergedAdaptation(Adaptation):
                 break
             if not development.after_convergence(run.loss, network, len(result.grown), steps):
                 break
-            if network.grow(development.nu, development.layer) == 0:
+            if development.grow(network) == 0:
                 break
             result.grown.append((iterations, network.hidden_sizes))
             if spent:

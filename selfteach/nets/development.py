@@ -1,4 +1,4 @@
-"""Development: the test that decides when the hidden layer grows (eq. 9)."""
+"""Development: the test that decides when the net grows (eq. 9), and the rule that says how: in width or in depth."""
 
 from __future__ import annotations
 
@@ -24,6 +24,14 @@ class Development:
     (docs/METHOD.md §5.1): :meth:`after_convergence` decides then. Growth stops on its own when the
     last ν units lowered the converged error by less than ``min_gain`` of it: more units no longer help.
 
+    How a stage grows (:meth:`plan`, :meth:`grow`): without growth in depth (``max_layers`` None, the
+    paper) it widens hidden layer ``layer`` by ν. With growth in depth it widens the *top* hidden layer
+    by ν while that layer holds fewer than ``deepen_at`` units (None: ``network.max_hidden``); once it
+    holds them, it inserts a new top layer of ν units (:meth:`GrowingMLP.insert`, function preserving
+    through a skip readout) while the net has fewer than ``max_layers`` hidden layers; at ``max_layers``
+    the top layer widens on to ``network.max_hidden``. The rule reads the net's shape alone, so it keeps
+    no state: a resumed run, whose net is restored with its shape, decides as the original did.
+
     Built from its :class:`~selfteach.config.settings.DevelopmentSettings`, which hold the defaults.
     """
 
@@ -37,6 +45,8 @@ class Development:
         self.criterion = settings.criterion
         self.min_gain = float(settings.min_gain)
         self.after_budget = bool(settings.after_budget)
+        self.max_layers = None if settings.max_layers is None else int(settings.max_layers)
+        self.deepen_at = None if settings.deepen_at is None else int(settings.deepen_at)
         self.reset()
 
     def reset(self) -> None:
@@ -65,15 +75,47 @@ class Development:
             return self.delta_avg < self.tolerance * error / (num_examples * num_outputs)
         return self.delta_avg < self.tolerance
 
+    def plan(self, network) -> tuple[str, int] | None:
+        """The growth a stage would take now: ``("widen", layer)``, ``("insert", top)`` (a new layer above
+        hidden layer ``top``) or None when nothing may grow (every layer the rule would widen is at its cap)."""
+        if self.max_layers is None:
+            return ("widen", self.layer) if network.can_grow(self.layer) else None
+        top = len(network.hidden_sizes) - 1
+        limit = network.max_hidden if self.deepen_at is None else self.deepen_at
+        if network.can_grow(top) and (limit is None or network.hidden_sizes[top] < limit):
+            return ("widen", top)
+        if len(network.hidden_sizes) < self.max_layers:
+            return ("insert", top)
+        return ("widen", top) if network.can_grow(top) else None
+
+    def can_grow(self, network) -> bool:
+        """Whether a stage could grow ``network`` now (:meth:`plan` is not None)."""
+        return self.plan(network) is not None
+
+    def grow(self, network, optimizer=None) -> int:
+        """Take one development stage on ``network`` (:meth:`plan`); the units it added (0: none could be).
+
+        ``optimizer`` (SGD, Adam) is retargeted by a widening; an insertion is refused with one (the
+        settings allow growth in depth with the converged optimisers only, which keep no state)."""
+        step = self.plan(network)
+        if step is None:
+            return 0
+        kind, layer = step
+        if kind == "widen":
+            return network.grow(self.nu, layer) if optimizer is None else network.grow(self.nu, layer, optimizer)
+        if optimizer is not None:
+            raise ValueError("growth in depth replaces the output layer: it needs adaptation.optimizer=lbfgs or lm")
+        return network.insert(self.nu)
+
     def after_convergence(self, error: float, network, stages: int, steps: int = 1) -> bool:
         """A phase converged with the precision not reached at ``error``; True if ν units should be added.
 
         ``stages``: development stages already taken in this phase; ``steps``: the selection steps the
         phase stands for (a full fit after capped phases that were not asked). No growth when development
-        is off, the layer is at ``max_hidden``, the per-step cap (times ``steps``) is spent, or the previous
+        is off, nothing may grow (:meth:`plan`), the per-step cap (times ``steps``) is spent, or the previous
         growth of this phase lowered the converged error by less than ``min_gain`` of it.
         """
-        if not self.enabled or not network.can_grow(self.layer):
+        if not self.enabled or not self.can_grow(network):
             return False
         if self.max_stages_per_step is not None and stages >= self.max_stages_per_step * steps:
             return False
