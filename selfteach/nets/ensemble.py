@@ -9,7 +9,9 @@ asks of a network it answers for the ensemble:
 - ``forward`` is the members' mean: prediction, criticality (eq. 10), selection and every metric
   see the mean; :meth:`member_outputs` gives each member's (K, N, O).
 - ``grow`` widens every member's ``Linear`` layers in place together, each member's new units drawn
-  from the generator in turn (function preserving as for one net: zero outgoing weights).
+  from the generator in turn (function preserving as for one net: zero outgoing weights); ``insert``
+  deepens every member by a new top hidden layer the same way (each member's skip readout keeps its
+  old output weights: :meth:`GrowingMLP.insert`).
 - Adaptation evaluates the K members in one batched pass (:class:`~selfteach.nets.backprop.FlatMLP`
   with a leading member axis on one flat θ). The objective is the sum of the members' own (each member
   fits D); by default one L-BFGS minimises the sum, with ``adaptation.member_histories: true`` each
@@ -51,12 +53,13 @@ class GrowingEnsemble(nn.Module):
             raise ValueError(f"an ensemble needs at least 2 members, got {len(members)}")
         first = members[0]
         for i, m in enumerate(members[1:], 1):
-            if (m.in_features, m.hidden_sizes, m.out_features, m.dtype, m.output_activation) != (
+            if (m.in_features, m.hidden_sizes, m.out_features, m.dtype, m.output_activation, m.skip_layers) != (
                 first.in_features,
                 first.hidden_sizes,
                 first.out_features,
                 first.dtype,
                 first.output_activation,
+                first.skip_layers,
             ):
                 raise ValueError(f"ensemble member {i} differs in shape, dtype or output activation from member 0")
         self.members = nn.ModuleList(members)
@@ -109,6 +112,14 @@ class GrowingEnsemble(nn.Module):
         return self._first().hidden_sizes
 
     @property
+    def skip_layers(self) -> list[int]:
+        return self._first().skip_layers
+
+    @property
+    def depth(self) -> int:
+        return self._first().depth
+
+    @property
     def num_weights(self) -> int:
         """Every member's weights and biases: the per-presentation factor of T (K nets are K times the work)."""
         return sum(m.num_weights for m in self.members)
@@ -122,6 +133,11 @@ class GrowingEnsemble(nn.Module):
         if len(set(added)) != 1:  # cannot happen: the members have one shape and one cap
             raise RuntimeError(f"ensemble members grew unequally: {added}")
         return added[0]
+
+    def insert(self, units: int) -> int:
+        """Insert a new top hidden layer of ``units`` units into every member (in member order, each drawing
+        its new layer's weights from its own generator); returns ``units``."""
+        return [m.insert(units) for m in self.members][0]
 
     def member_outputs(self, x: Tensor) -> Tensor:
         """Every member's outputs (K, N, out_features)."""
