@@ -75,18 +75,20 @@ class Development:
             return self.delta_avg < self.tolerance * error / (num_examples * num_outputs)
         return self.delta_avg < self.tolerance
 
-    def plan(self, network) -> tuple[str, int] | None:
-        """The growth a stage would take now: ``("widen", layer)``, ``("insert", top)`` (a new layer above
-        hidden layer ``top``) or None when nothing may grow (every layer the rule would widen is at its cap)."""
+    def plan(self, network) -> tuple[str, int, int] | None:
+        """The growth a stage would take now: ``("widen", layer, units)``, ``("insert", top, units)`` (a new
+        layer above hidden layer ``top``) or None when nothing may grow (the layer the rule would widen is at
+        its cap). A widening below ``deepen_at`` stops at it (fewer than ν units if ν would pass it)."""
         if self.max_layers is None:
-            return ("widen", self.layer) if network.can_grow(self.layer) else None
+            return ("widen", self.layer, self.nu) if network.can_grow(self.layer) else None
         top = len(network.hidden_sizes) - 1
+        width = network.hidden_sizes[top]
         limit = network.max_hidden if self.deepen_at is None else self.deepen_at
-        if network.can_grow(top) and (limit is None or network.hidden_sizes[top] < limit):
-            return ("widen", top)
-        if len(network.hidden_sizes) < self.max_layers:
-            return ("insert", top)
-        return ("widen", top) if network.can_grow(top) else None
+        if len(network.hidden_sizes) < self.max_layers and limit is not None:
+            if width < limit and network.can_grow(top):
+                return ("widen", top, min(self.nu, limit - width))
+            return ("insert", top, self.nu)
+        return ("widen", top, self.nu) if network.can_grow(top) else None
 
     def can_grow(self, network) -> bool:
         """Whether a stage could grow ``network`` now (:meth:`plan` is not None)."""
@@ -100,12 +102,12 @@ class Development:
         step = self.plan(network)
         if step is None:
             return 0
-        kind, layer = step
+        kind, layer, units = step
         if kind == "widen":
-            return network.grow(self.nu, layer) if optimizer is None else network.grow(self.nu, layer, optimizer)
+            return network.grow(units, layer) if optimizer is None else network.grow(units, layer, optimizer)
         if optimizer is not None:
             raise ValueError("growth in depth replaces the output layer: it needs adaptation.optimizer=lbfgs or lm")
-        return network.insert(self.nu)
+        return network.insert(units)
 
     def after_convergence(self, error: float, network, stages: int, steps: int = 1) -> bool:
         """A phase converged with the precision not reached at ``error``; True if ν units should be added.

@@ -272,7 +272,7 @@ def test_without_max_layers_the_rule_is_the_papers_one_layer():
         pass
     assert network.hidden_sizes == [6] and network.depth == 1 and rule.plan(network) is None
     rule, network = development(layer=1), net(hidden=(2, 2), max_hidden=4)
-    assert rule.plan(network) == ("widen", 1)
+    assert rule.plan(network) == ("widen", 1, 2)
     rule.grow(network)
     assert network.hidden_sizes == [2, 4]
 
@@ -282,6 +282,14 @@ def test_deepen_at_defaults_to_max_hidden_and_three_layers_chain():
     while rule.grow(network):
         pass
     assert network.hidden_sizes == [4, 4, 4] and network.skip_layers == [0, 1]
+
+
+def test_a_widening_stops_at_deepen_at_and_the_top_layer_widens_past_it_at_max_layers():
+    rule, network = development(max_layers=2, deepen_at=5, nu=3), net(hidden=(1,), max_hidden=9)
+    shapes = []
+    while rule.grow(network):
+        shapes.append(network.hidden_sizes)
+    assert shapes == [[4], [5], [5, 3], [5, 6], [5, 9]]
 
 
 def test_an_lbfgs_phase_grows_in_depth_on_convergence_and_lowers_the_error():
@@ -312,3 +320,31 @@ def test_growth_in_depth_is_refused_by_name_where_it_cannot_run():
     with pytest.raises(ConfigError, match="development.max_layers"):
         validate_settings(tiny(2, development__max_layers=2, network__max_hidden=None, **LBFGS, **SCALED))
     validate_settings(tiny(2, development__max_layers=2, **LBFGS, **SCALED))  # this one runs
+
+
+def test_a_run_grown_in_depth_resumes_bit_identical(tmp_path):
+    from helpers import records
+
+    from selfteach.config.settings import ExperimentSettings
+    from selfteach.run.checkpoint import load_checkpoint
+    from selfteach.run.experiment import run_experiment
+
+    settings = {
+        **LBFGS,
+        **SCALED,
+        "development__max_layers": 2,
+        "development__deepen_at": 2,
+        "development__nu": 2,
+        "adaptation__precision": 0.005,
+        "adaptation__max_iterations": 300,
+    }
+    run_experiment(tiny(6, **settings), tmp_path / "through")
+    state = load_checkpoint(tmp_path / "through").learner["network"]
+    assert len(state["hidden"]) == 2 and state["skip_layers"] == [0]  # it inserted a layer
+    run = tmp_path / "halves"
+    run_experiment(tiny(2, **settings), run)
+    again = ExperimentSettings(resume=str(run))
+    again.stopping.max_steps = 6
+    run_experiment(again, run)
+    assert records(run) == records(tmp_path / "through")
+    assert [r["net/hidden"] for r in records(run)] != [records(run)[0]["net/hidden"]] * len(records(run))
