@@ -308,8 +308,9 @@ class ConvergedAdaptation(Adaptation):
 
     Growth follows convergence only (eq. 9 read for a converged optimiser, docs/METHOD.md §5.1):
     a phase that converged with some unit still farther than ``precision`` from its target asks
-    ``development.after_convergence`` whether to add ν units; if so the net grows and the phase
-    goes on with a fresh driver. A spent budget never grows the net. T counts weights × patterns
+    ``development.after_convergence`` whether to grow; if so the net grows by development's rule
+    (``Development.grow``: ν units in width, or with growth in depth a new layer, docs/METHOD.md §13)
+    and the phase goes on with a fresh driver. A spent budget never grows the net. T counts weights × patterns
     for every function evaluation, line-search evaluations included, the same unit as an SGD
     epoch, and for LM also each step's Jacobian as one pass over D (the driver's
     ``passes_per_iteration``).
@@ -319,7 +320,7 @@ class ConvergedAdaptation(Adaptation):
     (:class:`~selfteach.nets.members.MemberLBFGS`) and is judged on its own units, else one driver
     minimises the sum and precision and ``atol`` are judged on every member's units together (every
     member within the precision puts their mean within it too; with bootstrap weights, on the
-    examples each member trains on). Growth widens every member, and T counts every member's weights.
+    examples each member trains on). Growth widens (or deepens) every member, and T counts every member's weights.
     """
 
     def __init__(self, settings: AdaptationSettings) -> None:
