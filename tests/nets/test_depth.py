@@ -348,3 +348,29 @@ def test_a_run_grown_in_depth_resumes_bit_identical(tmp_path):
     run_experiment(again, run)
     assert records(run) == records(tmp_path / "through")
     assert [r["net/hidden"] for r in records(run)] != [records(run)[0]["net/hidden"]] * len(records(run))
+
+
+def test_an_ensemble_run_grows_every_member_in_depth_and_its_model_predicts_the_mean(tmp_path):
+    from selfteach import load_model
+    from selfteach.run.checkpoint import load_checkpoint
+    from selfteach.run.experiment import run_experiment
+
+    settings = {
+        **LBFGS,
+        **SCALED,
+        "network__members": 3,
+        "development__max_layers": 2,
+        "development__deepen_at": 2,
+        "development__nu": 2,
+        "adaptation__precision": 0.005,
+        "adaptation__max_iterations": 300,
+    }
+    run_experiment(tiny(10, **settings), tmp_path)  # the members fill D for 6 steps, then grow
+    state = load_checkpoint(tmp_path).learner["network"]
+    assert len(state["members"]) == 3
+    assert all(len(m["hidden"]) == 2 and m["skip_layers"] == [0] for m in state["members"])
+    model = load_model(tmp_path)
+    assert isinstance(model.core, GrowingEnsemble) and model.core.skip_layers == [0]
+    positions = torch.tensor([[0.2, 0.0, 0.35], [0.15, 0.1, 0.4]])
+    units = model.input_code.encode(positions[:, model.axes])
+    assert torch.allclose(model.network(units), model.network.member_outputs(units).mean(dim=0))
