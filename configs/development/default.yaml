@@ -14,3 +14,4 @@ after_budget: false  # lbfgs, lm: a phase that spent its iterations above the pr
 # top layer of nu units is inserted, function preserving, up to max_layers hidden layers. null: one layer grows.
 max_layers: null
 deepen_at: null
+new_layer: null  # units of an inserted layer; null: nu

@@ -125,15 +125,17 @@ def _layer(s: ExperimentSettings, _task: Any) -> str | None:
 def _depth(s: ExperimentSettings, _task: Any) -> str | None:
     d, n = s.development, s.network
     if d.max_layers is None:
-        return (
-            None if d.deepen_at is None else "deepen_at is read only with growth in depth: set development.max_layers"
-        )
+        if d.deepen_at is not None or d.new_layer is not None:
+            return "deepen_at and new_layer are read only with growth in depth: set development.max_layers"
+        return None
     if d.max_layers < len(n.hidden):
         return f"max_layers={d.max_layers} is below the {len(n.hidden)} hidden layers network.hidden starts with"
     if s.adaptation.optimizer not in CONVERGED_OPTIMIZERS:
         return f"growth in depth is for adaptation.optimizer=lbfgs or lm (it keeps no optimizer state), got {s.adaptation.optimizer}"
     if d.deepen_at is None and n.max_hidden is None:
         return "growth in depth inserts a layer at development.deepen_at units (else network.max_hidden): set one"
+    if d.new_layer is not None and n.max_hidden is not None and d.new_layer > n.max_hidden:
+        return f"new_layer={d.new_layer} exceeds network.max_hidden={n.max_hidden}"
     if d.layer != 0:
         return f"with growth in depth the top layer widens: development.layer is unused, leave it at 0 (got {d.layer})"
     return None
@@ -377,8 +379,10 @@ CROSS_RULES: tuple[CrossRule, ...] = (
         (
             "development.max_layers",
             "development.deepen_at",
+            "development.new_layer",
             "development.layer",
             "network.hidden",
+            "network.max_hidden",
             "adaptation.optimizer",
         ),
         _depth,

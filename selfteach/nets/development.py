@@ -27,7 +27,7 @@ class Development:
     How a stage grows (:meth:`plan`, :meth:`grow`): without growth in depth (``max_layers`` None, the
     paper) it widens hidden layer ``layer`` by ν. With growth in depth it widens the *top* hidden layer
     by ν while that layer holds fewer than ``deepen_at`` units (None: ``network.max_hidden``); once it
-    holds them, it inserts a new top layer of ν units (:meth:`GrowingMLP.insert`, function preserving
+    holds them, it inserts a new top layer of ``new_layer`` units (None: ν) (:meth:`GrowingMLP.insert`, function preserving
     through a skip readout) while the net has fewer than ``max_layers`` hidden layers; at ``max_layers``
     the top layer widens on to ``network.max_hidden``. The rule reads the net's shape alone, so it keeps
     no state: a resumed run, whose net is restored with its shape, decides as the original did.
@@ -47,6 +47,7 @@ class Development:
         self.after_budget = bool(settings.after_budget)
         self.max_layers = None if settings.max_layers is None else int(settings.max_layers)
         self.deepen_at = None if settings.deepen_at is None else int(settings.deepen_at)
+        self.new_layer = self.nu if settings.new_layer is None else int(settings.new_layer)
         self.reset()
 
     def reset(self) -> None:
@@ -87,7 +88,7 @@ class Development:
         if len(network.hidden_sizes) < self.max_layers and limit is not None:
             if width < limit and network.can_grow(top):
                 return ("widen", top, min(self.nu, limit - width))
-            return ("insert", top, self.nu)
+            return ("insert", top, self.new_layer)
         return ("widen", top, self.nu) if network.can_grow(top) else None
 
     def can_grow(self, network) -> bool:

@@ -266,6 +266,15 @@ def test_the_rule_widens_the_top_layer_to_deepen_at_then_inserts_then_widens_on_
     assert network.skip_layers == [0]
 
 
+def test_new_layer_sets_the_inserted_layers_units():
+    rule, network = development(max_layers=2, deepen_at=4, new_layer=3), net(hidden=(4,), max_hidden=6)
+    assert rule.plan(network) == ("insert", 0, 3)
+    rule.grow(network)
+    assert network.hidden_sizes == [4, 3]
+    rule.grow(network)
+    assert network.hidden_sizes == [4, 5]  # then ν a stage
+
+
 def test_without_max_layers_the_rule_is_the_papers_one_layer():
     rule, network = development(), net(hidden=(2,), max_hidden=6)
     while rule.grow(network):
@@ -319,7 +328,11 @@ def test_growth_in_depth_is_refused_by_name_where_it_cannot_run():
         validate_settings(tiny(2, development__max_layers=1, network__hidden=[3, 3], **LBFGS, **SCALED))
     with pytest.raises(ConfigError, match="development.max_layers"):
         validate_settings(tiny(2, development__max_layers=2, network__max_hidden=None, **LBFGS, **SCALED))
-    validate_settings(tiny(2, development__max_layers=2, **LBFGS, **SCALED))  # this one runs
+    with pytest.raises(ConfigError, match="development.max_layers"):
+        validate_settings(tiny(2, development__new_layer=4, **LBFGS, **SCALED))  # new_layer without depth
+    with pytest.raises(ConfigError, match="development.max_layers"):
+        validate_settings(tiny(2, development__max_layers=2, development__new_layer=300, **LBFGS, **SCALED))
+    validate_settings(tiny(2, development__max_layers=2, development__new_layer=20, **LBFGS, **SCALED))  # this runs
 
 
 def test_a_run_grown_in_depth_resumes_bit_identical(tmp_path):
