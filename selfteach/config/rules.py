@@ -131,7 +131,10 @@ def _depth(s: ExperimentSettings, _task: Any) -> str | None:
     if d.max_layers < len(n.hidden):
         return f"max_layers={d.max_layers} is below the {len(n.hidden)} hidden layers network.hidden starts with"
     if s.adaptation.optimizer not in CONVERGED_OPTIMIZERS:
-        return f"growth in depth is for adaptation.optimizer=lbfgs or lm (it keeps no optimizer state), got {s.adaptation.optimizer}"
+        return (
+            f"growth in depth is for adaptation.optimizer=lbfgs or lm (it keeps no optimizer state), "
+            f"got {s.adaptation.optimizer}"
+        )
     if d.deepen_at is None and n.max_hidden is None:
         return "growth in depth inserts a layer at development.deepen_at units (else network.max_hidden): set one"
     if d.new_layer is not None and n.max_hidden is not None and d.new_layer > n.max_hidden:

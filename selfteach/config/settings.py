@@ -292,8 +292,8 @@ class DevelopmentSettings:
     # precision grows by ν too, as a converged one does (a slow tail is a stalled net); false: only convergence grows
     after_budget: bool = setting(False, SWITCH)
     # Growth in depth (nets/development.py, METHOD.md §13): a stage widens the top hidden layer by ν until it holds
-    # deepen_at units, then inserts a new top layer of new_layer units (function preserving) while the net has fewer than
-    # max_layers hidden layers; at max_layers the top widens on to network.max_hidden. None: no growth in depth.
+    # deepen_at units, then inserts a new top layer of new_layer units (function preserving) while the net has
+    # fewer than max_layers hidden layers; at max_layers the top widens on to network.max_hidden. None: no depth.
     max_layers: Optional[int] = setting(None, OrNone(COUNT))
     deepen_at: Optional[int] = setting(None, OrNone(COUNT))  # None: network.max_hidden
     new_layer: Optional[int] = setting(None, OrNone(COUNT))  # units of an inserted layer; None: ν

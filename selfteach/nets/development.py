@@ -27,10 +27,11 @@ class Development:
     How a stage grows (:meth:`plan`, :meth:`grow`): without growth in depth (``max_layers`` None, the
     paper) it widens hidden layer ``layer`` by ν. With growth in depth it widens the *top* hidden layer
     by ν while that layer holds fewer than ``deepen_at`` units (None: ``network.max_hidden``); once it
-    holds them, it inserts a new top layer of ``new_layer`` units (None: ν) (:meth:`GrowingMLP.insert`, function preserving
-    through a skip readout) while the net has fewer than ``max_layers`` hidden layers; at ``max_layers``
-    the top layer widens on to ``network.max_hidden``. The rule reads the net's shape alone, so it keeps
-    no state: a resumed run, whose net is restored with its shape, decides as the original did.
+    holds them, it inserts a new top layer of ``new_layer`` units (None: ν; :meth:`GrowingMLP.insert`,
+    function preserving through a skip readout) while the net has fewer than ``max_layers`` hidden
+    layers; at ``max_layers`` the top layer widens on to ``network.max_hidden``. The rule reads the net's
+    shape alone, so it keeps no state: a resumed run, whose net is restored with its shape, decides as
+    the original did.
 
     Built from its :class:`~selfteach.config.settings.DevelopmentSettings`, which hold the defaults.
     """

@@ -201,9 +201,9 @@ class ScaledNetwork(nn.Module):
     def refit_targets(self, targets: Tensor) -> None:
         """Refit the target scale on D and re-express the output layer in it (the same function).
 
-        With linear output units out = W h + b (+ Σ R_l a_l, the skip readouts, scaled as W) in the old scale (m0, s0) gives the coded target
+        With linear output units out = W h + b in the old scale (m0, s0) gives the coded target
         s0·out + m0; in the new one (m1, s1) the layer W' = W s0/s1, b' = (s0 b + m0 − m1)/s1 gives the
-        same. Before the first fit (m0, s0) = (0, 1): the net's raw outputs were the targets' scale."""
+        same (a net grown in depth scales its skip readouts R_l as W: out = W h + Σ R_l a_l + b). Before the first fit (m0, s0) = (0, 1): the net's raw outputs were the targets' scale."""
         previous = self.scaling.fit_targets(targets)
         if previous is None:
             return
