@@ -27,8 +27,8 @@ quick:
 # The queries each method needs to reach twice this method's final error, and their ratio to its own.
 reach: pose6_random_box
 # The default set: self-teaching, random picks from the box and from the reachable poses (the oracle),
-# and the ensemble of five.
-default: [pose6, pose6_random_box, pose6_random, pose6_k5]
+# the ensemble of five, and the learner that grows in depth.
+default: [pose6, pose6_random_box, pose6_random, pose6_k5, pose6_deep_wide]
 # family: the figures' colour; pool: box, random samples of the box (an unreachable pick costs a query),
 # or reachable, the oracle's (only the answered samples); learner: single or ensemble.
 # The Gaussian process (selfteach/analysis/gp.py) beside them, from the box's random samples and the
@@ -38,5 +38,7 @@ methods:
   pose6: {family: self-teaching}
   pose6_committee: {family: self-teaching}
   pose6_k5: {family: self-teaching, learner: ensemble}
+  pose6_deep: {family: self-teaching, description: "pose6 growing in depth: a second layer of 5 inserted at 50 units"}
+  pose6_deep_wide: {family: self-teaching, description: "pose6 growing in depth: a second layer of 20 inserted at 50 units"}
   pose6_random_box: {family: pool, pool: box}
   pose6_random: {family: pool}

@@ -123,6 +123,7 @@ CROSS_CASES = {
     "movements need an arm": {"lessons": "movement", "task.kind": "spirals"},
     "the task's own word on its movements": {"lessons": "movement", "task.kind": "pose", "creation.genes": "real"},
     "a critic needs a task it can search": {"lessons": "critic", "task.kind": "pose", "creation.genes": "real"},
+    "growth in depth": {"development.max_layers": 2},
     "coverage needs a task that measures it": {"logging.coverage_mm": 5.0, "task.kind": "spirals"},
     "movements need the genetic loop": {"lessons": "movement", "method": "passive"},
     "movements reject no goal to learn reachability from": {**MOVING, "creation.reachability.enabled": True},
