@@ -81,8 +81,8 @@ def test_a_baseline_changes_only_what_it_tests(name, changed):
 @pytest.mark.parametrize("task", ["pose6", "pose6_position"])
 def test_the_pose_methods_change_only_what_they_test(task):
     """Each pose method is its task's self-teaching run with one thing changed: the pool (random samples of the
-    box, or the oracle's reachable ones, picked at random), the ensemble, or the committee; the comparison's
-    quick budget and its reach reference fit its methods."""
+    box, or the oracle's reachable ones, picked at random), the ensemble, the committee, or (pose6) growth in
+    depth; the comparison's quick budget and its reach reference fit its methods."""
     base = composed(f"+experiment={task}")
     pool = ["creation.pool", "creation.source", "name", "selection.strategy"]
     changes = {
@@ -91,6 +91,9 @@ def test_the_pose_methods_change_only_what_they_test(task):
         f"{task}_k5": ["name", "network.members"],
         f"{task}_committee": ["creation.committee.size", "name"],
     }
+    if task == "pose6":
+        depth = ["development.deepen_at", "development.max_layers", "name", "network.max_hidden"]
+        changes |= {"pose6_deep": depth, "pose6_deep_wide": sorted([*depth, "development.new_layer"])}
     for name, changed in changes.items():
         s = composed(f"+experiment={name}")
         assert _differences(base, s) == changed, name
