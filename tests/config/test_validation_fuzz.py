@@ -130,6 +130,15 @@ breaks = st.lists(st.tuples(st.sampled_from(SECTIONS), st.sampled_from([None, 3,
 TEACHER = {"task.teacher.urdf", "task.teacher.end_link", "task.teacher.root_link"}
 DEPENDS = {
     "development.layer": {"network.hidden"},
+    # growth in depth: its row reads the depth settings, the net's layers and widths, and the optimizer
+    "development.max_layers": {
+        "development.deepen_at",
+        "development.new_layer",
+        "development.layer",
+        "network.hidden",
+        "network.max_hidden",
+        "adaptation.optimizer",
+    },
     "network.max_hidden": {"network.hidden"},
     "task.teacher.joints": TEACHER,
     "task.teacher.home": TEACHER,
