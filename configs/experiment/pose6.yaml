@@ -13,7 +13,7 @@
 # - a start region (docs/METHOD.md §5.8): the brood starts in half of each coordinate's range about the
 #   labelled poses' centroid and widens to the whole box by 300 queries.
 # Budget: 5,000 queries or 30 minutes; pose6_5000 is the schedule that fits 5,000 queries in that time.
-# What each choice gives: docs/REPRODUCTION.md §8.
+# Why each choice: docs/REPRODUCTION.md §8.
 # Use: selfteach-train +experiment=pose6
 defaults:
   - /experiment/rvm1_real
