@@ -355,11 +355,6 @@ class CriticLessons:
         distance = (reached - goal.to(torch.float64)).norm(dim=1)
         return torch.where(holds, distance, torch.full_like(distance, float("inf"))), completed
 
-    def answers(self, goals: Tensor, model) -> Tensor:
-        """The net's decoded answers (N, joints), float64, for ``goals`` (N, 3), without exploration noise."""
-        with torch.no_grad():
-            return self.task.decode_angles(model(self.task.encode_positions(goals))).to(torch.float64)
-
     def jacobians(self, goals: Tensor, model, step: float = 1e-3) -> Tensor:
         """The net's d(angles)/d(goal) (N, joints, coded axes) at ``goals`` (N, 3): central differences of its
         answer ``step`` metres either side along each coded axis, one-sided at the box's walls."""
@@ -370,7 +365,7 @@ class CriticLessons:
         shift[torch.arange(a), self.axes] = step
         plus = torch.minimum(g[:, None, :] + shift, high)
         minus = torch.maximum(g[:, None, :] - shift, low)
-        answers = self.answers(torch.cat([plus, minus], dim=1).reshape(-1, dims).to(goals.dtype), model)
+        answers = self.motion.answers(torch.cat([plus, minus], dim=1).reshape(-1, dims).to(goals.dtype), model)
         answers = answers.reshape(n, 2 * a, -1)
         width = (plus - minus)[:, torch.arange(a), self.axes]  # (N, a)
         return ((answers[:, :a] - answers[:, a:]) / width[:, :, None]).transpose(1, 2)
@@ -633,7 +628,7 @@ class CriticLessons:
         directed = self.kind == "directed" and model is not None and self.motion.policy == "prediction"
         starts: Tensor | None
         if directed:
-            starts, jacobians = self.answers(goals, model), self.jacobians(goals, model)
+            starts, jacobians = self.motion.answers(goals, model), self.jacobians(goals, model)
         else:
             starts = (
                 self.motion.angles_for(goals, model, generator, around) if self.motion.policy == "prediction" else None

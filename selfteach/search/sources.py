@@ -96,7 +96,7 @@ class CandidateSource(Protocol):
 
     def picks(self, lam: int, left: int) -> int:
         """How many candidates the coming selection takes: λ, or (a pick costs a query) no more than ``left``."""
-        return min(lam, left) if self.pays_when_picked else lam
+        ...
 
     def fill(self, sets: Sets, step: Step) -> float: ...
 

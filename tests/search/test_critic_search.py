@@ -108,7 +108,7 @@ def test_the_nets_jacobian_is_its_answers_derivative_through_the_codes_and_scali
     wall[0, 1] = high[1]
     inside = wall.clone()
     inside[0, 1] -= 1e-3
-    step = lessons.answers(wall, model) - lessons.answers(inside, model)
+    step = lessons.motion.answers(wall, model) - lessons.motion.answers(inside, model)
     assert torch.allclose(lessons.jacobians(wall, model)[0][:, 1], step[0] / 1e-3, rtol=1e-9)
 
 
