@@ -15,7 +15,17 @@ import math
 from collections.abc import Callable
 from pathlib import Path
 
-__all__ = ["COLUMNS", "movements_per_example", "yaw_disagreement", "averaging_miss", "lessons_table_arguments"]
+__all__ = [
+    "COLUMNS",
+    "movements_per_example",
+    "yaw_disagreement",
+    "averaging_miss",
+    "neighbour_pairs",
+    "posture_disagreement",
+    "mean_posture_miss",
+    "posture_miss",
+    "lessons_table_arguments",
+]
 
 
 def movements_per_example(summary: dict) -> float:
@@ -57,6 +67,92 @@ def averaging_miss(run_dir: str | Path, radius: float = 0.03) -> float:
     return float((task.teacher.forward(mean) - targets[enough]).norm(dim=1).median()) * 1000.0
 
 
+def neighbour_pairs(points, radius: float = 0.02, angle_deg: float = 5.0):
+    """(P, 2) index pairs i < j of points (N, 3) or poses (N, 6: a position, metres, and a rotation vector about
+    one nominal orientation, radians) within ``radius`` metres of each other and, for poses, whose orientations
+    differ by at most ``angle_deg`` degrees: the examples that ask one pose of the arm."""
+    import torch
+
+    from ..tasks.pose import rotation_matrix
+    from ..tasks.teacher import rotation_angle
+
+    p = torch.as_tensor(points, dtype=torch.float64)
+    near = torch.cdist(p[:, :3], p[:, :3]) < radius
+    pairs = torch.nonzero(torch.triu(near, diagonal=1))
+    if p.shape[1] >= 6 and pairs.numel():
+        r = rotation_matrix(p[:, 3:6])
+        angle = rotation_angle(r[pairs[:, 0]], r[pairs[:, 1]])
+        pairs = pairs[angle <= math.radians(angle_deg)]
+    return pairs
+
+
+def _training_set(run_dir: str | Path):
+    import torch
+
+    d = json.loads((Path(run_dir) / "training_set.json").read_text())
+    return (
+        torch.tensor(d["train_positions"], dtype=torch.float64),
+        torch.tensor(d["train_angles"], dtype=torch.float64),
+    )
+
+
+def posture_disagreement(run_dir: str | Path, radius: float = 0.02, angle_deg: float = 5.0) -> float:
+    """The median joint-space distance, degrees (the norm of the angle differences), between examples of D that ask
+    one pose (:func:`neighbour_pairs`: within ``radius`` metres and, on a pose task, ``angle_deg`` degrees): how far
+    an arm's lessons disagree on its posture there. NaN where no two examples are that close."""
+    points, angles = _training_set(run_dir)
+    pairs = neighbour_pairs(points, radius, angle_deg)
+    if not pairs.numel():
+        return float("nan")
+    return float((angles[pairs[:, 0]] - angles[pairs[:, 1]]).norm(dim=1).median()) * 180.0 / math.pi
+
+
+def mean_posture_miss(run_dir: str | Path, radius: float = 0.02, angle_deg: float = 5.0) -> float:
+    """:func:`posture_miss` of a finished run: its task's reference targets and its training set D."""
+    from ..run.model_io import load_model
+
+    points, angles = _training_set(run_dir)
+    return posture_miss(load_model(Path(run_dir)).build_task(), points, angles, radius, angle_deg)
+
+
+def posture_miss(task, points, angles, radius: float = 0.02, angle_deg: float = 5.0) -> float:
+    """The median distance, mm, between where the mean posture of the examples (``points``, ``angles``) near a
+    reference target of ``task`` puts the hand and the mean of their own hand positions (examples within ``radius``
+    metres and, on a pose task, ``angle_deg`` degrees of the target; targets with at least 3): what a net that
+    averaged those lessons' postures would miss by. Postures of one smooth branch average to a posture of it (a
+    miss near 0, the curvature's); postures of different branches average to none (a miss of the order of the
+    arm's links). NaN where no target has 3 such examples.
+
+    Unlike :func:`averaging_miss`, the miss is measured from the neighbours' mean position, not from the target,
+    so the neighbourhood's own spread does not count."""
+    import torch
+
+    from ..tasks.pose import PoseTeacher, rotation_matrix
+    from ..tasks.teacher import rotation_angle
+
+    points = torch.as_tensor(points, dtype=torch.float64)
+    angles = torch.as_tensor(angles, dtype=torch.float64)
+    targets = task.offgrid.positions.to(torch.float64)
+    near = torch.cdist(targets[:, :3], points[:, :3]) < radius
+    if points.shape[1] >= 6:
+        t_idx, p_idx = torch.nonzero(near, as_tuple=True)
+        keep = rotation_angle(rotation_matrix(targets[t_idx, 3:6]), rotation_matrix(points[p_idx, 3:6]))
+        near = torch.zeros_like(near)
+        near[t_idx[keep <= math.radians(angle_deg)], p_idx[keep <= math.radians(angle_deg)]] = True
+    enough = near.sum(dim=1) >= 3
+    if not bool(enough.any()):
+        return float("nan")
+    weights = near[enough].to(torch.float64)
+    weights = weights / weights.sum(dim=1, keepdim=True)
+    mean_angles, mean_positions = weights @ angles, weights @ points[:, :3]
+    teacher = task.teacher
+    if isinstance(teacher, PoseTeacher):
+        reached = teacher.points_of(mean_angles)[:, :3]
+    else:
+        reached = teacher.forward(mean_angles)[:, :3]
+    return float((reached - mean_positions).norm(dim=1).median()) * 1000.0
+
+
 # name in a comparison file -> (header, a function of a finished run, format: selfteach.analysis.tables._fmt)
 COLUMNS: dict[str, tuple[str, Callable, str]] = {
     "wasted_share": ("wasted", lambda r: r.summary["wasted_share"], "%"),
@@ -67,6 +163,12 @@ COLUMNS: dict[str, tuple[str, Callable, str]] = {
         "g",
     ),
     "averaging_miss": ("miss of the mean posture within 30 mm (mm)", lambda r: averaging_miss(r.path), "g"),
+    "pose_posture_disagreement": (
+        "joint-space disagreement within 20 mm, 5° (°)",
+        lambda r: posture_disagreement(r.path),
+        "g",
+    ),
+    "mean_posture_miss": ("miss of the mean posture within 20 mm, 5° (mm)", lambda r: mean_posture_miss(r.path), "g"),
 }
 
 

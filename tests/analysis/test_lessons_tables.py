@@ -8,7 +8,8 @@ import json
 import math
 
 import pytest
-from helpers import ROOT, records, without_wall
+import torch
+from helpers import ROOT, composed, records, without_wall
 
 from selfteach.analysis import compare, launch, lessons, methods
 from selfteach.cli import compose_settings
@@ -216,3 +217,36 @@ def test_the_lessons_table_from_runs_by_hand(tmp_path):
     assert "| `planar3_movement` | movement (bred goals, own answers, no IK) |" in text
     saved = json.loads((tmp_path / "comparison.json").read_text())
     assert saved["at_budgets"]["planar3_movement"]["11"]["offgrid_position_error_mm"] == [12.0, 13.0]
+
+
+def test_the_pose_posture_columns_by_hand(tmp_path):
+    # poses (position, rotation vector): 0 and 1 within 20 mm and 3° (their postures 0.1 rad apart), 0 and 2 within
+    # 20 mm but 10° apart (not one pose), 3 far away
+    deg = math.pi / 180
+    positions = [[0.1, 0.2, 0.3, 0, 0, 0], [0.11, 0.2, 0.3, 3 * deg, 0, 0], [0.1, 0.21, 0.3, 0, 10 * deg, 0]]
+    positions.append([0.5, 0.5, 0.5, 0, 0, 0])
+    angles = [[0.0] * 6, [0.1] + [0.0] * 5, [1.0] * 6, [2.0] * 6]
+    (tmp_path / "training_set.json").write_text(json.dumps({"train_positions": positions, "train_angles": angles}))
+    assert lessons.posture_disagreement(tmp_path) == pytest.approx(0.1 * 180 / math.pi)
+    assert lessons.neighbour_pairs(torch.tensor(positions)).tolist() == [[0, 1]]
+    assert lessons.neighbour_pairs(torch.tensor(positions), angle_deg=11).tolist() == [[0, 1], [0, 2], [1, 2]]
+    assert math.isnan(lessons.posture_disagreement(tmp_path, radius=0.005))
+
+
+def test_the_miss_of_the_mean_posture_tells_one_branch_from_two():
+    """Lessons of one smooth posture family average to a posture of it (a miss of the curvature's, under a mm); the
+    same poses taught half with postures turned by 0.6 rad about the base average to none (tens of mm)."""
+    from selfteach.tasks.task import build_task_of
+
+    task = build_task_of(composed("+experiment=pose6", "task.offgrid_targets=50").task)
+    g = torch.Generator().manual_seed(0)
+    # ten lessons about each reference pose: its posture moved by up to 0.03 rad a joint, the poses they reach
+    centres = task.offgrid.angles.to(torch.float64).repeat_interleave(10, dim=0)
+    angles = centres + 0.03 * (2 * torch.rand(centres.shape, generator=g, dtype=torch.float64) - 1)
+    points = task.teacher.points_of(angles)
+    one = lessons.posture_miss(task, points, angles)
+    assert one < 1.0
+    other = angles.clone()
+    other[::2, 0] += 0.6  # half the lessons of each pose in another posture (the poses stay as they were)
+    two = lessons.posture_miss(task, points, other)
+    assert two > 20 * max(one, 0.5)
