@@ -39,7 +39,7 @@ def test_a_config_urdf_path_resolves_to_the_packaged_file_from_any_directory(tmp
 @pytest.mark.parametrize(
     "name, match",
     [
-        ("nope.urdf", "ships: planar3.urdf, rvm1.urdf"),
+        ("nope.urdf", "ships: panda.urdf, planar3.urdf, rvm1.urdf, ur5.urdf"),
         ("../configs/config.yaml", "name of"),
         ("/etc/passwd", "name of"),
         ("", "name of"),
