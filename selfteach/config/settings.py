@@ -191,9 +191,9 @@ class TaskSettings:
 
     name: str = "rvm1"
     # Which task class: a built-in kind (ik: an arm from a URDF; spirals: the two-spirals classifier;
-    # ball: a smooth function on a ball of any dimension; pose: a six-joint arm's flange pose) or the
-    # import path of your own class, "package.module:Class" (README "Add your own task"); the
-    # validator checks it by loading the class.
+    # ball: a smooth function on a ball of any dimension; pose: an arm's flange pose, six joints or
+    # more) or the import path of your own class, "package.module:Class" (README "Add your own task");
+    # the validator checks it by loading the class.
     kind: str = "ik"
     # The task class's own settings (``make_teacher(params)``); the arm reads ``teacher`` instead.
     params: Dict[str, Any] = setting(rule=Mapping("a mapping of the task's own settings"), factory=dict)

@@ -1,7 +1,8 @@
-"""A six-joint arm's pose as a task: the hand's position, and with six inputs its orientation too.
+"""An arm's pose as a task: the hand's position, and with six inputs its orientation too.
 
-``task.kind: pose`` on an arm of six joints (``urdf/ur5.urdf``). The box's coordinates say what is
-asked of the arm:
+``task.kind: pose`` on an arm of any number of joints: six (the UR5, ``urdf/ur5.urdf``: ``task=pose6``)
+or seven (the Franka Emika Panda, ``urdf/panda.urdf``: ``task=panda_pose``, redundant). The box's
+coordinates say what is asked of the arm:
 
 - three (``task=pose6_position``): the flange's position (x, y, z); its orientation held at the
   nominal one, that of the arm's home pose (the UR5's: the tool pointing straight down);
@@ -110,7 +111,7 @@ class PoseTeacher:
         return goal
 
     def label(self, points: Tensor) -> tuple[Tensor, Tensor]:
-        """Joint angles (N, 6), radians, and the (N,) answered mask of points (N, dims)."""
+        """Joint angles (N, joints), radians, and the (N,) answered mask of points (N, dims)."""
         points = torch.as_tensor(points).to(torch.float64)
         if points.ndim != 2 or points.shape[1] != self.dims:
             raise ValueError(f"points must have shape (N, {self.dims}), got {tuple(points.shape)}")
@@ -128,7 +129,7 @@ class PoseTeacher:
         return angles, reached
 
     def points_of(self, angles: Tensor) -> Tensor:
-        """(N, dims) points of the poses that joint angles (N, 6) put the flange in: the position, and with six
+        """(N, dims) points of the poses that joint angles (N, joints) put the flange in: the position, and with six
         coordinates the rotation vector of the orientation's deviation from the nominal one."""
         pose = self.arm.forward_pose(angles.to(torch.float64)).to(torch.float64)
         if self.dims == 3:
@@ -143,7 +144,7 @@ class PoseTeacher:
 
 
 class PoseTask(ArmTask, Movable, Covering):
-    """A six-joint arm's flange pose (3 coordinates: position; 6: position and orientation) to its angles.
+    """An arm's flange pose (3 coordinates: position; 6: position and orientation) to its joint angles.
 
     It moves (:class:`Movable`): a movement's example is the pose its angles put the flange in, by forward
     kinematics alone (with three coordinates the orientation is not the nominal one, so validation refuses
@@ -203,12 +204,12 @@ class PoseTask(ArmTask, Movable, Covering):
 
     @property
     def home_angles(self) -> Tensor:
-        """The home posture's angles (6,), radians: where movements start."""
+        """The home posture's angles (joints,), radians: where movements start."""
         arm = self.teacher.arm
         return arm.home[arm.index]
 
     def move(self, angles: Tensor) -> tuple[Examples, Tensor]:
-        """Move the arm to ``angles`` (N, 6), clamped to the joint limits, and read the flange's pose: the kept
+        """Move the arm to ``angles`` (N, joints), clamped to the joint limits, and read the flange's pose: the kept
         movements (those whose pose lies in the task's domain: the box and, with six coordinates, the ball of
         rotation vectors) as Examples and the (N,) kept mask. Forward kinematics only: no IK is solved."""
         completed, holds = self.teacher.arm.complete(angles.to(torch.float64))

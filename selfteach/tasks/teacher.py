@@ -295,7 +295,8 @@ class KinematicTeacher:
 
         The whole pose is the goal (position and orientation, weighted alike), solved from home by the
         damped pseudo-inverse with each step clamped to the joint limits (a six-joint arm's limits leave
-        one branch: ``urdf/ur5.urdf``). Reachable: within ``tolerance`` metres of the position and
+        one branch: ``urdf/ur5.urdf``; a seven-joint arm's answer is the posture the path from home ends on:
+        ``urdf/panda.urdf``). Reachable: within ``tolerance`` metres of the position and
         ``rotation_tolerance`` radians of the orientation (:func:`rotation_angle`) by forward kinematics,
         and within the limits; the other rows hold NaN angles.
         """
