@@ -32,6 +32,8 @@ TASKS = {
     "ball5": ["task=ball5"],
     "pose6": ["+experiment=pose6"],
     "pose6_position": ["+experiment=pose6_position"],
+    "panda_pose": ["+experiment=panda_pose"],
+    "panda_position": ["+experiment=panda_position"],
 }
 # A lesson source with the companions it needs (real genes: movements land between the grid's levels).
 LESSONS = {

@@ -72,7 +72,8 @@ def test_the_teacher_answers_within_its_tolerances_and_not_beyond_the_ball_of_ro
 @pytest.mark.parametrize(
     "experiment",
     slow_except(
-        ["pose6", "pose6_5000", "pose6_position", "pose6_random_box", "pose6_random", "pose6_position_random_box"],
+        ["pose6", "pose6_5000", "pose6_position", "pose6_random_box", "pose6_random", "pose6_position_random_box"]
+        + ["panda_pose", "panda_position", "panda_pose_random_box", "panda_pose_random"],
         "pose6",
         "pose6_5000",
         "pose6_position",
