@@ -1,0 +1,48 @@
+# The UR5's whole pose learned without a teacher (selfteach-compare task=pose6_lessons; task=pose6: 6 inputs, the
+# flange position and a rotation vector within 30°): its movement lessons against the IK teacher at equal
+# lessons. Each budget is a run of its own, stopped and fitted there; besides the error, coverage, waste and
+# movements per example the report gives, per run at the last budget, the median joint-space disagreement of
+# D's examples within 20 mm and 5° of each other and the median miss of the mean posture of D's examples near a
+# reference pose from their own mean position (what a net that averaged its lessons' postures would miss by).
+
+# The budgets, in movements (a teacher's query counts as one): each a run of its own.
+budget_key: stopping.max_movements
+runs_per_budget: true
+label_budgets: [251, 1001]
+# What every run runs under besides: no stop on G, a wall-clock cap far above any run, a final fit on every
+# lesson, no query budget of its own (the movements' is the budget), the reference poses reached within 5 mm
+# measured, no TensorBoard.
+budget: [stopping.target_g=1.1, stopping.max_seconds=3600, stopping.final_fit=true, stopping.max_queries=100000,
+  logging.coverage_mm=5, logging.tensorboard=false]
+# The reference poses' position errors (mm) of the convergence-speed table (the last budget's runs).
+speed_levels: [50.0, 25.0, 10.0]
+# The task's other metric the report gives (PoseTask.metric_names).
+metrics: [orientation_error_deg]
+# What the report adds to its tables (selfteach.analysis.lessons.COLUMNS).
+columns: [wasted_share, movements_per_example, pose_posture_disagreement, mean_posture_miss]
+# --quick: a few steps of each method at 21 movements (a real input code: one unit per coordinate).
+quick: [task.offgrid_targets=50, adaptation.max_iterations=200, stopping.max_steps=12, stopping.max_seconds=60,
+  stopping.target_g=1.1, stopping.max_movements=21, stopping.final_fit=true, stopping.max_queries=100000,
+  logging.coverage_mm=5, logging.tensorboard=false]
+# The default set: the arm's own movements (bred goals), goal babbling, motor babbling, and the IK teacher on
+# random targets of the box (a query counted as a movement).
+default: [pose6_movement, pose6_goal_babbling, pose6_motor_babbling, pose6_random_box]
+# family: the figures' colour (movement: no teacher; pool: the IK teacher on random targets of the box);
+# description: the row's line in the report.
+methods:
+  pose6_movement:
+    family: movement
+    description: "movement (bred goal poses, own answers, no IK)"
+  pose6_goal_babbling:
+    family: movement
+    description: "goal babbling's w_dir x w_eff, random goal poses"
+  pose6_motor_babbling:
+    family: movement
+    description: "motor babbling (joint angles uniform in their limits)"
+  pose6_random_box:
+    family: pool
+    pool: box
+    description: "the IK teacher, random box targets"
+  pose6:
+    family: self-teaching
+    description: "the IK teacher on self-teaching's bred goals"

@@ -1,0 +1,26 @@
+# @package _global_
+# description: random motor babbling on the Panda: pose6_motor_babbling on task=panda_pose
+# pose6_motor_babbling (its lessons, creation and learner) on the redundant seven-joint Panda (configs/task/panda_pose.yaml):
+# movements start from the ready posture (the task's home), every joint clamped to Franka's limits, and the
+# example is the flange pose the movement reached, by forward kinematics alone.
+# Use: selfteach-train +experiment=panda_pose_motor_babbling stopping.max_movements=5001
+defaults:
+  - /experiment/pose6
+  - override /task: panda_pose
+  - _self_
+
+name: panda_pose_motor_babbling
+lessons: movement  # as pose6_movement
+exploration:
+  noise: 0.1  # as pose6_movement
+  goals: uniform
+  policy: random
+creation:
+  brood: 0
+  offspring: 5
+  reachability:
+    enabled: false  # as pose6_movement
+selection:
+  strategy: random
+stopping:
+  final_fit: true  # as pose6_movement

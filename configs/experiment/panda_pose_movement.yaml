@@ -1,0 +1,20 @@
+# @package _global_
+# description: the Panda teaches itself its pose (no IK teacher): pose6_movement on task=panda_pose
+# pose6_movement (its lessons, creation and learner) on the redundant seven-joint Panda (configs/task/panda_pose.yaml):
+# movements start from the ready posture (the task's home), every joint clamped to Franka's limits, and the
+# example is the flange pose the movement reached, by forward kinematics alone.
+# Use: selfteach-train +experiment=panda_pose_movement stopping.max_movements=5001
+defaults:
+  - /experiment/pose6
+  - override /task: panda_pose
+  - _self_
+
+name: panda_pose_movement
+lessons: movement  # as pose6_movement
+exploration:
+  noise: 0.1  # as pose6_movement
+creation:
+  reachability:
+    enabled: false  # as pose6_movement
+stopping:
+  final_fit: true  # as pose6_movement
