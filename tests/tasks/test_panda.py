@@ -189,3 +189,25 @@ def test_a_panda_pose_task_builds_with_seven_joints_and_its_metrics_run(experime
     assert out["position_error_mm"] < 1.0 and out["orientation_error_deg"] < 1.0 and out["G"] == 1.0
     wrong = task.metrics(task.encode_angles(reference.angles + 0.1), reference)  # every joint 0.1 rad off
     assert wrong["position_error_mm"] > 10.0 and wrong["angle_error_deg"] == pytest.approx(math.degrees(0.1), 1e-3)
+
+
+def test_the_teachers_posture_is_one_smooth_branch(pose_teacher):
+    """One posture per pose: the solver from the ready posture answers neighbouring poses (5 mm and 2° apart) with
+    neighbouring postures (median 2.4°, measured), so a net can fit its answers. A solver that started each pose
+    from a random posture would answer them with postures tens of degrees apart."""
+    g = torch.Generator().manual_seed(1)
+    arm = pose_teacher.arm
+    q = torch.tensor(READY, dtype=torch.float64) + 0.4 * (2 * torch.rand(300, 7, generator=g, dtype=torch.float64) - 1)
+    q = torch.minimum(torch.maximum(q, arm.angle_low), arm.angle_high)
+    poses = pose_teacher.points_of(q)
+    poses = poses[poses[:, 3:].norm(dim=1) <= pose_teacher.max_rotation - math.radians(5)]  # asked, and near too
+    assert poses.shape[0] > 50
+    near = poses.clone()
+    near[:, :3] += 0.005 / math.sqrt(3) * torch.randn(poses.shape[0], 3, generator=g, dtype=torch.float64)
+    near[:, 3:] += math.radians(2) / math.sqrt(3) * torch.randn(poses.shape[0], 3, generator=g, dtype=torch.float64)
+    a, ok_a = pose_teacher.label(poses)
+    b, ok_b = pose_teacher.label(near)
+    both = ok_a & ok_b
+    assert both.float().mean() > 0.9
+    distance = (a[both] - b[both]).norm(dim=1) * 180 / PI
+    assert float(distance.median()) < 5.0 and float((distance > 20).float().mean()) < 0.02
