@@ -30,6 +30,7 @@ exploration:  # how the arm moves (lessons: movement)
   policy: prediction  # prediction: the net's answer + noise | random: uniform in the joint limits (motor babbling)
   goals: bred  # bred by creation | uniform: at random in the box
   weighting: none  # none | direction_efficiency: goal babbling's w_dir x w_eff
+  wasted: keep  # a wasted movement's goal: keep (may be bred again) | reject (never bred again; reachability learns it)
   # lessons: critic, the search for one goal's angles (each trial one movement, only its distance told):
   search: directed  # directed: probes shaped by the net's Jacobian locate the hand, a step to the goal | genetic
   trials: 200  # the most trials (movements) before the goal is given up ...

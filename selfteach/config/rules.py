@@ -161,7 +161,7 @@ def _depth(s: ExperimentSettings, _task: Any) -> str | None:
     return None
 
 
-_MOVEMENT = ("policy", "goals", "weighting")  # the exploration settings of movements
+_MOVEMENT = ("policy", "goals", "weighting", "wasted")  # the exploration settings of movements
 _CRITIC = ("search", "neighbours", "give_up", "newton", "stop_at")  # those of a critic's search
 
 CROSS_RULES: tuple[CrossRule, ...] = (
@@ -318,14 +318,16 @@ CROSS_RULES: tuple[CrossRule, ...] = (
     CrossRule(
         "movements reject no goal to learn reachability from",
         "lessons",
-        ("lessons", "creation.reachability", "exploration.give_up"),
+        ("lessons", "creation.reachability", "exploration.give_up", "exploration.wasted"),
         lambda s, t: (
             _moves(s)
             and s.creation.reachability.enabled
             and (s.lessons != "critic" or s.exploration.give_up != "reject")
+            and (s.lessons != "movement" or s.exploration.wasted != "reject")
         ),
         "'{lessons}' rejects no goal, so creation.reachability has nothing to learn from (a critic's "
-        "given-up goals are its rejections, with exploration.give_up=reject): disable it",
+        "given-up goals are its rejections, with exploration.give_up=reject; a movement's wasted goals, with "
+        "exploration.wasted=reject): disable it",
     ),
     CrossRule(
         "movements need real genes or a real input code",
@@ -342,7 +344,8 @@ CROSS_RULES: tuple[CrossRule, ...] = (
         ("lessons", *(f"exploration.{name}" for name in _MOVEMENT)),
         lambda s, t: s.lessons == "teacher" and differs(s.exploration, _MOVEMENT),
         "the exploration settings shape movements: they need lessons=movement (got lessons=teacher with "
-        "policy={exploration.policy}, goals={exploration.goals}, weighting={exploration.weighting})",
+        "policy={exploration.policy}, goals={exploration.goals}, weighting={exploration.weighting}, "
+        "wasted={exploration.wasted})",
     ),
     CrossRule(
         "a critic's search needs the critic",
@@ -353,6 +356,14 @@ CROSS_RULES: tuple[CrossRule, ...] = (
         "need lessons=critic (got lessons={lessons}, search={exploration.search}, neighbours="
         "{exploration.neighbours}, give_up={exploration.give_up}, newton={exploration.newton}, "
         "stop_at={exploration.stop_at})",
+    ),
+    CrossRule(
+        "a critic rejects by its own rule",
+        "exploration.wasted",
+        ("lessons", "exploration.wasted"),
+        lambda s, t: s.lessons == "critic" and s.exploration.wasted != "keep",
+        "wasted={exploration.wasted} rejects the goals of wasted movements (lessons=movement); a critic gives up "
+        "on a goal by exploration.give_up",
     ),
     CrossRule(
         "a critic weighs no movements",

@@ -72,6 +72,7 @@ __all__ = [
     "POLICIES",
     "GOALS",
     "WEIGHTINGS",
+    "WASTED",
     "SEARCHES",
     "GIVE_UPS",
     "NEWTONS",
@@ -117,6 +118,10 @@ POLICIES = ("prediction", "random")
 GOALS = ("bred", "uniform", "paths", "frontier")
 # How adaptation weighs a movement: none | direction_efficiency: goal babbling's w_dir x w_eff (Rolf et al. 2010)
 WEIGHTINGS = ("none", "direction_efficiency")
+# What a wasted movement (its hand outside the task's domain) says of its goal: keep: nothing (the learner's answer
+# was poor; the goal may be bred again) | reject: the goal is rejected as a teacher's unreachable target is (never
+# bred again, and creation.reachability learns where movements are wasted)
+WASTED = ("keep", "reject")
 # How a critic's search (lessons=critic) picks its trials: genetic: generations bred in joint space from the
 # better half | directed: task-space probes shaped by the net's Jacobian d(angles)/d(goal), whose distances
 # locate the hand (trilateration), then a step by the Jacobian to the goal (METHOD.md §12)
@@ -470,6 +475,7 @@ class ExplorationSettings:
     policy: str = setting("prediction", Options(POLICIES))
     goals: str = setting("bred", Options(GOALS))
     weighting: str = setting("none", Options(WEIGHTINGS))
+    wasted: str = setting("keep", Options(WASTED))
     # goals=paths: the goals a path takes from one target to the next, and the chance that a path's next
     # target is the home posture's position instead of a new one drawn in the box
     path_steps: int = setting(10, COUNT)
@@ -532,6 +538,7 @@ class MotionSettings:
     noise_shrink: int
     policy: str
     weighting: str
+    wasted: str
 
 
 @dataclass(frozen=True)

@@ -216,18 +216,19 @@ class MovementLessons:
     """Type 6: the arm moves towards each goal by the learner's answer and learns where the hand went.
 
     The example is the movement's own, the position the hand reached and the angles that reached it, by
-    forward kinematics alone (:class:`Motion`). Goals are never rejected: a wasted movement says the
-    learner's answer was poor, not that the goal is out of reach. With ``exploration.weighting:
+    forward kinematics alone (:class:`Motion`). A wasted movement's goal is kept (``exploration.wasted: keep``:
+    the learner's answer was poor, the goal may be in reach) or rejected as a teacher's unreachable target is
+    (``reject``: never bred again, and creation.reachability learns where movements are wasted). With ``exploration.weighting:
     direction_efficiency`` each kept movement's example carries goal babbling's weight w_dir · w_eff
     (:func:`direction_efficiency_weights`), against the movement kept before it.
     """
 
     name = "movement"
-    rejects_goals = False
     moves = True
 
     def __init__(self, task: Movable, settings: MotionSettings) -> None:
         self.task = task
+        self.rejects_goals = settings.wasted == "reject"
         self.motion = Motion(task, settings)
         self.weighting = settings.weighting
         self.weighs = settings.weighting != "none"

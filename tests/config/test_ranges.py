@@ -130,6 +130,12 @@ CROSS_CASES = {
     "movements need real genes or a real input code": {"lessons": "movement"},
     "exploration needs movements": {"exploration.policy": "random"},
     "a critic's search needs the critic": {"exploration.neighbours": 2},
+    "a critic rejects by its own rule": {
+        **MOVING,
+        "lessons": "critic",
+        "exploration.wasted": "reject",
+        "adaptation.optimizer": "lbfgs",
+    },
     "a critic weighs no movements": {
         **MOVING,
         "lessons": "critic",

@@ -393,3 +393,38 @@ def test_a_movement_run_resumed_is_bit_identical_to_one_run_through(tmp_path, ma
     a = torch.load(run / "model.pt", weights_only=True)["network"]["state_dict"]
     b = torch.load(tmp_path / "through" / "model.pt", weights_only=True)["network"]["state_dict"]
     assert a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a)
+
+
+# ------------------------------------------------------------------------- the pose tasks move
+POSE_QUICK = ["task.offgrid_targets=20", "adaptation.max_iterations=200", "logging.console=false"]
+
+
+@pytest.mark.parametrize("experiment", ["pose6_movement", "panda_pose_movement", "pose6_goal_babbling"])
+def test_no_ik_call_in_a_pose_movement_run(monkeypatch, experiment):
+    """The pose tasks learn from movements by forward kinematics alone: the teacher's solver is never asked."""
+    s = compose_settings([f"+experiment={experiment}", *POSE_QUICK])
+    task = build_task(s)
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("the IK teacher was asked")
+
+    monkeypatch.setattr(task.teacher, "label", refuse)
+    monkeypatch.setattr(task.teacher.arm, "solve_poses", refuse)
+    learner = run_steps(s, task, steps=4)
+    assert learner.counts.movements == learner.counts.queries > 20
+    assert len(learner.training_set) > 10
+    positions, orientations = task.teacher.pose_errors(learner.training_set.angles, learner.training_set.positions)
+    assert float(positions.max()) < 1e-9 and float(orientations.max()) < 1e-7  # each example is its movement's pose
+
+
+def test_wasted_movements_reject_their_goals_only_when_asked():
+    """exploration.wasted=reject: the goal of a movement whose pose left the domain is rejected (never bred again;
+    creation.reachability learns from it), as a teacher's unreachable target; keep (the default) rejects none."""
+    kept = run_steps(compose_settings(["+experiment=pose6_movement", *POSE_QUICK]), steps=4)
+    assert kept.counts.unreachable > 0 and len(kept.rejected) == 0
+    s = compose_settings(
+        ["+experiment=pose6_movement", "exploration.wasted=reject", "creation.reachability.enabled=true", *POSE_QUICK]
+    )
+    rejecting = run_steps(s, steps=4)
+    assert rejecting.counts.unreachable > 0
+    assert 0 < len(rejecting.rejected) <= rejecting.counts.unreachable  # the seed's wasted movements had no goal
