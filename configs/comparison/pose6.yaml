@@ -42,3 +42,21 @@ methods:
   pose6_deep_wide: {family: self-teaching, description: "pose6 growing in depth: a second layer of 20 inserted at 50 units"}
   pose6_random_box: {family: pool, pool: box}
   pose6_random: {family: pool}
+  # The small-budget study (docs/REPRODUCTION.md §8): the oracle's picks under the learner changed one way each,
+  # beside the GP on the same kind of picks (gp_random).
+  pose6_random_k5:
+    family: pool
+    learner: ensemble
+    experiment: pose6_random
+    overrides: [network.members=5]
+    description: "random reachable picks, the ensemble of five"
+  pose6_random_decay:
+    family: pool
+    experiment: pose6_random
+    overrides: [adaptation.weight_decay=0.001]
+    description: "random reachable picks, weight decay 0.001"
+  pose6_random_deep:
+    family: pool
+    experiment: pose6_random
+    overrides: [development.max_layers=2, development.deepen_at=20, development.new_layer=20, network.max_hidden=100]
+    description: "random reachable picks, a second layer of 20 inserted at 20 units"

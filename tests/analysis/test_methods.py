@@ -99,7 +99,14 @@ def test_the_pose_methods_change_only_what_they_test(task):
         assert _differences(base, s) == changed, name
         assert s.task.grid is False
     spec = methods.task_comparison(task)
-    assert set(spec.experiments) == {task, *changes} and spec.reach == f"{task}_random_box"
+    # pose6's small-budget study: the oracle's picks under one change of the learner each (rows of overrides)
+    study = {"pose6_random_k5": ["network.members=5"], "pose6_random_decay": ["adaptation.weight_decay=0.001"]}
+    study["pose6_random_deep"] = ["development.max_layers=2", "development.deepen_at=20", "development.new_layer=20"]
+    study["pose6_random_deep"].append("network.max_hidden=100")
+    study = study if task == "pose6" else {}
+    assert set(spec.experiments) == {task, *changes, *study} and spec.reach == f"{task}_random_box"
+    for name, overrides in study.items():
+        assert spec.methods[name].experiment == "pose6_random" and list(spec.methods[name].overrides) == overrides
     assert spec.methods[f"{task}_random_box"].pool == "box" and spec.peers == ("gp_random_box", "gp_random")
     assert not any(o.startswith("task.input_code") for o in spec.quick)  # the real input code keeps its unit
 
