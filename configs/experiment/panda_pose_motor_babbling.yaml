@@ -3,9 +3,12 @@
 # pose6_motor_babbling (its lessons, creation and learner) on the redundant seven-joint Panda (configs/task/panda_pose.yaml):
 # movements start from the ready posture (the task's home), every joint clamped to Franka's limits, and the
 # example is the flange pose the movement reached, by forward kinematics alone.
+# Its learner and schedule: configs/learner/deep_5000.yaml (growth in depth to two layers, λ = 20, phases
+# between steps capped at 500 iterations), for budgets up to 5,000 lessons.
 # Use: selfteach-train +experiment=panda_pose_motor_babbling stopping.max_movements=5001
 defaults:
   - /experiment/pose6
+  - /learner: deep_5000  # growth in depth, on a schedule that fits 5,000 lessons
   - override /task: panda_pose
   - _self_
 

@@ -5,9 +5,12 @@
 # random from the pool of random samples of the box (creation.pool_samples at a time, drawn from the
 # run's generator); each pick is a teacher query, and an unreachable one returns no label, as an
 # unreachable child does for self-teaching. The learner of panda_pose (pose6's).
+# Its learner and schedule: configs/learner/deep_5000.yaml (growth in depth to two layers, λ = 20, phases
+# between steps capped at 500 iterations), for budgets up to 5,000 lessons.
 # Use: selfteach-train +experiment=panda_pose_random_box
 defaults:
   - /experiment/pose6
+  - /learner: deep_5000  # growth in depth, on a schedule that fits 5,000 lessons
   - override /task: panda_pose
   - _self_
 
