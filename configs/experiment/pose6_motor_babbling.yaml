@@ -18,6 +18,7 @@ exploration:
 creation:
   brood: 0
   offspring: 5
+  max_rounds: 1000  # a round's 5 movements seldom land in the domain: 20 rounds would end the run as exhausted
   reachability:
     enabled: false  # as pose6_movement
 selection:
