@@ -38,3 +38,9 @@ methods:
   pose6_position_k5: {family: self-teaching, learner: ensemble}
   pose6_position_random_box: {family: pool, pool: box}
   pose6_position_random: {family: pool}
+  # growth in depth (docs/METHOD.md §13) as pose6_deep_wide: a second layer of 20 inserted at 50 units, cap 100
+  pose6_position_deep:
+    family: self-teaching
+    experiment: pose6_position
+    overrides: [network.max_hidden=100, development.max_layers=2, development.deepen_at=50, development.new_layer=20]
+    description: "pose6_position growing in depth, as pose6_deep_wide"

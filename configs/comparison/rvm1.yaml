@@ -69,6 +69,13 @@ methods:
   rvm1_goal_babbling_paths: {family: movement, quick: [task.input_code.units=1]}
   rvm1_motor_babbling: {family: movement, quick: [task.input_code.units=1]}
 
+  # growth in depth (docs/METHOD.md §13) on rvm1_reach: a second layer of 20 inserted at 20 units, both capped at 100
+  rvm1_reach_deep:
+    family: self-teaching
+    experiment: rvm1_reach
+    overrides: [development.max_layers=2, development.deepen_at=20, development.new_layer=20, network.max_hidden=100]
+    description: "rvm1_reach growing in depth: a second layer of 20 inserted at 20 units"
+    seconds: 40
 # The references beside our methods regress this task's angles: scikit-activeml's strategies with
 # scikit-learn's MLP and the Gaussian processes (selfteach/analysis/peers.py, gp.py; pip install -e
 # '.[peers]'). `--peers` alone runs these; `--peers all` every one; a peer's name in --methods runs it.

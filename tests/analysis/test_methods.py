@@ -103,10 +103,13 @@ def test_the_pose_methods_change_only_what_they_test(task):
     study = {"pose6_random_k5": ["network.members=5"], "pose6_random_decay": ["adaptation.weight_decay=0.001"]}
     study["pose6_random_deep"] = ["development.max_layers=2", "development.deepen_at=20", "development.new_layer=20"]
     study["pose6_random_deep"].append("network.max_hidden=100")
-    study = study if task == "pose6" else {}
+    if task == "pose6_position":  # its row that grows in depth, as pose6_deep_wide
+        study = {"pose6_position_deep": ["network.max_hidden=100", "development.max_layers=2"]}
+        study["pose6_position_deep"] += ["development.deepen_at=50", "development.new_layer=20"]
     assert set(spec.experiments) == {task, *changes, *study} and spec.reach == f"{task}_random_box"
     for name, overrides in study.items():
-        assert spec.methods[name].experiment == "pose6_random" and list(spec.methods[name].overrides) == overrides
+        base_experiment = "pose6_random" if task == "pose6" else task
+        assert spec.methods[name].experiment == base_experiment and list(spec.methods[name].overrides) == overrides
     assert spec.methods[f"{task}_random_box"].pool == "box" and spec.peers == ("gp_random_box", "gp_random")
     assert not any(o.startswith("task.input_code") for o in spec.quick)  # the real input code keeps its unit
 
@@ -165,7 +168,7 @@ def test_the_default_set_is_small_and_every_method_is_one_flag_away():
     spec = methods.task_comparison("rvm1")
     assert methods.choose_methods(spec, None) == list(spec.default)
     assert {"rvm1", "rvm1_reach", "rvm1_random", "rvm1_random_box", "rvm1_reach_k5"} == set(spec.default)
-    assert methods.choose_methods(spec, "all") == list(spec.experiments) and len(spec.experiments) == 22
+    assert methods.choose_methods(spec, "all") == list(spec.experiments) and len(spec.experiments) == 23
     assert methods.choose_methods(spec, "rvm1_passive,gp_random") == ["rvm1_passive", "gp_random"]
     with pytest.raises(ValueError, match=r"--methods: unknown \['rvm1_ranodm'\]"):
         methods.choose_methods(spec, "rvm1,rvm1_ranodm")
