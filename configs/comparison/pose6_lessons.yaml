@@ -2,8 +2,9 @@
 # flange position and a rotation vector within 30°): its movement lessons against the IK teacher at equal
 # lessons. Each budget is a run of its own, stopped and fitted there; besides the error, coverage, waste and
 # movements per example the report gives, per run at the last budget, the median joint-space disagreement of
-# D's examples within 20 mm and 5° of each other and the median miss of the mean posture of D's examples near a
-# reference pose from their own mean position (what a net that averaged its lessons' postures would miss by).
+# D's examples within 50 mm and 10° of each other and the median miss of the mean posture of D's examples within
+# 80 mm and 15° of a reference pose from their own mean position (what a net that averaged its lessons' postures
+# would miss by; wider than the planar arm's 20 mm, since a 6-D D is sparse).
 
 # The budgets, in movements (a teacher's query counts as one): each a run of its own.
 budget_key: stopping.max_movements

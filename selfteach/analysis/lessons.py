@@ -163,12 +163,18 @@ COLUMNS: dict[str, tuple[str, Callable, str]] = {
         "g",
     ),
     "averaging_miss": ("miss of the mean posture within 30 mm (mm)", lambda r: averaging_miss(r.path), "g"),
+    # on a 6-D pose D is sparse (novelty spreads it: a self-taught D of 3,661 poses has no two within 50 mm and
+    # 11°), so the pose's columns read wider neighbourhoods than the planar arm's
     "pose_posture_disagreement": (
-        "joint-space disagreement within 20 mm, 5° (°)",
-        lambda r: posture_disagreement(r.path),
+        "joint-space disagreement within 50 mm, 10° (°)",
+        lambda r: posture_disagreement(r.path, 0.05, 10.0),
         "g",
     ),
-    "mean_posture_miss": ("miss of the mean posture within 20 mm, 5° (mm)", lambda r: mean_posture_miss(r.path), "g"),
+    "mean_posture_miss": (
+        "miss of the mean posture within 80 mm, 15° (mm)",
+        lambda r: mean_posture_miss(r.path, 0.08, 15.0),
+        "g",
+    ),
 }
 
 
