@@ -16,8 +16,6 @@ name: panda_pose_movement
 lessons: movement  # as pose6_movement
 exploration:
   noise: 0.1  # as pose6_movement
-creation:
-  reachability:
-    enabled: false  # as pose6_movement
+  wasted: reject  # as pose6_movement: a wasted movement's goal is rejected, and the reachability rule learns from it
 stopping:
   final_fit: true  # as pose6_movement

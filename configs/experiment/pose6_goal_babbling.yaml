@@ -7,6 +7,7 @@
 # Use: selfteach-train +experiment=pose6_goal_babbling stopping.max_movements=1001
 defaults:
   - /experiment/pose6
+  - /learner: deep_wide  # as pose6_movement
   - _self_
 
 name: pose6_goal_babbling

@@ -3,10 +3,11 @@
 # The baseline of pose6_movement (docs/METHOD.md §12), as rvm1_motor_babbling: the arm moves to joint
 # angles drawn uniformly within their limits, whatever the goal, five a round; a movement whose flange
 # pose lands in the task's domain (the box and the 30° ball) joins D, the rest are wasted movements.
-# Direct inverse modelling on random movements with pose6's learner.
+# Direct inverse modelling on random movements with pose6_movement's learner (growth in depth).
 # Use: selfteach-train +experiment=pose6_motor_babbling stopping.max_movements=1001
 defaults:
   - /experiment/pose6
+  - /learner: deep_wide  # as pose6_movement
   - _self_
 
 name: pose6_motor_babbling

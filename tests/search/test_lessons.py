@@ -419,12 +419,10 @@ def test_no_ik_call_in_a_pose_movement_run(monkeypatch, experiment):
 
 def test_wasted_movements_reject_their_goals_only_when_asked():
     """exploration.wasted=reject: the goal of a movement whose pose left the domain is rejected (never bred again;
-    creation.reachability learns from it), as a teacher's unreachable target; keep (the default) rejects none."""
-    kept = run_steps(compose_settings(["+experiment=pose6_movement", *POSE_QUICK]), steps=4)
+    creation.reachability learns from it), as a teacher's unreachable target (pose6_movement); keep rejects none."""
+    keep = ["exploration.wasted=keep", "creation.reachability.enabled=false"]
+    kept = run_steps(compose_settings(["+experiment=pose6_movement", *keep, *POSE_QUICK]), steps=4)
     assert kept.counts.unreachable > 0 and len(kept.rejected) == 0
-    s = compose_settings(
-        ["+experiment=pose6_movement", "exploration.wasted=reject", "creation.reachability.enabled=true", *POSE_QUICK]
-    )
-    rejecting = run_steps(s, steps=4)
+    rejecting = run_steps(compose_settings(["+experiment=pose6_movement", *POSE_QUICK]), steps=4)
     assert rejecting.counts.unreachable > 0
     assert 0 < len(rejecting.rejected) <= rejecting.counts.unreachable  # the seed's wasted movements had no goal
