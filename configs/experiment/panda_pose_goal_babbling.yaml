@@ -15,7 +15,7 @@ defaults:
 name: panda_pose_goal_babbling
 lessons: movement  # as pose6_movement
 exploration:
-  noise: 0.1  # as pose6_movement
+  noise: 0.03  # as panda_pose_movement
   goals: uniform
   weighting: direction_efficiency
 creation:
