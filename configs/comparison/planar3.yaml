@@ -8,7 +8,7 @@ budget: [stopping.target_g=1.1, stopping.max_seconds=900, stopping.final_fit=tru
 # The off-grid position errors (mm) of the convergence-speed table.
 speed_levels: [25.0, 10.0, 5.0, 3.0]
 # Four short runs a seed: all of them by default.
-default: [planar3, planar3_reach, planar3_random, planar3_random_box, planar3_reach_deep]
+default: [planar3, planar3_reach, planar3_random, planar3_random_box]
 methods:
   planar3: {family: self-teaching}
   planar3_reach: {family: self-teaching}

@@ -8,7 +8,7 @@ label_budgets: [51, 101, 201, 301, 401]
 budget: [stopping.target_g=1.1, stopping.max_seconds=900, stopping.final_fit=true]
 # The off-grid error rates of the convergence-speed table.
 speed_levels: [0.4, 0.3, 0.2, 0.15]
-default: [spirals, spirals_plus, spirals_random, spirals_plus_deep]
+default: [spirals, spirals_plus, spirals_random]
 methods:
   spirals: {family: self-teaching}
   spirals_plus: {family: self-teaching}

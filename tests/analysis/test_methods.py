@@ -176,10 +176,10 @@ def test_the_default_set_is_small_and_every_method_is_one_flag_away():
     assert "gp_alc_box" in methods.choose_peers(spec, "all") and len(methods.choose_peers(spec, "all")) == 16
     with pytest.raises(ValueError, match="not peers"):
         methods.choose_peers(spec, "rvm1")
-    # the other tasks run all their methods by default, under their own label budgets
-    for task, last in (("planar3", 101), ("spirals", 401)):
+    # the other tasks run all their methods by default but the row that grows in depth, under their own budgets
+    for task, last, deep in (("planar3", 101, "planar3_reach_deep"), ("spirals", 401, "spirals_plus_deep")):
         spec = methods.task_comparison(task)
-        assert spec.default == spec.experiments and spec.budget()[0] == f"stopping.max_labels={last}"
+        assert spec.experiments == (*spec.default, deep) and spec.budget()[0] == f"stopping.max_labels={last}"
         assert not spec.peers and not spec.up_front
 
 
