@@ -120,9 +120,10 @@ def test_an_experiment_is_its_parent_with_its_own_values_on_top(experiment):
     # Composition, not the values: the file's keys land at the top level (@package _global_), win over
     # the experiment it extends (`_self_` after it) and over the group defaults, and change nothing else.
     parent, own = _experiment_file(experiment)
-    # Group options the file chooses (`- override /adaptation: lbfgs`) are part of its base.
+    # Group options the file chooses (`- override /adaptation: lbfgs`) are part of its base, and so are the
+    # option files it adds (`- /learner: deep_5000`, @package _global_, after the experiment it extends).
     groups = [
-        f"{k.removeprefix('override /')}={v}"
+        f"{k.removeprefix('override /')}={v}" if k.startswith("override /") else f"+{k.removeprefix('/')}={v}"
         for d in _defaults(experiment)
         if isinstance(d, dict)
         for k, v in d.items()
