@@ -7,7 +7,7 @@
 # whole box by 300 queries) and its output code, one real unit per joint (361 levels), for 7 joints.
 # Its learner and schedule: configs/learner/deep_5000.yaml (growth in depth to two layers, λ = 20, phases
 # between steps capped at 500 iterations), for budgets up to 5,000 lessons.
-# Budget: 5,000 queries or 30 minutes. Use: selfteach-train +experiment=panda_pose
+# Budget: pose6's (stopping.max_queries, max_seconds). Use: selfteach-train +experiment=panda_pose
 defaults:
   - /experiment/pose6
   - /learner: deep_5000  # growth in depth, on a schedule that fits 5,000 lessons

@@ -21,7 +21,7 @@ exploration:
 creation:
   brood: 0
   offspring: 5
-  max_rounds: 1000  # a round's 5 movements seldom land in the domain: 20 rounds would end the run as exhausted
+  max_rounds: 1000  # creation rounds a step may take before it ends the run as exhausted (each: 5 movements)
   reachability:
     enabled: false  # as pose6_movement
 selection:

@@ -12,7 +12,7 @@
 #   rule refitted after every 5 queries;
 # - a start region (docs/METHOD.md §5.8): the brood starts in half of each coordinate's range about the
 #   labelled poses' centroid and widens to the whole box by 300 queries.
-# Budget: 5,000 queries or 30 minutes; pose6_5000 is the schedule that fits 5,000 queries in that time.
+# Budget: stopping.max_queries = 5,000 and max_seconds = 1,800; pose6_5000 is a cheaper schedule for it.
 # Why each choice: docs/REPRODUCTION.md §8.
 # Use: selfteach-train +experiment=pose6
 defaults:

@@ -6,8 +6,8 @@
 # Gaussian noise of 0.1 rad per joint (every joint clamped to its limits), and the example is the flange
 # pose the movement reached, by forward kinematics alone (PoseTask.move): the position and the rotation
 # vector about the nominal orientation. A movement whose pose leaves the task's domain (the box and the
-# 30° ball) is a wasted lesson, and its goal is rejected (exploration.wasted: reject): never bred again,
-# and pose6's reachability rule learns where movements are wasted and skips children likely to be.
+# 30° ball) counts as a lesson and joins nothing; its goal is rejected (exploration.wasted: reject): never
+# bred again, and pose6's reachability rule learns from it which children to skip.
 # Criticality (eq. 10) picks the λ movements that join D; the final fit trains on every kept movement.
 # The learner grows in depth (configs/learner/deep_wide.yaml). Runs end at stopping.max_movements.
 # Use: selfteach-train +experiment=pose6_movement stopping.max_movements=1001
