@@ -31,6 +31,8 @@ exploration:  # how the arm moves (lessons: movement)
   goals: bred  # bred by creation | uniform: at random in the box
   weighting: none  # none | direction_efficiency: goal babbling's w_dir x w_eff
   wasted: keep  # a wasted movement's goal: keep (may be bred again) | reject (never bred again; reachability learns it)
+  posture: free  # a redundant arm's posture: free (answer + noise) | home (noise only where it moves the hand, the answer pulled home along the pose's self-motion)
+  posture_pull: 1.0  # posture=home: the share (0, 1] of that null-space offset taken back per movement
   # lessons: critic, the search for one goal's angles (each trial one movement, only its distance told):
   search: directed  # directed: probes shaped by the net's Jacobian locate the hand, a step to the goal | genetic
   trials: 200  # the most trials (movements) before the goal is given up ...

@@ -19,7 +19,7 @@ from selfteach.build import build_learner, build_task, network_dtype, seed_every
 from selfteach.config.errors import ConfigError
 from selfteach.run.experiment import run_experiment
 from selfteach.run.validation import validate_settings
-from selfteach.tasks.capabilities import Covering, Movable, Searchable
+from selfteach.tasks.capabilities import Covering, Differentiable, Movable, Searchable
 
 pytestmark = pytest.mark.slow
 
@@ -130,3 +130,26 @@ def test_the_matrix_holds_what_each_capability_promises():
     assert refused("rvm1", "movement", "genetic", "off") == []
     assert refused("pose6", "movement", "genetic", "off") == []
     assert refused("rvm1", "critic", "genetic", "off") == []
+
+
+@pytest.mark.parametrize("task", list(TASKS))
+def test_the_home_posture_rule_runs_on_every_task_with_a_jacobian_and_is_refused_by_name_elsewhere(task):
+    """exploration.posture=home on each task's movements: a task whose coordinates have a Jacobian in its angles
+    (Differentiable) that moves runs three steps; another is refused naming the setting (or the movements)."""
+    settings = settings_of(task, "movement", "genetic", "off")
+    settings.exploration.posture = "home"
+    try:
+        validate_settings(settings)
+    except ConfigError as err:
+        assert task not in ("pose6", "panda_pose"), err.problems  # the six-coordinate poses move and have one
+        assert all(NAMED.match(p) for p in err.problems), err.problems
+        cls = type(task_of(settings))
+        if issubclass(cls, Movable) and not issubclass(cls, Differentiable):
+            assert any(p.startswith("exploration.posture:") and "Differentiable" in p for p in err.problems)
+        else:
+            assert any(p.startswith("lessons:") for p in err.problems), err.problems  # its movements refused
+        return
+    assert issubclass(type(task_of(settings)), Differentiable)
+    learner = build_learner(settings, task_of(settings), seed_everything(settings.seed, 1))
+    learner.run()
+    assert learner.step in (3, 4) and learner.history[-1]["search/movements"] >= 1

@@ -161,7 +161,7 @@ def _depth(s: ExperimentSettings, _task: Any) -> str | None:
     return None
 
 
-_MOVEMENT = ("policy", "goals", "weighting", "wasted")  # the exploration settings of movements
+_MOVEMENT = ("policy", "goals", "weighting", "wasted", "posture", "posture_pull")  # the exploration settings of movements
 _CRITIC = ("search", "neighbours", "give_up", "newton", "stop_at")  # those of a critic's search
 
 CROSS_RULES: tuple[CrossRule, ...] = (
@@ -345,7 +345,7 @@ CROSS_RULES: tuple[CrossRule, ...] = (
         lambda s, t: s.lessons == "teacher" and differs(s.exploration, _MOVEMENT),
         "the exploration settings shape movements: they need lessons=movement (got lessons=teacher with "
         "policy={exploration.policy}, goals={exploration.goals}, weighting={exploration.weighting}, "
-        "wasted={exploration.wasted})",
+        "wasted={exploration.wasted}, posture={exploration.posture}, posture_pull={exploration.posture_pull})",
     ),
     CrossRule(
         "a critic's search needs the critic",
@@ -364,6 +364,22 @@ CROSS_RULES: tuple[CrossRule, ...] = (
         lambda s, t: s.lessons == "critic" and s.exploration.wasted != "keep",
         "wasted={exploration.wasted} rejects the goals of wasted movements (lessons=movement); a critic gives up "
         "on a goal by exploration.give_up",
+    ),
+    CrossRule(
+        "motor babbling has no answer to shape",
+        "exploration.posture",
+        ("exploration.policy", "exploration.posture"),
+        lambda s, t: s.exploration.policy == "random" and s.exploration.posture != "free",
+        "posture={exploration.posture} shapes the net's answer and its noise; policy=random draws the angles "
+        "whatever the net answers (motor babbling): use posture=free or policy=prediction",
+    ),
+    CrossRule(
+        "a pull needs the home posture rule",
+        "exploration.posture_pull",
+        ("exploration.posture", "exploration.posture_pull"),
+        lambda s, t: s.exploration.posture == "free" and s.exploration.posture_pull != 1.0,
+        "posture_pull={exploration.posture_pull} is the share of the null-space offset that posture=home takes "
+        "back; with posture=free nothing is pulled: set posture=home or leave posture_pull at 1",
     ),
     CrossRule(
         "a critic weighs no movements",

@@ -73,6 +73,7 @@ __all__ = [
     "GOALS",
     "WEIGHTINGS",
     "WASTED",
+    "POSTURES",
     "SEARCHES",
     "GIVE_UPS",
     "NEWTONS",
@@ -122,6 +123,10 @@ WEIGHTINGS = ("none", "direction_efficiency")
 # was poor; the goal may be bred again) | reject: the goal is rejected as a teacher's unreachable target is (never
 # bred again, and creation.reachability learns where movements are wasted)
 WASTED = ("keep", "reject")
+# Which posture a movement of a redundant arm takes for its pose (METHOD.md §14): free: the net's answer plus
+# noise in every joint | home: the noise only where it moves the hand, and the answer pulled towards the home
+# posture along the joint movements that leave the hand where it is (the null space of the task's Jacobian)
+POSTURES = ("free", "home")
 # How a critic's search (lessons=critic) picks its trials: genetic: generations bred in joint space from the
 # better half | directed: task-space probes shaped by the net's Jacobian d(angles)/d(goal), whose distances
 # locate the hand (trilateration), then a step by the Jacobian to the goal (METHOD.md §12)
@@ -476,6 +481,9 @@ class ExplorationSettings:
     goals: str = setting("bred", Options(GOALS))
     weighting: str = setting("none", Options(WEIGHTINGS))
     wasted: str = setting("keep", Options(WASTED))
+    posture: str = setting("free", Options(POSTURES))
+    # posture=home: the share (0, 1] of the answer's null-space offset from the home posture that a movement takes back
+    posture_pull: float = setting(1.0, Interval(Real, 0, 1, closed="right"))
     # goals=paths: the goals a path takes from one target to the next, and the chance that a path's next
     # target is the home posture's position instead of a new one drawn in the box
     path_steps: int = setting(10, COUNT)
@@ -539,6 +547,8 @@ class MotionSettings:
     policy: str
     weighting: str
     wasted: str
+    posture: str
+    posture_pull: float
 
 
 @dataclass(frozen=True)

@@ -22,7 +22,7 @@ import torch
 from torch import Tensor
 
 from ..config.settings import CriticSettings, ExplorationSettings, MotionSettings
-from ..tasks.capabilities import Movable, Searchable
+from ..tasks.capabilities import Differentiable, Movable, Searchable
 from ..tasks.interface import Task
 from ..tasks.task import Examples
 from .counts import CreationCounts
@@ -35,6 +35,10 @@ __all__ = [
     "MovementLessons",
     "CriticLessons",
     "Motion",
+    "PostureRule",
+    "FreePosture",
+    "HomePosture",
+    "posture_rule",
     "GoalPaths",
     "make_lessons",
     "direction_efficiency_weights",
@@ -140,13 +144,76 @@ class TeacherLessons:
         pass
 
 
+class PostureRule(Protocol):
+    """Which posture a movement takes (``exploration.posture``, METHOD.md §14): the angles (N, joints) sent for the
+    answers (N, joints) and their exploration noise (N, joints; None: no noise), all float64."""
+
+    name: str
+
+    def shape(self, answers: Tensor, noise: Tensor | None) -> Tensor: ...
+
+
+class FreePosture:
+    """``free``: the answer plus the noise, in every joint; a redundant arm's postures drift where nothing holds them."""
+
+    name = "free"
+
+    def shape(self, answers: Tensor, noise: Tensor | None) -> Tensor:
+        return answers if noise is None else answers + noise
+
+
+class HomePosture:
+    """``home``: one posture per pose, the one nearest the home posture along the pose's self-motion (METHOD.md §14).
+
+    With J the task's Jacobian at the answer a and R = J⁺J the projector onto the joint movements that move the
+    hand (I − R: those that leave it where it is, to first order), the arm is sent to
+
+        a + R·ε + β·(I − R)·(q_home − a)
+
+    The noise ε explores only where it moves the hand, and the answer's offset from home along the self-motion
+    is taken back by the share β (``exploration.posture_pull``). The fixed point, (I − R)(q_home − a) = 0, is the
+    posture of the pose nearest home (locally): what the net learns as D grows, one smooth posture per pose. On an
+    arm with as many joints as coordinates R is the identity away from singularities and nothing changes."""
+
+    name = "home"
+
+    def __init__(self, task: Differentiable, pull: float) -> None:
+        self.task = task
+        self.pull = float(pull)
+        self.home_angles = task.home_angles.to(torch.float64)
+
+    def shape(self, answers: Tensor, noise: Tensor | None) -> Tensor:
+        if not len(answers):
+            return answers
+        jacobian = self.task.coordinate_jacobian(answers)
+        moves = torch.linalg.pinv(jacobian) @ jacobian  # R: (N, joints, joints), the projector onto J's row space
+        still = torch.eye(answers.shape[1], dtype=torch.float64) - moves
+        angles = answers + self.pull * (still @ (self.home_angles - answers).unsqueeze(-1)).squeeze(-1)
+        if noise is not None:
+            angles = angles + (moves @ noise.unsqueeze(-1)).squeeze(-1)
+        return angles
+
+
+def posture_rule(task: Movable, settings: MotionSettings) -> PostureRule:
+    """The posture rule of ``exploration.posture`` on ``task``; ``home`` needs the task's Jacobian (validation
+    refuses the others by name)."""
+    if settings.posture == "free":
+        return FreePosture()
+    if not isinstance(task, Differentiable):
+        raise TypeError(
+            f"exploration.posture={settings.posture} moves in the null space of the task's Jacobian; the task "
+            f"{type(task).__name__} has none (selfteach.tasks.capabilities.Differentiable)"
+        )
+    return HomePosture(task, settings.posture_pull)
+
+
 class Motion:
     """How a movement source moves the arm (METHOD.md §12): the angles it sends for a goal, and the movement.
 
     ``exploration.policy``: ``prediction`` moves by the decoded output of the model for the goal plus
     Gaussian noise of ``exploration.noise`` radians per joint (``noise_end``/``noise_shrink``: a noise that
-    shrinks linearly as D grows); ``random`` draws the joint angles uniformly within their limits (motor
-    babbling: the goal is ignored). A movement whose hand lands outside the task's domain, or whose
+    shrinks linearly as D grows), shaped by the posture rule (``exploration.posture``: :class:`PostureRule`);
+    ``random`` draws the joint angles uniformly within their limits (motor babbling: the goal is ignored). A movement whose hand lands outside the task's domain, or whose
     closing joint would pass its limit, is wasted: counted as a lesson (``queries``, ``movements``) and
     as ``unreachable``, no example.
     """
@@ -157,6 +224,7 @@ class Motion:
         self.noise_end = None if settings.noise_end is None else float(settings.noise_end)
         self.noise_shrink = int(settings.noise_shrink)
         self.policy = settings.policy
+        self.posture = posture_rule(task, settings)
 
     def noise_at(self, examples: int) -> float:
         """The movement's noise (radians) with ``examples`` in D: ``exploration.noise``, or the shrinking noise's."""
@@ -188,9 +256,8 @@ class Motion:
         else:
             angles = self.answers(goals, model)
         noise = self.noise if noise is None else noise
-        if noise:
-            angles = angles + noise * torch.randn(n, low.shape[0], generator=generator, dtype=torch.float64)
-        return angles
+        drawn = noise * torch.randn(n, low.shape[0], generator=generator, dtype=torch.float64) if noise else None
+        return self.posture.shape(angles, drawn)
 
     def move(self, angles: Tensor, counts: CreationCounts) -> tuple[Examples, Tensor]:
         """Execute movements to ``angles`` (N, joints): the kept ones as Examples and the (N,) kept mask; counts them."""

@@ -9,12 +9,14 @@ the coverage metric, eq. 11's class balance) receive a task that has it.
   kinematics alone (the movement and critic lesson sources, METHOD.md §12).
 - :class:`Searchable`: a movement's hand position can be read as a distance to a goal of the task's
   coordinates (the critic's search: its trials are positions, so the task's coordinates are a position).
+- :class:`Differentiable`: a movable arm whose task coordinates have a Jacobian in its joint angles (the
+  null-space pull of ``exploration.posture: home``, METHOD.md §14).
 - :class:`Covering`: the distance (mm) from a target to where a model's answer puts the hand
   (``logging.coverage_mm``: the share of reference targets reached within it).
 - :class:`Categorized`: every labelled example has a class (eq. 11's class-balanced reproductivity).
 
-The built-in tasks: an arm (``IKTask``) offers all but categories; the pose (``PoseTask``) is movable
-and covering; the spirals are categorized; the ball offers none.
+The built-in tasks: an arm (``IKTask``) offers all but categories and the Jacobian; the pose (``PoseTask``)
+is movable, differentiable and covering; the spirals are categorized; the ball offers none.
 """
 
 from __future__ import annotations
@@ -27,7 +29,7 @@ from torch import Tensor
 
 from .examples import Examples
 
-__all__ = ["Movable", "Searchable", "Covering", "Categorized", "CAPABILITIES", "capabilities_of"]
+__all__ = ["Movable", "Searchable", "Differentiable", "Covering", "Categorized", "CAPABILITIES", "capabilities_of"]
 
 
 class Movable(ABC):
@@ -88,6 +90,16 @@ class Searchable(Movable):
         arm can hold them."""
 
 
+class Differentiable(Movable):
+    """A movable arm whose task coordinates have a Jacobian in its joint angles: which joint movements leave the
+    hand's coordinates where they are (the null space a posture rule moves in, METHOD.md §14)."""
+
+    @abstractmethod
+    def coordinate_jacobian(self, angles: Tensor) -> Tensor:
+        """(N, D, joints) float64: the derivative of the task coordinates that ``angles`` (N, joints) put the hand
+        at, in those angles (the joint limits ignored)."""
+
+
 class Covering(ABC):
     """A task that measures how far a model's answer puts the hand from each target."""
 
@@ -110,6 +122,7 @@ class Categorized(ABC):
 CAPABILITIES: dict[type, str] = {
     Movable: "movements (the arm moves to joint angles and reports where its hand went)",
     Searchable: "a critic's search (movements whose hand position is the task's coordinates)",
+    Differentiable: "the Jacobian of the task coordinates in the joint angles (a posture rule's null space)",
     Covering: "coverage (the distance from a target to where a model's answer puts the hand)",
     Categorized: "categories (a class for every labelled example)",
 }

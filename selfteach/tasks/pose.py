@@ -31,7 +31,7 @@ from torch import Tensor
 
 from ..config.constraints import Interval, setting
 from ..config.settings import TaskSettings
-from .capabilities import Covering, Movable
+from .capabilities import Covering, Differentiable, Movable
 from .domain import Ball, Domain, plain_coordinates
 from .metrics import grid_scores
 from .task import ArmTask, Examples, axis_names
@@ -143,12 +143,13 @@ class PoseTeacher:
         return (reached[:, :3, 3] - goal[:, :3, 3]).norm(dim=1), rotation_angle(reached[:, :3, :3], goal[:, :3, :3])
 
 
-class PoseTask(ArmTask, Movable, Covering):
+class PoseTask(ArmTask, Differentiable, Covering):
     """An arm's flange pose (3 coordinates: position; 6: position and orientation) to its joint angles.
 
     It moves (:class:`Movable`): a movement's example is the pose its angles put the flange in, by forward
     kinematics alone (with three coordinates the orientation is not the nominal one, so validation refuses
-    movements there); it measures coverage by the position error (:class:`Covering`). A critic cannot search
+    movements there); its coordinates have a Jacobian in the angles (:class:`Differentiable`: a redundant arm's
+    posture rule); it measures coverage by the position error (:class:`Covering`). A critic cannot search
     it: its trials' distances would mix metres and radians."""
 
     metric_names: tuple[str, ...] = (
@@ -220,6 +221,16 @@ class PoseTask(ArmTask, Movable, Covering):
         pos = points[kept].to(self.dtype)
         ang = completed[kept].to(self.dtype)
         return Examples(pos, ang, self.encode_positions(pos), self.encode_angles(ang)), kept
+
+    def coordinate_jacobian(self, angles: Tensor, step: float = 1e-6) -> Tensor:
+        """(N, dims, joints) float64: d(points)/d(angles) at ``angles`` (N, joints), by central differences of the
+        forward kinematics (``PoseTeacher.points_of``, all 2 x joints shifts in one batch; no limits applied)."""
+        angles = torch.as_tensor(angles).to(torch.float64)
+        n, joints = angles.shape
+        shift = step * torch.eye(joints, dtype=torch.float64)
+        shifted = torch.cat([angles.unsqueeze(1) + shift, angles.unsqueeze(1) - shift], dim=1).reshape(-1, joints)
+        points = self.teacher.points_of(shifted).to(torch.float64).reshape(n, 2, joints, -1)
+        return ((points[:, 0] - points[:, 1]) / (2.0 * step)).transpose(1, 2)
 
     def reach_errors_mm(self, outputs: Tensor, examples: Examples) -> Tensor:
         """(N,) distance, mm, from each example's position to where the decoded ``outputs`` put the flange."""

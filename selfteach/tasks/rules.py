@@ -7,7 +7,7 @@ Rows of the same table as :data:`selfteach.config.rules.CROSS_RULES`, read by th
 from __future__ import annotations
 
 from ..config.rules import CROSS_RULES, CrossRule
-from .capabilities import Categorized, Covering, Movable, Searchable, capabilities_of
+from .capabilities import Categorized, Covering, Differentiable, Movable, Searchable, capabilities_of
 
 __all__ = ["CAPABILITY_RULES", "RULES"]
 
@@ -50,6 +50,17 @@ CAPABILITY_RULES: tuple[CrossRule, ...] = (
             and t.movement_problem(s.task) is not None
         ),
         lambda s, t: f"'{s.lessons}' moves the arm, and the task '{s.task.kind}' refuses: {t.movement_problem(s.task)}",
+    ),
+    CrossRule(
+        "a posture rule needs the task's Jacobian",
+        "exploration.posture",
+        ("exploration.posture", "task.kind"),
+        lambda s, t: s.exploration.posture != "free" and t is not None and not issubclass(t, Differentiable),
+        lambda s, t: (
+            f"posture={s.exploration.posture} moves the arm in the null space of the task's Jacobian; the task "
+            f"'{s.task.kind}' ({t.__name__}) offers {', '.join(capabilities_of(t)) or 'no capability'}, not "
+            f"Differentiable (selfteach.tasks.capabilities): use posture=free"
+        ),
     ),
     CrossRule(
         "coverage needs a task that measures it",

@@ -115,6 +115,12 @@ def test_breaking_one_field_rule_gives_one_error_naming_its_key(key):
 
 # One way to break each rule between settings (each row of the table); everything else stays at its default.
 MOVING = {"lessons": "movement", "creation.genes": "real"}  # movements that pass the rows of `lessons`
+POSE6 = {  # a task with six coordinates that moves and has a Jacobian
+    "task.kind": "pose",
+    "task.workspace_low": [0.1, -0.1, 0.2, -0.3, -0.3, -0.3],
+    "task.workspace_high": [0.3, 0.1, 0.4, 0.3, 0.3, 0.3],
+    "task.grid": False,
+}
 CROSS_CASES = {
     "workspace low <= high": {"task.workspace_low": [0.4, -0.24, 0.0]},
     "passive training needs a grid": {"task.grid": False, "method": "passive"},
@@ -143,6 +149,14 @@ CROSS_CASES = {
         "adaptation.optimizer": "lbfgs",
     },
     "a critic's generation fits its trials": {"exploration.population": 300},
+    "a posture rule needs the task's Jacobian": {**MOVING, "exploration.posture": "home"},
+    "motor babbling has no answer to shape": {
+        **MOVING,
+        **POSE6,
+        "exploration.policy": "random",
+        "exploration.posture": "home",
+    },
+    "a pull needs the home posture rule": {**MOVING, "exploration.posture_pull": 0.5},
     "a frontier step needs frontier goals": {"exploration.frontier_step": 0.05},
     "a frontier end needs frontier goals and a shrinking": {"exploration.frontier_end": 0.03},
     "a frontier shrinking needs its end": {"exploration.frontier_shrink": 100},

@@ -211,3 +211,90 @@ def test_the_teachers_posture_is_one_smooth_branch(pose_teacher):
     assert both.float().mean() > 0.9
     distance = (a[both] - b[both]).norm(dim=1) * 180 / PI
     assert float(distance.median()) < 5.0 and float((distance > 20).float().mean()) < 0.02
+
+
+def _panda_task():
+    return build_task(compose_settings(["+experiment=panda_pose_movement", *SMALL]))
+
+
+def _near_ready(n: int, spread: float, seed: int) -> torch.Tensor:
+    g = torch.Generator().manual_seed(seed)
+    return torch.tensor(READY, dtype=torch.float64) + spread * torch.randn(n, 7, generator=g, dtype=torch.float64)
+
+
+def test_the_pose_tasks_jacobian_is_the_derivative_of_its_coordinates():
+    """PoseTask.coordinate_jacobian (N, 6, 7): a small joint movement moves the pose by J times it, to second order."""
+    task = _panda_task()
+    q = _near_ready(20, 0.3, 2)
+    step = 1e-4 * torch.randn(20, 7, generator=torch.Generator().manual_seed(3), dtype=torch.float64)
+    moved = task.teacher.points_of(q + step) - task.teacher.points_of(q)
+    jacobian = task.coordinate_jacobian(q)
+    assert jacobian.shape == (20, 6, 7)
+    predicted = (jacobian @ step.unsqueeze(-1)).squeeze(-1)
+    assert float((moved - predicted).norm(dim=1).max()) < 1e-3 * float(moved.norm(dim=1).min())
+
+
+def test_the_home_posture_rule_moves_the_posture_home_and_leaves_the_pose():
+    """exploration.posture=home on the seven-joint arm: the answer's offset from the ready posture along the pose's
+    self-motion is taken back (the posture comes closer to home) while the pose stays (to first order), and the noise
+    moves only the hand: none of it lies in the null space."""
+    from selfteach.search.lessons import HomePosture
+
+    task = _panda_task()
+    rule = HomePosture(task, pull=1.0)
+    answers = _near_ready(50, 0.4, 4)
+    home = task.home_angles.to(torch.float64)
+    shaped = rule.shape(answers, None)
+    assert bool(((shaped - home).norm(dim=1) < (answers - home).norm(dim=1)).all())
+    moved = (shaped - answers).norm(dim=1)
+    pose_moved = (task.teacher.points_of(shaped) - task.teacher.points_of(answers))[:, :3].norm(dim=1)
+    g = torch.Generator().manual_seed(7)
+    random = torch.randn(50, 7, generator=g, dtype=torch.float64)
+    random = random / random.norm(dim=1, keepdim=True) * moved.unsqueeze(1)  # a movement of each one's size
+    random_moved = (task.teacher.points_of(answers + random) - task.teacher.points_of(answers))[:, :3].norm(dim=1)
+    assert float(moved.median()) > 0.1  # radians: the posture moves (0.27, measured) ...
+    assert float(pose_moved.median()) < 0.1 * float(random_moved.median())  # ... the hand 2 mm, not 70 (measured)
+    noise = 0.05 * torch.randn(50, 7, generator=torch.Generator().manual_seed(5), dtype=torch.float64)
+    explored = rule.shape(answers, noise) - shaped
+    jacobian = task.coordinate_jacobian(answers)
+    still = torch.eye(7, dtype=torch.float64) - torch.linalg.pinv(jacobian) @ jacobian
+    assert float((still @ explored.unsqueeze(-1)).norm(dim=1).max()) < 1e-9  # no noise in the null space
+    assert float(explored.norm(dim=1).median()) > 0.5 * float(noise.norm(dim=1).median())  # the rest kept
+
+
+def test_the_home_posture_rule_changes_nothing_on_an_arm_without_redundancy():
+    """On the UR5's six joints and six coordinates the null space is empty: the angles are the answer plus the noise."""
+    from selfteach.search.lessons import HomePosture
+
+    task = build_task(compose_settings(["+experiment=pose6", *SMALL]))
+    rule = HomePosture(task, pull=1.0)
+    g = torch.Generator().manual_seed(6)
+    answers = task.home_angles.to(torch.float64) + 0.3 * torch.randn(30, 6, generator=g, dtype=torch.float64)
+    noise = 0.05 * torch.randn(30, 6, generator=g, dtype=torch.float64)
+    assert torch.allclose(rule.shape(answers, noise), answers + noise, atol=1e-8)
+
+
+def test_a_panda_run_with_the_home_posture_rule_learns_from_its_movements_without_the_ik_solver(monkeypatch):
+    """panda_pose_movement with exploration.posture=home: every example is the pose its angles reach (forward
+    kinematics only), and D's postures lie nearer the ready posture than the free rule's at equal movements."""
+    from selfteach.build import build_learner
+
+    runs = {}
+    for posture in ("free", "home"):
+        settings = compose_settings(
+            ["+experiment=panda_pose_movement", f"exploration.posture={posture}", "stopping.max_steps=6", *SMALL]
+        )
+        task = build_task(settings)
+
+        def refuse(*args, **kwargs):
+            raise AssertionError("the IK solver was asked")
+
+        monkeypatch.setattr(task.teacher.arm, "solve_poses", refuse)
+        learner = build_learner(settings, task)
+        learner.run()
+        assert learner.counts.movements == learner.counts.queries > len(learner.training_set) > 20
+        d = learner.training_set
+        position, _ = task.teacher.pose_errors(d.angles, d.positions)
+        assert float(position.max()) < 1e-5
+        runs[posture] = float((d.angles.to(torch.float64) - task.home_angles.to(torch.float64)).norm(dim=1).mean())
+    assert runs["home"] < runs["free"], runs
