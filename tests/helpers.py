@@ -18,6 +18,8 @@ from hypothesis import HealthCheck, settings
 from selfteach.cli import compose_settings
 from selfteach.config.settings import CodeSettings, ExperimentSettings
 from selfteach.learner import WALL_CLOCK_KEYS
+from selfteach.tasks.capabilities import Covering, Searchable
+from selfteach.tasks.task import ArmTask, IKTask
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -135,3 +137,15 @@ def attempt(fn, *args, **kwargs):
     except Exception as err:  # noqa: BLE001 - the property is about which exceptions occur
         clear_error(err)
         return None, err
+
+
+class NoJacobianArm(ArmTask, Searchable, Covering):
+    """An arm task that moves but whose type offers no Jacobian (not ``Differentiable``): IKTask's movements
+    without its ``coordinate_jacobian``, for the refusal of ``exploration.posture=home`` (task.kind
+    ``helpers:NoJacobianArm``)."""
+
+    move = IKTask.move
+    complete = IKTask.complete
+    reach = IKTask.reach
+    reach_errors_mm = IKTask.reach_errors_mm
+    metrics = IKTask.metrics

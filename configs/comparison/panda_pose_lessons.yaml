@@ -33,7 +33,12 @@ default: [panda_pose_movement, panda_pose_goal_babbling, panda_pose_motor_babbli
 methods:
   panda_pose_movement:
     family: movement
-    description: "movement (bred goal poses, own answers, no IK)"
+    description: "movement (bred goal poses, own answers, no IK), the home posture rule"
+  panda_pose_movement_free:
+    family: movement
+    experiment: panda_pose_movement
+    overrides: [exploration.posture=free]
+    description: "movement without a posture rule (noise in every joint)"
   panda_pose_goal_babbling:
     family: movement
     description: "goal babbling's w_dir x w_eff, random goal poses"

@@ -54,6 +54,16 @@ methods:
     experiment: planar3_free_movement
     overrides: [exploration.noise_end=0.03, exploration.noise_shrink=400]
     description: "movement, 0.1 rad shrinking to 0.03 by 400 examples"
+  planar3_free_movement_home:
+    family: movement
+    experiment: planar3_free_movement
+    overrides: [exploration.posture=home]
+    description: "movement, the home posture rule (noise only where it moves the hand, the answer pulled home)"
+  planar3_free_goal_babbling_home:
+    family: movement
+    experiment: planar3_free_goal_babbling
+    overrides: [exploration.posture=home]
+    description: "goal babbling's w_dir x w_eff, random goals, the home posture rule"
   planar3_free_random_goals:
     family: movement
     description: "goals at random in the box, no creation"

@@ -183,14 +183,18 @@ class HomePosture:
         self.home_angles = task.home_angles.to(torch.float64)
 
     def shape(self, answers: Tensor, noise: Tensor | None) -> Tensor:
-        if not len(answers):
-            return answers
-        jacobian = self.task.coordinate_jacobian(answers)
+        angles = answers.clone() if noise is None else answers + noise
+        finite = torch.isfinite(answers).all(dim=1)  # a diverged answer moves as the free rule's (and is wasted)
+        if not bool(finite.any()):
+            return angles
+        a = answers[finite]
+        jacobian = self.task.coordinate_jacobian(a)
         moves = torch.linalg.pinv(jacobian) @ jacobian  # R: (N, joints, joints), the projector onto J's row space
-        still = torch.eye(answers.shape[1], dtype=torch.float64) - moves
-        angles = answers + self.pull * (still @ (self.home_angles - answers).unsqueeze(-1)).squeeze(-1)
+        still = torch.eye(a.shape[1], dtype=torch.float64) - moves
+        shaped = a + self.pull * (still @ (self.home_angles - a).unsqueeze(-1)).squeeze(-1)
         if noise is not None:
-            angles = angles + (moves @ noise.unsqueeze(-1)).squeeze(-1)
+            shaped = shaped + (moves @ noise[finite].unsqueeze(-1)).squeeze(-1)
+        angles[finite] = shaped
         return angles
 
 

@@ -15,21 +15,21 @@ the coverage metric, eq. 11's class balance) receive a task that has it.
   (``logging.coverage_mm``: the share of reference targets reached within it).
 - :class:`Categorized`: every labelled example has a class (eq. 11's class-balanced reproductivity).
 
-The built-in tasks: an arm (``IKTask``) offers all but categories and the Jacobian; the pose (``PoseTask``)
-is movable, differentiable and covering; the spirals are categorized; the ball offers none.
+The built-in tasks: an arm (``IKTask``) offers all but categories; the pose (``PoseTask``) is movable,
+differentiable and covering; the spirals are categorized; the ball offers none.
 """
 
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from typing import Any
+from typing import Any, Callable
 
 import torch
 from torch import Tensor
 
 from .examples import Examples
 
-__all__ = ["Movable", "Searchable", "Differentiable", "Covering", "Categorized", "CAPABILITIES", "capabilities_of"]
+__all__ = ["Movable", "Searchable", "Differentiable", "central_jacobian", "Covering", "Categorized", "CAPABILITIES", "capabilities_of"]
 
 
 class Movable(ABC):
@@ -98,6 +98,17 @@ class Differentiable(Movable):
     def coordinate_jacobian(self, angles: Tensor) -> Tensor:
         """(N, D, joints) float64: the derivative of the task coordinates that ``angles`` (N, joints) put the hand
         at, in those angles (the joint limits ignored)."""
+
+
+def central_jacobian(coordinates: Callable[[Tensor], Tensor], angles: Tensor, step: float = 1e-6) -> Tensor:
+    """(N, D, joints) float64: d coordinates(angles) / d angles at ``angles`` (N, joints), by central differences
+    (all 2 x joints shifts in one batch); ``coordinates`` maps (M, joints) angles to (M, D) coordinates."""
+    angles = torch.as_tensor(angles).to(torch.float64)
+    n, joints = angles.shape
+    shift = step * torch.eye(joints, dtype=torch.float64)
+    shifted = torch.cat([angles.unsqueeze(1) + shift, angles.unsqueeze(1) - shift], dim=1).reshape(-1, joints)
+    points = coordinates(shifted).to(torch.float64).reshape(n, 2, joints, -1)
+    return ((points[:, 0] - points[:, 1]) / (2.0 * step)).transpose(1, 2)
 
 
 class Covering(ABC):

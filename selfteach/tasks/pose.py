@@ -31,7 +31,7 @@ from torch import Tensor
 
 from ..config.constraints import Interval, setting
 from ..config.settings import TaskSettings
-from .capabilities import Covering, Differentiable, Movable
+from .capabilities import Covering, Differentiable, Movable, central_jacobian
 from .domain import Ball, Domain, plain_coordinates
 from .metrics import grid_scores
 from .task import ArmTask, Examples, axis_names
@@ -222,15 +222,10 @@ class PoseTask(ArmTask, Differentiable, Covering):
         ang = completed[kept].to(self.dtype)
         return Examples(pos, ang, self.encode_positions(pos), self.encode_angles(ang)), kept
 
-    def coordinate_jacobian(self, angles: Tensor, step: float = 1e-6) -> Tensor:
+    def coordinate_jacobian(self, angles: Tensor) -> Tensor:
         """(N, dims, joints) float64: d(points)/d(angles) at ``angles`` (N, joints), by central differences of the
-        forward kinematics (``PoseTeacher.points_of``, all 2 x joints shifts in one batch; no limits applied)."""
-        angles = torch.as_tensor(angles).to(torch.float64)
-        n, joints = angles.shape
-        shift = step * torch.eye(joints, dtype=torch.float64)
-        shifted = torch.cat([angles.unsqueeze(1) + shift, angles.unsqueeze(1) - shift], dim=1).reshape(-1, joints)
-        points = self.teacher.points_of(shifted).to(torch.float64).reshape(n, 2, joints, -1)
-        return ((points[:, 0] - points[:, 1]) / (2.0 * step)).transpose(1, 2)
+        forward kinematics (``PoseTeacher.points_of``; no limits applied)."""
+        return central_jacobian(self.teacher.points_of, angles)
 
     def reach_errors_mm(self, outputs: Tensor, examples: Examples) -> Tensor:
         """(N,) distance, mm, from each example's position to where the decoded ``outputs`` put the flange."""

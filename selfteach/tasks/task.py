@@ -14,7 +14,7 @@ from ..config.ranges import argument_problems
 from ..config.resources import package_data
 from ..config.rules import workspace_problem
 from ..config.settings import TaskSettings
-from .capabilities import Covering, Searchable
+from .capabilities import Covering, Differentiable, Searchable, central_jacobian
 from .codes import VectorCode, vector_code
 from .domain import Domain, plain_coordinates
 from .examples import EXAMPLE_FIELDS, Examples, ExampleSpace
@@ -449,13 +449,14 @@ class ArmTask(GridTask):
         return self.teacher.angle_high
 
 
-class IKTask(ArmTask, Searchable, Covering):
+class IKTask(ArmTask, Searchable, Differentiable, Covering):
     """Inverse kinematics of an arm: positions in a workspace box to joint angles, both coded as units.
 
     Any arm given by a URDF, chosen by config alone (``task=rvm1``, ``task=planar3``); its teacher is
     :class:`~selfteach.tasks.teacher.KinematicTeacher` (pytorch-kinematics). Its metrics add the mean joint-angle
     error (degrees) and the mean position error (mm) that the decoded angles lead to. It moves
-    (:class:`Movable`), a critic can search it (:class:`Searchable`) and it measures coverage (:class:`Covering`).
+    (:class:`Movable`), a critic can search it (:class:`Searchable`), its positions have a Jacobian in the angles
+    (:class:`Differentiable`: a redundant arm's posture rule) and it measures coverage (:class:`Covering`).
     """
 
     # ------------------------------------------------------------------------- movements
@@ -487,6 +488,12 @@ class IKTask(ArmTask, Searchable, Covering):
         reached positions (N, 3), both float64, and (N,) whether the arm can hold them (``KinematicTeacher.complete``)."""
         completed, holds = self.teacher.complete(angles.to(torch.float64))
         return completed, self.teacher.forward(completed), holds
+
+    def coordinate_jacobian(self, angles: Tensor) -> Tensor:
+        """(N, D, joints) float64: d(position)/d(angles) of the movement to ``angles`` (N, joints), by central
+        differences of ``reach`` (the orientation rule's closing joint and the limits applied, so a joint the rule
+        sets or a limit holds has no column: a posture rule may move it freely, the movement sets it anyway)."""
+        return central_jacobian(lambda q: self.reach(q)[1], angles)
 
     def reach_errors_mm(self, outputs: Tensor, examples: Examples) -> Tensor:
         """(N,) distance, mm, from each example's position to where the decoded ``outputs`` put the hand."""

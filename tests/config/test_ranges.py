@@ -149,7 +149,11 @@ CROSS_CASES = {
         "adaptation.optimizer": "lbfgs",
     },
     "a critic's generation fits its trials": {"exploration.population": 300},
-    "a posture rule needs the task's Jacobian": {**MOVING, "exploration.posture": "home"},
+    "a posture rule needs the task's Jacobian": {
+        **MOVING,
+        "task.kind": "helpers:NoJacobianArm",
+        "exploration.posture": "home",
+    },
     "motor babbling has no answer to shape": {
         **MOVING,
         **POSE6,

@@ -298,3 +298,18 @@ def test_a_panda_run_with_the_home_posture_rule_learns_from_its_movements_withou
         assert float(position.max()) < 1e-5
         runs[posture] = float((d.angles.to(torch.float64) - task.home_angles.to(torch.float64)).norm(dim=1).mean())
     assert runs["home"] < runs["free"], runs
+
+
+def test_the_home_posture_rule_leaves_a_diverged_answer_to_be_wasted():
+    """A row of NaN answers (a diverged net) moves as the free rule's, NaN, and the other rows keep the rule."""
+    from selfteach.search.lessons import HomePosture
+
+    task = _panda_task()
+    rule = HomePosture(task, pull=1.0)
+    answers = _near_ready(4, 0.3, 8)
+    whole = rule.shape(answers, None)
+    answers[1] = float("nan")
+    shaped = rule.shape(answers, None)
+    assert bool(torch.isnan(shaped[1]).all()) and torch.equal(shaped[[0, 2, 3]], whole[[0, 2, 3]])
+    _, kept = task.move(shaped)
+    assert kept.tolist()[1] is False
