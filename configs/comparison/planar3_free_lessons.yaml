@@ -59,6 +59,11 @@ methods:
     experiment: planar3_free_movement
     overrides: [exploration.posture=home]
     description: "movement, the home posture rule (noise only where it moves the hand, the answer pulled home)"
+  planar3_free_movement_home_1e-4:
+    family: movement
+    experiment: planar3_free_movement
+    overrides: [exploration.posture=home, adaptation.weight_decay=0.0001]
+    description: "movement, the home posture rule, weight decay 1e-4 (the row's own: 0.01)"
   planar3_free_goal_babbling_home:
     family: movement
     experiment: planar3_free_goal_babbling
