@@ -161,7 +161,14 @@ def _depth(s: ExperimentSettings, _task: Any) -> str | None:
     return None
 
 
-_MOVEMENT = ("policy", "goals", "weighting", "wasted", "posture", "posture_pull")  # the exploration settings of movements
+_MOVEMENT = (
+    "policy",
+    "goals",
+    "weighting",
+    "wasted",
+    "posture",
+    "posture_pull",
+)  # the exploration settings of movements
 _CRITIC = ("search", "neighbours", "give_up", "newton", "stop_at")  # those of a critic's search
 
 CROSS_RULES: tuple[CrossRule, ...] = (

@@ -22,14 +22,24 @@ differentiable and covering; the spirals are categorized; the ball offers none.
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 import torch
 from torch import Tensor
 
 from .examples import Examples
 
-__all__ = ["Movable", "Searchable", "Differentiable", "central_jacobian", "Covering", "Categorized", "CAPABILITIES", "capabilities_of"]
+__all__ = [
+    "Movable",
+    "Searchable",
+    "Differentiable",
+    "central_jacobian",
+    "Covering",
+    "Categorized",
+    "CAPABILITIES",
+    "capabilities_of",
+]
 
 
 class Movable(ABC):

@@ -31,7 +31,7 @@ from torch import Tensor
 
 from ..config.constraints import Interval, setting
 from ..config.settings import TaskSettings
-from .capabilities import Covering, Differentiable, Movable, central_jacobian
+from .capabilities import Covering, Differentiable, central_jacobian
 from .domain import Ball, Domain, plain_coordinates
 from .metrics import grid_scores
 from .task import ArmTask, Examples, axis_names
