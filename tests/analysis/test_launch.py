@@ -293,7 +293,9 @@ def test_a_tiny_comparison_runs_on_a_local_ray(tmp_path):
 
     sweep = tmp_path / "sweep"
     argv = ["--quick", "--methods", "rvm1,rvm1_random", "--seeds", "1", "--launcher", "ray", "--sweep-dir", str(sweep)]
-    assert compare.main([*argv, "hydra.launcher.ray.init.num_cpus=2"]) == 0
+    # no wall-clock stop in either run: a loaded machine would cut the Ray run where the run by hand goes on
+    unhurried = "stopping.max_seconds=600"
+    assert compare.main([*argv, "hydra.launcher.ray.init.num_cpus=2", unhurried]) == 0
     assert sorted(p.parent.name for p in sweep.glob("*/summary.json")) == ["rvm1_random_seed0", "rvm1_seed0"]
     assert (sweep / "multirun.yaml").is_file()  # one multirun ran both
     assert "hydra_ray_launcher" in (sweep / "multirun.yaml").read_text()
@@ -301,6 +303,7 @@ def test_a_tiny_comparison_runs_on_a_local_ray(tmp_path):
     assert "| `rvm1` |" in text and "| `rvm1_random` |" in text
     by_hand = tmp_path / "by_hand"
     run_experiment(
-        compose_settings(["+experiment=rvm1", "seed=0", *launch.SWEEP_OVERRIDES, *launch.QUICK_BUDGET]), by_hand
+        compose_settings(["+experiment=rvm1", "seed=0", *launch.SWEEP_OVERRIDES, *launch.QUICK_BUDGET, unhurried]),
+        by_hand,
     )
     assert records(sweep / "rvm1_seed0") == records(by_hand) and len(records(by_hand)) > 1
