@@ -149,3 +149,19 @@ class NoJacobianArm(ArmTask, Searchable, Covering):
     reach = IKTask.reach
     reach_errors_mm = IKTask.reach_errors_mm
     metrics = IKTask.metrics
+
+
+def run_without_ik(settings, monkeypatch):
+    """The task of ``settings`` and its learner after a run in which the arm's IK solver is forbidden (a call fails
+    the test): movements learn by forward kinematics alone."""
+    from selfteach.build import build_learner, build_task
+
+    task = build_task(settings)
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("the IK solver was asked")
+
+    monkeypatch.setattr(task.teacher.arm, "solve_poses", refuse)
+    learner = build_learner(settings, task)
+    learner.run()
+    return task, learner

@@ -277,21 +277,14 @@ def test_the_home_posture_rule_changes_nothing_on_an_arm_without_redundancy():
 def test_a_panda_run_with_the_home_posture_rule_learns_from_its_movements_without_the_ik_solver(monkeypatch):
     """panda_pose_movement with exploration.posture=home: every example is the pose its angles reach (forward
     kinematics only), and D's postures lie nearer the ready posture than the free rule's at equal movements."""
-    from selfteach.build import build_learner
+    from helpers import run_without_ik
 
     runs = {}
     for posture in ("free", "home"):
         settings = compose_settings(
             ["+experiment=panda_pose_movement", f"exploration.posture={posture}", "stopping.max_steps=6", *SMALL]
         )
-        task = build_task(settings)
-
-        def refuse(*args, **kwargs):
-            raise AssertionError("the IK solver was asked")
-
-        monkeypatch.setattr(task.teacher.arm, "solve_poses", refuse)
-        learner = build_learner(settings, task)
-        learner.run()
+        task, learner = run_without_ik(settings, monkeypatch)
         assert learner.counts.movements == learner.counts.queries > len(learner.training_set) > 20
         d = learner.training_set
         position, _ = task.teacher.pose_errors(d.angles, d.positions)

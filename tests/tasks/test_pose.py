@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 import torch
-from helpers import slow_except
+from helpers import run_without_ik, slow_except
 
 from selfteach.analysis.methods import task_comparison
 from selfteach.analysis.pool import Pool
@@ -177,14 +177,7 @@ def test_a_pose6_run_learns_from_its_movements_without_the_ik_solver(monkeypatch
     settings = compose_settings(
         ["+experiment=pose6", "lessons=movement", "creation.reachability.enabled=false", "stopping.max_steps=4", *SMALL]
     )
-    task = build_task(settings)
-
-    def refuse(*args, **kwargs):
-        raise AssertionError("the IK solver was asked")
-
-    monkeypatch.setattr(task.teacher.arm, "solve_poses", refuse)
-    learner = build_learner(settings, task)
-    learner.run()
+    task, learner = run_without_ik(settings, monkeypatch)
     assert learner.step == 4 and learner.counts.movements == learner.counts.queries > len(learner.training_set) > 4
     position, _ = task.teacher.pose_errors(learner.training_set.angles, learner.training_set.positions)
     assert float(position.max()) < 1e-5
