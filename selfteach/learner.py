@@ -138,13 +138,17 @@ class SelfTeacher:
         with self.timers.phase("evaluation"):
             record = self._record(result, evaluate=self._evaluates(full), full=full)
             reason = self._should_stop(record, result)
-        if reason is not None and self._cut_short(result, full) and not self._final_fit_follows(reason):
-            # the run stops here, so this net is the one read (summary, model): fit it fully
-            with self.timers.phase("adaptation"):
-                result = self._adapt(self.adaptation.budget, result, grows=True)
-            with self.timers.phase("evaluation"):
-                record = self._record(result, evaluate=self._evaluates(True), full=True)
-                reason = self._should_stop(record, result)
+        if reason is not None and not self._final_fit_follows(reason):
+            # the run stops here, so this net is the one read (summary, model): fit it fully, in up to
+            # adaptation.final_rounds rounds of max_iterations until it converges
+            rounds = 0 if self._cut_short(result, full) else 1
+            while rounds < self.adaptation.final_rounds and (rounds == 0 or self._unconverged(result)):
+                with self.timers.phase("adaptation"):
+                    result = self._adapt(self.adaptation.budget, result, grows=True)
+                rounds += 1
+                with self.timers.phase("evaluation"):
+                    record = self._record(result, evaluate=self._evaluates(True), full=True)
+                    reason = self._should_stop(record, result)
         with self.timers.phase("creation"):
             self._create_and_select(record, reason)
         self._close(record)
@@ -159,6 +163,11 @@ class SelfTeacher:
         if self.full_fits.scheduled:
             return not full
         return self.adaptation.step_budget < self.adaptation.budget and not (result.reached or result.converged)
+
+    @staticmethod
+    def _unconverged(result: AdaptationResult) -> bool:
+        """Whether a phase ended on its budget, short of convergence and of the precision."""
+        return not (result.converged or result.reached)
 
     def _evaluates(self, full: bool) -> bool:
         """Whether this step's net is measured: logging.eval_every's steps; with full fits, only those."""

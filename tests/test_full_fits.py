@@ -13,6 +13,7 @@ from selfteach.config.settings import ExperimentSettings
 from selfteach.run.experiment import run_experiment
 
 CAP, FULL = 5, 3000
+ROUND = 50  # the read fit's rounds (adaptation.final_rounds): two convergence checks a round (check_every 25)
 
 
 def scheduled(steps: int) -> ExperimentSettings:
@@ -92,3 +93,41 @@ def test_a_run_with_full_fits_resumed_at_a_full_fit_is_bit_identical_to_one_run_
     assert [r["train/full_fit"] for r in records(run)] == [0.0, 0.0, 1.0, 0.0, 1.0, 0.0, 1.0, 1.0]
     assert same_weights(weights(run), weights(tmp_path / "through"))
     assert without_wall(summary) == without_wall(through)
+
+
+def rounds_run(final_rounds: int) -> tuple[dict, list]:
+    """Capped phases of CAP iterations and a read fit of ROUND iterations a round (short of convergence on this run), with
+    adaptation.final_rounds rounds at most; (summary, the last step's calls: budget, result)."""
+    s = tiny(4, **LBFGS)
+    s.creation.source, s.selection.strategy = "pool", "random"
+    s.adaptation.max_iterations, s.adaptation.step_iterations, s.adaptation.final_rounds = ROUND, CAP, final_rounds
+    s.logging.console = False
+    learner = build_learner(s)
+    calls, real = [], learner.adaptation.train
+
+    def train(*args, budget=None, **kwargs):
+        result = real(*args, budget=budget, **kwargs)
+        calls.append((learner.step, budget, result))
+        return result
+
+    learner.adaptation.train = train
+    summary = learner.run()
+    return summary, learner.history, [c[1:] for c in calls if c[0] == learner.step]
+
+
+def test_the_fit_a_run_stops_on_goes_on_in_rounds_until_it_converges():
+    one, one_history, one_last = rounds_run(1)
+    many, many_history, many_last = rounds_run(100)
+    assert one["stop_reason"] == many["stop_reason"] == "max_steps"
+    # one round: the capped phase, then max_iterations that end short of convergence (what the rounds are for)
+    assert [budget for budget, _ in one_last] == [CAP, ROUND]
+    assert one_last[-1][1].stop_reason == "iterations"
+    # rounds: max_iterations again while a round ends on its budget, until one converges, well before the limit
+    budgets, results = [b for b, _ in many_last], [r for _, r in many_last]
+    assert budgets[0] == CAP and set(budgets[1:]) == {ROUND} and 3 <= len(budgets) < 101
+    assert all(r.stop_reason == "iterations" for r in results[1:-1])
+    assert results[-1].converged or results[-1].reached
+    assert many_history[-1]["train/converged"] or many_history[-1]["train/reached_precision"]
+    # only the read fit differs: the steps before it are the same run; the read net fits D better
+    assert [without_wall(r) for r in one_history[:-1]] == [without_wall(r) for r in many_history[:-1]]
+    assert many_history[-1]["train/error"] < one_history[-1]["train/error"]

@@ -12,6 +12,7 @@ precision: 0.1  # growth: a phase that converged with a unit farther than this g
 stop_at_precision: false  # train every phase to convergence, not only until the precision is met
 max_iterations: 2000  # L-BFGS iterations per adaptation phase
 step_iterations: null  # a cap for the phases whose net only serves the next step; null: max_iterations
+final_rounds: 1  # the fit a run stops on: while a round of max_iterations ends unconverged, another, at most this many
 full_fit_every: null  # with step_iterations: a full fit (max_iterations, growth) each time this many more labels came in
 weight_decay: 0.0  # α
 rtol: 1.0e-4  # converged: the objective fell by less than rtol of itself ...

@@ -236,6 +236,14 @@ CROSS_RULES: tuple[CrossRule, ...] = (
         "full fits grow the net at convergence: set adaptation.optimizer=lbfgs or lm (got {adaptation.optimizer})",
     ),
     CrossRule(
+        "final rounds need lbfgs or lm",
+        "adaptation.final_rounds",
+        ("adaptation.final_rounds", "adaptation.optimizer"),
+        lambda s, t: s.adaptation.final_rounds > 1 and not _converged(s),
+        "rounds until the last fit converges need an optimiser that converges: set adaptation.optimizer=lbfgs "
+        "or lm (got {adaptation.optimizer})",
+    ),
+    CrossRule(
         "full fits need capped phases",
         "adaptation.full_fit_every",
         ("adaptation.full_fit_every", "adaptation.step_iterations"),

@@ -263,6 +263,9 @@ class AdaptationSettings:
     # the cap of a phase whose net only serves the next creation and selection; the step a run stops on (whose
     # net is read) trains on for max_iterations more. None: every phase may spend max_iterations
     step_iterations: Optional[int] = setting(None, OrNone(COUNT))
+    # lbfgs, lm: the fit of the step a run stops on (whose net is read) goes on, L-BFGS or LM started afresh each
+    # round, while a round of max_iterations ends short of convergence, for at most this many rounds in all
+    final_rounds: int = setting(1, COUNT)
     # with step_iterations: the step whose examples labelled (search/labelled) first reach each multiple of this
     # runs its phase to max_iterations and asks the growth rule for every step since the last such step; only these
     # steps (and the one a run stops on) are evaluated, so every metric reads a converged net. None: off

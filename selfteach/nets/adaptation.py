@@ -94,6 +94,8 @@ class Adaptation:
         self.step_budget = (
             self.budget if settings.step_iterations is None else min(int(settings.step_iterations), self.budget)
         )
+        # rounds of max_iterations the fit a run stops on may spend to converge (adaptation.final_rounds)
+        self.final_rounds = int(settings.final_rounds)
         # labels between the full fits that the learner reads (adaptation.full_fit_every); None: off
         self.full_fit_every = None if settings.full_fit_every is None else int(settings.full_fit_every)
 

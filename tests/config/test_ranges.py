@@ -185,6 +185,7 @@ CROSS_CASES = {
     "weight decay only with lbfgs or lm": {"adaptation.weight_decay": 0.1},
     "layer indexes a hidden layer": {"development.layer": 1},
     "full fits need lbfgs or lm": {"adaptation.full_fit_every": 25},
+    "final rounds need lbfgs or lm": {"adaptation.final_rounds": 3},
     "full fits need capped phases": {"adaptation.full_fit_every": 25, "adaptation.optimizer": "lbfgs"},
     "class_balanced needs categories": {"creation.reproductivity": "class_balanced"},
     "a committee needs brood > offspring": {"creation.committee.size": 2},
