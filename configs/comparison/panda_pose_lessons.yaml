@@ -39,6 +39,9 @@ methods:
     experiment: panda_pose_movement
     overrides: [exploration.posture=free]
     description: "movement without a posture rule (noise in every joint)"
+  panda_pose_movement_lean:
+    family: movement
+    description: "movement, the home posture rule, with a 60 + 64 net (a 5,000-movement run in 30 minutes)"
   panda_pose_goal_babbling:
     family: movement
     description: "goal babbling's w_dir x w_eff, random goal poses"
