@@ -41,6 +41,8 @@ methods:
     description: "movement without a posture rule (noise in every joint)"
   panda_pose_movement_lean:
     family: movement
+    experiment: panda_pose_movement
+    overrides: [network.max_hidden=64, development.deepen_at=60]  # pose6_deep_5000_lean's cap: 60 units, then 64
     description: "movement, the home posture rule, with a 60 + 64 net (a 5,000-movement run in 30 minutes)"
   panda_pose_goal_babbling:
     family: movement
