@@ -43,7 +43,7 @@ methods:
     family: movement
     experiment: panda_pose_movement
     overrides: [network.max_hidden=64, development.deepen_at=60]  # pose6_deep_5000_lean's cap: 60 units, then 64
-    description: "movement, the home posture rule, with a 60 + 64 net (a 5,000-movement run in 30 minutes)"
+    description: "movement, the home posture rule, with a 60 + 64 net (a cap chosen for a 5,000-movement run within one core's 30 minutes)"
   panda_pose_goal_babbling:
     family: movement
     description: "goal babbling's w_dir x w_eff, random goal poses"
